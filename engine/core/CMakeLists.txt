@@ -1,0 +1,14 @@
+locstudio_add_library(core
+  SOURCES
+    check.cpp
+    config.cpp
+    config_io.cpp
+    file_util.cpp
+    parse.cpp
+    pose.cpp
+    rng.cpp
+    status.cpp
+    time.cpp
+    trajectory.cpp
+  DEPS Eigen3::Eigen
+  PRIVATE_DEPS yaml-cpp)

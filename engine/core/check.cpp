@@ -1,0 +1,18 @@
+#include "engine/core/check.h"
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace locstudio::internal {
+
+CheckFailure::CheckFailure(const char* file, int line, const char* condition) {
+  stream_ << file << ":" << line << ": CHECK failed: " << condition << " ";
+}
+
+CheckFailure::~CheckFailure() {
+  std::fprintf(stderr, "%s\n", stream_.str().c_str());
+  std::fflush(stderr);
+  std::abort();
+}
+
+}  // namespace locstudio::internal

@@ -1,0 +1,30 @@
+#include "engine/core/status.h"
+
+namespace locstudio {
+
+const char* StatusCodeName(StatusCode code) {
+  switch (code) {
+    case StatusCode::kOk: return "ok";
+    case StatusCode::kInvalidArgument: return "invalid argument";
+    case StatusCode::kParseError: return "parse error";
+    case StatusCode::kNotFound: return "not found";
+    case StatusCode::kIoError: return "i/o error";
+    case StatusCode::kUnsupported: return "unsupported";
+    case StatusCode::kCancelled: return "cancelled";
+    case StatusCode::kInternal: return "internal error";
+  }
+  return "unknown";
+}
+
+std::string Status::ToString() const {
+  if (ok()) return "ok";
+  return std::string(StatusCodeName(code_)) + ": " + message_;
+}
+
+Status ParseError(const std::string& file, long line, const std::string& what) {
+  std::string where = file;
+  if (line > 0) where += ":" + std::to_string(line);
+  return {StatusCode::kParseError, where + ": " + what};
+}
+
+}  // namespace locstudio

@@ -1,0 +1,17 @@
+locstudio_add_library(io
+  SOURCES
+    text_reader.cpp
+    # logs and maps
+    carmen_log.cpp
+    map_server.cpp
+    # trajectories
+    trajectory_io.cpp
+    # datasets
+    image_io.cpp
+    tum_rgbd.cpp
+    native_dataset.cpp
+    gt_points_io.cpp
+    # any of the above, by content
+    format.cpp
+  DEPS locstudio::core locstudio::sensors locstudio::maps
+  PRIVATE_DEPS ZLIB::ZLIB yaml-cpp opencv_core opencv_imgcodecs)

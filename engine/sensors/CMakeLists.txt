@@ -1,0 +1,5 @@
+locstudio_add_library(sensors
+  SOURCES
+    sensor_log.cpp
+    sensor_types.cpp
+  DEPS locstudio::core)

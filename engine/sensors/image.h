@@ -1,0 +1,22 @@
+#pragma once
+// A plain image buffer owned by the engine (no OpenCV in our headers).
+
+#include <cstdint>
+#include <vector>
+
+namespace locstudio {
+
+enum class PixelType : std::uint8_t { kU8, kU16, kF32 };
+
+struct Image {
+  int width = 0;
+  int height = 0;
+  int channels = 0;  // 1 (grey, depth) or 3 (RGB, in that byte order)
+  PixelType type = PixelType::kU8;
+  std::vector<std::uint8_t> data;  // row-major, tightly packed
+
+  bool empty() const { return width == 0 || height == 0; }
+  std::size_t BytesPerPixel() const;
+};
+
+}  // namespace locstudio

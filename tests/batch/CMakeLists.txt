@@ -1,0 +1,1 @@
+# tests for engine/batch are added here

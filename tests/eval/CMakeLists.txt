@@ -1,0 +1,1 @@
+# tests for engine/eval are added here

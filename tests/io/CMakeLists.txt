@@ -1,0 +1,18 @@
+locstudio_add_test(io_logs_maps
+  SOURCES
+    text_reader_test.cpp
+    carmen_log_test.cpp
+    map_server_test.cpp
+  DEPS locstudio::io)
+
+locstudio_add_test(io_trajectories
+  SOURCES
+    trajectory_io_test.cpp
+  DEPS locstudio::io)
+
+locstudio_add_test(io_datasets
+  SOURCES
+    tum_rgbd_test.cpp
+    native_dataset_test.cpp
+    gt_points_io_test.cpp
+  DEPS locstudio::io)

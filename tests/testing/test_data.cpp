@@ -1,0 +1,53 @@
+#include "tests/testing/test_data.h"
+
+#include <cstdlib>
+#include <fstream>
+#include <random>
+
+namespace locstudio::testing {
+
+std::filesystem::path DataDir() {
+  if (const char* env = std::getenv("LOCSTUDIO_DATA_DIR"); env != nullptr && *env != '\0') return env;
+  if (const char* src = std::getenv("LOCSTUDIO_SOURCE_DIR"); src != nullptr && *src != '\0') {
+    return std::filesystem::path(src) / ".." / "shared" / "data";
+  }
+  return std::filesystem::path(LOCSTUDIO_SOURCE_DIR_DEFAULT) / ".." / "shared" / "data";
+}
+
+bool DataRequired() {
+  const char* env = std::getenv("LOCSTUDIO_REQUIRE_DATA");
+  return env != nullptr && std::string(env) == "1";
+}
+
+std::filesystem::path DataPath(const std::string& relative) { return DataDir() / relative; }
+
+bool DataAvailable(const std::string& relative, std::string* why) {
+  const auto p = DataPath(relative);
+  if (std::filesystem::exists(p)) return true;
+  *why = "real data not found: " + p.string() + " (set LOCSTUDIO_DATA_DIR to the data folder)";
+  return false;
+}
+
+TempDir::TempDir() {
+  std::random_device rd;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    auto p = std::filesystem::temp_directory_path() / ("locstudio-test-" + std::to_string(rd()));
+    if (std::filesystem::create_directory(p)) {
+      path_ = p;
+      return;
+    }
+  }
+  std::abort();
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
+}
+
+void WriteText(const std::string& path, const std::string& content) {
+  std::ofstream out(path, std::ios::binary);
+  out << content;
+}
+
+}  // namespace locstudio::testing
