@@ -21,6 +21,7 @@ add_subdirectory(engine/sensors)
 add_subdirectory(maps)
 add_subdirectory(engine/io)
 add_subdirectory(engine/eval)
+add_subdirectory(engine/sim)
 add_subdirectory(app/batch)
 
 if(LOCSTUDIO_BUILD_TESTS)

@@ -1,1 +1,151 @@
-// placeholder, implemented in a following change
+#include "engine/io/format.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "engine/core/parse.h"
+#include "engine/io/carmen_log.h"
+#include "engine/io/native_dataset.h"
+#include "engine/io/text_reader.h"
+#include "engine/io/trajectory_io.h"
+#include "engine/io/tum_rgbd.h"
+
+namespace locstudio {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct NameEntry {
+  FileFormat format;
+  const char* name;
+};
+constexpr NameEntry kNames[] = {
+    {FileFormat::kCarmenLog, "carmen"},        {FileFormat::kTumRgbdFolder, "tum-rgbd"},
+    {FileFormat::kNativeDataset, "native"},    {FileFormat::kTumTrajectory, "tum"},
+    {FileFormat::kKittiPoses, "kitti"},        {FileFormat::kMapServerYaml, "map"},
+    {FileFormat::kMapImage, "map-image"},      {FileFormat::kGtPointsCsv, "gt-points"},
+};
+
+std::string Lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+FileFormat DetectTextFormat(const std::string& path) {
+  auto reader = TextReader::Open(path);
+  if (!reader.ok()) return FileFormat::kUnknown;
+  std::string line;
+  for (int n = 0; n < 200 && (*reader)->NextLine(&line); ++n) {
+    const std::string_view trimmed = TrimWhitespace(line);
+    if (trimmed.empty() || trimmed.front() == '#') continue;
+    const auto tokens = SplitWhitespace(trimmed);
+    const std::string_view first = tokens.front();
+    if (first == "FLASER" || first == "RLASER" || first == "ODOM" || first == "ROBOTLASER1" || first == "PARAM" ||
+        first == "NEFF" || first == "SYNC" || first == "TRUEPOS" || first == "RAWLASER1") {
+      return FileFormat::kCarmenLog;
+    }
+    if (first.rfind("image:", 0) == 0 || first == "resolution:" || first == "origin:") {
+      return FileFormat::kMapServerYaml;
+    }
+    if (Lower(std::string(trimmed)).rfind("name,stamp_s", 0) == 0) return FileFormat::kGtPointsCsv;
+    bool numeric = true;
+    for (auto t : tokens) numeric = numeric && ParseDouble(t).has_value();
+    if (numeric && tokens.size() == 8) return FileFormat::kTumTrajectory;
+    if (numeric && tokens.size() == 12) return FileFormat::kKittiPoses;
+    return FileFormat::kUnknown;
+  }
+  return FileFormat::kUnknown;
+}
+
+}  // namespace
+
+const char* FileFormatName(FileFormat format) {
+  for (const auto& e : kNames) {
+    if (e.format == format) return e.name;
+  }
+  return "unknown";
+}
+
+FileFormat FileFormatFromName(const std::string& name) {
+  for (const auto& e : kNames) {
+    if (name == e.name) return e.format;
+  }
+  return FileFormat::kUnknown;
+}
+
+std::vector<std::string> FileFormatNames() {
+  std::vector<std::string> out;
+  for (const auto& e : kNames) out.emplace_back(e.name);
+  return out;
+}
+
+FileFormat DetectFileFormat(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    if (fs::exists(fs::path(path) / "dataset.yaml", ec)) return FileFormat::kNativeDataset;
+    if (fs::exists(fs::path(path) / "rgb.txt", ec) && fs::exists(fs::path(path) / "depth.txt", ec)) {
+      return FileFormat::kTumRgbdFolder;
+    }
+    return FileFormat::kUnknown;
+  }
+  if (!fs::is_regular_file(path, ec)) return FileFormat::kUnknown;
+  const std::string ext = Lower(fs::path(path).extension().string());
+  if (ext == ".pgm" || ext == ".png") return FileFormat::kMapImage;
+  return DetectTextFormat(path);
+}
+
+Expected<SensorLog> LoadSensorLog(const std::string& path, FileFormat format) {
+  if (format == FileFormat::kUnknown) format = DetectFileFormat(path);
+  switch (format) {
+    case FileFormat::kCarmenLog: return ReadCarmenLog(path);
+    case FileFormat::kTumRgbdFolder: return ReadTumRgbdSequence(path);
+    case FileFormat::kNativeDataset: return ReadNativeDataset(path);
+    default: break;
+  }
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return NotFound(path + ": no such file or folder");
+  return Unsupported(path + ": not a sensor log (expected a CARMEN log, a TUM RGB-D folder or a locstudio dataset "
+                            "folder; detected: " + FileFormatName(format) + ")");
+}
+
+Trajectory GroundTruthTrajectory(const SensorLog& log) {
+  Trajectory t;
+  t.name = log.name.empty() ? "ground truth" : log.name + " ground truth";
+  log.ForEach<GroundTruthPose>([&](const GroundTruthPose& g) { t.Add(g.stamp, g.T_world_base); });
+  return t;
+}
+
+Expected<Trajectory> LoadTrajectory(const std::string& path, FileFormat format) {
+  if (format == FileFormat::kUnknown) format = DetectFileFormat(path);
+  Expected<Trajectory> result = Unsupported("");
+  switch (format) {
+    case FileFormat::kTumTrajectory: {
+      result = ReadTumTrajectory(path);
+      break;
+    }
+    case FileFormat::kKittiPoses: {
+      result = ReadKittiPoses(path);
+      break;
+    }
+    case FileFormat::kCarmenLog:
+    case FileFormat::kTumRgbdFolder:
+    case FileFormat::kNativeDataset: {
+      LS_ASSIGN_OR_RETURN(const SensorLog log, LoadSensorLog(path, format));
+      Trajectory t = GroundTruthTrajectory(log);
+      if (t.empty()) return NotFound(path + ": the log has no ground-truth poses");
+      return t;
+    }
+    default: {
+      std::error_code ec;
+      if (!fs::exists(path, ec)) return NotFound(path + ": no such file");
+      return Unsupported(path + ": not a trajectory (expected TUM 't tx ty tz qx qy qz qw' lines, KITTI 3x4 "
+                                "poses, or a log with ground truth; detected: " +
+                         FileFormatName(format) + ")");
+    }
+  }
+  if (result.ok() && result->name.empty()) result->name = fs::path(path).stem().string();
+  return result;
+}
+
+}  // namespace locstudio

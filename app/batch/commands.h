@@ -1,0 +1,17 @@
+#pragma once
+// The subcommands of locstudio-batch. Each Register* adds its subcommand to
+// the CLI11 app and stores the handler's exit code in *exit_code when run.
+
+namespace CLI {
+class App;
+}
+
+namespace locstudio::batch {
+
+void RegisterEvaluate(CLI::App& app, int* exit_code);
+void RegisterInfo(CLI::App& app, int* exit_code);
+void RegisterConvert(CLI::App& app, int* exit_code);
+void RegisterDefaults(CLI::App& app, int* exit_code);
+void RegisterExample(CLI::App& app, int* exit_code);
+
+}  // namespace locstudio::batch

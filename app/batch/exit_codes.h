@@ -1,0 +1,25 @@
+#pragma once
+// Exit codes of locstudio-batch (documented in --help).
+
+namespace locstudio::batch {
+
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitInputError = 1,   // an input file is missing, unreadable or malformed
+  kExitUsageError = 2,   // bad command line or parameter value
+  kExitOutputError = 3,  // an output could not be written
+  kExitInternalError = 4,
+};
+
+inline constexpr const char* kExitCodeHelp =
+    "Exit codes:\n"
+    "  0  success\n"
+    "  1  input error: a file is missing, unreadable or malformed (the message names file and line)\n"
+    "  2  usage error: unknown option, bad parameter value or out-of-range setting\n"
+    "  3  output error: an output file or folder could not be written\n"
+    "  4  internal error\n";
+
+// Maps an engine Status to the exit code a script should see.
+int ExitCodeFor(const class Status& status);
+
+}  // namespace locstudio::batch

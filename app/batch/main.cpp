@@ -1,0 +1,54 @@
+// locstudio-batch: the locstudio engine from the command line.
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+#include "app/batch/commands.h"
+#include "app/batch/exit_codes.h"
+#include "engine/core/status.h"
+
+namespace locstudio::batch {
+
+int ExitCodeFor(const Status& status) {
+  switch (status.code()) {
+    case StatusCode::kOk: return kExitOk;
+    case StatusCode::kInvalidArgument: return kExitUsageError;
+    case StatusCode::kIoError: return kExitOutputError;
+    case StatusCode::kInternal: return kExitInternalError;
+    default: return kExitInputError;
+  }
+}
+
+}  // namespace locstudio::batch
+
+int main(int argc, char** argv) {
+  using namespace locstudio::batch;
+  CLI::App app{"locstudio-batch: build maps, run and evaluate robot localization, headless."};
+  app.footer(kExitCodeHelp);
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("locstudio-batch ") + LOCSTUDIO_VERSION);
+  int exit_code = kExitOk;
+  RegisterEvaluate(app, &exit_code);
+  RegisterInfo(app, &exit_code);
+  RegisterConvert(app, &exit_code);
+  RegisterDefaults(app, &exit_code);
+  RegisterExample(app, &exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitUsageError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "locstudio-batch: internal error: %s\n", e.what());
+    return kExitInternalError;
+  }
+  return exit_code;
+}

@@ -1,0 +1,49 @@
+#pragma once
+// Recognizing the files locstudio reads, by their content (and, where the
+// content is ambiguous, their name), and loading any of them through one
+// entry point per kind of data.
+
+#include <string>
+#include <vector>
+
+#include "engine/core/status.h"
+#include "engine/core/trajectory.h"
+#include "engine/sensors/sensor_log.h"
+#include "maps/occupancy_grid.h"
+
+namespace locstudio {
+
+enum class FileFormat {
+  kUnknown,
+  kCarmenLog,        // *.log, *.clf, optionally gzip
+  kTumRgbdFolder,    // folder with rgb.txt + depth.txt
+  kNativeDataset,    // folder with dataset.yaml
+  kTumTrajectory,    // 8 columns: t tx ty tz qx qy qz qw
+  kKittiPoses,       // 12 columns: 3x4 row-major
+  kMapServerYaml,    // map_server YAML (image: ..., resolution: ...)
+  kMapImage,         // bare PGM/PNG occupancy image
+  kGtPointsCsv,      // name,stamp_s,x_m,y_m,yaw_deg
+};
+
+const char* FileFormatName(FileFormat format);  // "carmen", "tum", ...
+// Parses a user-given name ("carmen", "tum", "kitti", "native", "tum-rgbd",
+// "map", "gt-points"); kUnknown if none matches.
+FileFormat FileFormatFromName(const std::string& name);
+std::vector<std::string> FileFormatNames();
+
+// Looks at the first lines of the file (decompressing gzip) or the folder's
+// contents. Never fails: unreadable or unrecognized input is kUnknown.
+FileFormat DetectFileFormat(const std::string& path);
+
+// Reads any log-like input (CARMEN, TUM RGB-D folder, native dataset).
+Expected<SensorLog> LoadSensorLog(const std::string& path, FileFormat format = FileFormat::kUnknown);
+
+// Reads a trajectory from a trajectory file (TUM, KITTI) or the ground truth
+// of a log (CARMEN corrected poses, TUM RGB-D groundtruth.txt, native
+// ground_truth.csv). `format` kUnknown means detect.
+Expected<Trajectory> LoadTrajectory(const std::string& path, FileFormat format = FileFormat::kUnknown);
+
+// The ground-truth poses of a log as a trajectory.
+Trajectory GroundTruthTrajectory(const SensorLog& log);
+
+}  // namespace locstudio
