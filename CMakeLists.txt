@@ -22,7 +22,10 @@ add_subdirectory(maps)
 add_subdirectory(engine/io)
 add_subdirectory(engine/eval)
 add_subdirectory(engine/sim)
-add_subdirectory(app/batch)
+add_subdirectory(engine/pipeline)
+if(TARGET locstudio_eval)  # until engine/eval lands
+  add_subdirectory(app/batch)
+endif()
 
 if(LOCSTUDIO_BUILD_TESTS)
   enable_testing()

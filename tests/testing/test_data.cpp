@@ -24,7 +24,7 @@ std::filesystem::path DataPath(const std::string& relative) { return DataDir() /
 bool DataAvailable(const std::string& relative, std::string* why) {
   const auto p = DataPath(relative);
   if (std::filesystem::exists(p)) return true;
-  *why = "real data not found: " + p.string() + " (set LOCSTUDIO_DATA_DIR to the data folder)";
+  if (why != nullptr) *why = "real data not found: " + p.string() + " (set LOCSTUDIO_DATA_DIR to the data folder)";
   return false;
 }
 

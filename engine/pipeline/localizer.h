@@ -1,0 +1,76 @@
+#pragma once
+// The Localizer interface: every localization pipeline (MCL, AMCL, EMCL2,
+// LiDAR odometry, and later visual ones) consumes a SensorLog's events in
+// time order and keeps a pose estimate of the robot base in the map frame.
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/core/pose.h"
+#include "engine/core/status.h"
+#include "engine/sensors/sensor_log.h"
+
+namespace locstudio {
+
+// How a run starts: at a known pose (with uncertainty) or lost (global
+// localization, e.g. particles uniform over free space).
+struct InitialPose {
+  bool global = false;
+  Pose2 T_map_base;
+  Eigen::Matrix3d covariance = Eigen::Vector3d(0.25 * 0.25, 0.25 * 0.25, 0.1 * 0.1).asDiagonal();
+
+  static InitialPose At(const Pose2& pose) { return {false, pose, InitialPose{}.covariance}; }
+  static InitialPose Global() { return {true, {}, InitialPose{}.covariance}; }
+};
+
+struct PoseEstimate {
+  Timestamp stamp = 0;
+  Pose2 T_map_base;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // x, y, yaw
+};
+
+// Health signals of the last processed event, for the studio's timeline and
+// the diagnostics CSV. NaN / -1 = not applicable to this localizer.
+struct StepDiagnostics {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  Timestamp stamp = 0;
+  bool updated = false;        // a measurement update ran on this event
+  double update_time_ms = kNaN;
+  int particles = -1;
+  double ess = kNaN;           // effective sample size
+  double spread_m = kNaN;      // sqrt of the position covariance's largest eigenvalue
+  double spread_rad = kNaN;    // heading standard deviation
+  double emcl_alpha = kNaN;    // EMCL2 non-penetration / likelihood ratio
+  double scan_match_score = kNaN;
+  double rank_ratio = kNaN;    // smallest/largest eigenvalue of the scan's point spread (VACF 2.1)
+  bool reset = false;          // random injection, expansion or sensor reset happened
+  bool degenerate = false;     // e.g. corridor scan flagged rank-deficient
+};
+
+struct Particle {
+  Pose2 pose;
+  double weight = 0.0;
+};
+
+class Localizer {
+ public:
+  virtual ~Localizer() = default;
+
+  virtual std::string Name() const = 0;
+  virtual Status Reset(const InitialPose& initial) = 0;
+  // Consumes one event (laser scans and odometry; others may be ignored).
+  virtual void Process(const SensorEvent& event) = 0;
+  // Current estimate; nullopt before the first one exists.
+  virtual std::optional<PoseEstimate> Estimate() const = 0;
+  virtual StepDiagnostics Diagnostics() const = 0;
+  // Current particle set (empty for non-particle localizers).
+  virtual std::vector<Particle> Particles() const { return {}; }
+};
+
+}  // namespace locstudio

@@ -1,0 +1,52 @@
+#pragma once
+// Runner: replays a SensorLog through a Localizer and collects what the
+// studio and the reports show. Synchronous and deterministic; the GUI calls
+// it on a worker thread.
+
+#include <memory>
+#include <vector>
+
+#include "engine/core/progress.h"
+#include "engine/core/trajectory.h"
+#include "engine/pipeline/localizer.h"
+
+namespace locstudio {
+
+struct RunOptions {
+  // Keep a particle snapshot every N laser updates (0 = never).
+  int particle_snapshot_every = 10;
+  // Largest number of particles kept per snapshot (a stratified subset).
+  int particle_snapshot_max = 2000;
+};
+
+struct ParticleSnapshot {
+  Timestamp stamp = 0;
+  std::vector<Particle> particles;
+};
+
+struct RunTimings {
+  double total_s = 0.0;           // wall time of the whole replay
+  double cpu_s = 0.0;             // process CPU time of the replay
+  double update_median_ms = 0.0;  // median over measurement updates
+  double update_p95_ms = 0.0;
+  std::size_t updates = 0;
+  double log_duration_s = 0.0;
+  double real_time_factor = 0.0;  // log duration / wall time
+};
+
+struct RunResult {
+  std::string pipeline;
+  Trajectory trajectory;  // one pose per laser scan once an estimate exists
+  std::vector<StepDiagnostics> diagnostics;  // one per laser scan
+  std::vector<ParticleSnapshot> snapshots;
+  RunTimings timings;
+};
+
+Expected<RunResult> RunLocalizer(const SensorLog& log, Localizer& localizer, const InitialPose& initial,
+                                 const RunOptions& options = {}, const ProgressFn& progress = {},
+                                 const CancelToken& cancel = {});
+
+// Diagnostics as CSV (stamp_s, updated, update_time_ms, particles, ess, ...).
+std::string DiagnosticsCsv(const std::vector<StepDiagnostics>& diagnostics);
+
+}  // namespace locstudio

@@ -1,0 +1,3 @@
+locstudio_add_test(sim
+  SOURCES synthetic_run_test.cpp
+  DEPS locstudio::sim)
