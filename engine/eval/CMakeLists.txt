@@ -1,1 +1,11 @@
-# engine/eval
+locstudio_add_library(eval
+  SOURCES
+    association.cpp
+    alignment.cpp
+    evaluation.cpp
+    rpe.cpp
+    tum_compat.cpp
+    gt_points.cpp
+    eval_report.cpp
+  DEPS locstudio::core locstudio::sensors
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)

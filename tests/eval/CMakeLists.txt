@@ -1,1 +1,10 @@
-# tests for engine/eval are added here
+locstudio_add_test(eval
+  SOURCES
+    association_test.cpp
+    alignment_test.cpp
+    evaluation_test.cpp
+    rpe_test.cpp
+    gt_points_test.cpp
+    eval_report_test.cpp
+    tum_reference_test.cpp
+  DEPS locstudio::eval locstudio::io nlohmann_json::nlohmann_json)
