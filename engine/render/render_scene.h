@@ -1,0 +1,114 @@
+#pragma once
+// RenderScene: what to draw, as plain data (no GL). The Renderer draws it in
+// a top-down 2-D view or an orbiting 3-D view. Pointers are borrowed: the
+// caller keeps the grid alive while rendering.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/core/pose.h"
+#include "engine/render/view.h"
+#include "maps/occupancy_grid.h"
+
+namespace locstudio {
+
+struct Rgba {
+  float r = 0.0f;
+  float g = 0.0f;
+  float b = 0.0f;
+  float a = 1.0f;
+  // Rgba::Hex(0x1f77b4) -> the colour #1f77b4.
+  static constexpr Rgba Hex(std::uint32_t rgb, float alpha = 1.0f) {
+    return {static_cast<float>((rgb >> 16) & 0xff) / 255.0f, static_cast<float>((rgb >> 8) & 0xff) / 255.0f,
+            static_cast<float>(rgb & 0xff) / 255.0f, alpha};
+  }
+};
+
+// A distinct colour for layer i (the "tab10" palette, cycled).
+Rgba PaletteColor(std::size_t i);
+
+struct RenderScene {
+  enum class ViewMode { k2D, k3D };
+
+  // The occupancy grid, drawn as a texture (tiled when larger than a GL
+  // texture may be). Bump `grid_version` when the cells change in place:
+  // the renderer re-uploads only on a new pointer, size or version.
+  const OccupancyGrid* grid = nullptr;
+  std::uint64_t grid_version = 0;
+
+  struct TrajectoryLayer {
+    std::string name;  // legend entry
+    std::vector<Eigen::Vector2d> points;
+    Rgba color = Rgba::Hex(0x1f77b4);
+    float width_px = 2.0f;
+  };
+  std::vector<TrajectoryLayer> trajectories;
+
+  // A ground-truth point: a marker at `gt` (with a heading tick when `yaw`
+  // is set), the error vector to `estimate` when set, and `label` beside it.
+  struct GtPointLayer {
+    std::string label;
+    Eigen::Vector2d gt = Eigen::Vector2d::Zero();
+    std::optional<double> yaw;
+    std::optional<Eigen::Vector2d> estimate;
+  };
+  std::vector<GtPointLayer> gt_points;
+
+  struct Particle {
+    Pose2 pose;
+    float weight = 1.0f;  // drawn more opaque the heavier, relative to the heaviest
+  };
+  std::vector<Particle> particles;
+
+  struct Scan {
+    Pose2 T_map_laser;
+    std::vector<Eigen::Vector2f> points_laser;
+    Rgba color = Rgba::Hex(0xd62728);
+  };
+  std::optional<Scan> scan;
+
+  std::vector<Pose2> keyframes;  // small camera frusta (triangles)
+
+  struct Person {
+    Eigen::Vector2d center = Eigen::Vector2d::Zero();
+    double radius_m = 0.3;
+  };
+  std::vector<Person> people;
+
+  struct Voxel {
+    Eigen::Vector3f center = Eigen::Vector3f::Zero();
+    float size_m = 0.1f;
+  };
+  std::vector<Voxel> voxels;  // OctoMap occupied leaves, coloured by height (3-D view)
+
+  std::string title;
+  bool scale_bar = true;    // 2-D only
+  bool north_arrow = true;  // 2-D only (map +y is north)
+  bool legend = true;
+  Rgba background = Rgba::Hex(0xe8ebef);
+  float label_px = 13.0f;
+  float title_px = 18.0f;
+
+  ViewMode view = ViewMode::k2D;
+  // When set, the renderer ignores view_2d / camera_3d and frames the scene
+  // with FitView2D / FitOrbitCamera at each frame.
+  bool fit_view = false;
+  View2D view_2d;
+  OrbitCamera camera_3d;
+};
+
+// The smallest 2-D view (centred, uniform scale) that shows the grid's known
+// cells (the whole grid when all unknown), the trajectories, GT points and
+// estimates, keyframes, people and particles of `scene` inside `width_px` x
+// `height_px` with `margin_px` on each side (and room for the title).
+View2D FitView2D(const RenderScene& scene, int width_px, int height_px, int margin_px = 16);
+
+// An orbit camera that frames the same content plus the voxels, seen from
+// the south-west at 45 degrees elevation.
+OrbitCamera FitOrbitCamera(const RenderScene& scene, int width_px, int height_px);
+
+}  // namespace locstudio

@@ -1,0 +1,8 @@
+locstudio_add_test(render
+  SOURCES
+    view_test.cpp
+    scene_builder_test.cpp
+    renderer_pixel_test.cpp
+    renderer_golden_test.cpp
+  DEPS locstudio::render locstudio::io)
+target_compile_definitions(test_render PRIVATE LOCSTUDIO_RENDER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
