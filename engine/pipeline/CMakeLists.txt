@@ -2,4 +2,5 @@ locstudio_add_library(pipeline
   SOURCES
     registry.cpp
     runner.cpp
-  DEPS locstudio::core locstudio::sensors locstudio::maps)
+    mcl_localizers.cpp
+  DEPS locstudio::core locstudio::sensors locstudio::maps locstudio::mcl)

@@ -1,0 +1,151 @@
+#include "engine/mcl/amcl.h"
+
+#include <algorithm>
+
+namespace locstudio {
+
+const FieldTable<AmclConfig>& AmclConfig::Fields() {
+  static const FieldTable<AmclConfig> table = [] {
+    FieldTable<AmclConfig> t;
+    t.Int("min_particles", &AmclConfig::min_particles, "", 1, 1000000, "lower bound of the KLD particle count")
+        .Int("max_particles", &AmclConfig::max_particles, "", 1, 1000000,
+             "upper bound of the KLD particle count (and the count after a reset)")
+        .Double("pf_err", &AmclConfig::pf_err, "", 1e-6, 1, "KLD-sampling error bound")
+        .Double("pf_z", &AmclConfig::pf_z, "", 0, 10, "KLD-sampling normal quantile (nav2 uses the value directly)")
+        .Double("recovery_alpha_slow", &AmclConfig::recovery_alpha_slow, "", 0, 1,
+                "decay of the long-term likelihood average (0 disables random injection)")
+        .Double("recovery_alpha_fast", &AmclConfig::recovery_alpha_fast, "", 0, 1,
+                "decay of the short-term likelihood average (0 disables random injection)")
+        .Bool("recovery_reset_averages", &AmclConfig::recovery_reset_averages,
+              "restart w_slow and w_fast after each random injection (nav2); false: Probabilistic Robotics 8.3")
+        .Double("update_min_d", &AmclConfig::update_min_d, "m", 0, 100,
+                "translation that triggers a filter update (0 with update_min_a 0: every scan)")
+        .Double("update_min_a", &AmclConfig::update_min_a, "rad", 0, 2 * M_PI,
+                "rotation that triggers a filter update")
+        .Int("resample_interval", &AmclConfig::resample_interval, "", 1, 1000, "filter updates between resamplings")
+        .Double("resample_ess_ratio", &AmclConfig::resample_ess_ratio, "", 0, 1,
+                "also require ESS < ratio * N to resample (1: always, as nav2)");
+    AddOdomMotionFields(t);
+    AddLaserModelFields(t);
+    return t;
+  }();
+  return table;
+}
+
+Status AmclConfig::Validate() const {
+  if (min_particles > max_particles) return InvalidArgument("min_particles: must not exceed max_particles");
+  if ((recovery_alpha_slow > 0.0) != (recovery_alpha_fast > 0.0)) {
+    return InvalidArgument("recovery_alpha_slow: set both recovery alphas, or neither");
+  }
+  if (recovery_alpha_slow > 0.0 && recovery_alpha_slow >= recovery_alpha_fast) {
+    return InvalidArgument("recovery_alpha_slow: must be below recovery_alpha_fast (Probabilistic Robotics 8.3)");
+  }
+  return ValidateLaserModel(*this);
+}
+
+Amcl::Amcl(std::shared_ptr<const OccupancyGrid> map, const AmclConfig& config, std::uint64_t seed)
+    : map_(std::move(map)),
+      config_(config),
+      rng_(seed),
+      motion_model_(config),
+      laser_model_(MakeLaserModel(*map_, config)),
+      free_space_(*map_) {}
+
+Expected<std::unique_ptr<Amcl>> Amcl::Create(std::shared_ptr<const OccupancyGrid> map, const AmclConfig& config,
+                                             std::uint64_t seed) {
+  LS_RETURN_IF_ERROR(ValidateConfig(config, "amcl"));
+  if (map == nullptr || map->empty()) return InvalidArgument("amcl: needs a non-empty occupancy grid");
+  return std::unique_ptr<Amcl>(new Amcl(std::move(map), config, seed));
+}
+
+void Amcl::AfterReset() {
+  w_slow_ = w_fast_ = 0.0;
+  awaiting_first_update_ = true;
+  updates_since_resample_ = 0;
+  UpdateEstimate();
+}
+
+void Amcl::SetPose(const Pose2& T_map_base, const Eigen::Matrix3d& covariance) {
+  SampleGaussianCloud(T_map_base, covariance, static_cast<std::size_t>(config_.max_particles), rng_, &particles_);
+  AfterReset();
+}
+
+Status Amcl::GlobalLocalization() {
+  if (free_space_.empty()) return InvalidArgument("amcl: the map has no free cells for global localization");
+  particles_.clear();
+  const double w = 1.0 / config_.max_particles;
+  for (int i = 0; i < config_.max_particles; ++i) particles_.push_back({free_space_.Sample(rng_), w});
+  AfterReset();
+  return Status::Ok();
+}
+
+FilterUpdate Amcl::Update(const Pose2& motion, const LaserScan& scan) {
+  FilterUpdate r;
+  r.particles = static_cast<int>(particles_.size());
+  if (particles_.empty()) return r;
+  if (!awaiting_first_update_ && !MotionExceeds(motion, config_.update_min_d, config_.update_min_a)) return r;
+  awaiting_first_update_ = false;
+  r.updated = true;
+  motion_model_.Apply(motion, particles_, rng_);
+  r.beams = static_cast<int>(laser_model_->SetScan(scan));
+  if (r.beams > 0) {
+    NormalizeWeights(particles_);  // so the weighted sum below is the mean likelihood
+    const double w_avg = laser_model_->Weigh(particles_);
+    if (w_avg > 0.0) {
+      // Probabilistic Robotics Table 8.3, lines 8-10.
+      w_slow_ = w_slow_ == 0.0 ? w_avg : w_slow_ + config_.recovery_alpha_slow * (w_avg - w_slow_);
+      w_fast_ = w_fast_ == 0.0 ? w_avg : w_fast_ + config_.recovery_alpha_fast * (w_avg - w_fast_);
+    }
+  }
+  NormalizeWeights(particles_);
+  r.ess = EffectiveSampleSize(particles_);
+  if (++updates_since_resample_ >= config_.resample_interval) {
+    updates_since_resample_ = 0;
+    if (r.ess < config_.resample_ess_ratio * static_cast<double>(particles_.size()) ||
+        config_.resample_ess_ratio >= 1.0) {
+      r.reset = Resample();
+      r.resampled = true;
+    }
+  }
+  UpdateEstimate();
+  r.particles = static_cast<int>(particles_.size());
+  return r;
+}
+
+bool Amcl::Resample() {
+  const bool recovery = config_.recovery_alpha_slow > 0.0 && w_slow_ > 0.0;
+  const double w_diff = recovery ? std::max(0.0, 1.0 - w_fast_ / w_slow_) : 0.0;
+  // Candidates: a low-variance draw of max_particles, visited in random
+  // order so that stopping early (KLD) keeps an unbiased subset.
+  const auto max_n = static_cast<std::size_t>(config_.max_particles);
+  LowVarianceResample(particles_, max_n, rng_, &pool_);
+  for (std::size_t i = pool_.size(); i > 1; --i) {
+    const auto j = static_cast<std::size_t>(rng_.UniformInt(0, static_cast<std::int64_t>(i) - 1));
+    std::swap(pool_[i - 1], pool_[j]);
+  }
+  histogram_.Reset(max_n);
+  scratch_.clear();
+  bool injected = false;
+  for (std::size_t i = 0; i < pool_.size(); ++i) {
+    Pose2 pose = pool_[i].pose;
+    if (w_diff > 0.0 && !free_space_.empty() && rng_.Uniform() < w_diff) {
+      pose = free_space_.Sample(rng_);
+      injected = true;
+    }
+    scratch_.push_back({pose, 1.0});
+    histogram_.Insert(pose);
+    const int limit = KldSampleLimit(histogram_.bins(), config_.pf_err, config_.pf_z, config_.min_particles,
+                                     config_.max_particles);
+    if (scratch_.size() >= static_cast<std::size_t>(limit)) break;
+  }
+  NormalizeWeights(scratch_);
+  particles_.swap(scratch_);
+  if (w_diff > 0.0 && config_.recovery_reset_averages) w_slow_ = w_fast_ = 0.0;  // as nav2
+  return injected;
+}
+
+void Amcl::UpdateEstimate() {
+  estimate_ = HeaviestCluster(particles_, histogram_, &scratch_bins_, &scratch_).stats;
+}
+
+}  // namespace locstudio

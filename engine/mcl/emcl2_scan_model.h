@@ -1,0 +1,71 @@
+#pragma once
+// The sensor side of EMCL2 (R. Ueda's emcl2, "MCL with expansion resetting,
+// version 2"; the MCL of the VACF paper, 000_4d1e2c34de3180f5.txt,
+// Section 3.1 2)):
+//  * likelihood field: each cell scores max(0, 1 - d / laser_likelihood_max_dist)
+//    for its distance d to the nearest obstacle (emcl2's pyramid kernel,
+//    normalized to 1 at obstacles; we use the Euclidean distance where
+//    emcl2 uses the Chebyshev one); a scan's likelihood is the sum over its
+//    valid beams (every scan_increment-th), off-map endpoints score 0;
+//  * penetration: a beam "penetrates" when, walking from the laser in steps
+//    of one cell, it meets an obstacle cell (score 1) and later an
+//    open-space cell (score 0) before its measured range;
+//  * wall conflict: the beams are walked in scan order (or reversed) and a
+//    pose conflicts once consecutive penetrating beams span range_threshold
+//    radians; a sensor reset then drags the pose back by the offset between
+//    the run's measured endpoints and its wall hits, and turns it by the
+//    angle between the two chords.
+
+#include <cstddef>
+#include <vector>
+
+#include "engine/mcl/scan_beams.h"
+#include "maps/distance_field.h"
+#include "maps/occupancy_grid.h"
+
+namespace locstudio {
+
+class Emcl2ScanModel {
+ public:
+  Emcl2ScanModel(const OccupancyGrid& grid, double laser_likelihood_max_dist);
+
+  // Returns the number of valid beams among the selected ones.
+  std::size_t SetScan(const LaserScan& scan, double min_range_m, double max_range_m, int scan_increment);
+  std::size_t valid_beams() const { return beams_.hit_count(); }
+  // Valid beams / selected beams (emcl's "valid_pct").
+  double valid_fraction() const;
+
+  // Sum of the field over the valid beams' endpoints.
+  double Likelihood(const Pose2& T_map_base) const;
+  // emcl2's wallConflict; may move *T_map_base when sensor_reset.
+  bool WallConflict(Pose2* T_map_base, double range_threshold_rad, bool sensor_reset, bool reverse) const;
+  // Field value at a map point.
+  float Value(double x_m, double y_m) const;
+
+ private:
+  // A base pose in grid cells: position and the cos/sin of its grid yaw.
+  struct GridPose {
+    double x, y, c, s, yaw;
+  };
+  GridPose ToGrid(const Pose2& T_map_base) const;
+  float CellValue(double gx, double gy) const {
+    if (!(gx >= 0.0 && gy >= 0.0 && gx < width_ && gy < height_)) return 0.0f;
+    return value_[static_cast<std::size_t>(static_cast<int>(gy)) * static_cast<std::size_t>(width_) +
+                  static_cast<std::size_t>(static_cast<int>(gx))];
+  }
+  // Walks a beam in cell steps (all in cell units).
+  bool IsPenetrating(double ox, double oy, double range, double direction, double* hit_x, double* hit_y) const;
+
+  DistanceField field_;
+  std::vector<float> value_;  // per cell
+  Pose2 origin_;
+  double origin_cos_ = 1.0, origin_sin_ = 0.0;
+  double resolution_ = 0.05;
+  double inv_resolution_ = 20.0;
+  int width_ = 0, height_ = 0;
+  ScanBeams beams_;
+  std::vector<double> valid_x_, valid_y_;  // valid endpoints in the base frame, cell units
+  std::vector<std::size_t> valid_index_;   // selected-beam index of each valid beam
+};
+
+}  // namespace locstudio

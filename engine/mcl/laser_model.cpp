@@ -1,0 +1,36 @@
+#include "engine/mcl/laser_model.h"
+
+#include "engine/mcl/beam_model.h"
+#include "engine/mcl/likelihood_field_model.h"
+
+namespace locstudio {
+
+Status ValidateLaserModel(const LaserModelConfig& c) {
+  if (c.laser_model_type == "beam") {
+    if (c.laser_z_hit + c.laser_z_short + c.laser_z_max + c.laser_z_rand <= 0.0) {
+      return InvalidArgument("laser_z_hit: z_hit + z_short + z_max + z_rand must be positive");
+    }
+  } else if (c.laser_z_hit + c.laser_z_rand <= 0.0) {
+    return InvalidArgument("laser_z_hit: z_hit + z_rand must be positive");
+  }
+  if (c.laser_max_range > 0.0 && c.laser_min_range > 0.0 && c.laser_min_range >= c.laser_max_range) {
+    return InvalidArgument("laser_min_range: must be below laser_max_range");
+  }
+  return Status::Ok();
+}
+
+double LaserModel::Weigh(std::vector<PoseSample>& particles) const {
+  double total = 0.0;
+  for (auto& p : particles) {
+    p.weight *= Likelihood(p.pose);
+    total += p.weight;
+  }
+  return total;
+}
+
+std::unique_ptr<LaserModel> MakeLaserModel(const OccupancyGrid& grid, const LaserModelConfig& config) {
+  if (config.laser_model_type == "beam") return std::make_unique<BeamModel>(grid, config);
+  return std::make_unique<LikelihoodFieldModel>(grid, config);
+}
+
+}  // namespace locstudio

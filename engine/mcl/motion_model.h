@@ -1,0 +1,67 @@
+#pragma once
+// Odometry motion models for particle filters.
+//
+// Differential: sample_motion_model_odometry of Thrun et al., Probabilistic
+// Robotics, Table 5.6, as nav2_amcl's DifferentialMotionModel applies it:
+// the relative motion is split into rot1, trans, rot2 and each part is
+// perturbed by a zero-mean Gaussian of variance
+//   rot1:  alpha1 * rot1^2 + alpha2 * trans^2
+//   trans: alpha3 * trans^2 + alpha4 * (rot1^2 + rot2^2)
+//   rot2:  alpha1 * rot2^2 + alpha2 * trans^2
+// with nav2's treatment of backward driving (a rotation's noise uses its
+// distance to 0 or pi, whichever is smaller) and rot1 = 0 below 1 cm.
+//
+// Omnidirectional (nav2_amcl's OmniMotionModel): translation along the
+// travel bearing, a lateral "strafe" and the rotation, with variances
+//   trans:  alpha3 * trans^2 + alpha1 * rot^2
+//   strafe: alpha1 * rot^2 + alpha5 * trans^2
+//   rot:    alpha4 * rot^2 + alpha2 * trans^2.
+
+#include <string>
+#include <vector>
+
+#include "engine/core/config.h"
+#include "engine/core/rng.h"
+#include "engine/mcl/particle_set.h"
+
+namespace locstudio {
+
+// Mixin of the motion parameters for the filter configs (nav2 names).
+struct OdomMotionConfig {
+  std::string robot_model_type = "differential";  // differential | omnidirectional
+  double alpha1 = 0.2;  // rad^2/rad^2: rotation noise from rotation
+  double alpha2 = 0.2;  // rad^2/m^2: rotation noise from translation
+  double alpha3 = 0.2;  // m^2/m^2: translation noise from translation
+  double alpha4 = 0.2;  // m^2/rad^2: translation noise from rotation
+  double alpha5 = 0.2;  // m^2/m^2: strafe noise from translation (omnidirectional only)
+};
+
+// Adds the OdomMotionConfig fields to the table of a config C derived from it.
+template <typename C>
+FieldTable<C>& AddOdomMotionFields(FieldTable<C>& t) {
+  return t
+      .Choice("robot_model_type", &C::robot_model_type, {"differential", "omnidirectional"},
+              "odometry motion model (nav2: nav2_amcl::DifferentialMotionModel / OmniMotionModel)")
+      .Double("alpha1", &C::alpha1, "rad^2/rad^2", 0, 100, "rotation noise from the rotation")
+      .Double("alpha2", &C::alpha2, "rad^2/m^2", 0, 100, "rotation noise from the translation")
+      .Double("alpha3", &C::alpha3, "m^2/m^2", 0, 100, "translation noise from the translation")
+      .Double("alpha4", &C::alpha4, "m^2/rad^2", 0, 100, "translation noise from the rotation")
+      .Double("alpha5", &C::alpha5, "m^2/m^2", 0, 100, "strafe noise from the translation (omnidirectional)");
+}
+
+class OdomMotionModel {
+ public:
+  explicit OdomMotionModel(const OdomMotionConfig& config);
+
+  // One sample of the pose after `motion` (the odometry's relative motion
+  // T_base0_base1, in the base frame at the start) from `pose`.
+  Pose2 Sample(const Pose2& pose, const Pose2& motion, Rng& rng) const;
+  // Moves every particle by its own sample.
+  void Apply(const Pose2& motion, std::vector<PoseSample>& particles, Rng& rng) const;
+
+ private:
+  bool omni_ = false;
+  double a1_, a2_, a3_, a4_, a5_;
+};
+
+}  // namespace locstudio

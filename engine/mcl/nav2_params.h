@@ -1,0 +1,38 @@
+#pragma once
+// Loading a real nav2 params file (nav2_bringup's nav2_params.yaml layout):
+//
+//   amcl:
+//     ros__parameters:
+//       alpha1: 0.2
+//       ...
+//   bt_navigator:
+//     ros__parameters: ...
+//
+// Only the `amcl` node is read; other nodes are ignored. Inside it:
+//  * keys with a meaning here are applied: the AmclConfig field names, the
+//    nav2 spellings of the laser mixture (z_hit, z_short, z_max, z_rand,
+//    sigma_hit, lambda_short -> laser_*), robot_model_type values
+//    "nav2_amcl::DifferentialMotionModel" / "nav2_amcl::OmniMotionModel",
+//    and the ROS 1 amcl names (laser_max_beams, kld_err, kld_z,
+//    odom_alpha1..5, odom_model_type diff|omni[-corrected]);
+//  * keys that mean nothing offline (frame ids, topics, TF, initial pose,
+//    beam skipping, use_sim_time, ...) are accepted and reported as ignored;
+//  * any other key is an error naming the key, the file and the line.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/core/status.h"
+#include "engine/mcl/amcl.h"
+
+namespace locstudio {
+
+// Applies the file's amcl parameters to *config (which keeps its other
+// values). The keys accepted but not applied go to *ignored, in file order.
+Status LoadNav2AmclParams(const std::string& path, AmclConfig* config, std::vector<std::string>* ignored = nullptr);
+// Same for text; `source` names the file in messages.
+Status LoadNav2AmclParamsText(std::string_view text, const std::string& source, AmclConfig* config,
+                              std::vector<std::string>* ignored = nullptr);
+
+}  // namespace locstudio

@@ -1,0 +1,118 @@
+#include "engine/mcl/emcl2.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/mcl/emcl2_scan_model.h"
+#include "maps/raycast.h"
+#include "tests/mcl/synthetic_world.h"
+
+namespace locstudio {
+namespace {
+
+using testing::MakeRoomGrid;
+using testing::SimOptions;
+using testing::SimulateScan;
+
+TEST(Emcl2ScanModelTest, FieldIsOneOnObstaclesAndZeroBeyondTheMaxDistance) {
+  const auto grid = MakeRoomGrid();
+  const Emcl2ScanModel model(*grid, 0.2);
+  EXPECT_FLOAT_EQ(model.Value(4.05, 1.0), 1.0f);   // inside the wall from the bottom
+  EXPECT_NEAR(model.Value(4.225, 1.025), 1.0 - 0.15 / 0.2, 1e-6);  // 3 cells right of its face cell
+  EXPECT_FLOAT_EQ(model.Value(5.0, 1.0), 0.0f);
+  EXPECT_FLOAT_EQ(model.Value(-50.0, 1.0), 0.0f);  // off the map
+}
+
+// A 0.1 m thick wall across x = 2 m, free space on both sides, and a scan
+// of 91 beams over +-45 deg from the origin, all ending on the wall.
+struct WallScene {
+  OccupancyGrid grid{100, 200, 0.05, Pose2(-1.0, -5.0, 0.0), OccupancyGrid::kFree};
+  LaserScan scan;
+  WallScene() {
+    for (int iy = 0; iy < grid.height(); ++iy) {
+      for (int ix = 60; ix < 62; ++ix) grid.Set(ix, iy, OccupancyGrid::kOccupied);  // x in [2.0, 2.1)
+    }
+    scan.angle_min_rad = static_cast<float>(-M_PI / 4);
+    scan.angle_increment_rad = static_cast<float>(M_PI / 180);
+    scan.range_max_m = 10.0f;
+    for (int i = 0; i < 91; ++i) {
+      scan.ranges_m.push_back(static_cast<float>(CastRay(grid, {0.0, 0.0}, scan.AngleOf(i), 10.0)));
+    }
+  }
+};
+
+TEST(Emcl2ScanModelTest, WallConflictDetectsPenetrationAndSensorResetPullsBack) {
+  const WallScene w;
+  Emcl2ScanModel model(w.grid, 0.2);
+  ASSERT_EQ(model.SetScan(w.scan, 0, 0, 1), 91u);
+  Pose2 at_truth;
+  EXPECT_FALSE(model.WallConflict(&at_truth, 0.1, true, false));
+  EXPECT_GT(model.Likelihood(Pose2()), 0.7 * 91);  // endpoints on the face (1.0) or just before it (0.75)
+  // 0.4 m too far forward: the readings run through the wall into the open.
+  const Pose2 wrong(0.4, 0.0, 0.0);
+  EXPECT_LT(model.Likelihood(wrong), 0.2 * 91);
+  Pose2 kept = wrong;
+  EXPECT_TRUE(model.WallConflict(&kept, 0.1, false, false));
+  EXPECT_EQ(kept.x(), wrong.x());
+  // 0.1 rad of consecutive penetrating beams is six beams of 1 deg; a
+  // threshold wider than the scan never fires.
+  EXPECT_FALSE(model.WallConflict(&kept, 2.0, false, false));
+  for (const bool reverse : {false, true}) {
+    Pose2 reset = wrong;
+    EXPECT_TRUE(model.WallConflict(&reset, 0.1, true, reverse));
+    // Dragged back along the run's beams (so also sideways, along the wall,
+    // where the scan cannot tell): the readings end on the wall again.
+    EXPECT_LT(std::abs(reset.x()), 0.1) << reverse;
+    EXPECT_LT(std::abs(reset.yaw()), 0.1) << reverse;
+    EXPECT_GT(model.Likelihood(reset), 0.6 * 91) << reverse;
+    EXPECT_FALSE(model.WallConflict(&reset, 0.1, false, reverse)) << reverse;
+  }
+  // Too close is not a penetration (the wall is just missing from the scan).
+  Pose2 back(-0.4, 0.0, 0.0);
+  EXPECT_FALSE(model.WallConflict(&back, 0.1, true, false));
+}
+
+TEST(Emcl2Test, ExpansionResetFiresOnlyWhenTheScanDisagrees) {
+  const auto grid = MakeRoomGrid();
+  SimOptions o;
+  const Pose2 truth(2.5, 1.5, 0.0);
+  const LaserScan scan = SimulateScan(*grid, truth, o, 7);
+  Emcl2Config c;
+  auto good = Emcl2::Create(grid, c, 1);
+  ASSERT_TRUE(good.ok()) << good.status().ToString();
+  (*good)->SetPose(truth, Eigen::Vector3d(0.02 * 0.02, 0.02 * 0.02, 0.01 * 0.01).asDiagonal());
+  const FilterUpdate ok = (*good)->Update(Pose2(), scan);
+  EXPECT_TRUE(ok.updated);
+  EXPECT_FALSE(ok.reset);
+  EXPECT_GE(ok.emcl_alpha, 0.9);
+  auto bad = Emcl2::Create(grid, c, 1);
+  ASSERT_TRUE(bad.ok());
+  (*bad)->SetPose(Pose2(3.0, 1.5, 0.0), Eigen::Vector3d(0.02 * 0.02, 0.02 * 0.02, 0.01 * 0.01).asDiagonal());
+  const FilterUpdate wrong = (*bad)->Update(Pose2(), scan);
+  EXPECT_TRUE(wrong.reset);
+  EXPECT_LT(wrong.emcl_alpha, c.alpha_threshold);
+  // The likelihood-mode statistic (emcl v1) is the mean beam likelihood.
+  c.alpha_mode = "likelihood";
+  c.alpha_threshold = 0.3;
+  auto lik = Emcl2::Create(grid, c, 1);
+  ASSERT_TRUE(lik.ok());
+  (*lik)->SetPose(truth, Eigen::Matrix3d::Zero());
+  const FilterUpdate l = (*lik)->Update(Pose2(), scan);
+  EXPECT_GT(l.emcl_alpha, 0.5);
+  EXPECT_LE(l.emcl_alpha, 1.0);
+  EXPECT_FALSE(l.reset);
+}
+
+TEST(Emcl2Test, ConfigValidationNamesTheField) {
+  Emcl2Config c;
+  c.extraction_rate = 0.0;
+  const auto r = Emcl2::Create(MakeRoomGrid(), c, 1);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("emcl2.extraction_rate"), std::string::npos) << r.status().message();
+  c = Emcl2Config{};
+  EXPECT_FALSE(Emcl2::Create(nullptr, c, 1).ok());
+}
+
+}  // namespace
+}  // namespace locstudio

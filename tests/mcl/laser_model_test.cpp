@@ -1,0 +1,147 @@
+#include "engine/mcl/laser_model.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/mcl/beam_model.h"
+#include "engine/mcl/likelihood_field_model.h"
+#include "engine/mcl/scan_beams.h"
+
+namespace locstudio {
+namespace {
+
+// 2 m x 2 m of free cells at 0.1 m with one obstacle cell (10, 10), whose
+// centre is (1.05, 1.05) in the grid frame.
+OccupancyGrid OneObstacle(const Pose2& origin = Pose2()) {
+  OccupancyGrid g(20, 20, 0.1, origin, OccupancyGrid::kFree);
+  g.Set(10, 10, OccupancyGrid::kOccupied);
+  return g;
+}
+
+// Three beams at -90, 0, +90 deg: 10 m (max range: no return), 0.4 m, 0.3 m.
+LaserScan ThreeBeams(const Pose2& T_base_laser = Pose2()) {
+  LaserScan s;
+  s.angle_min_rad = static_cast<float>(-M_PI / 2);
+  s.angle_increment_rad = static_cast<float>(M_PI / 2);
+  s.range_min_m = 0.05f;
+  s.range_max_m = 10.0f;
+  s.ranges_m = {10.0f, 0.4f, 0.3f};
+  s.T_base_laser = T_base_laser;
+  return s;
+}
+
+LaserModelConfig Nav2Defaults() {
+  LaserModelConfig c;
+  c.max_beams = 3;
+  return c;  // z_hit 0.5, z_rand 0.5, sigma 0.2, max_dist 2.0
+}
+
+double Cube(double v) { return v * v * v; }
+
+// From (0.55, 1.05) facing +x: the 0.4 m beam ends at (0.95, 1.05), 0.1 m
+// from the obstacle centre; the 0.3 m beam (+90 deg) ends at (0.55, 1.35),
+// sqrt(0.5^2 + 0.3^2) m from it; the max-range beam is skipped (nav2).
+double HandComputedLikelihoodField(double range_max) {
+  const double denom = 2.0 * 0.2 * 0.2;
+  const double pz1 = 0.5 * std::exp(-(0.1 * 0.1) / denom) + 0.5 / range_max;
+  const double pz2 = 0.5 * std::exp(-(0.34) / denom) + 0.5 / range_max;
+  return 1.0 + Cube(pz1) + Cube(pz2);
+}
+
+TEST(LikelihoodFieldTest, HandComputedBeamsWithMaxRangeSkipped) {
+  const OccupancyGrid g = OneObstacle();
+  LikelihoodFieldModel model(g, Nav2Defaults());
+  EXPECT_EQ(model.SetScan(ThreeBeams()), 2u);
+  EXPECT_NEAR(model.Likelihood(Pose2(0.55, 1.05, 0.0)), HandComputedLikelihoodField(10.0), 1e-6);
+  EXPECT_NEAR(model.BeamProbability(0.1), 0.5 * std::exp(-0.125) + 0.05, 1e-12);
+}
+
+TEST(LikelihoodFieldTest, LaserMountAndRotatedGridOriginAreApplied) {
+  // The same geometry with the laser 0.1 m ahead of the base ...
+  const OccupancyGrid g = OneObstacle();
+  LikelihoodFieldModel mounted(g, Nav2Defaults());
+  mounted.SetScan(ThreeBeams(Pose2(0.1, 0.0, 0.0)));
+  EXPECT_NEAR(mounted.Likelihood(Pose2(0.45, 1.05, 0.0)), HandComputedLikelihoodField(10.0), 1e-6);
+  // ... and in a grid whose origin is turned by 90 deg and shifted.
+  const Pose2 origin(3.0, 1.0, M_PI / 2);
+  const OccupancyGrid turned = OneObstacle(origin);
+  LikelihoodFieldModel rotated(turned, Nav2Defaults());
+  rotated.SetScan(ThreeBeams());
+  EXPECT_NEAR(rotated.Likelihood(origin * Pose2(0.55, 1.05, 0.0)), HandComputedLikelihoodField(10.0), 1e-6);
+  // Weigh() multiplies the weights by the same value.
+  std::vector<PoseSample> p = {{origin * Pose2(0.55, 1.05, 0.0), 0.5}};
+  EXPECT_NEAR(rotated.Weigh(p), 0.5 * HandComputedLikelihoodField(10.0), 1e-6);
+}
+
+TEST(LikelihoodFieldTest, LaserMaxRangeTurnsLongReadingsIntoNoReturns) {
+  const OccupancyGrid g = OneObstacle();
+  LaserModelConfig c = Nav2Defaults();
+  c.laser_max_range = 0.35;  // the 0.4 m reading is now a no-return
+  LikelihoodFieldModel model(g, c);
+  EXPECT_EQ(model.SetScan(ThreeBeams()), 1u);
+  const double pz2 = 0.5 * std::exp(-0.34 / 0.08) + 0.5 / 0.35;
+  EXPECT_NEAR(model.Likelihood(Pose2(0.55, 1.05, 0.0)), 1.0 + Cube(pz2), 1e-5);
+}
+
+TEST(LikelihoodFieldTest, EndpointsOffTheGridScoreTheMaxDistance) {
+  const OccupancyGrid g = OneObstacle();
+  LikelihoodFieldModel model(g, Nav2Defaults());
+  model.SetScan(ThreeBeams());
+  const double far = Cube(0.5 * std::exp(-4.0 / 0.08) + 0.05);
+  EXPECT_NEAR(model.Likelihood(Pose2(50.0, 50.0, 0.0)), 1.0 + 2.0 * far, 1e-9);
+}
+
+TEST(ScanBeamsTest, MaxBeamsSpreadsEvenlyIncludingBothEnds) {
+  LaserScan s;
+  s.angle_min_rad = -1.0f;
+  s.angle_increment_rad = 0.01f;
+  s.range_max_m = 10.0f;
+  for (int i = 0; i < 181; ++i) s.ranges_m.push_back(1.0f + 0.01f * static_cast<float>(i));
+  ScanBeams b;
+  b.Prepare(s, -1, -1, 60);
+  ASSERT_EQ(b.size(), 60u);
+  EXPECT_NEAR(b.range().front(), 1.0, 1e-6);
+  EXPECT_NEAR(b.range().back(), 2.8, 1e-6);
+  for (std::size_t j = 1; j < b.size(); ++j) {
+    const double step = b.bearing()[j] - b.bearing()[j - 1];
+    EXPECT_NEAR(step, 180.0 / 59.0 * 0.01, 0.0101) << j;  // 3 or 4 whole beams
+  }
+  b.Prepare(s, -1, -1, 0, 10);  // every 10th beam
+  EXPECT_EQ(b.size(), 19u);
+  b.Prepare(s, -1, -1, 1000);  // more than the scan has
+  EXPECT_EQ(b.size(), 181u);
+}
+
+TEST(BeamModelTest, HandComputedMixture) {
+  const OccupancyGrid g = OneObstacle();
+  BeamModel model(g, Nav2Defaults());
+  model.SetScan(ThreeBeams());
+  const double denom = 2.0 * 0.2 * 0.2;
+  // -90 deg: a no-return and nothing in the way (the ray leaves the grid):
+  // z = z* = range_max -> z_hit + z_max.
+  const double pz0 = 0.5 + 0.05;
+  // 0 deg: 0.4 m read, the obstacle's face is at 0.45 m: hit + short + rand.
+  const double pz1 = 0.5 * std::exp(-(0.05 * 0.05) / denom) + 0.05 * 0.1 * std::exp(-0.1 * 0.4) + 0.5 / 10.0;
+  // +90 deg: 0.3 m read, nothing expected within range: short + rand.
+  const double pz2 = 0.5 * std::exp(-(9.7 * 9.7) / denom) + 0.05 * 0.1 * std::exp(-0.1 * 0.3) + 0.5 / 10.0;
+  EXPECT_NEAR(model.Likelihood(Pose2(0.55, 1.05, 0.0)), 1.0 + Cube(pz0) + Cube(pz1) + Cube(pz2), 1e-7);  // float readings
+}
+
+TEST(LaserModelTest, FactoryAndValidation) {
+  const OccupancyGrid g = OneObstacle();
+  LaserModelConfig c;
+  EXPECT_NE(dynamic_cast<LikelihoodFieldModel*>(MakeLaserModel(g, c).get()), nullptr);
+  c.laser_model_type = "beam";
+  EXPECT_NE(dynamic_cast<BeamModel*>(MakeLaserModel(g, c).get()), nullptr);
+  EXPECT_TRUE(ValidateLaserModel(c).ok());
+  c.laser_z_hit = c.laser_z_short = c.laser_z_max = c.laser_z_rand = 0.0;
+  EXPECT_FALSE(ValidateLaserModel(c).ok());
+  c = LaserModelConfig{};
+  c.laser_min_range = 5.0;
+  c.laser_max_range = 4.0;
+  EXPECT_NE(ValidateLaserModel(c).message().find("laser_min_range"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace locstudio
