@@ -1,5 +1,7 @@
 #include "engine/io/carmen_log.h"
 
+#include <algorithm>
+
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -38,6 +40,30 @@ std::string Show(std::string_view t) {
   for (char c : t.substr(0, 32)) s += (c >= 32 && c < 127) ? c : '?';
   return t.size() > 32 ? s + "..." : s;
 }
+
+// Chains raw odometry increments across the re-anchoring ODOM lines of
+// corrected logs: an anchor moves the logged frame, not the robot.
+class OdometryChain {
+ public:
+  bool started() const { return started_; }
+  const Pose2& pose() const { return raw_; }
+  void Reanchor(const Pose2& logged) {
+    last_logged_ = logged;
+    if (!started_) raw_ = logged;
+    started_ = true;
+  }
+  Pose2 Advance(const Pose2& logged) {
+    raw_ = started_ ? raw_ * (last_logged_.Inverse() * logged) : logged;
+    last_logged_ = logged;
+    started_ = true;
+    return raw_;
+  }
+
+ private:
+  bool started_ = false;
+  Pose2 raw_;
+  Pose2 last_logged_;
+};
 
 // One parsed FLASER / RLASER / ROBOTLASER / ODOM line, before stamps are fixed.
 struct Record {
@@ -360,13 +386,28 @@ Expected<SensorLog> ReadCarmenLog(const std::string& path, const CarmenReadOptio
   for (const auto& [key, count] : skipped) log.params[key] = std::to_string(count);
 
   const std::vector<Timestamp> stamps = AssignStamps(records, &log);
+  const bool chain_odometry =
+      options.raw_odometry && std::any_of(records.begin(), records.end(), [](const Record& r) { return r.anchor; });
+  OdometryChain chain;
+  std::size_t anchors_dropped = 0;
   for (std::size_t i = 0; i < records.size(); ++i) {
     Record& r = records[i];
     if (!r.is_laser) {
+      if (chain_odometry) {
+        if (r.anchor) {
+          chain.Reanchor(r.odom.T_odom_base);
+          ++anchors_dropped;
+          continue;
+        }
+        r.odom.T_odom_base = chain.Advance(r.odom.T_odom_base);
+      }
       r.odom.stamp = stamps[i];
       log.Add(std::move(r.odom));
       continue;
     }
+    // In re-anchored logs the scan's odometry field holds the corrected pose;
+    // its raw odometry is the chain's pose at the ODOM line logged with it.
+    if (chain_odometry && chain.started()) r.odom.T_odom_base = chain.pose();
     const LaserSetup& setup = r.rear ? back : front;
     LaserScan& scan = r.scan;
     scan.stamp = stamps[i];
@@ -387,6 +428,7 @@ Expected<SensorLog> ReadCarmenLog(const std::string& path, const CarmenReadOptio
     log.Add(std::move(scan));
     log.Add(gt);
   }
+  if (chain_odometry) log.params["locstudio.odometry"] = "raw, chained over " + std::to_string(anchors_dropped) + " anchors";
   ReportProgress(progress, 1.0, "reading CARMEN log");
   return log;
 }

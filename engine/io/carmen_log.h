@@ -63,6 +63,13 @@ namespace locstudio {
 
 struct CarmenReadOptions {
   bool keep_rear_laser = true;  // false: RLASER / ROBOTLASER2 lines are skipped
+  // Rebuild raw wheel odometry in logs whose odometry was re-anchored by the
+  // correction tool (an ODOM line before each NEFF line): the anchor lines
+  // are dropped and the increments between consecutive ODOM lines are
+  // chained across them, so Odometry events and LaserScan::T_odom_base carry
+  // raw odometry only, not the corrected poses (which stay the ground
+  // truth). Logs without anchor lines are left as they are.
+  bool raw_odometry = true;
 };
 
 // readlog.c's beam spacing for an old-format scan of n readings (1 deg for

@@ -127,6 +127,36 @@ std::string Flaser(int n, double stamp, double x = 0, double y = 0, double th = 
   return s + buf;
 }
 
+TEST(CarmenLogTest, RawOdometryIsChainedAcrossReanchoringLines) {
+  testing::TempDir dir;
+  // The robot drives +x; odometry says 1.0 m to the scan, where the correction
+  // tool moves the logged frame by +0.5 m in y (the corrected pose), then
+  // odometry goes on 0.4 m from there.
+  const std::string text =
+      "ODOM 0 0 0 0 0 0 1.0 pippo 1.0\n"
+      "ODOM 1.0 0 0 0 0 0 2.0 pippo 2.0\n"
+      "FLASER 1 2.0 1.0 0.5 0 1.0 0.5 0 2.0 pippo 2.0\n"
+      "ODOM 1.0 0.5 0 0 0 0 0 pippo 0\n"
+      "NEFF 10\n"
+      "ODOM 1.4 0.5 0 0 0 0 3.0 pippo 3.0\n"
+      "FLASER 1 2.0 1.4 0.5 0 1.4 0.5 0 3.0 pippo 3.0\n";
+  auto log = ReadText(dir, text);
+  ASSERT_TRUE(log.ok()) << log.status().ToString();
+  const auto odom = log->All<Odometry>();
+  ASSERT_EQ(odom.size(), 3u);  // the anchor line is dropped
+  ExpectPose(odom[0]->T_odom_base, 0.0, 0.0, 0.0);
+  ExpectPose(odom[1]->T_odom_base, 1.0, 0.0, 0.0);
+  ExpectPose(odom[2]->T_odom_base, 1.4, 0.0, 0.0);  // raw: the +0.5 m correction is not odometry
+  const auto scans = log->All<LaserScan>();
+  ASSERT_EQ(scans.size(), 2u);
+  ExpectPose(scans[0]->T_odom_base, 1.0, 0.0, 0.0);
+  ExpectPose(scans[1]->T_odom_base, 1.4, 0.0, 0.0);
+  // The corrected poses stay the ground truth.
+  const auto gt = log->All<GroundTruthPose>();
+  ASSERT_EQ(gt.size(), 2u);
+  EXPECT_NEAR(gt[1]->T_world_base.translation().y(), 0.5, 1e-12);
+}
+
 TEST(CarmenLogTest, FlaserBeamGeometryFollowsCarmenReadlogGuesses) {
   testing::TempDir dir;
   const std::map<int, double> increments = {{180, kDeg}, {181, kDeg}, {360, 0.5 * kDeg}, {361, 0.5 * kDeg},
@@ -174,7 +204,9 @@ TEST(CarmenLogTest, CorrectedLogStampsAreRepairedAndAnchorsTakeTheScanStamp) {
       "FLASER 1 2.0 0 0 0 0 0 0 1.1 pippo 1.1\n"  // backwards
       "ODOM 0.2 0 0 0 0 0 0 pippo 0\n"            // zero after non-zero
       "ODOM 0.3 0 0 0 0 0 1.5 pippo 1.5\n";
-  auto log = ReadText(dir, text);
+  CarmenReadOptions keep_anchors;
+  keep_anchors.raw_odometry = false;
+  auto log = ReadText(dir, text, keep_anchors);
   ASSERT_TRUE(log.ok()) << log.status().ToString();
   std::vector<Timestamp> stamps;
   for (const SensorEvent& e : *log) {
@@ -196,7 +228,9 @@ TEST(CarmenLogTest, ZeroOrCoarseStampsAreSynthesizedAtANominalRate) {
       text += std::string("ODOM 0 0 0 0 0 0 0 pippo ") + stamp + "\nFLASER 1 2 0 0 0 0 0 0 0 pippo " + stamp + "\n";
     }
     text += "ODOM 0 0 0 0 0 0 0 pippo 5.5\nNEFF 3\n";  // an anchor's garbage stamp is not a clock
-    auto log = ReadText(dir, text);
+    CarmenReadOptions keep_anchors;
+    keep_anchors.raw_odometry = false;
+    auto log = ReadText(dir, text, keep_anchors);
     ASSERT_TRUE(log.ok()) << log.status().ToString();
     std::vector<Timestamp> stamps;
     for (const SensorEvent& e : *log) {
@@ -447,6 +481,33 @@ TEST(CarmenLogTest, MrptExportsLoadWithTheirLaserMount) {
                 StampToSeconds(log->DurationNs()), scans[0]->T_base_laser.x(), scans[0]->T_base_laser.y(),
                 scans[0]->T_base_laser.yaw());
   }
+}
+
+}  // namespace
+}  // namespace locstudio
+
+namespace locstudio {
+namespace {
+
+TEST(CarmenLogTest, IntelRawOdometryDriftsFromTheCorrectedPosesWithoutJumps) {
+  LS_REQUIRE_DATA("carmen/intel-corrected.log.gz");
+  auto log = ReadCarmenLog(testing::DataPath("carmen/intel-corrected.log.gz").string());
+  ASSERT_TRUE(log.ok()) << log.status().ToString();
+  const auto odom = log->All<Odometry>();
+  EXPECT_EQ(odom.size(), 14541u - 910u);  // one anchor line per scan dropped
+  double largest_step = 0.0;
+  for (std::size_t i = 1; i < odom.size(); ++i) {
+    const Pose2 d = odom[i - 1]->T_odom_base.Inverse() * odom[i]->T_odom_base;
+    largest_step = std::max(largest_step, std::hypot(d.x(), d.y()));
+  }
+  EXPECT_LT(largest_step, 0.5);  // the robot moves < 0.5 m between ODOM lines
+  const auto scans = log->All<LaserScan>();
+  const auto gt = log->All<GroundTruthPose>();
+  const Pose2 last_gt = gt.back()->T_world_base.ToPose2();
+  const Pose2 last_odom = scans.back()->T_odom_base;
+  // Raw odometry is not the corrected trajectory: it drifts by metres.
+  EXPECT_GT(std::hypot(last_gt.x() - last_odom.x(), last_gt.y() - last_odom.y()), 1.0);
+  EXPECT_EQ(log->params.at("locstudio.odometry"), "raw, chained over 910 anchors");
 }
 
 }  // namespace
