@@ -1,4 +1,16 @@
 locstudio_add_library(sim
   SOURCES
     synthetic_run.cpp
-  DEPS locstudio::core locstudio::sensors locstudio::maps)
+    # 2-D simulator: scenario -> world, motion, people, sensors -> SensorLog
+    scenario.cpp
+    scenario_yaml.cpp
+    world.cpp
+    motion_plan.cpp
+    robot_motion.cpp
+    people.cpp
+    lidar_sim.cpp
+    odometry_sim.cpp
+    imu_sim.cpp
+    simulator.cpp
+  DEPS locstudio::core locstudio::sensors locstudio::maps
+  PRIVATE_DEPS yaml-cpp)

@@ -1,0 +1,164 @@
+#include "engine/sim/simulator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+
+#include "engine/core/rng.h"
+#include "engine/sim/imu_sim.h"
+#include "engine/sim/lidar_sim.h"
+#include "engine/sim/odometry_sim.h"
+
+namespace locstudio {
+
+namespace {
+
+constexpr int kCancelCheckEvery = 64;
+
+std::vector<Eigen::Vector2d> FreeSeeds(const Scenario& sc) {
+  std::vector<Eigen::Vector2d> seeds;
+  for (const auto& w : sc.waypoints) seeds.emplace_back(w.x_m, w.y_m);
+  for (const auto& k : sc.kidnaps) seeds.push_back(k.pose.translation());
+  return seeds;
+}
+
+void FillMetadata(const Scenario& scenario, const SimulationResult& r, const LidarSim* lidar, const ImuSim* imu,
+                  SensorLog& log) {
+  log.name = scenario.settings.name;
+  log.source = "simulator";
+  Scenario copy = scenario;  // Views() binds mutable instances; only read here
+  for (const ConfigView& view : copy.Views()) {
+    for (const BoundField& f : view.fields()) log.params["sim." + view.section() + "." + f.info->key] = view.GetText(f);
+  }
+  log.params["sim.walls"] = std::to_string(scenario.walls.size());
+  log.params["sim.people"] = std::to_string(r.people.size());
+  std::string kidnaps;
+  for (const auto& k : r.kidnaps) kidnaps += (kidnaps.empty() ? "" : ",") + std::to_string(k.stamp);
+  log.params["sim.kidnap_stamps_ns"] = kidnaps;
+  if (lidar != nullptr) log.extrinsics.push_back({scenario.lidar.sensor, Pose3::FromPose2(lidar->T_base_laser())});
+  if (imu != nullptr) log.extrinsics.push_back({"imu", Pose3::FromPose2(imu->T_base_imu())});
+}
+
+}  // namespace
+
+std::vector<Timestamp> SampleStamps(double rate_hz, double duration_s) {
+  std::vector<Timestamp> stamps;
+  const Timestamp end = SecondsToStamp(duration_s);
+  const double period_ns = 1e9 / rate_hz;
+  stamps.reserve(static_cast<std::size_t>(duration_s * rate_hz) + 2);
+  for (long k = 0;; ++k) {
+    const auto stamp = static_cast<Timestamp>(std::llround(static_cast<double>(k) * period_ns));
+    if (stamp > end) break;
+    stamps.push_back(stamp);
+  }
+  return stamps;
+}
+
+Expected<World> BuildWorld(const Scenario& scenario, const OccupancyGrid* map) {
+  if (!scenario.world.map.empty()) {
+    if (map == nullptr || map->empty()) {
+      return InvalidArgument("world.map: the scenario names the map '" + scenario.world.map +
+                             "'; load it and pass the grid to the simulator");
+    }
+    return World::FromGrid(*map);
+  }
+  return World::FromWalls(scenario.walls, scenario.regions, scenario.world.appearance, scenario.world.resolution_m,
+                          scenario.world.margin_m, FreeSeeds(scenario));
+}
+
+Expected<SimulationResult> Simulate(const Scenario& scenario, const OccupancyGrid* map, const ProgressFn& progress,
+                                    const CancelToken* cancel) {
+  LS_RETURN_IF_ERROR(scenario.Validate());
+  LS_ASSIGN_OR_RETURN(const World world, BuildWorld(scenario, map));
+  const ScenarioSettings& s = scenario.settings;
+
+  // One Rng per component, forked in a fixed order (append new ones last).
+  Rng master(static_cast<std::uint64_t>(s.seed));
+  const std::uint64_t lidar_seed = master.Fork();
+  const std::uint64_t odometry_seed = master.Fork();
+  const std::uint64_t imu_seed = master.Fork();
+  const std::uint64_t people_seed = master.Fork();
+
+  SimulationResult result;
+  ReportProgress(progress, 0.0, "planning");
+  const RobotMotion motion = RobotMotion::Plan(scenario);
+  result.kidnaps = motion.kidnaps();
+  LS_ASSIGN_OR_RETURN(result.people,
+                      SimulatePeople(scenario.people, world, s.duration_s, s.people_step_s, people_seed));
+
+  // Streams, each in time order.
+  std::vector<LaserScan> scans;
+  std::vector<Odometry> odometry;
+  std::vector<Imu> imu;
+  std::vector<GroundTruthPose> truth;
+  std::optional<LidarSim> lidar;
+  std::optional<ImuSim> imu_sim;
+  if (scenario.lidar.enabled) {
+    lidar.emplace(scenario.lidar, lidar_seed);
+    const std::vector<Timestamp> stamps = SampleStamps(scenario.lidar.rate_hz, s.duration_s);
+    std::vector<Circle> people(result.people.size());
+    scans.reserve(stamps.size());
+    for (std::size_t i = 0; i < stamps.size(); ++i) {
+      if (i % kCancelCheckEvery == 0) {
+        if (cancel != nullptr && cancel->cancelled()) return Cancelled();
+        ReportProgress(progress, 0.9 * static_cast<double>(i) / static_cast<double>(stamps.size()), "lidar");
+      }
+      const double t = StampToSeconds(stamps[i]);
+      for (std::size_t p = 0; p < people.size(); ++p) {
+        people[p] = {result.people[p].PositionAt(t), result.people[p].radius_m};
+      }
+      scans.push_back(lidar->Scan(stamps[i], motion.PoseAt(t), world, people));
+    }
+  }
+  if (scenario.odometry.enabled) {
+    OdometrySim sim(scenario.odometry, odometry_seed);
+    const std::vector<Timestamp> stamps = SampleStamps(scenario.odometry.rate_hz, s.duration_s);
+    odometry.reserve(stamps.size());
+    odometry.push_back(sim.Start(stamps.front()));
+    for (std::size_t i = 1; i < stamps.size(); ++i) {
+      const double t0 = StampToSeconds(stamps[i - 1]), t1 = StampToSeconds(stamps[i]);
+      odometry.push_back(sim.Step(stamps[i], motion.DrivenMotion(t0, t1), t1 - t0));
+    }
+  }
+  if (scenario.imu.enabled) {
+    imu_sim.emplace(scenario.imu, imu_seed);
+    const std::vector<Timestamp> stamps = SampleStamps(scenario.imu.rate_hz, s.duration_s);
+    imu.reserve(stamps.size());
+    for (const Timestamp stamp : stamps) {
+      imu.push_back(imu_sim->Sample(stamp, motion.StateAt(StampToSeconds(stamp)), 1.0 / scenario.imu.rate_hz));
+    }
+  }
+  for (const Timestamp stamp : SampleStamps(s.ground_truth_rate_hz, s.duration_s)) {
+    truth.push_back({stamp, Pose3::FromPose2(motion.PoseAt(StampToSeconds(stamp)))});
+  }
+
+  // Merge: by stamp, ties in stream order laser, odometry, imu, ground truth.
+  ReportProgress(progress, 0.95, "merging");
+  std::size_t a = 0, b = 0, c = 0, d = 0;
+  constexpr Timestamp kNone = std::numeric_limits<Timestamp>::max();
+  while (a < scans.size() || b < odometry.size() || c < imu.size() || d < truth.size()) {
+    const Timestamp ta = a < scans.size() ? scans[a].stamp : kNone;
+    const Timestamp tb = b < odometry.size() ? odometry[b].stamp : kNone;
+    const Timestamp tc = c < imu.size() ? imu[c].stamp : kNone;
+    const Timestamp td = d < truth.size() ? truth[d].stamp : kNone;
+    const Timestamp t = std::min({ta, tb, tc, td});
+    if (ta == t) {
+      result.log.Add(std::move(scans[a++]));
+    } else if (tb == t) {
+      result.log.Add(odometry[b++]);
+    } else if (tc == t) {
+      result.log.Add(imu[c++]);
+    } else {
+      result.log.Add(truth[d++]);
+    }
+  }
+  result.world_grid = world.grid();
+  result.walls = world.walls();
+  FillMetadata(scenario, result, lidar ? &*lidar : nullptr, imu_sim ? &*imu_sim : nullptr, result.log);
+  ReportProgress(progress, 1.0, "done");
+  return result;
+}
+
+}  // namespace locstudio

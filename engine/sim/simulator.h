@@ -1,0 +1,49 @@
+#pragma once
+// The 2-D simulator: a Scenario in, an in-memory SensorLog out (LiDAR scans,
+// wheel odometry, IMU, ground-truth poses, the scenario as params), plus the
+// ground truth a log cannot carry: people tracks, kidnap events and the
+// world grid. Nothing touches the disk; engine/io's WriteNativeDataset
+// writes the log as a dataset folder.
+//
+// Deterministic: the same scenario gives the same log bit for bit. The seed
+// is forked in a fixed order into one Rng per component (LiDAR, odometry,
+// IMU, people), so e.g. adding people leaves the LiDAR noise and the
+// odometry drift unchanged.
+//
+// Events with equal stamps are ordered laser, odometry, IMU, ground truth
+// (the native dataset's merge order, so a written log reads back the same).
+
+#include <vector>
+
+#include "engine/core/progress.h"
+#include "engine/core/status.h"
+#include "engine/sensors/sensor_log.h"
+#include "engine/sim/people.h"
+#include "engine/sim/robot_motion.h"
+#include "engine/sim/scenario.h"
+#include "engine/sim/world.h"
+#include "maps/occupancy_grid.h"
+
+namespace locstudio {
+
+struct SimulationResult {
+  SensorLog log;
+  std::vector<PersonTrack> people;
+  std::vector<KidnapEvent> kidnaps;
+  OccupancyGrid world_grid;        // the map a localizer gets (walls rasterized, or the given map)
+  std::vector<WallSegment> walls;  // with resolved appearance (for the RGB-D camera); empty for grid worlds
+};
+
+// The world of a scenario: its walls, or `map` when the scenario names a map
+// (engine/sim does not read files: the caller loads world.map, e.g. with
+// engine/io's map_server reader, and passes it).
+Expected<World> BuildWorld(const Scenario& scenario, const OccupancyGrid* map = nullptr);
+
+Expected<SimulationResult> Simulate(const Scenario& scenario, const OccupancyGrid* map = nullptr,
+                                    const ProgressFn& progress = {}, const CancelToken* cancel = nullptr);
+
+// The sample stamps of a stream at `rate_hz` over [0, duration_s]:
+// round(k * 1e9 / rate) ns for k = 0, 1, ...
+std::vector<Timestamp> SampleStamps(double rate_hz, double duration_s);
+
+}  // namespace locstudio

@@ -1,0 +1,152 @@
+// The bundled presets in projects/: each loads, its bundled map is the one
+// our rasterizer makes from its walls, and each has the character it is
+// named for.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <filesystem>
+
+#include "engine/io/map_server.h"
+#include "engine/sim/scenario.h"
+#include "engine/sim/simulator.h"
+#include "tests/sim/sim_test_util.h"
+
+namespace locstudio {
+namespace {
+
+using sim_testing::PresetDir;
+using sim_testing::PresetNames;
+
+Scenario LoadPreset(const std::string& name) {
+  auto sc = LoadScenarioFile((PresetDir(name) / "scenario.yaml").string());
+  EXPECT_TRUE(sc.ok()) << name << ": " << sc.status().ToString();
+  return sc.ok() ? *sc : Scenario{};
+}
+
+// Writes projects/<preset>/map.yaml + map.pgm from the walls. Run by hand
+// after editing a preset's walls:
+//   test_sim --gtest_also_run_disabled_tests --gtest_filter='*RegenerateBundledMaps'
+TEST(PresetsTest, DISABLED_RegenerateBundledMaps) {
+  for (const auto& name : PresetNames()) {
+    const Scenario sc = LoadPreset(name);
+    auto world = BuildWorld(sc);
+    ASSERT_TRUE(world.ok()) << name << ": " << world.status().ToString();
+    const Status s = WriteMapServerMap((PresetDir(name) / "map.yaml").string(), world->grid());
+    ASSERT_TRUE(s.ok()) << s.ToString();
+  }
+}
+
+TEST(PresetsTest, BundledMapsAreTheRasterizedWalls) {
+  for (const auto& name : PresetNames()) {
+    const Scenario sc = LoadPreset(name);
+    auto world = BuildWorld(sc);
+    ASSERT_TRUE(world.ok()) << name << ": " << world.status().ToString();
+    auto bundled = ReadMapServerMap((PresetDir(name) / "map.yaml").string());
+    ASSERT_TRUE(bundled.ok()) << name << ": " << bundled.status().ToString();
+    EXPECT_TRUE(*bundled == world->grid()) << name << ": regenerate with RegenerateBundledMaps";
+  }
+}
+
+TEST(PresetsTest, EveryPresetSimulatesAndItsRobotStaysInFreeSpace) {
+  for (const auto& name : PresetNames()) {
+    const Scenario sc = LoadPreset(name);
+    auto r = Simulate(sc);
+    ASSERT_TRUE(r.ok()) << name << ": " << r.status().ToString();
+    const OccupancyGrid& g = r->world_grid;
+    for (const GroundTruthPose* p : r->log.All<GroundTruthPose>()) {
+      const auto cell = g.WorldToCell(p->T_world_base.translation().head<2>());
+      ASSERT_TRUE(cell.has_value()) << name;
+      ASSERT_EQ(g.At(cell->x(), cell->y()), OccupancyGrid::kFree) << name << " at " << p->stamp;
+    }
+    // The path is finished within the duration (nothing is cut short).
+    EXPECT_LT(RobotMotion::Plan(sc).PathEndTime(), sc.settings.duration_s) << name;
+  }
+}
+
+TEST(PresetsTest, DynamicCorridorHasTwoSixtyMetreCorridorsAndTenToTwentyPeople) {
+  const Scenario sc = LoadPreset("dynamic-corridor");
+  EXPECT_GE(sc.PeopleCount(), 10);
+  EXPECT_LE(sc.PeopleCount(), 20);
+  Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+  for (const auto& w : sc.walls) {
+    lo = lo.cwiseMin(w.a).cwiseMin(w.b);
+    hi = hi.cwiseMax(w.a).cwiseMax(w.b);
+  }
+  EXPECT_NEAR(hi.x() - lo.x(), 62.7, 0.5);
+  EXPECT_NEAR(hi.y() - lo.y(), 62.7, 0.5);
+  const Scenario still = LoadPreset("static-corridor");
+  EXPECT_EQ(still.PeopleCount(), 0);
+  ASSERT_EQ(still.walls.size(), sc.walls.size());
+  for (std::size_t i = 0; i < sc.walls.size(); ++i) EXPECT_EQ(still.walls[i].a, sc.walls[i].a);
+}
+
+// How well a scan constrains a scan matcher in its weakest direction: the
+// eigenvalues of the information matrix sum(n n^T) over the normals of the
+// scan's line pieces (point-to-line ICP), smaller / larger. 0 = rank deficient.
+double ConstraintRatio(const LaserScan& scan) {
+  Eigen::Matrix2d info = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d prev;
+  bool has_prev = false;
+  for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+    if (scan.ranges_m[i] >= scan.range_max_m) {
+      has_prev = false;
+      continue;
+    }
+    const double a = static_cast<double>(scan.AngleOf(i)), r = static_cast<double>(scan.ranges_m[i]);
+    const Eigen::Vector2d p(r * std::cos(a), r * std::sin(a));
+    if (has_prev && (p - prev).norm() < 0.5) {
+      const Eigen::Vector2d t = (p - prev).normalized();
+      const Eigen::Vector2d n(-t.y(), t.x());
+      info += n * n.transpose();
+    }
+    prev = p;
+    has_prev = true;
+  }
+  const Eigen::Vector2d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(info).eigenvalues();
+  return ev(0) / ev(1);
+}
+
+TEST(PresetsTest, LongCorridorScansAreRankDeficientAndOfficeScansAreNot) {
+  Scenario corridor = LoadPreset("long-featureless-corridor");
+  corridor.settings.duration_s = 60;
+  corridor.lidar.range_sigma_m = 0.0;  // exact geometry: noise would tilt the normals
+  auto r = Simulate(corridor);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  for (const auto& w : r->walls) EXPECT_EQ(w.appearance, "plain");
+  const LaserScan& mid = *r->log.All<LaserScan>()[500];  // 50 s: over 30 m from either end
+  EXPECT_LT(ConstraintRatio(mid), 1e-9);
+  Scenario office = LoadPreset("office-kidnap");
+  office.settings.duration_s = 5;
+  office.kidnaps.clear();
+  office.lidar.range_sigma_m = 0.0;
+  auto o = Simulate(office);
+  ASSERT_TRUE(o.ok()) << o.status().ToString();
+  EXPECT_GT(ConstraintRatio(*o->log.All<LaserScan>()[40]), 0.1);
+}
+
+TEST(PresetsTest, OfficeHasThreeKidnapsAndFastTexturelessDrivesFastPastPlainWalls) {
+  const Scenario office = LoadPreset("office-kidnap");
+  const RobotMotion motion = RobotMotion::Plan(office);
+  ASSERT_EQ(motion.kidnaps().size(), 3u);
+  for (const auto& k : motion.kidnaps()) {
+    EXPECT_GT((k.T_world_base_before.translation() - k.T_world_base_after.translation()).norm(), 3.0);
+  }
+  const Scenario fast = LoadPreset("fast-textureless");
+  const RobotMotion m = RobotMotion::Plan(fast);
+  double v_max = 0, turning_speed_min = 1e9;
+  for (double t = 5; t < m.PathEndTime() - 5; t += 0.01) {
+    const MotionState st = m.StateAt(t);
+    v_max = std::max(v_max, st.v_mps);
+    if (std::abs(st.omega_rps) > 0.5) turning_speed_min = std::min(turning_speed_min, st.v_mps);
+  }
+  EXPECT_NEAR(v_max, 1.5, 1e-9);
+  EXPECT_GE(turning_speed_min, 1.0);  // the turns are taken at speed, not in place
+  auto world = BuildWorld(fast);
+  ASSERT_TRUE(world.ok());
+  for (const auto& w : world->walls()) EXPECT_EQ(w.appearance, "plain");
+}
+
+}  // namespace
+}  // namespace locstudio
