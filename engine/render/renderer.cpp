@@ -195,11 +195,11 @@ Status Renderer::Render(const RenderScene& scene, int width_px, int height_px) {
   }
   gl.Viewport(0, 0, width_px, height_px);
   gl.ClearColor(scene.background.r, scene.background.g, scene.background.b, 1.0f);
-  gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   gl.Enable(GL_BLEND);
   gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
 
   const bool three_d = scene.view == RenderScene::ViewMode::k3D;
+  gl.Clear(three_d ? GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT : GL_COLOR_BUFFER_BIT);  // 2-D has no depth
   OverlayView ov;
   ov.width_px = width_px;
   ov.height_px = height_px;
