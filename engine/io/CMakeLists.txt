@@ -8,9 +8,12 @@ locstudio_add_library(io
     # trajectories
     trajectory_io.cpp
     # datasets
+    csv_row.cpp
     image_io.cpp
     tum_rgbd.cpp
     native_dataset.cpp
+    native_dataset_writer.cpp
+    native_dataset_yaml.cpp
     gt_points_io.cpp
     # any of the above, by content
     format.cpp

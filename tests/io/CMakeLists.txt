@@ -12,6 +12,7 @@ locstudio_add_test(io_trajectories
 
 locstudio_add_test(io_datasets
   SOURCES
+    image_io_test.cpp
     tum_rgbd_test.cpp
     native_dataset_test.cpp
     gt_points_io_test.cpp

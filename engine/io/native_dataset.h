@@ -1,0 +1,48 @@
+#pragma once
+// locstudio's own dataset folder: dataset.yaml plus one plain CSV file per
+// stream, and the RGB-D images as PNG files. The exact layout is in
+// docs/formats.md:
+//
+//   dataset.yaml          format, schema_version, name, sensors (lasers with
+//                         T_base_laser, camera intrinsics, extrinsics), params
+//   laser_<sensor>.csv    stamp_ns,angle_min,angle_increment,range_min,range_max,
+//                         has_odom,odom_x,odom_y,odom_yaw,r0,r1,...
+//   odometry.csv          stamp_ns,x,y,yaw,v,omega
+//   imu.csv               stamp_ns,gx,gy,gz,ax,ay,az,has_gyro
+//   ground_truth.csv      stamp_ns,x,y,z,qx,qy,qz,qw
+//   rgbd.csv              stamp_ns,depth_stamp_ns,rgb_file,depth_file
+//   rgb/, depth/          PNG images (8-bit RGB or grey; 16-bit depth)
+//   event_order.csv       only when events of different streams share a stamp
+//                         in an order the default merge would not restore
+//
+// The round trip is lossless: stamps are int64 nanoseconds and every float
+// and double is written in its shortest round-trip form (std::to_chars), so
+// ReadNativeDataset(WriteNativeDataset(log)) holds the same values bit for
+// bit. (Pose3 re-normalizes its quaternion on construction, which can move a
+// unit quaternion by one ulp; the file itself holds the exact bits.)
+
+#include <string>
+
+#include "engine/core/progress.h"
+#include "engine/core/status.h"
+#include "engine/sensors/sensor_log.h"
+
+namespace locstudio {
+
+// Reads the folder. RGB-D frames load their images lazily from rgb/ and
+// depth/. Malformed files give "FILE:LINE: expected ..., got ..." errors.
+Expected<SensorLog> ReadNativeDataset(const std::string& folder, const ProgressFn& progress = {});
+
+// Writes `log` into `folder` (created if needed). Every file is written
+// atomically; all of them are first staged inside the folder, so a failure
+// (e.g. a missing source image) leaves an existing dataset untouched. Writing
+// over an existing dataset replaces the files the format owns and removes
+// the ones the new log no longer uses (other laser_*.csv, unreferenced PNGs in
+// rgb/ and depth/). Images held only in memory are encoded as PNG; images
+// given by path are copied (PNG) or re-encoded (other formats).
+// Fails with InvalidArgument for what the format cannot hold: a laser sensor
+// name that is not a file-name part, scans of one sensor with different
+// T_base_laser, non-finite values outside the laser ranges.
+Status WriteNativeDataset(const std::string& folder, const SensorLog& log, const ProgressFn& progress = {});
+
+}  // namespace locstudio
