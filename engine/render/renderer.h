@@ -7,6 +7,11 @@
 // between frames; the grid is re-uploaded only when its pointer, size or
 // RenderScene::grid_version changes. Create, Render and destroy the Renderer
 // with the same context current. Not thread-safe.
+//
+// GL state on return: the caller's draw and read framebuffers are bound
+// again; blending and depth test are off, program 0 and VAO 0 are bound; the
+// viewport, texture bindings and unpack alignment are left as drawing set
+// them (a QOpenGLWidget sets its own state before each paint).
 
 #include <memory>
 #include <string>
