@@ -54,7 +54,7 @@ Amcl::Amcl(std::shared_ptr<const OccupancyGrid> map, const AmclConfig& config, s
 Expected<std::unique_ptr<Amcl>> Amcl::Create(std::shared_ptr<const OccupancyGrid> map, const AmclConfig& config,
                                              std::uint64_t seed) {
   LS_RETURN_IF_ERROR(ValidateConfig(config, "amcl"));
-  if (map == nullptr || map->empty()) return InvalidArgument("amcl: needs a non-empty occupancy grid");
+  LS_RETURN_IF_ERROR(ValidateFilterMap(map.get(), "amcl"));
   return std::unique_ptr<Amcl>(new Amcl(std::move(map), config, seed));
 }
 

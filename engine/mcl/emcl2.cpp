@@ -1,5 +1,7 @@
 #include "engine/mcl/emcl2.h"
 
+#include "engine/mcl/laser_model.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -62,7 +64,7 @@ Emcl2::Emcl2(std::shared_ptr<const OccupancyGrid> map, const Emcl2Config& config
 Expected<std::unique_ptr<Emcl2>> Emcl2::Create(std::shared_ptr<const OccupancyGrid> map, const Emcl2Config& config,
                                                std::uint64_t seed) {
   LS_RETURN_IF_ERROR(ValidateConfig(config, "emcl2"));
-  if (map == nullptr || map->empty()) return InvalidArgument("emcl2: needs a non-empty occupancy grid");
+  LS_RETURN_IF_ERROR(ValidateFilterMap(map.get(), "emcl2"));
   return std::unique_ptr<Emcl2>(new Emcl2(std::move(map), config, seed));
 }
 

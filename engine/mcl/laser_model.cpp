@@ -19,6 +19,16 @@ Status ValidateLaserModel(const LaserModelConfig& c) {
   return Status::Ok();
 }
 
+Status ValidateFilterMap(const OccupancyGrid* map, const std::string& who) {
+  if (map == nullptr || map->empty()) return InvalidArgument(who + ": needs a non-empty occupancy grid");
+  const double cells = (static_cast<double>(map->width()) + 2.0) * (static_cast<double>(map->height()) + 2.0);
+  if (cells > static_cast<double>(1u << 30)) {
+    return InvalidArgument(who + ": the map has " + std::to_string(map->width()) + " x " +
+                           std::to_string(map->height()) + " cells, more than 2^30; use a coarser resolution");
+  }
+  return Status::Ok();
+}
+
 double LaserModel::Weigh(std::vector<PoseSample>& particles) const {
   double total = 0.0;
   for (auto& p : particles) {

@@ -59,6 +59,10 @@ FieldTable<C>& AddLaserModelFields(FieldTable<C>& t) {
 // Cross-field checks of the laser parameters ("field: why").
 Status ValidateLaserModel(const LaserModelConfig& config);
 
+// A map the filters can use: present, not empty, and small enough that cell
+// indices fit 32 bits (at most 2^30 cells). `who` names the filter.
+Status ValidateFilterMap(const OccupancyGrid* map, const std::string& who);
+
 class LaserModel {
  public:
   virtual ~LaserModel() = default;

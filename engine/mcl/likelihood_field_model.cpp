@@ -1,6 +1,7 @@
 #include "engine/mcl/likelihood_field_model.h"
 
 #include <cmath>
+#include <cstdint>
 
 namespace locstudio {
 
@@ -44,11 +45,17 @@ std::size_t LikelihoodFieldModel::SetScan(const LaserScan& scan) {
     hit_x_.push_back(static_cast<float>(beams_.end_x()[b] * inv_resolution_));
     hit_y_.push_back(static_cast<float>(beams_.end_y()[b] * inv_resolution_));
   }
-  return hit_x_.size();
+  hit_count_ = hit_x_.size();
+  while (hit_x_.size() % kLanes != 0) {  // padding, never summed
+    hit_x_.push_back(0.0f);
+    hit_y_.push_back(0.0f);
+  }
+  index_.resize(hit_x_.size());
+  return hit_count_;
 }
 
 double LikelihoodFieldModel::ScanScore(double x, double y, double yaw) const {
-  const std::size_t n = hit_x_.size();
+  const std::size_t n = hit_count_;
   if (n == 0) return 1.0;
   // T_grid_base = T_grid_map * T_map_base, translation in cell units, shifted
   // by the table's one-cell border.
@@ -61,19 +68,29 @@ double LikelihoodFieldModel::ScanScore(double x, double y, double yaw) const {
   // Clamp into [0, size + 1]: cells 0 and size + 1 are the border.
   const auto xmax = static_cast<float>(width_ + 1), ymax = static_cast<float>(height_ + 1);
   const std::size_t stride = static_cast<std::size_t>(width_) + 2;
-  const float* ex = hit_x_.data();
-  const float* ey = hit_y_.data();
+  const float* __restrict ex = hit_x_.data();
+  const float* __restrict ey = hit_y_.data();
   const float* table = pz3_.data();
-  float sum = 0.0f;
-  for (std::size_t b = 0; b < n; ++b) {
-    float fx = px + c * ex[b] - s * ey[b];
-    float fy = py + s * ex[b] + c * ey[b];
-    fx = fx > 0.0f ? fx : 0.0f;  // also maps NaN to the border
-    fy = fy > 0.0f ? fy : 0.0f;
-    fx = fx < xmax ? fx : xmax;
-    fy = fy < ymax ? fy : ymax;
-    sum += table[static_cast<std::size_t>(static_cast<int>(fy)) * stride + static_cast<std::size_t>(static_cast<int>(fx))];
+  const auto istride = static_cast<std::int32_t>(stride);
+  // Pass 1 (vectorizable, no memory dependence): table index of every
+  // endpoint, over the hit arrays padded to a multiple of kLanes.
+  std::int32_t* __restrict index = index_.data();
+  const std::size_t padded = hit_x_.size();
+  for (std::size_t k = 0; k < padded; k += kLanes) {
+    for (std::size_t j = 0; j < kLanes; ++j) {  // fixed trip count: SIMD at -O2
+      const std::size_t b = k + j;
+      float fx = px + c * ex[b] - s * ey[b];
+      float fy = py + s * ex[b] + c * ey[b];
+      fx = fx > 0.0f ? fx : 0.0f;  // also maps NaN to the border
+      fy = fy > 0.0f ? fy : 0.0f;
+      fx = fx < xmax ? fx : xmax;
+      fy = fy < ymax ? fy : ymax;
+      index[b] = static_cast<std::int32_t>(fy) * istride + static_cast<std::int32_t>(fx);
+    }
   }
+  // Pass 2: the table reads.
+  float sum = 0.0f;
+  for (std::size_t b = 0; b < n; ++b) sum += table[index[b]];
   return 1.0 + static_cast<double>(sum);
 }
 

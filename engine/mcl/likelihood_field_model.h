@@ -13,6 +13,7 @@
 // border holding the off-grid value, and endpoints are clamped into it, so
 // the beam loop has no branch. No allocation per update.
 
+#include <cstdint>
 #include <vector>
 
 #include "engine/mcl/laser_model.h"
@@ -49,7 +50,10 @@ class LikelihoodFieldModel : public LaserModel {
   double table_range_max_ = -1.0;
   std::vector<float> pz3_;  // per cell, (width + 2) x (height + 2) with a border of the off-grid value
   ScanBeams beams_;
-  std::vector<float> hit_x_, hit_y_;  // hit endpoints in the base frame, cell units
+  static constexpr std::size_t kLanes = 8;
+  std::vector<float> hit_x_, hit_y_;  // hit endpoints in the base frame, cell units, padded to kLanes
+  std::size_t hit_count_ = 0;
+  mutable std::vector<std::int32_t> index_;  // per-update scratch of ScanScore
 };
 
 }  // namespace locstudio

@@ -34,7 +34,7 @@ Mcl::Mcl(std::shared_ptr<const OccupancyGrid> map, const MclConfig& config, std:
 Expected<std::unique_ptr<Mcl>> Mcl::Create(std::shared_ptr<const OccupancyGrid> map, const MclConfig& config,
                                            std::uint64_t seed) {
   LS_RETURN_IF_ERROR(ValidateConfig(config, "mcl"));
-  if (map == nullptr || map->empty()) return InvalidArgument("mcl: needs a non-empty occupancy grid");
+  LS_RETURN_IF_ERROR(ValidateFilterMap(map.get(), "mcl"));
   return std::unique_ptr<Mcl>(new Mcl(std::move(map), config, seed));
 }
 

@@ -141,6 +141,10 @@ TEST(LaserModelTest, FactoryAndValidation) {
   c.laser_min_range = 5.0;
   c.laser_max_range = 4.0;
   EXPECT_NE(ValidateLaserModel(c).message().find("laser_min_range"), std::string::npos);
+  EXPECT_TRUE(ValidateFilterMap(&g, "amcl").ok());
+  EXPECT_FALSE(ValidateFilterMap(nullptr, "amcl").ok());
+  const OccupancyGrid huge(40000, 30000, 0.01, Pose2(), OccupancyGrid::kUnknown);  // 1.2e9 cells
+  EXPECT_NE(ValidateFilterMap(&huge, "amcl").message().find("2^30"), std::string::npos);
 }
 
 }  // namespace
