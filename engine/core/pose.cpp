@@ -1,6 +1,7 @@
 #include "engine/core/pose.h"
 
 #include <cmath>
+#include <limits>
 
 namespace locstudio {
 
@@ -68,7 +69,11 @@ Pose2 Pose2::Interpolate(const Pose2& a, const Pose2& b, double t) {
 }
 
 Pose3::Pose3(const Eigen::Quaterniond& rotation, const Eigen::Vector3d& translation)
-    : q_(rotation.normalized()), t_(translation) {}
+    : q_(rotation), t_(translation) {
+  // Normalize only what is not already unit length, so a quaternion read
+  // back from a file keeps its exact bits.
+  if (std::abs(q_.squaredNorm() - 1.0) > 8.0 * std::numeric_limits<double>::epsilon()) q_.normalize();
+}
 
 Pose3 Pose3::FromMatrix(const Eigen::Matrix4d& m) {
   return {Eigen::Quaterniond(Eigen::Matrix3d(m.topLeftCorner<3, 3>())), m.topRightCorner<3, 1>()};
