@@ -24,6 +24,8 @@ add_subdirectory(engine/io)
 add_subdirectory(engine/eval)
 add_subdirectory(engine/sim)
 add_subdirectory(engine/mcl)
+add_subdirectory(engine/mapping)
+add_subdirectory(engine/scanmatch)
 add_subdirectory(engine/pipeline)
 if(TARGET locstudio_eval)  # until engine/eval lands
   add_subdirectory(app/batch)

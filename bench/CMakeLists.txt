@@ -12,3 +12,4 @@ locstudio_add_benchmark(mcl SOURCES mcl_bench.cpp DEPS locstudio::mcl locstudio:
 locstudio_add_benchmark(render SOURCES render_bench.cpp DEPS locstudio::render locstudio::io)
 locstudio_add_benchmark(sim SOURCES sim_bench.cpp DEPS locstudio::sim)
 target_compile_definitions(bench_sim PRIVATE LOCSTUDIO_SIM_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+locstudio_add_benchmark(scanmatch SOURCES scanmatch_bench.cpp DEPS locstudio::scanmatch locstudio::mapping locstudio::pipeline locstudio::io)

@@ -3,4 +3,5 @@ locstudio_add_library(pipeline
     registry.cpp
     runner.cpp
     mcl_localizers.cpp
-  DEPS locstudio::core locstudio::sensors locstudio::maps locstudio::mcl)
+    lidar_odom_localizer.cpp
+  DEPS locstudio::core locstudio::sensors locstudio::maps locstudio::scanmatch locstudio::mcl)

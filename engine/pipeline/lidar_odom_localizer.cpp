@@ -1,0 +1,86 @@
+#include "engine/pipeline/lidar_odom_localizer.h"
+
+#include <chrono>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+
+namespace locstudio {
+
+namespace {
+
+class LidarOdomFactory : public LocalizerFactory {
+ public:
+  std::vector<ConfigView> Parameters() override { return {Bind("lidar_odom", config_)}; }
+  Expected<std::unique_ptr<Localizer>> Create(std::shared_ptr<const OccupancyGrid> /*map*/,
+                                              std::uint64_t /*seed*/) override {
+    LS_RETURN_IF_ERROR(ValidateConfig(config_, "lidar_odom"));
+    return std::unique_ptr<Localizer>(std::make_unique<LidarOdomLocalizer>(config_));
+  }
+
+ private:
+  LidarOdometryConfig config_;
+};
+
+}  // namespace
+
+LidarOdomLocalizer::LidarOdomLocalizer(const LidarOdometryConfig& config) : odometry_(config) {}
+
+Status LidarOdomLocalizer::Reset(const InitialPose& initial) {
+  const Pose2 start = initial.global ? Pose2() : initial.T_map_base;
+  odometry_.Reset(start);
+  estimate_ = PoseEstimate{0, start, initial.global ? Eigen::Matrix3d::Zero() : initial.covariance};
+  diagnostics_ = StepDiagnostics{};
+  last_result_ = ScanMatchResult{};
+  latest_odom_.reset();
+  odom_at_prev_scan_.reset();
+  return Status::Ok();
+}
+
+void LidarOdomLocalizer::Process(const SensorEvent& event) {
+  if (const auto* odom = std::get_if<Odometry>(&event)) {
+    latest_odom_ = odom->T_odom_base;
+  } else if (const auto* scan = std::get_if<LaserScan>(&event)) {
+    ProcessScan(*scan);
+  }
+}
+
+void LidarOdomLocalizer::ProcessScan(const LaserScan& scan) {
+  const LidarOdometryConfig& config = odometry_.config();
+  diagnostics_ = StepDiagnostics{};
+  diagnostics_.stamp = scan.stamp;
+  if (!config.laser.empty() && scan.sensor != config.laser) return;
+  std::optional<Pose2> odom_now;
+  if (config.odometry == "events") {
+    odom_now = latest_odom_;
+  } else if (config.odometry == "scan" && scan.has_odom_pose) {
+    odom_now = scan.T_odom_base;
+  }
+  std::optional<Pose2> delta;
+  if (odom_now && odom_at_prev_scan_) delta = odom_at_prev_scan_->Inverse() * *odom_now;
+  if (odom_now) odom_at_prev_scan_ = odom_now;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  last_result_ = odometry_.AddScan(scan, delta);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+
+  const ScanMatchResult& r = last_result_;
+  estimate_ = PoseEstimate{scan.stamp, r.T_map_base, r.covariance};
+  diagnostics_.updated = r.matched;
+  diagnostics_.update_time_ms = ms;
+  diagnostics_.scan_match_score = r.matched ? r.score : StepDiagnostics::kNaN;
+  diagnostics_.rank_ratio = r.points >= 3 ? r.rank_ratio : StepDiagnostics::kNaN;
+  diagnostics_.degenerate = r.degenerate;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(r.covariance.topLeftCorner<2, 2>(), Eigen::EigenvaluesOnly);
+  diagnostics_.spread_m = std::sqrt(std::max(0.0, eig.eigenvalues()(1)));
+  diagnostics_.spread_rad = std::sqrt(std::max(0.0, r.covariance(2, 2)));
+}
+
+LocalizerEntry LidarOdomEntry() {
+  return {"lidar_odom",
+          "LiDAR odometry: correlative scan matching + least-squares refinement against local submaps "
+          "(Cartographer-style local SLAM, no map needed)",
+          false, [] { return std::unique_ptr<LocalizerFactory>(std::make_unique<LidarOdomFactory>()); }};
+}
+
+}  // namespace locstudio

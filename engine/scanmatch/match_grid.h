@@ -1,0 +1,112 @@
+#pragma once
+// MatchGrid: what a scan is matched against, rasterized from a submap.
+//
+// Obstacles are the submap cells with occupancy probability above
+// `occupied_prob`. Each carries a local surface model fitted to the
+// obstacle cells within `normal_radius_m` (principal components, as for the
+// point-to-line metric of Censi's PL-ICP, 2008):
+//  * kLine: the cells lie along a line; point (centroid) and normal;
+//  * kBlob: a compact cluster (a pillar, a corner); its centroid;
+//  * kIsolated: fewer than 3 cells around; not trusted for refinement.
+// Sparse hits on a wall seen at a grazing angle are dots on a line; a
+// point-to-line residual against them carries no information along the
+// wall, so a corridor stays degenerate instead of locking onto the dots.
+//
+// For every cell within max_distance_m of an obstacle: the distance to the
+// nearest obstacle cell, the likelihood exp(-d^2 / (2 sigma^2)) of a beam
+// endpoint there (the likelihood field of Probabilistic Robotics, Table 6.3,
+// and the blurred lookup table of Olson's correlative matching, 2009,
+// section III-B), and which obstacle that is. All three are stamped from a
+// precomputed disc kernel around each obstacle (exact within the radius).
+//
+// The grid covers the submap's touched cells plus max_distance_m plus
+// `padding_cells` of empty border, so the correlative search can shift
+// points by up to padding_cells / 2 cells without bounds checks.
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/mapping/log_odds_grid.h"
+
+namespace locstudio {
+
+struct MatchGridParams {
+  double occupied_prob = 0.5;   // submap cells with p > this are obstacles
+  double max_distance_m = 0.3;  // distances are truncated here
+  double sigma_m = 0.05;        // width of the likelihood
+  double normal_radius_m = 0.3;  // neighbourhood of the surface fit
+  int padding_cells = 0;
+
+  bool operator==(const MatchGridParams&) const = default;
+};
+
+class MatchGrid {
+ public:
+  enum class Surface : std::uint8_t { kIsolated = 0, kLine, kBlob };
+  struct Obstacle {
+    Eigen::Vector2d point;   // map frame: the local centroid (kLine, kBlob) or cell centre
+    Eigen::Vector2d normal;  // unit normal (kLine only)
+    Surface surface = Surface::kIsolated;
+  };
+
+  // Rebuilds from the submap, reusing memory. With `region_m` (map frame),
+  // only the submap cells inside it are used (the part a scan can reach),
+  // which keeps rebuilds cheap on large submaps.
+  void Build(const LogOddsGrid& submap, const MatchGridParams& params, const Eigen::AlignedBox2d* region_m = nullptr);
+  // The map-frame box of submap cells the last Build used (empty if none).
+  const Eigen::AlignedBox2d& covered() const { return covered_m_; }
+
+  bool empty() const { return width_ == 0 || height_ == 0; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  double resolution() const { return resolution_m_; }
+  const Eigen::Vector2d& origin() const { return origin_m_; }  // lower-left corner of cell (0, 0), map frame
+  const MatchGridParams& params() const { return params_; }
+  std::size_t obstacles() const { return obstacles_.size(); }
+
+  float LikelihoodCell(int ix, int iy) const { return likelihood_[Index(ix, iy)]; }
+  float DistanceCell(int ix, int iy) const { return distance_[Index(ix, iy)]; }
+  const float* likelihood_data() const { return likelihood_.data(); }
+
+  // Bilinear interpolation between cell centres at a map-frame point;
+  // outside the grid: max_distance / 0 and a zero gradient. The gradient is
+  // d value / d p_map (per metre).
+  double Distance(const Eigen::Vector2d& p_map, Eigen::Vector2d* gradient = nullptr) const;
+  double Likelihood(const Eigen::Vector2d& p_map) const;
+  // The obstacle nearest to the cell containing p_map; nullptr when none is
+  // within max_distance_m (or outside the grid).
+  const Obstacle* NearestObstacle(const Eigen::Vector2d& p_map) const;
+
+ private:
+  std::size_t Index(int ix, int iy) const {
+    return static_cast<std::size_t>(iy) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(ix);
+  }
+  double Interpolate(const std::vector<float>& layer, double outside, const Eigen::Vector2d& p_map,
+                     Eigen::Vector2d* gradient) const;
+  void PrepareKernels(double resolution_m, const MatchGridParams& params);
+  void FitSurfaces(const std::vector<Eigen::Vector2i>& cells);
+
+  struct KernelCell {
+    int dx, dy;
+    float distance, likelihood;
+  };
+  int width_ = 0;
+  int height_ = 0;
+  double resolution_m_ = 0.05;
+  Eigen::Vector2d origin_m_ = Eigen::Vector2d::Zero();
+  MatchGridParams params_;
+  Eigen::AlignedBox2d covered_m_;
+  std::vector<float> distance_;
+  std::vector<float> likelihood_;
+  std::vector<std::int32_t> nearest_;  // obstacle index per cell, -1 = none
+  std::vector<Obstacle> obstacles_;
+  std::vector<Eigen::Vector2i> obstacle_cells_;  // scratch
+  std::vector<KernelCell> kernel_;
+  std::vector<Eigen::Vector2i> neighbourhood_;
+  double kernel_resolution_ = 0.0;
+  MatchGridParams kernel_params_;
+};
+
+}  // namespace locstudio
