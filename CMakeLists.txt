@@ -27,11 +27,10 @@ add_subdirectory(engine/mcl)
 add_subdirectory(engine/mapping)
 add_subdirectory(engine/scanmatch)
 add_subdirectory(engine/pipeline)
-if(TARGET locstudio_eval)  # until engine/eval lands
-  add_subdirectory(app/batch)
-endif()
+add_subdirectory(app/batch)
 
 if(LOCSTUDIO_BUILD_TESTS)
+  add_subdirectory(bench)
   enable_testing()
   add_subdirectory(tests)
 endif()

@@ -1,14 +1,21 @@
 locstudio_add_executable(locstudio-batch
   SOURCES
     main.cpp
+    build_map_command.cpp
+    localize_command.cpp
+    progress_bar.cpp
+    simulate_command.cpp
     convert_command.cpp
     defaults_command.cpp
     evaluate_command.cpp
     example_command.cpp
     info_command.cpp
     output.cpp
-  DEPS locstudio::io locstudio::eval locstudio::sim CLI11::CLI11 nlohmann_json::nlohmann_json)
+  DEPS locstudio::io locstudio::eval locstudio::sim locstudio::mapping locstudio::pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(locstudio-batch PRIVATE LOCSTUDIO_VERSION="${PROJECT_VERSION}")
+# CLI11 inlines std::string code that GCC 12 flags as a possible null
+# dereference (a false positive inside libstdc++).
+target_compile_options(locstudio-batch PRIVATE -Wno-null-dereference)
 
 # The generated defaults.yaml: every config field table with its defaults,
 # units, ranges and descriptions.

@@ -13,5 +13,8 @@ void RegisterInfo(CLI::App& app, int* exit_code);
 void RegisterConvert(CLI::App& app, int* exit_code);
 void RegisterDefaults(CLI::App& app, int* exit_code);
 void RegisterExample(CLI::App& app, int* exit_code);
+void RegisterBuildMap(CLI::App& app, int* exit_code);
+void RegisterLocalize(CLI::App& app, int* exit_code);
+void RegisterSimulate(CLI::App& app, int* exit_code);
 
 }  // namespace locstudio::batch

@@ -1,6 +1,10 @@
 #pragma once
 // Exit codes of locstudio-batch (documented in --help).
 
+namespace locstudio {
+class Status;
+}  // namespace locstudio
+
 namespace locstudio::batch {
 
 enum ExitCode : int {
@@ -20,6 +24,6 @@ inline constexpr const char* kExitCodeHelp =
     "  4  internal error\n";
 
 // Maps an engine Status to the exit code a script should see.
-int ExitCodeFor(const class Status& status);
+int ExitCodeFor(const Status& status);
 
 }  // namespace locstudio::batch

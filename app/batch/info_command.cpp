@@ -46,13 +46,14 @@ ordered_json DescribeLog(const SensorLog& log) {
   for (const LaserScan* s : log.All<LaserScan>()) lasers[s->sensor].push_back(s);
   for (const auto& [sensor, scans] : lasers) {
     const LaserScan& first = *scans.front();
-    const double fov = first.angle_increment_rad * static_cast<double>(first.ranges_m.size() - 1);
+    const double increment = static_cast<double>(first.angle_increment_rad);
+    const double fov = increment * static_cast<double>(first.ranges_m.size() - 1);
     ordered_json l{{"scans", scans.size()},
                    {"beams", first.ranges_m.size()},
-                   {"angle_min_deg", Round(first.angle_min_rad * 180.0 / M_PI, 3)},
-                   {"angle_increment_deg", Round(first.angle_increment_rad * 180.0 / M_PI, 4)},
+                   {"angle_min_deg", Round(static_cast<double>(first.angle_min_rad) * 180.0 / M_PI, 3)},
+                   {"angle_increment_deg", Round(increment * 180.0 / M_PI, 4)},
                    {"fov_deg", Round(fov * 180.0 / M_PI, 3)},
-                   {"range_max_m", first.range_max_m},
+                   {"range_max_m", static_cast<double>(first.range_max_m)},
                    {"laser_offset", {first.T_base_laser.x(), first.T_base_laser.y(), first.T_base_laser.yaw()}}};
     const double span = StampToSeconds(scans.back()->stamp - first.stamp);
     if (scans.size() > 1 && span > 0) l["rate_hz"] = Round(static_cast<double>(scans.size() - 1) / span, 3);

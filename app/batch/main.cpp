@@ -35,6 +35,9 @@ int main(int argc, char** argv) {
   RegisterConvert(app, &exit_code);
   RegisterDefaults(app, &exit_code);
   RegisterExample(app, &exit_code);
+  RegisterBuildMap(app, &exit_code);
+  RegisterLocalize(app, &exit_code);
+  RegisterSimulate(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

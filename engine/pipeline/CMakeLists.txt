@@ -1,5 +1,6 @@
 locstudio_add_library(pipeline
   SOURCES
+    default_registry.cpp
     registry.cpp
     runner.cpp
     mcl_localizers.cpp

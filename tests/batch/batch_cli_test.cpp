@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 
 #include "engine/core/config_io.h"
@@ -168,6 +169,53 @@ TEST(BatchCliTest, GeneratedDefaultsLoadBackStrictlyAndEqualTheStructDefaults) {
   ASSERT_TRUE(LoadConfigYamlFile(LOCSTUDIO_DEFAULTS_YAML, views).ok());
   EXPECT_EQ(evaluate.rpe_delta, EvaluationConfig{}.rpe_delta);
   EXPECT_EQ(synthetic.seed, SyntheticRunConfig{}.seed);
+}
+
+}  // namespace
+}  // namespace locstudio
+
+namespace locstudio {
+namespace {
+
+std::string SourceDir() {
+  const char* src = std::getenv("LOCSTUDIO_SOURCE_DIR");
+  return src != nullptr ? src : ".";
+}
+
+TEST(BatchCliTest, SimulateBuildMapAndLocalizeEndToEnd) {
+  testing::TempDir dir;
+  const std::string data = dir.File("corridor");
+  auto r = RunBatch("simulate " + SourceDir() + "/projects/dynamic-corridor/scenario.yaml --set scenario.duration=30 " +
+                    "--seed 3 --out " + data);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("laser scans"), std::string::npos);
+  r = RunBatch("build-map " + data + " --poses gt --out " + dir.File("map.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Tracking from the known start along a corridor with moving people. The
+  // corridor leaves the along-track direction weakly constrained (the VACF
+  // paper's failure case), so the bounds are decimetres: EMCL2 with its
+  // defaults, AMCL with odometry noise set near the simulated one (nav2's
+  // default alphas of 0.2 let it slide by a metre here).
+  const std::pair<const char*, std::pair<const char*, double>> runs[] = {
+      {"emcl2", {"", 0.3}},
+      {"amcl", {" --set amcl.alpha1=0.05 --set amcl.alpha2=0.05 --set amcl.alpha3=0.05 --set amcl.alpha4=0.05", 0.5}}};
+  for (const auto& [pipeline, setup] : runs) {
+    const std::string out = dir.File(std::string("run_") + pipeline);
+    r = RunBatch("localize " + data + " --map " + dir.File("map.yaml") + " --pipeline " + pipeline + setup.first +
+                 " --out " + out);
+    ASSERT_EQ(r.exit_code, 0) << pipeline << ": " << r.output;
+    const auto j = ReadJson(out + "/metrics.json");
+    EXPECT_LT(j["ate"]["rmse_m"].get<double>(), setup.second) << pipeline;
+    EXPECT_TRUE(std::filesystem::exists(out + "/diagnostics.csv"));
+    EXPECT_TRUE(std::filesystem::exists(out + "/trajectory.tum"));
+  }
+  r = RunBatch("localize " + data + " --pipeline amcl --out " + dir.File("x"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("needs a map"), std::string::npos);
+  r = RunBatch("localize " + data + " --map " + dir.File("map.yaml") + " --pipeline amcl --set amcl.max_particles=0 " +
+               "--out " + dir.File("x"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("amcl.max_particles"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -1,0 +1,73 @@
+// locstudio-batch simulate: a scenario's sensor data as a dataset folder.
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+#include "app/batch/commands.h"
+#include "app/batch/exit_codes.h"
+#include "app/batch/output.h"
+#include "app/batch/progress_bar.h"
+#include "engine/core/config_io.h"
+#include "engine/io/map_server.h"
+#include "engine/io/native_dataset.h"
+#include "engine/sim/scenario.h"
+#include "engine/sim/simulator.h"
+
+namespace locstudio::batch {
+
+namespace {
+
+struct SimulateArgs {
+  std::string scenario_path;
+  std::string out_dir;
+  std::vector<std::string> sets;
+  int seed = -1;
+};
+
+int RunSimulate(const SimulateArgs& a) {
+  auto scenario = LoadScenarioFile(a.scenario_path);
+  if (!scenario.ok()) return Fail(scenario.status());
+  std::vector<ConfigView> views = scenario->Views();
+  for (const auto& set : a.sets) {
+    if (Status s = ApplyOverride(set, views); !s.ok()) return Fail(s);
+  }
+  if (a.seed >= 0) scenario->settings.seed = a.seed;
+  if (Status s = scenario->Validate(); !s.ok()) return Fail(s);
+  OccupancyGrid map;
+  if (!scenario->world.map.empty()) {
+    auto grid = ReadMapServerMap(scenario->world.map);
+    if (!grid.ok()) return Fail(grid.status());
+    map = std::move(*grid);
+  }
+  ProgressBar bar("simulating");
+  auto result = Simulate(*scenario, scenario->world.map.empty() ? nullptr : &map, bar.Callback());
+  bar.Finish();
+  if (!result.ok()) return Fail(result.status());
+  ProgressBar writing("writing");
+  if (Status s = WriteNativeDataset(a.out_dir, result->log, writing.Callback()); !s.ok()) return Fail(s);
+  writing.Finish();
+  const SensorLog& log = result->log;
+  std::printf("wrote %s: %.1f s, %zu laser scans, %zu odometry, %zu imu, %zu ground-truth poses, %zu people, %zu "
+              "kidnaps\n",
+              a.out_dir.c_str(), StampToSeconds(log.DurationNs()), log.Count(SensorKind::kLaserScan),
+              log.Count(SensorKind::kOdometry), log.Count(SensorKind::kImu), log.Count(SensorKind::kGroundTruth),
+              result->people.size(), result->kidnaps.size());
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterSimulate(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<SimulateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "simulate", "Simulate a scenario (2-D LiDAR, wheel odometry, IMU, people, kidnaps; exact ground truth) and "
+                  "write a locstudio dataset folder. Presets are in projects/*/scenario.yaml.");
+  cmd->add_option("scenario", args->scenario_path, "scenario YAML")->required();
+  cmd->add_option("--out", args->out_dir, "output dataset folder")->required();
+  cmd->add_option("--seed", args->seed, "random seed (overrides the scenario's)");
+  cmd->add_option("--set", args->sets, "override a parameter, e.g. --set lidar.range_sigma=0.02");
+  cmd->callback([args, exit_code] { *exit_code = RunSimulate(*args); });
+}
+
+}  // namespace locstudio::batch

@@ -1,0 +1,17 @@
+#include "engine/pipeline/default_registry.h"
+
+#include "engine/pipeline/lidar_odom_localizer.h"
+#include "engine/pipeline/mcl_localizers.h"
+
+namespace locstudio {
+
+LocalizerRegistry MakeDefaultRegistry() {
+  LocalizerRegistry registry;
+  registry.Add(MclEntry());
+  registry.Add(AmclEntry());
+  registry.Add(Emcl2Entry());
+  registry.Add(LidarOdomEntry());
+  return registry;
+}
+
+}  // namespace locstudio
