@@ -14,6 +14,8 @@
 #include "engine/io/carmen_log.h"
 #include "engine/io/trajectory_io.h"
 #include "engine/sim/synthetic_run.h"
+#include "engine/mapping/grid_mapper.h"
+#include "engine/pipeline/default_registry.h"
 #include "tests/testing/test_data.h"
 
 namespace locstudio {
@@ -166,7 +168,9 @@ TEST(BatchCliTest, GeneratedDefaultsLoadBackStrictlyAndEqualTheStructDefaults) {
   evaluate.rpe_delta = 42;  // must be overwritten by the file's default
   synthetic.seed = 99;
   std::vector<ConfigView> views{Bind("evaluate", evaluate), Bind("synthetic_run", synthetic)};
-  ASSERT_TRUE(LoadConfigYamlFile(LOCSTUDIO_DEFAULTS_YAML, views).ok());
+  // The other sections (mapping, every pipeline's) are checked by loading the
+  // file strictly with all of them in the next test.
+  ASSERT_TRUE(LoadConfigYamlFile(LOCSTUDIO_DEFAULTS_YAML, views, /*allow_unknown_sections=*/true).ok());
   EXPECT_EQ(evaluate.rpe_delta, EvaluationConfig{}.rpe_delta);
   EXPECT_EQ(synthetic.seed, SyntheticRunConfig{}.seed);
 }
@@ -216,6 +220,31 @@ TEST(BatchCliTest, SimulateBuildMapAndLocalizeEndToEnd) {
                "--out " + dir.File("x"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("amcl.max_particles"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace locstudio
+
+namespace locstudio {
+namespace {
+
+TEST(BatchCliTest, GeneratedDefaultsCoverEveryPipelineAndLoadStrictly) {
+  EvaluationConfig evaluate;
+  SyntheticRunConfig synthetic;
+  GridMapperConfig mapping;
+  std::vector<ConfigView> views{Bind("evaluate", evaluate), Bind("synthetic_run", synthetic), Bind("mapping", mapping)};
+  const LocalizerRegistry registry = MakeDefaultRegistry();
+  std::vector<std::unique_ptr<LocalizerFactory>> factories;
+  for (const auto& name : registry.Names()) {
+    factories.push_back(std::move(registry.MakeFactory(name).value()));
+    for (auto& v : factories.back()->Parameters()) views.push_back(v);
+  }
+  const Status s = LoadConfigYamlFile(LOCSTUDIO_DEFAULTS_YAML, views);  // strict: every section must be known
+  EXPECT_TRUE(s.ok()) << s.ToString();
+  const auto text = RunBatch("defaults");
+  for (const char* section : {"amcl:", "emcl2:", "mcl:", "lidar_odom:", "mapping:", "alpha1:", "laser_z_hit:"}) {
+    EXPECT_NE(text.output.find(section), std::string::npos) << section;
+  }
 }
 
 }  // namespace
