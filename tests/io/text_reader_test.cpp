@@ -1,5 +1,7 @@
 #include "engine/io/text_reader.h"
 
+#include "engine/core/file_util.h"
+
 #include <gtest/gtest.h>
 #include <zlib.h>
 
@@ -32,14 +34,7 @@ TEST(TextReaderTest, TruncatedGzipIsAnErrorNotAnEndOfFile) {
   gzFile gz = gzopen(dir.File("c.gz").c_str(), "wb");
   for (int i = 0; i < 5000; ++i) gzprintf(gz, "line %d with some text to compress\n", i);
   gzclose(gz);
-  std::string bytes = testing::DataDir().empty() ? "" : "";
-  {
-    std::FILE* f = std::fopen(dir.File("c.gz").c_str(), "rb");
-    char buf[4096];
-    std::size_t n;
-    while ((n = std::fread(buf, 1, sizeof(buf), f)) > 0) bytes.append(buf, n);
-    std::fclose(f);
-  }
+  const std::string bytes = *ReadFileToString(dir.File("c.gz"));
   testing::WriteText(dir.File("t.gz"), bytes.substr(0, bytes.size() / 2));
   auto r = TextReader::Open(dir.File("t.gz"));
   ASSERT_TRUE(r.ok());
