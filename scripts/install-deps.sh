@@ -15,6 +15,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # runtime assets
   fonts-dejavu-core
+  # GUI tests under a virtual X server, report checks in a headless browser
+  qt6-qpa-plugins xvfb xauth chromium
 )
 
 missing=()
