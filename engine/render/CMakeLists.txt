@@ -26,6 +26,8 @@ locstudio_add_library(render
     voxel_layer.cpp
     renderer.cpp
     render_to_image.cpp
+    world_mesh.cpp
+    camera_renderer.cpp
   DEPS locstudio::core locstudio::maps
   PRIVATE_DEPS PkgConfig::OSMESA Freetype::Freetype)
 target_compile_definitions(locstudio_render PRIVATE

@@ -6,3 +6,6 @@ locstudio_add_test(render
     renderer_golden_test.cpp
   DEPS locstudio::render locstudio::io)
 target_compile_definitions(test_render PRIVATE LOCSTUDIO_RENDER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+locstudio_add_test(render_camera
+  SOURCES camera_renderer_test.cpp
+  DEPS locstudio::render opencv_core opencv_imgproc opencv_features2d)

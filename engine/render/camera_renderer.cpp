@@ -1,0 +1,400 @@
+#include "engine/render/camera_renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "engine/render/gl_functions.h"
+#include "engine/render/gl_program.h"
+
+namespace locstudio {
+
+namespace {
+
+constexpr int kMaxSide = 8192;
+constexpr int kMaxMipLevel = 6;
+constexpr int kCylinderSides = 20;
+constexpr GLenum kTextureMaxAnisotropy = 0x84FE;  // GL 4.6 / EXT_texture_filter_anisotropic
+
+// p_c = u_view p_w; the fragment writes the optical z as linear depth.
+const char* kWorldVs = R"(#version 330 core
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in vec2 a_uv;
+layout(location = 2) in vec3 a_color;
+layout(location = 3) in float a_material;
+uniform mat4 u_view;
+uniform mat4 u_proj;
+out vec3 v_world;
+out vec2 v_uv;
+out vec3 v_color;
+out float v_material;
+out float v_z;
+void main() {
+  vec4 pc = u_view * vec4(a_pos, 1.0);
+  v_z = pc.z;
+  v_world = a_pos;
+  v_uv = a_uv;
+  v_color = a_color;
+  v_material = a_material;
+  gl_Position = u_proj * pc;
+})";
+
+// Plain surfaces get only a faint (1 %) low-frequency shading.
+const char* kWorldFs = R"(#version 330 core
+in vec3 v_world;
+in vec2 v_uv;
+in vec3 v_color;
+in float v_material;
+in float v_z;
+uniform sampler2D u_atlas;
+out vec4 o_color;
+void main() {
+  vec3 n = normalize(cross(dFdx(v_world), dFdy(v_world)));
+  float lit = 0.8 + 0.2 * abs(dot(n, vec3(0.5, 0.8, 0.33)));
+  vec3 c;
+  if (v_material < 0.5) {
+    c = texture(u_atlas, v_uv).rgb;
+  } else {
+    c = v_color * (1.0 + 0.01 * sin(0.31 * v_world.x + 0.23 * v_world.y + 0.6 * v_world.z));
+  }
+  o_color = vec4(c * lit, v_z);
+})";
+
+// Unit cylinder (cos t, sin t, h in [0, 1], t) scaled per instance.
+const char* kPersonVs = R"(#version 330 core
+layout(location = 0) in vec4 a_unit;
+layout(location = 1) in vec4 a_body;   // x, y, radius, height
+layout(location = 2) in vec3 a_shirt_a;
+layout(location = 3) in vec3 a_shirt_b;
+layout(location = 4) in vec4 a_legs;   // trousers rgb, checker cell
+uniform mat4 u_view;
+uniform mat4 u_proj;
+out vec3 v_world;
+out vec2 v_surface;
+out float v_z;
+flat out vec3 v_a;
+flat out vec3 v_b;
+flat out vec4 v_legs;
+flat out float v_height;
+void main() {
+  vec3 p = vec3(a_body.x + a_body.z * a_unit.x, a_body.y + a_body.z * a_unit.y, a_unit.z * a_body.w);
+  vec4 pc = u_view * vec4(p, 1.0);
+  v_z = pc.z;
+  v_world = p;
+  v_surface = vec2(a_unit.w * a_body.z, p.z);
+  v_a = a_shirt_a;
+  v_b = a_shirt_b;
+  v_legs = a_legs;
+  v_height = a_body.w;
+  gl_Position = u_proj * pc;
+})";
+
+const char* kPersonFs = R"(#version 330 core
+in vec3 v_world;
+in vec2 v_surface;
+in float v_z;
+flat in vec3 v_a;
+flat in vec3 v_b;
+flat in vec4 v_legs;
+flat in float v_height;
+out vec4 o_color;
+void main() {
+  float z = v_surface.y;
+  vec3 c;
+  if (z > v_height - 0.05) {
+    c = vec3(0.15, 0.1, 0.08);                       // hair
+  } else if (z > v_height - 0.27) {
+    c = vec3(0.86, 0.66, 0.52);                      // face
+  } else if (z > 0.85) {
+    vec2 k = floor(v_surface / v_legs.w);            // patterned shirt
+    c = mod(k.x + k.y, 2.0) < 0.5 ? v_a : v_b;
+  } else {
+    c = mod(floor(v_surface.x / 0.05), 2.0) < 0.5 ? v_legs.rgb : 0.7 * v_legs.rgb;
+  }
+  vec3 n = normalize(cross(dFdx(v_world), dFdy(v_world)));
+  float lit = 0.75 + 0.25 * abs(dot(n, vec3(0.5, 0.8, 0.33)));
+  o_color = vec4(c * lit, v_z);
+})";
+
+Eigen::Matrix4f ToFloat(const Eigen::Matrix4d& m) { return m.cast<float>(); }
+
+// Side triangles and a top cap; vertices (cos t, sin t, h, t).
+std::vector<float> UnitCylinder() {
+  std::vector<float> v;
+  constexpr double kTwoPi = 6.283185307179586;
+  auto push = [&](double t, float h, bool on_rim) {
+    v.insert(v.end(), {on_rim ? static_cast<float>(std::cos(t)) : 0.0f,
+                       on_rim ? static_cast<float>(std::sin(t)) : 0.0f, h, static_cast<float>(t)});
+  };
+  for (int i = 0; i < kCylinderSides; ++i) {
+    const double t0 = kTwoPi * i / kCylinderSides, t1 = kTwoPi * (i + 1) / kCylinderSides;
+    push(t0, 0, true), push(t1, 0, true), push(t1, 1, true);
+    push(t0, 0, true), push(t1, 1, true), push(t0, 1, true);
+    push(t0, 1, true), push(t1, 1, true), push(t0, 1, false);
+  }
+  return v;
+}
+
+// Per-person colours from the id (a fixed integer hash, not the simulator's Rng).
+void PersonColors(int id, float out[10]) {
+  std::uint32_t h = static_cast<std::uint32_t>(id) * 2654435761u + 0x6a09e667u;
+  auto next = [&]() {
+    h ^= h >> 15;
+    h *= 2246822519u;
+    h ^= h >> 13;
+    h *= 3266489917u;
+    h ^= h >> 16;
+    return static_cast<float>(h % 1000) / 1000.0f;
+  };
+  for (int k = 0; k < 3; ++k) out[k] = 0.3f + 0.7f * next();   // shirt a: bright
+  for (int k = 3; k < 6; ++k) out[k] = 0.05f + 0.3f * next();  // shirt b: dark
+  for (int k = 6; k < 9; ++k) out[k] = 0.1f + 0.35f * next();  // trousers
+  out[9] = 0.05f + 0.07f * next();                             // checker cell, m
+}
+
+// 2x2 box filter of an RGB8 level (odd sizes keep their last row / column).
+Image HalfSize(const Image& in) {
+  Image out;
+  out.width = std::max(1, in.width / 2);
+  out.height = std::max(1, in.height / 2);
+  out.channels = 3;
+  out.data.resize(static_cast<std::size_t>(out.width) * out.height * 3);
+  for (int y = 0; y < out.height; ++y) {
+    const int y0 = std::min(2 * y, in.height - 1), y1 = std::min(2 * y + 1, in.height - 1);
+    for (int x = 0; x < out.width; ++x) {
+      const int x0 = std::min(2 * x, in.width - 1), x1 = std::min(2 * x + 1, in.width - 1);
+      for (int c = 0; c < 3; ++c) {
+        auto at = [&](int xx, int yy) {
+          return static_cast<int>(in.data[(static_cast<std::size_t>(yy) * in.width + xx) * 3 + c]);
+        };
+        out.data[(static_cast<std::size_t>(y) * out.width + x) * 3 + c] =
+            static_cast<std::uint8_t>((at(x0, y0) + at(x1, y0) + at(x0, y1) + at(x1, y1) + 2) / 4);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Status PinholeIntrinsics::Validate() const {
+  if (width < 1 || height < 1 || width > kMaxSide || height > kMaxSide) {
+    return InvalidArgument("camera: image size " + std::to_string(width) + " x " + std::to_string(height) +
+                           " is outside 1..8192");
+  }
+  if (!(fx > 0.0 && fy > 0.0 && std::isfinite(fx) && std::isfinite(fy) && std::isfinite(cx) && std::isfinite(cy))) {
+    return InvalidArgument("camera: fx and fy must be positive and cx, cy finite");
+  }
+  if (!(near_m > 0.0 && far_m > near_m && std::isfinite(far_m))) {
+    return InvalidArgument("camera: expected 0 < near < far");
+  }
+  return Status::Ok();
+}
+
+Eigen::Matrix4d CameraRenderer::ProjectionMatrix(const PinholeIntrinsics& k) {
+  // Pixel u = fx x/z + cx has its centre at NDC x = 2 (u + 0.5) / W - 1; row
+  // v = 0 is the top, at NDC y = 1 - 2 (v + 0.5) / H (glReadPixels returns
+  // the bottom row first; the readback flips it). Clip w = z.
+  const double w = k.width, h = k.height, n = k.near_m, f = k.far_m;
+  Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
+  p(0, 0) = 2.0 * k.fx / w;
+  p(0, 2) = 2.0 * (k.cx + 0.5) / w - 1.0;
+  p(1, 1) = -2.0 * k.fy / h;
+  p(1, 2) = 1.0 - 2.0 * (k.cy + 0.5) / h;
+  p(2, 2) = (f + n) / (f - n);
+  p(2, 3) = -2.0 * f * n / (f - n);
+  p(3, 2) = 1.0;
+  return p;
+}
+
+struct CameraRenderer::Impl {
+  GlFunctions gl;
+  GlProgram world_program, person_program;
+  VertexStream world_stream, person_stream;
+  GLuint atlas = 0, fbo = 0, color_rb = 0, depth_rb = 0;
+  GLsizei world_vertices = 0, person_vertices = 0;
+  std::vector<float> readback;   // RGBA32F, bottom row first
+  std::vector<float> instances;  // 14 floats per person
+  Eigen::Matrix4f proj;
+
+  ~Impl() {
+    world_program.Destroy(gl);
+    person_program.Destroy(gl);
+    world_stream.Destroy(gl);
+    person_stream.Destroy(gl);
+    if (atlas != 0) gl.DeleteTextures(1, &atlas);
+    if (fbo != 0) gl.DeleteFramebuffers(1, &fbo);
+    if (color_rb != 0) gl.DeleteRenderbuffers(1, &color_rb);
+    if (depth_rb != 0) gl.DeleteRenderbuffers(1, &depth_rb);
+  }
+
+  Status CreateFbo(int w, int h) {
+    gl.GenFramebuffers(1, &fbo);
+    gl.GenRenderbuffers(1, &color_rb);
+    gl.GenRenderbuffers(1, &depth_rb);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, color_rb);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_RGBA32F, w, h);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, depth_rb);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_DEPTH_COMPONENT32F, w, h);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, 0);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb);
+    const GLenum status = gl.CheckFramebufferStatus(GL_FRAMEBUFFER);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+      return Status(StatusCode::kInternal, "camera renderer: the RGBA32F framebuffer is incomplete");
+    }
+    return gl.CheckError("camera renderer framebuffer");
+  }
+
+  Status UploadAtlas(const Image& level0) {
+    gl.GenTextures(1, &atlas);
+    gl.BindTexture(GL_TEXTURE_2D, atlas);
+    gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    Image level = level0;
+    int levels = 0;
+    for (int l = 0; l <= kMaxMipLevel; ++l) {
+      gl.TexImage2D(GL_TEXTURE_2D, l, GL_RGB8, level.width, level.height, 0, GL_RGB, GL_UNSIGNED_BYTE,
+                    level.data.data());
+      levels = l;
+      if (level.width == 1 && level.height == 1) break;
+      if (l < kMaxMipLevel) level = HalfSize(level);
+    }
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, levels);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    LS_RETURN_IF_ERROR(gl.CheckError("camera renderer atlas"));
+    // Sharper walls at grazing angles where supported; harmless otherwise.
+    gl.TexParameteri(GL_TEXTURE_2D, kTextureMaxAnisotropy, 8);
+    (void)gl.CheckError("anisotropic filtering");
+    gl.BindTexture(GL_TEXTURE_2D, 0);
+    gl.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    return Status::Ok();
+  }
+};
+
+Expected<std::unique_ptr<CameraRenderer>> CameraRenderer::Create(const GlGetProcFn& get_proc, const WorldMesh& mesh,
+                                                                 const PinholeIntrinsics& intrinsics) {
+  LS_RETURN_IF_ERROR(intrinsics.Validate());
+  if (mesh.vertices().empty()) return InvalidArgument("camera renderer: the world mesh is empty");
+  LS_ASSIGN_OR_RETURN(GlFunctions gl, GlFunctions::Load(get_proc));
+  std::unique_ptr<CameraRenderer> r(new CameraRenderer());
+  r->intrinsics_ = intrinsics;
+  r->impl_ = std::make_unique<Impl>();
+  Impl& im = *r->impl_;
+  im.gl = gl;
+  (void)gl.CheckError("before camera renderer");  // drain what others left
+  LS_ASSIGN_OR_RETURN(im.world_program, GlProgram::Create(gl, "camera world", kWorldVs, kWorldFs));
+  LS_ASSIGN_OR_RETURN(im.person_program, GlProgram::Create(gl, "camera people", kPersonVs, kPersonFs));
+
+  im.world_stream.Init(gl, {{0, 3, 0}, {1, 2, 3}, {2, 3, 5}, {3, 1, 8}}, 9);
+  static_assert(sizeof(MeshVertex) == 9 * sizeof(float));
+  im.world_stream.UploadVertices(gl, mesh.vertices().data(), mesh.vertices().size() * sizeof(MeshVertex),
+                                 GL_STATIC_DRAW);
+  im.world_vertices = static_cast<GLsizei>(mesh.vertices().size());
+  im.person_stream.Init(gl, {{0, 4, 0}, {1, 4, 0, true}, {2, 3, 4, true}, {3, 3, 7, true}, {4, 4, 10, true}}, 4,
+                        14);
+  const std::vector<float> cylinder = UnitCylinder();
+  im.person_stream.UploadVertices(gl, cylinder.data(), cylinder.size() * sizeof(float), GL_STATIC_DRAW);
+  im.person_vertices = static_cast<GLsizei>(cylinder.size() / 4);
+  LS_RETURN_IF_ERROR(gl.CheckError("camera renderer buffers"));
+  LS_RETURN_IF_ERROR(im.UploadAtlas(mesh.atlas()));
+  LS_RETURN_IF_ERROR(im.CreateFbo(intrinsics.width, intrinsics.height));
+  im.readback.resize(static_cast<std::size_t>(intrinsics.width) * intrinsics.height * 4);
+  im.proj = ToFloat(ProjectionMatrix(intrinsics));
+  return r;
+}
+
+CameraRenderer::~CameraRenderer() = default;
+
+Status CameraRenderer::Render(const Pose3& T_world_camera, const std::vector<CameraPerson>& people, Image* rgb,
+                              Image* depth_m) {
+  Impl& im = *impl_;
+  const GlFunctions& gl = im.gl;
+  const int w = intrinsics_.width, h = intrinsics_.height;
+  const Eigen::Matrix4f view = ToFloat(T_world_camera.Inverse().Matrix());
+
+  gl.BindFramebuffer(GL_FRAMEBUFFER, im.fbo);
+  gl.Viewport(0, 0, w, h);
+  gl.Disable(GL_BLEND);
+  gl.Disable(GL_CULL_FACE);  // walls are seen from both sides
+  gl.Enable(GL_DEPTH_TEST);
+  gl.DepthFunc(GL_LESS);
+  gl.DepthMask(GL_TRUE);
+  gl.ClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+  gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+
+  gl.UseProgram(im.world_program.id());
+  gl.UniformMatrix4fv(im.world_program.Uniform(gl, "u_view"), 1, GL_FALSE, view.data());
+  gl.UniformMatrix4fv(im.world_program.Uniform(gl, "u_proj"), 1, GL_FALSE, im.proj.data());
+  gl.Uniform1i(im.world_program.Uniform(gl, "u_atlas"), 0);
+  gl.ActiveTexture(GL_TEXTURE0);
+  gl.BindTexture(GL_TEXTURE_2D, im.atlas);
+  im.world_stream.Bind(gl);
+  gl.DrawArrays(GL_TRIANGLES, 0, im.world_vertices);
+
+  if (!people.empty()) {
+    im.instances.clear();
+    for (const CameraPerson& p : people) {
+      float colors[10];
+      PersonColors(p.id, colors);
+      im.instances.insert(im.instances.end(), {static_cast<float>(p.position.x()), static_cast<float>(p.position.y()),
+                                               static_cast<float>(p.radius_m), static_cast<float>(p.height_m)});
+      im.instances.insert(im.instances.end(), colors, colors + 10);
+    }
+    gl.UseProgram(im.person_program.id());
+    gl.UniformMatrix4fv(im.person_program.Uniform(gl, "u_view"), 1, GL_FALSE, view.data());
+    gl.UniformMatrix4fv(im.person_program.Uniform(gl, "u_proj"), 1, GL_FALSE, im.proj.data());
+    im.person_stream.UploadInstances(gl, im.instances.data(), im.instances.size() * sizeof(float));
+    im.person_stream.Bind(gl);
+    gl.DrawArraysInstanced(GL_TRIANGLES, 0, im.person_vertices, static_cast<GLsizei>(people.size()));
+  }
+  gl.BindVertexArray(0);
+  gl.UseProgram(0);
+  gl.BindTexture(GL_TEXTURE_2D, 0);
+
+  gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
+  gl.ReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, im.readback.data());
+  gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+  LS_RETURN_IF_ERROR(gl.CheckError("camera render"));
+
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  if (rgb != nullptr) {
+    rgb->width = w;
+    rgb->height = h;
+    rgb->channels = 3;
+    rgb->type = PixelType::kU8;
+    rgb->data.resize(n * 3);
+  }
+  if (depth_m != nullptr) {
+    depth_m->width = w;
+    depth_m->height = h;
+    depth_m->channels = 1;
+    depth_m->type = PixelType::kF32;
+    depth_m->data.resize(n * sizeof(float));
+  }
+  for (int row = 0; row < h; ++row) {
+    const float* src = im.readback.data() + static_cast<std::size_t>(h - 1 - row) * static_cast<std::size_t>(w) * 4;
+    const std::size_t first = static_cast<std::size_t>(row) * static_cast<std::size_t>(w);
+    if (rgb != nullptr) {
+      std::uint8_t* dst = rgb->data.data() + first * 3;
+      for (int x = 0; x < w; ++x) {
+        for (int c = 0; c < 3; ++c) {
+          const float v = std::clamp(src[4 * x + c], 0.0f, 1.0f);
+          dst[3 * x + c] = static_cast<std::uint8_t>(v * 255.0f + 0.5f);
+        }
+      }
+    }
+    if (depth_m != nullptr) {
+      float* dst = reinterpret_cast<float*>(depth_m->data.data()) + first;
+      for (int x = 0; x < w; ++x) dst[x] = src[4 * x + 3];
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace locstudio
