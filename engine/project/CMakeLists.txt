@@ -1,0 +1,9 @@
+locstudio_add_library(project
+  SOURCES
+    project.cpp
+    project_yaml.cpp
+    pipeline_run.cpp
+    session.cpp
+  DEPS locstudio::core locstudio::sensors locstudio::maps locstudio::io locstudio::eval locstudio::sim
+       locstudio::mapping locstudio::pipeline
+  PRIVATE_DEPS yaml-cpp)

@@ -1,0 +1,105 @@
+// One pipeline over one log, then its evaluation.
+
+#include "engine/project/pipeline_run.h"
+
+#include <cstdio>
+
+#include "engine/core/config_io.h"
+#include "engine/core/parse.h"
+
+namespace locstudio {
+
+Expected<InitialPose> ParseInitialPose(const std::string& text, const Trajectory& gt, const std::string& what) {
+  if (text.empty()) return gt.empty() ? InitialPose::Global() : InitialPose::At(gt[0].pose.ToPose2());
+  if (text == "global") return InitialPose::Global();
+  if (text == "gt") {
+    if (gt.empty()) return InvalidArgument(what + " gt: the log has no ground truth; use global or x,y,yaw");
+    return InitialPose::At(gt[0].pose.ToPose2());
+  }
+  const auto f = SplitFields(text, ',');
+  if (f.size() == 3) {
+    const auto x = ParseDouble(TrimWhitespace(f[0])), y = ParseDouble(TrimWhitespace(f[1])),
+               yaw = ParseDouble(TrimWhitespace(f[2]));
+    if (x && y && yaw) return InitialPose::At(Pose2(*x, *y, *yaw));
+  }
+  return InvalidArgument(what + ": expected gt, global or x,y,yaw (metres, radians), got '" + text + "'");
+}
+
+std::string InitialPoseText(const InitialPose& init) {
+  if (init.global) return "global";
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.4f,%.4f,%.4f", init.T_map_base.x(), init.T_map_base.y(), init.T_map_base.yaw());
+  return buf;
+}
+
+Status ApplyParameters(const std::vector<ParamSetting>& params, std::vector<ConfigView>& views,
+                       const std::string& source) {
+  for (const auto& p : params) {
+    ConfigView* view = nullptr;
+    for (auto& v : views) {
+      if (v.section() == p.section) view = &v;
+    }
+    Status s;
+    if (view == nullptr) {
+      std::string known;
+      for (const auto& v : views) known += (known.empty() ? "" : ", ") + v.section();
+      s = InvalidArgument("unknown parameter section '" + p.section + "' (this pipeline has: " + known + ")");
+    } else {
+      s = view->SetFromText(p.key, p.value);
+    }
+    if (!s.ok()) {
+      if (!source.empty()) return ParseError(source, p.line, s.message());
+      return s;
+    }
+  }
+  return Status::Ok();
+}
+
+Expected<std::unique_ptr<LocalizerFactory>> MakeConfiguredFactory(const LocalizerRegistry& registry,
+                                                                  const PipelineSpec& spec,
+                                                                  const std::string& source) {
+  LS_ASSIGN_OR_RETURN(auto factory, registry.MakeFactory(spec.pipeline));
+  std::vector<ConfigView> views = factory->Parameters();
+  LS_RETURN_IF_ERROR(ApplyParameters(spec.params, views, source));
+  return factory;
+}
+
+Expected<PipelineRun> RunPipelineOnLog(const LocalizerRegistry& registry, const PipelineSpec& spec,
+                                       const RunInputs& inputs, const ProgressFn& progress,
+                                       const CancelToken& cancel) {
+  LS_CHECK(inputs.log != nullptr) << "RunPipelineOnLog without a log";
+  const LocalizerEntry* entry = registry.Find(spec.pipeline);
+  if (entry == nullptr) return registry.MakeFactory(spec.pipeline).status();
+  if (entry->needs_map && !inputs.map) {
+    return InvalidArgument("pipeline '" + spec.pipeline + "' (" + spec.name + ") needs a map");
+  }
+  LS_ASSIGN_OR_RETURN(auto factory, MakeConfiguredFactory(registry, spec));
+  static const Trajectory kNoGt;
+  const Trajectory& gt = inputs.ground_truth != nullptr ? *inputs.ground_truth : kNoGt;
+
+  PipelineRun out;
+  out.spec = spec;
+  LS_ASSIGN_OR_RETURN(out.initial, ParseInitialPose(spec.init, gt, spec.name + ".init"));
+  out.params_yaml = ConfigToYaml(factory->Parameters(), /*with_comments=*/false);
+  LS_ASSIGN_OR_RETURN(auto localizer, factory->Create(inputs.map, spec.seed));
+  LS_ASSIGN_OR_RETURN(out.run, RunLocalizer(*inputs.log, *localizer, out.initial, inputs.run_options, progress, cancel));
+  out.run.pipeline = spec.name;
+  out.run.trajectory.name = spec.name;
+
+  if (!gt.empty()) {
+    if (out.run.trajectory.empty()) {
+      out.evaluation_error = "the pipeline produced no pose";
+    } else {
+      const bool with_points = inputs.gt_points != nullptr && !inputs.gt_points->empty();
+      auto eval = Evaluate(gt, out.run.trajectory, inputs.evaluation, with_points ? inputs.gt_points : nullptr);
+      if (eval.ok()) {
+        out.evaluation = std::move(*eval);
+      } else {
+        out.evaluation_error = eval.status().message();
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace locstudio

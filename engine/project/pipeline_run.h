@@ -1,0 +1,70 @@
+#pragma once
+// Running one pipeline over a loaded log and judging it: the orchestration
+// the batch commands (localize, report) and the studio share. Pure with
+// respect to its inputs: callable from any thread, concurrently, as long as
+// the log, map and points outlive the call.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/core/config.h"
+#include "engine/core/progress.h"
+#include "engine/core/status.h"
+#include "engine/core/trajectory.h"
+#include "engine/eval/evaluation.h"
+#include "engine/pipeline/registry.h"
+#include "engine/pipeline/runner.h"
+#include "engine/project/project.h"
+#include "engine/sensors/sensor_log.h"
+#include "maps/occupancy_grid.h"
+
+namespace locstudio {
+
+// "gt" (the first ground-truth pose; an error without ground truth),
+// "global", "x,y,yaw" (metres, radians), or empty: gt when there is ground
+// truth, else global. `what` prefixes error messages ("--init").
+Expected<InitialPose> ParseInitialPose(const std::string& text, const Trajectory& gt,
+                                       const std::string& what = "init");
+// "gt", "global" or "x,y,yaw" for an initial pose.
+std::string InitialPoseText(const InitialPose& init);
+
+// Applies `params` to `views` in order; a message names section.key (and
+// `source`:line when the setting has a line).
+Status ApplyParameters(const std::vector<ParamSetting>& params, std::vector<ConfigView>& views,
+                       const std::string& source = "");
+
+// Everything the inputs of a run are: what RunPipelineOnLog needs besides the spec.
+struct RunInputs {
+  const SensorLog* log = nullptr;
+  std::shared_ptr<const OccupancyGrid> map;          // may be null for pipelines that need none
+  const Trajectory* ground_truth = nullptr;           // may be null or empty: no evaluation
+  const std::vector<GroundTruthPoint>* gt_points = nullptr;  // may be null or empty
+  EvaluationConfig evaluation = Project::DefaultEvaluation();
+  RunOptions run_options;
+};
+
+struct PipelineRun {
+  PipelineSpec spec;
+  InitialPose initial;
+  RunResult run;
+  std::string params_yaml;  // every parameter of the pipeline as run (section: {key: value})
+  std::optional<EvaluationResult> evaluation;  // when there is ground truth and an estimate
+  std::string evaluation_error;  // why there is no evaluation, when there is ground truth
+};
+
+// Builds the pipeline from `registry` with spec.params over its defaults,
+// resets it at spec.init, replays the log (progress, cancel) and evaluates
+// the trajectory against the ground truth (and GT points) when given.
+Expected<PipelineRun> RunPipelineOnLog(const LocalizerRegistry& registry, const PipelineSpec& spec,
+                                       const RunInputs& inputs, const ProgressFn& progress = {},
+                                       const CancelToken& cancel = {});
+
+// The effective parameter views of `spec` (defaults + spec.params) through
+// a factory the caller keeps alive; for the studio's parameter panel.
+Expected<std::unique_ptr<LocalizerFactory>> MakeConfiguredFactory(const LocalizerRegistry& registry,
+                                                                  const PipelineSpec& spec,
+                                                                  const std::string& source = "");
+
+}  // namespace locstudio

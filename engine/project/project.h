@@ -1,0 +1,148 @@
+#pragma once
+// Project: one `project.yaml` that says what to run and how to judge it —
+// the input log (a file, or a scenario simulated on the fly), the map (a
+// map_server YAML, or built from the log's ground truth), ground-truth
+// points, the pipelines to run with their parameters, seeds and initial
+// poses, the evaluation settings and the report options.
+//
+//   schema_version: 1
+//   name: dynamic-corridor
+//   input:
+//     simulate: scenario.yaml          # or  log: ../data/intel.log.gz
+//     seed: 11                          # simulate only; -1 = the scenario's seed
+//     set: [scenario.duration=60]       # simulate only; scenario overrides
+//   map:
+//     build: ground_truth               # or  file: map.yaml
+//   mapping: {resolution: 0.05}         # GridMapperConfig (build: ground_truth)
+//   ground_truth_points:
+//     every: 10                         # sampled from the ground truth every 10 s
+//     # file: gt_points.csv             # or a ground-truth points CSV
+//   evaluate: {align: none}             # EvaluationConfig
+//   report: {title: Dynamic corridor, embed_images: true}
+//   pipelines:
+//     - name: amcl
+//       pipeline: amcl                  # mcl | amcl | emcl2 | lidar_odom
+//       seed: 1
+//       init: gt                        # gt | global | x,y,yaw (or [x, y, yaw])
+//       params:
+//         amcl: {max_particles: 2000}
+//
+// The flat sections (input, map, mapping, ground_truth_points, evaluate,
+// report) go through config field tables; pipelines have their own strict
+// reader, and every parameter is checked against its pipeline's field table
+// when the file is read. Unknown keys are errors naming file:line. Paths are
+// relative to the project file.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/core/config.h"
+#include "engine/core/status.h"
+#include "engine/eval/evaluation.h"
+#include "engine/mapping/grid_mapper.h"
+
+namespace locstudio {
+
+// "input" section (flat part): exactly one of log / simulate.
+struct ProjectInput {
+  std::string log;       // any log LoadSensorLog reads (CARMEN, TUM RGB-D folder, native dataset)
+  std::string simulate;  // a scenario YAML simulated when the session opens
+  int seed = -1;         // simulate: overrides the scenario's seed when >= 0
+  std::vector<std::string> set;  // simulate: "section.key=value" scenario overrides (list, own reader)
+
+  static const FieldTable<ProjectInput>& Fields();
+  Status Validate() const;
+};
+
+// "map" section: exactly one of file / build.
+struct ProjectMap {
+  std::string file;   // map_server YAML
+  std::string build;  // "ground_truth": BuildGridMap over the log's ground truth with `mapping`
+
+  static const FieldTable<ProjectMap>& Fields();
+  Status Validate() const;
+};
+
+// "ground_truth_points" section: a CSV, or points sampled from the ground
+// truth (named P1, P2, ...), or none.
+struct ProjectGtPoints {
+  std::string file;      // ground-truth points CSV (engine/io/gt_points_io.h)
+  double every_s = 0.0;  // > 0: one point every this many seconds of ground truth, from its start
+  bool heading = true;   // sampled points carry the ground-truth heading
+
+  static const FieldTable<ProjectGtPoints>& Fields();
+  Status Validate() const;
+};
+
+// "report" section.
+struct ReportOptions {
+  std::string title;  // empty: the project name
+  bool embed_images = true;  // images also inlined as base64 in index.html
+  int map_width_px = 1400;
+  int map_height_px = 900;
+  int plot_width_px = 900;
+  int plot_height_px = 340;
+
+  static const FieldTable<ReportOptions>& Fields();
+  Status Validate() const;
+};
+
+// One parameter of a pipeline: section.key = value, with the line it came
+// from (0 when set in code) for error messages.
+struct ParamSetting {
+  std::string section;
+  std::string key;
+  std::string value;
+  long line = 0;
+};
+
+struct PipelineSpec {
+  std::string name;      // unique within the project; names the outputs
+  std::string pipeline;  // registry name: mcl, amcl, emcl2, lidar_odom
+  std::vector<ParamSetting> params;  // applied in order over the pipeline's defaults
+  std::uint64_t seed = 1;
+  std::string init = "gt";  // gt | global | x,y,yaw (metres, radians)
+
+  // Sets (or replaces) one parameter; for live tuning.
+  void Set(const std::string& section, const std::string& key, const std::string& value);
+};
+
+struct Project {
+  static constexpr int kSchemaVersion = 1;
+
+  std::string name = "project";
+  ProjectInput input;
+  ProjectMap map;
+  GridMapperConfig mapping;
+  ProjectGtPoints gt_points;
+  EvaluationConfig evaluation = DefaultEvaluation();
+  ReportOptions report;
+  std::vector<PipelineSpec> pipelines;
+
+  // The folder relative paths are resolved against (the project file's
+  // folder after Load; empty = the working directory).
+  std::string base_dir;
+
+  // Strict reader; `file` names the source in messages and sets base_dir.
+  static Expected<Project> Parse(std::string_view yaml_text, const std::string& file);
+  static Expected<Project> Load(const std::string& path);
+  // YAML that Parse reads back to an equal project.
+  std::string ToYaml() const;
+  // Writes atomically. Relative paths are rewritten relative to the new
+  // file's folder when it differs from base_dir.
+  Status Save(const std::string& path) const;
+
+  // Cross-section checks (names unique, known pipelines, parameters valid).
+  Status Validate() const;
+  // `path` resolved against base_dir (absolute paths unchanged; empty stays empty).
+  std::string Resolve(const std::string& path) const;
+  // Index of the pipeline named `name`, or -1.
+  int FindPipeline(const std::string& name) const;
+
+  // Localization is judged in the map frame: no alignment.
+  static EvaluationConfig DefaultEvaluation();
+};
+
+}  // namespace locstudio

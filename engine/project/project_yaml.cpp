@@ -1,0 +1,238 @@
+// Strict reader of project.yaml (layout in project.h). yaml-cpp's exceptions
+// stay in this file; every error names the file and the line.
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <set>
+
+#include "engine/core/file_util.h"
+#include "engine/core/parse.h"
+#include "engine/pipeline/default_registry.h"
+#include "engine/project/pipeline_run.h"
+#include "engine/project/project.h"
+
+namespace locstudio {
+
+namespace {
+
+long LineOf(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
+
+class ProjectReader {
+ public:
+  explicit ProjectReader(const std::string& file) : file_(file) {}
+
+  Status Error(const YAML::Node& node, const std::string& what) const { return ParseError(file_, LineOf(node), what); }
+
+  // Calls fn(key_node, key, value) per entry; rejects non-mappings and duplicate keys.
+  template <typename Fn>
+  Status ForEachKey(const YAML::Node& node, const std::string& name, Fn&& fn) const {
+    if (!node.IsMap()) return Error(node, name + ": expected a mapping of key: value");
+    std::set<std::string> seen;
+    for (const auto& kv : node) {
+      if (!kv.first.IsScalar()) return Error(kv.first, name + ": expected a key");
+      const std::string key = kv.first.Scalar();
+      if (!seen.insert(key).second) return Error(kv.first, "duplicate key '" + name + "." + key + "'");
+      LS_RETURN_IF_ERROR(fn(kv.first, key, kv.second));
+    }
+    return Status::Ok();
+  }
+
+  // A flat section through its field table; `extra` handles keys the table
+  // does not have (returns false when it does not know the key either).
+  template <typename C, typename Extra>
+  Status Flat(const YAML::Node& node, const std::string& section, C& config, Extra&& extra) const {
+    if (node.IsNull()) return Status::Ok();
+    ConfigView view = Bind(section, config);
+    if (Status flat_status = ForEachKey(node, section, [&](const YAML::Node& k, const std::string& key,
+                                                     const YAML::Node& v) -> Status {
+      if (view.Find(key) == nullptr) {
+        bool handled = false;
+        LS_RETURN_IF_ERROR(extra(key, v, &handled));
+        if (handled) return Status::Ok();
+        std::string known;
+        for (const auto& f : view.fields()) known += (known.empty() ? "" : ", ") + f.info->key;
+        return Error(k, "unknown key '" + section + "." + key + "' (known: " + known + ")");
+      }
+      if (!v.IsScalar()) return Error(v, section + "." + key + ": expected a single value");
+      Status s = view.SetFromText(key, v.Scalar());
+      if (!s.ok()) return Error(k, s.message());
+      return Status::Ok();
+    }); !flat_status.ok()) {
+      return flat_status;
+    }
+    Status s = config.Validate();
+    if (!s.ok()) return Error(node, section + "." + s.message());
+    return Status::Ok();
+  }
+
+  template <typename C>
+  Status Flat(const YAML::Node& node, const std::string& section, C& config) const {
+    return Flat(node, section, config, [](const std::string&, const YAML::Node&, bool*) { return Status::Ok(); });
+  }
+
+  Expected<std::string> Text(const YAML::Node& node, const std::string& name) const {
+    if (!node.IsScalar()) return Error(node, name + ": expected a single value");
+    return node.Scalar();
+  }
+
+  Expected<PipelineSpec> Pipeline(const YAML::Node& node, std::size_t index) const {
+    PipelineSpec spec;
+    spec.name.clear();
+    const std::string where = "pipelines[" + std::to_string(index) + "]";
+    if (Status pipeline_status = ForEachKey(node, where, [&](const YAML::Node& k, const std::string& key,
+                                                   const YAML::Node& v) -> Status {
+      if (key == "name") {
+        LS_ASSIGN_OR_RETURN(spec.name, Text(v, where + ".name"));
+      } else if (key == "pipeline") {
+        LS_ASSIGN_OR_RETURN(spec.pipeline, Text(v, where + ".pipeline"));
+      } else if (key == "seed") {
+        const auto seed = v.IsScalar() ? ParseInt(v.Scalar()) : std::nullopt;
+        if (!seed || *seed < 0) return Error(v, where + ".seed: expected a non-negative integer");
+        spec.seed = static_cast<std::uint64_t>(*seed);
+      } else if (key == "init") {
+        if (v.IsSequence()) {
+          if (v.size() != 3) return Error(v, where + ".init: expected [x, y, yaw]");
+          std::string text;
+          for (const auto& item : v) {
+            if (!item.IsScalar()) return Error(item, where + ".init: expected a number");
+            text += (text.empty() ? "" : ",") + item.Scalar();
+          }
+          spec.init = text;
+        } else {
+          LS_ASSIGN_OR_RETURN(spec.init, Text(v, where + ".init"));
+        }
+        auto init = ParseInitialPose(spec.init == "gt" ? "global" : spec.init, Trajectory{}, where + ".init");
+        if (!init.ok()) return Error(v, init.status().message());
+      } else if (key == "params") {
+        if (v.IsNull()) return Status::Ok();
+        return ForEachKey(v, where + ".params", [&](const YAML::Node&, const std::string& section,
+                                                                const YAML::Node& sv) -> Status {
+          return ForEachKey(sv, where + ".params." + section, [&](const YAML::Node& pk, const std::string& pkey,
+                                                                  const YAML::Node& pv) -> Status {
+            if (!pv.IsScalar()) return Error(pv, section + "." + pkey + ": expected a single value");
+            spec.params.push_back({section, pkey, pv.Scalar(), LineOf(pk)});
+            return Status::Ok();
+          });
+        });
+      } else {
+        return Error(k, "unknown key '" + where + "." + key + "' (known: name, pipeline, seed, init, params)");
+      }
+      return Status::Ok();
+    }); !pipeline_status.ok()) {
+      return pipeline_status;
+    }
+    if (spec.pipeline.empty()) return Error(node, where + ": missing 'pipeline'");
+    if (spec.name.empty()) spec.name = spec.pipeline;
+    return spec;
+  }
+
+  Status Pipelines(const YAML::Node& node, Project& project) const {
+    if (node.IsNull()) return Status::Ok();
+    if (!node.IsSequence()) return Error(node, "pipelines: expected a list of {name, pipeline, params, seed, init}");
+    if (node.size() > 1000) return Error(node, "pipelines: more than 1000 entries");
+    const LocalizerRegistry registry = MakeDefaultRegistry();
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      LS_ASSIGN_OR_RETURN(PipelineSpec spec, Pipeline(node[i], i));
+      if (registry.Find(spec.pipeline) == nullptr) {
+        std::string known;
+        for (const auto& n : registry.Names()) known += (known.empty() ? "" : ", ") + n;
+        return Error(node[i], "pipelines[" + std::to_string(i) + "].pipeline: unknown pipeline '" + spec.pipeline +
+                                  "' (known: " + known + ")");
+      }
+      // Parameters against the pipeline's own field tables, with their lines.
+      auto factory = MakeConfiguredFactory(registry, spec, file_);
+      if (!factory.ok()) return factory.status();
+      if (project.FindPipeline(spec.name) >= 0) {
+        return Error(node[i], "pipelines: duplicate name '" + spec.name + "'");
+      }
+      project.pipelines.push_back(std::move(spec));
+    }
+    return Status::Ok();
+  }
+
+  Status StringList(const YAML::Node& node, const std::string& name, std::vector<std::string>* out) const {
+    if (!node.IsSequence()) return Error(node, name + ": expected a list of section.key=value");
+    if (node.size() > 10000) return Error(node, name + ": too many entries");
+    for (const auto& item : node) {
+      if (!item.IsScalar()) return Error(item, name + ": expected section.key=value");
+      out->push_back(item.Scalar());
+    }
+    return Status::Ok();
+  }
+
+  Status Root(const YAML::Node& root, Project& project) const {
+    if (!root.IsMap()) return Error(root, "expected a mapping of sections (name, input, map, pipelines, ...)");
+    bool has_input = false;
+    if (Status root_status = ForEachKey(root, "project", [&](const YAML::Node& k, const std::string& key,
+                                                       const YAML::Node& v) -> Status {
+      if (key == "schema_version") {
+        const auto version = v.IsScalar() ? ParseInt(v.Scalar()) : std::nullopt;
+        if (!version || *version != Project::kSchemaVersion) {
+          return Error(v, "schema_version: expected " + std::to_string(Project::kSchemaVersion));
+        }
+      } else if (key == "name") {
+        LS_ASSIGN_OR_RETURN(project.name, Text(v, "name"));
+      } else if (key == "input") {
+        has_input = true;
+        return Flat(v, "input", project.input, [&](const std::string& ikey, const YAML::Node& iv, bool* handled) {
+          if (ikey != "set") return Status::Ok();
+          *handled = true;
+          return StringList(iv, "input.set", &project.input.set);
+        });
+      } else if (key == "map") {
+        return Flat(v, "map", project.map);
+      } else if (key == "mapping") {
+        return Flat(v, "mapping", project.mapping);
+      } else if (key == "ground_truth_points") {
+        return Flat(v, "ground_truth_points", project.gt_points);
+      } else if (key == "evaluate") {
+        return Flat(v, "evaluate", project.evaluation);
+      } else if (key == "report") {
+        return Flat(v, "report", project.report);
+      } else if (key == "pipelines") {
+        return Pipelines(v, project);
+      } else {
+        return Error(k, "unknown key '" + key +
+                            "' (known: schema_version, name, input, map, mapping, ground_truth_points, evaluate, "
+                            "report, pipelines)");
+      }
+      return Status::Ok();
+    }); !root_status.ok()) {
+      return root_status;
+    }
+    if (!has_input) return Error(root, "missing 'input' (log: FILE or simulate: SCENARIO.yaml)");
+    return Status::Ok();
+  }
+
+ private:
+  std::string file_;
+};
+
+}  // namespace
+
+Expected<Project> Project::Parse(std::string_view yaml_text, const std::string& file) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(yaml_text));
+  } catch (const YAML::Exception& e) {
+    return ParseError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "invalid YAML: " + e.msg);
+  }
+  Project project;
+  project.base_dir = std::filesystem::path(file).parent_path().string();
+  try {
+    LS_RETURN_IF_ERROR(ProjectReader(file).Root(root, project));
+  } catch (const YAML::Exception& e) {
+    return ParseError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "invalid project: " + e.msg);
+  }
+  Status s = project.Validate();
+  if (!s.ok()) return ParseError(file, 0, s.message());
+  return project;
+}
+
+Expected<Project> Project::Load(const std::string& path) {
+  LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path));
+  return Parse(text, path);
+}
+
+}  // namespace locstudio

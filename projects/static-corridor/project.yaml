@@ -1,0 +1,17 @@
+# static-corridor: Static corridor: the two 60 m corridors without people
+# Run it with: locstudio-batch report projects/static-corridor/project.yaml --out out/static-corridor
+schema_version: 1
+name: static-corridor
+input:
+  simulate: scenario.yaml
+map:
+  file: map.yaml
+ground_truth_points:
+  every: 10
+report:
+  title: "Static corridor: the two 60 m corridors without people"
+pipelines:
+  - {name: mcl, pipeline: mcl, seed: 1, init: gt}
+  - {name: amcl, pipeline: amcl, seed: 1, init: gt}
+  - {name: emcl2, pipeline: emcl2, seed: 1, init: gt}
+  - {name: lidar_odom, pipeline: lidar_odom, seed: 1, init: gt}

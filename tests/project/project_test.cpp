@@ -1,0 +1,199 @@
+// project.yaml: strict reading, errors naming file:line, saving, presets.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "engine/core/file_util.h"
+#include "engine/project/pipeline_run.h"
+#include "engine/project/project.h"
+#include "tests/testing/mutations.h"
+#include "tests/testing/test_data.h"
+
+namespace locstudio {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kFull = R"(schema_version: 1
+name: demo
+input:
+  simulate: worlds/scenario.yaml
+  seed: 5
+  set: [scenario.duration=8, lidar.beams=90]
+map:
+  build: ground_truth
+mapping:
+  resolution: 0.1
+ground_truth_points:
+  every: 2.5
+evaluate:
+  max_difference: 0.05
+report:
+  title: Demo report
+  plot_width: 640
+pipelines:
+  - name: fast-amcl
+    pipeline: amcl
+    seed: 7
+    init: [1.5, 1.2, 0.25]
+    params:
+      amcl:
+        max_particles: 300
+        min_particles: 100
+  - {pipeline: lidar_odom, init: gt}
+)";
+
+Expected<Project> ParseAt(const std::string& text, const std::string& file = "/p/project.yaml") {
+  return Project::Parse(text, file);
+}
+
+TEST(ProjectTest, ReadsEverySectionAndResolvesPathsAgainstTheFile) {
+  auto p = ParseAt(kFull);
+  ASSERT_TRUE(p.ok()) << p.status().ToString();
+  EXPECT_EQ(p->name, "demo");
+  EXPECT_EQ(p->input.simulate, "worlds/scenario.yaml");
+  EXPECT_EQ(p->Resolve(p->input.simulate), "/p/worlds/scenario.yaml");
+  EXPECT_EQ(p->Resolve("/abs/x.yaml"), "/abs/x.yaml");
+  EXPECT_EQ(p->input.seed, 5);
+  ASSERT_EQ(p->input.set.size(), 2u);
+  EXPECT_EQ(p->input.set[1], "lidar.beams=90");
+  EXPECT_EQ(p->map.build, "ground_truth");
+  EXPECT_DOUBLE_EQ(p->mapping.resolution_m, 0.1);
+  EXPECT_DOUBLE_EQ(p->gt_points.every_s, 2.5);
+  EXPECT_DOUBLE_EQ(p->evaluation.max_difference_s, 0.05);
+  EXPECT_EQ(p->evaluation.align, "none");  // the project default, not the evaluator's se3
+  EXPECT_EQ(p->report.title, "Demo report");
+  EXPECT_EQ(p->report.plot_width_px, 640);
+  ASSERT_EQ(p->pipelines.size(), 2u);
+  const PipelineSpec& a = p->pipelines[0];
+  EXPECT_EQ(a.name, "fast-amcl");
+  EXPECT_EQ(a.pipeline, "amcl");
+  EXPECT_EQ(a.seed, 7u);
+  EXPECT_EQ(a.init, "1.5,1.2,0.25");
+  ASSERT_EQ(a.params.size(), 2u);
+  EXPECT_EQ(a.params[0].section, "amcl");
+  EXPECT_EQ(a.params[0].key, "max_particles");
+  EXPECT_EQ(a.params[0].value, "300");
+  EXPECT_EQ(a.params[0].line, 25);
+  EXPECT_EQ(p->pipelines[1].name, "lidar_odom");  // the pipeline names an unnamed entry
+  EXPECT_EQ(p->FindPipeline("lidar_odom"), 1);
+  EXPECT_EQ(p->FindPipeline("nope"), -1);
+}
+
+void ExpectError(const std::string& text, const std::string& where, const std::string& what) {
+  auto p = ParseAt(text);
+  ASSERT_FALSE(p.ok()) << "accepted:\n" << text;
+  EXPECT_NE(p.status().message().find(where), std::string::npos) << p.status().message();
+  EXPECT_NE(p.status().message().find(what), std::string::npos) << p.status().message();
+}
+
+TEST(ProjectTest, UnknownKeysAreErrorsNamingFileAndLine) {
+  ExpectError("name: x\ninput: {log: a.log}\ncolour: red\n", "/p/project.yaml:3", "unknown key 'colour'");
+  ExpectError("name: x\ninput:\n  log: a.log\n  sped: 3\n", "/p/project.yaml:4", "input.sped");
+  ExpectError("name: x\ninput: {log: a.log}\npipelines:\n  - {pipeline: lidar_odom, colour: 1}\n",
+              "/p/project.yaml:4", "colour");
+}
+
+TEST(ProjectTest, ParametersAreCheckedAgainstThePipelinesFieldTables) {
+  const std::string head = "name: x\ninput: {log: a.log}\nmap: {file: m.yaml}\npipelines:\n  - pipeline: amcl\n"
+                           "    params:\n      amcl:\n";
+  ExpectError(head + "        max_particles: 300\n        no_such_key: 1\n", "/p/project.yaml:9", "no_such_key");
+  ExpectError(head + "        max_particles: -5\n", "/p/project.yaml:8", "max_particles");
+  ExpectError("name: x\ninput: {log: a.log}\nmap: {file: m.yaml}\npipelines:\n  - pipeline: amcl\n"
+              "    params:\n      emcl2: {num_particles: 10}\n",
+              "/p/project.yaml:7", "emcl2");
+}
+
+TEST(ProjectTest, InputMapAndPipelinesAreChecked) {
+  ExpectError("name: x\n", "/p/project.yaml", "missing 'input'");
+  ExpectError("name: x\ninput: {log: a.log, simulate: s.yaml}\n", "/p/project.yaml", "exactly one");
+  ExpectError("name: x\ninput: {log: a.log}\nmap: {build: slam}\n", "/p/project.yaml:3", "ground_truth");
+  ExpectError("name: x\ninput: {log: a.log}\npipelines: [{pipeline: vo2}]\n", "/p/project.yaml:3",
+              "unknown pipeline 'vo2'");
+  ExpectError("name: x\ninput: {log: a.log}\npipelines: [{pipeline: amcl}]\n", "/p/project.yaml", "needs a map");
+  ExpectError("name: x\ninput: {log: a.log}\npipelines: [{pipeline: lidar_odom}, {pipeline: lidar_odom}]\n",
+              "/p/project.yaml", "duplicate name");
+  ExpectError("name: x\ninput: {log: a.log}\npipelines: [{pipeline: lidar_odom, init: north}]\n",
+              "/p/project.yaml:3", "x,y,yaw");
+  ExpectError("schema_version: 2\nname: x\ninput: {log: a.log}\n", "/p/project.yaml:1", "schema_version");
+  ExpectError("name: x\ninput: {log: a.log}\nmap: [\n", "/p/project.yaml", "invalid YAML");
+}
+
+TEST(ProjectTest, ToYamlReadsBackToTheSameProject) {
+  auto p = ParseAt(kFull);
+  ASSERT_TRUE(p.ok());
+  const std::string yaml = p->ToYaml();
+  auto q = ParseAt(yaml);
+  ASSERT_TRUE(q.ok()) << q.status().ToString() << "\n" << yaml;
+  EXPECT_EQ(q->ToYaml(), yaml);
+  EXPECT_EQ(q->input.set, p->input.set);
+  EXPECT_EQ(q->pipelines[0].init, "1.5,1.2,0.25");
+  EXPECT_EQ(q->pipelines[0].params.size(), 2u);
+  EXPECT_EQ(q->report.title, "Demo report");
+}
+
+TEST(ProjectTest, SaveElsewhereRebasesRelativePaths) {
+  testing::TempDir dir;
+  fs::create_directories(dir.path() / "a" / "b");
+  auto p = ParseAt(kFull, dir.File("a/project.yaml"));
+  ASSERT_TRUE(p.ok());
+  const std::string moved = dir.File("a/b/project.yaml");
+  ASSERT_TRUE(p->Save(moved).ok());
+  auto q = Project::Load(moved);
+  ASSERT_TRUE(q.ok()) << q.status().ToString();
+  EXPECT_EQ(q->input.simulate, "../worlds/scenario.yaml");
+  EXPECT_EQ(fs::path(q->Resolve(q->input.simulate)), fs::path(p->Resolve(p->input.simulate)));
+}
+
+TEST(ProjectTest, PipelineSpecSetReplacesOrAddsAParameter) {
+  PipelineSpec spec;
+  spec.Set("amcl", "max_particles", "300");
+  spec.Set("amcl", "max_particles", "400");
+  spec.Set("amcl", "min_particles", "50");
+  ASSERT_EQ(spec.params.size(), 2u);
+  EXPECT_EQ(spec.params[0].value, "400");
+  EXPECT_EQ(spec.params[1].key, "min_particles");
+}
+
+TEST(ProjectTest, InitialPoseTexts) {
+  Trajectory gt;
+  gt.Add(SecondsToStamp(2.0), Pose2(1, 2, 0.5));
+  auto a = ParseInitialPose("gt", gt);
+  ASSERT_TRUE(a.ok());
+  EXPECT_FALSE(a->global);
+  EXPECT_DOUBLE_EQ(a->T_map_base.y(), 2.0);
+  EXPECT_TRUE(ParseInitialPose("global", gt)->global);
+  EXPECT_TRUE(ParseInitialPose("", Trajectory{})->global);
+  EXPECT_DOUBLE_EQ(ParseInitialPose("3, 4, -1", gt)->T_map_base.yaw(), -1.0);
+  EXPECT_FALSE(ParseInitialPose("gt", Trajectory{}).ok());
+  EXPECT_FALSE(ParseInitialPose("1,2", gt).ok());
+  EXPECT_EQ(InitialPoseText(InitialPose::At(Pose2(1, 2, 0.5))), "1.0000,2.0000,0.5000");
+}
+
+TEST(ProjectTest, MutatedFilesGiveAProjectOrAnErrorNamingTheFile) {
+  for (const auto& m : testing::Mutate(kFull, 17)) {
+    auto p = ParseAt(m.text);
+    if (!p.ok()) {
+      EXPECT_NE(p.status().message().find("/p/project.yaml"), std::string::npos) << m.name;
+    }
+  }
+}
+
+TEST(ProjectTest, EveryPresetProjectLoads) {
+  const fs::path projects = fs::path(LOCSTUDIO_PROJECT_TEST_SOURCE_DIR) / "projects";
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(projects)) {
+    const fs::path file = entry.path() / "project.yaml";
+    if (!fs::exists(file)) continue;
+    auto p = Project::Load(file.string());
+    ASSERT_TRUE(p.ok()) << p.status().ToString();
+    EXPECT_TRUE(fs::exists(p->Resolve(p->input.simulate))) << file;
+    EXPECT_EQ(p->pipelines.size(), 4u) << file;  // every LiDAR pipeline
+    ++count;
+  }
+  EXPECT_EQ(count, 5);
+}
+
+}  // namespace
+}  // namespace locstudio
