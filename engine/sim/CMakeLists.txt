@@ -12,5 +12,6 @@ locstudio_add_library(sim
     odometry_sim.cpp
     imu_sim.cpp
     simulator.cpp
-  DEPS locstudio::core locstudio::sensors locstudio::maps
+    camera_sim.cpp
+  DEPS locstudio::core locstudio::sensors locstudio::maps locstudio::render
   PRIVATE_DEPS yaml-cpp)

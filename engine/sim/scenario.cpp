@@ -12,6 +12,7 @@ constexpr double kMaxEvents = 5e7;         // all sensor events together
 constexpr double kMaxRanges = 2e8;         // floats in all scans together
 constexpr double kMaxPeopleSamples = 5e7;  // people x steps
 constexpr int kMaxPeople = 1000;
+constexpr double kMaxImageBytes = 1.2e10;
 constexpr double kMaxCoordinate = 1e5;  // metres
 
 const std::vector<std::string>& AppearanceChoices() {
@@ -181,9 +182,46 @@ const FieldTable<ImuSettings>& ImuSettings::Fields() {
 }
 Status ImuSettings::Validate() const { return Status::Ok(); }
 
+const FieldTable<CameraSettings>& CameraSettings::Fields() {
+  using C = CameraSettings;
+  static const auto table =
+      FieldTable<C>()
+          .Bool("enabled", &C::enabled, "simulate the RGB-D camera (needs OpenGL: OSMesa or the GUI's context)")
+          .String("sensor", &C::sensor, "sensor name of the camera (extrinsics)")
+          .Double("rate", &C::rate_hz, "Hz", 0.1, 120.0, "frame rate")
+          .Int("width", &C::width, "px", 16, 4096, "image width")
+          .Int("height", &C::height, "px", 16, 4096, "image height")
+          .Double("fx", &C::fx, "px", 1.0, 100000.0, "focal length x")
+          .Double("fy", &C::fy, "px", 1.0, 100000.0, "focal length y")
+          .Double("cx", &C::cx, "px", -1.0, 4096.0, "principal point x; -1: the image centre")
+          .Double("cy", &C::cy, "px", -1.0, 4096.0, "principal point y; -1: the image centre")
+          .Double("near", &C::near_m, "m", 0.01, 10.0, "near clip plane")
+          .Double("far", &C::far_m, "m", 0.1, 10000.0, "far clip plane of the colour image")
+          .Double("max_depth", &C::max_depth_m, "m", 0.1, 13.0, "farther surfaces give no depth (0)")
+          .Double("depth_sigma_a", &C::depth_sigma_a_m, "m", 0.0, 1.0, "depth noise sigma = a + b z^2: constant part")
+          .Double("depth_sigma_b", &C::depth_sigma_b_per_m, "1/m", 0.0, 1.0, "depth noise: quadratic part")
+          .Double("color_sigma", &C::color_sigma, "", 0.0, 100.0, "colour noise per channel (8-bit levels)")
+          .Double("x", &C::x_m, "m", -100.0, 100.0, "camera x in the base frame")
+          .Double("y", &C::y_m, "m", -100.0, 100.0, "camera y in the base frame")
+          .Double("height", &C::height_m, "m", 0.01, 10.0, "camera height above the floor")
+          .Double("yaw", &C::yaw_rad, "rad", -7.0, 7.0, "camera yaw in the base frame")
+          .Double("pitch", &C::pitch_rad, "rad", -1.5, 1.5, "camera pitch, positive looks down")
+          .Double("wall_height", &C::wall_height_m, "m", 0.1, 100.0, "height of the extruded walls (and the ceiling)")
+          .Double("person_height", &C::person_height_m, "m", 0.1, 3.0, "height of the people")
+          .Double("people_range", &C::people_range_m, "m", 0.1, 100.0,
+                  "people farther than this do not count as visible in the ground truth");
+  return table;
+}
+Status CameraSettings::Validate() const {
+  if (far_m <= near_m) return InvalidArgument("far: must be above near");
+  if (sensor.empty()) return InvalidArgument("sensor: must not be empty");
+  if (cx > width || cy > height) return InvalidArgument("cx, cy: the principal point must lie in the image");
+  return Status::Ok();
+}
+
 std::vector<ConfigView> Scenario::Views() {
-  return {Bind("scenario", settings), Bind("world", world),       Bind("robot", robot),
-          Bind("lidar", lidar),       Bind("odometry", odometry), Bind("imu", imu)};
+  return {Bind("scenario", settings), Bind("world", world),       Bind("robot", robot), Bind("lidar", lidar),
+          Bind("odometry", odometry), Bind("imu", imu),           Bind("camera", camera)};
 }
 
 int Scenario::PeopleCount() const {
@@ -199,6 +237,7 @@ Status Scenario::Validate() const {
   LS_RETURN_IF_ERROR(ValidateConfig(lidar, "lidar"));
   LS_RETURN_IF_ERROR(ValidateConfig(odometry, "odometry"));
   LS_RETURN_IF_ERROR(ValidateConfig(imu, "imu"));
+  LS_RETURN_IF_ERROR(ValidateConfig(camera, "camera"));
 
   if (world.map.empty() && walls.empty()) return InvalidArgument("world: give either a map or a list of walls");
   if (!world.map.empty() && !walls.empty()) return InvalidArgument("world: give a map or walls, not both");
@@ -258,10 +297,14 @@ Status Scenario::Validate() const {
   const double d = settings.duration_s;
   const double scans = lidar.enabled ? d * lidar.rate_hz : 0.0;
   const double events = scans + d * settings.ground_truth_rate_hz + (odometry.enabled ? d * odometry.rate_hz : 0.0) +
-                        (imu.enabled ? d * imu.rate_hz : 0.0);
+                        (imu.enabled ? d * imu.rate_hz : 0.0) + (camera.enabled ? d * camera.rate_hz : 0.0);
   if (events > kMaxEvents) return InvalidArgument("scenario: more than 5e7 sensor events; shorten duration or rates");
   if (scans * lidar.beams > kMaxRanges) {
     return InvalidArgument("lidar: more than 2e8 range readings in all; lower beams, rate or duration");
+  }
+  // The frames stay in memory (colour 3 + depth 2 bytes a pixel).
+  if (camera.enabled && d * camera.rate_hz * camera.width * camera.height * 5.0 > kMaxImageBytes) {
+    return InvalidArgument("camera: the frames would take more than 12 GB; lower rate, size or duration");
   }
   if (PeopleCount() * (d / settings.people_step_s) > kMaxPeopleSamples) {
     return InvalidArgument("scenario.people_step: too many people samples; raise people_step or shorten duration");

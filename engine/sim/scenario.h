@@ -25,6 +25,7 @@
 //   kidnaps:
 //     - {t: 20, pose: [2, 1, 3.14], resume: 1}
 //   lidar: {rate: 10, beams: 360, fov: 6.283185307179586}
+//   camera: {enabled: true, rate: 30, height: 1.0}
 //
 // Units: metres, seconds, radians (SI everywhere, as in the field tables).
 
@@ -179,6 +180,46 @@ struct ImuSettings {
   Status Validate() const;
 };
 
+// "camera" section: an RGB-D camera (Kinect / Xtion class) rendered from the
+// world extruded to 3-D (engine/render/camera_renderer.h). Colour RGB8,
+// depth 16-bit at CameraInfo::depth_scale (5000 units per metre, as TUM
+// RGB-D), 0 where there is no return. Depth noise is Gaussian with
+// sigma = depth_sigma_a + depth_sigma_b z^2, the quadratic growth with range
+// of structured-light sensors (Khoshelham & Elberink 2012; Nguyen, Izadi &
+// Lovell 2012 fit 0.0012 + 0.0019 (z - 0.4)^2 m for the Kinect).
+// T_base_camera: the optical frame (z forward, x right, y down) at (x, y,
+// height), turned by yaw about the base z axis and pitched down by pitch.
+struct CameraSettings {
+  bool enabled = false;
+  std::string sensor = "camera";
+  double rate_hz = 30.0;
+  int width = 640;
+  int height = 480;
+  double fx = 525.0;
+  double fy = 525.0;
+  double cx = -1.0;  // < 0: the image centre, (width - 1) / 2
+  double cy = -1.0;  // < 0: (height - 1) / 2
+  double near_m = 0.1;       // render clip planes
+  double far_m = 100.0;
+  double max_depth_m = 10.0;  // farther surfaces give no depth (0)
+  double depth_sigma_a_m = 0.0012;
+  double depth_sigma_b_per_m = 0.0019;
+  double color_sigma = 2.0;  // Gaussian noise per channel, in 8-bit levels
+  double x_m = 0.1;
+  double y_m = 0.0;
+  double height_m = 1.0;
+  double yaw_rad = 0.0;
+  double pitch_rad = 0.0;  // positive looks down
+  double wall_height_m = 2.5;
+  double person_height_m = 1.7;
+  double people_range_m = 8.0;  // ground truth counts visible people up to this distance
+
+  static const FieldTable<CameraSettings>& Fields();
+  Status Validate() const;
+  double CxOrCentre() const { return cx < 0.0 ? 0.5 * (width - 1) : cx; }
+  double CyOrCentre() const { return cy < 0.0 ? 0.5 * (height - 1) : cy; }
+};
+
 struct Scenario {
   ScenarioSettings settings;
   WorldSettings world;
@@ -191,6 +232,7 @@ struct Scenario {
   LidarSettings lidar;
   OdometrySettings odometry;
   ImuSettings imu;
+  CameraSettings camera;
 
   // The flat sections as config views (parameter panel, overrides, params).
   std::vector<ConfigView> Views();

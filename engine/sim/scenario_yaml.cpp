@@ -342,7 +342,8 @@ Expected<Scenario> Parse(std::string_view text, const std::string& file) {
     return views.front();  // not reached: every section below has a view
   };
   LS_RETURN_IF_ERROR(r.ForEachKey(root, "scenario file", [&](const std::string& key, const YAML::Node& v) -> Status {
-    if (key == "scenario" || key == "lidar" || key == "odometry" || key == "imu") {
+    if (key == "scenario" || key == "lidar" || key == "odometry" || key == "imu" ||
+        key == "camera") {
       return ReadSection(r, v, view(key.c_str()), {}, sc);
     }
     if (key == "world") return ReadSection(r, v, view("world"), {{"walls", ReadWall}, {"regions", ReadRegion}}, sc);
@@ -351,7 +352,7 @@ Expected<Scenario> Parse(std::string_view text, const std::string& file) {
     if (key == "kidnaps") return ReadList(r, v, "kidnaps", ReadKidnap, sc);
     return r.Error(
         KeyNode(root, key),
-        "unknown section '" + key + "' (expected scenario, world, robot, people, kidnaps, lidar, odometry, imu)");
+        "unknown section '" + key + "' (expected scenario, world, robot, people, kidnaps, lidar, odometry, imu, camera)");
   }));
   Status s = sc.Validate();
   if (!s.ok()) return ParseError(file, 0, s.message());

@@ -7,6 +7,8 @@
 #include <string>
 
 #include "engine/core/rng.h"
+#include "engine/render/offscreen_context.h"
+#include "engine/sim/camera_sim.h"
 #include "engine/sim/imu_sim.h"
 #include "engine/sim/lidar_sim.h"
 #include "engine/sim/odometry_sim.h"
@@ -24,6 +26,55 @@ std::vector<Eigen::Vector2d> FreeSeeds(const Scenario& sc) {
   return seeds;
 }
 
+std::vector<CameraPerson> PeopleAt(const std::vector<PersonTrack>& tracks, double t, double height_m) {
+  std::vector<CameraPerson> people(tracks.size());
+  for (std::size_t p = 0; p < tracks.size(); ++p) {
+    people[p] = {tracks[p].PositionAt(t), tracks[p].radius_m, height_m, tracks[p].id};
+  }
+  return people;
+}
+
+// The camera's frames and their ground truth, on `gl` or a context of our own.
+Status SimulateCamera(const Scenario& scenario, const World& world, const RobotMotion& motion, std::uint64_t seed,
+                      const GlGetProcFn* gl, const ProgressFn& progress, const CancelToken* cancel,
+                      SimulationResult* result, std::vector<RgbdFrame>* frames) {
+  std::unique_ptr<OffscreenContext> own;
+  GlGetProcFn get_proc;
+  if (gl != nullptr) {
+    get_proc = *gl;
+  } else {
+    auto ctx = OffscreenContext::Create(1, 1);
+    if (!ctx.ok()) {
+      return Status(ctx.status().code(), "camera: the RGB-D camera needs OpenGL and none is available (" +
+                                             ctx.status().message() + "); set camera.enabled=false");
+    }
+    own = std::move(*ctx);
+    LS_RETURN_IF_ERROR(own->MakeCurrent());
+    get_proc = OffscreenContext::GetProcFn();
+  }
+  Rng rng(seed);
+  const std::uint64_t noise_seed = rng.Fork(), texture_seed = rng.Fork();
+  auto camera = CameraSim::Create(scenario.camera, world, scenario.world.appearance, noise_seed, texture_seed, get_proc);
+  if (!camera.ok()) return Status(camera.status().code(), "camera: " + camera.status().message());
+  const std::vector<Timestamp> stamps = SampleStamps(scenario.camera.rate_hz, scenario.settings.duration_s);
+  frames->reserve(stamps.size());
+  result->camera_truth.reserve(stamps.size());
+  for (std::size_t i = 0; i < stamps.size(); ++i) {
+    if (cancel != nullptr && cancel->cancelled()) return Cancelled();
+    if (i % 8 == 0) {
+      ReportProgress(progress, 0.2 + 0.7 * static_cast<double>(i) / static_cast<double>(stamps.size()), "camera");
+    }
+    const double t = StampToSeconds(stamps[i]);
+    const Pose2 pose = motion.PoseAt(t);
+    const std::vector<CameraPerson> people = PeopleAt(result->people, t, scenario.camera.person_height_m);
+    LS_ASSIGN_OR_RETURN(RgbdFrame frame, (*camera)->Capture(stamps[i], pose, people));
+    frames->push_back(std::move(frame));
+    result->camera_truth.push_back({stamps[i], (*camera)->CountVisible(pose, people, world.grid())});
+  }
+  camera->reset();  // GL objects go while the context is current
+  return Status::Ok();
+}
+
 void FillMetadata(const Scenario& scenario, const SimulationResult& r, const LidarSim* lidar, const ImuSim* imu,
                   SensorLog& log) {
   log.name = scenario.settings.name;
@@ -39,6 +90,14 @@ void FillMetadata(const Scenario& scenario, const SimulationResult& r, const Lid
   log.params["sim.kidnap_stamps_ns"] = kidnaps;
   if (lidar != nullptr) log.extrinsics.push_back({scenario.lidar.sensor, Pose3::FromPose2(lidar->T_base_laser())});
   if (imu != nullptr) log.extrinsics.push_back({"imu", Pose3::FromPose2(imu->T_base_imu())});
+  if (scenario.camera.enabled) {
+    log.has_camera = true;
+    log.camera = MakeCameraInfo(scenario.camera);
+    log.extrinsics.push_back({scenario.camera.sensor, CameraMount(scenario.camera)});
+    std::string visible;
+    for (const auto& c : r.camera_truth) visible += (visible.empty() ? "" : ",") + std::to_string(c.visible_people);
+    log.params["sim.camera.visible_people"] = visible;
+  }
 }
 
 }  // namespace
@@ -69,7 +128,7 @@ Expected<World> BuildWorld(const Scenario& scenario, const OccupancyGrid* map) {
 }
 
 Expected<SimulationResult> Simulate(const Scenario& scenario, const OccupancyGrid* map, const ProgressFn& progress,
-                                    const CancelToken* cancel) {
+                                    const CancelToken* cancel, const GlGetProcFn* gl) {
   LS_RETURN_IF_ERROR(scenario.Validate());
   LS_ASSIGN_OR_RETURN(const World world, BuildWorld(scenario, map));
   const ScenarioSettings& s = scenario.settings;
@@ -80,6 +139,7 @@ Expected<SimulationResult> Simulate(const Scenario& scenario, const OccupancyGri
   const std::uint64_t odometry_seed = master.Fork();
   const std::uint64_t imu_seed = master.Fork();
   const std::uint64_t people_seed = master.Fork();
+  const std::uint64_t camera_seed = master.Fork();
 
   SimulationResult result;
   ReportProgress(progress, 0.0, "planning");
@@ -93,6 +153,8 @@ Expected<SimulationResult> Simulate(const Scenario& scenario, const OccupancyGri
   std::vector<Odometry> odometry;
   std::vector<Imu> imu;
   std::vector<GroundTruthPose> truth;
+  std::vector<RgbdFrame> frames;
+  const double lidar_share = scenario.camera.enabled ? 0.2 : 0.9;
   std::optional<LidarSim> lidar;
   std::optional<ImuSim> imu_sim;
   if (scenario.lidar.enabled) {
@@ -103,7 +165,7 @@ Expected<SimulationResult> Simulate(const Scenario& scenario, const OccupancyGri
     for (std::size_t i = 0; i < stamps.size(); ++i) {
       if (i % kCancelCheckEvery == 0) {
         if (cancel != nullptr && cancel->cancelled()) return Cancelled();
-        ReportProgress(progress, 0.9 * static_cast<double>(i) / static_cast<double>(stamps.size()), "lidar");
+        ReportProgress(progress, lidar_share * static_cast<double>(i) / static_cast<double>(stamps.size()), "lidar");
       }
       const double t = StampToSeconds(stamps[i]);
       for (std::size_t p = 0; p < people.size(); ++p) {
@@ -130,26 +192,32 @@ Expected<SimulationResult> Simulate(const Scenario& scenario, const OccupancyGri
       imu.push_back(imu_sim->Sample(stamp, motion.StateAt(StampToSeconds(stamp)), 1.0 / scenario.imu.rate_hz));
     }
   }
+  if (scenario.camera.enabled) {
+    LS_RETURN_IF_ERROR(SimulateCamera(scenario, world, motion, camera_seed, gl, progress, cancel, &result, &frames));
+  }
   for (const Timestamp stamp : SampleStamps(s.ground_truth_rate_hz, s.duration_s)) {
     truth.push_back({stamp, Pose3::FromPose2(motion.PoseAt(StampToSeconds(stamp)))});
   }
 
-  // Merge: by stamp, ties in stream order laser, odometry, imu, ground truth.
+  // Merge: by stamp, ties in stream order laser, odometry, imu, rgbd, ground truth.
   ReportProgress(progress, 0.95, "merging");
-  std::size_t a = 0, b = 0, c = 0, d = 0;
+  std::size_t a = 0, b = 0, c = 0, d = 0, e = 0;
   constexpr Timestamp kNone = std::numeric_limits<Timestamp>::max();
-  while (a < scans.size() || b < odometry.size() || c < imu.size() || d < truth.size()) {
+  while (a < scans.size() || b < odometry.size() || c < imu.size() || d < truth.size() || e < frames.size()) {
     const Timestamp ta = a < scans.size() ? scans[a].stamp : kNone;
     const Timestamp tb = b < odometry.size() ? odometry[b].stamp : kNone;
     const Timestamp tc = c < imu.size() ? imu[c].stamp : kNone;
     const Timestamp td = d < truth.size() ? truth[d].stamp : kNone;
-    const Timestamp t = std::min({ta, tb, tc, td});
+    const Timestamp te = e < frames.size() ? frames[e].stamp : kNone;
+    const Timestamp t = std::min({ta, tb, tc, td, te});
     if (ta == t) {
       result.log.Add(std::move(scans[a++]));
     } else if (tb == t) {
       result.log.Add(odometry[b++]);
     } else if (tc == t) {
       result.log.Add(imu[c++]);
+    } else if (te == t) {
+      result.log.Add(std::move(frames[e++]));
     } else {
       result.log.Add(truth[d++]);
     }

@@ -5,18 +5,27 @@
 // world grid. Nothing touches the disk; engine/io's WriteNativeDataset
 // writes the log as a dataset folder.
 //
-// Deterministic: the same scenario gives the same log bit for bit. The seed
-// is forked in a fixed order into one Rng per component (LiDAR, odometry,
-// IMU, people), so e.g. adding people leaves the LiDAR noise and the
-// odometry drift unchanged.
+// Deterministic: the same scenario gives the same log bit for bit (camera
+// images included). The seed is forked in a fixed order into one Rng per
+// component (LiDAR, odometry, IMU, people, camera), so e.g. adding people
+// leaves the LiDAR noise and the odometry drift unchanged, and a scenario
+// without the camera gives the same streams as before the camera existed.
 //
-// Events with equal stamps are ordered laser, odometry, IMU, ground truth
-// (the native dataset's merge order, so a written log reads back the same).
+// The RGB-D camera (scenario `camera`, camera_sim.h) renders with OpenGL:
+// on the context the caller makes current and passes as `gl`, or, without
+// one, on an OSMesa OffscreenContext the simulator creates (and makes
+// current on the calling thread) for the run. When none can be made, an
+// enabled camera is an error that says so.
+//
+// Events with equal stamps are ordered laser, odometry, IMU, RGB-D, ground
+// truth (the native dataset's merge order, so a written log reads back the
+// same).
 
 #include <vector>
 
 #include "engine/core/progress.h"
 #include "engine/core/status.h"
+#include "engine/render/gl_proc.h"
 #include "engine/sensors/sensor_log.h"
 #include "engine/sim/people.h"
 #include "engine/sim/robot_motion.h"
@@ -26,12 +35,21 @@
 
 namespace locstudio {
 
+// Ground truth of one camera frame.
+struct CameraTruth {
+  Timestamp stamp = 0;
+  int visible_people = 0;  // CameraSim::CountVisible
+};
+
 struct SimulationResult {
   SensorLog log;
   std::vector<PersonTrack> people;
   std::vector<KidnapEvent> kidnaps;
   OccupancyGrid world_grid;        // the map a localizer gets (walls rasterized, or the given map)
   std::vector<WallSegment> walls;  // with resolved appearance (for the RGB-D camera); empty for grid worlds
+  // One per RgbdFrame, in order. Also in log.params["sim.camera.visible_people"]
+  // as a comma-separated list, so a written dataset keeps it (docs/formats.md).
+  std::vector<CameraTruth> camera_truth;
 };
 
 // The world of a scenario: its walls, or `map` when the scenario names a map
@@ -39,8 +57,11 @@ struct SimulationResult {
 // engine/io's map_server reader, and passes it).
 Expected<World> BuildWorld(const Scenario& scenario, const OccupancyGrid* map = nullptr);
 
+// `gl`: the GL context current on this thread for the camera (null: make
+// an OSMesa one when the camera is enabled).
 Expected<SimulationResult> Simulate(const Scenario& scenario, const OccupancyGrid* map = nullptr,
-                                    const ProgressFn& progress = {}, const CancelToken* cancel = nullptr);
+                                    const ProgressFn& progress = {}, const CancelToken* cancel = nullptr,
+                                    const GlGetProcFn* gl = nullptr);
 
 // The sample stamps of a stream at `rate_hz` over [0, duration_s]:
 // round(k * 1e9 / rate) ns for k = 0, 1, ...

@@ -8,5 +8,6 @@ locstudio_add_test(sim
     simulator_test.cpp
     presets_test.cpp
     native_roundtrip_test.cpp
+    camera_sim_test.cpp
   DEPS locstudio::sim locstudio::io)
 target_compile_definitions(test_sim PRIVATE LOCSTUDIO_SIM_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -51,7 +51,12 @@ inline bool SamePose3(const Pose3& a, const Pose3& b) {
   return a.rotation().coeffs() == b.rotation().coeffs() && a.translation() == b.translation();
 }
 
-// Every event and every metadata field, bit for bit.
+inline bool SameImage(const Image& a, const Image& b) {
+  return a.width == b.width && a.height == b.height && a.channels == b.channels && a.type == b.type &&
+         a.data == b.data;
+}
+
+// Every event (images included) and every metadata field, bit for bit.
 inline void ExpectSameLog(const SensorLog& a, const SensorLog& b) {
   ASSERT_EQ(a.size(), b.size());
   EXPECT_EQ(a.name, b.name);
@@ -63,6 +68,9 @@ inline void ExpectSameLog(const SensorLog& a, const SensorLog& b) {
     EXPECT_TRUE(SamePose3(a.extrinsics[i].T_base_sensor, b.extrinsics[i].T_base_sensor));
   }
   EXPECT_EQ(a.has_camera, b.has_camera);
+  EXPECT_TRUE(a.camera.width == b.camera.width && a.camera.height == b.camera.height && a.camera.fx == b.camera.fx &&
+              a.camera.fy == b.camera.fy && a.camera.cx == b.camera.cx && a.camera.cy == b.camera.cy &&
+              a.camera.depth_scale == b.camera.depth_scale);
   for (std::size_t i = 0; i < a.size(); ++i) {
     ASSERT_EQ(a[i].index(), b[i].index()) << "event " << i;
     if (const auto* s = std::get_if<LaserScan>(&a[i])) {
@@ -88,6 +96,13 @@ inline void ExpectSameLog(const SensorLog& a, const SensorLog& b) {
     } else if (const auto* g = std::get_if<GroundTruthPose>(&a[i])) {
       const auto& h = std::get<GroundTruthPose>(b[i]);
       ASSERT_TRUE(g->stamp == h.stamp && SamePose3(g->T_world_base, h.T_world_base)) << "ground truth " << i;
+    } else if (const auto* f = std::get_if<RgbdFrame>(&a[i])) {
+      const auto& fb = std::get<RgbdFrame>(b[i]);
+      ASSERT_TRUE(f->stamp == fb.stamp && f->depth_stamp == fb.depth_stamp) << "rgbd " << i;
+      auto rgb_a = f->Rgb(), rgb_b = fb.Rgb(), depth_a = f->Depth(), depth_b = fb.Depth();
+      ASSERT_TRUE(rgb_a.ok() && rgb_b.ok() && depth_a.ok() && depth_b.ok()) << "rgbd " << i;
+      ASSERT_TRUE(SameImage(**rgb_a, **rgb_b)) << "rgb image " << i;
+      ASSERT_TRUE(SameImage(**depth_a, **depth_b)) << "depth image " << i;
     } else {
       FAIL() << "unexpected event kind at " << i;
     }

@@ -1,0 +1,195 @@
+// The simulator's RGB-D camera: visible-people ground truth with wall
+// occlusion, depth noise statistics, the frames in the log (order, metadata,
+// determinism, fork order) and the native dataset round trip of the images.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "engine/io/native_dataset.h"
+#include "engine/render/offscreen_context.h"
+#include "engine/sim/camera_sim.h"
+#include "engine/sim/simulator.h"
+#include "tests/sim/sim_test_util.h"
+#include "tests/testing/test_data.h"
+
+namespace locstudio {
+namespace {
+
+class CameraSimTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto ctx = OffscreenContext::Create(1, 1);
+    ASSERT_TRUE(ctx.ok()) << ctx.status().ToString();
+    ctx_ = std::move(*ctx);
+    ASSERT_TRUE(ctx_->MakeCurrent().ok());
+  }
+
+  std::unique_ptr<CameraSim> MakeCamera(const CameraSettings& settings, const World& world) {
+    auto cam = CameraSim::Create(settings, world, "textured", 7, 8, OffscreenContext::GetProcFn());
+    EXPECT_TRUE(cam.ok()) << cam.status().ToString();
+    return cam.ok() ? std::move(*cam) : nullptr;
+  }
+
+  std::unique_ptr<OffscreenContext> ctx_;
+};
+
+World Room(bool inner_wall) {
+  std::vector<WallSegment> walls = {
+      {{0, 0}, {12, 0}, ""}, {{12, 0}, {12, 4}, ""}, {{12, 4}, {0, 4}, ""}, {{0, 4}, {0, 0}, ""}};
+  if (inner_wall) walls.push_back({{6, 1}, {6, 3}, ""});
+  return World::FromWalls(walls, {}, "textured", 0.05, 1.0, {{1, 2}}).value();
+}
+
+TEST_F(CameraSimTest, WallsHidePeopleFromTheVisibleCount) {
+  CameraSettings settings;
+  settings.x_m = 0.1;
+  settings.people_range_m = 8.0;
+  const Pose2 robot(1.0, 2.0, 0.0);  // camera at (1.1, 2) looking along +x
+  const std::vector<CameraPerson> people = {
+      {{4.0, 2.0}, 0.25, 1.7, 0},   // in front: visible
+      {{8.0, 2.0}, 0.25, 1.7, 1},   // behind the inner wall x = 6, y in [1, 3]
+      {{8.0, 3.6}, 0.25, 1.7, 2},   // the ray passes above the wall's end (y = 3.14 at x = 6): visible
+      {{0.5, 2.0}, 0.25, 1.7, 3},   // behind the camera
+      {{11.0, 1.0}, 0.25, 1.7, 4},  // 10 m away: beyond people_range
+      {{3.0, 0.3}, 0.25, 1.7, 5},   // 45 degrees to the right: outside the 62 degree field of view
+  };
+  const World walled = Room(true);
+  auto cam = MakeCamera(settings, walled);
+  ASSERT_NE(cam, nullptr);
+  EXPECT_EQ(cam->CountVisible(robot, people, walled.grid()), 2);
+  const World open = Room(false);
+  EXPECT_EQ(cam->CountVisible(robot, people, open.grid()), 3);
+  // Turned around, only the one behind is in view.
+  EXPECT_EQ(cam->CountVisible(Pose2(1.0, 2.0, M_PI), people, open.grid()), 1);
+}
+
+TEST_F(CameraSimTest, DepthNoiseAtAFixedRangeHasTheConfiguredSigma) {
+  CameraSettings settings;
+  settings.x_m = 0.0;
+  settings.depth_sigma_a_m = 0.004;
+  settings.depth_sigma_b_per_m = 0.0016;  // sigma(3 m) = 0.004 + 0.0144 = 0.0184 m
+  settings.color_sigma = 0.0;
+  const World world = World::FromWalls({{{4, -20}, {4, 20}, ""}, {{-2, -20}, {-2, 20}, ""}}, {}, "plain", 0.05, 1.0,
+                                       {{1, 0}})
+                          .value();
+  auto cam = MakeCamera(settings, world);
+  ASSERT_NE(cam, nullptr);
+  auto frame = cam->Capture(0, Pose2(1.0, 0.0, 0.0), {});  // the wall is 3 m ahead
+  ASSERT_TRUE(frame.ok()) << frame.status().ToString();
+  const Image& depth = **frame->Depth();
+  ASSERT_EQ(depth.type, PixelType::kU16);
+  const auto* raw = reinterpret_cast<const std::uint16_t*>(depth.data.data());
+  double sum = 0, sq = 0;
+  long n = 0;
+  for (int v = 100; v < 380; ++v) {  // rows that see the wall (not floor or ceiling)
+    for (int u = 0; u < 640; ++u) {
+      const double e = raw[v * 640 + u] / 5000.0 - 3.0;
+      sum += e;
+      sq += e * e;
+      ++n;
+    }
+  }
+  const double mean = sum / n, sd = std::sqrt(sq / n - mean * mean);
+  EXPECT_NEAR(sd, 0.0184, 0.05 * 0.0184);
+  EXPECT_NEAR(mean, 0.0, 0.0005);
+}
+
+Scenario CameraRoom() {
+  Scenario sc = sim_testing::RoomScenario(10, 6);
+  sc.settings.duration_s = 1.0;
+  sc.waypoints = {{1, 1, 0, 0}, {8, 4, 0, 0}};
+  sc.people = {{}};
+  sc.people[0].count = 2;
+  sc.people[0].has_spawn_box = true;
+  sc.people[0].spawn_min = {3, 2};
+  sc.people[0].spawn_max = {7, 5};
+  sc.camera.enabled = true;
+  sc.camera.width = 160;
+  sc.camera.height = 120;
+  sc.camera.fx = sc.camera.fy = 130;
+  return sc;
+}
+
+TEST(CameraSimulationTest, FramesAreInTheLogWithIntrinsicsExtrinsicsAndTruth) {
+  const Scenario sc = CameraRoom();
+  auto r = Simulate(sc);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  const SensorLog& log = r->log;
+  ASSERT_EQ(log.Count(SensorKind::kRgbd), 31u);
+  EXPECT_TRUE(log.has_camera);
+  EXPECT_EQ(log.camera.width, 160);
+  EXPECT_DOUBLE_EQ(log.camera.cx, 79.5);
+  bool has_extrinsics = false;
+  for (const auto& e : log.extrinsics) has_extrinsics |= e.sensor == "camera";
+  EXPECT_TRUE(has_extrinsics);
+  ASSERT_EQ(r->camera_truth.size(), 31u);
+  std::string visible;
+  for (const auto& t : r->camera_truth) visible += (visible.empty() ? "" : ",") + std::to_string(t.visible_people);
+  EXPECT_EQ(log.params.at("sim.camera.visible_people"), visible);
+  const auto frames = log.All<RgbdFrame>();
+  const Image& rgb = **frames[5]->Rgb();
+  EXPECT_EQ(rgb.width, 160);
+  EXPECT_EQ(rgb.channels, 3);
+  // Ties: laser, odometry, imu, rgbd, ground truth.
+  for (std::size_t i = 1; i < log.size(); ++i) {
+    if (StampOf(log[i - 1]) == StampOf(log[i])) {
+      const auto rank = [](const SensorEvent& e) {
+        const int k = static_cast<int>(KindOf(e));
+        return k == static_cast<int>(SensorKind::kGroundTruth) ? 10 : k;
+      };
+      ASSERT_LT(rank(log[i - 1]), rank(log[i])) << i;
+    }
+  }
+}
+
+TEST(CameraSimulationTest, SameSeedSameImagesAndTheCameraLeavesTheOtherStreamsUnchanged) {
+  const Scenario sc = CameraRoom();
+  auto a = Simulate(sc);
+  auto b = Simulate(sc);
+  ASSERT_TRUE(a.ok() && b.ok());
+  sim_testing::ExpectSameLog(a->log, b->log);
+  Scenario off = sc;
+  off.camera.enabled = false;
+  auto c = Simulate(off);
+  ASSERT_TRUE(c.ok());
+  const auto sa = a->log.All<LaserScan>(), sc_ = c->log.All<LaserScan>();
+  ASSERT_EQ(sa.size(), sc_.size());
+  for (std::size_t i = 0; i < sa.size(); ++i) ASSERT_EQ(sa[i]->ranges_m, sc_[i]->ranges_m);
+  EXPECT_TRUE(sim_testing::SamePose2(a->log.All<Odometry>().back()->T_odom_base,
+                                     c->log.All<Odometry>().back()->T_odom_base));
+  EXPECT_EQ(c->log.Count(SensorKind::kRgbd), 0u);
+  Scenario other = sc;
+  other.settings.seed += 1;
+  auto d = Simulate(other);
+  ASSERT_TRUE(d.ok());
+  EXPECT_NE((*a->log.All<RgbdFrame>()[3]->Depth())->data, (*d->log.All<RgbdFrame>()[3]->Depth())->data);
+}
+
+TEST(CameraSimulationTest, ImagesSurviveTheNativeDatasetRoundTrip) {
+  const Scenario sc = CameraRoom();
+  auto r = Simulate(sc);
+  ASSERT_TRUE(r.ok());
+  testing::TempDir dir;
+  const Status w = WriteNativeDataset(dir.File("run"), r->log);
+  ASSERT_TRUE(w.ok()) << w.ToString();
+  auto back = ReadNativeDataset(dir.File("run"));
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  EXPECT_TRUE(back->has_camera);
+  EXPECT_EQ(back->params.at("sim.camera.visible_people"), r->log.params.at("sim.camera.visible_people"));
+  EXPECT_EQ(back->camera.fx, r->log.camera.fx);
+  const auto fa = r->log.All<RgbdFrame>(), fb = back->All<RgbdFrame>();
+  ASSERT_EQ(fa.size(), fb.size());
+  for (std::size_t i = 0; i < fa.size(); ++i) {
+    ASSERT_EQ(fa[i]->stamp, fb[i]->stamp);
+    auto rgb = fb[i]->Rgb();
+    auto depth = fb[i]->Depth();
+    ASSERT_TRUE(rgb.ok() && depth.ok()) << i;
+    ASSERT_TRUE(sim_testing::SameImage(**fa[i]->Rgb(), **rgb)) << "rgb " << i;
+    ASSERT_TRUE(sim_testing::SameImage(**fa[i]->Depth(), **depth)) << "depth " << i;
+  }
+}
+
+}  // namespace
+}  // namespace locstudio
