@@ -21,7 +21,7 @@ namespace locstudio {
 // params file spells z_hit, z_rand, z_short, z_max, sigma_hit, lambda_short
 // without the "laser_" prefix, see LoadNav2AmclParams).
 struct LaserModelConfig {
-  std::string laser_model_type = "likelihood_field";  // likelihood_field | beam
+  std::string laser_model_type = "likelihood_field";  // likelihood_field | likelihood_field_prob | beam
   double laser_z_hit = 0.5;
   double laser_z_short = 0.05;  // beam model only
   double laser_z_max = 0.05;    // beam model only
@@ -32,14 +32,19 @@ struct LaserModelConfig {
   double laser_max_range = 100.0;           // m; <= 0: the scan's range_max
   double laser_min_range = -1.0;            // m; <= 0: the scan's range_min
   int max_beams = 60;                       // beams used per scan, evenly spread
+  // Beam skipping (likelihood_field_prob only; nav2 names and defaults).
+  bool do_beamskip = false;
+  double beam_skip_distance = 0.5;          // m: an endpoint this close to an obstacle agrees with the map
+  double beam_skip_threshold = 0.3;         // a beam is used when this share of particles agree
+  double beam_skip_error_threshold = 0.9;   // skipping more than this share of beams: use them all
 };
 
 // Adds the LaserModelConfig fields to the table of a config C derived from it.
 template <typename C>
 FieldTable<C>& AddLaserModelFields(FieldTable<C>& t) {
   return t
-      .Choice("laser_model_type", &C::laser_model_type, {"likelihood_field", "beam"},
-              "laser sensor model")
+      .Choice("laser_model_type", &C::laser_model_type, {"likelihood_field", "likelihood_field_prob", "beam"},
+              "laser sensor model (likelihood_field_prob: product of the beams' pz, sharper)")
       .Double("laser_z_hit", &C::laser_z_hit, "", 0, 1, "mixture weight of the hit (Gaussian) component")
       .Double("laser_z_short", &C::laser_z_short, "", 0, 1, "mixture weight of short readings (beam model)")
       .Double("laser_z_max", &C::laser_z_max, "", 0, 1, "mixture weight of max-range readings (beam model)")
@@ -53,7 +58,15 @@ FieldTable<C>& AddLaserModelFields(FieldTable<C>& t) {
               "readings at or beyond are no-returns; <= 0 uses the scan's range_max")
       .Double("laser_min_range", &C::laser_min_range, "m", -1, 1000,
               "readings at or below are no-returns; <= 0 uses the scan's range_min")
-      .Int("max_beams", &C::max_beams, "", 2, 100000, "beams used per scan, spread evenly over the scan");
+      .Int("max_beams", &C::max_beams, "", 2, 100000, "beams used per scan, spread evenly over the scan")
+      .Bool("do_beamskip", &C::do_beamskip,
+            "skip beams that most particles see far from any mapped obstacle (likelihood_field_prob)")
+      .Double("beam_skip_distance", &C::beam_skip_distance, "m", 0, 10,
+              "an endpoint closer than this to an obstacle agrees with the map (beam skipping)")
+      .Double("beam_skip_threshold", &C::beam_skip_threshold, "", 0, 1,
+              "share of particles that must agree for a beam to be used (beam skipping)")
+      .Double("beam_skip_error_threshold", &C::beam_skip_error_threshold, "", 0, 1,
+              "when more than this share of beams would be skipped, use all of them (beam skipping)");
 }
 
 // Cross-field checks of the laser parameters ("field: why").

@@ -3,7 +3,12 @@
 // Table 6.3; nav2_amcl's LikelihoodFieldModel): a beam endpoint at distance
 // d from the nearest obstacle scores
 //   pz = z_hit * exp(-d^2 / (2 sigma_hit^2)) + z_rand / range_max,
-// no-return readings are skipped, and a scan scores 1 + sum pz^3.
+// no-return readings are skipped, and a scan scores 1 + sum pz^3
+// (`likelihood_field`, nav2's default) or prod pz (`likelihood_field_prob`,
+// computed as a sum of log pz; Weigh rescales by the best particle so the
+// weights stay finite, and beam skipping drops the beams fewer than
+// beam_skip_threshold of the particles see near a mapped obstacle, as
+// nav2's LikelihoodFieldModelProb does).
 //
 // Speed: the distance field (maps/distance_field.h, clamped at
 // laser_likelihood_max_dist) is turned once into a flat table of pz^3 per
@@ -37,7 +42,13 @@ class LikelihoodFieldModel : public LaserModel {
 
  private:
   void BuildTable(double range_max);
+  // Table indices of the current hits for base pose (x, y, yaw) into index_.
+  void EndpointIndices(double x, double y, double yaw, std::int32_t* index) const;
+  // 1 + sum pz^3, or sum log pz for the prob model.
   double ScanScore(double x, double y, double yaw) const;
+  double WeighProb(std::vector<PoseSample>& particles) const;
+
+  bool prob_ = false;
 
   LaserModelConfig config_;
   DistanceField field_;
@@ -48,12 +59,20 @@ class LikelihoodFieldModel : public LaserModel {
   int width_ = 0;
   int height_ = 0;
   double table_range_max_ = -1.0;
-  std::vector<float> pz3_;  // per cell, (width + 2) x (height + 2) with a border of the off-grid value
+  // Per cell, (width + 2) x (height + 2) with a border of the off-grid
+  // value: pz^3, or log pz for the prob model.
+  std::vector<float> pz3_;
+  std::vector<std::uint8_t> near_;  // beam skipping: cell within beam_skip_distance of an obstacle
   ScanBeams beams_;
   static constexpr std::size_t kLanes = 8;
   std::vector<float> hit_x_, hit_y_;  // hit endpoints in the base frame, cell units, padded to kLanes
   std::size_t hit_count_ = 0;
   mutable std::vector<std::int32_t> index_;  // per-update scratch of ScanScore
+  // Prob model scratch: log score per particle; with beam skipping every
+  // particle's indices and the per-beam agreement counts.
+  mutable std::vector<double> log_scores_;
+  mutable std::vector<std::int32_t> all_index_;
+  mutable std::vector<int> agree_;
 };
 
 }  // namespace locstudio

@@ -13,8 +13,7 @@ namespace {
 
 // nav2 (and ROS 1 amcl) keys that have no meaning for an offline run.
 constexpr std::string_view kIgnoredKeys[] = {
-    "always_reset_initial_pose", "base_frame_id", "beam_skip_distance", "beam_skip_error_threshold",
-    "beam_skip_threshold", "bond_heartbeat_period", "do_beamskip", "first_map_only", "global_frame_id",
+    "always_reset_initial_pose", "base_frame_id", "bond_heartbeat_period", "first_map_only", "global_frame_id",
     "gui_publish_rate", "initial_cov_aa", "initial_cov_xx", "initial_cov_yy", "initial_pose", "initial_pose_a",
     "initial_pose_x", "initial_pose_y", "introspection_mode", "map_topic", "odom_frame_id", "qos_overrides",
     "restore_defaults", "save_pose_rate", "scan_topic", "selective_resampling", "service_introspection_mode",
@@ -88,10 +87,6 @@ Status Apply(const YAML::Node& params, const std::string& source, AmclConfig* co
     }
     std::string value = MapValue(key, kv.second.Scalar());
     if (field->info->type == FieldType::kBool) value = Lower(value);  // YAML/ROS "True"
-    if (key == "laser_model_type" && value == "likelihood_field_prob") {
-      return ParseError(source, LineOf(kv.second),
-                        "amcl.laser_model_type: 'likelihood_field_prob' is not supported (likelihood_field, beam)");
-    }
     Status s = view.SetFromText(key, value);
     if (!s.ok()) return ParseError(source, LineOf(kv.second), s.message());
   }

@@ -24,9 +24,16 @@ struct InitialPose {
   bool global = false;
   Pose2 T_map_base;
   Eigen::Matrix3d covariance = Eigen::Vector3d(0.25 * 0.25, 0.25 * 0.25, 0.1 * 0.1).asDiagonal();
+  // When the pose holds (e.g. the first ground-truth pose's stamp). The
+  // runner then skips the scans before it and hands the localizer only the
+  // last odometry reading before it, so the motion the robot made before
+  // that time is not applied on top of the pose. Unset: the log's start.
+  std::optional<Timestamp> stamp;
 
-  static InitialPose At(const Pose2& pose) { return {false, pose, InitialPose{}.covariance}; }
-  static InitialPose Global() { return {true, {}, InitialPose{}.covariance}; }
+  static InitialPose At(const Pose2& pose, std::optional<Timestamp> at = std::nullopt) {
+    return {false, pose, InitialPose{}.covariance, at};
+  }
+  static InitialPose Global() { return {true, {}, InitialPose{}.covariance, std::nullopt}; }
 };
 
 struct PoseEstimate {

@@ -44,7 +44,18 @@ Expected<RunResult> RunLocalizer(const SensorLog& log, Localizer& localizer, con
   const auto wall_start = std::chrono::steady_clock::now();
   const double cpu_start = CpuSeconds();
   const std::size_t n = log.size();
-  for (std::size_t i = 0; i < n; ++i) {
+  // Before the initial pose's stamp only the latest odometry reading
+  // matters: it becomes the localizer's odometry reference.
+  std::size_t first = 0;
+  if (initial.stamp) {
+    std::optional<std::size_t> last_odometry;
+    while (first < n && StampOf(log[first]) < *initial.stamp) {
+      if (KindOf(log[first]) == SensorKind::kOdometry) last_odometry = first;
+      ++first;
+    }
+    if (last_odometry) localizer.Process(log[*last_odometry]);
+  }
+  for (std::size_t i = first; i < n; ++i) {
     const SensorEvent& event = log[i];
     localizer.Process(event);
     if (KindOf(event) != SensorKind::kLaserScan) continue;

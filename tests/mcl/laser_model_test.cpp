@@ -92,6 +92,96 @@ TEST(LikelihoodFieldTest, EndpointsOffTheGridScoreTheMaxDistance) {
   EXPECT_NEAR(model.Likelihood(Pose2(50.0, 50.0, 0.0)), 1.0 + 2.0 * far, 1e-9);
 }
 
+TEST(LikelihoodFieldProbTest, HandComputedProductOfTheBeams) {
+  const OccupancyGrid g = OneObstacle();
+  LaserModelConfig c = Nav2Defaults();
+  c.laser_model_type = "likelihood_field_prob";
+  auto model = MakeLaserModel(g, c);
+  EXPECT_EQ(model->SetScan(ThreeBeams()), 2u);
+  const double denom = 2.0 * 0.2 * 0.2;
+  const double pz1 = 0.5 * std::exp(-(0.1 * 0.1) / denom) + 0.05;
+  const double pz2 = 0.5 * std::exp(-(0.34) / denom) + 0.05;
+  EXPECT_NEAR(model->Likelihood(Pose2(0.55, 1.05, 0.0)), pz1 * pz2, 1e-6);
+  // Weigh keeps the ratio of the products and returns the weighted
+  // per-beam geometric mean likelihood.
+  const Pose2 good(0.55, 1.05, 0.0), bad(0.55, 0.45, 0.0);
+  const double l_good = model->Likelihood(good), l_bad = model->Likelihood(bad);
+  ASSERT_GT(l_good, l_bad);
+  std::vector<PoseSample> p = {{good, 0.5}, {bad, 0.5}};
+  const double mean = model->Weigh(p);
+  EXPECT_NEAR(p[1].weight / p[0].weight, l_bad / l_good, 1e-6);
+  EXPECT_NEAR(mean, 0.5 * std::sqrt(l_good) + 0.5 * std::sqrt(l_bad), 1e-6);
+}
+
+TEST(LikelihoodFieldProbTest, ManyBeamsDoNotUnderflowTheWeights) {
+  // 2000 beams all far from the obstacle: the product is ~1e-5000, but the
+  // weights are rescaled by the best particle, so they stay comparable.
+  OccupancyGrid g(200, 200, 0.1, Pose2(), OccupancyGrid::kFree);
+  g.Set(100, 100, OccupancyGrid::kOccupied);
+  LaserModelConfig c;
+  c.laser_model_type = "likelihood_field_prob";
+  c.max_beams = 2000;
+  LaserScan s;
+  s.angle_min_rad = 0.0f;
+  s.angle_increment_rad = static_cast<float>(1e-4);
+  s.range_max_m = 30.0f;
+  s.ranges_m.assign(2000, 5.0f);
+  auto model = MakeLaserModel(g, c);
+  model->SetScan(s);
+  std::vector<PoseSample> p = {{Pose2(2.0, 2.0, 0.0), 1.0}, {Pose2(2.0, 2.1, 0.0), 1.0}};
+  model->Weigh(p);
+  EXPECT_TRUE(std::isfinite(p[0].weight) && std::isfinite(p[1].weight));
+  EXPECT_GT(std::max(p[0].weight, p[1].weight), 0.99);  // the best particle keeps weight 1
+}
+
+TEST(LikelihoodFieldProbTest, BeamSkippingDropsBeamsMostParticlesDisagreeWith) {
+  // A wall along x = 2 m; two beams: one to the wall (all particles agree),
+  // one ending in free space 1.2 m from any obstacle (an unmapped person).
+  OccupancyGrid g(40, 40, 0.1, Pose2(), OccupancyGrid::kFree);
+  for (int y = 0; y < 40; ++y) g.Set(20, y, OccupancyGrid::kOccupied);
+  LaserScan s;
+  s.angle_min_rad = 0.0f;
+  s.angle_increment_rad = static_cast<float>(M_PI / 2);
+  s.range_max_m = 10.0f;
+  s.ranges_m = {1.0f, 0.3f};  // from (1.05, 1.0): the wall at 1 m ahead; 0.3 m to the left
+  LaserModelConfig c;
+  c.laser_model_type = "likelihood_field_prob";
+  c.max_beams = 2;
+  c.do_beamskip = true;
+  auto skipping = MakeLaserModel(g, c);
+  c.do_beamskip = false;
+  auto plain = MakeLaserModel(g, c);
+  skipping->SetScan(s);
+  plain->SetScan(s);
+  // Particles along y: every one puts beam 0 on the wall, none puts beam 1
+  // near it, so beam 1 is skipped and their weights are equal.
+  std::vector<PoseSample> a, b;
+  for (int i = 0; i < 10; ++i) a.push_back({Pose2(1.05, 1.0 + 0.1 * i, 0.0), 1.0});
+  b = a;
+  skipping->Weigh(a);
+  plain->Weigh(b);
+  for (const auto& q : a) EXPECT_NEAR(q.weight, a[0].weight, 1e-9);
+  // Without skipping beam 1 counts, and it is the same for all of them too,
+  // but with an error threshold of 0.4 (more than 40 % of the beams would be
+  // skipped) every beam is used again: the weights equal the plain model's.
+  c.do_beamskip = true;
+  c.beam_skip_error_threshold = 0.4;
+  auto fallback = MakeLaserModel(g, c);
+  fallback->SetScan(s);
+  std::vector<PoseSample> f = a;
+  for (auto& q : f) q.weight = 1.0;
+  const double mean_f = fallback->Weigh(f);
+  std::vector<PoseSample> b2 = f;
+  for (auto& q : b2) q.weight = 1.0;
+  const double mean_b = plain->Weigh(b2);
+  EXPECT_NEAR(mean_f, mean_b, 1e-9);
+  // And the skipping model's mean likelihood is that of beam 0 alone, whose
+  // endpoint (2.05, 1.0) lies in a wall cell: pz = z_hit + z_rand / 10 m.
+  std::vector<PoseSample> one = {{Pose2(1.05, 1.0, 0.0), 1.0}};
+  const double pz_wall = 0.5 + 0.05;
+  EXPECT_NEAR(skipping->Weigh(one), pz_wall, 1e-4);
+}
+
 TEST(ScanBeamsTest, MaxBeamsSpreadsEvenlyIncludingBothEnds) {
   LaserScan s;
   s.angle_min_rad = -1.0f;

@@ -116,11 +116,15 @@ TEST(Nav2ParamsTest, LoadsTheAmclBlockOfARealParamsFile) {
   EXPECT_DOUBLE_EQ(c.laser_z_max, 0.04);
   EXPECT_DOUBLE_EQ(c.laser_z_rand, 0.4);
   EXPECT_DOUBLE_EQ(c.laser_z_short, 0.06);
+  EXPECT_FALSE(c.do_beamskip);
+  EXPECT_DOUBLE_EQ(c.beam_skip_distance, 0.5);
+  EXPECT_DOUBLE_EQ(c.beam_skip_threshold, 0.3);
+  EXPECT_DOUBLE_EQ(c.beam_skip_error_threshold, 0.9);
   EXPECT_TRUE(ValidateConfig(c, "amcl").ok());
-  const std::vector<std::string> want = {"use_sim_time", "base_frame_id", "beam_skip_distance",
-                                         "beam_skip_error_threshold", "beam_skip_threshold", "do_beamskip",
-                                         "global_frame_id", "odom_frame_id", "save_pose_rate", "tf_broadcast",
-                                         "transform_tolerance", "scan_topic", "set_initial_pose", "initial_pose"};
+  const std::vector<std::string> want = {"use_sim_time",   "base_frame_id",       "global_frame_id",
+                                         "odom_frame_id",  "save_pose_rate",      "tf_broadcast",
+                                         "transform_tolerance", "scan_topic",     "set_initial_pose",
+                                         "initial_pose"};
   EXPECT_EQ(ignored, want);
 }
 
@@ -141,9 +145,15 @@ TEST(Nav2ParamsTest, BadValuesAndMissingNodesAreErrors) {
   Status s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    max_particles: lots\n", "p.yaml", &c);
   EXPECT_NE(s.message().find("p.yaml:3"), std::string::npos) << s.message();
   EXPECT_NE(s.message().find("max_particles"), std::string::npos) << s.message();
-  s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    laser_model_type: likelihood_field_prob\n", "p.yaml",
-                             &c);
-  EXPECT_NE(s.message().find("likelihood_field_prob"), std::string::npos) << s.message();
+  s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    laser_model_type: likelihood_field_probe\n",
+                             "p.yaml", &c);
+  EXPECT_NE(s.message().find("laser_model_type"), std::string::npos) << s.message();
+  s = LoadNav2AmclParamsText(
+      "amcl:\n  ros__parameters:\n    laser_model_type: likelihood_field_prob\n    do_beamskip: True\n", "p.yaml",
+      &c);
+  EXPECT_TRUE(s.ok()) << s.ToString();
+  EXPECT_EQ(c.laser_model_type, "likelihood_field_prob");
+  EXPECT_TRUE(c.do_beamskip);
   s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    robot_model_type: tracked\n", "p.yaml", &c);
   EXPECT_NE(s.message().find("robot_model_type"), std::string::npos) << s.message();
   s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    alpha1: [1, 2]\n", "p.yaml", &c);
