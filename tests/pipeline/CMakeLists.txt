@@ -1,0 +1,4 @@
+locstudio_add_test(pipeline
+  SOURCES
+    carmen_tracking_test.cpp
+  DEPS locstudio::pipeline locstudio::io locstudio::mapping locstudio::eval)
