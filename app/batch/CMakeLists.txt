@@ -11,7 +11,9 @@ locstudio_add_executable(locstudio-batch
     example_command.cpp
     info_command.cpp
     output.cpp
-  DEPS locstudio::io locstudio::eval locstudio::sim locstudio::mapping locstudio::pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)
+    report_command.cpp
+    render_command.cpp
+  DEPS locstudio::io locstudio::eval locstudio::sim locstudio::mapping locstudio::pipeline locstudio::project locstudio::report CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(locstudio-batch PRIVATE LOCSTUDIO_VERSION="${PROJECT_VERSION}")
 # CLI11 inlines std::string code that GCC 12 flags as a possible null
 # dereference (a false positive inside libstdc++).

@@ -16,5 +16,7 @@ void RegisterExample(CLI::App& app, int* exit_code);
 void RegisterBuildMap(CLI::App& app, int* exit_code);
 void RegisterLocalize(CLI::App& app, int* exit_code);
 void RegisterSimulate(CLI::App& app, int* exit_code);
+void RegisterReport(CLI::App& app, int* exit_code);
+void RegisterRender(CLI::App& app, int* exit_code);
 
 }  // namespace locstudio::batch

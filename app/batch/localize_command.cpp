@@ -21,6 +21,7 @@
 #include "engine/mapping/grid_mapper.h"
 #include "engine/pipeline/default_registry.h"
 #include "engine/pipeline/runner.h"
+#include "engine/project/pipeline_run.h"
 
 namespace locstudio::batch {
 
@@ -39,23 +40,9 @@ struct LocalizeArgs {
   int seed = 1;
 };
 
-Expected<InitialPose> ParseInit(const std::string& text, const Trajectory& gt) {
-  if (text.empty()) return gt.empty() ? InitialPose::Global() : InitialPose::At(gt[0].pose.ToPose2(), gt[0].stamp);
-  if (text == "global") return InitialPose::Global();
-  if (text == "gt") {
-    if (gt.empty()) return InvalidArgument("--init gt: the log has no ground truth; use global or x,y,yaw");
-    return InitialPose::At(gt[0].pose.ToPose2(), gt[0].stamp);
-  }
-  const auto f = SplitFields(text, ',');
-  if (f.size() == 3) {
-    const auto x = ParseDouble(f[0]), y = ParseDouble(f[1]), yaw = ParseDouble(f[2]);
-    if (x && y && yaw) return InitialPose::At(Pose2(*x, *y, *yaw));
-  }
-  return InvalidArgument("--init: expected gt, global or x,y,yaw (metres, radians), got '" + text + "'");
-}
-
 int RunLocalize(const LocalizeArgs& a) {
   const LocalizerRegistry registry = MakeDefaultRegistry();
+  // The parameters: defaults, the file's sections, then the --set overrides.
   auto factory = registry.MakeFactory(a.pipeline);
   if (!factory.ok()) return Fail(factory.status());
   std::vector<ConfigView> views = (*factory)->Parameters();
@@ -83,15 +70,33 @@ int RunLocalize(const LocalizeArgs& a) {
   } else if (registry.Find(a.pipeline)->needs_map) {
     return Fail(InvalidArgument("pipeline '" + a.pipeline + "' needs a map: give --map MAP.yaml or --map-from-gt"));
   }
-  auto init = ParseInit(a.init, gt);
-  if (!init.ok()) return Fail(init.status());
-  auto localizer = (*factory)->Create(map, static_cast<std::uint64_t>(a.seed));
-  if (!localizer.ok()) return Fail(localizer.status());
+  // Validate --init before the run, with the option's name in the message.
+  if (auto init = ParseInitialPose(a.init, gt, "--init"); !init.ok()) return Fail(init.status());
+  PipelineSpec spec;
+  spec.name = a.pipeline;
+  spec.pipeline = a.pipeline;
+  spec.seed = static_cast<std::uint64_t>(a.seed);
+  spec.init = a.init;
+  for (const auto& view : views) {
+    for (const auto& field : view.fields()) spec.params.push_back({view.section(), field.info->key, view.GetText(field), 0});
+  }
+  std::vector<GroundTruthPoint> points;
+  if (!a.gt_points_path.empty()) {
+    auto p = ReadGtPointsCsv(a.gt_points_path);
+    if (!p.ok()) return Fail(p.status());
+    points = std::move(*p);
+  }
+  RunInputs inputs;  // evaluation: localization in the map frame, no alignment
+  inputs.log = &*log;
+  inputs.map = map;
+  inputs.ground_truth = &gt;
+  inputs.gt_points = &points;
 
   ProgressBar bar(a.pipeline);
-  auto run = RunLocalizer(*log, **localizer, *init, RunOptions{}, bar.Callback());
+  auto result = RunPipelineOnLog(registry, spec, inputs, bar.Callback());
   bar.Finish();
-  if (!run.ok()) return Fail(run.status());
+  if (!result.ok()) return Fail(result.status());
+  const RunResult* run = &result->run;
 
   if (Status s = EnsureOutputDir(a.out_dir); !s.ok()) return Fail(s);
   const std::string dir = a.out_dir + "/";
@@ -103,10 +108,7 @@ int RunLocalize(const LocalizeArgs& a) {
                               {"log", a.log_path},
                               {"map", a.map_path.empty() ? (a.map_from_gt ? "built from ground truth" : "") : a.map_path},
                               {"seed", a.seed},
-                              {"init", init->global ? "global"
-                                                    : std::to_string(init->T_map_base.x()) + "," +
-                                                          std::to_string(init->T_map_base.y()) + "," +
-                                                          std::to_string(init->T_map_base.yaw())},
+                              {"init", InitialPoseText(result->initial)},
                               {"poses", run->trajectory.size()},
                               {"timings",
                                {{"wall_s", t.total_s},
@@ -120,21 +122,12 @@ int RunLocalize(const LocalizeArgs& a) {
   std::printf("%s: %zu poses, %zu updates, median update %.3f ms, %.2f s CPU (%.0fx real time)\n", a.pipeline.c_str(),
               run->trajectory.size(), t.updates, t.update_median_ms, t.cpu_s, t.real_time_factor);
 
-  if (!gt.empty() && !run->trajectory.empty()) {
-    // Localization in the map frame: compare as is, no alignment.
-    EvaluationConfig ec;
-    ec.align = "none";
-    std::vector<GroundTruthPoint> points;
-    if (!a.gt_points_path.empty()) {
-      auto p = ReadGtPointsCsv(a.gt_points_path);
-      if (!p.ok()) return Fail(p.status());
-      points = std::move(*p);
-    }
-    auto eval = Evaluate(gt, run->trajectory, ec, a.gt_points_path.empty() ? nullptr : &points);
-    if (!eval.ok()) return Fail(eval.status());
-    if (Status s = WriteOutput(a.out_dir, "metrics.json", ToJson(*eval)); !s.ok()) return Fail(s);
-    if (Status s = WriteOutput(a.out_dir, "metrics.md", ToMarkdownTable(*eval)); !s.ok()) return Fail(s);
-    std::printf("ATE (no alignment): rmse %.4f m over %zu poses\n", eval->ate.translation_m.rmse, eval->ate.pairs);
+  if (!result->evaluation_error.empty()) return Fail(InvalidArgument("evaluation: " + result->evaluation_error));
+  if (result->evaluation) {
+    const EvaluationResult& eval = *result->evaluation;
+    if (Status s = WriteOutput(a.out_dir, "metrics.json", ToJson(eval)); !s.ok()) return Fail(s);
+    if (Status s = WriteOutput(a.out_dir, "metrics.md", ToMarkdownTable(eval)); !s.ok()) return Fail(s);
+    std::printf("ATE (no alignment): rmse %.4f m over %zu poses\n", eval.ate.translation_m.rmse, eval.ate.pairs);
   }
   std::printf("wrote %strajectory.tum, diagnostics.csv, run.json\n", dir.c_str());
   return kExitOk;

@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
   RegisterBuildMap(app, &exit_code);
   RegisterLocalize(app, &exit_code);
   RegisterSimulate(app, &exit_code);
+  RegisterReport(app, &exit_code);
+  RegisterRender(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

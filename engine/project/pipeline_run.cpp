@@ -10,11 +10,11 @@
 namespace locstudio {
 
 Expected<InitialPose> ParseInitialPose(const std::string& text, const Trajectory& gt, const std::string& what) {
-  if (text.empty()) return gt.empty() ? InitialPose::Global() : InitialPose::At(gt[0].pose.ToPose2());
+  if (text.empty()) return gt.empty() ? InitialPose::Global() : InitialPose::At(gt[0].pose.ToPose2(), gt[0].stamp);
   if (text == "global") return InitialPose::Global();
   if (text == "gt") {
     if (gt.empty()) return InvalidArgument(what + " gt: the log has no ground truth; use global or x,y,yaw");
-    return InitialPose::At(gt[0].pose.ToPose2());
+    return InitialPose::At(gt[0].pose.ToPose2(), gt[0].stamp);
   }
   const auto f = SplitFields(text, ',');
   if (f.size() == 3) {

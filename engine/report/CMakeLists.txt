@@ -1,1 +1,24 @@
-# engine/report: the HTML report of a project run (index.html, plots, tables, manifest).
+# engine/report: the HTML report of a project run. Plots go through the
+# Qt-free widgets/plots/plot_spec.h (Qt Charts rendered offscreen inside
+# locstudio::plots); map renders through engine/render (OSMesa).
+find_package(Git QUIET)
+set(LOCSTUDIO_GIT_ID "")
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE LOCSTUDIO_GIT_ID OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+endif()
+locstudio_add_library(report
+  SOURCES
+    sha256.cpp
+    metrics.cpp
+    run_store.cpp
+    manifest.cpp
+    map_scene.cpp
+    report_plots.cpp
+    report_html.cpp
+    report.cpp
+  DEPS locstudio::project locstudio::render locstudio::plots
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+set_source_files_properties(manifest.cpp PROPERTIES COMPILE_DEFINITIONS
+  "LOCSTUDIO_VERSION=\"${PROJECT_VERSION}\";LOCSTUDIO_GIT_ID=\"${LOCSTUDIO_GIT_ID}\"")

@@ -4,7 +4,7 @@ schema_version: 1
 name: dynamic-corridor
 input:
   simulate: scenario.yaml
-  set: [scenario.duration=60]   # the first corridor: a report in seconds
+  set: [scenario.duration=60, camera.enabled=false]   # the first corridor, LiDAR only: a report in seconds
 map:
   build: ground_truth     # mapped from the simulated scans at the true poses
 ground_truth_points:

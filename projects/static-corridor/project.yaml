@@ -4,6 +4,7 @@ schema_version: 1
 name: static-corridor
 input:
   simulate: scenario.yaml
+  set: [camera.enabled=false]   # the report needs no camera frames
 map:
   file: map.yaml
 ground_truth_points:

@@ -1,0 +1,78 @@
+// locstudio-batch report: a project's pipelines run, evaluated and written
+// up as a self-contained HTML report (engine/report/report.h).
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+#include "app/batch/commands.h"
+#include "app/batch/exit_codes.h"
+#include "app/batch/output.h"
+#include "app/batch/progress_bar.h"
+#include "engine/report/report.h"
+
+namespace locstudio::batch {
+
+namespace {
+
+// Exit code of `report --fail-on-regression` when an accuracy metric got worse.
+constexpr int kExitRegression = 5;
+
+struct ReportArgs {
+  std::string project;
+  std::string out;
+  std::string compare;
+  bool reuse = false;
+  double fail_on_regression_pct = -1.0;
+};
+
+int RunReport(const ReportArgs& a) {
+  ReportRequest request;
+  request.out_dir = a.out;
+  request.compare_dir = a.compare;
+  request.reuse = a.reuse;
+  request.regression_pct = a.fail_on_regression_pct;
+  ProgressBar bar("report");
+  auto summary = WriteProjectReport(a.project, request, bar.Callback());
+  bar.Finish();
+  if (!summary.ok()) return Fail(summary.status());
+  const ReportTimings& t = summary->timings;
+  std::printf("%zu pipeline run(s), %zu reused; %.2f s (open %.2f, runs %.2f, maps %.2f, plots %.2f, write %.2f)\n",
+              summary->runs_executed, summary->runs_reused, t.total_s, t.open_s, t.runs_s, t.render_s, t.plots_s,
+              t.write_s);
+  for (const auto& r : summary->regressions) std::printf("worse: %s\n", r.c_str());
+  std::printf("report: %s\n", summary->index_html.c_str());
+  if (a.fail_on_regression_pct >= 0 && !summary->regressions.empty()) {
+    std::fprintf(stderr, "locstudio-batch: %zu accuracy metric(s) worse than %s by more than %g %%\n",
+                 summary->regressions.size(), a.compare.c_str(), a.fail_on_regression_pct);
+    return kExitRegression;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterReport(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<ReportArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "report", "Run every pipeline of a project (simulating its log and building its map when the project says "
+                "so), evaluate them and write a self-contained HTML report (index.html with map renders, plots, "
+                "tables, parameters and a manifest of input hashes) plus metrics.json/csv/md/tex.");
+  cmd->add_option("project", args->project, "project.yaml")->required();
+  cmd->add_option("--out", args->out, "report folder")->required();
+  cmd->add_option("--compare", args->compare, "an older report folder: add a metrics diff (compare.json)");
+  cmd->add_flag("--reuse", args->reuse,
+                "reuse the runs already in --out whose inputs, parameters, seed and program are unchanged");
+  cmd->add_option("--fail-on-regression", args->fail_on_regression_pct,
+                  "with --compare: exit with code 5 when an accuracy metric is worse by more than PCT percent")
+      ->check(CLI::NonNegativeNumber);
+  cmd->callback([args, exit_code] {
+    if (args->fail_on_regression_pct >= 0 && args->compare.empty()) {
+      *exit_code = Fail(InvalidArgument("--fail-on-regression needs --compare OLD_DIR"));
+      return;
+    }
+    *exit_code = RunReport(*args);
+  });
+}
+
+}  // namespace locstudio::batch

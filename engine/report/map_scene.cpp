@@ -1,0 +1,145 @@
+// A session's map, trajectories and one moment of a run as a RenderScene.
+
+#include "engine/report/map_scene.h"
+
+#include <cmath>
+
+#include "engine/core/parse.h"
+#include "engine/render/render_to_image.h"
+
+namespace locstudio {
+
+namespace {
+
+std::vector<Eigen::Vector2d> Points(const Trajectory& t) {
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(t.size());
+  for (const auto& p : t) out.emplace_back(p.pose.translation().x(), p.pose.translation().y());
+  return out;
+}
+
+// The last laser scan at or before `stamp`.
+const LaserScan* ScanAt(const SensorLog& log, Timestamp stamp) {
+  const LaserScan* best = nullptr;
+  for (const auto& e : log) {
+    const auto* s = std::get_if<LaserScan>(&e);
+    if (s == nullptr) continue;
+    if (s->stamp > stamp && best != nullptr) break;
+    best = s;
+  }
+  return best;
+}
+
+}  // namespace
+
+Expected<MapLayers> MapLayers::Parse(const std::string& list) {
+  MapLayers l;
+  l.grid = l.trajectories = l.gt_points = false;
+  for (std::string_view item : SplitFields(list, ',')) {
+    item = TrimWhitespace(item);
+    if (item == "grid") {
+      l.grid = true;
+    } else if (item == "trajectories") {
+      l.trajectories = true;
+    } else if (item == "gt_points") {
+      l.gt_points = true;
+    } else if (item == "particles") {
+      l.particles = true;
+    } else if (item == "scan") {
+      l.scan = true;
+    } else if (item == "people") {
+      l.people = true;
+    } else if (!item.empty()) {
+      return InvalidArgument("--layers: unknown layer '" + std::string(item) +
+                             "' (expected grid, trajectories, gt_points, particles, scan, people)");
+    }
+  }
+  return l;
+}
+
+RenderScene BuildMapScene(const Session& session, const std::vector<const PipelineRun*>& runs,
+                          const MapSceneOptions& options) {
+  RenderScene scene;
+  scene.title = options.title;
+  scene.view = options.view;
+  scene.fit_view = true;
+  const MapLayers& layers = options.layers;
+  if (layers.grid && session.map()) scene.grid = session.map().get();
+  if (layers.trajectories) {
+    if (!session.ground_truth().empty()) {
+      scene.trajectories.push_back({"ground truth", Points(session.ground_truth()), Rgba::Hex(0x2ca02c), 3.0f});
+    }
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      if (runs[i] == nullptr) continue;
+      // Palette colours after green (the ground truth's).
+      Rgba color = PaletteColor(i < 2 ? i : i + 1);
+      scene.trajectories.push_back({runs[i]->spec.name, Points(runs[i]->run.trajectory), color, 2.0f});
+    }
+  }
+  if (layers.gt_points) {
+    const PipelineRun* err = options.error_run >= 0 && options.error_run < static_cast<int>(runs.size())
+                                 ? runs[static_cast<std::size_t>(options.error_run)]
+                                 : nullptr;
+    const GtPointsResult* errors = err != nullptr && err->evaluation && err->evaluation->gt_points
+                                       ? &*err->evaluation->gt_points
+                                       : nullptr;
+    for (std::size_t i = 0; i < session.gt_points().size(); ++i) {
+      const GroundTruthPoint& p = session.gt_points()[i];
+      RenderScene::GtPointLayer layer;
+      layer.label = p.name;
+      layer.gt = Eigen::Vector2d(p.x_m, p.y_m);
+      if (p.has_yaw) layer.yaw = p.yaw_rad;
+      if (errors != nullptr && i < errors->points.size() && errors->points[i].matched) {
+        layer.estimate = Eigen::Vector2d(errors->points[i].est_x_m, errors->points[i].est_y_m);
+      }
+      scene.gt_points.push_back(layer);
+    }
+  }
+  const Timestamp start = session.log().empty() ? 0 : session.log().StartStamp();
+  const Timestamp at = options.time_s ? start + SecondsToStamp(*options.time_s)
+                                      : (session.log().empty() ? 0 : session.log().EndStamp());
+  const PipelineRun* first = nullptr;
+  for (const auto* r : runs) first = first != nullptr ? first : r;
+  if (layers.particles && first != nullptr && !first->run.snapshots.empty()) {
+    const ParticleSnapshot* best = &first->run.snapshots.front();
+    for (const auto& s : first->run.snapshots) {
+      if (std::llabs(s.stamp - at) < std::llabs(best->stamp - at)) best = &s;
+    }
+    for (const auto& p : best->particles) scene.particles.push_back({p.pose, static_cast<float>(p.weight)});
+  }
+  if (layers.scan) {
+    if (const LaserScan* scan = ScanAt(session.log(), at)) {
+      // At the run's estimate when there is one, else at the ground truth.
+      std::optional<Pose3> base;
+      if (first != nullptr && !first->run.trajectory.empty()) {
+        base = first->run.trajectory[first->run.trajectory.ClosestIndex(scan->stamp)].pose;
+      } else if (!session.ground_truth().empty()) {
+        base = session.ground_truth()[session.ground_truth().ClosestIndex(scan->stamp)].pose;
+      }
+      if (base) {
+        RenderScene::Scan s;
+        s.T_map_laser = base->ToPose2() * scan->T_base_laser;
+        for (std::size_t b = 0; b < scan->ranges_m.size(); ++b) {
+          const float r = scan->ranges_m[b];
+          if (!std::isfinite(r) || r <= scan->range_min_m || r >= scan->range_max_m) continue;
+          const float a = scan->AngleOf(b);
+          s.points_laser.emplace_back(r * std::cos(a), r * std::sin(a));
+        }
+        scene.scan = std::move(s);
+      }
+    }
+  }
+  if (layers.people) {
+    const double t_s = StampToSeconds(at - start);
+    for (const auto& person : session.people()) scene.people.push_back({person.PositionAt(t_s), person.radius_m});
+  }
+  return scene;
+}
+
+Expected<Image> RenderMapImage(const Session& session, const std::vector<const PipelineRun*>& runs,
+                               const MapSceneOptions& options, int width_px, int height_px) {
+  const RenderScene scene = BuildMapScene(session, runs, options);
+  return RenderToImage(scene, width_px, height_px);
+}
+
+}  // namespace locstudio

@@ -1,0 +1,146 @@
+// Named metrics of a run, metrics.json reading, and report comparison.
+
+#include "engine/report/metrics.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+#include "engine/core/file_util.h"
+
+namespace locstudio {
+
+std::vector<Metric> MetricsOf(const PipelineRun& run) {
+  std::vector<Metric> m;
+  if (run.evaluation) {
+    const EvaluationResult& e = *run.evaluation;
+    m.push_back({"ate_rmse_m", "ATE RMSE", "m", e.ate.translation_m.rmse, true, true});
+    m.push_back({"ate_mean_m", "ATE mean", "m", e.ate.translation_m.mean, true, true});
+    m.push_back({"ate_max_m", "ATE max", "m", e.ate.translation_m.max, true, true});
+    m.push_back({"ate_rot_rmse_deg", "ATE rotation RMSE", "deg", e.ate.rotation_deg.rmse, true, true});
+    m.push_back({"rpe_rmse_m", "RPE RMSE", "m", e.rpe.translation_m.rmse, true, true});
+    if (e.gt_points && e.gt_points->matched > 0) {
+      m.push_back({"gt_rmse_x_m", "GT-point RMSE x", "m", e.gt_points->rmse_x_m, true, true});
+      m.push_back({"gt_rmse_y_m", "GT-point RMSE y", "m", e.gt_points->rmse_y_m, true, true});
+      m.push_back({"gt_rmse_yaw_deg", "GT-point RMSE θ", "deg", e.gt_points->rmse_yaw_deg, true, true});
+      m.push_back({"gt_rmse_xy_m", "GT-point RMSE xy", "m", e.gt_points->rmse_xy_m, true, true});
+    }
+  }
+  const RunTimings& t = run.run.timings;
+  m.push_back({"update_median_ms", "update median", "ms", t.update_median_ms, true, false});
+  m.push_back({"update_p95_ms", "update p95", "ms", t.update_p95_ms, true, false});
+  m.push_back({"cpu_s", "CPU", "s", t.cpu_s, true, false});
+  m.push_back({"real_time_factor", "real-time factor", "x", t.real_time_factor, false, false});
+  m.push_back({"poses", "poses", "", static_cast<double>(run.run.trajectory.size()), false, false});
+  return m;
+}
+
+Expected<std::vector<PipelineMetrics>> ReadMetricsJson(const std::string& path) {
+  LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path));
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    return ParseError(path, 0, std::string("invalid JSON: ") + e.what());
+  }
+  if (!j.is_object() || !j.contains("pipelines") || !j["pipelines"].is_array()) {
+    return ParseError(path, 0, "expected {\"pipelines\": [...]} (a locstudio report's metrics.json)");
+  }
+  std::vector<PipelineMetrics> out;
+  for (const auto& p : j["pipelines"]) {
+    if (!p.is_object() || !p.contains("name") || !p["name"].is_string() || !p.contains("metrics") ||
+        !p["metrics"].is_object()) {
+      return ParseError(path, 0, "each pipeline needs \"name\" and \"metrics\"");
+    }
+    PipelineMetrics pm;
+    pm.pipeline = p["name"].get<std::string>();
+    for (const auto& [key, value] : p["metrics"].items()) {
+      if (!value.is_number()) continue;
+      Metric metric;
+      metric.key = key;
+      metric.value = value.get<double>();
+      pm.metrics.push_back(metric);
+    }
+    out.push_back(std::move(pm));
+  }
+  return out;
+}
+
+Comparison CompareMetrics(const std::vector<PipelineMetrics>& old_metrics,
+                          const std::vector<PipelineMetrics>& new_metrics, const std::string& old_dir) {
+  Comparison c;
+  c.old_dir = old_dir;
+  for (const auto& o : old_metrics) {
+    bool found = false;
+    for (const auto& n : new_metrics) found = found || n.pipeline == o.pipeline;
+    if (!found) c.only_old.push_back(o.pipeline);
+  }
+  for (const auto& n : new_metrics) {
+    const PipelineMetrics* o = nullptr;
+    for (const auto& x : old_metrics) {
+      if (x.pipeline == n.pipeline) o = &x;
+    }
+    if (o == nullptr) {
+      c.only_new.push_back(n.pipeline);
+      continue;
+    }
+    for (const auto& m : n.metrics) {
+      for (const auto& om : o->metrics) {
+        if (om.key != m.key) continue;
+        MetricDiff d;
+        d.pipeline = n.pipeline;
+        d.key = m.key;
+        d.unit = m.unit;
+        d.old_value = om.value;
+        d.new_value = m.value;
+        d.delta = m.value - om.value;
+        d.delta_pct = om.value != 0.0 ? 100.0 * d.delta / std::abs(om.value) : (d.delta == 0.0 ? 0.0 : 100.0);
+        const double tolerance = 1e-12 * std::max(1.0, std::abs(om.value));
+        if (std::abs(d.delta) > tolerance) {
+          d.better = m.lower_is_better ? d.delta < 0 : d.delta > 0;
+          d.worse = !d.better;
+        }
+        d.accuracy = m.accuracy;
+        c.diffs.push_back(d);
+      }
+    }
+  }
+  return c;
+}
+
+std::vector<std::string> Regressions(const Comparison& comparison, double pct) {
+  std::vector<std::string> out;
+  for (const auto& d : comparison.diffs) {
+    if (!d.accuracy || !d.worse || std::abs(d.delta_pct) <= pct) continue;
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%s %s: %.6g -> %.6g %s (%+.1f %%)", d.pipeline.c_str(), d.key.c_str(),
+                  d.old_value, d.new_value, d.unit.c_str(), d.delta_pct);
+    out.push_back(buf);
+  }
+  return out;
+}
+
+std::string ComparisonJson(const Comparison& comparison, double regression_pct) {
+  nlohmann::ordered_json j;
+  j["old_report"] = comparison.old_dir;
+  j["regression_threshold_pct"] = regression_pct;
+  j["diffs"] = nlohmann::ordered_json::array();
+  for (const auto& d : comparison.diffs) {
+    j["diffs"].push_back({{"pipeline", d.pipeline},
+                          {"metric", d.key},
+                          {"unit", d.unit},
+                          {"old", d.old_value},
+                          {"new", d.new_value},
+                          {"delta", d.delta},
+                          {"delta_pct", d.delta_pct},
+                          {"verdict", d.better ? "better" : (d.worse ? "worse" : "same")},
+                          {"accuracy", d.accuracy}});
+  }
+  j["only_in_old"] = comparison.only_old;
+  j["only_in_new"] = comparison.only_new;
+  j["regressions"] = Regressions(comparison, regression_pct < 0 ? 0.0 : regression_pct);
+  return j.dump(2) + "\n";
+}
+
+}  // namespace locstudio

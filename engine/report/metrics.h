@@ -1,0 +1,59 @@
+#pragma once
+// The headline numbers of a pipeline run (accuracy and timing), as named
+// metrics for metrics.json, the summary tables and the comparison with an
+// older report.
+
+#include <string>
+#include <vector>
+
+#include "engine/core/status.h"
+#include "engine/project/pipeline_run.h"
+
+namespace locstudio {
+
+struct Metric {
+  std::string key;    // "ate_rmse_m"
+  std::string label;  // "ATE RMSE"
+  std::string unit;   // "m"
+  double value = 0.0;
+  bool lower_is_better = true;
+  bool accuracy = true;  // false: timing (noisy; never a regression)
+};
+
+// ATE rmse/mean/max, RPE rmse, ATE rotation rmse, GT-point RMSE x/y/yaw/xy
+// (when there are points), update median/p95, CPU s, real-time factor, poses.
+std::vector<Metric> MetricsOf(const PipelineRun& run);
+
+struct PipelineMetrics {
+  std::string pipeline;
+  std::vector<Metric> metrics;
+};
+
+struct MetricDiff {
+  std::string pipeline;
+  std::string key;
+  std::string unit;
+  double old_value = 0.0;
+  double new_value = 0.0;
+  double delta = 0.0;      // new - old
+  double delta_pct = 0.0;  // 100 * delta / |old| (0 when old is 0 and delta is 0)
+  bool better = false;
+  bool worse = false;
+  bool accuracy = true;
+};
+
+struct Comparison {
+  std::string old_dir;
+  std::vector<MetricDiff> diffs;
+  std::vector<std::string> only_old, only_new;  // pipelines in one report only
+};
+
+// metrics.json's "pipelines" object as text-free values: reads OLD/metrics.json.
+Expected<std::vector<PipelineMetrics>> ReadMetricsJson(const std::string& path);
+Comparison CompareMetrics(const std::vector<PipelineMetrics>& old_metrics,
+                          const std::vector<PipelineMetrics>& new_metrics, const std::string& old_dir);
+// Accuracy diffs worse by more than `pct` percent ("amcl ate_rmse_m: 0.12 -> 0.15 m (+25.0 %)").
+std::vector<std::string> Regressions(const Comparison& comparison, double pct);
+std::string ComparisonJson(const Comparison& comparison, double regression_pct);
+
+}  // namespace locstudio

@@ -1,0 +1,307 @@
+// The report of a project: run (or reuse), render, plot, tabulate, write.
+
+#include "engine/report/report.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+
+#include "engine/core/file_util.h"
+#include "engine/eval/eval_report.h"
+#include "engine/io/image_io.h"
+#include "engine/report/manifest.h"
+#include "engine/report/map_scene.h"
+#include "engine/report/metrics.h"
+#include "engine/report/report_html.h"
+#include "engine/report/report_plots.h"
+#include "engine/report/run_store.h"
+#include "widgets/plots/plot_spec.h"
+
+namespace locstudio {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string UtcNow() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", &tm);
+  return buf;
+}
+
+class Writer {
+ public:
+  explicit Writer(std::string dir) : dir_(std::move(dir)) {}
+  Status Write(const std::string& name, const std::string& content) {
+    const fs::path path = fs::path(dir_) / name;
+    std::error_code ec;
+    fs::create_directories(path.parent_path(), ec);
+    if (ec) return IoError(path.parent_path().string() + ": cannot create folder: " + ec.message());
+    LS_RETURN_IF_ERROR(WriteFileAtomic(path.string(), content));
+    files_.push_back(name);
+    return Status::Ok();
+  }
+  void Note(const std::string& name) { files_.push_back(name); }
+  const std::vector<std::string>& files() const { return files_; }
+  std::string Path(const std::string& name) const { return (fs::path(dir_) / name).string(); }
+
+ private:
+  std::string dir_;
+  std::vector<std::string> files_;
+};
+
+nlohmann::ordered_json MetricsJson(const Session& session, const std::vector<const PipelineRun*>& runs,
+                                   const std::vector<PipelineMetrics>& metrics, const std::vector<std::string>& errors) {
+  nlohmann::ordered_json j;
+  j["project"] = session.project().name;
+  j["log"] = session.info().log_source;
+  j["map"] = session.info().map_source;
+  j["gt_points"] = session.gt_points().size();
+  j["pipelines"] = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const PipelineSpec& spec = session.project().pipelines[i];
+    nlohmann::ordered_json p{{"name", spec.name}, {"pipeline", spec.pipeline}, {"seed", spec.seed}, {"init", spec.init}};
+    if (runs[i] == nullptr) {
+      p["error"] = errors[i];
+      p["metrics"] = nlohmann::ordered_json::object();
+    } else {
+      nlohmann::ordered_json m = nlohmann::ordered_json::object();
+      for (const auto& metric : metrics[i].metrics) m[metric.key] = metric.value;
+      p["metrics"] = m;
+      if (runs[i]->evaluation) {
+        p["evaluation"] = nlohmann::ordered_json::parse(ToJson(*runs[i]->evaluation));
+      } else if (!runs[i]->evaluation_error.empty()) {
+        p["evaluation_error"] = runs[i]->evaluation_error;
+      }
+    }
+    j["pipelines"].push_back(p);
+  }
+  return j;
+}
+
+std::string ManifestJson(const Manifest& m, const Session& session, const std::vector<const PipelineRun*>& runs,
+                         const std::vector<bool>& reused) {
+  nlohmann::ordered_json j;
+  j["program"] = {{"name", "locstudio"}, {"version", m.program_version}, {"git", m.git_id}};
+  j["project"] = session.project().name;
+  j["inputs"] = nlohmann::ordered_json::array();
+  for (const auto& in : m.inputs) j["inputs"].push_back({{"role", in.role}, {"path", in.path}, {"sha256", in.sha256}});
+  j["simulation"] = {{"seed", session.project().input.seed}, {"set", session.project().input.set}};
+  j["map"] = {{"source", session.info().map_source}, {"cells_sha256", m.map_cells_sha256}};
+  j["inputs_key"] = m.inputs_key;
+  j["pipelines"] = nlohmann::ordered_json::array();
+  const auto& specs = session.project().pipelines;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    nlohmann::ordered_json p{{"name", specs[i].name},      {"pipeline", specs[i].pipeline},
+                             {"seed", specs[i].seed},      {"init", specs[i].init},
+                             {"run_key", m.run_keys[i]},   {"reused", static_cast<bool>(reused[i])}};
+    nlohmann::ordered_json set = nlohmann::ordered_json::object();
+    for (const auto& s : specs[i].params) set[s.section + "." + s.key] = s.value;
+    p["params_set"] = set;
+    if (runs[i] != nullptr) p["params"] = runs[i]->params_yaml;
+    j["pipelines"].push_back(p);
+  }
+  return j.dump(2) + "\n";
+}
+
+// metrics.csv / .md / .tex: a summary table, then each run's full tables.
+void Tables(const Session& session, const std::vector<const PipelineRun*>& runs,
+            const std::vector<PipelineMetrics>& metrics, std::string* csv, std::string* md, std::string* tex) {
+  *md = "# " + session.project().name + "\n\n| pipeline | metric | value | unit |\n|---|---|---|---|\n";
+  *csv = "pipeline,metric,unit,count,rmse,mean,median,std,min,max,sse\n";
+  *tex = "% locstudio report of " + session.project().name + "\n";
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (runs[i] == nullptr) continue;
+    const std::string& name = runs[i]->spec.name;
+    for (const auto& m : metrics[i].metrics) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.6g", m.value);
+      *md += "| " + name + " | " + m.label + " | " + buf + " | " + m.unit + " |\n";
+    }
+    if (!runs[i]->evaluation) continue;
+    const std::string table = ToCsvTable(*runs[i]->evaluation);
+    std::size_t pos = table.find('\n');  // skip the header
+    while (pos != std::string::npos && pos + 1 < table.size()) {
+      const std::size_t end = table.find('\n', pos + 1);
+      *csv += name + "," + table.substr(pos + 1, end - pos - 1) + "\n";
+      pos = end;
+    }
+    *md += "\n## " + name + "\n\n" + ToMarkdownTable(*runs[i]->evaluation) + "\n";
+    *tex += "\n% " + name + "\n" + ToLatexTable(*runs[i]->evaluation);
+  }
+}
+
+}  // namespace
+
+Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& project_path,
+                                           const ReportRequest& request, const ProgressFn& progress,
+                                           const CancelToken& cancel) {
+  const auto t_total = Clock::now();
+  if (request.out_dir.empty()) return InvalidArgument("report: no output folder given");
+  std::error_code ec;
+  fs::create_directories(request.out_dir, ec);
+  if (ec) return IoError(request.out_dir + ": cannot create the report folder: " + ec.message());
+  ReportSummary summary;
+  summary.out_dir = request.out_dir;
+  Writer writer(request.out_dir);
+  const Project& project = session.project();
+  const std::size_t n = project.pipelines.size();
+
+  // Runs: reused when the stored key matches, else executed.
+  LS_ASSIGN_OR_RETURN(const Manifest manifest, BuildManifest(project_path, session));
+  const auto t_runs = Clock::now();
+  std::vector<std::shared_ptr<const PipelineRun>> kept(n);
+  std::vector<std::string> errors(n);
+  std::vector<bool> reused(n, false);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (cancel.cancelled()) return Cancelled();
+    const PipelineSpec& spec = project.pipelines[i];
+    const std::string run_dir = writer.Path("runs/" + spec.name);
+    if (request.reuse && StoredRunKey(run_dir) == manifest.run_keys[i]) {
+      auto loaded = LoadRun(run_dir, spec, session.Inputs());
+      if (loaded.ok()) {
+        kept[i] = std::make_shared<PipelineRun>(std::move(*loaded));
+        session.SetResult(i, kept[i]);
+        reused[i] = true;
+        ++summary.runs_reused;
+        continue;
+      }
+    }
+    const double lo = static_cast<double>(i) / static_cast<double>(n), hi = static_cast<double>(i + 1) / static_cast<double>(n);
+    ProgressFn sub;
+    if (progress) sub = [&](double f, std::string_view) { progress(0.8 * (lo + (hi - lo) * f), spec.name); };
+    auto run = session.RunPipeline(i, sub, cancel);
+    if (!run.ok()) {
+      if (run.status().code() == StatusCode::kCancelled) return run.status();
+      errors[i] = run.status().message();
+      continue;
+    }
+    kept[i] = *run;
+    ++summary.runs_executed;
+    LS_RETURN_IF_ERROR(SaveRun(run_dir, **run, manifest.run_keys[i]));
+    for (const char* f : {"trajectory.tum", "diagnostics.csv", "params.yaml", "run.json"}) {
+      writer.Note("runs/" + spec.name + "/" + f);
+    }
+  }
+  summary.timings.runs_s = Since(t_runs);
+  std::vector<const PipelineRun*> runs(n);
+  std::vector<PipelineMetrics> metrics(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    runs[i] = kept[i].get();
+    metrics[i].pipeline = project.pipelines[i].name;
+    if (runs[i] != nullptr) metrics[i].metrics = MetricsOf(*runs[i]);
+  }
+
+  HtmlReport html;
+  html.title = project.report.title.empty() ? project.name : project.report.title;
+  html.session = &session;
+  html.runs = runs;
+  html.run_errors = errors;
+  html.reused = reused;
+  html.metrics = metrics;
+  html.manifest = &manifest;
+  html.embed_images = project.report.embed_images;
+  html.generated = UtcNow();
+  html.regression_pct = request.regression_pct < 0 ? 0.0 : request.regression_pct;
+
+  // Map renders: every trajectory, then each run with its GT-point errors.
+  ReportProgress(progress, 0.82, "rendering maps");
+  const auto t_render = Clock::now();
+  const int mw = project.report.map_width_px, mh = project.report.map_height_px;
+  auto add_image = [&](const std::string& file, const std::string& caption, const std::string& section,
+                       const Image& image) -> Status {
+    LS_RETURN_IF_ERROR(WritePng(writer.Path(file), image));
+    writer.Note(file);
+    HtmlImage img{file, caption, section, "", image.width, image.height};
+    if (html.embed_images) {
+      LS_ASSIGN_OR_RETURN(img.png, ReadFileToString(writer.Path(file)));
+    }
+    html.images.push_back(std::move(img));
+    return Status::Ok();
+  };
+  if (session.map() || !session.ground_truth().empty()) {
+    MapSceneOptions o;
+    o.title = project.name + ": ground truth and every run";
+    LS_ASSIGN_OR_RETURN(Image map, RenderMapImage(session, runs, o, mw, mh));
+    LS_RETURN_IF_ERROR(add_image("map.png", "The map with the ground truth (green), every run's trajectory and the "
+                                            "ground-truth points.", "map", map));
+    for (std::size_t i = 0; i < n; ++i) {
+      if (runs[i] == nullptr || session.gt_points().empty()) continue;
+      MapSceneOptions one;
+      one.title = project.pipelines[i].name + ": error at each ground-truth point";
+      one.error_run = static_cast<int>(i);
+      std::vector<const PipelineRun*> only(n, nullptr);
+      only[i] = runs[i];
+      LS_ASSIGN_OR_RETURN(Image img, RenderMapImage(session, only, one, mw / 2, mh / 2));
+      LS_RETURN_IF_ERROR(add_image("map_" + project.pipelines[i].name + ".png",
+                                   project.pipelines[i].name + ": trajectory and the error vector (red) at each "
+                                   "ground-truth point.", "map", img));
+    }
+  }
+  summary.timings.render_s = Since(t_render);
+
+  ReportProgress(progress, 0.9, "plotting");
+  const auto t_plots = Clock::now();
+  for (const NamedPlot& plot : BuildReportPlots(session, runs)) {
+    const std::string file = "plots/" + plot.stem + ".png";
+    const int pw = project.report.plot_width_px, ph = project.report.plot_height_px;
+    LS_ASSIGN_OR_RETURN(std::string png, plots::RenderPlotPngBytes(plot.spec, pw, ph));
+    LS_RETURN_IF_ERROR(writer.Write(file, png));
+    html.images.push_back({file, plot.spec.title, plot.section, html.embed_images ? std::move(png) : "", pw, ph});
+  }
+  summary.timings.plots_s = Since(t_plots);
+
+  ReportProgress(progress, 0.97, "writing");
+  const auto t_write = Clock::now();
+  Comparison comparison;
+  if (!request.compare_dir.empty()) {
+    LS_ASSIGN_OR_RETURN(const auto old_metrics, ReadMetricsJson((fs::path(request.compare_dir) / "metrics.json").string()));
+    comparison = CompareMetrics(old_metrics, metrics, request.compare_dir);
+    html.comparison = &comparison;
+    summary.compared = true;
+    summary.regressions = Regressions(comparison, html.regression_pct);
+  }
+  LS_RETURN_IF_ERROR(writer.Write("metrics.json", MetricsJson(session, runs, metrics, errors).dump(2) + "\n"));
+  std::string csv, md, tex;
+  Tables(session, runs, metrics, &csv, &md, &tex);
+  LS_RETURN_IF_ERROR(writer.Write("metrics.csv", csv));
+  LS_RETURN_IF_ERROR(writer.Write("metrics.md", md));
+  LS_RETURN_IF_ERROR(writer.Write("metrics.tex", tex));
+  LS_RETURN_IF_ERROR(writer.Write("manifest.json", ManifestJson(manifest, session, runs, reused)));
+  if (summary.compared) {
+    LS_RETURN_IF_ERROR(writer.Write("compare.json", ComparisonJson(comparison, request.regression_pct)));
+  }
+  LS_RETURN_IF_ERROR(writer.Write("index.html", BuildIndexHtml(html)));
+  summary.timings.write_s = Since(t_write);
+  summary.index_html = writer.Path("index.html");
+  summary.files = writer.files();
+  summary.timings.total_s = Since(t_total);
+  ReportProgress(progress, 1.0, "done");
+  return summary;
+}
+
+Expected<ReportSummary> WriteProjectReport(const std::string& project_path, const ReportRequest& request,
+                                           const ProgressFn& progress, const CancelToken& cancel) {
+  const auto t0 = Clock::now();
+  LS_ASSIGN_OR_RETURN(Project project, Project::Load(project_path));
+  ProgressFn open_progress;
+  if (progress) open_progress = [&](double f, std::string_view stage) { progress(0.1 * f, stage); };
+  LS_ASSIGN_OR_RETURN(auto session, Session::Open(std::move(project), open_progress, cancel));
+  const double open_s = Since(t0);
+  ProgressFn rest;
+  if (progress) rest = [&](double f, std::string_view stage) { progress(0.1 + 0.9 * f, stage); };
+  LS_ASSIGN_OR_RETURN(ReportSummary summary, WriteSessionReport(*session, project_path, request, rest, cancel));
+  summary.timings.open_s = open_s;
+  summary.timings.total_s = Since(t0);
+  return summary;
+}
+
+}  // namespace locstudio

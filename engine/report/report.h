@@ -1,0 +1,64 @@
+#pragma once
+// The HTML report of a project: runs (or reuses) every configured pipeline
+// and writes into one folder
+//   index.html     self-contained (inline CSS, images inlined as base64
+//                  when report.embed_images, always also as files beside it;
+//                  no script, no network)
+//   map.png, map_<pipeline>.png   renders of the map with the trajectories
+//                  and ground-truth points (engine/render, OSMesa)
+//   plots/*.png    error over time, error CDF, GT-point bars, health plots
+//   metrics.json   headline metrics per pipeline + the full evaluation
+//   metrics.csv, metrics.md, metrics.tex   the tables
+//   manifest.json  input hashes, parameters, seeds, version, git id
+//   runs/<name>/   trajectory.tum, diagnostics.csv, params.yaml, run.json
+//   compare.json   with a comparison report (ReportRequest::compare_dir)
+
+#include <string>
+#include <vector>
+
+#include "engine/core/progress.h"
+#include "engine/core/status.h"
+#include "engine/project/session.h"
+
+namespace locstudio {
+
+struct ReportRequest {
+  std::string out_dir;
+  std::string compare_dir;  // a previous report folder; empty = no comparison
+  bool reuse = false;       // reuse runs in out_dir whose run key is unchanged
+  // A comparison flags a regression when an accuracy metric got worse by
+  // more than this percentage; < 0: 0 % (any worsening is listed, and
+  // ReportSummary::regression only matters to callers that ask).
+  double regression_pct = -1.0;
+};
+
+struct ReportTimings {
+  double open_s = 0.0;    // simulation/log + map
+  double runs_s = 0.0;    // pipeline runs (or reading reused ones)
+  double render_s = 0.0;  // map renders
+  double plots_s = 0.0;
+  double write_s = 0.0;   // tables, HTML, manifest
+  double total_s = 0.0;
+};
+
+struct ReportSummary {
+  std::string out_dir;
+  std::string index_html;  // path of index.html
+  std::vector<std::string> files;  // every file written, relative to out_dir
+  std::size_t runs_executed = 0;
+  std::size_t runs_reused = 0;
+  bool compared = false;
+  std::vector<std::string> regressions;  // accuracy metrics worse than regression_pct
+  ReportTimings timings;
+};
+
+// Loads the project, opens its session and writes the report.
+Expected<ReportSummary> WriteProjectReport(const std::string& project_path, const ReportRequest& request,
+                                           const ProgressFn& progress = {}, const CancelToken& cancel = {});
+
+// The same on an open session (its kept results are used and filled in).
+Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& project_path,
+                                           const ReportRequest& request, const ProgressFn& progress = {},
+                                           const CancelToken& cancel = {});
+
+}  // namespace locstudio

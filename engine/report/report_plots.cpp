@@ -1,0 +1,148 @@
+// PlotSpecs of a report.
+
+#include "engine/report/report_plots.h"
+
+#include <cmath>
+#include <functional>
+
+namespace locstudio {
+
+namespace {
+
+using plots::PlotKind;
+using plots::PlotSpec;
+using plots::Series;
+
+// Palette index of run i: green (index 2) belongs to the ground truth.
+std::size_t PaletteIndex(std::size_t i) { return i < 2 ? i : i + 1; }
+
+PlotSpec Spec(PlotKind kind, std::string title, std::string x_label, std::string x_unit, std::string y_label,
+              std::string y_unit) {
+  PlotSpec s;
+  s.kind = kind;
+  s.title = std::move(title);
+  s.x_label = std::move(x_label);
+  s.x_unit = std::move(x_unit);
+  s.y_label = std::move(y_label);
+  s.y_unit = std::move(y_unit);
+  return s;
+}
+
+bool AnyFinite(const std::vector<double>& v) {
+  for (double x : v) {
+    if (std::isfinite(x)) return true;
+  }
+  return false;
+}
+
+// One health signal over time per run; runs without it are left out.
+void AddHealth(std::vector<NamedPlot>& out, const std::vector<const PipelineRun*>& runs, Timestamp start,
+               const std::string& stem, const std::string& title, const std::string& y_label,
+               const std::string& y_unit, const std::function<double(const StepDiagnostics&)>& value) {
+  PlotSpec spec = Spec(PlotKind::kLine, title, "time", "s", y_label, y_unit);
+  spec.y_from_zero = true;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (runs[i] == nullptr) continue;
+    Series s;
+    s.name = runs[i]->spec.name;
+    s.color = RunColor(i);
+    for (const auto& d : runs[i]->run.diagnostics) {
+      s.x.push_back(StampToSeconds(d.stamp - start));
+      s.y.push_back(value(d));
+    }
+    if (AnyFinite(s.y)) spec.series.push_back(std::move(s));
+  }
+  if (!spec.series.empty()) out.push_back({stem, "health", std::move(spec)});
+}
+
+}  // namespace
+
+plots::Color RunColor(std::size_t i) { return plots::PaletteColor(PaletteIndex(i)); }
+
+std::vector<NamedPlot> BuildReportPlots(const Session& session, const std::vector<const PipelineRun*>& runs) {
+  std::vector<NamedPlot> out;
+  const Timestamp start = session.log().empty() ? 0 : session.log().StartStamp();
+
+  // Errors: ATE per pose over time, and its empirical CDF.
+  PlotSpec over_time = Spec(PlotKind::kLine, "Position error over time (no alignment)", "time", "s", "error", "m");
+  over_time.y_from_zero = true;
+  PlotSpec cdf = Spec(PlotKind::kStep, "Position error CDF", "error", "m", "fraction of poses", "");
+  cdf.y_from_zero = true;
+  cdf.y_max = 1.0;
+  PlotSpec rpe = Spec(PlotKind::kLine, "Relative pose error over time", "time", "s", "RPE translation", "m");
+  rpe.y_from_zero = true;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (runs[i] == nullptr || !runs[i]->evaluation) continue;
+    const EvaluationResult& e = *runs[i]->evaluation;
+    Series s;
+    s.name = runs[i]->spec.name;
+    s.color = RunColor(i);
+    for (std::size_t k = 0; k < e.ate.stamps.size() && k < e.ate.errors_m.size(); ++k) {
+      s.x.push_back(StampToSeconds(e.ate.stamps[k] - start));
+      s.y.push_back(e.ate.errors_m[k]);
+    }
+    Series c = plots::CdfSeries(s.name, e.ate.errors_m);
+    c.color = s.color;
+    Series r;
+    r.name = s.name;
+    r.color = s.color;
+    for (std::size_t k = 0; k < e.rpe.stamps.size() && k < e.rpe.translation_errors_m.size(); ++k) {
+      r.x.push_back(StampToSeconds(e.rpe.stamps[k] - start));
+      r.y.push_back(e.rpe.translation_errors_m[k]);
+    }
+    over_time.series.push_back(std::move(s));
+    cdf.series.push_back(std::move(c));
+    if (!r.x.empty()) rpe.series.push_back(std::move(r));
+  }
+  if (!over_time.series.empty()) {
+    out.push_back({"ate_over_time", "errors", std::move(over_time)});
+    out.push_back({"ate_cdf", "errors", std::move(cdf)});
+  }
+  if (!rpe.series.empty()) out.push_back({"rpe_over_time", "errors", std::move(rpe)});
+
+  // Ground-truth points: |error| in x, y and heading at each point, one bar per run.
+  const auto& points = session.gt_points();
+  if (!points.empty()) {
+    struct Axis {
+      const char* stem;
+      const char* title;
+      const char* unit;
+      double (*get)(const GtPointError&);
+    };
+    const Axis axes[] = {
+        {"gt_points_x", "Error in x at each ground-truth point", "m", [](const GtPointError& e) { return e.dx_m; }},
+        {"gt_points_y", "Error in y at each ground-truth point", "m", [](const GtPointError& e) { return e.dy_m; }},
+        {"gt_points_yaw", "Heading error at each ground-truth point", "deg",
+         [](const GtPointError& e) { return e.dyaw_deg; }},
+    };
+    for (const Axis& axis : axes) {
+      PlotSpec bars = Spec(PlotKind::kBars, axis.title, "ground-truth point", "", "|error|", axis.unit);
+      for (const auto& p : points) bars.categories.push_back(p.name);
+      for (std::size_t i = 0; i < runs.size(); ++i) {
+        if (runs[i] == nullptr || !runs[i]->evaluation || !runs[i]->evaluation->gt_points) continue;
+        const auto& errors = runs[i]->evaluation->gt_points->points;
+        if (errors.size() != points.size()) continue;
+        Series s;
+        s.name = runs[i]->spec.name;
+        s.color = RunColor(i);
+        for (const auto& e : errors) s.y.push_back(e.matched ? std::abs(axis.get(e)) : 0.0);
+        bars.series.push_back(std::move(s));
+      }
+      if (!bars.series.empty()) out.push_back({axis.stem, "gt_points", std::move(bars)});
+    }
+  }
+
+  AddHealth(out, runs, start, "health_ess", "Effective sample size", "ESS", "particles",
+            [](const StepDiagnostics& d) { return d.ess; });
+  AddHealth(out, runs, start, "health_particles", "Particle count", "particles", "",
+            [](const StepDiagnostics& d) { return d.particles >= 0 ? d.particles : StepDiagnostics::kNaN; });
+  AddHealth(out, runs, start, "health_spread", "Position spread (largest std of the particle cloud)", "spread",
+            "m", [](const StepDiagnostics& d) { return d.spread_m; });
+  AddHealth(out, runs, start, "health_scan_match", "Scan-match score", "score", "",
+            [](const StepDiagnostics& d) { return d.scan_match_score; });
+  AddHealth(out, runs, start, "health_update_time", "Update time per scan", "update time", "ms",
+            [](const StepDiagnostics& d) { return d.update_time_ms; });
+  return out;
+}
+
+}  // namespace locstudio

@@ -1,0 +1,85 @@
+#pragma once
+// PlotSpec: a chart as plain data (no Qt), and headless rendering of it to
+// PNG or SVG with Qt Charts. The batch tool's reports use it through this
+// header only; the studio's plot docks build the same charts live with
+// chart_builder.h.
+//
+//   plots::PlotSpec spec;
+//   spec.title = "ATE over time";
+//   spec.x_label = "time"; spec.x_unit = "s";
+//   spec.y_label = "error"; spec.y_unit = "m";
+//   spec.series.push_back({"amcl", t, e});
+//   LS_RETURN_IF_ERROR(plots::RenderPlotPng(spec, "ate.png", 900, 340));
+//
+// Rendering needs a QApplication: when none exists, the first call creates
+// one on the `offscreen` platform (no display needed) that lives until the
+// process exits. Call from the thread that owns the QApplication (the main
+// thread in the batch tool, the GUI thread in the studio).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/core/status.h"
+
+namespace locstudio::plots {
+
+struct Color {
+  std::uint8_t r = 0, g = 0, b = 0;
+  static constexpr Color Hex(std::uint32_t rgb) {
+    return {static_cast<std::uint8_t>((rgb >> 16) & 0xff), static_cast<std::uint8_t>((rgb >> 8) & 0xff),
+            static_cast<std::uint8_t>(rgb & 0xff)};
+  }
+  std::string HexText() const;  // "#1f77b4"
+};
+
+// The "tab10" palette, cycled (the same colours as engine/render's layers).
+Color PaletteColor(std::size_t i);
+
+enum class PlotKind {
+  kLine,     // y over x; non-finite y values break the line
+  kStep,     // a staircase through the points (e.g. an empirical CDF)
+  kScatter,  // markers only
+  kBars,     // grouped bars: series[s].y[c] is the bar of series s in categories[c]
+};
+
+struct Series {
+  std::string name;
+  std::vector<double> x;  // unused for kBars
+  std::vector<double> y;
+  std::optional<Color> color;  // default: PaletteColor(index)
+};
+
+struct PlotSpec {
+  PlotKind kind = PlotKind::kLine;
+  std::string title;
+  std::string x_label, x_unit;  // axis title "x_label [x_unit]"
+  std::string y_label, y_unit;
+  std::vector<Series> series;
+  std::vector<std::string> categories;  // kBars
+  bool legend = true;
+  bool y_from_zero = false;  // the y axis starts at 0 (errors, counts)
+  std::optional<double> y_max;
+  // Lines with more points are thinned (min/max per bucket) to this many.
+  int max_points_per_series = 4000;
+};
+
+// "label [unit]", or "label" without a unit.
+std::string AxisTitle(const std::string& label, const std::string& unit);
+
+// The empirical CDF of `values` (non-finite ones dropped): x sorted, y = i/n.
+Series CdfSeries(const std::string& name, std::vector<double> values);
+
+// Errors: a size outside 16..8192 px, an empty spec for kBars categories,
+// a series whose x and y differ in length, no QApplication possible, an
+// unwritable path. Files are written atomically.
+Status RenderPlotPng(const PlotSpec& spec, const std::string& path, int width_px, int height_px);
+Status RenderPlotSvg(const PlotSpec& spec, const std::string& path, int width_px, int height_px);
+// The PNG file's bytes, without writing a file.
+Expected<std::string> RenderPlotPngBytes(const PlotSpec& spec, int width_px, int height_px);
+
+// Checks a spec (lengths, categories) without rendering.
+Status ValidatePlotSpec(const PlotSpec& spec);
+
+}  // namespace locstudio::plots
