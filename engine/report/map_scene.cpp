@@ -138,7 +138,15 @@ RenderScene BuildMapScene(const Session& session, const std::vector<const Pipeli
 
 Expected<Image> RenderMapImage(const Session& session, const std::vector<const PipelineRun*>& runs,
                                const MapSceneOptions& options, int width_px, int height_px) {
-  const RenderScene scene = BuildMapScene(session, runs, options);
+  RenderScene scene = BuildMapScene(session, runs, options);
+  if (scene.view == RenderScene::ViewMode::k2D && (!scene.trajectories.empty() || !scene.gt_points.empty())) {
+    // Frame the robot's path, not the whole grid: a map built from long
+    // scans reaches far beyond where the robot went.
+    RenderScene content = scene;
+    content.grid = nullptr;
+    scene.view_2d = FitView2D(content, width_px, height_px, 40);
+    scene.fit_view = false;
+  }
   return RenderToImage(scene, width_px, height_px);
 }
 

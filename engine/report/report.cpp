@@ -233,18 +233,6 @@ Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& 
     LS_ASSIGN_OR_RETURN(Image map, RenderMapImage(session, runs, o, mw, mh));
     LS_RETURN_IF_ERROR(add_image("map.png", "The map with the ground truth (green), every run's trajectory and the "
                                             "ground-truth points.", "map", map));
-    for (std::size_t i = 0; i < n; ++i) {
-      if (runs[i] == nullptr || session.gt_points().empty()) continue;
-      MapSceneOptions one;
-      one.title = project.pipelines[i].name + ": error at each ground-truth point";
-      one.error_run = static_cast<int>(i);
-      std::vector<const PipelineRun*> only(n, nullptr);
-      only[i] = runs[i];
-      LS_ASSIGN_OR_RETURN(Image img, RenderMapImage(session, only, one, mw / 2, mh / 2));
-      LS_RETURN_IF_ERROR(add_image("map_" + project.pipelines[i].name + ".png",
-                                   project.pipelines[i].name + ": trajectory and the error vector (red) at each "
-                                   "ground-truth point.", "map", img));
-    }
   }
   summary.timings.render_s = Since(t_render);
 

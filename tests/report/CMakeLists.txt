@@ -1,1 +1,4 @@
-# tests of engine/report
+locstudio_add_test(report
+  SOURCES report_test.cpp report_parts_test.cpp report_real_data_test.cpp
+  DEPS locstudio::report locstudio::pipeline nlohmann_json::nlohmann_json)
+target_compile_definitions(test_report PRIVATE LOCSTUDIO_REPORT_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

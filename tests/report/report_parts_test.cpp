@@ -1,0 +1,98 @@
+// The report's building blocks: hashes, base64, stored runs, plots.
+
+#include <gtest/gtest.h>
+
+#include "engine/pipeline/runner.h"
+#include "engine/report/report_html.h"
+#include "engine/report/run_store.h"
+#include "engine/report/sha256.h"
+#include "widgets/plots/plot_spec.h"
+
+namespace locstudio {
+namespace {
+
+TEST(Sha256Test, FipsTestVectors) {
+  EXPECT_EQ(Sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(Sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(Sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  EXPECT_EQ(Sha256Hex(std::string(1000000, 'a')), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+}
+
+TEST(Base64Test, PadsTheLastGroup) {
+  EXPECT_EQ(Base64("Man"), "TWFu");
+  EXPECT_EQ(Base64("Ma"), "TWE=");
+  EXPECT_EQ(Base64("M"), "TQ==");
+  EXPECT_EQ(Base64(""), "");
+  EXPECT_EQ(HtmlEscape("a<b & \"c\">"), "a&lt;b &amp; &quot;c&quot;&gt;");
+}
+
+TEST(RunStoreTest, DiagnosticsCsvReadsBack) {
+  StepDiagnostics a;
+  a.stamp = SecondsToStamp(1.5);
+  a.updated = true;
+  a.update_time_ms = 2.25;
+  a.particles = 500;
+  a.ess = 321.5;
+  a.spread_rad = 0.1;
+  a.reset = true;
+  StepDiagnostics b;
+  b.stamp = SecondsToStamp(1.6);
+  b.scan_match_score = 0.75;
+  b.degenerate = true;
+  auto back = ParseDiagnosticsCsv(DiagnosticsCsv({a, b}), "d.csv");
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  ASSERT_EQ(back->size(), 2u);
+  EXPECT_EQ((*back)[0].stamp, a.stamp);
+  EXPECT_TRUE((*back)[0].updated);
+  EXPECT_DOUBLE_EQ((*back)[0].ess, 321.5);
+  EXPECT_EQ((*back)[0].particles, 500);
+  EXPECT_NEAR((*back)[0].spread_rad, 0.1, 1e-6);
+  EXPECT_TRUE((*back)[0].reset);
+  EXPECT_EQ((*back)[1].particles, -1);
+  EXPECT_TRUE(std::isnan((*back)[1].ess));
+  EXPECT_DOUBLE_EQ((*back)[1].scan_match_score, 0.75);
+  EXPECT_TRUE((*back)[1].degenerate);
+  auto bad = ParseDiagnosticsCsv("header\n1.0,1,2\n", "d.csv");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("d.csv:2"), std::string::npos);
+}
+
+TEST(PlotsTest, RendersPngOfEveryKindWithoutADisplay) {
+  plots::PlotSpec line;
+  line.title = "line";
+  line.series.push_back({"a", {0, 1, 2, 3}, {0, 1, std::nan(""), 2}, std::nullopt});
+  plots::PlotSpec step = line;
+  step.kind = plots::PlotKind::kStep;
+  step.series = {plots::CdfSeries("cdf", {3, 1, 2})};
+  plots::PlotSpec bars;
+  bars.kind = plots::PlotKind::kBars;
+  bars.categories = {"P1", "P2"};
+  bars.series.push_back({"a", {}, {0.1, 0.2}, plots::Color::Hex(0xff0000)});
+  for (const auto* spec : {&line, &step, &bars}) {
+    auto png = plots::RenderPlotPngBytes(*spec, 320, 200);
+    ASSERT_TRUE(png.ok()) << png.status().ToString();
+    EXPECT_EQ(png->substr(1, 3), "PNG");
+    EXPECT_GT(png->size(), 1000u);
+  }
+  EXPECT_EQ(step.series[0].x, (std::vector<double>{1, 2, 3}));
+  EXPECT_DOUBLE_EQ(step.series[0].y[2], 1.0);
+}
+
+TEST(PlotsTest, BadSpecsAndSizesAreErrors) {
+  plots::PlotSpec bars;
+  bars.kind = plots::PlotKind::kBars;
+  bars.categories = {"P1", "P2"};
+  bars.series.push_back({"a", {}, {0.1}, std::nullopt});
+  EXPECT_FALSE(plots::RenderPlotPngBytes(bars, 320, 200).ok());
+  plots::PlotSpec line;
+  line.series.push_back({"a", {0, 1}, {0}, std::nullopt});
+  EXPECT_FALSE(plots::ValidatePlotSpec(line).ok());
+  line.series.clear();
+  EXPECT_FALSE(plots::RenderPlotPngBytes(line, 8, 200).ok());
+  EXPECT_EQ(plots::AxisTitle("error", "m"), "error [m]");
+  EXPECT_EQ(plots::PaletteColor(0).HexText(), "#1f77b4");
+}
+
+}  // namespace
+}  // namespace locstudio
