@@ -4,3 +4,10 @@ locstudio_add_test(batch
 target_compile_definitions(test_batch PRIVATE LOCSTUDIO_BATCH="$<TARGET_FILE:locstudio-batch>"
                                               LOCSTUDIO_DEFAULTS_YAML="${PROJECT_BINARY_DIR}/defaults.yaml")
 add_dependencies(test_batch locstudio-batch defaults_yaml)
+
+locstudio_add_test(batch_report
+  SOURCES report_cli_test.cpp
+  DEPS locstudio::core nlohmann_json::nlohmann_json)
+target_compile_definitions(test_batch_report PRIVATE LOCSTUDIO_BATCH="$<TARGET_FILE:locstudio-batch>"
+                                                     LOCSTUDIO_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_batch_report locstudio-batch)
