@@ -13,3 +13,5 @@ locstudio_add_benchmark(render SOURCES render_bench.cpp DEPS locstudio::render l
 locstudio_add_benchmark(sim SOURCES sim_bench.cpp DEPS locstudio::sim)
 target_compile_definitions(bench_sim PRIVATE LOCSTUDIO_SIM_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 locstudio_add_benchmark(scanmatch SOURCES scanmatch_bench.cpp DEPS locstudio::scanmatch locstudio::mapping locstudio::pipeline locstudio::io)
+locstudio_add_benchmark(report SOURCES report_bench.cpp DEPS locstudio::report)
+target_compile_definitions(bench_report PRIVATE LOCSTUDIO_REPORT_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,16 +1,16 @@
 #!/usr/bin/env bash
 # The main job on the embedded default: installs what is missing, builds,
-# generates the example run (a synthetic corridor loop with ground truth, a
-# drifting estimate and ground-truth points), evaluates it and writes the
-# report folder. Prints where the report is.
+# then writes the report of projects/dynamic-corridor/project.yaml — the
+# dynamic corridor simulated on the fly (LiDAR, odometry, people walking),
+# its map built from the ground truth, every LiDAR pipeline (MCL, AMCL,
+# EMCL2, LiDAR odometry) run and evaluated — as a self-contained HTML page
+# with its plots, tables and manifest. Prints where index.html is.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${LOCSTUDIO_BUILD_DIR:-$root/build}"
-out="${1:-$root/out/example}"
+out="${1:-$root/out/dynamic-corridor}"
 "$root/scripts/install-deps.sh"
 "$root/scripts/build.sh"
 batch="$build/bin/locstudio-batch"
-"$batch" example --out "$out/input"
-"$batch" evaluate --gt "$out/input/ground_truth.tum" --est "$out/input/estimate.tum" \
-  --gt-points "$out/input/gt_points.csv" --align se2 --out "$out/report"
-echo "report: $out/report (metrics.json, metrics.md, metrics.csv, metrics.tex)"
+"$batch" report "$root/projects/dynamic-corridor/project.yaml" --out "$out"
+echo "open: file://$(cd "$out" && pwd)/index.html"

@@ -15,5 +15,5 @@ report:
 pipelines:
   - {name: mcl, pipeline: mcl, seed: 1, init: gt}
   - {name: amcl, pipeline: amcl, seed: 1, init: gt}
-  - {name: emcl2, pipeline: emcl2, seed: 1, init: gt}
+  - {name: emcl2, pipeline: emcl2, seed: 1, init: gt, params: {emcl2: {num_particles: 500}}}
   - {name: lidar_odom, pipeline: lidar_odom, seed: 1, init: gt}

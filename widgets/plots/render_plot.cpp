@@ -11,7 +11,11 @@
 #include <QtWidgets/QApplication>
 #include <QtWidgets/QGraphicsScene>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <memory>
+#include <string>
 
 #include "engine/core/file_util.h"
 #include "widgets/plots/chart_builder.h"
@@ -35,6 +39,12 @@ Status EnsureApplication() {
   static char arg0[] = "locstudio";
   static char* argv[] = {arg0, nullptr};
   qputenv("QT_QPA_PLATFORM", "offscreen");
+  if (qEnvironmentVariableIsEmpty("XDG_RUNTIME_DIR")) {
+    // Qt wants a private runtime folder and warns on stderr without one.
+    const std::string dir = "/tmp/runtime-" + std::to_string(getuid());
+    mkdir(dir.c_str(), 0700);
+    qputenv("XDG_RUNTIME_DIR", QByteArray::fromStdString(dir));
+  }
   static QApplication* app = new QApplication(argc, argv);
   (void)app;
   return Status::Ok();
