@@ -15,3 +15,5 @@ target_compile_definitions(bench_sim PRIVATE LOCSTUDIO_SIM_BENCH_SOURCE_DIR="${P
 locstudio_add_benchmark(scanmatch SOURCES scanmatch_bench.cpp DEPS locstudio::scanmatch locstudio::mapping locstudio::pipeline locstudio::io)
 locstudio_add_benchmark(report SOURCES report_bench.cpp DEPS locstudio::report)
 target_compile_definitions(bench_report PRIVATE LOCSTUDIO_REPORT_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+locstudio_add_benchmark(sim_camera SOURCES sim_camera_bench.cpp DEPS locstudio::sim locstudio::render locstudio::io)
+target_compile_definitions(bench_sim_camera PRIVATE LOCSTUDIO_SIM_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -14,6 +14,7 @@ locstudio_add_library(io
     native_dataset.cpp
     native_dataset_writer.cpp
     native_dataset_yaml.cpp
+    native_dataset_png.cpp
     gt_points_io.cpp
     # any of the above, by content
     format.cpp

@@ -45,4 +45,13 @@ Expected<SensorLog> ReadNativeDataset(const std::string& folder, const ProgressF
 // T_base_laser, non-finite values outside the laser ranges.
 Status WriteNativeDataset(const std::string& folder, const SensorLog& log, const ProgressFn& progress = {});
 
+struct NativeDatasetWriteOptions {
+  // zlib level (0..9) of the PNGs encoded from images held in memory
+  // (simulated frames). 0 stores them uncompressed: the fastest, 1.5 MB per
+  // 640 x 480 RGB-D frame; 1 saves ~35 % on noisy frames at ~8x the time.
+  int png_compression = 0;
+};
+Status WriteNativeDataset(const std::string& folder, const SensorLog& log, const NativeDatasetWriteOptions& options,
+                          const ProgressFn& progress = {});
+
 }  // namespace locstudio

@@ -5,18 +5,21 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <set>
+#include <thread>
 
 #include "engine/core/file_util.h"
 #include "engine/io/csv_row.h"
 #include "engine/io/image_io.h"
 #include "engine/io/native_dataset.h"
 #include "engine/io/native_dataset_layout.h"
+#include "engine/io/native_dataset_png.h"
 #include "engine/io/native_dataset_yaml.h"
 
 namespace locstudio {
@@ -120,13 +123,17 @@ bool IsPng(const std::string& path) {
 
 // Puts the job's image into the staging folder; `*staged` is false when the
 // image already is that very file of the dataset.
-Status StageImage(const ImageJob& job, const fs::path& folder, const fs::path& staging, bool* staged) {
+Status StageImage(const ImageJob& job, const fs::path& folder, const fs::path& staging, int png_level,
+                  bool* staged) {
   const RgbdFrame& f = *job.frame;
   const fs::path target = staging / job.rel;
   *staged = true;
   if (job.depth ? f.HasDepthBuffer() : f.HasRgbBuffer()) {
     LS_ASSIGN_OR_RETURN(const auto image, job.depth ? f.Depth() : f.Rgb());
-    return WritePng(target.string(), *image);
+    thread_local std::string png;
+    const Status encoded = EncodePngFast(*image, png_level, &png);
+    if (!encoded.ok()) return Status(encoded.code(), target.string() + ": " + encoded.message());
+    return WriteFileAtomic(target.string(), png);
   }
   const std::string& source = job.depth ? f.depth_path : f.rgb_path;
   std::error_code ec;
@@ -250,6 +257,11 @@ void RemoveStale(const fs::path& dir, const Streams& streams, const std::set<std
 }  // namespace
 
 Status WriteNativeDataset(const std::string& folder, const SensorLog& log, const ProgressFn& progress) {
+  return WriteNativeDataset(folder, log, NativeDatasetWriteOptions{}, progress);
+}
+
+Status WriteNativeDataset(const std::string& folder, const SensorLog& log, const NativeDatasetWriteOptions& options,
+                          const ProgressFn& progress) {
   Streams streams;
   std::vector<ImageJob> images;
   LS_RETURN_IF_ERROR(BuildStreams(log, &streams, &images));
@@ -279,13 +291,36 @@ Status WriteNativeDataset(const std::string& folder, const SensorLog& log, const
   texts.emplace_back(nl::kYamlFile, NativeDatasetYaml(streams.header));
 
   // Stage everything; nothing in the dataset changes until all of it worked.
+  // Images are encoded and written by a few threads (PNG encoding and the
+  // per-file fsync dominate for simulated runs); the calling thread takes
+  // part and reports the progress.
   std::vector<std::string> staged;
   std::set<std::string> image_names, sources;
+  std::vector<Status> results(images.size());
+  std::vector<char> was_staged(images.size(), 0);
+  std::atomic<std::size_t> next{0}, done{0};
+  const auto stage = [&](bool report) {
+    for (std::size_t i = next++; i < images.size(); i = next++) {
+      bool s = false;
+      results[i] = StageImage(images[i], dir, staging.dir(), options.png_compression, &s);
+      was_staged[i] = s ? 1 : 0;
+      const std::size_t d = ++done;
+      if (report) {
+        ReportProgress(progress, 0.9 * static_cast<double>(d) / static_cast<double>(images.size()), "writing images");
+      }
+    }
+  };
+  {
+    // Up to 4 in all, even on 2 cores: the threads also wait for fsync.
+    const std::size_t helpers = std::min<std::size_t>(3, images.size() / 8);
+    std::vector<std::thread> threads;
+    for (std::size_t t = 0; t < helpers; ++t) threads.emplace_back(stage, false);
+    stage(true);
+    for (auto& t : threads) t.join();
+  }
   for (std::size_t i = 0; i < images.size(); ++i) {
-    ReportProgress(progress, 0.9 * static_cast<double>(i) / static_cast<double>(images.size()), "writing images");
-    bool was_staged = false;
-    LS_RETURN_IF_ERROR(StageImage(images[i], dir, staging.dir(), &was_staged));
-    if (was_staged) staged.push_back(images[i].rel);
+    LS_RETURN_IF_ERROR(results[i]);
+    if (was_staged[i] != 0) staged.push_back(images[i].rel);
     image_names.insert(images[i].rel);
     const RgbdFrame& f = *images[i].frame;
     const std::string& source = images[i].depth ? f.depth_path : f.rgb_path;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "engine/render/gl_functions.h"
@@ -47,7 +48,8 @@ in vec3 v_color;
 in float v_material;
 in float v_z;
 uniform sampler2D u_atlas;
-out vec4 o_color;
+layout(location = 0) out vec4 o_color;
+layout(location = 1) out float o_depth;
 void main() {
   vec3 n = normalize(cross(dFdx(v_world), dFdy(v_world)));
   float lit = 0.8 + 0.2 * abs(dot(n, vec3(0.5, 0.8, 0.33)));
@@ -57,7 +59,8 @@ void main() {
   } else {
     c = v_color * (1.0 + 0.01 * sin(0.31 * v_world.x + 0.23 * v_world.y + 0.6 * v_world.z));
   }
-  o_color = vec4(c * lit, v_z);
+  o_color = vec4(c * lit, 1.0);
+  o_depth = v_z;
 })";
 
 // Unit cylinder (cos t, sin t, h in [0, 1], t) scaled per instance.
@@ -97,7 +100,8 @@ flat in vec3 v_a;
 flat in vec3 v_b;
 flat in vec4 v_legs;
 flat in float v_height;
-out vec4 o_color;
+layout(location = 0) out vec4 o_color;
+layout(location = 1) out float o_depth;
 void main() {
   float z = v_surface.y;
   vec3 c;
@@ -113,7 +117,8 @@ void main() {
   }
   vec3 n = normalize(cross(dFdx(v_world), dFdy(v_world)));
   float lit = 0.75 + 0.25 * abs(dot(n, vec3(0.5, 0.8, 0.33)));
-  o_color = vec4(c * lit, v_z);
+  o_color = vec4(c * lit, 1.0);
+  o_depth = v_z;
 })";
 
 Eigen::Matrix4f ToFloat(const Eigen::Matrix4d& m) { return m.cast<float>(); }
@@ -207,13 +212,21 @@ Eigen::Matrix4d CameraRenderer::ProjectionMatrix(const PinholeIntrinsics& k) {
   return p;
 }
 
+// Two entry points beyond the shared table (gl_functions.h): the second
+// colour attachment needs glDrawBuffers, its readback glReadBuffer.
+using DrawBuffersFn = void (*)(GLsizei, const GLenum*);
+using ReadBufferFn = void (*)(GLenum);
+
 struct CameraRenderer::Impl {
   GlFunctions gl;
+  DrawBuffersFn draw_buffers = nullptr;
+  ReadBufferFn read_buffer = nullptr;
   GlProgram world_program, person_program;
   VertexStream world_stream, person_stream;
-  GLuint atlas = 0, fbo = 0, color_rb = 0, depth_rb = 0;
+  GLuint atlas = 0, fbo = 0, color_rb = 0, linear_rb = 0, depth_rb = 0;
   GLsizei world_vertices = 0, person_vertices = 0;
-  std::vector<float> readback;   // RGBA32F, bottom row first
+  std::vector<std::uint8_t> color_readback;  // RGBA8, bottom row first
+  std::vector<float> depth_readback;         // R32F, bottom row first
   std::vector<float> instances;  // 14 floats per person
   Eigen::Matrix4f proj;
 
@@ -225,25 +238,30 @@ struct CameraRenderer::Impl {
     if (atlas != 0) gl.DeleteTextures(1, &atlas);
     if (fbo != 0) gl.DeleteFramebuffers(1, &fbo);
     if (color_rb != 0) gl.DeleteRenderbuffers(1, &color_rb);
+    if (linear_rb != 0) gl.DeleteRenderbuffers(1, &linear_rb);
     if (depth_rb != 0) gl.DeleteRenderbuffers(1, &depth_rb);
   }
 
   Status CreateFbo(int w, int h) {
     gl.GenFramebuffers(1, &fbo);
     gl.GenRenderbuffers(1, &color_rb);
+    gl.GenRenderbuffers(1, &linear_rb);
     gl.GenRenderbuffers(1, &depth_rb);
     gl.BindRenderbuffer(GL_RENDERBUFFER, color_rb);
-    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_RGBA32F, w, h);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_RGBA8, w, h);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, linear_rb);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_R32F, w, h);
     gl.BindRenderbuffer(GL_RENDERBUFFER, depth_rb);
     gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_DEPTH_COMPONENT32F, w, h);
     gl.BindRenderbuffer(GL_RENDERBUFFER, 0);
     gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
     gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER, linear_rb);
     gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb);
     const GLenum status = gl.CheckFramebufferStatus(GL_FRAMEBUFFER);
     gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
     if (status != GL_FRAMEBUFFER_COMPLETE) {
-      return Status(StatusCode::kInternal, "camera renderer: the RGBA32F framebuffer is incomplete");
+      return Status(StatusCode::kInternal, "camera renderer: the RGBA8 + R32F framebuffer is incomplete");
     }
     return gl.CheckError("camera renderer framebuffer");
   }
@@ -263,13 +281,13 @@ struct CameraRenderer::Impl {
     }
     gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
     gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, levels);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
     gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     LS_RETURN_IF_ERROR(gl.CheckError("camera renderer atlas"));
     // Sharper walls at grazing angles where supported; harmless otherwise.
-    gl.TexParameteri(GL_TEXTURE_2D, kTextureMaxAnisotropy, 8);
+    gl.TexParameteri(GL_TEXTURE_2D, kTextureMaxAnisotropy, 1);
     (void)gl.CheckError("anisotropic filtering");
     gl.BindTexture(GL_TEXTURE_2D, 0);
     gl.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
@@ -287,6 +305,11 @@ Expected<std::unique_ptr<CameraRenderer>> CameraRenderer::Create(const GlGetProc
   r->impl_ = std::make_unique<Impl>();
   Impl& im = *r->impl_;
   im.gl = gl;
+  im.draw_buffers = reinterpret_cast<DrawBuffersFn>(get_proc("glDrawBuffers"));
+  im.read_buffer = reinterpret_cast<ReadBufferFn>(get_proc("glReadBuffer"));
+  if (im.draw_buffers == nullptr || im.read_buffer == nullptr) {
+    return Unsupported("OpenGL loader: glDrawBuffers / glReadBuffer are not available");
+  }
   (void)gl.CheckError("before camera renderer");  // drain what others left
   LS_ASSIGN_OR_RETURN(im.world_program, GlProgram::Create(gl, "camera world", kWorldVs, kWorldFs));
   LS_ASSIGN_OR_RETURN(im.person_program, GlProgram::Create(gl, "camera people", kPersonVs, kPersonFs));
@@ -304,7 +327,8 @@ Expected<std::unique_ptr<CameraRenderer>> CameraRenderer::Create(const GlGetProc
   LS_RETURN_IF_ERROR(gl.CheckError("camera renderer buffers"));
   LS_RETURN_IF_ERROR(im.UploadAtlas(mesh.atlas()));
   LS_RETURN_IF_ERROR(im.CreateFbo(intrinsics.width, intrinsics.height));
-  im.readback.resize(static_cast<std::size_t>(intrinsics.width) * intrinsics.height * 4);
+  im.color_readback.resize(static_cast<std::size_t>(intrinsics.width) * intrinsics.height * 4);
+  im.depth_readback.resize(static_cast<std::size_t>(intrinsics.width) * intrinsics.height);
   im.proj = ToFloat(ProjectionMatrix(intrinsics));
   return r;
 }
@@ -319,6 +343,8 @@ Status CameraRenderer::Render(const Pose3& T_world_camera, const std::vector<Cam
   const Eigen::Matrix4f view = ToFloat(T_world_camera.Inverse().Matrix());
 
   gl.BindFramebuffer(GL_FRAMEBUFFER, im.fbo);
+  static const GLenum kTargets[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  im.draw_buffers(2, kTargets);
   gl.Viewport(0, 0, w, h);
   gl.Disable(GL_BLEND);
   gl.Disable(GL_CULL_FACE);  // walls are seen from both sides
@@ -358,7 +384,15 @@ Status CameraRenderer::Render(const Pose3& T_world_camera, const std::vector<Cam
   gl.BindTexture(GL_TEXTURE_2D, 0);
 
   gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
-  gl.ReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, im.readback.data());
+  if (rgb != nullptr) {
+    im.read_buffer(GL_COLOR_ATTACHMENT0);
+    gl.ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, im.color_readback.data());
+  }
+  if (depth_m != nullptr) {
+    im.read_buffer(GL_COLOR_ATTACHMENT1);
+    gl.ReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, im.depth_readback.data());
+  }
+  im.read_buffer(GL_COLOR_ATTACHMENT0);
   gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
   LS_RETURN_IF_ERROR(gl.CheckError("camera render"));
 
@@ -378,20 +412,20 @@ Status CameraRenderer::Render(const Pose3& T_world_camera, const std::vector<Cam
     depth_m->data.resize(n * sizeof(float));
   }
   for (int row = 0; row < h; ++row) {
-    const float* src = im.readback.data() + static_cast<std::size_t>(h - 1 - row) * static_cast<std::size_t>(w) * 4;
     const std::size_t first = static_cast<std::size_t>(row) * static_cast<std::size_t>(w);
+    const std::size_t src_first = static_cast<std::size_t>(h - 1 - row) * static_cast<std::size_t>(w);
     if (rgb != nullptr) {
+      const std::uint8_t* src = im.color_readback.data() + src_first * 4;
       std::uint8_t* dst = rgb->data.data() + first * 3;
-      for (int x = 0; x < w; ++x) {
-        for (int c = 0; c < 3; ++c) {
-          const float v = std::clamp(src[4 * x + c], 0.0f, 1.0f);
-          dst[3 * x + c] = static_cast<std::uint8_t>(v * 255.0f + 0.5f);
-        }
+      for (int x = 0; x < w; ++x, src += 4, dst += 3) {
+        dst[0] = src[0];
+        dst[1] = src[1];
+        dst[2] = src[2];
       }
     }
     if (depth_m != nullptr) {
-      float* dst = reinterpret_cast<float*>(depth_m->data.data()) + first;
-      for (int x = 0; x < w; ++x) dst[x] = src[4 * x + 3];
+      std::memcpy(depth_m->data.data() + first * sizeof(float), im.depth_readback.data() + src_first,
+                  static_cast<std::size_t>(w) * sizeof(float));
     }
   }
   return Status::Ok();

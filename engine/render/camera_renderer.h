@@ -11,8 +11,8 @@
 // depth-buffer linearization), 0 where nothing is within [near, far].
 //
 // The mesh and its atlas are uploaded once in Create; each Render draws into
-// a framebuffer the renderer owns (one RGBA32F attachment: colour in rgb,
-// linear depth in alpha) and reads it back with glReadPixels into reused
+// a framebuffer the renderer owns (RGBA8 colour and an R32F attachment for
+// the linear depth) and reads it back with glReadPixels into reused
 // buffers. Destroy the renderer while its context is current.
 
 #include <Eigen/Core>

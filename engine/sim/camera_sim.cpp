@@ -80,6 +80,12 @@ Expected<std::unique_ptr<CameraSim>> CameraSim::Create(const CameraSettings& set
   for (float g : cam->gaussian_) sq += (static_cast<double>(g) - mean) * (static_cast<double>(g) - mean);
   const double sd = std::sqrt(sq / kGaussianTable);
   for (float& g : cam->gaussian_) g = static_cast<float>((static_cast<double>(g) - mean) / sd);
+  // Colours are integers, so round(c + sigma g) = c + round(sigma g).
+  cam->color_delta_.resize(kGaussianTable);
+  for (std::size_t i = 0; i < kGaussianTable; ++i) {
+    const double d = std::nearbyint(settings.color_sigma * static_cast<double>(cam->gaussian_[i]));
+    cam->color_delta_[i] = static_cast<std::int16_t>(std::clamp(d, -255.0, 255.0));
+  }
 
   WorldMeshOptions options;
   options.wall_height_m = settings.wall_height_m;
@@ -143,16 +149,15 @@ void CameraSim::AddNoise(const Image& depth_m, Image* rgb, Image* depth_raw) {
     std::uint16_t v = 0;
     if (d > 0.0f && d <= max_depth) {
       const float noisy = depth_noise ? d + (a + b * d * d) * gaussian_[index.Next()] : d;
-      const float units = std::nearbyint(noisy * scale);
-      v = units <= 0.0f ? 0 : units >= 65535.0f ? 65535 : static_cast<std::uint16_t>(units);
+      const float units = noisy * scale + 0.5f;  // round half up (positive values)
+      v = units < 1.0f ? 0 : units >= 65535.0f ? 65535 : static_cast<std::uint16_t>(units);
     }
     raw[i] = v;
   }
-  const float sc = static_cast<float>(settings_.color_sigma);
-  if (sc > 0.0f) {
+  if (settings_.color_sigma > 0.0) {
     for (std::uint8_t& c : rgb->data) {
-      const float noisy = std::nearbyint(static_cast<float>(c) + sc * gaussian_[index.Next()]);
-      c = noisy <= 0.0f ? 0 : noisy >= 255.0f ? 255 : static_cast<std::uint8_t>(noisy);
+      const int noisy = static_cast<int>(c) + color_delta_[index.Next()];
+      c = static_cast<std::uint8_t>(std::clamp(noisy, 0, 255));
     }
   }
 }

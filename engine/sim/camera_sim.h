@@ -61,7 +61,8 @@ class CameraSim {
   CameraInfo info_;
   Pose3 T_base_camera_;
   Rng rng_;
-  std::vector<float> gaussian_;  // 65536 standard normal deviates
+  std::vector<float> gaussian_;             // 65536 standard normal deviates
+  std::vector<std::int16_t> color_delta_;  // round(color_sigma * gaussian_)
   std::unique_ptr<CameraRenderer> renderer_;
   Image depth_m_;  // reused render target
 };

@@ -203,7 +203,7 @@ const FieldTable<CameraSettings>& CameraSettings::Fields() {
           .Double("color_sigma", &C::color_sigma, "", 0.0, 100.0, "colour noise per channel (8-bit levels)")
           .Double("x", &C::x_m, "m", -100.0, 100.0, "camera x in the base frame")
           .Double("y", &C::y_m, "m", -100.0, 100.0, "camera y in the base frame")
-          .Double("height", &C::height_m, "m", 0.01, 10.0, "camera height above the floor")
+          .Double("z", &C::height_m, "m", 0.01, 10.0, "camera height above the floor")
           .Double("yaw", &C::yaw_rad, "rad", -7.0, 7.0, "camera yaw in the base frame")
           .Double("pitch", &C::pitch_rad, "rad", -1.5, 1.5, "camera pitch, positive looks down")
           .Double("wall_height", &C::wall_height_m, "m", 0.1, 100.0, "height of the extruded walls (and the ceiling)")

@@ -50,3 +50,17 @@ odometry:
   alpha4: 0.0005
 imu:
   rate: 100
+# RGB-D camera (Kinect / Xtion class, 640 x 480 at 30 Hz, fx = fy = 525 as the
+# TUM RGB-D intrinsics) looking ahead from 1 m above the floor; the walls carry posters.
+camera:
+  enabled: true
+  rate: 30
+  width: 640
+  height: 480
+  fx: 525
+  fy: 525
+  max_depth: 10
+  x: 0.1
+  z: 1.0
+  wall_height: 2.5
+  people_range: 8

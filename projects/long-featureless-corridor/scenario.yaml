@@ -32,3 +32,17 @@ odometry:
   rate: 100
 imu:
   rate: 100
+# RGB-D camera (640 x 480 at 30 Hz, fx = fy = 525) at 1 m: the plain walls
+# give it almost no features (the low-texture case).
+camera:
+  enabled: true
+  rate: 30
+  width: 640
+  height: 480
+  fx: 525
+  fy: 525
+  max_depth: 10
+  x: 0.1
+  z: 1.0
+  wall_height: 2.5
+  people_range: 8

@@ -31,6 +31,14 @@ world:
     - {box: [13.5, 9.8, 15.2, 11.3]}
     - {box: [21.5, 4.5, 23.2, 6.2]}
     - {box: [21.5, 9.8, 23.2, 11.3]}
+  # The tables are plain to the camera; the room walls carry posters.
+  regions:
+    - {box: [5.4, 4.4, 7.3, 6.3], appearance: plain}
+    - {box: [5.4, 9.7, 7.3, 11.4], appearance: plain}
+    - {box: [13.4, 4.4, 15.3, 6.3], appearance: plain}
+    - {box: [13.4, 9.7, 15.3, 11.4], appearance: plain}
+    - {box: [21.4, 4.4, 23.3, 6.3], appearance: plain}
+    - {box: [21.4, 9.7, 23.3, 11.4], appearance: plain}
 robot:
   speed: 0.7
   max_accel: 0.4
@@ -86,3 +94,17 @@ odometry:
   rate: 50
 imu:
   rate: 100
+# RGB-D camera (Kinect / Xtion class, 640 x 480 at 30 Hz, fx = fy = 525 as the
+# TUM RGB-D intrinsics) looking ahead from 1 m above the floor; the walls carry posters.
+camera:
+  enabled: true
+  rate: 30
+  width: 640
+  height: 480
+  fx: 525
+  fy: 525
+  max_depth: 10
+  x: 0.1
+  z: 1.0
+  wall_height: 2.5
+  people_range: 8

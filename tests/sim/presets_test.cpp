@@ -51,7 +51,8 @@ TEST(PresetsTest, BundledMapsAreTheRasterizedWalls) {
 
 TEST(PresetsTest, EveryPresetSimulatesAndItsRobotStaysInFreeSpace) {
   for (const auto& name : PresetNames()) {
-    const Scenario sc = LoadPreset(name);
+    Scenario sc = LoadPreset(name);
+    sc.camera.enabled = false;  // the whole run; the camera is checked below on a short one
     auto r = Simulate(sc);
     ASSERT_TRUE(r.ok()) << name << ": " << r.status().ToString();
     const OccupancyGrid& g = r->world_grid;
@@ -111,6 +112,7 @@ double ConstraintRatio(const LaserScan& scan) {
 TEST(PresetsTest, LongCorridorScansAreRankDeficientAndOfficeScansAreNot) {
   Scenario corridor = LoadPreset("long-featureless-corridor");
   corridor.settings.duration_s = 60;
+  corridor.camera.enabled = false;
   corridor.lidar.range_sigma_m = 0.0;  // exact geometry: noise would tilt the normals
   auto r = Simulate(corridor);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
@@ -124,6 +126,28 @@ TEST(PresetsTest, LongCorridorScansAreRankDeficientAndOfficeScansAreNot) {
   auto o = Simulate(office);
   ASSERT_TRUE(o.ok()) << o.status().ToString();
   EXPECT_GT(ConstraintRatio(*o->log.All<LaserScan>()[40]), 0.1);
+}
+
+TEST(PresetsTest, EveryPresetHasAThirtyHertzVgaCameraThatSeesTheWorld) {
+  for (const auto& name : PresetNames()) {
+    Scenario sc = LoadPreset(name);
+    EXPECT_TRUE(sc.camera.enabled) << name;
+    EXPECT_EQ(sc.camera.width, 640);
+    EXPECT_EQ(sc.camera.height, 480);
+    EXPECT_EQ(sc.camera.rate_hz, 30.0);
+    sc.settings.duration_s = 0.5;
+    sc.kidnaps.clear();
+    auto r = Simulate(sc);
+    ASSERT_TRUE(r.ok()) << name << ": " << r.status().ToString();
+    ASSERT_EQ(r->log.Count(SensorKind::kRgbd), 16u) << name;
+    // Most pixels have a depth reading (walls, floor and ceiling are within 10 m
+    // or close to the view axis; only the far corridor is beyond max_depth).
+    const Image& depth = **r->log.All<RgbdFrame>()[8]->Depth();
+    const auto* raw = reinterpret_cast<const std::uint16_t*>(depth.data.data());
+    std::size_t valid = 0;
+    for (std::size_t i = 0; i < depth.data.size() / 2; ++i) valid += raw[i] != 0;
+    EXPECT_GT(valid, depth.data.size() / 2 / 2) << name;
+  }
 }
 
 TEST(PresetsTest, OfficeHasThreeKidnapsAndFastTexturelessDrivesFastPastPlainWalls) {

@@ -104,9 +104,13 @@ TEST(ScenarioTest, UnknownKeyIsAnErrorNamingKeyFileAndLine) {
   EXPECT_NE(s.message().find("bad.yaml:26"), std::string::npos) << s.message();
   EXPECT_NE(s.message().find("kidnaps[0].time"), std::string::npos) << s.message();
 
-  s = ErrorOf(std::string(kValid) + "camera:\n  rate: 30\n");
+  s = ErrorOf(std::string(kValid) + "sonar:\n  rate: 30\n");
   EXPECT_NE(s.message().find("bad.yaml:36"), std::string::npos) << s.message();
-  EXPECT_NE(s.message().find("unknown section 'camera'"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("unknown section 'sonar'"), std::string::npos) << s.message();
+
+  s = ErrorOf(std::string(kValid) + "camera:\n  rate: 30\n  zoom: 2\n");
+  EXPECT_NE(s.message().find("bad.yaml:38"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("camera.zoom"), std::string::npos) << s.message();
 
   s = ErrorOf(std::string(kValid) + "odometry:\n  alpha1: 0.1\n");
   EXPECT_NE(s.message().find("duplicate key"), std::string::npos) << s.message();

@@ -27,6 +27,7 @@ TEST(SimulatorTest, SameSeedGivesTheSameLogBitForBit) {
 
   Scenario other = sc;
   other.settings.seed += 1;
+  other.camera.enabled = false;  // the camera's seed dependence is in camera_sim_test.cpp
   auto c = Simulate(other);
   ASSERT_TRUE(c.ok());
   const auto sa = a->log.All<LaserScan>(), sc_ = c->log.All<LaserScan>();

@@ -1,0 +1,23 @@
+#pragma once
+// INTERNAL to engine/io (the native dataset writer): a fast PNG encoder for
+// the images a dataset holds in memory (simulated RGB-D frames). One fixed
+// filter per image (Sub for 8-bit, Up for 16-bit samples) and zlib's fastest
+// level with run-length matching, instead of libpng's per-row adaptive
+// filter search. Level 0 stores the scanlines uncompressed (8x faster than
+// level 1 on noisy simulated frames, whose noise leaves little to compress
+// anyway: level 1 saves ~35 %). Any PNG reader reads them (PNG spec,
+// ISO/IEC 15948, sections 9 and 11).
+
+#include <string>
+
+#include "engine/core/status.h"
+#include "engine/sensors/image.h"
+
+namespace locstudio {
+
+// 1 channel (grey) or 3 (RGB), kU8 or kU16. The file bytes go to `*png`
+// (its capacity is reused; scratch buffers are kept per thread, so encoding
+// many frames does not allocate per frame).
+Status EncodePngFast(const Image& image, int zlib_level, std::string* png);
+
+}  // namespace locstudio
