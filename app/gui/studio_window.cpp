@@ -1,0 +1,309 @@
+#include "app/gui/studio_window.h"
+
+#include <algorithm>
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QMessageBox>
+#include <QHeaderView>
+#include <QItemSelectionModel>
+#include <QLabel>
+#include <QMenuBar>
+#include <QPlainTextEdit>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QStatusBar>
+#include <QTableView>
+#include <QTime>
+#include <QTimer>
+#include <QUndoStack>
+
+#include "app/gui/grid_cache.h"
+#include "app/gui/recovery_store.h"
+#include "widgets/studio/camera_panel.h"
+#include "widgets/studio/gt_points_model.h"
+#include "widgets/studio/gt_points_panel.h"
+#include "widgets/studio/layers_panel.h"
+#include "widgets/studio/map_document.h"
+#include "widgets/studio/map_view.h"
+#include "widgets/studio/parameter_panel.h"
+#include "widgets/studio/plots_panel.h"
+#include "widgets/studio/run_manager.h"
+#include "widgets/studio/runs_model.h"
+#include "widgets/studio/scene_composer.h"
+#include "widgets/studio/timeline_widget.h"
+#include "widgets/studio/workspace.h"
+
+namespace locstudio {
+
+StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
+    : QMainWindow(parent), cache_(std::make_unique<OccupancyGridCache>()),
+      recovery_(std::make_unique<RecoveryStore>(recovery_dir)), doc_(new MapDocument(this)), map_(new MapView(this)),
+      layers_(new LayersPanel(this)), timeline_(new TimelineWidget(this)), params_(new ParameterPanel(this)),
+      gt_model_(new GtPointsModel(this)), gt_panel_(new GtPointsPanel(gt_model_, this)), runs_model_(new RunsModel(this)),
+      runs_view_(new QTableView(this)), plots_(new PlotsPanel(this)), camera_(new CameraPanel(this)),
+      log_(new QPlainTextEdit(this)), runner_(new RunManager(this)), progress_(new QProgressBar(this)),
+      hover_(new QLabel(this)), autosave_(new QTimer(this)) {
+  setWindowTitle("locstudio");
+  setCentralWidget(map_);
+  map_->setDocument(doc_);
+  layers_->setUndoStack(doc_->undoStack());
+  runs_view_->setModel(runs_model_);
+  runs_view_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  runs_view_->setSelectionMode(QAbstractItemView::ExtendedSelection);
+  runs_view_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  runs_view_->horizontalHeader()->setStretchLastSection(true);
+  runs_view_->verticalHeader()->hide();
+  runs_view_->verticalHeader()->setDefaultSectionSize(22);
+  log_->setReadOnly(true);
+  log_->setMaximumBlockCount(2000);
+  progress_->setMaximumWidth(220);
+  progress_->setRange(0, 1000);
+  progress_->hide();
+  statusBar()->addWidget(hover_, 1);
+  statusBar()->addPermanentWidget(progress_);
+  buildDocks();
+  buildMenus();
+
+  connect(map_, &MapView::hovered, this, [this](double x, double y, bool on_map, int value) {
+    hover_->setText(on_map ? tr("x %1 m  y %2 m  cell %3").arg(x, 0, 'f', 2).arg(y, 0, 'f', 2).arg(value == -1 ? tr("unknown") : QString::number(value))
+                           : tr("x %1 m  y %2 m  (outside the map)").arg(x, 0, 'f', 2).arg(y, 0, 'f', 2));
+  });
+  connect(map_, &MapView::renderFailed, this, [this](const QString& m) { showError(tr("Map view"), m); });
+  connect(map_, &MapView::gtPointPlaced, this, [this](double x, double y, double yaw, bool has_yaw) {
+    GroundTruthPoint p;
+    p.stamp = timeline_->cursor();
+    p.x_m = x;
+    p.y_m = y;
+    p.yaw_rad = yaw;
+    p.has_yaw = has_yaw;
+    gt_model_->addPoint(p);
+  });
+  auto apply_tool = [this] {
+    map_->setTool(layers_->tool());
+    map_->setPaint(layers_->paintLayer(), layers_->paintValue(), layers_->brushRadius());
+    const QSignalBlocker block(gt_panel_->placeButton());
+    gt_panel_->placeButton()->setChecked(layers_->tool() == MapView::Tool::kPlaceGtPoint);
+  };
+  connect(layers_, &LayersPanel::toolChanged, this, apply_tool);
+  connect(layers_, &LayersPanel::layersChanged, this, &StudioWindow::refreshScene);
+  connect(gt_panel_, &GtPointsPanel::placeToggled, this, [this](bool on) {
+    layers_->setTool(on ? MapView::Tool::kPlaceGtPoint : MapView::Tool::kPan);
+  });
+  connect(gt_panel_, &GtPointsPanel::message, this, &StudioWindow::logMessage);
+  connect(gt_model_, &GtPointsModel::pointsChanged, this, &StudioWindow::onGtPointsChanged);
+  connect(doc_, &MapDocument::changed, this, [this] {
+    autosave_dirty_ = true;
+    refreshScene();
+  });
+  connect(doc_->undoStack(), &QUndoStack::indexChanged, this, [this] { rerun(true); });
+  connect(doc_->undoStack(), &QUndoStack::cleanChanged, this, [this](bool clean) { setWindowModified(!clean); });
+  connect(timeline_, &TimelineWidget::cursorChanged, this, [this](long long t) {
+    gt_panel_->setCursorStamp(t);
+    plots_->setCursor(t);
+    camera_->setCursor(t);
+    refreshScene();
+  });
+  connect(params_, &ParameterPanel::parametersChanged, this, [this] { rerun(true); });
+  connect(runner_, &RunManager::batchStarted, this, [this](int n) {
+    progress_->setValue(0);
+    progress_->show();
+    logMessage(tr("running %n pipeline(s)", nullptr, n));
+  });
+  connect(runner_, &RunManager::progressChanged, this, [this](double f, const QString& stage) {
+    progress_->setValue(static_cast<int>(f * 1000));
+    progress_->setFormat(stage + " %p%");
+  });
+  connect(runner_, &RunManager::runFinished, this, &StudioWindow::onRunFinished);
+  connect(runner_, &RunManager::runFailed, this, [this](const QString& m) { logMessage(tr("run failed: %1").arg(m)); });
+  connect(runner_, &RunManager::batchFinished, this, [this] { progress_->hide(); });
+  connect(runs_view_->selectionModel(), &QItemSelectionModel::selectionChanged, this, &StudioWindow::refreshViews);
+  autosave_->setInterval(20000);
+  connect(autosave_, &QTimer::timeout, this, &StudioWindow::autosaveNow);
+  autosave_->start();
+  resize(1280, 800);
+}
+
+StudioWindow::~StudioWindow() {
+  // Children outlive the members: stop their signals reaching this window.
+  doc_->undoStack()->disconnect(this);
+  doc_->disconnect(this);
+  runner_->disconnect(this);
+  timeline_->disconnect(this);
+  runner_->cancel();
+}
+
+void StudioWindow::buildDocks() {
+  auto add = [this](const QString& title, QWidget* w, Qt::DockWidgetArea area) {
+    auto* d = new QDockWidget(title, this);
+    d->setObjectName(title);
+    d->setWidget(w);
+    addDockWidget(area, d);
+    return d;
+  };
+  add(tr("Layers"), layers_, Qt::LeftDockWidgetArea);
+  add(tr("Camera"), camera_, Qt::LeftDockWidgetArea);
+  auto* params = add(tr("Parameters"), params_, Qt::RightDockWidgetArea);
+  auto* gt = add(tr("GT points"), gt_panel_, Qt::RightDockWidgetArea);
+  tabifyDockWidget(params, gt);
+  params->raise();
+  auto* timeline = add(tr("Timeline"), timeline_, Qt::BottomDockWidgetArea);
+  auto* runs = add(tr("Runs"), runs_view_, Qt::BottomDockWidgetArea);
+  auto* plots = add(tr("Plots"), plots_, Qt::BottomDockWidgetArea);
+  auto* log = add(tr("Log"), log_, Qt::BottomDockWidgetArea);
+  splitDockWidget(timeline, runs, Qt::Vertical);  // the timeline spans the bottom, above runs | plots
+  splitDockWidget(runs, plots, Qt::Horizontal);
+  tabifyDockWidget(runs, log);
+  runs->raise();
+  timeline->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
+  timeline_->setMaximumHeight(44);
+  resizeDocks({params}, {400}, Qt::Horizontal);
+  resizeDocks({runs}, {230}, Qt::Vertical);
+  resizeDocks({dock(tr("Layers"))}, {210}, Qt::Horizontal);
+}
+
+QDockWidget* StudioWindow::dock(const QString& name) const { return findChild<QDockWidget*>(name); }
+
+void StudioWindow::buildMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(tr("&Open project…"), QKeySequence::Open, this, [this] {
+    const QString p = QFileDialog::getOpenFileName(this, tr("Open project"), project_path_,
+                                                   tr("Projects (project.yaml scenario.yaml)"));
+    if (!p.isEmpty()) openProject(p);
+  });
+  file->addAction(tr("&New project from log + map…"), QKeySequence::New, this, [this] { newProject(); });
+  recent_menu_ = file->addMenu(tr("Open &recent"));
+  refreshRecentMenu();
+  file->addSeparator();
+  file->addAction(tr("&Save map and GT points"), QKeySequence::Save, this, [this] {
+    if (Status s = saveProject(); !s.ok()) showError(tr("Save"), QString::fromStdString(s.message()));
+  });
+  file->addAction(tr("Save map &as…"), QKeySequence::SaveAs, this, [this] {
+    const QString p = QFileDialog::getSaveFileName(this, tr("Save map as"), "map.yaml", tr("map_server YAML (*.yaml)"));
+    if (p.isEmpty()) return;
+    if (Status s = saveProject(p); !s.ok()) showError(tr("Save"), QString::fromStdString(s.message()));
+  });
+  file->addSeparator();
+  file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  QAction* undo = doc_->undoStack()->createUndoAction(this, tr("&Undo"));
+  undo->setShortcut(QKeySequence::Undo);
+  QAction* redo = doc_->undoStack()->createRedoAction(this, tr("&Redo"));
+  redo->setShortcut(QKeySequence::Redo);
+  edit->addAction(undo);
+  edit->addAction(redo);
+  QMenu* run = menuBar()->addMenu(tr("&Run"));
+  run->addAction(tr("Re-run selected pipelines"), QKeySequence(Qt::Key_F5), this, [this] { rerun(false); });
+  run->addAction(tr("Cancel"), QKeySequence(Qt::Key_Escape), runner_, &RunManager::cancel);
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  view->addAction(tr("Fit map"), QKeySequence(Qt::Key_Home), map_, &MapView::fitView);
+  for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
+}
+
+void StudioWindow::logMessage(const QString& text) {
+  log_->appendPlainText(QTime::currentTime().toString("HH:mm:ss ") + text);
+  statusBar()->showMessage(text, 5000);
+}
+
+void StudioWindow::showError(const QString& title, const QString& message) {
+  last_error_ = message;
+  logMessage(title + ": " + message);
+  // Window-modal and non-blocking: the event loop (and unsaved edits) carry on.
+  auto* box = new QMessageBox(QMessageBox::Warning, title, message, QMessageBox::Ok, this);
+  box->setAttribute(Qt::WA_DeleteOnClose);
+  box->open();
+}
+
+std::vector<const RunRecord*> StudioWindow::displayedRuns() const {
+  std::vector<const RunRecord*> out;
+  if (runs_view_->selectionModel()) {
+    for (const QModelIndex& i : runs_view_->selectionModel()->selectedRows()) {
+      if (const RunRecord* r = runs_model_->runAt(i.row())) out.push_back(r);
+    }
+  }
+  if (!out.empty()) return out;
+  // Nothing selected: the latest run of each pipeline, newest first.
+  const auto& runs = runs_model_->runs();
+  for (auto it = runs.rbegin(); it != runs.rend(); ++it) {
+    const bool seen = std::any_of(out.begin(), out.end(), [&](const RunRecord* r) { return r->pipeline == (*it)->pipeline; });
+    if (!seen) out.push_back(it->get());
+  }
+  return out;
+}
+
+void StudioWindow::refreshViews() {
+  const auto runs = displayedRuns();
+  gt_panel_->setRuns(runs);
+  plots_->setRuns(runs, ws_ ? ws_->StartStamp() : 0);
+  refreshScene();
+}
+
+void StudioWindow::refreshScene() {
+  SceneInputs in;
+  in.workspace = ws_.get();
+  if (ws_) {
+    in.display_grid = cache_->Display(ws_->map, ws_->mask, doc_->version());
+    in.grid_version = cache_->display_version;
+  }
+  in.runs = displayedRuns();
+  in.cursor = timeline_->cursor();
+  in.layers = layers_->layers();
+  ComposeScene(in, &map_->scene());
+  map_->update();
+}
+
+void StudioWindow::onRunFinished(std::shared_ptr<RunRecord> record) {
+  if (!ws_) return;
+  UpdateGtPointMetrics(*record, ws_->gt_points);  // points may have changed during the run
+  logMessage(tr("%1 #%2 finished: ATE %3 m, %4 s")
+                 .arg(QString::fromStdString(record->pipeline))
+                 .arg(record->id)
+                 .arg(record->metrics.ate_rmse_m, 0, 'f', 3)
+                 .arg(record->metrics.wall_s, 0, 'f', 2));
+  runs_model_->addRun(std::move(record));
+  runs_view_->scrollToBottom();
+  refreshViews();
+}
+
+void StudioWindow::onGtPointsChanged() {
+  if (!ws_) return;
+  gt_dirty_ = autosave_dirty_ = true;
+  for (const auto& r : runs_model_->runs()) UpdateGtPointMetrics(*r, ws_->gt_points);
+  runs_model_->metricsChanged();
+  refreshViews();
+}
+
+void StudioWindow::rerun(bool debounce) {
+  if (!ws_ || loading_) return;
+  std::vector<RunRequest> requests;
+  for (const std::string& p : params_->selectedPipelines()) {
+    RunRequest r;
+    r.pipeline = p;
+    r.parameter_set = params_->currentSetLabel().toStdString();
+    r.assignments = params_->assignments(p);
+    r.seed = 1;
+    r.log = ws_->log;
+    r.map = cache_->Snapshot(ws_->map, ws_->mask, doc_->version());
+    r.ground_truth = ws_->ground_truth;
+    r.gt_points = ws_->gt_points;
+    requests.push_back(std::move(r));
+  }
+  if (requests.empty()) return;
+  if (debounce) runner_->schedule(std::move(requests));
+  else runner_->startNow(std::move(requests));
+}
+
+void StudioWindow::closeEvent(QCloseEvent* event) {
+  if (!confirmDiscard()) {
+    event->ignore();
+    return;
+  }
+  runner_->cancel();
+  recovery_->clear();
+  event->accept();
+}
+
+}  // namespace locstudio

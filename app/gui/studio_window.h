@@ -1,0 +1,132 @@
+#pragma once
+// StudioWindow: the locstudio main window — layout and wiring only. The map
+// view is central; docks hold layers/tools, timeline, parameters, GT
+// points, runs, plots, camera image and the message log. Projects open on a
+// worker thread; runs go through the RunManager; map edits through the
+// MapDocument's undo stack; edits are autosaved to a recovery folder.
+
+#include <memory>
+#include <vector>
+
+#include <QMainWindow>
+
+#include "engine/core/status.h"
+
+class QDockWidget;
+class QLabel;
+class QMenu;
+class QPlainTextEdit;
+class QProgressBar;
+class QTableView;
+class QTimer;
+
+namespace locstudio {
+
+class CameraPanel;
+class GtPointsModel;
+class GtPointsPanel;
+class LayersPanel;
+class MapDocument;
+class MapView;
+class ParameterPanel;
+class PlotsPanel;
+class RecoveryStore;
+class RunManager;
+class RunsModel;
+class TimelineWidget;
+struct OccupancyGridCache;
+struct RunRecord;
+struct RecoveredEdits;
+struct Workspace;
+
+class StudioWindow : public QMainWindow {
+  Q_OBJECT
+
+ public:
+  explicit StudioWindow(const QString& recovery_dir = {}, QWidget* parent = nullptr);
+  ~StudioWindow() override;
+
+  // Opens on a worker; projectOpened() reports. Unsaved edits stay until the
+  // new project has loaded (a failed open keeps the current one).
+  void openProject(const QString& path);
+  void openLogAndMap(const QString& log_path, const QString& map_path);
+  bool isLoading() const { return loading_; }
+  bool hasProject() const { return ws_ != nullptr; }
+  // Writes the map (and gt_points.csv beside it) atomically.
+  Status saveProject(const QString& map_yaml_path = {});
+  // Re-runs the pipelines ticked in the parameter panel (debounced or now).
+  void rerun(bool debounce);
+  void autosaveNow();
+  // When the recovery folder holds edits: asks (or, with ask = false, just
+  // accepts), reopens their project and re-applies them as one undoable edit.
+  bool offerRecovery(bool ask = true);
+  QString lastError() const { return last_error_; }
+  static QString defaultProjectPath();
+
+  Workspace* workspace() const { return ws_.get(); }
+  MapView* mapView() const { return map_; }
+  MapDocument* document() const { return doc_; }
+  GtPointsModel* gtModel() const { return gt_model_; }
+  GtPointsPanel* gtPanel() const { return gt_panel_; }
+  ParameterPanel* parameterPanel() const { return params_; }
+  RunsModel* runsModel() const { return runs_model_; }
+  QTableView* runsView() const { return runs_view_; }
+  RunManager* runManager() const { return runner_; }
+  TimelineWidget* timeline() const { return timeline_; }
+  PlotsPanel* plots() const { return plots_; }
+  QDockWidget* dock(const QString& name) const;
+
+ signals:
+  void projectOpened(bool ok, const QString& message);
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+
+ private:
+  void buildDocks();
+  void buildMenus();
+  void newProject();
+  void finishOpen(const QString& path, const std::shared_ptr<Workspace>& result, const QString& error,
+                  const QString& title);
+  void adoptWorkspace(std::unique_ptr<Workspace> ws, const QString& path);
+  void applyRecovery(const RecoveredEdits& edits);
+  void showError(const QString& title, const QString& message);
+  void logMessage(const QString& text);
+  bool confirmDiscard();
+  void addRecent(const QString& path);
+  void refreshRecentMenu();
+  void onRunFinished(std::shared_ptr<RunRecord> record);
+  void onGtPointsChanged();
+  void refreshViews();
+  void refreshScene();
+  std::vector<const RunRecord*> displayedRuns() const;
+
+  std::unique_ptr<Workspace> ws_;
+  QString project_path_;
+  std::unique_ptr<OccupancyGridCache> cache_;
+  std::unique_ptr<RecoveryStore> recovery_;
+  std::unique_ptr<RecoveredEdits> pending_recovery_;
+  MapDocument* doc_;
+  MapView* map_;
+  LayersPanel* layers_;
+  TimelineWidget* timeline_;
+  ParameterPanel* params_;
+  GtPointsModel* gt_model_;
+  GtPointsPanel* gt_panel_;
+  RunsModel* runs_model_;
+  QTableView* runs_view_;
+  PlotsPanel* plots_;
+  CameraPanel* camera_;
+  QPlainTextEdit* log_;
+  RunManager* runner_;
+  QProgressBar* progress_;
+  QLabel* hover_;
+  QMenu* recent_menu_ = nullptr;
+  QTimer* autosave_;
+  bool loading_ = false;
+  bool gt_dirty_ = false;
+  bool autosave_dirty_ = false;
+  QString last_error_;
+};
+
+}  // namespace locstudio

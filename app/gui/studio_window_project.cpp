@@ -1,0 +1,246 @@
+// StudioWindow: opening, saving, recent projects and recovery.
+
+#include <QApplication>
+#include <QDir>
+#include <QDateTime>
+#include <QFileInfo>
+#include <QMenu>
+#include <QMessageBox>
+#include <QPointer>
+#include <QProgressBar>
+#include <QSettings>
+#include <QThreadPool>
+#include <QUndoStack>
+
+#include "app/gui/grid_cache.h"
+#include "app/gui/new_project_dialog.h"
+#include "app/gui/recovery_store.h"
+#include "app/gui/studio_window.h"
+#include "engine/io/gt_points_io.h"
+#include "widgets/studio/camera_panel.h"
+#include "widgets/studio/gt_points_model.h"
+#include "widgets/studio/map_document.h"
+#include "widgets/studio/map_view.h"
+#include "widgets/studio/run_manager.h"
+#include "widgets/studio/runs_model.h"
+#include "widgets/studio/timeline_widget.h"
+#include "widgets/studio/workspace.h"
+
+namespace locstudio {
+
+namespace {
+
+std::string GtPointsPathBeside(const std::string& map_yaml) {
+  return (QFileInfo(QString::fromStdString(map_yaml)).absolutePath() + "/gt_points.csv").toStdString();
+}
+
+}  // namespace
+
+QString StudioWindow::defaultProjectPath() {
+  QString root = qEnvironmentVariable("LOCSTUDIO_PROJECTS_DIR");
+  if (root.isEmpty()) root = QCoreApplication::applicationDirPath() + "/../../projects";
+#ifdef LOCSTUDIO_SOURCE_DIR
+  if (!QFileInfo::exists(root)) root = QStringLiteral(LOCSTUDIO_SOURCE_DIR "/projects");
+#endif
+  const QString dir = QDir::cleanPath(root + "/dynamic-corridor");
+  return QFileInfo::exists(dir + "/project.yaml") ? dir + "/project.yaml" : dir;
+}
+
+bool StudioWindow::confirmDiscard() {
+  if (!ws_ || (!doc_->isModified() && !gt_dirty_)) return true;
+  const auto answer = QMessageBox::question(this, tr("Unsaved edits"),
+                                            tr("The map or the ground-truth points have unsaved edits. Save them first?"),
+                                            QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+  if (answer == QMessageBox::Cancel) return false;
+  if (answer == QMessageBox::Save) {
+    if (Status s = saveProject(); !s.ok()) {
+      showError(tr("Save"), QString::fromStdString(s.message()));
+      return false;
+    }
+  }
+  return true;
+}
+
+void StudioWindow::openProject(const QString& path) {
+  if (loading_ || !confirmDiscard()) return;
+  loading_ = true;
+  progress_->setRange(0, 0);
+  progress_->setFormat(tr("opening %1").arg(path));
+  progress_->show();
+  logMessage(tr("opening %1").arg(path));
+  QPointer<StudioWindow> self(this);
+  QThreadPool::globalInstance()->start([self, path] {
+    auto ws = OpenWorkspace(path.toStdString());
+    std::shared_ptr<Workspace> result;
+    QString error;
+    if (ws.ok()) {
+      result = std::make_shared<Workspace>(std::move(*ws));
+      const std::string gt = GtPointsPathBeside(result->map_path);
+      if (!result->project && QFileInfo::exists(QString::fromStdString(gt))) {
+        auto pts = ReadGtPointsCsv(gt);
+        if (pts.ok()) result->gt_points = std::move(*pts);
+        else error = QString::fromStdString(pts.status().message());
+      }
+    } else {
+      error = QString::fromStdString(ws.status().message());
+    }
+    QMetaObject::invokeMethod(qApp, [self, path, result, error] {
+      if (StudioWindow* w = self.data()) w->finishOpen(path, result, error, tr("Open project"));
+    }, Qt::QueuedConnection);
+  });
+}
+
+void StudioWindow::openLogAndMap(const QString& log_path, const QString& map_path) {
+  if (loading_ || !confirmDiscard()) return;
+  loading_ = true;
+  progress_->setRange(0, 0);
+  progress_->show();
+  QPointer<StudioWindow> self(this);
+  QThreadPool::globalInstance()->start([self, log_path, map_path] {
+    auto ws = OpenLogAndMap(log_path.toStdString(), map_path.toStdString());
+    std::shared_ptr<Workspace> result = ws.ok() ? std::make_shared<Workspace>(std::move(*ws)) : nullptr;
+    const QString error = ws.ok() ? QString() : QString::fromStdString(ws.status().message());
+    QMetaObject::invokeMethod(qApp, [self, log_path, result, error] {
+      if (StudioWindow* w = self.data()) w->finishOpen(log_path, result, error, tr("New project"));
+    }, Qt::QueuedConnection);
+  });
+}
+
+void StudioWindow::finishOpen(const QString& path, const std::shared_ptr<Workspace>& result, const QString& error,
+                              const QString& title) {
+  loading_ = false;
+  progress_->setRange(0, 1000);
+  progress_->hide();
+  if (!result) {
+    showError(title, tr("Could not open %1:\n%2").arg(path, error));
+    emit projectOpened(false, error);
+    return;
+  }
+  if (!error.isEmpty()) showError(tr("Ground-truth points"), error);
+  adoptWorkspace(std::make_unique<Workspace>(std::move(*result)), path);
+}
+
+void StudioWindow::newProject() {
+  NewProjectDialog dialog(this);
+  if (dialog.exec() == QDialog::Accepted) openLogAndMap(dialog.logPath(), dialog.mapPath());
+}
+
+void StudioWindow::adoptWorkspace(std::unique_ptr<Workspace> ws, const QString& path) {
+  runner_->cancel();
+  camera_->setLog(nullptr);  // before the old log goes
+  runs_model_->clear();
+  ws_ = std::move(ws);
+  project_path_ = path;
+  *cache_ = OccupancyGridCache();
+  doc_->reset(&ws_->map, &ws_->mask, ws_->map_path, ws_->map_metadata);
+  gt_model_->reset(&ws_->gt_points, ws_->StartStamp());
+  gt_dirty_ = autosave_dirty_ = false;
+  camera_->setLog(ws_->log.get());
+  timeline_->setRange(ws_->StartStamp(), ws_->EndStamp());
+  timeline_->setCursor(ws_->StartStamp());
+  camera_->setCursor(ws_->StartStamp());
+  setWindowTitle(QString("locstudio — %1 [*]").arg(QString::fromStdString(ws_->name)));
+  setWindowModified(false);
+  addRecent(path);
+  logMessage(tr("opened %1: %2 events (%3 camera frames), %4 x %5 cells at %6 m")
+                 .arg(path)
+                 .arg(ws_->log->size())
+                 .arg(ws_->log->Count(SensorKind::kRgbd))
+                 .arg(ws_->map.width())
+                 .arg(ws_->map.height())
+                 .arg(ws_->map.resolution()));
+  if (pending_recovery_ && pending_recovery_->project_path == path) applyRecovery(*pending_recovery_);
+  pending_recovery_.reset();
+  map_->fitView();
+  refreshViews();
+  rerun(false);
+  emit projectOpened(true, path);
+}
+
+Status StudioWindow::saveProject(const QString& map_yaml_path) {
+  if (!ws_) return InvalidArgument("no project is open");
+  LS_RETURN_IF_ERROR(doc_->save(map_yaml_path.toStdString()));
+  ws_->map_path = doc_->path();
+  const std::string gt = GtPointsPathBeside(ws_->map_path);
+  const bool write_gt = !ws_->gt_points.empty() || QFileInfo::exists(QString::fromStdString(gt));
+  if (write_gt) LS_RETURN_IF_ERROR(WriteGtPointsCsv(gt, ws_->gt_points));
+  // A project file now names the saved map (instead of building one) and the points.
+  LS_RETURN_IF_ERROR(SaveProjectFile(*ws_, ws_->map_path, write_gt ? gt : std::string()));
+  gt_dirty_ = autosave_dirty_ = false;
+  recovery_->clear();
+  logMessage(tr("saved %1").arg(QString::fromStdString(ws_->map_path)));
+  return Status::Ok();
+}
+
+void StudioWindow::autosaveNow() {
+  if (!ws_) return;
+  if (!doc_->isModified() && !gt_dirty_) {
+    if (recovery_->exists()) recovery_->clear();
+    return;
+  }
+  if (!autosave_dirty_) return;
+  if (Status s = recovery_->save(project_path_, ws_->map, ws_->mask, ws_->gt_points); !s.ok()) {
+    logMessage(tr("autosave failed: %1").arg(QString::fromStdString(s.message())));
+    return;
+  }
+  autosave_dirty_ = false;
+}
+
+bool StudioWindow::offerRecovery(bool ask) {
+  if (!recovery_->exists()) return false;
+  auto edits = recovery_->load();
+  if (!edits.ok()) {
+    logMessage(tr("recovery file unreadable, discarded: %1").arg(QString::fromStdString(edits.status().message())));
+    recovery_->clear();
+    return false;
+  }
+  if (ask) {
+    const auto answer = QMessageBox::question(
+        this, tr("Recover unsaved edits"),
+        tr("locstudio did not close normally. Recover the unsaved edits of %1 (autosaved %2)?")
+            .arg(edits->project_path, edits->saved_at.toString()),
+        QMessageBox::Yes | QMessageBox::No);
+    if (answer != QMessageBox::Yes) {
+      recovery_->clear();
+      return false;
+    }
+  }
+  pending_recovery_ = std::make_unique<RecoveredEdits>(std::move(*edits));
+  if (ws_ && project_path_ == pending_recovery_->project_path) {
+    applyRecovery(*pending_recovery_);
+    pending_recovery_.reset();
+  } else {
+    openProject(pending_recovery_->project_path);
+  }
+  return true;
+}
+
+void StudioWindow::applyRecovery(const RecoveredEdits& edits) {
+  if (!doc_->replaceAll(MapLayer::kMap, edits.map, tr("Recovered edits"))) {
+    showError(tr("Recovery"), tr("The recovered map does not match the project's map size; not applied."));
+    return;
+  }
+  if (edits.has_mask) doc_->replaceAll(MapLayer::kMask, edits.mask, tr("Recovered mask"));
+  gt_model_->replaceAll(edits.gt_points);
+  logMessage(tr("recovered the edits autosaved %1").arg(edits.saved_at.toString()));
+}
+
+void StudioWindow::addRecent(const QString& path) {
+  QSettings settings;
+  QStringList recent = settings.value("recentProjects").toStringList();
+  recent.removeAll(path);
+  recent.prepend(path);
+  while (recent.size() > 8) recent.removeLast();
+  settings.setValue("recentProjects", recent);
+  refreshRecentMenu();
+}
+
+void StudioWindow::refreshRecentMenu() {
+  if (!recent_menu_) return;
+  recent_menu_->clear();
+  const QStringList recent = QSettings().value("recentProjects").toStringList();
+  for (const QString& p : recent) recent_menu_->addAction(p, this, [this, p] { openProject(p); });
+  recent_menu_->setEnabled(!recent.isEmpty());
+}
+
+}  // namespace locstudio

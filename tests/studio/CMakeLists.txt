@@ -1,0 +1,39 @@
+# Studio tests: GoogleTest driving the real widgets. Tests that need OpenGL
+# (the map view, the main window) run under Xvfb (xvfb-run, installed by
+# scripts/install-deps.sh); pure-widget tests on the offscreen platform.
+function(locstudio_add_studio_test NAME)
+  cmake_parse_arguments(ARG "XVFB" "" "SOURCES;DEPS" ${ARGN})
+  set(target test_studio_${NAME})
+  add_executable(${target} ${ARG_SOURCES} studio_test_main.cpp)
+  target_link_libraries(${target} PRIVATE ${ARG_DEPS} Qt6::Test GTest::gtest locstudio::testing)
+  target_compile_definitions(${target} PRIVATE LOCSTUDIO_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  locstudio_apply_warnings(${target})
+  locstudio_apply_sanitizers(${target})
+  if(ARG_XVFB)
+    find_program(XVFB_RUN xvfb-run)
+    if(NOT XVFB_RUN)
+      message(WARNING "xvfb-run not found: ${target} is not registered (run scripts/install-deps.sh)")
+      return()
+    endif()
+    add_test(NAME studio_${NAME} COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:${target}>)
+    set_tests_properties(studio_${NAME} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;LOCSTUDIO_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+                         LABELS "studio;gui" TIMEOUT 600)
+  else()
+    add_test(NAME studio_${NAME} COMMAND ${target})
+    set_tests_properties(studio_${NAME} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen;LOCSTUDIO_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+                         LABELS "studio" TIMEOUT 300)
+  endif()
+endfunction()
+
+locstudio_add_studio_test(map_document SOURCES map_document_test.cpp DEPS locstudio::studio)
+locstudio_add_studio_test(parameter_panel SOURCES parameter_panel_test.cpp DEPS locstudio::studio)
+locstudio_add_studio_test(run_manager SOURCES run_manager_test.cpp DEPS locstudio::studio)
+locstudio_add_studio_test(renderer_paths XVFB SOURCES renderer_paths_test.cpp DEPS locstudio::studio)
+locstudio_add_studio_test(window XVFB SOURCES studio_window_test.cpp DEPS locstudio::gui_app)
+
+# Not a test: saves screenshots of the main window's docks (see the file).
+add_executable(studio_screenshots studio_screenshots.cpp)
+target_link_libraries(studio_screenshots PRIVATE locstudio::gui_app Qt6::Test)
+set_target_properties(studio_screenshots PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+locstudio_apply_warnings(studio_screenshots)

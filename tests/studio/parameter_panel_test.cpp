@@ -1,0 +1,67 @@
+// ParameterPanel: rows come from the pipelines' field tables; an out-of-range
+// value shows an inline message and is not applied; only non-default values
+// become assignments; named sets load back and compare.
+
+#include <gtest/gtest.h>
+
+#include <QLabel>
+#include <QSignalSpy>
+
+#include "widgets/studio/parameter_panel.h"
+
+namespace locstudio {
+namespace {
+
+TEST(ParameterPanel, ListsEveryRegisteredPipeline) {
+  ParameterPanel panel;
+  EXPECT_EQ(panel.pipelines(), (std::vector<std::string>{"mcl", "amcl", "emcl2", "lidar_odom"}));  // registry order
+  EXPECT_FALSE(panel.value("amcl", "amcl.max_particles").isEmpty());
+}
+
+TEST(ParameterPanel, OutOfRangeValueShowsAMessageAndIsNotApplied) {
+  ParameterPanel panel;
+  const QString before = panel.value("amcl", "amcl.max_particles");
+  QSignalSpy changed(&panel, &ParameterPanel::parametersChanged);
+  const QString message = panel.setValue("amcl", "amcl.max_particles", "-5");
+  EXPECT_TRUE(message.contains("max_particles")) << message.toStdString();
+  EXPECT_TRUE(message.contains("not applied")) << message.toStdString();
+  EXPECT_EQ(panel.value("amcl", "amcl.max_particles"), before);
+  EXPECT_EQ(changed.count(), 0);
+  EXPECT_TRUE(panel.assignments("amcl").empty());
+  EXPECT_FALSE(panel.setValue("amcl", "amcl.max_particles", "abc").isEmpty());
+  const QString message_ok = panel.setValue("amcl", "amcl.max_particles", "1500");
+  EXPECT_TRUE(message_ok.isEmpty()) << message_ok.toStdString();
+  EXPECT_EQ(changed.count(), 1);
+  EXPECT_EQ(panel.assignments("amcl"), (std::vector<std::string>{"amcl.max_particles=1500"}));
+  EXPECT_EQ(panel.currentSetLabel(), "default*");
+}
+
+TEST(ParameterPanel, SavedSetsLoadBackAndCompare) {
+  ParameterPanel panel;
+  ASSERT_TRUE(panel.setValue("amcl", "amcl.max_particles", "1500").isEmpty());
+  panel.saveSet("fewer");
+  EXPECT_EQ(panel.currentSetLabel(), "fewer");
+  ASSERT_TRUE(panel.loadSet("default"));
+  EXPECT_TRUE(panel.assignments("amcl").empty());
+  EXPECT_EQ(panel.compareSets("default", "fewer"), "amcl.amcl.max_particles: default | 1500");
+  ASSERT_TRUE(panel.loadSet("fewer"));
+  EXPECT_EQ(panel.value("amcl", "amcl.max_particles"), "1500");
+  EXPECT_FALSE(panel.loadSet("no such set"));
+}
+
+TEST(ParameterPanel, SearchHidesRowsThatDoNotMatch) {
+  ParameterPanel panel;
+  panel.show();
+  panel.setFilter("max_particles");
+  int visible = 0;
+  for (QLabel* l : panel.findChildren<QLabel*>()) {
+    if (l->isVisible() && l->text().endsWith("max_particles")) ++visible;
+    if (l->isVisible()) {
+      EXPECT_FALSE(l->text().endsWith("pf_err")) << "pf_err does not match the search";
+    }
+  }
+  EXPECT_GE(visible, 1);
+}
+
+}  // namespace
+}  // namespace locstudio

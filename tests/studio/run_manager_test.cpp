@@ -1,0 +1,108 @@
+// RunManager + ExecuteRun on a small simulated corridor: a run yields a
+// trajectory and metrics; a bad assignment is an error naming it; a newer
+// schedule replaces a pending one and a stale batch never reports.
+
+#include <gtest/gtest.h>
+
+#include <QSignalSpy>
+
+#include "engine/io/format.h"
+#include "engine/sim/scenario.h"
+#include "engine/sim/simulator.h"
+#include "tests/studio/event_loop_watch.h"
+#include "widgets/studio/run_manager.h"
+
+namespace locstudio {
+namespace {
+
+constexpr const char* kScenario = R"(
+scenario: {name: small-box, seed: 3, duration: 12}
+world:
+  walls:
+    - {box: [0, 0, 12, 3]}
+    - {box: [4, 1.2, 4.6, 1.8]}
+robot:
+  speed: 0.8
+  waypoints: [[1, 1.5], [10, 1.5], [10, 0.8]]
+lidar: {rate: 10, beams: 180, fov: 6.283185307179586, range_max: 15}
+odometry: {rate: 50}
+)";
+
+struct SmallRun {
+  std::shared_ptr<const SensorLog> log;
+  std::shared_ptr<const OccupancyGrid> map;
+  Trajectory gt;
+};
+
+const SmallRun& Small() {
+  static const SmallRun run = [] {
+    SmallRun r;
+    auto scenario = ParseScenarioYaml(kScenario, "small.yaml");
+    EXPECT_TRUE(scenario.ok()) << scenario.status().message();
+    auto sim = Simulate(*scenario);
+    EXPECT_TRUE(sim.ok()) << sim.status().message();
+    r.map = std::make_shared<const OccupancyGrid>(sim->world_grid);
+    r.gt = GroundTruthTrajectory(sim->log);
+    r.log = std::make_shared<const SensorLog>(std::move(sim->log));
+    return r;
+  }();
+  return run;
+}
+
+RunRequest Request(const std::string& pipeline, const std::string& set) {
+  RunRequest r;
+  r.pipeline = pipeline;
+  r.parameter_set = set;
+  r.log = Small().log;
+  r.map = Small().map;
+  r.ground_truth = Small().gt;
+  return r;
+}
+
+TEST(ExecuteRun, AmclOnTheSmallBoxGivesATrajectoryAndAnAte) {
+  auto run = ExecuteRun(Request("amcl", "default"), {}, {});
+  ASSERT_TRUE(run.ok()) << run.status().message();
+  ASSERT_TRUE(run->result);
+  EXPECT_GT(run->result->trajectory.size(), 50u);
+  EXPECT_TRUE(std::isfinite(run->metrics.ate_rmse_m));
+  EXPECT_LT(run->metrics.ate_rmse_m, 0.5);
+  EXPECT_FALSE(std::isfinite(run->metrics.gt_rmse_xy_m)) << "no GT points, no GT-point RMSE";
+  GroundTruthPoint p;
+  p.stamp = Small().gt[Small().gt.size() / 2].stamp;
+  p.x_m = Small().gt[Small().gt.size() / 2].pose.translation().x() + 1.0;  // 1 m off
+  p.y_m = Small().gt[Small().gt.size() / 2].pose.translation().y();
+  p.has_yaw = false;
+  UpdateGtPointMetrics(*run, {p});
+  EXPECT_NEAR(run->metrics.gt_rmse_xy_m, 1.0, 0.3);
+}
+
+TEST(ExecuteRun, AnInvalidAssignmentIsAnErrorNamingTheKey) {
+  RunRequest r = Request("amcl", "bad");
+  r.assignments = {"amcl.max_particles=-5"};
+  auto run = ExecuteRun(r, {}, {});
+  ASSERT_FALSE(run.ok());
+  EXPECT_NE(run.status().message().find("max_particles"), std::string::npos) << run.status().message();
+}
+
+TEST(RunManager, ANewerScheduleReplacesThePendingOneAndStaleRunsNeverReport) {
+  RunManager manager;
+  manager.setDebounceMs(50);
+  std::vector<std::string> finished_sets;
+  QObject::connect(&manager, &RunManager::runFinished,
+                   [&](std::shared_ptr<RunRecord> r) { finished_sets.push_back(r->parameter_set); });
+  QSignalSpy batches(&manager, &RunManager::batchFinished);
+  manager.startNow({Request("amcl", "stale"), Request("lidar_odom", "stale")});
+  manager.schedule({Request("amcl", "pending")});
+  manager.schedule({Request("amcl", "fresh"), Request("lidar_odom", "fresh")});
+  testing::EventLoopWatch watch;
+  watch.Start();
+  ASSERT_TRUE(testing::WaitUntil([&] { return !manager.isBusy() && batches.count() >= 1; }));
+  const double gap = watch.Stop();  // GUI-thread CPU time between two beats
+  EXPECT_EQ(finished_sets, (std::vector<std::string>{"fresh", "fresh"}));
+  EXPECT_EQ(batches.count(), 1);
+  RecordProperty("max_event_loop_gap_ms", std::to_string(gap));
+  EXPECT_LT(gap, 100.0) << "runs must not block the GUI thread";
+}
+
+}  // namespace
+}  // namespace locstudio

@@ -1,0 +1,137 @@
+// studio_screenshots OUT_DIR [PROJECT]: drives the main window through its
+// docks (runs with a parameter change, GT points, parameters with an
+// out-of-range value, plots, a map edit) and saves window grabs as
+// OUT_DIR/gui_*.png. Run under xvfb-run -a -s "-screen 0 1280x800x24".
+
+#include <cstdio>
+
+#include <QApplication>
+#include <QDockWidget>
+#include <QItemSelectionModel>
+#include <QStandardPaths>
+#include <QSurfaceFormat>
+#include <QTabWidget>
+#include <QTableView>
+#include <QTest>
+
+#include "app/gui/studio_window.h"
+#include "tests/studio/event_loop_watch.h"
+#include "widgets/studio/gt_points_model.h"
+#include "widgets/studio/map_document.h"
+#include "widgets/studio/map_tools.h"
+#include "widgets/studio/map_view.h"
+#include "widgets/studio/parameter_panel.h"
+#include "widgets/studio/plots_panel.h"
+#include "widgets/studio/run_manager.h"
+#include "widgets/studio/runs_model.h"
+#include "widgets/studio/timeline_widget.h"
+#include "widgets/studio/workspace.h"
+
+using namespace locstudio;
+
+namespace {
+
+void Save(StudioWindow& w, const QString& dir, const QString& name) {
+  QTest::qWait(150);
+  const QString path = dir + "/gui_" + name + ".png";
+  const QPixmap shot = w.grab();
+  shot.save(path);
+  std::printf("%s %dx%d\n", qPrintable(path), shot.width(), shot.height());
+}
+
+void WaitIdle(StudioWindow& w) {
+  testing::WaitUntil([&] { return !w.isLoading() && !w.runManager()->isBusy(); }, 120000);
+  QTest::qWait(100);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  QSurfaceFormat format;
+  format.setVersion(3, 3);
+  format.setProfile(QSurfaceFormat::CoreProfile);
+  format.setDepthBufferSize(24);
+  QSurfaceFormat::setDefaultFormat(format);
+  QStandardPaths::setTestModeEnabled(true);
+  QApplication app(argc, argv);
+  QCoreApplication::setOrganizationName("locstudio-screens");
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: studio_screenshots OUT_DIR [PROJECT]\n");
+    return 2;
+  }
+  const QString out = argv[1];
+  StudioWindow w(out + "/recovery-tmp");
+  w.resize(1280, 800);
+  w.show();
+  (void)QTest::qWaitForWindowExposed(&w);
+  w.openProject(argc > 2 ? argv[2] : StudioWindow::defaultProjectPath());
+  WaitIdle(w);
+  if (!w.hasProject()) {
+    std::fprintf(stderr, "open failed: %s\n", qPrintable(w.lastError()));
+    return 1;
+  }
+  const Workspace& ws = *w.workspace();
+  // A parameter change and its re-run: the runs table gets deltas.
+  w.parameterPanel()->setValue("amcl", "amcl.laser_likelihood_max_dist", "0.5");
+  WaitIdle(w);
+  // GT points along the ground truth, a little off as a survey would be.
+  for (int i = 1; i <= 6; ++i) {
+    const auto& p = ws.ground_truth[ws.ground_truth.size() * static_cast<std::size_t>(i) / 7];
+    GroundTruthPoint g;
+    g.stamp = p.stamp;
+    g.x_m = p.pose.translation().x() + 0.05 * (i % 3);
+    g.y_m = p.pose.translation().y() - 0.04 * (i % 2);
+    g.yaw_rad = p.pose.ToPose2().yaw();
+    w.gtModel()->addPoint(g);
+  }
+  w.timeline()->setCursor(ws.StartStamp() + SecondsToStamp(40.0));
+  // Overlay the first and the re-run amcl trajectories.
+  QTableView* runs = w.runsView();
+  runs->selectionModel()->clearSelection();
+  for (int row = 0; row < w.runsModel()->rowCount(); ++row) {
+    if (w.runsModel()->runAt(row)->pipeline == "amcl") {
+      runs->selectionModel()->select(w.runsModel()->index(row, 0), QItemSelectionModel::Select | QItemSelectionModel::Rows);
+    }
+  }
+  QTest::qWait(200);
+  Save(w, out, "main");
+  w.dock("Runs")->raise();
+  Save(w, out, "runs");
+  w.dock("GT points")->raise();
+  Save(w, out, "gt_points");
+  w.dock("Parameters")->raise();
+  w.parameterPanel()->setFilter("laser");
+  w.parameterPanel()->setValue("amcl", "amcl.laser_z_hit", "1.7");
+  Save(w, out, "parameters");
+  w.parameterPanel()->setFilter("");
+  w.plots()->tabs()->setCurrentIndex(0);
+  Save(w, out, "plots_error");
+  w.plots()->tabs()->setCurrentIndex(1);
+  Save(w, out, "plots_cdf");
+  w.plots()->tabs()->setCurrentIndex(2);
+  Save(w, out, "plots_health");
+  // Timeline later in the log, zoomed in on the robot: particles and scan.
+  runs->selectionModel()->clearSelection();
+  w.timeline()->setCursor(ws.StartStamp() + SecondsToStamp(75.0));
+  QTest::qWait(100);
+  const auto robot = ws.ground_truth.At(w.timeline()->cursor());
+  if (robot) {
+    MapView* v = w.mapView();
+    const QPointF c = v->toWidget(robot->translation().head<2>());
+    v->zoomBy(0.25, c);
+  }
+  Save(w, out, "timeline_zoom");
+  // A map edit: a wall painted across corridor 2, and a masked area.
+  MapDocument* doc = w.document();
+  const OccupancyGrid& map = ws.map;
+  doc->paint(MapLayer::kMap, LineCells(map, ClampedCell(map, {60.3, 45.0}), ClampedCell(map, {62.1, 45.0}), 1),
+             OccupancyGrid::kOccupied, "wall");
+  doc->paint(MapLayer::kMask, RectCells(map, ClampedCell(map, {60.0, 50.0}), ClampedCell(map, {62.4, 53.0})),
+             OccupancyGrid::kOccupied, "mask");
+  w.mapView()->fitView();
+  QTest::qWait(100);
+  w.mapView()->zoomBy(0.3, w.mapView()->toWidget({61.2, 48.0}));
+  Save(w, out, "map_edit");
+  WaitIdle(w);
+  return 0;
+}

@@ -1,0 +1,247 @@
+// The real main window on a copy of the dynamic-corridor example project
+// (under Xvfb: the map view is a QOpenGLWidget). Each step runs the event
+// loop with a 5 ms heartbeat and checks the GUI thread never stalls for
+// more than 100 ms: opening, placing GT points (the RMSE table changes),
+// painting a wall with undo/redo/save/reopen, and a parameter change that
+// re-runs the pipelines in the background. The bound is on the GUI
+// thread's CPU time between two beats (see event_loop_watch.h); the wall
+// time gap is printed beside it.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include <QPushButton>
+#include <QTableView>
+#include <QTableWidget>
+#include <QTest>
+#include <QUndoStack>
+
+#include "app/gui/studio_window.h"
+#include "tests/studio/event_loop_watch.h"
+#include "tests/testing/test_data.h"
+#include "widgets/studio/gt_points_model.h"
+#include "widgets/studio/gt_points_panel.h"
+#include "widgets/studio/map_document.h"
+#include "widgets/studio/map_tools.h"
+#include "widgets/studio/map_view.h"
+#include "widgets/studio/parameter_panel.h"
+#include "widgets/studio/run_manager.h"
+#include "widgets/studio/runs_model.h"
+#include "widgets/studio/timeline_widget.h"
+#include "widgets/studio/workspace.h"
+
+namespace locstudio {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kMaxGapMs = 100.0;
+
+class StudioWindowTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    tmp_ = new testing::TempDir;
+    fs::copy(fs::path(LOCSTUDIO_TEST_SOURCE_DIR) / "projects/dynamic-corridor", tmp_->path() / "dynamic-corridor");
+    window_ = new StudioWindow(QString::fromStdString(tmp_->File("recovery")));
+    window_->show();
+    (void)QTest::qWaitForWindowExposed(window_);
+    QTest::qWait(500);  // the first frame (GL context, shaders, glyphs) is start-up, not an interaction
+  }
+  static void TearDownTestSuite() {
+    delete window_;
+    delete tmp_;
+  }
+  static QString ProjectPath() { return QString::fromStdString(tmp_->File("dynamic-corridor")); }
+
+  // Opens and waits for the initial runs; returns the largest event-loop gap.
+  static double OpenAndWait(double* wall_gap = nullptr) {
+    testing::EventLoopWatch watch;
+    bool opened = false, ok = false;
+    auto c = QObject::connect(window_, &StudioWindow::projectOpened, [&](bool success, const QString&) {
+      opened = true;
+      ok = success;
+    });
+    watch.Start();
+    window_->openProject(ProjectPath());
+    EXPECT_TRUE(testing::WaitUntil([&] { return opened; }));
+    EXPECT_TRUE(ok) << window_->lastError().toStdString();
+    EXPECT_TRUE(testing::WaitUntil([&] { return !window_->runManager()->isBusy(); }));
+    QTest::qWait(50);
+    QObject::disconnect(c);
+    const double gap = watch.Stop();
+    if (wall_gap) *wall_gap = watch.max_wall_gap_ms();
+    return gap;
+  }
+
+  static QString RmseCell(int row, int column) {
+    const QTableWidgetItem* item = window_->gtPanel()->rmseTable()->item(row, column);
+    return item ? item->text() : QString();
+  }
+
+  static testing::TempDir* tmp_;
+  static StudioWindow* window_;
+};
+
+testing::TempDir* StudioWindowTest::tmp_ = nullptr;
+StudioWindow* StudioWindowTest::window_ = nullptr;
+
+TEST_F(StudioWindowTest, OpensTheExampleProjectAndRunsThePipelinesWithoutBlocking) {
+  double wall = 0;
+  const double gap = OpenAndWait(&wall);
+  ASSERT_TRUE(window_->hasProject());
+  EXPECT_EQ(window_->workspace()->name, "dynamic-corridor");
+  EXPECT_FALSE(window_->workspace()->project_file.empty()) << "opened through project.yaml";
+  ASSERT_EQ(window_->runsModel()->rowCount(), 2) << "amcl and lidar_odom run on open";
+  for (const auto& r : window_->runsModel()->runs()) {
+    EXPECT_TRUE(std::isfinite(r->metrics.ate_rmse_m)) << r->pipeline;
+  }
+  RecordProperty("open_max_gap_ms", std::to_string(gap));
+  std::printf("open + initial runs: largest event-loop gap %.1f ms CPU (%.1f ms wall)\n", gap, wall);
+  EXPECT_LT(gap, kMaxGapMs);
+}
+
+TEST_F(StudioWindowTest, PlacingGtPointsOnTheMapChangesTheRmseTable) {
+  ASSERT_TRUE(window_->hasProject());
+  const Workspace& ws = *window_->workspace();
+  const int n0 = window_->gtModel()->rowCount();  // the project samples some from the ground truth
+  const QString n = QString::number(n0 + 1), m = QString::number(n0 + 2);
+  testing::EventLoopWatch watch;
+  watch.Start();
+  window_->gtPanel()->placeButton()->click();
+  ASSERT_EQ(window_->mapView()->tool(), MapView::Tool::kPlaceGtPoint);
+  const Timestamp t = ws.StartStamp() + SecondsToStamp(30.0);
+  window_->timeline()->setCursor(t);
+  const Eigen::Vector2d truth = ws.ground_truth.At(t)->translation().head<2>();
+  QTest::mouseClick(window_->mapView(), Qt::LeftButton, {}, window_->mapView()->toWidget(truth).toPoint());
+  ASSERT_EQ(window_->gtModel()->rowCount(), n0 + 1);
+  EXPECT_EQ(RmseCell(0, 1), n + "/" + n);
+  const QString rmse_one = RmseCell(0, 4);
+  EXPECT_NE(rmse_one, "–");
+  // A second point placed 1.5 m beside the truth raises the RMSE.
+  const Timestamp t2 = ws.StartStamp() + SecondsToStamp(60.0);
+  window_->timeline()->setCursor(t2);
+  const Eigen::Vector2d off = ws.ground_truth.At(t2)->translation().head<2>() + Eigen::Vector2d(0.0, 1.5);
+  QTest::mouseClick(window_->mapView(), Qt::LeftButton, {}, window_->mapView()->toWidget(off).toPoint());
+  ASSERT_EQ(window_->gtModel()->rowCount(), n0 + 2);
+  EXPECT_EQ(RmseCell(0, 1), m + "/" + m);
+  EXPECT_GT(RmseCell(0, 4).toDouble(), rmse_one.toDouble() + 0.3);
+  QTest::qWait(30);
+  const double gap = watch.Stop();
+  window_->gtPanel()->placeButton()->click();
+  RecordProperty("gt_points_max_gap_ms", std::to_string(gap));
+  std::printf("placing GT points: largest event-loop gap %.1f ms CPU (%.1f ms wall)\n", gap, watch.max_wall_gap_ms());
+  EXPECT_LT(gap, kMaxGapMs);
+}
+
+TEST_F(StudioWindowTest, PaintedWallUndoesRedoesAndSurvivesSaveAndReopen) {
+  ASSERT_TRUE(window_->hasProject());
+  MapView* view = window_->mapView();
+  MapDocument* doc = window_->document();
+  const OccupancyGrid original = window_->workspace()->map;
+  const int gt_rows = window_->gtModel()->rowCount();
+  testing::EventLoopWatch watch;
+  watch.Start();
+  view->setTool(MapView::Tool::kBrush);
+  view->setPaint(MapLayer::kMap, OccupancyGrid::kOccupied, 2);
+  // A wall across corridor 1 at x = 30 m (the corridor is y in 0 .. 2.4).
+  const QPoint a = view->toWidget({30.0, 0.3}).toPoint(), b = view->toWidget({30.0, 2.1}).toPoint();
+  QTest::mousePress(view, Qt::LeftButton, {}, a);
+  for (int i = 1; i <= 8; ++i) QTest::mouseMove(view, a + (b - a) * i / 8);
+  QTest::mouseRelease(view, Qt::LeftButton, {}, b);
+  const OccupancyGrid painted = window_->workspace()->map;
+  ASSERT_EQ(doc->undoStack()->count(), 1);
+  const auto wall = ClampedCell(painted, {30.0, 1.2});
+  EXPECT_EQ(painted.At(wall.x(), wall.y()), OccupancyGrid::kOccupied);
+  EXPECT_NE(painted, original);
+  doc->undoStack()->undo();
+  EXPECT_EQ(window_->workspace()->map, original);
+  doc->undoStack()->redo();
+  EXPECT_EQ(window_->workspace()->map, painted);
+  view->setTool(MapView::Tool::kPan);
+  ASSERT_TRUE(window_->saveProject().ok());
+  EXPECT_FALSE(doc->isModified());
+  const double edit_gap = watch.Stop();
+  const double edit_wall = watch.max_wall_gap_ms();
+  double reopen_wall = 0;
+  const double reopen_gap = OpenAndWait(&reopen_wall);
+  EXPECT_EQ(window_->workspace()->map, painted) << "the reopened map has the wall";
+  EXPECT_EQ(window_->gtModel()->rowCount(), gt_rows) << "the GT points were saved with the project";
+  std::printf("paint/undo/redo/save: largest gap %.1f ms CPU (%.1f wall); reopen: %.1f ms CPU (%.1f wall)\n", edit_gap,
+              edit_wall, reopen_gap, reopen_wall);
+  RecordProperty("edit_max_gap_ms", std::to_string(edit_gap));
+  EXPECT_LT(edit_gap, kMaxGapMs);
+  EXPECT_LT(reopen_gap, kMaxGapMs);
+}
+
+TEST_F(StudioWindowTest, ChangingAThresholdRerunsInTheBackgroundWithNewMetrics) {
+  ASSERT_TRUE(window_->hasProject());
+  ASSERT_TRUE(testing::WaitUntil([&] { return !window_->runManager()->isBusy(); }));
+  RunsModel* runs = window_->runsModel();
+  const int before = runs->rowCount();
+  ParameterPanel* params = window_->parameterPanel();
+  // Out of range: an inline message, nothing scheduled.
+  EXPECT_FALSE(params->setValue("amcl", "amcl.laser_likelihood_max_dist", "-1").isEmpty());
+  EXPECT_FALSE(window_->runManager()->isBusy());
+  testing::EventLoopWatch watch;
+  watch.Start();
+  ASSERT_TRUE(params->setValue("amcl", "amcl.laser_likelihood_max_dist", "0.3").isEmpty());
+  EXPECT_TRUE(window_->runManager()->isBusy());
+  ASSERT_TRUE(testing::WaitUntil([&] { return runs->rowCount() >= before + 2 && !window_->runManager()->isBusy(); }));
+  const double gap = watch.Stop();
+  const RunRecord* fresh = nullptr;
+  for (int row = before; row < runs->rowCount(); ++row) {
+    if (runs->runAt(row)->pipeline == "amcl") fresh = runs->runAt(row);
+  }
+  ASSERT_NE(fresh, nullptr);
+  const RunRecord* previous = runs->previousOf(runs->rowOfId(fresh->id));
+  ASSERT_NE(previous, nullptr);
+  EXPECT_EQ(fresh->assignments, (std::vector<std::string>{"amcl.laser_likelihood_max_dist=0.3"}));
+  EXPECT_NE(fresh->metrics.ate_rmse_m, previous->metrics.ate_rmse_m);
+  EXPECT_FALSE(runs->data(runs->index(runs->rowOfId(fresh->id), RunsModel::kAteDelta), Qt::DisplayRole).toString().isEmpty());
+  std::printf("threshold change + re-run: largest event-loop gap %.1f ms CPU (%.1f wall) (ATE %.3f -> %.3f m)\n", gap,
+              watch.max_wall_gap_ms(),
+              previous->metrics.ate_rmse_m, fresh->metrics.ate_rmse_m);
+  RecordProperty("rerun_max_gap_ms", std::to_string(gap));
+  EXPECT_LT(gap, kMaxGapMs);
+}
+
+TEST_F(StudioWindowTest, AMissingProjectGivesAClearMessageAndKeepsTheOpenOne) {
+  ASSERT_TRUE(window_->hasProject());
+  bool opened = false, ok = true;
+  auto c = QObject::connect(window_, &StudioWindow::projectOpened, [&](bool success, const QString&) {
+    opened = true;
+    ok = success;
+  });
+  window_->openProject(QString::fromStdString(tmp_->File("no-such-project")));
+  ASSERT_TRUE(testing::WaitUntil([&] { return opened; }));
+  QObject::disconnect(c);
+  EXPECT_FALSE(ok);
+  EXPECT_TRUE(window_->lastError().contains("no-such-project")) << window_->lastError().toStdString();
+  EXPECT_TRUE(window_->hasProject());
+  EXPECT_EQ(window_->workspace()->name, "dynamic-corridor");
+}
+
+TEST_F(StudioWindowTest, AutosavedEditsAreRecoveredAfterARestart) {
+  ASSERT_TRUE(window_->hasProject());
+  MapDocument* doc = window_->document();
+  const OccupancyGrid& map = window_->workspace()->map;
+  doc->paint(MapLayer::kMap, RectCells(map, ClampedCell(map, {10.0, 0.5}), ClampedCell(map, {10.5, 1.0})),
+             OccupancyGrid::kOccupied, "box");
+  const OccupancyGrid edited = map;
+  window_->autosaveNow();
+  // A second window (as after a crash) offers and applies the recovery.
+  StudioWindow second(QString::fromStdString(tmp_->File("recovery")));
+  bool opened = false;
+  QObject::connect(&second, &StudioWindow::projectOpened, [&](bool, const QString&) { opened = true; });
+  ASSERT_TRUE(second.offerRecovery(/*ask=*/false));
+  ASSERT_TRUE(testing::WaitUntil([&] { return opened; }));
+  ASSERT_TRUE(second.hasProject());
+  EXPECT_EQ(second.workspace()->map, edited);
+  EXPECT_TRUE(second.document()->isModified()) << "recovered edits are unsaved edits";
+  EXPECT_EQ(second.gtModel()->rowCount(), window_->gtModel()->rowCount());
+  ASSERT_TRUE(testing::WaitUntil([&] { return !second.runManager()->isBusy(); }));
+  doc->undoStack()->undo();
+}
+
+}  // namespace
+}  // namespace locstudio

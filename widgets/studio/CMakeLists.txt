@@ -1,0 +1,24 @@
+# locstudio::studio — the GUI's docks and views (Qt 6 Widgets, OpenGL
+# widgets, Charts) over the engine. Qt-free helpers (workspace, run_job,
+# map_tools, scene_composer) sit beside the widgets that use them.
+locstudio_add_library(studio
+  SOURCES
+    workspace.cpp
+    run_job.cpp
+    map_tools.cpp
+    scene_composer.cpp
+    map_document.cpp
+    run_manager.cpp
+    map_view.cpp
+    gt_points_model.cpp
+    gt_points_panel.cpp
+    parameter_panel.cpp
+    runs_model.cpp
+    timeline_widget.cpp
+    plots_panel.cpp
+    camera_panel.cpp
+    layers_panel.cpp
+  DEPS
+    locstudio::project locstudio::pipeline locstudio::eval locstudio::io locstudio::sim locstudio::render
+    Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Charts)
+set_target_properties(locstudio_studio PROPERTIES AUTOMOC ON)

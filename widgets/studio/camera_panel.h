@@ -1,0 +1,28 @@
+#pragma once
+// CameraPanel: the colour image of the RGB-D frame nearest the timeline
+// cursor, or a placeholder when the log has no camera.
+
+#include <QLabel>
+
+#include "engine/core/time.h"
+
+namespace locstudio {
+
+class SensorLog;
+
+class CameraPanel : public QLabel {
+  Q_OBJECT
+
+ public:
+  explicit CameraPanel(QWidget* parent = nullptr);
+  void setLog(const SensorLog* log);
+  void setCursor(Timestamp stamp);
+  bool showsImage() const { return shows_image_; }
+
+ private:
+  const SensorLog* log_ = nullptr;
+  Timestamp shown_ = -1;
+  bool shows_image_ = false;
+};
+
+}  // namespace locstudio

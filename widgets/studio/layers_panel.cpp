@@ -1,0 +1,114 @@
+#include "widgets/studio/layers_panel.h"
+
+#include <QButtonGroup>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QGridLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QSpinBox>
+#include <QToolButton>
+#include <QUndoStack>
+#include <QVBoxLayout>
+
+namespace locstudio {
+
+LayersPanel::LayersPanel(QWidget* parent)
+    : QWidget(parent), tools_(new QButtonGroup(this)), value_(new QComboBox(this)), size_(new QSpinBox(this)),
+      undo_box_(new QWidget(this)) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(4, 4, 4, 4);
+  auto* layers = new QGroupBox(tr("Layers"), this);
+  auto* lg = new QGridLayout(layers);
+  lg->setVerticalSpacing(1);
+  const std::pair<const char*, bool LayerFlags::*> kLayers[] = {
+      {"grid", &LayerFlags::grid},       {"ground truth", &LayerFlags::ground_truth},
+      {"trajectories", &LayerFlags::trajectories}, {"particles", &LayerFlags::particles},
+      {"scan", &LayerFlags::scan},       {"keyframes", &LayerFlags::keyframes},
+      {"GT points", &LayerFlags::gt_points}, {"people", &LayerFlags::people}};
+  int i = 0;
+  for (const auto& [name, member] : kLayers) {
+    auto* cb = new QCheckBox(tr(name), layers);
+    cb->setChecked(layers_.*member);
+    connect(cb, &QCheckBox::toggled, this, [this, m = member](bool on) {
+      layers_.*m = on;
+      emit layersChanged();
+    });
+    lg->addWidget(cb, i / 2, i % 2);
+    ++i;
+  }
+  layout->addWidget(layers);
+
+  auto* tools = new QGroupBox(tr("Tools"), this);
+  auto* tg = new QGridLayout(tools);
+  const std::pair<const char*, MapView::Tool> kTools[] = {{"Pan", MapView::Tool::kPan},
+                                                          {"Brush", MapView::Tool::kBrush},
+                                                          {"Line", MapView::Tool::kLine},
+                                                          {"Rect", MapView::Tool::kRect},
+                                                          {"GT point", MapView::Tool::kPlaceGtPoint}};
+  i = 0;
+  for (const auto& [name, tool] : kTools) {
+    auto* b = new QToolButton(tools);
+    b->setText(tr(name));
+    b->setCheckable(true);
+    b->setToolButtonStyle(Qt::ToolButtonTextOnly);
+    b->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);
+    tools_->addButton(b, static_cast<int>(tool));
+    tg->addWidget(b, i / 3, i % 3);
+    ++i;
+  }
+  tools_->button(static_cast<int>(MapView::Tool::kPan))->setChecked(true);
+  value_->addItems({tr("occupied"), tr("free"), tr("unknown (erase)"), tr("mask: ignore"), tr("mask: clear")});
+  size_->setRange(0, 50);
+  size_->setValue(1);
+  size_->setSuffix(tr(" cells"));
+  size_->setToolTip(tr("Brush and line radius"));
+  tg->addWidget(new QLabel(tr("Paint:"), tools), 2, 0);
+  tg->addWidget(value_, 2, 1, 1, 2);
+  tg->addWidget(new QLabel(tr("Radius:"), tools), 3, 0);
+  tg->addWidget(size_, 3, 1, 1, 2);
+  tg->addWidget(undo_box_, 4, 0, 1, 3);
+  layout->addWidget(tools);
+  layout->addStretch();
+  connect(tools_, &QButtonGroup::idClicked, this, &LayersPanel::toolChanged);
+  connect(value_, &QComboBox::currentIndexChanged, this, &LayersPanel::toolChanged);
+  connect(size_, &QSpinBox::valueChanged, this, &LayersPanel::toolChanged);
+}
+
+void LayersPanel::setUndoStack(QUndoStack* stack) {
+  auto* h = new QHBoxLayout(undo_box_);
+  h->setContentsMargins(0, 0, 0, 0);
+  auto* undo = new QToolButton(undo_box_);
+  undo->setDefaultAction(stack->createUndoAction(undo_box_, tr("Undo")));
+  auto* redo = new QToolButton(undo_box_);
+  redo->setDefaultAction(stack->createRedoAction(undo_box_, tr("Redo")));
+  for (QToolButton* b : {undo, redo}) {
+    b->setToolButtonStyle(Qt::ToolButtonTextOnly);
+    b->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);
+    h->addWidget(b);
+  }
+}
+
+MapView::Tool LayersPanel::tool() const { return static_cast<MapView::Tool>(tools_->checkedId()); }
+
+void LayersPanel::setTool(MapView::Tool tool) {
+  if (auto* b = tools_->button(static_cast<int>(tool))) b->setChecked(true);
+  emit toolChanged();
+}
+
+MapLayer LayersPanel::paintLayer() const { return value_->currentIndex() >= 3 ? MapLayer::kMask : MapLayer::kMap; }
+
+std::int8_t LayersPanel::paintValue() const {
+  switch (value_->currentIndex()) {
+    case 0: return OccupancyGrid::kOccupied;
+    case 1: return OccupancyGrid::kFree;
+    case 2: return OccupancyGrid::kUnknown;
+    case 3: return OccupancyGrid::kOccupied;
+    default: return OccupancyGrid::kFree;
+  }
+}
+
+int LayersPanel::brushRadius() const { return size_->value(); }
+
+}  // namespace locstudio

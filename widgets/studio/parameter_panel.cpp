@@ -1,0 +1,370 @@
+#include "widgets/studio/parameter_panel.h"
+
+#include <cmath>
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QGridLayout>
+#include <QHBoxLayout>
+#include <QInputDialog>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QToolButton>
+#include <QVBoxLayout>
+
+#include "engine/pipeline/default_registry.h"
+
+namespace locstudio {
+
+struct ParameterPanel::Pipeline {
+  std::string name;
+  std::unique_ptr<LocalizerFactory> factory;   // edited values
+  std::unique_ptr<LocalizerFactory> defaults;  // never edited
+  std::vector<ConfigView> views, default_views;
+  QCheckBox* run = nullptr;
+};
+
+struct ParameterPanel::Row {
+  Pipeline* pipeline = nullptr;
+  std::size_t view = 0;
+  const BoundField* field = nullptr;
+  std::string default_text;
+  QWidget* editor = nullptr;
+  QLabel* error = nullptr;
+  std::vector<QWidget*> widgets;  // everything shown in the row, for the filter
+  QString search_text;
+};
+
+namespace {
+
+QString RangeText(const FieldInfo& f) {
+  if (f.type == FieldType::kChoice) return QString::fromStdString([&] {
+    std::string s;
+    for (const auto& c : f.choices) s += (s.empty() ? "" : " | ") + c;
+    return s;
+  }());
+  if (f.type == FieldType::kBool || f.type == FieldType::kString) return {};
+  auto num = [](double v) { return std::isinf(v) ? QString(v < 0 ? "-∞" : "∞") : QString::number(v, 'g', 6); };
+  return "[" + num(f.min) + ", " + num(f.max) + "]";
+}
+
+}  // namespace
+
+ParameterPanel::ParameterPanel(QWidget* parent)
+    : QWidget(parent), search_(new QLineEdit(this)), sets_box_(new QComboBox(this)), grid_(nullptr) {
+  const LocalizerRegistry registry = MakeDefaultRegistry();
+  for (const std::string& name : registry.Names()) {
+    auto p = std::make_unique<Pipeline>();
+    p->name = name;
+    auto f = registry.MakeFactory(name);
+    auto d = registry.MakeFactory(name);
+    if (!f.ok() || !d.ok()) continue;
+    p->factory = std::move(*f);
+    p->defaults = std::move(*d);
+    p->views = p->factory->Parameters();
+    p->default_views = p->defaults->Parameters();
+    pipelines_.push_back(std::move(p));
+  }
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(4, 4, 4, 4);
+  auto* top = new QHBoxLayout;
+  search_->setPlaceholderText(tr("Search parameters…"));
+  search_->setClearButtonEnabled(true);
+  top->addWidget(search_, 1);
+  top->addWidget(sets_box_);
+  auto* save = new QPushButton(tr("Save set…"), this);
+  auto* compare = new QPushButton(tr("Compare…"), this);
+  auto* reset = new QPushButton(tr("Defaults"), this);
+  top->addWidget(save);
+  top->addWidget(compare);
+  top->addWidget(reset);
+  layout->addLayout(top);
+  auto* runs = new QHBoxLayout;
+  runs->addWidget(new QLabel(tr("Re-run:"), this));
+  for (auto& p : pipelines_) {
+    p->run = new QCheckBox(QString::fromStdString(p->name), this);
+    p->run->setChecked(p->name == "amcl" || p->name == "lidar_odom");
+    connect(p->run, &QCheckBox::toggled, this, &ParameterPanel::parametersChanged);
+    runs->addWidget(p->run);
+  }
+  runs->addStretch();
+  layout->addLayout(runs);
+  auto* scroll = new QScrollArea(this);
+  scroll->setWidgetResizable(true);
+  auto* inner = new QWidget(scroll);
+  grid_ = new QGridLayout(inner);
+  grid_->setVerticalSpacing(2);
+  grid_->setColumnStretch(1, 1);
+  scroll->setWidget(inner);
+  layout->addWidget(scroll, 1);
+  buildRows();
+  sets_box_->addItem("default");
+  saveSet("default");
+
+  connect(search_, &QLineEdit::textChanged, this, &ParameterPanel::setFilter);
+  connect(save, &QPushButton::clicked, this, [this] {
+    bool ok = false;
+    const QString name = QInputDialog::getText(this, tr("Save parameter set"), tr("Name:"), QLineEdit::Normal,
+                                               tr("set %1").arg(sets_.size()), &ok);
+    if (ok && !name.trimmed().isEmpty()) saveSet(name.trimmed());
+  });
+  connect(compare, &QPushButton::clicked, this, [this] {
+    const QStringList names = setNames();
+    bool ok = false;
+    const QString other = QInputDialog::getItem(this, tr("Compare parameter sets"),
+                                                tr("Compare '%1' with:").arg(current_set_), names, 0, false, &ok);
+    if (!ok) return;
+    const QString diff = compareSets(current_set_, other);
+    QMessageBox::information(this, tr("%1 vs %2").arg(current_set_, other), diff.isEmpty() ? tr("No differences.") : diff);
+  });
+  connect(reset, &QPushButton::clicked, this, [this] {
+    resetAll();
+    emit parametersChanged();
+  });
+  connect(sets_box_, &QComboBox::activated, this, [this](int i) {
+    if (loadSet(sets_box_->itemText(i))) emit parametersChanged();
+  });
+}
+
+ParameterPanel::~ParameterPanel() = default;
+
+void ParameterPanel::buildRows() {
+  int r = 0;
+  for (auto& p : pipelines_) {
+    auto* header = new QLabel("<b>" + QString::fromStdString(p->name) + "</b>");
+    grid_->addWidget(header, r++, 0, 1, 5);
+    for (std::size_t v = 0; v < p->views.size(); ++v) {
+      const ConfigView& view = p->views[v];
+      for (const BoundField& f : view.fields()) {
+        auto row = std::make_unique<Row>();
+        Row* rp = row.get();
+        rp->pipeline = p.get();
+        rp->view = v;
+        rp->field = &f;
+        const BoundField* df = p->default_views[v].Find(f.info->key);
+        rp->default_text = df ? p->default_views[v].GetText(*df) : view.GetText(f);
+        const FieldInfo& info = *f.info;
+        const QString key = QString::fromStdString(view.section() + "." + info.key);
+        const QString tip = QString::fromStdString(info.description) + "\n" + tr("default: %1").arg(QString::fromStdString(rp->default_text)) +
+                            (RangeText(info).isEmpty() ? QString() : "\n" + tr("range: %1").arg(RangeText(info)));
+        auto* name = new QLabel(key);
+        name->setToolTip(tip);
+        if (info.type == FieldType::kBool) {
+          auto* cb = new QCheckBox;
+          connect(cb, &QCheckBox::toggled, this, [this, rp](bool on) { applyRow(*rp, on ? "true" : "false"); });
+          rp->editor = cb;
+        } else if (info.type == FieldType::kChoice) {
+          auto* combo = new QComboBox;
+          for (const auto& c : info.choices) combo->addItem(QString::fromStdString(c));
+          connect(combo, &QComboBox::activated, this, [this, rp, combo](int i) { applyRow(*rp, combo->itemText(i)); });
+          rp->editor = combo;
+        } else {
+          auto* edit = new QLineEdit;
+          connect(edit, &QLineEdit::editingFinished, this, [this, rp, edit] { applyRow(*rp, edit->text()); });
+          rp->editor = edit;
+        }
+        rp->editor->setToolTip(tip);
+        auto* unit = new QLabel(QString::fromStdString(info.unit));
+        auto* range = new QLabel(RangeText(info));
+        range->setStyleSheet("color: #666");
+        auto* reset = new QToolButton;
+        reset->setText("↺");
+        reset->setToolTip(tr("Reset to the default (%1)").arg(QString::fromStdString(rp->default_text)));
+        connect(reset, &QToolButton::clicked, this, [this, rp] { applyRow(*rp, QString::fromStdString(rp->default_text)); });
+        rp->error = new QLabel;
+        rp->error->setStyleSheet("color: #c0392b");
+        rp->error->setWordWrap(true);
+        rp->error->hide();
+        grid_->addWidget(name, r, 0);
+        grid_->addWidget(rp->editor, r, 1);
+        grid_->addWidget(unit, r, 2);
+        grid_->addWidget(range, r, 3);
+        grid_->addWidget(reset, r, 4);
+        grid_->addWidget(rp->error, r + 1, 0, 1, 5);
+        r += 2;
+        rp->widgets = {name, rp->editor, unit, range, reset};
+        rp->search_text = QString::fromStdString(p->name) + "." + key + " " + QString::fromStdString(info.description);
+        showRowValue(*rp);
+        rows_.push_back(std::move(row));
+      }
+    }
+  }
+  grid_->setRowStretch(r, 1);
+}
+
+void ParameterPanel::showRowValue(Row& row) {
+  const QString text = QString::fromStdString(row.pipeline->views[row.view].GetText(*row.field));
+  const QSignalBlocker block(row.editor);
+  if (auto* cb = qobject_cast<QCheckBox*>(row.editor)) cb->setChecked(text == "true");
+  else if (auto* combo = qobject_cast<QComboBox*>(row.editor)) combo->setCurrentText(text);
+  else if (auto* edit = qobject_cast<QLineEdit*>(row.editor)) edit->setText(text);
+  const bool changed = text.toStdString() != row.default_text;
+  row.widgets.front()->setStyleSheet(changed ? "font-weight: bold" : "");
+}
+
+void ParameterPanel::applyRow(Row& row, const QString& text) {
+  ConfigView& view = row.pipeline->views[row.view];
+  const std::string before = view.GetText(*row.field);
+  const Status s = view.SetFromText(row.field->info->key, text.trimmed().toStdString());
+  if (!s.ok()) {
+    row.error->setText(QString::fromStdString(s.message()) + tr(" — not applied"));
+    row.error->show();
+    row.editor->setStyleSheet("border: 1px solid #c0392b");
+    return;
+  }
+  row.error->hide();
+  row.editor->setStyleSheet("");
+  showRowValue(row);
+  if (view.GetText(*row.field) != before) emit parametersChanged();
+}
+
+QString ParameterPanel::setValue(const std::string& pipeline, const std::string& section_key, const std::string& text) {
+  for (auto& row : rows_) {
+    const ConfigView& view = row->pipeline->views[row->view];
+    if (row->pipeline->name != pipeline || view.section() + "." + row->field->info->key != section_key) continue;
+    if (auto* edit = qobject_cast<QLineEdit*>(row->editor)) edit->setText(QString::fromStdString(text));
+    applyRow(*row, QString::fromStdString(text));
+    return row->error->isHidden() ? QString() : row->error->text();
+  }
+  return tr("%1: no parameter %2").arg(QString::fromStdString(pipeline), QString::fromStdString(section_key));
+}
+
+QString ParameterPanel::value(const std::string& pipeline, const std::string& section_key) const {
+  for (const auto& row : rows_) {
+    const ConfigView& view = row->pipeline->views[row->view];
+    if (row->pipeline->name == pipeline && view.section() + "." + row->field->info->key == section_key) {
+      return QString::fromStdString(view.GetText(*row->field));
+    }
+  }
+  return {};
+}
+
+std::vector<std::string> ParameterPanel::pipelines() const {
+  std::vector<std::string> out;
+  for (const auto& p : pipelines_) out.push_back(p->name);
+  return out;
+}
+
+std::vector<std::string> ParameterPanel::selectedPipelines() const {
+  std::vector<std::string> out;
+  for (const auto& p : pipelines_) {
+    if (p->run->isChecked()) out.push_back(p->name);
+  }
+  return out;
+}
+
+void ParameterPanel::setSelectedPipelines(const std::vector<std::string>& names) {
+  for (auto& p : pipelines_) {
+    const QSignalBlocker block(p->run);
+    p->run->setChecked(std::find(names.begin(), names.end(), p->name) != names.end());
+  }
+}
+
+std::vector<std::string> ParameterPanel::assignments(const std::string& pipeline) const {
+  std::vector<std::string> out;
+  for (const auto& row : rows_) {
+    if (row->pipeline->name != pipeline) continue;
+    const ConfigView& view = row->pipeline->views[row->view];
+    const std::string text = view.GetText(*row->field);
+    if (text != row->default_text) out.push_back(view.section() + "." + row->field->info->key + "=" + text);
+  }
+  return out;
+}
+
+void ParameterPanel::resetAll() {
+  for (auto& row : rows_) {
+    (void)row->pipeline->views[row->view].SetFromText(row->field->info->key, row->default_text);
+    row->error->hide();
+    row->editor->setStyleSheet("");
+    showRowValue(*row);
+  }
+}
+
+void ParameterPanel::saveSet(const QString& name) {
+  auto& set = sets_[name];
+  set.clear();
+  for (const auto& p : pipelines_) set[p->name] = assignments(p->name);
+  current_set_ = name;
+  if (sets_box_->findText(name) < 0) sets_box_->addItem(name);
+  sets_box_->setCurrentText(name);
+}
+
+bool ParameterPanel::loadSet(const QString& name) {
+  const auto it = sets_.find(name);
+  if (it == sets_.end()) return false;
+  resetAll();
+  for (auto& p : pipelines_) {
+    const auto a = it->second.find(p->name);
+    if (a == it->second.end()) continue;
+    for (const std::string& assignment : a->second) {
+      const auto eq = assignment.find('=');
+      const auto dot = assignment.find('.');
+      if (eq == std::string::npos || dot == std::string::npos) continue;
+      for (auto& view : p->views) {
+        if (view.section() == assignment.substr(0, dot)) {
+          (void)view.SetFromText(assignment.substr(dot + 1, eq - dot - 1), assignment.substr(eq + 1));
+        }
+      }
+    }
+  }
+  for (auto& row : rows_) showRowValue(*row);
+  current_set_ = name;
+  sets_box_->setCurrentText(name);
+  return true;
+}
+
+QString ParameterPanel::currentSetLabel() const {
+  const auto it = sets_.find(current_set_);
+  if (it == sets_.end()) return current_set_ + "*";
+  for (const auto& p : pipelines_) {
+    const auto a = it->second.find(p->name);
+    if (a == it->second.end() || a->second != assignments(p->name)) return current_set_ + "*";
+  }
+  return current_set_;
+}
+
+QStringList ParameterPanel::setNames() const {
+  QStringList out;
+  for (const auto& [name, set] : sets_) out << name;
+  return out;
+}
+
+QString ParameterPanel::compareSets(const QString& a, const QString& b) const {
+  const auto ia = sets_.find(a), ib = sets_.find(b);
+  if (ia == sets_.end() || ib == sets_.end()) return tr("unknown parameter set");
+  // Values as "pipeline.section.key" -> value; a missing one is the default.
+  auto flatten = [](const std::map<std::string, std::vector<std::string>>& set) {
+    std::map<std::string, std::string> out;
+    for (const auto& [pipeline, list] : set) {
+      for (const auto& s : list) {
+        const auto eq = s.find('=');
+        out[pipeline + "." + s.substr(0, eq)] = s.substr(eq + 1);
+      }
+    }
+    return out;
+  };
+  const auto fa = flatten(ia->second), fb = flatten(ib->second);
+  std::map<std::string, std::pair<std::string, std::string>> diff;
+  for (const auto& [k, v] : fa) diff[k].first = v;
+  for (const auto& [k, v] : fb) diff[k].second = v;
+  QStringList lines;
+  for (const auto& [k, v] : diff) {
+    if (v.first == v.second) continue;
+    lines << QString("%1: %2 | %3").arg(QString::fromStdString(k), v.first.empty() ? tr("default") : QString::fromStdString(v.first),
+                                        v.second.empty() ? tr("default") : QString::fromStdString(v.second));
+  }
+  return lines.join('\n');
+}
+
+void ParameterPanel::setFilter(const QString& text) {
+  for (auto& row : rows_) {
+    const bool show = text.isEmpty() || row->search_text.contains(text, Qt::CaseInsensitive);
+    for (QWidget* w : row->widgets) w->setVisible(show);
+    if (!show) row->error->hide();
+  }
+}
+
+}  // namespace locstudio

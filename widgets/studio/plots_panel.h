@@ -1,0 +1,48 @@
+#pragma once
+// PlotsPanel: error over time, error CDF and health (ESS, particle count,
+// scan-match score) of the runs on display, with a cursor line at the
+// timeline time. Qt Charts directly (widgets/plots' BuildChart is the
+// batch report's path; see the report note).
+
+#include <vector>
+
+#include <QWidget>
+
+#include "engine/core/time.h"
+
+class QChartView;
+class QLineSeries;
+class QTabWidget;
+
+namespace locstudio {
+
+struct RunRecord;
+
+class PlotsPanel : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit PlotsPanel(QWidget* parent = nullptr);
+
+  void setRuns(const std::vector<const RunRecord*>& runs, Timestamp log_start);
+  void setCursor(Timestamp stamp);
+  QTabWidget* tabs() const { return tabs_; }
+  int seriesCount(int tab) const;
+
+ private:
+  void rebuild();
+  QTabWidget* tabs_;
+  QChartView* error_;
+  QChartView* cdf_;
+  QChartView* health_;
+  QLineSeries* error_cursor_ = nullptr;
+  QLineSeries* health_cursor_ = nullptr;
+  double error_max_ = 1.0;
+  double health_max_ = 1.0;
+  Timestamp start_ = 0;
+  bool built_ = false;
+  std::vector<int> shown_;  // log start and run ids of the charts as built
+  Timestamp cursor_ = 0;
+};
+
+}  // namespace locstudio

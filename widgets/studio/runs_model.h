@@ -1,0 +1,41 @@
+#pragma once
+// RunsModel: every finished run (pipeline, parameter set, seed, metrics)
+// with the change of each metric against the previous run of the same
+// pipeline, coloured green when better (lower) and red when worse.
+
+#include <memory>
+#include <vector>
+
+#include <QAbstractTableModel>
+
+namespace locstudio {
+
+struct RunRecord;
+
+class RunsModel : public QAbstractTableModel {
+  Q_OBJECT
+
+ public:
+  enum Column { kId, kPipeline, kSet, kSeed, kAte, kAteDelta, kGt, kGtDelta, kUpdateMs, kWall, kColumns };
+  explicit RunsModel(QObject* parent = nullptr);
+  ~RunsModel() override;
+
+  void addRun(std::shared_ptr<RunRecord> run);
+  void clear();
+  void metricsChanged();  // after GT points changed the records' metrics
+  const std::vector<std::shared_ptr<RunRecord>>& runs() const { return runs_; }
+  RunRecord* runAt(int row) const;
+  int rowOfId(int id) const;
+  // The run before `row` with the same pipeline, or null.
+  const RunRecord* previousOf(int row) const;
+
+  int rowCount(const QModelIndex& parent = {}) const override;
+  int columnCount(const QModelIndex& parent = {}) const override;
+  QVariant data(const QModelIndex& index, int role) const override;
+  QVariant headerData(int section, Qt::Orientation orientation, int role) const override;
+
+ private:
+  std::vector<std::shared_ptr<RunRecord>> runs_;
+};
+
+}  // namespace locstudio

@@ -1,0 +1,124 @@
+#include "widgets/studio/scene_composer.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace locstudio {
+
+namespace {
+
+std::vector<Eigen::Vector2d> Positions(const Trajectory& t) {
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(t.size());
+  for (const auto& p : t) out.emplace_back(p.pose.translation().x(), p.pose.translation().y());
+  return out;
+}
+
+// A triangle outline marking the robot (0.6 m long), closed.
+RenderScene::TrajectoryLayer RobotMarker(const Pose2& T_map_base) {
+  RenderScene::TrajectoryLayer layer;
+  layer.name = "robot";
+  layer.color = Rgba::Hex(0x111111);
+  layer.width_px = 2.5f;
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(0.4, 0.0), Eigen::Vector2d(-0.25, 0.22), Eigen::Vector2d(-0.25, -0.22),
+                                    Eigen::Vector2d(0.4, 0.0)}) {
+    layer.points.push_back(T_map_base * p);
+  }
+  return layer;
+}
+
+std::optional<Pose2> PoseAt(const Trajectory& t, Timestamp stamp) {
+  if (t.empty()) return std::nullopt;
+  if (auto p = t.At(stamp, InterpolationMode::kSE2)) return p->ToPose2();
+  return t[t.ClosestIndex(stamp)].pose.ToPose2();
+}
+
+const LaserScan* ScanAt(const SensorLog& log, Timestamp stamp) {
+  // The last scan at or before the cursor.
+  std::size_t i = log.Seek(stamp + 1);
+  while (i > 0) {
+    --i;
+    if (const auto* s = std::get_if<LaserScan>(&log[i])) return s;
+    if (stamp - StampOf(log[i]) > SecondsToStamp(1.0)) break;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+void ComposeScene(const SceneInputs& in, RenderScene* scene) {
+  scene->trajectories.clear();
+  scene->gt_points.clear();
+  scene->particles.clear();
+  scene->scan.reset();
+  scene->keyframes.clear();
+  scene->people.clear();
+  scene->legend = true;
+  scene->grid = in.layers.grid ? in.display_grid : nullptr;
+  scene->grid_version = in.grid_version;
+  if (in.workspace == nullptr) return;
+  const Workspace& ws = *in.workspace;
+
+  if (in.layers.ground_truth && !ws.ground_truth.empty()) {
+    scene->trajectories.push_back({"ground truth", Positions(ws.ground_truth), Rgba::Hex(0x2ca02c), 2.0f});
+  }
+  if (in.layers.trajectories) {
+    for (std::size_t i = 0; i < in.runs.size(); ++i) {
+      const RunRecord* r = in.runs[i];
+      if (!r->result) continue;
+      scene->trajectories.push_back({r->pipeline + " #" + std::to_string(r->id), Positions(r->result->trajectory),
+                                     PaletteColor(i == 1 ? 3 : i), 2.0f});
+    }
+  }
+  const RunRecord* primary = in.runs.empty() ? nullptr : in.runs.front();
+  if (in.layers.gt_points) {
+    for (std::size_t i = 0; i < ws.gt_points.size(); ++i) {
+      const GroundTruthPoint& p = ws.gt_points[i];
+      RenderScene::GtPointLayer g;
+      g.label = p.name.empty() ? "P" + std::to_string(i + 1) : p.name;
+      g.gt = {p.x_m, p.y_m};
+      if (p.has_yaw) g.yaw = p.yaw_rad;
+      if (primary && primary->evaluation && primary->evaluation->gt_points) {
+        const auto& errs = primary->evaluation->gt_points->points;
+        if (i < errs.size() && errs[i].matched) g.estimate = Eigen::Vector2d(errs[i].est_x_m, errs[i].est_y_m);
+      }
+      scene->gt_points.push_back(std::move(g));
+    }
+  }
+
+  // At the cursor.
+  std::optional<Pose2> robot;
+  if (primary && primary->result) robot = PoseAt(primary->result->trajectory, in.cursor);
+  if (!robot) robot = PoseAt(ws.ground_truth, in.cursor);
+  if (robot) scene->trajectories.push_back(RobotMarker(*robot));
+
+  if (in.layers.particles && primary && primary->result && !primary->result->snapshots.empty()) {
+    const auto& snaps = primary->result->snapshots;
+    auto it = std::lower_bound(snaps.begin(), snaps.end(), in.cursor,
+                               [](const ParticleSnapshot& s, Timestamp t) { return s.stamp < t; });
+    if (it == snaps.end()) --it;
+    if (it != snaps.begin() && std::llabs(std::prev(it)->stamp - in.cursor) < std::llabs(it->stamp - in.cursor)) --it;
+    scene->particles.reserve(it->particles.size());
+    for (const Particle& p : it->particles) scene->particles.push_back({p.pose, static_cast<float>(p.weight)});
+  }
+  if (in.layers.scan && robot && ws.log) {
+    if (const LaserScan* s = ScanAt(*ws.log, in.cursor)) {
+      RenderScene::Scan scan;
+      scan.T_map_laser = *robot * s->T_base_laser;
+      scan.points_laser.reserve(s->ranges_m.size());
+      for (std::size_t b = 0; b < s->ranges_m.size(); ++b) {
+        const float r = s->ranges_m[b];
+        if (!(r > s->range_min_m && r < s->range_max_m)) continue;
+        const float a = s->AngleOf(b);
+        scan.points_laser.emplace_back(r * std::cos(a), r * std::sin(a));
+      }
+      scene->scan = std::move(scan);
+    }
+  }
+  if (in.layers.people && !ws.people.empty()) {
+    const double t = StampToSeconds(in.cursor - ws.StartStamp());
+    for (const PersonTrack& p : ws.people) scene->people.push_back({p.PositionAt(t), p.radius_m});
+  }
+}
+
+}  // namespace locstudio

@@ -1,0 +1,39 @@
+#pragma once
+// Builds the RenderScene the map view shows from the workspace, the runs on
+// display and the timeline cursor (Qt-free): the grid, each run's
+// trajectory, the ground truth, GT points with the primary run's error
+// vectors, and at the cursor the robot, the nearest particle snapshot, the
+// scan and the people.
+
+#include <vector>
+
+#include "engine/render/render_scene.h"
+#include "widgets/studio/run_job.h"
+#include "widgets/studio/workspace.h"
+
+namespace locstudio {
+
+struct LayerFlags {
+  bool grid = true;
+  bool ground_truth = true;
+  bool trajectories = true;
+  bool particles = true;
+  bool scan = true;
+  bool keyframes = true;
+  bool gt_points = true;
+  bool people = true;
+};
+
+struct SceneInputs {
+  const Workspace* workspace = nullptr;
+  const OccupancyGrid* display_grid = nullptr;  // the map (or the masked map) to draw
+  std::uint64_t grid_version = 0;
+  std::vector<const RunRecord*> runs;  // the first is the primary run (particles, scan, GT errors)
+  Timestamp cursor = 0;
+  LayerFlags layers;
+};
+
+// Fills everything but the view (view_2d / fit_view are left as they are).
+void ComposeScene(const SceneInputs& in, RenderScene* scene);
+
+}  // namespace locstudio
