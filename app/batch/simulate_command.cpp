@@ -11,6 +11,7 @@
 #include "engine/core/config_io.h"
 #include "engine/io/map_server.h"
 #include "engine/io/native_dataset.h"
+#include "engine/render/offscreen_context.h"
 #include "engine/sim/scenario.h"
 #include "engine/sim/simulator.h"
 
@@ -23,6 +24,7 @@ struct SimulateArgs {
   std::string out_dir;
   std::vector<std::string> sets;
   int seed = -1;
+  int png_compression = 0;
 };
 
 int RunSimulate(const SimulateArgs& a) {
@@ -40,19 +42,37 @@ int RunSimulate(const SimulateArgs& a) {
     if (!grid.ok()) return Fail(grid.status());
     map = std::move(*grid);
   }
+  // The RGB-D camera renders with OpenGL: an OSMesa context of our own, current on this thread.
+  std::unique_ptr<OffscreenContext> gl_context;
+  GlGetProcFn get_proc;
+  if (scenario->camera.enabled) {
+    auto ctx = OffscreenContext::Create(1, 1);
+    if (!ctx.ok()) {
+      return Fail(Status(ctx.status().code(), "camera: " + ctx.status().message() +
+                                                  "; run with --set camera.enabled=false to simulate without it"));
+    }
+    gl_context = std::move(*ctx);
+    if (Status s = gl_context->MakeCurrent(); !s.ok()) return Fail(s);
+    get_proc = OffscreenContext::GetProcFn();
+  }
   ProgressBar bar("simulating");
-  auto result = Simulate(*scenario, scenario->world.map.empty() ? nullptr : &map, bar.Callback());
+  auto result = Simulate(*scenario, scenario->world.map.empty() ? nullptr : &map, bar.Callback(), nullptr,
+                         gl_context ? &get_proc : nullptr);
   bar.Finish();
   if (!result.ok()) return Fail(result.status());
   ProgressBar writing("writing");
-  if (Status s = WriteNativeDataset(a.out_dir, result->log, writing.Callback()); !s.ok()) return Fail(s);
+  NativeDatasetWriteOptions write_options;
+  write_options.png_compression = a.png_compression;
+  if (Status s = WriteNativeDataset(a.out_dir, result->log, write_options, writing.Callback()); !s.ok()) {
+    return Fail(s);
+  }
   writing.Finish();
   const SensorLog& log = result->log;
-  std::printf("wrote %s: %.1f s, %zu laser scans, %zu odometry, %zu imu, %zu ground-truth poses, %zu people, %zu "
-              "kidnaps\n",
+  std::printf("wrote %s: %.1f s, %zu laser scans, %zu odometry, %zu imu, %zu rgb-d frames, %zu ground-truth poses, "
+              "%zu people, %zu kidnaps\n",
               a.out_dir.c_str(), StampToSeconds(log.DurationNs()), log.Count(SensorKind::kLaserScan),
-              log.Count(SensorKind::kOdometry), log.Count(SensorKind::kImu), log.Count(SensorKind::kGroundTruth),
-              result->people.size(), result->kidnaps.size());
+              log.Count(SensorKind::kOdometry), log.Count(SensorKind::kImu), log.Count(SensorKind::kRgbd),
+              log.Count(SensorKind::kGroundTruth), result->people.size(), result->kidnaps.size());
   return kExitOk;
 }
 
@@ -61,12 +81,16 @@ int RunSimulate(const SimulateArgs& a) {
 void RegisterSimulate(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<SimulateArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "simulate", "Simulate a scenario (2-D LiDAR, wheel odometry, IMU, people, kidnaps; exact ground truth) and "
+      "simulate", "Simulate a scenario (2-D LiDAR, wheel odometry, IMU, RGB-D camera, people, kidnaps; exact ground "
+                  "truth) and "
                   "write a locstudio dataset folder. Presets are in projects/*/scenario.yaml.");
   cmd->add_option("scenario", args->scenario_path, "scenario YAML")->required();
   cmd->add_option("--out", args->out_dir, "output dataset folder")->required();
   cmd->add_option("--seed", args->seed, "random seed (overrides the scenario's)");
   cmd->add_option("--set", args->sets, "override a parameter, e.g. --set lidar.range_sigma=0.02");
+  cmd->add_option("--png-compression", args->png_compression,
+                  "zlib level of the camera images: 0 = stored (fastest, default) .. 9")
+      ->check(CLI::Range(0, 9));
   cmd->callback([args, exit_code] { *exit_code = RunSimulate(*args); });
 }
 
