@@ -159,9 +159,10 @@ void StudioWindow::buildDocks() {
   tabifyDockWidget(runs, log);
   runs->raise();
   timeline->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
-  timeline_->setMaximumHeight(44);
+  timeline_->setMaximumHeight(40);
+  timeline->setTitleBarWidget(new QWidget(timeline));  // a slim strip: no title bar
   resizeDocks({params}, {400}, Qt::Horizontal);
-  resizeDocks({runs}, {230}, Qt::Vertical);
+  resizeDocks({runs}, {260}, Qt::Vertical);
   resizeDocks({dock(tr("Layers"))}, {210}, Qt::Horizontal);
 }
 

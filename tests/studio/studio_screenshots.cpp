@@ -121,16 +121,17 @@ int main(int argc, char** argv) {
     v->zoomBy(0.25, c);
   }
   Save(w, out, "timeline_zoom");
-  // A map edit: a wall painted across corridor 2, and a masked area.
+  // A map edit: a wall painted across corridor 1, and a masked area.
   MapDocument* doc = w.document();
   const OccupancyGrid& map = ws.map;
-  doc->paint(MapLayer::kMap, LineCells(map, ClampedCell(map, {60.3, 45.0}), ClampedCell(map, {62.1, 45.0}), 1),
+  doc->paint(MapLayer::kMap, LineCells(map, ClampedCell(map, {20.0, 0.1}), ClampedCell(map, {20.0, 1.6}), 1),
              OccupancyGrid::kOccupied, "wall");
-  doc->paint(MapLayer::kMask, RectCells(map, ClampedCell(map, {60.0, 50.0}), ClampedCell(map, {62.4, 53.0})),
+  doc->paint(MapLayer::kMask, RectCells(map, ClampedCell(map, {24.0, -0.5}), ClampedCell(map, {27.0, 3.0})),
              OccupancyGrid::kOccupied, "mask");
+  w.timeline()->setCursor(ws.StartStamp() + SecondsToStamp(19.0));
   w.mapView()->fitView();
   QTest::qWait(100);
-  w.mapView()->zoomBy(0.3, w.mapView()->toWidget({61.2, 48.0}));
+  w.mapView()->zoomBy(0.18, w.mapView()->toWidget({22.5, 1.2}));
   Save(w, out, "map_edit");
   WaitIdle(w);
   return 0;

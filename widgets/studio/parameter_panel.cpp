@@ -97,7 +97,7 @@ ParameterPanel::ParameterPanel(QWidget* parent)
   auto* inner = new QWidget(scroll);
   grid_ = new QGridLayout(inner);
   grid_->setVerticalSpacing(2);
-  grid_->setColumnStretch(1, 1);
+  grid_->setColumnStretch(0, 1);
   scroll->setWidget(inner);
   layout->addWidget(scroll, 1);
   buildRows();
@@ -167,6 +167,7 @@ void ParameterPanel::buildRows() {
           rp->editor = edit;
         }
         rp->editor->setToolTip(tip);
+        rp->editor->setMaximumWidth(120);
         auto* unit = new QLabel(QString::fromStdString(info.unit));
         auto* range = new QLabel(RangeText(info));
         range->setStyleSheet("color: #666");
@@ -360,6 +361,10 @@ QString ParameterPanel::compareSets(const QString& a, const QString& b) const {
 }
 
 void ParameterPanel::setFilter(const QString& text) {
+  if (search_->text() != text) {
+    const QSignalBlocker block(search_);
+    search_->setText(text);
+  }
   for (auto& row : rows_) {
     const bool show = text.isEmpty() || row->search_text.contains(text, Qt::CaseInsensitive);
     for (QWidget* w : row->widgets) w->setVisible(show);

@@ -24,7 +24,10 @@ QChartView* MakeView(QWidget* parent) {
   auto* view = new QChartView(new QChart, parent);
   view->setRenderHint(QPainter::Antialiasing, false);  // software-rasterized: keep repaints cheap
   view->chart()->legend()->setAlignment(Qt::AlignTop);
-  view->chart()->setMargins(QMargins(4, 4, 4, 4));
+  view->chart()->setMargins(QMargins(2, 2, 2, 2));
+  QFont small = view->font();
+  small.setPointSizeF(small.pointSizeF() * 0.85);
+  view->chart()->legend()->setFont(small);
   return view;
 }
 
@@ -34,14 +37,19 @@ void ResetChart(QChart* chart, const QString& title) {
     chart->removeAxis(a);
     delete a;
   }
-  chart->setTitle(title);
+  chart->setTitle(QString());  // the tab names the chart; keep the height for the data
+  chart->setToolTip(title);
 }
 
 QValueAxis* Axis(QChart* chart, const QString& title, Qt::Alignment align, double min, double max) {
   auto* a = new QValueAxis;
   a->setTitleText(title);
   a->setRange(min, max);
-  a->setLabelFormat("%.3g");
+  a->setLabelFormat("%.4g");
+  QFont f = a->labelsFont();
+  f.setPointSizeF(f.pointSizeF() * 0.85);
+  a->setLabelsFont(f);
+  a->setTitleFont(f);
   chart->addAxis(a, align);
   return a;
 }
@@ -147,7 +155,7 @@ void PlotsPanel::setRuns(const std::vector<const RunRecord*>& runs, Timestamp lo
   auto* score = new QLineSeries;
   if (!runs.empty() && runs.front()->result) {
     const RunRecord& r = *runs.front();
-    hc->setTitle(tr("Health of %1 #%2").arg(QString::fromStdString(r.pipeline)).arg(r.id));
+    tabs_->setTabText(2, tr("Health: %1 #%2").arg(QString::fromStdString(r.pipeline)).arg(r.id));
     QList<QPointF> e, n, m;
     const auto& diags = r.result->diagnostics;
     const std::size_t every = std::max<std::size_t>(1, diags.size() / 600);
