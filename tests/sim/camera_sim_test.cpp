@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "engine/io/image_io.h"
 #include "engine/io/native_dataset.h"
 #include "engine/render/offscreen_context.h"
 #include "engine/sim/camera_sim.h"
@@ -188,6 +189,53 @@ TEST(CameraSimulationTest, ImagesSurviveTheNativeDatasetRoundTrip) {
     ASSERT_TRUE(rgb.ok() && depth.ok()) << i;
     ASSERT_TRUE(sim_testing::SameImage(**fa[i]->Rgb(), **rgb)) << "rgb " << i;
     ASSERT_TRUE(sim_testing::SameImage(**fa[i]->Depth(), **depth)) << "depth " << i;
+  }
+}
+
+}  // namespace
+}  // namespace locstudio
+
+namespace locstudio {
+namespace {
+
+// Frames of the camera presets for a human to look at: colour, and depth in
+// false colour (near red .. far blue, black = no depth). Run by hand:
+//   LOCSTUDIO_CAMERA_SCREENS=/path test_sim --gtest_also_run_disabled_tests
+//     --gtest_filter='*WriteCameraScreenshots'
+TEST(CameraSimulationTest, DISABLED_WriteCameraScreenshots) {
+  const char* env = std::getenv("LOCSTUDIO_CAMERA_SCREENS");
+  const std::string dir = env != nullptr && *env != '\0' ? env : "/tmp";
+  for (const auto& [name, times] : std::vector<std::pair<std::string, std::vector<double>>>{
+           {"dynamic-corridor", {3.0, 20.0, 62.0}}, {"fast-textureless", {2.0, 9.0}}}) {
+    auto sc = LoadScenarioFile((sim_testing::PresetDir(name) / "scenario.yaml").string());
+    ASSERT_TRUE(sc.ok());
+    sc->settings.duration_s = times.back() + 0.1;
+    sc->camera.rate_hz = 10.0;
+    auto r = Simulate(*sc);
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    const auto frames = r->log.All<RgbdFrame>();
+    for (const double t : times) {
+      const RgbdFrame& f = *frames[static_cast<std::size_t>(std::lround(t * 10.0))];
+      const std::string base = dir + "/camera_" + name + "_t" + std::to_string(static_cast<int>(t));
+      ASSERT_TRUE(WritePng(base + "_rgb.png", **f.Rgb()).ok());
+      const Image& depth = **f.Depth();
+      Image fc;
+      fc.width = depth.width;
+      fc.height = depth.height;
+      fc.channels = 3;
+      fc.data.resize(static_cast<std::size_t>(depth.width) * depth.height * 3);
+      const auto* raw = reinterpret_cast<const std::uint16_t*>(depth.data.data());
+      for (std::size_t i = 0; i < fc.data.size() / 3; ++i) {
+        const double m = raw[i] / 5000.0, s = std::clamp(m / sc->camera.max_depth_m, 0.0, 1.0);
+        const auto c = [](double v) { return static_cast<std::uint8_t>(std::clamp(v, 0.0, 1.0) * 255.0); };
+        fc.data[3 * i] = raw[i] == 0 ? 0 : c(1.5 - 3.0 * std::abs(s - 0.0) + 0.5);
+        fc.data[3 * i + 1] = raw[i] == 0 ? 0 : c(1.5 - 3.0 * std::abs(s - 0.5));
+        fc.data[3 * i + 2] = raw[i] == 0 ? 0 : c(1.5 - 3.0 * std::abs(s - 1.0) + 0.5);
+      }
+      ASSERT_TRUE(WritePng(base + "_depth.png", fc).ok());
+      std::printf("%s: %d x %d, %d people visible\n", base.c_str(), depth.width, depth.height,
+                  r->camera_truth[static_cast<std::size_t>(std::lround(t * 10.0))].visible_people);
+    }
   }
 }
 
