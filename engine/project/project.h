@@ -82,7 +82,7 @@ struct ReportOptions {
   bool embed_images = true;  // images also inlined as base64 in index.html
   int map_width_px = 1400;
   int map_height_px = 900;
-  int plot_width_px = 900;
+  int plot_width_px = 660;  // two plots side by side on a 1440 px wide page
   int plot_height_px = 340;
 
   static const FieldTable<ReportOptions>& Fields();

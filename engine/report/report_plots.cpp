@@ -46,9 +46,12 @@ void AddHealth(std::vector<NamedPlot>& out, const std::vector<const PipelineRun*
     Series s;
     s.name = runs[i]->spec.name;
     s.color = RunColor(i);
+    // Signals exist on update steps only: join those (a NaN would break the line at every other scan).
     for (const auto& d : runs[i]->run.diagnostics) {
+      const double v = value(d);
+      if (!std::isfinite(v)) continue;
       s.x.push_back(StampToSeconds(d.stamp - start));
-      s.y.push_back(value(d));
+      s.y.push_back(v);
     }
     if (AnyFinite(s.y)) spec.series.push_back(std::move(s));
   }

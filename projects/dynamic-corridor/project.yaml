@@ -11,7 +11,7 @@ ground_truth_points:
   every: 10
 report:
   title: "Dynamic corridor (VACF Sec. 4.1): the first 60 s, people walking the corridor"
-  map_height: 560
+  map_height: 340
 pipelines:
   - {name: mcl, pipeline: mcl, seed: 1, init: gt}
   - {name: amcl, pipeline: amcl, seed: 1, init: gt}

@@ -71,7 +71,7 @@ QValueAxis* ValueAxis(const std::string& title, double lo, double hi, bool nice)
   axis->setTitleText(Q(title));
   axis->setRange(lo, hi);
   if (nice) axis->applyNiceNumbers();
-  axis->setLabelFormat("%.3g");
+  axis->setLabelFormat("%.4g");
   return axis;
 }
 
@@ -102,7 +102,7 @@ void AddBars(const PlotSpec& spec, QChart* chart) {
 void AddLines(const PlotSpec& spec, QChart* chart) {
   double x0, x1, y0, y1;
   Range(spec, &x0, &x1, &y0, &y1);
-  QValueAxis* x = ValueAxis(AxisTitle(spec.x_label, spec.x_unit), x0, x1, false);
+  QValueAxis* x = ValueAxis(AxisTitle(spec.x_label, spec.x_unit), x0, x1, true);
   QValueAxis* y = ValueAxis(AxisTitle(spec.y_label, spec.y_unit), y0, y1 + (spec.y_max ? 0 : 0.03 * (y1 - y0)),
                             !spec.y_max);
   chart->addAxis(x, Qt::AlignBottom);
