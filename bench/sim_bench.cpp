@@ -1,8 +1,9 @@
 // Speed of the 2-D simulator. The headline number is the real-time factor of
 // the dynamic-corridor preset (14 people, LiDAR 10 Hz x 360 beams, odometry
 // and IMU 100 Hz, ground truth 100 Hz): simulated seconds per wall second
-// (counter "sim_s_per_s"). The RGB-D camera (30 Hz, later) has to fit in what
-// is left, so this should be far above 1.
+// (counter "sim_s_per_s"). The presets' RGB-D camera is switched off here;
+// bench/sim_camera_bench.cpp measures the runs with it (and with the dataset
+// written to disk).
 
 #include <benchmark/benchmark.h>
 
@@ -30,6 +31,7 @@ Scenario LoadOrDie(const std::string& name, double duration_s) {
     std::exit(1);
   }
   sc->settings.duration_s = duration_s;
+  sc->camera.enabled = false;
   return *sc;
 }
 
