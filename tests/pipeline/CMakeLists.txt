@@ -1,4 +1,5 @@
 locstudio_add_test(pipeline
   SOURCES
     carmen_tracking_test.cpp
-  DEPS locstudio::pipeline locstudio::io locstudio::mapping locstudio::eval)
+    kidnap_test.cpp
+  DEPS locstudio::pipeline locstudio::io locstudio::mapping locstudio::eval locstudio::sim)

@@ -1,11 +1,17 @@
-// Tracking on real CARMEN logs: the map is built from the corrected poses,
-// the MCL family runs on the raw odometry increments from the first
-// corrected pose with projects/carmen/params.yaml, and the trajectory is
-// evaluated against the corrected poses (no alignment).
+// The MCL family on real CARMEN logs. The map is built from the corrected
+// poses, the filters run on the raw odometry increments, and the trajectory
+// is evaluated against the corrected poses (no alignment).
+// - Tracking from the first corrected pose with projects/carmen/params.yaml.
+// - Global localization from a uniform cloud over the free space with
+//   projects/carmen/global.yaml, over 10 seeds.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <map>
+#include <optional>
 #include <cstdlib>
 #include <memory>
 #include <string>
@@ -21,6 +27,43 @@
 namespace locstudio {
 namespace {
 
+struct LoadedLog {
+  SensorLog log;
+  Trajectory gt;
+  std::shared_ptr<const OccupancyGrid> map;
+};
+
+// Loads a log and builds its map once per test binary run.
+const LoadedLog& Load(const std::string& rel) {
+  static std::map<std::string, std::unique_ptr<LoadedLog>> cache;
+  auto& slot = cache[rel];
+  if (!slot) {
+    slot = std::make_unique<LoadedLog>();
+    auto log = LoadSensorLog(testing::DataPath(rel));
+    EXPECT_TRUE(log.ok()) << log.status().ToString();
+    if (!log.ok()) return *slot;
+    slot->log = std::move(log).value();
+    slot->gt = GroundTruthTrajectory(slot->log);
+    auto map = BuildGridMap(slot->log, slot->gt, GridMapperConfig{});
+    EXPECT_TRUE(map.ok()) << map.status().ToString();
+    if (map.ok()) slot->map = std::make_shared<const OccupancyGrid>(std::move(map->grid));
+  }
+  return *slot;
+}
+
+Expected<RunResult> RunWithParams(const LoadedLog& data, const std::string& pipeline, const std::string& params_file,
+                                  const InitialPose& initial, std::uint64_t seed) {
+  const LocalizerRegistry registry = MakeDefaultRegistry();
+  LS_ASSIGN_OR_RETURN(auto factory, registry.MakeFactory(pipeline));
+  std::vector<ConfigView> views = factory->Parameters();
+  const char* source_dir = std::getenv("LOCSTUDIO_SOURCE_DIR");  // set by locstudio_add_test
+  if (source_dir == nullptr) return InvalidArgument("LOCSTUDIO_SOURCE_DIR is not set");
+  LS_RETURN_IF_ERROR(LoadConfigYamlFile(std::string(source_dir) + "/projects/carmen/" + params_file, views,
+                                        /*allow_unknown_sections=*/true));
+  LS_ASSIGN_OR_RETURN(auto localizer, factory->Create(data.map, seed));
+  return RunLocalizer(data.log, *localizer, initial);
+}
+
 struct Case {
   const char* log;
   const char* pipeline;
@@ -33,25 +76,11 @@ class CarmenTrackingTest : public ::testing::TestWithParam<Case> {};
 TEST_P(CarmenTrackingTest, TracksTheWholeLogAgainstTheCorrectedPoses) {
   const Case c = GetParam();
   LS_REQUIRE_DATA(c.log);
-  auto log = LoadSensorLog(testing::DataPath(c.log));
-  ASSERT_TRUE(log.ok()) << log.status().ToString();
-  const Trajectory gt = GroundTruthTrajectory(*log);
-  ASSERT_GT(gt.size(), 100u);
-  auto map = BuildGridMap(*log, gt, GridMapperConfig{});
-  ASSERT_TRUE(map.ok()) << map.status().ToString();
-
-  const LocalizerRegistry registry = MakeDefaultRegistry();
-  auto factory = registry.MakeFactory(c.pipeline);
-  ASSERT_TRUE(factory.ok());
-  std::vector<ConfigView> views = (*factory)->Parameters();
-  const char* source_dir = std::getenv("LOCSTUDIO_SOURCE_DIR");  // set by locstudio_add_test
-  ASSERT_NE(source_dir, nullptr);
-  const std::string params = std::string(source_dir) + "/projects/carmen/params.yaml";
-  const Status loaded = LoadConfigYamlFile(params, views, /*allow_unknown_sections=*/true);
-  ASSERT_TRUE(loaded.ok()) << loaded.ToString();
-  auto localizer = (*factory)->Create(std::make_shared<const OccupancyGrid>(map->grid), 1);
-  ASSERT_TRUE(localizer.ok()) << localizer.status().ToString();
-  auto run = RunLocalizer(*log, **localizer, InitialPose::At(gt[0].pose.ToPose2(), gt[0].stamp));
+  const LoadedLog& data = Load(c.log);
+  ASSERT_GT(data.gt.size(), 100u);
+  ASSERT_TRUE(data.map);
+  const Trajectory& gt = data.gt;
+  auto run = RunWithParams(data, c.pipeline, "params.yaml", InitialPose::At(gt[0].pose.ToPose2(), gt[0].stamp), 1);
   ASSERT_TRUE(run.ok()) << run.status().ToString();
   ASSERT_EQ(run->trajectory.size(), gt.size());  // an estimate at every scan
 
@@ -68,6 +97,12 @@ TEST_P(CarmenTrackingTest, TracksTheWholeLogAgainstTheCorrectedPoses) {
   EXPECT_LT(rmse_deg, c.max_rmse_deg);
 }
 
+std::string CaseName(const char* log, const char* pipeline) {
+  std::string name = log;
+  name = name.substr(name.find('/') + 1);
+  return name.substr(0, name.find('-')) + "_" + pipeline;
+}
+
 // Bounds sit about 30 % above the figures measured with seed 1.
 INSTANTIATE_TEST_SUITE_P(Logs, CarmenTrackingTest,
                          ::testing::Values(Case{"carmen/intel-corrected.log.gz", "mcl", 0.08, 1.2},
@@ -76,12 +111,72 @@ INSTANTIATE_TEST_SUITE_P(Logs, CarmenTrackingTest,
                                            Case{"carmen/aces-corrected.log.gz", "mcl", 0.11, 0.7},
                                            Case{"carmen/aces-corrected.log.gz", "amcl", 0.12, 0.7},
                                            Case{"carmen/aces-corrected.log.gz", "emcl2", 0.2, 1.7}),
-                         [](const auto& test_info) {
-                           std::string log = test_info.param.log;
-                           log = log.substr(log.find('/') + 1);
-                           log = log.substr(0, log.find('-'));
-                           return log + "_" + test_info.param.pipeline;
-                         });
+                         [](const auto& test_info) { return CaseName(test_info.param.log, test_info.param.pipeline); });
+
+// Converged at scan i: the next 10 estimates are within 0.3 m and 10 deg of
+// the corrected pose, and at least 95 % of all estimates from i on are.
+std::optional<std::size_t> ConvergedAt(const RunResult& run, const Trajectory& gt) {
+  std::vector<char> ok;
+  for (const auto& s : run.trajectory.poses()) {
+    const auto truth = gt.At(s.stamp);
+    if (!truth) {
+      ok.push_back(0);
+      continue;
+    }
+    const Pose2 t = truth->ToPose2(), e = s.pose.ToPose2();
+    ok.push_back((e.translation() - t.translation()).norm() < 0.3 && std::abs(AngleDiff(e.yaw(), t.yaw())) < 10 * M_PI / 180);
+  }
+  std::vector<std::size_t> good_from(ok.size() + 1, 0);  // suffix counts
+  for (std::size_t i = ok.size(); i-- > 0;) good_from[i] = good_from[i + 1] + (ok[i] ? 1 : 0);
+  for (std::size_t i = 0; i + 10 <= ok.size(); ++i) {
+    if (good_from[i] - good_from[i + 10] == 10 &&
+        static_cast<double>(good_from[i]) >= 0.95 * static_cast<double>(ok.size() - i)) {
+      return i;
+    }
+  }
+  return std::nullopt;
+}
+
+struct GlobalCase {
+  const char* log;
+  const char* pipeline;
+};
+
+class CarmenGlobalTest : public ::testing::TestWithParam<GlobalCase> {};
+
+TEST_P(CarmenGlobalTest, ConvergesFromAUniformCloudInNineOfTenSeeds) {
+  const GlobalCase c = GetParam();
+  LS_REQUIRE_DATA(c.log);
+  const LoadedLog& data = Load(c.log);
+  ASSERT_TRUE(data.map);
+  int converged = 0;
+  std::vector<double> steps, seconds;
+  for (int seed = 1; seed <= 10; ++seed) {
+    auto run = RunWithParams(data, c.pipeline, "global.yaml", InitialPose::Global(), static_cast<std::uint64_t>(seed));
+    ASSERT_TRUE(run.ok()) << run.status().ToString();
+    const auto at = ConvergedAt(*run, data.gt);
+    if (!at) continue;
+    ++converged;
+    steps.push_back(static_cast<double>(*at));
+    seconds.push_back(StampToSeconds(run->trajectory[*at].stamp - run->trajectory[0].stamp));
+  }
+  std::sort(steps.begin(), steps.end());
+  std::sort(seconds.begin(), seconds.end());
+  auto median = [](const std::vector<double>& v) {
+    return v.empty() ? std::nan("") : (v[(v.size() - 1) / 2] + v[v.size() / 2]) / 2;
+  };
+  std::printf("%s %s global: %d/10 converged, median %.1f scans / %.1f s (max %.0f scans / %.0f s)\n", c.log,
+              c.pipeline, converged, median(steps), median(seconds), steps.empty() ? std::nan("") : steps.back(),
+              seconds.empty() ? std::nan("") : seconds.back());
+  EXPECT_GE(converged, 9);
+}
+
+INSTANTIATE_TEST_SUITE_P(Logs, CarmenGlobalTest,
+                         ::testing::Values(GlobalCase{"carmen/intel-corrected.log.gz", "amcl"},
+                                           GlobalCase{"carmen/intel-corrected.log.gz", "emcl2"},
+                                           GlobalCase{"carmen/aces-corrected.log.gz", "amcl"},
+                                           GlobalCase{"carmen/aces-corrected.log.gz", "emcl2"}),
+                         [](const auto& test_info) { return CaseName(test_info.param.log, test_info.param.pipeline); });
 
 }  // namespace
 }  // namespace locstudio
