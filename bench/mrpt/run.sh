@@ -10,6 +10,7 @@
 #                                ours use seeds 1..RUNS)
 #   DATASETS="simul range_030_bearing_015"
 #   MODES="global tracking"
+#   TOOLS="mrpt ours"            which side(s) to run
 #   OURS_CONFIGS="amcl amcl_tuned"   our configurations (see ours_args below):
 #                                amcl: MRPT's KLD settings, nav2's default models
 #                                amcl_tuned: + projects/carmen/params.yaml
@@ -35,6 +36,7 @@ BATCH=${LOCSTUDIO_BATCH:-$REPO/build/bin/locstudio-batch}
 RUNS=${RUNS:-10}
 DATASETS=${DATASETS:-"simul range_030_bearing_015"}
 MODES=${MODES:-"global tracking"}
+TOOLS=${TOOLS:-"mrpt ours"}
 OURS_CONFIGS=${OURS_CONFIGS:-"amcl amcl_tuned"}
 OURS_MAP=${OURS_MAP:-simul_gt_map_mrpt_thresh.yaml}
 OURS_SET=${OURS_SET:-}
@@ -67,6 +69,7 @@ for f in "$BATCH" /usr/bin/pf-localization "$MRPT_INI" "$DATA/README.md" "$DATA/
   [ -e "$f" ] || { log "missing $f"; exit 1; }
 done
 
+LOAD_START=$(uptime)
 mkdir -p "$OUT/results" "$OUT/work"
 OUT=$(cd "$OUT" && pwd)
 RES=$OUT/results
@@ -156,6 +159,7 @@ for ds in $DATASETS; do
 
     # --- MRPT ---
     M=$D/mrpt_$mode
+    if [[ " $TOOLS " == *" mrpt "* ]]; then
     mkdir -p "$M"
     common=("map_file=$MRPT_MAP" 3DSceneFrequency=-1 SHOW_PROGRESS_3D_REAL_TIME=false
             experimentRepetitions=1 "ground_truth_path_file=$GT" "${MRPT_INIT[@]}")
@@ -180,8 +184,10 @@ for ds in $DATASETS; do
         --out "$RES/${ds}__${mode}__mrpt__$(printf %02d "$r").json"
       log "$ds $mode mrpt run $r: $(python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print('converged' if d['converged'] else 'LOST', round(d.get('rmse_m', float('nan')), 3), 'm,', round(d['process_cpu_s'], 2), 's CPU')" "$RES/${ds}__${mode}__mrpt__$(printf %02d "$r").json")"
     done
+    fi
 
     # --- ours ---
+    [[ " $TOOLS " == *" ours "* ]] || continue
     for config in $OURS_CONFIGS; do
       P=$D/${config}_$mode
       mkdir -p "$P"
@@ -208,9 +214,10 @@ done
 {
   echo "# locstudio vs MRPT pf-localization"
   echo
-  echo "- date: $(date -u '+%Y-%m-%d %H:%M UTC'); machine: $(nproc) cores; load before/after: see below"
+  echo "- date: $(date -u '+%Y-%m-%d %H:%M UTC'); machine: $(nproc) cores"
+  echo "- uptime at the start: $LOAD_START"
   echo "- uptime at the end: $(uptime)"
-  echo "- MRPT: $(pf-localization --version 2>&1 | grep -o 'MRPT [0-9.]*' | head -1), ini $MRPT_INI (KLD $KLD_MIN..$KLD_MAX, eps $KLD_EPS, delta $KLD_DELTA), map $MRPT_MAP"
+  echo "- MRPT: mrpt-apps $(dpkg-query -W -f='${Version}' mrpt-apps), ini $MRPT_INI (KLD $KLD_MIN..$KLD_MAX, eps $KLD_EPS, delta $KLD_DELTA), map $MRPT_MAP"
   echo "- ours: $BATCH, map $DATA/$OURS_MAP; commands:"
   for f in "$WORK"/*/*/command.txt; do
     case $f in */mrpt_*) continue ;; esac
