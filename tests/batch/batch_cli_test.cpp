@@ -190,7 +190,7 @@ TEST(BatchCliTest, SimulateBuildMapAndLocalizeEndToEnd) {
   testing::TempDir dir;
   const std::string data = dir.File("corridor");
   auto r = RunBatch("simulate " + SourceDir() + "/projects/dynamic-corridor/scenario.yaml --set scenario.duration=30 " +
-                    "--seed 3 --out " + data);
+                    "--set camera.enabled=false --seed 3 --out " + data);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("laser scans"), std::string::npos);
   r = RunBatch("build-map " + data + " --poses gt --out " + dir.File("map.yaml"));
