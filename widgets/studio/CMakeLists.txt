@@ -19,6 +19,6 @@ locstudio_add_library(studio
     camera_panel.cpp
     layers_panel.cpp
   DEPS
-    locstudio::project locstudio::pipeline locstudio::eval locstudio::io locstudio::sim locstudio::render
+    locstudio::project locstudio::pipeline locstudio::eval locstudio::io locstudio::sim locstudio::render locstudio::plots
     Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Charts)
 set_target_properties(locstudio_studio PROPERTIES AUTOMOC ON)

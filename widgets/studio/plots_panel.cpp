@@ -12,61 +12,78 @@
 #include <QVBoxLayout>
 
 #include "engine/render/render_scene.h"
+#include "widgets/plots/chart_builder.h"
+#include "widgets/plots/plot_spec.h"
 #include "widgets/studio/run_job.h"
 
 namespace locstudio {
 
 namespace {
 
-QColor ToQColor(const Rgba& c) { return QColor::fromRgbF(c.r, c.g, c.b, c.a); }
+// The run colours of the map view (scene_composer.cpp).
+plots::Color RunColor(std::size_t i) {
+  const Rgba c = PaletteColor(i == 1 ? 3 : i);
+  auto byte = [](float v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+  return {byte(c.r), byte(c.g), byte(c.b)};
+}
 
 QChartView* MakeView(QWidget* parent) {
   auto* view = new QChartView(new QChart, parent);
   view->setRenderHint(QPainter::Antialiasing, false);  // software-rasterized: keep repaints cheap
-  view->chart()->legend()->setAlignment(Qt::AlignTop);
-  view->chart()->setMargins(QMargins(2, 2, 2, 2));
-  QFont small = view->font();
-  small.setPointSizeF(small.pointSizeF() * 0.85);
-  view->chart()->legend()->setFont(small);
   return view;
 }
 
-void ResetChart(QChart* chart, const QString& title) {
-  chart->removeAllSeries();
+// Replaces the view's chart with one built from `spec`, compacted for a
+// dock (the tab names the chart, so no title). Returns the new chart.
+QChart* Show(QChartView* view, const plots::PlotSpec& spec) {
+  QChart* old = view->chart();
+  QChart* chart = plots::BuildChart(spec);
+  chart->setTitle(QString());
+  chart->setToolTip(QString::fromStdString(spec.title));
+  chart->setMargins(QMargins(2, 2, 2, 2));
+  chart->legend()->setAlignment(Qt::AlignTop);
+  QFont small = view->font();
+  small.setPointSizeF(small.pointSizeF() * 0.85);
+  chart->legend()->setFont(small);
   for (QAbstractAxis* a : chart->axes()) {
-    chart->removeAxis(a);
-    delete a;
+    a->setLabelsFont(small);
+    a->setTitleFont(small);
   }
-  chart->setTitle(QString());  // the tab names the chart; keep the height for the data
-  chart->setToolTip(title);
+  view->setChart(chart);  // the view owns the new chart and releases the old one
+  delete old;
+  return chart;
 }
 
-QValueAxis* Axis(QChart* chart, const QString& title, Qt::Alignment align, double min, double max) {
-  auto* a = new QValueAxis;
-  a->setTitleText(title);
-  a->setRange(min, max);
-  a->setLabelFormat("%.4g");
-  QFont f = a->labelsFont();
-  f.setPointSizeF(f.pointSizeF() * 0.85);
-  a->setLabelsFont(f);
-  a->setTitleFont(f);
-  chart->addAxis(a, align);
-  return a;
-}
-
-void Attach(QChart* chart, QLineSeries* s, QValueAxis* x, QValueAxis* y) {
-  chart->addSeries(s);
-  s->attachAxis(x);
-  s->attachAxis(y);
-}
-
-QLineSeries* CursorLine(QChart* chart, QValueAxis* x, QValueAxis* y) {
+// A dashed vertical line on the chart's first axes; returns it and the
+// y axis top it spans to.
+QLineSeries* CursorLine(QChart* chart, double* y_max) {
+  const auto xs = chart->axes(Qt::Horizontal), ys = chart->axes(Qt::Vertical);
+  auto* x = xs.isEmpty() ? nullptr : qobject_cast<QValueAxis*>(xs.front());
+  auto* y = ys.isEmpty() ? nullptr : qobject_cast<QValueAxis*>(ys.front());
+  if (x == nullptr || y == nullptr) return nullptr;
   auto* s = new QLineSeries;
   s->setName(QObject::tr("cursor"));
   s->setPen(QPen(QColor(0x555555), 1.0, Qt::DashLine));
-  Attach(chart, s, x, y);
-  chart->legend()->markers(s).front()->setVisible(false);
+  chart->addSeries(s);
+  s->attachAxis(x);
+  s->attachAxis(y);
+  if (const auto markers = chart->legend()->markers(s); !markers.isEmpty()) markers.front()->setVisible(false);
+  *y_max = y->max();
   return s;
+}
+
+plots::PlotSpec Spec(plots::PlotKind kind, std::string title, std::string x_label, std::string x_unit,
+                     std::string y_label, std::string y_unit) {
+  plots::PlotSpec spec;
+  spec.kind = kind;
+  spec.title = std::move(title);
+  spec.x_label = std::move(x_label);
+  spec.x_unit = std::move(x_unit);
+  spec.y_label = std::move(y_label);
+  spec.y_unit = std::move(y_unit);
+  spec.y_from_zero = true;
+  spec.max_points_per_series = 1200;
+  return spec;
 }
 
 }  // namespace
@@ -95,93 +112,51 @@ void PlotsPanel::setRuns(const std::vector<const RunRecord*>& runs, Timestamp lo
   built_ = true;
   shown_ = key;
   start_ = log_start;
-  double t_max = 1.0, e_max = 0.0;
-  // Error over time and CDF: ATE translation error per associated pose.
-  QChart* ec = error_->chart();
-  QChart* cc = cdf_->chart();
-  ResetChart(ec, tr("Position error vs ground truth"));
-  ResetChart(cc, tr("Cumulative distribution of the position error"));
-  std::vector<QLineSeries*> err_series, cdf_series;
+
+  // Error over time and its CDF: the ATE translation error per pose.
+  plots::PlotSpec error = Spec(plots::PlotKind::kLine, "Position error vs ground truth", "time", "s", "error", "m");
+  plots::PlotSpec cdf = Spec(plots::PlotKind::kStep, "Cumulative distribution of the position error", "error", "m",
+                             "fraction of poses", "");
+  cdf.y_max = 1.0;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunRecord& r = *runs[i];
     if (!r.evaluation) continue;
-    const QColor color = ToQColor(PaletteColor(i == 1 ? 3 : i));
-    const QString name = QString::fromStdString(r.pipeline) + " #" + QString::number(r.id);
-    auto* s = new QLineSeries;
-    s->setName(name);
-    s->setColor(color);
+    const std::string name = r.pipeline + " #" + std::to_string(r.id);
     const auto& ate = r.evaluation->ate;
-    QList<QPointF> pts;
-    pts.reserve(static_cast<qsizetype>(ate.stamps.size()));
-    for (double e : ate.errors_m) e_max = std::max(e_max, e);
-    const std::size_t every = std::max<std::size_t>(1, ate.stamps.size() / 600);
-    for (std::size_t k = 0; k < ate.stamps.size(); k += every) {
-      const double t = StampToSeconds(ate.stamps[k] - start_);
-      pts.append({t, ate.errors_m[k]});
-      t_max = std::max(t_max, t);
-      e_max = std::max(e_max, ate.errors_m[k]);
-    }
-    s->replace(pts);
-    err_series.push_back(s);
-    std::vector<double> sorted = ate.errors_m;
-    std::sort(sorted.begin(), sorted.end());
-    auto* c = new QLineSeries;
-    c->setName(name);
-    c->setColor(color);
-    QList<QPointF> cpts;
-    const std::size_t step = std::max<std::size_t>(1, sorted.size() / 400);
-    for (std::size_t k = 0; k < sorted.size(); k += step) {  // at most ~400 points
-      cpts.append({sorted[k], static_cast<double>(k + 1) / static_cast<double>(sorted.size())});
-    }
-    if (!sorted.empty()) cpts.append({sorted.back(), 1.0});
-    c->replace(cpts);
-    cdf_series.push_back(c);
+    plots::Series s{name, {}, ate.errors_m, RunColor(i)};
+    s.x.reserve(ate.stamps.size());
+    for (Timestamp t : ate.stamps) s.x.push_back(StampToSeconds(t - start_));
+    error.series.push_back(std::move(s));
+    plots::Series c = plots::CdfSeries(name, ate.errors_m);
+    c.color = RunColor(i);
+    cdf.series.push_back(std::move(c));
   }
-  error_max_ = e_max > 0 ? e_max * 1.05 : 1.0;
-  auto* ex = Axis(ec, tr("time [s]"), Qt::AlignBottom, 0, t_max);
-  auto* ey = Axis(ec, tr("error [m]"), Qt::AlignLeft, 0, error_max_);
-  for (auto* s : err_series) Attach(ec, s, ex, ey);
-  error_cursor_ = CursorLine(ec, ex, ey);
-  auto* cx = Axis(cc, tr("error [m]"), Qt::AlignBottom, 0, error_max_);
-  auto* cy = Axis(cc, tr("fraction of poses"), Qt::AlignLeft, 0, 1.0);
-  for (auto* s : cdf_series) Attach(cc, s, cx, cy);
+  error_cursor_ = CursorLine(Show(error_, error), &error_max_);
+  Show(cdf_, cdf);
 
-  // Health of the first run: ESS and particle count (left), scan-match score (right).
-  QChart* hc = health_->chart();
-  ResetChart(hc, tr("Health"));
-  double n_max = 1.0, score_max = 0.0;
-  auto* ess = new QLineSeries;
-  auto* count = new QLineSeries;
-  auto* score = new QLineSeries;
+  // Health of the first run: ESS and particle count for a particle filter,
+  // else the scan-match score.
+  plots::PlotSpec health = Spec(plots::PlotKind::kLine, "Health", "time", "s", "particles / ESS", "");
   if (!runs.empty() && runs.front()->result) {
     const RunRecord& r = *runs.front();
     tabs_->setTabText(2, tr("Health: %1 #%2").arg(QString::fromStdString(r.pipeline)).arg(r.id));
-    QList<QPointF> e, n, m;
-    const auto& diags = r.result->diagnostics;
-    const std::size_t every = std::max<std::size_t>(1, diags.size() / 600);
-    for (std::size_t k = 0; k < diags.size(); k += every) {
-      const StepDiagnostics& d = diags[k];
+    plots::Series ess{"ESS", {}, {}, plots::PaletteColor(0)}, count{"particles", {}, {}, plots::PaletteColor(1)},
+        score{"scan-match score", {}, {}, plots::PaletteColor(2)};
+    for (const StepDiagnostics& d : r.result->diagnostics) {
       const double t = StampToSeconds(d.stamp - start_);
-      t_max = std::max(t_max, t);
-      if (std::isfinite(d.ess)) { e.append({t, d.ess}); n_max = std::max(n_max, d.ess); }
-      if (d.particles >= 0) { n.append({t, static_cast<double>(d.particles)}); n_max = std::max(n_max, static_cast<double>(d.particles)); }
-      if (std::isfinite(d.scan_match_score)) { m.append({t, d.scan_match_score}); score_max = std::max(score_max, d.scan_match_score); }
+      if (std::isfinite(d.ess)) ess.x.push_back(t), ess.y.push_back(d.ess);
+      if (d.particles >= 0) count.x.push_back(t), count.y.push_back(static_cast<double>(d.particles));
+      if (std::isfinite(d.scan_match_score)) score.x.push_back(t), score.y.push_back(d.scan_match_score);
     }
-    ess->replace(e);
-    count->replace(n);
-    score->replace(m);
+    if (!count.y.empty()) {
+      if (!ess.y.empty()) health.series.push_back(std::move(ess));
+      health.series.push_back(std::move(count));
+    } else if (!score.y.empty()) {
+      health.y_label = "scan-match score";
+      health.series.push_back(std::move(score));
+    }
   }
-  ess->setName(tr("ESS"));
-  count->setName(tr("particles"));
-  score->setName(tr("scan-match score"));
-  health_max_ = n_max * 1.05;
-  auto* hx = Axis(hc, tr("time [s]"), Qt::AlignBottom, 0, t_max);
-  auto* hy = Axis(hc, tr("particles / ESS"), Qt::AlignLeft, 0, health_max_);
-  auto* hs = Axis(hc, tr("score"), Qt::AlignRight, 0, score_max > 0 ? score_max * 1.05 : 1.0);
-  Attach(hc, ess, hx, hy);
-  Attach(hc, count, hx, hy);
-  Attach(hc, score, hx, hs);
-  health_cursor_ = CursorLine(hc, hx, hy);
+  health_cursor_ = CursorLine(Show(health_, health), &health_max_);
   setCursor(cursor_);
 }
 

@@ -1,8 +1,9 @@
 #pragma once
 // PlotsPanel: error over time, error CDF and health (ESS, particle count,
-// scan-match score) of the runs on display, with a cursor line at the
-// timeline time. Qt Charts directly (widgets/plots' BuildChart is the
-// batch report's path; see the report note).
+// or the scan-match score of a localizer without particles) of the runs on
+// display, with a cursor line at the timeline time. The charts are
+// PlotSpecs drawn by widgets/plots' BuildChart, the component the batch
+// report renders its PNGs with.
 
 #include <vector>
 
@@ -30,7 +31,6 @@ class PlotsPanel : public QWidget {
   int seriesCount(int tab) const;
 
  private:
-  void rebuild();
   QTabWidget* tabs_;
   QChartView* error_;
   QChartView* cdf_;
