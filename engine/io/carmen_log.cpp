@@ -260,6 +260,7 @@ std::vector<Timestamp> AssignStamps(const std::vector<Record>& records, SensorLo
 struct LaserSetup {
   Pose2 T_base_laser;
   Pose2 pose_field_mount;  // laser pose field = T_world_base * this
+  bool pose_is_odometry = false;  // the pose field is odom (+) pose_field_mount on every line
   float range_max_m = static_cast<float>(kDefaultRangeMaxM);
 };
 
@@ -294,13 +295,14 @@ Expected<LaserSetup> SetupLaser(bool rear, const std::vector<Record>& records, c
     return setup;
   }
   // The relation between the two poses of every line of this laser.
-  std::optional<Pose2> d;
-  bool consistent = true;
+  std::optional<Pose2> d, first_odom;
+  bool consistent = true, moved = false;
   for (const Record& r : records) {
     if (!r.is_laser || r.rear != rear) continue;
     const Pose2 di = r.odom.T_odom_base.Inverse() * r.laser_pose;
-    if (!d) d = di;
+    if (!d) d = di, first_odom = r.odom.T_odom_base;
     consistent = consistent && SamePose(di, *d, kMountTolM, kMountTolRad);
+    moved = moved || !SamePose(r.odom.T_odom_base, *first_odom, kMountTolM, kMountTolRad);
   }
   const bool derived = d && consistent && !SamePose(*d, Pose2(), 1e-6, 1e-6);
   setup.T_base_laser = rear ? Pose2(0.0, 0.0, M_PI) : Pose2();
@@ -312,6 +314,8 @@ Expected<LaserSetup> SetupLaser(bool rear, const std::vector<Record>& records, c
     setup.T_base_laser = *d;
   }
   setup.pose_field_mount = d && consistent ? *d : setup.T_base_laser;
+  // Only a moving laser shows that its pose field follows the odometry.
+  setup.pose_is_odometry = d && consistent && moved;
   return setup;
 }
 
@@ -386,8 +390,14 @@ Expected<SensorLog> ReadCarmenLog(const std::string& path, const CarmenReadOptio
   for (const auto& [key, count] : skipped) log.params[key] = std::to_string(count);
 
   const std::vector<Timestamp> stamps = AssignStamps(records, &log);
-  const bool chain_odometry =
-      options.raw_odometry && std::any_of(records.begin(), records.end(), [](const Record& r) { return r.anchor; });
+  const bool has_anchors = std::any_of(records.begin(), records.end(), [](const Record& r) { return r.anchor; });
+  const bool chain_odometry = options.raw_odometry && has_anchors;
+  auto poses_are_truth = [&](const LaserSetup& setup) {
+    if (options.scan_poses != CarmenScanPoses::kAuto) return options.scan_poses == CarmenScanPoses::kGroundTruth;
+    return has_anchors || !setup.pose_is_odometry;
+  };
+  const bool front_truth = poses_are_truth(front), back_truth = poses_are_truth(back);
+  bool any_truth = false, any_odometry_only = false;
   OdometryChain chain;
   std::size_t anchors_dropped = 0;
   for (std::size_t i = 0; i < records.size(); ++i) {
@@ -422,11 +432,23 @@ Expected<SensorLog> ReadCarmenLog(const std::string& path, const CarmenReadOptio
     scan.T_base_laser = setup.T_base_laser;
     scan.has_odom_pose = true;
     scan.T_odom_base = r.odom.T_odom_base;
+    const bool truth = r.rear ? back_truth : front_truth;
     GroundTruthPose gt;
     gt.stamp = scan.stamp;
     gt.T_world_base = Pose3::FromPose2(r.laser_pose * setup.pose_field_mount.Inverse());
     log.Add(std::move(scan));
-    log.Add(gt);
+    if (truth) {
+      log.Add(gt);
+      any_truth = true;
+    } else {
+      any_odometry_only = true;
+    }
+  }
+  if (any_truth) {
+    log.params["locstudio.ground_truth"] = has_anchors ? "scan poses (corrected; odometry re-anchored at the scans)"
+                                                       : "scan poses";
+  } else if (any_odometry_only) {
+    log.params["locstudio.ground_truth"] = "none: the scan poses are the odometry plus the laser mount";
   }
   if (chain_odometry) log.params["locstudio.odometry"] = "raw, chained over " + std::to_string(anchors_dropped) + " anchors";
   ReportProgress(progress, 1.0, "reading CARMEN log");

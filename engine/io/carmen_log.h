@@ -38,6 +38,13 @@
 // "-corrected" logs: D = identity, both fields hold the corrected pose;
 // MRPT exports: D = the mount), the base's pose is x y theta * D^-1, else
 // (and always for files we wrote) x y theta * T_base_laser^-1.
+// Whether those poses are ground truth (CarmenReadOptions::scan_poses,
+// default kAuto): yes in a log the correction tool re-anchored (it has
+// anchor ODOM lines), in a log where the two fields differ by more than a
+// constant mount (the pose field holds something other than odometry), and
+// in files we wrote; no when the pose field is only the odometry plus the
+// mount (raw CARMEN logs, MRPT's exports): such a log has no ground truth
+// (params["locstudio.ground_truth"] says which case applied).
 //
 // Timestamps (logger_ts, the last field) are made non-decreasing in file
 // order, because real logs break them (see /work/shared/data/README.md):
@@ -61,8 +68,12 @@
 
 namespace locstudio {
 
+// See "Ground truth" above.
+enum class CarmenScanPoses { kAuto, kGroundTruth, kOdometry };
+
 struct CarmenReadOptions {
   bool keep_rear_laser = true;  // false: RLASER / ROBOTLASER2 lines are skipped
+  CarmenScanPoses scan_poses = CarmenScanPoses::kAuto;
   // Rebuild raw wheel odometry in logs whose odometry was re-anchored by the
   // correction tool (an ODOM line before each NEFF line): the anchor lines
   // are dropped and the increments between consecutive ODOM lines are

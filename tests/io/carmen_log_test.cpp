@@ -184,12 +184,41 @@ TEST(CarmenLogTest, MountIsRecoveredWhenLaserPoseIsOdometryPlusAConstantOffset) 
   auto log = ReadText(dir, text);
   ASSERT_TRUE(log.ok()) << log.status().ToString();
   const auto scans = log->All<LaserScan>();
-  const auto gts = log->All<GroundTruthPose>();
   ASSERT_EQ(scans.size(), 4u);
+  for (std::size_t k = 0; k < 4; ++k) ExpectPose(scans[k]->T_base_laser, 0.2, 0.0, 0.0, 1e-7);
+  // The pose fields are only the odometry plus the mount: no ground truth.
+  EXPECT_EQ(log->Count(SensorKind::kGroundTruth), 0u);
+  EXPECT_NE(Param(*log, "locstudio.ground_truth").find("none"), std::string::npos);
+  // Unless the caller says they are ground truth: then they are the base's poses.
+  CarmenReadOptions as_truth;
+  as_truth.scan_poses = CarmenScanPoses::kGroundTruth;
+  log = ReadText(dir, text, as_truth);
+  ASSERT_TRUE(log.ok()) << log.status().ToString();
+  const auto gts = log->All<GroundTruthPose>();
+  ASSERT_EQ(gts.size(), 4u);
   for (std::size_t k = 0; k < 4; ++k) {
-    ExpectPose(scans[k]->T_base_laser, 0.2, 0.0, 0.0, 1e-7);
     ExpectPose(gts[k]->T_world_base.ToPose2(), k * 0.5, 0.1 * k, 0.4 * k, 1e-7);  // the base, not the laser
   }
+}
+
+TEST(CarmenLogTest, PoseFieldsThatAreNotJustOdometryAreGroundTruth) {
+  testing::TempDir dir;
+  // A log whose pose fields drift away from the odometry (a corrected or
+  // simulated log without anchor lines): the poses are ground truth.
+  std::string text;
+  for (int k = 0; k < 4; ++k) {
+    const Pose2 odom(k * 0.5, 0.0, 0.0);
+    const Pose2 truth(k * 0.52, 0.01 * k * k, 0.05 * k);
+    text += Flaser(3, 1.0 + k, truth.x(), truth.y(), truth.yaw(), odom.x(), odom.y(), odom.yaw());
+  }
+  auto log = ReadText(dir, text);
+  ASSERT_TRUE(log.ok()) << log.status().ToString();
+  EXPECT_EQ(log->Count(SensorKind::kGroundTruth), 4u);
+  CarmenReadOptions as_odometry;
+  as_odometry.scan_poses = CarmenScanPoses::kOdometry;
+  log = ReadText(dir, text, as_odometry);
+  ASSERT_TRUE(log.ok()) << log.status().ToString();
+  EXPECT_EQ(log->Count(SensorKind::kGroundTruth), 0u);
 }
 
 TEST(CarmenLogTest, CorrectedLogStampsAreRepairedAndAnchorsTakeTheScanStamp) {
@@ -477,6 +506,8 @@ TEST(CarmenLogTest, MrptExportsLoadWithTheirLaserMount) {
     EXPECT_FLOAT_EQ(scans[0]->angle_increment_rad, static_cast<float>(0.5 * kDeg));
     ExpectPose(scans[0]->T_base_laser, c.mount_x, 0.0, 0.0, 2e-3);
     EXPECT_EQ(Param(*log, "locstudio.timestamps"), "as_logged") << c.file;
+    // x y theta are odometry plus the mount in these exports, not ground truth.
+    EXPECT_EQ(log->Count(SensorKind::kGroundTruth), 0u) << c.file;
     std::printf("%-44s scans %zu duration %.3f s mount (%.4f, %.4f, %.4f)\n", c.file, scans.size(),
                 StampToSeconds(log->DurationNs()), scans[0]->T_base_laser.x(), scans[0]->T_base_laser.y(),
                 scans[0]->T_base_laser.yaw());
