@@ -117,21 +117,33 @@ Expected<std::unique_ptr<CameraSim>> CameraSim::Create(const CameraSettings& set
 
 Expected<RgbdFrame> CameraSim::Capture(Timestamp stamp, const Pose2& T_world_base,
                                        const std::vector<CameraPerson>& people) {
+  LS_ASSIGN_OR_RETURN(Rendered rendered, Render(stamp, T_world_base, people));
+  return Finish(std::move(rendered));
+}
+
+Expected<CameraSim::Rendered> CameraSim::Render(Timestamp stamp, const Pose2& T_world_base,
+                                                const std::vector<CameraPerson>& people) {
   const Pose3 T_world_camera = Pose3::FromPose2(T_world_base) * T_base_camera_;
-  Image rgb;
-  LS_RETURN_IF_ERROR(renderer_->Render(T_world_camera, people, &rgb, &depth_m_));
+  Rendered r;
+  r.stamp = stamp;
+  LS_RETURN_IF_ERROR(renderer_->Render(T_world_camera, people, &r.rgb, &r.depth_m));
+  r.noise_seed = rng_.engine()();
+  return r;
+}
+
+RgbdFrame CameraSim::Finish(Rendered rendered) const {
   Image depth;
-  AddNoise(depth_m_, &rgb, &depth);
+  AddNoise(rendered.depth_m, rendered.noise_seed, &rendered.rgb, &depth);
   RgbdFrame frame;
-  frame.stamp = stamp;
-  frame.depth_stamp = stamp;
-  frame.SetRgb(std::move(rgb));
+  frame.stamp = rendered.stamp;
+  frame.depth_stamp = rendered.stamp;
+  frame.SetRgb(std::move(rendered.rgb));
   frame.SetDepth(std::move(depth));
   return frame;
 }
 
-void CameraSim::AddNoise(const Image& depth_m, Image* rgb, Image* depth_raw) {
-  IndexStream index(rng_.engine()());
+void CameraSim::AddNoise(const Image& depth_m, std::uint64_t seed, Image* rgb, Image* depth_raw) const {
+  IndexStream index(seed);
   const std::size_t n = static_cast<std::size_t>(depth_m.width) * static_cast<std::size_t>(depth_m.height);
   depth_raw->width = depth_m.width;
   depth_raw->height = depth_m.height;

@@ -46,6 +46,19 @@ class CameraSim {
   // share the stamp).
   Expected<RgbdFrame> Capture(Timestamp stamp, const Pose2& T_world_base, const std::vector<CameraPerson>& people);
 
+  // Capture in two halves, so that one frame's noise can be added on another
+  // thread while the next frame renders: Render (on the GL thread, in frame
+  // order) draws the frame and takes its noise seed; Finish (any thread)
+  // adds the noise. Finish(Render(...)) is Capture(...), byte for byte.
+  struct Rendered {
+    Timestamp stamp = 0;
+    Image rgb;
+    Image depth_m;  // float metres, 0 = nothing
+    std::uint64_t noise_seed = 0;
+  };
+  Expected<Rendered> Render(Timestamp stamp, const Pose2& T_world_base, const std::vector<CameraPerson>& people);
+  RgbdFrame Finish(Rendered rendered) const;
+
   // People whose centre (at half their height) projects into the image, lies
   // within people_range and is not hidden by a wall: the ray from the camera
   // to the person's near side is cast on `grid` (maps/raycast.h). People do
@@ -55,7 +68,7 @@ class CameraSim {
 
  private:
   CameraSim() : rng_(0) {}
-  void AddNoise(const Image& depth_m, Image* rgb, Image* depth_raw);
+  void AddNoise(const Image& depth_m, std::uint64_t seed, Image* rgb, Image* depth_raw) const;
 
   CameraSettings settings_;
   CameraInfo info_;
@@ -64,7 +77,6 @@ class CameraSim {
   std::vector<float> gaussian_;             // 65536 standard normal deviates
   std::vector<std::int16_t> color_delta_;  // round(color_sigma * gaussian_)
   std::unique_ptr<CameraRenderer> renderer_;
-  Image depth_m_;  // reused render target
 };
 
 }  // namespace locstudio

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <limits>
 #include <optional>
 #include <string>
@@ -59,6 +60,7 @@ Status SimulateCamera(const Scenario& scenario, const World& world, const RobotM
   const std::vector<Timestamp> stamps = SampleStamps(scenario.camera.rate_hz, scenario.settings.duration_s);
   frames->reserve(stamps.size());
   result->camera_truth.reserve(stamps.size());
+  std::future<RgbdFrame> pending;  // after `camera`: waited for before the camera goes
   for (std::size_t i = 0; i < stamps.size(); ++i) {
     if (cancel != nullptr && cancel->cancelled()) return Cancelled();
     if (i % 8 == 0) {
@@ -67,10 +69,15 @@ Status SimulateCamera(const Scenario& scenario, const World& world, const RobotM
     const double t = StampToSeconds(stamps[i]);
     const Pose2 pose = motion.PoseAt(t);
     const std::vector<CameraPerson> people = PeopleAt(result->people, t, scenario.camera.person_height_m);
-    LS_ASSIGN_OR_RETURN(RgbdFrame frame, (*camera)->Capture(stamps[i], pose, people));
-    frames->push_back(std::move(frame));
+    LS_ASSIGN_OR_RETURN(CameraSim::Rendered rendered, (*camera)->Render(stamps[i], pose, people));
+    // The previous frame's noise ran on a worker while this one rendered.
+    if (pending.valid()) frames->push_back(pending.get());
+    pending = std::async(std::launch::async, [sim = camera->get(), r = std::move(rendered)]() mutable {
+      return sim->Finish(std::move(r));
+    });
     result->camera_truth.push_back({stamps[i], (*camera)->CountVisible(pose, people, world.grid())});
   }
+  if (pending.valid()) frames->push_back(pending.get());
   camera->reset();  // GL objects go while the context is current
   return Status::Ok();
 }
