@@ -23,6 +23,7 @@
 
 #include "app/gui/grid_cache.h"
 #include "app/gui/recovery_store.h"
+#include "engine/project/project.h"
 #include "widgets/studio/camera_panel.h"
 #include "widgets/studio/gt_points_model.h"
 #include "widgets/studio/gt_points_panel.h"
@@ -99,7 +100,29 @@ StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
     autosave_dirty_ = true;
     refreshScene();
   });
-  connect(doc_->undoStack(), &QUndoStack::indexChanged, this, [this] { rerun(true); });
+  // Undo covers GT-point edits too (one stack, in the order they were made);
+  // only map and mask changes re-run the pipelines.
+  gt_model_->setUndoStack(doc_->undoStack());
+  connect(doc_->undoStack(), &QUndoStack::indexChanged, this, [this] {
+    if (doc_->version() != run_map_version_) rerun(true);
+  });
+  connect(params_, &ParameterPanel::setsChanged, this, [this] {
+    if (Status s = saveParameterSets(); !s.ok()) showError(tr("Parameter sets"), QString::fromStdString(s.message()));
+    else logMessage(tr("parameter sets saved to %1").arg(QString::fromStdString(ParameterSetsPath(*ws_))));
+  });
+  connect(map_, &MapView::gtPointMoved, this, [this](int row, double x, double y) { gt_model_->movePoint(row, x, y); });
+  connect(map_, &MapView::gtPointTurned, this, [this](int row, double yaw) { gt_model_->setHeading(row, yaw); });
+  connect(map_, &MapView::clicked, this, [this](double x, double y) {
+    if (!ws_ || !layers_->layers().keyframes || ws_->keyframes.empty()) return;
+    const double radius = 12.0 * map_->scene().view_2d.m_per_px * map_->devicePixelRatioF();
+    const int k = NearestKeyframe(ws_->keyframes, {x, y}, std::max(radius, 0.15));
+    if (k < 0) return;
+    const KeyframeMarker& marker = ws_->keyframes[static_cast<std::size_t>(k)];
+    timeline_->setCursor(marker.stamp);
+    camera_->setCursor(marker.stamp);
+    dock(tr("Camera"))->raise();
+    logMessage(tr("keyframe %1 at %2 s").arg(k + 1).arg(StampToSeconds(marker.stamp - ws_->StartStamp()), 0, 'f', 2));
+  });
   connect(doc_->undoStack(), &QUndoStack::cleanChanged, this, [this](bool clean) { setWindowModified(!clean); });
   connect(timeline_, &TimelineWidget::cursorChanged, this, [this](long long t) {
     gt_panel_->setCursorStamp(t);
@@ -252,6 +275,7 @@ void StudioWindow::refreshScene() {
   in.runs = displayedRuns();
   in.cursor = timeline_->cursor();
   in.layers = layers_->layers();
+  in.highlighted_keyframe = camera_->shownStamp();
   ComposeScene(in, &map_->scene());
   map_->update();
 }
@@ -280,12 +304,21 @@ void StudioWindow::onGtPointsChanged() {
 void StudioWindow::rerun(bool debounce) {
   if (!ws_ || loading_) return;
   std::vector<RunRequest> requests;
+  run_map_version_ = doc_->version();
   for (const std::string& p : params_->selectedPipelines()) {
     RunRequest r;
     r.pipeline = p;
     r.parameter_set = params_->currentSetLabel().toStdString();
     r.assignments = params_->assignments(p);
-    r.seed = 1;
+    r.seed = params_->seed();
+    if (ws_->project) {  // the initial pose the project gives this pipeline
+      for (const PipelineSpec& spec : ws_->project->pipelines) {
+        if (spec.pipeline == p) {
+          r.init = spec.init;
+          break;
+        }
+      }
+    }
     r.log = ws_->log;
     r.map = cache_->Snapshot(ws_->map, ws_->mask, doc_->version());
     r.ground_truth = ws_->ground_truth;

@@ -5,6 +5,7 @@
 // worker thread; runs go through the RunManager; map edits through the
 // MapDocument's undo stack; edits are autosaved to a recovery folder.
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -54,6 +55,9 @@ class StudioWindow : public QMainWindow {
   bool hasProject() const { return ws_ != nullptr; }
   // Writes the map (and gt_points.csv beside it) atomically.
   Status saveProject(const QString& map_yaml_path = {});
+  // Writes the parameter panel's named sets to param_sets.yaml beside the
+  // project (atomically); done whenever a set is saved.
+  Status saveParameterSets();
   // Re-runs the pipelines ticked in the parameter panel (debounced or now).
   void rerun(bool debounce);
   void autosaveNow();
@@ -74,6 +78,7 @@ class StudioWindow : public QMainWindow {
   RunManager* runManager() const { return runner_; }
   TimelineWidget* timeline() const { return timeline_; }
   PlotsPanel* plots() const { return plots_; }
+  CameraPanel* cameraPanel() const { return camera_; }
   QDockWidget* dock(const QString& name) const;
 
  signals:
@@ -117,6 +122,7 @@ class StudioWindow : public QMainWindow {
   QTableView* runs_view_;
   PlotsPanel* plots_;
   CameraPanel* camera_;
+  std::uint64_t run_map_version_ = 0;  // the map version the last runs used
   QPlainTextEdit* log_;
   RunManager* runner_;
   QProgressBar* progress_;

@@ -17,10 +17,12 @@
 #include "app/gui/recovery_store.h"
 #include "app/gui/studio_window.h"
 #include "engine/io/gt_points_io.h"
+#include "engine/project/project.h"
 #include "widgets/studio/camera_panel.h"
 #include "widgets/studio/gt_points_model.h"
 #include "widgets/studio/map_document.h"
 #include "widgets/studio/map_view.h"
+#include "widgets/studio/parameter_panel.h"
 #include "widgets/studio/run_manager.h"
 #include "widgets/studio/runs_model.h"
 #include "widgets/studio/timeline_widget.h"
@@ -75,12 +77,15 @@ void StudioWindow::openProject(const QString& path) {
     QString error;
     if (ws.ok()) {
       result = std::make_shared<Workspace>(std::move(*ws));
+      std::vector<std::string> warnings;
       const std::string gt = GtPointsPathBeside(result->map_path);
       if (!result->project && QFileInfo::exists(QString::fromStdString(gt))) {
         auto pts = ReadGtPointsCsv(gt);
         if (pts.ok()) result->gt_points = std::move(*pts);
-        else error = QString::fromStdString(pts.status().message());
+        else warnings.push_back(pts.status().message());
       }
+      LoadStudioFiles(result.get(), &warnings);
+      for (const auto& w : warnings) error += (error.isEmpty() ? "" : "\n") + QString::fromStdString(w);
     } else {
       error = QString::fromStdString(ws.status().message());
     }
@@ -99,7 +104,12 @@ void StudioWindow::openLogAndMap(const QString& log_path, const QString& map_pat
   QThreadPool::globalInstance()->start([self, log_path, map_path] {
     auto ws = OpenLogAndMap(log_path.toStdString(), map_path.toStdString());
     std::shared_ptr<Workspace> result = ws.ok() ? std::make_shared<Workspace>(std::move(*ws)) : nullptr;
-    const QString error = ws.ok() ? QString() : QString::fromStdString(ws.status().message());
+    QString error = ws.ok() ? QString() : QString::fromStdString(ws.status().message());
+    if (result) {
+      std::vector<std::string> warnings;
+      LoadStudioFiles(result.get(), &warnings);
+      for (const auto& w : warnings) error += (error.isEmpty() ? "" : "\n") + QString::fromStdString(w);
+    }
     QMetaObject::invokeMethod(qApp, [self, log_path, result, error] {
       if (StudioWindow* w = self.data()) w->finishOpen(log_path, result, error, tr("New project"));
     }, Qt::QueuedConnection);
@@ -116,7 +126,7 @@ void StudioWindow::finishOpen(const QString& path, const std::shared_ptr<Workspa
     emit projectOpened(false, error);
     return;
   }
-  if (!error.isEmpty()) showError(tr("Ground-truth points"), error);
+  if (!error.isEmpty()) showError(title, error);  // a side file (GT points, mask, parameter sets) was not loaded
   adoptWorkspace(std::make_unique<Workspace>(std::move(*result)), path);
 }
 
@@ -134,6 +144,10 @@ void StudioWindow::adoptWorkspace(std::unique_ptr<Workspace> ws, const QString& 
   *cache_ = OccupancyGridCache();
   doc_->reset(&ws_->map, &ws_->mask, ws_->map_path, ws_->map_metadata);
   gt_model_->reset(&ws_->gt_points, ws_->StartStamp());
+  // The parameter panel starts from the project's own pipeline parameters.
+  const QString problems = params_->applyProject(ws_->project ? ws_->project->pipelines : std::vector<PipelineSpec>{});
+  if (!problems.isEmpty()) logMessage(tr("project parameters: %1").arg(problems));
+  params_->importSets(ws_->parameter_sets);
   gt_dirty_ = autosave_dirty_ = false;
   camera_->setLog(ws_->log.get());
   timeline_->setRange(ws_->StartStamp(), ws_->EndStamp());
@@ -160,6 +174,7 @@ void StudioWindow::adoptWorkspace(std::unique_ptr<Workspace> ws, const QString& 
 Status StudioWindow::saveProject(const QString& map_yaml_path) {
   if (!ws_) return InvalidArgument("no project is open");
   LS_RETURN_IF_ERROR(doc_->save(map_yaml_path.toStdString()));
+  LS_RETURN_IF_ERROR(SaveMask(*ws_));
   ws_->map_path = doc_->path();
   const std::string gt = GtPointsPathBeside(ws_->map_path);
   const bool write_gt = !ws_->gt_points.empty() || QFileInfo::exists(QString::fromStdString(gt));
@@ -170,6 +185,12 @@ Status StudioWindow::saveProject(const QString& map_yaml_path) {
   recovery_->clear();
   logMessage(tr("saved %1").arg(QString::fromStdString(ws_->map_path)));
   return Status::Ok();
+}
+
+Status StudioWindow::saveParameterSets() {
+  if (!ws_) return InvalidArgument("no project is open");
+  ws_->parameter_sets = params_->exportSets();
+  return WriteParameterSets(ParameterSetsPath(*ws_), ws_->parameter_sets);
 }
 
 void StudioWindow::autosaveNow() {
@@ -216,12 +237,16 @@ bool StudioWindow::offerRecovery(bool ask) {
 }
 
 void StudioWindow::applyRecovery(const RecoveredEdits& edits) {
-  if (!doc_->replaceAll(MapLayer::kMap, edits.map, tr("Recovered edits"))) {
+  const OccupancyGrid* map = doc_->map();
+  if (map == nullptr || map->width() != edits.map.width() || map->height() != edits.map.height()) {
     showError(tr("Recovery"), tr("The recovered map does not match the project's map size; not applied."));
     return;
   }
+  doc_->undoStack()->beginMacro(tr("Recovered edits"));  // one undoable edit: map, mask and points
+  doc_->replaceAll(MapLayer::kMap, edits.map, tr("Recovered map"));
   if (edits.has_mask) doc_->replaceAll(MapLayer::kMask, edits.mask, tr("Recovered mask"));
-  gt_model_->replaceAll(edits.gt_points);
+  gt_model_->replaceAll(edits.gt_points, tr("Recovered GT points"));
+  doc_->undoStack()->endMacro();
   logMessage(tr("recovered the edits autosaved %1").arg(edits.saved_at.toString()));
 }
 

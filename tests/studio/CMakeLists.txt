@@ -31,6 +31,8 @@ locstudio_add_studio_test(parameter_panel SOURCES parameter_panel_test.cpp DEPS 
 locstudio_add_studio_test(run_manager SOURCES run_manager_test.cpp DEPS locstudio::studio)
 locstudio_add_studio_test(renderer_paths XVFB SOURCES renderer_paths_test.cpp DEPS locstudio::studio)
 locstudio_add_studio_test(window XVFB SOURCES studio_window_test.cpp DEPS locstudio::gui_app)
+locstudio_add_studio_test(model SOURCES studio_model_test.cpp DEPS locstudio::studio)
+locstudio_add_studio_test(features XVFB SOURCES studio_features_test.cpp DEPS locstudio::gui_app)
 
 # Not a test: saves screenshots of the main window's docks (see the file).
 add_executable(studio_screenshots studio_screenshots.cpp)

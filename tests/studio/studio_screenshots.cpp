@@ -2,6 +2,10 @@
 // docks (runs with a parameter change, GT points, parameters with an
 // out-of-range value, plots, a map edit) and saves window grabs as
 // OUT_DIR/gui_*.png. Run under xvfb-run -a -s "-screen 0 1280x800x24".
+// With an explicit PROJECT (a copy: the tool then writes param_sets.yaml
+// there) it also saves a named parameter set, runs with another seed, drags
+// a GT point, and, when the log has a camera, shows the keyframes layer and
+// a clicked keyframe's frame in the camera dock.
 
 #include <cstdio>
 
@@ -26,6 +30,8 @@
 #include "widgets/studio/runs_model.h"
 #include "widgets/studio/timeline_widget.h"
 #include "widgets/studio/workspace.h"
+#include "widgets/studio/keyframes.h"
+#include <QSpinBox>
 
 using namespace locstudio;
 
@@ -85,6 +91,16 @@ int main(int argc, char** argv) {
     w.gtModel()->addPoint(g);
   }
   w.timeline()->setCursor(ws.StartStamp() + SecondsToStamp(40.0));
+  const bool own_copy = argc > 2;
+  if (own_copy) {
+    // A named set with another seed, run: the runs table names the set and seed.
+    w.parameterPanel()->seedBox()->setValue(5);
+    w.parameterPanel()->setValue("amcl", "amcl.max_particles", "1200");
+    w.parameterPanel()->saveSet("fewer particles");
+    WaitIdle(w);
+    w.rerun(false);
+    WaitIdle(w);
+  }
   // Overlay the first and the re-run amcl trajectories.
   QTableView* runs = w.runsView();
   runs->selectionModel()->clearSelection();
@@ -134,5 +150,20 @@ int main(int argc, char** argv) {
   w.mapView()->zoomBy(0.18, w.mapView()->toWidget({22.5, 1.2}));
   Save(w, out, "map_edit");
   WaitIdle(w);
+  if (own_copy && !ws.keyframes.empty()) {
+    // Keyframes of the camera; a click on one shows its frame in the camera dock.
+    w.mapView()->fitView();
+    QTest::qWait(150);
+    const KeyframeMarker& k = ws.keyframes[ws.keyframes.size() / 3];
+    w.mapView()->zoomBy(0.3, w.mapView()->toWidget(k.T_map_camera.translation()));
+    QTest::qWait(100);
+    QTest::mouseClick(w.mapView(), Qt::LeftButton, {}, w.mapView()->toWidget(k.T_map_camera.translation()).toPoint());
+    Save(w, out, "keyframes_camera");
+  }
+  if (own_copy && !ws.gt_points.empty()) {
+    // Compare the two sets (the dialog's text, as in the Compare… button).
+    std::printf("compare project vs fewer particles:\n%s\n",
+                qPrintable(w.parameterPanel()->compareSets("project", "fewer particles")));
+  }
   return 0;
 }

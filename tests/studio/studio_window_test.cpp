@@ -139,6 +139,7 @@ TEST_F(StudioWindowTest, PaintedWallUndoesRedoesAndSurvivesSaveAndReopen) {
   MapDocument* doc = window_->document();
   const OccupancyGrid original = window_->workspace()->map;
   const int gt_rows = window_->gtModel()->rowCount();
+  const int commands = doc->undoStack()->count();  // the GT points placed before are on the same stack
   testing::EventLoopWatch watch;
   watch.Start();
   view->setTool(MapView::Tool::kBrush);
@@ -149,7 +150,7 @@ TEST_F(StudioWindowTest, PaintedWallUndoesRedoesAndSurvivesSaveAndReopen) {
   for (int i = 1; i <= 8; ++i) QTest::mouseMove(view, a + (b - a) * i / 8);
   QTest::mouseRelease(view, Qt::LeftButton, {}, b);
   const OccupancyGrid painted = window_->workspace()->map;
-  ASSERT_EQ(doc->undoStack()->count(), 1);
+  ASSERT_EQ(doc->undoStack()->count(), commands + 1);
   const auto wall = ClampedCell(painted, {30.0, 1.2});
   EXPECT_EQ(painted.At(wall.x(), wall.y()), OccupancyGrid::kOccupied);
   EXPECT_NE(painted, original);

@@ -4,6 +4,8 @@
 locstudio_add_library(studio
   SOURCES
     workspace.cpp
+    keyframes.cpp
+    parameter_sets.cpp
     run_job.cpp
     map_tools.cpp
     scene_composer.cpp
@@ -20,5 +22,6 @@ locstudio_add_library(studio
     layers_panel.cpp
   DEPS
     locstudio::project locstudio::pipeline locstudio::eval locstudio::io locstudio::sim locstudio::render locstudio::plots
-    Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Charts)
+    Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Charts
+  PRIVATE_DEPS yaml-cpp)
 set_target_properties(locstudio_studio PROPERTIES AUTOMOC ON)

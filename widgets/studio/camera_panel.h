@@ -18,6 +18,8 @@ class CameraPanel : public QLabel {
   void setLog(const SensorLog* log);
   void setCursor(Timestamp stamp);
   bool showsImage() const { return shows_image_; }
+  // The stamp of the RGB-D frame on display, -1 when none.
+  Timestamp shownStamp() const { return shows_image_ ? shown_ : -1; }
 
  private:
   const SensorLog* log_ = nullptr;

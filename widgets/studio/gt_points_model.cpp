@@ -3,6 +3,9 @@
 #include <cmath>
 #include <numbers>
 
+#include <QUndoCommand>
+#include <QUndoStack>
+
 #include "engine/core/parse.h"
 
 namespace locstudio {
@@ -10,6 +13,33 @@ namespace locstudio {
 namespace {
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 }
+
+namespace {
+
+// Stores the points before and after (a project has tens of points).
+class GtEditCommand : public QUndoCommand {
+ public:
+  GtEditCommand(GtPointsModel* model, std::vector<GroundTruthPoint> before, std::vector<GroundTruthPoint> after,
+                const QString& text)
+      : QUndoCommand(text), model_(model), before_(std::move(before)), after_(std::move(after)) {}
+  void redo() override { model_->applyPoints(after_); }
+  void undo() override { model_->applyPoints(before_); }
+
+ private:
+  GtPointsModel* model_;
+  std::vector<GroundTruthPoint> before_, after_;
+};
+
+bool ValidRow(const std::vector<GroundTruthPoint>* points, int row) {
+  return points && row >= 0 && static_cast<std::size_t>(row) < points->size();
+}
+
+bool Same(const GroundTruthPoint& a, const GroundTruthPoint& b) {
+  return a.name == b.name && a.stamp == b.stamp && a.x_m == b.x_m && a.y_m == b.y_m && a.yaw_rad == b.yaw_rad &&
+         a.has_yaw == b.has_yaw;
+}
+
+}  // namespace
 
 GtPointsModel::GtPointsModel(QObject* parent) : QAbstractTableModel(parent) {}
 
@@ -20,19 +50,39 @@ void GtPointsModel::reset(std::vector<GroundTruthPoint>* points, Timestamp log_s
   endResetModel();
 }
 
+void GtPointsModel::applyPoints(const std::vector<GroundTruthPoint>& points) {
+  if (!points_) return;
+  if (points.size() == points_->size()) {
+    *points_ = points;
+    if (!points.empty()) emit dataChanged(index(0, 0), index(rowCount() - 1, kColumns - 1));
+  } else {
+    beginResetModel();
+    *points_ = points;
+    endResetModel();
+  }
+  emit pointsChanged();
+}
+
+void GtPointsModel::commit(std::vector<GroundTruthPoint> after, const QString& text) {
+  if (!points_) return;
+  if (undo_ == nullptr) {
+    applyPoints(after);
+    return;
+  }
+  undo_->push(new GtEditCommand(this, *points_, std::move(after), text));  // push() calls redo()
+}
+
 void GtPointsModel::addPoint(const GroundTruthPoint& p) {
   if (!points_) return;
-  const int row = static_cast<int>(points_->size());
-  beginInsertRows({}, row, row);
-  points_->push_back(p);
-  if (points_->back().name.empty()) points_->back().name = "P" + std::to_string(row + 1);
-  endInsertRows();
-  emit pointsChanged();
+  std::vector<GroundTruthPoint> after = *points_;
+  after.push_back(p);
+  if (after.back().name.empty()) after.back().name = "P" + std::to_string(after.size());
+  const QString text = tr("Add GT point %1").arg(QString::fromStdString(after.back().name));
+  commit(std::move(after), text);
 }
 
 void GtPointsModel::removeRows(const std::vector<int>& rows) {
   if (!points_ || rows.empty()) return;
-  beginResetModel();
   std::vector<bool> drop(points_->size(), false);
   for (int r : rows) {
     if (r >= 0 && static_cast<std::size_t>(r) < drop.size()) drop[static_cast<std::size_t>(r)] = true;
@@ -41,24 +91,38 @@ void GtPointsModel::removeRows(const std::vector<int>& rows) {
   for (std::size_t i = 0; i < points_->size(); ++i) {
     if (!drop[i]) kept.push_back((*points_)[i]);
   }
-  *points_ = std::move(kept);
-  endResetModel();
-  emit pointsChanged();
+  if (kept.size() == points_->size()) return;
+  commit(std::move(kept), tr("Delete %n GT point(s)", nullptr, static_cast<int>(rows.size())));
 }
 
 void GtPointsModel::setStamp(int row, Timestamp stamp) {
-  if (!points_ || row < 0 || static_cast<std::size_t>(row) >= points_->size()) return;
-  (*points_)[static_cast<std::size_t>(row)].stamp = stamp;
-  emit dataChanged(index(row, kTime), index(row, kTime));
-  emit pointsChanged();
+  if (!ValidRow(points_, row) || (*points_)[static_cast<std::size_t>(row)].stamp == stamp) return;
+  std::vector<GroundTruthPoint> after = *points_;
+  after[static_cast<std::size_t>(row)].stamp = stamp;
+  commit(std::move(after), tr("Set GT point time"));
 }
 
-void GtPointsModel::replaceAll(std::vector<GroundTruthPoint> points) {
+void GtPointsModel::movePoint(int row, double x_m, double y_m) {
+  if (!ValidRow(points_, row)) return;
+  std::vector<GroundTruthPoint> after = *points_;
+  after[static_cast<std::size_t>(row)].x_m = x_m;
+  after[static_cast<std::size_t>(row)].y_m = y_m;
+  const QString text = tr("Move GT point %1").arg(QString::fromStdString(after[static_cast<std::size_t>(row)].name));
+  commit(std::move(after), text);
+}
+
+void GtPointsModel::setHeading(int row, double yaw_rad) {
+  if (!ValidRow(points_, row) || !std::isfinite(yaw_rad)) return;
+  std::vector<GroundTruthPoint> after = *points_;
+  after[static_cast<std::size_t>(row)].yaw_rad = std::remainder(yaw_rad, 2.0 * std::numbers::pi);
+  after[static_cast<std::size_t>(row)].has_yaw = true;
+  const QString text = tr("Turn GT point %1").arg(QString::fromStdString(after[static_cast<std::size_t>(row)].name));
+  commit(std::move(after), text);
+}
+
+void GtPointsModel::replaceAll(std::vector<GroundTruthPoint> points, const QString& text) {
   if (!points_) return;
-  beginResetModel();
-  *points_ = std::move(points);
-  endResetModel();
-  emit pointsChanged();
+  commit(std::move(points), text.isEmpty() ? tr("Replace GT points") : text);
 }
 
 int GtPointsModel::rowCount(const QModelIndex& parent) const {
@@ -87,7 +151,8 @@ QVariant GtPointsModel::headerData(int section, Qt::Orientation orientation, int
 
 bool GtPointsModel::setData(const QModelIndex& index, const QVariant& value, int role) {
   if (!points_ || !index.isValid() || role != Qt::EditRole) return false;
-  GroundTruthPoint& p = (*points_)[static_cast<std::size_t>(index.row())];
+  std::vector<GroundTruthPoint> after = *points_;
+  GroundTruthPoint& p = after[static_cast<std::size_t>(index.row())];
   const std::string text = value.toString().trimmed().toStdString();
   if (index.column() == kName) {
     p.name = text;
@@ -116,8 +181,9 @@ bool GtPointsModel::setData(const QModelIndex& index, const QVariant& value, int
       p.has_yaw = true;
     }
   }
-  emit dataChanged(index, index);
-  emit pointsChanged();
+  if (Same(after[static_cast<std::size_t>(index.row())], (*points_)[static_cast<std::size_t>(index.row())])) return true;
+  const QString what = tr("Edit GT point %1").arg(headerData(index.column(), Qt::Horizontal, Qt::DisplayRole).toString());
+  commit(std::move(after), what);
   return true;
 }
 

@@ -1,5 +1,6 @@
 #include "widgets/studio/layers_panel.h"
 
+#include <QAction>
 #include <QButtonGroup>
 #include <QCheckBox>
 #include <QComboBox>
@@ -79,10 +80,16 @@ LayersPanel::LayersPanel(QWidget* parent)
 void LayersPanel::setUndoStack(QUndoStack* stack) {
   auto* h = new QHBoxLayout(undo_box_);
   h->setContentsMargins(0, 0, 0, 0);
+  // No shortcuts here: Ctrl+Z / Ctrl+Shift+Z belong to the window's Edit
+  // menu (a second action with the same shortcut would make both ambiguous).
+  QAction* undo_action = stack->createUndoAction(undo_box_, tr("Undo"));
+  QAction* redo_action = stack->createRedoAction(undo_box_, tr("Redo"));
+  undo_action->setShortcut({});
+  redo_action->setShortcut({});
   auto* undo = new QToolButton(undo_box_);
-  undo->setDefaultAction(stack->createUndoAction(undo_box_, tr("Undo")));
+  undo->setDefaultAction(undo_action);
   auto* redo = new QToolButton(undo_box_);
-  redo->setDefaultAction(stack->createRedoAction(undo_box_, tr("Redo")));
+  redo->setDefaultAction(redo_action);
   for (QToolButton* b : {undo, redo}) {
     b->setToolButtonStyle(Qt::ToolButtonTextOnly);
     b->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);

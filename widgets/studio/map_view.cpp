@@ -122,8 +122,51 @@ void MapView::zoomBy(double factor, QPointF pixel) {
   update();
 }
 
+Eigen::Vector2d MapView::headingTip(const RenderScene::GtPointLayer& g) const {
+  // The renderer's heading tick is 18 px long (engine/render/scene_builder.cpp).
+  const double yaw = g.yaw.value_or(0.0);
+  return g.gt + 18.0 * scene_.view_2d.m_per_px * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
+}
+
+QPointF MapView::gtPointPixel(int index, bool handle) const {
+  if (index < 0 || static_cast<std::size_t>(index) >= scene_.gt_points.size()) return {};
+  const auto& g = scene_.gt_points[static_cast<std::size_t>(index)];
+  return toWidget(handle ? headingTip(g) : g.gt);
+}
+
+int MapView::gtPointAt(QPointF pos, bool handle) const {
+  int best = -1;
+  double best_d = handle ? 6.0 : 8.0;  // px
+  for (std::size_t i = 0; i < scene_.gt_points.size(); ++i) {
+    const auto& g = scene_.gt_points[i];
+    if (handle && !g.yaw) continue;
+    const QPointF d = toWidget(handle ? headingTip(g) : g.gt) - pos;
+    const double dist = std::hypot(d.x(), d.y());
+    if (dist <= best_d) {
+      best_d = dist;
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
 void MapView::mousePressEvent(QMouseEvent* event) {
   last_pos_ = press_pos_ = event->position();
+  drag_ = Drag::kNone;
+  if (event->button() == Qt::LeftButton && (tool_ == Tool::kPan || tool_ == Tool::kPlaceGtPoint)) {
+    // The heading tip first: it may lie on another point's marker.
+    if (const int h = gtPointAt(press_pos_, true); h >= 0) {
+      drag_ = Drag::kTurn;
+      drag_index_ = h;
+    } else if (const int m = gtPointAt(press_pos_, false); m >= 0) {
+      drag_ = Drag::kMove;
+      drag_index_ = m;
+    }
+    if (drag_ != Drag::kNone) {
+      setCursor(Qt::ClosedHandCursor);
+      return;
+    }
+  }
   if (event->button() == Qt::MiddleButton || (event->button() == Qt::LeftButton && tool_ == Tool::kPan)) {
     panning_ = true;
     return;
@@ -142,7 +185,14 @@ void MapView::mousePressEvent(QMouseEvent* event) {
 
 void MapView::mouseMoveEvent(QMouseEvent* event) {
   const QPointF pos = event->position();
-  if (panning_) {
+  if (drag_ != Drag::kNone && static_cast<std::size_t>(drag_index_) < scene_.gt_points.size()) {
+    auto& g = scene_.gt_points[static_cast<std::size_t>(drag_index_)];  // preview until the release
+    const Eigen::Vector2d p = toMap(pos);
+    if (drag_ == Drag::kMove) g.gt = p;
+    else g.yaw = std::atan2(p.y() - g.gt.y(), p.x() - g.gt.x());
+    g.estimate.reset();
+    update();
+  } else if (panning_) {
     const qreal dpr = devicePixelRatioF();
     const double m = scene_.view_2d.m_per_px * dpr;
     scene_.view_2d.center += Eigen::Vector2d(-(pos.x() - last_pos_.x()) * m, (pos.y() - last_pos_.y()) * m);
@@ -168,8 +218,28 @@ void MapView::mouseMoveEvent(QMouseEvent* event) {
 }
 
 void MapView::mouseReleaseEvent(QMouseEvent* event) {
+  const QPointF moved = event->position() - press_pos_;
+  const bool was_click = std::hypot(moved.x(), moved.y()) < 4.0;
+  if (drag_ != Drag::kNone) {
+    const Drag drag = drag_;
+    drag_ = Drag::kNone;
+    unsetCursor();
+    if (was_click) return;  // a click on a point is no edit
+    const Eigen::Vector2d p = toMap(event->position());
+    if (drag == Drag::kMove) {
+      emit gtPointMoved(drag_index_, p.x(), p.y());
+    } else if (static_cast<std::size_t>(drag_index_) < scene_.gt_points.size()) {
+      const Eigen::Vector2d c = scene_.gt_points[static_cast<std::size_t>(drag_index_)].gt;
+      emit gtPointTurned(drag_index_, std::atan2(p.y() - c.y(), p.x() - c.x()));
+    }
+    return;
+  }
   if (panning_) {
     panning_ = false;
+    if (was_click && event->button() == Qt::LeftButton) {
+      const Eigen::Vector2d p = toMap(event->position());
+      emit clicked(p.x(), p.y());
+    }
     return;
   }
   if (!pressed_ || event->button() != Qt::LeftButton) return;

@@ -4,7 +4,10 @@
 // (left with the pan tool, middle always), zoom with the wheel about the
 // cursor; hover reports map coordinates and the cell value. Tools edit the
 // MapDocument (brush, line, rectangle) or place a ground-truth point
-// (press at the position, drag for the heading). With LOCSTUDIO_TRACE set,
+// (press at the position, drag for the heading). With the pan or GT-point
+// tool, an existing GT point is dragged by its marker (position) or by the
+// tip of its heading tick (heading); a click without a drag reports the map
+// point (keyframe picking). With LOCSTUDIO_TRACE set,
 // the GL set-up and frame times are printed to stderr.
 
 #include <cstdint>
@@ -34,6 +37,8 @@ class MapView : public QOpenGLWidget {
   void setDocument(MapDocument* document) { document_ = document; }
   void setTool(Tool tool) { tool_ = tool; }
   Tool tool() const { return tool_; }
+  // Widget position of GT point `index`'s marker / heading-tick tip.
+  QPointF gtPointPixel(int index, bool handle) const;
   void setPaint(MapLayer layer, std::int8_t value, int radius_cells);
   // Frames the scene's content at the next paint.
   void fitView() { fit_pending_ = true; update(); }
@@ -46,6 +51,10 @@ class MapView : public QOpenGLWidget {
  signals:
   void hovered(double x_m, double y_m, bool on_map, int cell_value);
   void gtPointPlaced(double x_m, double y_m, double yaw_rad, bool has_yaw);
+  // An existing point (index into scene().gt_points) dragged to a new place / heading.
+  void gtPointMoved(int index, double x_m, double y_m);
+  void gtPointTurned(int index, double yaw_rad);
+  void clicked(double x_m, double y_m);
   void renderFailed(const QString& message);
 
  protected:
@@ -59,6 +68,12 @@ class MapView : public QOpenGLWidget {
  private:
   void releaseRenderer();
   std::optional<Eigen::Vector2i> cellAt(QPointF pos) const;
+  // The GT point whose marker (or, with `handle`, heading tip) is under `pos`, or -1.
+  int gtPointAt(QPointF pos, bool handle) const;
+  Eigen::Vector2d headingTip(const RenderScene::GtPointLayer& g) const;
+  enum class Drag { kNone, kMove, kTurn };
+  Drag drag_ = Drag::kNone;
+  int drag_index_ = -1;
   std::unique_ptr<Renderer> renderer_;
   RenderScene scene_;
   MapDocument* document_ = nullptr;

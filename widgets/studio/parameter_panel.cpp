@@ -1,5 +1,6 @@
 #include "widgets/studio/parameter_panel.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <QCheckBox>
@@ -12,10 +13,14 @@
 #include <QMessageBox>
 #include <QPushButton>
 #include <QScrollArea>
+#include <QSpinBox>
 #include <QToolButton>
 #include <QVBoxLayout>
 
+#include "engine/core/config_io.h"
 #include "engine/pipeline/default_registry.h"
+#include "engine/project/pipeline_run.h"
+#include "engine/project/project.h"
 
 namespace locstudio {
 
@@ -54,7 +59,8 @@ QString RangeText(const FieldInfo& f) {
 }  // namespace
 
 ParameterPanel::ParameterPanel(QWidget* parent)
-    : QWidget(parent), search_(new QLineEdit(this)), sets_box_(new QComboBox(this)), grid_(nullptr) {
+    : QWidget(parent), search_(new QLineEdit(this)), sets_box_(new QComboBox(this)), seed_(new QSpinBox(this)),
+      grid_(nullptr) {
   const LocalizerRegistry registry = MakeDefaultRegistry();
   for (const std::string& name : registry.Names()) {
     auto p = std::make_unique<Pipeline>();
@@ -91,6 +97,13 @@ ParameterPanel::ParameterPanel(QWidget* parent)
     runs->addWidget(p->run);
   }
   runs->addStretch();
+  runs->addWidget(new QLabel(tr("Seed:"), this));
+  seed_->setRange(0, 2147483647);
+  seed_->setValue(1);
+  seed_->setToolTip(tr("Random seed of the runs (the same seed gives the same run)"));
+  seed_->setKeyboardTracking(false);
+  connect(seed_, &QSpinBox::valueChanged, this, &ParameterPanel::parametersChanged);
+  runs->addWidget(seed_);
   layout->addLayout(runs);
   auto* scroll = new QScrollArea(this);
   scroll->setWidgetResizable(true);
@@ -101,24 +114,30 @@ ParameterPanel::ParameterPanel(QWidget* parent)
   scroll->setWidget(inner);
   layout->addWidget(scroll, 1);
   buildRows();
-  sets_box_->addItem("default");
-  saveSet("default");
+  sets_box_->setToolTip(tr("Parameter set: pick one to load it"));
+  storeSet("default");
 
   connect(search_, &QLineEdit::textChanged, this, &ParameterPanel::setFilter);
   connect(save, &QPushButton::clicked, this, [this] {
     bool ok = false;
     const QString name = QInputDialog::getText(this, tr("Save parameter set"), tr("Name:"), QLineEdit::Normal,
                                                tr("set %1").arg(sets_.size()), &ok);
-    if (ok && !name.trimmed().isEmpty()) saveSet(name.trimmed());
+    if (!ok || name.trimmed().isEmpty()) return;
+    if (!saveSet(name.trimmed())) {
+      QMessageBox::warning(this, tr("Save parameter set"), tr("'%1' is a built-in set; choose another name.").arg(name.trimmed()));
+    }
   });
   connect(compare, &QPushButton::clicked, this, [this] {
     const QStringList names = setNames();
     bool ok = false;
-    const QString other = QInputDialog::getItem(this, tr("Compare parameter sets"),
-                                                tr("Compare '%1' with:").arg(current_set_), names, 0, false, &ok);
+    const QString first = QInputDialog::getItem(this, tr("Compare parameter sets"), tr("First set:"), names,
+                                                std::max(0, static_cast<int>(names.indexOf(current_set_))), false, &ok);
     if (!ok) return;
-    const QString diff = compareSets(current_set_, other);
-    QMessageBox::information(this, tr("%1 vs %2").arg(current_set_, other), diff.isEmpty() ? tr("No differences.") : diff);
+    const QString other = QInputDialog::getItem(this, tr("Compare parameter sets"),
+                                                tr("Compare '%1' with:").arg(first), names, 0, false, &ok);
+    if (!ok) return;
+    const QString diff = compareSets(first, other);
+    QMessageBox::information(this, tr("%1 vs %2").arg(first, other), diff.isEmpty() ? tr("No differences.") : diff);
   });
   connect(reset, &QPushButton::clicked, this, [this] {
     resetAll();
@@ -284,13 +303,92 @@ void ParameterPanel::resetAll() {
   }
 }
 
-void ParameterPanel::saveSet(const QString& name) {
-  auto& set = sets_[name];
-  set.clear();
-  for (const auto& p : pipelines_) set[p->name] = assignments(p->name);
+std::uint64_t ParameterPanel::seed() const { return static_cast<std::uint64_t>(seed_->value()); }
+
+void ParameterPanel::setSeed(std::uint64_t seed) {
+  const QSignalBlocker block(seed_);
+  seed_->setValue(static_cast<int>(std::min<std::uint64_t>(seed, 2147483647)));
+}
+
+void ParameterPanel::storeSet(const QString& name) {
+  ParameterSet& set = sets_[name];
+  set.name = name.toStdString();
+  set.seed = seed();
+  set.assignments.clear();
+  for (const auto& p : pipelines_) {
+    auto a = assignments(p->name);
+    if (!a.empty()) set.assignments[p->name] = std::move(a);
+  }
   current_set_ = name;
   if (sets_box_->findText(name) < 0) sets_box_->addItem(name);
   sets_box_->setCurrentText(name);
+}
+
+bool ParameterPanel::saveSet(const QString& name) {
+  if (isBuiltIn(name)) return false;
+  storeSet(name);
+  emit setsChanged();
+  return true;
+}
+
+QString ParameterPanel::applyProject(const std::vector<PipelineSpec>& specs) {
+  resetAll();
+  if (specs.empty()) {  // no project: the defaults, and no "project" set
+    sets_.erase("project");
+    if (const int i = sets_box_->findText("project"); i >= 0) sets_box_->removeItem(i);
+    setSeed(1);
+    current_set_ = "default";
+    sets_box_->setCurrentText(current_set_);
+    return {};
+  }
+  QStringList problems;
+  std::vector<std::string> done;
+  for (const PipelineSpec& spec : specs) {
+    if (std::find(done.begin(), done.end(), spec.pipeline) != done.end()) {
+      if (!spec.params.empty()) {
+        problems << tr("%1: a second %2 pipeline; the panel shows the first one's parameters")
+                        .arg(QString::fromStdString(spec.name), QString::fromStdString(spec.pipeline));
+      }
+      continue;
+    }
+    done.push_back(spec.pipeline);
+    auto it = std::find_if(pipelines_.begin(), pipelines_.end(), [&](const auto& p) { return p->name == spec.pipeline; });
+    if (it == pipelines_.end()) continue;
+    if (Status s = ApplyParameters(spec.params, (*it)->views); !s.ok()) {
+      problems << QString::fromStdString(spec.name + ": " + s.message());
+    }
+  }
+  if (!specs.empty()) setSeed(specs.front().seed);
+  for (auto& row : rows_) showRowValue(*row);
+  storeSet("project");
+  return problems.join('\n');
+}
+
+std::vector<ParameterSet> ParameterPanel::exportSets() const {
+  std::vector<ParameterSet> out;
+  for (const auto& [name, set] : sets_) {
+    if (!isBuiltIn(name)) out.push_back(set);
+  }
+  return out;
+}
+
+void ParameterPanel::importSets(const std::vector<ParameterSet>& sets) {
+  for (auto it = sets_.begin(); it != sets_.end();) {
+    if (isBuiltIn(it->first)) {
+      ++it;
+      continue;
+    }
+    if (const int i = sets_box_->findText(it->first); i >= 0) sets_box_->removeItem(i);
+    it = sets_.erase(it);
+  }
+  for (const ParameterSet& set : sets) {
+    const QString name = QString::fromStdString(set.name);
+    if (isBuiltIn(name)) continue;
+    sets_[name] = set;
+    sets_box_->addItem(name);
+  }
+  if (sets_.count(current_set_) == 0) current_set_ = "default";
+  sets_box_->setCurrentText(current_set_);
 }
 
 bool ParameterPanel::loadSet(const QString& name) {
@@ -298,20 +396,12 @@ bool ParameterPanel::loadSet(const QString& name) {
   if (it == sets_.end()) return false;
   resetAll();
   for (auto& p : pipelines_) {
-    const auto a = it->second.find(p->name);
-    if (a == it->second.end()) continue;
-    for (const std::string& assignment : a->second) {
-      const auto eq = assignment.find('=');
-      const auto dot = assignment.find('.');
-      if (eq == std::string::npos || dot == std::string::npos) continue;
-      for (auto& view : p->views) {
-        if (view.section() == assignment.substr(0, dot)) {
-          (void)view.SetFromText(assignment.substr(dot + 1, eq - dot - 1), assignment.substr(eq + 1));
-        }
-      }
-    }
+    const auto a = it->second.assignments.find(p->name);
+    if (a == it->second.assignments.end()) continue;
+    for (const std::string& assignment : a->second) (void)ApplyOverride(assignment, p->views);  // checked when read
   }
   for (auto& row : rows_) showRowValue(*row);
+  setSeed(it->second.seed);
   current_set_ = name;
   sets_box_->setCurrentText(name);
   return true;
@@ -319,17 +409,18 @@ bool ParameterPanel::loadSet(const QString& name) {
 
 QString ParameterPanel::currentSetLabel() const {
   const auto it = sets_.find(current_set_);
-  if (it == sets_.end()) return current_set_ + "*";
+  if (it == sets_.end() || it->second.seed != seed()) return current_set_ + "*";
   for (const auto& p : pipelines_) {
-    const auto a = it->second.find(p->name);
-    if (a == it->second.end() || a->second != assignments(p->name)) return current_set_ + "*";
+    const auto a = it->second.assignments.find(p->name);
+    const std::vector<std::string> now = assignments(p->name);
+    if (a == it->second.assignments.end() ? !now.empty() : a->second != now) return current_set_ + "*";
   }
   return current_set_;
 }
 
 QStringList ParameterPanel::setNames() const {
   QStringList out;
-  for (const auto& [name, set] : sets_) out << name;
+  for (int i = 0; i < sets_box_->count(); ++i) out << sets_box_->itemText(i);
   return out;
 }
 
@@ -337,9 +428,9 @@ QString ParameterPanel::compareSets(const QString& a, const QString& b) const {
   const auto ia = sets_.find(a), ib = sets_.find(b);
   if (ia == sets_.end() || ib == sets_.end()) return tr("unknown parameter set");
   // Values as "pipeline.section.key" -> value; a missing one is the default.
-  auto flatten = [](const std::map<std::string, std::vector<std::string>>& set) {
+  auto flatten = [](const ParameterSet& set) {
     std::map<std::string, std::string> out;
-    for (const auto& [pipeline, list] : set) {
+    for (const auto& [pipeline, list] : set.assignments) {
       for (const auto& s : list) {
         const auto eq = s.find('=');
         out[pipeline + "." + s.substr(0, eq)] = s.substr(eq + 1);
@@ -357,6 +448,7 @@ QString ParameterPanel::compareSets(const QString& a, const QString& b) const {
     lines << QString("%1: %2 | %3").arg(QString::fromStdString(k), v.first.empty() ? tr("default") : QString::fromStdString(v.first),
                                         v.second.empty() ? tr("default") : QString::fromStdString(v.second));
   }
+  if (ia->second.seed != ib->second.seed) lines << QString("seed: %1 | %2").arg(ia->second.seed).arg(ib->second.seed);
   return lines.join('\n');
 }
 

@@ -4,6 +4,7 @@
 
 #include "engine/core/config_io.h"
 #include "engine/pipeline/default_registry.h"
+#include "engine/project/pipeline_run.h"
 
 namespace locstudio {
 
@@ -37,9 +38,11 @@ Expected<RunRecord> ExecuteRun(const RunRequest& request, const ProgressFn& prog
     return InvalidArgument("pipeline '" + request.pipeline + "' needs a map");
   }
   LS_ASSIGN_OR_RETURN(auto localizer, factory->Create(request.map, request.seed));
-  const InitialPose initial = request.ground_truth.empty()
-                                  ? InitialPose::Global()
-                                  : InitialPose::At(request.ground_truth[0].pose.ToPose2());
+  InitialPose initial = request.ground_truth.empty() ? InitialPose::Global()
+                                                     : InitialPose::At(request.ground_truth[0].pose.ToPose2());
+  if (!request.init.empty() && request.init != "gt") {
+    LS_ASSIGN_OR_RETURN(initial, ParseInitialPose(request.init, request.ground_truth, request.pipeline + ".init"));
+  }
   LS_ASSIGN_OR_RETURN(RunResult result, RunLocalizer(*request.log, *localizer, initial, RunOptions{}, progress, cancel));
   if (cancel.cancelled()) return Cancelled("run cancelled");
 
@@ -48,6 +51,7 @@ Expected<RunRecord> ExecuteRun(const RunRequest& request, const ProgressFn& prog
   record.parameter_set = request.parameter_set;
   record.assignments = request.assignments;
   record.seed = request.seed;
+  record.init = request.init;
   record.metrics.update_median_ms = result.timings.update_median_ms;
   result.trajectory.name = request.pipeline;
   auto shared = std::make_shared<const RunResult>(std::move(result));

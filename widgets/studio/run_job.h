@@ -26,6 +26,7 @@ struct RunRequest {
   std::string parameter_set = "default";     // name shown in the runs table
   std::vector<std::string> assignments;      // "section.key=value", applied in order
   std::uint64_t seed = 1;
+  std::string init;  // "" or "gt": the first ground-truth pose (global without); "global"; "x,y,yaw"
   std::shared_ptr<const SensorLog> log;
   std::shared_ptr<const OccupancyGrid> map;  // masked snapshot; may be null for lidar_odom
   Trajectory ground_truth;                   // empty: no evaluation
@@ -48,6 +49,7 @@ struct RunRecord {
   std::string parameter_set;
   std::vector<std::string> assignments;
   std::uint64_t seed = 1;
+  std::string init;
   std::shared_ptr<const RunResult> result;
   std::optional<EvaluationResult> evaluation;
   RunMetrics metrics;

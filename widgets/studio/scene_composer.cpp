@@ -86,6 +86,21 @@ void ComposeScene(const SceneInputs& in, RenderScene* scene) {
     }
   }
 
+  if (in.layers.keyframes) {
+    scene->keyframes.reserve(ws.keyframes.size());
+    for (const KeyframeMarker& k : ws.keyframes) {
+      scene->keyframes.push_back(k.T_map_camera);
+      if (k.stamp == in.highlighted_keyframe) {  // outline of the shown frame, larger than the marker
+        RenderScene::TrajectoryLayer outline{"camera frame shown", {}, Rgba::Hex(0x111111), 2.0f};
+        for (const Eigen::Vector2d& p : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.55, 0.35), Eigen::Vector2d(0.55, -0.35),
+                                          Eigen::Vector2d(0.0, 0.0)}) {
+          outline.points.push_back(k.T_map_camera * p);
+        }
+        scene->trajectories.push_back(std::move(outline));
+      }
+    }
+  }
+
   // At the cursor.
   std::optional<Pose2> robot;
   if (primary && primary->result) robot = PoseAt(primary->result->trajectory, in.cursor);

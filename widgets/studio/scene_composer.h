@@ -2,7 +2,7 @@
 // Builds the RenderScene the map view shows from the workspace, the runs on
 // display and the timeline cursor (Qt-free): the grid, each run's
 // trajectory, the ground truth, GT points with the primary run's error
-// vectors, and at the cursor the robot, the nearest particle snapshot, the
+// vectors, the camera keyframes, and at the cursor the robot, the nearest particle snapshot, the
 // scan and the people.
 
 #include <vector>
@@ -31,6 +31,7 @@ struct SceneInputs {
   std::vector<const RunRecord*> runs;  // the first is the primary run (particles, scan, GT errors)
   Timestamp cursor = 0;
   LayerFlags layers;
+  Timestamp highlighted_keyframe = -1;  // the keyframe the camera dock shows (outlined)
 };
 
 // Fills everything but the view (view_2d / fit_view are left as they are).

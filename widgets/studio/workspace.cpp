@@ -59,10 +59,59 @@ Expected<Workspace> OpenProjectFile(const std::string& file, const ProgressFn& p
   ws.session = shared;
   ws.project = std::make_shared<Project>(std::move(project));
   ws.mask = OccupancyGrid(ws.map.width(), ws.map.height(), ws.map.resolution(), ws.map.origin(), OccupancyGrid::kFree);
+  ws.keyframes = SelectKeyframes(*ws.log, ws.ground_truth);
   return ws;
 }
 
+bool AnyMasked(const OccupancyGrid& mask) {
+  return std::any_of(mask.cells().begin(), mask.cells().end(), [](std::int8_t v) { return v >= 50; });
+}
+
 }  // namespace
+
+std::string StudioDir(const Workspace& ws) {
+  const std::string& anchor = !ws.project_file.empty() ? ws.project_file : ws.map_path;
+  return fs::path(anchor).parent_path().string();
+}
+
+std::string MaskPath(const Workspace& ws) { return (fs::path(StudioDir(ws)) / "mask.yaml").string(); }
+
+std::string ParameterSetsPath(const Workspace& ws) { return (fs::path(StudioDir(ws)) / kParameterSetsFile).string(); }
+
+void LoadStudioFiles(Workspace* ws, std::vector<std::string>* warnings) {
+  std::error_code ec;
+  const std::string mask_path = MaskPath(*ws);
+  if (fs::exists(mask_path, ec)) {
+    auto mask = ReadMapServerMap(mask_path);
+    if (!mask.ok()) {
+      warnings->push_back("mask not loaded: " + mask.status().message());
+    } else if (mask->width() != ws->map.width() || mask->height() != ws->map.height()) {
+      warnings->push_back(mask_path + ": mask not loaded: it is " + std::to_string(mask->width()) + " x " +
+                          std::to_string(mask->height()) + " cells, the map " + std::to_string(ws->map.width()) +
+                          " x " + std::to_string(ws->map.height()));
+    } else {
+      // Only masked / not masked matters (unknown in the PGM is not masked).
+      auto& cells = ws->mask.mutable_cells();
+      for (std::size_t i = 0; i < cells.size(); ++i) {
+        cells[i] = mask->cells()[i] >= 50 ? OccupancyGrid::kOccupied : OccupancyGrid::kFree;
+      }
+    }
+  }
+  auto sets = ReadParameterSets(ParameterSetsPath(*ws));
+  if (sets.ok()) ws->parameter_sets = std::move(*sets);
+  else warnings->push_back("parameter sets not loaded: " + sets.status().message());
+}
+
+Status SaveMask(const Workspace& ws) {
+  const std::string path = MaskPath(ws);
+  std::error_code ec;
+  if (!AnyMasked(ws.mask) && !fs::exists(path, ec)) return Status::Ok();
+  MapServerMetadata meta;
+  meta.image = "mask.pgm";
+  meta.resolution_m = ws.mask.resolution();
+  meta.origin = ws.mask.origin();
+  return WriteMapServerMap(path, ws.mask, meta);
+}
 
 Status SaveProjectFile(Workspace& ws, const std::string& map_yaml, const std::string& gt_csv) {
   if (!ws.project) return Status::Ok();
@@ -126,6 +175,7 @@ Expected<Workspace> OpenWorkspace(const std::string& path, const ProgressFn& pro
   ws.ground_truth = GroundTruthTrajectory(*ws.log);
   ws.ground_truth.name = "ground truth";
   ws.mask = OccupancyGrid(ws.map.width(), ws.map.height(), ws.map.resolution(), ws.map.origin(), OccupancyGrid::kFree);
+  ws.keyframes = SelectKeyframes(*ws.log, ws.ground_truth);
   ReportProgress(progress, 1.0, "done");
   return ws;
 }
@@ -142,6 +192,7 @@ Expected<Workspace> OpenLogAndMap(const std::string& log_path, const std::string
   ws.ground_truth = GroundTruthTrajectory(*ws.log);
   ws.ground_truth.name = "ground truth";
   ws.mask = OccupancyGrid(ws.map.width(), ws.map.height(), ws.map.resolution(), ws.map.origin(), OccupancyGrid::kFree);
+  ws.keyframes = SelectKeyframes(*ws.log, ws.ground_truth);
   return ws;
 }
 

@@ -23,6 +23,8 @@
 #include "engine/sensors/sensor_log.h"
 #include "engine/sim/people.h"
 #include "maps/occupancy_grid.h"
+#include "widgets/studio/keyframes.h"
+#include "widgets/studio/parameter_sets.h"
 
 namespace locstudio {
 
@@ -40,6 +42,10 @@ struct Workspace {
   OccupancyGrid mask;  // same geometry as map; kOccupied = ignore for localization
   std::vector<GroundTruthPoint> gt_points;
   std::vector<PersonTrack> people;  // simulated projects only; t = 0 at the log start
+  std::vector<KeyframeMarker> keyframes;  // logs with a camera
+  // The studio's own files beside the project (LoadStudioFiles): the named
+  // parameter sets and, in the mask, the ignore-for-localization areas.
+  std::vector<ParameterSet> parameter_sets;
   // Opened from a project.yaml: the project as written (saving updates its
   // map and GT-point files) and the session that owns the log.
   std::shared_ptr<Project> project;
@@ -60,6 +66,20 @@ Expected<Workspace> OpenLogAndMap(const std::string& log_path, const std::string
 // Saves the project file of a workspace opened from one, pointing it at the
 // map and GT-point files just written (map_yaml, gt_csv; empty = unchanged).
 Status SaveProjectFile(Workspace& ws, const std::string& map_yaml, const std::string& gt_csv);
+
+// The folder of the studio's own files: the project file's folder, else the map's.
+std::string StudioDir(const Workspace& ws);
+// StudioDir/mask.yaml (map_server: occupied = ignore for localization).
+std::string MaskPath(const Workspace& ws);
+// StudioDir/param_sets.yaml (parameter_sets.h).
+std::string ParameterSetsPath(const Workspace& ws);
+// Reads the mask and the parameter sets saved beside the workspace (missing
+// files are no error). A bad file is a message (file:line) in `warnings`
+// and is left out: the workspace still opens, with an empty mask or no sets.
+void LoadStudioFiles(Workspace* ws, std::vector<std::string>* warnings);
+// Writes the mask atomically when any cell is masked, or when a mask file
+// exists already (so clearing the mask is saved too).
+Status SaveMask(const Workspace& ws);
 
 // The map a localizer sees: cells under the mask become unknown.
 OccupancyGrid MaskedMap(const OccupancyGrid& map, const OccupancyGrid& mask);
