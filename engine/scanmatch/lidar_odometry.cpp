@@ -109,8 +109,16 @@ bool LidarOdometry::Insert(const LaserScan& scan, const Pose2& T_map_base) {
                         ++submaps_started_});
     if (submaps_.size() > 2) submaps_.pop_front();
   }
+  // The scan's cells plus one cell of slack; a submap that does not hold
+  // them grows by kSubmapPaddingM beyond them, so it is reallocated every
+  // few metres of travel rather than at every scan that reaches farther.
+  const Eigen::AlignedBox2d needed(box->min().array() - config_.resolution_m,
+                                   box->max().array() + config_.resolution_m);
   for (Submap& s : submaps_) {
-    if (!s.grid.GrowToContain(*box, kSubmapPaddingM)) continue;  // absurd pose: the submap stays as it is
+    const LogOddsGrid& g = s.grid;
+    const Eigen::AlignedBox2d extent(g.origin(), g.origin() + g.resolution() * Eigen::Vector2d(g.width(), g.height()));
+    const bool fits = g.width() > 0 && g.height() > 0 && extent.contains(needed);
+    if (!fits && !s.grid.GrowToContain(*box, kSubmapPaddingM)) continue;  // absurd pose: the submap stays as it is
     s.grid.Integrate(scan, T_map_base);
     ++s.scans;
   }
@@ -121,16 +129,28 @@ bool LidarOdometry::Insert(const LaserScan& scan, const Pose2& T_map_base) {
 
 void LidarOdometry::PrepareMatchGrid(const Pose2& predicted) {
   // The part of the submap this scan can reach from anywhere in the search
-  // window (rotations sweep far points by angle x range).
+  // window. A point at range r rotated by up to +-a (the search's largest
+  // rotation) sweeps an arc; each half of it (a <= pi) stays within its
+  // chord's box grown by the sagitta r (1 - cos(a / 2)), so the box of the
+  // points at the two extreme rotations and the predicted one, grown by
+  // that, holds every rotated point; the translations add the window, and
+  // the distance field and surface fits what they read around a point.
+  const double a = CorrelativeSearchRotations(points_, search_params_, config_.resolution_m, &ranges_).half_angle();
+  const double aw = std::min(a, M_PI);
+  const Pose2 lo(predicted.x(), predicted.y(), predicted.yaw() - aw);
+  const Pose2 hi(predicted.x(), predicted.y(), predicted.yaw() + aw);
   Eigen::AlignedBox2d reach;
   double max_range = 0.0;
   for (const Eigen::Vector2d& p : points_) {
     reach.extend(predicted * p);
+    reach.extend(lo * p);
+    reach.extend(hi * p);
     max_range = std::max(max_range, p.norm());
   }
   reach.extend(predicted.translation());
-  const double margin = config_.linear_window_m + config_.angular_window_rad * max_range +
-                        config_.match_max_distance_m + config_.normal_radius_m;
+  const double window_m = CorrelativeWindowCells(search_params_, config_.resolution_m) * config_.resolution_m;
+  const double sweep = a <= M_PI ? max_range * (1.0 - std::cos(0.5 * aw)) : 2.0 * max_range;
+  const double margin = window_m + config_.resolution_m + sweep + config_.match_max_distance_m + config_.normal_radius_m;
   reach = Eigen::AlignedBox2d(reach.min().array() - margin, reach.max().array() + margin);
   const Submap& target = submaps_.front();
   if (match_grid_submap_ == target.id && match_grid_scans_ == static_cast<std::size_t>(target.scans) &&

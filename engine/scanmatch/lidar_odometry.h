@@ -144,6 +144,7 @@ class LidarOdometry {
   Eigen::AlignedBox2d match_region_;
   CorrelativeScanMatcher matcher_;
   std::vector<Eigen::Vector2d> points_;
+  std::vector<double> ranges_;  // scratch
 };
 
 }  // namespace locstudio

@@ -36,44 +36,74 @@ void MatchGrid::PrepareKernels(double res, const MatchGridParams& params) {
   kernel_params_ = params;
 }
 
-void MatchGrid::FitSurfaces(const std::vector<Eigen::Vector2i>& cells) {
+void MatchGrid::FitSurface(std::size_t k) const {
   const double res = resolution_m_;
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    const Eigen::Vector2i c = cells[i];
-    // Principal components of the obstacle cells around (in cells, relative
-    // to c, so the sums stay small).
-    double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
-    for (const Eigen::Vector2i& d : neighbourhood_) {
-      const int x = c.x() + d.x(), y = c.y() + d.y();
-      if (x < 0 || y < 0 || x >= width_ || y >= height_ || nearest_[Index(x, y)] < 0) continue;
-      n += 1;
-      sx += d.x();
-      sy += d.y();
-      sxx += d.x() * d.x();
-      sxy += d.x() * d.y();
-      syy += d.y() * d.y();
-    }
-    Obstacle& o = obstacles_[i];
-    o.point = origin_m_ + res * (c.cast<double>() + Eigen::Vector2d::Constant(0.5));
-    o.normal = Eigen::Vector2d::Zero();
-    o.surface = Surface::kIsolated;
-    if (n < 3) continue;
-    const double mx = sx / n, my = sy / n;
-    const double cxx = sxx / n - mx * mx, cxy = sxy / n - mx * my, cyy = syy / n - my * my;
-    // Eigenvalues of [[cxx, cxy], [cxy, cyy]].
-    const double half_tr = 0.5 * (cxx + cyy);
-    const double disc = std::sqrt(std::max(0.0, 0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy));
-    const double l_max = half_tr + disc, l_min = std::max(0.0, half_tr - disc);
-    o.point += res * Eigen::Vector2d(mx, my);
-    if (l_max > 0.0 && l_min <= kLineEigenRatio * l_max) {
-      // Normal: eigenvector of l_min, i.e. perpendicular to that of l_max.
-      Eigen::Vector2d dir = std::abs(cxy) > 1e-12 ? Eigen::Vector2d(cxy, l_max - cxx)
-                                                  : (cxx >= cyy ? Eigen::Vector2d(1, 0) : Eigen::Vector2d(0, 1));
-      dir.normalize();
-      o.normal = Eigen::Vector2d(-dir.y(), dir.x());
-      o.surface = Surface::kLine;
-    } else {
-      o.surface = Surface::kBlob;
+  const Eigen::Vector2i c = obstacle_cells_[k];
+  // Principal components of the obstacle cells around (in cells, relative
+  // to c, so the sums stay small). Obstacle cells are the ones at distance 0.
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+  for (const Eigen::Vector2i& d : neighbourhood_) {
+    const int x = c.x() + d.x(), y = c.y() + d.y();
+    if (x < 0 || y < 0 || x >= width_ || y >= height_ || distance_[Index(x, y)] != 0.0f) continue;
+    n += 1;
+    sx += d.x();
+    sy += d.y();
+    sxx += d.x() * d.x();
+    sxy += d.x() * d.y();
+    syy += d.y() * d.y();
+  }
+  fitted_[k] = 1;
+  Obstacle& o = obstacles_[k];
+  o.point = origin_m_ + res * (c.cast<double>() + Eigen::Vector2d::Constant(0.5));
+  o.normal = Eigen::Vector2d::Zero();
+  o.surface = Surface::kIsolated;
+  if (n < 3) return;
+  const double mx = sx / n, my = sy / n;
+  const double cxx = sxx / n - mx * mx, cxy = sxy / n - mx * my, cyy = syy / n - my * my;
+  // Eigenvalues of [[cxx, cxy], [cxy, cyy]].
+  const double half_tr = 0.5 * (cxx + cyy);
+  const double disc = std::sqrt(std::max(0.0, 0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy));
+  const double l_max = half_tr + disc, l_min = std::max(0.0, half_tr - disc);
+  o.point += res * Eigen::Vector2d(mx, my);
+  if (l_max > 0.0 && l_min <= kLineEigenRatio * l_max) {
+    // Normal: eigenvector of l_min, i.e. perpendicular to that of l_max.
+    Eigen::Vector2d dir = std::abs(cxy) > 1e-12 ? Eigen::Vector2d(cxy, l_max - cxx)
+                                                : (cxx >= cyy ? Eigen::Vector2d(1, 0) : Eigen::Vector2d(0, 1));
+    dir.normalize();
+    o.normal = Eigen::Vector2d(-dir.y(), dir.x());
+    o.surface = Surface::kLine;
+  } else {
+    o.surface = Surface::kBlob;
+  }
+}
+
+void MatchGrid::BuildMaxLevels() {
+  // Levels the search needs: the first h with 2^h >= padding_cells + 1
+  // (a window of padding_cells / 2 cells each way).
+  int levels = 0;
+  while ((1 << levels) < params_.padding_cells + 1) ++levels;
+  if (params_.padding_cells <= 0) levels = 0;
+  max_levels_.resize(static_cast<std::size_t>(levels));
+  const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
+  const std::size_t w = static_cast<std::size_t>(width_);
+  for (int h = 1; h <= levels; ++h) {
+    // Block 2k = the four blocks k at (x, y), (x + k, y), (x, y + k), (x + k, y + k).
+    const float* src = MaxLevelData(h - 1);
+    std::vector<float>& dst = max_levels_[static_cast<std::size_t>(h - 1)];
+    dst.resize(n);
+    const int k = 1 << (h - 1);
+    const std::size_t kx = static_cast<std::size_t>(std::min(k, width_));
+    for (int y = 0; y < height_; ++y) {
+      const float* __restrict__ a = src + static_cast<std::size_t>(y) * w;
+      const float* __restrict__ b = a + (y + k < height_ ? static_cast<std::size_t>(k) * w : 0);  // row y + k, or y
+      float* __restrict__ d = dst.data() + static_cast<std::size_t>(y) * w;
+      const std::size_t inner = w - kx;  // cells whose right neighbour block is inside
+      for (std::size_t x = 0; x < inner; ++x) {
+        const float l = a[x] > b[x] ? a[x] : b[x];
+        const float r = a[x + kx] > b[x + kx] ? a[x + kx] : b[x + kx];
+        d[x] = l > r ? l : r;
+      }
+      for (std::size_t x = inner; x < w; ++x) d[x] = a[x] > b[x] ? a[x] : b[x];
     }
   }
 }
@@ -97,6 +127,8 @@ void MatchGrid::Build(const LogOddsGrid& submap, const MatchGridParams& params, 
     distance_.clear();
     likelihood_.clear();
     nearest_.clear();
+    fitted_.clear();
+    max_levels_.clear();
     return;
   }
   const double res = resolution_m_;
@@ -129,9 +161,9 @@ void MatchGrid::Build(const LogOddsGrid& submap, const MatchGridParams& params, 
       obstacle_cells_.push_back(c);
     }
   }
-  // 2. Local surfaces.
+  // 2. Local surfaces: fitted on first use (NearestObstacle).
   obstacles_.resize(obstacle_cells_.size());
-  FitSurfaces(obstacle_cells_);
+  fitted_.assign(obstacle_cells_.size(), 0);
   // 3. Distance, likelihood and nearest obstacle.
   for (std::size_t i = 0; i < obstacle_cells_.size(); ++i) {
     const Eigen::Vector2i c = obstacle_cells_[i];
@@ -144,6 +176,8 @@ void MatchGrid::Build(const LogOddsGrid& submap, const MatchGridParams& params, 
       }
     }
   }
+  // 4. Levels of the branch-and-bound search.
+  BuildMaxLevels();
 }
 
 double MatchGrid::Interpolate(const std::vector<float>& layer, double outside, const Eigen::Vector2d& p_map,
@@ -180,7 +214,10 @@ const MatchGrid::Obstacle* MatchGrid::NearestObstacle(const Eigen::Vector2d& p_m
   const double uy = (p_map.y() - origin_m_.y()) * inv;
   if (!(ux >= 0.0 && uy >= 0.0 && ux < width_ && uy < height_)) return nullptr;
   const std::int32_t k = nearest_[Index(static_cast<int>(ux), static_cast<int>(uy))];
-  return k < 0 ? nullptr : &obstacles_[static_cast<std::size_t>(k)];
+  if (k < 0) return nullptr;
+  const std::size_t i = static_cast<std::size_t>(k);
+  if (fitted_[i] == 0) FitSurface(i);
+  return &obstacles_[i];
 }
 
 }  // namespace locstudio

@@ -22,6 +22,16 @@
 // The grid covers the submap's touched cells plus max_distance_m plus
 // `padding_cells` of empty border, so the correlative search can shift
 // points by up to padding_cells / 2 cells without bounds checks.
+//
+// Low-resolution levels for the branch-and-bound correlative search (Hess
+// et al. 2016, "Real-time loop closure in 2D LIDAR SLAM", section V-C, the
+// precomputation grids): level h holds, for every cell (x, y), the largest
+// likelihood in the 2^h x 2^h block [x, x + 2^h) x [y, y + 2^h) (cells past
+// the grid count 0), for h = 1 .. the first h with 2^h >= padding_cells + 1.
+//
+// The local surface of an obstacle is fitted when NearestObstacle first
+// returns it (most obstacles of a large submap are never paired with a
+// point); a MatchGrid is therefore not safe to query from several threads.
 
 #include <cstdint>
 #include <vector>
@@ -69,6 +79,12 @@ class MatchGrid {
   float LikelihoodCell(int ix, int iy) const { return likelihood_[Index(ix, iy)]; }
   float DistanceCell(int ix, int iy) const { return distance_[Index(ix, iy)]; }
   const float* likelihood_data() const { return likelihood_.data(); }
+  // Levels above the likelihood (see the header comment); level 0 is the
+  // likelihood itself.
+  int max_level() const { return static_cast<int>(max_levels_.size()); }
+  const float* MaxLevelData(int level) const {
+    return level == 0 ? likelihood_.data() : max_levels_[static_cast<std::size_t>(level - 1)].data();
+  }
 
   // Bilinear interpolation between cell centres at a map-frame point;
   // outside the grid: max_distance / 0 and a zero gradient. The gradient is
@@ -86,7 +102,9 @@ class MatchGrid {
   double Interpolate(const std::vector<float>& layer, double outside, const Eigen::Vector2d& p_map,
                      Eigen::Vector2d* gradient) const;
   void PrepareKernels(double resolution_m, const MatchGridParams& params);
-  void FitSurfaces(const std::vector<Eigen::Vector2i>& cells);
+  // Fits obstacle k's local surface from the obstacle cells around it.
+  void FitSurface(std::size_t k) const;
+  void BuildMaxLevels();
 
   struct KernelCell {
     int dx, dy;
@@ -101,8 +119,10 @@ class MatchGrid {
   std::vector<float> distance_;
   std::vector<float> likelihood_;
   std::vector<std::int32_t> nearest_;  // obstacle index per cell, -1 = none
-  std::vector<Obstacle> obstacles_;
-  std::vector<Eigen::Vector2i> obstacle_cells_;  // scratch
+  mutable std::vector<Obstacle> obstacles_;    // surfaces fitted on first use
+  mutable std::vector<std::uint8_t> fitted_;   // per obstacle
+  std::vector<std::vector<float>> max_levels_;  // levels 1.. of the search
+  std::vector<Eigen::Vector2i> obstacle_cells_;  // grid cell of each obstacle
   std::vector<KernelCell> kernel_;
   std::vector<Eigen::Vector2i> neighbourhood_;
   double kernel_resolution_ = 0.0;

@@ -1,5 +1,6 @@
 #include "engine/scanmatch/match_grid.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -131,10 +132,93 @@ TEST(CorrelativeScanMatcherTest, RecoversAPoseOffsetWithinTheWindow) {
   EXPECT_NEAR(m.T_map_base.y(), s.truth.y(), 0.05);
   EXPECT_NEAR(AngleDiff(m.T_map_base.yaw(), s.truth.yaw()), 0.0, 0.01);
   EXPECT_GT(m.score, 0.6);
-  EXPECT_GT(m.candidates, 81);
+  EXPECT_GE(m.candidates, 1);
   // Far outside the window the best candidate scores much lower.
   const CorrelativeMatch off = matcher.Match(s.grid, s.points, s.truth * Pose2(1.0, 0.0, 0.0), CorrelativeSearchParams{});
   EXPECT_LT(off.score, 0.5 * m.score);
+}
+
+// The exhaustive search the branch and bound must agree with: every
+// rotation k step, every whole-cell shift, weighted by the delta cost.
+double ExhaustiveBestWeighted(const MatchGrid& grid, const std::vector<Eigen::Vector2d>& points, const Pose2& predicted,
+                              const CorrelativeSearchParams& params, int* count) {
+  std::vector<double> ranges;
+  const CorrelativeRotations rot = CorrelativeSearchRotations(points, params, grid.resolution(), &ranges);
+  const double res = grid.resolution();
+  const int w = CorrelativeWindowCells(params, res);
+  const Eigen::Vector2d t0 = (predicted.translation() - grid.origin()) / res;
+  double best = -1.0;
+  *count = 0;
+  for (int ka = -rot.count; ka <= rot.count; ++ka) {
+    const double dtheta = ka * rot.step;
+    const double c = std::cos(predicted.yaw() + dtheta), s = std::sin(predicted.yaw() + dtheta);
+    for (int dy = -w; dy <= w; ++dy) {
+      for (int dx = -w; dx <= w; ++dx) {
+        float sum = 0.0f;
+        for (const Eigen::Vector2d& p : points) {
+          const double ux = t0.x() + (c * p.x() - s * p.y()) / res;
+          const double uy = t0.y() + (s * p.x() + c * p.y()) / res;
+          if (!(ux >= w && uy >= w && ux < grid.width() - w && uy < grid.height() - w)) continue;
+          sum += grid.LikelihoodCell(static_cast<int>(ux) + dx, static_cast<int>(uy) + dy);
+        }
+        ++*count;
+        const double score = static_cast<double>(sum) / static_cast<double>(points.size());
+        const double cost = std::hypot(dx, dy) * res * params.translation_cost_weight +
+                            std::abs(dtheta) * params.rotation_cost_weight;
+        best = std::max(best, score * std::exp(-cost * cost));
+      }
+    }
+  }
+  return best;
+}
+
+TEST(CorrelativeScanMatcherTest, BranchAndBoundFindsTheExhaustiveMaximumScoringFewerCandidates) {
+  Scene s;
+  CorrelativeScanMatcher matcher;
+  const Pose2 offsets[] = {Pose2(0.12, -0.08, 0.06), Pose2(-0.15, 0.1, -0.12), Pose2(0.0, 0.0, 0.0),
+                           Pose2(0.19, 0.19, 0.19), Pose2(0.6, -0.4, 0.3)};
+  CorrelativeSearchParams strong_cost;
+  strong_cost.translation_cost_weight = 5.0;  // the cost decides between candidates
+  strong_cost.rotation_cost_weight = 3.0;
+  for (const CorrelativeSearchParams& params : {CorrelativeSearchParams{}, strong_cost}) {
+    for (const Pose2& offset : offsets) {
+      const Pose2 predicted = s.truth * offset;
+      int exhaustive = 0;
+      const double expected = ExhaustiveBestWeighted(s.grid, s.points, predicted, params, &exhaustive);
+      const CorrelativeMatch m = matcher.Match(s.grid, s.points, predicted, params);
+      EXPECT_DOUBLE_EQ(m.weighted_score, expected) << offset.x() << " " << offset.y() << " " << offset.yaw();
+      EXPECT_LT(m.candidates, exhaustive / 4);  // the bound prunes most of the window
+    }
+  }
+}
+
+TEST(MatchGridTest, SearchLevelsHoldTheBlockMaximaOfTheLikelihood) {
+  MatchGridParams p;
+  p.max_distance_m = 0.25;
+  p.sigma_m = 0.1;
+  p.padding_cells = 3;  // a window of 1 cell each way: 3 candidates, levels 1 and 2 (blocks 2 and 4)
+  MatchGrid m;
+  m.Build(OneObstacle(), p);
+  ASSERT_EQ(m.max_level(), 2);
+  EXPECT_EQ(m.MaxLevelData(0), m.likelihood_data());
+  for (int level = 1; level <= 2; ++level) {
+    const int k = 1 << level;
+    const float* data = m.MaxLevelData(level);
+    for (int y = 0; y < m.height(); ++y) {
+      for (int x = 0; x < m.width(); ++x) {
+        float expected = 0.0f;  // cells past the grid count 0
+        for (int by = y; by < std::min(y + k, m.height()); ++by) {
+          for (int bx = x; bx < std::min(x + k, m.width()); ++bx) expected = std::max(expected, m.LikelihoodCell(bx, by));
+        }
+        ASSERT_EQ(data[static_cast<std::size_t>(y) * static_cast<std::size_t>(m.width()) + static_cast<std::size_t>(x)],
+                  expected)
+            << level << " " << x << " " << y;
+      }
+    }
+  }
+  // The obstacle cell (10, 5) has likelihood 1: the level-2 blocks holding it are 1.
+  EXPECT_FLOAT_EQ(m.MaxLevelData(2)[5 * m.width() + 7], 1.0f);
+  EXPECT_LT(m.MaxLevelData(2)[5 * m.width() + 11], 1.0f);
 }
 
 TEST(PoseRefinerTest, ConvergesFromAFewCentimetresWithAWellConditionedHessian) {
