@@ -6,7 +6,8 @@
 namespace locstudio {
 
 double NormalizeAngle(double a) {
-  a = std::remainder(a, 2.0 * M_PI);  // in [-pi, pi]
+  if (a > -M_PI && a <= M_PI) return a;  // what remainder() returns for these, without its cost
+  a = std::remainder(a, 2.0 * M_PI);     // in [-pi, pi]
   if (a <= -M_PI) a += 2.0 * M_PI;
   return a;
 }

@@ -116,17 +116,19 @@ bool Amcl::Resample() {
   const bool recovery = config_.recovery_alpha_slow > 0.0 && w_slow_ > 0.0;
   const double w_diff = recovery ? std::max(0.0, 1.0 - w_fast_ / w_slow_) : 0.0;
   // Candidates: a low-variance draw of max_particles, visited in random
-  // order so that stopping early (KLD) keeps an unbiased subset.
+  // order so that stopping early (KLD) keeps an unbiased subset; the order
+  // is drawn as it is visited (a Fisher-Yates shuffle stopped where KLD
+  // stops), and the KLD bound only changes when the bin count does.
   const auto max_n = static_cast<std::size_t>(config_.max_particles);
   LowVarianceResample(particles_, max_n, rng_, &pool_);
-  for (std::size_t i = pool_.size(); i > 1; --i) {
-    const auto j = static_cast<std::size_t>(rng_.UniformInt(0, static_cast<std::int64_t>(i) - 1));
-    std::swap(pool_[i - 1], pool_[j]);
-  }
   histogram_.Reset(max_n);
   scratch_.clear();
   bool injected = false;
+  int bins = -1, limit = 0;
   for (std::size_t i = 0; i < pool_.size(); ++i) {
+    const auto j = static_cast<std::size_t>(
+        rng_.UniformInt(static_cast<std::int64_t>(i), static_cast<std::int64_t>(pool_.size()) - 1));
+    std::swap(pool_[i], pool_[j]);
     Pose2 pose = pool_[i].pose;
     if (w_diff > 0.0 && !free_space_.empty() && rng_.Uniform() < w_diff) {
       pose = free_space_.Sample(rng_);
@@ -134,8 +136,10 @@ bool Amcl::Resample() {
     }
     scratch_.push_back({pose, 1.0});
     histogram_.Insert(pose);
-    const int limit = KldSampleLimit(histogram_.bins(), config_.pf_err, config_.pf_z, config_.min_particles,
-                                     config_.max_particles);
+    if (histogram_.bins() != bins) {
+      bins = histogram_.bins();
+      limit = KldSampleLimit(bins, config_.pf_err, config_.pf_z, config_.min_particles, config_.max_particles);
+    }
     if (scratch_.size() >= static_cast<std::size_t>(limit)) break;
   }
   NormalizeWeights(scratch_);

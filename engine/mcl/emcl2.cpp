@@ -104,7 +104,7 @@ void Emcl2::Move(const Pose2& motion) {
 }
 
 void Emcl2::Weigh() {
-  for (auto& p : particles_) p.weight *= scan_model_.Likelihood(p.pose);
+  scan_model_.Weigh(&particles_);
 }
 
 double Emcl2::NonPenetrationRate() {

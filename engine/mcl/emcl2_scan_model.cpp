@@ -5,8 +5,21 @@
 
 namespace locstudio {
 
+namespace {
+// The distance field behind the ray walk's skipping is clamped this far out
+// (in cells; skips are stored in a byte).
+constexpr double kSkipCapCells = 250.0;
+constexpr std::uint8_t kWallCode = 255;  // walk_: a wall cell (value > 0.99)
+constexpr std::uint8_t kOpenStep = 0;    // walk_ after a hit: an open cell (value 0)
+// A cell's distance value is exact at its centre; a point anywhere in the
+// cell is within sqrt(1/2) cell of it, so the walk keeps this margin.
+constexpr double kCellSlack = 1.5;
+constexpr std::size_t kLanes = 8;
+constexpr std::size_t kRaysAtOnce = 8;  // rays walked side by side
+}  // namespace
+
 Emcl2ScanModel::Emcl2ScanModel(const OccupancyGrid& grid, double max_dist)
-    : field_(grid, max_dist),
+    : field_(grid, std::max(max_dist, kSkipCapCells * grid.resolution())),
       origin_(grid.origin()),
       origin_cos_(std::cos(grid.origin().yaw())),
       origin_sin_(std::sin(grid.origin().yaw())),
@@ -14,12 +27,29 @@ Emcl2ScanModel::Emcl2ScanModel(const OccupancyGrid& grid, double max_dist)
       inv_resolution_(1.0 / grid.resolution()),
       width_(grid.width()),
       height_(grid.height()) {
-  value_.resize(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_));
+  const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
+  value_.resize(n);
+  walk_.resize(2 * n);
+  const auto stride = static_cast<std::size_t>(width_) + 2;
+  table_.assign(stride * (static_cast<std::size_t>(height_) + 2), 0.0f);  // border cells score 0
+  // In cells: a sample is a wall sample only when its cell centre is closer
+  // than wall_cells to an obstacle, and open only when it is open_cells or
+  // more away. The distance to the nearest obstacle changes by at most one
+  // cell per step along a ray, plus the slack of reading it at cell centres.
+  const double wall_cells = 0.01 * max_dist * inv_resolution_;
+  const double open_cells = max_dist * inv_resolution_;
   for (int iy = 0; iy < height_; ++iy) {
     for (int ix = 0; ix < width_; ++ix) {
-      const double d = static_cast<double>(field_.AtCell(ix, iy));
-      value_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(ix)] =
-          static_cast<float>(std::max(0.0, 1.0 - d / max_dist));
+      const double dist_m = static_cast<double>(field_.AtCell(ix, iy));
+      const std::size_t i = static_cast<std::size_t>(iy) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(ix);
+      const float v = static_cast<float>(std::max(0.0, 1.0 - std::min(dist_m, max_dist) / max_dist));
+      value_[i] = v;
+      table_[(static_cast<std::size_t>(iy) + 1) * stride + static_cast<std::size_t>(ix) + 1] = v;
+      const double dist = dist_m * inv_resolution_;  // <= kSkipCapCells unless the kernel is wider
+      const double before = std::floor(std::min(dist, kSkipCapCells) - kCellSlack - wall_cells - 1e-9);
+      const double after = dist >= kSkipCapCells ? 1.0 : std::ceil(open_cells - dist - kCellSlack);
+      walk_[2 * i] = v > 0.99f ? kWallCode : static_cast<std::uint8_t>(std::clamp(before, 0.0, 250.0));
+      walk_[2 * i + 1] = v == 0.0f ? kOpenStep : static_cast<std::uint8_t>(std::clamp(after, 1.0, 250.0));
     }
   }
 }
@@ -30,12 +60,23 @@ std::size_t Emcl2ScanModel::SetScan(const LaserScan& scan, double min_range_m, d
   valid_x_.clear();
   valid_y_.clear();
   valid_index_.clear();
+  valid_cos_.clear();
+  valid_sin_.clear();
   for (std::size_t b = 0; b < beams_.size(); ++b) {
     if (!beams_.hit()[b]) continue;
     valid_x_.push_back(beams_.end_x()[b] * inv_resolution_);
     valid_y_.push_back(beams_.end_y()[b] * inv_resolution_);
     valid_index_.push_back(b);
+    valid_cos_.push_back(std::cos(beams_.bearing()[b]));
+    valid_sin_.push_back(std::sin(beams_.bearing()[b]));
   }
+  end_x_.assign(valid_x_.begin(), valid_x_.end());
+  end_y_.assign(valid_y_.begin(), valid_y_.end());
+  while (end_x_.size() % kLanes != 0) {  // padding, never summed
+    end_x_.push_back(0.0f);
+    end_y_.push_back(0.0f);
+  }
+  index_.resize(end_x_.size());
   return valid_x_.size();
 }
 
@@ -60,34 +101,101 @@ float Emcl2ScanModel::Value(double x, double y) const {
 }
 
 double Emcl2ScanModel::Likelihood(const Pose2& T) const {
+  // As LikelihoodFieldModel: endpoint cells computed in float lanes with no
+  // memory dependence, clamped into the table's zero border (which also
+  // takes NaN), then summed.
   const GridPose g = ToGrid(T);
-  const std::size_t n = valid_x_.size();
-  const double* ex = valid_x_.data();
-  const double* ey = valid_y_.data();
-  double sum = 0.0;
-  for (std::size_t b = 0; b < n; ++b) {
-    sum += static_cast<double>(CellValue(g.x + g.c * ex[b] - g.s * ey[b], g.y + g.s * ex[b] + g.c * ey[b]));
-  }
-  return sum;
-}
-
-bool Emcl2ScanModel::IsPenetrating(double ox, double oy, double range, double direction, double* hit_x,
-                                   double* hit_y) const {
-  // emcl2: from one cell out to the reading, in steps of one cell.
-  const double c = std::cos(direction), s = std::sin(direction);
-  bool hit = false;
-  for (double d = 1.0; d < range; d += 1.0) {
-    const double x = ox + d * c, y = oy + d * s;
-    const float v = CellValue(x, y);
-    if (!hit && v > 0.99f) {
-      hit = true;
-      *hit_x = x;
-      *hit_y = y;
-    } else if (hit && v == 0.0f) {
-      return true;  // open space behind the wall
+  const auto px = static_cast<float>(g.x + 1.0), py = static_cast<float>(g.y + 1.0);
+  const auto c = static_cast<float>(g.c), s = static_cast<float>(g.s);
+  const auto xmax = static_cast<float>(width_ + 1), ymax = static_cast<float>(height_ + 1);
+  const auto istride = static_cast<std::int32_t>(width_ + 2);
+  const float* __restrict ex = end_x_.data();
+  const float* __restrict ey = end_y_.data();
+  std::int32_t* __restrict index = index_.data();
+  const std::size_t padded = end_x_.size();
+  for (std::size_t k = 0; k < padded; k += kLanes) {
+    for (std::size_t j = 0; j < kLanes; ++j) {  // fixed trip count: SIMD at -O2
+      const std::size_t b = k + j;
+      float fx = px + c * ex[b] - s * ey[b];
+      float fy = py + s * ex[b] + c * ey[b];
+      fx = fx > 0.0f ? fx : 0.0f;
+      fy = fy > 0.0f ? fy : 0.0f;
+      fx = fx < xmax ? fx : xmax;
+      fy = fy < ymax ? fy : ymax;
+      index[b] = static_cast<std::int32_t>(fy) * istride + static_cast<std::int32_t>(fx);
     }
   }
-  return false;
+  const float* table = table_.data();
+  const std::size_t n = valid_x_.size();
+  float sum = 0.0f;
+  for (std::size_t b = 0; b < n; ++b) sum += table[index[b]];
+  return static_cast<double>(sum);
+}
+
+void Emcl2ScanModel::Weigh(std::vector<PoseSample>* particles) const {
+  for (auto& p : *particles) p.weight *= Likelihood(p.pose);
+}
+
+void Emcl2ScanModel::Penetrating(RayWalk* rays, std::size_t count) const {
+  // emcl2: from one cell out to the reading, in steps of one cell; the
+  // first sample in a wall cell is the hit, a later sample in an open cell
+  // (or off the map) means the beam went through. Samples that cannot be
+  // either are skipped (see walk_). Off-map samples read as open: the map
+  // is convex, so when a skip after the hit lands off the map the walk
+  // redoes the skipped samples one by one. The rays are walked side by side
+  // so that their cell reads, each depending on the previous one of the
+  // same ray, overlap.
+  const auto on_map = [this](double x, double y) { return x >= 0.0 && y >= 0.0 && x < width_ && y < height_; };
+  const auto cell = [this](double x, double y) {
+    return 2 * (static_cast<std::size_t>(static_cast<int>(y)) * static_cast<std::size_t>(width_) +
+                static_cast<std::size_t>(static_cast<int>(x)));
+  };
+  std::size_t active = 0;
+  for (std::size_t j = 0; j < count; ++j) {
+    RayWalk& r = rays[j];
+    r.d = 1.0;
+    r.hit = false;
+    r.penetrating = false;
+    r.done = !(r.d < r.range);
+    if (!r.done) ++active;
+  }
+  while (active > 0) {
+    for (std::size_t j = 0; j < count; ++j) {
+      RayWalk& r = rays[j];
+      if (r.done) continue;
+      const double x = r.ox + r.d * r.c, y = r.oy + r.d * r.s;
+      if (!r.hit) {
+        if (!on_map(x, y)) {
+          r.d += 1.0;
+        } else {
+          const std::uint8_t skip = walk_[cell(x, y)];
+          if (skip == kWallCode) {
+            r.hit = true;
+            r.hit_x = x;
+            r.hit_y = y;
+            r.d += 1.0;
+          } else {
+            r.d += 1.0 + static_cast<double>(skip);
+          }
+        }
+      } else if (!on_map(x, y)) {
+        r.penetrating = true;  // off the map behind the wall
+      } else {
+        const std::uint8_t step = walk_[cell(x, y) + 1];
+        if (step == kOpenStep) {
+          r.penetrating = true;  // open space behind the wall
+        } else if (step > 1 && !on_map(r.ox + (r.d + step) * r.c, r.oy + (r.d + step) * r.s)) {
+          r.d += 1.0;
+        } else {
+          r.d += static_cast<double>(step);
+        }
+      }
+      if (r.penetrating || !(r.d < r.range)) {
+        r.done = true;
+        --active;
+      }
+    }
+  }
 }
 
 bool Emcl2ScanModel::WallConflict(Pose2* T, double range_threshold, bool sensor_reset, bool reverse) const {
@@ -100,12 +208,27 @@ bool Emcl2ScanModel::WallConflict(Pose2* T, double range_threshold, bool sensor_
   const std::size_t n = valid_index_.size();
   int run = 0;
   double r1 = 0, a1 = 0, hx1 = 0, hy1 = 0;
+  RayWalk rays[kRaysAtOnce];
   for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t lane = k % kRaysAtOnce;
+    if (lane == 0) {  // the next rays, in walking order
+      const std::size_t batch = std::min(kRaysAtOnce, n - k);
+      for (std::size_t j = 0; j < batch; ++j) {
+        const std::size_t kb = reverse ? n - 1 - (k + j) : k + j;
+        RayWalk& r = rays[j];
+        r.ox = ox;
+        r.oy = oy;
+        r.range = beams_.range()[valid_index_[kb]] * inv_resolution_;
+        r.c = g.c * valid_cos_[kb] - g.s * valid_sin_[kb];
+        r.s = g.s * valid_cos_[kb] + g.c * valid_sin_[kb];
+      }
+      Penetrating(rays, batch);
+    }
     const std::size_t b = valid_index_[reverse ? n - 1 - k : k];
-    const double range = beams_.range()[b] * inv_resolution_;
+    const double range = rays[lane].range;
     const double a = g.yaw + beams_.bearing()[b];
-    double hx = 0, hy = 0;
-    if (IsPenetrating(ox, oy, range, a, &hx, &hy)) {
+    const double hx = rays[lane].hit_x, hy = rays[lane].hit_y;
+    if (rays[lane].penetrating) {
       if (run == 0) {
         r1 = range;
         a1 = a;

@@ -17,8 +17,10 @@
 //    angle between the two chords.
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
+#include "engine/mcl/particle_set.h"
 #include "engine/mcl/scan_beams.h"
 #include "maps/distance_field.h"
 #include "maps/occupancy_grid.h"
@@ -37,6 +39,8 @@ class Emcl2ScanModel {
 
   // Sum of the field over the valid beams' endpoints.
   double Likelihood(const Pose2& T_map_base) const;
+  // Multiplies every particle's weight by its Likelihood(), in one pass.
+  void Weigh(std::vector<PoseSample>* particles) const;
   // emcl2's wallConflict; may move *T_map_base when sensor_reset.
   bool WallConflict(Pose2* T_map_base, double range_threshold_rad, bool sensor_reset, bool reverse) const;
   // Field value at a map point.
@@ -53,11 +57,21 @@ class Emcl2ScanModel {
     return value_[static_cast<std::size_t>(static_cast<int>(gy)) * static_cast<std::size_t>(width_) +
                   static_cast<std::size_t>(static_cast<int>(gx))];
   }
-  // Walks a beam in cell steps (all in cell units).
-  bool IsPenetrating(double ox, double oy, double range, double direction, double* hit_x, double* hit_y) const;
+  // One beam's walk in cell steps (all in cell units): origin, direction
+  // (cos, sin), reading; out: whether it penetrates, and its first wall hit.
+  struct RayWalk {
+    double ox, oy, c, s, range;
+    double d, hit_x, hit_y;
+    bool hit, penetrating, done;
+  };
+  void Penetrating(RayWalk* rays, std::size_t count) const;
 
-  DistanceField field_;
+  DistanceField field_;       // clamped well beyond the kernel, for skipping
   std::vector<float> value_;  // per cell
+  // Per cell, for the ray walk: [2i] how many following samples cannot be
+  // in a wall (255: this is a wall cell, value > 0.99); [2i+1] after a hit,
+  // the step to the next sample that could be open (0: this one is, value 0).
+  std::vector<std::uint8_t> walk_;
   Pose2 origin_;
   double origin_cos_ = 1.0, origin_sin_ = 0.0;
   double resolution_ = 0.05;
@@ -66,6 +80,12 @@ class Emcl2ScanModel {
   ScanBeams beams_;
   std::vector<double> valid_x_, valid_y_;  // valid endpoints in the base frame, cell units
   std::vector<std::size_t> valid_index_;   // selected-beam index of each valid beam
+  std::vector<double> valid_cos_, valid_sin_;  // of each valid beam's bearing
+  // Likelihood(): the field with a one-cell zero border, the valid
+  // endpoints as floats padded to a multiple of 8, and their cells.
+  std::vector<float> table_;
+  std::vector<float> end_x_, end_y_;
+  mutable std::vector<std::int32_t> index_;
 };
 
 }  // namespace locstudio

@@ -60,6 +60,9 @@ class OdomMotionModel {
   void Apply(const Pose2& motion, std::vector<PoseSample>& particles, Rng& rng) const;
 
  private:
+  struct Step;
+  Step Prepare(const Pose2& motion) const;
+  Pose2 Sample(const Pose2& pose, const Step& step, Rng& rng) const;
   bool omni_ = false;
   double a1_, a2_, a3_, a4_, a5_;
 };

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "engine/core/rng.h"
 #include "engine/mcl/emcl2_scan_model.h"
 #include "maps/raycast.h"
 #include "tests/mcl/synthetic_world.h"
@@ -71,6 +72,59 @@ TEST(Emcl2ScanModelTest, WallConflictDetectsPenetrationAndSensorResetPullsBack) 
   // Too close is not a penetration (the wall is just missing from the scan).
   Pose2 back(-0.4, 0.0, 0.0);
   EXPECT_FALSE(model.WallConflict(&back, 0.1, true, false));
+}
+
+// emcl2's wall conflict walked the plain way: every sample one cell apart
+// along every valid beam, read through the public field value.
+bool ReferenceWallConflict(const Emcl2ScanModel& model, const OccupancyGrid& grid, const LaserScan& scan,
+                           const Pose2& T, double range_threshold) {
+  const double res = grid.resolution();
+  int run = 0;
+  for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+    const double r = static_cast<double>(scan.ranges_m[i]);
+    if (!(r > static_cast<double>(scan.range_min_m) && r < static_cast<double>(scan.range_max_m))) continue;
+    const double a = T.yaw() + static_cast<double>(scan.AngleOf(static_cast<int>(i)));
+    bool hit = false, penetrating = false;
+    for (double d = 1.0; d < r / res && !penetrating; d += 1.0) {
+      const float v = model.Value(T.x() + d * res * std::cos(a), T.y() + d * res * std::sin(a));
+      if (!hit && v > 0.99f) {
+        hit = true;
+      } else if (hit && v == 0.0f) {
+        penetrating = true;
+      }
+    }
+    run = penetrating ? run + 1 : 0;
+    if (run > 0 && run * std::abs(static_cast<double>(scan.angle_increment_rad)) >= range_threshold) return true;
+  }
+  return false;
+}
+
+TEST(Emcl2ScanModelTest, SkippingRayWalkAgreesWithTheCellByCellWalk) {
+  // The model skips samples that cannot change a beam's verdict; on poses
+  // around the truth (right, near, through walls and off the map) it must
+  // give the verdict of the plain walk every time.
+  const auto grid = MakeRoomGrid();
+  SimOptions o;
+  o.T_base_laser = Pose2();
+  const Pose2 truth(2.5, 1.5, 0.3);
+  const LaserScan scan = SimulateScan(*grid, truth, o, 3);
+  for (const double max_dist : {0.2, 0.5}) {
+    Emcl2ScanModel model(*grid, max_dist);
+    ASSERT_GT(model.SetScan(scan, 0, 0, 1), 200u);
+    Rng rng(11);
+    int conflicts = 0;
+    for (int k = 0; k < 400; ++k) {
+      const double spread = k < 150 ? 0.03 : (k < 300 ? 0.1 : 1.0);
+      Pose2 p(truth.x() + rng.Gaussian(0, spread), truth.y() + rng.Gaussian(0, spread),
+              truth.yaw() + rng.Gaussian(0, 0.3 * spread));
+      const bool expected = ReferenceWallConflict(model, *grid, scan, p, 0.1);
+      Pose2 q = p;
+      EXPECT_EQ(model.WallConflict(&q, 0.1, false, false), expected) << max_dist << " " << p.x() << " " << p.y();
+      conflicts += expected ? 1 : 0;
+    }
+    EXPECT_GT(conflicts, 40) << max_dist;  // the poses do test both verdicts
+    EXPECT_LT(conflicts, 360) << max_dist;
+  }
 }
 
 TEST(Emcl2Test, ExpansionResetFiresOnlyWhenTheScanDisagrees) {
