@@ -17,6 +17,15 @@ constexpr double kClampMin = 0.1;        // Cartographer's submap probability bo
 constexpr double kClampMax = 0.9;
 constexpr double kMatchRegionSlackM = 2.0;  // match grids cover a bit more than a scan reaches, for reuse
 
+// T * p for many points with one cos / sin (the arithmetic of Pose2::operator*).
+struct Transformer {
+  explicit Transformer(const Pose2& T) : c(std::cos(T.yaw())), s(std::sin(T.yaw())), x(T.x()), y(T.y()) {}
+  Eigen::Vector2d operator()(const Eigen::Vector2d& p) const {
+    return {x + c * p.x() - s * p.y(), y + s * p.x() + c * p.y()};
+  }
+  double c, s, x, y;
+};
+
 }  // namespace
 
 const FieldTable<LidarOdometryConfig>& LidarOdometryConfig::Fields() {
@@ -137,20 +146,22 @@ void LidarOdometry::PrepareMatchGrid(const Pose2& predicted) {
   // the distance field and surface fits what they read around a point.
   const double a = CorrelativeSearchRotations(points_, search_params_, config_.resolution_m, &ranges_).half_angle();
   const double aw = std::min(a, M_PI);
-  const Pose2 lo(predicted.x(), predicted.y(), predicted.yaw() - aw);
-  const Pose2 hi(predicted.x(), predicted.y(), predicted.yaw() + aw);
+  const Transformer mid(predicted);
+  const Transformer lo(Pose2(predicted.x(), predicted.y(), predicted.yaw() - aw));
+  const Transformer hi(Pose2(predicted.x(), predicted.y(), predicted.yaw() + aw));
   Eigen::AlignedBox2d reach;
   double max_range = 0.0;
   for (const Eigen::Vector2d& p : points_) {
-    reach.extend(predicted * p);
-    reach.extend(lo * p);
-    reach.extend(hi * p);
+    reach.extend(mid(p));
+    reach.extend(lo(p));
+    reach.extend(hi(p));
     max_range = std::max(max_range, p.norm());
   }
   reach.extend(predicted.translation());
   const double window_m = CorrelativeWindowCells(search_params_, config_.resolution_m) * config_.resolution_m;
   const double sweep = a <= M_PI ? max_range * (1.0 - std::cos(0.5 * aw)) : 2.0 * max_range;
-  const double margin = window_m + config_.resolution_m + sweep + config_.match_max_distance_m + config_.normal_radius_m;
+  const double margin =
+      window_m + config_.resolution_m + sweep + config_.match_max_distance_m + config_.normal_radius_m;
   reach = Eigen::AlignedBox2d(reach.min().array() - margin, reach.max().array() + margin);
   const Submap& target = submaps_.front();
   if (match_grid_submap_ == target.id && match_grid_scans_ == static_cast<std::size_t>(target.scans) &&
@@ -197,7 +208,8 @@ void LidarOdometry::Match(const Pose2& predicted, ScanMatchResult* r) {
   if (cov.allFinite()) r->covariance = 0.5 * (cov + cov.transpose());
   // Score: mean likelihood of the points at the result.
   double sum = 0.0;
-  for (const Eigen::Vector2d& p : points_) sum += match_grid_.Likelihood(r->T_map_base * p);
+  const Transformer T(r->T_map_base);
+  for (const Eigen::Vector2d& p : points_) sum += match_grid_.Likelihood(T(p));
   r->score = sum / static_cast<double>(points_.size());
 }
 

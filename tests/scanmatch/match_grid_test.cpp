@@ -208,7 +208,9 @@ TEST(MatchGridTest, SearchLevelsHoldTheBlockMaximaOfTheLikelihood) {
       for (int x = 0; x < m.width(); ++x) {
         float expected = 0.0f;  // cells past the grid count 0
         for (int by = y; by < std::min(y + k, m.height()); ++by) {
-          for (int bx = x; bx < std::min(x + k, m.width()); ++bx) expected = std::max(expected, m.LikelihoodCell(bx, by));
+          for (int bx = x; bx < std::min(x + k, m.width()); ++bx) {
+            expected = std::max(expected, m.LikelihoodCell(bx, by));
+          }
         }
         ASSERT_EQ(data[static_cast<std::size_t>(y) * static_cast<std::size_t>(m.width()) + static_cast<std::size_t>(x)],
                   expected)
