@@ -153,7 +153,7 @@ int MapView::gtPointAt(QPointF pos, bool handle) const {
 void MapView::mousePressEvent(QMouseEvent* event) {
   last_pos_ = press_pos_ = event->position();
   drag_ = Drag::kNone;
-  if (event->button() == Qt::LeftButton && (tool_ == Tool::kPan || tool_ == Tool::kPlaceGtPoint)) {
+  if (event->button() == Qt::LeftButton && tool_ == Tool::kPan) {
     // The heading tip first: it may lie on another point's marker.
     if (const int h = gtPointAt(press_pos_, true); h >= 0) {
       drag_ = Drag::kTurn;

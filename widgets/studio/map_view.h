@@ -4,8 +4,8 @@
 // (left with the pan tool, middle always), zoom with the wheel about the
 // cursor; hover reports map coordinates and the cell value. Tools edit the
 // MapDocument (brush, line, rectangle) or place a ground-truth point
-// (press at the position, drag for the heading). With the pan or GT-point
-// tool, an existing GT point is dragged by its marker (position) or by the
+// (press at the position, drag for the heading; a new point may sit on an
+// old one). With the pan tool, an existing GT point is dragged by its marker (position) or by the
 // tip of its heading tick (heading); a click without a drag reports the map
 // point (keyframe picking). With LOCSTUDIO_TRACE set,
 // the GL set-up and frame times are printed to stderr.
