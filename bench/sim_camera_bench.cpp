@@ -1,9 +1,14 @@
 // Speed of the simulator with its RGB-D camera. The headline numbers are the
 // dynamic-corridor preset over 60 s (LiDAR 10 Hz, odometry and IMU 100 Hz,
 // RGB-D 30 Hz at 640 x 480, 14 people): in memory, and with the native
-// dataset (CSV + PNG images) written to disk as `locstudio-batch simulate`
-// does. Counter "sim_s_per_s" is simulated seconds per wall second (the
-// real-time factor); the target is >= 3.
+// dataset (CSV + PNG images) written to disk: ToDisk streams the images to
+// disk while the simulation runs (NativeDatasetFrameWriter as the
+// simulator's frame sink), ToDiskAfterwards writes the whole log once
+// simulated (WriteNativeDataset). The argument is the PNG level (0 stored,
+// 1 literal-only Huffman, native_dataset_png.h). Counter "sim_s_per_s" is
+// simulated seconds per wall second (the real-time factor); the target is
+// >= 3. On a shared machine read the load line of the output with it: the
+// run is CPU-bound (~30 s of CPU for the 60 s, rendering included).
 
 #include <benchmark/benchmark.h>
 
@@ -14,6 +19,7 @@
 #include "engine/io/image_io.h"
 #include "engine/io/native_dataset_png.h"
 #include "engine/io/native_dataset.h"
+#include "engine/io/native_dataset_frame_writer.h"
 #include "engine/render/offscreen_context.h"
 #include "engine/sim/camera_sim.h"
 #include "engine/sim/robot_motion.h"
@@ -38,36 +44,83 @@ Scenario LoadOrDie(const std::string& name, double duration_s) {
   return *sc;
 }
 
-void RunPreset(benchmark::State& state, const std::string& name, double duration_s, bool to_disk) {
+enum class Output { kMemory, kDiskStreamed, kDiskAfter };
+
+std::uintmax_t FolderBytes(const std::filesystem::path& dir) {
+  std::uintmax_t bytes = 0;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir, ec)) {
+    if (e.is_regular_file(ec)) bytes += e.file_size(ec);
+  }
+  return bytes;
+}
+
+// kDiskStreamed writes the images while the simulation runs (the frame
+// writer as the simulator's frame sink), kDiskAfter writes the whole log
+// once simulated (WriteNativeDataset).
+void RunPreset(benchmark::State& state, const std::string& name, double duration_s, Output output) {
   const Scenario sc = LoadOrDie(name, duration_s);
   const std::filesystem::path out = std::filesystem::temp_directory_path() / "locstudio_sim_camera_bench";
+  NativeDatasetWriteOptions options;
+  options.png_compression = static_cast<int>(state.range(0));
   std::size_t frames = 0;
+  std::uintmax_t bytes = 0;
   for (auto _ : state) {
-    auto r = Simulate(sc);
+    std::unique_ptr<NativeDatasetFrameWriter> writer;
+    if (output == Output::kDiskStreamed) writer = NativeDatasetFrameWriter::Open(out.string(), options).value();
+    auto r = Simulate(sc, nullptr, {}, nullptr, nullptr, writer ? writer->Sink() : CameraFrameSink{});
     if (!r.ok()) {
       state.SkipWithError(r.status().ToString().c_str());
       break;
     }
-    if (to_disk) {
-      const Status s = WriteNativeDataset(out.string(), r->log);
-      if (!s.ok()) {
-        state.SkipWithError(s.ToString().c_str());
-        break;
-      }
+    Status s = Status::Ok();
+    if (writer) s = writer->Finish(r->log);
+    if (output == Output::kDiskAfter) s = WriteNativeDataset(out.string(), r->log, options);
+    if (!s.ok()) {
+      state.SkipWithError(s.ToString().c_str());
+      break;
     }
     frames = r->log.Count(SensorKind::kRgbd);
     benchmark::DoNotOptimize(frames);
   }
+  if (output != Output::kMemory) bytes = FolderBytes(out);
   std::error_code ec;
   std::filesystem::remove_all(out, ec);
   state.counters["sim_s_per_s"] =
       benchmark::Counter(sc.settings.duration_s, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["frames"] = static_cast<double>(frames);
+  state.counters["bytes"] = static_cast<double>(bytes);
 }
 
-void BM_DynamicCorridor60sWithCamera(benchmark::State& state) { RunPreset(state, "dynamic-corridor", 60.0, false); }
+void BM_DynamicCorridor60sWithCamera(benchmark::State& state) {
+  RunPreset(state, "dynamic-corridor", 60.0, Output::kMemory);
+}
 void BM_DynamicCorridor60sWithCameraToDisk(benchmark::State& state) {
-  RunPreset(state, "dynamic-corridor", 60.0, true);
+  RunPreset(state, "dynamic-corridor", 60.0, Output::kDiskStreamed);
+}
+void BM_DynamicCorridor60sWithCameraToDiskAfterwards(benchmark::State& state) {
+  RunPreset(state, "dynamic-corridor", 60.0, Output::kDiskAfter);
+}
+
+// The writer alone: one 60 s simulation, written again each iteration at zlib
+// level range(0).
+void BM_WriteDynamicCorridor60s(benchmark::State& state) {
+  const Scenario sc = LoadOrDie("dynamic-corridor", 60.0);
+  auto r = Simulate(sc);
+  if (!r.ok()) {
+    state.SkipWithError(r.status().ToString().c_str());
+    return;
+  }
+  const std::filesystem::path out = std::filesystem::temp_directory_path() / "locstudio_sim_camera_bench_write";
+  NativeDatasetWriteOptions options;
+  options.png_compression = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    const Status s = WriteNativeDataset(out.string(), r->log, options);
+    if (!s.ok()) state.SkipWithError(s.ToString().c_str());
+  }
+  state.counters["bytes"] = static_cast<double>(FolderBytes(out));
+  std::error_code ec;
+  std::filesystem::remove_all(out, ec);
 }
 
 // One frame (render, readback, noise) in the dynamic corridor with its people.
@@ -146,12 +199,34 @@ void BM_EncodeFramePngFast(benchmark::State& state) {
 BENCHMARK(BM_EncodeFramePngFast)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_EncodeFramePng)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_CameraRenderOnly)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
-BENCHMARK(BM_DynamicCorridor60sWithCamera)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1)->Repetitions(3);
-BENCHMARK(BM_DynamicCorridor60sWithCameraToDisk)
+// Arg: zlib level of the PNGs (0 = stored, the writer's default).
+BENCHMARK(BM_DynamicCorridor60sWithCamera)
+    ->Arg(0)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(1)
     ->Repetitions(3);
+BENCHMARK(BM_DynamicCorridor60sWithCameraToDisk)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1)
+    ->Repetitions(3);
+BENCHMARK(BM_DynamicCorridor60sWithCameraToDiskAfterwards)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1)
+    ->Repetitions(3);
+BENCHMARK(BM_WriteDynamicCorridor60s)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Iterations(1)
+    ->Repetitions(2);
 BENCHMARK(BM_CameraFrame)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 }  // namespace

@@ -13,8 +13,10 @@ locstudio_add_library(io
     tum_rgbd.cpp
     native_dataset.cpp
     native_dataset_writer.cpp
+    native_dataset_frame_writer.cpp
     native_dataset_yaml.cpp
     native_dataset_png.cpp
+    deflate_huffman.cpp
     gt_points_io.cpp
     # any of the above, by content
     format.cpp

@@ -1,12 +1,14 @@
 #pragma once
 // INTERNAL to engine/io (the native dataset writer): a fast PNG encoder for
 // the images a dataset holds in memory (simulated RGB-D frames). One fixed
-// filter per image (Sub for 8-bit, Up for 16-bit samples) and zlib's fastest
-// level with run-length matching, instead of libpng's per-row adaptive
-// filter search. Level 0 stores the scanlines uncompressed (8x faster than
-// level 1 on noisy simulated frames, whose noise leaves little to compress
-// anyway: level 1 saves ~35 %). Any PNG reader reads them (PNG spec,
-// ISO/IEC 15948, sections 9 and 11).
+// filter per image (Sub for 8-bit, Up for 16-bit samples) instead of
+// libpng's per-row adaptive filter search, then by `zlib_level`:
+//   0     stored scanlines (no compression: a copy and the checksums);
+//   1     literal-only Huffman coding (deflate_huffman.h): on the noisy
+//         simulated frames about as small as zlib level 1 with run-length
+//         matching, at a small multiple of level 0's time;
+//   2..9  zlib at that level with run-length matching (Z_RLE).
+// Any PNG reader reads them (PNG spec, ISO/IEC 15948, sections 9 and 11).
 
 #include <string>
 

@@ -20,6 +20,7 @@
 #include "engine/io/native_dataset.h"
 #include "engine/io/native_dataset_layout.h"
 #include "engine/io/native_dataset_png.h"
+#include "engine/io/native_dataset_staging.h"
 #include "engine/io/native_dataset_yaml.h"
 
 namespace locstudio {
@@ -32,7 +33,7 @@ namespace nl = native_layout;
 // Removes the staging folder however the write ends.
 class Staging {
  public:
-  explicit Staging(const fs::path& folder) : dir_(folder / (".locstudio-staging-" + std::to_string(::getpid()))) {}
+  explicit Staging(const fs::path& folder) : dir_(native_internal::StagingFolder(folder.string())) {}
   ~Staging() {
     std::error_code ec;
     fs::remove_all(dir_, ec);
@@ -124,10 +125,14 @@ bool IsPng(const std::string& path) {
 // Puts the job's image into the staging folder; `*staged` is false when the
 // image already is that very file of the dataset.
 Status StageImage(const ImageJob& job, const fs::path& folder, const fs::path& staging, int png_level,
-                  bool* staged) {
+                  const native_internal::Prestaged* prestaged, bool* staged) {
   const RgbdFrame& f = *job.frame;
   const fs::path target = staging / job.rel;
   *staged = true;
+  const std::string& path = job.depth ? f.depth_path : f.rgb_path;
+  if (prestaged != nullptr && prestaged->rel.count(job.rel) != 0 && fs::path(path) == folder / job.rel) {
+    return Status::Ok();  // a frame writer put it there
+  }
   if (job.depth ? f.HasDepthBuffer() : f.HasRgbBuffer()) {
     LS_ASSIGN_OR_RETURN(const auto image, job.depth ? f.Depth() : f.Rgb());
     thread_local std::string png;
@@ -262,6 +267,18 @@ Status WriteNativeDataset(const std::string& folder, const SensorLog& log, const
 
 Status WriteNativeDataset(const std::string& folder, const SensorLog& log, const NativeDatasetWriteOptions& options,
                           const ProgressFn& progress) {
+  return native_internal::WriteNativeDatasetStaged(folder, log, options, progress, nullptr);
+}
+
+namespace native_internal {
+
+std::string StagingFolder(const std::string& folder) {
+  return (fs::path(folder) / (".locstudio-staging-" + std::to_string(::getpid()))).string();
+}
+
+Status WriteNativeDatasetStaged(const std::string& folder, const SensorLog& log,
+                                const NativeDatasetWriteOptions& options, const ProgressFn& progress,
+                                const Prestaged* prestaged) {
   Streams streams;
   std::vector<ImageJob> images;
   LS_RETURN_IF_ERROR(BuildStreams(log, &streams, &images));
@@ -272,7 +289,7 @@ Status WriteNativeDataset(const std::string& folder, const SensorLog& log, const
   fs::create_directories(dir, ec);
   if (ec) return IoError(folder + ": cannot create the dataset folder: " + ec.message());
   const Staging staging(dir);
-  fs::remove_all(staging.dir(), ec);
+  if (prestaged == nullptr) fs::remove_all(staging.dir(), ec);
 
   // Texts, dataset.yaml last so that it is renamed into place last.
   std::vector<std::pair<std::string, std::string>> texts;
@@ -302,7 +319,7 @@ Status WriteNativeDataset(const std::string& folder, const SensorLog& log, const
   const auto stage = [&](bool report) {
     for (std::size_t i = next++; i < images.size(); i = next++) {
       bool s = false;
-      results[i] = StageImage(images[i], dir, staging.dir(), options.png_compression, &s);
+      results[i] = StageImage(images[i], dir, staging.dir(), options.png_compression, prestaged, &s);
       was_staged[i] = s ? 1 : 0;
       const std::size_t d = ++done;
       if (report) {
@@ -343,5 +360,7 @@ Status WriteNativeDataset(const std::string& folder, const SensorLog& log, const
   ReportProgress(progress, 1.0, "dataset written");
   return Status::Ok();
 }
+
+}  // namespace native_internal
 
 }  // namespace locstudio

@@ -38,7 +38,7 @@ std::vector<CameraPerson> PeopleAt(const std::vector<PersonTrack>& tracks, doubl
 // The camera's frames and their ground truth, on `gl` or a context of our own.
 Status SimulateCamera(const Scenario& scenario, const World& world, const RobotMotion& motion, std::uint64_t seed,
                       const GlGetProcFn* gl, const ProgressFn& progress, const CancelToken* cancel,
-                      SimulationResult* result, std::vector<RgbdFrame>* frames) {
+                      const CameraFrameSink& sink, SimulationResult* result, std::vector<RgbdFrame>* frames) {
   std::unique_ptr<OffscreenContext> own;
   GlGetProcFn get_proc;
   if (gl != nullptr) {
@@ -61,6 +61,12 @@ Status SimulateCamera(const Scenario& scenario, const World& world, const RobotM
   frames->reserve(stamps.size());
   result->camera_truth.reserve(stamps.size());
   std::future<RgbdFrame> pending;  // after `camera`: waited for before the camera goes
+  const auto take = [&]() -> Status {
+    RgbdFrame frame = pending.get();
+    if (sink) LS_RETURN_IF_ERROR(sink(&frame));
+    frames->push_back(std::move(frame));
+    return Status::Ok();
+  };
   for (std::size_t i = 0; i < stamps.size(); ++i) {
     if (cancel != nullptr && cancel->cancelled()) return Cancelled();
     if (i % 8 == 0) {
@@ -71,13 +77,13 @@ Status SimulateCamera(const Scenario& scenario, const World& world, const RobotM
     const std::vector<CameraPerson> people = PeopleAt(result->people, t, scenario.camera.person_height_m);
     LS_ASSIGN_OR_RETURN(CameraSim::Rendered rendered, (*camera)->Render(stamps[i], pose, people));
     // The previous frame's noise ran on a worker while this one rendered.
-    if (pending.valid()) frames->push_back(pending.get());
+    if (pending.valid()) LS_RETURN_IF_ERROR(take());
     pending = std::async(std::launch::async, [sim = camera->get(), r = std::move(rendered)]() mutable {
       return sim->Finish(std::move(r));
     });
     result->camera_truth.push_back({stamps[i], (*camera)->CountVisible(pose, people, world.grid())});
   }
-  if (pending.valid()) frames->push_back(pending.get());
+  if (pending.valid()) LS_RETURN_IF_ERROR(take());
   camera->reset();  // GL objects go while the context is current
   return Status::Ok();
 }
@@ -135,7 +141,8 @@ Expected<World> BuildWorld(const Scenario& scenario, const OccupancyGrid* map) {
 }
 
 Expected<SimulationResult> Simulate(const Scenario& scenario, const OccupancyGrid* map, const ProgressFn& progress,
-                                    const CancelToken* cancel, const GlGetProcFn* gl) {
+                                    const CancelToken* cancel, const GlGetProcFn* gl,
+                                    const CameraFrameSink& frame_sink) {
   LS_RETURN_IF_ERROR(scenario.Validate());
   LS_ASSIGN_OR_RETURN(const World world, BuildWorld(scenario, map));
   const ScenarioSettings& s = scenario.settings;
@@ -200,7 +207,8 @@ Expected<SimulationResult> Simulate(const Scenario& scenario, const OccupancyGri
     }
   }
   if (scenario.camera.enabled) {
-    LS_RETURN_IF_ERROR(SimulateCamera(scenario, world, motion, camera_seed, gl, progress, cancel, &result, &frames));
+    LS_RETURN_IF_ERROR(
+        SimulateCamera(scenario, world, motion, camera_seed, gl, progress, cancel, frame_sink, &result, &frames));
   }
   for (const Timestamp stamp : SampleStamps(s.ground_truth_rate_hz, s.duration_s)) {
     truth.push_back({stamp, Pose3::FromPose2(motion.PoseAt(StampToSeconds(stamp)))});

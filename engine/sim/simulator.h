@@ -3,7 +3,8 @@
 // wheel odometry, IMU, ground-truth poses, the scenario as params), plus the
 // ground truth a log cannot carry: people tracks, kidnap events and the
 // world grid. Nothing touches the disk; engine/io's WriteNativeDataset
-// writes the log as a dataset folder.
+// writes the log as a dataset folder (or, for long camera runs, a
+// CameraFrameSink writes the images while the simulation goes on).
 //
 // Deterministic: the same scenario gives the same log bit for bit (camera
 // images included). The seed is forked in a fixed order into one Rng per
@@ -21,6 +22,7 @@
 // truth (the native dataset's merge order, so a written log reads back the
 // same).
 
+#include <functional>
 #include <vector>
 
 #include "engine/core/progress.h"
@@ -57,11 +59,20 @@ struct SimulationResult {
 // engine/io's map_server reader, and passes it).
 Expected<World> BuildWorld(const Scenario& scenario, const OccupancyGrid* map = nullptr);
 
+// Takes each camera frame as soon as it is complete, in frame order, on the
+// thread that called Simulate, before it goes into the log. It may replace
+// the frame (e.g. by one that loads its images from files it is writing,
+// engine/io's NativeDatasetFrameWriter), so a long run need not hold every
+// image in memory, and writing overlaps with rendering. An error stops the
+// simulation and is its result.
+using CameraFrameSink = std::function<Status(RgbdFrame* frame)>;
+
 // `gl`: the GL context current on this thread for the camera (null: make
-// an OSMesa one when the camera is enabled).
+// an OSMesa one when the camera is enabled). `frame_sink`: see above (empty:
+// the frames stay in memory).
 Expected<SimulationResult> Simulate(const Scenario& scenario, const OccupancyGrid* map = nullptr,
                                     const ProgressFn& progress = {}, const CancelToken* cancel = nullptr,
-                                    const GlGetProcFn* gl = nullptr);
+                                    const GlGetProcFn* gl = nullptr, const CameraFrameSink& frame_sink = {});
 
 // The sample stamps of a stream at `rate_hz` over [0, duration_s]:
 // round(k * 1e9 / rate) ns for k = 0, 1, ...

@@ -15,5 +15,6 @@ locstudio_add_test(io_datasets
     image_io_test.cpp
     tum_rgbd_test.cpp
     native_dataset_test.cpp
+    native_dataset_png_test.cpp
     gt_points_io_test.cpp
   DEPS locstudio::io)

@@ -3,12 +3,17 @@
 // determinism, fork order) and the native dataset round trip of the images.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <map>
 
+#include "engine/core/file_util.h"
 #include "engine/io/image_io.h"
 #include "engine/io/native_dataset.h"
+#include "engine/io/native_dataset_frame_writer.h"
 #include "engine/render/offscreen_context.h"
 #include "engine/sim/camera_sim.h"
 #include "engine/sim/simulator.h"
@@ -190,6 +195,75 @@ TEST(CameraSimulationTest, ImagesSurviveTheNativeDatasetRoundTrip) {
     ASSERT_TRUE(sim_testing::SameImage(**fa[i]->Rgb(), **rgb)) << "rgb " << i;
     ASSERT_TRUE(sim_testing::SameImage(**fa[i]->Depth(), **depth)) << "depth " << i;
   }
+}
+
+// Every file of a dataset folder, by path inside it, with its bytes.
+std::map<std::string, std::string> FolderFiles(const std::string& folder) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(folder)) {
+    if (e.is_regular_file()) {
+      files[std::filesystem::relative(e.path(), folder).string()] = ReadFileToString(e.path().string()).value();
+    }
+  }
+  return files;
+}
+
+TEST(CameraSimulationTest, FramesStreamedToDiskGiveTheSameDatasetAsWritingTheLogAfterwards) {
+  const Scenario sc = CameraRoom();
+  testing::TempDir dir;
+  for (const int level : {0, 1}) {
+    NativeDatasetWriteOptions options;
+    options.png_compression = level;
+    auto in_memory = Simulate(sc);
+    ASSERT_TRUE(in_memory.ok());
+    const std::string after = dir.File("after" + std::to_string(level));
+    ASSERT_TRUE(WriteNativeDataset(after, in_memory->log, options).ok());
+
+    const std::string streamed = dir.File("streamed" + std::to_string(level));
+    auto writer = NativeDatasetFrameWriter::Open(streamed, options);
+    ASSERT_TRUE(writer.ok()) << writer.status().ToString();
+    auto r = Simulate(sc, nullptr, {}, nullptr, nullptr, (*writer)->Sink());
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    // The log's frames no longer hold their images: they load them from the dataset.
+    const auto frames = r->log.All<RgbdFrame>();
+    ASSERT_EQ(frames.size(), 31u);
+    EXPECT_FALSE(frames[4]->HasRgbBuffer());
+    EXPECT_EQ(frames[4]->rgb_path, streamed + "/rgb/" + std::to_string(frames[4]->stamp) + ".png");
+    const Status s = (*writer)->Finish(r->log);
+    ASSERT_TRUE(s.ok()) << s.ToString();
+    const auto a = FolderFiles(after), b = FolderFiles(streamed);
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(a.size(), 6u + 2u * 31u);  // dataset.yaml, 5 CSVs, the images
+    for (const auto& [rel, bytes] : a) {
+      ASSERT_TRUE(b.count(rel) != 0) << rel;
+      ASSERT_TRUE(b.at(rel) == bytes) << rel;
+    }
+    // The simulated images, exactly, through the frames' own loaders.
+    const auto fa = in_memory->log.All<RgbdFrame>();
+    for (std::size_t i = 0; i < fa.size(); i += 10) {
+      ASSERT_TRUE(sim_testing::SameImage(**fa[i]->Rgb(), **frames[i]->Rgb())) << i;
+      ASSERT_TRUE(sim_testing::SameImage(**fa[i]->Depth(), **frames[i]->Depth())) << i;
+    }
+  }
+}
+
+TEST(CameraSimulationTest, AFailedStreamedImageWriteStopsTheSimulationNamingTheFile) {
+  const Scenario sc = CameraRoom();
+  testing::TempDir dir;
+  const std::string out = dir.File("run");
+  ASSERT_TRUE(WriteNativeDataset(out, Simulate(sc)->log).ok());
+  const auto before = FolderFiles(out);
+  auto writer = NativeDatasetFrameWriter::Open(out);
+  ASSERT_TRUE(writer.ok());
+  // A folder where the writer's temporary file of the frame at 0.1 s goes.
+  const std::string pid = std::to_string(::getpid());
+  std::filesystem::create_directories(out + "/.locstudio-staging-" + pid + "/depth/100000000.png.tmp." + pid);
+  auto r = Simulate(sc, nullptr, {}, nullptr, nullptr, (*writer)->Sink());
+  Status s = r.ok() ? (*writer)->Finish(r->log) : r.status();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find(out + "/depth/100000000.png"), std::string::npos) << s.ToString();
+  writer->reset();
+  EXPECT_EQ(FolderFiles(out), before);  // the dataset as it was, no staging left
 }
 
 }  // namespace
