@@ -115,6 +115,8 @@ ParameterPanel::ParameterPanel(QWidget* parent)
   layout->addWidget(scroll, 1);
   buildRows();
   sets_box_->setToolTip(tr("Parameter set: pick one to load it"));
+  sets_box_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  sets_box_->setMinimumContentsLength(9);  // a set name and the search box both readable at 400 px
   storeSet("default");
 
   connect(search_, &QLineEdit::textChanged, this, &ParameterPanel::setFilter);
