@@ -110,7 +110,13 @@ INSTANTIATE_TEST_SUITE_P(Logs, CarmenTrackingTest,
                                            Case{"carmen/intel-corrected.log.gz", "emcl2", 0.18, 4.2},
                                            Case{"carmen/aces-corrected.log.gz", "mcl", 0.11, 0.7},
                                            Case{"carmen/aces-corrected.log.gz", "amcl", 0.12, 0.7},
-                                           Case{"carmen/aces-corrected.log.gz", "emcl2", 0.2, 1.7}),
+                                           Case{"carmen/aces-corrected.log.gz", "emcl2", 0.2, 1.7},
+                                           // All three leave the reference for about 40 s (303-342 s:
+                                           // reversing through an open area where a third of the
+                                           // beams return nothing) and rejoin it after.
+                                           Case{"carmen/freiburg-079-corrected.log.gz", "mcl", 0.9, 13.0},
+                                           Case{"carmen/freiburg-079-corrected.log.gz", "amcl", 1.0, 15.0},
+                                           Case{"carmen/freiburg-079-corrected.log.gz", "emcl2", 0.9, 15.0}),
                          [](const auto& test_info) { return CaseName(test_info.param.log, test_info.param.pipeline); });
 
 // Converged at scan i: the next 10 estimates are within 0.3 m and 10 deg of
