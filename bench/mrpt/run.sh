@@ -11,12 +11,15 @@
 #   DATASETS="simul range_030_bearing_015"
 #   MODES="global tracking"
 #   TOOLS="mrpt ours"            which side(s) to run
-#   OURS_CONFIGS="amcl amcl_tuned"   our configurations (see ours_args below):
+#   OURS_CONFIGS="amcl amcl_tuned amcl_tuned_1k"   our configurations (see ours_args below):
 #                                amcl: MRPT's KLD settings, nav2's default models
 #                                amcl_tuned: + projects/carmen/params.yaml
-#                                  (likelihood_field_prob, alpha 0.02), and for
+#                                  (likelihood_field_prob, alpha 0.05), and for
 #                                  global starts random-particle recovery and a
 #                                  wide sensor model
+#                                amcl_tuned_1k: amcl_tuned with min_particles
+#                                  1000, near the count MRPT's finer KLD bins
+#                                  keep (median 1200-1400 in tracking)
 #                                emcl2, mcl: fixed particle counts
 #   OURS_MAP=simul_gt_map_mrpt_thresh.yaml   map_server map our filters use
 #   OURS_SET="..."               extra `--set section.key=value` words for ours
@@ -37,7 +40,7 @@ RUNS=${RUNS:-10}
 DATASETS=${DATASETS:-"simul range_030_bearing_015"}
 MODES=${MODES:-"global tracking"}
 TOOLS=${TOOLS:-"mrpt ours"}
-OURS_CONFIGS=${OURS_CONFIGS:-"amcl amcl_tuned"}
+OURS_CONFIGS=${OURS_CONFIGS:-"amcl amcl_tuned amcl_tuned_1k"}
 OURS_MAP=${OURS_MAP:-simul_gt_map_mrpt_thresh.yaml}
 OURS_SET=${OURS_SET:-}
 FIXED_PARTICLES_GLOBAL=${FIXED_PARTICLES_GLOBAL:-40000}
@@ -108,8 +111,9 @@ ours_args() {
     --set amcl.pf_err=$KLD_EPS --set amcl.pf_z=$KLD_Z"
   case $config in
     amcl) echo "amcl $amcl" ;;
-    amcl_tuned)
+    amcl_tuned | amcl_tuned_1k)
       local extra="--params $REPO/projects/carmen/params.yaml"
+      [ "$config" = amcl_tuned_1k ] && extra="$extra --set amcl.min_particles=1000"
       if [ "$mode" = global ]; then
         extra="$extra --set amcl.recovery_alpha_slow=0.001 --set amcl.recovery_alpha_fast=0.1
           --set amcl.laser_sigma_hit=0.5 --set amcl.laser_z_hit=0.2 --set amcl.laser_z_rand=0.8"
