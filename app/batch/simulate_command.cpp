@@ -11,6 +11,7 @@
 #include "engine/core/config_io.h"
 #include "engine/io/map_server.h"
 #include "engine/io/native_dataset.h"
+#include "engine/io/native_dataset_frame_writer.h"
 #include "engine/render/offscreen_context.h"
 #include "engine/sim/scenario.h"
 #include "engine/sim/simulator.h"
@@ -55,17 +56,19 @@ int RunSimulate(const SimulateArgs& a) {
     if (Status s = gl_context->MakeCurrent(); !s.ok()) return Fail(s);
     get_proc = OffscreenContext::GetProcFn();
   }
+  // Camera frames are encoded and written on workers while the simulation
+  // goes on; nothing in the dataset folder changes before Finish commits.
+  NativeDatasetWriteOptions write_options;
+  write_options.png_compression = a.png_compression;
+  auto writer = NativeDatasetFrameWriter::Open(a.out_dir, write_options);
+  if (!writer.ok()) return Fail(writer.status());
   ProgressBar bar("simulating");
   auto result = Simulate(*scenario, scenario->world.map.empty() ? nullptr : &map, bar.Callback(), nullptr,
-                         gl_context ? &get_proc : nullptr);
+                         gl_context ? &get_proc : nullptr, (*writer)->Sink());
   bar.Finish();
   if (!result.ok()) return Fail(result.status());
   ProgressBar writing("writing");
-  NativeDatasetWriteOptions write_options;
-  write_options.png_compression = a.png_compression;
-  if (Status s = WriteNativeDataset(a.out_dir, result->log, write_options, writing.Callback()); !s.ok()) {
-    return Fail(s);
-  }
+  if (Status s = (*writer)->Finish(result->log, writing.Callback()); !s.ok()) return Fail(s);
   writing.Finish();
   const SensorLog& log = result->log;
   std::printf("wrote %s: %.1f s, %zu laser scans, %zu odometry, %zu imu, %zu rgb-d frames, %zu ground-truth poses, "

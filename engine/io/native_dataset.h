@@ -48,7 +48,8 @@ Status WriteNativeDataset(const std::string& folder, const SensorLog& log, const
 struct NativeDatasetWriteOptions {
   // zlib level (0..9) of the PNGs encoded from images held in memory
   // (simulated frames). 0 stores them uncompressed: the fastest, 1.5 MB per
-  // 640 x 480 RGB-D frame; 1 saves ~35 % on noisy frames at ~8x the time.
+  // 640 x 480 RGB-D frame; 1 (a literal-only Huffman coder) saves ~40 % on
+  // noisy frames at ~4x the CPU; 2..9 are zlib with Z_RLE.
   int png_compression = 0;
 };
 Status WriteNativeDataset(const std::string& folder, const SensorLog& log, const NativeDatasetWriteOptions& options,

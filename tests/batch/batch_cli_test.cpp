@@ -12,6 +12,7 @@
 #include "engine/core/config_io.h"
 #include "engine/eval/evaluation.h"
 #include "engine/io/carmen_log.h"
+#include "engine/io/format.h"
 #include "engine/io/trajectory_io.h"
 #include "engine/sim/synthetic_run.h"
 #include "engine/mapping/grid_mapper.h"
@@ -227,6 +228,33 @@ TEST(BatchCliTest, SimulateBuildMapAndLocalizeEndToEnd) {
 
 namespace locstudio {
 namespace {
+
+TEST(BatchCliTest, SimulateWithTheCameraStreamsFramesThatTheDatasetReadsBack) {
+  // The camera's images are written while the simulation runs; the folder
+  // must read back with every frame's colour and depth image.
+  testing::TempDir dir;
+  const std::string data = dir.File("corridor");
+  auto r = RunBatch("simulate " + SourceDir() + "/projects/dynamic-corridor/scenario.yaml --set scenario.duration=2 " +
+                    "--set camera.width=160 --set camera.height=120 --set camera.fx=131 --set camera.fy=131 " +
+                    "--seed 4 --out " + data);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("61 rgb-d frames"), std::string::npos) << r.output;
+  auto log = LoadSensorLog(data);
+  ASSERT_TRUE(log.ok()) << log.status().ToString();
+  std::size_t frames = 0;
+  for (const RgbdFrame* f : log->All<RgbdFrame>()) {
+    auto rgb = f->Rgb();
+    auto depth = f->Depth();
+    ASSERT_TRUE(rgb.ok() && depth.ok()) << frames;
+    EXPECT_EQ((*rgb)->width, 160);
+    EXPECT_EQ((*depth)->height, 120);
+    ++frames;
+  }
+  EXPECT_EQ(frames, 61u);
+  for (const auto& entry : std::filesystem::directory_iterator(data)) {
+    EXPECT_EQ(entry.path().filename().string().rfind(".locstudio-staging", 0), std::string::npos) << entry.path();
+  }
+}
 
 TEST(BatchCliTest, GeneratedDefaultsCoverEveryPipelineAndLoadStrictly) {
   EvaluationConfig evaluate;
