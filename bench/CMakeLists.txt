@@ -16,6 +16,7 @@ locstudio_add_benchmark(scanmatch SOURCES scanmatch_bench.cpp DEPS locstudio::sc
 if(TARGET locstudio::studio)
   locstudio_add_benchmark(gui_tuning SOURCES gui_tuning_bench.cpp DEPS locstudio::studio)
   target_compile_definitions(bench_gui_tuning PRIVATE LOCSTUDIO_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  locstudio_add_benchmark(map_view SOURCES map_view_bench.cpp DEPS locstudio::studio)
 endif()
 locstudio_add_benchmark(sim_camera SOURCES sim_camera_bench.cpp DEPS locstudio::sim locstudio::render locstudio::io)
 target_compile_definitions(bench_sim_camera PRIVATE LOCSTUDIO_SIM_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
