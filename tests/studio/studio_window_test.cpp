@@ -8,8 +8,13 @@
 // time gap is printed beside it.
 
 #include <gtest/gtest.h>
+#include <QAbstractButton>
+#include <QApplication>
+#include <QTimer>
+#include <QMessageBox>
 
 #include <filesystem>
+#include <fstream>
 
 #include <QPushButton>
 #include <QTableView>
@@ -241,6 +246,62 @@ TEST_F(StudioWindowTest, AutosavedEditsAreRecoveredAfterARestart) {
   EXPECT_TRUE(second.document()->isModified()) << "recovered edits are unsaved edits";
   EXPECT_EQ(second.gtModel()->rowCount(), window_->gtModel()->rowCount());
   ASSERT_TRUE(testing::WaitUntil([&] { return !second.runManager()->isBusy(); }));
+  doc->undoStack()->undo();
+}
+
+TEST_F(StudioWindowTest, ACorruptOrMissingMapGivesAClearMessageAndKeepsTheUnsavedEdits) {
+  ASSERT_TRUE(window_->hasProject());
+  MapDocument* doc = window_->document();
+  const OccupancyGrid& map = window_->workspace()->map;
+  doc->paint(MapLayer::kMap, RectCells(map, ClampedCell(map, {20.0, 0.5}), ClampedCell(map, {20.5, 1.0})),
+             OccupancyGrid::kOccupied, "box");
+  ASSERT_TRUE(doc->isModified());
+  const OccupancyGrid edited = map;
+  // The project names its saved map (the earlier test saved it); two broken
+  // copies: garbage in the map's image, and no image.
+  const fs::path map_yaml = window_->workspace()->map_path;
+  ASSERT_EQ(map_yaml.parent_path(), tmp_->path() / "dynamic-corridor") << map_yaml;
+  std::string image;
+  {
+    std::ifstream in(map_yaml);
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("image:", 0) == 0) image = line.substr(line.find_first_not_of(" ", 6));
+    }
+  }
+  ASSERT_FALSE(image.empty());
+  const fs::path corrupt = tmp_->path() / "corrupt-map", missing = tmp_->path() / "missing-map";
+  fs::copy(tmp_->path() / "dynamic-corridor", corrupt, fs::copy_options::recursive);
+  fs::copy(tmp_->path() / "dynamic-corridor", missing, fs::copy_options::recursive);
+  testing::WriteText((corrupt / image).string(), "P5\n1294 660\n255\nnot the cells");
+  fs::remove(missing / image);
+  for (const fs::path& broken : {corrupt, missing}) {
+    // The open first asks about the unsaved edits; "Discard" goes on with
+    // the open, which then fails: the old project and its edits stay.
+    bool asked = false;
+    QTimer::singleShot(200, [&] {
+      for (QWidget* w : QApplication::topLevelWidgets()) {
+        auto* box = qobject_cast<QMessageBox*>(w);
+        if (box == nullptr || !box->isVisible() || box->button(QMessageBox::Discard) == nullptr) continue;
+        asked = true;
+        box->button(QMessageBox::Discard)->click();
+      }
+    });
+    bool opened = false, ok = true;
+    auto c = QObject::connect(window_, &StudioWindow::projectOpened, [&](bool success, const QString&) {
+      opened = true;
+      ok = success;
+    });
+    window_->openProject(QString::fromStdString(broken.string()));
+    ASSERT_TRUE(testing::WaitUntil([&] { return opened; })) << broken;
+    QObject::disconnect(c);
+    EXPECT_TRUE(asked) << "the unsaved edits were asked about";
+    std::printf("%s: %s\n", broken.filename().c_str(), qPrintable(window_->lastError()));
+    EXPECT_FALSE(ok) << broken;
+    EXPECT_TRUE(window_->lastError().contains(QString::fromStdString(image))) << window_->lastError().toStdString();
+    EXPECT_EQ(window_->workspace()->name, "dynamic-corridor");
+    EXPECT_TRUE(doc->isModified()) << broken;
+    EXPECT_EQ(window_->workspace()->map, edited) << broken;
+  }
   doc->undoStack()->undo();
 }
 
