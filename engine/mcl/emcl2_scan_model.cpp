@@ -1,5 +1,7 @@
 #include "engine/mcl/emcl2_scan_model.h"
 
+#include "engine/mcl/endpoint_cells.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -14,7 +16,7 @@ constexpr std::uint8_t kOpenStep = 0;    // walk_ after a hit: an open cell (val
 // A cell's distance value is exact at its centre; a point anywhere in the
 // cell is within sqrt(1/2) cell of it, so the walk keeps this margin.
 constexpr double kCellSlack = 1.5;
-constexpr std::size_t kLanes = 8;
+constexpr std::size_t kLanes = kEndpointLanes;
 constexpr std::size_t kRaysAtOnce = 8;  // rays walked side by side
 }  // namespace
 
@@ -101,30 +103,13 @@ float Emcl2ScanModel::Value(double x, double y) const {
 }
 
 double Emcl2ScanModel::Likelihood(const Pose2& T) const {
-  // As LikelihoodFieldModel: endpoint cells computed in float lanes with no
-  // memory dependence, clamped into the table's zero border (which also
-  // takes NaN), then summed.
+  // As LikelihoodFieldModel: the endpoints' cells (EndpointCells), then the
+  // table's values there (its border scores 0), summed.
   const GridPose g = ToGrid(T);
   const auto px = static_cast<float>(g.x + 1.0), py = static_cast<float>(g.y + 1.0);
   const auto c = static_cast<float>(g.c), s = static_cast<float>(g.s);
-  const auto xmax = static_cast<float>(width_ + 1), ymax = static_cast<float>(height_ + 1);
-  const auto istride = static_cast<std::int32_t>(width_ + 2);
-  const float* __restrict ex = end_x_.data();
-  const float* __restrict ey = end_y_.data();
-  std::int32_t* __restrict index = index_.data();
-  const std::size_t padded = end_x_.size();
-  for (std::size_t k = 0; k < padded; k += kLanes) {
-    for (std::size_t j = 0; j < kLanes; ++j) {  // fixed trip count: SIMD at -O2
-      const std::size_t b = k + j;
-      float fx = px + c * ex[b] - s * ey[b];
-      float fy = py + s * ex[b] + c * ey[b];
-      fx = fx > 0.0f ? fx : 0.0f;
-      fy = fy > 0.0f ? fy : 0.0f;
-      fx = fx < xmax ? fx : xmax;
-      fy = fy < ymax ? fy : ymax;
-      index[b] = static_cast<std::int32_t>(fy) * istride + static_cast<std::int32_t>(fx);
-    }
-  }
+  std::int32_t* index = index_.data();
+  EndpointCells(px, py, c, s, width_, height_, end_x_.data(), end_y_.data(), end_x_.size(), index);
   const float* table = table_.data();
   const std::size_t n = valid_x_.size();
   float sum = 0.0f;

@@ -1,5 +1,7 @@
 #include "engine/mcl/likelihood_field_model.h"
 
+#include "engine/mcl/endpoint_cells.h"
+
 #include <cmath>
 #include <algorithm>
 #include <cstdint>
@@ -74,26 +76,7 @@ void LikelihoodFieldModel::EndpointIndices(double x, double y, double yaw, std::
   const auto py = static_cast<float>((-os * rx + oc * ry) * inv_resolution_ + 1.0);
   const double th = yaw - origin_.yaw();
   const auto c = static_cast<float>(std::cos(th)), s = static_cast<float>(std::sin(th));
-  // Clamp into [0, size + 1]: cells 0 and size + 1 are the border.
-  const auto xmax = static_cast<float>(width_ + 1), ymax = static_cast<float>(height_ + 1);
-  const auto istride = static_cast<std::int32_t>(width_ + 2);
-  const float* __restrict ex = hit_x_.data();
-  const float* __restrict ey = hit_y_.data();
-  // Vectorizable, no memory dependence: over the hit arrays padded to a
-  // multiple of kLanes.
-  const std::size_t padded = hit_x_.size();
-  for (std::size_t k = 0; k < padded; k += kLanes) {
-    for (std::size_t j = 0; j < kLanes; ++j) {  // fixed trip count: SIMD at -O2
-      const std::size_t b = k + j;
-      float fx = px + c * ex[b] - s * ey[b];
-      float fy = py + s * ex[b] + c * ey[b];
-      fx = fx > 0.0f ? fx : 0.0f;  // also maps NaN to the border
-      fy = fy > 0.0f ? fy : 0.0f;
-      fx = fx < xmax ? fx : xmax;
-      fy = fy < ymax ? fy : ymax;
-      index[b] = static_cast<std::int32_t>(fy) * istride + static_cast<std::int32_t>(fx);
-    }
-  }
+  EndpointCells(px, py, c, s, width_, height_, hit_x_.data(), hit_y_.data(), hit_x_.size(), index);
 }
 
 double LikelihoodFieldModel::ScanScore(double x, double y, double yaw) const {

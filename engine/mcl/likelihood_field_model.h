@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/mcl/endpoint_cells.h"
 #include "engine/mcl/laser_model.h"
 #include "engine/mcl/scan_beams.h"
 #include "maps/distance_field.h"
@@ -64,7 +65,7 @@ class LikelihoodFieldModel : public LaserModel {
   std::vector<float> pz3_;
   std::vector<std::uint8_t> near_;  // beam skipping: cell within beam_skip_distance of an obstacle
   ScanBeams beams_;
-  static constexpr std::size_t kLanes = 8;
+  static constexpr std::size_t kLanes = kEndpointLanes;
   std::vector<float> hit_x_, hit_y_;  // hit endpoints in the base frame, cell units, padded to kLanes
   std::size_t hit_count_ = 0;
   mutable std::vector<std::int32_t> index_;  // per-update scratch of ScanScore
