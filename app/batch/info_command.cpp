@@ -11,6 +11,7 @@
 #include "app/batch/commands.h"
 #include "app/batch/exit_codes.h"
 #include "app/batch/output.h"
+#include "engine/eval/odometry_check.h"
 #include "engine/io/format.h"
 #include "engine/io/gt_points_io.h"
 #include "engine/io/map_server.h"
@@ -66,6 +67,26 @@ ordered_json DescribeLog(const SensorLog& log) {
   }
   const Trajectory gt = GroundTruthTrajectory(log);
   if (!gt.empty()) j["ground_truth"] = {{"poses", gt.size()}, {"path_length_m", Round(gt.PathLength(), 3)}};
+  // What a filter driven by this odometry has to absorb per step.
+  const OdometryCheck odo = CheckOdometry(log, gt);
+  if (odo.steps > 0) {
+    ordered_json o{{"steps", odo.steps},
+                   {"translation_error_median_m", Round(odo.translation_error_median_m, 4)},
+                   {"translation_error_p95_m", Round(odo.translation_error_p95_m, 4)},
+                   {"rotation_error_median_deg", Round(odo.rotation_error_median_deg, 3)},
+                   {"rotation_error_p95_deg", Round(odo.rotation_error_p95_deg, 3)},
+                   {"backward_steps", {{"ground_truth", odo.ground_truth_backward_steps},
+                                       {"odometry", odo.odometry_backward_steps}}},
+                   {"opposite_direction_steps", odo.opposite_direction_steps}};
+    if (odo.longest_opposite_run_steps > 0) {
+      const Timestamp t0 = log.StartStamp();
+      o["longest_opposite_run"] = {{"from_s", Round(StampToSeconds(odo.longest_opposite_run_start - t0), 3)},
+                                   {"to_s", Round(StampToSeconds(odo.longest_opposite_run_end - t0), 3)},
+                                   {"steps", odo.longest_opposite_run_steps},
+                                   {"distance_m", Round(odo.longest_opposite_run_distance_m, 3)}};
+    }
+    j["odometry_vs_ground_truth"] = o;
+  }
   if (!log.params.empty()) {
     ordered_json p = ordered_json::object();
     for (const auto& [k, v] : log.params) p[k] = v;

@@ -7,5 +7,6 @@ locstudio_add_library(eval
     tum_compat.cpp
     gt_points.cpp
     eval_report.cpp
+    odometry_check.cpp
   DEPS locstudio::core locstudio::sensors
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -7,4 +7,5 @@ locstudio_add_test(eval
     gt_points_test.cpp
     eval_report_test.cpp
     tum_reference_test.cpp
+    odometry_check_test.cpp
   DEPS locstudio::eval locstudio::io nlohmann_json::nlohmann_json)
