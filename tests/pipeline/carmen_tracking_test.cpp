@@ -18,6 +18,7 @@
 
 #include "engine/core/config_io.h"
 #include "engine/eval/evaluation.h"
+#include "engine/eval/odometry_check.h"
 #include "engine/io/format.h"
 #include "engine/mapping/grid_mapper.h"
 #include "engine/pipeline/default_registry.h"
@@ -111,13 +112,36 @@ INSTANTIATE_TEST_SUITE_P(Logs, CarmenTrackingTest,
                                            Case{"carmen/aces-corrected.log.gz", "mcl", 0.11, 0.7},
                                            Case{"carmen/aces-corrected.log.gz", "amcl", 0.12, 0.7},
                                            Case{"carmen/aces-corrected.log.gz", "emcl2", 0.2, 1.7},
-                                           // All three leave the reference for about 40 s (303-342 s:
-                                           // reversing through an open area where a third of the
-                                           // beams return nothing) and rejoin it after.
+                                           // All three leave the reference for about 40 s (303-342 s)
+                                           // and rejoin it after: the robot reverses 3.3 m there while
+                                           // the raw odometry reports forward motion (see
+                                           // Freiburg079OdometryReportsReversingAsForwardMotion).
                                            Case{"carmen/freiburg-079-corrected.log.gz", "mcl", 0.9, 13.0},
                                            Case{"carmen/freiburg-079-corrected.log.gz", "amcl", 1.0, 15.0},
                                            Case{"carmen/freiburg-079-corrected.log.gz", "emcl2", 0.9, 15.0}),
                          [](const auto& test_info) { return CaseName(test_info.param.log, test_info.param.pipeline); });
+
+// Why the filters lose freiburg-079 for a while: its raw odometry carries
+// no sign. It never reports a backward step, while the corrected poses
+// reverse, and the scans agree with the corrected poses: of the endpoints
+// of the scan 0.2 s (0.5 s) after 302.0 s, 97 % (83 %) land within 5 cm of
+// the 302.0 s scan's when placed by the corrected motion, 51 % (26 %) when
+// placed by the odometry's. The longest such run is
+// 29 steps, 302.2-308.4 s from the start, 3.3 m.
+TEST(CarmenOdometryTest, Freiburg079OdometryReportsReversingAsForwardMotion) {
+  LS_REQUIRE_DATA("carmen/freiburg-079-corrected.log.gz");
+  const LoadedLog& l = Load("carmen/freiburg-079-corrected.log.gz");
+  const OdometryCheck c = CheckOdometry(l.log, l.gt);
+  EXPECT_EQ(c.steps, 4790u);
+  EXPECT_EQ(c.odometry_backward_steps, 0u);
+  EXPECT_GT(c.ground_truth_backward_steps, 200u);
+  EXPECT_GT(c.opposite_direction_steps, 100u);
+  EXPECT_EQ(c.longest_opposite_run_steps, 29u);
+  EXPECT_NEAR(StampToSeconds(c.longest_opposite_run_start - l.log.StartStamp()), 302.2, 0.1);
+  EXPECT_NEAR(c.longest_opposite_run_distance_m, 3.25, 0.05);
+  // Elsewhere the odometry is good: a few centimetres per step.
+  EXPECT_LT(c.translation_error_median_m, 0.03);
+}
 
 // Converged at scan i: the next 10 estimates are within 0.3 m and 10 deg of
 // the corrected pose, and at least 95 % of all estimates from i on are.
