@@ -5,6 +5,10 @@
 # alpha 0.05 covers freiburg-079 too, whose raw odometry between scans is
 # off by 2.7 cm (median; 8 cm at the 95th percentile) on ~10 cm steps:
 # with 0.02 AMCL loses it there, at a cost of 0.005-0.015 m on intel/aces.
+# freiburg-079's odometry also never reports reversing (`locstudio-batch
+# info` shows 0 backward steps against 249 in the corrected poses); no
+# motion noise covers its 3.3 m reverse at 302-308 s, where every filter
+# loses the pose for about 40 s.
 # The product likelihood (likelihood_field_prob) keeps the estimate on the
 # scan's best fit instead of the prediction's mean.
 #   locstudio-batch localize LOG --map-from-gt --pipeline amcl \
