@@ -5,18 +5,37 @@
 #include "engine/mcl/amcl.h"
 #include "engine/mcl/emcl2.h"
 #include "engine/mcl/mcl.h"
+#include "engine/scanmatch/lidar_odometry.h"
 
 namespace locstudio {
 
 namespace {
+
+// Where the filter's motion update takes its motion from; a key of the
+// filter's own section (e.g. amcl.motion_source).
+struct MotionSourceConfig {
+  std::string motion_source = "odometry";
+
+  static const FieldTable<MotionSourceConfig>& Fields() {
+    static const auto table = FieldTable<MotionSourceConfig>().Choice(
+        "motion_source", &MotionSourceConfig::motion_source, {"odometry", "lidar_odom"},
+        "motion between updates: the wheel odometry, or LiDAR odometry (scan-to-submap matching with "
+        "the wheel odometry as its prior) for odometry that slips or loses its sign");
+    return table;
+  }
+  Status Validate() const { return Status::Ok(); }
+};
 
 // One adapter for the three filters; they share SetPose /
 // GlobalLocalization / Update / particles() / estimate().
 template <typename Filter>
 class ParticleFilterLocalizer : public Localizer {
  public:
-  ParticleFilterLocalizer(std::string name, std::unique_ptr<Filter> filter)
-      : name_(std::move(name)), filter_(std::move(filter)) {}
+  // With `lidar_odometry`, the filter moves by its increments between scans
+  // instead of the wheel odometry's, which then only seeds its matching.
+  ParticleFilterLocalizer(std::string name, std::unique_ptr<Filter> filter,
+                          std::unique_ptr<LidarOdometry> lidar_odometry = nullptr)
+      : name_(std::move(name)), filter_(std::move(filter)), lidar_odometry_(std::move(lidar_odometry)) {}
 
   std::string Name() const override { return name_; }
 
@@ -29,6 +48,8 @@ class ParticleFilterLocalizer : public Localizer {
     motion_ = Pose2();
     have_odom_ = false;
     odom_events_seen_ = false;
+    odom_at_prev_scan_.reset();
+    if (lidar_odometry_ != nullptr) lidar_odometry_->Reset(Pose2());
     initialized_ = true;
     stamp_ = 0;
     diagnostics_ = StepDiagnostics{};
@@ -46,9 +67,25 @@ class ParticleFilterLocalizer : public Localizer {
     if (!odom_events_seen_ && scan->has_odom_pose) Accumulate(scan->T_odom_base);
     stamp_ = scan->stamp;
     const auto start = std::chrono::steady_clock::now();
-    const FilterUpdate u = filter_->Update(motion_, *scan);
+    double match_score = StepDiagnostics::kNaN;
+    if (lidar_odometry_ != nullptr) {
+      // The wheel odometry since the previous scan is the matcher's prior;
+      // the matched increment is the filter's motion.
+      std::optional<Pose2> delta;
+      if (have_odom_ && odom_at_prev_scan_) delta = odom_at_prev_scan_->Inverse() * last_odom_;
+      if (have_odom_) odom_at_prev_scan_ = last_odom_;
+      const Pose2 before = lidar_odometry_->pose();
+      const ScanMatchResult r = lidar_odometry_->AddScan(*scan, delta);
+      lidar_motion_ = lidar_motion_ * (before.Inverse() * r.T_map_base);
+      if (r.matched) match_score = r.score;
+    }
+    const Pose2& motion = lidar_odometry_ != nullptr ? lidar_motion_ : motion_;
+    const FilterUpdate u = filter_->Update(motion, *scan);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    if (u.updated) motion_ = Pose2();
+    if (u.updated) {
+      motion_ = Pose2();
+      lidar_motion_ = Pose2();
+    }
     StepDiagnostics d;
     d.stamp = scan->stamp;
     d.updated = u.updated;
@@ -59,6 +96,7 @@ class ParticleFilterLocalizer : public Localizer {
     d.spread_rad = filter_->estimate().spread_rad;
     d.emcl_alpha = u.emcl_alpha;
     d.reset = u.reset;
+    d.scan_match_score = match_score;
     diagnostics_ = d;
   }
 
@@ -66,7 +104,7 @@ class ParticleFilterLocalizer : public Localizer {
     if (!initialized_) return std::nullopt;
     PoseEstimate e;
     e.stamp = stamp_;
-    e.T_map_base = filter_->estimate().mean * motion_;
+    e.T_map_base = filter_->estimate().mean * (lidar_odometry_ != nullptr ? lidar_motion_ : motion_);
     e.covariance = filter_->estimate().covariance;
     return e;
   }
@@ -89,7 +127,10 @@ class ParticleFilterLocalizer : public Localizer {
 
   std::string name_;
   std::unique_ptr<Filter> filter_;
+  std::unique_ptr<LidarOdometry> lidar_odometry_;  // motion_source lidar_odom only
   Pose2 motion_;  // odometry motion since the filter's last update
+  Pose2 lidar_motion_;  // LiDAR odometry motion since the filter's last update
+  std::optional<Pose2> odom_at_prev_scan_;
   Pose2 last_odom_;
   bool have_odom_ = false;
   bool odom_events_seen_ = false;
@@ -103,20 +144,31 @@ class ParticleFilterFactory : public LocalizerFactory {
  public:
   explicit ParticleFilterFactory(std::string name) : name_(std::move(name)) {}
 
-  std::vector<ConfigView> Parameters() override { return {Bind(name_, config_)}; }
+  // One section: the filter's fields, then motion_source.
+  std::vector<ConfigView> Parameters() override {
+    const ConfigView filter = Bind(name_, config_);
+    const ConfigView motion = Bind(name_, motion_);
+    std::vector<BoundField> fields = filter.fields();
+    fields.insert(fields.end(), motion.fields().begin(), motion.fields().end());
+    return {ConfigView(name_, std::move(fields))};
+  }
 
   Expected<std::unique_ptr<Localizer>> Create(std::shared_ptr<const OccupancyGrid> map,
                                               std::uint64_t seed) override {
     if (map == nullptr) return InvalidArgument(name_ + ": needs a map");
+    LS_RETURN_IF_ERROR(ValidateConfig(motion_, name_));
     auto filter = Filter::Create(std::move(map), config_, seed);
     if (!filter.ok()) return filter.status();
-    return std::unique_ptr<Localizer>(
-        std::make_unique<ParticleFilterLocalizer<Filter>>(name_, std::move(filter).value()));
+    std::unique_ptr<LidarOdometry> lidar_odometry;
+    if (motion_.motion_source == "lidar_odom") lidar_odometry = std::make_unique<LidarOdometry>(LidarOdometryConfig{});
+    return std::unique_ptr<Localizer>(std::make_unique<ParticleFilterLocalizer<Filter>>(
+        name_, std::move(filter).value(), std::move(lidar_odometry)));
   }
 
  private:
   std::string name_;
   Config config_;
+  MotionSourceConfig motion_;
 };
 
 }  // namespace

@@ -9,9 +9,15 @@
 //  * on each LaserScan passes the accumulated motion and the scan to the
 //    filter, which runs the motion and measurement update when its motion
 //    threshold says so (the motion then starts accumulating afresh),
+//  * or, with <name>.motion_source = lidar_odom, moves the filter by a
+//    LiDAR odometry's increments instead (engine/scanmatch/lidar_odometry.h,
+//    default settings, seeded with the wheel odometry between scans): for
+//    odometry that slips, stalls or reports reversing as forward motion
+//    (freiburg-079), at the matcher's cost per scan,
 //  * reports the filter's estimate composed with the motion accumulated since
 //    its last update, and per-scan health signals (particles, ESS, spread,
-//    EMCL2 alpha, resets, update time measured with steady_clock).
+//    EMCL2 alpha, resets, the LiDAR odometry's match score, update time
+//    measured with steady_clock, the matching included).
 
 #include "engine/pipeline/registry.h"
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 
 #include "engine/core/config_io.h"
 #include "engine/pipeline/mcl_localizers.h"
@@ -222,12 +223,69 @@ TEST(LocalizationTest, SameSeedSameTrajectoryBitForBitOtherSeedDiffers) {
   }
 }
 
+// The default run with the wheel odometry stalled (reporting no motion)
+// from scan `from` for `count` scans while the robot drives on.
+SimRun StalledOdometrySim(std::size_t from, std::size_t count) {
+  const SimRun sim = DefaultSim();
+  const Timestamp t0 = sim.stamps[from], t1 = sim.stamps[from + count];
+  std::optional<Pose2> at_t0, at_t1;
+  for (const auto& e : sim.log) {
+    if (const auto* o = std::get_if<Odometry>(&e)) {
+      if (!at_t0 && o->stamp >= t0) at_t0 = o->T_odom_base;
+      if (!at_t1 && o->stamp >= t1) at_t1 = o->T_odom_base;
+    }
+  }
+  SimRun out = sim;
+  out.log = SensorLog();
+  for (const auto& e : sim.log) {
+    if (const auto* o = std::get_if<Odometry>(&e); o != nullptr && o->stamp >= t0) {
+      Odometry stalled = *o;
+      stalled.T_odom_base = o->stamp < t1 ? *at_t0 : *at_t0 * (at_t1->Inverse() * o->T_odom_base);
+      out.log.Add(stalled);
+    } else {
+      out.log.Add(e);
+    }
+  }
+  return out;
+}
+
+TEST(LocalizationTest, WithLidarOdometryAsTheMotionSourceTheFiltersTrackThroughAStalledOdometry) {
+  // 2 s of stalled odometry while the robot drives about 1 m: following the
+  // wheel odometry, each filter is left behind; moved by LiDAR odometry,
+  // each tracks as on the clean run.
+  constexpr std::size_t kFrom = 60, kCount = 20;
+  const SimRun sim = StalledOdometrySim(kFrom, kCount);
+  const double driven = (sim.truth[kFrom + kCount].translation() - sim.truth[kFrom].translation()).norm();
+  ASSERT_GT(driven, 0.5);
+  for (const LocalizerEntry& entry : {MclEntry(), AmclEntry(), Emcl2Entry()}) {
+    SCOPED_TRACE(entry.name);
+    const Outcome wheel = RunPipeline(entry, {}, sim, InitialPose::At(sim.truth.front()));
+    ASSERT_FALSE(wheel.pos_err.empty());
+    double wheel_worst = 0.0;
+    for (std::size_t i = kFrom; i <= kFrom + kCount; ++i) wheel_worst = std::max(wheel_worst, wheel.pos_err[i]);
+    std::printf("%s: worst error in the stall, wheel odometry %.3f m\n", entry.name.c_str(), wheel_worst);
+    EXPECT_GT(wheel_worst, 0.25);
+    const Outcome lidar =
+        RunPipeline(entry, {entry.name + ".motion_source=lidar_odom"}, sim, InitialPose::At(sim.truth.front()));
+    ExpectTracks(lidar);
+    double worst = 0.0;
+    for (std::size_t i = kFrom; i <= kFrom + kCount; ++i) worst = std::max(worst, lidar.pos_err[i]);
+    std::printf("%s: worst error in the stall, LiDAR odometry %.3f m\n", entry.name.c_str(), worst);
+    EXPECT_LT(worst, 0.15);
+    // The matcher's score is in the health signals.
+    EXPECT_TRUE(std::isfinite(lidar.result.diagnostics[kFrom].scan_match_score));
+    EXPECT_FALSE(std::isfinite(wheel.result.diagnostics[kFrom].scan_match_score));
+  }
+}
+
 TEST(LocalizationTest, FactoriesExposeTheirSectionsAndValidate) {
   for (const LocalizerEntry& entry : {MclEntry(), AmclEntry(), Emcl2Entry()}) {
     auto factory = entry.make_factory();
     std::vector<ConfigView> views = factory->Parameters();
     ASSERT_EQ(views.size(), 1u);
     EXPECT_EQ(views[0].section(), entry.name);
+    ASSERT_NE(views[0].Find("motion_source"), nullptr) << entry.name;
+    EXPECT_FALSE(ApplyOverride(entry.name + ".motion_source=gps", views).ok());
     EXPECT_FALSE(factory->Create(nullptr, 1).ok()) << entry.name;
   }
   auto amcl = AmclEntry().make_factory();
