@@ -70,6 +70,7 @@ struct Case {
   const char* pipeline;
   double max_rmse_m;
   double max_rmse_deg;
+  const char* params = "params.yaml";  // in projects/carmen
 };
 
 class CarmenTrackingTest : public ::testing::TestWithParam<Case> {};
@@ -81,7 +82,7 @@ TEST_P(CarmenTrackingTest, TracksTheWholeLogAgainstTheCorrectedPoses) {
   ASSERT_GT(data.gt.size(), 100u);
   ASSERT_TRUE(data.map);
   const Trajectory& gt = data.gt;
-  auto run = RunWithParams(data, c.pipeline, "params.yaml", InitialPose::At(gt[0].pose.ToPose2(), gt[0].stamp), 1);
+  auto run = RunWithParams(data, c.pipeline, c.params, InitialPose::At(gt[0].pose.ToPose2(), gt[0].stamp), 1);
   ASSERT_TRUE(run.ok()) << run.status().ToString();
   ASSERT_EQ(run->trajectory.size(), gt.size());  // an estimate at every scan
 
@@ -91,17 +92,19 @@ TEST_P(CarmenTrackingTest, TracksTheWholeLogAgainstTheCorrectedPoses) {
   ASSERT_TRUE(result.ok()) << result.status().ToString();
   const double rmse_m = result->ate.translation_m.rmse;
   const double rmse_deg = result->ate.rotation_deg.rmse;
-  std::printf("%s %s: ATE %.3f m, %.2f deg over %zu poses (max %.3f m); %.2f s CPU, median update %.3f ms\n", c.log,
-              c.pipeline, rmse_m, rmse_deg, result->ate.pairs, result->ate.translation_m.max, run->timings.cpu_s,
+  std::printf("%s %s (%s): ATE %.3f m, %.2f deg over %zu poses (max %.3f m); %.2f s CPU, median update %.3f ms\n",
+              c.log, c.pipeline, c.params, rmse_m, rmse_deg, result->ate.pairs, result->ate.translation_m.max, run->timings.cpu_s,
               run->timings.update_median_ms);
   EXPECT_LT(rmse_m, c.max_rmse_m);
   EXPECT_LT(rmse_deg, c.max_rmse_deg);
 }
 
-std::string CaseName(const char* log, const char* pipeline) {
-  std::string name = log;
+std::string CaseName(const Case& c) {
+  std::string name = c.log;
   name = name.substr(name.find('/') + 1);
-  return name.substr(0, name.find('-')) + "_" + pipeline;
+  name = name.substr(0, name.find('-')) + "_" + c.pipeline;
+  if (std::string(c.params) != "params.yaml") name += "_lidar_odom";
+  return name;
 }
 
 // Bounds sit about 30 % above the figures measured with seed 1.
@@ -118,8 +121,19 @@ INSTANTIATE_TEST_SUITE_P(Logs, CarmenTrackingTest,
                                            // Freiburg079OdometryReportsReversingAsForwardMotion).
                                            Case{"carmen/freiburg-079-corrected.log.gz", "mcl", 0.9, 13.0},
                                            Case{"carmen/freiburg-079-corrected.log.gz", "amcl", 1.0, 15.0},
-                                           Case{"carmen/freiburg-079-corrected.log.gz", "emcl2", 0.9, 15.0}),
-                         [](const auto& test_info) { return CaseName(test_info.param.log, test_info.param.pipeline); });
+                                           Case{"carmen/freiburg-079-corrected.log.gz", "emcl2", 0.9, 15.0},
+                                           // Moved by LiDAR odometry (params_lidar_odom.yaml), all three
+                                           // track freiburg-079 too, and MCL and AMCL reach 0.05 m on intel.
+                                           Case{"carmen/intel-corrected.log.gz", "mcl", 0.055, 0.85, "params_lidar_odom.yaml"},
+                                           Case{"carmen/intel-corrected.log.gz", "amcl", 0.056, 0.9, "params_lidar_odom.yaml"},
+                                           Case{"carmen/intel-corrected.log.gz", "emcl2", 0.12, 1.3, "params_lidar_odom.yaml"},
+                                           Case{"carmen/aces-corrected.log.gz", "mcl", 0.095, 0.6, "params_lidar_odom.yaml"},
+                                           Case{"carmen/aces-corrected.log.gz", "amcl", 0.1, 0.65, "params_lidar_odom.yaml"},
+                                           Case{"carmen/aces-corrected.log.gz", "emcl2", 0.33, 0.8, "params_lidar_odom.yaml"},
+                                           Case{"carmen/freiburg-079-corrected.log.gz", "mcl", 0.12, 1.4, "params_lidar_odom.yaml"},
+                                           Case{"carmen/freiburg-079-corrected.log.gz", "amcl", 0.12, 1.4, "params_lidar_odom.yaml"},
+                                           Case{"carmen/freiburg-079-corrected.log.gz", "emcl2", 0.12, 2.1, "params_lidar_odom.yaml"}),
+                         [](const auto& test_info) { return CaseName(test_info.param); });
 
 // Why the filters lose freiburg-079 for a while: its raw odometry carries
 // no sign. It never reports a backward step, while the corrected poses
@@ -206,7 +220,9 @@ INSTANTIATE_TEST_SUITE_P(Logs, CarmenGlobalTest,
                                            GlobalCase{"carmen/intel-corrected.log.gz", "emcl2"},
                                            GlobalCase{"carmen/aces-corrected.log.gz", "amcl"},
                                            GlobalCase{"carmen/aces-corrected.log.gz", "emcl2"}),
-                         [](const auto& test_info) { return CaseName(test_info.param.log, test_info.param.pipeline); });
+                         [](const auto& test_info) {
+                           return CaseName(Case{test_info.param.log, test_info.param.pipeline, 0.0, 0.0});
+                         });
 
 }  // namespace
 }  // namespace locstudio
