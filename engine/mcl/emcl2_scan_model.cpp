@@ -140,6 +140,7 @@ void Emcl2ScanModel::Penetrating(RayWalk* rays, std::size_t count) const {
     RayWalk& r = rays[j];
     r.d = 1.0;
     r.hit = false;
+    r.hit_x = r.hit_y = 0.0;
     r.penetrating = false;
     r.done = !(r.d < r.range);
     if (!r.done) ++active;
@@ -183,7 +184,37 @@ void Emcl2ScanModel::Penetrating(RayWalk* rays, std::size_t count) const {
   }
 }
 
+void Emcl2ScanModel::Reset(const GridPose& g, double ox, double oy, std::size_t first_beam, std::size_t last_beam,
+                           std::size_t first_pos, std::size_t last_pos, Pose2* T) const {
+  // emcl2's sensorReset: shift the pose by the mean hit - mean endpoint of
+  // the run's first and last beam, turn it by the angle between the hit
+  // chord and the endpoint chord.
+  const std::size_t b1 = valid_index_[first_beam], b2 = valid_index_[last_beam];
+  const double r1 = beams_.range()[b1] * inv_resolution_, r2 = beams_.range()[b2] * inv_resolution_;
+  const double a1 = g.yaw + beams_.bearing()[b1], a2 = g.yaw + beams_.bearing()[b2];
+  const double hx1 = walk_hits_[2 * first_pos], hy1 = walk_hits_[2 * first_pos + 1];
+  const double hx2 = walk_hits_[2 * last_pos], hy2 = walk_hits_[2 * last_pos + 1];
+  const double p1x = ox + r1 * std::cos(a1), p1y = oy + r1 * std::sin(a1);
+  const double p2x = ox + r2 * std::cos(a2), p2y = oy + r2 * std::sin(a2);
+  const double dgx = 0.5 * (hx1 + hx2) - 0.5 * (p1x + p2x);
+  const double dgy = 0.5 * (hy1 + hy2) - 0.5 * (p1y + p2y);
+  const double dtheta = std::atan2(p2y - p1y, p2x - p1x) - std::atan2(hy2 - hy1, hx2 - hx1);
+  // Grid-cell shift back to metres in the map frame.
+  const double dx = (origin_cos_ * dgx - origin_sin_ * dgy) * resolution_;
+  const double dy = (origin_sin_ * dgx + origin_cos_ * dgy) * resolution_;
+  *T = Pose2(T->x() + dx, T->y() + dy, T->yaw() - dtheta);
+}
+
 bool Emcl2ScanModel::WallConflict(Pose2* T, double range_threshold, bool sensor_reset, bool reverse) const {
+  // emcl2 walks the beams in order and fires at the first beam that ends a
+  // run of `need` consecutive penetrating beams (need * span_per_beam >=
+  // range_threshold). Every such run covers one of the positions need - 1,
+  // 2 need - 1, ... of the walking order, so those are walked first; only
+  // around a penetrating one are its neighbours walked, to find where its
+  // run starts and whether it reaches `need`. The first sampled position
+  // that completes a run gives emcl2's firing beam (a run through an earlier
+  // sample would end earlier), so verdict and sensor reset are emcl2's,
+  // with about 1 / need of the walks for a particle that does not conflict.
   // Everything in grid cells; the laser origin of this pose first.
   const GridPose g = ToGrid(*T);
   const double lox = beams_.origin_x() * inv_resolution_, loy = beams_.origin_y() * inv_resolution_;
@@ -191,55 +222,64 @@ bool Emcl2ScanModel::WallConflict(Pose2* T, double range_threshold, bool sensor_
   const double oy = g.y + g.s * lox + g.c * loy;
   const double span_per_beam = std::abs(beams_.angle_increment()) * beams_.stride();
   const std::size_t n = valid_index_.size();
-  int run = 0;
-  double r1 = 0, a1 = 0, hx1 = 0, hy1 = 0;
+  std::size_t need = 1;
+  while (static_cast<double>(need) * span_per_beam < range_threshold) {
+    if (++need > n) return false;  // a run longer than the scan
+  }
+  if (need > n) return false;
+
+  // Per walking position: 0 not walked yet, 1 walked and clear, 2 penetrating.
+  walk_state_.assign(n, 0);
+  walk_hits_.resize(2 * n);
+  const auto beam_of = [&](std::size_t pos) { return reverse ? n - 1 - pos : pos; };
+  const auto setup = [&](std::size_t pos, RayWalk* r) {
+    const std::size_t kb = beam_of(pos);
+    r->ox = ox;
+    r->oy = oy;
+    r->range = beams_.range()[valid_index_[kb]] * inv_resolution_;
+    r->c = g.c * valid_cos_[kb] - g.s * valid_sin_[kb];
+    r->s = g.s * valid_cos_[kb] + g.c * valid_sin_[kb];
+  };
+  const auto store = [&](std::size_t pos, const RayWalk& r) {
+    walk_state_[pos] = r.penetrating ? 2 : 1;
+    walk_hits_[2 * pos] = r.hit_x;
+    walk_hits_[2 * pos + 1] = r.hit_y;
+  };
+  const auto penetrates = [&](std::size_t pos) {
+    if (walk_state_[pos] == 0) {
+      RayWalk r;
+      setup(pos, &r);
+      Penetrating(&r, 1);
+      store(pos, r);
+    }
+    return walk_state_[pos] == 2;
+  };
+  // The sampled positions, walked side by side in batches; each batch's
+  // runs are looked at before the next is walked, so that a conflicting
+  // particle stops early.
   RayWalk rays[kRaysAtOnce];
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t lane = k % kRaysAtOnce;
-    if (lane == 0) {  // the next rays, in walking order
-      const std::size_t batch = std::min(kRaysAtOnce, n - k);
-      for (std::size_t j = 0; j < batch; ++j) {
-        const std::size_t kb = reverse ? n - 1 - (k + j) : k + j;
-        RayWalk& r = rays[j];
-        r.ox = ox;
-        r.oy = oy;
-        r.range = beams_.range()[valid_index_[kb]] * inv_resolution_;
-        r.c = g.c * valid_cos_[kb] - g.s * valid_sin_[kb];
-        r.s = g.s * valid_cos_[kb] + g.c * valid_sin_[kb];
-      }
-      Penetrating(rays, batch);
+  std::size_t batch_pos[kRaysAtOnce];
+  for (std::size_t first = need - 1; first < n; first += need * kRaysAtOnce) {
+    std::size_t count = 0;
+    for (std::size_t pos = first; pos < n && count < kRaysAtOnce; pos += need, ++count) {
+      batch_pos[count] = pos;
+      setup(pos, &rays[count]);
     }
-    const std::size_t b = valid_index_[reverse ? n - 1 - k : k];
-    const double range = rays[lane].range;
-    const double a = g.yaw + beams_.bearing()[b];
-    const double hx = rays[lane].hit_x, hy = rays[lane].hit_y;
-    if (rays[lane].penetrating) {
-      if (run == 0) {
-        r1 = range;
-        a1 = a;
-        hx1 = hx;
-        hy1 = hy;
-      }
-      ++run;
-    } else {
-      run = 0;
+    Penetrating(rays, count);
+    for (std::size_t j = 0; j < count; ++j) store(batch_pos[j], rays[j]);
+    for (std::size_t j = 0; j < count; ++j) {
+      const std::size_t s = batch_pos[j];
+      if (walk_state_[s] != 2) continue;
+      std::size_t a = s;  // start of the penetrating stretch through s, at most need - 1 back
+      while (a > 0 && a + need > s + 1 && penetrates(a - 1)) --a;
+      const std::size_t k = a + need - 1;  // the run from a fires at k
+      if (k >= n) continue;
+      bool complete = true;
+      for (std::size_t i = s + 1; i <= k && complete; ++i) complete = penetrates(i);
+      if (!complete) continue;
+      if (sensor_reset) Reset(g, ox, oy, beam_of(a), beam_of(k), a, k, T);
+      return true;
     }
-    if (run == 0 || run * span_per_beam < range_threshold) continue;
-    if (sensor_reset) {
-      // emcl2's sensorReset: shift the pose by the mean hit - mean endpoint
-      // of the run's first and last beam, turn it by the angle between the
-      // hit chord and the endpoint chord.
-      const double p1x = ox + r1 * std::cos(a1), p1y = oy + r1 * std::sin(a1);
-      const double p2x = ox + range * std::cos(a), p2y = oy + range * std::sin(a);
-      const double dgx = 0.5 * (hx1 + hx) - 0.5 * (p1x + p2x);
-      const double dgy = 0.5 * (hy1 + hy) - 0.5 * (p1y + p2y);
-      const double dtheta = std::atan2(p2y - p1y, p2x - p1x) - std::atan2(hy - hy1, hx - hx1);
-      // Grid-cell shift back to metres in the map frame.
-      const double dx = (origin_cos_ * dgx - origin_sin_ * dgy) * resolution_;
-      const double dy = (origin_sin_ * dgx + origin_cos_ * dgy) * resolution_;
-      *T = Pose2(T->x() + dx, T->y() + dy, T->yaw() - dtheta);
-    }
-    return true;
   }
   return false;
 }

@@ -65,6 +65,10 @@ class Emcl2ScanModel {
     bool hit, penetrating, done;
   };
   void Penetrating(RayWalk* rays, std::size_t count) const;
+  // emcl2's sensor reset of *T for the penetrating run from walking position
+  // first_pos (valid beam first_beam) to last_pos (last_beam).
+  void Reset(const GridPose& g, double ox, double oy, std::size_t first_beam, std::size_t last_beam,
+             std::size_t first_pos, std::size_t last_pos, Pose2* T) const;
 
   DistanceField field_;       // clamped well beyond the kernel, for skipping
   std::vector<float> value_;  // per cell
@@ -86,6 +90,10 @@ class Emcl2ScanModel {
   std::vector<float> table_;
   std::vector<float> end_x_, end_y_;
   mutable std::vector<std::int32_t> index_;
+  // WallConflict(): per walking position, whether its beam was walked and
+  // penetrates, and its wall hit (cells).
+  mutable std::vector<std::uint8_t> walk_state_;
+  mutable std::vector<double> walk_hits_;
 };
 
 }  // namespace locstudio

@@ -74,27 +74,56 @@ TEST(Emcl2ScanModelTest, WallConflictDetectsPenetrationAndSensorResetPullsBack) 
   EXPECT_FALSE(model.WallConflict(&back, 0.1, true, false));
 }
 
-// emcl2's wall conflict walked the plain way: every sample one cell apart
-// along every valid beam, read through the public field value.
-bool ReferenceWallConflict(const Emcl2ScanModel& model, const OccupancyGrid& grid, const LaserScan& scan,
-                           const Pose2& T, double range_threshold) {
+// emcl2's wall conflict (Particle::wallConflict, isPenetrating,
+// sensorReset) walked the plain way: every sample one cell apart along every
+// valid beam, in scan order or reversed, read through the public field
+// value; with sensor_reset, *T is moved as emcl2 moves it. The laser is at
+// the base.
+bool ReferenceWallConflict(const Emcl2ScanModel& model, const OccupancyGrid& grid, const LaserScan& scan, Pose2* T,
+                           double range_threshold, bool sensor_reset = false, bool reverse = false) {
   const double res = grid.resolution();
+  const std::size_t n = scan.ranges_m.size();
   int run = 0;
-  for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+  double r1 = 0, a1 = 0, h1x = 0, h1y = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = reverse ? n - 1 - k : k;
     const double r = static_cast<double>(scan.ranges_m[i]);
     if (!(r > static_cast<double>(scan.range_min_m) && r < static_cast<double>(scan.range_max_m))) continue;
-    const double a = T.yaw() + static_cast<double>(scan.AngleOf(static_cast<int>(i)));
+    const double a = T->yaw() + static_cast<double>(scan.AngleOf(static_cast<int>(i)));
     bool hit = false, penetrating = false;
+    double hx = 0, hy = 0;
     for (double d = 1.0; d < r / res && !penetrating; d += 1.0) {
-      const float v = model.Value(T.x() + d * res * std::cos(a), T.y() + d * res * std::sin(a));
+      const double x = T->x() + d * res * std::cos(a), y = T->y() + d * res * std::sin(a);
+      const float v = model.Value(x, y);
       if (!hit && v > 0.99f) {
         hit = true;
+        hx = x;
+        hy = y;
       } else if (hit && v == 0.0f) {
         penetrating = true;
       }
     }
-    run = penetrating ? run + 1 : 0;
-    if (run > 0 && run * std::abs(static_cast<double>(scan.angle_increment_rad)) >= range_threshold) return true;
+    if (penetrating) {
+      if (run == 0) {
+        r1 = r;
+        a1 = a;
+        h1x = hx;
+        h1y = hy;
+      }
+      ++run;
+    } else {
+      run = 0;
+    }
+    if (run > 0 && run * std::abs(static_cast<double>(scan.angle_increment_rad)) >= range_threshold) {
+      if (sensor_reset) {
+        const double p1x = T->x() + r1 * std::cos(a1), p1y = T->y() + r1 * std::sin(a1);
+        const double p2x = T->x() + r * std::cos(a), p2y = T->y() + r * std::sin(a);
+        const double dtheta = std::atan2(p2y - p1y, p2x - p1x) - std::atan2(hy - h1y, hx - h1x);
+        *T = Pose2(T->x() + 0.5 * (h1x + hx) - 0.5 * (p1x + p2x), T->y() + 0.5 * (h1y + hy) - 0.5 * (p1y + p2y),
+                   T->yaw() - dtheta);
+      }
+      return true;
+    }
   }
   return false;
 }
@@ -117,10 +146,24 @@ TEST(Emcl2ScanModelTest, SkippingRayWalkAgreesWithTheCellByCellWalk) {
       const double spread = k < 150 ? 0.03 : (k < 300 ? 0.1 : 1.0);
       Pose2 p(truth.x() + rng.Gaussian(0, spread), truth.y() + rng.Gaussian(0, spread),
               truth.yaw() + rng.Gaussian(0, 0.3 * spread));
-      const bool expected = ReferenceWallConflict(model, *grid, scan, p, 0.1);
+      Pose2 unmoved = p;
+      const bool expected = ReferenceWallConflict(model, *grid, scan, &unmoved, 0.1);
       Pose2 q = p;
       EXPECT_EQ(model.WallConflict(&q, 0.1, false, false), expected) << max_dist << " " << p.x() << " " << p.y();
       conflicts += expected ? 1 : 0;
+      // The sensor reset picks the same run (the first to span the
+      // threshold, in either walking order) and moves the pose the same way;
+      // also for a run of a single beam and for one wider than most runs.
+      for (const double threshold : {0.0, 0.1, 0.3}) {
+        for (const bool reverse : {false, true}) {
+          Pose2 want = p, got = p;
+          const bool w = ReferenceWallConflict(model, *grid, scan, &want, threshold, true, reverse);
+          ASSERT_EQ(model.WallConflict(&got, threshold, true, reverse), w) << threshold << " " << reverse << " " << k;
+          EXPECT_NEAR(got.x(), want.x(), 1e-9) << threshold << " " << reverse << " " << k;
+          EXPECT_NEAR(got.y(), want.y(), 1e-9) << threshold << " " << reverse << " " << k;
+          EXPECT_NEAR(AngleDiff(got.yaw(), want.yaw()), 0.0, 1e-9) << threshold << " " << reverse << " " << k;
+        }
+      }
     }
     EXPECT_GT(conflicts, 40) << max_dist;  // the poses do test both verdicts
     EXPECT_LT(conflicts, 360) << max_dist;
