@@ -111,11 +111,14 @@ double Emcl2::NonPenetrationRate() {
   const std::size_t n = particles_.size();
   const auto skip = static_cast<std::size_t>(std::max(1.0, std::round(1.0 / config_.extraction_rate)));
   std::size_t counter = 0, penetrating = 0;
+  moved_.clear();
   for (std::size_t i = shift_ % skip; i < n; i += skip) {
     ++counter;
     const bool reverse = rng_.Uniform() < 0.5;
+    const Pose2 before = particles_[i].pose;
     if (scan_model_.WallConflict(&particles_[i].pose, config_.range_threshold, config_.sensor_reset, reverse)) {
       ++penetrating;
+      if (config_.sensor_reset) moved_.push_back({i, before});
     }
   }
   ++shift_;
@@ -152,17 +155,26 @@ FilterUpdate Emcl2::Update(const Pose2& motion, const LaserScan& scan) {
     return r;
   }
   NormalizeWeights(particles_);
-  Weigh();
   bool expand;
   sensor_resets_ = 0;
   if (config_.alpha_mode == "likelihood") {
+    Weigh();
     double sum = 0.0;
     for (const auto& p : particles_) sum += p.weight;
     alpha_ = sum / static_cast<double>(valid);
     expand = alpha_ < config_.alpha_threshold && scan_model_.valid_fraction() > config_.open_space_threshold;
   } else {
+    // emcl2 weighs first and then checks for penetration; the check reads
+    // only poses, so it goes first here, and the weighing is skipped when an
+    // expansion reset (which sets every weight anew) follows. A particle the
+    // sensor reset moved is weighed at the pose it had, as in emcl2.
     alpha_ = NonPenetrationRate();
     expand = alpha_ < config_.alpha_threshold;
+    if (!expand) {
+      for (auto& m : moved_) std::swap(particles_[m.index].pose, m.pose);
+      Weigh();
+      for (auto& m : moved_) std::swap(particles_[m.index].pose, m.pose);
+    }
   }
   r.emcl_alpha = alpha_;
   r.reset = expand;

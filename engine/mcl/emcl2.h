@@ -95,6 +95,11 @@ class Emcl2 {
   double alpha_ = 1.0;
   std::size_t shift_ = 0;
   std::size_t sensor_resets_ = 0;  // in the last NonPenetrationRate()
+  struct MovedParticle {
+    std::size_t index;
+    Pose2 pose;  // before the sensor reset moved it
+  };
+  std::vector<MovedParticle> moved_;  // by the last NonPenetrationRate()
   bool awaiting_first_update_ = true;
 };
 
