@@ -245,37 +245,52 @@ bool Emcl2ScanModel::WallConflict(Pose2* T, double range_threshold, bool sensor_
     walk_hits_[2 * pos] = r.hit_x;
     walk_hits_[2 * pos + 1] = r.hit_y;
   };
-  const auto penetrates = [&](std::size_t pos) {
-    if (walk_state_[pos] == 0) {
-      RayWalk r;
-      setup(pos, &r);
-      Penetrating(&r, 1);
-      store(pos, r);
+  RayWalk rays[kRaysAtOnce];
+  std::size_t batch_pos[kRaysAtOnce];
+  // Walks the positions of [lo, hi] not walked yet, side by side.
+  const auto walk_range = [&](std::size_t lo, std::size_t hi) {
+    std::size_t count = 0;
+    for (std::size_t pos = lo; pos <= hi; ++pos) {
+      if (walk_state_[pos] != 0) continue;
+      batch_pos[count] = pos;
+      setup(pos, &rays[count]);
+      if (++count == kRaysAtOnce || pos == hi) {
+        Penetrating(rays, count);
+        for (std::size_t j = 0; j < count; ++j) store(batch_pos[j], rays[j]);
+        count = 0;
+      }
     }
-    return walk_state_[pos] == 2;
+    if (count > 0) {
+      Penetrating(rays, count);
+      for (std::size_t j = 0; j < count; ++j) store(batch_pos[j], rays[j]);
+    }
   };
   // The sampled positions, walked side by side in batches; each batch's
   // runs are looked at before the next is walked, so that a conflicting
-  // particle stops early.
-  RayWalk rays[kRaysAtOnce];
-  std::size_t batch_pos[kRaysAtOnce];
+  // particle stops early. Around a penetrating sample, the need - 1
+  // positions before it are walked together, then those its run needs after.
+  std::size_t sampled[kRaysAtOnce];
   for (std::size_t first = need - 1; first < n; first += need * kRaysAtOnce) {
     std::size_t count = 0;
     for (std::size_t pos = first; pos < n && count < kRaysAtOnce; pos += need, ++count) {
+      sampled[count] = pos;
       batch_pos[count] = pos;
       setup(pos, &rays[count]);
     }
     Penetrating(rays, count);
     for (std::size_t j = 0; j < count; ++j) store(batch_pos[j], rays[j]);
     for (std::size_t j = 0; j < count; ++j) {
-      const std::size_t s = batch_pos[j];
+      const std::size_t s = sampled[j];
       if (walk_state_[s] != 2) continue;
+      const std::size_t lo = s + 1 - need;  // s >= need - 1
+      if (lo < s) walk_range(lo, s - 1);
       std::size_t a = s;  // start of the penetrating stretch through s, at most need - 1 back
-      while (a > 0 && a + need > s + 1 && penetrates(a - 1)) --a;
+      while (a > lo && walk_state_[a - 1] == 2) --a;
       const std::size_t k = a + need - 1;  // the run from a fires at k
       if (k >= n) continue;
+      if (k > s) walk_range(s + 1, k);
       bool complete = true;
-      for (std::size_t i = s + 1; i <= k && complete; ++i) complete = penetrates(i);
+      for (std::size_t i = s + 1; i <= k && complete; ++i) complete = walk_state_[i] == 2;
       if (!complete) continue;
       if (sensor_reset) Reset(g, ox, oy, beam_of(a), beam_of(k), a, k, T);
       return true;
