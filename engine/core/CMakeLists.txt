@@ -10,5 +10,6 @@ locstudio_add_library(core
     status.cpp
     time.cpp
     trajectory.cpp
+    yaml_keys.cpp
   DEPS Eigen3::Eigen
   PRIVATE_DEPS yaml-cpp)

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "engine/core/file_util.h"
+#include "engine/core/yaml_keys.h"
 
 namespace locstudio {
 
@@ -18,7 +19,6 @@ ConfigView* FindView(std::vector<ConfigView>& views, std::string_view section) {
   return nullptr;
 }
 
-long LineOf(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
 
 std::string QuoteIfNeeded(const std::string& s) {
   bool plain = !s.empty();
@@ -79,27 +79,27 @@ Status LoadConfigYamlText(std::string_view yaml_text, const std::string& source,
     return ParseError(source, e.mark.line >= 0 ? e.mark.line + 1 : 0, "invalid YAML: " + e.msg);
   }
   if (root.IsNull()) return Status::Ok();  // empty file: all defaults
-  if (!root.IsMap()) return ParseError(source, LineOf(root), "expected a mapping of sections at the top level");
+  if (!root.IsMap()) return ParseError(source, YamlLine(root), "expected a mapping of sections at the top level");
   for (const auto& section : root) {
-    if (!section.first.IsScalar()) return ParseError(source, LineOf(section.first), "expected a section name");
+    if (!section.first.IsScalar()) return ParseError(source, YamlLine(section.first), "expected a section name");
     const std::string name = section.first.Scalar();
     ConfigView* view = FindView(views, name);
     if (view == nullptr) {
       if (allow_unknown_sections) continue;
       std::string known;
       for (const auto& v : views) known += (known.empty() ? "" : ", ") + v.section();
-      return ParseError(source, LineOf(section.first), "unknown section '" + name + "' (expected one of: " + known + ")");
+      return ParseError(source, YamlLine(section.first), "unknown section '" + name + "' (expected one of: " + known + ")");
     }
     if (section.second.IsNull()) continue;
     if (!section.second.IsMap()) {
-      return ParseError(source, LineOf(section.second), "section '" + name + "' must be a mapping of key: value");
+      return ParseError(source, YamlLine(section.second), "section '" + name + "' must be a mapping of key: value");
     }
     for (const auto& kv : section.second) {
-      const long line = LineOf(kv.first);
+      const long line = YamlLine(kv.first);
       if (!kv.first.IsScalar()) return ParseError(source, line, "expected a parameter name in section '" + name + "'");
       const std::string key = kv.first.Scalar();
       if (!kv.second.IsScalar()) {
-        return ParseError(source, LineOf(kv.second), name + "." + key + ": expected a single value");
+        return ParseError(source, YamlLine(kv.second), name + "." + key + ": expected a single value");
       }
       Status s = view->SetFromText(key, kv.second.Scalar());
       if (!s.ok()) return ParseError(source, line, s.message());

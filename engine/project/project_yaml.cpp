@@ -4,10 +4,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
-#include <set>
 
 #include "engine/core/file_util.h"
 #include "engine/core/parse.h"
+#include "engine/core/yaml_keys.h"
 #include "engine/pipeline/default_registry.h"
 #include "engine/project/pipeline_run.h"
 #include "engine/project/project.h"
@@ -16,26 +16,16 @@ namespace locstudio {
 
 namespace {
 
-long LineOf(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
-
 class ProjectReader {
  public:
   explicit ProjectReader(const std::string& file) : file_(file) {}
 
-  Status Error(const YAML::Node& node, const std::string& what) const { return ParseError(file_, LineOf(node), what); }
+  Status Error(const YAML::Node& node, const std::string& what) const { return ParseError(file_, YamlLine(node), what); }
 
-  // Calls fn(key_node, key, value) per entry; rejects non-mappings and duplicate keys.
+  // fn(key_node, key, value) per entry (ForEachYamlKey).
   template <typename Fn>
   Status ForEachKey(const YAML::Node& node, const std::string& name, Fn&& fn) const {
-    if (!node.IsMap()) return Error(node, name + ": expected a mapping of key: value");
-    std::set<std::string> seen;
-    for (const auto& kv : node) {
-      if (!kv.first.IsScalar()) return Error(kv.first, name + ": expected a key");
-      const std::string key = kv.first.Scalar();
-      if (!seen.insert(key).second) return Error(kv.first, "duplicate key '" + name + "." + key + "'");
-      LS_RETURN_IF_ERROR(fn(kv.first, key, kv.second));
-    }
-    return Status::Ok();
+    return ForEachYamlKey(node, file_, name, fn);
   }
 
   // A flat section through its field table; `extra` handles keys the table
@@ -111,7 +101,7 @@ class ProjectReader {
           return ForEachKey(sv, where + ".params." + section, [&](const YAML::Node& pk, const std::string& pkey,
                                                                   const YAML::Node& pv) -> Status {
             if (!pv.IsScalar()) return Error(pv, section + "." + pkey + ": expected a single value");
-            spec.params.push_back({section, pkey, pv.Scalar(), LineOf(pk)});
+            spec.params.push_back({section, pkey, pv.Scalar(), YamlLine(pk)});
             return Status::Ok();
           });
         });

@@ -8,24 +8,23 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
-#include <set>
 #include <string>
 
 #include "engine/core/file_util.h"
 #include "engine/core/parse.h"
+#include "engine/core/yaml_keys.h"
 #include "engine/sim/scenario.h"
 
 namespace locstudio {
 
 namespace {
 
-long LineOf(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
 
 class Reader {
  public:
   explicit Reader(const std::string& file) : file_(file) {}
 
-  Status Error(const YAML::Node& node, const std::string& what) const { return ParseError(file_, LineOf(node), what); }
+  Status Error(const YAML::Node& node, const std::string& what) const { return ParseError(file_, YamlLine(node), what); }
 
   Expected<double> Number(const YAML::Node& node, const std::string& name, double lo, double hi) const {
     if (!node.IsScalar()) return Error(node, name + ": expected a number");
@@ -94,20 +93,11 @@ class Reader {
     return out;
   }
 
-  // Calls fn(key, value, line) for each entry of a mapping; rejects
-  // non-mappings, non-scalar keys and duplicate keys.
+  // Calls fn(key, value) for each entry of a mapping (ForEachYamlKey).
   Status ForEachKey(const YAML::Node& node, const std::string& name,
                     const std::function<Status(const std::string&, const YAML::Node&)>& fn) const {
-    if (!node.IsMap()) return Error(node, name + ": expected a mapping of key: value");
-    std::set<std::string> seen;
-    for (const auto& kv : node) {
-      if (!kv.first.IsScalar()) return Error(kv.first, name + ": expected a key");
-      const std::string key = kv.first.Scalar();
-      if (!seen.insert(key).second) return Error(kv.first, "duplicate key '" + name + "." + key + "'");
-      Status s = fn(key, kv.second);
-      if (!s.ok()) return s;
-    }
-    return Status::Ok();
+    return ForEachYamlKey(node, file_, name,
+                          [&](const YAML::Node&, const std::string& key, const YAML::Node& v) { return fn(key, v); });
   }
 
   Status Unknown(const YAML::Node& key_node, const std::string& name, const std::string& key, const char* known) const {
@@ -332,7 +322,7 @@ Expected<Scenario> Parse(std::string_view text, const std::string& file) {
   } catch (const YAML::Exception& e) {
     return ParseError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "invalid YAML: " + e.msg);
   }
-  if (!root.IsMap()) return ParseError(file, LineOf(root), "expected a mapping of sections at the top level");
+  if (!root.IsMap()) return ParseError(file, YamlLine(root), "expected a mapping of sections at the top level");
   Scenario sc;
   std::vector<ConfigView> views = sc.Views();
   auto view = [&](const char* s) -> ConfigView& {

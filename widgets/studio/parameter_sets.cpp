@@ -9,13 +9,12 @@
 #include "engine/core/config_io.h"
 #include "engine/core/file_util.h"
 #include "engine/core/parse.h"
+#include "engine/core/yaml_keys.h"
 #include "engine/pipeline/default_registry.h"
 
 namespace locstudio {
 
 namespace {
-
-long LineOf(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
 
 std::string Quoted(const std::string& s) {
   std::string out = "\"";
@@ -30,19 +29,12 @@ class SetsReader {
  public:
   explicit SetsReader(const std::string& file) : file_(file), registry_(MakeDefaultRegistry()) {}
 
-  Status Error(const YAML::Node& node, const std::string& what) const { return ParseError(file_, LineOf(node), what); }
+  Status Error(const YAML::Node& node, const std::string& what) const { return ParseError(file_, YamlLine(node), what); }
 
+  // fn(key_node, key, value) per entry (ForEachYamlKey).
   template <typename Fn>
   Status ForEachKey(const YAML::Node& node, const std::string& name, Fn&& fn) const {
-    if (!node.IsMap()) return Error(node, name + ": expected a mapping of key: value");
-    std::set<std::string> seen;
-    for (const auto& kv : node) {
-      if (!kv.first.IsScalar()) return Error(kv.first, name + ": expected a key");
-      const std::string key = kv.first.Scalar();
-      if (!seen.insert(key).second) return Error(kv.first, "duplicate key '" + name + "." + key + "'");
-      LS_RETURN_IF_ERROR(fn(kv.first, key, kv.second));
-    }
-    return Status::Ok();
+    return ForEachYamlKey(node, file_, name, fn);
   }
 
   Status Params(const YAML::Node& node, const std::string& where, ParameterSet* set) const {
