@@ -14,25 +14,14 @@
 #include <cmath>
 #include <memory>
 
+#include "bench/large_grid.h"
 #include "engine/render/scene_builder.h"
 #include "widgets/studio/map_view.h"
 
 namespace locstudio {
 namespace {
 
-const OccupancyGrid& LargeGrid() {
-  static const OccupancyGrid grid = [] {
-    OccupancyGrid g(4000, 4000, 0.05, Pose2(0, 0, 0), OccupancyGrid::kUnknown);
-    for (int iy = 100; iy < 3900; ++iy) {
-      for (int ix = 100; ix < 3900; ++ix) {
-        const bool wall = (ix % 400 < 3 || iy % 400 < 3) && (ix + iy) % 1000 > 120;
-        g.Set(ix, iy, wall ? OccupancyGrid::kOccupied : OccupancyGrid::kFree);
-      }
-    }
-    return g;
-  }();
-  return grid;
-}
+using bench::LargeGrid;
 
 MapView* View() {
   static MapView* view = [] {

@@ -16,6 +16,7 @@
 
 #include "engine/core/check.h"
 #include "engine/io/image_io.h"
+#include "bench/large_grid.h"
 #include "engine/render/offscreen_context.h"
 #include "engine/render/render_to_image.h"
 #include "engine/render/renderer.h"
@@ -25,19 +26,7 @@ namespace {
 
 constexpr int kSide = 2048;
 
-const OccupancyGrid& LargeGrid() {
-  static const OccupancyGrid grid = [] {
-    OccupancyGrid g(4000, 4000, 0.05, Pose2(0, 0, 0), OccupancyGrid::kUnknown);
-    for (int iy = 100; iy < 3900; ++iy) {
-      for (int ix = 100; ix < 3900; ++ix) {
-        const bool wall = (ix % 400 < 3 || iy % 400 < 3) && (ix + iy) % 1000 > 120;
-        g.Set(ix, iy, wall ? OccupancyGrid::kOccupied : OccupancyGrid::kFree);
-      }
-    }
-    return g;
-  }();
-  return grid;
-}
+using bench::LargeGrid;
 
 RenderScene LargeScene() {
   RenderScene s;
