@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <thread>
 
+#include "engine/pipeline/default_registry.h"
+#include "engine/project/mask.h"
 #include "widgets/studio/run_job.h"
 #include "widgets/studio/workspace.h"
 
@@ -17,7 +19,8 @@ namespace {
 
 const Workspace& Project() {
   static const Workspace ws = [] {
-    auto opened = OpenWorkspace(std::string(LOCSTUDIO_BENCH_SOURCE_DIR) + "/projects/dynamic-corridor");
+    auto opened = OpenWorkspace(std::string(LOCSTUDIO_BENCH_SOURCE_DIR) + "/projects/dynamic-corridor",
+                                std::make_shared<const LocalizerRegistry>(MakeDefaultRegistry()));
     if (!opened.ok()) {
       std::fprintf(stderr, "%s\n", opened.status().message().c_str());
       std::abort();
@@ -25,7 +28,7 @@ const Workspace& Project() {
     Workspace w = std::move(*opened);
     // Eight GT points along the ground truth, as a user would place them.
     for (int i = 1; i <= 8; ++i) {
-      const auto& p = w.ground_truth[w.ground_truth.size() * static_cast<std::size_t>(i) / 9];
+      const auto& p = w.ground_truth()[w.ground_truth().size() * static_cast<std::size_t>(i) / 9];
       w.gt_points.push_back({"P" + std::to_string(i), p.stamp, p.pose.translation().x(), p.pose.translation().y(),
                              p.pose.ToPose2().yaw(), true});
     }
@@ -38,11 +41,14 @@ RunRequest Request(const std::string& pipeline, std::vector<std::string> assignm
   const Workspace& ws = Project();
   static const auto map = std::make_shared<const OccupancyGrid>(MaskedMap(ws.map, ws.mask));
   RunRequest r;
-  r.pipeline = pipeline;
+  r.session = ws.session;
+  r.spec = ws.pipelines()[static_cast<std::size_t>(ws.session->project().FindPipeline(pipeline))];
+  for (const std::string& a : assignments) {
+    const auto setting = ParseAssignment(a);
+    if (setting.ok()) r.spec.Set(setting->section, setting->key, setting->value);
+  }
   r.assignments = std::move(assignments);
-  r.log = ws.log;
   r.map = map;
-  r.ground_truth = ws.ground_truth;
   r.gt_points = ws.gt_points;
   return r;
 }

@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "engine/report/report.h"
+#include "tests/testing/registry.h"
 #include "tests/testing/test_data.h"
 
 namespace locstudio {
@@ -23,7 +24,7 @@ void BM_FullReportDynamicCorridor(benchmark::State& state) {
   request.out_dir = dir.File("report");
   ReportTimings last;
   for (auto _ : state) {
-    auto summary = WriteProjectReport(kProject, request);
+    auto summary = WriteProjectReport(kProject, testing::Registry(), request);
     if (!summary.ok()) {
       state.SkipWithError(summary.status().ToString().c_str());
       return;
@@ -41,13 +42,13 @@ void BM_ReusedReportDynamicCorridor(benchmark::State& state) {
   testing::TempDir dir;
   ReportRequest request;
   request.out_dir = dir.File("report");
-  if (!WriteProjectReport(kProject, request).ok()) {
+  if (!WriteProjectReport(kProject, testing::Registry(), request).ok()) {
     state.SkipWithError("first report failed");
     return;
   }
   request.reuse = true;
   for (auto _ : state) {
-    auto summary = WriteProjectReport(kProject, request);
+    auto summary = WriteProjectReport(kProject, testing::Registry(), request);
     if (!summary.ok() || summary->runs_reused != 4) {
       state.SkipWithError("reuse failed");
       return;

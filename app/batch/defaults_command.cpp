@@ -11,20 +11,19 @@
 #include "engine/core/file_util.h"
 #include "engine/eval/evaluation.h"
 #include "engine/mapping/grid_mapper.h"
-#include "engine/pipeline/default_registry.h"
+#include "engine/pipeline/registry.h"
 #include "engine/sim/synthetic_run.h"
 
 namespace locstudio::batch {
 
 namespace {
 
-int RunDefaults(const std::string& out_path) {
+int RunDefaults(const LocalizerRegistry& registry, const std::string& out_path) {
   EvaluationConfig evaluate;
   SyntheticRunConfig synthetic;
   GridMapperConfig mapping;
   std::vector<ConfigView> views{Bind("evaluate", evaluate), Bind("synthetic_run", synthetic), Bind("mapping", mapping)};
   // Every pipeline's sections, from the factories that own them.
-  const LocalizerRegistry registry = MakeDefaultRegistry();
   std::vector<std::unique_ptr<LocalizerFactory>> factories;
   for (const auto& name : registry.Names()) {
     factories.push_back(std::move(registry.MakeFactory(name).value()));
@@ -44,11 +43,11 @@ int RunDefaults(const std::string& out_path) {
 
 }  // namespace
 
-void RegisterDefaults(CLI::App& app, int* exit_code) {
+void RegisterDefaults(CLI::App& app, const BatchContext& context, int* exit_code) {
   auto out = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand("defaults", "Print (or write) every parameter with its default as YAML.");
   cmd->add_option("--out", *out, "file to write instead of printing");
-  cmd->callback([out, exit_code] { *exit_code = RunDefaults(*out); });
+  cmd->callback([out, registry = context.registry, exit_code] { *exit_code = RunDefaults(*registry, *out); });
 }
 
 }  // namespace locstudio::batch

@@ -13,6 +13,7 @@ enum ExitCode : int {
   kExitUsageError = 2,   // bad command line or parameter value
   kExitOutputError = 3,  // an output could not be written
   kExitInternalError = 4,
+  kExitRegression = 5,  // report --fail-on-regression: an accuracy metric got worse than allowed
 };
 
 inline constexpr const char* kExitCodeHelp =
@@ -21,7 +22,8 @@ inline constexpr const char* kExitCodeHelp =
     "  1  input error: a file is missing, unreadable or malformed (the message names file and line)\n"
     "  2  usage error: unknown option, bad parameter value or out-of-range setting\n"
     "  3  output error: an output file or folder could not be written\n"
-    "  4  internal error\n";
+    "  4  internal error\n"
+    "  5  report --fail-on-regression: an accuracy metric is worse than the --compare report's by more than PCT\n";
 
 // Maps an engine Status to the exit code a script should see.
 int ExitCodeFor(const Status& status);

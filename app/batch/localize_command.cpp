@@ -14,14 +14,10 @@
 #include "engine/core/parse.h"
 #include "engine/eval/eval_report.h"
 #include "engine/eval/evaluation.h"
-#include "engine/io/format.h"
-#include "engine/io/gt_points_io.h"
-#include "engine/io/map_server.h"
 #include "engine/io/trajectory_io.h"
-#include "engine/mapping/grid_mapper.h"
-#include "engine/pipeline/default_registry.h"
 #include "engine/pipeline/runner.h"
 #include "engine/project/pipeline_run.h"
+#include "engine/project/session.h"
 
 namespace locstudio::batch {
 
@@ -40,75 +36,86 @@ struct LocalizeArgs {
   int seed = 1;
 };
 
-int RunLocalize(const LocalizeArgs& a) {
-  const LocalizerRegistry registry = MakeDefaultRegistry();
-  // The parameters: defaults, the file's sections, then the --set overrides.
-  auto factory = registry.MakeFactory(a.pipeline);
-  if (!factory.ok()) return Fail(factory.status());
-  std::vector<ConfigView> views = (*factory)->Parameters();
+// The pipeline's parameters: defaults, the file's sections, then the --set
+// overrides, as settings the session applies over the defaults again.
+Expected<std::vector<ParamSetting>> PipelineParameters(const LocalizerRegistry& registry, const LocalizeArgs& a,
+                                                       std::string* params_yaml) {
+  LS_ASSIGN_OR_RETURN(auto factory, registry.MakeFactory(a.pipeline));
+  std::vector<ConfigView> views = factory->Parameters();
   if (!a.params_path.empty()) {
     // A params file may hold several pipelines' sections; only ours apply.
-    if (Status s = LoadConfigYamlFile(a.params_path, views, /*allow_unknown_sections=*/true); !s.ok()) return Fail(s);
+    LS_RETURN_IF_ERROR(LoadConfigYamlFile(a.params_path, views, /*allow_unknown_sections=*/true));
   }
-  for (const auto& set : a.sets) {
-    if (Status s = ApplyOverride(set, views); !s.ok()) return Fail(s);
+  for (const auto& set : a.sets) LS_RETURN_IF_ERROR(ApplyOverride(set, views));
+  std::vector<ParamSetting> params;
+  for (const auto& view : views) {
+    for (const auto& field : view.fields()) params.push_back({view.section(), field.info->key, view.GetText(field), 0});
   }
-  auto log = LoadSensorLog(a.log_path);
-  if (!log.ok()) return Fail(log.status());
-  const Trajectory gt = GroundTruthTrajectory(*log);
+  *params_yaml = ConfigToYaml(views, true);
+  return params;
+}
 
-  std::shared_ptr<const OccupancyGrid> map;
-  if (!a.map_path.empty()) {
-    auto grid = ReadMapServerMap(a.map_path);
-    if (!grid.ok()) return Fail(grid.status());
-    map = std::make_shared<const OccupancyGrid>(std::move(*grid));
-  } else if (a.map_from_gt) {
-    if (gt.empty()) return Fail(InvalidArgument("--map-from-gt: the log has no ground truth"));
-    auto built = BuildGridMap(*log, gt, GridMapperConfig{});
-    if (!built.ok()) return Fail(built.status());
-    map = std::make_shared<const OccupancyGrid>(std::move(built->grid));
-  } else if (registry.Find(a.pipeline)->needs_map) {
-    return Fail(InvalidArgument("pipeline '" + a.pipeline + "' needs a map: give --map MAP.yaml or --map-from-gt"));
+// `localize` as a one-pipeline project: the log, its map (a file or built
+// from the ground truth), the GT points; run through the session like the
+// studio's and the report's runs.
+Expected<Project> LocalizeProject(const LocalizerRegistry& registry, const LocalizeArgs& a, std::string* params_yaml) {
+  if (!a.map_path.empty() && a.map_from_gt) return InvalidArgument("--map and --map-from-gt: give one of them");
+  const LocalizerEntry* entry = registry.Find(a.pipeline);
+  if (entry == nullptr) return registry.MakeFactory(a.pipeline).status();
+  if (entry->needs_map && a.map_path.empty() && !a.map_from_gt) {
+    return InvalidArgument("pipeline '" + a.pipeline + "' needs a map: give --map MAP.yaml or --map-from-gt");
   }
-  // Validate --init before the run, with the option's name in the message.
-  if (auto init = ParseInitialPose(a.init, gt, "--init"); !init.ok()) return Fail(init.status());
+  if (!a.init.empty() && a.init != "gt" && a.init != "global") {
+    LS_RETURN_IF_ERROR(ParseInitialPose(a.init, Trajectory{}, "--init").status());
+  }
+  Project project;
+  project.name = a.pipeline;
+  project.input.log = a.log_path;
+  project.map.file = a.map_path;
+  if (a.map_from_gt) project.map.build = "ground_truth";
+  project.gt_points.file = a.gt_points_path;
   PipelineSpec spec;
   spec.name = a.pipeline;
   spec.pipeline = a.pipeline;
   spec.seed = static_cast<std::uint64_t>(a.seed);
   spec.init = a.init;
-  for (const auto& view : views) {
-    for (const auto& field : view.fields()) spec.params.push_back({view.section(), field.info->key, view.GetText(field), 0});
-  }
-  std::vector<GroundTruthPoint> points;
-  if (!a.gt_points_path.empty()) {
-    auto p = ReadGtPointsCsv(a.gt_points_path);
-    if (!p.ok()) return Fail(p.status());
-    points = std::move(*p);
-  }
-  RunInputs inputs;  // evaluation: localization in the map frame, no alignment
-  inputs.log = &*log;
-  inputs.map = map;
-  inputs.ground_truth = &gt;
-  inputs.gt_points = &points;
+  LS_ASSIGN_OR_RETURN(spec.params, PipelineParameters(registry, a, params_yaml));
+  project.pipelines.push_back(std::move(spec));
+  return project;
+}
 
+int RunLocalize(const LocalizeArgs& a, const std::shared_ptr<const LocalizerRegistry>& registry) {
+  std::string params_yaml;
+  auto project = LocalizeProject(*registry, a, &params_yaml);
+  if (!project.ok()) return Fail(project.status());
   ProgressBar bar(a.pipeline);
-  auto result = RunPipelineOnLog(registry, spec, inputs, bar.Callback());
+  auto session = Session::Open(std::move(*project), registry, {}, bar.Callback());
+  if (!session.ok()) {
+    bar.Finish();
+    return Fail(session.status());
+  }
+  // --init against the log's ground truth, with the option's name in the message.
+  if (auto init = ParseInitialPose(a.init, (*session)->ground_truth(), "--init"); !init.ok()) {
+    bar.Finish();
+    return Fail(init.status());
+  }
+  auto result = (*session)->RunPipeline(0, bar.Callback());
   bar.Finish();
   if (!result.ok()) return Fail(result.status());
-  const RunResult* run = &result->run;
+  const PipelineRun& pipeline_run = **result;
+  const RunResult* run = &pipeline_run.run;
 
   if (Status s = EnsureOutputDir(a.out_dir); !s.ok()) return Fail(s);
   const std::string dir = a.out_dir + "/";
   if (Status s = WriteTumTrajectory(dir + "trajectory.tum", run->trajectory); !s.ok()) return Fail(s);
   if (Status s = WriteOutput(a.out_dir, "diagnostics.csv", DiagnosticsCsv(run->diagnostics)); !s.ok()) return Fail(s);
-  if (Status s = WriteOutput(a.out_dir, "params.yaml", ConfigToYaml(views, true)); !s.ok()) return Fail(s);
+  if (Status s = WriteOutput(a.out_dir, "params.yaml", params_yaml); !s.ok()) return Fail(s);
   const RunTimings& t = run->timings;
   nlohmann::ordered_json info{{"pipeline", a.pipeline},
                               {"log", a.log_path},
                               {"map", a.map_path.empty() ? (a.map_from_gt ? "built from ground truth" : "") : a.map_path},
                               {"seed", a.seed},
-                              {"init", InitialPoseText(result->initial)},
+                              {"init", InitialPoseText(pipeline_run.initial)},
                               {"poses", run->trajectory.size()},
                               {"timings",
                                {{"wall_s", t.total_s},
@@ -122,9 +129,11 @@ int RunLocalize(const LocalizeArgs& a) {
   std::printf("%s: %zu poses, %zu updates, median update %.3f ms, %.2f s CPU (%.0fx real time)\n", a.pipeline.c_str(),
               run->trajectory.size(), t.updates, t.update_median_ms, t.cpu_s, t.real_time_factor);
 
-  if (!result->evaluation_error.empty()) return Fail(InvalidArgument("evaluation: " + result->evaluation_error));
-  if (result->evaluation) {
-    const EvaluationResult& eval = *result->evaluation;
+  if (!pipeline_run.evaluation_error.empty()) {
+    return Fail(InvalidArgument("evaluation: " + pipeline_run.evaluation_error));
+  }
+  if (pipeline_run.evaluation) {
+    const EvaluationResult& eval = *pipeline_run.evaluation;
     if (Status s = WriteOutput(a.out_dir, "metrics.json", ToJson(eval)); !s.ok()) return Fail(s);
     if (Status s = WriteOutput(a.out_dir, "metrics.md", ToMarkdownTable(eval)); !s.ok()) return Fail(s);
     std::printf("ATE (no alignment): rmse %.4f m over %zu poses\n", eval.ate.translation_m.rmse, eval.ate.pairs);
@@ -135,7 +144,7 @@ int RunLocalize(const LocalizeArgs& a) {
 
 }  // namespace
 
-void RegisterLocalize(CLI::App& app, int* exit_code) {
+void RegisterLocalize(CLI::App& app, const BatchContext& context, int* exit_code) {
   auto args = std::make_shared<LocalizeArgs>();
   CLI::App* cmd = app.add_subcommand(
       "localize", "Run a localization pipeline over a log (on a map) and write its trajectory (TUM), per-scan "
@@ -151,7 +160,7 @@ void RegisterLocalize(CLI::App& app, int* exit_code) {
   cmd->add_option("--gt-points", args->gt_points_path, "ground-truth points CSV to evaluate at");
   cmd->add_option("--seed", args->seed, "random seed of the run")->capture_default_str();
   cmd->add_option("--out", args->out_dir, "output folder")->required();
-  cmd->callback([args, exit_code] { *exit_code = RunLocalize(*args); });
+  cmd->callback([args, registry = context.registry, exit_code] { *exit_code = RunLocalize(*args, registry); });
 }
 
 }  // namespace locstudio::batch

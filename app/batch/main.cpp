@@ -8,6 +8,7 @@
 #include "app/batch/commands.h"
 #include "app/batch/exit_codes.h"
 #include "engine/core/status.h"
+#include "engine/pipeline/default_registry.h"
 
 namespace locstudio::batch {
 
@@ -30,16 +31,18 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("locstudio-batch ") + LOCSTUDIO_VERSION);
   int exit_code = kExitOk;
+  BatchContext context;
+  context.registry = std::make_shared<const locstudio::LocalizerRegistry>(locstudio::MakeDefaultRegistry());
   RegisterEvaluate(app, &exit_code);
   RegisterInfo(app, &exit_code);
   RegisterConvert(app, &exit_code);
-  RegisterDefaults(app, &exit_code);
+  RegisterDefaults(app, context, &exit_code);
   RegisterExample(app, &exit_code);
   RegisterBuildMap(app, &exit_code);
-  RegisterLocalize(app, &exit_code);
+  RegisterLocalize(app, context, &exit_code);
   RegisterSimulate(app, &exit_code);
-  RegisterReport(app, &exit_code);
-  RegisterRender(app, &exit_code);
+  RegisterReport(app, context, &exit_code);
+  RegisterRender(app, context, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -42,7 +42,7 @@ Expected<std::pair<int, int>> ParseSize(const std::string& text) {
   return InvalidArgument("--size: expected WxH with 16..16384 pixels a side, got '" + text + "'");
 }
 
-int RunRender(const RenderArgs& a) {
+int RunRender(const RenderArgs& a, const std::shared_ptr<const LocalizerRegistry>& registry) {
   auto size = ParseSize(a.size);
   if (!size.ok()) return Fail(size.status());
   auto layers = MapLayers::Parse(a.layers);
@@ -62,10 +62,10 @@ int RunRender(const RenderArgs& a) {
     scene.fit_view = true;
     image = RenderToImage(scene, size->first, size->second);
   } else {
-    auto project = Project::Load(a.input);
+    auto project = Project::Load(a.input, *registry);
     if (!project.ok()) return Fail(project.status());
     ProgressBar bar("render");
-    auto session = Session::Open(std::move(*project), bar.Callback());
+    auto session = Session::Open(std::move(*project), registry, {}, bar.Callback());
     if (!session.ok()) return Fail(session.status());
     // Trajectories, particles and the scan at the estimate need the runs.
     std::vector<std::shared_ptr<const PipelineRun>> kept;
@@ -94,7 +94,7 @@ int RunRender(const RenderArgs& a) {
 
 }  // namespace
 
-void RegisterRender(CLI::App& app, int* exit_code) {
+void RegisterRender(CLI::App& app, const BatchContext& context, int* exit_code) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand(
       "render", "Render a map (map_server YAML) or a project (its map, ground truth, ground-truth points and, for "
@@ -107,7 +107,7 @@ void RegisterRender(CLI::App& app, int* exit_code) {
   cmd->add_option("--view", args->view, "2d (top-down) or 3d (orbit)")->capture_default_str();
   cmd->add_option("--time", args->time_s, "seconds from the log's start for particles, scan and people (default: the end)");
   cmd->add_option("--title", args->title, "title drawn on the image (default: the project name)");
-  cmd->callback([args, exit_code] { *exit_code = RunRender(*args); });
+  cmd->callback([args, registry = context.registry, exit_code] { *exit_code = RunRender(*args, registry); });
 }
 
 }  // namespace locstudio::batch

@@ -15,25 +15,24 @@ namespace locstudio::batch {
 
 namespace {
 
-// Exit code of `report --fail-on-regression` when an accuracy metric got worse.
-constexpr int kExitRegression = 5;
-
 struct ReportArgs {
   std::string project;
   std::string out;
   std::string compare;
+  std::string param_set;
   bool reuse = false;
   double fail_on_regression_pct = -1.0;
 };
 
-int RunReport(const ReportArgs& a) {
+int RunReport(const ReportArgs& a, const std::shared_ptr<const LocalizerRegistry>& registry) {
   ReportRequest request;
   request.out_dir = a.out;
   request.compare_dir = a.compare;
   request.reuse = a.reuse;
+  request.param_set = a.param_set;
   request.regression_pct = a.fail_on_regression_pct;
   ProgressBar bar("report");
-  auto summary = WriteProjectReport(a.project, request, bar.Callback());
+  auto summary = WriteProjectReport(a.project, registry, request, bar.Callback());
   bar.Finish();
   if (!summary.ok()) return Fail(summary.status());
   const ReportTimings& t = summary->timings;
@@ -52,26 +51,29 @@ int RunReport(const ReportArgs& a) {
 
 }  // namespace
 
-void RegisterReport(CLI::App& app, int* exit_code) {
+void RegisterReport(CLI::App& app, const BatchContext& context, int* exit_code) {
   auto args = std::make_shared<ReportArgs>();
   CLI::App* cmd = app.add_subcommand(
       "report", "Run every pipeline of a project (simulating its log and building its map when the project says "
-                "so), evaluate them and write a self-contained HTML report (index.html with map renders, plots, "
-                "tables, parameters and a manifest of input hashes) plus metrics.json/csv/md/tex.");
+                "so, with the studio's mask.yaml beside it applied), evaluate them and write a self-contained HTML "
+                "report (index.html with map renders, plots, tables, parameters and a manifest of input hashes) "
+                "plus metrics.json/csv/md/tex.");
   cmd->add_option("project", args->project, "project.yaml")->required();
   cmd->add_option("--out", args->out, "report folder")->required();
   cmd->add_option("--compare", args->compare, "an older report folder: add a metrics diff (compare.json)");
+  cmd->add_option("--param-set", args->param_set,
+                  "run the pipelines with a parameter set of param_sets.yaml beside the project (the studio's sets)");
   cmd->add_flag("--reuse", args->reuse,
                 "reuse the runs already in --out whose inputs, parameters, seed and program are unchanged");
   cmd->add_option("--fail-on-regression", args->fail_on_regression_pct,
                   "with --compare: exit with code 5 when an accuracy metric is worse by more than PCT percent")
       ->check(CLI::NonNegativeNumber);
-  cmd->callback([args, exit_code] {
+  cmd->callback([args, registry = context.registry, exit_code] {
     if (args->fail_on_regression_pct >= 0 && args->compare.empty()) {
       *exit_code = Fail(InvalidArgument("--fail-on-regression needs --compare OLD_DIR"));
       return;
     }
-    *exit_code = RunReport(*args);
+    *exit_code = RunReport(*args, registry);
   });
 }
 

@@ -9,7 +9,8 @@
 #include <memory>
 #include <optional>
 
-#include "widgets/studio/workspace.h"
+#include "engine/project/mask.h"
+#include "maps/occupancy_grid.h"
 
 namespace locstudio {
 

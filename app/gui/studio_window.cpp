@@ -4,9 +4,13 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QClipboard>
 #include <QCloseEvent>
 #include <QDockWidget>
 #include <QFileDialog>
+#include <QGuiApplication>
+#include <QInputDialog>
+#include <QLineEdit>
 #include <QMessageBox>
 #include <QHeaderView>
 #include <QItemSelectionModel>
@@ -23,7 +27,10 @@
 
 #include "app/gui/grid_cache.h"
 #include "app/gui/recovery_store.h"
+#include "engine/pipeline/default_registry.h"
+#include "engine/project/mask.h"
 #include "engine/project/project.h"
+#include "widgets/studio/batch_command.h"
 #include "widgets/studio/camera_panel.h"
 #include "widgets/studio/gt_points_model.h"
 #include "widgets/studio/gt_points_panel.h"
@@ -41,7 +48,8 @@
 namespace locstudio {
 
 StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
-    : QMainWindow(parent), cache_(std::make_unique<OccupancyGridCache>()),
+    : QMainWindow(parent), registry_(std::make_shared<const LocalizerRegistry>(MakeDefaultRegistry())),
+      cache_(std::make_unique<OccupancyGridCache>()),
       recovery_(std::make_unique<RecoveryStore>(recovery_dir)), doc_(new MapDocument(this)), map_(new MapView(this)),
       layers_(new LayersPanel(this)), timeline_(new TimelineWidget(this)), params_(new ParameterPanel(this)),
       gt_model_(new GtPointsModel(this)), gt_panel_(new GtPointsPanel(gt_model_, this)), runs_model_(new RunsModel(this)),
@@ -222,6 +230,8 @@ void StudioWindow::buildMenus() {
   QMenu* run = menuBar()->addMenu(tr("&Run"));
   run->addAction(tr("Re-run selected pipelines"), QKeySequence(Qt::Key_F5), this, [this] { rerun(false); });
   run->addAction(tr("Cancel"), QKeySequence(Qt::Key_Escape), runner_, &RunManager::cancel);
+  run->addSeparator();
+  run->addAction(tr("Copy &batch command"), this, [this] { (void)copyBatchCommand(); });
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->addAction(tr("Fit map"), QKeySequence(Qt::Key_Home), map_, &MapView::fitView);
   for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
@@ -282,7 +292,7 @@ void StudioWindow::refreshScene() {
 
 void StudioWindow::onRunFinished(std::shared_ptr<RunRecord> record) {
   if (!ws_) return;
-  UpdateGtPointMetrics(*record, ws_->gt_points);  // points may have changed during the run
+  UpdateGtPointMetrics(*record, *ws_->session, ws_->gt_points);  // points may have changed during the run
   logMessage(tr("%1 #%2 finished: ATE %3 m, %4 s")
                  .arg(QString::fromStdString(record->pipeline))
                  .arg(record->id)
@@ -296,7 +306,7 @@ void StudioWindow::onRunFinished(std::shared_ptr<RunRecord> record) {
 void StudioWindow::onGtPointsChanged() {
   if (!ws_) return;
   gt_dirty_ = autosave_dirty_ = true;
-  for (const auto& r : runs_model_->runs()) UpdateGtPointMetrics(*r, ws_->gt_points);
+  for (const auto& r : runs_model_->runs()) UpdateGtPointMetrics(*r, *ws_->session, ws_->gt_points);
   runs_model_->metricsChanged();
   refreshViews();
 }
@@ -305,29 +315,60 @@ void StudioWindow::rerun(bool debounce) {
   if (!ws_ || loading_) return;
   std::vector<RunRequest> requests;
   run_map_version_ = doc_->version();
-  for (const std::string& p : params_->selectedPipelines()) {
+  const std::string set = params_->currentSetLabel().toStdString();
+  for (const std::string& name : params_->selectedPipelines()) {
     RunRequest r;
-    r.pipeline = p;
-    r.parameter_set = params_->currentSetLabel().toStdString();
-    r.assignments = params_->assignments(p);
-    r.seed = params_->seed();
-    if (ws_->project) {  // the initial pose the project gives this pipeline
-      for (const PipelineSpec& spec : ws_->project->pipelines) {
-        if (spec.pipeline == p) {
-          r.init = spec.init;
-          break;
-        }
-      }
-    }
-    r.log = ws_->log;
+    r.session = ws_->session;
+    r.spec = params_->spec(name);
+    r.parameter_set = set;
+    r.assignments = params_->assignments(name);
     r.map = cache_->Snapshot(ws_->map, ws_->mask, doc_->version());
-    r.ground_truth = ws_->ground_truth;
     r.gt_points = ws_->gt_points;
     requests.push_back(std::move(r));
   }
   if (requests.empty()) return;
   if (debounce) runner_->schedule(std::move(requests));
   else runner_->startNow(std::move(requests));
+}
+
+QString StudioWindow::copyBatchCommand(const QString& save_as) {
+  if (!ws_) return {};
+  BatchCommandInputs in;
+  in.project_file = ws_->project_file;
+  in.log_path = ws_->session->project().input.log;
+  in.map_path = ws_->map_path;
+  in.masked = MaskedCellCount(ws_->mask) > 0;
+  const QString label = params_->currentSetLabel();
+  if (!ws_->project_file.empty() && label != "project") {
+    // The batch tool reads the sets from param_sets.yaml: the current values must be one of them.
+    QString name = label.endsWith('*') || label == "default" ? save_as : label;
+    if (name.isEmpty()) {
+      bool ok = false;
+      name = QInputDialog::getText(this, tr("Copy batch command"),
+                                   tr("The batch tool reads named parameter sets. Save the current values as:"),
+                                   QLineEdit::Normal, tr("set %1").arg(params_->setNames().size()), &ok)
+                 .trimmed();
+      if (!ok || name.isEmpty()) return {};
+    }
+    if (name != label && !params_->saveSet(name)) {
+      showError(tr("Copy batch command"), tr("'%1' is a built-in set; choose another name.").arg(name));
+      return {};
+    }
+    in.param_set = name.toStdString();
+  }
+  for (const std::string& p : params_->selectedPipelines()) in.specs.push_back(params_->spec(p));
+  auto command = BatchCommand(in);
+  if (!command.ok()) {
+    showError(tr("Copy batch command"), QString::fromStdString(command.status().message()));
+    return {};
+  }
+  const QString text = QString::fromStdString(*command);
+  QGuiApplication::clipboard()->setText(text);
+  logMessage(tr("batch command (copied): %1").arg(text));
+  if (doc_->isModified() || gt_dirty_) {
+    logMessage(tr("the map, mask or GT points have unsaved edits: the batch tool reads the saved files; save first"));
+  }
+  return text;
 }
 
 void StudioWindow::closeEvent(QCloseEvent* event) {

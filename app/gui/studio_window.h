@@ -22,6 +22,10 @@ class QTableView;
 class QTimer;
 
 namespace locstudio {
+class LocalizerRegistry;
+}  // namespace locstudio
+
+namespace locstudio {
 
 class CameraPanel;
 class GtPointsModel;
@@ -60,6 +64,12 @@ class StudioWindow : public QMainWindow {
   Status saveParameterSets();
   // Re-runs the pipelines ticked in the parameter panel (debounced or now).
   void rerun(bool debounce);
+  // The locstudio-batch command that reproduces the current runs (a
+  // project's pipelines with the panel's parameter set, on the saved map and
+  // mask), also put on the clipboard and into the log. When the panel's
+  // values are no saved set, they are saved as `save_as` first (asked for
+  // when empty). Empty when there is nothing to reproduce.
+  QString copyBatchCommand(const QString& save_as = {});
   void autosaveNow();
   // When the recovery folder holds edits: asks (or, with ask = false, just
   // accepts), reopens their project and re-applies them as one undoable edit.
@@ -106,6 +116,7 @@ class StudioWindow : public QMainWindow {
   void refreshScene();
   std::vector<const RunRecord*> displayedRuns() const;
 
+  std::shared_ptr<const LocalizerRegistry> registry_;  // one for every session the window opens
   std::unique_ptr<Workspace> ws_;
   QString project_path_;
   std::unique_ptr<OccupancyGridCache> cache_;

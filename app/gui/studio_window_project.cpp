@@ -71,8 +71,8 @@ void StudioWindow::openProject(const QString& path) {
   progress_->show();
   logMessage(tr("opening %1").arg(path));
   QPointer<StudioWindow> self(this);
-  QThreadPool::globalInstance()->start([self, path] {
-    auto ws = OpenWorkspace(path.toStdString());
+  QThreadPool::globalInstance()->start([self, path, registry = registry_] {
+    auto ws = OpenWorkspace(path.toStdString(), registry);
     std::shared_ptr<Workspace> result;
     QString error;
     if (ws.ok()) {
@@ -101,8 +101,8 @@ void StudioWindow::openLogAndMap(const QString& log_path, const QString& map_pat
   progress_->setRange(0, 0);
   progress_->show();
   QPointer<StudioWindow> self(this);
-  QThreadPool::globalInstance()->start([self, log_path, map_path] {
-    auto ws = OpenLogAndMap(log_path.toStdString(), map_path.toStdString());
+  QThreadPool::globalInstance()->start([self, log_path, map_path, registry = registry_] {
+    auto ws = OpenLogAndMap(log_path.toStdString(), map_path.toStdString(), registry);
     std::shared_ptr<Workspace> result = ws.ok() ? std::make_shared<Workspace>(std::move(*ws)) : nullptr;
     QString error = ws.ok() ? QString() : QString::fromStdString(ws.status().message());
     if (result) {
@@ -144,8 +144,9 @@ void StudioWindow::adoptWorkspace(std::unique_ptr<Workspace> ws, const QString& 
   *cache_ = OccupancyGridCache();
   doc_->reset(&ws_->map, &ws_->mask, ws_->map_path, ws_->map_metadata);
   gt_model_->reset(&ws_->gt_points, ws_->StartStamp());
-  // The parameter panel starts from the project's own pipeline parameters.
-  const QString problems = params_->applyProject(ws_->project ? ws_->project->pipelines : std::vector<PipelineSpec>{});
+  // The parameter panel starts from the project's pipelines: their names,
+  // parameters, seeds and initial poses.
+  const QString problems = params_->setPipelines(ws_->session->shared_registry(), ws_->pipelines());
   if (!problems.isEmpty()) logMessage(tr("project parameters: %1").arg(problems));
   params_->importSets(ws_->parameter_sets);
   gt_dirty_ = autosave_dirty_ = false;

@@ -36,6 +36,7 @@ struct LocalizerEntry {
   std::string description;
   bool needs_map = true;
   std::function<std::unique_ptr<LocalizerFactory>()> make_factory;
+  bool needs_camera = false;  // consumes the log's RGB-D frames
 };
 
 class LocalizerRegistry {

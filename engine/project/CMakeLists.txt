@@ -3,6 +3,8 @@ locstudio_add_library(project
     project.cpp
     project_yaml.cpp
     pipeline_run.cpp
+    mask.cpp
+    parameter_sets.cpp
     session.cpp
   DEPS locstudio::core locstudio::sensors locstudio::maps locstudio::io locstudio::eval locstudio::sim
        locstudio::mapping locstudio::pipeline

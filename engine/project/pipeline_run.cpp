@@ -102,4 +102,32 @@ Expected<PipelineRun> RunPipelineOnLog(const LocalizerRegistry& registry, const 
   return out;
 }
 
+Expected<std::vector<std::string>> NonDefaultAssignments(const LocalizerRegistry& registry, const PipelineSpec& spec) {
+  LS_ASSIGN_OR_RETURN(auto factory, MakeConfiguredFactory(registry, spec));
+  LS_ASSIGN_OR_RETURN(auto defaults, registry.MakeFactory(spec.pipeline));
+  const std::vector<ConfigView> views = factory->Parameters(), base = defaults->Parameters();
+  std::vector<std::string> out;
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    for (std::size_t f = 0; f < views[v].fields().size(); ++f) {
+      const std::string value = views[v].GetText(views[v].fields()[f]);
+      if (value != base[v].GetText(base[v].fields()[f])) {
+        out.push_back(views[v].section() + "." + views[v].fields()[f].info->key + "=" + value);
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<PipelineSpec> DefaultPipelines(const LocalizerRegistry& registry) {
+  std::vector<PipelineSpec> specs;
+  for (const std::string& name : registry.Names()) {
+    PipelineSpec spec;
+    spec.name = name;
+    spec.pipeline = name;
+    spec.init = "";  // the first ground-truth pose, or global without ground truth
+    specs.push_back(std::move(spec));
+  }
+  return specs;
+}
+
 }  // namespace locstudio

@@ -57,6 +57,7 @@ struct PipelineRun {
 // Builds the pipeline from `registry` with spec.params over its defaults,
 // resets it at spec.init, replays the log (progress, cancel) and evaluates
 // the trajectory against the ground truth (and GT points) when given.
+// Session::Run's body: everything else runs pipelines through a Session.
 Expected<PipelineRun> RunPipelineOnLog(const LocalizerRegistry& registry, const PipelineSpec& spec,
                                        const RunInputs& inputs, const ProgressFn& progress = {},
                                        const CancelToken& cancel = {});
@@ -66,5 +67,14 @@ Expected<PipelineRun> RunPipelineOnLog(const LocalizerRegistry& registry, const 
 Expected<std::unique_ptr<LocalizerFactory>> MakeConfiguredFactory(const LocalizerRegistry& registry,
                                                                   const PipelineSpec& spec,
                                                                   const std::string& source = "");
+
+// "section.key=value" for every parameter of `spec` (defaults + spec.params)
+// that differs from the pipeline's defaults, in field-table order.
+Expected<std::vector<std::string>> NonDefaultAssignments(const LocalizerRegistry& registry, const PipelineSpec& spec);
+
+// One spec per registry pipeline (named as the pipeline, seed 1, starting
+// at the first ground-truth pose, or globally without ground truth):
+// what a project that names no pipelines of its own runs.
+std::vector<PipelineSpec> DefaultPipelines(const LocalizerRegistry& registry);
 
 }  // namespace locstudio

@@ -9,7 +9,6 @@
 
 #include "engine/core/config_io.h"
 #include "engine/core/file_util.h"
-#include "engine/pipeline/default_registry.h"
 #include "engine/project/pipeline_run.h"
 
 namespace locstudio {
@@ -37,13 +36,14 @@ const FieldTable<ProjectMap>& ProjectMap::Fields() {
   static const auto table = FieldTable<ProjectMap>()
                                 .String("file", &ProjectMap::file, "map_server YAML")
                                 .String("build", &ProjectMap::build,
-                                        "ground_truth: build the map from the log's ground truth (mapping section)");
+                                        "ground_truth: build the map from the log's ground truth (mapping section); "
+                                        "world: the simulated world's grid (input.simulate only)");
   return table;
 }
 
 Status ProjectMap::Validate() const {
-  if (!build.empty() && build != "ground_truth") {
-    return InvalidArgument("build: expected ground_truth, got '" + build + "'");
+  if (!build.empty() && build != "ground_truth" && build != "world") {
+    return InvalidArgument("build: expected ground_truth or world, got '" + build + "'");
   }
   if (!file.empty() && !build.empty()) return InvalidArgument("file: give one of map.file and map.build");
   return Status::Ok();
@@ -94,7 +94,7 @@ EvaluationConfig Project::DefaultEvaluation() {
   return c;
 }
 
-Status Project::Validate() const {
+Status Project::Validate(const LocalizerRegistry& registry) const {
   LS_RETURN_IF_ERROR(ValidateConfig(input, "input"));
   LS_RETURN_IF_ERROR(ValidateConfig(map, "map"));
   LS_RETURN_IF_ERROR(ValidateConfig(mapping, "mapping"));
@@ -102,7 +102,9 @@ Status Project::Validate() const {
   LS_RETURN_IF_ERROR(ValidateConfig(evaluation, "evaluate"));
   LS_RETURN_IF_ERROR(ValidateConfig(report, "report"));
   if (name.empty()) return InvalidArgument("name: must not be empty");
-  const LocalizerRegistry registry = MakeDefaultRegistry();
+  if (map.build == "world" && input.simulate.empty()) {
+    return InvalidArgument("map.build: world is the simulated world's grid; it needs input.simulate");
+  }
   std::set<std::string> names;
   for (const auto& p : pipelines) {
     if (p.name.empty()) return InvalidArgument("pipelines: a pipeline has no name");

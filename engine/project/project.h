@@ -42,6 +42,7 @@
 #include "engine/core/status.h"
 #include "engine/eval/evaluation.h"
 #include "engine/mapping/grid_mapper.h"
+#include "engine/pipeline/registry.h"
 
 namespace locstudio {
 
@@ -59,7 +60,8 @@ struct ProjectInput {
 // "map" section: exactly one of file / build.
 struct ProjectMap {
   std::string file;   // map_server YAML
-  std::string build;  // "ground_truth": BuildGridMap over the log's ground truth with `mapping`
+  std::string build;  // "ground_truth": BuildGridMap over the log's ground truth with `mapping`;
+                      // "world": the simulator's world grid (simulated input only)
 
   static const FieldTable<ProjectMap>& Fields();
   Status Validate() const;
@@ -126,8 +128,10 @@ struct Project {
   std::string base_dir;
 
   // Strict reader; `file` names the source in messages and sets base_dir.
-  static Expected<Project> Parse(std::string_view yaml_text, const std::string& file);
-  static Expected<Project> Load(const std::string& path);
+  // Pipelines and their parameters are checked against `registry`.
+  static Expected<Project> Parse(std::string_view yaml_text, const std::string& file,
+                                 const LocalizerRegistry& registry);
+  static Expected<Project> Load(const std::string& path, const LocalizerRegistry& registry);
   // YAML that Parse reads back to an equal project.
   std::string ToYaml() const;
   // Writes atomically. Relative paths are rewritten relative to the new
@@ -135,7 +139,7 @@ struct Project {
   Status Save(const std::string& path) const;
 
   // Cross-section checks (names unique, known pipelines, parameters valid).
-  Status Validate() const;
+  Status Validate(const LocalizerRegistry& registry) const;
   // `path` resolved against base_dir (absolute paths unchanged; empty stays empty).
   std::string Resolve(const std::string& path) const;
   // Index of the pipeline named `name`, or -1.

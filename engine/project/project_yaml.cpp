@@ -8,7 +8,6 @@
 #include "engine/core/file_util.h"
 #include "engine/core/parse.h"
 #include "engine/core/yaml_keys.h"
-#include "engine/pipeline/default_registry.h"
 #include "engine/project/pipeline_run.h"
 #include "engine/project/project.h"
 
@@ -18,7 +17,7 @@ namespace {
 
 class ProjectReader {
  public:
-  explicit ProjectReader(const std::string& file) : file_(file) {}
+  ProjectReader(const std::string& file, const LocalizerRegistry& registry) : file_(file), registry_(registry) {}
 
   Status Error(const YAML::Node& node, const std::string& what) const { return ParseError(file_, YamlLine(node), what); }
 
@@ -121,7 +120,7 @@ class ProjectReader {
     if (node.IsNull()) return Status::Ok();
     if (!node.IsSequence()) return Error(node, "pipelines: expected a list of {name, pipeline, params, seed, init}");
     if (node.size() > 1000) return Error(node, "pipelines: more than 1000 entries");
-    const LocalizerRegistry registry = MakeDefaultRegistry();
+    const LocalizerRegistry& registry = registry_;
     for (std::size_t i = 0; i < node.size(); ++i) {
       LS_ASSIGN_OR_RETURN(PipelineSpec spec, Pipeline(node[i], i));
       if (registry.Find(spec.pipeline) == nullptr) {
@@ -197,11 +196,13 @@ class ProjectReader {
 
  private:
   std::string file_;
+  const LocalizerRegistry& registry_;
 };
 
 }  // namespace
 
-Expected<Project> Project::Parse(std::string_view yaml_text, const std::string& file) {
+Expected<Project> Project::Parse(std::string_view yaml_text, const std::string& file,
+                                 const LocalizerRegistry& registry) {
   YAML::Node root;
   try {
     root = YAML::Load(std::string(yaml_text));
@@ -211,18 +212,18 @@ Expected<Project> Project::Parse(std::string_view yaml_text, const std::string& 
   Project project;
   project.base_dir = std::filesystem::path(file).parent_path().string();
   try {
-    LS_RETURN_IF_ERROR(ProjectReader(file).Root(root, project));
+    LS_RETURN_IF_ERROR(ProjectReader(file, registry).Root(root, project));
   } catch (const YAML::Exception& e) {
     return ParseError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "invalid project: " + e.msg);
   }
-  Status s = project.Validate();
+  Status s = project.Validate(registry);
   if (!s.ok()) return ParseError(file, 0, s.message());
   return project;
 }
 
-Expected<Project> Project::Load(const std::string& path) {
+Expected<Project> Project::Load(const std::string& path, const LocalizerRegistry& registry) {
   LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path));
-  return Parse(text, path);
+  return Parse(text, path, registry);
 }
 
 }  // namespace locstudio

@@ -4,13 +4,16 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+
+#include "engine/core/check.h"
 
 #include "engine/core/config_io.h"
 #include "engine/io/format.h"
 #include "engine/io/gt_points_io.h"
 #include "engine/io/map_server.h"
 #include "engine/mapping/grid_mapper.h"
-#include "engine/pipeline/default_registry.h"
+#include "engine/project/mask.h"
 #include "engine/sim/scenario.h"
 #include "engine/sim/simulator.h"
 
@@ -31,6 +34,7 @@ ProgressFn Slice(const ProgressFn& progress, double lo, double hi) {
 struct Simulated {
   SensorLog log;
   std::vector<PersonTrack> people;
+  OccupancyGrid world_grid;
 };
 
 Expected<Simulated> SimulateInput(const Project& project, const ProgressFn& progress, const CancelToken& cancel) {
@@ -49,7 +53,7 @@ Expected<Simulated> SimulateInput(const Project& project, const ProgressFn& prog
   }
   LS_ASSIGN_OR_RETURN(SimulationResult sim,
                       Simulate(scenario, scenario.world.map.empty() ? nullptr : &world_map, progress, &cancel));
-  return Simulated{std::move(sim.log), std::move(sim.people)};
+  return Simulated{std::move(sim.log), std::move(sim.people), std::move(sim.world_grid)};
 }
 
 }  // namespace
@@ -76,72 +80,106 @@ std::vector<GroundTruthPoint> SampleGtPoints(const Trajectory& gt, double every_
   return points;
 }
 
-Expected<std::unique_ptr<Session>> Session::Open(Project project, const ProgressFn& progress,
+Expected<std::unique_ptr<Session>> Session::Open(Project project, std::shared_ptr<const LocalizerRegistry> registry,
+                                                 const SessionOptions& options, const ProgressFn& progress,
                                                  const CancelToken& cancel) {
-  LS_RETURN_IF_ERROR(project.Validate());
+  LS_CHECK(registry != nullptr) << "Session::Open without a registry";
+  LS_RETURN_IF_ERROR(project.Validate(*registry));
   const auto t_open = std::chrono::steady_clock::now();
   std::unique_ptr<Session> s(new Session());
-  s->registry_ = MakeDefaultRegistry();
-
-  if (!project.input.simulate.empty()) {
-    const auto t0 = std::chrono::steady_clock::now();
-    LS_ASSIGN_OR_RETURN(Simulated sim, SimulateInput(project, Slice(progress, 0.0, 0.6), cancel));
-    s->log_ = std::move(sim.log);
-    s->people_ = std::move(sim.people);
-    s->info_.simulate_s = SecondsSince(t0);
-    s->info_.log_source = "simulated from " + project.input.simulate;
-  } else {
-    ReportProgress(progress, 0.0, "reading log");
-    LS_ASSIGN_OR_RETURN(s->log_, LoadSensorLog(project.Resolve(project.input.log)));
-    s->info_.log_source = project.input.log;
-  }
-  if (cancel.cancelled()) return Cancelled();
-  s->ground_truth_ = GroundTruthTrajectory(s->log_);
-  s->ground_truth_.name = "ground truth";
-
-  if (!project.map.file.empty()) {
-    ReportProgress(progress, 0.6, "reading map");
-    LS_ASSIGN_OR_RETURN(OccupancyGrid grid, ReadMapServerMap(project.Resolve(project.map.file)));
-    s->map_ = std::make_shared<const OccupancyGrid>(std::move(grid));
-    s->info_.map_source = project.map.file;
-  } else if (project.map.build == "ground_truth") {
-    if (s->ground_truth_.empty()) {
-      return InvalidArgument("map.build: ground_truth: the log (" + s->info_.log_source + ") has no ground truth");
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    LS_ASSIGN_OR_RETURN(GridMapResult built,
-                        BuildGridMap(s->log_, s->ground_truth_, project.mapping, Slice(progress, 0.6, 0.95)));
-    s->map_ = std::make_shared<const OccupancyGrid>(std::move(built.grid));
-    s->info_.mapping_s = SecondsSince(t0);
-    s->info_.map_source = "built from ground truth";
-  }
-  if (cancel.cancelled()) return Cancelled();
-
-  if (!project.gt_points.file.empty()) {
-    LS_ASSIGN_OR_RETURN(s->gt_points_, ReadGtPointsCsv(project.Resolve(project.gt_points.file)));
-  } else if (project.gt_points.every_s > 0) {
-    s->gt_points_ = SampleGtPoints(s->ground_truth_, project.gt_points.every_s, project.gt_points.heading);
-  }
-  s->results_.resize(project.pipelines.size());
+  s->registry_ = std::move(registry);
   s->project_ = std::move(project);
+  LS_RETURN_IF_ERROR(s->LoadInput(progress, cancel));
+  if (cancel.cancelled()) return Cancelled();
+  LS_RETURN_IF_ERROR(s->LoadMap(options, progress));
+  if (cancel.cancelled()) return Cancelled();
+  LS_RETURN_IF_ERROR(s->LoadGtPoints());
+  s->results_.resize(s->project_.pipelines.size());
   s->info_.open_s = SecondsSince(t_open);
   ReportProgress(progress, 1.0, "opened");
   return s;
 }
 
+Status Session::LoadInput(const ProgressFn& progress, const CancelToken& cancel) {
+  if (!project_.input.simulate.empty()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    LS_ASSIGN_OR_RETURN(Simulated sim, SimulateInput(project_, Slice(progress, 0.0, 0.6), cancel));
+    log_ = std::move(sim.log);
+    people_ = std::move(sim.people);
+    world_grid_ = std::move(sim.world_grid);
+    info_.simulate_s = SecondsSince(t0);
+    info_.log_source = "simulated from " + project_.input.simulate;
+  } else {
+    ReportProgress(progress, 0.0, "reading log");
+    LS_ASSIGN_OR_RETURN(log_, LoadSensorLog(project_.Resolve(project_.input.log)));
+    info_.log_source = project_.input.log;
+  }
+  ground_truth_ = GroundTruthTrajectory(log_);
+  ground_truth_.name = "ground truth";
+  return Status::Ok();
+}
+
+Status Session::LoadMap(const SessionOptions& options, const ProgressFn& progress) {
+  const ProjectMap& m = project_.map;
+  if (!m.file.empty()) {
+    ReportProgress(progress, 0.6, "reading map");
+    LS_ASSIGN_OR_RETURN(OccupancyGrid grid, ReadMapServerMap(project_.Resolve(m.file)));
+    map_ = std::make_shared<const OccupancyGrid>(std::move(grid));
+    info_.map_source = m.file;
+  } else if (m.build == "world") {
+    map_ = std::make_shared<const OccupancyGrid>(std::move(world_grid_));
+    info_.map_source = "simulated world";
+  } else if (m.build == "ground_truth") {
+    if (ground_truth_.empty()) {
+      return InvalidArgument("map.build: ground_truth: the log (" + info_.log_source + ") has no ground truth");
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    LS_ASSIGN_OR_RETURN(GridMapResult built,
+                        BuildGridMap(log_, ground_truth_, project_.mapping, Slice(progress, 0.6, 0.95)));
+    map_ = std::make_shared<const OccupancyGrid>(std::move(built.grid));
+    info_.mapping_s = SecondsSince(t0);
+    info_.map_source = "built from ground truth";
+  }
+  world_grid_ = OccupancyGrid();
+  run_map_ = map_;
+  const std::string mask_path = project_.Resolve(kMaskFile);
+  std::error_code ec;
+  if (!options.read_mask || !map_ || project_.base_dir.empty() || !std::filesystem::exists(mask_path, ec)) {
+    return Status::Ok();
+  }
+  LS_ASSIGN_OR_RETURN(OccupancyGrid mask, ReadMask(mask_path, *map_));
+  info_.mask_source = mask_path;
+  info_.masked_cells = MaskedCellCount(mask);
+  run_map_ = std::make_shared<const OccupancyGrid>(MaskedMap(*map_, mask));
+  mask_ = std::make_shared<const OccupancyGrid>(std::move(mask));
+  return Status::Ok();
+}
+
+Status Session::LoadGtPoints() {
+  if (!project_.gt_points.file.empty()) {
+    LS_ASSIGN_OR_RETURN(gt_points_, ReadGtPointsCsv(project_.Resolve(project_.gt_points.file)));
+  } else if (project_.gt_points.every_s > 0) {
+    gt_points_ = SampleGtPoints(ground_truth_, project_.gt_points.every_s, project_.gt_points.heading);
+  }
+  return Status::Ok();
+}
+
 RunInputs Session::Inputs() const {
   RunInputs in;
   in.log = &log_;
-  in.map = map_;
+  in.map = run_map_;
   in.ground_truth = &ground_truth_;
   in.gt_points = &gt_points_;
   in.evaluation = project_.evaluation;
   return in;
 }
 
-Expected<std::shared_ptr<const PipelineRun>> Session::Run(const PipelineSpec& spec, const ProgressFn& progress,
-                                                          const CancelToken& cancel) const {
-  LS_ASSIGN_OR_RETURN(PipelineRun run, RunPipelineOnLog(registry_, spec, Inputs(), progress, cancel));
+Expected<std::shared_ptr<const PipelineRun>> Session::Run(const PipelineSpec& spec, const RunOverrides& overrides,
+                                                          const ProgressFn& progress, const CancelToken& cancel) const {
+  RunInputs inputs = Inputs();
+  if (overrides.map) inputs.map = overrides.map;
+  if (overrides.gt_points != nullptr) inputs.gt_points = overrides.gt_points;
+  LS_ASSIGN_OR_RETURN(PipelineRun run, RunPipelineOnLog(*registry_, spec, inputs, progress, cancel));
   return std::shared_ptr<const PipelineRun>(std::make_shared<PipelineRun>(std::move(run)));
 }
 
@@ -151,9 +189,14 @@ Expected<std::shared_ptr<const PipelineRun>> Session::RunPipeline(std::size_t in
     return InvalidArgument("pipeline index " + std::to_string(index) + " out of range (the project has " +
                            std::to_string(project_.pipelines.size()) + ")");
   }
-  LS_ASSIGN_OR_RETURN(auto run, Run(project_.pipelines[index], progress, cancel));
+  LS_ASSIGN_OR_RETURN(auto run, Run(project_.pipelines[index], {}, progress, cancel));
   results_[index] = run;
   return run;
+}
+
+Expected<GtPointsResult> Session::EvaluateGtPoints(const Trajectory& estimate,
+                                                   const std::vector<GroundTruthPoint>& points) const {
+  return ComputeGtPointErrors(points, estimate, project_.evaluation);
 }
 
 std::shared_ptr<const PipelineRun> Session::Result(std::size_t index) const {

@@ -1,16 +1,22 @@
 #pragma once
 // Session: a Project materialized — the log loaded (or simulated), the map
-// loaded (or built from the ground truth), the ground-truth points read (or
-// sampled), and the pipeline runs kept by index. No globals: the studio
-// owns one per open project and uses it from a worker thread.
+// loaded (or built from the ground truth, or the simulated world's grid),
+// the mask beside the project applied, the ground-truth points read (or
+// sampled) — and the one place where a pipeline is run on a log and
+// evaluated. The studio, `locstudio-batch localize`, `report` and studies
+// all run through Session::Run, so the same project, parameters and seed
+// give the same trajectory bit for bit everywhere.
 //
-//   LS_ASSIGN_OR_RETURN(auto session, Session::Open(std::move(project), progress, cancel));
-//   LS_ASSIGN_OR_RETURN(auto run, session->RunPipeline(0, progress, cancel));
-//   // live tuning: the same inputs, other parameters, nothing stored
+//   auto registry = std::make_shared<const LocalizerRegistry>(MakeDefaultRegistry());
+//   LS_ASSIGN_OR_RETURN(Project project, Project::Load(path, *registry));
+//   LS_ASSIGN_OR_RETURN(auto session, Session::Open(std::move(project), registry));
+//   LS_ASSIGN_OR_RETURN(auto run, session->RunPipeline(0));
+//   // live tuning: the project's spec with other values, on an edited map
 //   PipelineSpec tuned = session->project().pipelines[0];
 //   tuned.Set("amcl", "max_particles", "500");
-//   LS_ASSIGN_OR_RETURN(auto trial, session->Run(tuned, progress, cancel));
+//   LS_ASSIGN_OR_RETURN(auto trial, session->Run(tuned, {.map = edited_and_masked}));
 //
+// No globals: the registry is shared by everything the session makes.
 // Threads: Open and RunPipeline mutate; Run and the accessors only read, so
 // several Run calls may proceed at once on different threads while no
 // RunPipeline / SetResult is in progress.
@@ -32,38 +38,72 @@
 
 namespace locstudio {
 
+struct SessionOptions {
+  // Read the mask beside the project (Project::base_dir/mask.yaml) and run
+  // every pipeline on the masked map; a malformed or mismatched mask is an
+  // error. The studio reads the mask itself (a bad one is a warning there)
+  // and passes the masked map of its edits with each run.
+  bool read_mask = true;
+};
+
 struct SessionInfo {
-  std::string log_source;  // the log path, or "simulated from <scenario>"
-  std::string map_source;  // the map path, or "built from ground truth"
-  double open_s = 0.0;     // wall time of Open (loading/simulating + mapping)
+  std::string log_source;   // the log path, or "simulated from <scenario>"
+  std::string map_source;   // the map path, "built from ground truth" or "simulated world"
+  std::string mask_source;  // the mask file applied, or empty
+  std::size_t masked_cells = 0;
+  double open_s = 0.0;  // wall time of Open (loading/simulating + mapping)
   double simulate_s = 0.0;
   double mapping_s = 0.0;
 };
 
+// What a run may take from the caller instead of the session.
+struct RunOverrides {
+  // The map the pipeline localizes on (e.g. the studio's edited map with its
+  // mask applied); null: the session's run_map().
+  std::shared_ptr<const OccupancyGrid> map;
+  // Ground-truth points to evaluate at; null: the session's.
+  const std::vector<GroundTruthPoint>* gt_points = nullptr;
+};
+
 class Session {
  public:
-  static Expected<std::unique_ptr<Session>> Open(Project project, const ProgressFn& progress = {},
+  static Expected<std::unique_ptr<Session>> Open(Project project, std::shared_ptr<const LocalizerRegistry> registry,
+                                                 const SessionOptions& options = {}, const ProgressFn& progress = {},
                                                  const CancelToken& cancel = {});
 
   const Project& project() const { return project_; }
   const SessionInfo& info() const { return info_; }
   const SensorLog& log() const { return log_; }
   const Trajectory& ground_truth() const { return ground_truth_; }
+  // The map as loaded or built (null when the project has none).
   std::shared_ptr<const OccupancyGrid> map() const { return map_; }
+  // The map the runs use: map() with the mask applied (map() without one).
+  std::shared_ptr<const OccupancyGrid> run_map() const { return run_map_; }
+  // The mask read beside the project, or null.
+  std::shared_ptr<const OccupancyGrid> mask() const { return mask_; }
   const std::vector<GroundTruthPoint>& gt_points() const { return gt_points_; }
   // Simulated people (empty for recorded logs), for the people layer.
   const std::vector<PersonTrack>& people() const { return people_; }
-  const LocalizerRegistry& registry() const { return registry_; }
+  const LocalizerRegistry& registry() const { return *registry_; }
+  std::shared_ptr<const LocalizerRegistry> shared_registry() const { return registry_; }
 
   // The inputs every run of this session shares.
   RunInputs Inputs() const;
 
+  // Runs any spec on the session's inputs (the project's pipelines, or one
+  // with other parameters, seed or initial pose), with the caller's map and
+  // GT points where given; keeps nothing.
+  Expected<std::shared_ptr<const PipelineRun>> Run(const PipelineSpec& spec, const RunOverrides& overrides = {},
+                                                   const ProgressFn& progress = {},
+                                                   const CancelToken& cancel = {}) const;
   // Runs project().pipelines[index] and keeps the result (replacing an older one).
   Expected<std::shared_ptr<const PipelineRun>> RunPipeline(std::size_t index, const ProgressFn& progress = {},
                                                            const CancelToken& cancel = {});
-  // Runs any spec on the session's inputs (e.g. modified parameters); keeps nothing.
-  Expected<std::shared_ptr<const PipelineRun>> Run(const PipelineSpec& spec, const ProgressFn& progress = {},
-                                                   const CancelToken& cancel = {}) const;
+
+  // The errors of `estimate` at `points`, judged as the session's runs are
+  // (the project's evaluation settings); for points edited after a run.
+  Expected<GtPointsResult> EvaluateGtPoints(const Trajectory& estimate,
+                                            const std::vector<GroundTruthPoint>& points) const;
 
   // The kept result of pipeline `index`, or null.
   std::shared_ptr<const PipelineRun> Result(std::size_t index) const;
@@ -72,12 +112,17 @@ class Session {
 
  private:
   Session() = default;
+  Status LoadInput(const ProgressFn& progress, const CancelToken& cancel);
+  Status LoadMap(const SessionOptions& options, const ProgressFn& progress);
+  Status LoadGtPoints();
+
   Project project_;
   SessionInfo info_;
-  LocalizerRegistry registry_;
+  std::shared_ptr<const LocalizerRegistry> registry_;
   SensorLog log_;
   Trajectory ground_truth_;
-  std::shared_ptr<const OccupancyGrid> map_;
+  OccupancyGrid world_grid_;  // simulated input: the simulator's world grid
+  std::shared_ptr<const OccupancyGrid> map_, run_map_, mask_;
   std::vector<GroundTruthPoint> gt_points_;
   std::vector<PersonTrack> people_;
   std::vector<std::shared_ptr<const PipelineRun>> results_;

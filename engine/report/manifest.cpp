@@ -75,8 +75,16 @@ Expected<Manifest> BuildManifest(const std::string& project_path, const Session&
     }
   }
   if (!p.gt_points.file.empty()) LS_RETURN_IF_ERROR(AddInput(m, "gt points", p.Resolve(p.gt_points.file)));
-  if (session.map()) {
-    m.map_cells_sha256 = GridHash(*session.map());
+  if (!session.info().mask_source.empty()) {
+    LS_RETURN_IF_ERROR(AddInput(m, "mask", session.info().mask_source));
+    MapServerMetadata meta;
+    if (ReadMapServerMap(session.info().mask_source, &meta).ok() && !meta.image.empty()) {
+      LS_RETURN_IF_ERROR(
+          AddInput(m, "mask image", (fs::path(session.info().mask_source).parent_path() / meta.image).string()));
+    }
+  }
+  if (session.run_map()) {  // the map the runs use: with the mask applied
+    m.map_cells_sha256 = GridHash(*session.run_map());
     key += "map " + m.map_cells_sha256 + "\n";
   }
   m.inputs_key = Sha256Hex(key);

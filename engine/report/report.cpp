@@ -11,6 +11,7 @@
 #include "engine/core/file_util.h"
 #include "engine/eval/eval_report.h"
 #include "engine/io/image_io.h"
+#include "engine/project/parameter_sets.h"
 #include "engine/report/manifest.h"
 #include "engine/report/map_scene.h"
 #include "engine/report/metrics.h"
@@ -96,6 +97,11 @@ std::string ManifestJson(const Manifest& m, const Session& session, const std::v
   for (const auto& in : m.inputs) j["inputs"].push_back({{"role", in.role}, {"path", in.path}, {"sha256", in.sha256}});
   j["simulation"] = {{"seed", session.project().input.seed}, {"set", session.project().input.set}};
   j["map"] = {{"source", session.info().map_source}, {"cells_sha256", m.map_cells_sha256}};
+  if (!session.info().mask_source.empty()) {
+    j["map"]["mask"] = session.info().mask_source;
+    j["map"]["masked_cells"] = session.info().masked_cells;
+  }
+  if (!m.param_set.empty()) j["param_set"] = m.param_set;
   j["inputs_key"] = m.inputs_key;
   j["pipelines"] = nlohmann::ordered_json::array();
   const auto& specs = session.project().pipelines;
@@ -156,7 +162,8 @@ Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& 
   const std::size_t n = project.pipelines.size();
 
   // Runs: reused when the stored key matches, else executed.
-  LS_ASSIGN_OR_RETURN(const Manifest manifest, BuildManifest(project_path, session));
+  LS_ASSIGN_OR_RETURN(Manifest manifest, BuildManifest(project_path, session));
+  manifest.param_set = request.param_set;
   const auto t_runs = Clock::now();
   std::vector<std::shared_ptr<const PipelineRun>> kept(n);
   std::vector<std::string> errors(n);
@@ -276,13 +283,18 @@ Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& 
   return summary;
 }
 
-Expected<ReportSummary> WriteProjectReport(const std::string& project_path, const ReportRequest& request,
-                                           const ProgressFn& progress, const CancelToken& cancel) {
+Expected<ReportSummary> WriteProjectReport(const std::string& project_path,
+                                           std::shared_ptr<const LocalizerRegistry> registry,
+                                           const ReportRequest& request, const ProgressFn& progress,
+                                           const CancelToken& cancel) {
   const auto t0 = Clock::now();
-  LS_ASSIGN_OR_RETURN(Project project, Project::Load(project_path));
+  LS_ASSIGN_OR_RETURN(Project project, Project::Load(project_path, *registry));
+  if (!request.param_set.empty()) {
+    LS_RETURN_IF_ERROR(ApplyParameterSetFromFile(request.param_set, *registry, &project));
+  }
   ProgressFn open_progress;
   if (progress) open_progress = [&](double f, std::string_view stage) { progress(0.1 * f, stage); };
-  LS_ASSIGN_OR_RETURN(auto session, Session::Open(std::move(project), open_progress, cancel));
+  LS_ASSIGN_OR_RETURN(auto session, Session::Open(std::move(project), std::move(registry), {}, open_progress, cancel));
   const double open_s = Since(t0);
   ProgressFn rest;
   if (progress) rest = [&](double f, std::string_view stage) { progress(0.1 + 0.9 * f, stage); };

@@ -13,6 +13,7 @@
 //   runs/<name>/   trajectory.tum, diagnostics.csv, params.yaml, run.json
 //   compare.json   with a comparison report (ReportRequest::compare_dir)
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,9 @@ namespace locstudio {
 
 struct ReportRequest {
   std::string out_dir;
+  // A parameter set of param_sets.yaml beside the project (the studio's
+  // sets) to run the pipelines with; empty = the project's own parameters.
+  std::string param_set;
   std::string compare_dir;  // a previous report folder; empty = no comparison
   bool reuse = false;       // reuse runs in out_dir whose run key is unchanged
   // A comparison flags a regression when an accuracy metric got worse by
@@ -52,9 +56,12 @@ struct ReportSummary {
   ReportTimings timings;
 };
 
-// Loads the project, opens its session and writes the report.
-Expected<ReportSummary> WriteProjectReport(const std::string& project_path, const ReportRequest& request,
-                                           const ProgressFn& progress = {}, const CancelToken& cancel = {});
+// Loads the project (with request.param_set applied), opens its session
+// (the mask beside the project applied) and writes the report.
+Expected<ReportSummary> WriteProjectReport(const std::string& project_path,
+                                           std::shared_ptr<const LocalizerRegistry> registry,
+                                           const ReportRequest& request, const ProgressFn& progress = {},
+                                           const CancelToken& cancel = {});
 
 // The same on an open session (its kept results are used and filled in).
 Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& project_path,

@@ -8,6 +8,7 @@
 #include "engine/project/pipeline_run.h"
 #include "engine/project/project.h"
 #include "tests/testing/mutations.h"
+#include "tests/testing/registry.h"
 #include "tests/testing/test_data.h"
 
 namespace locstudio {
@@ -45,7 +46,7 @@ pipelines:
 )";
 
 Expected<Project> ParseAt(const std::string& text, const std::string& file = "/p/project.yaml") {
-  return Project::Parse(text, file);
+  return Project::Parse(text, file, *testing::Registry());
 }
 
 TEST(ProjectTest, ReadsEverySectionAndResolvesPathsAgainstTheFile) {
@@ -140,7 +141,7 @@ TEST(ProjectTest, SaveElsewhereRebasesRelativePaths) {
   ASSERT_TRUE(p.ok());
   const std::string moved = dir.File("a/b/project.yaml");
   ASSERT_TRUE(p->Save(moved).ok());
-  auto q = Project::Load(moved);
+  auto q = Project::Load(moved, *testing::Registry());
   ASSERT_TRUE(q.ok()) << q.status().ToString();
   EXPECT_EQ(q->input.simulate, "../worlds/scenario.yaml");
   EXPECT_EQ(fs::path(q->Resolve(q->input.simulate)), fs::path(p->Resolve(p->input.simulate)));
@@ -186,7 +187,7 @@ TEST(ProjectTest, EveryPresetProjectLoads) {
   for (const auto& entry : fs::directory_iterator(projects)) {
     const fs::path file = entry.path() / "project.yaml";
     if (!fs::exists(file)) continue;
-    auto p = Project::Load(file.string());
+    auto p = Project::Load(file.string(), *testing::Registry());
     ASSERT_TRUE(p.ok()) << p.status().ToString();
     EXPECT_TRUE(fs::exists(p->Resolve(p->input.simulate))) << file;
     EXPECT_EQ(p->pipelines.size(), 4u) << file;  // every LiDAR pipeline

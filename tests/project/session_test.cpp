@@ -4,7 +4,9 @@
 
 #include <filesystem>
 
+#include "engine/project/mask.h"
 #include "engine/project/session.h"
+#include "tests/testing/registry.h"
 #include "tests/testing/test_data.h"
 
 namespace locstudio {
@@ -22,14 +24,14 @@ Project SmallProject(const std::string& map_yaml) {
                            "pipelines:\n"
                            "  - {name: amcl, pipeline: amcl, params: {amcl: {max_particles: 300, min_particles: 100}}}\n"
                            "  - {name: odom, pipeline: lidar_odom}\n";
-  auto p = Project::Parse(text, "small/project.yaml");
+  auto p = Project::Parse(text, "small/project.yaml", *testing::Registry());
   EXPECT_TRUE(p.ok()) << p.status().ToString();
   return p.ok() ? *p : Project{};
 }
 
 TEST(SessionTest, OpensASimulatedProjectWithAMapBuiltFromGroundTruth) {
   std::vector<double> fractions;
-  auto s = Session::Open(SmallProject("  build: ground_truth\n"),
+  auto s = Session::Open(SmallProject("  build: ground_truth\n"), testing::Registry(), {},
                          [&](double f, std::string_view) { fractions.push_back(f); });
   ASSERT_TRUE(s.ok()) << s.status().ToString();
   const Session& session = **s;
@@ -47,7 +49,7 @@ TEST(SessionTest, OpensASimulatedProjectWithAMapBuiltFromGroundTruth) {
 }
 
 TEST(SessionTest, RunPipelineKeepsTheResultAndEvaluatesIt) {
-  auto s = Session::Open(SmallProject("  build: ground_truth\n"));
+  auto s = Session::Open(SmallProject("  build: ground_truth\n"), testing::Registry());
   ASSERT_TRUE(s.ok()) << s.status().ToString();
   Session& session = **s;
   EXPECT_EQ(session.Result(0), nullptr);
@@ -66,7 +68,7 @@ TEST(SessionTest, RunPipelineKeepsTheResultAndEvaluatesIt) {
 }
 
 TEST(SessionTest, RunWithModifiedParametersLeavesTheKeptResultsAlone) {
-  auto s = Session::Open(SmallProject("  build: ground_truth\n"));
+  auto s = Session::Open(SmallProject("  build: ground_truth\n"), testing::Registry());
   ASSERT_TRUE(s.ok());
   Session& session = **s;
   PipelineSpec tuned = session.project().pipelines[0];
@@ -86,7 +88,7 @@ TEST(SessionTest, RunWithModifiedParametersLeavesTheKeptResultsAlone) {
 }
 
 TEST(SessionTest, ACancelledRunReturnsCancelled) {
-  auto s = Session::Open(SmallProject("  build: ground_truth\n"));
+  auto s = Session::Open(SmallProject("  build: ground_truth\n"), testing::Registry());
   ASSERT_TRUE(s.ok());
   CancelToken cancel;
   cancel.Cancel();
@@ -96,7 +98,7 @@ TEST(SessionTest, ACancelledRunReturnsCancelled) {
 }
 
 TEST(SessionTest, AMissingMapFileIsAnError) {
-  auto s = Session::Open(SmallProject("  file: no/such/map.yaml\n"));
+  auto s = Session::Open(SmallProject("  file: no/such/map.yaml\n"), testing::Registry());
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.status().message().find("no/such/map.yaml"), std::string::npos) << s.status().message();
 }
@@ -112,6 +114,123 @@ TEST(SessionTest, SampleGtPointsEveryStepFromTheStart) {
   EXPECT_DOUBLE_EQ(points[2].y_m, 16.0);
   EXPECT_FALSE(points[2].has_yaw);
   EXPECT_TRUE(SampleGtPoints(gt, 0.0, true).empty());
+}
+
+// Bit-for-bit equal stamps and poses.
+bool SamePoses(const Trajectory& a, const Trajectory& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].stamp != b[i].stamp || a[i].pose.translation() != b[i].pose.translation() ||
+        a[i].pose.rotation().coeffs() != b[i].pose.rotation().coeffs()) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// The small project in a folder of its own, so files beside it (the mask) count.
+Project SmallProjectIn(const testing::TempDir& dir, const std::string& map_yaml) {
+  Project p = SmallProject(map_yaml);
+  p.base_dir = dir.path().string();
+  return p;
+}
+
+TEST(SessionTest, TheMaskBesideTheProjectIsAppliedToTheMapEveryRunUses) {
+  testing::TempDir dir;
+  auto plain = Session::Open(SmallProjectIn(dir, "  build: ground_truth\n"), testing::Registry());
+  ASSERT_TRUE(plain.ok()) << plain.status().message();
+  EXPECT_EQ((*plain)->run_map(), (*plain)->map()) << "no mask: the runs use the map itself";
+  EXPECT_EQ((*plain)->mask(), nullptr);
+  // Mask the left half of the map.
+  OccupancyGrid mask = EmptyMask(*(*plain)->map());
+  for (int y = 0; y < mask.height(); ++y) {
+    for (int x = 0; x < mask.width() / 2; ++x) mask.mutable_cells()[static_cast<std::size_t>(y * mask.width() + x)] = 100;
+  }
+  ASSERT_TRUE(WriteMask(dir.File(kMaskFile), mask).ok());
+  auto masked = Session::Open(SmallProjectIn(dir, "  build: ground_truth\n"), testing::Registry());
+  ASSERT_TRUE(masked.ok()) << masked.status().message();
+  const Session& s = **masked;
+  ASSERT_NE(s.mask(), nullptr);
+  EXPECT_EQ(*s.mask(), mask);
+  EXPECT_EQ(s.info().mask_source, dir.File(kMaskFile));
+  EXPECT_EQ(s.info().masked_cells, MaskedCellCount(mask));
+  EXPECT_EQ(*s.map(), *(*plain)->map()) << "the map itself is unchanged";
+  ASSERT_NE(s.run_map(), nullptr);
+  EXPECT_EQ(*s.run_map(), MaskedMap(*s.map(), mask));
+  EXPECT_LT(s.run_map()->Count().occupied, s.map()->Count().occupied);
+  // The runs see it: the same spec and seed give another trajectory.
+  auto a = (*plain)->RunPipeline(0), b = (*masked)->RunPipeline(0);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_FALSE(SamePoses((*a)->run.trajectory, (*b)->run.trajectory));
+  // The studio reads the mask itself.
+  SessionOptions options;
+  options.read_mask = false;
+  auto unread = Session::Open(SmallProjectIn(dir, "  build: ground_truth\n"), testing::Registry(), options);
+  ASSERT_TRUE(unread.ok());
+  EXPECT_EQ((*unread)->mask(), nullptr);
+}
+
+TEST(SessionTest, AMaskOfAnotherGeometryIsAnErrorNamingTheFile) {
+  testing::TempDir dir;
+  ASSERT_TRUE(WriteMask(dir.File(kMaskFile), OccupancyGrid(10, 10, 0.05, Pose2(), OccupancyGrid::kFree)).ok());
+  auto s = Session::Open(SmallProjectIn(dir, "  build: ground_truth\n"), testing::Registry());
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.status().message().find(dir.File(kMaskFile) + ": the mask is 10 x 10 cells"), std::string::npos)
+      << s.status().message();
+  testing::WriteText(dir.File(kMaskFile), "image: mask.pgm\nresolution: -1\n");
+  auto bad = Session::Open(SmallProjectIn(dir, "  build: ground_truth\n"), testing::Registry());
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find(kMaskFile), std::string::npos) << bad.status().message();
+}
+
+TEST(SessionTest, TheSimulatedWorldsGridCanBeTheMap) {
+  auto s = Session::Open(SmallProject("  build: world\n"), testing::Registry());
+  ASSERT_TRUE(s.ok()) << s.status().message();
+  EXPECT_EQ((*s)->info().map_source, "simulated world");
+  ASSERT_NE((*s)->map(), nullptr);
+  EXPECT_GT((*s)->map()->Count().occupied, 100u);
+  Project recorded = SmallProject("  build: world\n");
+  recorded.input.simulate.clear();
+  recorded.input.set.clear();
+  recorded.input.log = "some.log";
+  const Status invalid = recorded.Validate(*testing::Registry());
+  ASSERT_FALSE(invalid.ok());
+  EXPECT_NE(invalid.message().find("input.simulate"), std::string::npos) << invalid.message();
+}
+
+TEST(SessionTest, RunTakesTheCallersMapAndPointsAndEvaluatesLikeTheSession) {
+  auto s = Session::Open(SmallProject("  build: ground_truth\n"), testing::Registry());
+  ASSERT_TRUE(s.ok());
+  const Session& session = **s;
+  const PipelineSpec& spec = session.project().pipelines[0];
+  auto base = session.Run(spec);
+  ASSERT_TRUE(base.ok());
+  // An empty map of the same geometry: the run cannot follow the walls.
+  RunOverrides blank;
+  blank.map = std::make_shared<const OccupancyGrid>(EmptyMask(*session.map()));
+  auto on_blank = session.Run(spec, blank);
+  ASSERT_TRUE(on_blank.ok()) << on_blank.status().message();
+  EXPECT_FALSE(SamePoses((*on_blank)->run.trajectory, (*base)->run.trajectory));
+  // Other GT points: one, 1 m off the truth at 4 s.
+  GroundTruthPoint p;
+  p.name = "off";
+  p.stamp = SecondsToStamp(4.0);
+  const Pose2 truth = session.ground_truth().At(p.stamp)->ToPose2();
+  p.x_m = truth.x() + 1.0;
+  p.y_m = truth.y();
+  std::vector<GroundTruthPoint> points{p};
+  RunOverrides with_points;
+  with_points.gt_points = &points;
+  auto run = session.Run(spec, with_points);
+  ASSERT_TRUE(run.ok());
+  ASSERT_TRUE((*run)->evaluation && (*run)->evaluation->gt_points);
+  EXPECT_EQ((*run)->evaluation->gt_points->points.size(), 1u);
+  EXPECT_NEAR((*run)->evaluation->gt_points->rmse_xy_m, 1.0, 0.3);
+  EXPECT_TRUE(SamePoses((*run)->run.trajectory, (*base)->run.trajectory)) << "points do not change the run";
+  // EvaluateGtPoints judges as the run did.
+  auto again = session.EvaluateGtPoints((*run)->run.trajectory, points);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again->rmse_xy_m, (*run)->evaluation->gt_points->rmse_xy_m);
 }
 
 }  // namespace

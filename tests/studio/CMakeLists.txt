@@ -32,6 +32,10 @@ locstudio_add_studio_test(run_manager SOURCES run_manager_test.cpp DEPS locstudi
 locstudio_add_studio_test(renderer_paths XVFB SOURCES renderer_paths_test.cpp DEPS locstudio::studio)
 locstudio_add_studio_test(window XVFB SOURCES studio_window_test.cpp DEPS locstudio::gui_app)
 locstudio_add_studio_test(model SOURCES studio_model_test.cpp DEPS locstudio::studio)
+# The studio's model against the real batch tool on the same projects.
+locstudio_add_studio_test(one_run_path SOURCES one_run_path_test.cpp DEPS locstudio::studio nlohmann_json::nlohmann_json)
+target_compile_definitions(test_studio_one_run_path PRIVATE LOCSTUDIO_BATCH="$<TARGET_FILE:locstudio-batch>")
+add_dependencies(test_studio_one_run_path locstudio-batch)
 locstudio_add_studio_test(features XVFB SOURCES studio_features_test.cpp DEPS locstudio::gui_app)
 
 # Not a test: saves screenshots of the main window's docks (see the file).

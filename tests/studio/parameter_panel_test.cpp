@@ -7,19 +7,29 @@
 #include <QLabel>
 #include <QSignalSpy>
 
+#include "engine/project/pipeline_run.h"
+#include "tests/testing/registry.h"
 #include "widgets/studio/parameter_panel.h"
 
 namespace locstudio {
 namespace {
 
+// A panel for a project that names no pipelines of its own: every registry pipeline.
+class DefaultPanel : public ParameterPanel {
+ public:
+  DefaultPanel() { setPipelines(testing::Registry(), DefaultPipelines(*testing::Registry())); }
+};
+
 TEST(ParameterPanel, ListsEveryRegisteredPipeline) {
-  ParameterPanel panel;
+  DefaultPanel panel;
   EXPECT_EQ(panel.pipelines(), (std::vector<std::string>{"mcl", "amcl", "emcl2", "lidar_odom"}));  // registry order
   EXPECT_FALSE(panel.value("amcl", "amcl.max_particles").isEmpty());
+  ParameterPanel empty;
+  EXPECT_TRUE(empty.pipelines().empty()) << "no project, no pipelines";
 }
 
 TEST(ParameterPanel, OutOfRangeValueShowsAMessageAndIsNotApplied) {
-  ParameterPanel panel;
+  DefaultPanel panel;
   const QString before = panel.value("amcl", "amcl.max_particles");
   QSignalSpy changed(&panel, &ParameterPanel::parametersChanged);
   const QString message = panel.setValue("amcl", "amcl.max_particles", "-5");
@@ -33,11 +43,11 @@ TEST(ParameterPanel, OutOfRangeValueShowsAMessageAndIsNotApplied) {
   EXPECT_TRUE(message_ok.isEmpty()) << message_ok.toStdString();
   EXPECT_EQ(changed.count(), 1);
   EXPECT_EQ(panel.assignments("amcl"), (std::vector<std::string>{"amcl.max_particles=1500"}));
-  EXPECT_EQ(panel.currentSetLabel(), "default*");
+  EXPECT_EQ(panel.currentSetLabel(), "project*");
 }
 
 TEST(ParameterPanel, SavedSetsLoadBackAndCompare) {
-  ParameterPanel panel;
+  DefaultPanel panel;
   ASSERT_TRUE(panel.setValue("amcl", "amcl.max_particles", "1500").isEmpty());
   panel.saveSet("fewer");
   EXPECT_EQ(panel.currentSetLabel(), "fewer");
@@ -50,7 +60,7 @@ TEST(ParameterPanel, SavedSetsLoadBackAndCompare) {
 }
 
 TEST(ParameterPanel, SearchHidesRowsThatDoNotMatch) {
-  ParameterPanel panel;
+  DefaultPanel panel;
   panel.show();
   panel.setFilter("max_particles");
   int visible = 0;

@@ -1,15 +1,16 @@
-// RunManager + ExecuteRun on a small simulated corridor: a run yields a
-// trajectory and metrics; a bad assignment is an error naming it; a newer
-// schedule replaces a pending one and a stale batch never reports.
+// RunManager + ExecuteRun (the studio's side of Session::Run) on a small
+// simulated box: a run yields a trajectory and metrics; a bad value is an
+// error naming it; a newer schedule replaces a pending one and a stale
+// batch never reports.
 
 #include <gtest/gtest.h>
 
 #include <QSignalSpy>
 
-#include "engine/io/format.h"
-#include "engine/sim/scenario.h"
-#include "engine/sim/simulator.h"
+#include "engine/project/pipeline_run.h"
 #include "tests/studio/event_loop_watch.h"
+#include "tests/testing/registry.h"
+#include "tests/testing/test_data.h"
 #include "widgets/studio/run_manager.h"
 
 namespace locstudio {
@@ -28,34 +29,30 @@ lidar: {rate: 10, beams: 180, fov: 6.283185307179586, range_max: 15}
 odometry: {rate: 50}
 )";
 
-struct SmallRun {
-  std::shared_ptr<const SensorLog> log;
-  std::shared_ptr<const OccupancyGrid> map;
-  Trajectory gt;
-};
-
-const SmallRun& Small() {
-  static const SmallRun run = [] {
-    SmallRun r;
-    auto scenario = ParseScenarioYaml(kScenario, "small.yaml");
-    EXPECT_TRUE(scenario.ok()) << scenario.status().message();
-    auto sim = Simulate(*scenario);
-    EXPECT_TRUE(sim.ok()) << sim.status().message();
-    r.map = std::make_shared<const OccupancyGrid>(sim->world_grid);
-    r.gt = GroundTruthTrajectory(sim->log);
-    r.log = std::make_shared<const SensorLog>(std::move(sim->log));
-    return r;
+// The small box as a project: simulated, the world's grid as the map,
+// every registry pipeline.
+std::shared_ptr<const Session> Small() {
+  static const std::shared_ptr<const Session> session = [] {
+    static testing::TempDir dir;
+    testing::WriteText(dir.File("small.yaml"), kScenario);
+    Project project;
+    project.name = "small-box";
+    project.base_dir = dir.path().string();
+    project.input.simulate = "small.yaml";
+    project.map.build = "world";
+    project.pipelines = DefaultPipelines(*testing::Registry());
+    auto s = Session::Open(std::move(project), testing::Registry());
+    EXPECT_TRUE(s.ok()) << s.status().message();
+    return std::shared_ptr<const Session>(std::move(*s));
   }();
-  return run;
+  return session;
 }
 
 RunRequest Request(const std::string& pipeline, const std::string& set) {
   RunRequest r;
-  r.pipeline = pipeline;
+  r.session = Small();
+  r.spec = Small()->project().pipelines[static_cast<std::size_t>(Small()->project().FindPipeline(pipeline))];
   r.parameter_set = set;
-  r.log = Small().log;
-  r.map = Small().map;
-  r.ground_truth = Small().gt;
   return r;
 }
 
@@ -67,18 +64,21 @@ TEST(ExecuteRun, AmclOnTheSmallBoxGivesATrajectoryAndAnAte) {
   EXPECT_TRUE(std::isfinite(run->metrics.ate_rmse_m));
   EXPECT_LT(run->metrics.ate_rmse_m, 0.5);
   EXPECT_FALSE(std::isfinite(run->metrics.gt_rmse_xy_m)) << "no GT points, no GT-point RMSE";
+  const Trajectory& gt = Small()->ground_truth();
   GroundTruthPoint p;
-  p.stamp = Small().gt[Small().gt.size() / 2].stamp;
-  p.x_m = Small().gt[Small().gt.size() / 2].pose.translation().x() + 1.0;  // 1 m off
-  p.y_m = Small().gt[Small().gt.size() / 2].pose.translation().y();
+  p.stamp = gt[gt.size() / 2].stamp;
+  p.x_m = gt[gt.size() / 2].pose.translation().x() + 1.0;  // 1 m off
+  p.y_m = gt[gt.size() / 2].pose.translation().y();
   p.has_yaw = false;
-  UpdateGtPointMetrics(*run, {p});
+  UpdateGtPointMetrics(*run, *Small(), {p});
   EXPECT_NEAR(run->metrics.gt_rmse_xy_m, 1.0, 0.3);
+  ASSERT_TRUE(run->gt_points.has_value());
+  EXPECT_EQ(run->gt_points->points.size(), 1u);
 }
 
 TEST(ExecuteRun, AnInvalidAssignmentIsAnErrorNamingTheKey) {
   RunRequest r = Request("amcl", "bad");
-  r.assignments = {"amcl.max_particles=-5"};
+  r.spec.Set("amcl", "max_particles", "-5");
   auto run = ExecuteRun(r, {}, {});
   ASSERT_FALSE(run.ok());
   EXPECT_NE(run.status().message().find("max_particles"), std::string::npos) << run.status().message();

@@ -14,6 +14,8 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QClipboard>
+#include <QGuiApplication>
 #include <QCheckBox>
 #include <QMessageBox>
 #include <QPushButton>
@@ -34,7 +36,7 @@
 #include "widgets/studio/map_tools.h"
 #include "widgets/studio/map_view.h"
 #include "widgets/studio/parameter_panel.h"
-#include "widgets/studio/parameter_sets.h"
+#include "engine/project/parameter_sets.h"
 #include "widgets/studio/run_manager.h"
 #include "widgets/studio/runs_model.h"
 #include "widgets/studio/timeline_widget.h"
@@ -168,7 +170,7 @@ TEST_F(StudioFeaturesTest, NamedParameterSetsAreSavedWithTheProjectShownPerRunAn
   ASSERT_TRUE(params->setValue("amcl", "amcl.max_particles", "1500").isEmpty());
   ASSERT_TRUE(params->saveSet("fewer"));
   const std::string file = (fs::path(Dir()) / kParameterSetsFile).string();
-  auto saved = ReadParameterSets(file);
+  auto saved = ReadParameterSets(file, window_->workspace()->pipelines(), window_->workspace()->session->registry());
   ASSERT_TRUE(saved.ok()) << saved.status().message();
   ASSERT_EQ(saved->size(), 1u);
   EXPECT_EQ((*saved)[0].name, "fewer");
@@ -178,6 +180,19 @@ TEST_F(StudioFeaturesTest, NamedParameterSetsAreSavedWithTheProjectShownPerRunAn
   RunsModel* model = window_->runsModel();
   const int row = model->rowOfId(runs[0]->id);
   EXPECT_EQ(model->data(model->index(row, RunsModel::kSet), Qt::DisplayRole).toString(), "fewer");
+  // Copy batch command: the saved set, on the clipboard.
+  const std::string project_file = (fs::path(Dir()) / "project.yaml").string();
+  const QString command = window_->copyBatchCommand();
+  EXPECT_EQ(command.toStdString(), "locstudio-batch report " + project_file + " --param-set fewer --out out/corridor-fewer");
+  EXPECT_EQ(QGuiApplication::clipboard()->text(), command);
+  // Changed values are no saved set: they are saved under the given name first.
+  ASSERT_TRUE(params->setValue("amcl", "amcl.max_particles", "1400").isEmpty());
+  EXPECT_EQ(window_->copyBatchCommand("fewer still").toStdString(),
+            "locstudio-batch report " + project_file + " --param-set 'fewer still' --out out/corridor-fewer_still");
+  saved = ReadParameterSets(file, window_->workspace()->pipelines(), window_->workspace()->session->registry());
+  ASSERT_TRUE(saved.ok()) << saved.status().message();
+  ASSERT_EQ(saved->size(), 2u);
+  ASSERT_TRUE(params->loadSet("fewer"));
   Record("saving a parameter set + run", watch);
 
   Open();  // reopen: the set is back, and compares with the project's
@@ -247,7 +262,7 @@ TEST_F(StudioFeaturesTest, GtPointEditsUndoWithCtrlZAndPointsDragOnTheMap) {
   window_->gtPanel()->placeButton()->click();
   const Timestamp t = ws.StartStamp() + SecondsToStamp(15.0);
   window_->timeline()->setCursor(t);
-  const Eigen::Vector2d truth = ws.ground_truth.At(t)->translation().head<2>();
+  const Eigen::Vector2d truth = ws.ground_truth().At(t)->translation().head<2>();
   const QPoint at = view->toWidget(truth).toPoint();
   QTest::mousePress(view, Qt::LeftButton, {}, at);
   QTest::mouseMove(view, at + QPoint(10, 0));

@@ -1,132 +1,109 @@
-// Qt-free and model-level pieces of the studio: the parameter-sets file
-// (round trip, strict errors with file:line, fuzzed variants), the parameter
-// panel's project set, seed and set import/export, keyframe selection on a
-// hand-made log, and undoable GT-point edits on a QUndoStack.
+// Model-level pieces of the studio: the parameter panel built from a
+// project's pipelines (names, values, seeds, initial poses), its sets and
+// their import/export, keyframe selection on a hand-made log, and undoable
+// GT-point edits on a QUndoStack. (The parameter-sets file itself is tested
+// in tests/project/parameter_sets_test.cpp.)
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
+#include <QCheckBox>
 #include <QSignalSpy>
 #include <QSpinBox>
 #include <QUndoStack>
 
 #include "engine/project/project.h"
-#include "tests/testing/mutations.h"
+#include "tests/testing/registry.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/gt_points_model.h"
 #include "widgets/studio/keyframes.h"
 #include "widgets/studio/parameter_panel.h"
-#include "widgets/studio/parameter_sets.h"
 
 namespace locstudio {
 namespace {
 
-std::vector<ParameterSet> TwoSets() {
-  ParameterSet a;
-  a.name = "fewer particles";
-  a.seed = 7;
-  a.assignments["amcl"] = {"amcl.max_particles=1500", "amcl.laser_z_hit=0.9"};
-  ParameterSet b;
-  b.name = "emcl2: wide";
-  b.assignments["emcl2"] = {"emcl2.num_particles=300"};
-  return {a, b};
-}
-
-TEST(ParameterSetsFile, RoundTripsThroughAnAtomicWrite) {
-  testing::TempDir tmp;
-  const std::string path = tmp.File(kParameterSetsFile);
-  ASSERT_TRUE(WriteParameterSets(path, TwoSets()).ok());
-  auto back = ReadParameterSets(path);
-  ASSERT_TRUE(back.ok()) << back.status().message();
-  EXPECT_EQ(*back, TwoSets());
-}
-
-TEST(ParameterSetsFile, AMissingFileIsNoSets) {
-  testing::TempDir tmp;
-  auto sets = ReadParameterSets(tmp.File("nothing.yaml"));
-  ASSERT_TRUE(sets.ok());
-  EXPECT_TRUE(sets->empty());
-}
-
-TEST(ParameterSetsFile, BadValuesAreErrorsNamingFileAndLine) {
-  const std::string head = "schema_version: 1\nsets:\n  - name: a\n    params:\n      amcl:\n";
-  auto out_of_range = ParseParameterSets(head + "        amcl.max_particles: -5\n", "sets.yaml");
-  ASSERT_FALSE(out_of_range.ok());
-  EXPECT_NE(out_of_range.status().message().find("sets.yaml:6"), std::string::npos) << out_of_range.status().message();
-  EXPECT_NE(out_of_range.status().message().find("max_particles"), std::string::npos);
-  auto unknown_key = ParseParameterSets(head + "        amcl.no_such_key: 1\n", "sets.yaml");
-  ASSERT_FALSE(unknown_key.ok());
-  EXPECT_NE(unknown_key.status().message().find("sets.yaml:6"), std::string::npos) << unknown_key.status().message();
-  auto unknown_pipeline = ParseParameterSets("sets:\n  - name: a\n    params: {nope: {}}\n", "sets.yaml");
-  ASSERT_FALSE(unknown_pipeline.ok());
-  EXPECT_NE(unknown_pipeline.status().message().find("sets.yaml:3"), std::string::npos)
-      << unknown_pipeline.status().message();
-  auto duplicate = ParseParameterSets("sets:\n  - {name: a}\n  - {name: a}\n", "sets.yaml");
-  ASSERT_FALSE(duplicate.ok());
-  EXPECT_NE(duplicate.status().message().find("sets.yaml:3: sets: duplicate name 'a'"), std::string::npos)
-      << duplicate.status().message();
-  EXPECT_FALSE(ParseParameterSets("sets:\n  - {name: a, colour: red}\n", "sets.yaml").ok());
-  EXPECT_FALSE(ParseParameterSets("schema_version: 2\n", "sets.yaml").ok());
-}
-
-TEST(ParameterSetsFile, FuzzedVariantsGiveSetsOrAnErrorNamingTheFile) {
-  const std::string valid = ParameterSetsToYaml(TwoSets());
-  for (const auto& m : testing::Mutate(valid, 5)) {
-    auto sets = ParseParameterSets(m.text, "fuzz.yaml");
-    if (!sets.ok()) {
-      EXPECT_NE(sets.status().message().find("fuzz.yaml"), std::string::npos) << m.name;
-    }
-  }
-}
-
-TEST(ParameterPanelSets, TheProjectsPipelineParametersBecomeTheCurrentProjectSet) {
-  ParameterPanel panel;
+std::vector<PipelineSpec> AmclAndEmcl2() {
   PipelineSpec amcl;
   amcl.name = "amcl";
   amcl.pipeline = "amcl";
   amcl.seed = 4;
   PipelineSpec emcl2;
-  emcl2.name = "emcl2";
+  emcl2.name = "emcl2_fast";
   emcl2.pipeline = "emcl2";
+  emcl2.seed = 4;
+  emcl2.init = "global";
   emcl2.Set("emcl2", "num_particles", "500");
-  ASSERT_TRUE(panel.applyProject({amcl, emcl2}).isEmpty());
-  EXPECT_EQ(panel.value("emcl2", "emcl2.num_particles"), "500");
-  EXPECT_EQ(panel.assignments("emcl2"), (std::vector<std::string>{"emcl2.num_particles=500"}));
+  return {amcl, emcl2};
+}
+
+TEST(ParameterPanelSets, TheProjectsPipelinesByTheirNamesWithTheirValuesSeedsAndInitialPoses) {
+  ParameterPanel panel;
+  ASSERT_TRUE(panel.setPipelines(testing::Registry(), AmclAndEmcl2()).isEmpty());
+  EXPECT_EQ(panel.pipelines(), (std::vector<std::string>{"amcl", "emcl2_fast"}));
+  EXPECT_EQ(panel.selectedPipelines(), panel.pipelines()) << "every project pipeline runs at open";
+  EXPECT_EQ(panel.value("emcl2_fast", "emcl2.num_particles"), "500");
+  EXPECT_EQ(panel.assignments("emcl2_fast"), (std::vector<std::string>{"emcl2.num_particles=500"}));
   EXPECT_EQ(panel.seed(), 4u);
   EXPECT_EQ(panel.currentSetLabel(), "project");
-  EXPECT_EQ(panel.compareSets("default", "project"), "emcl2.emcl2.num_particles: default | 500\nseed: 1 | 4");
+  const PipelineSpec spec = panel.spec("emcl2_fast");
+  EXPECT_EQ(spec.pipeline, "emcl2");
+  EXPECT_EQ(spec.init, "global");
+  EXPECT_EQ(spec.seed, 4u);
+  ASSERT_EQ(spec.params.size(), 1u);
+  EXPECT_EQ(spec.params[0].section + "." + spec.params[0].key + "=" + spec.params[0].value, "emcl2.num_particles=500");
+  EXPECT_EQ(panel.compareSets("default", "project").toStdString(),
+            "emcl2_fast.emcl2.num_particles: default | 500\nseed amcl: 1 | 4\nseed emcl2_fast: 1 | 4");
+  // The tick boxes carry the project's names.
+  QStringList ticks;
+  for (QCheckBox* cb : panel.findChildren<QCheckBox*>()) {
+    if (cb->text() == "amcl" || cb->text() == "emcl2_fast") ticks << cb->text();
+  }
+  EXPECT_EQ(ticks.size(), 2);
   // "project" is built in: not exported, not overwritten by the user.
   EXPECT_FALSE(panel.saveSet("project"));
   EXPECT_TRUE(panel.exportSets().empty());
   // A bad project value is reported, the others still apply.
-  PipelineSpec bad = emcl2;
-  bad.params.clear();
-  bad.Set("emcl2", "num_particles", "-3");
-  EXPECT_TRUE(panel.applyProject({bad}).contains("num_particles"));
+  auto bad = AmclAndEmcl2();
+  bad[1].params.clear();
+  bad[1].Set("emcl2", "num_particles", "-3");
+  EXPECT_TRUE(panel.setPipelines(testing::Registry(), bad).contains("num_particles"));
 }
 
-TEST(ParameterPanelSets, SetsCarryTheSeedAndExportImportRoundTrips) {
+TEST(ParameterPanelSets, SeedsPerPipelineTheSeedBoxSetsThemAllAndSetsRoundTrip) {
   ParameterPanel panel;
+  ASSERT_TRUE(panel.setPipelines(testing::Registry(), AmclAndEmcl2()).isEmpty());
   QSignalSpy saved(&panel, &ParameterPanel::setsChanged);
   ASSERT_TRUE(panel.setValue("amcl", "amcl.max_particles", "1500").isEmpty());
   panel.seedBox()->setValue(9);
-  EXPECT_EQ(panel.currentSetLabel(), "default*");
+  EXPECT_EQ(panel.seedOf("amcl"), 9u);
+  EXPECT_EQ(panel.seedOf("emcl2_fast"), 9u);
+  panel.setSeedOf("emcl2_fast", 2);
+  EXPECT_EQ(panel.seedBox()->value(), -1) << "the seed box says the seeds differ";
+  EXPECT_EQ(panel.seedBox()->text(), "mixed");
+  EXPECT_EQ(panel.spec("emcl2_fast").seed, 2u);
+  EXPECT_EQ(panel.currentSetLabel(), "project*");
   ASSERT_TRUE(panel.saveSet("nine"));
   EXPECT_EQ(saved.count(), 1);
   EXPECT_EQ(panel.currentSetLabel(), "nine");
-  ASSERT_TRUE(panel.loadSet("default"));
-  EXPECT_EQ(panel.seed(), 1u);
-  EXPECT_EQ(panel.compareSets("default", "nine"), "amcl.amcl.max_particles: default | 1500\nseed: 1 | 9");
+  ASSERT_TRUE(panel.loadSet("project"));
+  EXPECT_EQ(panel.seed(), 4u);
+  EXPECT_EQ(panel.compareSets("project", "nine").toStdString(),
+            "amcl.amcl.max_particles: default | 1500\nseed amcl: 4 | 9\nseed emcl2_fast: 4 | 2");
   const auto exported = panel.exportSets();
   ASSERT_EQ(exported.size(), 1u);
+  EXPECT_EQ(exported[0].SeedOf("amcl"), 9u);
+  EXPECT_EQ(exported[0].SeedOf("emcl2_fast"), 2u);
   ParameterPanel other;
+  ASSERT_TRUE(other.setPipelines(testing::Registry(), AmclAndEmcl2()).isEmpty());
   other.importSets(exported);
   EXPECT_TRUE(other.setNames().contains("nine"));
   ASSERT_TRUE(other.loadSet("nine"));
-  EXPECT_EQ(other.seed(), 9u);
+  EXPECT_EQ(other.seedOf("amcl"), 9u);
+  EXPECT_EQ(other.seedOf("emcl2_fast"), 2u);
   EXPECT_EQ(other.value("amcl", "amcl.max_particles"), "1500");
+  EXPECT_EQ(other.value("emcl2_fast", "emcl2.num_particles"), "500");
 }
 
 // A log with a camera frame every 0.2 m along x (1 m/s, 5 Hz), then a turn

@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
   WaitIdle(w);
   // GT points along the ground truth, a little off as a survey would be.
   for (int i = 1; i <= 6; ++i) {
-    const auto& p = ws.ground_truth[ws.ground_truth.size() * static_cast<std::size_t>(i) / 7];
+    const auto& p = ws.ground_truth()[ws.ground_truth().size() * static_cast<std::size_t>(i) / 7];
     GroundTruthPoint g;
     g.stamp = p.stamp;
     g.x_m = p.pose.translation().x() + 0.05 * (i % 3);
@@ -130,7 +130,7 @@ int main(int argc, char** argv) {
   runs->selectionModel()->clearSelection();
   w.timeline()->setCursor(ws.StartStamp() + SecondsToStamp(75.0));
   QTest::qWait(100);
-  const auto robot = ws.ground_truth.At(w.timeline()->cursor());
+  const auto robot = ws.ground_truth().At(w.timeline()->cursor());
   if (robot) {
     MapView* v = w.mapView();
     const QPointF c = v->toWidget(robot->translation().head<2>());

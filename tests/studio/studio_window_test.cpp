@@ -13,6 +13,8 @@
 #include <QTimer>
 #include <QMessageBox>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -96,10 +98,16 @@ TEST_F(StudioWindowTest, OpensTheExampleProjectAndRunsThePipelinesWithoutBlockin
   ASSERT_TRUE(window_->hasProject());
   EXPECT_EQ(window_->workspace()->name, "dynamic-corridor");
   EXPECT_FALSE(window_->workspace()->project_file.empty()) << "opened through project.yaml";
-  ASSERT_EQ(window_->runsModel()->rowCount(), 2) << "amcl and lidar_odom run on open";
+  // The project's pipelines run on open, by their names, with the project's seeds.
+  std::vector<std::string> ran;
   for (const auto& r : window_->runsModel()->runs()) {
+    ran.push_back(r->pipeline);
     EXPECT_TRUE(std::isfinite(r->metrics.ate_rmse_m)) << r->pipeline;
+    EXPECT_EQ(r->parameter_set, "project");
+    EXPECT_EQ(r->seed, 1u);
   }
+  std::sort(ran.begin(), ran.end());
+  EXPECT_EQ(ran, (std::vector<std::string>{"amcl", "emcl2", "lidar_odom", "mcl"}));
   RecordProperty("open_max_gap_ms", std::to_string(gap));
   std::printf("open + initial runs: largest event-loop gap %.1f ms CPU (%.1f ms wall)\n", gap, wall);
   EXPECT_LT(gap, kMaxGapMs);
@@ -116,7 +124,7 @@ TEST_F(StudioWindowTest, PlacingGtPointsOnTheMapChangesTheRmseTable) {
   ASSERT_EQ(window_->mapView()->tool(), MapView::Tool::kPlaceGtPoint);
   const Timestamp t = ws.StartStamp() + SecondsToStamp(30.0);
   window_->timeline()->setCursor(t);
-  const Eigen::Vector2d truth = ws.ground_truth.At(t)->translation().head<2>();
+  const Eigen::Vector2d truth = ws.ground_truth().At(t)->translation().head<2>();
   QTest::mouseClick(window_->mapView(), Qt::LeftButton, {}, window_->mapView()->toWidget(truth).toPoint());
   ASSERT_EQ(window_->gtModel()->rowCount(), n0 + 1);
   EXPECT_EQ(RmseCell(0, 1), n + "/" + n);
@@ -125,7 +133,7 @@ TEST_F(StudioWindowTest, PlacingGtPointsOnTheMapChangesTheRmseTable) {
   // A second point placed 1.5 m beside the truth raises the RMSE.
   const Timestamp t2 = ws.StartStamp() + SecondsToStamp(60.0);
   window_->timeline()->setCursor(t2);
-  const Eigen::Vector2d off = ws.ground_truth.At(t2)->translation().head<2>() + Eigen::Vector2d(0.0, 1.5);
+  const Eigen::Vector2d off = ws.ground_truth().At(t2)->translation().head<2>() + Eigen::Vector2d(0.0, 1.5);
   QTest::mouseClick(window_->mapView(), Qt::LeftButton, {}, window_->mapView()->toWidget(off).toPoint());
   ASSERT_EQ(window_->gtModel()->rowCount(), n0 + 2);
   EXPECT_EQ(RmseCell(0, 1), m + "/" + m);

@@ -4,8 +4,8 @@
 locstudio_add_library(studio
   SOURCES
     workspace.cpp
+    batch_command.cpp
     keyframes.cpp
-    parameter_sets.cpp
     run_job.cpp
     map_tools.cpp
     scene_composer.cpp

@@ -80,7 +80,7 @@ void GtPointsPanel::setRuns(const std::vector<const RunRecord*>& runs) {
   rmse_->setRowCount(static_cast<int>(runs.size()));
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunRecord& r = *runs[i];
-    const auto* gt = r.evaluation && r.evaluation->gt_points ? &*r.evaluation->gt_points : nullptr;
+    const GtPointsResult* gt = r.gt_points ? &*r.gt_points : nullptr;
     const QStringList cells = {QString::fromStdString(r.pipeline) + " #" + QString::number(r.id),
                                gt ? QString("%1/%2").arg(gt->matched).arg(gt->points.size()) : "0",
                                gt ? Metric(gt->rmse_x_m) : "–",

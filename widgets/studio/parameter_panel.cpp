@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include <QCheckBox>
 #include <QComboBox>
@@ -18,18 +19,20 @@
 #include <QVBoxLayout>
 
 #include "engine/core/config_io.h"
-#include "engine/pipeline/default_registry.h"
+#include "engine/pipeline/registry.h"
 #include "engine/project/pipeline_run.h"
 #include "engine/project/project.h"
 
 namespace locstudio {
 
 struct ParameterPanel::Pipeline {
-  std::string name;
+  PipelineSpec spec;  // as the project gives it: name, pipeline type, initial pose
   std::unique_ptr<LocalizerFactory> factory;   // edited values
   std::unique_ptr<LocalizerFactory> defaults;  // never edited
   std::vector<ConfigView> views, default_views;
+  std::uint64_t seed = 1;
   QCheckBox* run = nullptr;
+  QSpinBox* seed_box = nullptr;
 };
 
 struct ParameterPanel::Row {
@@ -45,6 +48,8 @@ struct ParameterPanel::Row {
 
 namespace {
 
+constexpr int kMaxSeed = 2147483647;
+
 QString RangeText(const FieldInfo& f) {
   if (f.type == FieldType::kChoice) return QString::fromStdString([&] {
     std::string s;
@@ -56,24 +61,28 @@ QString RangeText(const FieldInfo& f) {
   return "[" + num(f.min) + ", " + num(f.max) + "]";
 }
 
+QWidget* MakeEditor(const FieldInfo& info, QObject* context, const std::function<void(const QString&)>& apply) {
+  if (info.type == FieldType::kBool) {
+    auto* cb = new QCheckBox;
+    QObject::connect(cb, &QCheckBox::toggled, context, [apply](bool on) { apply(on ? "true" : "false"); });
+    return cb;
+  }
+  if (info.type == FieldType::kChoice) {
+    auto* combo = new QComboBox;
+    for (const auto& c : info.choices) combo->addItem(QString::fromStdString(c));
+    QObject::connect(combo, &QComboBox::activated, context, [apply, combo](int i) { apply(combo->itemText(i)); });
+    return combo;
+  }
+  auto* edit = new QLineEdit;
+  QObject::connect(edit, &QLineEdit::editingFinished, context, [apply, edit] { apply(edit->text()); });
+  return edit;
+}
+
 }  // namespace
 
 ParameterPanel::ParameterPanel(QWidget* parent)
     : QWidget(parent), search_(new QLineEdit(this)), sets_box_(new QComboBox(this)), seed_(new QSpinBox(this)),
-      grid_(nullptr) {
-  const LocalizerRegistry registry = MakeDefaultRegistry();
-  for (const std::string& name : registry.Names()) {
-    auto p = std::make_unique<Pipeline>();
-    p->name = name;
-    auto f = registry.MakeFactory(name);
-    auto d = registry.MakeFactory(name);
-    if (!f.ok() || !d.ok()) continue;
-    p->factory = std::move(*f);
-    p->defaults = std::move(*d);
-    p->views = p->factory->Parameters();
-    p->default_views = p->defaults->Parameters();
-    pipelines_.push_back(std::move(p));
-  }
+      ticks_(new QWidget(this)), ticks_layout_(nullptr), scroll_(new QScrollArea(this)) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 4, 4, 4);
   auto* top = new QHBoxLayout;
@@ -90,33 +99,30 @@ ParameterPanel::ParameterPanel(QWidget* parent)
   layout->addLayout(top);
   auto* runs = new QHBoxLayout;
   runs->addWidget(new QLabel(tr("Re-run:"), this));
-  for (auto& p : pipelines_) {
-    p->run = new QCheckBox(QString::fromStdString(p->name), this);
-    p->run->setChecked(p->name == "amcl" || p->name == "lidar_odom");
-    connect(p->run, &QCheckBox::toggled, this, &ParameterPanel::parametersChanged);
-    runs->addWidget(p->run);
-  }
+  ticks_layout_ = new QHBoxLayout(ticks_);
+  ticks_layout_->setContentsMargins(0, 0, 0, 0);
+  runs->addWidget(ticks_);
   runs->addStretch();
   runs->addWidget(new QLabel(tr("Seed:"), this));
-  seed_->setRange(0, 2147483647);
+  seed_->setRange(-1, kMaxSeed);
+  seed_->setSpecialValueText(tr("mixed"));
   seed_->setValue(1);
-  seed_->setToolTip(tr("Random seed of the runs (the same seed gives the same run)"));
+  seed_->setToolTip(tr("Random seed of every pipeline's runs (the same seed gives the same run); each pipeline's own "
+                       "seed is beside its name below"));
   seed_->setKeyboardTracking(false);
-  connect(seed_, &QSpinBox::valueChanged, this, &ParameterPanel::parametersChanged);
+  connect(seed_, &QSpinBox::valueChanged, this, [this](int v) {
+    if (v < 0) return;  // "mixed" is a display state, not a seed
+    for (auto& p : pipelines_) setSeedOf(p->spec.name, static_cast<std::uint64_t>(v));
+    emit parametersChanged();
+  });
   runs->addWidget(seed_);
   layout->addLayout(runs);
-  auto* scroll = new QScrollArea(this);
-  scroll->setWidgetResizable(true);
-  auto* inner = new QWidget(scroll);
-  grid_ = new QGridLayout(inner);
-  grid_->setVerticalSpacing(2);
-  grid_->setColumnStretch(0, 1);
-  scroll->setWidget(inner);
-  layout->addWidget(scroll, 1);
-  buildRows();
+  scroll_->setWidgetResizable(true);
+  layout->addWidget(scroll_, 1);
   sets_box_->setToolTip(tr("Parameter set: pick one to load it"));
   sets_box_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
   sets_box_->setMinimumContentsLength(9);  // a set name and the search box both readable at 400 px
+  buildBlocks();
   storeSet("default");
 
   connect(search_, &QLineEdit::textChanged, this, &ParameterPanel::setFilter);
@@ -152,69 +158,134 @@ ParameterPanel::ParameterPanel(QWidget* parent)
 
 ParameterPanel::~ParameterPanel() = default;
 
-void ParameterPanel::buildRows() {
+QString ParameterPanel::setPipelines(std::shared_ptr<const LocalizerRegistry> registry,
+                                     const std::vector<PipelineSpec>& specs) {
+  registry_ = std::move(registry);
+  pipelines_.clear();
+  rows_.clear();
+  QStringList problems;
+  for (const PipelineSpec& spec : specs) {
+    auto f = registry_->MakeFactory(spec.pipeline);
+    auto d = registry_->MakeFactory(spec.pipeline);
+    if (!f.ok() || !d.ok()) {
+      problems << QString::fromStdString(spec.name + ": " + f.status().message());
+      continue;
+    }
+    auto p = std::make_unique<Pipeline>();
+    p->spec = spec;
+    p->seed = spec.seed;
+    p->factory = std::move(*f);
+    p->defaults = std::move(*d);
+    p->views = p->factory->Parameters();
+    p->default_views = p->defaults->Parameters();
+    if (Status s = ApplyParameters(spec.params, p->views); !s.ok()) {
+      problems << QString::fromStdString(spec.name + ": " + s.message());
+    }
+    pipelines_.push_back(std::move(p));
+  }
+  buildBlocks();
+  // The built-in sets of this project; the user's come with importSets.
+  for (auto it = sets_.begin(); it != sets_.end();) {
+    if (const int i = sets_box_->findText(it->first); i >= 0) sets_box_->removeItem(i);
+    it = sets_.erase(it);
+  }
+  ParameterSet defaults;
+  defaults.name = "default";
+  sets_["default"] = defaults;
+  sets_box_->addItem("default");
+  storeSet("project");
+  setFilter(search_->text());
+  return problems.join('\n');
+}
+
+void ParameterPanel::buildBlocks() {
+  while (QLayoutItem* item = ticks_layout_->takeAt(0)) {
+    delete item->widget();
+    delete item;
+  }
+  auto* inner = new QWidget;
+  grid_ = new QGridLayout(inner);
+  grid_->setVerticalSpacing(2);
+  grid_->setColumnStretch(0, 1);
   int r = 0;
   for (auto& p : pipelines_) {
-    auto* header = new QLabel("<b>" + QString::fromStdString(p->name) + "</b>");
-    grid_->addWidget(header, r++, 0, 1, 5);
-    for (std::size_t v = 0; v < p->views.size(); ++v) {
-      const ConfigView& view = p->views[v];
-      for (const BoundField& f : view.fields()) {
-        auto row = std::make_unique<Row>();
-        Row* rp = row.get();
-        rp->pipeline = p.get();
-        rp->view = v;
-        rp->field = &f;
-        const BoundField* df = p->default_views[v].Find(f.info->key);
-        rp->default_text = df ? p->default_views[v].GetText(*df) : view.GetText(f);
-        const FieldInfo& info = *f.info;
-        const QString key = QString::fromStdString(view.section() + "." + info.key);
-        const QString tip = QString::fromStdString(info.description) + "\n" + tr("default: %1").arg(QString::fromStdString(rp->default_text)) +
-                            (RangeText(info).isEmpty() ? QString() : "\n" + tr("range: %1").arg(RangeText(info)));
-        auto* name = new QLabel(key);
-        name->setToolTip(tip);
-        if (info.type == FieldType::kBool) {
-          auto* cb = new QCheckBox;
-          connect(cb, &QCheckBox::toggled, this, [this, rp](bool on) { applyRow(*rp, on ? "true" : "false"); });
-          rp->editor = cb;
-        } else if (info.type == FieldType::kChoice) {
-          auto* combo = new QComboBox;
-          for (const auto& c : info.choices) combo->addItem(QString::fromStdString(c));
-          connect(combo, &QComboBox::activated, this, [this, rp, combo](int i) { applyRow(*rp, combo->itemText(i)); });
-          rp->editor = combo;
-        } else {
-          auto* edit = new QLineEdit;
-          connect(edit, &QLineEdit::editingFinished, this, [this, rp, edit] { applyRow(*rp, edit->text()); });
-          rp->editor = edit;
-        }
-        rp->editor->setToolTip(tip);
-        rp->editor->setMaximumWidth(120);
-        auto* unit = new QLabel(QString::fromStdString(info.unit));
-        auto* range = new QLabel(RangeText(info));
-        range->setStyleSheet("color: #666");
-        auto* reset = new QToolButton;
-        reset->setText("↺");
-        reset->setToolTip(tr("Reset to the default (%1)").arg(QString::fromStdString(rp->default_text)));
-        connect(reset, &QToolButton::clicked, this, [this, rp] { applyRow(*rp, QString::fromStdString(rp->default_text)); });
-        rp->error = new QLabel;
-        rp->error->setStyleSheet("color: #c0392b");
-        rp->error->setWordWrap(true);
-        rp->error->hide();
-        grid_->addWidget(name, r, 0);
-        grid_->addWidget(rp->editor, r, 1);
-        grid_->addWidget(unit, r, 2);
-        grid_->addWidget(range, r, 3);
-        grid_->addWidget(reset, r, 4);
-        grid_->addWidget(rp->error, r + 1, 0, 1, 5);
-        r += 2;
-        rp->widgets = {name, rp->editor, unit, range, reset};
-        rp->search_text = QString::fromStdString(p->name) + "." + key + " " + QString::fromStdString(info.description);
-        showRowValue(*rp);
-        rows_.push_back(std::move(row));
-      }
-    }
+    const QString name = QString::fromStdString(p->spec.name);
+    p->run = new QCheckBox(name, ticks_);
+    p->run->setChecked(true);
+    p->run->setToolTip(tr("Re-run %1 (%2) when a parameter or the map changes")
+                           .arg(name, QString::fromStdString(p->spec.pipeline)));
+    connect(p->run, &QCheckBox::toggled, this, &ParameterPanel::parametersChanged);
+    ticks_layout_->addWidget(p->run);
+    auto* header = new QLabel("<b>" + name.toHtmlEscaped() + "</b> <span style='color:#666'>(" +
+                              QString::fromStdString(p->spec.pipeline) + ")</span>");
+    p->seed_box = new QSpinBox;
+    p->seed_box->setRange(0, kMaxSeed);
+    p->seed_box->setValue(static_cast<int>(std::min<std::uint64_t>(p->seed, kMaxSeed)));
+    p->seed_box->setKeyboardTracking(false);
+    p->seed_box->setToolTip(tr("Random seed of %1's runs").arg(name));
+    Pipeline* pp = p.get();
+    connect(p->seed_box, &QSpinBox::valueChanged, this, [this, pp](int v) {
+      pp->seed = static_cast<std::uint64_t>(v);
+      showCommonSeed();
+      emit parametersChanged();
+    });
+    grid_->addWidget(header, r, 0, 1, 2);
+    grid_->addWidget(new QLabel(tr("seed")), r, 2);
+    grid_->addWidget(p->seed_box, r, 3, 1, 2);
+    ++r;
+    addRows(*p, &r);
   }
   grid_->setRowStretch(r, 1);
+  scroll_->setWidget(inner);  // deletes the previous blocks
+  showCommonSeed();
+}
+
+void ParameterPanel::addRows(Pipeline& p, int* r) {
+  for (std::size_t v = 0; v < p.views.size(); ++v) {
+    const ConfigView& view = p.views[v];
+    for (const BoundField& f : view.fields()) {
+      auto row = std::make_unique<Row>();
+      Row* rp = row.get();
+      rp->pipeline = &p;
+      rp->view = v;
+      rp->field = &f;
+      const BoundField* df = p.default_views[v].Find(f.info->key);
+      rp->default_text = df ? p.default_views[v].GetText(*df) : view.GetText(f);
+      const FieldInfo& info = *f.info;
+      const QString key = QString::fromStdString(view.section() + "." + info.key);
+      const QString range_text = RangeText(info);
+      const QString tip = QString::fromStdString(info.description) + "\n" +
+                          tr("default: %1").arg(QString::fromStdString(rp->default_text)) +
+                          (range_text.isEmpty() ? QString() : "\n" + tr("range: %1").arg(range_text));
+      auto* name = new QLabel(key);
+      name->setToolTip(tip);
+      rp->editor = MakeEditor(info, this, [this, rp](const QString& text) { applyRow(*rp, text); });
+      rp->editor->setToolTip(tip);
+      rp->editor->setMaximumWidth(120);
+      auto* unit = new QLabel(QString::fromStdString(info.unit));
+      auto* range = new QLabel(range_text);
+      range->setStyleSheet("color: #666");
+      auto* reset = new QToolButton;
+      reset->setText("↺");
+      reset->setToolTip(tr("Reset to the default (%1)").arg(QString::fromStdString(rp->default_text)));
+      connect(reset, &QToolButton::clicked, this, [this, rp] { applyRow(*rp, QString::fromStdString(rp->default_text)); });
+      rp->error = new QLabel;
+      rp->error->setStyleSheet("color: #c0392b");
+      rp->error->setWordWrap(true);
+      rp->error->hide();
+      grid_->addWidget(name, *r, 0);
+      grid_->addWidget(rp->editor, *r, 1);
+      grid_->addWidget(unit, *r, 2);
+      grid_->addWidget(range, *r, 3);
+      grid_->addWidget(reset, *r, 4);
+      grid_->addWidget(rp->error, *r + 1, 0, 1, 5);
+      *r += 2;
+      rp->widgets = {name, rp->editor, unit, range, reset};
+      rp->search_text = QString::fromStdString(p.spec.name) + "." + key + " " + QString::fromStdString(info.description);
+      showRowValue(*rp);
+      rows_.push_back(std::move(row));
+    }
+  }
 }
 
 void ParameterPanel::showRowValue(Row& row) {
@@ -243,21 +314,39 @@ void ParameterPanel::applyRow(Row& row, const QString& text) {
   if (view.GetText(*row.field) != before) emit parametersChanged();
 }
 
-QString ParameterPanel::setValue(const std::string& pipeline, const std::string& section_key, const std::string& text) {
+void ParameterPanel::showCommonSeed() {
+  const QSignalBlocker block(seed_);
+  if (pipelines_.empty()) {
+    seed_->setValue(1);
+    return;
+  }
+  const std::uint64_t first = pipelines_.front()->seed;
+  const bool common = std::all_of(pipelines_.begin(), pipelines_.end(), [&](const auto& p) { return p->seed == first; });
+  seed_->setValue(common ? static_cast<int>(std::min<std::uint64_t>(first, kMaxSeed)) : -1);
+}
+
+ParameterPanel::Pipeline* ParameterPanel::find(const std::string& name) const {
+  for (const auto& p : pipelines_) {
+    if (p->spec.name == name) return p.get();
+  }
+  return nullptr;
+}
+
+QString ParameterPanel::setValue(const std::string& name, const std::string& section_key, const std::string& text) {
   for (auto& row : rows_) {
     const ConfigView& view = row->pipeline->views[row->view];
-    if (row->pipeline->name != pipeline || view.section() + "." + row->field->info->key != section_key) continue;
+    if (row->pipeline->spec.name != name || view.section() + "." + row->field->info->key != section_key) continue;
     if (auto* edit = qobject_cast<QLineEdit*>(row->editor)) edit->setText(QString::fromStdString(text));
     applyRow(*row, QString::fromStdString(text));
     return row->error->isHidden() ? QString() : row->error->text();
   }
-  return tr("%1: no parameter %2").arg(QString::fromStdString(pipeline), QString::fromStdString(section_key));
+  return tr("%1: no parameter %2").arg(QString::fromStdString(name), QString::fromStdString(section_key));
 }
 
-QString ParameterPanel::value(const std::string& pipeline, const std::string& section_key) const {
+QString ParameterPanel::value(const std::string& name, const std::string& section_key) const {
   for (const auto& row : rows_) {
     const ConfigView& view = row->pipeline->views[row->view];
-    if (row->pipeline->name == pipeline && view.section() + "." + row->field->info->key == section_key) {
+    if (row->pipeline->spec.name == name && view.section() + "." + row->field->info->key == section_key) {
       return QString::fromStdString(view.GetText(*row->field));
     }
   }
@@ -266,14 +355,14 @@ QString ParameterPanel::value(const std::string& pipeline, const std::string& se
 
 std::vector<std::string> ParameterPanel::pipelines() const {
   std::vector<std::string> out;
-  for (const auto& p : pipelines_) out.push_back(p->name);
+  for (const auto& p : pipelines_) out.push_back(p->spec.name);
   return out;
 }
 
 std::vector<std::string> ParameterPanel::selectedPipelines() const {
   std::vector<std::string> out;
   for (const auto& p : pipelines_) {
-    if (p->run->isChecked()) out.push_back(p->name);
+    if (p->run->isChecked()) out.push_back(p->spec.name);
   }
   return out;
 }
@@ -281,19 +370,31 @@ std::vector<std::string> ParameterPanel::selectedPipelines() const {
 void ParameterPanel::setSelectedPipelines(const std::vector<std::string>& names) {
   for (auto& p : pipelines_) {
     const QSignalBlocker block(p->run);
-    p->run->setChecked(std::find(names.begin(), names.end(), p->name) != names.end());
+    p->run->setChecked(std::find(names.begin(), names.end(), p->spec.name) != names.end());
   }
 }
 
-std::vector<std::string> ParameterPanel::assignments(const std::string& pipeline) const {
+std::vector<std::string> ParameterPanel::assignments(const std::string& name) const {
   std::vector<std::string> out;
   for (const auto& row : rows_) {
-    if (row->pipeline->name != pipeline) continue;
+    if (row->pipeline->spec.name != name) continue;
     const ConfigView& view = row->pipeline->views[row->view];
     const std::string text = view.GetText(*row->field);
     if (text != row->default_text) out.push_back(view.section() + "." + row->field->info->key + "=" + text);
   }
   return out;
+}
+
+PipelineSpec ParameterPanel::spec(const std::string& name) const {
+  const Pipeline* p = find(name);
+  if (p == nullptr) return {};
+  PipelineSpec spec = p->spec;
+  spec.seed = p->seed;
+  spec.params.clear();
+  for (const std::string& a : assignments(name)) {
+    if (auto setting = ParseAssignment(a); setting.ok()) spec.params.push_back(std::move(*setting));
+  }
+  return spec;
 }
 
 void ParameterPanel::resetAll() {
@@ -305,22 +406,43 @@ void ParameterPanel::resetAll() {
   }
 }
 
-std::uint64_t ParameterPanel::seed() const { return static_cast<std::uint64_t>(seed_->value()); }
+std::uint64_t ParameterPanel::seed() const {
+  if (seed_->value() >= 0) return static_cast<std::uint64_t>(seed_->value());
+  return pipelines_.empty() ? 1 : pipelines_.front()->seed;
+}
 
 void ParameterPanel::setSeed(std::uint64_t seed) {
-  const QSignalBlocker block(seed_);
-  seed_->setValue(static_cast<int>(std::min<std::uint64_t>(seed, 2147483647)));
+  for (auto& p : pipelines_) setSeedOf(p->spec.name, seed);
+}
+
+std::uint64_t ParameterPanel::seedOf(const std::string& name) const {
+  const Pipeline* p = find(name);
+  return p ? p->seed : 1;
+}
+
+void ParameterPanel::setSeedOf(const std::string& name, std::uint64_t seed) {
+  Pipeline* p = find(name);
+  if (p == nullptr) return;
+  p->seed = seed;
+  const QSignalBlocker block(p->seed_box);
+  p->seed_box->setValue(static_cast<int>(std::min<std::uint64_t>(seed, kMaxSeed)));
+  showCommonSeed();
+}
+
+ParameterSet ParameterPanel::currentValues(const QString& name) const {
+  ParameterSet set;
+  set.name = name.toStdString();
+  set.seed = seed();
+  for (const auto& p : pipelines_) {
+    if (p->seed != set.seed) set.seeds[p->spec.name] = p->seed;
+    auto a = assignments(p->spec.name);
+    if (!a.empty()) set.assignments[p->spec.name] = std::move(a);
+  }
+  return set;
 }
 
 void ParameterPanel::storeSet(const QString& name) {
-  ParameterSet& set = sets_[name];
-  set.name = name.toStdString();
-  set.seed = seed();
-  set.assignments.clear();
-  for (const auto& p : pipelines_) {
-    auto a = assignments(p->name);
-    if (!a.empty()) set.assignments[p->name] = std::move(a);
-  }
+  sets_[name] = currentValues(name);
   current_set_ = name;
   if (sets_box_->findText(name) < 0) sets_box_->addItem(name);
   sets_box_->setCurrentText(name);
@@ -331,39 +453,6 @@ bool ParameterPanel::saveSet(const QString& name) {
   storeSet(name);
   emit setsChanged();
   return true;
-}
-
-QString ParameterPanel::applyProject(const std::vector<PipelineSpec>& specs) {
-  resetAll();
-  if (specs.empty()) {  // no project: the defaults, and no "project" set
-    sets_.erase("project");
-    if (const int i = sets_box_->findText("project"); i >= 0) sets_box_->removeItem(i);
-    setSeed(1);
-    current_set_ = "default";
-    sets_box_->setCurrentText(current_set_);
-    return {};
-  }
-  QStringList problems;
-  std::vector<std::string> done;
-  for (const PipelineSpec& spec : specs) {
-    if (std::find(done.begin(), done.end(), spec.pipeline) != done.end()) {
-      if (!spec.params.empty()) {
-        problems << tr("%1: a second %2 pipeline; the panel shows the first one's parameters")
-                        .arg(QString::fromStdString(spec.name), QString::fromStdString(spec.pipeline));
-      }
-      continue;
-    }
-    done.push_back(spec.pipeline);
-    auto it = std::find_if(pipelines_.begin(), pipelines_.end(), [&](const auto& p) { return p->name == spec.pipeline; });
-    if (it == pipelines_.end()) continue;
-    if (Status s = ApplyParameters(spec.params, (*it)->views); !s.ok()) {
-      problems << QString::fromStdString(spec.name + ": " + s.message());
-    }
-  }
-  if (!specs.empty()) setSeed(specs.front().seed);
-  for (auto& row : rows_) showRowValue(*row);
-  storeSet("project");
-  return problems.join('\n');
 }
 
 std::vector<ParameterSet> ParameterPanel::exportSets() const {
@@ -398,12 +487,12 @@ bool ParameterPanel::loadSet(const QString& name) {
   if (it == sets_.end()) return false;
   resetAll();
   for (auto& p : pipelines_) {
-    const auto a = it->second.assignments.find(p->name);
+    setSeedOf(p->spec.name, it->second.SeedOf(p->spec.name));
+    const auto a = it->second.assignments.find(p->spec.name);
     if (a == it->second.assignments.end()) continue;
     for (const std::string& assignment : a->second) (void)ApplyOverride(assignment, p->views);  // checked when read
   }
   for (auto& row : rows_) showRowValue(*row);
-  setSeed(it->second.seed);
   current_set_ = name;
   sets_box_->setCurrentText(name);
   return true;
@@ -411,13 +500,12 @@ bool ParameterPanel::loadSet(const QString& name) {
 
 QString ParameterPanel::currentSetLabel() const {
   const auto it = sets_.find(current_set_);
-  if (it == sets_.end() || it->second.seed != seed()) return current_set_ + "*";
+  if (it == sets_.end()) return current_set_ + "*";
+  const ParameterSet now = currentValues(current_set_);
   for (const auto& p : pipelines_) {
-    const auto a = it->second.assignments.find(p->name);
-    const std::vector<std::string> now = assignments(p->name);
-    if (a == it->second.assignments.end() ? !now.empty() : a->second != now) return current_set_ + "*";
+    if (it->second.SeedOf(p->spec.name) != now.SeedOf(p->spec.name)) return current_set_ + "*";
   }
-  return current_set_;
+  return it->second.assignments == now.assignments ? current_set_ : current_set_ + "*";
 }
 
 QStringList ParameterPanel::setNames() const {
@@ -450,7 +538,10 @@ QString ParameterPanel::compareSets(const QString& a, const QString& b) const {
     lines << QString("%1: %2 | %3").arg(QString::fromStdString(k), v.first.empty() ? tr("default") : QString::fromStdString(v.first),
                                         v.second.empty() ? tr("default") : QString::fromStdString(v.second));
   }
-  if (ia->second.seed != ib->second.seed) lines << QString("seed: %1 | %2").arg(ia->second.seed).arg(ib->second.seed);
+  for (const auto& p : pipelines_) {
+    const std::uint64_t sa = ia->second.SeedOf(p->spec.name), sb = ib->second.SeedOf(p->spec.name);
+    if (sa != sb) lines << QString("seed %1: %2 | %3").arg(QString::fromStdString(p->spec.name)).arg(sa).arg(sb);
+  }
   return lines.join('\n');
 }
 

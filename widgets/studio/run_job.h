@@ -1,9 +1,11 @@
 #pragma once
-// One localization run as the studio makes it: a request (pipeline,
-// parameter values as section.key=value text, seed, map snapshot, log) in, a
-// record (the RunResult, its evaluation against the log's ground truth and
-// GT points, and what produced it) out. Qt-free and synchronous; the
-// RunManager calls ExecuteRun on a worker thread.
+// One localization run as the studio makes it. A request — the open
+// session, the spec to run (the project's pipeline with the panel's values
+// and seed), the studio's masked map snapshot and its GT points — goes to
+// Session::Run, the engine's one run path; the record the runs table, the
+// plots and the map show is a view of the PipelineRun it returns, with the
+// GT-point errors re-evaluated when the user edits the points. Qt-free and
+// synchronous; the RunManager calls ExecuteRun on a worker thread.
 
 #include <cstdint>
 #include <limits>
@@ -15,22 +17,17 @@
 #include "engine/core/progress.h"
 #include "engine/core/status.h"
 #include "engine/eval/evaluation.h"
-#include "engine/pipeline/runner.h"
-#include "engine/sensors/sensor_log.h"
-#include "maps/occupancy_grid.h"
+#include "engine/project/session.h"
 
 namespace locstudio {
 
 struct RunRequest {
-  std::string pipeline;                      // registry name
-  std::string parameter_set = "default";     // name shown in the runs table
-  std::vector<std::string> assignments;      // "section.key=value", applied in order
-  std::uint64_t seed = 1;
-  std::string init;  // "" or "gt": the first ground-truth pose (global without); "global"; "x,y,yaw"
-  std::shared_ptr<const SensorLog> log;
-  std::shared_ptr<const OccupancyGrid> map;  // masked snapshot; may be null for lidar_odom
-  Trajectory ground_truth;                   // empty: no evaluation
-  std::vector<GroundTruthPoint> gt_points;
+  std::shared_ptr<const Session> session;
+  PipelineSpec spec;                       // name, pipeline, params, seed, init
+  std::string parameter_set = "project";   // name shown in the runs table
+  std::vector<std::string> assignments;    // the spec's non-default values as "section.key=value" (tooltip)
+  std::shared_ptr<const OccupancyGrid> map;  // the edited map with the mask applied; null: the session's
+  std::vector<GroundTruthPoint> gt_points;   // the studio's points at the time of the request
 };
 
 // The figures the runs table shows (NaN when not available).
@@ -45,24 +42,25 @@ struct RunMetrics {
 
 struct RunRecord {
   int id = 0;
-  std::string pipeline;
+  std::string pipeline;  // the project pipeline's name
   std::string parameter_set;
   std::vector<std::string> assignments;
   std::uint64_t seed = 1;
   std::string init;
-  std::shared_ptr<const RunResult> result;
-  std::optional<EvaluationResult> evaluation;
+  std::shared_ptr<const PipelineRun> run;   // what Session::Run returned
+  std::shared_ptr<const RunResult> result;  // &run->run
+  const EvaluationResult* evaluation = nullptr;  // run->evaluation (ATE, RPE), or null without ground truth
+  // The errors at the studio's current GT points (re-evaluated when they are
+  // edited; also on a log without ground truth).
+  std::optional<GtPointsResult> gt_points;
   RunMetrics metrics;
 };
 
-// Builds the factory, applies the assignments (an invalid one is an error
-// naming it), runs the log and evaluates in the map frame (no alignment).
+// Session::Run on the request, and its record.
 Expected<RunRecord> ExecuteRun(const RunRequest& request, const ProgressFn& progress, const CancelToken& cancel);
 
-// Re-evaluates a finished run against (new) GT points; cheap.
-void UpdateGtPointMetrics(RunRecord& record, const std::vector<GroundTruthPoint>& points);
-
-// The evaluation settings the studio uses: map frame, no alignment.
-EvaluationConfig StudioEvaluationConfig();
+// Re-evaluates a finished run at (new) GT points, judged as the session
+// judges its runs; cheap.
+void UpdateGtPointMetrics(RunRecord& record, const Session& session, const std::vector<GroundTruthPoint>& points);
 
 }  // namespace locstudio

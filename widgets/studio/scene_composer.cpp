@@ -59,8 +59,8 @@ void ComposeScene(const SceneInputs& in, RenderScene* scene) {
   if (in.workspace == nullptr) return;
   const Workspace& ws = *in.workspace;
 
-  if (in.layers.ground_truth && !ws.ground_truth.empty()) {
-    scene->trajectories.push_back({"ground truth", Positions(ws.ground_truth), Rgba::Hex(0x2ca02c), 2.0f});
+  if (in.layers.ground_truth && !ws.ground_truth().empty()) {
+    scene->trajectories.push_back({"ground truth", Positions(ws.ground_truth()), Rgba::Hex(0x2ca02c), 2.0f});
   }
   if (in.layers.trajectories) {
     for (std::size_t i = 0; i < in.runs.size(); ++i) {
@@ -78,8 +78,8 @@ void ComposeScene(const SceneInputs& in, RenderScene* scene) {
       g.label = p.name.empty() ? "P" + std::to_string(i + 1) : p.name;
       g.gt = {p.x_m, p.y_m};
       if (p.has_yaw) g.yaw = p.yaw_rad;
-      if (primary && primary->evaluation && primary->evaluation->gt_points) {
-        const auto& errs = primary->evaluation->gt_points->points;
+      if (primary && primary->gt_points) {
+        const auto& errs = primary->gt_points->points;
         if (i < errs.size() && errs[i].matched) g.estimate = Eigen::Vector2d(errs[i].est_x_m, errs[i].est_y_m);
       }
       scene->gt_points.push_back(std::move(g));
@@ -104,7 +104,7 @@ void ComposeScene(const SceneInputs& in, RenderScene* scene) {
   // At the cursor.
   std::optional<Pose2> robot;
   if (primary && primary->result) robot = PoseAt(primary->result->trajectory, in.cursor);
-  if (!robot) robot = PoseAt(ws.ground_truth, in.cursor);
+  if (!robot) robot = PoseAt(ws.ground_truth(), in.cursor);
   if (robot) scene->trajectories.push_back(RobotMarker(*robot));
 
   if (in.layers.particles && primary && primary->result && !primary->result->snapshots.empty()) {
@@ -130,9 +130,9 @@ void ComposeScene(const SceneInputs& in, RenderScene* scene) {
       scene->scan = std::move(scan);
     }
   }
-  if (in.layers.people && !ws.people.empty()) {
+  if (in.layers.people && !ws.people().empty()) {
     const double t = StampToSeconds(in.cursor - ws.StartStamp());
-    for (const PersonTrack& p : ws.people) scene->people.push_back({p.PositionAt(t), p.radius_m});
+    for (const PersonTrack& p : ws.people()) scene->people.push_back({p.PositionAt(t), p.radius_m});
   }
 }
 

@@ -1,26 +1,19 @@
 #include "widgets/studio/workspace.h"
 
 #include <algorithm>
+#include <charconv>
 #include <filesystem>
 
-#include "engine/io/format.h"
-#include "engine/project/project.h"
-#include "engine/project/session.h"
+#include "engine/core/config_io.h"
+#include "engine/project/mask.h"
+#include "engine/project/pipeline_run.h"
 #include "engine/sim/scenario.h"
-#include "engine/sim/simulator.h"
 
 namespace locstudio {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string ScenarioPathOf(const std::string& path) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) return (fs::path(path) / "scenario.yaml").string();
-  const fs::path p(path);
-  return path;
-}
 
 std::string ProjectFileOf(const std::string& path) {
   std::error_code ec;
@@ -30,51 +23,111 @@ std::string ProjectFileOf(const std::string& path) {
   return fs::path(path).filename() == "project.yaml" ? path : std::string();
 }
 
-Expected<Workspace> OpenProjectFile(const std::string& file, const ProgressFn& progress, const CancelToken& cancel) {
-  LS_ASSIGN_OR_RETURN(Project project, Project::Load(file));
-  Project opened = project;
-  if (!opened.input.simulate.empty()) {
-    // Interactive preview of a simulated camera (see the header).
-    for (const char* s : {"camera.rate=1", "camera.width=320", "camera.height=240", "camera.fx=262.5", "camera.fy=262.5"}) {
-      opened.input.set.push_back(s);
-    }
-  }
-  LS_ASSIGN_OR_RETURN(auto session, Session::Open(std::move(opened), progress, cancel));
+bool UsesCamera(const Project& project, const LocalizerRegistry& registry) {
+  return std::any_of(project.pipelines.begin(), project.pipelines.end(), [&](const PipelineSpec& spec) {
+    const LocalizerEntry* entry = registry.Find(spec.pipeline);
+    return entry != nullptr && entry->needs_camera;
+  });
+}
+
+std::string Assignment(const std::string& key, double value) {
+  char buf[64];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, value);  // shortest round trip
+  return key + "=" + (ec == std::errc() ? std::string(buf, end) : std::to_string(value));
+}
+
+// The interactive camera preview of a simulated project (see the header):
+// 1 Hz at 320 x 240, the intrinsics scaled to match. No change when a
+// pipeline uses the camera or the scenario has none.
+Status PreviewCamera(const LocalizerRegistry& registry, Project* project) {
+  if (project->input.simulate.empty() || UsesCamera(*project, registry)) return Status::Ok();
+  LS_ASSIGN_OR_RETURN(Scenario scenario, LoadScenarioFile(project->Resolve(project->input.simulate)));
+  std::vector<ConfigView> views = scenario.Views();
+  for (const auto& set : project->input.set) LS_RETURN_IF_ERROR(ApplyOverride(set, views));
+  const CameraSettings& c = scenario.camera;
+  if (!c.enabled) return Status::Ok();
+  const double sx = 320.0 / c.width, sy = 240.0 / c.height;
+  auto& set = project->input.set;
+  set.push_back(Assignment("camera.rate", std::min(c.rate_hz, 1.0)));
+  set.push_back("camera.width=320");
+  set.push_back("camera.height=240");
+  set.push_back(Assignment("camera.fx", c.fx * sx));
+  set.push_back(Assignment("camera.fy", c.fy * sy));
+  if (c.cx >= 0) set.push_back(Assignment("camera.cx", c.cx * sx));
+  if (c.cy >= 0) set.push_back(Assignment("camera.cy", c.cy * sy));
+  return Status::Ok();
+}
+
+// Opens `project` (as the studio runs it) and makes the workspace around it.
+Expected<Workspace> OpenSession(Project project, std::shared_ptr<const LocalizerRegistry> registry,
+                                const ProgressFn& progress, const CancelToken& cancel) {
+  LS_RETURN_IF_ERROR(PreviewCamera(*registry, &project));
+  SessionOptions options;
+  options.read_mask = false;  // LoadStudioFiles reads it, a bad one being a warning
+  LS_ASSIGN_OR_RETURN(auto opened, Session::Open(std::move(project), std::move(registry), options, progress, cancel));
+  std::shared_ptr<const Session> session(std::move(opened));
   Workspace ws;
-  ws.name = project.name;
-  ws.source_path = file;
-  ws.project_file = file;
-  ws.map = *session->map();
+  ws.name = session->project().name;
+  ws.session = session;
+  ws.log = std::shared_ptr<const SensorLog>(session, &session->log());
+  if (session->map()) ws.map = *session->map();
   ws.map_metadata.resolution_m = ws.map.resolution();
   ws.map_metadata.origin = ws.map.origin();
-  ws.map_path = project.map.file.empty() ? (fs::path(file).parent_path() / "map.yaml").string()
-                                         : project.Resolve(project.map.file);
-  if (!project.map.file.empty()) (void)ReadMapServerMap(ws.map_path, &ws.map_metadata);
+  ws.map_metadata.image = "map.pgm";
+  ws.mask = EmptyMask(ws.map);
   ws.gt_points = session->gt_points();
-  ws.people = session->people();
-  ws.ground_truth = session->ground_truth();
-  ws.ground_truth.name = "ground truth";
-  std::shared_ptr<const Session> shared(std::move(session));
-  ws.log = std::shared_ptr<const SensorLog>(shared, &shared->log());
-  ws.session = shared;
-  ws.project = std::make_shared<Project>(std::move(project));
-  ws.mask = OccupancyGrid(ws.map.width(), ws.map.height(), ws.map.resolution(), ws.map.origin(), OccupancyGrid::kFree);
-  ws.keyframes = SelectKeyframes(*ws.log, ws.ground_truth);
+  ws.keyframes = SelectKeyframes(*ws.log, session->ground_truth());
   return ws;
 }
 
-bool AnyMasked(const OccupancyGrid& mask) {
-  return std::any_of(mask.cells().begin(), mask.cells().end(), [](std::int8_t v) { return v >= 50; });
+Expected<Workspace> OpenProjectFile(const std::string& file, std::shared_ptr<const LocalizerRegistry> registry,
+                                    const ProgressFn& progress, const CancelToken& cancel) {
+  LS_ASSIGN_OR_RETURN(Project project, Project::Load(file, *registry));
+  LS_ASSIGN_OR_RETURN(Workspace ws, OpenSession(project, std::move(registry), progress, cancel));
+  ws.source_path = file;
+  ws.project_file = file;
+  ws.map_path = project.map.file.empty() ? (fs::path(file).parent_path() / "map.yaml").string()
+                                         : project.Resolve(project.map.file);
+  if (!project.map.file.empty()) (void)ReadMapServerMap(ws.map_path, &ws.map_metadata);
+  ws.project = std::make_shared<Project>(std::move(project));
+  return ws;
+}
+
+// A preset folder (or its scenario.yaml) as a project: see the header.
+Expected<Workspace> OpenPreset(const std::string& path, std::shared_ptr<const LocalizerRegistry> registry,
+                               const ProgressFn& progress, const CancelToken& cancel) {
+  std::error_code ec;
+  const std::string scenario_path = fs::is_directory(path, ec) ? (fs::path(path) / "scenario.yaml").string() : path;
+  if (!fs::exists(scenario_path, ec)) {
+    return NotFound(scenario_path + ": no such file (expected a project, a preset folder or its scenario.yaml)");
+  }
+  ReportProgress(progress, 0.0, "reading scenario");
+  LS_ASSIGN_OR_RETURN(Scenario scenario, LoadScenarioFile(scenario_path));
+  const fs::path dir = fs::absolute(scenario_path).parent_path();
+  Project project;
+  project.name = scenario.settings.name.empty() ? dir.filename().string() : scenario.settings.name;
+  project.base_dir = dir.string();
+  project.input.simulate = fs::path(scenario_path).filename().string();
+  const bool has_map = fs::exists(dir / "map.yaml", ec);
+  if (has_map) project.map.file = "map.yaml";
+  else project.map.build = "world";
+  project.pipelines = DefaultPipelines(*registry);
+  LS_ASSIGN_OR_RETURN(Workspace ws, OpenSession(std::move(project), std::move(registry), progress, cancel));
+  ws.source_path = path;
+  ws.map_path = (dir / "map.yaml").string();
+  if (has_map) (void)ReadMapServerMap(ws.map_path, &ws.map_metadata);
+  return ws;
 }
 
 }  // namespace
 
 std::string StudioDir(const Workspace& ws) {
-  const std::string& anchor = !ws.project_file.empty() ? ws.project_file : ws.map_path;
-  return fs::path(anchor).parent_path().string();
+  if (!ws.project_file.empty()) return fs::path(ws.project_file).parent_path().string();
+  if (ws.session && !ws.session->project().base_dir.empty()) return ws.session->project().base_dir;
+  return fs::path(ws.map_path).parent_path().string();
 }
 
-std::string MaskPath(const Workspace& ws) { return (fs::path(StudioDir(ws)) / "mask.yaml").string(); }
+std::string MaskPath(const Workspace& ws) { return (fs::path(StudioDir(ws)) / kMaskFile).string(); }
 
 std::string ParameterSetsPath(const Workspace& ws) { return (fs::path(StudioDir(ws)) / kParameterSetsFile).string(); }
 
@@ -82,22 +135,11 @@ void LoadStudioFiles(Workspace* ws, std::vector<std::string>* warnings) {
   std::error_code ec;
   const std::string mask_path = MaskPath(*ws);
   if (fs::exists(mask_path, ec)) {
-    auto mask = ReadMapServerMap(mask_path);
-    if (!mask.ok()) {
-      warnings->push_back("mask not loaded: " + mask.status().message());
-    } else if (mask->width() != ws->map.width() || mask->height() != ws->map.height()) {
-      warnings->push_back(mask_path + ": mask not loaded: it is " + std::to_string(mask->width()) + " x " +
-                          std::to_string(mask->height()) + " cells, the map " + std::to_string(ws->map.width()) +
-                          " x " + std::to_string(ws->map.height()));
-    } else {
-      // Only masked / not masked matters (unknown in the PGM is not masked).
-      auto& cells = ws->mask.mutable_cells();
-      for (std::size_t i = 0; i < cells.size(); ++i) {
-        cells[i] = mask->cells()[i] >= 50 ? OccupancyGrid::kOccupied : OccupancyGrid::kFree;
-      }
-    }
+    auto mask = ReadMask(mask_path, ws->map);
+    if (mask.ok()) ws->mask = std::move(*mask);
+    else warnings->push_back("mask not loaded: " + mask.status().message());
   }
-  auto sets = ReadParameterSets(ParameterSetsPath(*ws));
+  auto sets = ReadParameterSets(ParameterSetsPath(*ws), ws->pipelines(), ws->session->registry());
   if (sets.ok()) ws->parameter_sets = std::move(*sets);
   else warnings->push_back("parameter sets not loaded: " + sets.status().message());
 }
@@ -105,12 +147,8 @@ void LoadStudioFiles(Workspace* ws, std::vector<std::string>* warnings) {
 Status SaveMask(const Workspace& ws) {
   const std::string path = MaskPath(ws);
   std::error_code ec;
-  if (!AnyMasked(ws.mask) && !fs::exists(path, ec)) return Status::Ok();
-  MapServerMetadata meta;
-  meta.image = "mask.pgm";
-  meta.resolution_m = ws.mask.resolution();
-  meta.origin = ws.mask.origin();
-  return WriteMapServerMap(path, ws.mask, meta);
+  if (MaskedCellCount(ws.mask) == 0 && !fs::exists(path, ec)) return Status::Ok();
+  return WriteMask(path, ws.mask);
 }
 
 Status SaveProjectFile(Workspace& ws, const std::string& map_yaml, const std::string& gt_csv) {
@@ -132,79 +170,30 @@ Status SaveProjectFile(Workspace& ws, const std::string& map_yaml, const std::st
   return ws.project->Save(ws.project_file);
 }
 
-Expected<Workspace> OpenWorkspace(const std::string& path, const ProgressFn& progress, const CancelToken& cancel) {
-  if (const std::string file = ProjectFileOf(path); !file.empty()) return OpenProjectFile(file, progress, cancel);
-  const std::string scenario_path = ScenarioPathOf(path);
-  std::error_code ec;
-  if (!fs::exists(scenario_path, ec)) return NotFound(scenario_path + ": no such file (expected a preset folder or its scenario.yaml)");
-  ReportProgress(progress, 0.0, "reading scenario");
-  LS_ASSIGN_OR_RETURN(Scenario scenario, LoadScenarioFile(scenario_path));
-  const fs::path dir = fs::path(scenario_path).parent_path();
-  Workspace ws;
-  ws.name = scenario.settings.name;
-  ws.source_path = path;
-  ws.map_path = (dir / "map.yaml").string();
-
-  std::optional<OccupancyGrid> world_map;
-  if (!scenario.world.map.empty()) {
-    LS_ASSIGN_OR_RETURN(OccupancyGrid g, ReadMapServerMap(scenario.world.map));
-    world_map = std::move(g);
+Expected<Workspace> OpenWorkspace(const std::string& path, std::shared_ptr<const LocalizerRegistry> registry,
+                                  const ProgressFn& progress, const CancelToken& cancel) {
+  if (const std::string file = ProjectFileOf(path); !file.empty()) {
+    return OpenProjectFile(file, std::move(registry), progress, cancel);
   }
-  if (scenario.camera.enabled) {  // interactive preview of the camera (see the header)
-    scenario.camera.rate_hz = std::min(scenario.camera.rate_hz, 1.0);
-    scenario.camera.fx *= 320.0 / scenario.camera.width;
-    scenario.camera.fy *= 240.0 / scenario.camera.height;
-    scenario.camera.width = 320;
-    scenario.camera.height = 240;
-  }
-  ReportProgress(progress, 0.1, "simulating log");
-  auto sim = Simulate(scenario, world_map ? &*world_map : nullptr,
-                      [&](double f, std::string_view stage) { ReportProgress(progress, 0.1 + 0.8 * f, stage); },
-                      &cancel);
-  if (!sim.ok()) return sim.status();
-  if (fs::exists(ws.map_path, ec)) {
-    LS_ASSIGN_OR_RETURN(ws.map, ReadMapServerMap(ws.map_path, &ws.map_metadata));
-  } else {
-    ws.map = std::move(sim->world_grid);
-    ws.map_metadata.resolution_m = ws.map.resolution();
-    ws.map_metadata.origin = ws.map.origin();
-    ws.map_metadata.image = "map.pgm";
-  }
-  ws.people = std::move(sim->people);
-  ws.log = std::make_shared<const SensorLog>(std::move(sim->log));
-  ws.ground_truth = GroundTruthTrajectory(*ws.log);
-  ws.ground_truth.name = "ground truth";
-  ws.mask = OccupancyGrid(ws.map.width(), ws.map.height(), ws.map.resolution(), ws.map.origin(), OccupancyGrid::kFree);
-  ws.keyframes = SelectKeyframes(*ws.log, ws.ground_truth);
-  ReportProgress(progress, 1.0, "done");
-  return ws;
+  return OpenPreset(path, std::move(registry), progress, cancel);
 }
 
-Expected<Workspace> OpenLogAndMap(const std::string& log_path, const std::string& map_yaml_path) {
-  Workspace ws;
-  LS_ASSIGN_OR_RETURN(ws.map, ReadMapServerMap(map_yaml_path, &ws.map_metadata));
-  LS_ASSIGN_OR_RETURN(SensorLog log, LoadSensorLog(log_path));
-  if (log.empty()) return InvalidArgument(log_path + ": the log has no events");
-  ws.name = fs::path(log_path).stem().string();
+Expected<Workspace> OpenLogAndMap(const std::string& log_path, const std::string& map_yaml_path,
+                                  std::shared_ptr<const LocalizerRegistry> registry, const ProgressFn& progress,
+                                  const CancelToken& cancel) {
+  Project project;
+  project.name = fs::path(log_path).stem().string();
+  if (project.name.empty()) project.name = "log";
+  project.base_dir = fs::absolute(map_yaml_path).parent_path().string();
+  project.input.log = fs::absolute(log_path).string();
+  project.map.file = fs::absolute(map_yaml_path).string();
+  project.pipelines = DefaultPipelines(*registry);
+  LS_ASSIGN_OR_RETURN(Workspace ws, OpenSession(std::move(project), std::move(registry), progress, cancel));
+  if (ws.log->empty()) return InvalidArgument(log_path + ": the log has no events");
   ws.source_path = log_path;
   ws.map_path = map_yaml_path;
-  ws.log = std::make_shared<const SensorLog>(std::move(log));
-  ws.ground_truth = GroundTruthTrajectory(*ws.log);
-  ws.ground_truth.name = "ground truth";
-  ws.mask = OccupancyGrid(ws.map.width(), ws.map.height(), ws.map.resolution(), ws.map.origin(), OccupancyGrid::kFree);
-  ws.keyframes = SelectKeyframes(*ws.log, ws.ground_truth);
+  (void)ReadMapServerMap(map_yaml_path, &ws.map_metadata);
   return ws;
-}
-
-OccupancyGrid MaskedMap(const OccupancyGrid& map, const OccupancyGrid& mask) {
-  OccupancyGrid out = map;
-  if (mask.width() != map.width() || mask.height() != map.height()) return out;
-  auto& cells = out.mutable_cells();
-  const auto& m = mask.cells();
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    if (m[i] >= 50) cells[i] = OccupancyGrid::kUnknown;
-  }
-  return out;
 }
 
 }  // namespace locstudio
