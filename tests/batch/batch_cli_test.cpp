@@ -125,18 +125,22 @@ TEST(BatchCliTest, ConvertRoundTripsLogsTrajectoriesAndMaps) {
   ASSERT_EQ(a->size(), b->size());
   EXPECT_TRUE((*a)[100].pose.translation().isApprox((*b)[100].pose.translation(), 1e-9));
   EXPECT_EQ((*a)[100].stamp, (*b)[100].stamp);
-  if (testing::DataAvailable("carmen/aces-corrected.log.gz", nullptr)) {
-    const auto src = testing::DataPath("carmen/aces-corrected.log.gz").string();
-    ASSERT_EQ(RunBatch("convert " + src + " " + dir.File("aces")).exit_code, 0);
-    ASSERT_EQ(RunBatch("convert " + dir.File("aces") + " " + dir.File("aces.log")).exit_code, 0);
-    const auto back = ReadCarmenLog(dir.File("aces.log"));
-    ASSERT_TRUE(back.ok()) << back.status().ToString();
-    EXPECT_EQ(back->Count(SensorKind::kLaserScan), 440u);
-    const auto map = testing::DataPath("maps/nav2_sim/depot.yaml").string();
-    ASSERT_EQ(RunBatch("convert " + map + " " + dir.File("depot.yaml")).exit_code, 0);
-    const auto i1 = RunBatch("info --json " + map), i2 = RunBatch("info --json " + dir.File("depot.yaml"));
-    EXPECT_EQ(nlohmann::json::parse(i1.output)["map"]["cells"], nlohmann::json::parse(i2.output)["map"]["cells"]);
-  }
+}
+
+TEST(BatchCliTest, ConvertRoundTripsARealLogAndMap) {
+  LS_REQUIRE_DATA("carmen/aces-corrected.log.gz");
+  LS_REQUIRE_DATA("maps/nav2_sim/depot.yaml");
+  testing::TempDir dir;
+  const auto src = testing::DataPath("carmen/aces-corrected.log.gz").string();
+  ASSERT_EQ(RunBatch("convert " + src + " " + dir.File("aces")).exit_code, 0);
+  ASSERT_EQ(RunBatch("convert " + dir.File("aces") + " " + dir.File("aces.log")).exit_code, 0);
+  const auto back = ReadCarmenLog(dir.File("aces.log"));
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  EXPECT_EQ(back->Count(SensorKind::kLaserScan), 440u);
+  const auto map = testing::DataPath("maps/nav2_sim/depot.yaml").string();
+  ASSERT_EQ(RunBatch("convert " + map + " " + dir.File("depot.yaml")).exit_code, 0);
+  const auto i1 = RunBatch("info --json " + map), i2 = RunBatch("info --json " + dir.File("depot.yaml"));
+  EXPECT_EQ(nlohmann::json::parse(i1.output)["map"]["cells"], nlohmann::json::parse(i2.output)["map"]["cells"]);
 }
 
 TEST(BatchCliTest, ExitCodesNameTheProblem) {

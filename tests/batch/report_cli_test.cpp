@@ -99,6 +99,50 @@ TEST(ReportCliTest, FailOnRegressionIsTheOnlyWayACompareFails) {
             2);
 }
 
+// A regression made on purpose: the same project started 1.5 m off the true
+// start pose. Its ATE is worse whatever the filter does afterwards, so
+// --fail-on-regression must exit with 5 (and --help must say what 5 means).
+TEST(ReportCliTest, ARegressionMadeOnPurposeExitsWithFive) {
+  testing::TempDir dir;
+  const std::string good = SmallProject(dir, 300);
+  auto text = ReadFileToString(good);
+  ASSERT_TRUE(text.ok());
+  std::string off = *text;
+  const std::string entry = "{name: amcl, pipeline: amcl, ";
+  ASSERT_NE(off.find(entry), std::string::npos);
+  off.replace(off.find(entry), entry.size(), entry + "init: [3.0, 1.2, 0.0], ");  // the start is (1.5, 1.2)
+  const std::string bad = dir.File("off.yaml");
+  testing::WriteText(bad, off);
+  ASSERT_EQ(Headless("report " + good + " --out " + dir.File("good")).exit_code, 0);
+  const auto r = Headless("report " + bad + " --out " + dir.File("bad") + " --compare " + dir.File("good") +
+                          " --fail-on-regression 10");
+  EXPECT_EQ(r.exit_code, 5) << r.output;
+  EXPECT_NE(r.output.find("worse: amcl"), std::string::npos) << r.output;
+  const auto help = Headless("--help");
+  EXPECT_NE(help.output.find("5  report --fail-on-regression"), std::string::npos) << help.output;
+}
+
+// A parameter set the studio saved beside the project, applied with
+// --param-set: the run uses its values and seeds, the manifest names it, and
+// an unknown set is an error naming the sets there are.
+TEST(ReportCliTest, ParamSetRunsTheProjectWithAStudioSet) {
+  testing::TempDir dir;
+  const std::string project = SmallProject(dir, 300);
+  testing::WriteText(dir.File("param_sets.yaml"),
+                     "schema_version: 1\nsets:\n  - name: few\n    seed: 9\n    params:\n"
+                     "      amcl: {amcl.max_particles: 80, amcl.min_particles: 40}\n");
+  const auto r = Headless("report " + project + " --param-set few --out " + dir.File("few"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto manifest = nlohmann::json::parse(ReadFileToString(dir.File("few/manifest.json")).value());
+  EXPECT_EQ(manifest["param_set"], "few");
+  EXPECT_EQ(manifest["pipelines"][0]["seed"], 9);
+  EXPECT_NE(manifest["pipelines"][0]["params"].get<std::string>().find("max_particles: 80"), std::string::npos);
+  const auto unknown = Headless("report " + project + " --param-set many --out " + dir.File("many"));
+  EXPECT_EQ(unknown.exit_code, 1) << unknown.output;
+  EXPECT_NE(unknown.output.find("no parameter set 'many'"), std::string::npos) << unknown.output;
+  EXPECT_NE(unknown.output.find("'few'"), std::string::npos) << unknown.output;
+}
+
 TEST(ReportCliTest, RenderAMapAndAProjectToPng) {
   testing::TempDir dir;
   const std::string map = std::string(LOCSTUDIO_SOURCE_ROOT) + "/projects/office-kidnap/map.yaml";
