@@ -139,18 +139,32 @@ StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
     refreshScene();
   });
   connect(params_, &ParameterPanel::parametersChanged, this, [this] { rerun(true); });
-  connect(runner_, &RunManager::batchStarted, this, [this](int n) {
-    progress_->setValue(0);
+  connect(runner_, &RunManager::activeChanged, this, [this](int active) {
+    if (active == 0) {
+      progress_->hide();
+      statusBar()->clearMessage();
+      return;
+    }
+    progress_->setFormat(tr("running %n pipeline(s)", nullptr, active) + " %p%");
     progress_->show();
-    logMessage(tr("running %n pipeline(s)", nullptr, n));
   });
-  connect(runner_, &RunManager::progressChanged, this, [this](double f, const QString& stage) {
+  connect(runner_, &RunManager::progressChanged, this, [this](double f, int active) {
     progress_->setValue(static_cast<int>(f * 1000));
-    progress_->setFormat(stage + " %p%");
+    progress_->setFormat(tr("running %n pipeline(s)", nullptr, active) + " %p%");
   });
   connect(runner_, &RunManager::runFinished, this, &StudioWindow::onRunFinished);
-  connect(runner_, &RunManager::runFailed, this, [this](const QString& m) { logMessage(tr("run failed: %1").arg(m)); });
-  connect(runner_, &RunManager::batchFinished, this, [this] { progress_->hide(); });
+  connect(runner_, &RunManager::runFailed, this, [this](std::shared_ptr<RunRecord> record) {
+    logMessage(tr("%1 #%2 failed: %3")
+                   .arg(QString::fromStdString(record->pipeline))
+                   .arg(record->id)
+                   .arg(QString::fromStdString(record->error)));
+    runs_model_->addRun(std::move(record));
+    runs_view_->scrollToBottom();
+  });
+  connect(runner_, &RunManager::runCancelled, this, [this](int id, const QString& pipeline, const QString& why) {
+    if (why != tr("superseded")) run_keys_.erase(pipeline.toStdString());  // not run: runs again next time
+    logMessage(id > 0 ? tr("%1 #%2 %3").arg(pipeline).arg(id).arg(why) : tr("%1 %2").arg(pipeline, why));
+  });
   connect(runs_view_->selectionModel(), &QItemSelectionModel::selectionChanged, this, &StudioWindow::refreshViews);
   autosave_->setInterval(20000);
   connect(autosave_, &QTimer::timeout, this, &StudioWindow::autosaveNow);
@@ -228,7 +242,7 @@ void StudioWindow::buildMenus() {
   edit->addAction(undo);
   edit->addAction(redo);
   QMenu* run = menuBar()->addMenu(tr("&Run"));
-  run->addAction(tr("Re-run selected pipelines"), QKeySequence(Qt::Key_F5), this, [this] { rerun(false); });
+  run->addAction(tr("Re-run selected pipelines"), QKeySequence(Qt::Key_F5), this, [this] { rerun(false, true); });
   run->addAction(tr("Cancel"), QKeySequence(Qt::Key_Escape), runner_, &RunManager::cancel);
   run->addSeparator();
   run->addAction(tr("Copy &batch command"), this, [this] { (void)copyBatchCommand(); });
@@ -238,6 +252,7 @@ void StudioWindow::buildMenus() {
 }
 
 void StudioWindow::logMessage(const QString& text) {
+  last_log_line_ = text;
   log_->appendPlainText(QTime::currentTime().toString("HH:mm:ss ") + text);
   statusBar()->showMessage(text, 5000);
 }
@@ -259,9 +274,10 @@ std::vector<const RunRecord*> StudioWindow::displayedRuns() const {
     }
   }
   if (!out.empty()) return out;
-  // Nothing selected: the latest run of each pipeline, newest first.
+  // Nothing selected: the latest run of each pipeline that has a result, newest first.
   const auto& runs = runs_model_->runs();
   for (auto it = runs.rbegin(); it != runs.rend(); ++it) {
+    if (!(*it)->result) continue;  // a failed run: its row says why
     const bool seen = std::any_of(out.begin(), out.end(), [&](const RunRecord* r) { return r->pipeline == (*it)->pipeline; });
     if (!seen) out.push_back(it->get());
   }
@@ -311,8 +327,21 @@ void StudioWindow::onGtPointsChanged() {
   refreshViews();
 }
 
-void StudioWindow::rerun(bool debounce) {
+namespace {
+
+// What a run depends on besides the log: its spec and the map version.
+std::string RunKey(const PipelineSpec& spec, std::uint64_t map_version) {
+  std::string key = spec.pipeline + "\nseed " + std::to_string(spec.seed) + "\ninit " + spec.init + "\nmap " +
+                    std::to_string(map_version);
+  for (const ParamSetting& p : spec.params) key += "\n" + p.section + "." + p.key + "=" + p.value;
+  return key;
+}
+
+}  // namespace
+
+void StudioWindow::rerun(bool debounce, bool all) {
   if (!ws_ || loading_) return;
+  saveTicks();
   std::vector<RunRequest> requests;
   run_map_version_ = doc_->version();
   const std::string set = params_->currentSetLabel().toStdString();
@@ -320,6 +349,9 @@ void StudioWindow::rerun(bool debounce) {
     RunRequest r;
     r.session = ws_->session;
     r.spec = params_->spec(name);
+    const std::string key = RunKey(r.spec, doc_->version());
+    if (!all && run_keys_.count(name) > 0 && run_keys_[name] == key) continue;  // unchanged: its run stands
+    run_keys_[name] = key;
     r.parameter_set = set;
     r.assignments = params_->assignments(name);
     r.map = cache_->Snapshot(ws_->map, ws_->mask, doc_->version());
@@ -327,6 +359,9 @@ void StudioWindow::rerun(bool debounce) {
     requests.push_back(std::move(r));
   }
   if (requests.empty()) return;
+  QStringList names;
+  for (const RunRequest& r : requests) names << QString::fromStdString(r.spec.name);
+  logMessage(tr("running %1").arg(names.join(", ")));
   if (debounce) runner_->schedule(std::move(requests));
   else runner_->startNow(std::move(requests));
 }

@@ -6,7 +6,9 @@
 // MapDocument's undo stack; edits are autosaved to a recovery folder.
 
 #include <cstdint>
+#include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <QMainWindow>
@@ -62,8 +64,10 @@ class StudioWindow : public QMainWindow {
   // Writes the parameter panel's named sets to param_sets.yaml beside the
   // project (atomically); done whenever a set is saved.
   Status saveParameterSets();
-  // Re-runs the pipelines ticked in the parameter panel (debounced or now).
-  void rerun(bool debounce);
+  // Re-runs the pipelines ticked in the parameter panel whose inputs
+  // (parameters, seed, initial pose, map or mask) changed since their last
+  // run, debounced or now; `all`: every ticked pipeline (Run > Re-run, F5).
+  void rerun(bool debounce, bool all = false);
   // The locstudio-batch command that reproduces the current runs (a
   // project's pipelines with the panel's parameter set, on the saved map and
   // mask), also put on the clipboard and into the log. When the panel's
@@ -75,6 +79,7 @@ class StudioWindow : public QMainWindow {
   // accepts), reopens their project and re-applies them as one undoable edit.
   bool offerRecovery(bool ask = true);
   QString lastError() const { return last_error_; }
+  QString lastLogLine() const { return last_log_line_; }
   static QString defaultProjectPath();
 
   Workspace* workspace() const { return ws_.get(); }
@@ -109,6 +114,9 @@ class StudioWindow : public QMainWindow {
   void logMessage(const QString& text);
   bool confirmDiscard();
   void addRecent(const QString& path);
+  // The tick boxes per project (QSettings): which pipelines re-run.
+  void restoreTicks(const QString& project_path);
+  void saveTicks();
   void refreshRecentMenu();
   void onRunFinished(std::shared_ptr<RunRecord> record);
   void onGtPointsChanged();
@@ -134,6 +142,7 @@ class StudioWindow : public QMainWindow {
   PlotsPanel* plots_;
   CameraPanel* camera_;
   std::uint64_t run_map_version_ = 0;  // the map version the last runs used
+  std::map<std::string, std::string> run_keys_;  // per pipeline: the inputs of its latest run
   QPlainTextEdit* log_;
   RunManager* runner_;
   QProgressBar* progress_;
@@ -144,6 +153,7 @@ class StudioWindow : public QMainWindow {
   bool gt_dirty_ = false;
   bool autosave_dirty_ = false;
   QString last_error_;
+  QString last_log_line_;
 };
 
 }  // namespace locstudio

@@ -1,6 +1,7 @@
 // StudioWindow: opening, saving, recent projects and recovery.
 
 #include <QApplication>
+#include <QCryptographicHash>
 #include <QDir>
 #include <QDateTime>
 #include <QFileInfo>
@@ -137,6 +138,7 @@ void StudioWindow::newProject() {
 
 void StudioWindow::adoptWorkspace(std::unique_ptr<Workspace> ws, const QString& path) {
   runner_->cancel();
+  run_keys_.clear();
   camera_->setLog(nullptr);  // before the old log goes
   runs_model_->clear();
   ws_ = std::move(ws);
@@ -147,6 +149,7 @@ void StudioWindow::adoptWorkspace(std::unique_ptr<Workspace> ws, const QString& 
   // The parameter panel starts from the project's pipelines: their names,
   // parameters, seeds and initial poses.
   const QString problems = params_->setPipelines(ws_->session->shared_registry(), ws_->pipelines());
+  restoreTicks(path);
   if (!problems.isEmpty()) logMessage(tr("project parameters: %1").arg(problems));
   params_->importSets(ws_->parameter_sets);
   gt_dirty_ = autosave_dirty_ = false;
@@ -168,7 +171,7 @@ void StudioWindow::adoptWorkspace(std::unique_ptr<Workspace> ws, const QString& 
   pending_recovery_.reset();
   map_->fitView();
   refreshViews();
-  rerun(false);
+  rerun(false, true);
   emit projectOpened(true, path);
 }
 
@@ -249,6 +252,29 @@ void StudioWindow::applyRecovery(const RecoveredEdits& edits) {
   gt_model_->replaceAll(edits.gt_points, tr("Recovered GT points"));
   doc_->undoStack()->endMacro();
   logMessage(tr("recovered the edits autosaved %1").arg(edits.saved_at.toString()));
+}
+
+namespace {
+
+QString TicksKey(const QString& project_path) {
+  return "ticks/" + QString::fromLatin1(QCryptographicHash::hash(project_path.toUtf8(), QCryptographicHash::Sha1).toHex());
+}
+
+}  // namespace
+
+void StudioWindow::restoreTicks(const QString& project_path) {
+  const QVariant saved = QSettings().value(TicksKey(project_path));
+  if (!saved.isValid()) return;  // first open: every pipeline of the project
+  std::vector<std::string> names;
+  for (const QString& n : saved.toStringList()) names.push_back(n.toStdString());
+  params_->setSelectedPipelines(names);
+}
+
+void StudioWindow::saveTicks() {
+  if (!ws_ || project_path_.isEmpty()) return;
+  QStringList names;
+  for (const std::string& n : params_->selectedPipelines()) names << QString::fromStdString(n);
+  QSettings().setValue(TicksKey(project_path_), names);
 }
 
 void StudioWindow::addRecent(const QString& path) {

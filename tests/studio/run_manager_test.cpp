@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <QSignalSpy>
+#include <QTest>
+
+#include <algorithm>
 
 #include "engine/project/pipeline_run.h"
 #include "tests/studio/event_loop_watch.h"
@@ -90,18 +93,75 @@ TEST(RunManager, ANewerScheduleReplacesThePendingOneAndStaleRunsNeverReport) {
   std::vector<std::string> finished_sets;
   QObject::connect(&manager, &RunManager::runFinished,
                    [&](std::shared_ptr<RunRecord> r) { finished_sets.push_back(r->parameter_set); });
-  QSignalSpy batches(&manager, &RunManager::batchFinished);
+  QStringList superseded;
+  QObject::connect(&manager, &RunManager::runCancelled, [&](int, const QString& pipeline, const QString& why) {
+    superseded << pipeline + " " + why;
+  });
+  QSignalSpy done(&manager, &RunManager::allFinished);
   manager.startNow({Request("amcl", "stale"), Request("lidar_odom", "stale")});
   manager.schedule({Request("amcl", "pending")});
   manager.schedule({Request("amcl", "fresh"), Request("lidar_odom", "fresh")});
+  EXPECT_EQ(manager.activeCount(), 4) << "two pending, two running";
   testing::EventLoopWatch watch;
   watch.Start();
-  ASSERT_TRUE(testing::WaitUntil([&] { return !manager.isBusy() && batches.count() >= 1; }));
+  ASSERT_TRUE(testing::WaitUntil([&] { return !manager.isBusy() && done.count() >= 1; }));
   const double gap = watch.Stop();  // GUI-thread CPU time between two beats
   EXPECT_EQ(finished_sets, (std::vector<std::string>{"fresh", "fresh"}));
-  EXPECT_EQ(batches.count(), 1);
+  EXPECT_EQ(done.count(), 1);
+  superseded.sort();
+  EXPECT_EQ(superseded, (QStringList{"amcl superseded", "lidar_odom superseded"}));
   RecordProperty("max_event_loop_gap_ms", std::to_string(gap));
   EXPECT_LT(gap, 100.0) << "runs must not block the GUI thread";
+}
+
+TEST(RunManager, ARequestForOnePipelineLeavesTheOthersRunning) {
+  RunManager manager;
+  manager.setDebounceMs(10);
+  std::vector<std::string> finished;
+  QObject::connect(&manager, &RunManager::runFinished,
+                   [&](std::shared_ptr<RunRecord> r) { finished.push_back(r->pipeline + " " + r->parameter_set); });
+  manager.startNow({Request("lidar_odom", "a"), Request("amcl", "a")});
+  manager.schedule({Request("amcl", "b")});
+  ASSERT_TRUE(testing::WaitUntil([&] { return !manager.isBusy(); }));
+  std::sort(finished.begin(), finished.end());
+  EXPECT_EQ(finished, (std::vector<std::string>{"amcl b", "lidar_odom a"}));
+}
+
+TEST(RunManager, CancelStopsEveryRunAndSaysSo) {
+  RunManager manager;
+  manager.setDebounceMs(10000);
+  QSignalSpy finished(&manager, &RunManager::runFinished);
+  QStringList cancelled;
+  QObject::connect(&manager, &RunManager::runCancelled, [&](int id, const QString& pipeline, const QString& why) {
+    cancelled << QString("%1 %2 %3").arg(pipeline).arg(id > 0 ? "running" : "pending").arg(why);
+  });
+  QSignalSpy active(&manager, &RunManager::activeChanged);
+  manager.startNow({Request("amcl", "a")});
+  manager.schedule({Request("lidar_odom", "a")});
+  ASSERT_EQ(manager.activeCount(), 2);
+  manager.cancel();
+  EXPECT_EQ(manager.activeCount(), 0);
+  ASSERT_FALSE(active.isEmpty());
+  EXPECT_EQ(active.last().at(0).toInt(), 0) << "the window hides its progress bar";
+  cancelled.sort();
+  EXPECT_EQ(cancelled, (QStringList{"amcl running cancelled", "lidar_odom pending cancelled before it started"}));
+  QTest::qWait(300);
+  EXPECT_EQ(finished.count(), 0) << "a cancelled run never reports";
+}
+
+TEST(RunManager, AFailedRunIsARecordWithItsError) {
+  RunManager manager;
+  std::shared_ptr<RunRecord> failed;
+  QObject::connect(&manager, &RunManager::runFailed, [&](std::shared_ptr<RunRecord> r) { failed = r; });
+  RunRequest r = Request("amcl", "bad");
+  r.spec.Set("amcl", "max_particles", "300");  // below min_particles (500)
+  manager.startNow({r});
+  ASSERT_TRUE(testing::WaitUntil([&] { return !manager.isBusy(); }));
+  ASSERT_NE(failed, nullptr);
+  EXPECT_EQ(failed->pipeline, "amcl");
+  EXPECT_EQ(failed->parameter_set, "bad");
+  EXPECT_EQ(failed->result, nullptr);
+  EXPECT_NE(failed->error.find("min_particles"), std::string::npos) << failed->error;
 }
 
 }  // namespace

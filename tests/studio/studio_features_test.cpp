@@ -98,7 +98,7 @@ class StudioFeaturesTest : public ::testing::Test {
     RunsModel* runs = window_->runsModel();
     const int before = runs->rowCount();
     const auto n = window_->parameterPanel()->selectedPipelines().size();
-    window_->rerun(false);
+    window_->rerun(false, /*all=*/true);
     EXPECT_TRUE(testing::WaitUntil(
         [&] { return runs->rowCount() >= before + static_cast<int>(n) && !window_->runManager()->isBusy(); }, 180000));
     std::vector<const RunRecord*> out;

@@ -18,7 +18,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include <QProgressBar>
 #include <QPushButton>
+#include <QStatusBar>
 #include <QTableView>
 #include <QTableWidget>
 #include <QTest>
@@ -200,8 +202,10 @@ TEST_F(StudioWindowTest, ChangingAThresholdRerunsInTheBackgroundWithNewMetrics) 
   watch.Start();
   ASSERT_TRUE(params->setValue("amcl", "amcl.laser_likelihood_max_dist", "0.3").isEmpty());
   EXPECT_TRUE(window_->runManager()->isBusy());
-  ASSERT_TRUE(testing::WaitUntil([&] { return runs->rowCount() >= before + 2 && !window_->runManager()->isBusy(); }));
+  ASSERT_TRUE(testing::WaitUntil([&] { return runs->rowCount() >= before + 1 && !window_->runManager()->isBusy(); }));
   const double gap = watch.Stop();
+  // Only the pipeline whose parameter changed re-runs; the others' runs stand.
+  ASSERT_EQ(runs->rowCount(), before + 1);
   const RunRecord* fresh = nullptr;
   for (int row = before; row < runs->rowCount(); ++row) {
     if (runs->runAt(row)->pipeline == "amcl") fresh = runs->runAt(row);
@@ -217,6 +221,39 @@ TEST_F(StudioWindowTest, ChangingAThresholdRerunsInTheBackgroundWithNewMetrics) 
               previous->metrics.ate_rmse_m, fresh->metrics.ate_rmse_m);
   RecordProperty("rerun_max_gap_ms", std::to_string(gap));
   EXPECT_LT(gap, kMaxGapMs);
+}
+
+TEST_F(StudioWindowTest, AFailedRunIsARowAndCancelSaysWhatItCancelled) {
+  ASSERT_TRUE(window_->hasProject());
+  ASSERT_TRUE(testing::WaitUntil([&] { return !window_->runManager()->isBusy(); }));
+  RunsModel* runs = window_->runsModel();
+  ParameterPanel* params = window_->parameterPanel();
+  const int before = runs->rowCount();
+  // Within max_particles' range, below min_particles: the run fails, as a row.
+  ASSERT_TRUE(params->setValue("amcl", "amcl.max_particles", "300").isEmpty());
+  ASSERT_TRUE(testing::WaitUntil([&] { return runs->rowCount() == before + 1 && !window_->runManager()->isBusy(); }));
+  const RunRecord* failed = runs->runAt(before);
+  ASSERT_NE(failed, nullptr);
+  EXPECT_EQ(failed->pipeline, "amcl");
+  EXPECT_NE(failed->error.find("min_particles"), std::string::npos) << failed->error;
+  EXPECT_EQ(runs->data(runs->index(before, RunsModel::kAte), Qt::DisplayRole).toString(), "failed");
+  EXPECT_TRUE(window_->lastLogLine().contains("failed")) << window_->lastLogLine().toStdString();
+  ASSERT_TRUE(params->setValue("amcl", "amcl.max_particles", "2000").isEmpty());
+  // Esc while it runs: the log names what was cancelled, the bars clear.
+  ASSERT_TRUE(testing::WaitUntil([&] { return window_->runManager()->isBusy(); }, 5000));
+  window_->runManager()->cancel();
+  EXPECT_FALSE(window_->runManager()->isBusy());
+  EXPECT_TRUE(window_->lastLogLine().contains("amcl")) << window_->lastLogLine().toStdString();
+  EXPECT_TRUE(window_->lastLogLine().contains("cancelled")) << window_->lastLogLine().toStdString();
+  EXPECT_FALSE(window_->findChild<QProgressBar*>()->isVisible());
+  EXPECT_TRUE(window_->statusBar()->currentMessage().isEmpty());
+  // The cancelled pipeline runs again on the next change, the others do not.
+  const int rows = runs->rowCount();
+  window_->rerun(false);
+  ASSERT_TRUE(testing::WaitUntil([&] { return !window_->runManager()->isBusy(); }));
+  ASSERT_EQ(runs->rowCount(), rows + 1);
+  EXPECT_EQ(runs->runAt(rows)->pipeline, "amcl");
+  EXPECT_TRUE(runs->runAt(rows)->error.empty());
 }
 
 TEST_F(StudioWindowTest, AMissingProjectGivesAClearMessageAndKeepsTheOpenOne) {

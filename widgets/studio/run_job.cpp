@@ -16,6 +16,17 @@ void UpdateGtPointMetrics(RunRecord& record, const Session& session, const std::
   record.gt_points = std::move(*gt);
 }
 
+RunRecord FailedRecord(const RunRequest& request, const std::string& error) {
+  RunRecord record;
+  record.pipeline = request.spec.name;
+  record.parameter_set = request.parameter_set;
+  record.assignments = request.assignments;
+  record.seed = request.spec.seed;
+  record.init = request.spec.init;
+  record.error = error;
+  return record;
+}
+
 Expected<RunRecord> ExecuteRun(const RunRequest& request, const ProgressFn& progress, const CancelToken& cancel) {
   const auto start = std::chrono::steady_clock::now();
   if (!request.session) return InvalidArgument("no project is open");

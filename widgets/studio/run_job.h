@@ -54,10 +54,14 @@ struct RunRecord {
   // edited; also on a log without ground truth).
   std::optional<GtPointsResult> gt_points;
   RunMetrics metrics;
+  std::string error;  // a failed run: why (no run, no result)
 };
 
 // Session::Run on the request, and its record.
 Expected<RunRecord> ExecuteRun(const RunRequest& request, const ProgressFn& progress, const CancelToken& cancel);
+
+// The record of a run that failed: what was asked, and why it failed.
+RunRecord FailedRecord(const RunRequest& request, const std::string& error);
 
 // Re-evaluates a finished run at (new) GT points, judged as the session
 // judges its runs; cheap.

@@ -6,7 +6,6 @@
 #include <QTimer>
 
 #include <chrono>
-#include <numeric>
 
 #ifdef __linux__
 #include <sys/resource.h>
@@ -36,100 +35,137 @@ RunManager::RunManager(QObject* parent) : QObject(parent), pool_(new QThreadPool
 }
 
 RunManager::~RunManager() {
-  cancel_.Cancel();
+  for (auto& [pipeline, job] : running_) job.cancel.Cancel();
   pool_->waitForDone();
 }
 
 void RunManager::setDebounceMs(int ms) { debounce_->setInterval(ms); }
 
+std::vector<std::string> RunManager::activePipelines() const {
+  std::vector<std::string> out;
+  for (const auto& [pipeline, request] : pending_) out.push_back(pipeline);
+  for (const auto& [pipeline, job] : running_) {
+    if (pending_.count(pipeline) == 0) out.push_back(pipeline);
+  }
+  return out;
+}
+
 void RunManager::schedule(std::vector<RunRequest> requests) {
-  pending_requests_ = std::move(requests);
-  pending_ = true;
-  cancel_.Cancel();  // a stale batch stops at its next scan and never reports
-  ++generation_;
-  running_ = 0;
+  for (RunRequest& r : requests) {
+    const std::string name = r.spec.name;
+    pending_[name] = std::move(r);
+  }
   debounce_->start();
+  changed();
 }
 
 void RunManager::startNow(std::vector<RunRequest> requests) {
+  for (RunRequest& r : requests) {
+    const std::string name = r.spec.name;
+    pending_[name] = std::move(r);
+  }
   debounce_->stop();
-  pending_requests_ = std::move(requests);
-  pending_ = true;
   launchPending();
 }
 
 void RunManager::cancel() {
   debounce_->stop();
-  pending_ = false;
-  pending_requests_.clear();
-  cancel_.Cancel();
-  ++generation_;  // results of the cancelled batch are dropped
-  running_ = 0;
+  for (const auto& [pipeline, request] : pending_) {
+    if (running_.count(pipeline) == 0) emit runCancelled(0, QString::fromStdString(pipeline), tr("cancelled before it started"));
+  }
+  pending_.clear();
+  for (auto it = running_.begin(); it != running_.end();) {
+    it->second.cancel.Cancel();
+    emit runCancelled(it->second.id, QString::fromStdString(it->first), tr("cancelled"));
+    it = running_.erase(it);  // its result, if any, is dropped
+  }
+  changed();
+}
+
+void RunManager::cancelRunning(const std::string& pipeline, const QString& why) {
+  const auto it = running_.find(pipeline);
+  if (it == running_.end()) return;
+  it->second.cancel.Cancel();
+  emit runCancelled(it->second.id, QString::fromStdString(pipeline), why);
+  running_.erase(it);
 }
 
 void RunManager::launchPending() {
-  if (!pending_) return;
-  pending_ = false;
-  cancel_.Cancel();
-  cancel_ = CancelToken();
-  const int generation = ++generation_;
-  std::vector<RunRequest> requests = std::move(pending_requests_);
-  pending_requests_.clear();
-  running_ = static_cast<int>(requests.size());
-  fractions_.assign(requests.size(), 0.0);
-  emit batchStarted(running_);
-  QPointer<RunManager> self(this);
-  for (std::size_t slot = 0; slot < requests.size(); ++slot) {
-    const int id = next_id_++;
-    const int s = static_cast<int>(slot);
-    pool_->start([self, request = std::move(requests[slot]), cancel = cancel_, generation, s, id]() {
-      LowerThisThreadPriority();
-      auto last = std::chrono::steady_clock::now();
-      auto progress = [&](double f, std::string_view) {
-        const auto now = std::chrono::steady_clock::now();
-        if (now - last < std::chrono::milliseconds(100)) return;
-        last = now;
-        QMetaObject::invokeMethod(self, [self, generation, s, f] {
-          if (self) self->onWorkerProgress(generation, s, f);
-        }, Qt::QueuedConnection);
-      };
-      auto run = ExecuteRun(request, progress, cancel);
-      std::shared_ptr<RunRecord> record;
-      QString error;
-      if (run.ok()) {
-        record = std::make_shared<RunRecord>(std::move(*run));
-        record->id = id;
-      } else {
-        error = QString::fromStdString(run.status().message());
-      }
-      QMetaObject::invokeMethod(self, [self, generation, s, record, error] {
-        if (self) self->onWorkerDone(generation, s, record, error);
-      }, Qt::QueuedConnection);
-    });
+  std::map<std::string, RunRequest> requests;
+  requests.swap(pending_);
+  for (auto& [pipeline, request] : requests) {
+    cancelRunning(pipeline, tr("superseded"));
+    launch(std::move(request));
   }
+  changed();
 }
 
-void RunManager::onWorkerProgress(int generation, int slot, double fraction) {
-  if (generation != generation_ || slot >= static_cast<int>(fractions_.size())) return;
-  fractions_[static_cast<std::size_t>(slot)] = fraction;
-  const double mean = std::accumulate(fractions_.begin(), fractions_.end(), 0.0) / static_cast<double>(fractions_.size());
-  emit progressChanged(mean, tr("running %n pipeline(s)", nullptr, running_));
+void RunManager::launch(RunRequest request) {
+  const std::string pipeline = request.spec.name;
+  Job& job = running_[pipeline];
+  job.id = next_id_++;
+  job.cancel = CancelToken();
+  job.fraction = 0.0;
+  emit runStarted(job.id, QString::fromStdString(pipeline));
+  QPointer<RunManager> self(this);
+  pool_->start([self, request = std::move(request), cancel = job.cancel, id = job.id, pipeline]() {
+    LowerThisThreadPriority();
+    auto last = std::chrono::steady_clock::now();
+    auto progress = [&](double f, std::string_view) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last < std::chrono::milliseconds(100)) return;
+      last = now;
+      QMetaObject::invokeMethod(self, [self, id, pipeline, f] {
+        if (self) self->onWorkerProgress(id, pipeline, f);
+      }, Qt::QueuedConnection);
+    };
+    auto run = ExecuteRun(request, progress, cancel);
+    std::shared_ptr<RunRecord> record;
+    QString error;
+    if (run.ok()) {
+      record = std::make_shared<RunRecord>(std::move(*run));
+    } else {
+      error = QString::fromStdString(run.status().message());
+      record = std::make_shared<RunRecord>(FailedRecord(request, run.status().message()));
+    }
+    record->id = id;
+    QMetaObject::invokeMethod(self, [self, id, pipeline, record, error] {
+      if (self) self->onWorkerDone(id, pipeline, record, error);
+    }, Qt::QueuedConnection);
+  });
 }
 
-void RunManager::onWorkerDone(int generation, int slot, std::shared_ptr<RunRecord> record, QString error) {
-  if (generation != generation_) return;  // stale: a newer batch replaced it
-  if (slot < static_cast<int>(fractions_.size())) fractions_[static_cast<std::size_t>(slot)] = 1.0;
-  --running_;
-  if (record) {
+void RunManager::onWorkerProgress(int id, const std::string& pipeline, double fraction) {
+  const auto it = running_.find(pipeline);
+  if (it == running_.end() || it->second.id != id) return;  // cancelled or superseded
+  it->second.fraction = fraction;
+  emitProgress();
+}
+
+void RunManager::emitProgress() {
+  if (running_.empty()) return;
+  double sum = 0.0;
+  for (const auto& [pipeline, job] : running_) sum += job.fraction;
+  emit progressChanged(sum / static_cast<double>(running_.size()), activeCount());
+}
+
+void RunManager::onWorkerDone(int id, const std::string& pipeline, std::shared_ptr<RunRecord> record, QString error) {
+  const auto it = running_.find(pipeline);
+  if (it == running_.end() || it->second.id != id) return;  // stale: cancelled or superseded
+  running_.erase(it);
+  if (error.isEmpty()) {
     ++finished_count_;
     emit runFinished(std::move(record));
   } else {
-    emit runFailed(error);
+    emit runFailed(std::move(record));
   }
-  if (running_ <= 0 && !pending_) {
-    running_ = 0;
-    emit batchFinished();
-  }
+  changed();
+}
+
+void RunManager::changed() {
+  emit activeChanged(activeCount());
+  emitProgress();
+  if (activeCount() == 0) emit allFinished();
 }
 
 }  // namespace locstudio

@@ -1,10 +1,14 @@
 #pragma once
-// RunManager: runs localization pipelines off the GUI thread. schedule()
-// starts a batch after a debounce delay (a newer schedule replaces a pending
-// one and cancels the running batch through its CancelToken, so a stale run
-// never reports); progress and results arrive on the GUI thread.
+// RunManager: runs localization pipelines off the GUI thread, one job per
+// pipeline. schedule() starts the requests after a debounce delay; a newer
+// request for a pipeline replaces its pending one and cancels its running
+// one (the other pipelines' runs go on), so a stale run never reports.
+// Progress and results arrive on the GUI thread; a failed run is a record
+// with its error, a cancelled or superseded one says so.
 
+#include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <QObject>
@@ -27,32 +31,47 @@ class RunManager : public QObject {
   void setDebounceMs(int ms);
   void schedule(std::vector<RunRequest> requests);  // after the debounce delay
   void startNow(std::vector<RunRequest> requests);
+  // Cancels every pending and running run (runCancelled for each).
   void cancel();
-  bool isBusy() const { return running_ > 0 || pending_; }
+  bool isBusy() const { return activeCount() > 0; }
+  // Runs pending (waiting for the debounce) or running.
+  int activeCount() const { return static_cast<int>(pending_.size() + running_.size()); }
+  std::vector<std::string> activePipelines() const;
   int finishedCount() const { return finished_count_; }
 
  signals:
-  void batchStarted(int runs);
-  void progressChanged(double fraction, const QString& stage);
+  void runStarted(int id, const QString& pipeline);
+  // Mean progress of the running runs, and how many are active.
+  void progressChanged(double fraction, int active);
   void runFinished(std::shared_ptr<locstudio::RunRecord> record);
-  void runFailed(const QString& message);
-  void batchFinished();
+  // A run that failed: a record without a result, with its error.
+  void runFailed(std::shared_ptr<locstudio::RunRecord> record);
+  // why: "cancelled", "cancelled before it started" (id 0) or "superseded"
+  // (a newer request for the pipeline).
+  void runCancelled(int id, const QString& pipeline, const QString& why);
+  void activeChanged(int active);
+  void allFinished();  // nothing pending or running any more
 
  private:
+  struct Job {
+    int id = 0;
+    CancelToken cancel;
+    double fraction = 0.0;
+  };
   void launchPending();
-  void onWorkerDone(int generation, int slot, std::shared_ptr<RunRecord> record, QString error);
-  void onWorkerProgress(int generation, int slot, double fraction);
+  void launch(RunRequest request);
+  void cancelRunning(const std::string& pipeline, const QString& why);
+  void onWorkerDone(int id, const std::string& pipeline, std::shared_ptr<RunRecord> record, QString error);
+  void onWorkerProgress(int id, const std::string& pipeline, double fraction);
+  void emitProgress();
+  void changed();
 
   QThreadPool* pool_;
   QTimer* debounce_;
-  std::vector<RunRequest> pending_requests_;
-  bool pending_ = false;
-  int generation_ = 0;
-  int running_ = 0;
+  std::map<std::string, RunRequest> pending_;  // by pipeline name
+  std::map<std::string, Job> running_;        // by pipeline name
   int next_id_ = 1;
   int finished_count_ = 0;
-  std::vector<double> fractions_;
-  CancelToken cancel_;
 };
 
 }  // namespace locstudio

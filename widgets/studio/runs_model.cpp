@@ -54,7 +54,8 @@ int RunsModel::rowOfId(int id) const {
 
 const RunRecord* RunsModel::previousOf(int row) const {
   for (int i = row - 1; i >= 0; --i) {
-    if (runs_[static_cast<std::size_t>(i)]->pipeline == runs_[static_cast<std::size_t>(row)]->pipeline) {
+    const RunRecord& r = *runs_[static_cast<std::size_t>(i)];
+    if (r.pipeline == runs_[static_cast<std::size_t>(row)]->pipeline && r.error.empty()) {
       return runs_[static_cast<std::size_t>(i)].get();
     }
   }
@@ -64,11 +65,29 @@ const RunRecord* RunsModel::previousOf(int row) const {
 int RunsModel::rowCount(const QModelIndex& parent) const { return parent.isValid() ? 0 : static_cast<int>(runs_.size()); }
 int RunsModel::columnCount(const QModelIndex& parent) const { return parent.isValid() ? 0 : kColumns; }
 
+QVariant RunsModel::FailedData(const RunRecord& r, int column, int role) {
+  if (role == Qt::DisplayRole) {
+    switch (column) {
+      case kId: return r.id;
+      case kPipeline: return QString::fromStdString(r.pipeline);
+      case kSet: return QString::fromStdString(r.parameter_set);
+      case kSeed: return QString::number(r.seed);
+      case kAte: return tr("failed");
+      case kAteDelta: return QString::fromStdString(r.error);
+      default: return {};
+    }
+  }
+  if (role == Qt::ForegroundRole) return QBrush(QColor(0xc0392b));
+  if (role == Qt::ToolTipRole) return QString::fromStdString(r.error);
+  return {};
+}
+
 QVariant RunsModel::data(const QModelIndex& index, int role) const {
   if (!index.isValid()) return {};
   const RunRecord& r = *runs_[static_cast<std::size_t>(index.row())];
   const RunRecord* prev = previousOf(index.row());
   const double prev_ate = prev ? prev->metrics.ate_rmse_m : std::nan(""), prev_gt = prev ? prev->metrics.gt_rmse_xy_m : std::nan("");
+  if (!r.error.empty()) return FailedData(r, index.column(), role);
   if (role == Qt::DisplayRole) {
     switch (index.column()) {
       case kId: return r.id;

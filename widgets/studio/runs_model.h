@@ -1,7 +1,8 @@
 #pragma once
 // RunsModel: every finished run (pipeline, parameter set, seed, metrics)
 // with the change of each metric against the previous run of the same
-// pipeline, coloured green when better (lower) and red when worse.
+// pipeline, coloured green when better (lower) and red when worse; a failed
+// run is a row too, in red, with its error.
 
 #include <memory>
 #include <vector>
@@ -35,6 +36,8 @@ class RunsModel : public QAbstractTableModel {
   QVariant headerData(int section, Qt::Orientation orientation, int role) const override;
 
  private:
+  // A failed run's row: its pipeline, set and seed, "failed" and the error.
+  static QVariant FailedData(const RunRecord& r, int column, int role);
   std::vector<std::shared_ptr<RunRecord>> runs_;
 };
 
