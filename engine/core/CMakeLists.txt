@@ -10,6 +10,7 @@ locstudio_add_library(core
     status.cpp
     time.cpp
     trajectory.cpp
+    yaml_emit.cpp
     yaml_keys.cpp
   DEPS Eigen3::Eigen
   PRIVATE_DEPS yaml-cpp)

@@ -95,8 +95,8 @@ Status ConfigView::SetFromText(std::string_view key, std::string_view raw) {
       }
       return Status::Ok();
     }
-    case FieldType::kString:
-      *std::get<std::string*>(field->ref) = value;
+    case FieldType::kString:  // verbatim: a title or path may begin or end with a space
+      *std::get<std::string*>(field->ref) = std::string(raw);
       return Status::Ok();
     case FieldType::kChoice: {
       std::string options;

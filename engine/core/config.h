@@ -64,8 +64,10 @@ class ConfigView {
 
   // The current value as text, in the form SetFromText accepts.
   std::string GetText(const BoundField& field) const;
-  // Parses, type-checks and range-checks `value`; on error the member is left
-  // unchanged and the message names section.key and what was expected.
+  // Parses, type-checks and range-checks `value` (surrounding spaces are
+  // ignored, except in a string field, which takes `value` verbatim); on
+  // error the member is left unchanged and the message names section.key
+  // and what was expected.
   Status SetFromText(std::string_view key, std::string_view value);
   // Checks every field against its range and choices.
   Status CheckRanges() const;

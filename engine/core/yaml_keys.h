@@ -21,7 +21,8 @@ long YamlLine(const YAML::Node& node);
 // Calls fn(key_node, key, value) for each entry of the mapping `node`, in
 // order, and stops at the first error it returns. A non-mapping, a
 // non-scalar key or a duplicate key is an error at FILE:LINE naming `name`
-// (duplicates as 'name.key').
+// (duplicates as 'name.key'; an empty `name` for the top level of a file
+// whose keys need no prefix gives plain 'key').
 Status ForEachYamlKey(
     const YAML::Node& node, const std::string& file, const std::string& name,
     const std::function<Status(const YAML::Node& key_node, const std::string& key, const YAML::Node& value)>& fn);

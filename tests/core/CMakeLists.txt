@@ -5,4 +5,5 @@ locstudio_add_test(core
     time_test.cpp
     trajectory_test.cpp
     status_test.cpp
-  DEPS locstudio::core)
+    yaml_emit_test.cpp
+  DEPS locstudio::core yaml-cpp)
