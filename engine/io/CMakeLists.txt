@@ -5,6 +5,8 @@ locstudio_add_library(io
     carmen_log.cpp
     carmen_log_writer.cpp
     map_server.cpp
+    # parameter files of other tools
+    nav2_params.cpp
     # trajectories
     trajectory_io.cpp
     # datasets
@@ -20,5 +22,5 @@ locstudio_add_library(io
     gt_points_io.cpp
     # any of the above, by content
     format.cpp
-  DEPS locstudio::core locstudio::sensors locstudio::maps
+  DEPS locstudio::core locstudio::sensors locstudio::maps locstudio::mcl
   PRIVATE_DEPS ZLIB::ZLIB yaml-cpp opencv_core opencv_imgcodecs)

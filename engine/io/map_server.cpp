@@ -16,6 +16,7 @@
 
 #include "engine/core/file_util.h"
 #include "engine/core/parse.h"
+#include "engine/core/yaml_keys.h"
 
 namespace locstudio {
 namespace {
@@ -207,62 +208,81 @@ Expected<RawImage> DecodeImageFile(const std::string& path) {
   return DecodeWithOpenCv(bytes, path);
 }
 
+// Where ParseYaml found what it checks after the walk.
+struct MapYamlLines {
+  long image = 0;
+  long thresholds = 0;  // the later of the two threshold keys
+};
+
+Status ParseOrigin(const YAML::Node& v, const std::string& path, long line, MapServerMetadata* md) {
+  if (!v.IsSequence() || v.size() != 3) return ParseError(path, line, "origin: expected [x, y, yaw]");
+  double o[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const std::optional<double> d = v[i].IsScalar() ? ParseDouble(v[i].Scalar()) : std::nullopt;
+    if (!d) {
+      return ParseError(path, line, "origin: expected [x, y, yaw] numbers, got '" +
+                                        Show(v[i].IsScalar() ? v[i].Scalar() : "(not a scalar)") + "'");
+    }
+    o[i] = *d;
+  }
+  md->origin = Pose2(o[0], o[1], o[2]);
+  return Status::Ok();
+}
+
+// One key of a map YAML (the seven map_server keys, no others).
+Status ParseMapKey(const std::string& key, const YAML::Node& v, const std::string& path, long line,
+                   MapServerMetadata* md, MapYamlLines* lines) {
+  const auto fail = [&](const std::string& what) {
+    return ParseError(path, line, key + ": " + what + ", got '" + Show(v.IsScalar() ? v.Scalar() : "(not a scalar)") + "'");
+  };
+  if (key == "origin") return ParseOrigin(v, path, line, md);
+  const bool known = key == "image" || key == "resolution" || key == "occupied_thresh" || key == "free_thresh" ||
+                     key == "negate" || key == "mode";
+  if (!known) {
+    return ParseError(path, line, "unknown key '" + Show(key) +
+                                      "' (a map YAML has image, resolution, origin, negate, occupied_thresh, free_thresh, mode)");
+  }
+  if (!v.IsScalar()) return fail("expected a scalar");
+  const std::string& s = v.Scalar();
+  if (key == "image") {
+    if (s.empty()) return fail("expected an image file name");
+    md->image = s;
+    lines->image = line;
+  } else if (key == "negate") {
+    if (s != "0" && s != "1" && s != "true" && s != "false") return fail("expected 0 or 1");
+    md->negate = s == "1" || s == "true";
+  } else if (key == "mode") {
+    if (s != "trinary" && s != "scale" && s != "raw") return fail("expected trinary, scale or raw");
+    md->mode = s;
+  } else {  // resolution, occupied_thresh, free_thresh
+    const std::optional<double> d = ParseDouble(s);
+    if (!d) return fail("expected a number");
+    if (key == "resolution" && !(*d > 0.0)) return fail("expected a resolution > 0 (m/pixel)");
+    if (key != "resolution" && !(*d >= 0.0 && *d <= 1.0)) return fail("expected a threshold in [0, 1]");
+    (key == "resolution" ? md->resolution_m : key == "free_thresh" ? md->free_thresh : md->occupied_thresh) = *d;
+    if (key != "resolution") lines->thresholds = std::max(lines->thresholds, line);
+  }
+  return Status::Ok();
+}
+
 // Strict map YAML: the seven map_server keys, no others, no duplicates.
 Expected<MapServerMetadata> ParseYaml(const std::string& text, const std::string& path, long* image_line) {
   MapServerMetadata md;
+  MapYamlLines lines;
   try {
     const YAML::Node doc = YAML::Load(text);
     if (doc.IsNull()) return ParseError(path, 0, "empty map YAML, expected image, resolution and origin");
-    if (!doc.IsMap()) return ParseError(path, doc.Mark().line + 1, "expected a YAML mapping with image, resolution and origin");
+    if (!doc.IsMap()) return ParseError(path, YamlLine(doc), "expected a YAML mapping with image, resolution and origin");
     std::set<std::string> seen;
-    long thresh_line = 0;  // the later of the two threshold keys
-    for (const auto& kv : doc) {
-      const long line = kv.first.Mark().line + 1;
-      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "?";
-      const YAML::Node& v = kv.second;
-      const auto fail = [&](const std::string& what) {
-        return ParseError(path, line, key + ": " + what + ", got '" + Show(v.IsScalar() ? v.Scalar() : "(not a scalar)") + "'");
-      };
-      if (!seen.insert(key).second) return ParseError(path, line, "duplicate key '" + Show(key) + "'");
-      if (key == "origin") {
-        if (!v.IsSequence() || v.size() != 3) return ParseError(path, line, "origin: expected [x, y, yaw]");
-        double o[3] = {0, 0, 0};
-        for (std::size_t i = 0; i < 3; ++i) {
-          const std::optional<double> d = v[i].IsScalar() ? ParseDouble(v[i].Scalar()) : std::nullopt;
-          if (!d) return ParseError(path, line, "origin: expected [x, y, yaw] numbers, got '" + Show(v[i].IsScalar() ? v[i].Scalar() : "(not a scalar)") + "'");
-          o[i] = *d;
-        }
-        md.origin = Pose2(o[0], o[1], o[2]);
-        continue;
-      }
-      if (!v.IsScalar()) return fail("expected a scalar");
-      const std::string& s = v.Scalar();
-      if (key == "image") {
-        if (s.empty()) return fail("expected an image file name");
-        md.image = s;
-        *image_line = line;
-      } else if (key == "resolution" || key == "occupied_thresh" || key == "free_thresh") {
-        const std::optional<double> d = ParseDouble(s);
-        if (!d) return fail("expected a number");
-        if (key == "resolution" && !(*d > 0.0)) return fail("expected a resolution > 0 (m/pixel)");
-        if (key != "resolution" && !(*d >= 0.0 && *d <= 1.0)) return fail("expected a threshold in [0, 1]");
-        (key == "resolution" ? md.resolution_m : key == "free_thresh" ? md.free_thresh : md.occupied_thresh) = *d;
-        thresh_line = std::max(thresh_line, line);
-      } else if (key == "negate") {
-        if (s != "0" && s != "1" && s != "true" && s != "false") return fail("expected 0 or 1");
-        md.negate = s == "1" || s == "true";
-      } else if (key == "mode") {
-        if (s != "trinary" && s != "scale" && s != "raw") return fail("expected trinary, scale or raw");
-        md.mode = s;
-      } else {
-        return ParseError(path, line, "unknown key '" + Show(key) + "' (a map YAML has image, resolution, origin, negate, occupied_thresh, free_thresh, mode)");
-      }
-    }
+    LS_RETURN_IF_ERROR(ForEachYamlKey(doc, path, "", [&](const YAML::Node& k, const std::string& key, const YAML::Node& v) {
+      seen.insert(key);
+      return ParseMapKey(key, v, path, YamlLine(k), &md, &lines);
+    }));
     for (const char* required : {"image", "resolution", "origin"}) {
       if (seen.count(required) == 0) return ParseError(path, 0, std::string("missing required key '") + required + "'");
     }
     if (!(md.free_thresh < md.occupied_thresh)) {
-      return ParseError(path, thresh_line, "free_thresh (" + Num(md.free_thresh) + ") must be below occupied_thresh (" + Num(md.occupied_thresh) + ")");
+      return ParseError(path, lines.thresholds, "free_thresh (" + Num(md.free_thresh) + ") must be below occupied_thresh (" + Num(md.occupied_thresh) + ")");
     }
   } catch (const YAML::Exception& e) {
     return ParseError(path, e.mark.line + 1, "invalid YAML: " + e.msg);
@@ -271,6 +291,7 @@ Expected<MapServerMetadata> ParseYaml(const std::string& text, const std::string
   }
   const Status st = ValidateMetadata(md, "");
   if (!st.ok()) return ParseError(path, 0, st.message());
+  *image_line = lines.image;
   return md;
 }
 

@@ -6,9 +6,10 @@
 #include <cctype>
 #include <cmath>
 #include <functional>
-#include <set>
 
 #include "engine/core/parse.h"
+#include "engine/core/yaml_emit.h"
+#include "engine/core/yaml_keys.h"
 #include "engine/io/csv_row.h"
 
 namespace locstudio {
@@ -21,32 +22,12 @@ constexpr int kMaxNesting = 32;
 constexpr std::size_t kMaxDistortion = 14;  // OpenCV's longest model
 constexpr int kMaxImageSide = 1 << 16;
 
-std::string Quoted(const std::string& s) {
-  static const char* kHex = "0123456789abcdef";
-  std::string out = "\"";
-  for (char c : s) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (u < 0x20 || u == 0x7f) {
-      out += "\\x";
-      out += kHex[u >> 4];
-      out += kHex[u & 15];
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
+// A flow list of numbers, each in its shortest exact form.
+void EmitNumbers(YAML::Emitter& out, const std::vector<double>& values) {
+  out << YAML::Flow << YAML::BeginSeq;
+  for (double v : values) out << FormatShortest(v);
+  out << YAML::EndSeq;
 }
-
-std::string List(const std::vector<double>& values) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < values.size(); ++i) out += (i == 0 ? "" : ", ") + FormatShortest(values[i]);
-  return out + "]";
-}
-
-long LineOf(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
 
 std::string Describe(const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return "nothing";
@@ -69,7 +50,7 @@ class Parser {
  public:
   explicit Parser(const std::string& file) : file_(file) {}
 
-  Status Error(const YAML::Node& node, const std::string& what) const { return ParseError(file_, LineOf(node), what); }
+  Status Error(const YAML::Node& node, const std::string& what) const { return ParseError(file_, YamlLine(node), what); }
 
   Status Expect(const YAML::Node& node, const std::string& key, const std::string& what) const {
     return Error(node, "expected " + what + " for '" + key + "', got " + Describe(node));
@@ -111,24 +92,21 @@ class Parser {
     return Status::Ok();
   }
 
-  // Calls fn(key, value) for each entry of the mapping `node`; keys outside
-  // `allowed` (when given) and repeated keys are errors.
+  // Calls fn(key, value) for each entry of the mapping `node`
+  // (ForEachYamlKey: repeated keys are errors); keys outside `allowed`
+  // (when given) are errors too. `where` is empty for the top level.
   Status ForEach(const YAML::Node& node, const std::string& where, const std::vector<std::string>& allowed,
                  const std::function<Status(const std::string&, const YAML::Node&)>& fn) const {
-    if (!node.IsMap()) return Expect(node, where, "a mapping");
-    std::set<std::string> seen;
-    for (const auto& kv : node) {
-      if (!kv.first.IsScalar()) return Error(kv.first, "expected a key in '" + where + "', got " + Describe(kv.first));
-      const std::string key = kv.first.Scalar();
+    if (!node.IsMap()) return Expect(node, where.empty() ? "dataset.yaml" : where, "a mapping");
+    return ForEachYamlKey(node, file_, where, [&](const YAML::Node& k, const std::string& key, const YAML::Node& v) {
       if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
         std::string known;
         for (const auto& a : allowed) known += (known.empty() ? "" : ", ") + a;
-        return Error(kv.first, "unknown key " + QuoteForMessage(key) + " in '" + where + "' (expected one of: " + known + ")");
+        return Error(k, "unknown key " + QuoteForMessage(key) + (where.empty() ? "" : " in '" + where + "'") +
+                            " (expected one of: " + known + ")");
       }
-      if (!seen.insert(key).second) return Error(kv.first, "duplicate key " + QuoteForMessage(key) + " in '" + where + "'");
-      LS_RETURN_IF_ERROR(fn(key, kv.second));
-    }
-    return Status::Ok();
+      return fn(key, v);
+    });
   }
 
   Status Pose2Map(const YAML::Node& node, const std::string& where, Pose2* out) const {
@@ -175,7 +153,7 @@ class Parser {
       if (!IsValidSensorName(name)) {
         return Error(n, "expected a laser name of letters, digits, '_', '-', '.', got " + QuoteForMessage(name));
       }
-      NativeDatasetHeader::Laser laser{name, Pose2(), LineOf(n)};
+      NativeDatasetHeader::Laser laser{name, Pose2(), YamlLine(n)};
       LS_RETURN_IF_ERROR(ForEach(n, "sensors.lasers." + name, {"T_base_laser"}, [&](const std::string&, const YAML::Node& p) {
         return Pose2Map(p, "sensors.lasers." + name + ".T_base_laser", &laser.T_base_laser);
       }));
@@ -216,7 +194,7 @@ class Parser {
         long long v = 0;
         LS_RETURN_IF_ERROR(Int(n, k, 1, 1'000'000, &v));
         if (v > NativeDatasetHeader::kSchemaVersion) {
-          return Unsupported(file_ + ":" + std::to_string(LineOf(n)) + ": schema_version " + std::to_string(v) +
+          return Unsupported(file_ + ":" + std::to_string(YamlLine(n)) + ": schema_version " + std::to_string(v) +
                              " is newer than this build reads (" + std::to_string(NativeDatasetHeader::kSchemaVersion) + ")");
         }
         return Status::Ok();
@@ -236,7 +214,7 @@ class Parser {
         return ExtrinsicsList(v, &h.extrinsics);
       });
     };
-    LS_RETURN_IF_ERROR(ForEach(root, "dataset.yaml", {"format", "schema_version", "name", "sensors", "params"}, entry));
+    LS_RETURN_IF_ERROR(ForEach(root, "", {"format", "schema_version", "name", "sensors", "params"}, entry));
     if (!has_format) return ParseError(file_, 1, std::string("expected 'format: ") + kFormatName + "'");
     if (!has_version) return ParseError(file_, 1, "expected 'schema_version: 1'");
     return h;
@@ -256,38 +234,69 @@ bool IsValidSensorName(const std::string& name) {
   return true;
 }
 
-std::string NativeDatasetYaml(const NativeDatasetHeader& h) {
-  std::string y = "# locstudio native dataset; the format is described in docs/formats.md\n";
-  y += std::string("format: ") + kFormatName + "\n";
-  y += "schema_version: " + std::to_string(NativeDatasetHeader::kSchemaVersion) + "\n";
-  y += "name: " + Quoted(h.name) + "\n";
-  y += "sensors:\n";
-  y += h.lasers.empty() ? "  lasers: {}\n" : "  lasers:\n";
+namespace {
+
+void EmitCamera(YAML::Emitter& out, const CameraInfo& c) {
+  out << YAML::Key << "camera" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "width" << YAML::Value << c.width << YAML::Key << "height" << YAML::Value << c.height;
+  for (const auto& [key, v] : {std::pair{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}}) {
+    out << YAML::Key << key << YAML::Value << FormatShortest(v);
+  }
+  out << YAML::Key << "distortion" << YAML::Value;
+  EmitNumbers(out, c.distortion);
+  out << YAML::Comment("k1 k2 p1 p2 k3");
+  out << YAML::Key << "depth_scale" << YAML::Value << FormatShortest(c.depth_scale)
+      << YAML::Comment("raw depth units per metre");
+  out << YAML::EndMap;
+}
+
+void EmitSensors(YAML::Emitter& out, const NativeDatasetHeader& h) {
+  out << YAML::Key << "sensors" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "lasers" << YAML::Value;
+  if (h.lasers.empty()) out << YAML::Flow;
+  out << YAML::BeginMap;
   for (const auto& l : h.lasers) {
-    y += "    " + Quoted(l.sensor) + ":\n";
-    y += "      T_base_laser: {x_m: " + FormatShortest(l.T_base_laser.x()) + ", y_m: " +
-         FormatShortest(l.T_base_laser.y()) + ", yaw_rad: " + FormatShortest(l.T_base_laser.yaw()) + "}\n";
+    out << YAML::Key << l.sensor << YAML::Value << YAML::BeginMap << YAML::Key << "T_base_laser" << YAML::Value;
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "x_m" << YAML::Value << FormatShortest(l.T_base_laser.x())
+        << YAML::Key << "y_m" << YAML::Value << FormatShortest(l.T_base_laser.y()) << YAML::Key << "yaw_rad"
+        << YAML::Value << FormatShortest(l.T_base_laser.yaw()) << YAML::EndMap << YAML::EndMap;
   }
-  if (h.has_camera) {
-    const CameraInfo& c = h.camera;
-    y += "  camera:\n";
-    y += "    width: " + std::to_string(c.width) + "\n    height: " + std::to_string(c.height) + "\n";
-    y += "    fx: " + FormatShortest(c.fx) + "\n    fy: " + FormatShortest(c.fy) + "\n";
-    y += "    cx: " + FormatShortest(c.cx) + "\n    cy: " + FormatShortest(c.cy) + "\n";
-    y += "    distortion: " + List(c.distortion) + "  # k1 k2 p1 p2 k3\n";
-    y += "    depth_scale: " + FormatShortest(c.depth_scale) + "  # raw depth units per metre\n";
-  }
-  y += h.extrinsics.empty() ? "  extrinsics: []\n" : "  extrinsics:\n";
+  out << YAML::EndMap;
+  if (h.has_camera) EmitCamera(out, h.camera);
+  out << YAML::Key << "extrinsics" << YAML::Value;
+  if (h.extrinsics.empty()) out << YAML::Flow;
+  out << YAML::BeginSeq;
   for (const auto& e : h.extrinsics) {
     const auto& q = e.T_base_sensor.rotation();
     const auto& t = e.T_base_sensor.translation();
-    y += "    - sensor: " + Quoted(e.sensor) + "\n";
-    y += "      T_base_sensor: {translation_m: " + List({t.x(), t.y(), t.z()}) +
-         ", rotation_xyzw: " + List({q.x(), q.y(), q.z(), q.w()}) + "}\n";
+    out << YAML::BeginMap << YAML::Key << "sensor" << YAML::Value << e.sensor;
+    out << YAML::Key << "T_base_sensor" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    out << YAML::Key << "translation_m" << YAML::Value;
+    EmitNumbers(out, {t.x(), t.y(), t.z()});
+    out << YAML::Key << "rotation_xyzw" << YAML::Value;
+    EmitNumbers(out, {q.x(), q.y(), q.z(), q.w()});
+    out << YAML::EndMap << YAML::EndMap;
   }
-  y += h.params.empty() ? "params: {}\n" : "params:\n";
-  for (const auto& [k, v] : h.params) y += "  " + Quoted(k) + ": " + Quoted(v) + "\n";
-  return y;
+  out << YAML::EndSeq << YAML::EndMap;
+}
+
+}  // namespace
+
+std::string NativeDatasetYaml(const NativeDatasetHeader& h) {
+  YAML::Emitter out;
+  ConfigureYamlEmitter(out);
+  out << YAML::Comment("locstudio native dataset; the format is described in docs/formats.md") << YAML::Newline;
+  out << YAML::BeginMap;
+  out << YAML::Key << "format" << YAML::Value << kFormatName;
+  out << YAML::Key << "schema_version" << YAML::Value << NativeDatasetHeader::kSchemaVersion;
+  out << YAML::Key << "name" << YAML::Value << h.name;
+  EmitSensors(out, h);
+  out << YAML::Key << "params" << YAML::Value;
+  if (h.params.empty()) out << YAML::Flow;
+  out << YAML::BeginMap;
+  for (const auto& [k, v] : h.params) out << YAML::Key << k << YAML::Value << v;
+  out << YAML::EndMap << YAML::EndMap;
+  return YamlText(out);
 }
 
 Expected<NativeDatasetHeader> ParseNativeDatasetYaml(const std::string& text, const std::string& file) {

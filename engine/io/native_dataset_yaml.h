@@ -33,7 +33,8 @@ struct NativeDatasetHeader {
 // starting with '.'.
 bool IsValidSensorName(const std::string& name);
 
-// The YAML text; numbers in shortest round-trip form, strings double-quoted.
+// The YAML text (yaml_emit.h); numbers in shortest round-trip form, strings
+// quoted where plain YAML would read them as something else.
 std::string NativeDatasetYaml(const NativeDatasetHeader& header);
 
 // Strict: unknown keys, wrong types and missing required keys are errors

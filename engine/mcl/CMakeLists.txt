@@ -10,8 +10,6 @@ locstudio_add_library(mcl
     likelihood_field_model.cpp
     mcl.cpp
     motion_model.cpp
-    nav2_params.cpp
     particle_set.cpp
     scan_beams.cpp
-  DEPS locstudio::core locstudio::sensors locstudio::maps
-  PRIVATE_DEPS yaml-cpp)
+  DEPS locstudio::core locstudio::sensors locstudio::maps)

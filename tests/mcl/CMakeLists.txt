@@ -5,6 +5,5 @@ locstudio_add_test(mcl
     motion_model_test.cpp
     laser_model_test.cpp
     emcl2_test.cpp
-    nav2_params_test.cpp
     localization_test.cpp
   DEPS locstudio::mcl locstudio::pipeline)

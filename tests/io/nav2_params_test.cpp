@@ -1,4 +1,4 @@
-#include "engine/mcl/nav2_params.h"
+#include "engine/io/nav2_params.h"
 
 #include <gtest/gtest.h>
 
@@ -138,6 +138,22 @@ TEST(Nav2ParamsTest, UnknownKeyIsAnErrorNamingKeyFileAndLine) {
   EXPECT_NE(s.message().find("robot/nav2_params.yaml:9"), std::string::npos) << s.message();
   EXPECT_NE(s.message().find("alpha6"), std::string::npos) << s.message();
   EXPECT_DOUBLE_EQ(c.alpha1, 0.2);  // nothing applied
+}
+
+TEST(Nav2ParamsTest, ARepeatedParameterIsAnErrorAtItsLine) {
+  AmclConfig c;
+  Status s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    alpha1: 0.3\n    alpha1: 0.4\n", "p.yaml", &c);
+  EXPECT_EQ(s.message(), "p.yaml:4: duplicate key 'amcl.ros__parameters.alpha1'");
+  // Two spellings of one field (nav2's and ROS 1's) are a repeat too.
+  s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    z_hit: 0.5\n    laser_z_hit: 0.6\n", "p.yaml", &c);
+  EXPECT_NE(s.message().find("p.yaml:4: amcl.laser_z_hit sets laser_z_hit, which 'z_hit' already set"),
+            std::string::npos)
+      << s.message();
+  s = LoadNav2AmclParamsText("amcl:\n  ros__parameters: {}\n/amcl:\n  ros__parameters: {}\n", "p.yaml", &c);
+  EXPECT_NE(s.message().find("p.yaml:3: both 'amcl' and '/amcl'"), std::string::npos) << s.message();
+  s = LoadNav2AmclParamsText("amcl:\n  ros__parameters: {}\namcl: {}\n", "p.yaml", &c);
+  EXPECT_EQ(s.message(), "p.yaml:3: duplicate key 'amcl'");
+  EXPECT_DOUBLE_EQ(c.alpha1, AmclConfig().alpha1);  // nothing applied
 }
 
 TEST(Nav2ParamsTest, BadValuesAndMissingNodesAreErrors) {

@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "engine/core/status.h"
-#include "engine/mcl/amcl.h"
+#include "engine/mcl/amcl.h"  // AmclConfig
 
 namespace locstudio {
 

@@ -1,11 +1,14 @@
-#include "engine/mcl/nav2_params.h"
+#include "engine/io/nav2_params.h"
 
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cctype>
+#include <map>
+#include <optional>
 
 #include "engine/core/file_util.h"
+#include "engine/core/yaml_keys.h"
 
 namespace locstudio {
 
@@ -32,8 +35,6 @@ constexpr Rename kRenames[] = {
     {"odom_alpha4", "alpha4"},      {"odom_alpha5", "alpha5"},        {"odom_model_type", "robot_model_type"},
 };
 
-long LineOf(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
-
 std::string Lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
@@ -52,45 +53,51 @@ std::string MapValue(const std::string& key, const std::string& value) {
   return value;
 }
 
-const YAML::Node* FindChild(const YAML::Node& map, std::string_view a, std::string_view b, YAML::Node* storage) {
-  for (const auto& kv : map) {
-    if (kv.first.IsScalar() && (kv.first.Scalar() == a || kv.first.Scalar() == b)) {
-      *storage = kv.second;
-      return storage;
+// The value of `map`'s key `a` or `b` (none when neither is there); a key
+// given twice, or both spellings, is an error. (std::optional: assigning
+// to a YAML::Node would write into the node it refers to.)
+Status FindChild(const YAML::Node& map, const std::string& source, const std::string& name, std::string_view a,
+                 std::string_view b, std::optional<YAML::Node>* child) {
+  child->reset();
+  return ForEachYamlKey(map, source, name, [&](const YAML::Node& k, const std::string& key, const YAML::Node& v) {
+    if (key != a && key != b) return Status::Ok();
+    if (child->has_value()) {
+      return ParseError(source, YamlLine(k), "both '" + std::string(a) + "' and '" + std::string(b) + "' are given");
     }
-  }
-  return nullptr;
+    child->emplace(v);
+    return Status::Ok();
+  });
 }
 
 Status Apply(const YAML::Node& params, const std::string& source, AmclConfig* config,
              std::vector<std::string>* ignored) {
   ConfigView view = Bind("amcl", *config);
-  for (const auto& kv : params) {
-    const long line = LineOf(kv.first);
-    if (!kv.first.IsScalar()) return ParseError(source, line, "expected an amcl parameter name");
-    std::string key = kv.first.Scalar();
-    if (std::find(std::begin(kIgnoredKeys), std::end(kIgnoredKeys), key) != std::end(kIgnoredKeys)) {
-      if (ignored != nullptr) ignored->push_back(key);
-      continue;
+  std::map<std::string, std::string> applied;  // field -> the key that set it
+  return ForEachYamlKey(params, source, "amcl.ros__parameters", [&](const YAML::Node& k, const std::string& name,
+                                                                   const YAML::Node& v) -> Status {
+    if (std::find(std::begin(kIgnoredKeys), std::end(kIgnoredKeys), name) != std::end(kIgnoredKeys)) {
+      if (ignored != nullptr) ignored->push_back(name);
+      return Status::Ok();
     }
+    std::string key = name;
     for (const auto& r : kRenames) {
       if (key == r.from) key = std::string(r.to);
     }
     const BoundField* field = view.Find(key);
     if (field == nullptr) {
-      return ParseError(source, line,
-                        "unknown amcl parameter '" + kv.first.Scalar() +
-                            "' (not a nav2_amcl parameter this filter knows or ignores)");
+      return ParseError(source, YamlLine(k),
+                        "unknown amcl parameter '" + name + "' (not a nav2_amcl parameter this filter knows or ignores)");
     }
-    if (!kv.second.IsScalar()) {
-      return ParseError(source, LineOf(kv.second), "amcl." + kv.first.Scalar() + ": expected a single value");
+    if (const auto [it, fresh] = applied.emplace(key, name); !fresh) {
+      return ParseError(source, YamlLine(k), "amcl." + name + " sets " + key + ", which '" + it->second + "' already set");
     }
-    std::string value = MapValue(key, kv.second.Scalar());
+    if (!v.IsScalar()) return ParseError(source, YamlLine(v), "amcl." + name + ": expected a single value");
+    std::string value = MapValue(key, v.Scalar());
     if (field->info->type == FieldType::kBool) value = Lower(value);  // YAML/ROS "True"
     Status s = view.SetFromText(key, value);
-    if (!s.ok()) return ParseError(source, LineOf(kv.second), s.message());
-  }
-  return Status::Ok();
+    if (!s.ok()) return ParseError(source, YamlLine(v), s.message());
+    return Status::Ok();
+  });
 }
 
 }  // namespace
@@ -99,15 +106,15 @@ Status LoadNav2AmclParamsText(std::string_view text, const std::string& source, 
                               std::vector<std::string>* ignored) {
   try {
     const YAML::Node root = YAML::Load(std::string(text));
-    if (!root.IsMap()) return ParseError(source, LineOf(root), "expected a mapping of nav2 nodes at the top level");
-    YAML::Node amcl_storage, params_storage;
-    const YAML::Node* amcl = FindChild(root, "amcl", "/amcl", &amcl_storage);
-    if (amcl == nullptr) return ParseError(source, 0, "no 'amcl:' node (expected amcl: ros__parameters: {...})");
-    if (!amcl->IsMap()) return ParseError(source, LineOf(*amcl), "'amcl' must be a mapping with ros__parameters");
-    const YAML::Node* params = FindChild(*amcl, "ros__parameters", "ros__parameters", &params_storage);
-    if (params == nullptr) return ParseError(source, LineOf(*amcl), "'amcl' has no 'ros__parameters:' mapping");
+    if (!root.IsMap()) return ParseError(source, YamlLine(root), "expected a mapping of nav2 nodes at the top level");
+    std::optional<YAML::Node> amcl, params;
+    LS_RETURN_IF_ERROR(FindChild(root, source, "", "amcl", "/amcl", &amcl));
+    if (!amcl) return ParseError(source, 0, "no 'amcl:' node (expected amcl: ros__parameters: {...})");
+    if (!amcl->IsMap()) return ParseError(source, YamlLine(*amcl), "'amcl' must be a mapping with ros__parameters");
+    LS_RETURN_IF_ERROR(FindChild(*amcl, source, "amcl", "ros__parameters", "ros__parameters", &params));
+    if (!params) return ParseError(source, YamlLine(*amcl), "'amcl' has no 'ros__parameters:' mapping");
     if (params->IsNull()) return Status::Ok();
-    if (!params->IsMap()) return ParseError(source, LineOf(*params), "'amcl.ros__parameters' must be a mapping");
+    if (!params->IsMap()) return ParseError(source, YamlLine(*params), "'amcl.ros__parameters' must be a mapping");
     AmclConfig candidate = *config;  // all or nothing
     std::vector<std::string> skipped;
     LS_RETURN_IF_ERROR(Apply(*params, source, &candidate, &skipped));
