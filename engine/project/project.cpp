@@ -3,12 +3,16 @@
 
 #include "engine/project/project.h"
 
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <set>
-#include <sstream>
 
 #include "engine/core/config_io.h"
 #include "engine/core/file_util.h"
+#include "engine/core/yaml_emit.h"
 #include "engine/pipeline/default_registry.h"
 #include "engine/project/pipeline_run.h"
 
@@ -94,22 +98,48 @@ EvaluationConfig Project::DefaultEvaluation() {
   return c;
 }
 
-Status Project::Validate() const {
-  LS_RETURN_IF_ERROR(ValidateConfig(input, "input"));
-  LS_RETURN_IF_ERROR(ValidateConfig(map, "map"));
-  LS_RETURN_IF_ERROR(ValidateConfig(mapping, "mapping"));
-  LS_RETURN_IF_ERROR(ValidateConfig(gt_points, "ground_truth_points"));
-  LS_RETURN_IF_ERROR(ValidateConfig(evaluation, "evaluate"));
-  LS_RETURN_IF_ERROR(ValidateConfig(report, "report"));
-  if (name.empty()) return InvalidArgument("name: must not be empty");
-  const LocalizerRegistry registry = MakeDefaultRegistry();
-  std::set<std::string> names;
-  for (const auto& p : pipelines) {
+namespace {
+
+// Project::Validate's checks. `file` empty: plain messages; else each
+// failure is a parse error at the line of the entry at fault.
+class ProjectChecker {
+ public:
+  ProjectChecker(const Project& project, const std::string& file) : p_(project), file_(file) {}
+
+  Status Run() const {
+    const ProjectLines& at = p_.lines;
+    LS_RETURN_IF_ERROR(At(at.input, ValidateConfig(p_.input, "input")));
+    LS_RETURN_IF_ERROR(At(at.map, ValidateConfig(p_.map, "map")));
+    LS_RETURN_IF_ERROR(At(at.mapping, ValidateConfig(p_.mapping, "mapping")));
+    LS_RETURN_IF_ERROR(At(at.gt_points, ValidateConfig(p_.gt_points, "ground_truth_points")));
+    LS_RETURN_IF_ERROR(At(at.evaluate, ValidateConfig(p_.evaluation, "evaluate")));
+    LS_RETURN_IF_ERROR(At(at.report, ValidateConfig(p_.report, "report")));
+    if (p_.name.empty()) return At(at.name, InvalidArgument("name: must not be empty"));
+    const LocalizerRegistry registry = MakeDefaultRegistry();
+    std::set<std::string> names;
+    for (const auto& p : p_.pipelines) {
+      if (!names.insert(p.name).second) return At(p.line, InvalidArgument("pipelines: duplicate name '" + p.name + "'"));
+      LS_RETURN_IF_ERROR(At(p.line, Pipeline(registry, p)));
+      // Parameters against the pipeline's field tables, at their own lines.
+      auto factory = MakeConfiguredFactory(registry, p, file_);
+      if (!factory.ok()) return file_.empty() || factory.status().message().rfind(file_ + ":", 0) == 0
+                                     ? factory.status()
+                                     : At(p.line, factory.status());
+    }
+    return Status::Ok();
+  }
+
+ private:
+  Status At(long line, const Status& s) const {
+    if (s.ok() || file_.empty()) return s;
+    return ParseError(file_, line, s.message());
+  }
+
+  Status Pipeline(const LocalizerRegistry& registry, const PipelineSpec& p) const {
     if (p.name.empty()) return InvalidArgument("pipelines: a pipeline has no name");
     if (p.name.find_first_of("/\\") != std::string::npos || p.name == "." || p.name == "..") {
       return InvalidArgument("pipelines." + p.name + ": a name may not contain '/' (it names an output folder)");
     }
-    if (!names.insert(p.name).second) return InvalidArgument("pipelines: duplicate name '" + p.name + "'");
     const LocalizerEntry* entry = registry.Find(p.pipeline);
     if (entry == nullptr) {
       std::string known;
@@ -117,19 +147,26 @@ Status Project::Validate() const {
       return InvalidArgument("pipelines." + p.name + ".pipeline: unknown pipeline '" + p.pipeline +
                              "' (known: " + known + ")");
     }
-    if (entry->needs_map && map.file.empty() && map.build.empty()) {
+    if (entry->needs_map && p_.map.file.empty() && p_.map.build.empty()) {
       return InvalidArgument("pipelines." + p.name + ": pipeline '" + p.pipeline +
                              "' needs a map: give map.file or map.build: ground_truth");
     }
-    auto factory = MakeConfiguredFactory(registry, p);
-    if (!factory.ok()) return factory.status();
     if (p.init != "gt" && p.init != "global") {
       auto init = ParseInitialPose(p.init, Trajectory{}, "pipelines." + p.name + ".init");
       if (!init.ok()) return init.status();
     }
+    return Status::Ok();
   }
-  return Status::Ok();
-}
+
+  const Project& p_;
+  std::string file_;
+};
+
+}  // namespace
+
+Status Project::Validate() const { return ProjectChecker(*this, "").Run(); }
+
+Status Project::Validate(const std::string& file) const { return ProjectChecker(*this, file).Run(); }
 
 std::string Project::Resolve(const std::string& path) const {
   if (path.empty() || base_dir.empty() || fs::path(path).is_absolute()) return path;
@@ -145,36 +182,47 @@ int Project::FindPipeline(const std::string& pipeline_name) const {
 
 namespace {
 
-// A YAML scalar as text: quoted when plain YAML would read it differently.
-std::string Scalar(const std::string& s) {
-  const bool plain = !s.empty() && s.find_first_of(":#{}[],&*!|>'\"%@`\n") == std::string::npos &&
-                     s.front() != ' ' && s.back() != ' ' && s.front() != '-' && s != "~" && s != "null";
-  if (plain) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
-}
-
-// One flat section, only the fields that differ from the defaults.
+// One flat section, only the fields that differ from `defaults`, then what
+// `extra` writes (keys the field table does not hold).
 template <typename C>
-void EmitSection(std::ostringstream& out, const std::string& section, C value, bool always = false) {
-  C defaults;
+void EmitSection(YAML::Emitter& out, const std::string& section, C value, C defaults = C(),
+                 const std::function<void(YAML::Emitter&)>& extra = nullptr) {
   ConfigView view = Bind(section, value);
   ConfigView base = Bind(section, defaults);
-  std::string body;
+  std::vector<std::pair<std::string, std::string>> changed;
   for (std::size_t i = 0; i < view.fields().size(); ++i) {
     const std::string v = view.GetText(view.fields()[i]);
-    if (!always && v == base.GetText(base.fields()[i])) continue;
-    body += "  " + view.fields()[i].info->key + ": " + Scalar(v) + "\n";
+    if (v != base.GetText(base.fields()[i])) changed.emplace_back(view.fields()[i].info->key, v);
   }
-  if (!body.empty()) out << section << ":\n" << body;
+  if (changed.empty() && !extra) return;
+  out << YAML::Key << section << YAML::Value << YAML::BeginMap;
+  for (const auto& [key, v] : changed) out << YAML::Key << key << YAML::Value << v;
+  if (extra) extra(out);
+  out << YAML::EndMap;
+}
+
+void EmitPipeline(YAML::Emitter& out, const PipelineSpec& p) {
+  out << YAML::BeginMap;
+  out << YAML::Key << "name" << YAML::Value << p.name;
+  out << YAML::Key << "pipeline" << YAML::Value << p.pipeline;
+  out << YAML::Key << "seed" << YAML::Value << std::to_string(p.seed);
+  out << YAML::Key << "init" << YAML::Value << p.init;
+  if (!p.params.empty()) {
+    std::vector<std::string> sections;
+    for (const auto& s : p.params) {
+      if (std::find(sections.begin(), sections.end(), s.section) == sections.end()) sections.push_back(s.section);
+    }
+    out << YAML::Key << "params" << YAML::Value << YAML::BeginMap;
+    for (const auto& section : sections) {
+      out << YAML::Key << section << YAML::Value << YAML::BeginMap;
+      for (const auto& s : p.params) {
+        if (s.section == section) out << YAML::Key << s.key << YAML::Value << s.value;
+      }
+      out << YAML::EndMap;
+    }
+    out << YAML::EndMap;
+  }
+  out << YAML::EndMap;
 }
 
 std::string Rebase(const std::string& path, const std::string& from_dir, const std::string& to_dir) {
@@ -186,51 +234,31 @@ std::string Rebase(const std::string& path, const std::string& from_dir, const s
 }  // namespace
 
 std::string Project::ToYaml() const {
-  std::ostringstream out;
-  out << "schema_version: " << kSchemaVersion << "\n";
-  out << "name: " << Scalar(name) << "\n";
-  EmitSection(out, "input", input);
+  YAML::Emitter out;
+  ConfigureYamlEmitter(out);
+  out << YAML::BeginMap;
+  out << YAML::Key << "schema_version" << YAML::Value << kSchemaVersion;
+  out << YAML::Key << "name" << YAML::Value << name;
+  std::function<void(YAML::Emitter&)> input_set;
   if (!input.set.empty()) {
-    if (out.str().rfind("input:\n") == std::string::npos) out << "input:\n";
-    out << "  set:\n";
-    for (const auto& s : input.set) out << "    - " << Scalar(s) << "\n";
+    input_set = [&](YAML::Emitter& o) {
+      o << YAML::Key << "set" << YAML::Value << YAML::BeginSeq;
+      for (const auto& s : input.set) o << s;
+      o << YAML::EndSeq;
+    };
   }
+  EmitSection(out, "input", input, ProjectInput(), input_set);
   EmitSection(out, "map", map);
   EmitSection(out, "mapping", mapping);
   EmitSection(out, "ground_truth_points", gt_points);
-  {
-    // evaluate: relative to the project default (align none), not the struct's.
-    EvaluationConfig value = evaluation, defaults = DefaultEvaluation();
-    ConfigView view = Bind("evaluate", value), base = Bind("evaluate", defaults);
-    std::string body;
-    for (std::size_t i = 0; i < view.fields().size(); ++i) {
-      const std::string v = view.GetText(view.fields()[i]);
-      if (v != base.GetText(base.fields()[i])) body += "  " + view.fields()[i].info->key + ": " + Scalar(v) + "\n";
-    }
-    if (!body.empty()) out << "evaluate:\n" << body;
-  }
+  EmitSection(out, "evaluate", evaluation, DefaultEvaluation());  // relative to the project default (align none)
   EmitSection(out, "report", report);
-  out << "pipelines:\n";
-  if (pipelines.empty()) out.seekp(-1, std::ios_base::cur), out << " []\n";
-  for (const auto& p : pipelines) {
-    out << "  - name: " << Scalar(p.name) << "\n";
-    out << "    pipeline: " << Scalar(p.pipeline) << "\n";
-    out << "    seed: " << p.seed << "\n";
-    out << "    init: " << Scalar(p.init) << "\n";
-    if (p.params.empty()) continue;
-    out << "    params:\n";
-    std::vector<std::string> sections;
-    for (const auto& s : p.params) {
-      if (std::find(sections.begin(), sections.end(), s.section) == sections.end()) sections.push_back(s.section);
-    }
-    for (const auto& section : sections) {
-      out << "      " << Scalar(section) << ":\n";
-      for (const auto& s : p.params) {
-        if (s.section == section) out << "        " << Scalar(s.key) << ": " << Scalar(s.value) << "\n";
-      }
-    }
-  }
-  return out.str();
+  out << YAML::Key << "pipelines" << YAML::Value;
+  if (pipelines.empty()) out << YAML::Flow;
+  out << YAML::BeginSeq;
+  for (const auto& p : pipelines) EmitPipeline(out, p);
+  out << YAML::EndSeq << YAML::EndMap;
+  return YamlText(out);
 }
 
 Status Project::Save(const std::string& path) const {

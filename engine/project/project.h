@@ -104,9 +104,22 @@ struct PipelineSpec {
   std::vector<ParamSetting> params;  // applied in order over the pipeline's defaults
   std::uint64_t seed = 1;
   std::string init = "gt";  // gt | global | x,y,yaw (metres, radians)
+  long line = 0;            // line of the entry in the file it was read from (0 when made in code)
 
   // Sets (or replaces) one parameter; for live tuning.
   void Set(const std::string& section, const std::string& key, const std::string& value);
+};
+
+// Where Parse found the parts of a project (1-based lines, 0 for parts
+// made in code or absent): Validate(file) reports its findings there.
+struct ProjectLines {
+  long name = 0;
+  long input = 0;
+  long map = 0;
+  long mapping = 0;
+  long gt_points = 0;
+  long evaluate = 0;
+  long report = 0;
 };
 
 struct Project {
@@ -124,6 +137,7 @@ struct Project {
   // The folder relative paths are resolved against (the project file's
   // folder after Load; empty = the working directory).
   std::string base_dir;
+  ProjectLines lines;
 
   // Strict reader; `file` names the source in messages and sets base_dir.
   static Expected<Project> Parse(std::string_view yaml_text, const std::string& file);
@@ -136,6 +150,9 @@ struct Project {
 
   // Cross-section checks (names unique, known pipelines, parameters valid).
   Status Validate() const;
+  // The same checks, each failure a parse error at `file`:line of the entry
+  // at fault (a pipeline's entry, a section's key, a parameter's line).
+  Status Validate(const std::string& file) const;
   // `path` resolved against base_dir (absolute paths unchanged; empty stays empty).
   std::string Resolve(const std::string& path) const;
   // Index of the pipeline named `name`, or -1.

@@ -8,7 +8,6 @@
 #include "engine/core/file_util.h"
 #include "engine/core/parse.h"
 #include "engine/core/yaml_keys.h"
-#include "engine/pipeline/default_registry.h"
 #include "engine/project/pipeline_run.h"
 #include "engine/project/project.h"
 
@@ -117,25 +116,15 @@ class ProjectReader {
     return spec;
   }
 
+  // The entries as written; names, pipelines and parameters are checked by
+  // Project::Validate at each entry's line.
   Status Pipelines(const YAML::Node& node, Project& project) const {
     if (node.IsNull()) return Status::Ok();
     if (!node.IsSequence()) return Error(node, "pipelines: expected a list of {name, pipeline, params, seed, init}");
     if (node.size() > 1000) return Error(node, "pipelines: more than 1000 entries");
-    const LocalizerRegistry registry = MakeDefaultRegistry();
     for (std::size_t i = 0; i < node.size(); ++i) {
       LS_ASSIGN_OR_RETURN(PipelineSpec spec, Pipeline(node[i], i));
-      if (registry.Find(spec.pipeline) == nullptr) {
-        std::string known;
-        for (const auto& n : registry.Names()) known += (known.empty() ? "" : ", ") + n;
-        return Error(node[i], "pipelines[" + std::to_string(i) + "].pipeline: unknown pipeline '" + spec.pipeline +
-                                  "' (known: " + known + ")");
-      }
-      // Parameters against the pipeline's own field tables, with their lines.
-      auto factory = MakeConfiguredFactory(registry, spec, file_);
-      if (!factory.ok()) return factory.status();
-      if (project.FindPipeline(spec.name) >= 0) {
-        return Error(node[i], "pipelines: duplicate name '" + spec.name + "'");
-      }
+      spec.line = YamlLine(node[i]);
       project.pipelines.push_back(std::move(spec));
     }
     return Status::Ok();
@@ -162,23 +151,30 @@ class ProjectReader {
           return Error(v, "schema_version: expected " + std::to_string(Project::kSchemaVersion));
         }
       } else if (key == "name") {
+        project.lines.name = YamlLine(k);
         LS_ASSIGN_OR_RETURN(project.name, Text(v, "name"));
       } else if (key == "input") {
         has_input = true;
+        project.lines.input = YamlLine(k);
         return Flat(v, "input", project.input, [&](const std::string& ikey, const YAML::Node& iv, bool* handled) {
           if (ikey != "set") return Status::Ok();
           *handled = true;
           return StringList(iv, "input.set", &project.input.set);
         });
       } else if (key == "map") {
+        project.lines.map = YamlLine(k);
         return Flat(v, "map", project.map);
       } else if (key == "mapping") {
+        project.lines.mapping = YamlLine(k);
         return Flat(v, "mapping", project.mapping);
       } else if (key == "ground_truth_points") {
+        project.lines.gt_points = YamlLine(k);
         return Flat(v, "ground_truth_points", project.gt_points);
       } else if (key == "evaluate") {
+        project.lines.evaluate = YamlLine(k);
         return Flat(v, "evaluate", project.evaluation);
       } else if (key == "report") {
+        project.lines.report = YamlLine(k);
         return Flat(v, "report", project.report);
       } else if (key == "pipelines") {
         return Pipelines(v, project);
@@ -215,8 +211,7 @@ Expected<Project> Project::Parse(std::string_view yaml_text, const std::string& 
   } catch (const YAML::Exception& e) {
     return ParseError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "invalid project: " + e.msg);
   }
-  Status s = project.Validate();
-  if (!s.ok()) return ParseError(file, 0, s.message());
+  LS_RETURN_IF_ERROR(project.Validate(file));
   return project;
 }
 

@@ -2,13 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "engine/core/file_util.h"
+#include "engine/pipeline/default_registry.h"
 #include "engine/project/pipeline_run.h"
 #include "engine/project/project.h"
 #include "tests/testing/mutations.h"
 #include "tests/testing/test_data.h"
+#include "tests/testing/yaml_values.h"
 
 namespace locstudio {
 namespace {
@@ -171,13 +174,95 @@ TEST(ProjectTest, InitialPoseTexts) {
   EXPECT_EQ(InitialPoseText(InitialPose::At(Pose2(1, 2, 0.5))), "1.0000,2.0000,0.5000");
 }
 
+TEST(ProjectTest, AwkwardStringsRoundTripThroughToYaml) {
+  Project p;
+  p.input.simulate = "worlds/scenario.yaml";
+  p.map.build = "ground_truth";
+  int n = 0;
+  for (const std::string& v : testing::AwkwardYamlStrings()) {
+    p.input.set.push_back(v);
+    if (v.empty() || v.find('\\') != std::string::npos) continue;  // pipeline names: not empty, no path separator
+    PipelineSpec spec;
+    spec.name = v;
+    spec.pipeline = "lidar_odom";
+    spec.seed = static_cast<std::uint64_t>(++n);
+    p.pipelines.push_back(spec);
+  }
+  for (const std::string& v : testing::AwkwardYamlStrings()) {
+    if (v.empty()) continue;
+    p.name = v;
+    p.report.title = v;
+    p.input.simulate = v + ".yaml";
+    const std::string yaml = p.ToYaml();
+    auto q = ParseAt(yaml);
+    ASSERT_TRUE(q.ok()) << "'" << v << "': " << q.status().ToString() << "\n" << yaml;
+    EXPECT_EQ(q->name, v) << yaml;
+    EXPECT_EQ(q->report.title, v) << yaml;
+    EXPECT_EQ(q->input.simulate, v + ".yaml") << yaml;
+    EXPECT_EQ(q->input.set, p.input.set) << yaml;
+    ASSERT_EQ(q->pipelines.size(), p.pipelines.size()) << yaml;
+    for (std::size_t i = 0; i < p.pipelines.size(); ++i) EXPECT_EQ(q->pipelines[i].name, p.pipelines[i].name);
+  }
+}
+
+TEST(ProjectTest, CrossSectionFailuresNameTheLineOfTheEntryAtFault) {
+  const std::string head = "name: x\ninput: {log: a.log}\npipelines:\n";
+  ExpectError(head + "  - {pipeline: lidar_odom}\n  - name: b\n    pipeline: lidar_odom\n  - {pipeline: lidar_odom}\n",
+              "/p/project.yaml:7: ", "duplicate name 'lidar_odom'");
+  ExpectError(head + "  - {pipeline: lidar_odom}\n  - name: b\n    pipeline: vo2\n", "/p/project.yaml:5: ",
+              "unknown pipeline 'vo2'");
+  ExpectError(head + "  - {pipeline: lidar_odom}\n  - {pipeline: amcl}\n", "/p/project.yaml:5: ", "needs a map");
+  ExpectError(head + "  - {pipeline: lidar_odom, name: a/b}\n", "/p/project.yaml:4: ", "may not contain '/'");
+  ExpectError("name: x\ninput:\nmap: {file: m.yaml}\n", "/p/project.yaml:2: ", "exactly one");
+  ExpectError("input: {log: a.log}\nname: ''\n", "/p/project.yaml:2: ", "name: must not be empty");
+  // Made in code, the same checks have no line to name.
+  Project p;
+  p.input.log = "a.log";
+  p.pipelines.resize(2);
+  p.pipelines[0].name = p.pipelines[1].name = "a";
+  p.pipelines[0].pipeline = p.pipelines[1].pipeline = "lidar_odom";
+  EXPECT_EQ(p.Validate().message(), "pipelines: duplicate name 'a'");
+  EXPECT_EQ(p.Validate("/q/project.yaml").message(), "/q/project.yaml: pipelines: duplicate name 'a'");
+}
+
+// An accepted project passes its own checks, and every number in it (the
+// sections, each pipeline's parameters and initial pose) is finite and in range.
+void ExpectFiniteAndValid(Project& p, const std::string& what) {
+  EXPECT_TRUE(p.Validate().ok()) << what << ": " << p.Validate().message();
+  for (const ConfigView& v : {Bind("mapping", p.mapping), Bind("ground_truth_points", p.gt_points),
+                              Bind("evaluate", p.evaluation), Bind("report", p.report), Bind("input", p.input)}) {
+    EXPECT_TRUE(v.CheckRanges().ok()) << what << ": " << v.CheckRanges().message();
+  }
+  const LocalizerRegistry registry = MakeDefaultRegistry();
+  for (const PipelineSpec& spec : p.pipelines) {
+    auto factory = MakeConfiguredFactory(registry, spec);
+    ASSERT_TRUE(factory.ok()) << what << ": " << factory.status().message();
+    for (const ConfigView& v : (*factory)->Parameters()) EXPECT_TRUE(v.CheckRanges().ok()) << what;
+    if (spec.init == "gt" || spec.init == "global") continue;
+    auto init = ParseInitialPose(spec.init, Trajectory{});
+    ASSERT_TRUE(init.ok()) << what;
+    EXPECT_TRUE(std::isfinite(init->T_map_base.x()) && std::isfinite(init->T_map_base.y()) &&
+                std::isfinite(init->T_map_base.yaw()))
+        << what << ": " << spec.init;
+  }
+}
+
 TEST(ProjectTest, MutatedFilesGiveAProjectOrAnErrorNamingTheFile) {
-  for (const auto& m : testing::Mutate(kFull, 17)) {
-    auto p = ParseAt(m.text);
-    if (!p.ok()) {
-      EXPECT_NE(p.status().message().find("/p/project.yaml"), std::string::npos) << m.name;
+  int variants = 0, errors = 0;
+  for (std::uint64_t seed = 17; seed <= 19; ++seed) {
+    for (const auto& m : testing::Mutate(kFull, seed)) {
+      auto p = ParseAt(m.text);
+      ++variants;
+      if (p.ok()) {
+        ExpectFiniteAndValid(*p, m.name);
+        continue;
+      }
+      ++errors;
+      EXPECT_EQ(p.status().message().rfind("/p/project.yaml", 0), 0u) << m.name << ": " << p.status().message();
     }
   }
+  EXPECT_GT(errors, variants / 4);  // the mutations do reach the checks
+  EXPECT_LT(errors, variants);      // and harmless ones are accepted
 }
 
 TEST(ProjectTest, EveryPresetProjectLoads) {
