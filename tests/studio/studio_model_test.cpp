@@ -12,9 +12,12 @@
 #include <QSpinBox>
 #include <QUndoStack>
 
+#include "engine/core/config_io.h"
+#include "engine/pipeline/default_registry.h"
 #include "engine/project/project.h"
 #include "tests/testing/mutations.h"
 #include "tests/testing/test_data.h"
+#include "tests/testing/yaml_values.h"
 #include "widgets/studio/gt_points_model.h"
 #include "widgets/studio/keyframes.h"
 #include "widgets/studio/parameter_panel.h"
@@ -41,6 +44,26 @@ TEST(ParameterSetsFile, RoundTripsThroughAnAtomicWrite) {
   auto back = ReadParameterSets(path);
   ASSERT_TRUE(back.ok()) << back.status().message();
   EXPECT_EQ(*back, TwoSets());
+}
+
+TEST(ParameterSetsFile, AwkwardNamesRoundTrip) {
+  std::vector<ParameterSet> sets;
+  for (const std::string& v : testing::AwkwardYamlStrings()) {
+    if (v.empty()) continue;  // a set needs a name
+    ParameterSet s;
+    s.name = v;
+    s.seed = sets.size();
+    s.assignments["amcl"] = {"amcl.laser_model_type=beam"};
+    s.assignments["emcl2"] = {};
+    sets.push_back(s);
+  }
+  const std::string yaml = ParameterSetsToYaml(sets);
+  auto back = ParseParameterSets(yaml, "sets.yaml");
+  ASSERT_TRUE(back.ok()) << back.status().message() << "\n" << yaml;
+  EXPECT_EQ(*back, sets) << yaml;
+  auto none = ParseParameterSets(ParameterSetsToYaml({}), "sets.yaml");
+  ASSERT_TRUE(none.ok());
+  EXPECT_TRUE(none->empty());
 }
 
 TEST(ParameterSetsFile, AMissingFileIsNoSets) {
@@ -73,12 +96,32 @@ TEST(ParameterSetsFile, BadValuesAreErrorsNamingFileAndLine) {
 
 TEST(ParameterSetsFile, FuzzedVariantsGiveSetsOrAnErrorNamingTheFile) {
   const std::string valid = ParameterSetsToYaml(TwoSets());
-  for (const auto& m : testing::Mutate(valid, 5)) {
-    auto sets = ParseParameterSets(m.text, "fuzz.yaml");
-    if (!sets.ok()) {
-      EXPECT_NE(sets.status().message().find("fuzz.yaml"), std::string::npos) << m.name;
+  const LocalizerRegistry registry = MakeDefaultRegistry();
+  int variants = 0, errors = 0;
+  for (std::uint64_t seed = 5; seed <= 7; ++seed) {
+    for (const auto& m : testing::Mutate(valid, seed)) {
+      auto sets = ParseParameterSets(m.text, "fuzz.yaml");
+      ++variants;
+      if (!sets.ok()) {
+        ++errors;
+        EXPECT_EQ(sets.status().message().rfind("fuzz.yaml", 0), 0u) << m.name << ": " << sets.status().message();
+        continue;
+      }
+      // Accepted: named sets whose every value applies and is finite and in range.
+      for (const ParameterSet& set : *sets) {
+        EXPECT_FALSE(set.name.empty()) << m.name;
+        for (const auto& [pipeline, list] : set.assignments) {
+          auto factory = registry.MakeFactory(pipeline);
+          ASSERT_TRUE(factory.ok()) << m.name << ": " << pipeline;
+          std::vector<ConfigView> views = (*factory)->Parameters();
+          for (const std::string& a : list) EXPECT_TRUE(ApplyOverride(a, views).ok()) << m.name << ": " << a;
+          for (const ConfigView& v : views) EXPECT_TRUE(v.CheckRanges().ok()) << m.name << ": " << v.CheckRanges().message();
+        }
+      }
     }
   }
+  EXPECT_GT(errors, variants / 4);  // the mutations do reach the checks
+  EXPECT_LT(errors, variants);      // and harmless ones are accepted
 }
 
 TEST(ParameterPanelSets, TheProjectsPipelineParametersBecomeTheCurrentProjectSet) {

@@ -4,26 +4,17 @@
 
 #include <filesystem>
 #include <set>
-#include <sstream>
 
 #include "engine/core/config_io.h"
 #include "engine/core/file_util.h"
 #include "engine/core/parse.h"
+#include "engine/core/yaml_emit.h"
 #include "engine/core/yaml_keys.h"
 #include "engine/pipeline/default_registry.h"
 
 namespace locstudio {
 
 namespace {
-
-std::string Quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c == '\n' ? ' ' : c;
-  }
-  return out + "\"";
-}
 
 class SetsReader {
  public:
@@ -129,25 +120,36 @@ Expected<std::vector<ParameterSet>> ReadParameterSets(const std::string& path) {
 }
 
 std::string ParameterSetsToYaml(const std::vector<ParameterSet>& sets) {
-  std::ostringstream out;
-  out << "# locstudio parameter sets (the studio's Parameters dock): per pipeline, the values\n"
-         "# that differ from its defaults, and the run seed.\n";
-  out << "schema_version: 1\n";
-  out << "sets:" << (sets.empty() ? " []" : "") << "\n";
+  YAML::Emitter out;
+  ConfigureYamlEmitter(out);
+  out << YAML::Comment(
+             "locstudio parameter sets (the studio's Parameters dock): per pipeline, the values\n"
+             "that differ from its defaults, and the run seed.")
+      << YAML::Newline;
+  out << YAML::BeginMap << YAML::Key << "schema_version" << YAML::Value << 1;
+  out << YAML::Key << "sets" << YAML::Value;
+  if (sets.empty()) out << YAML::Flow;
+  out << YAML::BeginSeq;
   for (const ParameterSet& s : sets) {
-    out << "  - name: " << Quoted(s.name) << "\n";
-    out << "    seed: " << s.seed << "\n";
-    out << "    params:" << (s.assignments.empty() ? " {}" : "") << "\n";
+    out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << s.name;
+    out << YAML::Key << "seed" << YAML::Value << std::to_string(s.seed);
+    out << YAML::Key << "params" << YAML::Value;
+    if (s.assignments.empty()) out << YAML::Flow;
+    out << YAML::BeginMap;
     for (const auto& [pipeline, list] : s.assignments) {
-      out << "      " << Quoted(pipeline) << ":" << (list.empty() ? " {}" : "") << "\n";
+      out << YAML::Key << pipeline << YAML::Value;
+      if (list.empty()) out << YAML::Flow;
+      out << YAML::BeginMap;
       for (const std::string& a : list) {
         const auto eq = a.find('=');
-        if (eq == std::string::npos) continue;
-        out << "        " << Quoted(a.substr(0, eq)) << ": " << Quoted(a.substr(eq + 1)) << "\n";
+        if (eq != std::string::npos) out << YAML::Key << a.substr(0, eq) << YAML::Value << a.substr(eq + 1);
       }
+      out << YAML::EndMap;
     }
+    out << YAML::EndMap << YAML::EndMap;
   }
-  return out.str();
+  out << YAML::EndSeq << YAML::EndMap;
+  return YamlText(out);
 }
 
 Status WriteParameterSets(const std::string& path, const std::vector<ParameterSet>& sets) {
