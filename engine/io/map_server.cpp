@@ -16,6 +16,7 @@
 
 #include "engine/core/file_util.h"
 #include "engine/core/parse.h"
+#include "engine/core/yaml_emit.h"
 #include "engine/core/yaml_keys.h"
 
 namespace locstudio {
@@ -375,10 +376,19 @@ Status WriteMapServerMap(const std::string& yaml_path, const OccupancyGrid& grid
     }
   }
   LS_RETURN_IF_ERROR(WriteFileAtomic((yaml.parent_path() / image_name).string(), pgm));
-  const std::string text = "image: " + image_name + "\nmode: " + md.mode + "\nresolution: " + Num(md.resolution_m) +
-                           "\norigin: [" + Num(md.origin.x()) + ", " + Num(md.origin.y()) + ", " + Num(md.origin.yaw()) +
-                           "]\nnegate: " + (md.negate ? "1" : "0") + "\noccupied_thresh: " + Num(md.occupied_thresh) +
-                           "\nfree_thresh: " + Num(md.free_thresh) + "\n";
+  // map_saver's layout, through the YAML writer: an image name such as
+  // "floor #2.pgm" or "a: b.pgm" is quoted.
+  YAML::Emitter out;
+  ConfigureYamlEmitter(out);
+  out << YAML::BeginMap << YAML::Key << "image" << YAML::Value << image_name;
+  out << YAML::Key << "mode" << YAML::Value << md.mode;
+  out << YAML::Key << "resolution" << YAML::Value << Num(md.resolution_m);
+  out << YAML::Key << "origin" << YAML::Value << YAML::Flow << YAML::BeginSeq << Num(md.origin.x())
+      << Num(md.origin.y()) << Num(md.origin.yaw()) << YAML::EndSeq;
+  out << YAML::Key << "negate" << YAML::Value << (md.negate ? "1" : "0");
+  out << YAML::Key << "occupied_thresh" << YAML::Value << Num(md.occupied_thresh);
+  out << YAML::Key << "free_thresh" << YAML::Value << Num(md.free_thresh) << YAML::EndMap;
+  const std::string text = YamlText(out);
   return WriteFileAtomic(yaml_path, text);
 }
 

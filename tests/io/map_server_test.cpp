@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 
+#include "engine/core/file_util.h"
 #include "tests/testing/mutations.h"
 #include "tests/testing/test_data.h"
 
@@ -206,6 +207,21 @@ OccupancyGrid RandomGrid(int w, int h, const std::vector<std::int8_t>& values, s
   std::mt19937 rng(seed);
   for (auto& c : g.mutable_cells()) c = values[rng() % values.size()];
   return g;
+}
+
+TEST(MapServerTest, AwkwardFileNamesRoundTripThroughTheYaml) {
+  testing::TempDir dir;
+  const OccupancyGrid tri = RandomGrid(5, 4, {-1, 0, 100}, 3);
+  for (const std::string& stem :
+       std::vector<std::string>{"floor #2", "a: b", "- dash", "Null", "~", "123", "true", " lead", "ünï 東京"}) {
+    const std::string path = dir.File(stem + ".yaml");
+    ASSERT_TRUE(WriteMapServerMap(path, tri).ok()) << stem;
+    MapServerMetadata md;
+    auto back = ReadMapServerMap(path, &md);
+    ASSERT_TRUE(back.ok()) << stem << ": " << back.status().ToString() << "\n" << ReadFileToString(path).value();
+    EXPECT_EQ(md.image, stem + ".pgm");
+    EXPECT_TRUE(*back == tri) << stem;
+  }
 }
 
 TEST(MapServerTest, WriteThenReadGivesTheSameGrid) {
