@@ -11,6 +11,7 @@
 #include "engine/core/config_io.h"
 #include "engine/eval/eval_report.h"
 #include "engine/eval/evaluation.h"
+#include "engine/io/csv_row.h"
 #include "engine/io/format.h"
 #include "engine/io/gt_points_io.h"
 
@@ -53,7 +54,7 @@ std::string GtPointsCsv(const GtPointsResult& g) {
   std::ostringstream out;
   out << "name,stamp_s,matched,dx_m,dy_m,dyaw_deg,est_x_m,est_y_m,est_yaw_deg\n";
   for (const auto& p : g.points) {
-    out << p.name << "," << FormatSeconds(p.stamp, 6) << "," << (p.matched ? 1 : 0) << "," << p.dx_m << ","
+    out << QuoteCsvField(p.name) << "," << FormatSeconds(p.stamp, 6) << "," << (p.matched ? 1 : 0) << "," << p.dx_m << ","
         << p.dy_m << "," << p.dyaw_deg << "," << p.est_x_m << "," << p.est_y_m << "," << p.est_yaw_rad * 180.0 / M_PI
         << "\n";
   }

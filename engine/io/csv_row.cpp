@@ -29,7 +29,7 @@ std::string FormatShortest(double value) { return Shortest(value); }
 std::string FormatShortest(float value) { return Shortest(value); }
 
 std::string QuoteCsvField(std::string_view text) {
-  const bool needs = text.find_first_of(",\"") != std::string_view::npos ||
+  const bool needs = text.find_first_of(",\"\r\n") != std::string_view::npos ||
                      (!text.empty() && (IsSpace(text.front()) || IsSpace(text.back()) || text.front() == '#'));
   if (!needs) return std::string(text);
   std::string out = "\"";

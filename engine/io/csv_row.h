@@ -23,8 +23,10 @@ namespace locstudio {
 std::string FormatShortest(double value);
 std::string FormatShortest(float value);
 
-// `text` as one CSV field, quoted when it holds a comma, a quote,
-// surrounding spaces, or starts with '#' (a comment line otherwise).
+// `text` as one CSV field (RFC 4180, 2.6-2.7): quoted, with inner quotes
+// doubled, when it holds a comma, a quote, a line break, surrounding spaces
+// (which our reader trims otherwise), or starts with '#' (a comment line
+// otherwise).
 std::string QuoteCsvField(std::string_view text);
 
 // A value as shown inside an error message: quoted, at most 40 characters,

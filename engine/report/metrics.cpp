@@ -8,6 +8,8 @@
 #include <cstdio>
 
 #include "engine/core/file_util.h"
+#include "engine/eval/eval_report.h"
+#include "engine/io/csv_row.h"
 
 namespace locstudio {
 
@@ -34,6 +36,22 @@ std::vector<Metric> MetricsOf(const PipelineRun& run) {
   m.push_back({"real_time_factor", "real-time factor", "x", t.real_time_factor, false, false});
   m.push_back({"poses", "poses", "", static_cast<double>(run.run.trajectory.size()), false, false});
   return m;
+}
+
+std::string MetricsCsv(const std::vector<const PipelineRun*>& runs) {
+  std::string csv = "pipeline,metric,unit,count,rmse,mean,median,std,min,max,sse\n";
+  for (const PipelineRun* run : runs) {
+    if (run == nullptr || !run->evaluation) continue;
+    const std::string name = QuoteCsvField(run->spec.name);
+    const std::string table = ToCsvTable(*run->evaluation);
+    std::size_t pos = table.find('\n');  // skip the header
+    while (pos != std::string::npos && pos + 1 < table.size()) {
+      const std::size_t end = table.find('\n', pos + 1);
+      csv += name + "," + table.substr(pos + 1, end - pos - 1) + "\n";
+      pos = end;
+    }
+  }
+  return csv;
 }
 
 Expected<std::vector<PipelineMetrics>> ReadMetricsJson(const std::string& path) {

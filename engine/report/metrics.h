@@ -24,6 +24,11 @@ struct Metric {
 // (when there are points), update median/p95, CPU s, real-time factor, poses.
 std::vector<Metric> MetricsOf(const PipelineRun& run);
 
+// metrics.csv: "pipeline," + ToCsvTable's columns, one row per metric of
+// each evaluated run (null runs and runs without evaluation are skipped);
+// the pipeline name is quoted as RFC 4180 says when it needs it.
+std::string MetricsCsv(const std::vector<const PipelineRun*>& runs);
+
 struct PipelineMetrics {
   std::string pipeline;
   std::vector<Metric> metrics;

@@ -116,7 +116,7 @@ std::string ManifestJson(const Manifest& m, const Session& session, const std::v
 void Tables(const Session& session, const std::vector<const PipelineRun*>& runs,
             const std::vector<PipelineMetrics>& metrics, std::string* csv, std::string* md, std::string* tex) {
   *md = "# " + session.project().name + "\n\n| pipeline | metric | value | unit |\n|---|---|---|---|\n";
-  *csv = "pipeline,metric,unit,count,rmse,mean,median,std,min,max,sse\n";
+  *csv = MetricsCsv(runs);
   *tex = "% locstudio report of " + session.project().name + "\n";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (runs[i] == nullptr) continue;
@@ -127,13 +127,6 @@ void Tables(const Session& session, const std::vector<const PipelineRun*>& runs,
       *md += "| " + name + " | " + m.label + " | " + buf + " | " + m.unit + " |\n";
     }
     if (!runs[i]->evaluation) continue;
-    const std::string table = ToCsvTable(*runs[i]->evaluation);
-    std::size_t pos = table.find('\n');  // skip the header
-    while (pos != std::string::npos && pos + 1 < table.size()) {
-      const std::size_t end = table.find('\n', pos + 1);
-      *csv += name + "," + table.substr(pos + 1, end - pos - 1) + "\n";
-      pos = end;
-    }
     *md += "\n## " + name + "\n\n" + ToMarkdownTable(*runs[i]->evaluation) + "\n";
     *tex += "\n% " + name + "\n" + ToLatexTable(*runs[i]->evaluation);
   }

@@ -2,10 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/core/file_util.h"
+#include "engine/io/csv_row.h"
 #include "engine/pipeline/runner.h"
+#include "engine/report/metrics.h"
 #include "engine/report/report_html.h"
 #include "engine/report/run_store.h"
 #include "engine/report/sha256.h"
+#include "tests/testing/test_data.h"
 #include "widgets/plots/plot_spec.h"
 
 namespace locstudio {
@@ -17,6 +21,53 @@ TEST(Sha256Test, FipsTestVectors) {
   EXPECT_EQ(Sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
             "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
   EXPECT_EQ(Sha256Hex(std::string(1000000, 'a')), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+}
+
+TEST(Sha256Test, FilesAreHashedInPiecesAndFoldersByTheirFiles) {
+  testing::TempDir dir;
+  std::string bytes;
+  for (int i = 0; i < 300000; ++i) bytes += static_cast<char>((i * 131) % 251);  // several read buffers
+  testing::WriteText(dir.File("a.bin"), bytes);
+  EXPECT_EQ(Sha256OfPath(dir.File("a.bin")).value(), Sha256Hex(bytes));
+  testing::WriteText(dir.File("b.txt"), "abc");
+  const std::string folder = "a.bin" + std::string(1, '\0') + Sha256Hex(bytes) + "\n" + "b.txt" +
+                             std::string(1, '\0') + Sha256Hex("abc") + "\n";
+  EXPECT_EQ(Sha256OfPath(dir.path().string()).value(), Sha256Hex(folder));
+  EXPECT_FALSE(Sha256OfPath(dir.File("none")).ok());
+}
+
+TEST(MetricsCsvTest, APipelineNameWithACommaAndAQuoteIsOneQuotedField) {
+  PipelineRun run;
+  run.spec.name = "amcl, \"tuned\"";
+  run.evaluation = EvaluationResult{};
+  PipelineRun plain;
+  plain.spec.name = "odom";
+  plain.evaluation = EvaluationResult{};
+  const std::string csv = MetricsCsv({&run, nullptr, &plain});
+  std::size_t start = 0;
+  long line = 0, named = 0, header_fields = 0;
+  while (start < csv.size()) {
+    const std::size_t end = csv.find('\n', start);
+    auto row = CsvRow::Parse(std::string_view(csv).substr(start, end - start), "metrics.csv", ++line);
+    ASSERT_TRUE(row.ok()) << row.status().message();
+    if (line == 1) header_fields = static_cast<long>(row->size());
+    EXPECT_EQ(static_cast<long>(row->size()), header_fields) << "line " << line;
+    if (line > 1) {
+      EXPECT_TRUE(row->field(0) == run.spec.name || row->field(0) == "odom") << row->field(0);
+      named += row->field(0) == run.spec.name;
+    }
+    start = end + 1;
+  }
+  EXPECT_GT(named, 0);
+  EXPECT_NE(csv.find("\n\"amcl, \"\"tuned\"\"\","), std::string::npos) << csv;
+}
+
+TEST(MetricsCsvTest, QuotingFollowsRfc4180) {
+  EXPECT_EQ(QuoteCsvField("plain"), "plain");
+  EXPECT_EQ(QuoteCsvField("a,b"), "\"a,b\"");
+  EXPECT_EQ(QuoteCsvField("say \"hi\""), "\"say \"\"hi\"\"\"");
+  EXPECT_EQ(QuoteCsvField("two\nlines"), "\"two\nlines\"");
+  EXPECT_EQ(QuoteCsvField("cr\r"), "\"cr\r\"");
 }
 
 TEST(Base64Test, PadsTheLastGroup) {
