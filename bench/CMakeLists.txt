@@ -24,3 +24,6 @@ locstudio_add_benchmark(report SOURCES report_bench.cpp DEPS locstudio::report)
 target_compile_definitions(bench_report PRIVATE LOCSTUDIO_REPORT_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 locstudio_add_benchmark(localize_log SOURCES localize_log_bench.cpp DEPS locstudio::pipeline locstudio::io locstudio::mapping)
 target_compile_definitions(bench_localize_log PRIVATE LOCSTUDIO_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+locstudio_add_benchmark(png_deflate SOURCES png_deflate_bench.cpp
+                        DEPS locstudio::sim locstudio::render locstudio::io ZLIB::ZLIB PkgConfig::LIBDEFLATE)
+target_compile_definitions(bench_png_deflate PRIVATE LOCSTUDIO_PNG_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

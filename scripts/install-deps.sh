@@ -10,7 +10,7 @@ PACKAGES=(
   qt6-base-dev libqt6opengl6-dev qt6-charts-dev qt6-svg-dev
   libopencv-dev libopencv-contrib-dev
   libeigen3-dev liboctomap-dev libpcl-dev
-  libosmesa6-dev libfreetype-dev libsqlite3-dev zlib1g-dev
+  libosmesa6-dev libfreetype-dev zlib1g-dev libdeflate-dev nettle-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   # runtime assets

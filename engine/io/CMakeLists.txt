@@ -23,4 +23,4 @@ locstudio_add_library(io
     # any of the above, by content
     format.cpp
   DEPS locstudio::core locstudio::sensors locstudio::maps locstudio::mcl
-  PRIVATE_DEPS ZLIB::ZLIB yaml-cpp opencv_core opencv_imgcodecs)
+  PRIVATE_DEPS ZLIB::ZLIB PkgConfig::LIBDEFLATE yaml-cpp opencv_core opencv_imgcodecs)

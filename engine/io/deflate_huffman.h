@@ -6,6 +6,13 @@
 // down to their byte entropy, as zlib's Z_HUFFMAN_ONLY strategy does, at a
 // fraction of zlib's time. Every inflater reads it (the code lengths form
 // complete prefix codes of at most 15 bits).
+//
+// Kept over the packaged deflaters because bench_png_deflate shows it: on a
+// simulated 640 x 480 frame (colour / 16-bit depth, filtered rows), median
+// CPU time 3.6 / 2.5 ms against zlib Z_HUFFMAN_ONLY's 13.1 / 10.0 ms and
+// libdeflate level 1's 7.9 / 6.7 ms; its output is within 1 % of zlib's,
+// 7 % smaller (colour) and 2 % larger (depth) than libdeflate's (figures in
+// native_dataset_png.h).
 
 #include <cstddef>
 #include <cstdint>

@@ -19,6 +19,6 @@ locstudio_add_library(report
     report_html.cpp
     report.cpp
   DEPS locstudio::project locstudio::render locstudio::plots
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS nlohmann_json::nlohmann_json PkgConfig::NETTLE)
 set_source_files_properties(manifest.cpp PROPERTIES COMPILE_DEFINITIONS
   "LOCSTUDIO_VERSION=\"${PROJECT_VERSION}\";LOCSTUDIO_GIT_ID=\"${LOCSTUDIO_GIT_ID}\"")

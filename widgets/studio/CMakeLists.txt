@@ -22,6 +22,6 @@ locstudio_add_library(studio
     layers_panel.cpp
   DEPS
     locstudio::project locstudio::pipeline locstudio::eval locstudio::io locstudio::sim locstudio::render locstudio::plots
-    Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Charts
+    Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts
   PRIVATE_DEPS yaml-cpp)
 set_target_properties(locstudio_studio PROPERTIES AUTOMOC ON)
