@@ -4,7 +4,6 @@
 #include <QSettings>
 #include <QStandardPaths>
 
-#include "engine/core/file_util.h"
 #include "engine/io/gt_points_io.h"
 #include "engine/io/map_server.h"
 
@@ -28,9 +27,17 @@ Status RecoveryStore::save(const QString& project_path, const OccupancyGrid& map
   LS_RETURN_IF_ERROR(WriteMapServerMap(d + "map.yaml", map, raw));
   LS_RETURN_IF_ERROR(WriteMapServerMap(d + "mask.yaml", mask, raw));
   LS_RETURN_IF_ERROR(WriteGtPointsCsv(d + "gt_points.csv", points));
-  const std::string info = "[recovery]\nproject=" + project_path.toStdString() +
-                           "\nsaved_at=" + QDateTime::currentDateTime().toString(Qt::ISODate).toStdString() + "\n";
-  return WriteFileAtomic(d + "info.ini", info);
+  // info.ini last, so it names a complete set of files. QSettings writes it
+  // (through a temporary file and a rename) and quotes and escapes what
+  // INI syntax needs, the way load() reads it back: a path with a comma,
+  // a semicolon or an '=' in it stays one value.
+  QSettings info(dir_ + "/info.ini", QSettings::IniFormat);
+  info.clear();
+  info.setValue("recovery/project", project_path);
+  info.setValue("recovery/saved_at", QDateTime::currentDateTime().toString(Qt::ISODate));
+  info.sync();
+  if (info.status() != QSettings::NoError) return IoError(dir_.toStdString() + "/info.ini: cannot write");
+  return Status::Ok();
 }
 
 Expected<RecoveredEdits> RecoveryStore::load() const {

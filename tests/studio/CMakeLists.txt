@@ -32,6 +32,7 @@ locstudio_add_studio_test(run_manager SOURCES run_manager_test.cpp DEPS locstudi
 locstudio_add_studio_test(renderer_paths XVFB SOURCES renderer_paths_test.cpp DEPS locstudio::studio)
 locstudio_add_studio_test(window XVFB SOURCES studio_window_test.cpp DEPS locstudio::gui_app)
 locstudio_add_studio_test(model SOURCES studio_model_test.cpp DEPS locstudio::studio)
+locstudio_add_studio_test(recovery_store SOURCES recovery_store_test.cpp DEPS locstudio::gui_app)
 locstudio_add_studio_test(features XVFB SOURCES studio_features_test.cpp DEPS locstudio::gui_app)
 
 # Not a test: saves screenshots of the main window's docks (see the file).
