@@ -142,6 +142,7 @@ TEST(TumTrajectoryTest, FuzzedFilesGiveATrajectoryOrAnErrorNamingTheFile) {
         EXPECT_FALSE(t->empty()) << variant.name;
         for (std::size_t i = 0; i < t->size(); ++i) {
           EXPECT_NEAR((*t)[i].pose.rotation().norm(), 1.0, 1e-12) << variant.name;
+          EXPECT_TRUE((*t)[i].pose.translation().allFinite()) << variant.name;
           if (i > 0) {
             EXPECT_LE((*t)[i - 1].stamp, (*t)[i].stamp) << variant.name;
           }
@@ -235,27 +236,39 @@ TEST(KittiPosesTest, FuzzedFilesGiveATrajectoryOrAnErrorNamingTheFile) {
   testing::TempDir dir;
   const std::string p = dir.File("fuzz.txt");
   const std::string tp = dir.File("fuzz_times.txt");
+  int variants = 0, errors = 0;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     for (const auto& variant : testing::Mutate(poses, seed)) {
       testing::WriteText(p, variant.text);
       const auto t = ReadKittiPoses(p);
+      ++variants;
       if (!t.ok()) {
+        ++errors;
         EXPECT_EQ(t.status().message().rfind(p + ":", 0), 0u) << variant.name << ": " << t.status().message();
-      } else {
-        for (const StampedPose& sp : *t) EXPECT_NEAR(sp.pose.rotation().norm(), 1.0, 1e-12) << variant.name;
+        continue;
+      }
+      EXPECT_FALSE(t->empty()) << variant.name;
+      for (const StampedPose& sp : *t) {
+        EXPECT_NEAR(sp.pose.rotation().norm(), 1.0, 1e-12) << variant.name;
+        EXPECT_TRUE(sp.pose.translation().allFinite()) << variant.name;
       }
     }
     testing::WriteText(p, poses);
     for (const auto& variant : testing::Mutate(times, seed)) {
       testing::WriteText(tp, variant.text);
       const auto t = ReadKittiPoses(p, tp);
+      ++variants;
       if (!t.ok()) {
+        ++errors;
         EXPECT_EQ(t.status().message().rfind(tp + ":", 0), 0u) << variant.name << ": " << t.status().message();
-      } else {
-        EXPECT_EQ(t->size(), 3u) << variant.name;
+        continue;
       }
+      EXPECT_EQ(t->size(), 3u) << variant.name;
+      for (std::size_t i = 1; i < t->size(); ++i) EXPECT_LE((*t)[i - 1].stamp, (*t)[i].stamp) << variant.name;
     }
   }
+  EXPECT_GT(errors, variants / 4);  // the mutations do reach the checks
+  EXPECT_LT(errors, variants);      // and harmless ones are accepted
 }
 
 TEST(TumTrajectoryTest, ReadsEveryTumFileOfTheDataFolder) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "engine/core/config_io.h"
 #include "tests/sim/sim_test_util.h"
 #include "tests/testing/mutations.h"
@@ -190,13 +192,46 @@ TEST(ScenarioTest, FlatSectionsAreConfigViewsForOverridesAndSaving) {
   EXPECT_NE(yaml.find("range_sigma: 0.05"), std::string::npos) << yaml;
 }
 
+// Every number an accepted scenario holds is finite, and it passes its own checks.
+void ExpectFiniteAndValid(Scenario& sc, const std::string& what) {
+  EXPECT_TRUE(sc.Validate().ok()) << what << ": " << sc.Validate().message();
+  for (const ConfigView& v : sc.Views()) EXPECT_TRUE(v.CheckRanges().ok()) << what << ": " << v.CheckRanges().message();
+  const auto finite = [](const Eigen::Vector2d& p) { return p.allFinite(); };
+  for (const auto& w : sc.walls) EXPECT_TRUE(finite(w.a) && finite(w.b)) << what;
+  for (const auto& r : sc.regions) EXPECT_TRUE(finite(r.min) && finite(r.max)) << what;
+  for (const auto& w : sc.waypoints) {
+    EXPECT_TRUE(std::isfinite(w.x_m) && std::isfinite(w.y_m) && std::isfinite(w.speed_mps) && std::isfinite(w.pause_s))
+        << what;
+  }
+  for (const auto& g : sc.people) {
+    for (const auto& p : g.path) EXPECT_TRUE(finite(p)) << what;
+    EXPECT_TRUE(finite(g.spawn_min) && finite(g.spawn_max) && finite(g.start) && std::isfinite(g.speed_mps) &&
+                std::isfinite(g.radius_m))
+        << what;
+  }
+  for (const auto& k : sc.kidnaps) {
+    EXPECT_TRUE(std::isfinite(k.t_s) && std::isfinite(k.pose.x()) && std::isfinite(k.pose.y()) &&
+                std::isfinite(k.pose.yaw()))
+        << what;
+  }
+}
+
 TEST(ScenarioTest, MutatedFilesGiveAValueOrAnErrorNamingTheFile) {
-  for (const auto& m : testing::Mutate(kValid, 11)) {
-    auto sc = ParseScenarioYaml(m.text, "mut.yaml");
-    if (!sc.ok()) {
-      EXPECT_NE(sc.status().message().find("mut.yaml"), std::string::npos) << m.name << ": " << sc.status().message();
+  int variants = 0, errors = 0;
+  for (std::uint64_t seed = 11; seed <= 13; ++seed) {
+    for (const auto& m : testing::Mutate(kValid, seed)) {
+      auto sc = ParseScenarioYaml(m.text, "mut.yaml");
+      ++variants;
+      if (sc.ok()) {
+        ExpectFiniteAndValid(*sc, m.name);
+        continue;
+      }
+      ++errors;
+      EXPECT_EQ(sc.status().message().rfind("mut.yaml", 0), 0u) << m.name << ": " << sc.status().message();
     }
   }
+  EXPECT_GT(errors, variants / 4);  // the mutations do reach the checks
+  EXPECT_LT(errors, variants);      // and harmless ones are accepted
 }
 
 TEST(ScenarioTest, EveryPresetLoads) {
