@@ -50,7 +50,9 @@ const RgbdFrame& Frame() {
   return frame;
 }
 
-const Image& FrameImage(const benchmark::State& state) { return state.range(0) == 0 ? **Frame().Rgb() : **Frame().Depth(); }
+const Image& FrameImage(const benchmark::State& state) {
+  return state.range(0) == 0 ? **Frame().Rgb() : **Frame().Depth();
+}
 
 void Put32(std::string* out, std::uint32_t v) {
   const char b[4] = {static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8),

@@ -54,7 +54,8 @@ std::string GtPointsCsv(const GtPointsResult& g) {
   std::ostringstream out;
   out << "name,stamp_s,matched,dx_m,dy_m,dyaw_deg,est_x_m,est_y_m,est_yaw_deg\n";
   for (const auto& p : g.points) {
-    out << QuoteCsvField(p.name) << "," << FormatSeconds(p.stamp, 6) << "," << (p.matched ? 1 : 0) << "," << p.dx_m << ","
+    out << QuoteCsvField(p.name) << "," << FormatSeconds(p.stamp, 6) << "," << (p.matched ? 1 : 0) << ","
+        << p.dx_m << ","
         << p.dy_m << "," << p.dyaw_deg << "," << p.est_x_m << "," << p.est_y_m << "," << p.est_yaw_rad * 180.0 / M_PI
         << "\n";
   }

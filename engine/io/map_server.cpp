@@ -234,14 +234,16 @@ Status ParseOrigin(const YAML::Node& v, const std::string& path, long line, MapS
 Status ParseMapKey(const std::string& key, const YAML::Node& v, const std::string& path, long line,
                    MapServerMetadata* md, MapYamlLines* lines) {
   const auto fail = [&](const std::string& what) {
-    return ParseError(path, line, key + ": " + what + ", got '" + Show(v.IsScalar() ? v.Scalar() : "(not a scalar)") + "'");
+    return ParseError(path, line,
+                      key + ": " + what + ", got '" + Show(v.IsScalar() ? v.Scalar() : "(not a scalar)") + "'");
   };
   if (key == "origin") return ParseOrigin(v, path, line, md);
   const bool known = key == "image" || key == "resolution" || key == "occupied_thresh" || key == "free_thresh" ||
                      key == "negate" || key == "mode";
   if (!known) {
-    return ParseError(path, line, "unknown key '" + Show(key) +
-                                      "' (a map YAML has image, resolution, origin, negate, occupied_thresh, free_thresh, mode)");
+    return ParseError(path, line,
+                      "unknown key '" + Show(key) +
+                          "' (a map YAML has image, resolution, origin, negate, occupied_thresh, free_thresh, mode)");
   }
   if (!v.IsScalar()) return fail("expected a scalar");
   const std::string& s = v.Scalar();
@@ -273,17 +275,22 @@ Expected<MapServerMetadata> ParseYaml(const std::string& text, const std::string
   try {
     const YAML::Node doc = YAML::Load(text);
     if (doc.IsNull()) return ParseError(path, 0, "empty map YAML, expected image, resolution and origin");
-    if (!doc.IsMap()) return ParseError(path, YamlLine(doc), "expected a YAML mapping with image, resolution and origin");
+    if (!doc.IsMap()) {
+      return ParseError(path, YamlLine(doc), "expected a YAML mapping with image, resolution and origin");
+    }
     std::set<std::string> seen;
-    LS_RETURN_IF_ERROR(ForEachYamlKey(doc, path, "", [&](const YAML::Node& k, const std::string& key, const YAML::Node& v) {
+    const auto key_fn = [&](const YAML::Node& k, const std::string& key, const YAML::Node& v) {
       seen.insert(key);
       return ParseMapKey(key, v, path, YamlLine(k), &md, &lines);
-    }));
+    };
+    LS_RETURN_IF_ERROR(ForEachYamlKey(doc, path, "", key_fn));
     for (const char* required : {"image", "resolution", "origin"}) {
       if (seen.count(required) == 0) return ParseError(path, 0, std::string("missing required key '") + required + "'");
     }
     if (!(md.free_thresh < md.occupied_thresh)) {
-      return ParseError(path, lines.thresholds, "free_thresh (" + Num(md.free_thresh) + ") must be below occupied_thresh (" + Num(md.occupied_thresh) + ")");
+      return ParseError(path, lines.thresholds,
+                        "free_thresh (" + Num(md.free_thresh) + ") must be below occupied_thresh (" +
+                            Num(md.occupied_thresh) + ")");
     }
   } catch (const YAML::Exception& e) {
     return ParseError(path, e.mark.line + 1, "invalid YAML: " + e.msg);

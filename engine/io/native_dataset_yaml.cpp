@@ -50,7 +50,9 @@ class Parser {
  public:
   explicit Parser(const std::string& file) : file_(file) {}
 
-  Status Error(const YAML::Node& node, const std::string& what) const { return ParseError(file_, YamlLine(node), what); }
+  Status Error(const YAML::Node& node, const std::string& what) const {
+    return ParseError(file_, YamlLine(node), what);
+  }
 
   Status Expect(const YAML::Node& node, const std::string& key, const std::string& what) const {
     return Error(node, "expected " + what + " for '" + key + "', got " + Describe(node));

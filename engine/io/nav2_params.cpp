@@ -86,10 +86,12 @@ Status Apply(const YAML::Node& params, const std::string& source, AmclConfig* co
     const BoundField* field = view.Find(key);
     if (field == nullptr) {
       return ParseError(source, YamlLine(k),
-                        "unknown amcl parameter '" + name + "' (not a nav2_amcl parameter this filter knows or ignores)");
+                        "unknown amcl parameter '" + name +
+                            "' (not a nav2_amcl parameter this filter knows or ignores)");
     }
     if (const auto [it, fresh] = applied.emplace(key, name); !fresh) {
-      return ParseError(source, YamlLine(k), "amcl." + name + " sets " + key + ", which '" + it->second + "' already set");
+      return ParseError(source, YamlLine(k),
+                        "amcl." + name + " sets " + key + ", which '" + it->second + "' already set");
     }
     if (!v.IsScalar()) return ParseError(source, YamlLine(v), "amcl." + name + ": expected a single value");
     std::string value = MapValue(key, v.Scalar());

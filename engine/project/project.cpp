@@ -118,13 +118,16 @@ class ProjectChecker {
     const LocalizerRegistry registry = MakeDefaultRegistry();
     std::set<std::string> names;
     for (const auto& p : p_.pipelines) {
-      if (!names.insert(p.name).second) return At(p.line, InvalidArgument("pipelines: duplicate name '" + p.name + "'"));
+      if (!names.insert(p.name).second) {
+        return At(p.line, InvalidArgument("pipelines: duplicate name '" + p.name + "'"));
+      }
       LS_RETURN_IF_ERROR(At(p.line, Pipeline(registry, p)));
       // Parameters against the pipeline's field tables, at their own lines.
       auto factory = MakeConfiguredFactory(registry, p, file_);
-      if (!factory.ok()) return file_.empty() || factory.status().message().rfind(file_ + ":", 0) == 0
-                                     ? factory.status()
-                                     : At(p.line, factory.status());
+      if (!factory.ok()) {
+        const bool placed = file_.empty() || factory.status().message().rfind(file_ + ":", 0) == 0;
+        return placed ? factory.status() : At(p.line, factory.status());
+      }
     }
     return Status::Ok();
   }

@@ -115,7 +115,9 @@ TEST(ParameterSetsFile, FuzzedVariantsGiveSetsOrAnErrorNamingTheFile) {
           ASSERT_TRUE(factory.ok()) << m.name << ": " << pipeline;
           std::vector<ConfigView> views = (*factory)->Parameters();
           for (const std::string& a : list) EXPECT_TRUE(ApplyOverride(a, views).ok()) << m.name << ": " << a;
-          for (const ConfigView& v : views) EXPECT_TRUE(v.CheckRanges().ok()) << m.name << ": " << v.CheckRanges().message();
+          for (const ConfigView& v : views) {
+            EXPECT_TRUE(v.CheckRanges().ok()) << m.name << ": " << v.CheckRanges().message();
+          }
         }
       }
     }
