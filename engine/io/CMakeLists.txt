@@ -5,6 +5,8 @@ locstudio_add_library(io
     carmen_log.cpp
     carmen_log_writer.cpp
     map_server.cpp
+    # parameter files of other tools
+    nav2_params.cpp
     # trajectories
     trajectory_io.cpp
     # datasets
@@ -21,4 +23,4 @@ locstudio_add_library(io
     # any of the above, by content
     format.cpp
   DEPS locstudio::core locstudio::sensors locstudio::maps
-  PRIVATE_DEPS ZLIB::ZLIB yaml-cpp opencv_core opencv_imgcodecs)
+  PRIVATE_DEPS ZLIB::ZLIB PkgConfig::LIBDEFLATE yaml-cpp opencv_core opencv_imgcodecs)

@@ -12,6 +12,7 @@
 #include "engine/core/config_io.h"
 #include "engine/core/file_util.h"
 #include "engine/core/parse.h"
+#include "engine/core/yaml_emit.h"
 #include "engine/core/yaml_keys.h"
 #include "engine/project/pipeline_run.h"
 
@@ -164,34 +165,40 @@ Expected<std::vector<ParameterSet>> ReadParameterSets(const std::string& path, c
 
 std::string ParameterSetsToYaml(const std::vector<ParameterSet>& sets) {
   YAML::Emitter out;
+  ConfigureYamlEmitter(out);
   out << YAML::Comment("locstudio parameter sets (the studio's Parameters dock): per pipeline of the project, the\n"
                        "values that differ from its defaults, and the seeds. locstudio-batch report --param-set NAME\n"
                        "runs the project with one of them.")
       << YAML::Newline;
   out << YAML::BeginMap << YAML::Key << "schema_version" << YAML::Value << 1;
-  out << YAML::Key << "sets" << YAML::Value << YAML::BeginSeq;
+  out << YAML::Key << "sets" << YAML::Value;
+  if (sets.empty()) out << YAML::Flow;
+  out << YAML::BeginSeq;
   for (const ParameterSet& s : sets) {
-    out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << YAML::DoubleQuoted << s.name;
-    out << YAML::Key << "seed" << YAML::Value << s.seed;
+    out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << s.name;
+    out << YAML::Key << "seed" << YAML::Value << std::to_string(s.seed);
     if (!s.seeds.empty()) {
       out << YAML::Key << "seeds" << YAML::Value << YAML::BeginMap;
-      for (const auto& [pipeline, seed] : s.seeds) out << YAML::Key << pipeline << YAML::Value << seed;
+      for (const auto& [pipeline, seed] : s.seeds) out << YAML::Key << pipeline << YAML::Value << std::to_string(seed);
       out << YAML::EndMap;
     }
-    out << YAML::Key << "params" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "params" << YAML::Value;
+    if (s.assignments.empty()) out << YAML::Flow;
+    out << YAML::BeginMap;
     for (const auto& [pipeline, list] : s.assignments) {
-      out << YAML::Key << pipeline << YAML::Value << YAML::BeginMap;
+      out << YAML::Key << pipeline << YAML::Value;
+      if (list.empty()) out << YAML::Flow;
+      out << YAML::BeginMap;
       for (const std::string& a : list) {
         const auto eq = a.find('=');
-        if (eq == std::string::npos) continue;
-        out << YAML::Key << a.substr(0, eq) << YAML::Value << YAML::DoubleQuoted << a.substr(eq + 1);
+        if (eq != std::string::npos) out << YAML::Key << a.substr(0, eq) << YAML::Value << a.substr(eq + 1);
       }
       out << YAML::EndMap;
     }
     out << YAML::EndMap << YAML::EndMap;
   }
   out << YAML::EndSeq << YAML::EndMap;
-  return std::string(out.c_str()) + "\n";
+  return YamlText(out);
 }
 
 Status WriteParameterSets(const std::string& path, const std::vector<ParameterSet>& sets) {

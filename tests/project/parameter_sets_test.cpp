@@ -7,11 +7,13 @@
 
 #include <cmath>
 
+#include "engine/core/config_io.h"
 #include "engine/core/parse.h"
 #include "engine/project/parameter_sets.h"
 #include "tests/testing/mutations.h"
 #include "tests/testing/registry.h"
 #include "tests/testing/test_data.h"
+#include "tests/testing/yaml_values.h"
 
 namespace locstudio {
 namespace {
@@ -58,16 +60,22 @@ TEST(ParameterSetsFile, RoundTripsThroughAnAtomicWrite) {
 
 TEST(ParameterSetsFile, NamesThatYamlWouldMisreadComeBackAsWritten) {
   std::vector<ParameterSet> sets;
-  for (const char* name : {"Null", "~", "true", "123", "a: b", "#x", " padded ", "two\nlines", "ünï ☃", "-", "'q\"",
-                           "[1, 2]"}) {
+  for (const std::string& v : testing::AwkwardYamlStrings()) {
+    if (v.empty()) continue;  // a set needs a name
     ParameterSet s;
-    s.name = name;
+    s.name = v;
+    s.seed = sets.size();
+    s.assignments["amcl"] = {"amcl.laser_model_type=beam"};
+    s.assignments["odom"] = {};
     sets.push_back(s);
   }
-  auto back = Parse(ParameterSetsToYaml(sets));
-  ASSERT_TRUE(back.ok()) << back.status().message() << "\n" << ParameterSetsToYaml(sets);
-  ASSERT_EQ(back->size(), sets.size());
-  for (std::size_t i = 0; i < sets.size(); ++i) EXPECT_EQ((*back)[i].name, sets[i].name);
+  const std::string yaml = ParameterSetsToYaml(sets);
+  auto back = Parse(yaml);
+  ASSERT_TRUE(back.ok()) << back.status().message() << "\n" << yaml;
+  EXPECT_EQ(*back, sets) << yaml;
+  auto none = Parse(ParameterSetsToYaml({}));
+  ASSERT_TRUE(none.ok());
+  EXPECT_TRUE(none->empty());
 }
 
 TEST(ParameterSetsFile, AMissingFileIsNoSets) {
@@ -107,29 +115,38 @@ TEST(ParameterSetsFile, BadValuesAreErrorsNamingFileAndLine) {
 
 TEST(ParameterSetsFile, FuzzedVariantsGiveSetsOrAnErrorNamingTheFile) {
   const std::string valid = ParameterSetsToYaml(TwoSets());
-  int rejected = 0, accepted = 0;
-  for (const auto& m : testing::Mutate(valid, 5)) {
-    auto sets = Parse(m.text, "fuzz.yaml");
-    if (!sets.ok()) {
-      ++rejected;
-      EXPECT_NE(sets.status().message().find("fuzz.yaml"), std::string::npos) << m.name;
-      continue;
-    }
-    ++accepted;
-    // What is accepted holds only values the field tables allow.
-    for (const ParameterSet& s : *sets) {
-      std::vector<PipelineSpec> specs = Pipelines();
-      EXPECT_TRUE(ApplyParameterSet(s, &specs).ok()) << m.name;
-      for (const PipelineSpec& spec : specs) {
-        for (const ParamSetting& p : spec.params) {
-          const auto number = ParseDouble(p.value);
-          EXPECT_TRUE(!number || std::isfinite(*number)) << m.name << ": " << p.key << "=" << p.value;
+  int variants = 0, errors = 0;
+  for (std::uint64_t seed = 5; seed <= 7; ++seed) {
+    for (const auto& m : testing::Mutate(valid, seed)) {
+      auto sets = Parse(m.text, "fuzz.yaml");
+      ++variants;
+      if (!sets.ok()) {
+        ++errors;
+        EXPECT_EQ(sets.status().message().rfind("fuzz.yaml", 0), 0u) << m.name << ": " << sets.status().message();
+        continue;
+      }
+      // Accepted: named sets whose every value applies to the project's
+      // pipelines and is finite and in range.
+      for (const ParameterSet& set : *sets) {
+        EXPECT_FALSE(set.name.empty()) << m.name;
+        std::vector<PipelineSpec> specs = Pipelines();
+        ASSERT_TRUE(ApplyParameterSet(set, &specs).ok()) << m.name;
+        for (const PipelineSpec& spec : specs) {
+          auto factory = testing::Registry()->MakeFactory(spec.pipeline);
+          ASSERT_TRUE(factory.ok());
+          std::vector<ConfigView> views = (*factory)->Parameters();
+          for (const ParamSetting& p : spec.params) {
+            const auto number = ParseDouble(p.value);
+            EXPECT_TRUE(!number || std::isfinite(*number)) << m.name << ": " << p.key << "=" << p.value;
+            EXPECT_TRUE(ApplyOverride(p.section + "." + p.key + "=" + p.value, views).ok()) << m.name;
+          }
+          for (const ConfigView& v : views) EXPECT_TRUE(v.CheckRanges().ok()) << m.name << ": " << v.CheckRanges().message();
         }
       }
     }
   }
-  EXPECT_GT(rejected, 10) << "a reader that accepts every mutation checks nothing";
-  EXPECT_GT(accepted, 0);
+  EXPECT_GT(errors, variants / 4);  // the mutations do reach the checks
+  EXPECT_LT(errors, variants);      // and harmless ones are accepted
 }
 
 TEST(ApplyParameterSet, ReplacesEachPipelinesParametersAndSeeds) {

@@ -36,6 +36,7 @@ locstudio_add_studio_test(model SOURCES studio_model_test.cpp DEPS locstudio::st
 locstudio_add_studio_test(one_run_path SOURCES one_run_path_test.cpp DEPS locstudio::studio nlohmann_json::nlohmann_json)
 target_compile_definitions(test_studio_one_run_path PRIVATE LOCSTUDIO_BATCH="$<TARGET_FILE:locstudio-batch>")
 add_dependencies(test_studio_one_run_path locstudio-batch)
+locstudio_add_studio_test(recovery_store SOURCES recovery_store_test.cpp DEPS locstudio::gui_app)
 locstudio_add_studio_test(features XVFB SOURCES studio_features_test.cpp DEPS locstudio::gui_app)
 
 # Not a test: saves screenshots of the main window's docks (see the file).

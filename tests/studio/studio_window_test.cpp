@@ -139,7 +139,17 @@ TEST_F(StudioWindowTest, PlacingGtPointsOnTheMapChangesTheRmseTable) {
   QTest::mouseClick(window_->mapView(), Qt::LeftButton, {}, window_->mapView()->toWidget(off).toPoint());
   ASSERT_EQ(window_->gtModel()->rowCount(), n0 + 2);
   EXPECT_EQ(RmseCell(0, 1), m + "/" + m);
-  EXPECT_GT(RmseCell(0, 4).toDouble(), rmse_one.toDouble() + 0.3);
+  EXPECT_GT(RmseCell(0, 4).toDouble(), rmse_one.toDouble());
+  // The table shows the run's errors at the points as they are now: the new
+  // point is about 1.5 m from the run's estimate (the run's own error aside).
+  const QString shown = RmseCell(0, 0);  // "pipeline #id"
+  const RunRecord* run = window_->runsModel()->runAt(window_->runsModel()->rowOfId(shown.section('#', 1).toInt()));
+  ASSERT_NE(run, nullptr) << shown.toStdString();
+  ASSERT_TRUE(run->gt_points.has_value());
+  ASSERT_EQ(run->gt_points->points.size(), static_cast<std::size_t>(n0 + 2));
+  const GtPointError& last = run->gt_points->points.back();
+  EXPECT_GT(std::hypot(last.dx_m, last.dy_m), 1.0) << run->pipeline;
+  EXPECT_EQ(RmseCell(0, 4).toStdString(), QString::number(run->gt_points->rmse_xy_m, 'f', 3).toStdString());
   QTest::qWait(30);
   const double gap = watch.Stop();
   window_->gtPanel()->placeButton()->click();

@@ -1,9 +1,10 @@
-#include "engine/mcl/nav2_params.h"
+#include "engine/io/nav2_params.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
+#include "engine/mcl/amcl.h"
 #include "tests/testing/test_data.h"
 
 namespace locstudio {
@@ -92,8 +93,9 @@ TEST(Nav2ParamsTest, LoadsTheAmclBlockOfARealParamsFile) {
   const std::string path = dir.File("nav2_params.yaml");
   ::locstudio::testing::WriteText(path, kNav2Params);
   AmclConfig c;
+  ConfigView view = Bind("amcl", c);
   std::vector<std::string> ignored;
-  const Status s = LoadNav2AmclParams(path, &c, &ignored);
+  const Status s = LoadNav2AmclParams(path, view, &ignored);
   ASSERT_TRUE(s.ok()) << s.ToString();
   EXPECT_DOUBLE_EQ(c.alpha1, 0.15);
   EXPECT_DOUBLE_EQ(c.alpha3, 0.25);
@@ -133,46 +135,79 @@ TEST(Nav2ParamsTest, UnknownKeyIsAnErrorNamingKeyFileAndLine) {
   const std::string anchor = "    alpha5: 0.1\n";
   text.insert(text.find(anchor) + anchor.size(), "    alpha6: 0.1\n");  // becomes line 9
   AmclConfig c;
-  const Status s = LoadNav2AmclParamsText(text, "robot/nav2_params.yaml", &c);
+  ConfigView view = Bind("amcl", c);
+  const Status s = LoadNav2AmclParamsText(text, "robot/nav2_params.yaml", view);
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("robot/nav2_params.yaml:9"), std::string::npos) << s.message();
   EXPECT_NE(s.message().find("alpha6"), std::string::npos) << s.message();
   EXPECT_DOUBLE_EQ(c.alpha1, 0.2);  // nothing applied
 }
 
+TEST(Nav2ParamsTest, ARepeatedParameterIsAnErrorAtItsLine) {
+  AmclConfig c;
+  ConfigView view = Bind("amcl", c);
+  Status s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    alpha1: 0.3\n    alpha1: 0.4\n", "p.yaml", view);
+  EXPECT_EQ(s.message(), "p.yaml:4: duplicate key 'amcl.ros__parameters.alpha1'");
+  // Two spellings of one field (nav2's and ROS 1's) are a repeat too.
+  s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    z_hit: 0.5\n    laser_z_hit: 0.6\n", "p.yaml", view);
+  EXPECT_NE(s.message().find("p.yaml:4: amcl.laser_z_hit sets laser_z_hit, which 'z_hit' already set"),
+            std::string::npos)
+      << s.message();
+  s = LoadNav2AmclParamsText("amcl:\n  ros__parameters: {}\n/amcl:\n  ros__parameters: {}\n", "p.yaml", view);
+  EXPECT_NE(s.message().find("p.yaml:3: both 'amcl' and '/amcl'"), std::string::npos) << s.message();
+  s = LoadNav2AmclParamsText("amcl:\n  ros__parameters: {}\namcl: {}\n", "p.yaml", view);
+  EXPECT_EQ(s.message(), "p.yaml:3: duplicate key 'amcl'");
+  EXPECT_DOUBLE_EQ(c.alpha1, AmclConfig().alpha1);  // nothing applied
+}
+
 TEST(Nav2ParamsTest, BadValuesAndMissingNodesAreErrors) {
   AmclConfig c;
-  Status s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    max_particles: lots\n", "p.yaml", &c);
+  ConfigView view = Bind("amcl", c);
+  Status s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    max_particles: lots\n", "p.yaml", view);
   EXPECT_NE(s.message().find("p.yaml:3"), std::string::npos) << s.message();
   EXPECT_NE(s.message().find("max_particles"), std::string::npos) << s.message();
   s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    laser_model_type: likelihood_field_probe\n",
-                             "p.yaml", &c);
+                             "p.yaml", view);
   EXPECT_NE(s.message().find("laser_model_type"), std::string::npos) << s.message();
   s = LoadNav2AmclParamsText(
       "amcl:\n  ros__parameters:\n    laser_model_type: likelihood_field_prob\n    do_beamskip: True\n", "p.yaml",
-      &c);
+      view);
   EXPECT_TRUE(s.ok()) << s.ToString();
   EXPECT_EQ(c.laser_model_type, "likelihood_field_prob");
   EXPECT_TRUE(c.do_beamskip);
-  s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    robot_model_type: tracked\n", "p.yaml", &c);
+  s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    robot_model_type: tracked\n", "p.yaml", view);
   EXPECT_NE(s.message().find("robot_model_type"), std::string::npos) << s.message();
-  s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    alpha1: [1, 2]\n", "p.yaml", &c);
+  s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    alpha1: [1, 2]\n", "p.yaml", view);
   EXPECT_NE(s.message().find("p.yaml:3"), std::string::npos) << s.message();
-  s = LoadNav2AmclParamsText("bt_navigator:\n  ros__parameters: {}\n", "p.yaml", &c);
+  s = LoadNav2AmclParamsText("bt_navigator:\n  ros__parameters: {}\n", "p.yaml", view);
   EXPECT_NE(s.message().find("no 'amcl:' node"), std::string::npos) << s.message();
-  s = LoadNav2AmclParamsText("amcl:\n  alpha1: 0.1\n", "p.yaml", &c);
+  s = LoadNav2AmclParamsText("amcl:\n  alpha1: 0.1\n", "p.yaml", view);
   EXPECT_NE(s.message().find("ros__parameters"), std::string::npos) << s.message();
-  s = LoadNav2AmclParamsText("amcl: [\n", "p.yaml", &c);
+  s = LoadNav2AmclParamsText("amcl: [\n", "p.yaml", view);
   EXPECT_NE(s.message().find("p.yaml"), std::string::npos) << s.message();
-  EXPECT_FALSE(LoadNav2AmclParams("/nonexistent/nav2_params.yaml", &c).ok());
+  EXPECT_FALSE(LoadNav2AmclParams("/nonexistent/nav2_params.yaml", view).ok());
+}
+
+TEST(Nav2ParamsTest, AnErrorLeavesEveryValueAsItWas) {
+  AmclConfig c;
+  const AmclConfig before = c;
+  ConfigView view = Bind("amcl", c);
+  const Status s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    alpha1: 0.31\n    z_hit: 0.7\n"
+                                          "    max_particles: lots\n",
+                                          "p.yaml", view);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("p.yaml:5"), std::string::npos) << s.message();
+  EXPECT_EQ(c.alpha1, before.alpha1) << "applied before the bad value, and put back";
+  EXPECT_EQ(c.laser_z_hit, before.laser_z_hit);
 }
 
 TEST(Nav2ParamsTest, AcceptsRos1NamesAndRos2Booleans) {
   AmclConfig c;
+  ConfigView view = Bind("amcl", c);
   const Status s = LoadNav2AmclParamsText(
       "amcl:\n  ros__parameters:\n    odom_model_type: omni-corrected\n    laser_max_beams: 30\n"
       "    kld_err: 0.02\n    odom_alpha2: 0.3\n    use_sim_time: True\n",
-      "p.yaml", &c);
+      "p.yaml", view);
   ASSERT_TRUE(s.ok()) << s.ToString();
   EXPECT_EQ(c.robot_model_type, "omnidirectional");
   EXPECT_EQ(c.max_beams, 30);

@@ -9,7 +9,7 @@
 //     ros__parameters: ...
 //
 // Only the `amcl` node is read; other nodes are ignored. Inside it:
-//  * keys with a meaning here are applied: the AmclConfig field names, the
+//  * keys with a meaning here are applied: the AMCL field names, the
 //    nav2 spellings of the laser mixture (z_hit, z_short, z_max, z_rand,
 //    sigma_hit, lambda_short -> laser_*), robot_model_type values
 //    "nav2_amcl::DifferentialMotionModel" / "nav2_amcl::OmniMotionModel",
@@ -23,16 +23,18 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/core/config.h"
 #include "engine/core/status.h"
-#include "engine/mcl/amcl.h"
 
 namespace locstudio {
 
-// Applies the file's amcl parameters to *config (which keeps its other
-// values). The keys accepted but not applied go to *ignored, in file order.
-Status LoadNav2AmclParams(const std::string& path, AmclConfig* config, std::vector<std::string>* ignored = nullptr);
+// Applies the file's amcl parameters to `amcl`, the AMCL section's view
+// (e.g. Bind("amcl", amcl_config)), through its field table; fields the
+// file does not set keep their values, and on an error none changes. The
+// keys accepted but not applied go to *ignored, in file order.
+Status LoadNav2AmclParams(const std::string& path, ConfigView& amcl, std::vector<std::string>* ignored = nullptr);
 // Same for text; `source` names the file in messages.
-Status LoadNav2AmclParamsText(std::string_view text, const std::string& source, AmclConfig* config,
+Status LoadNav2AmclParamsText(std::string_view text, const std::string& source, ConfigView& amcl,
                               std::vector<std::string>* ignored = nullptr);
 
 }  // namespace locstudio
