@@ -80,7 +80,7 @@ BENCHMARK(BM_LikelihoodFieldWeigh)->Args({5000, 180})->Args({2000, 60})->Unit(be
 
 void BM_BeamModelWeigh(benchmark::State& state) {
   LaserModelConfig c;
-  c.laser_model_type = "beam";
+  c.laser_model_type = LaserModelType::kBeam;
   c.max_beams = 60;
   auto model = MakeLaserModel(*Floor(), c);
   model->SetScan(Scan(181));

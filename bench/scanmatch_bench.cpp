@@ -41,8 +41,8 @@ void BM_ScanMatch(benchmark::State& state) {
   for (std::size_t k = 0; k < 30; ++k) {
     lo.AddScan(testing::SimulateScan(scene.world, scene.path[k], scene.sim, &rng), std::nullopt);
   }
-  MatchGridParams mp{config.occupied_prob, config.match_max_distance_m, config.match_sigma_m, config.normal_radius_m,
-                     2 * CorrelativeWindowCells(CorrelativeSearchParams{}, config.resolution_m)};
+  MatchGridParams mp = config.match;
+  mp.padding_cells = 2 * CorrelativeWindowCells(config.search, config.submap.resolution_m);
   MatchGrid grid;
   grid.Build(*lo.matching_submap(), mp);
   const Pose2 truth = scene.path[31];
@@ -50,10 +50,9 @@ void BM_ScanMatch(benchmark::State& state) {
   ScanToPoints(testing::SimulateScan(scene.world, truth, scene.sim, &rng), config.max_range_m, &points);
   const Pose2 predicted = truth * Pose2(0.05, 0.03, 0.02);
   CorrelativeScanMatcher matcher;
-  PoseRefineParams rp;
   for (auto _ : state) {
-    const CorrelativeMatch m = matcher.Match(grid, points, predicted, CorrelativeSearchParams{});
-    const PoseRefineResult r = RefinePose(grid, points, m.T_map_base, predicted, rp);
+    const CorrelativeMatch m = matcher.Match(grid, points, predicted, config.search);
+    const PoseRefineResult r = RefinePose(grid, points, m.T_map_base, predicted, config.refine);
     benchmark::DoNotOptimize(r.T_map_base);
   }
   state.counters["points"] = static_cast<double>(points.size());
@@ -124,7 +123,7 @@ void BM_LidarOdometryIntel(benchmark::State& state) {
     return;
   }
   const Trajectory corrected = GroundTruthTrajectory(*log);
-  const LidarOdometryConfig config;
+  const LidarOdomPipelineConfig config;
   for (auto _ : state) {
     LidarOdomLocalizer localizer(config);
     auto run = RunLocalizer(*log, localizer, InitialPose::At(corrected[0].pose.ToPose2()));

@@ -1,5 +1,6 @@
 #include "engine/core/config.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -28,6 +29,33 @@ std::string Trim(std::string_view s) {
   return std::string(s.substr(b, e - b));
 }
 
+// The keys an unknown `key` may have meant: those of the deepest group
+// (dotted prefix) of `key` that exists, relative to it; at the top level,
+// the plain keys and each group once as "group.*".
+std::string KnownKeysFor(const std::vector<BoundField>& fields, std::string_view key) {
+  std::string group(key);
+  for (;;) {
+    const auto dot = group.rfind('.');
+    group = dot == std::string::npos ? std::string() : group.substr(0, dot);
+    const std::string prefix = group.empty() ? "" : group + ".";
+    std::string known;
+    std::vector<std::string> groups;
+    for (const auto& f : fields) {
+      const std::string& k = f.info->key;
+      if (k.compare(0, prefix.size(), prefix) != 0) continue;
+      std::string rest = k.substr(prefix.size());
+      const auto sub = rest.find('.');
+      if (sub != std::string::npos) {
+        rest = rest.substr(0, sub) + ".*";
+        if (std::find(groups.begin(), groups.end(), rest) != groups.end()) continue;
+        groups.push_back(rest);
+      }
+      known += (known.empty() ? "" : ", ") + rest;
+    }
+    if (!known.empty() || group.empty()) return group.empty() ? known : group + ".{" + known + "}";
+  }
+}
+
 }  // namespace
 
 const BoundField* ConfigView::Find(std::string_view key) const {
@@ -37,14 +65,32 @@ const BoundField* ConfigView::Find(std::string_view key) const {
   return nullptr;
 }
 
+bool ConfigView::HasGroup(std::string_view prefix) const {
+  for (const auto& f : fields_) {
+    const std::string& k = f.info->key;
+    if (k.size() > prefix.size() && k[prefix.size()] == '.' && std::string_view(k).substr(0, prefix.size()) == prefix) {
+      return true;
+    }
+  }
+  return false;
+}
+
 std::string ConfigView::GetText(const BoundField& field) const {
   return std::visit(
-      [](auto* p) -> std::string {
-        using T = std::remove_pointer_t<decltype(p)>;
-        if constexpr (std::is_same_v<T, double>) return FormatDouble(*p);
-        if constexpr (std::is_same_v<T, int>) return std::to_string(*p);
-        if constexpr (std::is_same_v<T, bool>) return *p ? "true" : "false";
-        if constexpr (std::is_same_v<T, std::string>) return *p;
+      [&field](auto p) -> std::string {
+        using T = decltype(p);
+        if constexpr (std::is_same_v<T, double*>) return FormatDouble(*p);
+        if constexpr (std::is_same_v<T, int*>) return std::to_string(*p);
+        if constexpr (std::is_same_v<T, bool*>) return *p ? "true" : "false";
+        if constexpr (std::is_same_v<T, std::string*>) return *p;
+        if constexpr (std::is_same_v<T, EnumRef>) {
+          const int v = p.get(p.member);
+          const FieldInfo& info = *field.info;
+          for (std::size_t i = 0; i < info.enum_values.size(); ++i) {
+            if (info.enum_values[i] == v) return info.choices[i];
+          }
+          return std::to_string(v);  // not a named value: CheckRanges reports it
+        }
       },
       field.ref);
 }
@@ -53,9 +99,7 @@ Status ConfigView::SetFromText(std::string_view key, std::string_view raw) {
   const BoundField* field = Find(key);
   const std::string name = section_ + "." + std::string(key);
   if (field == nullptr) {
-    std::string known;
-    for (const auto& f : fields_) known += (known.empty() ? "" : ", ") + f.info->key;
-    return InvalidArgument("unknown parameter '" + name + "' (known: " + known + ")");
+    return InvalidArgument("unknown parameter '" + name + "' (known: " + KnownKeysFor(fields_, key) + ")");
   }
   const FieldInfo& info = *field->info;
   const std::string value = Trim(raw);
@@ -98,14 +142,20 @@ Status ConfigView::SetFromText(std::string_view key, std::string_view raw) {
     case FieldType::kString:  // verbatim: a title or path may begin or end with a space
       *std::get<std::string*>(field->ref) = std::string(raw);
       return Status::Ok();
-    case FieldType::kChoice: {
+    case FieldType::kChoice:
+    case FieldType::kEnum: {
       std::string options;
-      for (const auto& c : info.choices) {
-        if (c == value) {
-          *std::get<std::string*>(field->ref) = value;
+      for (std::size_t i = 0; i < info.choices.size(); ++i) {
+        if (info.choices[i] == value) {
+          if (info.type == FieldType::kEnum) {
+            const EnumRef& e = std::get<EnumRef>(field->ref);
+            e.set(e.member, info.enum_values[i]);
+          } else {
+            *std::get<std::string*>(field->ref) = value;
+          }
           return Status::Ok();
         }
-        options += (options.empty() ? "" : ", ") + c;
+        options += (options.empty() ? "" : ", ") + info.choices[i];
       }
       return InvalidArgument(name + ": expected one of " + options + ", got '" + value + "'");
     }
@@ -127,6 +177,15 @@ Status ConfigView::CheckRanges() const {
       bool found = false;
       for (const auto& c : info.choices) found = found || c == s;
       if (!found) return InvalidArgument(section_ + "." + info.key + " = '" + s + "' is not a known choice");
+      continue;
+    } else if (info.type == FieldType::kEnum) {
+      const EnumRef& e = std::get<EnumRef>(f.ref);
+      const int value = e.get(e.member);
+      bool found = false;
+      for (const int c : info.enum_values) found = found || c == value;
+      if (!found) {
+        return InvalidArgument(section_ + "." + info.key + " = " + std::to_string(value) + " is not a known choice");
+      }
       continue;
     } else {
       continue;

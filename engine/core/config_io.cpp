@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -58,7 +59,8 @@ std::string RangeComment(const FieldInfo& info) {
       return "[" + lo + ", " + hi + "]" + (info.unit.empty() ? "" : " " + info.unit);
     }
     case FieldType::kBool: return "true|false";
-    case FieldType::kChoice: {
+    case FieldType::kChoice:
+    case FieldType::kEnum: {
       std::string c;
       for (const auto& s : info.choices) c += (c.empty() ? "" : "|") + s;
       return c;
@@ -66,6 +68,52 @@ std::string RangeComment(const FieldInfo& info) {
     case FieldType::kString: return "text";
   }
   return "";
+}
+
+// Writes `fields` (all keys start with `prefix`) at `depth`: a plain key as
+// key: value, the fields of a group (the next dotted part) as one nested
+// mapping where the group first appears.
+void EmitFields(const ConfigView& view, const std::vector<const BoundField*>& fields, const std::string& prefix,
+                int depth, bool with_comments, std::string* out) {
+  const std::string indent(static_cast<std::size_t>(2 * depth), ' ');
+  std::vector<std::string> groups_done;
+  for (const BoundField* f : fields) {
+    const std::string rest = f->info->key.substr(prefix.size());
+    const auto dot = rest.find('.');
+    if (dot == std::string::npos) {
+      if (with_comments) *out += indent + "# " + f->info->description + " (" + RangeComment(*f->info) + ")\n";
+      std::string value = view.GetText(*f);
+      if (f->info->type == FieldType::kString || f->info->has_choices()) value = QuoteIfNeeded(value);
+      *out += indent + rest + ": " + value + "\n";
+      continue;
+    }
+    const std::string group = rest.substr(0, dot);
+    if (std::find(groups_done.begin(), groups_done.end(), group) != groups_done.end()) continue;
+    groups_done.push_back(group);
+    const std::string group_prefix = prefix + group + ".";
+    std::vector<const BoundField*> members;
+    for (const BoundField* g : fields) {
+      if (g->info->key.compare(0, group_prefix.size(), group_prefix) == 0) members.push_back(g);
+    }
+    *out += indent + group + ":\n";
+    EmitFields(view, members, group_prefix, depth + 1, with_comments, out);
+  }
+}
+
+// The keys of one section; a mapping under a key is the group of that
+// key's nested fields (amcl: {lidar_odom: {search: {linear_window: 0.3}}}),
+// and a dotted key names a nested field directly (lidar_odom.search.x: 1).
+// Keys repeated in either spelling are errors.
+Status LoadSection(const YAML::Node& section, const std::string& source, ConfigView& view) {
+  return ForEachYamlLeaf(section, source, view.section(), [&](const YAML::Node& key_node, const std::string& key,
+                                                              const YAML::Node& value) -> Status {
+    if (!value.IsScalar()) {
+      return ParseError(source, YamlLine(value), view.section() + "." + key + ": expected a single value");
+    }
+    Status s = view.SetFromText(key, value.Scalar());
+    if (!s.ok()) return ParseError(source, YamlLine(key_node), s.message());
+    return Status::Ok();
+  });
 }
 
 }  // namespace
@@ -80,32 +128,22 @@ Status LoadConfigYamlText(std::string_view yaml_text, const std::string& source,
   }
   if (root.IsNull()) return Status::Ok();  // empty file: all defaults
   if (!root.IsMap()) return ParseError(source, YamlLine(root), "expected a mapping of sections at the top level");
-  for (const auto& section : root) {
-    if (!section.first.IsScalar()) return ParseError(source, YamlLine(section.first), "expected a section name");
-    const std::string name = section.first.Scalar();
+  return ForEachYamlKey(root, source, "", [&](const YAML::Node& key_node, const std::string& name,
+                                              const YAML::Node& section) -> Status {
     ConfigView* view = FindView(views, name);
     if (view == nullptr) {
-      if (allow_unknown_sections) continue;
+      if (allow_unknown_sections) return Status::Ok();
       std::string known;
       for (const auto& v : views) known += (known.empty() ? "" : ", ") + v.section();
-      return ParseError(source, YamlLine(section.first), "unknown section '" + name + "' (expected one of: " + known + ")");
+      return ParseError(source, YamlLine(key_node),
+                        "unknown section '" + name + "' (expected one of: " + known + ")");
     }
-    if (section.second.IsNull()) continue;
-    if (!section.second.IsMap()) {
-      return ParseError(source, YamlLine(section.second), "section '" + name + "' must be a mapping of key: value");
+    if (section.IsNull()) return Status::Ok();
+    if (!section.IsMap()) {
+      return ParseError(source, YamlLine(section), "section '" + name + "' must be a mapping of key: value");
     }
-    for (const auto& kv : section.second) {
-      const long line = YamlLine(kv.first);
-      if (!kv.first.IsScalar()) return ParseError(source, line, "expected a parameter name in section '" + name + "'");
-      const std::string key = kv.first.Scalar();
-      if (!kv.second.IsScalar()) {
-        return ParseError(source, YamlLine(kv.second), name + "." + key + ": expected a single value");
-      }
-      Status s = view->SetFromText(key, kv.second.Scalar());
-      if (!s.ok()) return ParseError(source, line, s.message());
-    }
-  }
-  return Status::Ok();
+    return LoadSection(section, source, *view);
+  });
 }
 
 Status LoadConfigYamlFile(const std::string& path, std::vector<ConfigView>& views, bool allow_unknown_sections) {
@@ -120,15 +158,17 @@ Status ApplyOverride(std::string_view assignment, std::vector<ConfigView>& views
   }
   const std::string_view lhs = assignment.substr(0, eq);
   const std::string_view value = assignment.substr(eq + 1);
-  const auto dot = lhs.rfind('.');
-  if (dot != std::string_view::npos) {
-    ConfigView* view = FindView(views, lhs.substr(0, dot));
-    if (view == nullptr) {
-      return InvalidArgument("override '" + std::string(assignment) + "': unknown section '" +
-                             std::string(lhs.substr(0, dot)) + "'");
+  // section.key, where the key may itself be dotted (amcl.lidar_odom.search.linear_window).
+  ConfigView* section = nullptr;
+  for (auto& v : views) {
+    const std::string& name = v.section();
+    if (lhs.size() > name.size() && lhs[name.size()] == '.' && lhs.substr(0, name.size()) == name &&
+        (section == nullptr || name.size() > section->section().size())) {
+      section = &v;
     }
-    return view->SetFromText(lhs.substr(dot + 1), value);
   }
+  if (section != nullptr) return section->SetFromText(lhs.substr(section->section().size() + 1), value);
+  // A key without its section, when only one view has it.
   ConfigView* owner = nullptr;
   for (auto& v : views) {
     if (v.Find(lhs) != nullptr) {
@@ -140,20 +180,24 @@ Status ApplyOverride(std::string_view assignment, std::vector<ConfigView>& views
       owner = &v;
     }
   }
-  if (owner == nullptr) return InvalidArgument("override '" + std::string(assignment) + "': unknown parameter");
-  return owner->SetFromText(lhs, value);
+  if (owner != nullptr) return owner->SetFromText(lhs, value);
+  const auto dot = lhs.find('.');
+  if (dot != std::string_view::npos) {
+    std::string known;
+    for (const auto& v : views) known += (known.empty() ? "" : ", ") + v.section();
+    return InvalidArgument("override '" + std::string(assignment) + "': unknown section '" +
+                           std::string(lhs.substr(0, dot)) + "' (known: " + known + ")");
+  }
+  return InvalidArgument("override '" + std::string(assignment) + "': unknown parameter");
 }
 
 std::string ConfigToYaml(const std::vector<ConfigView>& views, bool with_comments) {
   std::string out;
   for (const auto& view : views) {
     out += view.section() + ":\n";
-    for (const auto& f : view.fields()) {
-      if (with_comments) out += "  # " + f.info->description + " (" + RangeComment(*f.info) + ")\n";
-      std::string value = view.GetText(f);
-      if (f.info->type == FieldType::kString || f.info->type == FieldType::kChoice) value = QuoteIfNeeded(value);
-      out += "  " + f.info->key + ": " + value + "\n";
-    }
+    std::vector<const BoundField*> fields;
+    for (const auto& f : view.fields()) fields.push_back(&f);
+    EmitFields(view, fields, "", 1, with_comments, &out);
   }
   return out;
 }

@@ -1,6 +1,6 @@
 #pragma once
 // Strict walks over YAML mappings for our readers (project.yaml,
-// scenario.yaml, param_sets.yaml): every error names the file and line.
+// scenario.yaml, param_sets.yaml, config files): every error names the file and line.
 // Only YAML::Node is declared here, so yaml-cpp stays out of our headers;
 // the .cpp files that call these include yaml-cpp themselves.
 
@@ -24,6 +24,16 @@ long YamlLine(const YAML::Node& node);
 // (duplicates as 'name.key'; an empty `name` for the top level of a file
 // whose keys need no prefix gives plain 'key').
 Status ForEachYamlKey(
+    const YAML::Node& node, const std::string& file, const std::string& name,
+    const std::function<Status(const YAML::Node& key_node, const std::string& key, const YAML::Node& value)>& fn);
+
+// As ForEachYamlKey, but a mapping under a key holds that key's nested
+// entries (a config's nested groups): fn(key_node, dotted_key, value) is
+// called for each entry that is not a mapping, with the keys on the way
+// joined by '.' ("lidar_odom.search.linear_window"). A key may also be
+// written dotted; an entry reached twice, in either spelling, is a
+// duplicate-key error at FILE:LINE.
+Status ForEachYamlLeaf(
     const YAML::Node& node, const std::string& file, const std::string& name,
     const std::function<Status(const YAML::Node& key_node, const std::string& key, const YAML::Node& value)>& fn);
 

@@ -10,6 +10,7 @@ locstudio_add_library(mcl
     likelihood_field_model.cpp
     mcl.cpp
     motion_model.cpp
+    particle_filter.cpp
     particle_set.cpp
     scan_beams.cpp
   DEPS locstudio::core locstudio::sensors locstudio::maps)

@@ -44,68 +44,45 @@ Status AmclConfig::Validate() const {
 }
 
 Amcl::Amcl(std::shared_ptr<const OccupancyGrid> map, const AmclConfig& config, std::uint64_t seed)
-    : map_(std::move(map)),
+    : ParticleFilter(map,
+                     {"amcl", static_cast<std::size_t>(config.max_particles), config.update_min_d, config.update_min_a},
+                     seed),
       config_(config),
-      rng_(seed),
       motion_model_(config),
-      laser_model_(MakeLaserModel(*map_, config)),
-      free_space_(*map_) {}
+      laser_model_(MakeLaserModel(*map, config)) {}
 
 Expected<std::unique_ptr<Amcl>> Amcl::Create(std::shared_ptr<const OccupancyGrid> map, const AmclConfig& config,
                                              std::uint64_t seed) {
-  LS_RETURN_IF_ERROR(ValidateConfig(config, "amcl"));
-  LS_RETURN_IF_ERROR(ValidateFilterMap(map.get(), "amcl"));
+  LS_RETURN_IF_ERROR(CheckFilterInputs(config, map.get(), "amcl"));
   return std::unique_ptr<Amcl>(new Amcl(std::move(map), config, seed));
 }
 
-void Amcl::AfterReset() {
-  w_slow_ = w_fast_ = 0.0;
-  awaiting_first_update_ = true;
-  updates_since_resample_ = 0;
-  UpdateEstimate();
-}
-
-void Amcl::SetPose(const Pose2& T_map_base, const Eigen::Matrix3d& covariance) {
-  SampleGaussianCloud(T_map_base, covariance, static_cast<std::size_t>(config_.max_particles), rng_, &particles_);
-  AfterReset();
-}
-
-Status Amcl::GlobalLocalization() {
-  if (free_space_.empty()) return InvalidArgument("amcl: the map has no free cells for global localization");
-  particles_.clear();
-  const double w = 1.0 / config_.max_particles;
-  for (int i = 0; i < config_.max_particles; ++i) particles_.push_back({free_space_.Sample(rng_), w});
-  AfterReset();
-  return Status::Ok();
-}
+void Amcl::OnReset() { w_slow_ = w_fast_ = 0.0; }
 
 FilterUpdate Amcl::Update(const Pose2& motion, const LaserScan& scan) {
   FilterUpdate r;
-  r.particles = static_cast<int>(particles_.size());
-  if (particles_.empty()) return r;
-  if (!awaiting_first_update_ && !MotionExceeds(motion, config_.update_min_d, config_.update_min_a)) return r;
-  awaiting_first_update_ = false;
-  r.updated = true;
+  if (!BeginUpdate(motion, &r)) return r;
+  // Probabilistic Robotics Table 8.3: sample the motion (line 4), weigh
+  // (line 5), average the likelihood into w_slow and w_fast (lines 8-10).
   motion_model_.Apply(motion, particles_, rng_);
   r.beams = static_cast<int>(laser_model_->SetScan(scan));
   if (r.beams > 0) {
     NormalizeWeights(particles_);  // so the weighted sum below is the mean likelihood
     const double w_avg = laser_model_->Weigh(particles_);
     if (w_avg > 0.0) {
-      // Probabilistic Robotics Table 8.3, lines 8-10.
       w_slow_ = w_slow_ == 0.0 ? w_avg : w_slow_ + config_.recovery_alpha_slow * (w_avg - w_slow_);
       w_fast_ = w_fast_ == 0.0 ? w_avg : w_fast_ + config_.recovery_alpha_fast * (w_avg - w_fast_);
     }
   }
   NormalizeWeights(particles_);
   r.ess = EffectiveSampleSize(particles_);
-  if (++updates_since_resample_ >= config_.resample_interval) {
-    updates_since_resample_ = 0;
-    if (r.ess < config_.resample_ess_ratio * static_cast<double>(particles_.size()) ||
-        config_.resample_ess_ratio >= 1.0) {
-      r.reset = Resample();
-      r.resampled = true;
-    }
+  // Lines 11-17 at every resample_interval-th update (nav2), optionally only
+  // when the weights have degenerated.
+  if (ResampleDue(config_.resample_interval) &&
+      (r.ess < config_.resample_ess_ratio * static_cast<double>(particles_.size()) ||
+       config_.resample_ess_ratio >= 1.0)) {
+    r.reset = Resample();
+    r.resampled = true;
   }
   UpdateEstimate();
   r.particles = static_cast<int>(particles_.size());
@@ -130,7 +107,7 @@ bool Amcl::Resample() {
         rng_.UniformInt(static_cast<std::int64_t>(i), static_cast<std::int64_t>(pool_.size()) - 1));
     std::swap(pool_[i], pool_[j]);
     Pose2 pose = pool_[i].pose;
-    if (w_diff > 0.0 && !free_space_.empty() && rng_.Uniform() < w_diff) {
+    if (w_diff > 0.0 && !free_space_.empty() && rng_.Uniform() < w_diff) {  // Table 8.3, lines 13-14
       pose = free_space_.Sample(rng_);
       injected = true;
     }

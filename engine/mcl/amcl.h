@@ -29,13 +29,10 @@
 #include <vector>
 
 #include "engine/core/config.h"
-#include "engine/core/rng.h"
-#include "engine/mcl/filter_update.h"
-#include "engine/mcl/free_space_sampler.h"
 #include "engine/mcl/kld_histogram.h"
 #include "engine/mcl/laser_model.h"
 #include "engine/mcl/motion_model.h"
-#include "engine/mcl/particle_set.h"
+#include "engine/mcl/particle_filter.h"
 
 namespace locstudio {
 
@@ -56,45 +53,36 @@ struct AmclConfig : OdomMotionConfig, LaserModelConfig {
   Status Validate() const;
 };
 
-class Amcl {
+class Amcl : public ParticleFilter {
  public:
+  // Resets (SetPose: nav2's "initialpose", GlobalLocalization) start with
+  // max_particles.
   static Expected<std::unique_ptr<Amcl>> Create(std::shared_ptr<const OccupancyGrid> map, const AmclConfig& config,
                                                 std::uint64_t seed);
 
-  // Set-pose (nav2 "initialpose"): max_particles ~ N(pose, covariance).
-  void SetPose(const Pose2& T_map_base, const Eigen::Matrix3d& covariance);
-  // nav2's global localization: max_particles uniform over the free space.
-  Status GlobalLocalization();
-  // See Mcl::Update.
-  FilterUpdate Update(const Pose2& motion, const LaserScan& scan);
+  // Augmented MCL (Table 8.3) with KLD-sampling at resampling.
+  FilterUpdate Update(const Pose2& motion, const LaserScan& scan) override;
 
-  const std::vector<PoseSample>& particles() const { return particles_; }
-  const PoseStatistics& estimate() const { return estimate_; }
   double w_slow() const { return w_slow_; }
   double w_fast() const { return w_fast_; }
 
  private:
   Amcl(std::shared_ptr<const OccupancyGrid> map, const AmclConfig& config, std::uint64_t seed);
-  void AfterReset();
+  void OnReset() override;
+  // The heaviest cluster's mean, as nav2 reports it.
+  void UpdateEstimate() override;
   // KLD-sampling with random injection; returns whether any particle was
   // injected.
   bool Resample();
-  void UpdateEstimate();
 
-  std::shared_ptr<const OccupancyGrid> map_;
   AmclConfig config_;
-  Rng rng_;
   OdomMotionModel motion_model_;
   std::unique_ptr<LaserModel> laser_model_;
-  FreeSpaceSampler free_space_;
   KldHistogram histogram_;
-  std::vector<PoseSample> particles_, pool_, scratch_;
+  std::vector<PoseSample> pool_, scratch_;
   std::vector<int> scratch_bins_;
-  PoseStatistics estimate_;
   double w_slow_ = 0.0;
   double w_fast_ = 0.0;
-  bool awaiting_first_update_ = true;
-  int updates_since_resample_ = 0;
 };
 
 }  // namespace locstudio

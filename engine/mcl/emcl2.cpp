@@ -13,8 +13,9 @@ const FieldTable<Emcl2Config>& Emcl2Config::Fields() {
       FieldTable<C>()
           .Int("num_particles", &C::num_particles, "", 1, 1000000, "number of particles")
           .Double("alpha_threshold", &C::alpha_threshold, "", 0, 1, "expansion reset when alpha is below")
-          .Choice("alpha_mode", &C::alpha_mode, {"non_penetration", "likelihood"},
-                  "alpha: emcl2's non-penetration rate, or emcl's mean beam likelihood")
+          .Enum("alpha_mode", &C::alpha_mode,
+                {{"non_penetration", Emcl2AlphaMode::kNonPenetration}, {"likelihood", Emcl2AlphaMode::kLikelihood}},
+                "alpha: emcl2's non-penetration rate, or emcl's mean beam likelihood")
           .Double("open_space_threshold", &C::open_space_threshold, "", 0, 1,
                   "likelihood mode: no reset unless this fraction of beams is valid")
           .Double("expansion_radius_position", &C::expansion_radius_position, "m", 0, 100,
@@ -55,33 +56,17 @@ Status Emcl2Config::Validate() const {
 }
 
 Emcl2::Emcl2(std::shared_ptr<const OccupancyGrid> map, const Emcl2Config& config, std::uint64_t seed)
-    : map_(std::move(map)),
+    : ParticleFilter(map,
+                     {"emcl2", static_cast<std::size_t>(config.num_particles), config.update_min_d,
+                      config.update_min_a, /*free_max=*/50},
+                     seed),
       config_(config),
-      rng_(seed),
-      scan_model_(*map_, config.laser_likelihood_max_dist),
-      free_space_(*map_, 50) {}
+      scan_model_(*map, config.laser_likelihood_max_dist) {}
 
 Expected<std::unique_ptr<Emcl2>> Emcl2::Create(std::shared_ptr<const OccupancyGrid> map, const Emcl2Config& config,
                                                std::uint64_t seed) {
-  LS_RETURN_IF_ERROR(ValidateConfig(config, "emcl2"));
-  LS_RETURN_IF_ERROR(ValidateFilterMap(map.get(), "emcl2"));
+  LS_RETURN_IF_ERROR(CheckFilterInputs(config, map.get(), "emcl2"));
   return std::unique_ptr<Emcl2>(new Emcl2(std::move(map), config, seed));
-}
-
-void Emcl2::SetPose(const Pose2& T_map_base, const Eigen::Matrix3d& covariance) {
-  SampleGaussianCloud(T_map_base, covariance, static_cast<std::size_t>(config_.num_particles), rng_, &particles_);
-  estimate_ = ComputeStatistics(particles_);
-  awaiting_first_update_ = true;
-}
-
-Status Emcl2::GlobalLocalization() {
-  if (free_space_.empty()) return InvalidArgument("emcl2: the map has no free cells for global localization");
-  particles_.clear();
-  const double w = 1.0 / config_.num_particles;
-  for (int i = 0; i < config_.num_particles; ++i) particles_.push_back({free_space_.Sample(rng_), w});
-  estimate_ = ComputeStatistics(particles_);
-  awaiting_first_update_ = true;
-  return Status::Ok();
 }
 
 void Emcl2::Move(const Pose2& motion) {
@@ -103,8 +88,12 @@ void Emcl2::Move(const Pose2& motion) {
   }
 }
 
-void Emcl2::Weigh() {
-  scan_model_.Weigh(&particles_);
+void Emcl2::Weigh() { scan_model_.Weigh(&particles_); }
+
+void Emcl2::WeighBeforeSensorResets() {
+  for (auto& m : moved_) std::swap(particles_[m.index].pose, m.pose);
+  Weigh();
+  for (auto& m : moved_) std::swap(particles_[m.index].pose, m.pose);
 }
 
 double Emcl2::NonPenetrationRate() {
@@ -139,58 +128,65 @@ void Emcl2::ExpansionReset() {
   }
 }
 
+bool Emcl2::WeighAndTestForReset(std::size_t valid_beams) {
+  NormalizeWeights(particles_);
+  sensor_resets_ = 0;
+  moved_.clear();
+  switch (config_.alpha_mode) {
+    case Emcl2AlphaMode::kLikelihood: {
+      // emcl (v1): alpha = sum_i w_i L(z | x_i) / valid beams, and a reset
+      // only where enough of the beams are valid (not open space).
+      Weigh();
+      double sum = 0.0;
+      for (const auto& p : particles_) sum += p.weight;
+      alpha_ = sum / static_cast<double>(valid_beams);
+      return alpha_ < config_.alpha_threshold && scan_model_.valid_fraction() > config_.open_space_threshold;
+    }
+    case Emcl2AlphaMode::kNonPenetration:
+      break;
+  }
+  // emcl2 weighs first and then checks for penetration. The check reads
+  // only poses, so it goes first here, and the weighing is skipped when an
+  // expansion reset (which sets every weight anew) follows. A particle the
+  // sensor reset moved is weighed at the pose it had, as in emcl2.
+  alpha_ = NonPenetrationRate();
+  const bool expand = alpha_ < config_.alpha_threshold;
+  if (!expand) WeighBeforeSensorResets();
+  return expand;
+}
+
 FilterUpdate Emcl2::Update(const Pose2& motion, const LaserScan& scan) {
   FilterUpdate r;
-  r.particles = static_cast<int>(particles_.size());
-  if (particles_.empty()) return r;
-  if (!awaiting_first_update_ && !MotionExceeds(motion, config_.update_min_d, config_.update_min_a)) return r;
-  awaiting_first_update_ = false;
-  r.updated = true;
-  Move(motion);
+  if (!BeginUpdate(motion, &r)) return r;
+  Move(motion);  // Mcl::motionUpdate
   const std::size_t valid =
       scan_model_.SetScan(scan, config_.laser_min_range, config_.laser_max_range, config_.scan_increment);
   r.beams = static_cast<int>(valid);
   if (valid == 0) {  // emcl2: nothing to weigh with
-    estimate_ = ComputeStatistics(particles_);
+    UpdateEstimate();
     return r;
   }
-  NormalizeWeights(particles_);
-  bool expand;
-  sensor_resets_ = 0;
-  if (config_.alpha_mode == "likelihood") {
-    Weigh();
-    double sum = 0.0;
-    for (const auto& p : particles_) sum += p.weight;
-    alpha_ = sum / static_cast<double>(valid);
-    expand = alpha_ < config_.alpha_threshold && scan_model_.valid_fraction() > config_.open_space_threshold;
-  } else {
-    // emcl2 weighs first and then checks for penetration; the check reads
-    // only poses, so it goes first here, and the weighing is skipped when an
-    // expansion reset (which sets every weight anew) follows. A particle the
-    // sensor reset moved is weighed at the pose it had, as in emcl2.
-    alpha_ = NonPenetrationRate();
-    expand = alpha_ < config_.alpha_threshold;
-    if (!expand) {
-      for (auto& m : moved_) std::swap(particles_[m.index].pose, m.pose);
-      Weigh();
-      for (auto& m : moved_) std::swap(particles_[m.index].pose, m.pose);
-    }
-  }
-  r.emcl_alpha = alpha_;
-  r.reset = expand;
-  r.sensor_resets = static_cast<int>(sensor_resets_);
-  if (expand) {
+  // ExpResetMcl2::sensorUpdate:
+  //   1. w_i *= L(z | x_i)                      (Particle::likelihood)
+  //   2. alpha = nonPenetrationRate()           (sensor resets conflicting particles)
+  //   3. if alpha < alpha_threshold: expansionReset(), then w_i *= L(z | x_i) again
+  //   4. if normalizeBelief() > 1e-6: resampling()
+  const bool expand = WeighAndTestForReset(valid);  // 1, 2
+  if (expand) {                                     // 3
     ExpansionReset();
     Weigh();
   }
-  const double sum = NormalizeWeights(particles_);
+  const double sum = NormalizeWeights(particles_);  // 4
   r.ess = EffectiveSampleSize(particles_);
-  if (sum > 1e-6) {  // emcl2: resample unless the belief vanished
+  if (sum > 1e-6) {
     LowVarianceResample(particles_, particles_.size(), rng_, &scratch_, /*keep_weights=*/true);
     particles_.swap(scratch_);
     r.resampled = true;
   }
-  estimate_ = ComputeStatistics(particles_);
+  r.emcl_alpha = alpha_;
+  r.reset = expand;
+  r.sensor_resets = static_cast<int>(sensor_resets_);
+  UpdateEstimate();
   return r;
 }
 

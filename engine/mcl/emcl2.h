@@ -32,18 +32,21 @@
 #include <vector>
 
 #include "engine/core/config.h"
-#include "engine/core/rng.h"
 #include "engine/mcl/emcl2_scan_model.h"
-#include "engine/mcl/filter_update.h"
-#include "engine/mcl/free_space_sampler.h"
-#include "engine/mcl/particle_set.h"
+#include "engine/mcl/particle_filter.h"
 
 namespace locstudio {
+
+// What the expansion reset's statistic alpha measures.
+enum class Emcl2AlphaMode {
+  kNonPenetration,  // "non_penetration": emcl2's share of checked particles that do not penetrate walls
+  kLikelihood,      // "likelihood": emcl's mean per-beam likelihood
+};
 
 struct Emcl2Config {
   int num_particles = 1000;
   double alpha_threshold = 0.5;
-  std::string alpha_mode = "non_penetration";  // non_penetration | likelihood
+  Emcl2AlphaMode alpha_mode = Emcl2AlphaMode::kNonPenetration;
   double open_space_threshold = 0.05;          // likelihood mode only
   double expansion_radius_position = 0.1;      // m
   double expansion_radius_orientation = 0.2;   // rad
@@ -65,33 +68,34 @@ struct Emcl2Config {
   Status Validate() const;
 };
 
-class Emcl2 {
+class Emcl2 : public ParticleFilter {
  public:
   static Expected<std::unique_ptr<Emcl2>> Create(std::shared_ptr<const OccupancyGrid> map,
                                                  const Emcl2Config& config, std::uint64_t seed);
 
-  void SetPose(const Pose2& T_map_base, const Eigen::Matrix3d& covariance);
-  Status GlobalLocalization();  // emcl2's simpleReset over the free space
-  FilterUpdate Update(const Pose2& motion, const LaserScan& scan);
+  // emcl2's motion update and ExpResetMcl2::sensorUpdate (see emcl2.cpp).
+  // GlobalLocalization is emcl2's simpleReset over the free space.
+  FilterUpdate Update(const Pose2& motion, const LaserScan& scan) override;
 
-  const std::vector<PoseSample>& particles() const { return particles_; }
-  const PoseStatistics& estimate() const { return estimate_; }
   double alpha() const { return alpha_; }
 
  private:
   Emcl2(std::shared_ptr<const OccupancyGrid> map, const Emcl2Config& config, std::uint64_t seed);
   void Move(const Pose2& motion);
+  // Steps 1 and 2 of the sensor update: weighs the particles and sets
+  // alpha_; returns whether alpha calls for an expansion reset.
+  bool WeighAndTestForReset(std::size_t valid_beams);
+  // emcl2's nonPenetrationRate: checks every 1/extraction_rate-th particle
+  // for wall conflicts (sensor-resetting those that conflict).
   double NonPenetrationRate();
   void ExpansionReset();
   void Weigh();
+  // Weigh() with the sensor-reset particles at their poses before the reset.
+  void WeighBeforeSensorResets();
 
-  std::shared_ptr<const OccupancyGrid> map_;
   Emcl2Config config_;
-  Rng rng_;
   Emcl2ScanModel scan_model_;
-  FreeSpaceSampler free_space_;
-  std::vector<PoseSample> particles_, scratch_;
-  PoseStatistics estimate_;
+  std::vector<PoseSample> scratch_;
   double alpha_ = 1.0;
   std::size_t shift_ = 0;
   std::size_t sensor_resets_ = 0;  // in the last NonPenetrationRate()
@@ -100,7 +104,6 @@ class Emcl2 {
     Pose2 pose;  // before the sensor reset moved it
   };
   std::vector<MovedParticle> moved_;  // by the last NonPenetrationRate()
-  bool awaiting_first_update_ = true;
 };
 
 }  // namespace locstudio

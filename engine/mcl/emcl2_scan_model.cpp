@@ -18,6 +18,10 @@ constexpr std::uint8_t kOpenStep = 0;    // walk_ after a hit: an open cell (val
 constexpr double kCellSlack = 1.5;
 constexpr std::size_t kLanes = kEndpointLanes;
 constexpr std::size_t kRaysAtOnce = 8;  // rays walked side by side
+// walk_state_ per walking position.
+constexpr std::uint8_t kNotWalked = 0;
+constexpr std::uint8_t kClear = 1;
+constexpr std::uint8_t kPenetrates = 2;
 }  // namespace
 
 Emcl2ScanModel::Emcl2ScanModel(const OccupancyGrid& grid, double max_dist)
@@ -205,96 +209,155 @@ void Emcl2ScanModel::Reset(const GridPose& g, double ox, double oy, std::size_t 
   *T = Pose2(T->x() + dx, T->y() + dy, T->yaw() - dtheta);
 }
 
+Emcl2ScanModel::ConflictWalk Emcl2ScanModel::StartWalk(const Pose2& T, double range_threshold, bool reverse) const {
+  ConflictWalk w;
+  w.g = ToGrid(T);
+  const double lox = beams_.origin_x() * inv_resolution_, loy = beams_.origin_y() * inv_resolution_;
+  w.ox = w.g.x + w.g.c * lox - w.g.s * loy;
+  w.oy = w.g.y + w.g.s * lox + w.g.c * loy;
+  w.reverse = reverse;
+  w.n = valid_index_.size();
+  // The fewest consecutive beams that span range_threshold (0: more than the scan).
+  const double span_per_beam = std::abs(beams_.angle_increment()) * beams_.stride();
+  w.need = 1;
+  while (static_cast<double>(w.need) * span_per_beam < range_threshold) {
+    if (++w.need > w.n) break;
+  }
+  if (w.need > w.n) w.need = 0;
+  return w;
+}
+
+void Emcl2ScanModel::WalkPositions(const ConflictWalk& w, const std::size_t* positions, std::size_t count) const {
+  RayWalk rays[kRaysAtOnce];
+  for (std::size_t first = 0; first < count; first += kRaysAtOnce) {
+    const std::size_t batch = std::min(kRaysAtOnce, count - first);
+    for (std::size_t j = 0; j < batch; ++j) {
+      const std::size_t kb = w.beam_of(positions[first + j]);
+      RayWalk& r = rays[j];
+      r.ox = w.ox;
+      r.oy = w.oy;
+      r.range = beams_.range()[valid_index_[kb]] * inv_resolution_;
+      r.c = w.g.c * valid_cos_[kb] - w.g.s * valid_sin_[kb];
+      r.s = w.g.s * valid_cos_[kb] + w.g.c * valid_sin_[kb];
+    }
+    Penetrating(rays, batch);
+    for (std::size_t j = 0; j < batch; ++j) {
+      const std::size_t pos = positions[first + j];
+      walk_state_[pos] = rays[j].penetrating ? kPenetrates : kClear;
+      walk_hits_[2 * pos] = rays[j].hit_x;
+      walk_hits_[2 * pos + 1] = rays[j].hit_y;
+    }
+  }
+}
+
+void Emcl2ScanModel::WalkRange(const ConflictWalk& w, std::size_t lo, std::size_t hi) const {
+  walk_batch_.clear();
+  for (std::size_t pos = lo; pos <= hi; ++pos) {
+    if (walk_state_[pos] == kNotWalked) walk_batch_.push_back(pos);
+  }
+  WalkPositions(w, walk_batch_.data(), walk_batch_.size());
+}
+
+bool Emcl2ScanModel::RunThrough(const ConflictWalk& w, std::size_t s, std::size_t* first, std::size_t* last) const {
+  // A run through s that fires starts at most need - 1 positions before it:
+  // walk those, find where the penetrating stretch through s starts, then
+  // walk the positions the run needs after s.
+  const std::size_t lo = s + 1 - w.need;  // s >= need - 1
+  if (lo < s) WalkRange(w, lo, s - 1);
+  std::size_t a = s;
+  while (a > lo && walk_state_[a - 1] == kPenetrates) --a;
+  const std::size_t k = a + w.need - 1;  // the run from a fires at k
+  if (k >= w.n) return false;
+  if (k > s) WalkRange(w, s + 1, k);
+  for (std::size_t i = s + 1; i <= k; ++i) {
+    if (walk_state_[i] != kPenetrates) return false;
+  }
+  *first = a;
+  *last = k;
+  return true;
+}
+
 bool Emcl2ScanModel::WallConflict(Pose2* T, double range_threshold, bool sensor_reset, bool reverse) const {
   // emcl2 walks the beams in order and fires at the first beam that ends a
   // run of `need` consecutive penetrating beams (need * span_per_beam >=
   // range_threshold). Every such run covers one of the positions need - 1,
-  // 2 need - 1, ... of the walking order, so those are walked first; only
-  // around a penetrating one are its neighbours walked, to find where its
-  // run starts and whether it reaches `need`. The first sampled position
-  // that completes a run gives emcl2's firing beam (a run through an earlier
-  // sample would end earlier), so verdict and sensor reset are emcl2's,
-  // with about 1 / need of the walks for a particle that does not conflict.
-  // Everything in grid cells; the laser origin of this pose first.
-  const GridPose g = ToGrid(*T);
-  const double lox = beams_.origin_x() * inv_resolution_, loy = beams_.origin_y() * inv_resolution_;
-  const double ox = g.x + g.c * lox - g.s * loy;
-  const double oy = g.y + g.s * lox + g.c * loy;
-  const double span_per_beam = std::abs(beams_.angle_increment()) * beams_.stride();
-  const std::size_t n = valid_index_.size();
-  std::size_t need = 1;
-  while (static_cast<double>(need) * span_per_beam < range_threshold) {
-    if (++need > n) return false;  // a run longer than the scan
-  }
-  if (need > n) return false;
-
-  // Per walking position: 0 not walked yet, 1 walked and clear, 2 penetrating.
-  walk_state_.assign(n, 0);
-  walk_hits_.resize(2 * n);
-  const auto beam_of = [&](std::size_t pos) { return reverse ? n - 1 - pos : pos; };
-  const auto setup = [&](std::size_t pos, RayWalk* r) {
-    const std::size_t kb = beam_of(pos);
-    r->ox = ox;
-    r->oy = oy;
-    r->range = beams_.range()[valid_index_[kb]] * inv_resolution_;
-    r->c = g.c * valid_cos_[kb] - g.s * valid_sin_[kb];
-    r->s = g.s * valid_cos_[kb] + g.c * valid_sin_[kb];
-  };
-  const auto store = [&](std::size_t pos, const RayWalk& r) {
-    walk_state_[pos] = r.penetrating ? 2 : 1;
-    walk_hits_[2 * pos] = r.hit_x;
-    walk_hits_[2 * pos + 1] = r.hit_y;
-  };
-  RayWalk rays[kRaysAtOnce];
-  std::size_t batch_pos[kRaysAtOnce];
-  // Walks the positions of [lo, hi] not walked yet, side by side.
-  const auto walk_range = [&](std::size_t lo, std::size_t hi) {
-    std::size_t count = 0;
-    for (std::size_t pos = lo; pos <= hi; ++pos) {
-      if (walk_state_[pos] != 0) continue;
-      batch_pos[count] = pos;
-      setup(pos, &rays[count]);
-      if (++count == kRaysAtOnce || pos == hi) {
-        Penetrating(rays, count);
-        for (std::size_t j = 0; j < count; ++j) store(batch_pos[j], rays[j]);
-        count = 0;
-      }
-    }
-    if (count > 0) {
-      Penetrating(rays, count);
-      for (std::size_t j = 0; j < count; ++j) store(batch_pos[j], rays[j]);
-    }
-  };
-  // The sampled positions, walked side by side in batches; each batch's
-  // runs are looked at before the next is walked, so that a conflicting
-  // particle stops early. Around a penetrating sample, the need - 1
-  // positions before it are walked together, then those its run needs after.
+  // 2 need - 1, ... of the walking order, so those are walked first, in
+  // batches side by side, and each batch's runs are looked at before the
+  // next is walked, so that a conflicting particle stops early; only around
+  // a penetrating one are its neighbours walked (RunThrough). The first
+  // sampled position that completes a run gives emcl2's firing beam (a run
+  // through an earlier sample would end earlier), so verdict and sensor
+  // reset are emcl2's (WallConflictReference), with about 1 / need of the
+  // walks for a particle that does not conflict.
+  const ConflictWalk w = StartWalk(*T, range_threshold, reverse);
+  if (w.need == 0) return false;  // a run longer than the scan
+  walk_state_.assign(w.n, kNotWalked);
+  walk_hits_.resize(2 * w.n);
   std::size_t sampled[kRaysAtOnce];
-  for (std::size_t first = need - 1; first < n; first += need * kRaysAtOnce) {
+  for (std::size_t start = w.need - 1; start < w.n; start += w.need * kRaysAtOnce) {
     std::size_t count = 0;
-    for (std::size_t pos = first; pos < n && count < kRaysAtOnce; pos += need, ++count) {
-      sampled[count] = pos;
-      batch_pos[count] = pos;
-      setup(pos, &rays[count]);
-    }
-    Penetrating(rays, count);
-    for (std::size_t j = 0; j < count; ++j) store(batch_pos[j], rays[j]);
+    for (std::size_t pos = start; pos < w.n && count < kRaysAtOnce; pos += w.need) sampled[count++] = pos;
+    WalkPositions(w, sampled, count);
     for (std::size_t j = 0; j < count; ++j) {
-      const std::size_t s = sampled[j];
-      if (walk_state_[s] != 2) continue;
-      const std::size_t lo = s + 1 - need;  // s >= need - 1
-      if (lo < s) walk_range(lo, s - 1);
-      std::size_t a = s;  // start of the penetrating stretch through s, at most need - 1 back
-      while (a > lo && walk_state_[a - 1] == 2) --a;
-      const std::size_t k = a + need - 1;  // the run from a fires at k
-      if (k >= n) continue;
-      if (k > s) walk_range(s + 1, k);
-      bool complete = true;
-      for (std::size_t i = s + 1; i <= k && complete; ++i) complete = walk_state_[i] == 2;
-      if (!complete) continue;
-      if (sensor_reset) Reset(g, ox, oy, beam_of(a), beam_of(k), a, k, T);
+      std::size_t first = 0, last = 0;
+      if (walk_state_[sampled[j]] != kPenetrates || !RunThrough(w, sampled[j], &first, &last)) continue;
+      if (sensor_reset) Reset(w.g, w.ox, w.oy, w.beam_of(first), w.beam_of(last), first, last, T);
       return true;
     }
+  }
+  return false;
+}
+
+bool Emcl2ScanModel::WallConflictReference(Pose2* T, double range_threshold, bool sensor_reset, bool reverse) const {
+  // emcl2's Particle::wallConflict, isPenetrating and sensorReset as they
+  // are written, in map metres: every valid beam in walking order, each
+  // walked from the laser in steps of one cell to its reading; the first
+  // sample on a wall cell (field > 0.99) is the hit, a later one in the open
+  // (field 0, or off the map) makes the beam penetrate. A run of
+  // penetrating beams that spans range_threshold fires; the sensor reset
+  // shifts the pose by the mean of the run's first and last wall hits minus
+  // the mean of their endpoints and turns it by the angle between the
+  // endpoint chord and the hit chord.
+  const double c = std::cos(T->yaw()), s = std::sin(T->yaw());
+  const double lx = T->x() + c * beams_.origin_x() - s * beams_.origin_y();
+  const double ly = T->y() + s * beams_.origin_x() + c * beams_.origin_y();
+  const double span_per_beam = std::abs(beams_.angle_increment()) * beams_.stride();
+  const std::size_t n = valid_index_.size();
+  int run = 0;
+  double r1 = 0.0, a1 = 0.0, h1x = 0.0, h1y = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t b = valid_index_[reverse ? n - 1 - k : k];
+    const double range = beams_.range()[b];
+    const double a = T->yaw() + beams_.bearing()[b];
+    bool hit = false, penetrating = false;
+    double hx = 0.0, hy = 0.0;
+    for (double d = 1.0; d < range / resolution_ && !penetrating; d += 1.0) {  // d in cells
+      const double x = lx + d * resolution_ * std::cos(a), y = ly + d * resolution_ * std::sin(a);
+      const float v = Value(x, y);
+      if (!hit && v > 0.99f) {
+        hit = true;
+        hx = x;
+        hy = y;
+      } else if (hit && v == 0.0f) {
+        penetrating = true;
+      }
+    }
+    run = penetrating ? run + 1 : 0;
+    if (penetrating && run == 1) {
+      r1 = range;
+      a1 = a;
+      h1x = hx;
+      h1y = hy;
+    }
+    if (run == 0 || static_cast<double>(run) * span_per_beam < range_threshold) continue;
+    if (sensor_reset) {
+      const double p1x = lx + r1 * std::cos(a1), p1y = ly + r1 * std::sin(a1);
+      const double p2x = lx + range * std::cos(a), p2y = ly + range * std::sin(a);
+      const double dtheta = std::atan2(p2y - p1y, p2x - p1x) - std::atan2(hy - h1y, hx - h1x);
+      *T = Pose2(T->x() + 0.5 * (h1x + hx) - 0.5 * (p1x + p2x), T->y() + 0.5 * (h1y + hy) - 0.5 * (p1y + p2y),
+                 T->yaw() - dtheta);
+    }
+    return true;
   }
   return false;
 }

@@ -41,8 +41,13 @@ class Emcl2ScanModel {
   double Likelihood(const Pose2& T_map_base) const;
   // Multiplies every particle's weight by its Likelihood(), in one pass.
   void Weigh(std::vector<PoseSample>* particles) const;
-  // emcl2's wallConflict; may move *T_map_base when sensor_reset.
+  // emcl2's wallConflict; may move *T_map_base when sensor_reset. Walks
+  // few beams of a pose that does not conflict (see the .cpp); the verdict
+  // and the sensor reset are WallConflictReference's.
   bool WallConflict(Pose2* T_map_base, double range_threshold_rad, bool sensor_reset, bool reverse) const;
+  // The same, walked the plain way: every valid beam, every sample (the
+  // reference the fast walk is tested against).
+  bool WallConflictReference(Pose2* T_map_base, double range_threshold_rad, bool sensor_reset, bool reverse) const;
   // Field value at a map point.
   float Value(double x_m, double y_m) const;
 
@@ -65,6 +70,24 @@ class Emcl2ScanModel {
     bool hit, penetrating, done;
   };
   void Penetrating(RayWalk* rays, std::size_t count) const;
+  // One WallConflict() call: the pose in cells, the laser origin, the
+  // walking order and the run length that fires (0: none can).
+  struct ConflictWalk {
+    GridPose g;
+    double ox = 0.0, oy = 0.0;
+    bool reverse = false;
+    std::size_t n = 0, need = 0;
+    std::size_t beam_of(std::size_t pos) const { return reverse ? n - 1 - pos : pos; }
+  };
+  ConflictWalk StartWalk(const Pose2& T_map_base, double range_threshold_rad, bool reverse) const;
+  // Walks the walking positions given, side by side, into walk_state_ and
+  // walk_hits_.
+  void WalkPositions(const ConflictWalk& w, const std::size_t* positions, std::size_t count) const;
+  // Walks the positions of [lo, hi] not walked yet.
+  void WalkRange(const ConflictWalk& w, std::size_t lo, std::size_t hi) const;
+  // For a penetrating sampled position s: whether a run of need
+  // penetrating positions through s fires, and its first and last position.
+  bool RunThrough(const ConflictWalk& w, std::size_t s, std::size_t* first, std::size_t* last) const;
   // emcl2's sensor reset of *T for the penetrating run from walking position
   // first_pos (valid beam first_beam) to last_pos (last_beam).
   void Reset(const GridPose& g, double ox, double oy, std::size_t first_beam, std::size_t last_beam,
@@ -94,6 +117,7 @@ class Emcl2ScanModel {
   // penetrates, and its wall hit (cells).
   mutable std::vector<std::uint8_t> walk_state_;
   mutable std::vector<double> walk_hits_;
+  mutable std::vector<std::size_t> walk_batch_;
 };
 
 }  // namespace locstudio

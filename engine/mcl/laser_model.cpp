@@ -6,7 +6,7 @@
 namespace locstudio {
 
 Status ValidateLaserModel(const LaserModelConfig& c) {
-  if (c.laser_model_type == "beam") {
+  if (c.laser_model_type == LaserModelType::kBeam) {
     if (c.laser_z_hit + c.laser_z_short + c.laser_z_max + c.laser_z_rand <= 0.0) {
       return InvalidArgument("laser_z_hit: z_hit + z_short + z_max + z_rand must be positive");
     }
@@ -39,7 +39,13 @@ double LaserModel::Weigh(std::vector<PoseSample>& particles) const {
 }
 
 std::unique_ptr<LaserModel> MakeLaserModel(const OccupancyGrid& grid, const LaserModelConfig& config) {
-  if (config.laser_model_type == "beam") return std::make_unique<BeamModel>(grid, config);
+  switch (config.laser_model_type) {
+    case LaserModelType::kBeam:
+      return std::make_unique<BeamModel>(grid, config);
+    case LaserModelType::kLikelihoodField:
+    case LaserModelType::kLikelihoodFieldProb:
+      break;
+  }
   return std::make_unique<LikelihoodFieldModel>(grid, config);
 }
 

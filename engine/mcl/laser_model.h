@@ -20,8 +20,15 @@ namespace locstudio {
 // Mixin of the laser parameters for the filter configs (nav2 names; a nav2
 // params file spells z_hit, z_rand, z_short, z_max, sigma_hit, lambda_short
 // without the "laser_" prefix, see LoadNav2AmclParams).
+// nav2's laser_model_type.
+enum class LaserModelType {
+  kLikelihoodField,      // "likelihood_field": 1 + sum of pz^3 (Table 6.3)
+  kLikelihoodFieldProb,  // "likelihood_field_prob": product of pz, with beam skipping
+  kBeam,                 // "beam": the beam model (Table 6.1)
+};
+
 struct LaserModelConfig {
-  std::string laser_model_type = "likelihood_field";  // likelihood_field | likelihood_field_prob | beam
+  LaserModelType laser_model_type = LaserModelType::kLikelihoodField;
   double laser_z_hit = 0.5;
   double laser_z_short = 0.05;  // beam model only
   double laser_z_max = 0.05;    // beam model only
@@ -43,8 +50,11 @@ struct LaserModelConfig {
 template <typename C>
 FieldTable<C>& AddLaserModelFields(FieldTable<C>& t) {
   return t
-      .Choice("laser_model_type", &C::laser_model_type, {"likelihood_field", "likelihood_field_prob", "beam"},
-              "laser sensor model (likelihood_field_prob: product of the beams' pz, sharper)")
+      .Enum("laser_model_type", &C::laser_model_type,
+            {{"likelihood_field", LaserModelType::kLikelihoodField},
+             {"likelihood_field_prob", LaserModelType::kLikelihoodFieldProb},
+             {"beam", LaserModelType::kBeam}},
+            "laser sensor model (likelihood_field_prob: product of the beams' pz, sharper)")
       .Double("laser_z_hit", &C::laser_z_hit, "", 0, 1, "mixture weight of the hit (Gaussian) component")
       .Double("laser_z_short", &C::laser_z_short, "", 0, 1, "mixture weight of short readings (beam model)")
       .Double("laser_z_max", &C::laser_z_max, "", 0, 1, "mixture weight of max-range readings (beam model)")

@@ -18,7 +18,7 @@ LikelihoodFieldModel::LikelihoodFieldModel(const OccupancyGrid& grid, const Lase
       inv_resolution_(1.0 / grid.resolution()),
       width_(grid.width()),
       height_(grid.height()) {
-  prob_ = config.laser_model_type == "likelihood_field_prob";
+  prob_ = config.laser_model_type == LaserModelType::kLikelihoodFieldProb;
 }
 
 double LikelihoodFieldModel::BeamProbability(double d_m) const {

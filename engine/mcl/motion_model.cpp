@@ -16,7 +16,7 @@ double RotationNoiseMagnitude(double rot) {
 }  // namespace
 
 OdomMotionModel::OdomMotionModel(const OdomMotionConfig& config)
-    : omni_(config.robot_model_type == "omnidirectional"),
+    : omni_(config.robot_model_type == RobotModelType::kOmnidirectional),
       a1_(config.alpha1),
       a2_(config.alpha2),
       a3_(config.alpha3),

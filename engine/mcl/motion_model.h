@@ -27,8 +27,14 @@
 namespace locstudio {
 
 // Mixin of the motion parameters for the filter configs (nav2 names).
+// nav2's robot_model_type.
+enum class RobotModelType {
+  kDifferential,     // "differential": nav2_amcl::DifferentialMotionModel
+  kOmnidirectional,  // "omnidirectional": nav2_amcl::OmniMotionModel
+};
+
 struct OdomMotionConfig {
-  std::string robot_model_type = "differential";  // differential | omnidirectional
+  RobotModelType robot_model_type = RobotModelType::kDifferential;
   double alpha1 = 0.2;  // rad^2/rad^2: rotation noise from rotation
   double alpha2 = 0.2;  // rad^2/m^2: rotation noise from translation
   double alpha3 = 0.2;  // m^2/m^2: translation noise from translation
@@ -40,8 +46,9 @@ struct OdomMotionConfig {
 template <typename C>
 FieldTable<C>& AddOdomMotionFields(FieldTable<C>& t) {
   return t
-      .Choice("robot_model_type", &C::robot_model_type, {"differential", "omnidirectional"},
-              "odometry motion model (nav2: nav2_amcl::DifferentialMotionModel / OmniMotionModel)")
+      .Enum("robot_model_type", &C::robot_model_type,
+            {{"differential", RobotModelType::kDifferential}, {"omnidirectional", RobotModelType::kOmnidirectional}},
+            "odometry motion model (nav2: nav2_amcl::DifferentialMotionModel / OmniMotionModel)")
       .Double("alpha1", &C::alpha1, "rad^2/rad^2", 0, 100, "rotation noise from the rotation")
       .Double("alpha2", &C::alpha2, "rad^2/m^2", 0, 100, "rotation noise from the translation")
       .Double("alpha3", &C::alpha3, "m^2/m^2", 0, 100, "translation noise from the translation")

@@ -19,12 +19,25 @@ class LidarOdomFactory : public LocalizerFactory {
   }
 
  private:
-  LidarOdometryConfig config_;
+  LidarOdomPipelineConfig config_;
 };
 
 }  // namespace
 
-LidarOdomLocalizer::LidarOdomLocalizer(const LidarOdometryConfig& config) : odometry_(config) {}
+const FieldTable<LidarOdomPipelineConfig>& LidarOdomPipelineConfig::Fields() {
+  using C = LidarOdomPipelineConfig;
+  static const auto table =
+      FieldTable<C>()
+          .Include(&C::lidar_odometry)
+          .Enum("odometry", &C::odometry,
+                {{"events", OdometrySource::kEvents}, {"scan", OdometrySource::kScan}, {"none", OdometrySource::kNone}},
+                "prediction source: odometry events, the scans' odometry poses, or none (constant velocity)")
+          .String("laser", &C::laser, "use only scans of this sensor (empty = all)");
+  return table;
+}
+
+LidarOdomLocalizer::LidarOdomLocalizer(const LidarOdomPipelineConfig& config)
+    : config_(config), odometry_(config.lidar_odometry) {}
 
 Status LidarOdomLocalizer::Reset(const InitialPose& initial) {
   const Pose2 start = initial.global ? Pose2() : initial.T_map_base;
@@ -46,15 +59,19 @@ void LidarOdomLocalizer::Process(const SensorEvent& event) {
 }
 
 void LidarOdomLocalizer::ProcessScan(const LaserScan& scan) {
-  const LidarOdometryConfig& config = odometry_.config();
   diagnostics_ = StepDiagnostics{};
   diagnostics_.stamp = scan.stamp;
-  if (!config.laser.empty() && scan.sensor != config.laser) return;
+  if (!config_.laser.empty() && scan.sensor != config_.laser) return;
   std::optional<Pose2> odom_now;
-  if (config.odometry == "events") {
-    odom_now = latest_odom_;
-  } else if (config.odometry == "scan" && scan.has_odom_pose) {
-    odom_now = scan.T_odom_base;
+  switch (config_.odometry) {
+    case OdometrySource::kEvents:
+      odom_now = latest_odom_;
+      break;
+    case OdometrySource::kScan:
+      if (scan.has_odom_pose) odom_now = scan.T_odom_base;
+      break;
+    case OdometrySource::kNone:
+      break;
   }
   std::optional<Pose2> delta;
   if (odom_now && odom_at_prev_scan_) delta = odom_at_prev_scan_->Inverse() * *odom_now;

@@ -14,6 +14,7 @@
 
 #include "engine/core/pose.h"
 #include "engine/core/status.h"
+#include "engine/mcl/particle_set.h"
 #include "engine/sensors/sensor_log.h"
 
 namespace locstudio {
@@ -60,11 +61,6 @@ struct StepDiagnostics {
   bool degenerate = false;     // e.g. corridor scan flagged rank-deficient
 };
 
-struct Particle {
-  Pose2 pose;
-  double weight = 0.0;
-};
-
 class Localizer {
  public:
   virtual ~Localizer() = default;
@@ -77,7 +73,7 @@ class Localizer {
   virtual std::optional<PoseEstimate> Estimate() const = 0;
   virtual StepDiagnostics Diagnostics() const = 0;
   // Current particle set (empty for non-particle localizers).
-  virtual std::vector<Particle> Particles() const { return {}; }
+  virtual std::vector<PoseSample> Particles() const { return {}; }
 };
 
 }  // namespace locstudio

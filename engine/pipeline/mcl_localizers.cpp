@@ -11,29 +11,39 @@ namespace locstudio {
 
 namespace {
 
-// Where the filter's motion update takes its motion from; a key of the
-// filter's own section (e.g. amcl.motion_source).
+enum class MotionSource {
+  kOdometry,       // "odometry": the wheel odometry
+  kLidarOdometry,  // "lidar_odom": a LidarOdometry seeded with the wheel odometry
+};
+
+// Where the filter's motion update takes its motion from, and the LiDAR
+// odometry's settings for motion_source=lidar_odom; keys of the filter's
+// own section (amcl.motion_source, amcl.lidar_odom.search.linear_window).
 struct MotionSourceConfig {
-  std::string motion_source = "odometry";
+  MotionSource motion_source = MotionSource::kOdometry;
+  LidarOdometryConfig lidar_odom;
 
   static const FieldTable<MotionSourceConfig>& Fields() {
-    static const auto table = FieldTable<MotionSourceConfig>().Choice(
-        "motion_source", &MotionSourceConfig::motion_source, {"odometry", "lidar_odom"},
-        "motion between updates: the wheel odometry, or LiDAR odometry (scan-to-submap matching with "
-        "the wheel odometry as its prior) for odometry that slips or loses its sign");
+    static const auto table =
+        FieldTable<MotionSourceConfig>()
+            .Enum("motion_source", &MotionSourceConfig::motion_source,
+                  {{"odometry", MotionSource::kOdometry}, {"lidar_odom", MotionSource::kLidarOdometry}},
+                  "motion between updates: the wheel odometry, or LiDAR odometry (scan-to-submap matching with "
+                  "the wheel odometry as its prior; settings under lidar_odom) for odometry that slips or loses "
+                  "its sign")
+            .Nested("lidar_odom", &MotionSourceConfig::lidar_odom);
     return table;
   }
   Status Validate() const { return Status::Ok(); }
 };
 
-// One adapter for the three filters; they share SetPose /
-// GlobalLocalization / Update / particles() / estimate().
-template <typename Filter>
+// One adapter for the three filters (ParticleFilter: SetPose /
+// GlobalLocalization / Update / particles() / estimate()).
 class ParticleFilterLocalizer : public Localizer {
  public:
   // With `lidar_odometry`, the filter moves by its increments between scans
   // instead of the wheel odometry's, which then only seeds its matching.
-  ParticleFilterLocalizer(std::string name, std::unique_ptr<Filter> filter,
+  ParticleFilterLocalizer(std::string name, std::unique_ptr<ParticleFilter> filter,
                           std::unique_ptr<LidarOdometry> lidar_odometry = nullptr)
       : name_(std::move(name)), filter_(std::move(filter)), lidar_odometry_(std::move(lidar_odometry)) {}
 
@@ -111,12 +121,7 @@ class ParticleFilterLocalizer : public Localizer {
 
   StepDiagnostics Diagnostics() const override { return diagnostics_; }
 
-  std::vector<Particle> Particles() const override {
-    std::vector<Particle> out;
-    out.reserve(filter_->particles().size());
-    for (const auto& p : filter_->particles()) out.push_back({p.pose, p.weight});
-    return out;
-  }
+  std::vector<PoseSample> Particles() const override { return filter_->particles(); }
 
  private:
   void Accumulate(const Pose2& T_odom_base) {
@@ -126,7 +131,7 @@ class ParticleFilterLocalizer : public Localizer {
   }
 
   std::string name_;
-  std::unique_ptr<Filter> filter_;
+  std::unique_ptr<ParticleFilter> filter_;
   std::unique_ptr<LidarOdometry> lidar_odometry_;  // motion_source lidar_odom only
   Pose2 motion_;  // odometry motion since the filter's last update
   Pose2 lidar_motion_;  // LiDAR odometry motion since the filter's last update
@@ -144,7 +149,7 @@ class ParticleFilterFactory : public LocalizerFactory {
  public:
   explicit ParticleFilterFactory(std::string name) : name_(std::move(name)) {}
 
-  // One section: the filter's fields, then motion_source.
+  // One section: the filter's fields, then motion_source and lidar_odom.*.
   std::vector<ConfigView> Parameters() override {
     const ConfigView filter = Bind(name_, config_);
     const ConfigView motion = Bind(name_, motion_);
@@ -160,9 +165,11 @@ class ParticleFilterFactory : public LocalizerFactory {
     auto filter = Filter::Create(std::move(map), config_, seed);
     if (!filter.ok()) return filter.status();
     std::unique_ptr<LidarOdometry> lidar_odometry;
-    if (motion_.motion_source == "lidar_odom") lidar_odometry = std::make_unique<LidarOdometry>(LidarOdometryConfig{});
-    return std::unique_ptr<Localizer>(std::make_unique<ParticleFilterLocalizer<Filter>>(
-        name_, std::move(filter).value(), std::move(lidar_odometry)));
+    if (motion_.motion_source == MotionSource::kLidarOdometry) {
+      lidar_odometry = std::make_unique<LidarOdometry>(motion_.lidar_odom);
+    }
+    return std::unique_ptr<Localizer>(
+        std::make_unique<ParticleFilterLocalizer>(name_, std::move(filter).value(), std::move(lidar_odometry)));
   }
 
  private:

@@ -11,8 +11,9 @@
 //    threshold says so (the motion then starts accumulating afresh),
 //  * or, with <name>.motion_source = lidar_odom, moves the filter by a
 //    LiDAR odometry's increments instead (engine/scanmatch/lidar_odometry.h,
-//    default settings, seeded with the wheel odometry between scans): for
-//    odometry that slips, stalls or reports reversing as forward motion
+//    seeded with the wheel odometry between scans; its LidarOdometryConfig
+//    under <name>.lidar_odom.*, with the lidar_odom pipeline's defaults):
+//    for odometry that slips, stalls or reports reversing as forward motion
 //    (freiburg-079), at the matcher's cost per scan,
 //  * reports the filter's estimate composed with the motion accumulated since
 //    its last update, and per-scan health signals (particles, ESS, spread,

@@ -22,9 +22,9 @@ double Percentile(std::vector<double> v, double q) {
   return v[k];
 }
 
-std::vector<Particle> Subsample(const std::vector<Particle>& all, int max_count) {
+std::vector<PoseSample> Subsample(const std::vector<PoseSample>& all, int max_count) {
   if (max_count <= 0 || all.size() <= static_cast<std::size_t>(max_count)) return all;
-  std::vector<Particle> out;
+  std::vector<PoseSample> out;
   out.reserve(static_cast<std::size_t>(max_count));
   const double step = static_cast<double>(all.size()) / max_count;
   for (int i = 0; i < max_count; ++i) out.push_back(all[static_cast<std::size_t>(i * step)]);

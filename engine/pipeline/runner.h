@@ -21,7 +21,7 @@ struct RunOptions {
 
 struct ParticleSnapshot {
   Timestamp stamp = 0;
-  std::vector<Particle> particles;
+  std::vector<PoseSample> particles;
 };
 
 struct RunTimings {

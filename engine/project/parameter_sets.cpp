@@ -120,8 +120,9 @@ class SetsReader {
       std::vector<ConfigView> views = (*factory)->Parameters();
       auto& list = set->assignments[name];
       if (pv.IsNull()) return Status::Ok();
-      return ForEachYamlKey(pv, file_, where + "." + name, [&](const YAML::Node& k, const std::string& key,
-                                                               const YAML::Node& v) {
+      // Keys are section.key (amcl.lidar_odom.search.linear_window), or nested mappings of them.
+      return ForEachYamlLeaf(pv, file_, where + "." + name, [&](const YAML::Node& k, const std::string& key,
+                                                                const YAML::Node& v) {
         if (!v.IsScalar()) return Error(v, name + "." + key + ": expected a single value");
         if (key.find('.') == std::string::npos) return Error(k, name + "." + key + ": expected section.key");
         const std::string assignment = key + "=" + v.Scalar();
@@ -218,8 +219,8 @@ Expected<ParameterSet> FindParameterSet(const std::vector<ParameterSet>& sets, c
 
 Expected<ParamSetting> ParseAssignment(const std::string& assignment) {
   const auto eq = assignment.find('=');
-  const auto dot = eq == std::string::npos ? std::string::npos : assignment.rfind('.', eq);
-  if (eq == std::string::npos || dot == std::string::npos || dot == 0 || dot + 1 == eq) {
+  const auto dot = assignment.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot == 0 || dot > eq || dot + 1 == eq) {
     return InvalidArgument("'" + assignment + "': expected section.key=value");
   }
   return ParamSetting{assignment.substr(0, dot), assignment.substr(dot + 1, eq - dot - 1), assignment.substr(eq + 1), 0};

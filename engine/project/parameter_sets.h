@@ -67,8 +67,10 @@ Status ApplyParameterSet(const ParameterSet& set, std::vector<PipelineSpec>* pip
 // there are when `name` is not one of them).
 Status ApplyParameterSetFromFile(const std::string& name, const LocalizerRegistry& registry, Project* project);
 
-// "section.key=value" -> a setting (the section is everything before the
-// last '.' of the left side). Error when there is no '=' or no section.
+// "section.key=value" -> a setting: the section is the left side up to its
+// first '.', the key the rest (dotted for a nested field:
+// "amcl.lidar_odom.search.linear_window=0.3"). Error when there is no '='
+// or no section.
 Expected<ParamSetting> ParseAssignment(const std::string& assignment);
 
 }  // namespace locstudio

@@ -97,8 +97,10 @@ class ProjectReader {
         if (v.IsNull()) return Status::Ok();
         return ForEachKey(v, where + ".params", [&](const YAML::Node&, const std::string& section,
                                                                 const YAML::Node& sv) -> Status {
-          return ForEachKey(sv, where + ".params." + section, [&](const YAML::Node& pk, const std::string& pkey,
-                                                                  const YAML::Node& pv) -> Status {
+          // Nested groups (amcl: {lidar_odom: {search: {...}}}) give dotted keys.
+          return ForEachYamlLeaf(sv, file_, where + ".params." + section, [&](const YAML::Node& pk,
+                                                                              const std::string& pkey,
+                                                                              const YAML::Node& pv) -> Status {
             if (!pv.IsScalar()) return Error(pv, section + "." + pkey + ": expected a single value");
             spec.params.push_back({section, pkey, pv.Scalar(), YamlLine(pk)});
             return Status::Ok();

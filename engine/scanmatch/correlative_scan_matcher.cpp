@@ -7,6 +7,21 @@
 
 namespace locstudio {
 
+const FieldTable<CorrelativeSearchParams>& CorrelativeSearchParams::Fields() {
+  using C = CorrelativeSearchParams;
+  static const auto table =
+      FieldTable<C>()
+          .Double("linear_window", &C::linear_window_m, "m", 0.0, 5.0, "correlative search +- in x and y")
+          .Double("angular_window", &C::angular_window_rad, "rad", 0.0, 3.14, "correlative search +- in heading")
+          .Double("angular_step", &C::angular_step_rad, "rad", 0.0, 0.5,
+                  "heading step of the search (0 = one cell at the 90th-percentile range)")
+          .Double("translation_cost_weight", &C::translation_cost_weight, "1/m", 0.0, 100.0,
+                  "search penalty on distance from the prediction")
+          .Double("rotation_cost_weight", &C::rotation_cost_weight, "1/rad", 0.0, 100.0,
+                  "search penalty on rotation from the prediction");
+  return table;
+}
+
 namespace {
 
 // Rotation step that moves the point at `range` by about one cell

@@ -22,6 +22,7 @@
 
 #include <Eigen/Core>
 
+#include "engine/core/config.h"
 #include "engine/core/pose.h"
 #include "engine/scanmatch/match_grid.h"
 
@@ -33,6 +34,9 @@ struct CorrelativeSearchParams {
   double angular_step_rad = 0.0;      // 0 = from the scan's range
   double translation_cost_weight = 0.1;  // 1/m
   double rotation_cost_weight = 0.1;     // 1/rad
+
+  static const FieldTable<CorrelativeSearchParams>& Fields();
+  Status Validate() const { return Status::Ok(); }
 };
 
 struct CorrelativeMatch {

@@ -28,41 +28,30 @@ struct Transformer {
 
 }  // namespace
 
-const FieldTable<LidarOdometryConfig>& LidarOdometryConfig::Fields() {
-  using C = LidarOdometryConfig;
+const FieldTable<SubmapParams>& SubmapParams::Fields() {
+  using C = SubmapParams;
   static const auto table =
       FieldTable<C>()
           .Double("resolution", &C::resolution_m, "m", 0.01, 1.0, "submap cell size")
-          .Double("max_range", &C::max_range_m, "m", 0.5, 200.0, "readings beyond are not matched")
-          .Int("submap_scans", &C::submap_scans, "", 1, 100000, "scans per submap before the next one starts")
+          .Int("scans", &C::scans, "", 1, 100000, "scans per submap before the next one starts")
           .Double("motion_min_distance", &C::motion_min_distance_m, "m", 0.0, 100.0,
                   "travel since the last inserted scan that inserts the next")
           .Double("motion_min_angle", &C::motion_min_angle_rad, "rad", 0.0, 6.3,
                   "rotation since the last inserted scan that inserts the next")
           .Double("prob_hit", &C::prob_hit, "", 0.5, 0.99, "submap occupancy probability of an endpoint cell")
-          .Double("prob_miss", &C::prob_miss, "", 0.01, 0.5, "submap occupancy probability of a crossed cell")
-          .Double("occupied_prob", &C::occupied_prob, "", 0.01, 0.99,
-                  "submap cells above this probability are what scans are matched to")
-          .Double("match_max_distance", &C::match_max_distance_m, "m", 0.02, 5.0,
-                  "distance field truncation; points farther from any obstacle are outliers")
-          .Double("match_sigma", &C::match_sigma_m, "m", 0.005, 2.0,
-                  "endpoint noise: likelihood width and residual standard deviation")
-          .Double("normal_radius", &C::normal_radius_m, "m", 0.02, 2.0,
-                  "neighbourhood of the line / blob fit to the submap's obstacles")
-          .Double("linear_window", &C::linear_window_m, "m", 0.0, 5.0, "correlative search +- in x and y")
-          .Double("angular_window", &C::angular_window_rad, "rad", 0.0, 3.14, "correlative search +- in heading")
-          .Double("angular_step", &C::angular_step_rad, "rad", 0.0, 0.5,
-                  "heading step of the search (0 = one cell at the 90th-percentile range)")
-          .Double("translation_cost_weight", &C::translation_cost_weight, "1/m", 0.0, 100.0,
-                  "search penalty on distance from the prediction")
-          .Double("rotation_cost_weight", &C::rotation_cost_weight, "1/rad", 0.0, 100.0,
-                  "search penalty on rotation from the prediction")
-          .Int("max_iterations", &C::max_iterations, "", 0, 1000, "refinement iterations")
-          .Double("huber", &C::huber_m, "m", 0.001, 10.0, "refinement residuals beyond this get linear cost")
-          .Double("prior_translation_sigma", &C::prior_translation_sigma_m, "m", 1e-4, 100.0,
-                  "standard deviation of the predicted position (per scan)")
-          .Double("prior_rotation_sigma", &C::prior_rotation_sigma_rad, "rad", 1e-5, 10.0,
-                  "standard deviation of the predicted heading (per scan)")
+          .Double("prob_miss", &C::prob_miss, "", 0.01, 0.5, "submap occupancy probability of a crossed cell");
+  return table;
+}
+
+const FieldTable<LidarOdometryConfig>& LidarOdometryConfig::Fields() {
+  using C = LidarOdometryConfig;
+  static const auto table =
+      FieldTable<C>()
+          .Double("max_range", &C::max_range_m, "m", 0.5, 200.0, "readings beyond are not matched")
+          .Nested("submap", &C::submap)
+          .Nested("match", &C::match)
+          .Nested("search", &C::search)
+          .Nested("refine", &C::refine)
           .Int("min_points", &C::min_points, "", 3, 100000, "fewer valid points: the scan is not matched")
           .Double("min_score", &C::min_score, "", 0.0, 1.0, "best search score below this: keep the prediction")
           .Double("degeneracy_ratio", &C::degeneracy_ratio, "", 0.0, 1.0,
@@ -70,32 +59,27 @@ const FieldTable<LidarOdometryConfig>& LidarOdometryConfig::Fields() {
           .Bool("degenerate_use_prediction", &C::degenerate_use_prediction,
                 "in a degenerate scan keep the predicted position along the unconstrained direction")
           .Bool("use_constant_velocity", &C::use_constant_velocity,
-                "without odometry, predict with the last scan-to-scan motion")
-          .Choice("odometry", &C::odometry, {"events", "scan", "none"},
-                  "prediction source: odometry events, the scans' odometry poses, or none (constant velocity)")
-          .String("laser", &C::laser, "use only scans of this sensor (empty = all)");
+                "without odometry, predict with the last scan-to-scan motion");
   return table;
 }
 
 Status LidarOdometryConfig::Validate() const {
-  if (match_max_distance_m < 2.0 * resolution_m) {
-    return InvalidArgument("match_max_distance: must be at least two cells (2 x resolution)");
+  if (match.max_distance_m < 2.0 * submap.resolution_m) {
+    return InvalidArgument("match.max_distance: must be at least two cells (2 x submap.resolution)");
   }
-  if (linear_window_m / resolution_m > 200.0) {
-    return InvalidArgument("linear_window: more than 200 cells each way; raise the resolution or shrink it");
+  if (search.linear_window_m / submap.resolution_m > 200.0) {
+    return InvalidArgument(
+        "search.linear_window: more than 200 cells each way; raise submap.resolution or shrink the window");
   }
   return Status::Ok();
 }
 
 LidarOdometry::LidarOdometry(const LidarOdometryConfig& config) : config_(config) {
   LS_CHECK(ValidateConfig(config, "lidar_odom").ok()) << ValidateConfig(config, "lidar_odom").ToString();
-  model_ = {config.prob_hit, config.prob_miss, kClampMin, kClampMax, config.max_range_m, 0.0};
-  search_params_ = {config.linear_window_m, config.angular_window_rad, config.angular_step_rad,
-                    config.translation_cost_weight, config.rotation_cost_weight};
-  match_params_ = {config.occupied_prob, config.match_max_distance_m, config.match_sigma_m, config.normal_radius_m,
-                   2 * CorrelativeWindowCells(search_params_, config.resolution_m)};
-  refine_params_ = {config.max_iterations, config.match_sigma_m, config.huber_m, config.prior_translation_sigma_m,
-                    config.prior_rotation_sigma_rad};
+  const SubmapParams& submap = config.submap;
+  model_ = {submap.prob_hit, submap.prob_miss, kClampMin, kClampMax, config.max_range_m, 0.0};
+  match_params_ = config.match;
+  match_params_.padding_cells = 2 * CorrelativeWindowCells(config.search, submap.resolution_m);
 }
 
 void LidarOdometry::Reset(const Pose2& start) {
@@ -113,16 +97,16 @@ void LidarOdometry::Reset(const Pose2& start) {
 bool LidarOdometry::Insert(const LaserScan& scan, const Pose2& T_map_base) {
   const std::optional<Eigen::AlignedBox2d> box = LogOddsGrid::ScanBounds(scan, T_map_base, model_);
   if (!box) return false;
-  if (submaps_.empty() || submaps_.back().scans >= config_.submap_scans) {
-    submaps_.push_back({LogOddsGrid(0, 0, config_.resolution_m, Eigen::Vector2d::Zero(), model_), 0,
+  if (submaps_.empty() || submaps_.back().scans >= config_.submap.scans) {
+    submaps_.push_back({LogOddsGrid(0, 0, config_.submap.resolution_m, Eigen::Vector2d::Zero(), model_), 0,
                         ++submaps_started_});
     if (submaps_.size() > 2) submaps_.pop_front();
   }
   // The scan's cells plus one cell of slack; a submap that does not hold
   // them grows by kSubmapPaddingM beyond them, so it is reallocated every
   // few metres of travel rather than at every scan that reaches farther.
-  const Eigen::AlignedBox2d needed(box->min().array() - config_.resolution_m,
-                                   box->max().array() + config_.resolution_m);
+  const Eigen::AlignedBox2d needed(box->min().array() - config_.submap.resolution_m,
+                                   box->max().array() + config_.submap.resolution_m);
   for (Submap& s : submaps_) {
     const LogOddsGrid& g = s.grid;
     const Eigen::AlignedBox2d extent(g.origin(), g.origin() + g.resolution() * Eigen::Vector2d(g.width(), g.height()));
@@ -144,7 +128,8 @@ void LidarOdometry::PrepareMatchGrid(const Pose2& predicted) {
   // points at the two extreme rotations and the predicted one, grown by
   // that, holds every rotated point; the translations add the window, and
   // the distance field and surface fits what they read around a point.
-  const double a = CorrelativeSearchRotations(points_, search_params_, config_.resolution_m, &ranges_).half_angle();
+  const double res = config_.submap.resolution_m;
+  const double a = CorrelativeSearchRotations(points_, config_.search, res, &ranges_).half_angle();
   const double aw = std::min(a, M_PI);
   const Transformer mid(predicted);
   const Transformer lo(Pose2(predicted.x(), predicted.y(), predicted.yaw() - aw));
@@ -158,10 +143,9 @@ void LidarOdometry::PrepareMatchGrid(const Pose2& predicted) {
     max_range = std::max(max_range, p.norm());
   }
   reach.extend(predicted.translation());
-  const double window_m = CorrelativeWindowCells(search_params_, config_.resolution_m) * config_.resolution_m;
+  const double window_m = CorrelativeWindowCells(config_.search, res) * res;
   const double sweep = a <= M_PI ? max_range * (1.0 - std::cos(0.5 * aw)) : 2.0 * max_range;
-  const double margin =
-      window_m + config_.resolution_m + sweep + config_.match_max_distance_m + config_.normal_radius_m;
+  const double margin = window_m + res + sweep + config_.match.max_distance_m + config_.match.normal_radius_m;
   reach = Eigen::AlignedBox2d(reach.min().array() - margin, reach.max().array() + margin);
   const Submap& target = submaps_.front();
   if (match_grid_submap_ == target.id && match_grid_scans_ == static_cast<std::size_t>(target.scans) &&
@@ -176,14 +160,14 @@ void LidarOdometry::PrepareMatchGrid(const Pose2& predicted) {
 
 void LidarOdometry::Match(const Pose2& predicted, ScanMatchResult* r) {
   // 2. Correlative search.
-  const CorrelativeMatch coarse = matcher_.Match(match_grid_, points_, predicted, search_params_);
+  const CorrelativeMatch coarse = matcher_.Match(match_grid_, points_, predicted, config_.search);
   if (!(coarse.score >= config_.min_score && coarse.score > 0.0)) return;  // keep the prediction
   // 3. Refinement; a result far outside the search window is not trusted.
-  const PoseRefineResult fine = RefinePose(match_grid_, points_, coarse.T_map_base, predicted, refine_params_);
+  const PoseRefineResult fine = RefinePose(match_grid_, points_, coarse.T_map_base, predicted, config_.refine);
   const double jump = (fine.T_map_base.translation() - coarse.T_map_base.translation()).norm();
-  const bool kept = jump <= config_.linear_window_m + 2.0 * config_.resolution_m &&
+  const bool kept = jump <= config_.search.linear_window_m + 2.0 * config_.submap.resolution_m &&
                     std::abs(AngleDiff(fine.T_map_base.yaw(), coarse.T_map_base.yaw())) <=
-                        config_.angular_window_rad + 0.05;
+                        config_.search.angular_window_rad + 0.05;
   r->T_map_base = kept ? fine.T_map_base : coarse.T_map_base;
   r->iterations = fine.iterations;
   r->converged = kept && fine.converged;
@@ -202,7 +186,7 @@ void LidarOdometry::Match(const Pose2& predicted, ScanMatchResult* r) {
   }
   // Covariance: inverse information, inflated when the residuals are
   // larger than the assumed endpoint noise.
-  const double s2 = config_.match_sigma_m * config_.match_sigma_m;
+  const double s2 = config_.match.sigma_m * config_.match.sigma_m;
   const double scale = std::max(1.0, fine.rms_residual_m * fine.rms_residual_m / s2);
   const Eigen::Matrix3d cov = fine.information.inverse() * scale;
   if (cov.allFinite()) r->covariance = 0.5 * (cov + cov.transpose());
@@ -218,7 +202,7 @@ ScanMatchResult LidarOdometry::AddScan(const LaserScan& scan, const std::optiona
   ScanToPoints(scan, config_.max_range_m, &points_);
   r.points = static_cast<int>(points_.size());
   r.rank_ratio = ComputePointSpread(points_).rank_ratio;
-  const double st = config_.prior_translation_sigma_m, sr = config_.prior_rotation_sigma_rad;
+  const double st = config_.refine.prior_translation_sigma_m, sr = config_.refine.prior_rotation_sigma_rad;
   r.covariance = Eigen::Vector3d(st * st, st * st, sr * sr).asDiagonal();
   if (submaps_.empty()) {  // first scan: it starts the map at the start pose
     r.T_map_base = pose_;
@@ -243,8 +227,8 @@ ScanMatchResult LidarOdometry::AddScan(const LaserScan& scan, const std::optiona
   pose_ = r.T_map_base;
   // 4. Motion filter, insertion.
   const Pose2 moved = last_insert_->Inverse() * pose_;
-  if (moved.translation().norm() > config_.motion_min_distance_m ||
-      std::abs(moved.yaw()) > config_.motion_min_angle_rad) {
+  if (moved.translation().norm() > config_.submap.motion_min_distance_m ||
+      std::abs(moved.yaw()) > config_.submap.motion_min_angle_rad) {
     r.inserted = Insert(scan, pose_);
   }
   return r;

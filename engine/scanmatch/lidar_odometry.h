@@ -10,11 +10,11 @@
 //     (pose_refiner.h); where the scan leaves the position unconstrained in
 //     one direction (degenerate), the predicted position is kept along it;
 //  4. insert the scan into the active submaps if the robot moved more than
-//     motion_min_distance / motion_min_angle since the last insertion
+//     submap.motion_min_distance / motion_min_angle since the last insertion
 //     (Cartographer's motion filter). Two submaps are active: every scan goes
-//     into both; a new one starts when the newer holds submap_scans scans,
+//     into both; a new one starts when the newer holds submap.scans scans,
 //     and the older is then dropped, so the one matched against (the older)
-//     always holds between submap_scans and 2 submap_scans scans.
+//     always holds between submap.scans and 2 submap.scans scans.
 //
 // Each result reports the rank-deficiency measure of the VACF paper
 // (section 2.1): rank_ratio, the eigenvalue ratio of the scan's point spread,
@@ -38,31 +38,29 @@
 
 namespace locstudio {
 
-struct LidarOdometryConfig {
-  // Submaps.
+// Cartographer's submaps and their motion filter (step 4).
+struct SubmapParams {
   double resolution_m = 0.05;
-  double max_range_m = 30.0;  // readings beyond are ignored for matching and cut for insertion
-  int submap_scans = 90;  // Cartographer's num_range_data
+  int scans = 90;  // Cartographer's num_range_data
   double motion_min_distance_m = 0.2;
   double motion_min_angle_rad = 0.1;
   double prob_hit = 0.55;  // Cartographer's submap defaults
   double prob_miss = 0.49;
-  // Matching grid.
-  double occupied_prob = 0.5;
-  double match_max_distance_m = 0.3;
-  double match_sigma_m = 0.05;
-  double normal_radius_m = 0.3;
-  // Correlative search.
-  double linear_window_m = 0.2;
-  double angular_window_rad = 0.2;
-  double angular_step_rad = 0.0;
-  double translation_cost_weight = 0.1;
-  double rotation_cost_weight = 0.1;
-  // Refinement.
-  int max_iterations = 20;
-  double huber_m = 0.1;
-  double prior_translation_sigma_m = 0.1;
-  double prior_rotation_sigma_rad = 0.2;
+
+  static const FieldTable<SubmapParams>& Fields();
+  Status Validate() const { return Status::Ok(); }
+};
+
+// One table for every user of the odometry (the lidar_odom pipeline, and
+// the filters' motion_source=lidar_odom under <filter>.lidar_odom), with a
+// group per step: submap (1, 4), match (the grid of 2 and 3), search (2),
+// refine (3).
+struct LidarOdometryConfig {
+  double max_range_m = 30.0;  // readings beyond are ignored for matching and cut for insertion
+  SubmapParams submap;
+  MatchGridParams match;  // padding_cells is set from the search window
+  CorrelativeSearchParams search;
+  PoseRefineParams refine;  // residual sigma: match.sigma
   // Acceptance and diagnostics.
   int min_points = 20;
   double min_score = 0.05;
@@ -71,10 +69,6 @@ struct LidarOdometryConfig {
   // direction (solution remapping, Zhang, Kaess & Singh 2016).
   bool degenerate_use_prediction = true;
   bool use_constant_velocity = true;
-  // Read by the pipeline adapter (engine/pipeline/lidar_odom_localizer.h):
-  // "events" = Odometry events, "scan" = LaserScan::T_odom_base, "none".
-  std::string odometry = "events";
-  std::string laser;  // only scans of this sensor; empty = every laser
 
   static const FieldTable<LidarOdometryConfig>& Fields();
   Status Validate() const;
@@ -128,9 +122,7 @@ class LidarOdometry {
 
   LidarOdometryConfig config_;
   LogOddsModel model_;
-  MatchGridParams match_params_;
-  CorrelativeSearchParams search_params_;
-  PoseRefineParams refine_params_;
+  MatchGridParams match_params_;  // config_.match with the padding the search needs
   Pose2 pose_;
   Pose2 last_motion_;
   bool has_motion_ = false;

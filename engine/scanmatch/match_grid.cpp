@@ -5,6 +5,21 @@
 
 namespace locstudio {
 
+const FieldTable<MatchGridParams>& MatchGridParams::Fields() {
+  using C = MatchGridParams;
+  static const auto table =
+      FieldTable<C>()
+          .Double("occupied_prob", &C::occupied_prob, "", 0.01, 0.99,
+                  "submap cells above this probability are what scans are matched to")
+          .Double("max_distance", &C::max_distance_m, "m", 0.02, 5.0,
+                  "distance field truncation; points farther from any obstacle are outliers")
+          .Double("sigma", &C::sigma_m, "m", 0.005, 2.0,
+                  "endpoint noise: likelihood width and refinement residual standard deviation")
+          .Double("normal_radius", &C::normal_radius_m, "m", 0.02, 2.0,
+                  "neighbourhood of the line / blob fit to the submap's obstacles");
+  return table;
+}
+
 namespace {
 
 // A neighbourhood is a line when its smaller principal spread is below this

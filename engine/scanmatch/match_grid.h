@@ -38,6 +38,7 @@
 
 #include <Eigen/Core>
 
+#include "engine/core/config.h"
 #include "engine/mapping/log_odds_grid.h"
 
 namespace locstudio {
@@ -45,11 +46,13 @@ namespace locstudio {
 struct MatchGridParams {
   double occupied_prob = 0.5;   // submap cells with p > this are obstacles
   double max_distance_m = 0.3;  // distances are truncated here
-  double sigma_m = 0.05;        // width of the likelihood
+  double sigma_m = 0.05;        // width of the likelihood (and the refinement's residual sigma)
   double normal_radius_m = 0.3;  // neighbourhood of the surface fit
-  int padding_cells = 0;
+  int padding_cells = 0;  // not in the field table: set from the search window by the user of the grid
 
   bool operator==(const MatchGridParams&) const = default;
+  static const FieldTable<MatchGridParams>& Fields();
+  Status Validate() const { return Status::Ok(); }
 };
 
 class MatchGrid {

@@ -24,7 +24,8 @@ Linearization Linearize(const MatchGrid& grid, const std::vector<Eigen::Vector2d
                         const PoseRefineParams& params) {
   Linearization lin;
   const double c = std::cos(x.z()), s = std::sin(x.z());
-  const double inv_var = 1.0 / (params.sigma_m * params.sigma_m);
+  const double sigma = grid.params().sigma_m;
+  const double inv_var = 1.0 / (sigma * sigma);
   const double delta = params.huber_m;
   const double max_d = grid.params().max_distance_m;
   auto add = [&](double r, const Eigen::Vector3d& J) {
@@ -63,6 +64,19 @@ Linearization Linearize(const MatchGrid& grid, const std::vector<Eigen::Vector2d
 }
 
 }  // namespace
+
+const FieldTable<PoseRefineParams>& PoseRefineParams::Fields() {
+  using C = PoseRefineParams;
+  static const auto table =
+      FieldTable<C>()
+          .Int("max_iterations", &C::max_iterations, "", 0, 1000, "refinement iterations")
+          .Double("huber", &C::huber_m, "m", 0.001, 10.0, "refinement residuals beyond this get linear cost")
+          .Double("prior_translation_sigma", &C::prior_translation_sigma_m, "m", 1e-4, 100.0,
+                  "standard deviation of the predicted position (per scan)")
+          .Double("prior_rotation_sigma", &C::prior_rotation_sigma_rad, "rad", 1e-5, 10.0,
+                  "standard deviation of the predicted heading (per scan)");
+  return table;
+}
 
 PoseRefineResult RefinePose(const MatchGrid& grid, const std::vector<Eigen::Vector2d>& points_base,
                             const Pose2& initial, const Pose2& prior, const PoseRefineParams& params) {

@@ -23,17 +23,22 @@
 
 #include <Eigen/Core>
 
+#include "engine/core/config.h"
 #include "engine/core/pose.h"
 #include "engine/scanmatch/match_grid.h"
 
 namespace locstudio {
 
+// The residual's standard deviation sigma is the grid's (MatchGridParams::
+// sigma_m): the endpoint noise the likelihood is made for.
 struct PoseRefineParams {
   int max_iterations = 20;
-  double sigma_m = 0.05;  // standard deviation of a point's distance residual
   double huber_m = 0.1;   // residuals beyond this get linear cost
-  double prior_translation_sigma_m = 0.1;
-  double prior_rotation_sigma_rad = 0.05;
+  double prior_translation_sigma_m = 0.1;  // per scan
+  double prior_rotation_sigma_rad = 0.2;   // per scan
+
+  static const FieldTable<PoseRefineParams>& Fields();
+  Status Validate() const { return Status::Ok(); }
 };
 
 struct PoseRefineResult {

@@ -100,7 +100,7 @@ TEST(Nav2ParamsTest, LoadsTheAmclBlockOfARealParamsFile) {
   EXPECT_DOUBLE_EQ(c.alpha1, 0.15);
   EXPECT_DOUBLE_EQ(c.alpha3, 0.25);
   EXPECT_DOUBLE_EQ(c.alpha5, 0.1);
-  EXPECT_EQ(c.robot_model_type, "omnidirectional");
+  EXPECT_EQ(c.robot_model_type, RobotModelType::kOmnidirectional);
   EXPECT_DOUBLE_EQ(c.laser_lambda_short, 0.12);
   EXPECT_DOUBLE_EQ(c.laser_likelihood_max_dist, 2.5);
   EXPECT_DOUBLE_EQ(c.laser_max_range, 30.0);
@@ -173,7 +173,7 @@ TEST(Nav2ParamsTest, BadValuesAndMissingNodesAreErrors) {
       "amcl:\n  ros__parameters:\n    laser_model_type: likelihood_field_prob\n    do_beamskip: True\n", "p.yaml",
       view);
   EXPECT_TRUE(s.ok()) << s.ToString();
-  EXPECT_EQ(c.laser_model_type, "likelihood_field_prob");
+  EXPECT_EQ(c.laser_model_type, LaserModelType::kLikelihoodFieldProb);
   EXPECT_TRUE(c.do_beamskip);
   s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    robot_model_type: tracked\n", "p.yaml", view);
   EXPECT_NE(s.message().find("robot_model_type"), std::string::npos) << s.message();
@@ -209,7 +209,7 @@ TEST(Nav2ParamsTest, AcceptsRos1NamesAndRos2Booleans) {
       "    kld_err: 0.02\n    odom_alpha2: 0.3\n    use_sim_time: True\n",
       "p.yaml", view);
   ASSERT_TRUE(s.ok()) << s.ToString();
-  EXPECT_EQ(c.robot_model_type, "omnidirectional");
+  EXPECT_EQ(c.robot_model_type, RobotModelType::kOmnidirectional);
   EXPECT_EQ(c.max_beams, 30);
   EXPECT_DOUBLE_EQ(c.pf_err, 0.02);
   EXPECT_DOUBLE_EQ(c.alpha2, 0.3);

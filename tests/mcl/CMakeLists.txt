@@ -4,6 +4,7 @@ locstudio_add_test(mcl
     particle_set_test.cpp
     motion_model_test.cpp
     laser_model_test.cpp
+    amcl_test.cpp
     emcl2_test.cpp
     localization_test.cpp
   DEPS locstudio::mcl locstudio::pipeline)

@@ -74,72 +74,28 @@ TEST(Emcl2ScanModelTest, WallConflictDetectsPenetrationAndSensorResetPullsBack) 
   EXPECT_FALSE(model.WallConflict(&back, 0.1, true, false));
 }
 
-// emcl2's wall conflict (Particle::wallConflict, isPenetrating,
-// sensorReset) walked the plain way: every sample one cell apart along every
-// valid beam, in scan order or reversed, read through the public field
-// value; with sensor_reset, *T is moved as emcl2 moves it. The laser is at
-// the base.
-bool ReferenceWallConflict(const Emcl2ScanModel& model, const OccupancyGrid& grid, const LaserScan& scan, Pose2* T,
-                           double range_threshold, bool sensor_reset = false, bool reverse = false) {
-  const double res = grid.resolution();
-  const std::size_t n = scan.ranges_m.size();
-  int run = 0;
-  double r1 = 0, a1 = 0, h1x = 0, h1y = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t i = reverse ? n - 1 - k : k;
-    const double r = static_cast<double>(scan.ranges_m[i]);
-    if (!(r > static_cast<double>(scan.range_min_m) && r < static_cast<double>(scan.range_max_m))) continue;
-    const double a = T->yaw() + static_cast<double>(scan.AngleOf(static_cast<int>(i)));
-    bool hit = false, penetrating = false;
-    double hx = 0, hy = 0;
-    for (double d = 1.0; d < r / res && !penetrating; d += 1.0) {
-      const double x = T->x() + d * res * std::cos(a), y = T->y() + d * res * std::sin(a);
-      const float v = model.Value(x, y);
-      if (!hit && v > 0.99f) {
-        hit = true;
-        hx = x;
-        hy = y;
-      } else if (hit && v == 0.0f) {
-        penetrating = true;
-      }
-    }
-    if (penetrating) {
-      if (run == 0) {
-        r1 = r;
-        a1 = a;
-        h1x = hx;
-        h1y = hy;
-      }
-      ++run;
-    } else {
-      run = 0;
-    }
-    if (run > 0 && run * std::abs(static_cast<double>(scan.angle_increment_rad)) >= range_threshold) {
-      if (sensor_reset) {
-        const double p1x = T->x() + r1 * std::cos(a1), p1y = T->y() + r1 * std::sin(a1);
-        const double p2x = T->x() + r * std::cos(a), p2y = T->y() + r * std::sin(a);
-        const double dtheta = std::atan2(p2y - p1y, p2x - p1x) - std::atan2(hy - h1y, hx - h1x);
-        *T = Pose2(T->x() + 0.5 * (h1x + hx) - 0.5 * (p1x + p2x), T->y() + 0.5 * (h1y + hy) - 0.5 * (p1y + p2y),
-                   T->yaw() - dtheta);
-      }
-      return true;
-    }
-  }
-  return false;
-}
+struct WalkCase {
+  double max_dist;
+  bool laser_at_base;  // else the synthetic world's mount, 0.2 m ahead of the base
+  int scan_increment;
+};
 
 TEST(Emcl2ScanModelTest, SkippingRayWalkAgreesWithTheCellByCellWalk) {
-  // The model skips samples that cannot change a beam's verdict; on poses
-  // around the truth (right, near, through walls and off the map) it must
-  // give the verdict of the plain walk every time.
+  // WallConflict skips samples that cannot change a beam's verdict and
+  // walks few beams of a pose that does not conflict; on poses around the
+  // truth (right, near, through walls and off the map) it must give the
+  // verdict and the sensor reset of the plain walk (WallConflictReference)
+  // every time.
   const auto grid = MakeRoomGrid();
-  SimOptions o;
-  o.T_base_laser = Pose2();
   const Pose2 truth(2.5, 1.5, 0.3);
-  const LaserScan scan = SimulateScan(*grid, truth, o, 3);
-  for (const double max_dist : {0.2, 0.5}) {
-    Emcl2ScanModel model(*grid, max_dist);
-    ASSERT_GT(model.SetScan(scan, 0, 0, 1), 200u);
+  for (const WalkCase wc : {WalkCase{0.2, true, 1}, WalkCase{0.5, true, 1}, WalkCase{0.2, false, 3}}) {
+    SCOPED_TRACE(::testing::Message() << wc.max_dist << " " << wc.laser_at_base << " " << wc.scan_increment);
+    SimOptions o;
+    if (wc.laser_at_base) o.T_base_laser = Pose2();
+    ASSERT_NE(SimOptions().T_base_laser.translation().norm(), 0.0);  // the mount case is one
+    const LaserScan scan = SimulateScan(*grid, truth, o, 3);
+    Emcl2ScanModel model(*grid, wc.max_dist);
+    ASSERT_GT(model.SetScan(scan, 0, 0, wc.scan_increment), 200u / static_cast<unsigned>(wc.scan_increment));
     Rng rng(11);
     int conflicts = 0;
     for (int k = 0; k < 400; ++k) {
@@ -147,9 +103,10 @@ TEST(Emcl2ScanModelTest, SkippingRayWalkAgreesWithTheCellByCellWalk) {
       Pose2 p(truth.x() + rng.Gaussian(0, spread), truth.y() + rng.Gaussian(0, spread),
               truth.yaw() + rng.Gaussian(0, 0.3 * spread));
       Pose2 unmoved = p;
-      const bool expected = ReferenceWallConflict(model, *grid, scan, &unmoved, 0.1);
+      const bool expected = model.WallConflictReference(&unmoved, 0.1, false, false);
+      EXPECT_EQ(unmoved.x(), p.x());  // no sensor reset asked for
       Pose2 q = p;
-      EXPECT_EQ(model.WallConflict(&q, 0.1, false, false), expected) << max_dist << " " << p.x() << " " << p.y();
+      EXPECT_EQ(model.WallConflict(&q, 0.1, false, false), expected) << p.x() << " " << p.y();
       conflicts += expected ? 1 : 0;
       // The sensor reset picks the same run (the first to span the
       // threshold, in either walking order) and moves the pose the same way;
@@ -157,7 +114,7 @@ TEST(Emcl2ScanModelTest, SkippingRayWalkAgreesWithTheCellByCellWalk) {
       for (const double threshold : {0.0, 0.1, 0.3}) {
         for (const bool reverse : {false, true}) {
           Pose2 want = p, got = p;
-          const bool w = ReferenceWallConflict(model, *grid, scan, &want, threshold, true, reverse);
+          const bool w = model.WallConflictReference(&want, threshold, true, reverse);
           ASSERT_EQ(model.WallConflict(&got, threshold, true, reverse), w) << threshold << " " << reverse << " " << k;
           EXPECT_NEAR(got.x(), want.x(), 1e-9) << threshold << " " << reverse << " " << k;
           EXPECT_NEAR(got.y(), want.y(), 1e-9) << threshold << " " << reverse << " " << k;
@@ -165,8 +122,8 @@ TEST(Emcl2ScanModelTest, SkippingRayWalkAgreesWithTheCellByCellWalk) {
         }
       }
     }
-    EXPECT_GT(conflicts, 40) << max_dist;  // the poses do test both verdicts
-    EXPECT_LT(conflicts, 360) << max_dist;
+    EXPECT_GT(conflicts, 40);  // the poses do test both verdicts
+    EXPECT_LT(conflicts, 360);
   }
 }
 
@@ -190,7 +147,7 @@ TEST(Emcl2Test, ExpansionResetFiresOnlyWhenTheScanDisagrees) {
   EXPECT_TRUE(wrong.reset);
   EXPECT_LT(wrong.emcl_alpha, c.alpha_threshold);
   // The likelihood-mode statistic (emcl v1) is the mean beam likelihood.
-  c.alpha_mode = "likelihood";
+  c.alpha_mode = Emcl2AlphaMode::kLikelihood;
   c.alpha_threshold = 0.3;
   auto lik = Emcl2::Create(grid, c, 1);
   ASSERT_TRUE(lik.ok());
@@ -199,6 +156,68 @@ TEST(Emcl2Test, ExpansionResetFiresOnlyWhenTheScanDisagrees) {
   EXPECT_GT(l.emcl_alpha, 0.5);
   EXPECT_LE(l.emcl_alpha, 1.0);
   EXPECT_FALSE(l.reset);
+}
+
+TEST(Emcl2Test, ExpansionResetMovesEachParticleWithinTheRadiiAndWidensTheCloud) {
+  // A 20 m x 20 m open map with one wall far away, and a scan whose 181
+  // readings all end 1 m out, in the open: every particle's likelihood is
+  // 0, so alpha (likelihood mode: emcl's mean beam likelihood) is 0 and the
+  // expansion reset fires; the weights vanish again after it, so the update
+  // does not resample and leaves the reset's particles, one for one, in
+  // their order. No motion: the motion update adds no noise.
+  auto grid = std::make_shared<OccupancyGrid>(400, 400, 0.05, Pose2(-10.0, -10.0, 0.0), OccupancyGrid::kFree);
+  for (int ix = 0; ix < grid->width(); ++ix) grid->Set(ix, grid->height() - 1, OccupancyGrid::kOccupied);
+  LaserScan scan;
+  scan.angle_min_rad = static_cast<float>(-M_PI / 2);
+  scan.angle_increment_rad = static_cast<float>(M_PI / 180);
+  scan.range_max_m = 10.0f;
+  scan.ranges_m.assign(181, 1.0f);
+  Emcl2Config c;
+  c.alpha_mode = Emcl2AlphaMode::kLikelihood;
+  c.expansion_radius_position = 0.3;
+  c.expansion_radius_orientation = 0.2;
+  auto filter = Emcl2::Create(grid, c, 4);
+  ASSERT_TRUE(filter.ok()) << filter.status().ToString();
+  Emcl2& f = **filter;
+  f.SetPose(Pose2(1.0, -2.0, 0.3), Eigen::Vector3d(0.02 * 0.02, 0.02 * 0.02, 0.01 * 0.01).asDiagonal());
+  const std::vector<PoseSample> before = f.particles();
+  const PoseStatistics spread_before = f.estimate();
+  const FilterUpdate r = f.Update(Pose2(), scan);
+  ASSERT_TRUE(r.updated);
+  EXPECT_EQ(r.beams, 181);
+  EXPECT_EQ(r.emcl_alpha, 0.0);
+  EXPECT_TRUE(r.reset);
+  ASSERT_FALSE(r.resampled);
+  const std::vector<PoseSample>& after = f.particles();
+  ASSERT_EQ(after.size(), before.size());
+  // Each particle moves by a uniform length in [-r, r] in a uniform
+  // direction and turns by a uniform angle in [-r_theta, r_theta]
+  // (emcl2's expansionReset): never beyond the radii, |length| and |turn|
+  // average half of them, and the weights are uniform again.
+  double sum_d = 0.0, max_d = 0.0, sum_yaw = 0.0, max_yaw = 0.0;
+  for (std::size_t i = 0; i < after.size(); ++i) {
+    const double d = (after[i].pose.translation() - before[i].pose.translation()).norm();
+    const double dyaw = std::abs(AngleDiff(after[i].pose.yaw(), before[i].pose.yaw()));
+    ASSERT_LE(d, c.expansion_radius_position + 1e-12) << i;
+    ASSERT_LE(dyaw, c.expansion_radius_orientation + 1e-12) << i;
+    EXPECT_DOUBLE_EQ(after[i].weight, 1.0 / static_cast<double>(after.size())) << i;
+    sum_d += d;
+    sum_yaw += dyaw;
+    max_d = std::max(max_d, d);
+    max_yaw = std::max(max_yaw, dyaw);
+  }
+  const auto n = static_cast<double>(after.size());
+  EXPECT_NEAR(sum_d / n, 0.5 * c.expansion_radius_position, 0.05 * c.expansion_radius_position);
+  EXPECT_NEAR(sum_yaw / n, 0.5 * c.expansion_radius_orientation, 0.05 * c.expansion_radius_orientation);
+  EXPECT_GT(max_d, 0.95 * c.expansion_radius_position);
+  EXPECT_GT(max_yaw, 0.95 * c.expansion_radius_orientation);
+  // The cloud widens: the position spread from 2 cm to about r / sqrt(6)
+  // (0.12 m), the heading spread from 0.01 rad to about r_theta / sqrt(3)
+  // (0.12 rad).
+  EXPECT_LT(spread_before.spread_m, 0.03);
+  EXPECT_LT(spread_before.spread_rad, 0.015);
+  EXPECT_NEAR(f.estimate().spread_m, 0.3 / std::sqrt(6.0), 0.015);
+  EXPECT_NEAR(f.estimate().spread_rad, 0.2 / std::sqrt(3.0), 0.015);
 }
 
 TEST(Emcl2Test, ConfigValidationNamesTheField) {

@@ -95,7 +95,7 @@ TEST(LikelihoodFieldTest, EndpointsOffTheGridScoreTheMaxDistance) {
 TEST(LikelihoodFieldProbTest, HandComputedProductOfTheBeams) {
   const OccupancyGrid g = OneObstacle();
   LaserModelConfig c = Nav2Defaults();
-  c.laser_model_type = "likelihood_field_prob";
+  c.laser_model_type = LaserModelType::kLikelihoodFieldProb;
   auto model = MakeLaserModel(g, c);
   EXPECT_EQ(model->SetScan(ThreeBeams()), 2u);
   const double denom = 2.0 * 0.2 * 0.2;
@@ -119,7 +119,7 @@ TEST(LikelihoodFieldProbTest, ManyBeamsDoNotUnderflowTheWeights) {
   OccupancyGrid g(200, 200, 0.1, Pose2(), OccupancyGrid::kFree);
   g.Set(100, 100, OccupancyGrid::kOccupied);
   LaserModelConfig c;
-  c.laser_model_type = "likelihood_field_prob";
+  c.laser_model_type = LaserModelType::kLikelihoodFieldProb;
   c.max_beams = 2000;
   LaserScan s;
   s.angle_min_rad = 0.0f;
@@ -145,7 +145,7 @@ TEST(LikelihoodFieldProbTest, BeamSkippingDropsBeamsMostParticlesDisagreeWith) {
   s.range_max_m = 10.0f;
   s.ranges_m = {1.0f, 0.3f};  // from (1.05, 1.0): the wall at 1 m ahead; 0.3 m to the left
   LaserModelConfig c;
-  c.laser_model_type = "likelihood_field_prob";
+  c.laser_model_type = LaserModelType::kLikelihoodFieldProb;
   c.max_beams = 2;
   c.do_beamskip = true;
   auto skipping = MakeLaserModel(g, c);
@@ -222,7 +222,7 @@ TEST(LaserModelTest, FactoryAndValidation) {
   const OccupancyGrid g = OneObstacle();
   LaserModelConfig c;
   EXPECT_NE(dynamic_cast<LikelihoodFieldModel*>(MakeLaserModel(g, c).get()), nullptr);
-  c.laser_model_type = "beam";
+  c.laser_model_type = LaserModelType::kBeam;
   EXPECT_NE(dynamic_cast<BeamModel*>(MakeLaserModel(g, c).get()), nullptr);
   EXPECT_TRUE(ValidateLaserModel(c).ok());
   c.laser_z_hit = c.laser_z_short = c.laser_z_max = c.laser_z_rand = 0.0;

@@ -294,10 +294,53 @@ TEST(LocalizationTest, FactoriesExposeTheirSectionsAndValidate) {
   const auto bad = amcl->Create(MakeRoomGrid(), 1);
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("amcl.min_particles"), std::string::npos) << bad.status().message();
-  // The YAML written from the table reads back (defaults.yaml round trip).
+  // The YAML written from the table reads back (defaults.yaml round trip),
+  // the embedded LiDAR odometry's settings as a nested mapping.
   auto mcl = MclEntry().make_factory();
   std::vector<ConfigView> mv = mcl->Parameters();
-  EXPECT_TRUE(LoadConfigYamlText(ConfigToYaml(mv, true), "defaults.yaml", mv).ok());
+  const std::string yaml = ConfigToYaml(mv, true);
+  EXPECT_NE(yaml.find("\n  lidar_odom:\n    # readings beyond are not matched"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("\n    search:\n      # correlative search +- in x and y ([0, 5] m)\n      linear_window: 0.2\n"),
+            std::string::npos)
+      << yaml;
+  EXPECT_TRUE(LoadConfigYamlText(yaml, "defaults.yaml", mv).ok());
+}
+
+TEST(LocalizationTest, EachFilterTunesItsEmbeddedLidarOdometryUnderItsOwnSection) {
+  for (const LocalizerEntry& entry : {MclEntry(), AmclEntry(), Emcl2Entry()}) {
+    SCOPED_TRACE(entry.name);
+    auto factory = entry.make_factory();
+    std::vector<ConfigView> views = factory->Parameters();
+    for (const char* key : {"lidar_odom.max_range", "lidar_odom.submap.resolution", "lidar_odom.match.sigma",
+                            "lidar_odom.search.linear_window", "lidar_odom.refine.prior_rotation_sigma"}) {
+      EXPECT_NE(views[0].Find(key), nullptr) << key;
+    }
+    // One LidarOdometryConfig: the same defaults as the lidar_odom pipeline.
+    const BoundField* embedded = views[0].Find("lidar_odom.refine.prior_rotation_sigma");
+    ASSERT_NE(embedded, nullptr);
+    EXPECT_EQ(views[0].GetText(*embedded), "0.2");
+    ASSERT_TRUE(ApplyOverride(entry.name + ".lidar_odom.search.linear_window=0.3", views).ok());
+    ASSERT_TRUE(ApplyOverride(entry.name + ".lidar_odom.match.max_distance=0.05", views).ok());
+    const auto bad = factory->Create(MakeRoomGrid(), 1);
+    ASSERT_FALSE(bad.ok());
+    EXPECT_NE(bad.status().message().find(entry.name + ".lidar_odom.match.max_distance"), std::string::npos)
+        << bad.status().message();
+  }
+  // The settings reach the odometry: with min_points out of reach it never
+  // matches (no match score), with the defaults it matches every scan after
+  // the first.
+  SimOptions so;
+  const SimRun sim = Simulate(*MakeRoomGrid(), DriveRoute({{2.5, 1.5}, {2.5, 3.5}}, M_PI / 2), so);
+  const InitialPose start = InitialPose::At(sim.truth[0]);
+  const Outcome matched = RunPipeline(AmclEntry(), {"amcl.motion_source=lidar_odom"}, sim, start);
+  const Outcome unmatched =
+      RunPipeline(AmclEntry(), {"amcl.motion_source=lidar_odom", "amcl.lidar_odom.min_points=100000"}, sim, start);
+  ASSERT_GT(matched.result.diagnostics.size(), 10u);
+  ASSERT_EQ(unmatched.result.diagnostics.size(), matched.result.diagnostics.size());
+  for (std::size_t i = 1; i < matched.result.diagnostics.size(); ++i) {
+    EXPECT_TRUE(std::isfinite(matched.result.diagnostics[i].scan_match_score)) << i;
+    EXPECT_FALSE(std::isfinite(unmatched.result.diagnostics[i].scan_match_score)) << i;
+  }
 }
 
 }  // namespace

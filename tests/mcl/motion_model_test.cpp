@@ -86,7 +86,7 @@ TEST(MotionModelTest, DifferentialBackwardDrivingUsesTheDistanceToPi) {
 
 TEST(MotionModelTest, OmniSamplesMatchTheAlphaVariances) {
   OdomMotionConfig c;
-  c.robot_model_type = "omnidirectional";
+  c.robot_model_type = RobotModelType::kOmnidirectional;
   c.alpha1 = 0.1;
   c.alpha2 = 0.05;
   c.alpha3 = 0.08;
@@ -116,13 +116,13 @@ TEST(MotionModelTest, ZeroNoiseReproducesTheOdometry) {
   c.alpha1 = c.alpha2 = c.alpha3 = c.alpha4 = c.alpha5 = 0.0;
   Rng rng(1);
   const Pose2 start(1, 2, 3), motion(0.3, -0.1, 0.4);
-  for (const char* type : {"differential", "omnidirectional"}) {
+  for (const RobotModelType type : {RobotModelType::kDifferential, RobotModelType::kOmnidirectional}) {
     c.robot_model_type = type;
     const Pose2 p = OdomMotionModel(c).Sample(start, motion, rng);
     const Pose2 want = start * motion;
-    EXPECT_NEAR(p.x(), want.x(), 1e-12) << type;
-    EXPECT_NEAR(p.y(), want.y(), 1e-12) << type;
-    EXPECT_NEAR(AngleDiff(p.yaw(), want.yaw()), 0.0, 1e-12) << type;
+    EXPECT_NEAR(p.x(), want.x(), 1e-12) << static_cast<int>(type);
+    EXPECT_NEAR(p.y(), want.y(), 1e-12) << static_cast<int>(type);
+    EXPECT_NEAR(AngleDiff(p.yaw(), want.yaw()), 0.0, 1e-12) << static_cast<int>(type);
   }
 }
 

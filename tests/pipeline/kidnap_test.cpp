@@ -6,8 +6,10 @@
 // to a 2-D LiDAR most poses have look-alikes: a filter that re-converges
 // lands either on the true pose or on one of its images (shifted by whole
 // rooms along the hallway, or mirrored across it). Both count as
-// re-converged; the test prints how many were the true pose, and the
-// recovery times.
+// re-converged, but a look-alike is still the wrong place: a share of the
+// runs must end on the true pose (the last 2 s of estimates within
+// tolerance of it). The test prints how many recoveries were the true pose,
+// and the recovery times.
 
 #include <gtest/gtest.h>
 
@@ -100,13 +102,27 @@ std::vector<Recovery> Recoveries(const RunResult& run, const Trajectory& gt, con
   return out;
 }
 
+// Whether the run's estimates of its last kHoldS are all within tolerance
+// of the true pose (not of a look-alike).
+bool EndsOnTheTruePose(const RunResult& run, const Trajectory& gt) {
+  const auto& poses = run.trajectory.poses();
+  if (poses.empty()) return false;
+  const Timestamp end = poses.back().stamp;
+  for (auto it = poses.rbegin(); it != poses.rend() && StampToSeconds(end - it->stamp) <= kHoldS; ++it) {
+    if (MatchingImage(it->pose.ToPose2(), gt.At(it->stamp)->ToPose2()) != 0) return false;
+  }
+  return true;
+}
+
 struct Filter {
   const char* pipeline;
   std::vector<std::string> overrides;
-  // Bounds: measured over the 20 seeds, AMCL 88 % (median 9.7 s), EMCL2
-  // 82 % (median 8.8 s).
-  double min_success;   // share of all kidnaps re-converged
-  double max_median_s;  // median recovery time
+  // Bounds: measured over the 20 seeds, AMCL re-converges after 95 % of
+  // the kidnaps (median 16.0 s; 19 of 57 on the true pose) and 8 runs end
+  // on the true pose; EMCL2 78 % (median 6.3 s; 15 of 47) and 15 runs.
+  double min_success;    // share of all kidnaps re-converged
+  double max_median_s;   // median recovery time
+  double min_true_end;   // share of the runs that end on the true pose
 };
 
 class KidnapTest : public ::testing::TestWithParam<Filter> {};
@@ -120,7 +136,7 @@ TEST_P(KidnapTest, RecoversFromEveryTeleportOverTwentySeeds) {
   scenario->camera.enabled = false;  // LiDAR and odometry are all the filters use
   const LocalizerRegistry registry = MakeDefaultRegistry();
   std::vector<double> times;
-  int total = 0, recovered = 0, true_pose = 0, lost_runs = 0;
+  int total = 0, recovered = 0, true_pose = 0, lost_runs = 0, true_end = 0;
   for (int seed = 1; seed <= kSeeds; ++seed) {
     Scenario s = *scenario;
     s.settings.seed = seed;
@@ -148,17 +164,19 @@ TEST_P(KidnapTest, RecoversFromEveryTeleportOverTwentySeeds) {
       }
     }
     if (!all) ++lost_runs;
+    if (EndsOnTheTruePose(*run, gt)) ++true_end;
   }
   std::sort(times.begin(), times.end());
   const double median = times.empty() ? std::nan("") : times[times.size() / 2];
   const double p90 = times.empty() ? std::nan("") : times[std::min(times.size() - 1, times.size() * 9 / 10)];
   const double success = static_cast<double>(recovered) / total;
   std::printf("%s: re-converged after %d/%d kidnaps (%.0f %%; %d on the true pose, %d on a look-alike room), %d of "
-              "%d runs missed one; recovery median %.1f s, p90 %.1f s, max %.1f s\n",
+              "%d runs missed one, %d ended on the true pose; recovery median %.1f s, p90 %.1f s, max %.1f s\n",
               f.pipeline, recovered, total, 100.0 * success, true_pose, recovered - true_pose, lost_runs, kSeeds,
-              median, p90, times.empty() ? std::nan("") : times.back());
+              true_end, median, p90, times.empty() ? std::nan("") : times.back());
   EXPECT_GE(success, f.min_success);
   EXPECT_LE(median, f.max_median_s);
+  EXPECT_GE(static_cast<double>(true_end) / kSeeds, f.min_true_end);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -167,9 +185,9 @@ INSTANTIATE_TEST_SUITE_P(
                              {"amcl.recovery_alpha_slow=0.001", "amcl.recovery_alpha_fast=0.1",
                               "amcl.laser_model_type=likelihood_field_prob", "amcl.alpha1=0.05", "amcl.alpha2=0.05",
                               "amcl.alpha3=0.05", "amcl.alpha4=0.05"},
-                             0.75, 20.0},
+                             0.75, 20.0, 0.3},
                       // 90 of the 1081 beams.
-                      Filter{"emcl2", {"emcl2.scan_increment=12"}, 0.7, 20.0}),
+                      Filter{"emcl2", {"emcl2.scan_increment=12"}, 0.7, 20.0, 0.6}),
     [](const auto& test_info) { return std::string(test_info.param.pipeline); });
 
 }  // namespace

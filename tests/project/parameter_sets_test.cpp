@@ -10,6 +10,7 @@
 #include "engine/core/config_io.h"
 #include "engine/core/parse.h"
 #include "engine/project/parameter_sets.h"
+#include "engine/project/pipeline_run.h"
 #include "tests/testing/mutations.h"
 #include "tests/testing/registry.h"
 #include "tests/testing/test_data.h"
@@ -76,6 +77,30 @@ TEST(ParameterSetsFile, NamesThatYamlWouldMisreadComeBackAsWritten) {
   auto none = Parse(ParameterSetsToYaml({}));
   ASSERT_TRUE(none.ok());
   EXPECT_TRUE(none->empty());
+}
+
+TEST(ParameterSetsFile, NestedParametersReadAsMappingsOrDottedKeys) {
+  const std::string head = "schema_version: 1\nsets:\n  - name: a\n    params:\n      amcl:\n";
+  auto nested = Parse(head + "        amcl:\n          lidar_odom: {search: {linear_window: 0.3}}\n"
+                             "          motion_source: lidar_odom\n");
+  ASSERT_TRUE(nested.ok()) << nested.status().message();
+  ASSERT_EQ(nested->size(), 1u);
+  EXPECT_EQ((*nested)[0].assignments.at("amcl"),
+            (std::vector<std::string>{"amcl.lidar_odom.search.linear_window=0.3", "amcl.motion_source=lidar_odom"}));
+  auto twice = Parse(head + "        amcl.lidar_odom.search.linear_window: 0.3\n"
+                            "        amcl: {lidar_odom: {search: {linear_window: 0.4}}}\n");
+  ASSERT_FALSE(twice.ok());
+  EXPECT_NE(twice.status().message().find("sets.yaml:7: duplicate key"), std::string::npos) << twice.status().message();
+  // Applied to the project's pipelines, the nested value is the embedded odometry's.
+  std::vector<PipelineSpec> specs = Pipelines();
+  ASSERT_TRUE(ApplyParameterSet((*nested)[0], &specs).ok());
+  ASSERT_EQ(specs[0].params.size(), 2u);
+  EXPECT_EQ(specs[0].params[0].section, "amcl");
+  EXPECT_EQ(specs[0].params[0].key, "lidar_odom.search.linear_window");
+  auto factory = testing::Registry()->MakeFactory("amcl");
+  ASSERT_TRUE(factory.ok());
+  std::vector<ConfigView> views = (*factory)->Parameters();
+  ASSERT_TRUE(ApplyParameters(specs[0].params, views).ok());
 }
 
 TEST(ParameterSetsFile, AMissingFileIsNoSets) {
@@ -187,11 +212,11 @@ TEST(ApplyParameterSet, FromTheFileBesideTheProjectOrAnErrorNamingTheSetsThereAr
   EXPECT_EQ(project.pipelines[1].seed, 1u);
 }
 
-TEST(ParseAssignment, SplitsTheSectionAtTheLastDotBeforeTheValue) {
-  auto nested = ParseAssignment("amcl.lidar_odom.search.window=0.5.1");
+TEST(ParseAssignment, TheSectionIsTheFirstNameAndTheKeyTheRestDotted) {
+  auto nested = ParseAssignment("amcl.lidar_odom.search.linear_window=0.5.1");
   ASSERT_TRUE(nested.ok());
-  EXPECT_EQ(nested->section, "amcl.lidar_odom.search");
-  EXPECT_EQ(nested->key, "window");
+  EXPECT_EQ(nested->section, "amcl");
+  EXPECT_EQ(nested->key, "lidar_odom.search.linear_window");
   EXPECT_EQ(nested->value, "0.5.1");
   EXPECT_FALSE(ParseAssignment("max_particles=3").ok());
   EXPECT_FALSE(ParseAssignment("amcl.max_particles").ok());

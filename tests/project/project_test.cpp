@@ -109,6 +109,30 @@ TEST(ProjectTest, ParametersAreCheckedAgainstThePipelinesFieldTables) {
               "/p/project.yaml:7", "emcl2");
 }
 
+TEST(ProjectTest, NestedPipelineParametersReadAsDottedKeysAndSaveBack) {
+  const std::string text = "name: x\ninput: {log: a.log}\nmap: {file: m.yaml}\npipelines:\n  - pipeline: amcl\n"
+                           "    params:\n      amcl:\n        motion_source: lidar_odom\n"
+                           "        lidar_odom:\n          search: {linear_window: 0.3}\n"
+                           "          refine.prior_rotation_sigma: 0.1\n";
+  auto p = ParseAt(text);
+  ASSERT_TRUE(p.ok()) << p.status().ToString();
+  const std::vector<ParamSetting>& params = p->pipelines[0].params;
+  ASSERT_EQ(params.size(), 3u);
+  EXPECT_EQ(params[1].key, "lidar_odom.search.linear_window");
+  EXPECT_EQ(params[1].value, "0.3");
+  EXPECT_EQ(params[1].line, 10);
+  EXPECT_EQ(params[2].key, "lidar_odom.refine.prior_rotation_sigma");
+  auto q = ParseAt(p->ToYaml());
+  ASSERT_TRUE(q.ok()) << q.status().ToString() << "\n" << p->ToYaml();
+  ASSERT_EQ(q->pipelines[0].params.size(), 3u);
+  EXPECT_EQ(q->pipelines[0].params[1].key, "lidar_odom.search.linear_window");
+  // Checked against the nested tables, with the line.
+  ExpectError("name: x\ninput: {log: a.log}\nmap: {file: m.yaml}\npipelines:\n  - pipeline: amcl\n"
+              "    params:\n      amcl:\n        lidar_odom:\n          search: {linear_windw: 0.3}\n",
+              "/p/project.yaml:9", "amcl.lidar_odom.search.linear_windw");
+  ExpectError(text + "          search.linear_window: 0.4\n", "/p/project.yaml:12", "duplicate key");
+}
+
 TEST(ProjectTest, InputMapAndPipelinesAreChecked) {
   ExpectError("name: x\n", "/p/project.yaml", "missing 'input'");
   ExpectError("name: x\ninput: {log: a.log, simulate: s.yaml}\n", "/p/project.yaml", "exactly one");

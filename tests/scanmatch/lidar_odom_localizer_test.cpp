@@ -19,7 +19,7 @@ TEST(LidarOdomEntryTest, IsNamedAndNeedsNoMap) {
   auto params = factory->Parameters();
   ASSERT_EQ(params.size(), 1u);
   EXPECT_EQ(params[0].section(), "lidar_odom");
-  EXPECT_NE(params[0].Find("submap_scans"), nullptr);
+  EXPECT_NE(params[0].Find("submap.scans"), nullptr);
   auto loc = factory->Create(nullptr, 1);
   ASSERT_TRUE(loc.ok()) << loc.status().ToString();
   EXPECT_EQ((*loc)->Name(), "lidar_odom");
@@ -28,10 +28,11 @@ TEST(LidarOdomEntryTest, IsNamedAndNeedsNoMap) {
 TEST(LidarOdomEntryTest, InvalidParametersAreAnErrorFromCreate) {
   auto factory = LidarOdomEntry().make_factory();
   auto params = factory->Parameters();
-  ASSERT_TRUE(ApplyOverride("lidar_odom.match_max_distance=0.05", params).ok());
+  ASSERT_TRUE(ApplyOverride("lidar_odom.match.max_distance=0.05", params).ok());
   auto loc = factory->Create(nullptr, 1);
   ASSERT_FALSE(loc.ok());
-  EXPECT_NE(loc.status().message().find("match_max_distance"), std::string::npos);
+  EXPECT_NE(loc.status().message().find("lidar_odom.match.max_distance"), std::string::npos)
+      << loc.status().message();
 }
 
 TEST(LidarOdomLocalizerTest, RunnerReplaysALogWithOdometryAndFillsTheDiagnostics) {
@@ -40,7 +41,7 @@ TEST(LidarOdomLocalizerTest, RunnerReplaysALogWithOdometryAndFillsTheDiagnostics
   noise.scale_sigma = 0.05;
   noise.yaw_sigma_rad = 0.005;
   const SensorLog log = testing::SceneLog(scene, noise, 21);
-  LidarOdomLocalizer loc{LidarOdometryConfig{}};
+  LidarOdomLocalizer loc{LidarOdomPipelineConfig{}};
   auto run = RunLocalizer(log, loc, InitialPose::At(scene.path.front()));
   ASSERT_TRUE(run.ok()) << run.status().ToString();
   ASSERT_EQ(run->trajectory.size(), scene.path.size());
@@ -64,8 +65,8 @@ TEST(LidarOdomLocalizerTest, RunnerReplaysALogWithOdometryAndFillsTheDiagnostics
 TEST(LidarOdomLocalizerTest, OdometrySourceNoneAndGlobalStartWork) {
   const testing::OdometryScene scene = testing::RoomScene();
   const SensorLog log = testing::SceneLog(scene, testing::OdometryNoise{}, 22);
-  LidarOdometryConfig config;
-  config.odometry = "none";
+  LidarOdomPipelineConfig config;
+  config.odometry = OdometrySource::kNone;
   LidarOdomLocalizer loc(config);
   // A global start puts the map frame at the first scan's pose.
   auto run = RunLocalizer(log, loc, InitialPose::Global());

@@ -172,13 +172,15 @@ TEST(LidarOdometryTest, RoomIsNotFlaggedDegenerate) {
 TEST(LidarOdometryConfigTest, ValidateNamesTheField) {
   LidarOdometryConfig c;
   EXPECT_TRUE(ValidateConfig(c, "lidar_odom").ok());
-  c.match_max_distance_m = 0.05;
+  c.match.max_distance_m = 0.05;
   const Status s = ValidateConfig(c, "lidar_odom");
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("lidar_odom.match_max_distance"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("lidar_odom.match.max_distance"), std::string::npos) << s.message();
   LidarOdometryConfig r;
-  r.submap_scans = 0;
-  EXPECT_FALSE(ValidateConfig(r, "lidar_odom").ok());
+  r.submap.scans = 0;
+  const Status range = ValidateConfig(r, "lidar_odom");
+  ASSERT_FALSE(range.ok());
+  EXPECT_NE(range.message().find("lidar_odom.submap.scans"), std::string::npos) << range.message();
 }
 
 }  // namespace

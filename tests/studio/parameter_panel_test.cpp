@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <QComboBox>
 #include <QLabel>
 #include <QSignalSpy>
 
@@ -57,6 +58,34 @@ TEST(ParameterPanel, SavedSetsLoadBackAndCompare) {
   ASSERT_TRUE(panel.loadSet("fewer"));
   EXPECT_EQ(panel.value("amcl", "amcl.max_particles"), "1500");
   EXPECT_FALSE(panel.loadSet("no such set"));
+}
+
+TEST(ParameterPanel, EnumFieldsAreComboBoxesAndNestedFieldsHaveRows) {
+  ParameterPanel panel;
+  // laser_model_type is an enum field: a combo box of the names users
+  // write, and picking one applies it (mcl's row comes first).
+  QComboBox* laser = nullptr;
+  for (QComboBox* c : panel.findChildren<QComboBox*>()) {
+    QStringList items;
+    for (int i = 0; i < c->count(); ++i) items << c->itemText(i);
+    if (items == QStringList{"likelihood_field", "likelihood_field_prob", "beam"}) {
+      laser = c;
+      break;
+    }
+  }
+  ASSERT_NE(laser, nullptr);
+  EXPECT_EQ(laser->currentText(), "likelihood_field");
+  emit laser->activated(2);
+  EXPECT_EQ(panel.value("mcl", "mcl.laser_model_type"), "beam");
+  EXPECT_EQ(panel.assignments("mcl"), (std::vector<std::string>{"mcl.laser_model_type=beam"}));
+  EXPECT_FALSE(panel.setValue("amcl", "amcl.laser_model_type", "sonar").isEmpty());
+  // The LiDAR odometry a filter embeds has rows of its own, under the
+  // filter's section.
+  ASSERT_TRUE(panel.setValue("amcl", "amcl.lidar_odom.search.linear_window", "0.3").isEmpty());
+  ASSERT_TRUE(panel.setValue("amcl", "amcl.motion_source", "lidar_odom").isEmpty());
+  EXPECT_EQ(panel.assignments("amcl"),
+            (std::vector<std::string>{"amcl.motion_source=lidar_odom", "amcl.lidar_odom.search.linear_window=0.3"}));
+  EXPECT_EQ(panel.value("lidar_odom", "lidar_odom.search.linear_window"), "0.2");  // the pipeline's own, apart
 }
 
 TEST(ParameterPanel, SearchHidesRowsThatDoNotMatch) {

@@ -34,27 +34,48 @@ odometry: {rate: 50}
 
 // The small box as a project: simulated, the world's grid as the map,
 // every registry pipeline.
+std::shared_ptr<const Session> OpenBox(const std::string& file, const std::string& scenario) {
+  static testing::TempDir dir;
+  testing::WriteText(dir.File(file), scenario);
+  Project project;
+  project.name = "small-box";
+  project.base_dir = dir.path().string();
+  project.input.simulate = file;
+  project.map.build = "world";
+  project.pipelines = DefaultPipelines(*testing::Registry());
+  auto s = Session::Open(std::move(project), testing::Registry());
+  EXPECT_TRUE(s.ok()) << s.status().message();
+  return std::shared_ptr<const Session>(std::move(*s));
+}
+
 std::shared_ptr<const Session> Small() {
+  static const std::shared_ptr<const Session> session = OpenBox("small.yaml", kScenario);
+  return session;
+}
+
+// The same box driven up and down its corridor for ten minutes: a run on it
+// takes far longer than any debounce, so a newer schedule always finds it
+// still running (every pipeline does work while the robot moves).
+std::shared_ptr<const Session> Long() {
   static const std::shared_ptr<const Session> session = [] {
-    static testing::TempDir dir;
-    testing::WriteText(dir.File("small.yaml"), kScenario);
-    Project project;
-    project.name = "small-box";
-    project.base_dir = dir.path().string();
-    project.input.simulate = "small.yaml";
-    project.map.build = "world";
-    project.pipelines = DefaultPipelines(*testing::Registry());
-    auto s = Session::Open(std::move(project), testing::Registry());
-    EXPECT_TRUE(s.ok()) << s.status().message();
-    return std::shared_ptr<const Session>(std::move(*s));
+    std::string scenario = kScenario;
+    const auto replace = [&](const std::string& from, const std::string& to) {
+      scenario.replace(scenario.find(from), from.size(), to);
+    };
+    replace("duration: 12}", "duration: 600}");
+    std::string legs;
+    for (int i = 0; i < 60; ++i) legs += i % 2 == 0 ? ", [10, 0.8], [1, 0.8]" : ", [1, 2.2], [10, 2.2]";
+    replace("[10, 0.8]]", "[10, 0.8]" + legs + "]");
+    return OpenBox("long.yaml", scenario);
   }();
   return session;
 }
 
-RunRequest Request(const std::string& pipeline, const std::string& set) {
+RunRequest Request(const std::string& pipeline, const std::string& set,
+                   std::shared_ptr<const Session> session = Small()) {
   RunRequest r;
-  r.session = Small();
-  r.spec = Small()->project().pipelines[static_cast<std::size_t>(Small()->project().FindPipeline(pipeline))];
+  r.session = session;
+  r.spec = session->project().pipelines[static_cast<std::size_t>(session->project().FindPipeline(pipeline))];
   r.parameter_set = set;
   return r;
 }
@@ -98,7 +119,7 @@ TEST(RunManager, ANewerScheduleReplacesThePendingOneAndStaleRunsNeverReport) {
     superseded << pipeline + " " + why;
   });
   QSignalSpy done(&manager, &RunManager::allFinished);
-  manager.startNow({Request("amcl", "stale"), Request("lidar_odom", "stale")});
+  manager.startNow({Request("amcl", "stale", Long()), Request("lidar_odom", "stale", Long())});
   manager.schedule({Request("amcl", "pending")});
   manager.schedule({Request("amcl", "fresh"), Request("lidar_odom", "fresh")});
   EXPECT_EQ(manager.activeCount(), 4) << "two pending, two running";

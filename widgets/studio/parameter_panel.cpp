@@ -51,7 +51,7 @@ namespace {
 constexpr int kMaxSeed = 2147483647;
 
 QString RangeText(const FieldInfo& f) {
-  if (f.type == FieldType::kChoice) return QString::fromStdString([&] {
+  if (f.has_choices()) return QString::fromStdString([&] {
     std::string s;
     for (const auto& c : f.choices) s += (s.empty() ? "" : " | ") + c;
     return s;
@@ -67,7 +67,7 @@ QWidget* MakeEditor(const FieldInfo& info, QObject* context, const std::function
     QObject::connect(cb, &QCheckBox::toggled, context, [apply](bool on) { apply(on ? "true" : "false"); });
     return cb;
   }
-  if (info.type == FieldType::kChoice) {
+  if (info.has_choices()) {  // kChoice (a string member) or kEnum: the same names
     auto* combo = new QComboBox;
     for (const auto& c : info.choices) combo->addItem(QString::fromStdString(c));
     QObject::connect(combo, &QComboBox::activated, context, [apply, combo](int i) { apply(combo->itemText(i)); });

@@ -114,7 +114,7 @@ void ComposeScene(const SceneInputs& in, RenderScene* scene) {
     if (it == snaps.end()) --it;
     if (it != snaps.begin() && std::llabs(std::prev(it)->stamp - in.cursor) < std::llabs(it->stamp - in.cursor)) --it;
     scene->particles.reserve(it->particles.size());
-    for (const Particle& p : it->particles) scene->particles.push_back({p.pose, static_cast<float>(p.weight)});
+    for (const PoseSample& p : it->particles) scene->particles.push_back({p.pose, static_cast<float>(p.weight)});
   }
   if (in.layers.scan && robot && ws.log) {
     if (const LaserScan* s = ScanAt(*ws.log, in.cursor)) {
