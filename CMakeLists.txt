@@ -9,6 +9,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
 endif()
 
+option(LOCSTUDIO_WERROR "Treat warnings as errors (CI and scripts/build.sh)" OFF)
 option(LOCSTUDIO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LOCSTUDIO_BUILD_TESTS "Build the test suite" ON)
 

@@ -7,11 +7,17 @@
 # include root is the repository root, so headers are included as
 # "engine/core/pose.h".
 
+# Our warnings on every build; errors only with LOCSTUDIO_WERROR (CI and
+# scripts/build.sh), never for a user's or a packager's build, whose
+# compiler may warn where ours does not.
 function(locstudio_apply_warnings target)
   target_compile_options(${target} PRIVATE
     -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
     -Wcast-align -Wunused -Woverloaded-virtual -Wnull-dereference
-    -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough -Werror)
+    -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+  if(LOCSTUDIO_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
 endfunction()
 
 function(locstudio_apply_sanitizers target)

@@ -5,7 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   # toolchain
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git ccache clang-format
   # libraries
   qt6-base-dev libqt6opengl6-dev qt6-charts-dev qt6-svg-dev
   libopencv-dev libopencv-contrib-dev

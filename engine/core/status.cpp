@@ -22,9 +22,16 @@ std::string Status::ToString() const {
 }
 
 Status ParseError(const std::string& file, long line, const std::string& what) {
+  // Appended piece by piece: `":" + std::to_string(line)` trips GCC 12's
+  // -Wrestrict false positive at -O3 (GCC bug 105329).
   std::string where = file;
-  if (line > 0) where += ":" + std::to_string(line);
-  return {StatusCode::kParseError, where + ": " + what};
+  if (line > 0) {
+    where += ':';
+    where += std::to_string(line);
+  }
+  where += ": ";
+  where += what;
+  return {StatusCode::kParseError, std::move(where)};
 }
 
 }  // namespace locstudio
