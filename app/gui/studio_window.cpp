@@ -303,7 +303,7 @@ void StudioWindow::refreshScene() {
   in.layers = layers_->layers();
   in.highlighted_keyframe = camera_->shownStamp();
   ComposeScene(in, &map_->scene());
-  map_->update();
+  map_->refresh();
 }
 
 void StudioWindow::onRunFinished(std::shared_ptr<RunRecord> record) {

@@ -37,6 +37,11 @@ locstudio_add_studio_test(one_run_path SOURCES one_run_path_test.cpp DEPS locstu
 target_compile_definitions(test_studio_one_run_path PRIVATE LOCSTUDIO_BATCH="$<TARGET_FILE:locstudio-batch>")
 add_dependencies(test_studio_one_run_path locstudio-batch)
 locstudio_add_studio_test(recovery_store SOURCES recovery_store_test.cpp DEPS locstudio::gui_app)
+# No OpenGL from the platform, no display: the map view on OSMesa and the
+# real executable on the offscreen / minimal platforms.
+locstudio_add_studio_test(headless SOURCES headless_studio_test.cpp DEPS locstudio::studio)
+target_compile_definitions(test_studio_headless PRIVATE LOCSTUDIO_GUI="$<TARGET_FILE:locstudio_gui>")
+add_dependencies(test_studio_headless locstudio_gui)
 locstudio_add_studio_test(features XVFB SOURCES studio_features_test.cpp DEPS locstudio::gui_app)
 
 # Not a test: saves screenshots of the main window's docks (see the file).

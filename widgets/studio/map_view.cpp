@@ -5,12 +5,16 @@
 
 #include <QDateTime>
 #include <QElapsedTimer>
-
+#include <QGuiApplication>
 #include <QMouseEvent>
+#include <QOffscreenSurface>
 #include <QOpenGLContext>
+#include <QOpenGLWidget>
+#include <QPainter>
 #include <QSurfaceFormat>
 #include <QWheelEvent>
 
+#include "engine/render/offscreen_context.h"
 #include "engine/render/renderer.h"
 #include "widgets/studio/map_tools.h"
 
@@ -26,23 +30,102 @@ QSurfaceFormat CoreFormat() {
   return f;
 }
 
+bool Trace() { return qEnvironmentVariableIsSet("LOCSTUDIO_TRACE"); }
+
 }  // namespace
 
-MapView::MapView(QWidget* parent) : QOpenGLWidget(parent) {
-  setFormat(CoreFormat());
+// The hardware canvas: a QOpenGLWidget filling the view. It takes no mouse
+// events (they reach the MapView underneath) and draws through the view.
+class GlCanvas : public QOpenGLWidget {
+ public:
+  explicit GlCanvas(MapView* view) : QOpenGLWidget(view), view_(view) {
+    setFormat(CoreFormat());
+    setAttribute(Qt::WA_TransparentForMouseEvents);
+  }
+  ~GlCanvas() override { release(); }
+
+ protected:
+  void initializeGL() override {
+    QOpenGLContext* ctx = context();
+    connect(ctx, &QOpenGLContext::aboutToBeDestroyed, this, [this] { release(); }, Qt::DirectConnection);
+    QElapsedTimer trace;
+    trace.start();
+    auto renderer = Renderer::Create([ctx](const char* name) -> GlProc { return ctx->getProcAddress(name); });
+    if (!renderer.ok()) {
+      view_->reportRenderStatus(renderer.status());
+      return;
+    }
+    renderer_ = std::move(*renderer);
+    if (Trace()) std::fprintf(stderr, "initializeGL %lld ms\n", trace.elapsed());
+  }
+  void paintGL() override {
+    if (!renderer_) return;
+    const qreal dpr = devicePixelRatioF();
+    view_->drawFrame(*renderer_, static_cast<int>(std::lround(width() * dpr)),
+                     static_cast<int>(std::lround(height() * dpr)));
+  }
+
+ private:
+  void release() {
+    if (!renderer_) return;
+    makeCurrent();
+    renderer_.reset();  // GL objects go while the context is current
+    doneCurrent();
+  }
+  MapView* view_;
+  std::unique_ptr<Renderer> renderer_;
+};
+
+bool MapView::HardwareGlAvailable() {
+  static const bool available = [] {
+    if (qEnvironmentVariableIntValue("LOCSTUDIO_SOFTWARE_MAP") != 0) return false;
+    const QString platform = QGuiApplication::platformName();
+    if (platform == "offscreen" || platform == "minimal") return false;
+    QOpenGLContext context;
+    context.setFormat(CoreFormat());
+    if (!context.create()) return false;
+    const QSurfaceFormat got = context.format();
+    if (got.profile() != QSurfaceFormat::CoreProfile || got.version() < qMakePair(3, 3)) return false;
+    QOffscreenSurface surface;
+    surface.setFormat(context.format());
+    surface.create();
+    if (!surface.isValid() || !context.makeCurrent(&surface)) return false;
+    context.doneCurrent();
+    return true;
+  }();
+  return available;
+}
+
+MapView::MapView(QWidget* parent) : QWidget(parent) {
   setMouseTracking(true);
   setFocusPolicy(Qt::StrongFocus);
   setMinimumSize(320, 240);
   scene_.title.clear();
+  if (HardwareGlAvailable()) {
+    gl_canvas_ = new GlCanvas(this);
+    gl_canvas_->setGeometry(rect());
+  } else {
+    setAttribute(Qt::WA_OpaquePaintEvent);
+    if (Trace()) std::fprintf(stderr, "map view: no OpenGL 3.3 context from the platform; drawing through OSMesa\n");
+  }
 }
 
-MapView::~MapView() { releaseRenderer(); }
+MapView::~MapView() {
+  delete gl_canvas_;  // its GL objects go before the view's members
+  gl_canvas_ = nullptr;
+  if (soft_renderer_ && soft_context_ && soft_context_->MakeCurrent().ok()) soft_renderer_.reset();
+}
 
-void MapView::releaseRenderer() {
-  if (!renderer_) return;
-  makeCurrent();
-  renderer_.reset();
-  doneCurrent();
+QString MapView::canvasKind() const { return gl_canvas_ ? QStringLiteral("opengl") : QStringLiteral("software (OSMesa)"); }
+
+void MapView::refresh() {
+  if (gl_canvas_) gl_canvas_->update();
+  else update();
+}
+
+void MapView::resizeEvent(QResizeEvent* event) {
+  if (gl_canvas_) gl_canvas_->setGeometry(rect());
+  QWidget::resizeEvent(event);
 }
 
 void MapView::setPaint(MapLayer layer, std::int8_t value, int radius_cells) {
@@ -51,25 +134,13 @@ void MapView::setPaint(MapLayer layer, std::int8_t value, int radius_cells) {
   paint_radius_ = radius_cells;
 }
 
-void MapView::initializeGL() {
-  QOpenGLContext* ctx = context();
-  connect(ctx, &QOpenGLContext::aboutToBeDestroyed, this, &MapView::releaseRenderer, Qt::DirectConnection);
-  QElapsedTimer trace;
-  trace.start();
-  auto renderer = Renderer::Create([ctx](const char* name) -> GlProc { return ctx->getProcAddress(name); });
-  if (!renderer.ok()) {
-    render_error_ = QString::fromStdString(renderer.status().message());
-    emit renderFailed(render_error_);
-    return;
-  }
-  renderer_ = std::move(*renderer);
-  if (qEnvironmentVariableIsSet("LOCSTUDIO_TRACE")) std::fprintf(stderr, "initializeGL %lld ms\n", trace.elapsed());
+void MapView::reportRenderStatus(const Status& s) {
+  if (s.ok() || !render_error_.isEmpty()) return;
+  render_error_ = QString::fromStdString(s.message());
+  emit renderFailed(render_error_);
 }
 
-void MapView::paintGL() {
-  if (!renderer_) return;
-  const qreal dpr = devicePixelRatioF();
-  const int w = static_cast<int>(std::lround(width() * dpr)), h = static_cast<int>(std::lround(height() * dpr));
+void MapView::drawFrame(Renderer& renderer, int w, int h) {
   scene_.fit_view = false;
   if (fit_pending_ && w > 0 && h > 0) {
     scene_.view_2d = FitView2D(scene_, w, h);
@@ -86,13 +157,64 @@ void MapView::paintGL() {
   }
   QElapsedTimer trace;
   trace.start();
-  const Status s = renderer_->Render(scene_, w, h);
-  if (qEnvironmentVariableIsSet("LOCSTUDIO_TRACE")) std::fprintf(stderr, "paintGL %lld ms at %lld\n", trace.elapsed(), QDateTime::currentMSecsSinceEpoch() % 100000);
-  scene_.trajectories.resize(layers);
-  if (!s.ok() && render_error_.isEmpty()) {
-    render_error_ = QString::fromStdString(s.message());
-    emit renderFailed(render_error_);
+  const Status s = renderer.Render(scene_, w, h);
+  if (Trace()) {
+    std::fprintf(stderr, "frame %lld ms at %lld\n", trace.elapsed(), QDateTime::currentMSecsSinceEpoch() % 100000);
   }
+  scene_.trajectories.resize(layers);
+  reportRenderStatus(s);
+}
+
+QImage MapView::renderSoftware() {
+  const qreal dpr = devicePixelRatioF();
+  const int w = std::max(1, static_cast<int>(std::lround(width() * dpr)));
+  const int h = std::max(1, static_cast<int>(std::lround(height() * dpr)));
+  if (!soft_context_) {
+    auto context = OffscreenContext::Create(w, h);
+    if (!context.ok()) {
+      reportRenderStatus(context.status());
+      return {};
+    }
+    soft_context_ = std::move(*context);
+  }
+  Status s = soft_context_->width() == w && soft_context_->height() == h ? soft_context_->MakeCurrent()
+                                                                          : soft_context_->Resize(w, h);
+  if (s.ok() && !soft_renderer_) {
+    auto renderer = Renderer::Create(OffscreenContext::GetProcFn());
+    if (renderer.ok()) soft_renderer_ = std::move(*renderer);
+    else s = renderer.status();
+  }
+  if (!s.ok()) {
+    reportRenderStatus(s);
+    return {};
+  }
+  drawFrame(*soft_renderer_, w, h);
+  auto pixels = soft_context_->ReadPixels();
+  if (!pixels.ok()) {
+    reportRenderStatus(pixels.status());
+    return {};
+  }
+  QImage image(pixels->data.data(), w, h, w * 3, QImage::Format_RGB888);
+  image = image.copy();  // own the bytes
+  image.setDevicePixelRatio(dpr);
+  return image;
+}
+
+void MapView::paintEvent(QPaintEvent*) {
+  if (gl_canvas_) return;  // the canvas child paints
+  QPainter painter(this);
+  const QImage image = renderSoftware();
+  if (image.isNull()) {
+    painter.fillRect(rect(), palette().window());
+    painter.drawText(rect(), Qt::AlignCenter | Qt::TextWordWrap, tr("The map cannot be drawn: %1").arg(render_error_));
+    return;
+  }
+  painter.drawImage(QPointF(0, 0), image);
+}
+
+QImage MapView::grabFramebuffer() {
+  if (gl_canvas_) return static_cast<GlCanvas*>(gl_canvas_)->grabFramebuffer();
+  return renderSoftware();
 }
 
 Eigen::Vector2d MapView::toMap(QPointF pos) const {
@@ -119,7 +241,7 @@ void MapView::zoomBy(double factor, QPointF pixel) {
   scene_.view_2d.m_per_px = std::clamp(scene_.view_2d.m_per_px * factor, 1e-4, 10.0);
   const Eigen::Vector2d after = toMap(pixel);
   scene_.view_2d.center += before - after;
-  update();
+  refresh();
 }
 
 Eigen::Vector2d MapView::headingTip(const RenderScene::GtPointLayer& g) const {
@@ -180,7 +302,7 @@ void MapView::mousePressEvent(QMouseEvent* event) {
       last_cell_ = *c;
     }
   }
-  update();
+  refresh();
 }
 
 void MapView::mouseMoveEvent(QMouseEvent* event) {
@@ -191,19 +313,19 @@ void MapView::mouseMoveEvent(QMouseEvent* event) {
     if (drag_ == Drag::kMove) g.gt = p;
     else g.yaw = std::atan2(p.y() - g.gt.y(), p.x() - g.gt.x());
     g.estimate.reset();
-    update();
+    refresh();
   } else if (panning_) {
     const qreal dpr = devicePixelRatioF();
     const double m = scene_.view_2d.m_per_px * dpr;
     scene_.view_2d.center += Eigen::Vector2d(-(pos.x() - last_pos_.x()) * m, (pos.y() - last_pos_.y()) * m);
-    update();
+    refresh();
   } else if (pressed_ && tool_ == Tool::kBrush && document_) {
     if (auto c = cellAt(pos); c && *c != last_cell_) {
       document_->strokeCells(LineCells(*document_->grid(paint_layer_), last_cell_, *c, paint_radius_), paint_value_);
       last_cell_ = *c;
     }
   } else if (pressed_) {
-    update();
+    refresh();
   }
   last_pos_ = pos;
   const Eigen::Vector2d p = toMap(pos);
@@ -260,7 +382,7 @@ void MapView::mouseReleaseEvent(QMouseEvent* event) {
     const bool has_yaw = std::hypot(d.x(), d.y()) > 6.0;
     emit gtPointPlaced(a.x(), a.y(), has_yaw ? std::atan2(b.y() - a.y(), b.x() - a.x()) : 0.0, has_yaw);
   }
-  update();
+  refresh();
 }
 
 void MapView::wheelEvent(QWheelEvent* event) {

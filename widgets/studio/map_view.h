@@ -1,6 +1,11 @@
 #pragma once
-// MapView: the studio's central map, a QOpenGLWidget (OpenGL 3.3 core)
-// that draws a RenderScene with engine/render's Renderer. Pan by dragging
+// MapView: the studio's central map. It draws a RenderScene with
+// engine/render's Renderer, through one of two canvases chosen once per
+// process (MapView::HardwareGlAvailable): a QOpenGLWidget child (OpenGL 3.3
+// core) when the platform can make such a context, else the engine's own
+// OSMesa context rendering into an image that the view paints — the same
+// pictures, on the CPU (QT_QPA_PLATFORM=offscreen or minimal, a remote
+// session without GLX; LOCSTUDIO_SOFTWARE_MAP=1 forces it). Pan by dragging
 // (left with the pan tool, middle always), zoom with the wheel about the
 // cursor; hover reports map coordinates and the cell value. Tools edit the
 // MapDocument (brush, line, rectangle) or place a ground-truth point
@@ -14,17 +19,20 @@
 #include <memory>
 #include <optional>
 
-#include <QOpenGLWidget>
+#include <QImage>
 #include <QPoint>
+#include <QWidget>
 
+#include "engine/core/status.h"
 #include "engine/render/render_scene.h"
 #include "widgets/studio/map_document.h"
 
 namespace locstudio {
 
+class OffscreenContext;
 class Renderer;
 
-class MapView : public QOpenGLWidget {
+class MapView : public QWidget {
   Q_OBJECT
 
  public:
@@ -41,9 +49,22 @@ class MapView : public QOpenGLWidget {
   QPointF gtPointPixel(int index, bool handle) const;
   void setPaint(MapLayer layer, std::int8_t value, int radius_cells);
   // Frames the scene's content at the next paint.
-  void fitView() { fit_pending_ = true; update(); }
+  void fitView() {
+    fit_pending_ = true;
+    refresh();
+  }
   void zoomBy(double factor, QPointF pixel);
   QString renderError() const { return render_error_; }
+  // Renders the current view now and returns it (the framebuffer of the GL
+  // canvas, or the software canvas's image).
+  QImage grabFramebuffer();
+  // Which canvas this view draws on: "opengl" or "software (OSMesa)".
+  QString canvasKind() const;
+  // Whether this process can make an OpenGL 3.3 core context through Qt's
+  // platform (tested once, with an offscreen surface).
+  static bool HardwareGlAvailable();
+  // Schedules a repaint of the canvas.
+  void refresh();
   // Map-frame point under a widget position.
   Eigen::Vector2d toMap(QPointF widget_pos) const;
   QPointF toWidget(const Eigen::Vector2d& p_map) const;
@@ -58,15 +79,21 @@ class MapView : public QOpenGLWidget {
   void renderFailed(const QString& message);
 
  protected:
-  void initializeGL() override;
-  void paintGL() override;
+  void paintEvent(QPaintEvent* event) override;
+  void resizeEvent(QResizeEvent* event) override;
   void mousePressEvent(QMouseEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
   void mouseReleaseEvent(QMouseEvent* event) override;
   void wheelEvent(QWheelEvent* event) override;
 
  private:
-  void releaseRenderer();
+  friend class GlCanvas;
+  // Draws the scene (with the preview of a shape being drawn) into the
+  // current context's framebuffer of w x h device pixels.
+  void drawFrame(Renderer& renderer, int w, int h);
+  void reportRenderStatus(const Status& s);
+  // The software canvas: one OSMesa context and renderer, made on first use.
+  QImage renderSoftware();
   std::optional<Eigen::Vector2i> cellAt(QPointF pos) const;
   // The GT point whose marker (or, with `handle`, heading tip) is under `pos`, or -1.
   int gtPointAt(QPointF pos, bool handle) const;
@@ -74,7 +101,9 @@ class MapView : public QOpenGLWidget {
   enum class Drag { kNone, kMove, kTurn };
   Drag drag_ = Drag::kNone;
   int drag_index_ = -1;
-  std::unique_ptr<Renderer> renderer_;
+  QWidget* gl_canvas_ = nullptr;  // null: the software canvas
+  std::unique_ptr<OffscreenContext> soft_context_;
+  std::unique_ptr<Renderer> soft_renderer_;
   RenderScene scene_;
   MapDocument* document_ = nullptr;
   Tool tool_ = Tool::kPan;
