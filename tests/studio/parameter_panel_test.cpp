@@ -61,7 +61,7 @@ TEST(ParameterPanel, SavedSetsLoadBackAndCompare) {
 }
 
 TEST(ParameterPanel, EnumFieldsAreComboBoxesAndNestedFieldsHaveRows) {
-  ParameterPanel panel;
+  DefaultPanel panel;
   // laser_model_type is an enum field: a combo box of the names users
   // write, and picking one applies it (mcl's row comes first).
   QComboBox* laser = nullptr;

@@ -44,7 +44,12 @@ namespace locstudio {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kMaxGapMs = 100.0;
+// The bound tells a blocked GUI thread from a busy one: a pipeline run on
+// the GUI thread costs 0.3-2 s of CPU on these projects, while the largest
+// step the GUI thread itself takes is a map frame that uploads the grid,
+// 50-100 ms of CPU on llvmpipe (software GL, here and in CI). The time
+// itself is a benchmark's business (bench_gui_tuning, bench_map_view).
+constexpr double kMaxGapMs = 250.0;
 
 class StudioWindowTest : public ::testing::Test {
  protected:
