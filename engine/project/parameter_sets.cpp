@@ -227,7 +227,8 @@ Expected<ParamSetting> ParseAssignment(const std::string& assignment) {
 }
 
 Status ApplyParameterSet(const ParameterSet& set, std::vector<PipelineSpec>* pipelines) {
-  for (const auto& [name, list] : set.assignments) {
+  for (const auto& entry : set.assignments) {
+    const std::string& name = entry.first;
     const bool known = std::any_of(pipelines->begin(), pipelines->end(), [&](const auto& p) { return p.name == name; });
     if (!known) return InvalidArgument("parameter set '" + set.name + "' names pipeline '" + name + "', which the project does not have");
   }
