@@ -3,6 +3,7 @@ locstudio_add_library(io
     text_reader.cpp
     # logs and maps
     carmen_log.cpp
+    carmen_log_records.cpp
     carmen_log_writer.cpp
     map_server.cpp
     # parameter files of other tools
