@@ -88,8 +88,147 @@ Status SimulateCamera(const Scenario& scenario, const World& world, const RobotM
   return Status::Ok();
 }
 
-void FillMetadata(const Scenario& scenario, const SimulationResult& r, const LidarSim* lidar, const ImuSim* imu,
-                  SensorLog& log) {
+// The mounts of the simulated sensors (unset: the sensor is disabled).
+struct Mounts {
+  std::optional<Pose2> T_base_laser;
+  std::optional<Pose2> T_base_imu;
+};
+
+// The streams, each in time order.
+struct Streams {
+  std::vector<LaserScan> scans;
+  std::vector<Odometry> odometry;
+  std::vector<Imu> imu;
+  std::vector<RgbdFrame> frames;
+  std::vector<GroundTruthPose> truth;
+  Mounts mounts;
+};
+
+// The LiDAR's scans along the motion, the people as circles where they are
+// at each scan's time.
+Status ScanLidar(const Scenario& scenario, const World& world, const RobotMotion& motion, LidarSim& lidar,
+                 const std::vector<PersonTrack>& tracks, const ProgressFn& progress, const CancelToken* cancel,
+                 std::vector<LaserScan>* scans) {
+  const double lidar_share = scenario.camera.enabled ? 0.2 : 0.9;
+  const std::vector<Timestamp> stamps = SampleStamps(scenario.lidar.rate_hz, scenario.settings.duration_s);
+  std::vector<Circle> people(tracks.size());
+  scans->reserve(stamps.size());
+  for (std::size_t i = 0; i < stamps.size(); ++i) {
+    if (i % kCancelCheckEvery == 0) {
+      if (cancel != nullptr && cancel->cancelled()) return Cancelled();
+      ReportProgress(progress, lidar_share * static_cast<double>(i) / static_cast<double>(stamps.size()), "lidar");
+    }
+    const double t = StampToSeconds(stamps[i]);
+    for (std::size_t p = 0; p < people.size(); ++p) people[p] = {tracks[p].PositionAt(t), tracks[p].radius_m};
+    scans->push_back(lidar.Scan(stamps[i], motion.PoseAt(t), world, people));
+  }
+  return Status::Ok();
+}
+
+// Wheel odometry: the driven motion between consecutive stamps, with drift.
+std::vector<Odometry> DriveOdometry(const Scenario& scenario, const RobotMotion& motion, std::uint64_t seed) {
+  OdometrySim sim(scenario.odometry, seed);
+  const std::vector<Timestamp> stamps = SampleStamps(scenario.odometry.rate_hz, scenario.settings.duration_s);
+  std::vector<Odometry> odometry;
+  odometry.reserve(stamps.size());
+  odometry.push_back(sim.Start(stamps.front()));
+  for (std::size_t i = 1; i < stamps.size(); ++i) {
+    const double t0 = StampToSeconds(stamps[i - 1]), t1 = StampToSeconds(stamps[i]);
+    odometry.push_back(sim.Step(stamps[i], motion.DrivenMotion(t0, t1), t1 - t0));
+  }
+  return odometry;
+}
+
+std::vector<Imu> SampleImu(const Scenario& scenario, const RobotMotion& motion, ImuSim& sim) {
+  const std::vector<Timestamp> stamps = SampleStamps(scenario.imu.rate_hz, scenario.settings.duration_s);
+  std::vector<Imu> imu;
+  imu.reserve(stamps.size());
+  for (const Timestamp stamp : stamps) {
+    imu.push_back(sim.Sample(stamp, motion.StateAt(StampToSeconds(stamp)), 1.0 / scenario.imu.rate_hz));
+  }
+  return imu;
+}
+
+// One Rng per component, forked from the scenario's seed in a fixed order
+// (append new ones last).
+struct ComponentSeeds {
+  std::uint64_t lidar = 0, odometry = 0, imu = 0, people = 0, camera = 0;
+};
+
+ComponentSeeds ForkSeeds(int seed) {
+  Rng master(static_cast<std::uint64_t>(seed));
+  ComponentSeeds seeds;
+  seeds.lidar = master.Fork();
+  seeds.odometry = master.Fork();
+  seeds.imu = master.Fork();
+  seeds.people = master.Fork();
+  seeds.camera = master.Fork();
+  return seeds;
+}
+
+// Step 2: every enabled sensor along the planned motion (the people of
+// `result` in the LiDAR and the camera; the camera's truth into `result`),
+// then the ground-truth poses.
+Expected<Streams> RenderSensors(const Scenario& scenario, const World& world, const RobotMotion& motion,
+                                const ComponentSeeds& seeds, const GlGetProcFn* gl, const ProgressFn& progress,
+                                const CancelToken* cancel, const CameraFrameSink& frame_sink,
+                                SimulationResult* result) {
+  Streams streams;
+  if (scenario.lidar.enabled) {
+    LidarSim lidar(scenario.lidar, seeds.lidar);
+    LS_RETURN_IF_ERROR(ScanLidar(scenario, world, motion, lidar, result->people, progress, cancel, &streams.scans));
+    streams.mounts.T_base_laser = lidar.T_base_laser();
+  }
+  if (scenario.odometry.enabled) streams.odometry = DriveOdometry(scenario, motion, seeds.odometry);
+  if (scenario.imu.enabled) {
+    ImuSim imu(scenario.imu, seeds.imu);
+    streams.imu = SampleImu(scenario, motion, imu);
+    streams.mounts.T_base_imu = imu.T_base_imu();
+  }
+  if (scenario.camera.enabled) {
+    LS_RETURN_IF_ERROR(SimulateCamera(scenario, world, motion, seeds.camera, gl, progress, cancel, frame_sink, result,
+                                      &streams.frames));
+  }
+  for (const Timestamp stamp : SampleStamps(scenario.settings.ground_truth_rate_hz, scenario.settings.duration_s)) {
+    streams.truth.push_back({stamp, Pose3::FromPose2(motion.PoseAt(StampToSeconds(stamp)))});
+  }
+  return streams;
+}
+
+// Step 3: the streams into one log, by stamp; ties in stream order laser,
+// odometry, imu, rgbd, ground truth.
+void MergeStreams(Streams& streams, SensorLog* log) {
+  std::vector<LaserScan>& scans = streams.scans;
+  const std::vector<Odometry>& odometry = streams.odometry;
+  const std::vector<Imu>& imu = streams.imu;
+  std::vector<RgbdFrame>& frames = streams.frames;
+  const std::vector<GroundTruthPose>& truth = streams.truth;
+  std::size_t a = 0, b = 0, c = 0, d = 0, e = 0;
+  constexpr Timestamp kNone = std::numeric_limits<Timestamp>::max();
+  while (a < scans.size() || b < odometry.size() || c < imu.size() || d < truth.size() || e < frames.size()) {
+    const Timestamp ta = a < scans.size() ? scans[a].stamp : kNone;
+    const Timestamp tb = b < odometry.size() ? odometry[b].stamp : kNone;
+    const Timestamp tc = c < imu.size() ? imu[c].stamp : kNone;
+    const Timestamp td = d < truth.size() ? truth[d].stamp : kNone;
+    const Timestamp te = e < frames.size() ? frames[e].stamp : kNone;
+    const Timestamp t = std::min({ta, tb, tc, td, te});
+    if (ta == t) {
+      log->Add(std::move(scans[a++]));
+    } else if (tb == t) {
+      log->Add(odometry[b++]);
+    } else if (tc == t) {
+      log->Add(imu[c++]);
+    } else if (te == t) {
+      log->Add(std::move(frames[e++]));
+    } else {
+      log->Add(truth[d++]);
+    }
+  }
+}
+
+// Step 4: the scenario and what the log cannot carry otherwise, as params
+// and extrinsics.
+void FillMetadata(const Scenario& scenario, const SimulationResult& r, const Mounts& mounts, SensorLog& log) {
   log.name = scenario.settings.name;
   log.source = "simulator";
   Scenario copy = scenario;  // Views() binds mutable instances; only read here
@@ -101,8 +240,8 @@ void FillMetadata(const Scenario& scenario, const SimulationResult& r, const Lid
   std::string kidnaps;
   for (const auto& k : r.kidnaps) kidnaps += (kidnaps.empty() ? "" : ",") + std::to_string(k.stamp);
   log.params["sim.kidnap_stamps_ns"] = kidnaps;
-  if (lidar != nullptr) log.extrinsics.push_back({scenario.lidar.sensor, Pose3::FromPose2(lidar->T_base_laser())});
-  if (imu != nullptr) log.extrinsics.push_back({"imu", Pose3::FromPose2(imu->T_base_imu())});
+  if (mounts.T_base_laser) log.extrinsics.push_back({scenario.lidar.sensor, Pose3::FromPose2(*mounts.T_base_laser)});
+  if (mounts.T_base_imu) log.extrinsics.push_back({"imu", Pose3::FromPose2(*mounts.T_base_imu)});
   if (scenario.camera.enabled) {
     log.has_camera = true;
     log.camera = MakeCameraInfo(scenario.camera);
@@ -145,101 +284,26 @@ Expected<SimulationResult> Simulate(const Scenario& scenario, const OccupancyGri
                                     const CameraFrameSink& frame_sink) {
   LS_RETURN_IF_ERROR(scenario.Validate());
   LS_ASSIGN_OR_RETURN(const World world, BuildWorld(scenario, map));
-  const ScenarioSettings& s = scenario.settings;
-
-  // One Rng per component, forked in a fixed order (append new ones last).
-  Rng master(static_cast<std::uint64_t>(s.seed));
-  const std::uint64_t lidar_seed = master.Fork();
-  const std::uint64_t odometry_seed = master.Fork();
-  const std::uint64_t imu_seed = master.Fork();
-  const std::uint64_t people_seed = master.Fork();
-  const std::uint64_t camera_seed = master.Fork();
-
+  const ComponentSeeds seeds = ForkSeeds(scenario.settings.seed);
   SimulationResult result;
+
+  // 1. Plan the motion: the robot's path with its kidnaps, the people's tracks.
   ReportProgress(progress, 0.0, "planning");
   const RobotMotion motion = RobotMotion::Plan(scenario);
   result.kidnaps = motion.kidnaps();
-  LS_ASSIGN_OR_RETURN(result.people,
-                      SimulatePeople(scenario.people, world, s.duration_s, s.people_step_s, people_seed));
+  LS_ASSIGN_OR_RETURN(result.people, SimulatePeople(scenario.people, world, scenario.settings.duration_s,
+                                                    scenario.settings.people_step_s, seeds.people));
 
-  // Streams, each in time order.
-  std::vector<LaserScan> scans;
-  std::vector<Odometry> odometry;
-  std::vector<Imu> imu;
-  std::vector<GroundTruthPose> truth;
-  std::vector<RgbdFrame> frames;
-  const double lidar_share = scenario.camera.enabled ? 0.2 : 0.9;
-  std::optional<LidarSim> lidar;
-  std::optional<ImuSim> imu_sim;
-  if (scenario.lidar.enabled) {
-    lidar.emplace(scenario.lidar, lidar_seed);
-    const std::vector<Timestamp> stamps = SampleStamps(scenario.lidar.rate_hz, s.duration_s);
-    std::vector<Circle> people(result.people.size());
-    scans.reserve(stamps.size());
-    for (std::size_t i = 0; i < stamps.size(); ++i) {
-      if (i % kCancelCheckEvery == 0) {
-        if (cancel != nullptr && cancel->cancelled()) return Cancelled();
-        ReportProgress(progress, lidar_share * static_cast<double>(i) / static_cast<double>(stamps.size()), "lidar");
-      }
-      const double t = StampToSeconds(stamps[i]);
-      for (std::size_t p = 0; p < people.size(); ++p) {
-        people[p] = {result.people[p].PositionAt(t), result.people[p].radius_m};
-      }
-      scans.push_back(lidar->Scan(stamps[i], motion.PoseAt(t), world, people));
-    }
-  }
-  if (scenario.odometry.enabled) {
-    OdometrySim sim(scenario.odometry, odometry_seed);
-    const std::vector<Timestamp> stamps = SampleStamps(scenario.odometry.rate_hz, s.duration_s);
-    odometry.reserve(stamps.size());
-    odometry.push_back(sim.Start(stamps.front()));
-    for (std::size_t i = 1; i < stamps.size(); ++i) {
-      const double t0 = StampToSeconds(stamps[i - 1]), t1 = StampToSeconds(stamps[i]);
-      odometry.push_back(sim.Step(stamps[i], motion.DrivenMotion(t0, t1), t1 - t0));
-    }
-  }
-  if (scenario.imu.enabled) {
-    imu_sim.emplace(scenario.imu, imu_seed);
-    const std::vector<Timestamp> stamps = SampleStamps(scenario.imu.rate_hz, s.duration_s);
-    imu.reserve(stamps.size());
-    for (const Timestamp stamp : stamps) {
-      imu.push_back(imu_sim->Sample(stamp, motion.StateAt(StampToSeconds(stamp)), 1.0 / scenario.imu.rate_hz));
-    }
-  }
-  if (scenario.camera.enabled) {
-    LS_RETURN_IF_ERROR(
-        SimulateCamera(scenario, world, motion, camera_seed, gl, progress, cancel, frame_sink, &result, &frames));
-  }
-  for (const Timestamp stamp : SampleStamps(s.ground_truth_rate_hz, s.duration_s)) {
-    truth.push_back({stamp, Pose3::FromPose2(motion.PoseAt(StampToSeconds(stamp)))});
-  }
+  // 2. Render the sensors along it.
+  LS_ASSIGN_OR_RETURN(Streams streams,
+                      RenderSensors(scenario, world, motion, seeds, gl, progress, cancel, frame_sink, &result));
 
-  // Merge: by stamp, ties in stream order laser, odometry, imu, rgbd, ground truth.
+  // 3. Stage everything in one log, with the world a localizer gets.
   ReportProgress(progress, 0.95, "merging");
-  std::size_t a = 0, b = 0, c = 0, d = 0, e = 0;
-  constexpr Timestamp kNone = std::numeric_limits<Timestamp>::max();
-  while (a < scans.size() || b < odometry.size() || c < imu.size() || d < truth.size() || e < frames.size()) {
-    const Timestamp ta = a < scans.size() ? scans[a].stamp : kNone;
-    const Timestamp tb = b < odometry.size() ? odometry[b].stamp : kNone;
-    const Timestamp tc = c < imu.size() ? imu[c].stamp : kNone;
-    const Timestamp td = d < truth.size() ? truth[d].stamp : kNone;
-    const Timestamp te = e < frames.size() ? frames[e].stamp : kNone;
-    const Timestamp t = std::min({ta, tb, tc, td, te});
-    if (ta == t) {
-      result.log.Add(std::move(scans[a++]));
-    } else if (tb == t) {
-      result.log.Add(odometry[b++]);
-    } else if (tc == t) {
-      result.log.Add(imu[c++]);
-    } else if (te == t) {
-      result.log.Add(std::move(frames[e++]));
-    } else {
-      result.log.Add(truth[d++]);
-    }
-  }
+  MergeStreams(streams, &result.log);
   result.world_grid = world.grid();
   result.walls = world.walls();
-  FillMetadata(scenario, result, lidar ? &*lidar : nullptr, imu_sim ? &*imu_sim : nullptr, result.log);
+  FillMetadata(scenario, result, streams.mounts, result.log);
   ReportProgress(progress, 1.0, "done");
   return result;
 }
