@@ -259,6 +259,88 @@ void RemoveStale(const fs::path& dir, const Streams& streams, const std::set<std
   }
 }
 
+// The stream files' texts, dataset.yaml last so that it is renamed into
+// place last.
+std::vector<std::pair<std::string, std::string>> StreamTexts(const Streams& streams) {
+  std::vector<std::pair<std::string, std::string>> texts;
+  for (const auto& laser : streams.header.lasers) {
+    std::string header = nl::kLaserFixedHeader;
+    for (std::size_t i = 0; i < streams.max_ranges.at(laser.sensor); ++i) header += ",r" + std::to_string(i);
+    texts.emplace_back(nl::LaserFile(laser.sensor), header + "\n" + streams.laser_csv.at(laser.sensor));
+  }
+  texts.emplace_back(nl::kOdometryFile, std::string(nl::kOdometryHeader) + "\n" + streams.odometry);
+  texts.emplace_back(nl::kImuFile, std::string(nl::kImuHeader) + "\n" + streams.imu);
+  texts.emplace_back(nl::kRgbdFile, std::string(nl::kRgbdHeader) + "\n" + streams.rgbd);
+  texts.emplace_back(nl::kGroundTruthFile, std::string(nl::kGroundTruthHeader) + "\n" + streams.ground_truth);
+  if (streams.needs_event_order) {
+    texts.emplace_back(nl::kEventOrderFile, std::string(nl::kEventOrderHeader) + "\n" + streams.event_order);
+  }
+  texts.emplace_back(nl::kYamlFile, NativeDatasetYaml(streams.header));
+  return texts;
+}
+
+// What staging the images did: the files to commit, every image file of the
+// new rgbd.csv, and the canonical paths the log's frames load from.
+struct StagedImages {
+  std::vector<std::string> staged;
+  std::set<std::string> names;
+  std::set<std::string> sources;
+};
+
+// Stages the images. They are encoded and written by a few threads (PNG
+// encoding and the per-file fsync dominate for simulated runs); the calling
+// thread takes part and reports the progress.
+Expected<StagedImages> StageImages(const std::vector<ImageJob>& images, const fs::path& dir,
+                                   const fs::path& staging, int png_level,
+                                   const native_internal::Prestaged* prestaged, const ProgressFn& progress) {
+  std::vector<Status> results(images.size());
+  std::vector<char> was_staged(images.size(), 0);
+  std::atomic<std::size_t> next{0}, done{0};
+  const auto stage = [&](bool report) {
+    for (std::size_t i = next++; i < images.size(); i = next++) {
+      bool s = false;
+      results[i] = StageImage(images[i], dir, staging, png_level, prestaged, &s);
+      was_staged[i] = s ? 1 : 0;
+      const std::size_t d = ++done;
+      if (report) {
+        ReportProgress(progress, 0.9 * static_cast<double>(d) / static_cast<double>(images.size()), "writing images");
+      }
+    }
+  };
+  {
+    // Up to 4 in all, even on 2 cores: the threads also wait for fsync.
+    const std::size_t helpers = std::min<std::size_t>(3, images.size() / 8);
+    std::vector<std::thread> threads;
+    for (std::size_t t = 0; t < helpers; ++t) threads.emplace_back(stage, false);
+    stage(true);
+    for (auto& t : threads) t.join();
+  }
+  StagedImages out;
+  std::error_code ec;
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    LS_RETURN_IF_ERROR(results[i]);
+    if (was_staged[i] != 0) out.staged.push_back(images[i].rel);
+    out.names.insert(images[i].rel);
+    const RgbdFrame& f = *images[i].frame;
+    const std::string& source = images[i].depth ? f.depth_path : f.rgb_path;
+    if (!source.empty()) out.sources.insert(fs::weakly_canonical(source, ec).string());
+  }
+  return out;
+}
+
+// Moves the staged files into the dataset: each rename replaces one file
+// atomically.
+Status Commit(const fs::path& dir, const fs::path& staging, const std::vector<std::string>& staged) {
+  std::error_code ec;
+  for (const auto& rel : staged) {
+    const fs::path target = dir / rel;
+    fs::create_directories(target.parent_path(), ec);
+    fs::rename(staging / rel, target, ec);
+    if (ec) return IoError(target.string() + ": cannot move into place: " + ec.message());
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 Status WriteNativeDataset(const std::string& folder, const SensorLog& log, const ProgressFn& progress) {
@@ -291,72 +373,18 @@ Status WriteNativeDatasetStaged(const std::string& folder, const SensorLog& log,
   const Staging staging(dir);
   if (prestaged == nullptr) fs::remove_all(staging.dir(), ec);
 
-  // Texts, dataset.yaml last so that it is renamed into place last.
-  std::vector<std::pair<std::string, std::string>> texts;
-  for (const auto& laser : streams.header.lasers) {
-    std::string header = nl::kLaserFixedHeader;
-    for (std::size_t i = 0; i < streams.max_ranges.at(laser.sensor); ++i) header += ",r" + std::to_string(i);
-    texts.emplace_back(nl::LaserFile(laser.sensor), header + "\n" + streams.laser_csv.at(laser.sensor));
-  }
-  texts.emplace_back(nl::kOdometryFile, std::string(nl::kOdometryHeader) + "\n" + streams.odometry);
-  texts.emplace_back(nl::kImuFile, std::string(nl::kImuHeader) + "\n" + streams.imu);
-  texts.emplace_back(nl::kRgbdFile, std::string(nl::kRgbdHeader) + "\n" + streams.rgbd);
-  texts.emplace_back(nl::kGroundTruthFile, std::string(nl::kGroundTruthHeader) + "\n" + streams.ground_truth);
-  if (streams.needs_event_order) {
-    texts.emplace_back(nl::kEventOrderFile, std::string(nl::kEventOrderHeader) + "\n" + streams.event_order);
-  }
-  texts.emplace_back(nl::kYamlFile, NativeDatasetYaml(streams.header));
-
   // Stage everything; nothing in the dataset changes until all of it worked.
-  // Images are encoded and written by a few threads (PNG encoding and the
-  // per-file fsync dominate for simulated runs); the calling thread takes
-  // part and reports the progress.
-  std::vector<std::string> staged;
-  std::set<std::string> image_names, sources;
-  std::vector<Status> results(images.size());
-  std::vector<char> was_staged(images.size(), 0);
-  std::atomic<std::size_t> next{0}, done{0};
-  const auto stage = [&](bool report) {
-    for (std::size_t i = next++; i < images.size(); i = next++) {
-      bool s = false;
-      results[i] = StageImage(images[i], dir, staging.dir(), options.png_compression, prestaged, &s);
-      was_staged[i] = s ? 1 : 0;
-      const std::size_t d = ++done;
-      if (report) {
-        ReportProgress(progress, 0.9 * static_cast<double>(d) / static_cast<double>(images.size()), "writing images");
-      }
-    }
-  };
-  {
-    // Up to 4 in all, even on 2 cores: the threads also wait for fsync.
-    const std::size_t helpers = std::min<std::size_t>(3, images.size() / 8);
-    std::vector<std::thread> threads;
-    for (std::size_t t = 0; t < helpers; ++t) threads.emplace_back(stage, false);
-    stage(true);
-    for (auto& t : threads) t.join();
-  }
-  for (std::size_t i = 0; i < images.size(); ++i) {
-    LS_RETURN_IF_ERROR(results[i]);
-    if (was_staged[i] != 0) staged.push_back(images[i].rel);
-    image_names.insert(images[i].rel);
-    const RgbdFrame& f = *images[i].frame;
-    const std::string& source = images[i].depth ? f.depth_path : f.rgb_path;
-    if (!source.empty()) sources.insert(fs::weakly_canonical(source, ec).string());
-  }
+  const std::vector<std::pair<std::string, std::string>> texts = StreamTexts(streams);
+  LS_ASSIGN_OR_RETURN(StagedImages staged,
+                      StageImages(images, dir, staging.dir(), options.png_compression, prestaged, progress));
   ReportProgress(progress, 0.9, "writing streams");
   for (const auto& [rel, text] : texts) {
     LS_RETURN_IF_ERROR(WriteFileAtomic((staging.dir() / rel).string(), text));
-    staged.push_back(rel);
+    staged.staged.push_back(rel);
   }
 
-  // Commit: each rename replaces one file atomically.
-  for (const auto& rel : staged) {
-    const fs::path target = dir / rel;
-    fs::create_directories(target.parent_path(), ec);
-    fs::rename(staging.dir() / rel, target, ec);
-    if (ec) return IoError(target.string() + ": cannot move into place: " + ec.message());
-  }
-  RemoveStale(dir, streams, image_names, sources);
+  LS_RETURN_IF_ERROR(Commit(dir, staging.dir(), staged.staged));
+  RemoveStale(dir, streams, staged.names, staged.sources);
   ReportProgress(progress, 1.0, "dataset written");
   return Status::Ok();
 }
