@@ -158,6 +158,27 @@ Status StageImage(const ImageJob& job, const fs::path& folder, const fs::path& s
   return Status::Ok();
 }
 
+// The log's extrinsics and camera as the native format can store them.
+Status CheckSensors(const SensorLog& log) {
+  for (const auto& e : log.extrinsics) {
+    const auto& t = e.T_base_sensor.translation();
+    const auto& q = e.T_base_sensor.rotation();
+    LS_RETURN_IF_ERROR(CheckFinite({t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()},
+                                   "extrinsics of '" + e.sensor + "'", 0));
+  }
+  if (log.has_camera) {
+    const CameraInfo& c = log.camera;
+    LS_RETURN_IF_ERROR(CheckFinite({c.fx, c.fy, c.cx, c.cy, c.depth_scale}, "camera intrinsics", 0));
+    LS_RETURN_IF_ERROR(CheckFinite(c.distortion, "camera distortion", 0));
+    if (c.width < 1 || c.height < 1 || c.width > (1 << 16) || c.height > (1 << 16) || c.distortion.size() > 14) {
+      return InvalidArgument("camera: expected 1..65536 pixels a side and at most 14 distortion coefficients, got " +
+                             std::to_string(c.width) + " x " + std::to_string(c.height) + " and " +
+                             std::to_string(c.distortion.size()));
+    }
+  }
+  return Status::Ok();
+}
+
 Status BuildStreams(const SensorLog& log, Streams* out, std::vector<ImageJob>* images) {
   out->header.name = log.name;
   out->header.has_camera = log.has_camera;
@@ -218,23 +239,7 @@ Status BuildStreams(const SensorLog& log, Streams* out, std::vector<ImageJob>* i
     last_stamp = stamp;
     last_rank = rank;
   }
-  for (const auto& e : log.extrinsics) {
-    const auto& t = e.T_base_sensor.translation();
-    const auto& q = e.T_base_sensor.rotation();
-    LS_RETURN_IF_ERROR(CheckFinite({t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()},
-                                   "extrinsics of '" + e.sensor + "'", 0));
-  }
-  if (log.has_camera) {
-    const CameraInfo& c = log.camera;
-    LS_RETURN_IF_ERROR(CheckFinite({c.fx, c.fy, c.cx, c.cy, c.depth_scale}, "camera intrinsics", 0));
-    LS_RETURN_IF_ERROR(CheckFinite(c.distortion, "camera distortion", 0));
-    if (c.width < 1 || c.height < 1 || c.width > (1 << 16) || c.height > (1 << 16) || c.distortion.size() > 14) {
-      return InvalidArgument("camera: expected 1..65536 pixels a side and at most 14 distortion coefficients, got " +
-                             std::to_string(c.width) + " x " + std::to_string(c.height) + " and " +
-                             std::to_string(c.distortion.size()));
-    }
-  }
-  return Status::Ok();
+  return CheckSensors(log);
 }
 
 // Removes what an earlier write left that the new dataset does not use.
