@@ -15,8 +15,10 @@ option(LOCSTUDIO_BUILD_TESTS "Build the test suite" ON)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(LocstudioHelpers)
 include(LocstudioDependencies)
+include(LocstudioLayerCheck)
 
 add_subdirectory(engine/core)
+add_subdirectory(engine/plot)
 add_subdirectory(engine/sensors)
 add_subdirectory(maps)
 add_subdirectory(engine/render)
@@ -40,3 +42,6 @@ if(LOCSTUDIO_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Last, once every target_link_libraries call is in.
+locstudio_check_no_qt(DIRS engine maps)

@@ -5,11 +5,13 @@
 //
 //   bench_report --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
+#include <QtWidgets/QApplication>
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
 
 #include "engine/report/report.h"
+#include "tests/testing/qt_plots.h"
 #include "tests/testing/registry.h"
 #include "tests/testing/test_data.h"
 
@@ -24,7 +26,7 @@ void BM_FullReportDynamicCorridor(benchmark::State& state) {
   request.out_dir = dir.File("report");
   ReportTimings last;
   for (auto _ : state) {
-    auto summary = WriteProjectReport(kProject, testing::Registry(), request);
+    auto summary = WriteProjectReport(kProject, testing::Registry(), testing::PlotRenderer(), request);
     if (!summary.ok()) {
       state.SkipWithError(summary.status().ToString().c_str());
       return;
@@ -42,13 +44,13 @@ void BM_ReusedReportDynamicCorridor(benchmark::State& state) {
   testing::TempDir dir;
   ReportRequest request;
   request.out_dir = dir.File("report");
-  if (!WriteProjectReport(kProject, testing::Registry(), request).ok()) {
+  if (!WriteProjectReport(kProject, testing::Registry(), testing::PlotRenderer(), request).ok()) {
     state.SkipWithError("first report failed");
     return;
   }
   request.reuse = true;
   for (auto _ : state) {
-    auto summary = WriteProjectReport(kProject, testing::Registry(), request);
+    auto summary = WriteProjectReport(kProject, testing::Registry(), testing::PlotRenderer(), request);
     if (!summary.ok() || summary->runs_reused != 4) {
       state.SkipWithError("reuse failed");
       return;
@@ -60,4 +62,15 @@ BENCHMARK(BM_ReusedReportDynamicCorridor)->Unit(benchmark::kSecond)->Iterations(
 }  // namespace
 }  // namespace locstudio
 
-BENCHMARK_MAIN();
+// The plots need a QApplication, made here as locstudio-batch's main makes it.
+int main(int argc, char** argv) {
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  int qt_argc = 1;
+  char* qt_argv[] = {argv[0], nullptr};
+  QApplication app(qt_argc, qt_argv);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -10,6 +10,9 @@ class App;
 
 namespace locstudio {
 class LocalizerRegistry;
+namespace plots {
+class PlotRenderer;
+}  // namespace plots
 }  // namespace locstudio
 
 namespace locstudio::batch {
@@ -17,6 +20,7 @@ namespace locstudio::batch {
 // What main makes once and every subcommand shares.
 struct BatchContext {
   std::shared_ptr<const LocalizerRegistry> registry;
+  std::shared_ptr<const plots::PlotRenderer> plot_renderer;  // the report's plots (Qt Charts, offscreen)
 };
 
 void RegisterEvaluate(CLI::App& app, int* exit_code);

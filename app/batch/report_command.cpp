@@ -24,7 +24,7 @@ struct ReportArgs {
   double fail_on_regression_pct = -1.0;
 };
 
-int RunReport(const ReportArgs& a, const std::shared_ptr<const LocalizerRegistry>& registry) {
+int RunReport(const ReportArgs& a, const BatchContext& context) {
   ReportRequest request;
   request.out_dir = a.out;
   request.compare_dir = a.compare;
@@ -32,7 +32,7 @@ int RunReport(const ReportArgs& a, const std::shared_ptr<const LocalizerRegistry
   request.param_set = a.param_set;
   request.regression_pct = a.fail_on_regression_pct;
   ProgressBar bar("report");
-  auto summary = WriteProjectReport(a.project, registry, request, bar.Callback());
+  auto summary = WriteProjectReport(a.project, context.registry, *context.plot_renderer, request, bar.Callback());
   bar.Finish();
   if (!summary.ok()) return Fail(summary.status());
   const ReportTimings& t = summary->timings;
@@ -68,12 +68,12 @@ void RegisterReport(CLI::App& app, const BatchContext& context, int* exit_code) 
   cmd->add_option("--fail-on-regression", args->fail_on_regression_pct,
                   "with --compare: exit with code 5 when an accuracy metric is worse by more than PCT percent")
       ->check(CLI::NonNegativeNumber);
-  cmd->callback([args, registry = context.registry, exit_code] {
+  cmd->callback([args, context, exit_code] {
     if (args->fail_on_regression_pct >= 0 && args->compare.empty()) {
       *exit_code = Fail(InvalidArgument("--fail-on-regression needs --compare OLD_DIR"));
       return;
     }
-    *exit_code = RunReport(*args, registry);
+    *exit_code = RunReport(*args, context);
   });
 }
 

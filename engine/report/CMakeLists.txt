@@ -1,6 +1,6 @@
-# engine/report: the HTML report of a project run. Plots go through the
-# Qt-free widgets/plots/plot_spec.h (Qt Charts rendered offscreen inside
-# locstudio::plots); map renders through engine/render (OSMesa).
+# engine/report: the HTML report of a project run. Plots are PlotSpecs drawn
+# by the PlotRenderer the caller hands in (engine/plot; no Qt here); map
+# renders through engine/render (OSMesa).
 find_package(Git QUIET)
 set(LOCSTUDIO_GIT_ID "")
 if(GIT_FOUND)
@@ -18,7 +18,7 @@ locstudio_add_library(report
     report_plots.cpp
     report_html.cpp
     report.cpp
-  DEPS locstudio::project locstudio::render locstudio::plots
+  DEPS locstudio::project locstudio::render locstudio::plot
   PRIVATE_DEPS nlohmann_json::nlohmann_json PkgConfig::NETTLE)
 set_source_files_properties(manifest.cpp PROPERTIES COMPILE_DEFINITIONS
   "LOCSTUDIO_VERSION=\"${PROJECT_VERSION}\";LOCSTUDIO_GIT_ID=\"${LOCSTUDIO_GIT_ID}\"")

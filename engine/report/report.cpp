@@ -18,7 +18,6 @@
 #include "engine/report/report_html.h"
 #include "engine/report/report_plots.h"
 #include "engine/report/run_store.h"
-#include "widgets/plots/plot_spec.h"
 
 namespace locstudio {
 
@@ -141,8 +140,8 @@ void Tables(const Session& session, const std::vector<const PipelineRun*>& runs,
 }  // namespace
 
 Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& project_path,
-                                           const ReportRequest& request, const ProgressFn& progress,
-                                           const CancelToken& cancel) {
+                                           const plots::PlotRenderer& plot_renderer, const ReportRequest& request,
+                                           const ProgressFn& progress, const CancelToken& cancel) {
   const auto t_total = Clock::now();
   if (request.out_dir.empty()) return InvalidArgument("report: no output folder given");
   std::error_code ec;
@@ -241,7 +240,7 @@ Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& 
   for (const NamedPlot& plot : BuildReportPlots(session, runs)) {
     const std::string file = "plots/" + plot.stem + ".png";
     const int pw = project.report.plot_width_px, ph = project.report.plot_height_px;
-    LS_ASSIGN_OR_RETURN(std::string png, plots::RenderPlotPngBytes(plot.spec, pw, ph));
+    LS_ASSIGN_OR_RETURN(std::string png, plot_renderer.RenderPng(plot.spec, pw, ph));
     LS_RETURN_IF_ERROR(writer.Write(file, png));
     html.images.push_back({file, plot.spec.title, plot.section, html.embed_images ? std::move(png) : "", pw, ph});
   }
@@ -278,8 +277,8 @@ Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& 
 
 Expected<ReportSummary> WriteProjectReport(const std::string& project_path,
                                            std::shared_ptr<const LocalizerRegistry> registry,
-                                           const ReportRequest& request, const ProgressFn& progress,
-                                           const CancelToken& cancel) {
+                                           const plots::PlotRenderer& plot_renderer, const ReportRequest& request,
+                                           const ProgressFn& progress, const CancelToken& cancel) {
   const auto t0 = Clock::now();
   LS_ASSIGN_OR_RETURN(Project project, Project::Load(project_path, *registry));
   if (!request.param_set.empty()) {
@@ -291,7 +290,7 @@ Expected<ReportSummary> WriteProjectReport(const std::string& project_path,
   const double open_s = Since(t0);
   ProgressFn rest;
   if (progress) rest = [&](double f, std::string_view stage) { progress(0.1 + 0.9 * f, stage); };
-  LS_ASSIGN_OR_RETURN(ReportSummary summary, WriteSessionReport(*session, project_path, request, rest, cancel));
+  LS_ASSIGN_OR_RETURN(ReportSummary summary, WriteSessionReport(*session, project_path, plot_renderer, request, rest, cancel));
   summary.timings.open_s = open_s;
   summary.timings.total_s = Since(t0);
   return summary;

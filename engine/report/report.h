@@ -19,6 +19,7 @@
 
 #include "engine/core/progress.h"
 #include "engine/core/status.h"
+#include "engine/plot/plot_renderer.h"
 #include "engine/project/session.h"
 
 namespace locstudio {
@@ -57,15 +58,17 @@ struct ReportSummary {
 };
 
 // Loads the project (with request.param_set applied), opens its session
-// (the mask beside the project applied) and writes the report.
+// (the mask beside the project applied) and writes the report. The plots
+// are drawn by `plot_renderer` (locstudio-batch hands in Qt Charts'
+// widgets/plots/qt_plot_renderer.h).
 Expected<ReportSummary> WriteProjectReport(const std::string& project_path,
                                            std::shared_ptr<const LocalizerRegistry> registry,
-                                           const ReportRequest& request, const ProgressFn& progress = {},
-                                           const CancelToken& cancel = {});
+                                           const plots::PlotRenderer& plot_renderer, const ReportRequest& request,
+                                           const ProgressFn& progress = {}, const CancelToken& cancel = {});
 
 // The same on an open session (its kept results are used and filled in).
 Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& project_path,
-                                           const ReportRequest& request, const ProgressFn& progress = {},
-                                           const CancelToken& cancel = {});
+                                           const plots::PlotRenderer& plot_renderer, const ReportRequest& request,
+                                           const ProgressFn& progress = {}, const CancelToken& cancel = {});
 
 }  // namespace locstudio

@@ -1,5 +1,5 @@
 #pragma once
-// The report's plots as PlotSpecs (widgets/plots): error over time and its
+// The report's plots as PlotSpecs (engine/plot): error over time and its
 // CDF, the error at each ground-truth point in x, y and heading (as the VACF
 // paper's Tables 4-7 tabulate them), and the health signals of each run
 // (effective sample size, particle count, scan-match score, spread).
@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "engine/project/session.h"
-#include "widgets/plots/plot_spec.h"
+#include "engine/plot/plot_spec.h"
 
 namespace locstudio {
 

@@ -10,7 +10,8 @@
 #include "engine/report/run_store.h"
 #include "engine/report/sha256.h"
 #include "tests/testing/test_data.h"
-#include "widgets/plots/plot_spec.h"
+#include "engine/plot/plot_spec.h"
+#include "tests/testing/qt_plots.h"
 
 namespace locstudio {
 namespace {
@@ -121,7 +122,7 @@ TEST(PlotsTest, RendersPngOfEveryKindWithoutADisplay) {
   bars.categories = {"P1", "P2"};
   bars.series.push_back({"a", {}, {0.1, 0.2}, plots::Color::Hex(0xff0000)});
   for (const auto* spec : {&line, &step, &bars}) {
-    auto png = plots::RenderPlotPngBytes(*spec, 320, 200);
+    auto png = testing::PlotRenderer().RenderPng(*spec, 320, 200);
     ASSERT_TRUE(png.ok()) << png.status().ToString();
     EXPECT_EQ(png->substr(1, 3), "PNG");
     EXPECT_GT(png->size(), 1000u);
@@ -135,12 +136,12 @@ TEST(PlotsTest, BadSpecsAndSizesAreErrors) {
   bars.kind = plots::PlotKind::kBars;
   bars.categories = {"P1", "P2"};
   bars.series.push_back({"a", {}, {0.1}, std::nullopt});
-  EXPECT_FALSE(plots::RenderPlotPngBytes(bars, 320, 200).ok());
+  EXPECT_FALSE(testing::PlotRenderer().RenderPng(bars, 320, 200).ok());
   plots::PlotSpec line;
   line.series.push_back({"a", {0, 1}, {0}, std::nullopt});
   EXPECT_FALSE(plots::ValidatePlotSpec(line).ok());
   line.series.clear();
-  EXPECT_FALSE(plots::RenderPlotPngBytes(line, 8, 200).ok());
+  EXPECT_FALSE(testing::PlotRenderer().RenderPng(line, 8, 200).ok());
   EXPECT_EQ(plots::AxisTitle("error", "m"), "error [m]");
   EXPECT_EQ(plots::PaletteColor(0).HexText(), "#1f77b4");
 }

@@ -14,6 +14,7 @@
 #include "engine/core/file_util.h"
 #include "engine/report/report.h"
 #include "tests/report/report_fixture.h"
+#include "tests/testing/qt_plots.h"
 #include "tests/testing/registry.h"
 
 namespace locstudio {
@@ -70,7 +71,7 @@ TEST(ReportRealDataTest, AcesReportWithAMapFromTheCorrectedPoses) {
                                   "  - {name: lidar_odom, pipeline: lidar_odom}\n");
   ReportRequest request;
   request.out_dir = dir.File("report");
-  auto summary = WriteProjectReport(project, testing::Registry(), request);
+  auto summary = WriteProjectReport(project, testing::Registry(), testing::PlotRenderer(), request);
   ASSERT_TRUE(summary.ok()) << summary.status().ToString();
   const auto j = nlohmann::json::parse(ReadFileToString(request.out_dir + "/metrics.json").value());
   ASSERT_EQ(j["pipelines"].size(), 2u);
@@ -91,7 +92,7 @@ TEST(ReportBrowserTest, ChromiumLoadsTheSimulatedReportWithEveryImage) {
   testing::WriteText(project, testing::SmallProjectYaml());
   ReportRequest request;
   request.out_dir = dir.File("report");
-  auto summary = WriteProjectReport(project, testing::Registry(), request);
+  auto summary = WriteProjectReport(project, testing::Registry(), testing::PlotRenderer(), request);
   ASSERT_TRUE(summary.ok()) << summary.status().ToString();
   const std::string html = ReadFileToString(summary->index_html).value();
   const std::string dom = ChromiumDom(summary->index_html);

@@ -10,6 +10,7 @@
 #include "engine/report/metrics.h"
 #include "engine/report/report.h"
 #include "tests/report/report_fixture.h"
+#include "tests/testing/qt_plots.h"
 #include "tests/testing/registry.h"
 
 namespace locstudio {
@@ -30,7 +31,7 @@ TEST(ReportTest, WritesEverySectionFileAndTable) {
   const std::string project = WriteProject(dir, "project.yaml");
   ReportRequest request;
   request.out_dir = dir.File("report");
-  auto summary = WriteProjectReport(project, testing::Registry(), request);
+  auto summary = WriteProjectReport(project, testing::Registry(), testing::PlotRenderer(), request);
   ASSERT_TRUE(summary.ok()) << summary.status().ToString();
   EXPECT_EQ(summary->runs_executed, 2u);
   EXPECT_EQ(summary->runs_reused, 0u);
@@ -67,7 +68,7 @@ TEST(ReportTest, MetricsJsonMatchesADirectRunOfTheSession) {
   const std::string project = WriteProject(dir, "project.yaml");
   ReportRequest request;
   request.out_dir = dir.File("report");
-  ASSERT_TRUE(WriteProjectReport(project, testing::Registry(), request).ok());
+  ASSERT_TRUE(WriteProjectReport(project, testing::Registry(), testing::PlotRenderer(), request).ok());
   const nlohmann::json j = Json(request.out_dir + "/metrics.json");
   ASSERT_EQ(j["pipelines"].size(), 2u);
   EXPECT_EQ(j["pipelines"][0]["name"], "amcl");
@@ -101,9 +102,11 @@ TEST(ReportTest, ReuseSkipsUnchangedRunsAndRerunsChangedOnes) {
   ReportRequest request;
   request.out_dir = dir.File("report");
   request.reuse = true;
-  ASSERT_TRUE(WriteProjectReport(WriteProject(dir, "a.yaml"), testing::Registry(), request).ok());
+  ASSERT_TRUE(WriteProjectReport(
+      WriteProject(dir, "a.yaml"), testing::Registry(), testing::PlotRenderer(), request).ok());
   const nlohmann::json first = Json(request.out_dir + "/metrics.json");
-  auto again = WriteProjectReport(WriteProject(dir, "a.yaml"), testing::Registry(), request);
+  auto again = WriteProjectReport(
+      WriteProject(dir, "a.yaml"), testing::Registry(), testing::PlotRenderer(), request);
   ASSERT_TRUE(again.ok()) << again.status().ToString();
   EXPECT_EQ(again->runs_reused, 2u);
   EXPECT_EQ(again->runs_executed, 0u);
@@ -111,7 +114,8 @@ TEST(ReportTest, ReuseSkipsUnchangedRunsAndRerunsChangedOnes) {
   EXPECT_NEAR(second["pipelines"][0]["metrics"]["ate_rmse_m"].get<double>(),
               first["pipelines"][0]["metrics"]["ate_rmse_m"].get<double>(), 1e-6);
   // Another particle count: AMCL runs again, the odometry is reused.
-  auto changed = WriteProjectReport(WriteProject(dir, "b.yaml", 200), testing::Registry(), request);
+  auto changed = WriteProjectReport(
+      WriteProject(dir, "b.yaml", 200), testing::Registry(), testing::PlotRenderer(), request);
   ASSERT_TRUE(changed.ok());
   EXPECT_EQ(changed->runs_executed, 1u);
   EXPECT_EQ(changed->runs_reused, 1u);
@@ -121,12 +125,14 @@ TEST(ReportTest, CompareFindsTheChangedMetricAndWritesCompareJson) {
   testing::TempDir dir;
   ReportRequest old_request;
   old_request.out_dir = dir.File("old");
-  ASSERT_TRUE(WriteProjectReport(WriteProject(dir, "a.yaml", 300), testing::Registry(), old_request).ok());
+  ASSERT_TRUE(WriteProjectReport(
+      WriteProject(dir, "a.yaml", 300), testing::Registry(), testing::PlotRenderer(), old_request).ok());
   ReportRequest request;
   request.out_dir = dir.File("new");
   request.compare_dir = old_request.out_dir;
   request.regression_pct = 0.0;
-  auto summary = WriteProjectReport(WriteProject(dir, "b.yaml", 120), testing::Registry(), request);
+  auto summary = WriteProjectReport(
+      WriteProject(dir, "b.yaml", 120), testing::Registry(), testing::PlotRenderer(), request);
   ASSERT_TRUE(summary.ok()) << summary.status().ToString();
   EXPECT_TRUE(summary->compared);
   const nlohmann::json c = Json(request.out_dir + "/compare.json");
@@ -143,7 +149,8 @@ TEST(ReportTest, CompareFindsTheChangedMetricAndWritesCompareJson) {
   EXPECT_NE(html.find("<section id=compare>"), std::string::npos);
   // A missing old report is an error naming its metrics.json.
   request.compare_dir = dir.File("nowhere");
-  auto bad = WriteProjectReport(WriteProject(dir, "b.yaml", 120), testing::Registry(), request);
+  auto bad = WriteProjectReport(
+      WriteProject(dir, "b.yaml", 120), testing::Registry(), testing::PlotRenderer(), request);
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("nowhere/metrics.json"), std::string::npos);
 }

@@ -1,9 +1,9 @@
-# locstudio::plots: charts from plain PlotSpec structs (plot_spec.h, Qt-free)
-# rendered headless to PNG/SVG, and as QCharts for the studio (chart_builder.h).
+# locstudio::plots: Qt Charts over the engine's PlotSpec (engine/plot): the
+# QtPlotRenderer that draws PNG/SVG headless (qt_plot_renderer.h, handed to
+# the report by locstudio-batch) and QCharts for the studio (chart_builder.h).
 locstudio_add_library(plots
   SOURCES
-    plot_spec.cpp
     chart_builder.cpp
-    render_plot.cpp
-  DEPS locstudio::core Qt6::Charts Qt6::Widgets
+    qt_plot_renderer.cpp
+  DEPS locstudio::plot Qt6::Charts Qt6::Widgets
   PRIVATE_DEPS Qt6::Svg)

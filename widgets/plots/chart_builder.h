@@ -1,8 +1,8 @@
 #pragma once
-// Qt-facing half of widgets/plots: a PlotSpec as a QChart, for the studio's
+// A PlotSpec (engine/plot) as a QChart, for the studio's
 // plot docks (put it in a QChartView) and for the headless renderer.
 
-#include "widgets/plots/plot_spec.h"
+#include "engine/plot/plot_spec.h"
 
 class QChart;
 

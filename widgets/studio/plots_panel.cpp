@@ -13,7 +13,7 @@
 
 #include "engine/render/render_scene.h"
 #include "widgets/plots/chart_builder.h"
-#include "widgets/plots/plot_spec.h"
+#include "engine/plot/plot_spec.h"
 #include "widgets/studio/run_job.h"
 
 namespace locstudio {

@@ -1,20 +1,15 @@
 #pragma once
-// PlotSpec: a chart as plain data (no Qt), and headless rendering of it to
-// PNG or SVG with Qt Charts. The batch tool's reports use it through this
-// header only; the studio's plot docks build the same charts live with
-// chart_builder.h.
+// PlotSpec: a chart as plain data (series, axes, labels, legend), no Qt.
+// The engine builds these (engine/report's plots) and has them drawn by a
+// PlotRenderer (plot_renderer.h) that the front end hands in; the studio's
+// plot docks build the same charts live (widgets/plots/chart_builder.h).
 //
 //   plots::PlotSpec spec;
 //   spec.title = "ATE over time";
 //   spec.x_label = "time"; spec.x_unit = "s";
 //   spec.y_label = "error"; spec.y_unit = "m";
 //   spec.series.push_back({"amcl", t, e});
-//   LS_RETURN_IF_ERROR(plots::RenderPlotPng(spec, "ate.png", 900, 340));
-//
-// Rendering needs a QApplication: when none exists, the first call creates
-// one on the `offscreen` platform (no display needed) that lives until the
-// process exits. Call from the thread that owns the QApplication (the main
-// thread in the batch tool, the GUI thread in the studio).
+//   LS_ASSIGN_OR_RETURN(std::string png, renderer.RenderPng(spec, 900, 340));
 
 #include <cstdint>
 #include <optional>
@@ -71,15 +66,9 @@ std::string AxisTitle(const std::string& label, const std::string& unit);
 // The empirical CDF of `values` (non-finite ones dropped): x sorted, y = i/n.
 Series CdfSeries(const std::string& name, std::vector<double> values);
 
-// Errors: a size outside 16..8192 px, an empty spec for kBars categories,
-// a series whose x and y differ in length, no QApplication possible, an
-// unwritable path. Files are written atomically.
-Status RenderPlotPng(const PlotSpec& spec, const std::string& path, int width_px, int height_px);
-Status RenderPlotSvg(const PlotSpec& spec, const std::string& path, int width_px, int height_px);
-// The PNG file's bytes, without writing a file.
-Expected<std::string> RenderPlotPngBytes(const PlotSpec& spec, int width_px, int height_px);
-
 // Checks a spec (lengths, categories) without rendering.
 Status ValidatePlotSpec(const PlotSpec& spec);
+// Checks an image size: 16..8192 px each way.
+Status ValidatePlotSize(int width_px, int height_px);
 
 }  // namespace locstudio::plots

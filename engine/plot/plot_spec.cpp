@@ -1,6 +1,6 @@
-// The Qt-free half of widgets/plots.
+// PlotSpec helpers (no Qt).
 
-#include "widgets/plots/plot_spec.h"
+#include "engine/plot/plot_spec.h"
 
 #include <algorithm>
 #include <cmath>
@@ -52,6 +52,14 @@ Status ValidatePlotSpec(const PlotSpec& spec) {
     }
   }
   if (spec.max_points_per_series < 2) return InvalidArgument("plot '" + spec.title + "': max_points_per_series < 2");
+  return Status::Ok();
+}
+
+Status ValidatePlotSize(int width_px, int height_px) {
+  if (width_px < 16 || width_px > 8192 || height_px < 16 || height_px > 8192) {
+    return InvalidArgument("plot size " + std::to_string(width_px) + "x" + std::to_string(height_px) +
+                           " px is outside 16..8192");
+  }
   return Status::Ok();
 }
 
