@@ -266,6 +266,105 @@ struct CameraRenderer::Impl {
     return gl.CheckError("camera renderer framebuffer");
   }
 
+  void BeginFrame(int w, int h) {
+    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+    static const GLenum kTargets[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    draw_buffers(2, kTargets);
+    gl.Viewport(0, 0, w, h);
+    gl.Disable(GL_BLEND);
+    gl.Disable(GL_CULL_FACE);  // walls are seen from both sides
+    gl.Enable(GL_DEPTH_TEST);
+    gl.DepthFunc(GL_LESS);
+    gl.DepthMask(GL_TRUE);
+    gl.ClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  }
+
+  void DrawWorld(const Eigen::Matrix4f& view) {
+    gl.UseProgram(world_program.id());
+    gl.UniformMatrix4fv(world_program.Uniform(gl, "u_view"), 1, GL_FALSE, view.data());
+    gl.UniformMatrix4fv(world_program.Uniform(gl, "u_proj"), 1, GL_FALSE, proj.data());
+    gl.Uniform1i(world_program.Uniform(gl, "u_atlas"), 0);
+    gl.ActiveTexture(GL_TEXTURE0);
+    gl.BindTexture(GL_TEXTURE_2D, atlas);
+    world_stream.Bind(gl);
+    gl.DrawArrays(GL_TRIANGLES, 0, world_vertices);
+  }
+
+  void DrawPeople(const Eigen::Matrix4f& view, const std::vector<CameraPerson>& people) {
+    if (!people.empty()) {
+      instances.clear();
+      for (const CameraPerson& p : people) {
+        float colors[10];
+        PersonColors(p.id, colors);
+        instances.insert(instances.end(), {static_cast<float>(p.position.x()), static_cast<float>(p.position.y()),
+                                           static_cast<float>(p.radius_m), static_cast<float>(p.height_m)});
+        instances.insert(instances.end(), colors, colors + 10);
+      }
+      gl.UseProgram(person_program.id());
+      gl.UniformMatrix4fv(person_program.Uniform(gl, "u_view"), 1, GL_FALSE, view.data());
+      gl.UniformMatrix4fv(person_program.Uniform(gl, "u_proj"), 1, GL_FALSE, proj.data());
+      person_stream.UploadInstances(gl, instances.data(), instances.size() * sizeof(float));
+      person_stream.Bind(gl);
+      gl.DrawArraysInstanced(GL_TRIANGLES, 0, person_vertices, static_cast<GLsizei>(people.size()));
+    }
+    gl.BindVertexArray(0);
+    gl.UseProgram(0);
+    gl.BindTexture(GL_TEXTURE_2D, 0);
+  }
+
+  Status ReadBack(int w, int h, bool color, bool depth) {
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
+    if (color) {
+      read_buffer(GL_COLOR_ATTACHMENT0);
+      gl.ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, color_readback.data());
+    }
+    if (depth) {
+      read_buffer(GL_COLOR_ATTACHMENT1);
+      gl.ReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, depth_readback.data());
+    }
+    read_buffer(GL_COLOR_ATTACHMENT0);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+    return gl.CheckError("camera render");
+  }
+
+  // The read-back rows (bottom first) into top-row-first images.
+  void CopyOut(int w, int h, Image* rgb, Image* depth_m) const {
+    const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+    if (rgb != nullptr) {
+      rgb->width = w;
+      rgb->height = h;
+      rgb->channels = 3;
+      rgb->type = PixelType::kU8;
+      rgb->data.resize(n * 3);
+    }
+    if (depth_m != nullptr) {
+      depth_m->width = w;
+      depth_m->height = h;
+      depth_m->channels = 1;
+      depth_m->type = PixelType::kF32;
+      depth_m->data.resize(n * sizeof(float));
+    }
+    for (int row = 0; row < h; ++row) {
+      const std::size_t first = static_cast<std::size_t>(row) * static_cast<std::size_t>(w);
+      const std::size_t src_first = static_cast<std::size_t>(h - 1 - row) * static_cast<std::size_t>(w);
+      if (rgb != nullptr) {
+        const std::uint8_t* src = color_readback.data() + src_first * 4;
+        std::uint8_t* dst = rgb->data.data() + first * 3;
+        for (int x = 0; x < w; ++x, src += 4, dst += 3) {
+          dst[0] = src[0];
+          dst[1] = src[1];
+          dst[2] = src[2];
+        }
+      }
+      if (depth_m != nullptr) {
+        std::memcpy(depth_m->data.data() + first * sizeof(float), depth_readback.data() + src_first,
+                    static_cast<std::size_t>(w) * sizeof(float));
+      }
+    }
+  }
+
+
   Status UploadAtlas(const Image& level0) {
     gl.GenTextures(1, &atlas);
     gl.BindTexture(GL_TEXTURE_2D, atlas);
@@ -338,96 +437,16 @@ CameraRenderer::~CameraRenderer() = default;
 Status CameraRenderer::Render(const Pose3& T_world_camera, const std::vector<CameraPerson>& people, Image* rgb,
                               Image* depth_m) {
   Impl& im = *impl_;
-  const GlFunctions& gl = im.gl;
   const int w = intrinsics_.width, h = intrinsics_.height;
   const Eigen::Matrix4f view = ToFloat(T_world_camera.Inverse().Matrix());
-
-  gl.BindFramebuffer(GL_FRAMEBUFFER, im.fbo);
-  static const GLenum kTargets[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-  im.draw_buffers(2, kTargets);
-  gl.Viewport(0, 0, w, h);
-  gl.Disable(GL_BLEND);
-  gl.Disable(GL_CULL_FACE);  // walls are seen from both sides
-  gl.Enable(GL_DEPTH_TEST);
-  gl.DepthFunc(GL_LESS);
-  gl.DepthMask(GL_TRUE);
-  gl.ClearColor(0.0f, 0.0f, 0.0f, 0.0f);
-  gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-
-  gl.UseProgram(im.world_program.id());
-  gl.UniformMatrix4fv(im.world_program.Uniform(gl, "u_view"), 1, GL_FALSE, view.data());
-  gl.UniformMatrix4fv(im.world_program.Uniform(gl, "u_proj"), 1, GL_FALSE, im.proj.data());
-  gl.Uniform1i(im.world_program.Uniform(gl, "u_atlas"), 0);
-  gl.ActiveTexture(GL_TEXTURE0);
-  gl.BindTexture(GL_TEXTURE_2D, im.atlas);
-  im.world_stream.Bind(gl);
-  gl.DrawArrays(GL_TRIANGLES, 0, im.world_vertices);
-
-  if (!people.empty()) {
-    im.instances.clear();
-    for (const CameraPerson& p : people) {
-      float colors[10];
-      PersonColors(p.id, colors);
-      im.instances.insert(im.instances.end(), {static_cast<float>(p.position.x()), static_cast<float>(p.position.y()),
-                                               static_cast<float>(p.radius_m), static_cast<float>(p.height_m)});
-      im.instances.insert(im.instances.end(), colors, colors + 10);
-    }
-    gl.UseProgram(im.person_program.id());
-    gl.UniformMatrix4fv(im.person_program.Uniform(gl, "u_view"), 1, GL_FALSE, view.data());
-    gl.UniformMatrix4fv(im.person_program.Uniform(gl, "u_proj"), 1, GL_FALSE, im.proj.data());
-    im.person_stream.UploadInstances(gl, im.instances.data(), im.instances.size() * sizeof(float));
-    im.person_stream.Bind(gl);
-    gl.DrawArraysInstanced(GL_TRIANGLES, 0, im.person_vertices, static_cast<GLsizei>(people.size()));
-  }
-  gl.BindVertexArray(0);
-  gl.UseProgram(0);
-  gl.BindTexture(GL_TEXTURE_2D, 0);
-
-  gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
-  if (rgb != nullptr) {
-    im.read_buffer(GL_COLOR_ATTACHMENT0);
-    gl.ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, im.color_readback.data());
-  }
-  if (depth_m != nullptr) {
-    im.read_buffer(GL_COLOR_ATTACHMENT1);
-    gl.ReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, im.depth_readback.data());
-  }
-  im.read_buffer(GL_COLOR_ATTACHMENT0);
-  gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
-  LS_RETURN_IF_ERROR(gl.CheckError("camera render"));
-
-  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-  if (rgb != nullptr) {
-    rgb->width = w;
-    rgb->height = h;
-    rgb->channels = 3;
-    rgb->type = PixelType::kU8;
-    rgb->data.resize(n * 3);
-  }
-  if (depth_m != nullptr) {
-    depth_m->width = w;
-    depth_m->height = h;
-    depth_m->channels = 1;
-    depth_m->type = PixelType::kF32;
-    depth_m->data.resize(n * sizeof(float));
-  }
-  for (int row = 0; row < h; ++row) {
-    const std::size_t first = static_cast<std::size_t>(row) * static_cast<std::size_t>(w);
-    const std::size_t src_first = static_cast<std::size_t>(h - 1 - row) * static_cast<std::size_t>(w);
-    if (rgb != nullptr) {
-      const std::uint8_t* src = im.color_readback.data() + src_first * 4;
-      std::uint8_t* dst = rgb->data.data() + first * 3;
-      for (int x = 0; x < w; ++x, src += 4, dst += 3) {
-        dst[0] = src[0];
-        dst[1] = src[1];
-        dst[2] = src[2];
-      }
-    }
-    if (depth_m != nullptr) {
-      std::memcpy(depth_m->data.data() + first * sizeof(float), im.depth_readback.data() + src_first,
-                  static_cast<std::size_t>(w) * sizeof(float));
-    }
-  }
+  // 1. Clear the colour + linear-depth framebuffer, 2. draw the walls and
+  // floor, 3. the people (instanced), 4. read both attachments back,
+  // 5. flip them into top-row-first images.
+  im.BeginFrame(w, h);
+  im.DrawWorld(view);
+  im.DrawPeople(view, people);
+  LS_RETURN_IF_ERROR(im.ReadBack(w, h, rgb != nullptr, depth_m != nullptr));
+  im.CopyOut(w, h, rgb, depth_m);
   return Status::Ok();
 }
 

@@ -137,137 +137,197 @@ void Tables(const Session& session, const std::vector<const PipelineRun*>& runs,
   }
 }
 
-}  // namespace
+// The pipelines' results: kept[i] is null when run i failed (errors[i]).
+struct ReportRuns {
+  std::vector<std::shared_ptr<const PipelineRun>> kept;
+  std::vector<std::string> errors;
+  std::vector<bool> reused;
+  std::vector<const PipelineRun*> runs;  // kept[i].get()
+  std::vector<PipelineMetrics> metrics;
+};
 
-Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& project_path,
-                                           const plots::PlotRenderer& plot_renderer, const ReportRequest& request,
-                                           const ProgressFn& progress, const CancelToken& cancel) {
-  const auto t_total = Clock::now();
+Status PrepareOutputFolder(const ReportRequest& request) {
   if (request.out_dir.empty()) return InvalidArgument("report: no output folder given");
   std::error_code ec;
   fs::create_directories(request.out_dir, ec);
   if (ec) return IoError(request.out_dir + ": cannot create the report folder: " + ec.message());
-  ReportSummary summary;
-  summary.out_dir = request.out_dir;
-  Writer writer(request.out_dir);
-  const Project& project = session.project();
-  const std::size_t n = project.pipelines.size();
+  return Status::Ok();
+}
 
-  // Runs: reused when the stored key matches, else executed.
-  LS_ASSIGN_OR_RETURN(Manifest manifest, BuildManifest(project_path, session));
-  manifest.param_set = request.param_set;
-  const auto t_runs = Clock::now();
-  std::vector<std::shared_ptr<const PipelineRun>> kept(n);
-  std::vector<std::string> errors(n);
-  std::vector<bool> reused(n, false);
+// Run i from out_dir/runs/<name> when its stored key matches; false when
+// there is none or it does not load.
+bool TryReuse(Session& session, std::size_t i, const std::string& run_dir, const std::string& run_key,
+              ReportRuns& r) {
+  const PipelineSpec& spec = session.project().pipelines[i];
+  if (StoredRunKey(run_dir) != run_key) return false;
+  auto loaded = LoadRun(run_dir, spec, session.Inputs());
+  if (!loaded.ok()) return false;
+  r.kept[i] = std::make_shared<PipelineRun>(std::move(*loaded));
+  session.SetResult(i, r.kept[i]);
+  r.reused[i] = true;
+  return true;
+}
+
+// Every pipeline: reused when request.reuse and its stored key matches,
+// else run and saved under runs/<name>. A failed run is an error row, not
+// a failed report; cancelling is.
+Expected<ReportRuns> RunOrReuse(Session& session, const Manifest& manifest, const ReportRequest& request,
+                                Writer& writer, ReportSummary& summary, const ProgressFn& progress,
+                                const CancelToken& cancel) {
+  const std::size_t n = session.project().pipelines.size();
+  ReportRuns r{std::vector<std::shared_ptr<const PipelineRun>>(n), std::vector<std::string>(n),
+               std::vector<bool>(n, false), {}, {}};
   for (std::size_t i = 0; i < n; ++i) {
     if (cancel.cancelled()) return Cancelled();
-    const PipelineSpec& spec = project.pipelines[i];
+    const PipelineSpec& spec = session.project().pipelines[i];
     const std::string run_dir = writer.Path("runs/" + spec.name);
-    if (request.reuse && StoredRunKey(run_dir) == manifest.run_keys[i]) {
-      auto loaded = LoadRun(run_dir, spec, session.Inputs());
-      if (loaded.ok()) {
-        kept[i] = std::make_shared<PipelineRun>(std::move(*loaded));
-        session.SetResult(i, kept[i]);
-        reused[i] = true;
-        ++summary.runs_reused;
-        continue;
-      }
+    if (request.reuse && TryReuse(session, i, run_dir, manifest.run_keys[i], r)) {
+      ++summary.runs_reused;
+      continue;
     }
-    const double lo = static_cast<double>(i) / static_cast<double>(n), hi = static_cast<double>(i + 1) / static_cast<double>(n);
+    const double lo = static_cast<double>(i) / static_cast<double>(n);
+    const double hi = static_cast<double>(i + 1) / static_cast<double>(n);
     ProgressFn sub;
     if (progress) sub = [&](double f, std::string_view) { progress(0.8 * (lo + (hi - lo) * f), spec.name); };
     auto run = session.RunPipeline(i, sub, cancel);
     if (!run.ok()) {
       if (run.status().code() == StatusCode::kCancelled) return run.status();
-      errors[i] = run.status().message();
+      r.errors[i] = run.status().message();
       continue;
     }
-    kept[i] = *run;
+    r.kept[i] = *run;
     ++summary.runs_executed;
     LS_RETURN_IF_ERROR(SaveRun(run_dir, **run, manifest.run_keys[i]));
     for (const char* f : {"trajectory.tum", "diagnostics.csv", "params.yaml", "run.json"}) {
       writer.Note("runs/" + spec.name + "/" + f);
     }
   }
-  summary.timings.runs_s = Since(t_runs);
-  std::vector<const PipelineRun*> runs(n);
-  std::vector<PipelineMetrics> metrics(n);
+  r.runs.resize(n);
+  r.metrics.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    runs[i] = kept[i].get();
-    metrics[i].pipeline = project.pipelines[i].name;
-    if (runs[i] != nullptr) metrics[i].metrics = MetricsOf(*runs[i]);
+    r.runs[i] = r.kept[i].get();
+    r.metrics[i].pipeline = session.project().pipelines[i].name;
+    if (r.runs[i] != nullptr) r.metrics[i].metrics = MetricsOf(*r.runs[i]);
   }
+  return r;
+}
 
+HtmlReport HtmlFor(const Session& session, const ReportRuns& r, const Manifest& manifest,
+                   const ReportRequest& request) {
+  const Project& project = session.project();
   HtmlReport html;
   html.title = project.report.title.empty() ? project.name : project.report.title;
   html.session = &session;
-  html.runs = runs;
-  html.run_errors = errors;
-  html.reused = reused;
-  html.metrics = metrics;
+  html.runs = r.runs;
+  html.run_errors = r.errors;
+  html.reused = r.reused;
+  html.metrics = r.metrics;
   html.manifest = &manifest;
   html.embed_images = project.report.embed_images;
   html.generated = UtcNow();
   html.regression_pct = request.regression_pct < 0 ? 0.0 : request.regression_pct;
+  return html;
+}
 
-  // Map renders: every trajectory, then each run with its GT-point errors.
-  ReportProgress(progress, 0.82, "rendering maps");
-  const auto t_render = Clock::now();
-  const int mw = project.report.map_width_px, mh = project.report.map_height_px;
-  auto add_image = [&](const std::string& file, const std::string& caption, const std::string& section,
-                       const Image& image) -> Status {
-    LS_RETURN_IF_ERROR(WritePng(writer.Path(file), image));
-    writer.Note(file);
-    HtmlImage img{file, caption, section, "", image.width, image.height};
-    if (html.embed_images) {
-      LS_ASSIGN_OR_RETURN(img.png, ReadFileToString(writer.Path(file)));
-    }
-    html.images.push_back(std::move(img));
-    return Status::Ok();
-  };
-  if (session.map() || !session.ground_truth().empty()) {
-    MapSceneOptions o;
-    o.title = project.name + ": ground truth and every run";
-    LS_ASSIGN_OR_RETURN(Image map, RenderMapImage(session, runs, o, mw, mh));
-    LS_RETURN_IF_ERROR(add_image("map.png", "The map with the ground truth (green), every run's trajectory and the "
-                                            "ground-truth points.", "map", map));
+// map.png: the map with the ground truth, every trajectory and the GT points.
+Status RenderMaps(const Session& session, const ReportRuns& r, Writer& writer, HtmlReport& html) {
+  if (!session.map() && session.ground_truth().empty()) return Status::Ok();
+  const Project& project = session.project();
+  MapSceneOptions o;
+  o.title = project.name + ": ground truth and every run";
+  LS_ASSIGN_OR_RETURN(Image map, RenderMapImage(session, r.runs, o, project.report.map_width_px,
+                                                project.report.map_height_px));
+  const std::string file = "map.png";
+  LS_RETURN_IF_ERROR(WritePng(writer.Path(file), map));
+  writer.Note(file);
+  HtmlImage img{file,
+                "The map with the ground truth (green), every run's trajectory and the ground-truth points.",
+                "map",
+                "",
+                map.width,
+                map.height};
+  if (html.embed_images) {
+    LS_ASSIGN_OR_RETURN(img.png, ReadFileToString(writer.Path(file)));
   }
-  summary.timings.render_s = Since(t_render);
+  html.images.push_back(std::move(img));
+  return Status::Ok();
+}
 
-  ReportProgress(progress, 0.9, "plotting");
-  const auto t_plots = Clock::now();
-  for (const NamedPlot& plot : BuildReportPlots(session, runs)) {
+// plots/<stem>.png, each drawn by the renderer the caller handed in.
+Status DrawPlots(const Session& session, const ReportRuns& r, const plots::PlotRenderer& plot_renderer,
+                 Writer& writer, HtmlReport& html) {
+  const int pw = session.project().report.plot_width_px, ph = session.project().report.plot_height_px;
+  for (const NamedPlot& plot : BuildReportPlots(session, r.runs)) {
     const std::string file = "plots/" + plot.stem + ".png";
-    const int pw = project.report.plot_width_px, ph = project.report.plot_height_px;
     LS_ASSIGN_OR_RETURN(std::string png, plot_renderer.RenderPng(plot.spec, pw, ph));
     LS_RETURN_IF_ERROR(writer.Write(file, png));
     html.images.push_back({file, plot.spec.title, plot.section, html.embed_images ? std::move(png) : "", pw, ph});
   }
-  summary.timings.plots_s = Since(t_plots);
+  return Status::Ok();
+}
 
-  ReportProgress(progress, 0.97, "writing");
-  const auto t_write = Clock::now();
+// metrics.*, manifest.json, compare.json (with --compare) and index.html.
+Status WriteDocuments(const Session& session, const ReportRuns& r, const Manifest& manifest,
+                      const ReportRequest& request, Writer& writer, HtmlReport& html, ReportSummary& summary) {
   Comparison comparison;
   if (!request.compare_dir.empty()) {
-    LS_ASSIGN_OR_RETURN(const auto old_metrics, ReadMetricsJson((fs::path(request.compare_dir) / "metrics.json").string()));
-    comparison = CompareMetrics(old_metrics, metrics, request.compare_dir);
+    LS_ASSIGN_OR_RETURN(const auto old_metrics,
+                        ReadMetricsJson((fs::path(request.compare_dir) / "metrics.json").string()));
+    comparison = CompareMetrics(old_metrics, r.metrics, request.compare_dir);
     html.comparison = &comparison;
     summary.compared = true;
     summary.regressions = Regressions(comparison, html.regression_pct);
   }
-  LS_RETURN_IF_ERROR(writer.Write("metrics.json", MetricsJson(session, runs, metrics, errors).dump(2) + "\n"));
+  LS_RETURN_IF_ERROR(writer.Write("metrics.json", MetricsJson(session, r.runs, r.metrics, r.errors).dump(2) + "\n"));
   std::string csv, md, tex;
-  Tables(session, runs, metrics, &csv, &md, &tex);
+  Tables(session, r.runs, r.metrics, &csv, &md, &tex);
   LS_RETURN_IF_ERROR(writer.Write("metrics.csv", csv));
   LS_RETURN_IF_ERROR(writer.Write("metrics.md", md));
   LS_RETURN_IF_ERROR(writer.Write("metrics.tex", tex));
-  LS_RETURN_IF_ERROR(writer.Write("manifest.json", ManifestJson(manifest, session, runs, reused)));
+  LS_RETURN_IF_ERROR(writer.Write("manifest.json", ManifestJson(manifest, session, r.runs, r.reused)));
   if (summary.compared) {
     LS_RETURN_IF_ERROR(writer.Write("compare.json", ComparisonJson(comparison, request.regression_pct)));
   }
-  LS_RETURN_IF_ERROR(writer.Write("index.html", BuildIndexHtml(html)));
-  summary.timings.write_s = Since(t_write);
+  const Status index = writer.Write("index.html", BuildIndexHtml(html));
+  html.comparison = nullptr;  // `comparison` ends here
+  return index;
+}
+
+}  // namespace
+
+Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& project_path,
+                                           const plots::PlotRenderer& plot_renderer, const ReportRequest& request,
+                                           const ProgressFn& progress, const CancelToken& cancel) {
+  // 1. The output folder; 2. the manifest (input hashes, run keys); 3. the
+  // runs, reused or executed, and their metrics; 4. the map render; 5. the
+  // plots; 6. tables, manifest, comparison and index.html.
+  const auto t_total = Clock::now();
+  LS_RETURN_IF_ERROR(PrepareOutputFolder(request));
+  ReportSummary summary;
+  summary.out_dir = request.out_dir;
+  Writer writer(request.out_dir);
+  LS_ASSIGN_OR_RETURN(Manifest manifest, BuildManifest(project_path, session));
+  manifest.param_set = request.param_set;
+
+  auto t = Clock::now();
+  LS_ASSIGN_OR_RETURN(const ReportRuns runs, RunOrReuse(session, manifest, request, writer, summary, progress, cancel));
+  summary.timings.runs_s = Since(t);
+  HtmlReport html = HtmlFor(session, runs, manifest, request);
+
+  ReportProgress(progress, 0.82, "rendering maps");
+  t = Clock::now();
+  LS_RETURN_IF_ERROR(RenderMaps(session, runs, writer, html));
+  summary.timings.render_s = Since(t);
+
+  ReportProgress(progress, 0.9, "plotting");
+  t = Clock::now();
+  LS_RETURN_IF_ERROR(DrawPlots(session, runs, plot_renderer, writer, html));
+  summary.timings.plots_s = Since(t);
+
+  ReportProgress(progress, 0.97, "writing");
+  t = Clock::now();
+  LS_RETURN_IF_ERROR(WriteDocuments(session, runs, manifest, request, writer, html, summary));
+  summary.timings.write_s = Since(t);
   summary.index_html = writer.Path("index.html");
   summary.files = writer.files();
   summary.timings.total_s = Since(t_total);

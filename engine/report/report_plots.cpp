@@ -58,15 +58,8 @@ void AddHealth(std::vector<NamedPlot>& out, const std::vector<const PipelineRun*
   if (!spec.series.empty()) out.push_back({stem, "health", std::move(spec)});
 }
 
-}  // namespace
-
-plots::Color RunColor(std::size_t i) { return plots::PaletteColor(PaletteIndex(i)); }
-
-std::vector<NamedPlot> BuildReportPlots(const Session& session, const std::vector<const PipelineRun*>& runs) {
-  std::vector<NamedPlot> out;
-  const Timestamp start = session.log().empty() ? 0 : session.log().StartStamp();
-
-  // Errors: ATE per pose over time, and its empirical CDF.
+// Errors: ATE per pose over time, its empirical CDF, and the RPE over time.
+void AddErrorPlots(std::vector<NamedPlot>& out, const std::vector<const PipelineRun*>& runs, Timestamp start) {
   PlotSpec over_time = Spec(PlotKind::kLine, "Position error over time (no alignment)", "time", "s", "error", "m");
   over_time.y_from_zero = true;
   PlotSpec cdf = Spec(PlotKind::kStep, "Position error CDF", "error", "m", "fraction of poses", "");
@@ -102,39 +95,50 @@ std::vector<NamedPlot> BuildReportPlots(const Session& session, const std::vecto
     out.push_back({"ate_cdf", "errors", std::move(cdf)});
   }
   if (!rpe.series.empty()) out.push_back({"rpe_over_time", "errors", std::move(rpe)});
+}
 
-  // Ground-truth points: |error| in x, y and heading at each point, one bar per run.
-  const auto& points = session.gt_points();
-  if (!points.empty()) {
-    struct Axis {
-      const char* stem;
-      const char* title;
-      const char* unit;
-      double (*get)(const GtPointError&);
-    };
-    const Axis axes[] = {
-        {"gt_points_x", "Error in x at each ground-truth point", "m", [](const GtPointError& e) { return e.dx_m; }},
-        {"gt_points_y", "Error in y at each ground-truth point", "m", [](const GtPointError& e) { return e.dy_m; }},
-        {"gt_points_yaw", "Heading error at each ground-truth point", "deg",
-         [](const GtPointError& e) { return e.dyaw_deg; }},
-    };
-    for (const Axis& axis : axes) {
-      PlotSpec bars = Spec(PlotKind::kBars, axis.title, "ground-truth point", "", "|error|", axis.unit);
-      for (const auto& p : points) bars.categories.push_back(p.name);
-      for (std::size_t i = 0; i < runs.size(); ++i) {
-        if (runs[i] == nullptr || !runs[i]->evaluation || !runs[i]->evaluation->gt_points) continue;
-        const auto& errors = runs[i]->evaluation->gt_points->points;
-        if (errors.size() != points.size()) continue;
-        Series s;
-        s.name = runs[i]->spec.name;
-        s.color = RunColor(i);
-        for (const auto& e : errors) s.y.push_back(e.matched ? std::abs(axis.get(e)) : 0.0);
-        bars.series.push_back(std::move(s));
-      }
-      if (!bars.series.empty()) out.push_back({axis.stem, "gt_points", std::move(bars)});
+// Ground-truth points: |error| in x, y and heading at each point, one bar per run.
+void AddGtPointPlots(std::vector<NamedPlot>& out, const std::vector<GroundTruthPoint>& points,
+                     const std::vector<const PipelineRun*>& runs) {
+  if (points.empty()) return;
+  struct Axis {
+    const char* stem;
+    const char* title;
+    const char* unit;
+    double (*get)(const GtPointError&);
+  };
+  const Axis axes[] = {
+      {"gt_points_x", "Error in x at each ground-truth point", "m", [](const GtPointError& e) { return e.dx_m; }},
+      {"gt_points_y", "Error in y at each ground-truth point", "m", [](const GtPointError& e) { return e.dy_m; }},
+      {"gt_points_yaw", "Heading error at each ground-truth point", "deg",
+       [](const GtPointError& e) { return e.dyaw_deg; }},
+  };
+  for (const Axis& axis : axes) {
+    PlotSpec bars = Spec(PlotKind::kBars, axis.title, "ground-truth point", "", "|error|", axis.unit);
+    for (const auto& p : points) bars.categories.push_back(p.name);
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      if (runs[i] == nullptr || !runs[i]->evaluation || !runs[i]->evaluation->gt_points) continue;
+      const auto& errors = runs[i]->evaluation->gt_points->points;
+      if (errors.size() != points.size()) continue;
+      Series s;
+      s.name = runs[i]->spec.name;
+      s.color = RunColor(i);
+      for (const auto& e : errors) s.y.push_back(e.matched ? std::abs(axis.get(e)) : 0.0);
+      bars.series.push_back(std::move(s));
     }
+    if (!bars.series.empty()) out.push_back({axis.stem, "gt_points", std::move(bars)});
   }
+}
 
+}  // namespace
+
+plots::Color RunColor(std::size_t i) { return plots::PaletteColor(PaletteIndex(i)); }
+
+std::vector<NamedPlot> BuildReportPlots(const Session& session, const std::vector<const PipelineRun*>& runs) {
+  std::vector<NamedPlot> out;
+  const Timestamp start = session.log().empty() ? 0 : session.log().StartStamp();
+  AddErrorPlots(out, runs, start);
+  AddGtPointPlots(out, session.gt_points(), runs);
   AddHealth(out, runs, start, "health_ess", "Effective sample size", "ESS", "particles",
             [](const StepDiagnostics& d) { return d.ess; });
   AddHealth(out, runs, start, "health_particles", "Particle count", "particles", "",
