@@ -11,6 +11,7 @@
 #include "engine/report/sha256.h"
 #include "tests/testing/test_data.h"
 #include "engine/plot/plot_spec.h"
+#include "tests/report/plot_pixels.h"
 #include "tests/testing/qt_plots.h"
 
 namespace locstudio {
@@ -129,6 +130,63 @@ TEST(PlotsTest, RendersPngOfEveryKindWithoutADisplay) {
   }
   EXPECT_EQ(step.series[0].x, (std::vector<double>{1, 2, 3}));
   EXPECT_DOUBLE_EQ(step.series[0].y[2], 1.0);
+}
+
+// The PNG decoded: each line's colour runs across the plot along its data
+// (y = x rises left to right, y = 10 - x falls), without gaps.
+TEST(PlotsTest, LinesAreDrawnAlongTheirData) {
+  plots::PlotSpec spec;
+  spec.title = "two lines";
+  spec.legend = false;  // only the lines carry the series colours
+  const plots::Color up_colour = plots::Color::Hex(0xd62728), down_colour = plots::Color::Hex(0x1f77b4);
+  plots::Series up{"up", {}, {}, up_colour}, down{"down", {}, {}, down_colour};
+  for (int i = 0; i <= 100; ++i) {
+    up.x.push_back(0.1 * i);
+    up.y.push_back(0.1 * i);
+    down.x.push_back(0.1 * i);
+    down.y.push_back(10.0 - 0.1 * i);
+  }
+  spec.series = {up, down};
+  auto png = testing::PlotRenderer().RenderPng(spec, 480, 320);
+  ASSERT_TRUE(png.ok()) << png.status().ToString();
+  for (const auto& [colour, rises] : {std::pair{up_colour, true}, std::pair{down_colour, false}}) {
+    const testing::ColourPixels px = testing::FindColour(*png, colour);
+    ASSERT_EQ(px.width, 480);
+    ASSERT_GT(px.at.size(), 300u) << colour.HexText();
+    EXPECT_GT(px.max_x() - px.min_x(), 480 / 2) << colour.HexText();  // across the plot area
+    EXPECT_GT(px.ColumnCoverage(), 0.97) << colour.HexText();          // one unbroken line
+    if (rises) {
+      EXPECT_LT(px.Slope(), -0.3) << colour.HexText();
+    } else {
+      EXPECT_GT(px.Slope(), 0.3) << colour.HexText();
+    }
+  }
+  // A series left out is not drawn: its colour is absent.
+  spec.series = {up};
+  auto one = testing::PlotRenderer().RenderPng(spec, 480, 320);
+  ASSERT_TRUE(one.ok());
+  EXPECT_LT(testing::FindColour(*one, down_colour).at.size(), 10u);
+}
+
+// Bars of 1 and 3: the second bar's top is three times as far above the
+// shared base as the first one's.
+TEST(PlotsTest, BarHeightsFollowTheirValues) {
+  plots::PlotSpec bars;
+  bars.kind = plots::PlotKind::kBars;
+  bars.legend = false;
+  bars.categories = {"P1", "P2"};
+  const plots::Color colour = plots::Color::Hex(0xd62728);
+  bars.series.push_back({"a", {}, {1.0, 3.0}, colour});
+  auto png = testing::PlotRenderer().RenderPng(bars, 400, 300);
+  ASSERT_TRUE(png.ok()) << png.status().ToString();
+  const testing::ColourPixels px = testing::FindColour(*png, colour, 20);
+  ASSERT_GT(px.at.size(), 500u);
+  const int mid = (px.min_x() + px.max_x()) / 2;
+  int base = 0;
+  for (const auto& p : px.at) base = std::max(base, p.y);
+  const int first = base - px.TopIn(px.min_x(), mid - 1), second = base - px.TopIn(mid + 1, px.max_x());
+  ASSERT_GT(first, 10);
+  EXPECT_NEAR(static_cast<double>(second) / first, 3.0, 0.15) << first << " px vs " << second << " px";
 }
 
 TEST(PlotsTest, BadSpecsAndSizesAreErrors) {

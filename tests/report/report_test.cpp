@@ -9,6 +9,8 @@
 #include "engine/core/file_util.h"
 #include "engine/report/metrics.h"
 #include "engine/report/report.h"
+#include "engine/report/report_plots.h"
+#include "tests/report/plot_pixels.h"
 #include "tests/report/report_fixture.h"
 #include "tests/testing/qt_plots.h"
 #include "tests/testing/registry.h"
@@ -55,6 +57,14 @@ TEST(ReportTest, WritesEverySectionFileAndTable) {
   for (const auto& f : summary->files) EXPECT_TRUE(fs::exists(request.out_dir + "/" + f)) << f;
   // Every image the page shows is also a file beside it.
   EXPECT_NE(html.find("href=\"plots/ate_cdf.png\""), std::string::npos);
+  // The error plot shows both runs' lines in their colours, across the time axis.
+  const std::string ate_png = ReadFileToString(request.out_dir + "/plots/ate_over_time.png").value();
+  for (std::size_t run = 0; run < 2; ++run) {
+    const testing::ColourPixels px = testing::FindColour(ate_png, RunColor(run));
+    ASSERT_EQ(px.width, 480);  // report.plot_width
+    EXPECT_GT(px.at.size(), 150u) << run;
+    EXPECT_GT(px.max_x() - px.min_x(), 480 / 2) << run;
+  }
   const std::string tex = ReadFileToString(request.out_dir + "/metrics.tex").value();
   EXPECT_NE(tex.find("\\begin{tabular}"), std::string::npos);
   const std::string csv = ReadFileToString(request.out_dir + "/metrics.csv").value();
