@@ -17,6 +17,7 @@ include(LocstudioHelpers)
 include(LocstudioDependencies)
 include(LocstudioLayerCheck)
 
+add_subdirectory(resources)
 add_subdirectory(engine/core)
 add_subdirectory(engine/plot)
 add_subdirectory(engine/sensors)

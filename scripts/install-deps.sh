@@ -13,7 +13,8 @@ PACKAGES=(
   libosmesa6-dev libfreetype-dev zlib1g-dev libdeflate-dev nettle-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  # runtime assets
+  # system fonts for the studio's widgets and the headless browser (the
+  # engine's renders and the report's plots use the bundled resources/fonts)
   fonts-dejavu-core
   # GUI tests under a virtual X server, report checks in a headless browser
   qt6-qpa-plugins xvfb xauth chromium

@@ -1,17 +1,8 @@
 # engine/render: the Qt-free OpenGL 3.3 core renderer and the OSMesa context.
+# Shaders and the font are compiled in from resources/ (locstudio::resources).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(Freetype REQUIRED)
-# Debian's fonts-dejavu-core; LOCSTUDIO_FONT overrides it at run time.
-find_file(LOCSTUDIO_DEJAVU_SANS DejaVuSans.ttf
-  PATHS /usr/share/fonts/truetype/dejavu /usr/share/fonts/dejavu /usr/share/fonts/TTF
-  NO_DEFAULT_PATH)
-if(NOT LOCSTUDIO_DEJAVU_SANS)
-  message(WARNING "DejaVuSans.ttf not found (Debian package fonts-dejavu-core): "
-                  "text rendering needs LOCSTUDIO_FONT=/path/to/font.ttf at run time")
-  set(LOCSTUDIO_DEJAVU_SANS "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf")
-endif()
-
 locstudio_add_library(render
   SOURCES
     gl_functions.cpp
@@ -29,6 +20,4 @@ locstudio_add_library(render
     world_mesh.cpp
     camera_renderer.cpp
   DEPS locstudio::core locstudio::maps
-  PRIVATE_DEPS PkgConfig::OSMESA Freetype::Freetype)
-target_compile_definitions(locstudio_render PRIVATE
-  LOCSTUDIO_DEFAULT_FONT_PATH="${LOCSTUDIO_DEJAVU_SANS}")
+  PRIVATE_DEPS PkgConfig::OSMESA Freetype::Freetype locstudio::resources)

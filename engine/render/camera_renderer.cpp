@@ -7,6 +7,7 @@
 
 #include "engine/render/gl_functions.h"
 #include "engine/render/gl_program.h"
+#include "engine/render/shaders.h"
 
 namespace locstudio {
 
@@ -18,108 +19,10 @@ constexpr int kCylinderSides = 20;
 constexpr GLenum kTextureMaxAnisotropy = 0x84FE;  // GL 4.6 / EXT_texture_filter_anisotropic
 
 // p_c = u_view p_w; the fragment writes the optical z as linear depth.
-const char* kWorldVs = R"(#version 330 core
-layout(location = 0) in vec3 a_pos;
-layout(location = 1) in vec2 a_uv;
-layout(location = 2) in vec3 a_color;
-layout(location = 3) in float a_material;
-uniform mat4 u_view;
-uniform mat4 u_proj;
-out vec3 v_world;
-out vec2 v_uv;
-out vec3 v_color;
-out float v_material;
-out float v_z;
-void main() {
-  vec4 pc = u_view * vec4(a_pos, 1.0);
-  v_z = pc.z;
-  v_world = a_pos;
-  v_uv = a_uv;
-  v_color = a_color;
-  v_material = a_material;
-  gl_Position = u_proj * pc;
-})";
 
 // Plain surfaces get only a faint (1 %) low-frequency shading.
-const char* kWorldFs = R"(#version 330 core
-in vec3 v_world;
-in vec2 v_uv;
-in vec3 v_color;
-in float v_material;
-in float v_z;
-uniform sampler2D u_atlas;
-layout(location = 0) out vec4 o_color;
-layout(location = 1) out float o_depth;
-void main() {
-  vec3 n = normalize(cross(dFdx(v_world), dFdy(v_world)));
-  float lit = 0.8 + 0.2 * abs(dot(n, vec3(0.5, 0.8, 0.33)));
-  vec3 c;
-  if (v_material < 0.5) {
-    c = texture(u_atlas, v_uv).rgb;
-  } else {
-    c = v_color * (1.0 + 0.01 * sin(0.31 * v_world.x + 0.23 * v_world.y + 0.6 * v_world.z));
-  }
-  o_color = vec4(c * lit, 1.0);
-  o_depth = v_z;
-})";
 
 // Unit cylinder (cos t, sin t, h in [0, 1], t) scaled per instance.
-const char* kPersonVs = R"(#version 330 core
-layout(location = 0) in vec4 a_unit;
-layout(location = 1) in vec4 a_body;   // x, y, radius, height
-layout(location = 2) in vec3 a_shirt_a;
-layout(location = 3) in vec3 a_shirt_b;
-layout(location = 4) in vec4 a_legs;   // trousers rgb, checker cell
-uniform mat4 u_view;
-uniform mat4 u_proj;
-out vec3 v_world;
-out vec2 v_surface;
-out float v_z;
-flat out vec3 v_a;
-flat out vec3 v_b;
-flat out vec4 v_legs;
-flat out float v_height;
-void main() {
-  vec3 p = vec3(a_body.x + a_body.z * a_unit.x, a_body.y + a_body.z * a_unit.y, a_unit.z * a_body.w);
-  vec4 pc = u_view * vec4(p, 1.0);
-  v_z = pc.z;
-  v_world = p;
-  v_surface = vec2(a_unit.w * a_body.z, p.z);
-  v_a = a_shirt_a;
-  v_b = a_shirt_b;
-  v_legs = a_legs;
-  v_height = a_body.w;
-  gl_Position = u_proj * pc;
-})";
-
-const char* kPersonFs = R"(#version 330 core
-in vec3 v_world;
-in vec2 v_surface;
-in float v_z;
-flat in vec3 v_a;
-flat in vec3 v_b;
-flat in vec4 v_legs;
-flat in float v_height;
-layout(location = 0) out vec4 o_color;
-layout(location = 1) out float o_depth;
-void main() {
-  float z = v_surface.y;
-  vec3 c;
-  if (z > v_height - 0.05) {
-    c = vec3(0.15, 0.1, 0.08);                       // hair
-  } else if (z > v_height - 0.27) {
-    c = vec3(0.86, 0.66, 0.52);                      // face
-  } else if (z > 0.85) {
-    vec2 k = floor(v_surface / v_legs.w);            // patterned shirt
-    c = mod(k.x + k.y, 2.0) < 0.5 ? v_a : v_b;
-  } else {
-    c = mod(floor(v_surface.x / 0.05), 2.0) < 0.5 ? v_legs.rgb : 0.7 * v_legs.rgb;
-  }
-  vec3 n = normalize(cross(dFdx(v_world), dFdy(v_world)));
-  float lit = 0.75 + 0.25 * abs(dot(n, vec3(0.5, 0.8, 0.33)));
-  o_color = vec4(c * lit, 1.0);
-  o_depth = v_z;
-})";
 
 Eigen::Matrix4f ToFloat(const Eigen::Matrix4d& m) { return m.cast<float>(); }
 
@@ -364,7 +267,6 @@ struct CameraRenderer::Impl {
     }
   }
 
-
   Status UploadAtlas(const Image& level0) {
     gl.GenTextures(1, &atlas);
     gl.BindTexture(GL_TEXTURE_2D, atlas);
@@ -410,8 +312,10 @@ Expected<std::unique_ptr<CameraRenderer>> CameraRenderer::Create(const GlGetProc
     return Unsupported("OpenGL loader: glDrawBuffers / glReadBuffer are not available");
   }
   (void)gl.CheckError("before camera renderer");  // drain what others left
-  LS_ASSIGN_OR_RETURN(im.world_program, GlProgram::Create(gl, "camera world", kWorldVs, kWorldFs));
-  LS_ASSIGN_OR_RETURN(im.person_program, GlProgram::Create(gl, "camera people", kPersonVs, kPersonFs));
+  LS_ASSIGN_OR_RETURN(im.world_program, GlProgram::Create(gl, "camera world", Shader("camera_world.vert"),
+                                                            Shader("camera_world.frag")));
+  LS_ASSIGN_OR_RETURN(im.person_program, GlProgram::Create(gl, "camera people", Shader("camera_person.vert"),
+                                                             Shader("camera_person.frag")));
 
   im.world_stream.Init(gl, {{0, 3, 0}, {1, 2, 3}, {2, 3, 5}, {3, 1, 8}}, 9);
   static_assert(sizeof(MeshVertex) == 9 * sizeof(float));

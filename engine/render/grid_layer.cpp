@@ -2,40 +2,13 @@
 
 #include <algorithm>
 
+#include "engine/render/shaders.h"
+
 namespace locstudio {
 namespace {
 
-const char* kGridVs = R"(#version 330 core
-layout(location = 0) in vec2 a_pos;
-layout(location = 1) in vec2 a_cell;
-uniform mat4 u_mvp;
-out vec2 v_cell;
-void main() {
-  gl_Position = u_mvp * vec4(a_pos, 0.0, 1.0);
-  v_cell = a_cell;
-})";
-
-// Level k of the texture holds, per 2^k x 2^k block of cells, the most
-// occupied known value (int8 max: unknown = -1 loses to any known value).
-// A pixel covering c cells reads level ceil(log2 c): one fetch, and every
-// cell is inside the block of some pixel, so one-cell walls stay visible.
-const char* kGridFs = R"(#version 330 core
-uniform sampler2D u_cells;
-uniform ivec2 u_size;
-uniform int u_max_level;
-uniform vec4 u_free;
-uniform vec4 u_occupied;
-uniform vec4 u_unknown;
-in vec2 v_cell;
-out vec4 o_color;
-void main() {
-  vec2 fw = fwidth(v_cell);
-  float cells_per_px = max(fw.x, fw.y);
-  int level = cells_per_px <= 1.0 ? 0 : min(u_max_level, int(ceil(log2(cells_per_px) - 1e-3)));
-  ivec2 ic = clamp(ivec2(floor(v_cell)), ivec2(0), u_size - 1) >> level;
-  float v = floor(texelFetch(u_cells, ic, level).r * 255.0 + 0.5);
-  o_color = v <= 100.0 ? mix(u_free, u_occupied, v / 100.0) : u_unknown;
-})";
+// The grid shader (resources/shaders/grid.frag) reads one mip level of the
+// block-maximum texture built here: see the comment there.
 
 constexpr int kMaxLevel = 5;  // blocks of up to 32 x 32 cells
 constexpr int kBlock = 1 << kMaxLevel;
@@ -59,7 +32,7 @@ void Pool(const std::vector<std::int8_t>& in, int w, int h, std::vector<std::int
 }  // namespace
 
 Status GridLayer::Init(const GlFunctions& gl, int max_tile_cells) {
-  LS_ASSIGN_OR_RETURN(program_, GlProgram::Create(gl, "grid", kGridVs, kGridFs));
+  LS_ASSIGN_OR_RETURN(program_, GlProgram::Create(gl, "grid", Shader("grid.vert"), Shader("grid.frag")));
   stream_.Init(gl, {{0, 2, 0}, {1, 2, 2}}, 4);
   GLint max_size = 0;
   gl.GetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);

@@ -6,6 +6,7 @@
 #include "engine/render/draw_list.h"
 #include "engine/render/gl_functions.h"
 #include "engine/render/gl_program.h"
+#include "engine/render/shaders.h"
 #include "engine/render/grid_layer.h"
 #include "engine/render/scene_builder.h"
 #include "engine/render/text.h"
@@ -14,49 +15,8 @@
 namespace locstudio {
 namespace {
 
-const char* kTriVs = R"(#version 330 core
-layout(location = 0) in vec3 a_pos;
-layout(location = 1) in vec4 a_color;
-uniform mat4 u_mvp;
-out vec4 v_color;
-void main() {
-  gl_Position = u_mvp * vec4(a_pos, 1.0);
-  v_color = a_color;
-})";
-
-const char* kColorFs = R"(#version 330 core
-in vec4 v_color;
-out vec4 o_color;
-void main() { o_color = v_color; })";
-
 // Each segment A-B is a quad widened in screen space by width_px, with
 // square caps (half a width past each end) so polylines join without gaps.
-const char* kLineVs = R"(#version 330 core
-layout(location = 0) in vec3 a_a;
-layout(location = 1) in vec3 a_b;
-layout(location = 2) in vec3 a_side_end_width;
-layout(location = 3) in vec4 a_color;
-uniform mat4 u_mvp;
-uniform vec2 u_viewport;
-out vec4 v_color;
-void main() {
-  vec4 ca = u_mvp * vec4(a_a, 1.0);
-  vec4 cb = u_mvp * vec4(a_b, 1.0);
-  vec2 half_vp = 0.5 * u_viewport;
-  vec2 sa = ca.xy / ca.w * half_vp;
-  vec2 sb = cb.xy / cb.w * half_vp;
-  vec2 d = sb - sa;
-  float len = length(d);
-  vec2 dir = len > 1e-6 ? d / len : vec2(1.0, 0.0);
-  vec2 n = vec2(-dir.y, dir.x);
-  float hw = 0.5 * a_side_end_width.z;
-  bool at_b = a_side_end_width.y > 0.5;
-  vec4 c = at_b ? cb : ca;
-  vec2 off = n * a_side_end_width.x * hw + dir * (at_b ? hw : -hw);
-  c.xy += off / half_vp * c.w;
-  gl_Position = c;
-  v_color = a_color;
-})";
 
 Eigen::Matrix4d PixelMatrix(int w, int h) {
   Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
@@ -161,8 +121,9 @@ Expected<std::unique_ptr<Renderer>> Renderer::Create(const GlGetProcFn& get_proc
   im.gl = gl;
   im.options = options;
   (void)gl.GetError();  // clear anything left by the context's creator
-  LS_ASSIGN_OR_RETURN(im.tri_program, GlProgram::Create(gl, "triangles", kTriVs, kColorFs));
-  LS_ASSIGN_OR_RETURN(im.line_program, GlProgram::Create(gl, "lines", kLineVs, kColorFs));
+  LS_ASSIGN_OR_RETURN(im.tri_program, GlProgram::Create(gl, "triangles", Shader("triangles.vert"),
+                                                        Shader("color.frag")));
+  LS_ASSIGN_OR_RETURN(im.line_program, GlProgram::Create(gl, "lines", Shader("lines.vert"), Shader("color.frag")));
   im.tri_stream.Init(gl, {{0, 3, 0}, {1, 4, 3}}, 7);
   im.line_stream.Init(gl, {{0, 3, 0}, {1, 3, 3}, {2, 3, 6}, {3, 4, 9}}, 13);
   LS_RETURN_IF_ERROR(im.grid.Init(gl, std::max(16, options.max_tile_cells)));

@@ -28,7 +28,7 @@ struct RendererOptions {
   int msaa_samples = 4;
   // Grid tiles are at most this many cells a side (and GL_MAX_TEXTURE_SIZE).
   int max_tile_cells = 4096;
-  // Empty: $LOCSTUDIO_FONT, else Debian's DejaVuSans.ttf found by CMake.
+  // Empty: the bundled DejaVu Sans (resources/fonts, compiled in).
   std::string font_path;
 };
 

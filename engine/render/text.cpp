@@ -5,40 +5,19 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <unordered_map>
 
 #include "engine/render/gl_functions.h"
 #include "engine/render/gl_program.h"
-
-#ifndef LOCSTUDIO_DEFAULT_FONT_PATH
-#define LOCSTUDIO_DEFAULT_FONT_PATH "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
-#endif
+#include "engine/render/shaders.h"
+#include "resources/embedded.h"
 
 namespace locstudio {
 namespace {
 
 constexpr int kAtlasWidth = 512;
-
-const char* kTextVs = R"(#version 330 core
-layout(location = 0) in vec2 a_pixel;
-layout(location = 1) in vec2 a_uv;
-layout(location = 2) in vec4 a_color;
-uniform vec2 u_viewport;
-out vec2 v_uv;
-out vec4 v_color;
-void main() {
-  gl_Position = vec4(a_pixel.x / u_viewport.x * 2.0 - 1.0, 1.0 - a_pixel.y / u_viewport.y * 2.0, 0.0, 1.0);
-  v_uv = a_uv;
-  v_color = a_color;
-})";
-const char* kTextFs = R"(#version 330 core
-uniform sampler2D u_atlas;
-in vec2 v_uv;
-in vec4 v_color;
-out vec4 o_color;
-void main() { o_color = vec4(v_color.rgb, v_color.a * texture(u_atlas, v_uv).r); })";
+constexpr const char* kBundledFont = "fonts/DejaVuSans.ttf";
 
 struct Glyph {
   int x = 0, y = 0, w = 0, h = 0;  // in the atlas
@@ -189,28 +168,38 @@ struct TextRenderer::Impl {
   }
 };
 
-std::string TextRenderer::DefaultFontPath() {
-  const char* env = std::getenv("LOCSTUDIO_FONT");
-  if (env != nullptr && *env != '\0') return env;
-  return LOCSTUDIO_DEFAULT_FONT_PATH;
+namespace {
+
+// The face: the bundled DejaVu Sans (resources/fonts, compiled in), or
+// the file the caller named.
+Status OpenFace(FT_Library library, const std::string& font_path, FT_Face* face) {
+  if (font_path.empty()) {
+    const std::string_view ttf = resources::Find(kBundledFont);
+    if (ttf.empty()) return Status(StatusCode::kInternal, std::string("text: ") + kBundledFont + " is not embedded");
+    if (FT_New_Memory_Face(library, reinterpret_cast<const FT_Byte*>(ttf.data()), static_cast<FT_Long>(ttf.size()), 0,
+                           face) != 0) {
+      return Status(StatusCode::kInternal, std::string("text: FreeType cannot read the bundled ") + kBundledFont);
+    }
+    return Status::Ok();
+  }
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(font_path, ec)) return NotFound("text: font file " + font_path + " not found");
+  if (FT_New_Face(library, font_path.c_str(), 0, face) != 0) {
+    return ParseError(font_path, 0, "not a font FreeType can read");
+  }
+  return Status::Ok();
 }
 
+}  // namespace
+
 Expected<std::unique_ptr<TextRenderer>> TextRenderer::Create(const GlFunctions* gl, const std::string& font_path) {
-  const std::string path = font_path.empty() ? DefaultFontPath() : font_path;
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    return NotFound("text: font file " + path +
-                    " not found (install Debian's fonts-dejavu-core, or set LOCSTUDIO_FONT to a .ttf)");
-  }
   std::unique_ptr<TextRenderer> text(new TextRenderer());
   text->impl_ = std::make_unique<Impl>();
   Impl& im = *text->impl_;
   if (FT_Init_FreeType(&im.library) != 0) return Status(StatusCode::kInternal, "text: FreeType does not start");
-  if (FT_New_Face(im.library, path.c_str(), 0, &im.face) != 0) {
-    return ParseError(path, 0, "not a font FreeType can read");
-  }
+  LS_RETURN_IF_ERROR(OpenFace(im.library, font_path, &im.face));
   if (gl != nullptr) {
-    LS_ASSIGN_OR_RETURN(im.program, GlProgram::Create(*gl, "text", kTextVs, kTextFs));
+    LS_ASSIGN_OR_RETURN(im.program, GlProgram::Create(*gl, "text", Shader("text.vert"), Shader("text.frag")));
     im.gl = gl;
     im.stream.Init(*gl, {{0, 2, 0}, {1, 2, 2}, {2, 4, 4}}, 8);
   }

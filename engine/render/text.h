@@ -1,6 +1,6 @@
 #pragma once
 // INTERNAL to engine/render: text for labels, legend and title. FreeType
-// rasterizes DejaVu Sans (Debian's fonts-dejavu-core) into one glyph atlas
+// rasterizes DejaVu Sans (bundled: resources/fonts, compiled in) into one glyph atlas
 // per pixel size (ASCII, Latin-1, Greek and a few symbols); text is drawn as
 // textured quads at whole pixels, 1 texel per pixel.
 
@@ -25,10 +25,9 @@ struct TextExtent {
 
 class TextRenderer {
  public:
-  // The font: `font_path` when not empty, else $LOCSTUDIO_FONT, else the
-  // DejaVuSans.ttf CMake found at configure time.
+  // The font: the file `font_path` when not empty, else the bundled DejaVu
+  // Sans (no file is read: the program carries it).
   static Expected<std::unique_ptr<TextRenderer>> Create(const GlFunctions* gl, const std::string& font_path);
-  static std::string DefaultFontPath();
   ~TextRenderer();
   TextRenderer(const TextRenderer&) = delete;
   TextRenderer& operator=(const TextRenderer&) = delete;

@@ -4,33 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/render/shaders.h"
+
 namespace locstudio {
 namespace {
-
-const char* kVoxelVs = R"(#version 330 core
-layout(location = 0) in vec3 a_pos;     // unit cube, -0.5 .. 0.5
-layout(location = 1) in vec3 a_normal;
-layout(location = 2) in vec4 a_center_size;
-uniform mat4 u_mvp;
-uniform vec2 u_zrange;
-out vec3 v_color;
-vec3 Ramp(float t) {  // blue -> cyan -> green -> yellow -> red
-  t = clamp(t, 0.0, 1.0);
-  return clamp(vec3(1.5 - abs(4.0 * t - 3.0), 1.5 - abs(4.0 * t - 2.0), 1.5 - abs(4.0 * t - 1.0)), 0.0, 1.0);
-}
-void main() {
-  vec3 p = a_center_size.xyz + a_pos * a_center_size.w;
-  gl_Position = u_mvp * vec4(p, 1.0);
-  float t = (a_center_size.z - u_zrange.x) / max(u_zrange.y - u_zrange.x, 1e-6);
-  vec3 light = normalize(vec3(0.4, 0.3, 0.85));
-  float shade = 0.5 + 0.5 * max(dot(a_normal, light), 0.0);
-  v_color = Ramp(t) * shade;
-})";
-
-const char* kVoxelFs = R"(#version 330 core
-in vec3 v_color;
-out vec4 o_color;
-void main() { o_color = vec4(v_color, 1.0); })";
 
 std::vector<float> CubeMesh() {
   std::vector<float> v;
@@ -56,7 +33,7 @@ std::vector<float> CubeMesh() {
 }  // namespace
 
 Status VoxelLayer::Init(const GlFunctions& gl) {
-  LS_ASSIGN_OR_RETURN(program_, GlProgram::Create(gl, "voxels", kVoxelVs, kVoxelFs));
+  LS_ASSIGN_OR_RETURN(program_, GlProgram::Create(gl, "voxels", Shader("voxel.vert"), Shader("voxel.frag")));
   stream_.Init(gl, {{0, 3, 0}, {1, 3, 3}, {2, 4, 0, true}}, 6, 4);
   const std::vector<float> cube = CubeMesh();
   stream_.UploadVertices(gl, cube.data(), cube.size() * sizeof(float), GL_STATIC_DRAW);

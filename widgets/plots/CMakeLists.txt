@@ -6,4 +6,4 @@ locstudio_add_library(plots
     chart_builder.cpp
     qt_plot_renderer.cpp
   DEPS locstudio::plot Qt6::Charts Qt6::Widgets
-  PRIVATE_DEPS Qt6::Svg)
+  PRIVATE_DEPS Qt6::Svg locstudio::resources)

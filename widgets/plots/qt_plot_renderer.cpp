@@ -3,9 +3,12 @@
 
 #include "widgets/plots/qt_plot_renderer.h"
 
+#include <QtCharts/QAbstractAxis>
 #include <QtCharts/QChart>
+#include <QtCharts/QLegend>
 #include <QtCore/QBuffer>
 #include <QtCore/QByteArray>
+#include <QtGui/QFontDatabase>
 #include <QtGui/QImage>
 #include <QtGui/QPainter>
 #include <QtSvg/QSvgGenerator>
@@ -14,6 +17,7 @@
 
 #include <string>
 
+#include "resources/embedded.h"
 #include "widgets/plots/chart_builder.h"
 
 namespace locstudio::plots {
@@ -33,10 +37,38 @@ Status CheckRequest(const PlotSpec& spec, int width_px, int height_px) {
   return CheckApplication();
 }
 
+// The bundled DejaVu Sans (resources/fonts, compiled in) added to the
+// application's fonts; its family name.
+Expected<QString> LoadBundledFont() {
+  const std::string_view ttf = resources::Find("fonts/DejaVuSans.ttf");
+  if (ttf.empty()) return Status(StatusCode::kInternal, "plots: fonts/DejaVuSans.ttf is not embedded");
+  const QByteArray bytes = QByteArray::fromRawData(ttf.data(), static_cast<qsizetype>(ttf.size()));
+  const int id = QFontDatabase::addApplicationFontFromData(bytes);
+  const QStringList families = id < 0 ? QStringList() : QFontDatabase::applicationFontFamilies(id);
+  if (families.isEmpty()) return Status(StatusCode::kInternal, "plots: Qt cannot load the bundled DejaVu Sans");
+  return families.front();
+}
+
+// Every text of the chart (title, axes, legend) in `family`, keeping sizes
+// and weights.
+void UseFontFamily(QChart* chart, const QString& family) {
+  auto with_family = [&family](QFont f) {
+    f.setFamily(family);
+    return f;
+  };
+  chart->setTitleFont(with_family(chart->titleFont()));
+  chart->legend()->setFont(with_family(chart->legend()->font()));
+  for (QAbstractAxis* axis : chart->axes()) {
+    axis->setTitleFont(with_family(axis->titleFont()));
+    axis->setLabelsFont(with_family(axis->labelsFont()));
+  }
+}
+
 // Lays the chart out at the size and paints it.
-void Paint(const PlotSpec& spec, QPaintDevice* device, int width_px, int height_px) {
+void Paint(const PlotSpec& spec, const QString& font_family, QPaintDevice* device, int width_px, int height_px) {
   QGraphicsScene scene;
   QChart* chart = BuildChart(spec);  // owned by the scene
+  UseFontFamily(chart, font_family);
   scene.addItem(chart);
   chart->setGeometry(QRectF(0, 0, width_px, height_px));
   scene.setSceneRect(0, 0, width_px, height_px);
@@ -55,14 +87,15 @@ std::string ToString(const QByteArray& bytes) {
 
 Expected<std::unique_ptr<QtPlotRenderer>> QtPlotRenderer::Create() {
   LS_RETURN_IF_ERROR(CheckApplication());
-  return std::unique_ptr<QtPlotRenderer>(new QtPlotRenderer());
+  LS_ASSIGN_OR_RETURN(const QString family, LoadBundledFont());
+  return std::unique_ptr<QtPlotRenderer>(new QtPlotRenderer(family.toStdString()));
 }
 
 Expected<std::string> QtPlotRenderer::RenderPng(const PlotSpec& spec, int width_px, int height_px) const {
   LS_RETURN_IF_ERROR(CheckRequest(spec, width_px, height_px));
   QImage image(width_px, height_px, QImage::Format_RGB32);
   image.fill(Qt::white);
-  Paint(spec, &image, width_px, height_px);
+  Paint(spec, QString::fromStdString(font_family_), &image, width_px, height_px);
   QByteArray bytes;
   QBuffer buffer(&bytes);
   buffer.open(QIODevice::WriteOnly);
@@ -80,7 +113,7 @@ Expected<std::string> QtPlotRenderer::RenderSvg(const PlotSpec& spec, int width_
   svg.setSize(QSize(width_px, height_px));
   svg.setViewBox(QRect(0, 0, width_px, height_px));
   svg.setTitle(QString::fromStdString(spec.title));
-  Paint(spec, &svg, width_px, height_px);
+  Paint(spec, QString::fromStdString(font_family_), &svg, width_px, height_px);
   return ToString(bytes);
 }
 

@@ -4,11 +4,13 @@
 // (SVG). The header is Qt-free, so locstudio-batch can hand one to the
 // engine's report without Qt in its own headers.
 //
-// Needs a QApplication, made by the program (locstudio-batch's main makes
+// Text is set in the bundled DejaVu Sans (resources/fonts), not a system
+// font. Needs a QApplication, made by the program (locstudio-batch's main makes
 // one on the offscreen platform, so no display is needed): Create() fails
 // without one. Render from the thread that owns it.
 
 #include <memory>
+#include <string>
 
 #include "engine/plot/plot_renderer.h"
 
@@ -24,7 +26,8 @@ class QtPlotRenderer final : public PlotRenderer {
   Expected<std::string> RenderSvg(const PlotSpec& spec, int width_px, int height_px) const override;
 
  private:
-  QtPlotRenderer() = default;
+  explicit QtPlotRenderer(std::string font_family) : font_family_(std::move(font_family)) {}
+  std::string font_family_;  // the bundled font as Qt names it
 };
 
 }  // namespace locstudio::plots
