@@ -25,3 +25,15 @@ locstudio_add_library(studio
     Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts
   PRIVATE_DEPS yaml-cpp)
 set_target_properties(locstudio_studio PROPERTIES AUTOMOC ON)
+
+# The tool icons of resources/icons as Qt resources (:/icons/<name>.svg;
+# drawn by Qt's SVG icon engine).
+qt_add_resources(locstudio_studio "studio_icons"
+  PREFIX /
+  BASE ${PROJECT_SOURCE_DIR}/resources
+  FILES
+    ${PROJECT_SOURCE_DIR}/resources/icons/pan.svg
+    ${PROJECT_SOURCE_DIR}/resources/icons/brush.svg
+    ${PROJECT_SOURCE_DIR}/resources/icons/line.svg
+    ${PROJECT_SOURCE_DIR}/resources/icons/rect.svg
+    ${PROJECT_SOURCE_DIR}/resources/icons/gt_point.svg)

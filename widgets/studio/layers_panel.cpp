@@ -7,6 +7,7 @@
 #include <QGridLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
+#include <QIcon>
 #include <QLabel>
 #include <QSpinBox>
 #include <QToolButton>
@@ -43,17 +44,24 @@ LayersPanel::LayersPanel(QWidget* parent)
 
   auto* tools = new QGroupBox(tr("Tools"), this);
   auto* tg = new QGridLayout(tools);
-  const std::pair<const char*, MapView::Tool> kTools[] = {{"Pan", MapView::Tool::kPan},
-                                                          {"Brush", MapView::Tool::kBrush},
-                                                          {"Line", MapView::Tool::kLine},
-                                                          {"Rect", MapView::Tool::kRect},
-                                                          {"GT point", MapView::Tool::kPlaceGtPoint}};
+  // Icons: resources/icons, compiled in as Qt resources (:/icons/...).
+  struct ToolEntry {
+    const char* name;
+    const char* icon;
+    MapView::Tool tool;
+  };
+  const ToolEntry kTools[] = {{"Pan", ":/icons/pan.svg", MapView::Tool::kPan},
+                              {"Brush", ":/icons/brush.svg", MapView::Tool::kBrush},
+                              {"Line", ":/icons/line.svg", MapView::Tool::kLine},
+                              {"Rect", ":/icons/rect.svg", MapView::Tool::kRect},
+                              {"GT point", ":/icons/gt_point.svg", MapView::Tool::kPlaceGtPoint}};
   i = 0;
-  for (const auto& [name, tool] : kTools) {
+  for (const auto& [name, icon, tool] : kTools) {
     auto* b = new QToolButton(tools);
     b->setText(tr(name));
+    b->setIcon(QIcon(QString::fromLatin1(icon)));
     b->setCheckable(true);
-    b->setToolButtonStyle(Qt::ToolButtonTextOnly);
+    b->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
     b->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);
     tools_->addButton(b, static_cast<int>(tool));
     tg->addWidget(b, i / 3, i % 3);
