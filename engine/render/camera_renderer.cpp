@@ -7,6 +7,7 @@
 
 #include "engine/render/gl_functions.h"
 #include "engine/render/gl_program.h"
+#include "engine/render/shaders.h"
 
 namespace locstudio {
 
@@ -18,108 +19,10 @@ constexpr int kCylinderSides = 20;
 constexpr GLenum kTextureMaxAnisotropy = 0x84FE;  // GL 4.6 / EXT_texture_filter_anisotropic
 
 // p_c = u_view p_w; the fragment writes the optical z as linear depth.
-const char* kWorldVs = R"(#version 330 core
-layout(location = 0) in vec3 a_pos;
-layout(location = 1) in vec2 a_uv;
-layout(location = 2) in vec3 a_color;
-layout(location = 3) in float a_material;
-uniform mat4 u_view;
-uniform mat4 u_proj;
-out vec3 v_world;
-out vec2 v_uv;
-out vec3 v_color;
-out float v_material;
-out float v_z;
-void main() {
-  vec4 pc = u_view * vec4(a_pos, 1.0);
-  v_z = pc.z;
-  v_world = a_pos;
-  v_uv = a_uv;
-  v_color = a_color;
-  v_material = a_material;
-  gl_Position = u_proj * pc;
-})";
 
 // Plain surfaces get only a faint (1 %) low-frequency shading.
-const char* kWorldFs = R"(#version 330 core
-in vec3 v_world;
-in vec2 v_uv;
-in vec3 v_color;
-in float v_material;
-in float v_z;
-uniform sampler2D u_atlas;
-layout(location = 0) out vec4 o_color;
-layout(location = 1) out float o_depth;
-void main() {
-  vec3 n = normalize(cross(dFdx(v_world), dFdy(v_world)));
-  float lit = 0.8 + 0.2 * abs(dot(n, vec3(0.5, 0.8, 0.33)));
-  vec3 c;
-  if (v_material < 0.5) {
-    c = texture(u_atlas, v_uv).rgb;
-  } else {
-    c = v_color * (1.0 + 0.01 * sin(0.31 * v_world.x + 0.23 * v_world.y + 0.6 * v_world.z));
-  }
-  o_color = vec4(c * lit, 1.0);
-  o_depth = v_z;
-})";
 
 // Unit cylinder (cos t, sin t, h in [0, 1], t) scaled per instance.
-const char* kPersonVs = R"(#version 330 core
-layout(location = 0) in vec4 a_unit;
-layout(location = 1) in vec4 a_body;   // x, y, radius, height
-layout(location = 2) in vec3 a_shirt_a;
-layout(location = 3) in vec3 a_shirt_b;
-layout(location = 4) in vec4 a_legs;   // trousers rgb, checker cell
-uniform mat4 u_view;
-uniform mat4 u_proj;
-out vec3 v_world;
-out vec2 v_surface;
-out float v_z;
-flat out vec3 v_a;
-flat out vec3 v_b;
-flat out vec4 v_legs;
-flat out float v_height;
-void main() {
-  vec3 p = vec3(a_body.x + a_body.z * a_unit.x, a_body.y + a_body.z * a_unit.y, a_unit.z * a_body.w);
-  vec4 pc = u_view * vec4(p, 1.0);
-  v_z = pc.z;
-  v_world = p;
-  v_surface = vec2(a_unit.w * a_body.z, p.z);
-  v_a = a_shirt_a;
-  v_b = a_shirt_b;
-  v_legs = a_legs;
-  v_height = a_body.w;
-  gl_Position = u_proj * pc;
-})";
-
-const char* kPersonFs = R"(#version 330 core
-in vec3 v_world;
-in vec2 v_surface;
-in float v_z;
-flat in vec3 v_a;
-flat in vec3 v_b;
-flat in vec4 v_legs;
-flat in float v_height;
-layout(location = 0) out vec4 o_color;
-layout(location = 1) out float o_depth;
-void main() {
-  float z = v_surface.y;
-  vec3 c;
-  if (z > v_height - 0.05) {
-    c = vec3(0.15, 0.1, 0.08);                       // hair
-  } else if (z > v_height - 0.27) {
-    c = vec3(0.86, 0.66, 0.52);                      // face
-  } else if (z > 0.85) {
-    vec2 k = floor(v_surface / v_legs.w);            // patterned shirt
-    c = mod(k.x + k.y, 2.0) < 0.5 ? v_a : v_b;
-  } else {
-    c = mod(floor(v_surface.x / 0.05), 2.0) < 0.5 ? v_legs.rgb : 0.7 * v_legs.rgb;
-  }
-  vec3 n = normalize(cross(dFdx(v_world), dFdy(v_world)));
-  float lit = 0.75 + 0.25 * abs(dot(n, vec3(0.5, 0.8, 0.33)));
-  o_color = vec4(c * lit, 1.0);
-  o_depth = v_z;
-})";
 
 Eigen::Matrix4f ToFloat(const Eigen::Matrix4d& m) { return m.cast<float>(); }
 
@@ -266,6 +169,104 @@ struct CameraRenderer::Impl {
     return gl.CheckError("camera renderer framebuffer");
   }
 
+  void BeginFrame(int w, int h) {
+    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+    static const GLenum kTargets[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    draw_buffers(2, kTargets);
+    gl.Viewport(0, 0, w, h);
+    gl.Disable(GL_BLEND);
+    gl.Disable(GL_CULL_FACE);  // walls are seen from both sides
+    gl.Enable(GL_DEPTH_TEST);
+    gl.DepthFunc(GL_LESS);
+    gl.DepthMask(GL_TRUE);
+    gl.ClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  }
+
+  void DrawWorld(const Eigen::Matrix4f& view) {
+    gl.UseProgram(world_program.id());
+    gl.UniformMatrix4fv(world_program.Uniform(gl, "u_view"), 1, GL_FALSE, view.data());
+    gl.UniformMatrix4fv(world_program.Uniform(gl, "u_proj"), 1, GL_FALSE, proj.data());
+    gl.Uniform1i(world_program.Uniform(gl, "u_atlas"), 0);
+    gl.ActiveTexture(GL_TEXTURE0);
+    gl.BindTexture(GL_TEXTURE_2D, atlas);
+    world_stream.Bind(gl);
+    gl.DrawArrays(GL_TRIANGLES, 0, world_vertices);
+  }
+
+  void DrawPeople(const Eigen::Matrix4f& view, const std::vector<CameraPerson>& people) {
+    if (!people.empty()) {
+      instances.clear();
+      for (const CameraPerson& p : people) {
+        float colors[10];
+        PersonColors(p.id, colors);
+        instances.insert(instances.end(), {static_cast<float>(p.position.x()), static_cast<float>(p.position.y()),
+                                           static_cast<float>(p.radius_m), static_cast<float>(p.height_m)});
+        instances.insert(instances.end(), colors, colors + 10);
+      }
+      gl.UseProgram(person_program.id());
+      gl.UniformMatrix4fv(person_program.Uniform(gl, "u_view"), 1, GL_FALSE, view.data());
+      gl.UniformMatrix4fv(person_program.Uniform(gl, "u_proj"), 1, GL_FALSE, proj.data());
+      person_stream.UploadInstances(gl, instances.data(), instances.size() * sizeof(float));
+      person_stream.Bind(gl);
+      gl.DrawArraysInstanced(GL_TRIANGLES, 0, person_vertices, static_cast<GLsizei>(people.size()));
+    }
+    gl.BindVertexArray(0);
+    gl.UseProgram(0);
+    gl.BindTexture(GL_TEXTURE_2D, 0);
+  }
+
+  Status ReadBack(int w, int h, bool color, bool depth) {
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
+    if (color) {
+      read_buffer(GL_COLOR_ATTACHMENT0);
+      gl.ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, color_readback.data());
+    }
+    if (depth) {
+      read_buffer(GL_COLOR_ATTACHMENT1);
+      gl.ReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, depth_readback.data());
+    }
+    read_buffer(GL_COLOR_ATTACHMENT0);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+    return gl.CheckError("camera render");
+  }
+
+  // The read-back rows (bottom first) into top-row-first images.
+  void CopyOut(int w, int h, Image* rgb, Image* depth_m) const {
+    const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+    if (rgb != nullptr) {
+      rgb->width = w;
+      rgb->height = h;
+      rgb->channels = 3;
+      rgb->type = PixelType::kU8;
+      rgb->data.resize(n * 3);
+    }
+    if (depth_m != nullptr) {
+      depth_m->width = w;
+      depth_m->height = h;
+      depth_m->channels = 1;
+      depth_m->type = PixelType::kF32;
+      depth_m->data.resize(n * sizeof(float));
+    }
+    for (int row = 0; row < h; ++row) {
+      const std::size_t first = static_cast<std::size_t>(row) * static_cast<std::size_t>(w);
+      const std::size_t src_first = static_cast<std::size_t>(h - 1 - row) * static_cast<std::size_t>(w);
+      if (rgb != nullptr) {
+        const std::uint8_t* src = color_readback.data() + src_first * 4;
+        std::uint8_t* dst = rgb->data.data() + first * 3;
+        for (int x = 0; x < w; ++x, src += 4, dst += 3) {
+          dst[0] = src[0];
+          dst[1] = src[1];
+          dst[2] = src[2];
+        }
+      }
+      if (depth_m != nullptr) {
+        std::memcpy(depth_m->data.data() + first * sizeof(float), depth_readback.data() + src_first,
+                    static_cast<std::size_t>(w) * sizeof(float));
+      }
+    }
+  }
+
   Status UploadAtlas(const Image& level0) {
     gl.GenTextures(1, &atlas);
     gl.BindTexture(GL_TEXTURE_2D, atlas);
@@ -311,8 +312,10 @@ Expected<std::unique_ptr<CameraRenderer>> CameraRenderer::Create(const GlGetProc
     return Unsupported("OpenGL loader: glDrawBuffers / glReadBuffer are not available");
   }
   (void)gl.CheckError("before camera renderer");  // drain what others left
-  LS_ASSIGN_OR_RETURN(im.world_program, GlProgram::Create(gl, "camera world", kWorldVs, kWorldFs));
-  LS_ASSIGN_OR_RETURN(im.person_program, GlProgram::Create(gl, "camera people", kPersonVs, kPersonFs));
+  LS_ASSIGN_OR_RETURN(im.world_program, GlProgram::Create(gl, "camera world", Shader("camera_world.vert"),
+                                                            Shader("camera_world.frag")));
+  LS_ASSIGN_OR_RETURN(im.person_program, GlProgram::Create(gl, "camera people", Shader("camera_person.vert"),
+                                                             Shader("camera_person.frag")));
 
   im.world_stream.Init(gl, {{0, 3, 0}, {1, 2, 3}, {2, 3, 5}, {3, 1, 8}}, 9);
   static_assert(sizeof(MeshVertex) == 9 * sizeof(float));
@@ -338,96 +341,16 @@ CameraRenderer::~CameraRenderer() = default;
 Status CameraRenderer::Render(const Pose3& T_world_camera, const std::vector<CameraPerson>& people, Image* rgb,
                               Image* depth_m) {
   Impl& im = *impl_;
-  const GlFunctions& gl = im.gl;
   const int w = intrinsics_.width, h = intrinsics_.height;
   const Eigen::Matrix4f view = ToFloat(T_world_camera.Inverse().Matrix());
-
-  gl.BindFramebuffer(GL_FRAMEBUFFER, im.fbo);
-  static const GLenum kTargets[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-  im.draw_buffers(2, kTargets);
-  gl.Viewport(0, 0, w, h);
-  gl.Disable(GL_BLEND);
-  gl.Disable(GL_CULL_FACE);  // walls are seen from both sides
-  gl.Enable(GL_DEPTH_TEST);
-  gl.DepthFunc(GL_LESS);
-  gl.DepthMask(GL_TRUE);
-  gl.ClearColor(0.0f, 0.0f, 0.0f, 0.0f);
-  gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-
-  gl.UseProgram(im.world_program.id());
-  gl.UniformMatrix4fv(im.world_program.Uniform(gl, "u_view"), 1, GL_FALSE, view.data());
-  gl.UniformMatrix4fv(im.world_program.Uniform(gl, "u_proj"), 1, GL_FALSE, im.proj.data());
-  gl.Uniform1i(im.world_program.Uniform(gl, "u_atlas"), 0);
-  gl.ActiveTexture(GL_TEXTURE0);
-  gl.BindTexture(GL_TEXTURE_2D, im.atlas);
-  im.world_stream.Bind(gl);
-  gl.DrawArrays(GL_TRIANGLES, 0, im.world_vertices);
-
-  if (!people.empty()) {
-    im.instances.clear();
-    for (const CameraPerson& p : people) {
-      float colors[10];
-      PersonColors(p.id, colors);
-      im.instances.insert(im.instances.end(), {static_cast<float>(p.position.x()), static_cast<float>(p.position.y()),
-                                               static_cast<float>(p.radius_m), static_cast<float>(p.height_m)});
-      im.instances.insert(im.instances.end(), colors, colors + 10);
-    }
-    gl.UseProgram(im.person_program.id());
-    gl.UniformMatrix4fv(im.person_program.Uniform(gl, "u_view"), 1, GL_FALSE, view.data());
-    gl.UniformMatrix4fv(im.person_program.Uniform(gl, "u_proj"), 1, GL_FALSE, im.proj.data());
-    im.person_stream.UploadInstances(gl, im.instances.data(), im.instances.size() * sizeof(float));
-    im.person_stream.Bind(gl);
-    gl.DrawArraysInstanced(GL_TRIANGLES, 0, im.person_vertices, static_cast<GLsizei>(people.size()));
-  }
-  gl.BindVertexArray(0);
-  gl.UseProgram(0);
-  gl.BindTexture(GL_TEXTURE_2D, 0);
-
-  gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
-  if (rgb != nullptr) {
-    im.read_buffer(GL_COLOR_ATTACHMENT0);
-    gl.ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, im.color_readback.data());
-  }
-  if (depth_m != nullptr) {
-    im.read_buffer(GL_COLOR_ATTACHMENT1);
-    gl.ReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, im.depth_readback.data());
-  }
-  im.read_buffer(GL_COLOR_ATTACHMENT0);
-  gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
-  LS_RETURN_IF_ERROR(gl.CheckError("camera render"));
-
-  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-  if (rgb != nullptr) {
-    rgb->width = w;
-    rgb->height = h;
-    rgb->channels = 3;
-    rgb->type = PixelType::kU8;
-    rgb->data.resize(n * 3);
-  }
-  if (depth_m != nullptr) {
-    depth_m->width = w;
-    depth_m->height = h;
-    depth_m->channels = 1;
-    depth_m->type = PixelType::kF32;
-    depth_m->data.resize(n * sizeof(float));
-  }
-  for (int row = 0; row < h; ++row) {
-    const std::size_t first = static_cast<std::size_t>(row) * static_cast<std::size_t>(w);
-    const std::size_t src_first = static_cast<std::size_t>(h - 1 - row) * static_cast<std::size_t>(w);
-    if (rgb != nullptr) {
-      const std::uint8_t* src = im.color_readback.data() + src_first * 4;
-      std::uint8_t* dst = rgb->data.data() + first * 3;
-      for (int x = 0; x < w; ++x, src += 4, dst += 3) {
-        dst[0] = src[0];
-        dst[1] = src[1];
-        dst[2] = src[2];
-      }
-    }
-    if (depth_m != nullptr) {
-      std::memcpy(depth_m->data.data() + first * sizeof(float), im.depth_readback.data() + src_first,
-                  static_cast<std::size_t>(w) * sizeof(float));
-    }
-  }
+  // 1. Clear the colour + linear-depth framebuffer, 2. draw the walls and
+  // floor, 3. the people (instanced), 4. read both attachments back,
+  // 5. flip them into top-row-first images.
+  im.BeginFrame(w, h);
+  im.DrawWorld(view);
+  im.DrawPeople(view, people);
+  LS_RETURN_IF_ERROR(im.ReadBack(w, h, rgb != nullptr, depth_m != nullptr));
+  im.CopyOut(w, h, rgb, depth_m);
   return Status::Ok();
 }
 
