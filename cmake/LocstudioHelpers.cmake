@@ -18,6 +18,15 @@ function(locstudio_apply_warnings target)
   if(LOCSTUDIO_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
+  # GCC 12 at -O3 (Release) reports -Wrestrict inside libstdc++'s string
+  # concatenation (`":" + std::to_string(n)`, GCC bug 105329, fixed in 13)
+  # and -Wmaybe-uninitialized on moved-from Expected/std::string temporaries
+  # (GCC bug 105593 and its kin); both are false positives that -O2 and -O0
+  # do not show. Off for that compiler and level only; RelWithDebInfo and
+  # Debug keep them.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-Wno-restrict -Wno-maybe-uninitialized>)
+  endif()
 endfunction()
 
 function(locstudio_apply_sanitizers target)

@@ -66,9 +66,16 @@ if ((${#sources[@]} > 0)); then
   trap 'rm -f "$log"' EXIT
   config="{CheckOptions: [{key: readability-function-size.LineThreshold, value: $max_function_lines}]}"
   status=0
-  "$tidy" --quiet -checks='-*,readability-function-size' -config="$config" --extra-arg=-Wno-error \
-    -p "$build" "${sources[@]}" \
-    > "$log" 2>&1 || status=$?
+  # One clang-tidy per few files, as many at once as there are cores, each
+  # into its own log (so a warning and its note stay together).
+  parts="$(mktemp -d)"
+  trap 'rm -rf "$log" "$parts"' EXIT
+  export tidy config build parts
+  # shellcheck disable=SC2016  # expanded by the inner shell
+  printf '%s\0' "${sources[@]}" |
+    xargs -0 -n 4 -P "$(nproc)" sh -c '"$tidy" --quiet -checks="-*,readability-function-size" -config="$config" \
+      --extra-arg=-Wno-error -p "$build" "$@" > "$(mktemp -p "$parts")" 2>&1' sh || status=$?
+  cat "$parts"/* > "$log"
   # "file:line:col: warning: function 'F' exceeds recommended size/complexity
   # thresholds", then "note: N lines including whitespace and comments".
   while IFS= read -r report; do

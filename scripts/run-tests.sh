@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds, and runs the whole test suite.
+# Installs what is missing, builds, and runs the whole test suite, then the
+# size rule (scripts/check-function-size.sh: no function in engine/ or maps/
+# over 80 lines, no file over 500).
 # Real-data tests read $LOCSTUDIO_DATA_DIR (default ../shared/data); with
 # LOCSTUDIO_REQUIRE_DATA=1 a missing data folder fails them instead of
 # skipping.
@@ -9,5 +11,7 @@ build="${LOCSTUDIO_BUILD_DIR:-$root/build}"
 "$root/scripts/install-deps.sh"
 "$root/scripts/build.sh"
 export LOCSTUDIO_DATA_DIR="${LOCSTUDIO_DATA_DIR:-$root/../shared/data}"
-cd "$build"
-ctest --output-on-failure -j "$(nproc)" --timeout 600
+status=0
+(cd "$build" && ctest --output-on-failure -j "$(nproc)" --timeout 600) || status=$?
+"$root/scripts/check-function-size.sh" -p "$build" || status=$?
+exit "$status"
