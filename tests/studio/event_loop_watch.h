@@ -21,6 +21,14 @@
 
 namespace locstudio::testing {
 
+// A margin only a real regression exceeds: a pipeline run on the GUI thread
+// costs 0.3-2 s of CPU on these projects, while the largest step the GUI
+// thread itself takes is a map frame that uploads the grid on llvmpipe
+// (software GL, here and in CI): 50-100 ms of CPU, up to 153 ms seen on a
+// loaded machine. The time itself is measured in bench_gui_tuning and
+// bench_map_view, not here.
+constexpr double kGuiBlockedMs = 300.0;
+
 class EventLoopWatch {
  public:
   EventLoopWatch() {

@@ -132,7 +132,7 @@ TEST(RunManager, ANewerScheduleReplacesThePendingOneAndStaleRunsNeverReport) {
   superseded.sort();
   EXPECT_EQ(superseded, (QStringList{"amcl superseded", "lidar_odom superseded"}));
   RecordProperty("max_event_loop_gap_ms", std::to_string(gap));
-  EXPECT_LT(gap, 100.0) << "runs must not block the GUI thread";
+  EXPECT_LT(gap, testing::kGuiBlockedMs) << "runs must not block the GUI thread";
 }
 
 TEST(RunManager, ARequestForOnePipelineLeavesTheOthersRunning) {

@@ -46,7 +46,7 @@ namespace locstudio {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kMaxGapMs = 100.0;
+constexpr double kMaxGapMs = testing::kGuiBlockedMs;
 
 class StudioFeaturesTest : public ::testing::Test {
  protected:

@@ -44,12 +44,7 @@ namespace locstudio {
 namespace {
 
 namespace fs = std::filesystem;
-// The bound tells a blocked GUI thread from a busy one: a pipeline run on
-// the GUI thread costs 0.3-2 s of CPU on these projects, while the largest
-// step the GUI thread itself takes is a map frame that uploads the grid,
-// 50-100 ms of CPU on llvmpipe (software GL, here and in CI). The time
-// itself is a benchmark's business (bench_gui_tuning, bench_map_view).
-constexpr double kMaxGapMs = 250.0;
+constexpr double kMaxGapMs = testing::kGuiBlockedMs;
 
 class StudioWindowTest : public ::testing::Test {
  protected:
