@@ -1,6 +1,6 @@
 #include "engine/eval/alignment.h"
 
-#include <Eigen/SVD>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <string>
 
@@ -8,9 +8,9 @@ namespace locstudio {
 
 namespace {
 
-// Umeyama (1991), Eqs. (38)-(42), in D dimensions: R = U S V^T of the
-// cross-covariance Sigma = 1/n sum (gt_i - mu_gt)(est_i - mu_est)^T, S = diag(1..1, sign);
-// c = trace(D S) / sigma_est^2; t = mu_gt - c R mu_est.
+// Umeyama (1991), Eqs. (38)-(42), as Eigen::umeyama implements them: R = U S
+// V^T of the cross-covariance of the centred point sets, S = diag(1..1,
+// sign); c = trace(D S) / sigma_est^2; t = mu_gt - c R mu_est.
 template <int D>
 struct Similarity {
   Eigen::Matrix<double, D, D> rotation;
@@ -22,34 +22,19 @@ struct Similarity {
 template <int D>
 Similarity<D> Umeyama(const std::vector<Eigen::Vector3d>& gt, const std::vector<Eigen::Vector3d>& est,
                       bool with_scale) {
-  using Vec = Eigen::Matrix<double, D, 1>;
-  using Mat = Eigen::Matrix<double, D, D>;
-  const double n = static_cast<double>(gt.size());
-  Vec mu_gt = Vec::Zero(), mu_est = Vec::Zero();
-  for (std::size_t i = 0; i < gt.size(); ++i) {
-    mu_gt += gt[i].template head<D>();
-    mu_est += est[i].template head<D>();
-  }
-  mu_gt /= n;
-  mu_est /= n;
-  Mat sigma = Mat::Zero();
-  double variance = 0.0;
-  for (std::size_t i = 0; i < gt.size(); ++i) {
-    const Vec g = gt[i].template head<D>() - mu_gt;
-    const Vec e = est[i].template head<D>() - mu_est;
-    sigma += g * e.transpose();
-    variance += e.squaredNorm();
-  }
-  sigma /= n;
-  variance /= n;
-  const Eigen::JacobiSVD<Mat> svd(sigma, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Vec s = Vec::Ones();
-  if (svd.matrixU().determinant() * svd.matrixV().determinant() < 0.0) s(D - 1) = -1.0;
+  const auto n = static_cast<Eigen::Index>(gt.size());
+  // The positions as D x n column blocks of the 3 x n maps of the vectors.
+  const Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>> gt_xyz(gt.front().data(), 3, n);
+  const Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>> est_xyz(est.front().data(), 3, n);
+  // Dynamic-size blocks: GCC 12 warns (stringop-overread, a false alarm)
+  // inside Eigen::umeyama's fixed-size 2-D instantiation.
+  const Eigen::MatrixXd src = est_xyz.topRows(D), dst = gt_xyz.topRows(D);
+  const Eigen::MatrixXd T = Eigen::umeyama(src, dst, with_scale);
   Similarity<D> out;
-  out.rotation = svd.matrixU() * s.asDiagonal() * svd.matrixV().transpose();
-  out.est_variance = variance;
-  out.scale = with_scale ? svd.singularValues().dot(s) / variance : 1.0;
-  out.translation = mu_gt - out.scale * out.rotation * mu_est;
+  out.est_variance = (src.colwise() - src.rowwise().mean()).squaredNorm() / static_cast<double>(n);
+  out.scale = with_scale ? T.topLeftCorner(D, D).col(0).norm() : 1.0;
+  out.rotation = T.topLeftCorner(D, D) / out.scale;
+  out.translation = T.topRightCorner(D, 1);
   return out;
 }
 
