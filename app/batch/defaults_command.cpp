@@ -11,6 +11,7 @@
 #include "engine/core/file_util.h"
 #include "engine/eval/evaluation.h"
 #include "engine/mapping/grid_mapper.h"
+#include "engine/pipeline/lost_track.h"
 #include "engine/pipeline/registry.h"
 #include "engine/sim/synthetic_run.h"
 
@@ -22,7 +23,9 @@ int RunDefaults(const LocalizerRegistry& registry, const std::string& out_path) 
   EvaluationConfig evaluate;
   SyntheticRunConfig synthetic;
   GridMapperConfig mapping;
-  std::vector<ConfigView> views{Bind("evaluate", evaluate), Bind("synthetic_run", synthetic), Bind("mapping", mapping)};
+  LostTrackConfig lost_track;
+  std::vector<ConfigView> views{Bind("evaluate", evaluate), Bind("synthetic_run", synthetic), Bind("mapping", mapping),
+                                Bind("lost_track", lost_track)};
   // Every pipeline's sections, from the factories that own them.
   std::vector<std::unique_ptr<LocalizerFactory>> factories;
   for (const auto& name : registry.Names()) {

@@ -15,6 +15,7 @@
 #include "engine/eval/eval_report.h"
 #include "engine/eval/evaluation.h"
 #include "engine/io/trajectory_io.h"
+#include "engine/pipeline/lost_track.h"
 #include "engine/pipeline/runner.h"
 #include "engine/project/pipeline_run.h"
 #include "engine/project/session.h"
@@ -36,6 +37,9 @@ struct LocalizeArgs {
   int seed = 1;
 };
 
+// --set lost_track.KEY=VALUE tunes the detector, not the pipeline.
+bool IsLostTrackSetting(const std::string& set) { return set.rfind("lost_track.", 0) == 0; }
+
 // The pipeline's parameters: defaults, the file's sections, then the --set
 // overrides, as settings the session applies over the defaults again.
 Expected<std::vector<ParamSetting>> PipelineParameters(const LocalizerRegistry& registry, const LocalizeArgs& a,
@@ -46,7 +50,9 @@ Expected<std::vector<ParamSetting>> PipelineParameters(const LocalizerRegistry& 
     // A params file may hold several pipelines' sections; only ours apply.
     LS_RETURN_IF_ERROR(LoadConfigYamlFile(a.params_path, views, /*allow_unknown_sections=*/true));
   }
-  for (const auto& set : a.sets) LS_RETURN_IF_ERROR(ApplyOverride(set, views));
+  for (const auto& set : a.sets) {
+    if (!IsLostTrackSetting(set)) LS_RETURN_IF_ERROR(ApplyOverride(set, views));
+  }
   std::vector<ParamSetting> params;
   for (const auto& view : views) {
     for (const auto& field : view.fields()) params.push_back({view.section(), field.info->key, view.GetText(field), 0});
@@ -74,6 +80,11 @@ Expected<Project> LocalizeProject(const LocalizerRegistry& registry, const Local
   project.map.file = a.map_path;
   if (a.map_from_gt) project.map.build = "ground_truth";
   project.gt_points.file = a.gt_points_path;
+  std::vector<ConfigView> lost_track{Bind("lost_track", project.lost_track)};
+  for (const auto& set : a.sets) {
+    if (IsLostTrackSetting(set)) LS_RETURN_IF_ERROR(ApplyOverride(set, lost_track));
+  }
+  LS_RETURN_IF_ERROR(ValidateConfig(project.lost_track, "lost_track"));
   PipelineSpec spec;
   spec.name = a.pipeline;
   spec.pipeline = a.pipeline;
@@ -125,9 +136,21 @@ int RunLocalize(const LocalizeArgs& a, const std::shared_ptr<const LocalizerRegi
                                 {"update_p95_ms", t.update_p95_ms},
                                 {"log_duration_s", t.log_duration_s},
                                 {"real_time_factor", t.real_time_factor}}}};
+  if (pipeline_run.lost_track) {
+    const LostTrackResult& lost = *pipeline_run.lost_track;
+    info["lost_track"] = {{"lost_s", lost.lost_s},
+                          {"run_s", lost.run_s},
+                          {"lost_scan_share", lost.lost_scan_share},
+                          {"whole_run_lost", lost.whole_run_lost},
+                          {"stretches", lost.stretches.size()}};
+    if (Status s = WriteOutput(a.out_dir, "lost_track.csv", LostTrackCsv(lost)); !s.ok()) return Fail(s);
+  }
   if (Status s = WriteOutput(a.out_dir, "run.json", info.dump(2) + "\n"); !s.ok()) return Fail(s);
   std::printf("%s: %zu poses, %zu updates, median update %.3f ms, %.2f s CPU (%.0fx real time)\n", a.pipeline.c_str(),
               run->trajectory.size(), t.updates, t.update_median_ms, t.cpu_s, t.real_time_factor);
+  if (pipeline_run.lost_track) {
+    for (const auto& line : LostTrackSummary(a.pipeline, *pipeline_run.lost_track)) std::printf("%s\n", line.c_str());
+  }
 
   if (!pipeline_run.evaluation_error.empty()) {
     return Fail(InvalidArgument("evaluation: " + pipeline_run.evaluation_error));
@@ -156,7 +179,8 @@ void RegisterLocalize(CLI::App& app, const BatchContext& context, int* exit_code
   cmd->add_option("--init", args->init, "gt (first ground-truth pose; the default when there is one), global, or "
                                         "x,y,yaw");
   cmd->add_option("--params", args->params_path, "YAML with the pipeline's parameter sections");
-  cmd->add_option("--set", args->sets, "override a parameter, e.g. --set amcl.max_particles=3000");
+  cmd->add_option("--set", args->sets, "override a parameter, e.g. --set amcl.max_particles=3000 (or the lost-track detector's, "
+                                 "--set lost_track.min_duration_s=5)");
   cmd->add_option("--gt-points", args->gt_points_path, "ground-truth points CSV to evaluate at");
   cmd->add_option("--seed", args->seed, "random seed of the run")->capture_default_str();
   cmd->add_option("--out", args->out_dir, "output folder")->required();

@@ -39,6 +39,7 @@ int RunReport(const ReportArgs& a, const std::shared_ptr<const LocalizerRegistry
   std::printf("%zu pipeline run(s), %zu reused; %.2f s (open %.2f, runs %.2f, maps %.2f, plots %.2f, write %.2f)\n",
               summary->runs_executed, summary->runs_reused, t.total_s, t.open_s, t.runs_s, t.render_s, t.plots_s,
               t.write_s);
+  for (const auto& line : summary->lost_track) std::printf("%s\n", line.c_str());
   for (const auto& r : summary->regressions) std::printf("worse: %s\n", r.c_str());
   std::printf("report: %s\n", summary->index_html.c_str());
   if (a.fail_on_regression_pct >= 0 && !summary->regressions.empty()) {

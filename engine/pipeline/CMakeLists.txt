@@ -5,4 +5,5 @@ locstudio_add_library(pipeline
     runner.cpp
     mcl_localizers.cpp
     lidar_odom_localizer.cpp
+    lost_track.cpp
   DEPS locstudio::core locstudio::sensors locstudio::maps locstudio::scanmatch locstudio::mcl)

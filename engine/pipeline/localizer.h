@@ -59,6 +59,9 @@ struct StepDiagnostics {
   double rank_ratio = kNaN;    // smallest/largest eigenvalue of the scan's point spread (VACF 2.1)
   bool reset = false;          // random injection, expansion or sensor reset happened
   bool degenerate = false;     // e.g. corridor scan flagged rank-deficient
+  // Filled in after the run by the lost-track detector (lost_track.h).
+  double map_agreement = kNaN;  // share of the scan's endpoints near a mapped obstacle at the estimate
+  bool lost = false;            // inside a reported lost stretch
 };
 
 class Localizer {

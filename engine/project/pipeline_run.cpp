@@ -86,6 +86,8 @@ Expected<PipelineRun> RunPipelineOnLog(const LocalizerRegistry& registry, const 
   out.run.pipeline = spec.name;
   out.run.trajectory.name = spec.name;
 
+  out.lost_track = LostTrackOf(out, inputs);
+  if (out.lost_track) AnnotateDiagnostics(*out.lost_track, out.run.trajectory, &out.run.diagnostics);
   if (!gt.empty()) {
     if (out.run.trajectory.empty()) {
       out.evaluation_error = "the pipeline produced no pose";
@@ -100,6 +102,11 @@ Expected<PipelineRun> RunPipelineOnLog(const LocalizerRegistry& registry, const 
     }
   }
   return out;
+}
+
+std::optional<LostTrackResult> LostTrackOf(const PipelineRun& run, const RunInputs& inputs) {
+  if (inputs.log == nullptr || !inputs.map || run.run.trajectory.empty()) return std::nullopt;
+  return DetectLostTrack(*inputs.log, *inputs.map, run.run.trajectory, run.run.diagnostics, inputs.lost_track);
 }
 
 Expected<std::vector<std::string>> NonDefaultAssignments(const LocalizerRegistry& registry, const PipelineSpec& spec) {

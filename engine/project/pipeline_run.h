@@ -14,6 +14,7 @@
 #include "engine/core/status.h"
 #include "engine/core/trajectory.h"
 #include "engine/eval/evaluation.h"
+#include "engine/pipeline/lost_track.h"
 #include "engine/pipeline/registry.h"
 #include "engine/pipeline/runner.h"
 #include "engine/project/project.h"
@@ -42,6 +43,7 @@ struct RunInputs {
   const Trajectory* ground_truth = nullptr;           // may be null or empty: no evaluation
   const std::vector<GroundTruthPoint>* gt_points = nullptr;  // may be null or empty
   EvaluationConfig evaluation = Project::DefaultEvaluation();
+  LostTrackConfig lost_track;
   RunOptions run_options;
 };
 
@@ -52,7 +54,12 @@ struct PipelineRun {
   std::string params_yaml;  // every parameter of the pipeline as run (section: {key: value})
   std::optional<EvaluationResult> evaluation;  // when there is ground truth and an estimate
   std::string evaluation_error;  // why there is no evaluation, when there is ground truth
+  std::optional<LostTrackResult> lost_track;  // when there is a map and an estimate
 };
+
+// The lost stretches of `run` on the inputs' log and map (nullopt without
+// a map or an estimate).
+std::optional<LostTrackResult> LostTrackOf(const PipelineRun& run, const RunInputs& inputs);
 
 // Builds the pipeline from `registry` with spec.params over its defaults,
 // resets it at spec.init, replays the log (progress, cancel) and evaluates

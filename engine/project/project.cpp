@@ -114,6 +114,7 @@ class ProjectChecker {
     LS_RETURN_IF_ERROR(At(at.mapping, ValidateConfig(p_.mapping, "mapping")));
     LS_RETURN_IF_ERROR(At(at.gt_points, ValidateConfig(p_.gt_points, "ground_truth_points")));
     LS_RETURN_IF_ERROR(At(at.evaluate, ValidateConfig(p_.evaluation, "evaluate")));
+    LS_RETURN_IF_ERROR(At(at.lost_track, ValidateConfig(p_.lost_track, "lost_track")));
     LS_RETURN_IF_ERROR(At(at.report, ValidateConfig(p_.report, "report")));
     if (p_.name.empty()) return At(at.name, InvalidArgument("name: must not be empty"));
     if (p_.map.build == "world" && p_.input.simulate.empty()) {
@@ -260,6 +261,7 @@ std::string Project::ToYaml() const {
   EmitSection(out, "mapping", mapping);
   EmitSection(out, "ground_truth_points", gt_points);
   EmitSection(out, "evaluate", evaluation, DefaultEvaluation());  // relative to the project default (align none)
+  EmitSection(out, "lost_track", lost_track);
   EmitSection(out, "report", report);
   out << YAML::Key << "pipelines" << YAML::Value;
   if (pipelines.empty()) out << YAML::Flow;

@@ -18,6 +18,7 @@
 //     every: 10                         # sampled from the ground truth every 10 s
 //     # file: gt_points.csv             # or a ground-truth points CSV
 //   evaluate: {align: none}             # EvaluationConfig
+//   lost_track: {min_duration_s: 2}     # LostTrackConfig (engine/pipeline/lost_track.h)
 //   report: {title: Dynamic corridor, embed_images: true}
 //   pipelines:
 //     - name: amcl
@@ -28,7 +29,7 @@
 //         amcl: {max_particles: 2000}
 //
 // The flat sections (input, map, mapping, ground_truth_points, evaluate,
-// report) go through config field tables; pipelines have their own strict
+// lost_track, report) go through config field tables; pipelines have their own strict
 // reader, and every parameter is checked against its pipeline's field table
 // when the file is read. Unknown keys are errors naming file:line. Paths are
 // relative to the project file.
@@ -42,6 +43,7 @@
 #include "engine/core/status.h"
 #include "engine/eval/evaluation.h"
 #include "engine/mapping/grid_mapper.h"
+#include "engine/pipeline/lost_track.h"
 #include "engine/pipeline/registry.h"
 
 namespace locstudio {
@@ -121,6 +123,7 @@ struct ProjectLines {
   long mapping = 0;
   long gt_points = 0;
   long evaluate = 0;
+  long lost_track = 0;
   long report = 0;
 };
 
@@ -133,6 +136,7 @@ struct Project {
   GridMapperConfig mapping;
   ProjectGtPoints gt_points;
   EvaluationConfig evaluation = DefaultEvaluation();
+  LostTrackConfig lost_track;
   ReportOptions report;
   std::vector<PipelineSpec> pipelines;
 

@@ -175,6 +175,9 @@ class ProjectReader {
       } else if (key == "evaluate") {
         project.lines.evaluate = YamlLine(k);
         return Flat(v, "evaluate", project.evaluation);
+      } else if (key == "lost_track") {
+        project.lines.lost_track = YamlLine(k);
+        return Flat(v, "lost_track", project.lost_track);
       } else if (key == "report") {
         project.lines.report = YamlLine(k);
         return Flat(v, "report", project.report);
@@ -183,7 +186,7 @@ class ProjectReader {
       } else {
         return Error(k, "unknown key '" + key +
                             "' (known: schema_version, name, input, map, mapping, ground_truth_points, evaluate, "
-                            "report, pipelines)");
+                            "lost_track, report, pipelines)");
       }
       return Status::Ok();
     }); !root_status.ok()) {

@@ -171,6 +171,7 @@ RunInputs Session::Inputs() const {
   in.ground_truth = &ground_truth_;
   in.gt_points = &gt_points_;
   in.evaluation = project_.evaluation;
+  in.lost_track = project_.lost_track;
   return in;
 }
 

@@ -138,6 +138,19 @@ void Tables(const Session& session, const std::vector<const PipelineRun*>& runs,
   }
 }
 
+// Every run's lost-track summary lines, in the project's pipeline order.
+std::vector<std::string> LostTrackLines(const Project& project,
+                                        const std::vector<std::shared_ptr<const PipelineRun>>& runs) {
+  std::vector<std::string> lines;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (runs[i] == nullptr || !runs[i]->lost_track) continue;
+    for (auto& line : LostTrackSummary(project.pipelines[i].name, *runs[i]->lost_track)) {
+      lines.push_back(std::move(line));
+    }
+  }
+  return lines;
+}
+
 }  // namespace
 
 Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& project_path,
@@ -190,7 +203,9 @@ Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& 
     for (const char* f : {"trajectory.tum", "diagnostics.csv", "params.yaml", "run.json"}) {
       writer.Note("runs/" + spec.name + "/" + f);
     }
+    if ((*run)->lost_track) writer.Note("runs/" + spec.name + "/lost_track.csv");
   }
+  summary.lost_track = LostTrackLines(project, kept);
   summary.timings.runs_s = Since(t_runs);
   std::vector<const PipelineRun*> runs(n);
   std::vector<PipelineMetrics> metrics(n);

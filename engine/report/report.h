@@ -10,7 +10,7 @@
 //   metrics.json   headline metrics per pipeline + the full evaluation
 //   metrics.csv, metrics.md, metrics.tex   the tables
 //   manifest.json  input hashes, parameters, seeds, version, git id
-//   runs/<name>/   trajectory.tum, diagnostics.csv, params.yaml, run.json
+//   runs/<name>/   trajectory.tum, diagnostics.csv, params.yaml, run.json, lost_track.csv
 //   compare.json   with a comparison report (ReportRequest::compare_dir)
 
 #include <memory>
@@ -53,6 +53,7 @@ struct ReportSummary {
   std::size_t runs_reused = 0;
   bool compared = false;
   std::vector<std::string> regressions;  // accuracy metrics worse than regression_pct
+  std::vector<std::string> lost_track;   // LostTrackSummary lines of every run
   ReportTimings timings;
 };
 

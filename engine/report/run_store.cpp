@@ -25,6 +25,22 @@ nlohmann::json ReadJson(const std::string& path) {
   }
 }
 
+// run.json's "lost_track": the stretches (seconds from the log's start),
+// their sum, the run's length and whether the whole run is lost.
+nlohmann::ordered_json LostTrackJson(const LostTrackResult& r) {
+  nlohmann::ordered_json stretches = nlohmann::ordered_json::array();
+  for (const auto& s : r.stretches) {
+    stretches.push_back({{"start_s", StampToSeconds(s.start - r.log_start)},
+                         {"end_s", StampToSeconds(s.end - r.log_start)},
+                         {"duration_s", s.duration_s()}});
+  }
+  return {{"lost_s", r.lost_s},
+          {"run_s", r.run_s},
+          {"lost_scan_share", r.lost_scan_share},
+          {"whole_run_lost", r.whole_run_lost},
+          {"stretches", stretches}};
+}
+
 }  // namespace
 
 Status SaveRun(const std::string& dir, const PipelineRun& run, const std::string& run_key) {
@@ -33,6 +49,7 @@ Status SaveRun(const std::string& dir, const PipelineRun& run, const std::string
   if (ec) return IoError(dir + ": cannot create folder: " + ec.message());
   LS_RETURN_IF_ERROR(WriteTumTrajectory(dir + "/trajectory.tum", run.run.trajectory));
   LS_RETURN_IF_ERROR(WriteFileAtomic(dir + "/diagnostics.csv", DiagnosticsCsv(run.run.diagnostics)));
+  if (run.lost_track) LS_RETURN_IF_ERROR(WriteFileAtomic(dir + "/lost_track.csv", LostTrackCsv(*run.lost_track)));
   LS_RETURN_IF_ERROR(WriteFileAtomic(dir + "/params.yaml", run.params_yaml));
   const RunTimings& t = run.run.timings;
   nlohmann::ordered_json j{{"key", run_key},
@@ -49,6 +66,7 @@ Status SaveRun(const std::string& dir, const PipelineRun& run, const std::string
                              {"update_p95_ms", t.update_p95_ms},
                              {"log_duration_s", t.log_duration_s},
                              {"real_time_factor", t.real_time_factor}}}};
+  if (run.lost_track) j["lost_track"] = LostTrackJson(*run.lost_track);
   return WriteFileAtomic(dir + "/run.json", j.dump(2) + "\n");
 }
 
@@ -68,7 +86,10 @@ Expected<std::vector<StepDiagnostics>> ParseDiagnosticsCsv(const std::string& te
     pos = end + 1;
     if (++line_no == 1 || line.empty()) continue;
     const auto f = SplitFields(line, ',');
-    if (f.size() != 12) return ParseError(file, line_no, "expected 12 fields, got " + std::to_string(f.size()));
+    // 12 fields before the lost-track columns were added.
+    if (f.size() != 14 && f.size() != 12) {
+      return ParseError(file, line_no, "expected 14 fields, got " + std::to_string(f.size()));
+    }
     auto num = [&](std::string_view s) { return s.empty() ? StepDiagnostics::kNaN : ParseDouble(s).value_or(StepDiagnostics::kNaN); };
     StepDiagnostics d;
     const auto stamp = ParseSeconds(f[0]);
@@ -86,6 +107,10 @@ Expected<std::vector<StepDiagnostics>> ParseDiagnosticsCsv(const std::string& te
     d.rank_ratio = num(f[9]);
     d.reset = f[10] == "1";
     d.degenerate = f[11] == "1";
+    if (f.size() == 14) {
+      d.map_agreement = num(f[12]);
+      d.lost = f[13] == "1";
+    }
     out.push_back(d);
   }
   return out;
@@ -117,6 +142,7 @@ Expected<PipelineRun> LoadRun(const std::string& dir, const PipelineSpec& spec, 
   LS_ASSIGN_OR_RETURN(const std::string csv, ReadFileToString(dir + "/diagnostics.csv"));
   LS_ASSIGN_OR_RETURN(run.run.diagnostics, ParseDiagnosticsCsv(csv, dir + "/diagnostics.csv"));
   LS_ASSIGN_OR_RETURN(run.params_yaml, ReadFileToString(dir + "/params.yaml"));
+  run.lost_track = LostTrackOf(run, inputs);
   if (inputs.ground_truth != nullptr && !inputs.ground_truth->empty() && !run.run.trajectory.empty()) {
     const bool with_points = inputs.gt_points != nullptr && !inputs.gt_points->empty();
     auto eval = Evaluate(*inputs.ground_truth, run.run.trajectory, inputs.evaluation,

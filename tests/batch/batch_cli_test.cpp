@@ -17,6 +17,7 @@
 #include "engine/sim/synthetic_run.h"
 #include "engine/mapping/grid_mapper.h"
 #include "engine/pipeline/default_registry.h"
+#include "engine/pipeline/lost_track.h"
 #include "tests/testing/test_data.h"
 
 namespace locstudio {
@@ -264,7 +265,9 @@ TEST(BatchCliTest, GeneratedDefaultsCoverEveryPipelineAndLoadStrictly) {
   EvaluationConfig evaluate;
   SyntheticRunConfig synthetic;
   GridMapperConfig mapping;
-  std::vector<ConfigView> views{Bind("evaluate", evaluate), Bind("synthetic_run", synthetic), Bind("mapping", mapping)};
+  LostTrackConfig lost_track;
+  std::vector<ConfigView> views{Bind("evaluate", evaluate), Bind("synthetic_run", synthetic), Bind("mapping", mapping),
+                                Bind("lost_track", lost_track)};
   const LocalizerRegistry registry = MakeDefaultRegistry();
   std::vector<std::unique_ptr<LocalizerFactory>> factories;
   for (const auto& name : registry.Names()) {
@@ -274,7 +277,8 @@ TEST(BatchCliTest, GeneratedDefaultsCoverEveryPipelineAndLoadStrictly) {
   const Status s = LoadConfigYamlFile(LOCSTUDIO_DEFAULTS_YAML, views);  // strict: every section must be known
   EXPECT_TRUE(s.ok()) << s.ToString();
   const auto text = RunBatch("defaults");
-  for (const char* section : {"amcl:", "emcl2:", "mcl:", "lidar_odom:", "mapping:", "alpha1:", "laser_z_hit:"}) {
+  for (const char* section : {"amcl:", "emcl2:", "mcl:", "lidar_odom:", "mapping:", "lost_track:", "alpha1:",
+                              "laser_z_hit:"}) {
     EXPECT_NE(text.output.find(section), std::string::npos) << section;
   }
 }
