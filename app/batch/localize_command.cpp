@@ -14,6 +14,7 @@
 #include "engine/core/parse.h"
 #include "engine/eval/eval_report.h"
 #include "engine/eval/evaluation.h"
+#include "engine/io/nav2_params.h"
 #include "engine/io/trajectory_io.h"
 #include "engine/pipeline/lost_track.h"
 #include "engine/pipeline/runner.h"
@@ -46,7 +47,13 @@ Expected<std::vector<ParamSetting>> PipelineParameters(const LocalizerRegistry& 
                                                        std::string* params_yaml) {
   LS_ASSIGN_OR_RETURN(auto factory, registry.MakeFactory(a.pipeline));
   std::vector<ConfigView> views = factory->Parameters();
-  if (!a.params_path.empty()) {
+  if (!a.params_path.empty() && IsNav2ParamsFile(a.params_path)) {
+    // nav2's layout (e.g. projects/nav2/amcl_defaults.yaml): its amcl node.
+    if (a.pipeline != "amcl") {
+      return InvalidArgument(a.params_path + ": a nav2 params file sets the amcl pipeline only, not " + a.pipeline);
+    }
+    LS_RETURN_IF_ERROR(LoadNav2AmclParams(a.params_path, views.front()));
+  } else if (!a.params_path.empty()) {
     // A params file may hold several pipelines' sections; only ours apply.
     LS_RETURN_IF_ERROR(LoadConfigYamlFile(a.params_path, views, /*allow_unknown_sections=*/true));
   }
@@ -178,7 +185,9 @@ void RegisterLocalize(CLI::App& app, const BatchContext& context, int* exit_code
   cmd->add_flag("--map-from-gt", args->map_from_gt, "build the map from the log's ground truth first");
   cmd->add_option("--init", args->init, "gt (first ground-truth pose; the default when there is one), global, or "
                                         "x,y,yaw");
-  cmd->add_option("--params", args->params_path, "YAML with the pipeline's parameter sections");
+  cmd->add_option("--params", args->params_path,
+                  "YAML with the pipeline's parameter sections, or (amcl) a nav2 params file such as "
+                  "projects/nav2/amcl_defaults.yaml");
   cmd->add_option("--set", args->sets, "override a parameter, e.g. --set amcl.max_particles=3000 (or the lost-track detector's, "
                                  "--set lost_track.min_duration_s=5)");
   cmd->add_option("--gt-points", args->gt_points_path, "ground-truth points CSV to evaluate at");

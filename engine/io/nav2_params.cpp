@@ -114,6 +114,20 @@ void Restore(ConfigView& view, const std::vector<std::string>& values) {
 
 }  // namespace
 
+bool IsNav2ParamsFile(const std::string& path) {
+  auto text = ReadFileToString(path);
+  if (!text.ok()) return false;
+  try {
+    const YAML::Node root = YAML::Load(*text);
+    if (!root.IsMap()) return false;
+    for (const auto& node : root) {
+      if (node.second.IsMap() && node.second["ros__parameters"]) return true;
+    }
+  } catch (const YAML::Exception&) {
+  }
+  return false;
+}
+
 Status LoadNav2AmclParamsText(std::string_view text, const std::string& source, ConfigView& view,
                               std::vector<std::string>* ignored) {
   try {

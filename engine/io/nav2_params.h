@@ -28,6 +28,11 @@
 
 namespace locstudio {
 
+// Whether `path` is laid out as a nav2 params file (a top-level node with
+// a `ros__parameters` mapping), not as our sections; false when it cannot
+// be read or parsed (the loader then says why).
+bool IsNav2ParamsFile(const std::string& path);
+
 // Applies the file's amcl parameters to `amcl`, the AMCL section's view
 // (e.g. Bind("amcl", amcl_config)), through its field table; fields the
 // file does not set keep their values, and on an error none changes. The

@@ -27,8 +27,20 @@ enum class LaserModelType {
   kBeam,                 // "beam": the beam model (Table 6.1)
 };
 
+// Default model: likelihood_field_prob, where nav2 defaults to
+// likelihood_field. nav2's likelihood_field scores a scan 1 + sum pz^3
+// (ROS 1 amcl's "ad-hoc weighting scheme"): with z_hit 0.5, pz^3 <= 0.125,
+// so over 60 beams a pose that fits every beam scores at most 8.5 and one
+// that fits none 1; a resampling step barely concentrates the cloud and the estimate follows the odometry's
+// prediction rather than the scan. The product of the beams' pz
+// (likelihood_field_prob, Probabilistic Robotics Table 6.3 as written) is
+// sharper by orders of magnitude per beam and keeps the estimate on the
+// scan's best fit; on the corrected CARMEN logs it is what holds the track
+// together with the smaller odometry noise (engine/mcl/motion_model.h).
+// nav2 offers it as laser_model_type "likelihood_field_prob";
+// projects/nav2/amcl_defaults.yaml returns to nav2's default.
 struct LaserModelConfig {
-  LaserModelType laser_model_type = LaserModelType::kLikelihoodField;
+  LaserModelType laser_model_type = LaserModelType::kLikelihoodFieldProb;
   double laser_z_hit = 0.5;
   double laser_z_short = 0.05;  // beam model only
   double laser_z_max = 0.05;    // beam model only

@@ -1,7 +1,7 @@
 #pragma once
 // Plain Monte Carlo localization (Thrun et al., Probabilistic Robotics,
 // Table 8.2): a fixed number of particles, the odometry motion model, the
-// laser model (likelihood field by default) and low-variance resampling
+// laser model (likelihood_field_prob by default) and low-variance resampling
 // when the effective sample size drops below resample_ess_ratio * N. No
 // KLD-sampling and no recovery: the textbook baseline for AMCL and EMCL2.
 

@@ -33,13 +33,34 @@ enum class RobotModelType {
   kOmnidirectional,  // "omnidirectional": nav2_amcl::OmniMotionModel
 };
 
+// Defaults: alpha1..4 = 0.05, a quarter of nav2's 0.2. nav2_amcl declares
+// 0.2 for all five (amcl_node.cpp, carried over from ROS 1 amcl's
+// odom_alpha1..4 = 0.2), a standard deviation of sqrt(0.2) = 45 % of each
+// motion component per filter update: room for a robot whose odometry is
+// poor, at the price of a cloud that widens by that much at every update.
+// On real logs whose odometry is good to a few percent (the corrected
+// CARMEN logs: a few cm per 0.3-1 m update, `locstudio-batch info`) that
+// noise spreads the particles faster than the laser can pull them back, and
+// AMCL drifts off the map. Measured with AMCL, ATE in m, for fhw /
+// freiburg-101 / seattle (tests/pipeline/carmen_defaults_test.cpp):
+//   nav2 (alpha 0.2, likelihood_field)           20.8 / 20.7 / 21.8
+//   alpha 0.05, likelihood_field                  7.5 / 0.74 / 0.67
+//   alpha 0.2, likelihood_field_prob             18.9 / 0.14 / 0.12
+//   alpha 0.05, likelihood_field_prob (ours)     0.11 / 0.08 / 0.43
+// Neither change alone holds fhw; seattle's scans are up to 10 s apart and
+// it does better with the wider noise (the lost-track detector reports its
+// 1-2 m corridor slide at 111-183 s).
+// 0.05 (22 % standard deviation) still covers freiburg-079's worse odometry
+// (2.7 cm median error on ~10 cm steps); 0.02 loses it. alpha5 keeps nav2's
+// 0.2 (omnidirectional only; no omnidirectional log was measured).
+// projects/nav2/amcl_defaults.yaml restores all of nav2's values.
 struct OdomMotionConfig {
   RobotModelType robot_model_type = RobotModelType::kDifferential;
-  double alpha1 = 0.2;  // rad^2/rad^2: rotation noise from rotation
-  double alpha2 = 0.2;  // rad^2/m^2: rotation noise from translation
-  double alpha3 = 0.2;  // m^2/m^2: translation noise from translation
-  double alpha4 = 0.2;  // m^2/rad^2: translation noise from rotation
-  double alpha5 = 0.2;  // m^2/m^2: strafe noise from translation (omnidirectional only)
+  double alpha1 = 0.05;  // rad^2/rad^2: rotation noise from rotation
+  double alpha2 = 0.05;  // rad^2/m^2: rotation noise from translation
+  double alpha3 = 0.05;  // m^2/m^2: translation noise from translation
+  double alpha4 = 0.05;  // m^2/rad^2: translation noise from rotation
+  double alpha5 = 0.2;   // m^2/m^2: strafe noise from translation (omnidirectional only)
 };
 
 // Adds the OdomMotionConfig fields to the table of a config C derived from it.

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <string>
+#include <vector>
 
 #include "engine/mcl/amcl.h"
 #include "tests/testing/test_data.h"
@@ -140,7 +143,7 @@ TEST(Nav2ParamsTest, UnknownKeyIsAnErrorNamingKeyFileAndLine) {
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("robot/nav2_params.yaml:9"), std::string::npos) << s.message();
   EXPECT_NE(s.message().find("alpha6"), std::string::npos) << s.message();
-  EXPECT_DOUBLE_EQ(c.alpha1, 0.2);  // nothing applied
+  EXPECT_DOUBLE_EQ(c.alpha1, AmclConfig{}.alpha1);  // nothing applied
 }
 
 TEST(Nav2ParamsTest, ARepeatedParameterIsAnErrorAtItsLine) {
@@ -213,6 +216,33 @@ TEST(Nav2ParamsTest, AcceptsRos1NamesAndRos2Booleans) {
   EXPECT_EQ(c.max_beams, 30);
   EXPECT_DOUBLE_EQ(c.pf_err, 0.02);
   EXPECT_DOUBLE_EQ(c.alpha2, 0.3);
+}
+
+// projects/nav2/amcl_defaults.yaml is nav2's defaults: it is recognized as a
+// nav2 file, and it puts back the two values where ours differ (the
+// odometry noise and the laser model) and leaves every other field at our
+// default, which is nav2's.
+TEST(Nav2ParamsTest, ShippedNav2DefaultsRestoreNav2sValues) {
+  const char* source_dir = std::getenv("LOCSTUDIO_SOURCE_DIR");  // set by locstudio_add_test
+  ASSERT_NE(source_dir, nullptr);
+  const std::string path = std::string(source_dir) + "/projects/nav2/amcl_defaults.yaml";
+  EXPECT_TRUE(IsNav2ParamsFile(path));
+  EXPECT_FALSE(IsNav2ParamsFile(std::string(source_dir) + "/projects/carmen/params.yaml"));
+  AmclConfig c;
+  ConfigView view = Bind("amcl", c);
+  const Status s = LoadNav2AmclParams(path, view);
+  ASSERT_TRUE(s.ok()) << s.ToString();
+  EXPECT_EQ(c.laser_model_type, LaserModelType::kLikelihoodField);
+  for (double a : {c.alpha1, c.alpha2, c.alpha3, c.alpha4, c.alpha5}) EXPECT_DOUBLE_EQ(a, 0.2);
+  AmclConfig ours;
+  ConfigView base = Bind("amcl", ours);
+  std::vector<std::string> differ;
+  for (std::size_t i = 0; i < view.fields().size(); ++i) {
+    if (view.GetText(view.fields()[i]) != base.GetText(base.fields()[i])) differ.push_back(view.fields()[i].info->key);
+  }
+  const std::vector<std::string> want = {"alpha1", "alpha2", "alpha3", "alpha4", "laser_model_type"};
+  std::sort(differ.begin(), differ.end());
+  EXPECT_EQ(differ, want);
 }
 
 }  // namespace

@@ -33,6 +33,7 @@ LaserScan ThreeBeams(const Pose2& T_base_laser = Pose2()) {
 
 LaserModelConfig Nav2Defaults() {
   LaserModelConfig c;
+  c.laser_model_type = LaserModelType::kLikelihoodField;  // nav2's default model (ours is the product)
   c.max_beams = 3;
   return c;  // z_hit 0.5, z_rand 0.5, sigma 0.2, max_dist 2.0
 }

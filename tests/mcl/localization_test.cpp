@@ -126,8 +126,12 @@ TEST(LocalizationTest, Emcl2TracksFromTheKnownStart) {
 
 TEST(LocalizationTest, AmclGlobalLocalizationConverges) {
   const SimRun sim = DefaultSim(5);
+  // nav2's laser model: its flat 1 + sum pz^3 keeps the cloud spread over
+  // the first updates, which is what the KLD checks below need. (The
+  // product model, our default, collapses it onto the pose at the first
+  // scan of this simulated office.)
   const Outcome o = RunPipeline(AmclEntry(), {"amcl.max_particles=20000", "amcl.recovery_alpha_slow=0.001",
-                                      "amcl.recovery_alpha_fast=0.1"},
+                                      "amcl.recovery_alpha_fast=0.1", "amcl.laser_model_type=likelihood_field"},
                         sim, InitialPose::Global());
   ASSERT_FALSE(o.pos_err.empty());
   EXPECT_GT(o.pos_err.front(), 1.0);  // it did start lost

@@ -1,5 +1,6 @@
 locstudio_add_test(pipeline
   SOURCES
+    carmen_defaults_test.cpp
     carmen_tracking_test.cpp
     kidnap_test.cpp
     lost_track_test.cpp

@@ -61,7 +61,7 @@ TEST(ParameterPanel, SavedSetsLoadBackAndCompare) {
 }
 
 TEST(ParameterPanel, EnumFieldsAreComboBoxesAndNestedFieldsHaveRows) {
-  ParameterPanel panel;
+  DefaultPanel panel;
   // laser_model_type is an enum field: a combo box of the names users
   // write, and picking one applies it (mcl's row comes first).
   QComboBox* laser = nullptr;
@@ -74,7 +74,7 @@ TEST(ParameterPanel, EnumFieldsAreComboBoxesAndNestedFieldsHaveRows) {
     }
   }
   ASSERT_NE(laser, nullptr);
-  EXPECT_EQ(laser->currentText(), "likelihood_field");
+  EXPECT_EQ(laser->currentText(), "likelihood_field_prob");  // the default (nav2: likelihood_field)
   emit laser->activated(2);
   EXPECT_EQ(panel.value("mcl", "mcl.laser_model_type"), "beam");
   EXPECT_EQ(panel.assignments("mcl"), (std::vector<std::string>{"mcl.laser_model_type=beam"}));
