@@ -146,6 +146,19 @@ struct ReportRuns {
   std::vector<PipelineMetrics> metrics;
 };
 
+// Every run's lost-track summary lines, in the project's pipeline order.
+std::vector<std::string> LostTrackLines(const Project& project,
+                                        const std::vector<std::shared_ptr<const PipelineRun>>& runs) {
+  std::vector<std::string> lines;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (runs[i] == nullptr || !runs[i]->lost_track) continue;
+    for (auto& line : LostTrackSummary(project.pipelines[i].name, *runs[i]->lost_track)) {
+      lines.push_back(std::move(line));
+    }
+  }
+  return lines;
+}
+
 Status PrepareOutputFolder(const ReportRequest& request) {
   if (request.out_dir.empty()) return InvalidArgument("report: no output folder given");
   std::error_code ec;
@@ -201,7 +214,9 @@ Expected<ReportRuns> RunOrReuse(Session& session, const Manifest& manifest, cons
     for (const char* f : {"trajectory.tum", "diagnostics.csv", "params.yaml", "run.json"}) {
       writer.Note("runs/" + spec.name + "/" + f);
     }
+    if ((*run)->lost_track) writer.Note("runs/" + spec.name + "/lost_track.csv");
   }
+  summary.lost_track = LostTrackLines(session.project(), r.kept);
   r.runs.resize(n);
   r.metrics.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
