@@ -88,9 +88,7 @@ void BM_TuningLoop_Amcl(benchmark::State& state) {
   RunLoop(state, {"amcl"}, "amcl.laser_likelihood_max_dist", {"1.5", "2.0"});
 }
 void BM_TuningLoop_Mcl(benchmark::State& state) { RunLoop(state, {"mcl"}, "mcl.particles", {"400", "500"}); }
-void BM_TuningLoop_Emcl2(benchmark::State& state) {
-  RunLoop(state, {"emcl2"}, "emcl2.num_particles", {"400", "500"});
-}
+void BM_TuningLoop_Emcl2(benchmark::State& state) { RunLoop(state, {"emcl2"}, "emcl2.num_particles", {"400", "500"}); }
 void BM_TuningLoop_LidarOdom(benchmark::State& state) {
   RunLoop(state, {"lidar_odom"}, "lidar_odom.min_score", {"0.3", "0.35"});
 }

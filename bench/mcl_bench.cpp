@@ -31,8 +31,8 @@ std::shared_ptr<const OccupancyGrid> Floor() {
     rect(0, 800, 598, 600);
     rect(0, 2, 0, 600);
     rect(798, 800, 0, 600);
-    for (int k = 1; k < 5; ++k) rect(k * 160, k * 160 + 2, 0, 220);  // rooms along the bottom
-    rect(0, 700, 300, 302);                                           // corridor wall
+    for (int k = 1; k < 5; ++k) rect(k * 160, k * 160 + 2, 0, 220);        // rooms along the bottom
+    rect(0, 700, 300, 302);                                                // corridor wall
     for (int k = 0; k < 8; ++k) rect(60 + k * 90, 70 + k * 90, 420, 430);  // pillars
     return std::shared_ptr<const OccupancyGrid>(g);
   }();
@@ -51,7 +51,8 @@ LaserScan Scan(int beams) {
   const Pose2 T_map_laser = kTruth * s.T_base_laser;
   for (int i = 0; i < beams; ++i) {
     s.ranges_m.push_back(static_cast<float>(
-        CastRay(*Floor(), T_map_laser.translation(), T_map_laser.yaw() + static_cast<double>(s.AngleOf(static_cast<std::size_t>(i))), 30.0)));
+        CastRay(*Floor(), T_map_laser.translation(),
+                T_map_laser.yaw() + static_cast<double>(s.AngleOf(static_cast<std::size_t>(i))), 30.0)));
   }
   return s;
 }

@@ -65,8 +65,8 @@ void PutChunk(std::string* out, const char type[4], const unsigned char* data, s
   const std::size_t start = out->size();
   out->append(type, 4);
   if (size > 0) out->append(reinterpret_cast<const char*>(data), size);
-  Put32(out, static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(out->data() + start),
-                                              static_cast<uInt>(size + 4))));
+  Put32(out, static_cast<std::uint32_t>(
+                 crc32(0L, reinterpret_cast<const Bytef*>(out->data() + start), static_cast<uInt>(size + 4))));
 }
 
 // A PNG around one zlib stream of `raw` (scanlines with filter bytes).
@@ -150,7 +150,7 @@ void BM_Png0_Zlib(benchmark::State& state) {
 }
 void BM_Png0_Libdeflate(benchmark::State& state) {
   std::unique_ptr<libdeflate_compressor, void (*)(libdeflate_compressor*)> c(libdeflate_alloc_compressor(0),
-                                                                              libdeflate_free_compressor);
+                                                                             libdeflate_free_compressor);
   Library(state, true, [&](const auto& raw, auto* out) { Libdeflate(c.get(), raw, out); });
 }
 void BM_Png1_Ours(benchmark::State& state) { Ours(state, 1); }
@@ -159,7 +159,7 @@ void BM_Png1_ZlibHuffmanOnly(benchmark::State& state) {
 }
 void BM_Png1_Libdeflate(benchmark::State& state) {
   std::unique_ptr<libdeflate_compressor, void (*)(libdeflate_compressor*)> c(libdeflate_alloc_compressor(1),
-                                                                              libdeflate_free_compressor);
+                                                                             libdeflate_free_compressor);
   Library(state, false, [&](const auto& raw, auto* out) { Libdeflate(c.get(), raw, out); });
 }
 

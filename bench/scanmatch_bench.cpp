@@ -129,8 +129,9 @@ void BM_LidarOdometryIntel(benchmark::State& state) {
     auto run = RunLocalizer(*log, localizer, InitialPose::At(corrected[0].pose.ToPose2()));
     benchmark::DoNotOptimize(run.ok());
   }
-  state.counters["s_per_scan"] = benchmark::Counter(
-      static_cast<double>(corrected.size()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["s_per_scan"] =
+      benchmark::Counter(static_cast<double>(corrected.size()),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_LidarOdometryIntel)->Unit(benchmark::kMillisecond);
 

@@ -172,8 +172,10 @@ void BM_EncodeFramePng(benchmark::State& state) {
       state.SkipWithError("png failed");
     }
   }
-  state.counters["rgb_bytes_opencv"] = static_cast<double>(std::filesystem::file_size(dir + "/locstudio_bench_rgb.png"));
-  state.counters["depth_bytes_opencv"] = static_cast<double>(std::filesystem::file_size(dir + "/locstudio_bench_depth.png"));
+  state.counters["rgb_bytes_opencv"] =
+      static_cast<double>(std::filesystem::file_size(dir + "/locstudio_bench_rgb.png"));
+  state.counters["depth_bytes_opencv"] =
+      static_cast<double>(std::filesystem::file_size(dir + "/locstudio_bench_depth.png"));
 }
 
 // The native dataset writer's encoder on the same frame (in memory only).

@@ -25,8 +25,7 @@ class OccupancyGrid {
   static constexpr std::int8_t kOccupied = 100;
 
   OccupancyGrid() = default;
-  OccupancyGrid(int width, int height, double resolution_m, const Pose2& origin,
-                std::int8_t fill = kUnknown);
+  OccupancyGrid(int width, int height, double resolution_m, const Pose2& origin, std::int8_t fill = kUnknown);
 
   int width() const { return width_; }
   int height() const { return height_; }

@@ -27,8 +27,8 @@ double CastRay(const OccupancyGrid& grid, const Eigen::Vector2d& origin_map, dou
   while (t <= max_cells) {
     if (!grid.InBounds(ix, iy)) {
       // Outside: the ray may still enter the grid if it started outside.
-      const bool leaving = (ix < 0 && step_x < 0) || (ix >= grid.width() && step_x > 0) ||
-                           (iy < 0 && step_y < 0) || (iy >= grid.height() && step_y > 0);
+      const bool leaving = (ix < 0 && step_x < 0) || (ix >= grid.width() && step_x > 0) || (iy < 0 && step_y < 0) ||
+                           (iy >= grid.height() && step_y > 0);
       if (leaving) return max_range_m;
     } else if (grid.At(ix, iy) >= occupied_min) {
       return std::min(t * res, max_range_m);

@@ -57,8 +57,8 @@ int RunBuildMap(const BuildMapArgs& a) {
   if (Status s = WriteMapServerMap(a.out, result->grid, meta); !s.ok()) return Fail(s);
   const auto c = result->grid.Count();
   std::printf("wrote %s: %d x %d cells at %.3f m (%zu scans used, %zu skipped; free %zu, occupied %zu, unknown %zu)\n",
-              a.out.c_str(), result->grid.width(), result->grid.height(), result->grid.resolution(),
-              result->scans_used, result->scans_skipped, c.free, c.occupied, c.unknown);
+              a.out.c_str(), result->grid.width(), result->grid.height(), result->grid.resolution(), result->scans_used,
+              result->scans_skipped, c.free, c.occupied, c.unknown);
   return kExitOk;
 }
 
@@ -67,8 +67,9 @@ int RunBuildMap(const BuildMapArgs& a) {
 void RegisterBuildMap(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<BuildMapArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "build-map", "Build an occupancy grid (log-odds with ray tracing) from a log's laser scans at known poses, and "
-                   "write it as a ROS map_server YAML + PGM.");
+      "build-map",
+      "Build an occupancy grid (log-odds with ray tracing) from a log's laser scans at known poses, and "
+      "write it as a ROS map_server YAML + PGM.");
   cmd->add_option("log", args->log_path, "log with laser scans (CARMEN, locstudio dataset)")->required();
   cmd->add_option("--poses", args->poses,
                   "where the scan poses come from: gt or log (the log's ground truth / corrected poses), or a "

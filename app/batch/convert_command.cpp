@@ -53,10 +53,12 @@ Status WriteTrajectory(const std::string& out, FileFormat to, const Trajectory& 
 
 Status Convert(const ConvertArgs& a) {
   FileFormat from = a.from.empty() ? DetectFileFormat(a.in) : FileFormatFromName(a.from);
-  if (!a.from.empty() && from == FileFormat::kUnknown) return InvalidArgument("--from: unknown format '" + a.from + "'");
+  if (!a.from.empty() && from == FileFormat::kUnknown)
+    return InvalidArgument("--from: unknown format '" + a.from + "'");
   FileFormat to = a.to.empty() ? TargetFromName(a.out) : FileFormatFromName(a.to);
   if (to == FileFormat::kUnknown) {
-    return InvalidArgument("cannot tell the output format of '" + a.out + "'; give --to (one of: carmen, native, "
+    return InvalidArgument("cannot tell the output format of '" + a.out +
+                           "'; give --to (one of: carmen, native, "
                            "tum, kitti, map, gt-points)");
   }
   switch (from) {

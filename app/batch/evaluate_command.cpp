@@ -54,10 +54,9 @@ std::string GtPointsCsv(const GtPointsResult& g) {
   std::ostringstream out;
   out << "name,stamp_s,matched,dx_m,dy_m,dyaw_deg,est_x_m,est_y_m,est_yaw_deg\n";
   for (const auto& p : g.points) {
-    out << QuoteCsvField(p.name) << "," << FormatSeconds(p.stamp, 6) << "," << (p.matched ? 1 : 0) << ","
-        << p.dx_m << ","
-        << p.dy_m << "," << p.dyaw_deg << "," << p.est_x_m << "," << p.est_y_m << "," << p.est_yaw_rad * 180.0 / M_PI
-        << "\n";
+    out << QuoteCsvField(p.name) << "," << FormatSeconds(p.stamp, 6) << "," << (p.matched ? 1 : 0) << "," << p.dx_m
+        << "," << p.dy_m << "," << p.dyaw_deg << "," << p.est_x_m << "," << p.est_y_m << ","
+        << p.est_yaw_rad * 180.0 / M_PI << "\n";
   }
   return out.str();
 }
@@ -68,9 +67,12 @@ int RunEvaluate(const EvaluateArgs& a) {
   if (!a.config_path.empty()) {
     if (Status s = LoadConfigYamlFile(a.config_path, views); !s.ok()) return Fail(s);
   }
-  const std::pair<const char*, const std::string*> flags[] = {
-      {"align", &a.align},           {"rpe_delta", &a.delta},  {"rpe_delta_unit", &a.delta_unit},
-      {"max_difference", &a.max_difference}, {"offset", &a.offset}, {"align_first_n", &a.align_first}};
+  const std::pair<const char*, const std::string*> flags[] = {{"align", &a.align},
+                                                              {"rpe_delta", &a.delta},
+                                                              {"rpe_delta_unit", &a.delta_unit},
+                                                              {"max_difference", &a.max_difference},
+                                                              {"offset", &a.offset},
+                                                              {"align_first_n", &a.align_first}};
   for (const auto& [key, value] : flags) {
     if (value->empty()) continue;
     if (Status s = views[0].SetFromText(key, *value); !s.ok()) return Fail(s);

@@ -32,10 +32,10 @@ int RunExample(const ExampleArgs& a) {
   const SyntheticRun run = MakeSyntheticRun(config);
   if (Status s = EnsureOutputDir(a.out_dir); !s.ok()) return Fail(s);
   const std::string dir = a.out_dir + "/";
-  for (Status s : {WriteTumTrajectory(dir + "ground_truth.tum", run.ground_truth),
-                   WriteTumTrajectory(dir + "estimate.tum", run.estimate),
-                   WriteGtPointsCsv(dir + "gt_points.csv", run.gt_points),
-                   WriteOutput(a.out_dir, "synthetic_run.yaml", ConfigToYaml(views, true))}) {
+  for (Status s :
+       {WriteTumTrajectory(dir + "ground_truth.tum", run.ground_truth),
+        WriteTumTrajectory(dir + "estimate.tum", run.estimate), WriteGtPointsCsv(dir + "gt_points.csv", run.gt_points),
+        WriteOutput(a.out_dir, "synthetic_run.yaml", ConfigToYaml(views, true))}) {
     if (!s.ok()) return Fail(s);
   }
   std::printf("wrote %sground_truth.tum, estimate.tum (%zu poses, %.1f m) and gt_points.csv (%zu points)\n",
@@ -48,8 +48,9 @@ int RunExample(const ExampleArgs& a) {
 void RegisterExample(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<ExampleArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "example", "Write the embedded example: a synthetic corridor-loop run with ground truth, a drifting estimate "
-                 "and ground-truth points.");
+      "example",
+      "Write the embedded example: a synthetic corridor-loop run with ground truth, a drifting estimate "
+      "and ground-truth points.");
   cmd->add_option("--out", args->out_dir, "output folder")->required();
   cmd->add_option("--set", args->sets, "override a parameter, e.g. --set synthetic_run.seed=7");
   cmd->callback([args, exit_code] { *exit_code = RunExample(*args); });

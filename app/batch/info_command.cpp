@@ -28,7 +28,8 @@ double Round(double v, int digits) {
 }
 
 ordered_json StampRange(Timestamp start, Timestamp end) {
-  return {{"start_s", FormatSeconds(start, 6)}, {"end_s", FormatSeconds(end, 6)},
+  return {{"start_s", FormatSeconds(start, 6)},
+          {"end_s", FormatSeconds(end, 6)},
           {"duration_s", Round(StampToSeconds(end - start), 3)}};
 }
 
@@ -62,8 +63,8 @@ ordered_json DescribeLog(const SensorLog& log) {
   }
   if (log.has_camera) {
     const CameraInfo& c = log.camera;
-    j["camera"] = {{"width", c.width}, {"height", c.height}, {"fx", c.fx},       {"fy", c.fy},
-                   {"cx", c.cx},       {"cy", c.cy},         {"depth_scale", c.depth_scale}};
+    j["camera"] = {{"width", c.width}, {"height", c.height},          {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx},
+                   {"cy", c.cy},       {"depth_scale", c.depth_scale}};
   }
   const Trajectory gt = GroundTruthTrajectory(log);
   if (!gt.empty()) j["ground_truth"] = {{"poses", gt.size()}, {"path_length_m", Round(gt.PathLength(), 3)}};
@@ -75,8 +76,8 @@ ordered_json DescribeLog(const SensorLog& log) {
                    {"translation_error_p95_m", Round(odo.translation_error_p95_m, 4)},
                    {"rotation_error_median_deg", Round(odo.rotation_error_median_deg, 3)},
                    {"rotation_error_p95_deg", Round(odo.rotation_error_p95_deg, 3)},
-                   {"backward_steps", {{"ground_truth", odo.ground_truth_backward_steps},
-                                       {"odometry", odo.odometry_backward_steps}}},
+                   {"backward_steps",
+                    {{"ground_truth", odo.ground_truth_backward_steps}, {"odometry", odo.odometry_backward_steps}}},
                    {"opposite_direction_steps", odo.opposite_direction_steps}};
     if (odo.longest_opposite_run_steps > 0) {
       const Timestamp t0 = log.StartStamp();
@@ -189,8 +190,9 @@ Expected<ordered_json> Describe(const std::string& path, const InfoArgs& a) {
   }
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return NotFound(path + ": no such file or folder");
-  return Unsupported(path + ": unrecognized format (supported: CARMEN logs, TUM RGB-D folders, locstudio datasets, "
-                            "TUM/KITTI trajectories, map_server maps, ground-truth point CSVs)");
+  return Unsupported(path +
+                     ": unrecognized format (supported: CARMEN logs, TUM RGB-D folders, locstudio datasets, "
+                     "TUM/KITTI trajectories, map_server maps, ground-truth point CSVs)");
 }
 
 int RunInfo(const InfoArgs& a) {
@@ -217,8 +219,9 @@ int RunInfo(const InfoArgs& a) {
 void RegisterInfo(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<InfoArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "info", "Describe logs (messages per type, duration, sensor parameters), maps (size, resolution, origin, cell "
-              "counts), trajectories and ground-truth point files.");
+      "info",
+      "Describe logs (messages per type, duration, sensor parameters), maps (size, resolution, origin, cell "
+      "counts), trajectories and ground-truth point files.");
   cmd->add_option("files", args->files, "files or folders to describe")->required();
   cmd->add_flag("--json", args->json, "print JSON instead of text");
   cmd->add_option("--resolution", args->resolution_m, "resolution of a bare map image, m/cell")

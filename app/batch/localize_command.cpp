@@ -129,20 +129,21 @@ int RunLocalize(const LocalizeArgs& a, const std::shared_ptr<const LocalizerRegi
   if (Status s = WriteOutput(a.out_dir, "diagnostics.csv", DiagnosticsCsv(run->diagnostics)); !s.ok()) return Fail(s);
   if (Status s = WriteOutput(a.out_dir, "params.yaml", params_yaml); !s.ok()) return Fail(s);
   const RunTimings& t = run->timings;
-  nlohmann::ordered_json info{{"pipeline", a.pipeline},
-                              {"log", a.log_path},
-                              {"map", a.map_path.empty() ? (a.map_from_gt ? "built from ground truth" : "") : a.map_path},
-                              {"seed", a.seed},
-                              {"init", InitialPoseText(pipeline_run.initial)},
-                              {"poses", run->trajectory.size()},
-                              {"timings",
-                               {{"wall_s", t.total_s},
-                                {"cpu_s", t.cpu_s},
-                                {"updates", t.updates},
-                                {"update_median_ms", t.update_median_ms},
-                                {"update_p95_ms", t.update_p95_ms},
-                                {"log_duration_s", t.log_duration_s},
-                                {"real_time_factor", t.real_time_factor}}}};
+  nlohmann::ordered_json info{
+      {"pipeline", a.pipeline},
+      {"log", a.log_path},
+      {"map", a.map_path.empty() ? (a.map_from_gt ? "built from ground truth" : "") : a.map_path},
+      {"seed", a.seed},
+      {"init", InitialPoseText(pipeline_run.initial)},
+      {"poses", run->trajectory.size()},
+      {"timings",
+       {{"wall_s", t.total_s},
+        {"cpu_s", t.cpu_s},
+        {"updates", t.updates},
+        {"update_median_ms", t.update_median_ms},
+        {"update_p95_ms", t.update_p95_ms},
+        {"log_duration_s", t.log_duration_s},
+        {"real_time_factor", t.real_time_factor}}}};
   if (pipeline_run.lost_track) {
     const LostTrackResult& lost = *pipeline_run.lost_track;
     info["lost_track"] = {{"lost_s", lost.lost_s},
@@ -176,20 +177,23 @@ int RunLocalize(const LocalizeArgs& a, const std::shared_ptr<const LocalizerRegi
 
 void RegisterLocalize(CLI::App& app, const BatchContext& context, int* exit_code) {
   auto args = std::make_shared<LocalizeArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "localize", "Run a localization pipeline over a log (on a map) and write its trajectory (TUM), per-scan "
-                  "diagnostics (CSV) and, when the log has ground truth, metrics.json.");
+  CLI::App* cmd =
+      app.add_subcommand("localize",
+                         "Run a localization pipeline over a log (on a map) and write its trajectory (TUM), per-scan "
+                         "diagnostics (CSV) and, when the log has ground truth, metrics.json.");
   cmd->add_option("log", args->log_path, "log (CARMEN, TUM RGB-D folder, locstudio dataset)")->required();
   cmd->add_option("--pipeline", args->pipeline, "mcl, amcl, emcl2 or lidar_odom")->required();
   cmd->add_option("--map", args->map_path, "map_server YAML");
   cmd->add_flag("--map-from-gt", args->map_from_gt, "build the map from the log's ground truth first");
-  cmd->add_option("--init", args->init, "gt (first ground-truth pose; the default when there is one), global, or "
-                                        "x,y,yaw");
+  cmd->add_option("--init", args->init,
+                  "gt (first ground-truth pose; the default when there is one), global, or "
+                  "x,y,yaw");
   cmd->add_option("--params", args->params_path,
                   "YAML with the pipeline's parameter sections, or (amcl) a nav2 params file such as "
                   "projects/nav2/amcl_defaults.yaml");
-  cmd->add_option("--set", args->sets, "override a parameter, e.g. --set amcl.max_particles=3000 (or the lost-track detector's, "
-                                 "--set lost_track.min_duration_s=5)");
+  cmd->add_option("--set", args->sets,
+                  "override a parameter, e.g. --set amcl.max_particles=3000 (or the lost-track detector's, "
+                  "--set lost_track.min_duration_s=5)");
   cmd->add_option("--gt-points", args->gt_points_path, "ground-truth points CSV to evaluate at");
   cmd->add_option("--seed", args->seed, "random seed of the run")->capture_default_str();
   cmd->add_option("--out", args->out_dir, "output folder")->required();

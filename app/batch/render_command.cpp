@@ -97,15 +97,17 @@ int RunRender(const RenderArgs& a, const std::shared_ptr<const LocalizerRegistry
 void RegisterRender(CLI::App& app, const BatchContext& context, int* exit_code) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "render", "Render a map (map_server YAML) or a project (its map, ground truth, ground-truth points and, for "
-                "the trajectories and particles layers, every pipeline's run) to a PNG, offscreen.");
+      "render",
+      "Render a map (map_server YAML) or a project (its map, ground truth, ground-truth points and, for "
+      "the trajectories and particles layers, every pipeline's run) to a PNG, offscreen.");
   cmd->add_option("input", args->input, "map_server YAML or project.yaml")->required();
   cmd->add_option("--out", args->out, "output PNG")->required();
   cmd->add_option("--size", args->size, "image size WxH in pixels")->capture_default_str();
   cmd->add_option("--layers", args->layers, "comma list of grid, trajectories, gt_points, particles, scan, people")
       ->capture_default_str();
   cmd->add_option("--view", args->view, "2d (top-down) or 3d (orbit)")->capture_default_str();
-  cmd->add_option("--time", args->time_s, "seconds from the log's start for particles, scan and people (default: the end)");
+  cmd->add_option("--time", args->time_s,
+                  "seconds from the log's start for particles, scan and people (default: the end)");
   cmd->add_option("--title", args->title, "title drawn on the image (default: the project name)");
   cmd->callback([args, registry = context.registry, exit_code] { *exit_code = RunRender(*args, registry); });
 }

@@ -55,10 +55,11 @@ int RunReport(const ReportArgs& a, const BatchContext& context) {
 void RegisterReport(CLI::App& app, const BatchContext& context, int* exit_code) {
   auto args = std::make_shared<ReportArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "report", "Run every pipeline of a project (simulating its log and building its map when the project says "
-                "so, with the studio's mask.yaml beside it applied), evaluate them and write a self-contained HTML "
-                "report (index.html with map renders, plots, tables, parameters and a manifest of input hashes) "
-                "plus metrics.json/csv/md/tex.");
+      "report",
+      "Run every pipeline of a project (simulating its log and building its map when the project says "
+      "so, with the studio's mask.yaml beside it applied), evaluate them and write a self-contained HTML "
+      "report (index.html with map renders, plots, tables, parameters and a manifest of input hashes) "
+      "plus metrics.json/csv/md/tex.");
   cmd->add_option("project", args->project, "project.yaml")->required();
   cmd->add_option("--out", args->out, "report folder")->required();
   cmd->add_option("--compare", args->compare, "an older report folder: add a metrics diff (compare.json)");

@@ -71,11 +71,12 @@ int RunSimulate(const SimulateArgs& a) {
   if (Status s = (*writer)->Finish(result->log, writing.Callback()); !s.ok()) return Fail(s);
   writing.Finish();
   const SensorLog& log = result->log;
-  std::printf("wrote %s: %.1f s, %zu laser scans, %zu odometry, %zu imu, %zu rgb-d frames, %zu ground-truth poses, "
-              "%zu people, %zu kidnaps\n",
-              a.out_dir.c_str(), StampToSeconds(log.DurationNs()), log.Count(SensorKind::kLaserScan),
-              log.Count(SensorKind::kOdometry), log.Count(SensorKind::kImu), log.Count(SensorKind::kRgbd),
-              log.Count(SensorKind::kGroundTruth), result->people.size(), result->kidnaps.size());
+  std::printf(
+      "wrote %s: %.1f s, %zu laser scans, %zu odometry, %zu imu, %zu rgb-d frames, %zu ground-truth poses, "
+      "%zu people, %zu kidnaps\n",
+      a.out_dir.c_str(), StampToSeconds(log.DurationNs()), log.Count(SensorKind::kLaserScan),
+      log.Count(SensorKind::kOdometry), log.Count(SensorKind::kImu), log.Count(SensorKind::kRgbd),
+      log.Count(SensorKind::kGroundTruth), result->people.size(), result->kidnaps.size());
   return kExitOk;
 }
 
@@ -84,9 +85,10 @@ int RunSimulate(const SimulateArgs& a) {
 void RegisterSimulate(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<SimulateArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "simulate", "Simulate a scenario (2-D LiDAR, wheel odometry, IMU, RGB-D camera, people, kidnaps; exact ground "
-                  "truth) and "
-                  "write a locstudio dataset folder. Presets are in projects/*/scenario.yaml.");
+      "simulate",
+      "Simulate a scenario (2-D LiDAR, wheel odometry, IMU, RGB-D camera, people, kidnaps; exact ground "
+      "truth) and "
+      "write a locstudio dataset folder. Presets are in projects/*/scenario.yaml.");
   cmd->add_option("scenario", args->scenario_path, "scenario YAML")->required();
   cmd->add_option("--out", args->out_dir, "output dataset folder")->required();
   cmd->add_option("--seed", args->seed, "random seed (overrides the scenario's)");

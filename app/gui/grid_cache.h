@@ -25,13 +25,16 @@ struct OccupancyGridCache {
       display_version = version;
       const auto& m = mask.cells();
       const bool used = std::any_of(m.begin(), m.end(), [](std::int8_t v) { return v >= 50; });
-      if (used) masked_display = MaskedMap(map, mask);
-      else masked_display.reset();
+      if (used)
+        masked_display = MaskedMap(map, mask);
+      else
+        masked_display.reset();
     }
     return masked_display ? &*masked_display : &map;
   }
 
-  std::shared_ptr<const OccupancyGrid> Snapshot(const OccupancyGrid& map, const OccupancyGrid& mask, std::uint64_t version) {
+  std::shared_ptr<const OccupancyGrid> Snapshot(const OccupancyGrid& map, const OccupancyGrid& mask,
+                                                std::uint64_t version) {
     if (!snapshot || version != snapshot_version) {
       snapshot = std::make_shared<const OccupancyGrid>(MaskedMap(map, mask));
       snapshot_version = version;

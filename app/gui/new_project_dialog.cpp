@@ -37,11 +37,13 @@ QWidget* PathRow(QLineEdit* edit, QWidget* parent, const QString& title, const Q
 
 }  // namespace
 
-NewProjectDialog::NewProjectDialog(QWidget* parent) : QDialog(parent), log_(new QLineEdit(this)), map_(new QLineEdit(this)) {
+NewProjectDialog::NewProjectDialog(QWidget* parent)
+    : QDialog(parent), log_(new QLineEdit(this)), map_(new QLineEdit(this)) {
   setWindowTitle(tr("New project from log + map"));
   auto* form = new QFormLayout(this);
   form->addRow(new QLabel(tr("A recorded log (CARMEN .log/.clf, TUM RGB-D folder or locstudio dataset folder) "
-                             "and the ROS map_server map to localize in."), this));
+                             "and the ROS map_server map to localize in."),
+                          this));
   form->addRow(tr("Log:"), PathRow(log_, this, tr("Log"), tr("Logs (*.log *.clf *.gz *.yaml);;All files (*)"), true));
   form->addRow(tr("Map:"), PathRow(map_, this, tr("Map"), tr("map_server YAML (*.yaml)"), false));
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, this);

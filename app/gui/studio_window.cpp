@@ -48,14 +48,26 @@
 namespace locstudio {
 
 StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
-    : QMainWindow(parent), registry_(std::make_shared<const LocalizerRegistry>(MakeDefaultRegistry())),
+    : QMainWindow(parent),
+      registry_(std::make_shared<const LocalizerRegistry>(MakeDefaultRegistry())),
       cache_(std::make_unique<OccupancyGridCache>()),
-      recovery_(std::make_unique<RecoveryStore>(recovery_dir)), doc_(new MapDocument(this)), map_(new MapView(this)),
-      layers_(new LayersPanel(this)), timeline_(new TimelineWidget(this)), params_(new ParameterPanel(this)),
-      gt_model_(new GtPointsModel(this)), gt_panel_(new GtPointsPanel(gt_model_, this)), runs_model_(new RunsModel(this)),
-      runs_view_(new QTableView(this)), plots_(new PlotsPanel(this)), camera_(new CameraPanel(this)),
-      log_(new QPlainTextEdit(this)), runner_(new RunManager(this)), progress_(new QProgressBar(this)),
-      hover_(new QLabel(this)), autosave_(new QTimer(this)) {
+      recovery_(std::make_unique<RecoveryStore>(recovery_dir)),
+      doc_(new MapDocument(this)),
+      map_(new MapView(this)),
+      layers_(new LayersPanel(this)),
+      timeline_(new TimelineWidget(this)),
+      params_(new ParameterPanel(this)),
+      gt_model_(new GtPointsModel(this)),
+      gt_panel_(new GtPointsPanel(gt_model_, this)),
+      runs_model_(new RunsModel(this)),
+      runs_view_(new QTableView(this)),
+      plots_(new PlotsPanel(this)),
+      camera_(new CameraPanel(this)),
+      log_(new QPlainTextEdit(this)),
+      runner_(new RunManager(this)),
+      progress_(new QProgressBar(this)),
+      hover_(new QLabel(this)),
+      autosave_(new QTimer(this)) {
   setWindowTitle("locstudio");
   setCentralWidget(map_);
   map_->setDocument(doc_);
@@ -78,7 +90,10 @@ StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
   buildMenus();
 
   connect(map_, &MapView::hovered, this, [this](double x, double y, bool on_map, int value) {
-    hover_->setText(on_map ? tr("x %1 m  y %2 m  cell %3").arg(x, 0, 'f', 2).arg(y, 0, 'f', 2).arg(value == -1 ? tr("unknown") : QString::number(value))
+    hover_->setText(on_map ? tr("x %1 m  y %2 m  cell %3")
+                                 .arg(x, 0, 'f', 2)
+                                 .arg(y, 0, 'f', 2)
+                                 .arg(value == -1 ? tr("unknown") : QString::number(value))
                            : tr("x %1 m  y %2 m  (outside the map)").arg(x, 0, 'f', 2).arg(y, 0, 'f', 2));
   });
   connect(map_, &MapView::renderFailed, this, [this](const QString& m) { showError(tr("Map view"), m); });
@@ -99,9 +114,8 @@ StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
   };
   connect(layers_, &LayersPanel::toolChanged, this, apply_tool);
   connect(layers_, &LayersPanel::layersChanged, this, &StudioWindow::refreshScene);
-  connect(gt_panel_, &GtPointsPanel::placeToggled, this, [this](bool on) {
-    layers_->setTool(on ? MapView::Tool::kPlaceGtPoint : MapView::Tool::kPan);
-  });
+  connect(gt_panel_, &GtPointsPanel::placeToggled, this,
+          [this](bool on) { layers_->setTool(on ? MapView::Tool::kPlaceGtPoint : MapView::Tool::kPan); });
   connect(gt_panel_, &GtPointsPanel::message, this, &StudioWindow::logMessage);
   connect(gt_model_, &GtPointsModel::pointsChanged, this, &StudioWindow::onGtPointsChanged);
   connect(doc_, &MapDocument::changed, this, [this] {
@@ -115,8 +129,10 @@ StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
     if (doc_->version() != run_map_version_) rerun(true);
   });
   connect(params_, &ParameterPanel::setsChanged, this, [this] {
-    if (Status s = saveParameterSets(); !s.ok()) showError(tr("Parameter sets"), QString::fromStdString(s.message()));
-    else logMessage(tr("parameter sets saved to %1").arg(QString::fromStdString(ParameterSetsPath(*ws_))));
+    if (Status s = saveParameterSets(); !s.ok())
+      showError(tr("Parameter sets"), QString::fromStdString(s.message()));
+    else
+      logMessage(tr("parameter sets saved to %1").arg(QString::fromStdString(ParameterSetsPath(*ws_))));
   });
   connect(map_, &MapView::gtPointMoved, this, [this](int row, double x, double y) { gt_model_->movePoint(row, x, y); });
   connect(map_, &MapView::gtPointTurned, this, [this](int row, double yaw) { gt_model_->setHeading(row, yaw); });
@@ -278,7 +294,8 @@ std::vector<const RunRecord*> StudioWindow::displayedRuns() const {
   const auto& runs = runs_model_->runs();
   for (auto it = runs.rbegin(); it != runs.rend(); ++it) {
     if (!(*it)->result) continue;  // a failed run: its row says why
-    const bool seen = std::any_of(out.begin(), out.end(), [&](const RunRecord* r) { return r->pipeline == (*it)->pipeline; });
+    const bool seen =
+        std::any_of(out.begin(), out.end(), [&](const RunRecord* r) { return r->pipeline == (*it)->pipeline; });
     if (!seen) out.push_back(it->get());
   }
   return out;
@@ -362,8 +379,10 @@ void StudioWindow::rerun(bool debounce, bool all) {
   QStringList names;
   for (const RunRequest& r : requests) names << QString::fromStdString(r.spec.name);
   logMessage(tr("running %1").arg(names.join(", ")));
-  if (debounce) runner_->schedule(std::move(requests));
-  else runner_->startNow(std::move(requests));
+  if (debounce)
+    runner_->schedule(std::move(requests));
+  else
+    runner_->startNow(std::move(requests));
 }
 
 QString StudioWindow::copyBatchCommand(const QString& save_as) {

@@ -141,7 +141,7 @@ class StudioWindow : public QMainWindow {
   QTableView* runs_view_;
   PlotsPanel* plots_;
   CameraPanel* camera_;
-  std::uint64_t run_map_version_ = 0;  // the map version the last runs used
+  std::uint64_t run_map_version_ = 0;            // the map version the last runs used
   std::map<std::string, std::string> run_keys_;  // per pipeline: the inputs of its latest run
   QPlainTextEdit* log_;
   RunManager* runner_;

@@ -51,9 +51,9 @@ QString StudioWindow::defaultProjectPath() {
 
 bool StudioWindow::confirmDiscard() {
   if (!ws_ || (!doc_->isModified() && !gt_dirty_)) return true;
-  const auto answer = QMessageBox::question(this, tr("Unsaved edits"),
-                                            tr("The map or the ground-truth points have unsaved edits. Save them first?"),
-                                            QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+  const auto answer = QMessageBox::question(
+      this, tr("Unsaved edits"), tr("The map or the ground-truth points have unsaved edits. Save them first?"),
+      QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
   if (answer == QMessageBox::Cancel) return false;
   if (answer == QMessageBox::Save) {
     if (Status s = saveProject(); !s.ok()) {
@@ -82,17 +82,22 @@ void StudioWindow::openProject(const QString& path) {
       const std::string gt = GtPointsPathBeside(result->map_path);
       if (!result->project && QFileInfo::exists(QString::fromStdString(gt))) {
         auto pts = ReadGtPointsCsv(gt);
-        if (pts.ok()) result->gt_points = std::move(*pts);
-        else warnings.push_back(pts.status().message());
+        if (pts.ok())
+          result->gt_points = std::move(*pts);
+        else
+          warnings.push_back(pts.status().message());
       }
       LoadStudioFiles(result.get(), &warnings);
       for (const auto& w : warnings) error += (error.isEmpty() ? "" : "\n") + QString::fromStdString(w);
     } else {
       error = QString::fromStdString(ws.status().message());
     }
-    QMetaObject::invokeMethod(qApp, [self, path, result, error] {
-      if (StudioWindow* w = self.data()) w->finishOpen(path, result, error, tr("Open project"));
-    }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        qApp,
+        [self, path, result, error] {
+          if (StudioWindow* w = self.data()) w->finishOpen(path, result, error, tr("Open project"));
+        },
+        Qt::QueuedConnection);
   });
 }
 
@@ -111,9 +116,12 @@ void StudioWindow::openLogAndMap(const QString& log_path, const QString& map_pat
       LoadStudioFiles(result.get(), &warnings);
       for (const auto& w : warnings) error += (error.isEmpty() ? "" : "\n") + QString::fromStdString(w);
     }
-    QMetaObject::invokeMethod(qApp, [self, log_path, result, error] {
-      if (StudioWindow* w = self.data()) w->finishOpen(log_path, result, error, tr("New project"));
-    }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        qApp,
+        [self, log_path, result, error] {
+          if (StudioWindow* w = self.data()) w->finishOpen(log_path, result, error, tr("New project"));
+        },
+        Qt::QueuedConnection);
   });
 }
 
@@ -220,11 +228,11 @@ bool StudioWindow::offerRecovery(bool ask) {
     return false;
   }
   if (ask) {
-    const auto answer = QMessageBox::question(
-        this, tr("Recover unsaved edits"),
-        tr("locstudio did not close normally. Recover the unsaved edits of %1 (autosaved %2)?")
-            .arg(edits->project_path, edits->saved_at.toString()),
-        QMessageBox::Yes | QMessageBox::No);
+    const auto answer =
+        QMessageBox::question(this, tr("Recover unsaved edits"),
+                              tr("locstudio did not close normally. Recover the unsaved edits of %1 (autosaved %2)?")
+                                  .arg(edits->project_path, edits->saved_at.toString()),
+                              QMessageBox::Yes | QMessageBox::No);
     if (answer != QMessageBox::Yes) {
       recovery_->clear();
       return false;
@@ -257,7 +265,8 @@ void StudioWindow::applyRecovery(const RecoveredEdits& edits) {
 namespace {
 
 QString TicksKey(const QString& project_path) {
-  return "ticks/" + QString::fromLatin1(QCryptographicHash::hash(project_path.toUtf8(), QCryptographicHash::Sha1).toHex());
+  return "ticks/" +
+         QString::fromLatin1(QCryptographicHash::hash(project_path.toUtf8(), QCryptographicHash::Sha1).toHex());
 }
 
 }  // namespace

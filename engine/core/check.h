@@ -25,7 +25,7 @@ struct Voidify {
 
 }  // namespace locstudio::internal
 
-#define LS_CHECK(condition)                   \
-  (condition) ? static_cast<void>(0)          \
+#define LS_CHECK(condition)                        \
+  (condition) ? static_cast<void>(0)               \
               : ::locstudio::internal::Voidify() & \
                     ::locstudio::internal::CheckFailure(__FILE__, __LINE__, #condition).stream()

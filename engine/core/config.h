@@ -111,8 +111,14 @@ class FieldTable {
                Direct(member));
   }
   FieldTable& Int(std::string key, int C::*member, std::string unit, int min, int max, std::string description) {
-    return Add({std::move(key), FieldType::kInt, std::move(unit), static_cast<double>(min), static_cast<double>(max),
-                {}, {}, std::move(description)},
+    return Add({std::move(key),
+                FieldType::kInt,
+                std::move(unit),
+                static_cast<double>(min),
+                static_cast<double>(max),
+                {},
+                {},
+                std::move(description)},
                Direct(member));
   }
   FieldTable& Bool(std::string key, bool C::*member, std::string description) {

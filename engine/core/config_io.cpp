@@ -20,7 +20,6 @@ ConfigView* FindView(std::vector<ConfigView>& views, std::string_view section) {
   return nullptr;
 }
 
-
 std::string QuoteIfNeeded(const std::string& s) {
   bool plain = !s.empty();
   for (char c : s) {
@@ -105,15 +104,16 @@ void EmitFields(const ConfigView& view, const std::vector<const BoundField*>& fi
 // and a dotted key names a nested field directly (lidar_odom.search.x: 1).
 // Keys repeated in either spelling are errors.
 Status LoadSection(const YAML::Node& section, const std::string& source, ConfigView& view) {
-  return ForEachYamlLeaf(section, source, view.section(), [&](const YAML::Node& key_node, const std::string& key,
-                                                              const YAML::Node& value) -> Status {
-    if (!value.IsScalar()) {
-      return ParseError(source, YamlLine(value), view.section() + "." + key + ": expected a single value");
-    }
-    Status s = view.SetFromText(key, value.Scalar());
-    if (!s.ok()) return ParseError(source, YamlLine(key_node), s.message());
-    return Status::Ok();
-  });
+  return ForEachYamlLeaf(section, source, view.section(),
+                         [&](const YAML::Node& key_node, const std::string& key, const YAML::Node& value) -> Status {
+                           if (!value.IsScalar()) {
+                             return ParseError(source, YamlLine(value),
+                                               view.section() + "." + key + ": expected a single value");
+                           }
+                           Status s = view.SetFromText(key, value.Scalar());
+                           if (!s.ok()) return ParseError(source, YamlLine(key_node), s.message());
+                           return Status::Ok();
+                         });
 }
 
 }  // namespace
@@ -128,22 +128,22 @@ Status LoadConfigYamlText(std::string_view yaml_text, const std::string& source,
   }
   if (root.IsNull()) return Status::Ok();  // empty file: all defaults
   if (!root.IsMap()) return ParseError(source, YamlLine(root), "expected a mapping of sections at the top level");
-  return ForEachYamlKey(root, source, "", [&](const YAML::Node& key_node, const std::string& name,
-                                              const YAML::Node& section) -> Status {
-    ConfigView* view = FindView(views, name);
-    if (view == nullptr) {
-      if (allow_unknown_sections) return Status::Ok();
-      std::string known;
-      for (const auto& v : views) known += (known.empty() ? "" : ", ") + v.section();
-      return ParseError(source, YamlLine(key_node),
-                        "unknown section '" + name + "' (expected one of: " + known + ")");
-    }
-    if (section.IsNull()) return Status::Ok();
-    if (!section.IsMap()) {
-      return ParseError(source, YamlLine(section), "section '" + name + "' must be a mapping of key: value");
-    }
-    return LoadSection(section, source, *view);
-  });
+  return ForEachYamlKey(
+      root, source, "", [&](const YAML::Node& key_node, const std::string& name, const YAML::Node& section) -> Status {
+        ConfigView* view = FindView(views, name);
+        if (view == nullptr) {
+          if (allow_unknown_sections) return Status::Ok();
+          std::string known;
+          for (const auto& v : views) known += (known.empty() ? "" : ", ") + v.section();
+          return ParseError(source, YamlLine(key_node),
+                            "unknown section '" + name + "' (expected one of: " + known + ")");
+        }
+        if (section.IsNull()) return Status::Ok();
+        if (!section.IsMap()) {
+          return ParseError(source, YamlLine(section), "section '" + name + "' must be a mapping of key: value");
+        }
+        return LoadSection(section, source, *view);
+      });
 }
 
 Status LoadConfigYamlFile(const std::string& path, std::vector<ConfigView>& views, bool allow_unknown_sections) {

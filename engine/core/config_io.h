@@ -25,8 +25,7 @@ namespace locstudio {
 // skipped (for files that carry other things too, e.g. a project file).
 Status LoadConfigYamlText(std::string_view yaml_text, const std::string& source, std::vector<ConfigView>& views,
                           bool allow_unknown_sections = false);
-Status LoadConfigYamlFile(const std::string& path, std::vector<ConfigView>& views,
-                          bool allow_unknown_sections = false);
+Status LoadConfigYamlFile(const std::string& path, std::vector<ConfigView>& views, bool allow_unknown_sections = false);
 
 // Applies "section.key=value" (the section may be omitted when only one view
 // has that key).

@@ -65,12 +65,9 @@ Eigen::Vector3d Pose2::Log() const {
   return {(a * x_ + b * y_) / det, (-b * x_ + a * y_) / det, th};
 }
 
-Pose2 Pose2::Interpolate(const Pose2& a, const Pose2& b, double t) {
-  return a * Exp(t * (a.Inverse() * b).Log());
-}
+Pose2 Pose2::Interpolate(const Pose2& a, const Pose2& b, double t) { return a * Exp(t * (a.Inverse() * b).Log()); }
 
-Pose3::Pose3(const Eigen::Quaterniond& rotation, const Eigen::Vector3d& translation)
-    : q_(rotation), t_(translation) {
+Pose3::Pose3(const Eigen::Quaterniond& rotation, const Eigen::Vector3d& translation) : q_(rotation), t_(translation) {
   // Normalize only what is not already unit length, so a quaternion read
   // back from a file keeps its exact bits.
   if (std::abs(q_.squaredNorm() - 1.0) > 8.0 * std::numeric_limits<double>::epsilon()) q_.normalize();
@@ -81,8 +78,7 @@ Pose3 Pose3::FromMatrix(const Eigen::Matrix4d& m) {
 }
 
 Pose3 Pose3::FromPose2(const Pose2& p) {
-  return {Eigen::Quaterniond(Eigen::AngleAxisd(p.yaw(), Eigen::Vector3d::UnitZ())),
-          Eigen::Vector3d(p.x(), p.y(), 0.0)};
+  return {Eigen::Quaterniond(Eigen::AngleAxisd(p.yaw(), Eigen::Vector3d::UnitZ())), Eigen::Vector3d(p.x(), p.y(), 0.0)};
 }
 
 Eigen::Matrix4d Pose3::Matrix() const {

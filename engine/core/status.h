@@ -56,7 +56,7 @@ Status ParseError(const std::string& file, long line, const std::string& what);
 template <typename T>
 class [[nodiscard]] Expected {
  public:
-  Expected(T value) : data_(std::move(value)) {}  // NOLINT(google-explicit-constructor)
+  Expected(T value) : data_(std::move(value)) {}        // NOLINT(google-explicit-constructor)
   Expected(Status status) : data_(std::move(status)) {  // NOLINT(google-explicit-constructor)
     LS_CHECK(!std::get<Status>(data_).ok()) << "Expected constructed from an OK status";
   }
@@ -93,10 +93,10 @@ class [[nodiscard]] Expected {
 }  // namespace locstudio
 
 // Returns the status from the enclosing function when it is not OK.
-#define LS_RETURN_IF_ERROR(expr)                 \
-  do {                                           \
-    ::locstudio::Status ls_status_ = (expr);     \
-    if (!ls_status_.ok()) return ls_status_;     \
+#define LS_RETURN_IF_ERROR(expr)             \
+  do {                                       \
+    ::locstudio::Status ls_status_ = (expr); \
+    if (!ls_status_.ok()) return ls_status_; \
   } while (false)
 
 #define LS_CONCAT_INNER(a, b) a##b

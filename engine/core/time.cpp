@@ -6,9 +6,7 @@
 
 namespace locstudio {
 
-Timestamp SecondsToStamp(double seconds) {
-  return static_cast<Timestamp>(std::llround(seconds * 1e9));
-}
+Timestamp SecondsToStamp(double seconds) { return static_cast<Timestamp>(std::llround(seconds * 1e9)); }
 
 double StampToSeconds(Timestamp stamp) {
   const Timestamp whole = stamp / kNanosPerSecond;

@@ -30,11 +30,11 @@ using carmen_internal::kMaxRangeM;
 using carmen_internal::Record;
 using carmen_internal::ShowToken;
 
-constexpr double kDefaultRangeMaxM = 80.0;       // readlog.c: config.maximum_range = 80.0
-constexpr Duration kRepairStepNs = 1'000'000;    // 1 ms after the previous stamp
-constexpr Duration kSynthStepNs = 100'000'000;   // nominal 100 ms per line
-constexpr double kMountTolM = 0.05;              // "laser pose = odom (+) constant" tolerance, above
-constexpr double kMountTolRad = 0.02;            // the ~6 significant digits CARMEN prints
+constexpr double kDefaultRangeMaxM = 80.0;      // readlog.c: config.maximum_range = 80.0
+constexpr Duration kRepairStepNs = 1'000'000;   // 1 ms after the previous stamp
+constexpr Duration kSynthStepNs = 100'000'000;  // nominal 100 ms per line
+constexpr double kMountTolM = 0.05;             // "laser pose = odom (+) constant" tolerance, above
+constexpr double kMountTolRad = 0.02;           // the ~6 significant digits CARMEN prints
 
 // Chains raw odometry increments across the re-anchoring ODOM lines of
 // corrected logs: an anchor moves the logged frame, not the robot.
@@ -100,7 +100,7 @@ std::vector<Timestamp> AssignStamps(const std::vector<Record>& records, SensorLo
 
 struct LaserSetup {
   Pose2 T_base_laser;
-  Pose2 pose_field_mount;  // laser pose field = T_world_base * this
+  Pose2 pose_field_mount;         // laser pose field = T_world_base * this
   bool pose_is_odometry = false;  // the pose field is odom (+) pose_field_mount on every line
   float range_max_m = static_cast<float>(kDefaultRangeMaxM);
 };
@@ -118,7 +118,8 @@ Expected<LaserSetup> SetupLaser(bool rear, const std::vector<Record>& records, c
     return it == log.params.end() ? nullptr : &it->second;
   };
   auto bad = [&](const std::string& name, const std::string& what) {
-    return ParseError(path, param_lines.at(name), "PARAM " + name + ": " + what + ", got '" + ShowToken(*param(name)) + "'");
+    return ParseError(path, param_lines.at(name),
+                      "PARAM " + name + ": " + what + ", got '" + ShowToken(*param(name)) + "'");
   };
   LaserSetup setup;
   if (const std::string* v = param("robot_" + side + "_laser_max")) {
@@ -164,7 +165,8 @@ std::string LogName(const std::string& path) {
   std::string name = std::filesystem::path(path).filename().string();
   for (const char* ext : {".gz", ".log", ".clf", ".txt"}) {
     const std::string e = ext;
-    if (name.size() > e.size() && name.compare(name.size() - e.size(), e.size(), e) == 0) name.resize(name.size() - e.size());
+    if (name.size() > e.size() && name.compare(name.size() - e.size(), e.size(), e) == 0)
+      name.resize(name.size() - e.size());
   }
   return name;
 }
@@ -198,14 +200,16 @@ Status ReadLines(TextReader& reader, const CarmenReadOptions& options, const Pro
     }
     const std::string_view word = tokens[0];
     if (word == "PARAM") {
-      if (tokens.size() < 3) return reader.Error("PARAM: expected 'PARAM name value', got " + std::to_string(tokens.size()) + " fields");
+      if (tokens.size() < 3)
+        return reader.Error("PARAM: expected 'PARAM name value', got " + std::to_string(tokens.size()) + " fields");
       const std::string name(tokens[1]);
       log->params[name] = std::string(tokens[2]);
       out->param_lines[name] = reader.line_number();
       continue;
     }
     std::vector<Record>& records = out->records;
-    if (word == "NEFF" && !records.empty() && !records.back().is_laser && records.back().line == reader.line_number() - 1) {
+    if (word == "NEFF" && !records.empty() && !records.back().is_laser &&
+        records.back().line == reader.line_number() - 1) {
       records.back().anchor = true;
     }
     const carmen_internal::LineWord kind = carmen_internal::ClassifyLine(word);
@@ -294,7 +298,8 @@ EventsAdded AddEvents(std::vector<Record>& records, const std::vector<Timestamp>
 
 }  // namespace
 
-Expected<SensorLog> ReadCarmenLog(const std::string& path, const CarmenReadOptions& options, const ProgressFn& progress) {
+Expected<SensorLog> ReadCarmenLog(const std::string& path, const CarmenReadOptions& options,
+                                  const ProgressFn& progress) {
   LS_ASSIGN_OR_RETURN(std::unique_ptr<TextReader> reader, TextReader::Open(path));
   SensorLog log;
   log.name = LogName(path);
@@ -317,12 +322,11 @@ Expected<SensorLog> ReadCarmenLog(const std::string& path, const CarmenReadOptio
   // 3. The events, with ground truth where the scan poses are ground truth.
   const bool has_anchors = std::any_of(records.begin(), records.end(), [](const Record& r) { return r.anchor; });
   const bool chain_odometry = options.raw_odometry && has_anchors;
-  const EventsAdded added =
-      AddEvents(records, stamps, front, back, ScanPosesAreTruth(options, has_anchors, front),
-                ScanPosesAreTruth(options, has_anchors, back), chain_odometry, &log);
+  const EventsAdded added = AddEvents(records, stamps, front, back, ScanPosesAreTruth(options, has_anchors, front),
+                                      ScanPosesAreTruth(options, has_anchors, back), chain_odometry, &log);
   if (added.any_truth) {
-    log.params["locstudio.ground_truth"] = has_anchors ? "scan poses (corrected; odometry re-anchored at the scans)"
-                                                       : "scan poses";
+    log.params["locstudio.ground_truth"] =
+        has_anchors ? "scan poses (corrected; odometry re-anchored at the scans)" : "scan poses";
   } else if (added.any_odometry_only) {
     log.params["locstudio.ground_truth"] = "none: the scan poses are the odometry plus the laser mount";
   }

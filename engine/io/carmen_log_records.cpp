@@ -52,7 +52,8 @@ class Cursor {
     if (!ok()) return 0;
     const std::optional<long long> v = ParseInt(t);
     if (!v || *v < 0 || static_cast<unsigned long long>(*v) > remaining()) {
-      Fail(std::string(field) + ": expected a count between 0 and " + std::to_string(remaining()) + " (the fields left on the line), got '" + ShowToken(t) + "'");
+      Fail(std::string(field) + ": expected a count between 0 and " + std::to_string(remaining()) +
+           " (the fields left on the line), got '" + ShowToken(t) + "'");
       return 0;
     }
     return static_cast<std::size_t>(*v);

@@ -66,9 +66,11 @@ void AppendScan(std::string* out, const LaserScan& s, const Pose2& base, float s
 }
 
 Expected<std::string> Gzip(const std::string& text, const std::string& path) {
-  if (text.size() > std::numeric_limits<uInt>::max() / 2) return Unsupported(path + ": log too large to gzip in one piece");
+  if (text.size() > std::numeric_limits<uInt>::max() / 2)
+    return Unsupported(path + ": log too large to gzip in one piece");
   z_stream zs{};
-  if (deflateInit2(&zs, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) return IoError(path + ": cannot start gzip");
+  if (deflateInit2(&zs, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+    return IoError(path + ": cannot start gzip");
   std::string out(deflateBound(&zs, static_cast<uLong>(text.size())), '\0');
   zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
   zs.avail_in = static_cast<uInt>(text.size());
@@ -94,16 +96,22 @@ Status WriteCarmenLog(const std::string& path, const SensorLog& log) {
     std::optional<LaserScan>& f = first[s->sensor == "rear" ? 1 : 0];
     if (!f) f = *s;
     if (!SamePose(f->T_base_laser, s->T_base_laser)) {
-      return InvalidArgument(path + ": laser '" + s->sensor + "' changes T_base_laser at stamp " + FormatSeconds(s->stamp) + "; a CARMEN log holds one mount per laser");
+      return InvalidArgument(path + ": laser '" + s->sensor + "' changes T_base_laser at stamp " +
+                             FormatSeconds(s->stamp) + "; a CARMEN log holds one mount per laser");
     }
   }
-  std::string out = "# CARMEN log written by locstudio\n# message formats defined: PARAM ODOM FLASER RLASER ROBOTLASER1 ROBOTLASER2\n";
+  std::string out =
+      "# CARMEN log written by locstudio\n# message formats defined: PARAM ODOM FLASER RLASER ROBOTLASER1 "
+      "ROBOTLASER2\n";
   std::map<std::string, std::string> params;
   for (const auto& [k, v] : log.params) {
     if (k.rfind("locstudio.", 0) == 0) continue;
-    const bool plain = !k.empty() && !v.empty() && k.find_first_of(" \t\r\n") == std::string::npos && v.find_first_of(" \t\r\n") == std::string::npos && k[0] != '#';
-    if (plain) params[k] = v;
-    else out += "# skipped a PARAM whose name or value is empty or has spaces\n";
+    const bool plain = !k.empty() && !v.empty() && k.find_first_of(" \t\r\n") == std::string::npos &&
+                       v.find_first_of(" \t\r\n") == std::string::npos && k[0] != '#';
+    if (plain)
+      params[k] = v;
+    else
+      out += "# skipped a PARAM whose name or value is empty or has spaces\n";
   }
   for (int i = 0; i < 2; ++i) {
     if (!first[i]) continue;

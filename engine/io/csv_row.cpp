@@ -99,8 +99,7 @@ Status CsvRow::Error(const std::string& what) const { return ParseError(file_, l
 
 Status CsvRow::ExpectSize(std::size_t count, const std::string& layout) const {
   if (fields_.size() == count) return Status::Ok();
-  return Error("expected " + std::to_string(count) + " fields (" + layout + "), got " +
-               std::to_string(fields_.size()));
+  return Error("expected " + std::to_string(count) + " fields (" + layout + "), got " + std::to_string(fields_.size()));
 }
 
 Status CsvRow::Read(std::size_t i, std::string_view column, std::int64_t* out) const {

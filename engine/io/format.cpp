@@ -21,10 +21,10 @@ struct NameEntry {
   const char* name;
 };
 constexpr NameEntry kNames[] = {
-    {FileFormat::kCarmenLog, "carmen"},        {FileFormat::kTumRgbdFolder, "tum-rgbd"},
-    {FileFormat::kNativeDataset, "native"},    {FileFormat::kTumTrajectory, "tum"},
-    {FileFormat::kKittiPoses, "kitti"},        {FileFormat::kMapServerYaml, "map"},
-    {FileFormat::kMapImage, "map-image"},      {FileFormat::kGtPointsCsv, "gt-points"},
+    {FileFormat::kCarmenLog, "carmen"},     {FileFormat::kTumRgbdFolder, "tum-rgbd"},
+    {FileFormat::kNativeDataset, "native"}, {FileFormat::kTumTrajectory, "tum"},
+    {FileFormat::kKittiPoses, "kitti"},     {FileFormat::kMapServerYaml, "map"},
+    {FileFormat::kMapImage, "map-image"},   {FileFormat::kGtPointsCsv, "gt-points"},
 };
 
 std::string Lower(std::string s) {
@@ -105,8 +105,10 @@ Expected<SensorLog> LoadSensorLog(const std::string& path, FileFormat format) {
   }
   std::error_code ec;
   if (!fs::exists(path, ec)) return NotFound(path + ": no such file or folder");
-  return Unsupported(path + ": not a sensor log (expected a CARMEN log, a TUM RGB-D folder or a locstudio dataset "
-                            "folder; detected: " + FileFormatName(format) + ")");
+  return Unsupported(path +
+                     ": not a sensor log (expected a CARMEN log, a TUM RGB-D folder or a locstudio dataset "
+                     "folder; detected: " +
+                     FileFormatName(format) + ")");
 }
 
 Trajectory GroundTruthTrajectory(const SensorLog& log) {
@@ -139,8 +141,9 @@ Expected<Trajectory> LoadTrajectory(const std::string& path, FileFormat format) 
     default: {
       std::error_code ec;
       if (!fs::exists(path, ec)) return NotFound(path + ": no such file");
-      return Unsupported(path + ": not a trajectory (expected TUM 't tx ty tz qx qy qz qw' lines, KITTI 3x4 "
-                                "poses, or a log with ground truth; detected: " +
+      return Unsupported(path +
+                         ": not a trajectory (expected TUM 't tx ty tz qx qy qz qw' lines, KITTI 3x4 "
+                         "poses, or a log with ground truth; detected: " +
                          FileFormatName(format) + ")");
     }
   }

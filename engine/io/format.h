@@ -15,14 +15,14 @@ namespace locstudio {
 
 enum class FileFormat {
   kUnknown,
-  kCarmenLog,        // *.log, *.clf, optionally gzip
-  kTumRgbdFolder,    // folder with rgb.txt + depth.txt
-  kNativeDataset,    // folder with dataset.yaml
-  kTumTrajectory,    // 8 columns: t tx ty tz qx qy qz qw
-  kKittiPoses,       // 12 columns: 3x4 row-major
-  kMapServerYaml,    // map_server YAML (image: ..., resolution: ...)
-  kMapImage,         // bare PGM/PNG occupancy image
-  kGtPointsCsv,      // name,stamp_s,x_m,y_m,yaw_deg
+  kCarmenLog,      // *.log, *.clf, optionally gzip
+  kTumRgbdFolder,  // folder with rgb.txt + depth.txt
+  kNativeDataset,  // folder with dataset.yaml
+  kTumTrajectory,  // 8 columns: t tx ty tz qx qy qz qw
+  kKittiPoses,     // 12 columns: 3x4 row-major
+  kMapServerYaml,  // map_server YAML (image: ..., resolution: ...)
+  kMapImage,       // bare PGM/PNG occupancy image
+  kGtPointsCsv,    // name,stamp_s,x_m,y_m,yaw_deg
 };
 
 const char* FileFormatName(FileFormat format);  // "carmen", "tum", ...

@@ -71,7 +71,9 @@ Expected<std::vector<GroundTruthPoint>> ReadGtPointsCsv(const std::string& path)
     points.push_back(std::move(p));
   }
   LS_RETURN_IF_ERROR(reader->status());
-  if (!seen_header) return ParseError(path, reader->line_number(), std::string("expected the header '") + kHeader + "', got an empty file");
+  if (!seen_header)
+    return ParseError(path, reader->line_number(),
+                      std::string("expected the header '") + kHeader + "', got an empty file");
   return points;
 }
 

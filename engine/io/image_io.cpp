@@ -60,8 +60,7 @@ Expected<Image> FromMat(const cv::Mat& m, const std::string& path) {
     return Unsupported(path + ": unsupported pixel depth (expected 8 or 16 bits per channel)");
   }
   if (m.channels() != 1 && m.channels() != 3 && m.channels() != 4) {
-    return Unsupported(path + ": unsupported channel count " + std::to_string(m.channels()) +
-                       " (expected 1, 3 or 4)");
+    return Unsupported(path + ": unsupported channel count " + std::to_string(m.channels()) + " (expected 1, 3 or 4)");
   }
   Image image;
   image.width = m.cols;
@@ -108,8 +107,9 @@ Expected<Image> ReadImage(const std::string& path) {
   }
   long long w = 0, h = 0;
   if (PngSize(bytes, &w, &h) && (w <= 0 || h <= 0 || w > kMaxSide || h > kMaxSide || w * h > kMaxPixels)) {
-    return ParseError(path, 0, "expected a PNG of at most " + std::to_string(kMaxSide) + " pixels a side, got " +
-                                   std::to_string(w) + " x " + std::to_string(h));
+    return ParseError(path, 0,
+                      "expected a PNG of at most " + std::to_string(kMaxSide) + " pixels a side, got " +
+                          std::to_string(w) + " x " + std::to_string(h));
   }
   try {
     const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
@@ -133,13 +133,14 @@ Status WritePng(const std::string& path, const Image& image) {
   const std::size_t expected =
       static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * image.BytesPerPixel();
   if (image.data.size() != expected) {
-    return InvalidArgument(path + ": image buffer holds " + std::to_string(image.data.size()) +
-                           " bytes, expected " + std::to_string(expected));
+    return InvalidArgument(path + ": image buffer holds " + std::to_string(image.data.size()) + " bytes, expected " +
+                           std::to_string(expected));
   }
   std::vector<uchar> encoded;
   try {
     const int type = CV_MAKETYPE(image.type == PixelType::kU8 ? CV_8U : CV_16U, image.channels);
-    const cv::Mat m = image.type == PixelType::kU8 ? ToMat<std::uint8_t>(image, type) : ToMat<std::uint16_t>(image, type);
+    const cv::Mat m =
+        image.type == PixelType::kU8 ? ToMat<std::uint8_t>(image, type) : ToMat<std::uint16_t>(image, type);
     if (!cv::imencode(".png", m, encoded)) return IoError(path + ": PNG encoding failed");
   } catch (const cv::Exception& e) {
     return IoError(path + ": PNG encoding failed: " + e.what());

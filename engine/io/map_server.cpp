@@ -54,9 +54,12 @@ Expected<RawImage> DecodePgm(const std::string& bytes, const std::string& path) 
   const bool ascii = bytes[1] == '2';
   std::size_t pos = 2;
   const auto line_of = [&](std::size_t at) {
-    return 1 + static_cast<long>(std::count(bytes.begin(), bytes.begin() + static_cast<long>(std::min(at, bytes.size())), '\n'));
+    return 1 + static_cast<long>(
+                   std::count(bytes.begin(), bytes.begin() + static_cast<long>(std::min(at, bytes.size())), '\n'));
   };
-  const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; };
+  const auto is_space = [](char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
+  };
   const auto next_int = [&](const char* field, long long lo, long long hi, long long* out) -> Status {
     while (pos < bytes.size() && (is_space(bytes[pos]) || bytes[pos] == '#')) {
       if (bytes[pos] == '#') {
@@ -70,8 +73,9 @@ Expected<RawImage> DecodePgm(const std::string& bytes, const std::string& path) 
     const std::string_view tok(bytes.data() + start, pos - start);
     const std::optional<long long> v = ParseInt(tok);
     if (!v || *v < lo || *v > hi) {
-      return ParseError(path, line_of(start), std::string("PGM: expected ") + field + " in [" + std::to_string(lo) + ", " +
-                                                  std::to_string(hi) + "], got " + (tok.empty() ? "end of file" : "'" + Show(tok) + "'"));
+      return ParseError(path, line_of(start),
+                        std::string("PGM: expected ") + field + " in [" + std::to_string(lo) + ", " +
+                            std::to_string(hi) + "], got " + (tok.empty() ? "end of file" : "'" + Show(tok) + "'"));
     }
     *out = *v;
     return Status::Ok();
@@ -80,8 +84,11 @@ Expected<RawImage> DecodePgm(const std::string& bytes, const std::string& path) 
   LS_RETURN_IF_ERROR(next_int("width", 1, kMaxSide, &w));
   LS_RETURN_IF_ERROR(next_int("height", 1, kMaxSide, &h));
   LS_RETURN_IF_ERROR(next_int("maxval", 1, 65535, &maxval));
-  if (w * h > kMaxCells) return ParseError(path, line_of(pos), "PGM: " + std::to_string(w) + "x" + std::to_string(h) + " is too large for a map");
-  if (pos >= bytes.size() || !is_space(bytes[pos])) return ParseError(path, line_of(pos), "PGM: expected whitespace after maxval");
+  if (w * h > kMaxCells)
+    return ParseError(path, line_of(pos),
+                      "PGM: " + std::to_string(w) + "x" + std::to_string(h) + " is too large for a map");
+  if (pos >= bytes.size() || !is_space(bytes[pos]))
+    return ParseError(path, line_of(pos), "PGM: expected whitespace after maxval");
   ++pos;
   RawImage img;
   img.width = static_cast<int>(w);
@@ -91,20 +98,26 @@ Expected<RawImage> DecodePgm(const std::string& bytes, const std::string& path) 
   if (!ascii) {
     const std::size_t bytes_per = maxval > 255 ? 2 : 1;
     if (bytes.size() - pos < cells * bytes_per) {
-      return ParseError(path, 0, "PGM: truncated pixel data, expected " + std::to_string(cells * bytes_per) + " bytes, got " + std::to_string(bytes.size() - pos));
+      return ParseError(path, 0,
+                        "PGM: truncated pixel data, expected " + std::to_string(cells * bytes_per) + " bytes, got " +
+                            std::to_string(bytes.size() - pos));
     }
     img.data.resize(cells);
     const auto* p = reinterpret_cast<const unsigned char*>(bytes.data() + pos);
     for (std::size_t i = 0; i < cells; ++i) {
       img.data[i] = bytes_per == 1 ? p[i] : static_cast<std::uint16_t>((p[2 * i] << 8) | p[2 * i + 1]);
       if (img.data[i] > maxval) {
-        return ParseError(path, 0, "PGM: pixel " + std::to_string(i) + " is " + std::to_string(img.data[i]) + ", above maxval " + std::to_string(maxval));
+        return ParseError(path, 0,
+                          "PGM: pixel " + std::to_string(i) + " is " + std::to_string(img.data[i]) + ", above maxval " +
+                              std::to_string(maxval));
       }
     }
     return img;
   }
   if ((bytes.size() - pos + 1) / 2 < cells) {  // each value needs a digit and a separator
-    return ParseError(path, line_of(pos), "PGM: truncated pixel data, " + std::to_string(cells) + " values cannot fit in the rest of the file");
+    return ParseError(
+        path, line_of(pos),
+        "PGM: truncated pixel data, " + std::to_string(cells) + " values cannot fit in the rest of the file");
   }
   img.data.resize(cells);
   for (std::size_t i = 0; i < cells; ++i) {
@@ -117,7 +130,8 @@ Expected<RawImage> DecodePgm(const std::string& bytes, const std::string& path) 
 
 // PNG and whatever else OpenCV decodes (8- or 16-bit, 1 to 4 channels).
 Expected<RawImage> DecodeWithOpenCv(const std::string& bytes, const std::string& path) {
-  if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) return ParseError(path, 0, "image file is too large for a map");
+  if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    return ParseError(path, 0, "image file is too large for a map");
   cv::Mat m;
   try {
     const cv::Mat buf(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
@@ -127,14 +141,16 @@ Expected<RawImage> DecodeWithOpenCv(const std::string& bytes, const std::string&
   }
   if (m.empty()) return ParseError(path, 0, "cannot decode image (expected PGM, PNG or another format OpenCV reads)");
   if (m.depth() != CV_8U && m.depth() != CV_16U) return Unsupported(path + ": only 8- and 16-bit images can be maps");
-  if (m.channels() < 1 || m.channels() > 4) return Unsupported(path + ": " + std::to_string(m.channels()) + " channels");
+  if (m.channels() < 1 || m.channels() > 4)
+    return Unsupported(path + ": " + std::to_string(m.channels()) + " channels");
   if (static_cast<long long>(m.rows) * m.cols > kMaxCells) return ParseError(path, 0, "image is too large for a map");
   RawImage img;
   img.width = m.cols;
   img.height = m.rows;
   img.channels = m.channels();
   img.maxval = m.depth() == CV_8U ? 255 : 65535;
-  img.data.resize(static_cast<std::size_t>(m.rows) * static_cast<std::size_t>(m.cols) * static_cast<std::size_t>(img.channels));
+  img.data.resize(static_cast<std::size_t>(m.rows) * static_cast<std::size_t>(m.cols) *
+                  static_cast<std::size_t>(img.channels));
   std::size_t k = 0;
   for (int r = 0; r < m.rows; ++r) {
     for (int c = 0; c < m.cols * img.channels; ++c) {
@@ -161,12 +177,19 @@ std::int8_t CellValue(double color_avg, double alpha, double maxval, const MapSe
 }
 
 Status ValidateMetadata(const MapServerMetadata& md, const std::string& where) {
-  if (!(md.resolution_m > 0.0) || !std::isfinite(md.resolution_m)) return InvalidArgument(where + "resolution must be > 0, got " + Num(md.resolution_m));
-  if (!(md.free_thresh >= 0.0 && md.free_thresh <= 1.0)) return InvalidArgument(where + "free_thresh must be in [0, 1], got " + Num(md.free_thresh));
-  if (!(md.occupied_thresh >= 0.0 && md.occupied_thresh <= 1.0)) return InvalidArgument(where + "occupied_thresh must be in [0, 1], got " + Num(md.occupied_thresh));
-  if (!(md.free_thresh < md.occupied_thresh)) return InvalidArgument(where + "free_thresh (" + Num(md.free_thresh) + ") must be below occupied_thresh (" + Num(md.occupied_thresh) + ")");
-  if (md.mode != "trinary" && md.mode != "scale" && md.mode != "raw") return InvalidArgument(where + "mode must be trinary, scale or raw, got '" + md.mode + "'");
-  if (!std::isfinite(md.origin.x()) || !std::isfinite(md.origin.y()) || !std::isfinite(md.origin.yaw())) return InvalidArgument(where + "origin must be finite");
+  if (!(md.resolution_m > 0.0) || !std::isfinite(md.resolution_m))
+    return InvalidArgument(where + "resolution must be > 0, got " + Num(md.resolution_m));
+  if (!(md.free_thresh >= 0.0 && md.free_thresh <= 1.0))
+    return InvalidArgument(where + "free_thresh must be in [0, 1], got " + Num(md.free_thresh));
+  if (!(md.occupied_thresh >= 0.0 && md.occupied_thresh <= 1.0))
+    return InvalidArgument(where + "occupied_thresh must be in [0, 1], got " + Num(md.occupied_thresh));
+  if (!(md.free_thresh < md.occupied_thresh))
+    return InvalidArgument(where + "free_thresh (" + Num(md.free_thresh) + ") must be below occupied_thresh (" +
+                           Num(md.occupied_thresh) + ")");
+  if (md.mode != "trinary" && md.mode != "scale" && md.mode != "raw")
+    return InvalidArgument(where + "mode must be trinary, scale or raw, got '" + md.mode + "'");
+  if (!std::isfinite(md.origin.x()) || !std::isfinite(md.origin.y()) || !std::isfinite(md.origin.yaw()))
+    return InvalidArgument(where + "origin must be finite");
   return Status::Ok();
 }
 
@@ -186,7 +209,9 @@ OccupancyGrid ToGrid(const RawImage& img, const MapServerMetadata& md) {
   }
   for (int row = 0; row < img.height; ++row) {
     for (int col = 0; col < img.width; ++col) {
-      const std::size_t at = (static_cast<std::size_t>(row) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(col)) * static_cast<std::size_t>(ch);
+      const std::size_t at =
+          (static_cast<std::size_t>(row) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(col)) *
+          static_cast<std::size_t>(ch);
       std::int8_t v = 0;
       if (ch == 1) {
         v = lut[img.data[at]];
@@ -221,8 +246,9 @@ Status ParseOrigin(const YAML::Node& v, const std::string& path, long line, MapS
   for (std::size_t i = 0; i < 3; ++i) {
     const std::optional<double> d = v[i].IsScalar() ? ParseDouble(v[i].Scalar()) : std::nullopt;
     if (!d) {
-      return ParseError(path, line, "origin: expected [x, y, yaw] numbers, got '" +
-                                        Show(v[i].IsScalar() ? v[i].Scalar() : "(not a scalar)") + "'");
+      return ParseError(path, line,
+                        "origin: expected [x, y, yaw] numbers, got '" +
+                            Show(v[i].IsScalar() ? v[i].Scalar() : "(not a scalar)") + "'");
     }
     o[i] = *d;
   }
@@ -288,9 +314,9 @@ Expected<MapServerMetadata> ParseYaml(const std::string& text, const std::string
       if (seen.count(required) == 0) return ParseError(path, 0, std::string("missing required key '") + required + "'");
     }
     if (!(md.free_thresh < md.occupied_thresh)) {
-      return ParseError(path, lines.thresholds,
-                        "free_thresh (" + Num(md.free_thresh) + ") must be below occupied_thresh (" +
-                            Num(md.occupied_thresh) + ")");
+      return ParseError(
+          path, lines.thresholds,
+          "free_thresh (" + Num(md.free_thresh) + ") must be below occupied_thresh (" + Num(md.occupied_thresh) + ")");
     }
   } catch (const YAML::Exception& e) {
     return ParseError(path, e.mark.line + 1, "invalid YAML: " + e.msg);
@@ -307,14 +333,17 @@ Expected<MapServerMetadata> ParseYaml(const std::string& text, const std::string
 
 Expected<OccupancyGrid> ReadMapServerMap(const std::string& yaml_path, MapServerMetadata* metadata_out) {
   LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(yaml_path));
-  if (text.size() > kMaxYamlBytes) return ParseError(yaml_path, 0, "too large for a map YAML (" + std::to_string(text.size()) + " bytes)");
+  if (text.size() > kMaxYamlBytes)
+    return ParseError(yaml_path, 0, "too large for a map YAML (" + std::to_string(text.size()) + " bytes)");
   long image_line = 0;
   LS_ASSIGN_OR_RETURN(const MapServerMetadata md, ParseYaml(text, yaml_path, &image_line));
   const std::filesystem::path image(md.image);
-  const std::string image_path = image.is_absolute() ? image.string() : (std::filesystem::path(yaml_path).parent_path() / image).string();
+  const std::string image_path =
+      image.is_absolute() ? image.string() : (std::filesystem::path(yaml_path).parent_path() / image).string();
   Expected<RawImage> img = DecodeImageFile(image_path);
   if (!img.ok()) {
-    return Status(img.status().code(), yaml_path + ":" + std::to_string(image_line) + ": image '" + Show(md.image) + "': " + img.status().message());
+    return Status(img.status().code(), yaml_path + ":" + std::to_string(image_line) + ": image '" + Show(md.image) +
+                                           "': " + img.status().message());
   }
   if (metadata_out != nullptr) *metadata_out = md;
   return ToGrid(*img, md);
@@ -348,11 +377,12 @@ Status WriteMapServerMap(const std::string& yaml_path, const OccupancyGrid& grid
   };
   const int occupied = pick({flip(0)}, OccupancyGrid::kOccupied);
   const int free = pick({flip(254), flip(255)}, OccupancyGrid::kFree);
-  const int unknown = md.mode == "trinary" ? pick({flip(205), grey_for(0.5 * (md.free_thresh + md.occupied_thresh))}, OccupancyGrid::kUnknown)
+  const int unknown = md.mode == "trinary" ? pick({flip(205), grey_for(0.5 * (md.free_thresh + md.occupied_thresh))},
+                                                  OccupancyGrid::kUnknown)
                                            : flip(205);  // scale: no grey means unknown without alpha
   if (md.mode != "raw" && (occupied < 0 || free < 0 || unknown < 0)) {
-    return InvalidArgument(yaml_path + ": thresholds free " + Num(md.free_thresh) + ", occupied " + Num(md.occupied_thresh) +
-                           " leave no grey level for one of free, occupied, unknown");
+    return InvalidArgument(yaml_path + ": thresholds free " + Num(md.free_thresh) + ", occupied " +
+                           Num(md.occupied_thresh) + " leave no grey level for one of free, occupied, unknown");
   }
   std::uint8_t lut[256];  // cell value + 1 -> grey; index 0 and > 101 unknown
   for (int v = -1; v <= 100; ++v) {
@@ -360,7 +390,10 @@ Status WriteMapServerMap(const std::string& yaml_path, const OccupancyGrid& grid
     if (md.mode == "raw") {
       g = v < 0 ? 255 : v;
     } else if (md.mode == "scale") {
-      g = v < 0 ? unknown : v == 0 ? free : v == 100 ? occupied : grey_for(md.free_thresh + v / 100.0 * (md.occupied_thresh - md.free_thresh));
+      g = v < 0      ? unknown
+          : v == 0   ? free
+          : v == 100 ? occupied
+                     : grey_for(md.free_thresh + v / 100.0 * (md.occupied_thresh - md.free_thresh));
     } else if (v >= 0 && v <= std::rint(md.free_thresh * 100.0)) {
       g = free;
     } else if (v >= std::rint(md.occupied_thresh * 100.0)) {

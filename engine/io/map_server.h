@@ -28,9 +28,9 @@
 namespace locstudio {
 
 struct MapServerMetadata {
-  std::string image;            // as written in the YAML (relative to it)
-  double resolution_m = 0.05;   // m per pixel, > 0
-  Pose2 origin;                 // x, y, yaw of the lower-left corner
+  std::string image;           // as written in the YAML (relative to it)
+  double resolution_m = 0.05;  // m per pixel, > 0
+  Pose2 origin;                // x, y, yaw of the lower-left corner
   bool negate = false;
   double occupied_thresh = 0.65;  // in [0, 1], > free_thresh
   double free_thresh = 0.196;     // in [0, 1]

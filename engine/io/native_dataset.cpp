@@ -74,8 +74,8 @@ RowFn ExpectHeader(const std::string& expected) {
 Status ReadLaser(const NativeDatasetHeader::Laser& laser, Stream* out) {
   std::size_t max_ranges = 0;
   const auto header = [&](const CsvRow& row) -> Status {
-    const std::string fixed = Join({row.fields().begin(),
-                                    row.fields().begin() + static_cast<long>(std::min(row.size(), nl::kLaserFixedColumns))});
+    const std::string fixed = Join(
+        {row.fields().begin(), row.fields().begin() + static_cast<long>(std::min(row.size(), nl::kLaserFixedColumns))});
     bool ok = fixed == nl::kLaserFixedHeader;
     for (std::size_t i = nl::kLaserFixedColumns; ok && i < row.size(); ++i) {
       ok = row.field(i) == "r" + std::to_string(i - nl::kLaserFixedColumns);
@@ -216,8 +216,8 @@ Expected<std::vector<std::pair<std::size_t, std::size_t>>> ReadEventOrder(const 
     const Timestamp t = StampOf(st.events[i]);
     if (t < last) {
       return row.Error("expected events in time order, got the event of " + st.path + ":" +
-                       std::to_string(st.lines[i]) + " (" + std::to_string(t) + " ns) after the one of " +
-                       last_where + " (" + std::to_string(last) + " ns)");
+                       std::to_string(st.lines[i]) + " (" + std::to_string(t) + " ns) after the one of " + last_where +
+                       " (" + std::to_string(last) + " ns)");
     }
     last = t;
     last_where = st.path + ":" + std::to_string(st.lines[i]);
@@ -227,8 +227,9 @@ Expected<std::vector<std::pair<std::size_t, std::size_t>>> ReadEventOrder(const 
   LS_RETURN_IF_ERROR(ReadCsv(path, ExpectHeader(nl::kEventOrderHeader), order_row));
   for (std::size_t s = 0; s < streams.size(); ++s) {
     if (next[s] != streams[s].events.size()) {
-      return ParseError(path, 0, "expected " + std::to_string(streams[s].events.size()) + " '" + names[s] +
-                                     "' events, as " + streams[s].path + " holds, got " + std::to_string(next[s]));
+      return ParseError(path, 0,
+                        "expected " + std::to_string(streams[s].events.size()) + " '" + names[s] + "' events, as " +
+                            streams[s].path + " holds, got " + std::to_string(next[s]));
     }
   }
   return order;
@@ -254,8 +255,9 @@ Expected<SensorLog> ReadNativeDataset(const std::string& folder, const ProgressF
   for (std::size_t i = 0; i < n_lasers; ++i) {
     ReportProgress(progress, static_cast<double>(i) / steps, "reading laser scans");
     if (!fs::exists(streams[i].path, ec)) {
-      return ParseError(yaml_path, header.lasers[i].line, "laser '" + sensors[i] + "': expected its scans in " +
-                                                              nl::LaserFile(sensors[i]) + ", which does not exist");
+      return ParseError(
+          yaml_path, header.lasers[i].line,
+          "laser '" + sensors[i] + "': expected its scans in " + nl::LaserFile(sensors[i]) + ", which does not exist");
     }
     LS_RETURN_IF_ERROR(ReadLaser(header.lasers[i], &streams[i]));
   }

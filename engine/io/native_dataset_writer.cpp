@@ -91,9 +91,9 @@ Status AddScan(const LaserScan& s, Streams* out) {
                                   s.T_odom_base.x(), s.T_odom_base.y(), s.T_odom_base.yaw()},
                                  "laser scan '" + s.sensor + "'", s.stamp));
   std::string& csv = out->laser_csv[s.sensor];
-  csv += std::to_string(s.stamp) + "," + F(s.angle_min_rad) + "," + F(s.angle_increment_rad) + "," +
-         F(s.range_min_m) + "," + F(s.range_max_m) + "," + (s.has_odom_pose ? "1," : "0,") + F(s.T_odom_base.x()) +
-         "," + F(s.T_odom_base.y()) + "," + F(s.T_odom_base.yaw());
+  csv += std::to_string(s.stamp) + "," + F(s.angle_min_rad) + "," + F(s.angle_increment_rad) + "," + F(s.range_min_m) +
+         "," + F(s.range_max_m) + "," + (s.has_odom_pose ? "1," : "0,") + F(s.T_odom_base.x()) + "," +
+         F(s.T_odom_base.y()) + "," + F(s.T_odom_base.yaw());
   for (float r : s.ranges_m) csv += "," + F(r);
   csv += "\n";
   std::size_t& m = out->max_ranges[s.sensor];
@@ -163,8 +163,8 @@ Status CheckSensors(const SensorLog& log) {
   for (const auto& e : log.extrinsics) {
     const auto& t = e.T_base_sensor.translation();
     const auto& q = e.T_base_sensor.rotation();
-    LS_RETURN_IF_ERROR(CheckFinite({t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()},
-                                   "extrinsics of '" + e.sensor + "'", 0));
+    LS_RETURN_IF_ERROR(
+        CheckFinite({t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()}, "extrinsics of '" + e.sensor + "'", 0));
   }
   if (log.has_camera) {
     const CameraInfo& c = log.camera;
@@ -195,8 +195,9 @@ Status BuildStreams(const SensorLog& log, Streams* out, std::vector<ImageJob>* i
       LS_RETURN_IF_ERROR(AddScan(*s, out));
       stream = nl::LaserStream(s->sensor);
     } else if (const auto* o = std::get_if<Odometry>(&event)) {
-      LS_RETURN_IF_ERROR(CheckFinite({o->T_odom_base.x(), o->T_odom_base.y(), o->T_odom_base.yaw(), o->v_mps,
-                                      o->omega_rps}, "odometry", o->stamp));
+      LS_RETURN_IF_ERROR(
+          CheckFinite({o->T_odom_base.x(), o->T_odom_base.y(), o->T_odom_base.yaw(), o->v_mps, o->omega_rps},
+                      "odometry", o->stamp));
       out->odometry += std::to_string(o->stamp) + "," + F(o->T_odom_base.x()) + "," + F(o->T_odom_base.y()) + "," +
                        F(o->T_odom_base.yaw()) + "," + F(o->v_mps) + "," + F(o->omega_rps) + "\n";
       stream = nl::kOdometryStream;
@@ -204,8 +205,8 @@ Status BuildStreams(const SensorLog& log, Streams* out, std::vector<ImageJob>* i
       const auto& g = m->gyro_rps;
       const auto& a = m->accel_mps2;
       LS_RETURN_IF_ERROR(CheckFinite({g.x(), g.y(), g.z(), a.x(), a.y(), a.z()}, "imu sample", m->stamp));
-      out->imu += std::to_string(m->stamp) + "," + F(g.x()) + "," + F(g.y()) + "," + F(g.z()) + "," + F(a.x()) +
-                  "," + F(a.y()) + "," + F(a.z()) + (m->has_gyro ? ",1\n" : ",0\n");
+      out->imu += std::to_string(m->stamp) + "," + F(g.x()) + "," + F(g.y()) + "," + F(g.z()) + "," + F(a.x()) + "," +
+                  F(a.y()) + "," + F(a.z()) + (m->has_gyro ? ",1\n" : ",0\n");
       stream = nl::kImuStream;
     } else if (const auto* f = std::get_if<RgbdFrame>(&event)) {
       std::string rgb, depth;
@@ -295,9 +296,9 @@ struct StagedImages {
 // Stages the images. They are encoded and written by a few threads (PNG
 // encoding and the per-file fsync dominate for simulated runs); the calling
 // thread takes part and reports the progress.
-Expected<StagedImages> StageImages(const std::vector<ImageJob>& images, const fs::path& dir,
-                                   const fs::path& staging, int png_level,
-                                   const native_internal::Prestaged* prestaged, const ProgressFn& progress) {
+Expected<StagedImages> StageImages(const std::vector<ImageJob>& images, const fs::path& dir, const fs::path& staging,
+                                   int png_level, const native_internal::Prestaged* prestaged,
+                                   const ProgressFn& progress) {
   std::vector<Status> results(images.size());
   std::vector<char> was_staged(images.size(), 0);
   std::atomic<std::size_t> next{0}, done{0};

@@ -122,9 +122,10 @@ class Parser {
 
   Status Pose3Map(const YAML::Node& node, const std::string& where, Pose3* out) const {
     std::vector<double> t = {0.0, 0.0, 0.0}, q = {0.0, 0.0, 0.0, 1.0};
-    LS_RETURN_IF_ERROR(ForEach(node, where, {"translation_m", "rotation_xyzw"}, [&](const std::string& k, const YAML::Node& n) {
-      return k == "translation_m" ? Numbers(n, where + "." + k, 3, 3, &t) : Numbers(n, where + "." + k, 4, 4, &q);
-    }));
+    LS_RETURN_IF_ERROR(
+        ForEach(node, where, {"translation_m", "rotation_xyzw"}, [&](const std::string& k, const YAML::Node& n) {
+          return k == "translation_m" ? Numbers(n, where + "." + k, 3, 3, &t) : Numbers(n, where + "." + k, 4, 4, &q);
+        }));
     const Eigen::Quaterniond rot(q[3], q[0], q[1], q[2]);
     if (!(rot.norm() > 1e-9) || !std::isfinite(rot.norm())) {
       return Error(node, "expected a non-zero quaternion for '" + where + ".rotation_xyzw'");
@@ -144,8 +145,11 @@ class Parser {
                        return Status::Ok();
                      }
                      if (k == "distortion") return Numbers(n, key, 0, kMaxDistortion, &cam->distortion);
-                     double* target = k == "fx" ? &cam->fx : k == "fy" ? &cam->fy : k == "cx" ? &cam->cx
-                                    : k == "cy" ? &cam->cy : &cam->depth_scale;
+                     double* target = k == "fx"   ? &cam->fx
+                                      : k == "fy" ? &cam->fy
+                                      : k == "cx" ? &cam->cx
+                                      : k == "cy" ? &cam->cy
+                                                  : &cam->depth_scale;
                      return Number(n, key, target);
                    });
   }
@@ -156,9 +160,10 @@ class Parser {
         return Error(n, "expected a laser name of letters, digits, '_', '-', '.', got " + QuoteForMessage(name));
       }
       NativeDatasetHeader::Laser laser{name, Pose2(), YamlLine(n)};
-      LS_RETURN_IF_ERROR(ForEach(n, "sensors.lasers." + name, {"T_base_laser"}, [&](const std::string&, const YAML::Node& p) {
-        return Pose2Map(p, "sensors.lasers." + name + ".T_base_laser", &laser.T_base_laser);
-      }));
+      LS_RETURN_IF_ERROR(
+          ForEach(n, "sensors.lasers." + name, {"T_base_laser"}, [&](const std::string&, const YAML::Node& p) {
+            return Pose2Map(p, "sensors.lasers." + name + ".T_base_laser", &laser.T_base_laser);
+          }));
       lasers->push_back(std::move(laser));
       return Status::Ok();
     });
@@ -169,13 +174,14 @@ class Parser {
     for (const auto& item : node) {
       Extrinsics e;
       bool has_sensor = false;
-      LS_RETURN_IF_ERROR(ForEach(item, "sensors.extrinsics[]", {"sensor", "T_base_sensor"}, [&](const std::string& k, const YAML::Node& n) {
-        if (k == "sensor") {
-          has_sensor = true;
-          return String(n, "sensors.extrinsics[].sensor", &e.sensor);
-        }
-        return Pose3Map(n, "sensors.extrinsics[].T_base_sensor", &e.T_base_sensor);
-      }));
+      LS_RETURN_IF_ERROR(ForEach(item, "sensors.extrinsics[]", {"sensor", "T_base_sensor"},
+                                 [&](const std::string& k, const YAML::Node& n) {
+                                   if (k == "sensor") {
+                                     has_sensor = true;
+                                     return String(n, "sensors.extrinsics[].sensor", &e.sensor);
+                                   }
+                                   return Pose3Map(n, "sensors.extrinsics[].T_base_sensor", &e.T_base_sensor);
+                                 }));
       if (!has_sensor) return Error(item, "expected a 'sensor' name in this extrinsics entry");
       out->push_back(std::move(e));
     }
@@ -197,7 +203,8 @@ class Parser {
         LS_RETURN_IF_ERROR(Int(n, k, 1, 1'000'000, &v));
         if (v > NativeDatasetHeader::kSchemaVersion) {
           return Unsupported(file_ + ":" + std::to_string(YamlLine(n)) + ": schema_version " + std::to_string(v) +
-                             " is newer than this build reads (" + std::to_string(NativeDatasetHeader::kSchemaVersion) + ")");
+                             " is newer than this build reads (" + std::to_string(NativeDatasetHeader::kSchemaVersion) +
+                             ")");
         }
         return Status::Ok();
       }
@@ -207,14 +214,15 @@ class Parser {
           return String(v, "params." + key, &h.params[key]);
         });
       }
-      return ForEach(n, "sensors", {"lasers", "camera", "extrinsics"}, [&](const std::string& s, const YAML::Node& v) -> Status {
-        if (s == "lasers") return Lasers(v, &h.lasers);
-        if (s == "camera") {
-          h.has_camera = true;
-          return Camera(v, &h.camera);
-        }
-        return ExtrinsicsList(v, &h.extrinsics);
-      });
+      return ForEach(n, "sensors", {"lasers", "camera", "extrinsics"},
+                     [&](const std::string& s, const YAML::Node& v) -> Status {
+                       if (s == "lasers") return Lasers(v, &h.lasers);
+                       if (s == "camera") {
+                         h.has_camera = true;
+                         return Camera(v, &h.camera);
+                       }
+                       return ExtrinsicsList(v, &h.extrinsics);
+                     });
     };
     LS_RETURN_IF_ERROR(ForEach(root, "", {"format", "schema_version", "name", "sensors", "params"}, entry));
     if (!has_format) return ParseError(file_, 1, std::string("expected 'format: ") + kFormatName + "'");
@@ -302,11 +310,14 @@ std::string NativeDatasetYaml(const NativeDatasetHeader& h) {
 }
 
 Expected<NativeDatasetHeader> ParseNativeDatasetYaml(const std::string& text, const std::string& file) {
-  if (text.size() > kMaxYamlBytes) return ParseError(file, 0, "expected at most 16 MiB of YAML, got " + std::to_string(text.size()) + " bytes");
-  if (Nesting(text) > kMaxNesting) return ParseError(file, 0, "expected at most " + std::to_string(kMaxNesting) + " nested brackets");
+  if (text.size() > kMaxYamlBytes)
+    return ParseError(file, 0, "expected at most 16 MiB of YAML, got " + std::to_string(text.size()) + " bytes");
+  if (Nesting(text) > kMaxNesting)
+    return ParseError(file, 0, "expected at most " + std::to_string(kMaxNesting) + " nested brackets");
   try {
     const YAML::Node root = YAML::Load(text);
-    if (!root.IsDefined() || root.IsNull()) return ParseError(file, 1, "expected a dataset description, got an empty file");
+    if (!root.IsDefined() || root.IsNull())
+      return ParseError(file, 1, "expected a dataset description, got an empty file");
     return Parser(file).Root(root);
   } catch (const YAML::Exception& e) {
     return ParseError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "invalid YAML: " + e.msg);

@@ -16,11 +16,33 @@ namespace {
 
 // nav2 (and ROS 1 amcl) keys that have no meaning for an offline run.
 constexpr std::string_view kIgnoredKeys[] = {
-    "always_reset_initial_pose", "base_frame_id", "bond_heartbeat_period", "first_map_only", "global_frame_id",
-    "gui_publish_rate", "initial_cov_aa", "initial_cov_xx", "initial_cov_yy", "initial_pose", "initial_pose_a",
-    "initial_pose_x", "initial_pose_y", "introspection_mode", "map_topic", "odom_frame_id", "qos_overrides",
-    "restore_defaults", "save_pose_rate", "scan_topic", "selective_resampling", "service_introspection_mode",
-    "set_initial_pose", "tf_broadcast", "transform_tolerance", "use_map_topic", "use_sim_time",
+    "always_reset_initial_pose",
+    "base_frame_id",
+    "bond_heartbeat_period",
+    "first_map_only",
+    "global_frame_id",
+    "gui_publish_rate",
+    "initial_cov_aa",
+    "initial_cov_xx",
+    "initial_cov_yy",
+    "initial_pose",
+    "initial_pose_a",
+    "initial_pose_x",
+    "initial_pose_y",
+    "introspection_mode",
+    "map_topic",
+    "odom_frame_id",
+    "qos_overrides",
+    "restore_defaults",
+    "save_pose_rate",
+    "scan_topic",
+    "selective_resampling",
+    "service_introspection_mode",
+    "set_initial_pose",
+    "tf_broadcast",
+    "transform_tolerance",
+    "use_map_topic",
+    "use_sim_time",
 };
 
 // nav2 / ROS 1 spelling -> our AMCL field.
@@ -28,11 +50,21 @@ struct Rename {
   std::string_view from, to;
 };
 constexpr Rename kRenames[] = {
-    {"z_hit", "laser_z_hit"},       {"z_short", "laser_z_short"},     {"z_max", "laser_z_max"},
-    {"z_rand", "laser_z_rand"},     {"sigma_hit", "laser_sigma_hit"}, {"lambda_short", "laser_lambda_short"},
-    {"laser_max_beams", "max_beams"}, {"kld_err", "pf_err"},          {"kld_z", "pf_z"},
-    {"odom_alpha1", "alpha1"},      {"odom_alpha2", "alpha2"},        {"odom_alpha3", "alpha3"},
-    {"odom_alpha4", "alpha4"},      {"odom_alpha5", "alpha5"},        {"odom_model_type", "robot_model_type"},
+    {"z_hit", "laser_z_hit"},
+    {"z_short", "laser_z_short"},
+    {"z_max", "laser_z_max"},
+    {"z_rand", "laser_z_rand"},
+    {"sigma_hit", "laser_sigma_hit"},
+    {"lambda_short", "laser_lambda_short"},
+    {"laser_max_beams", "max_beams"},
+    {"kld_err", "pf_err"},
+    {"kld_z", "pf_z"},
+    {"odom_alpha1", "alpha1"},
+    {"odom_alpha2", "alpha2"},
+    {"odom_alpha3", "alpha3"},
+    {"odom_alpha4", "alpha4"},
+    {"odom_alpha5", "alpha5"},
+    {"odom_model_type", "robot_model_type"},
 };
 
 std::string Lower(std::string s) {
@@ -69,36 +101,36 @@ Status FindChild(const YAML::Node& map, const std::string& source, const std::st
   });
 }
 
-Status Apply(const YAML::Node& params, const std::string& source, ConfigView& view,
-             std::vector<std::string>* ignored) {
+Status Apply(const YAML::Node& params, const std::string& source, ConfigView& view, std::vector<std::string>* ignored) {
   std::map<std::string, std::string> applied;  // field -> the key that set it
-  return ForEachYamlKey(params, source, "amcl.ros__parameters", [&](const YAML::Node& k, const std::string& name,
-                                                                   const YAML::Node& v) -> Status {
-    if (std::find(std::begin(kIgnoredKeys), std::end(kIgnoredKeys), name) != std::end(kIgnoredKeys)) {
-      if (ignored != nullptr) ignored->push_back(name);
-      return Status::Ok();
-    }
-    std::string key = name;
-    for (const auto& r : kRenames) {
-      if (key == r.from) key = std::string(r.to);
-    }
-    const BoundField* field = view.Find(key);
-    if (field == nullptr) {
-      return ParseError(source, YamlLine(k),
-                        "unknown amcl parameter '" + name +
-                            "' (not a nav2_amcl parameter this filter knows or ignores)");
-    }
-    if (const auto [it, fresh] = applied.emplace(key, name); !fresh) {
-      return ParseError(source, YamlLine(k),
-                        "amcl." + name + " sets " + key + ", which '" + it->second + "' already set");
-    }
-    if (!v.IsScalar()) return ParseError(source, YamlLine(v), "amcl." + name + ": expected a single value");
-    std::string value = MapValue(key, v.Scalar());
-    if (field->info->type == FieldType::kBool) value = Lower(value);  // YAML/ROS "True"
-    Status s = view.SetFromText(key, value);
-    if (!s.ok()) return ParseError(source, YamlLine(v), s.message());
-    return Status::Ok();
-  });
+  return ForEachYamlKey(
+      params, source, "amcl.ros__parameters",
+      [&](const YAML::Node& k, const std::string& name, const YAML::Node& v) -> Status {
+        if (std::find(std::begin(kIgnoredKeys), std::end(kIgnoredKeys), name) != std::end(kIgnoredKeys)) {
+          if (ignored != nullptr) ignored->push_back(name);
+          return Status::Ok();
+        }
+        std::string key = name;
+        for (const auto& r : kRenames) {
+          if (key == r.from) key = std::string(r.to);
+        }
+        const BoundField* field = view.Find(key);
+        if (field == nullptr) {
+          return ParseError(
+              source, YamlLine(k),
+              "unknown amcl parameter '" + name + "' (not a nav2_amcl parameter this filter knows or ignores)");
+        }
+        if (const auto [it, fresh] = applied.emplace(key, name); !fresh) {
+          return ParseError(source, YamlLine(k),
+                            "amcl." + name + " sets " + key + ", which '" + it->second + "' already set");
+        }
+        if (!v.IsScalar()) return ParseError(source, YamlLine(v), "amcl." + name + ": expected a single value");
+        std::string value = MapValue(key, v.Scalar());
+        if (field->info->type == FieldType::kBool) value = Lower(value);  // YAML/ROS "True"
+        Status s = view.SetFromText(key, value);
+        if (!s.ok()) return ParseError(source, YamlLine(v), s.message());
+        return Status::Ok();
+      });
 }
 
 // The values of `view`'s fields, to put back when a later one fails.

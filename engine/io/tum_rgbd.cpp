@@ -81,8 +81,9 @@ Status ParseNumbers(const TextReader& reader, std::string& line, std::size_t cou
   *stamp = *t;
   for (std::size_t k = 0; k < count; ++k) {
     const auto v = ParseDouble(tokens[k + 1]);
-    if (!v) return reader.Error("expected a finite number in field " + std::to_string(k + 2) + ", got " +
-                                QuoteForMessage(tokens[k + 1]));
+    if (!v)
+      return reader.Error("expected a finite number in field " + std::to_string(k + 2) + ", got " +
+                          QuoteForMessage(tokens[k + 1]));
     values[k] = *v;
   }
   return Status::Ok();
@@ -203,12 +204,11 @@ CameraInfo CameraFor(const std::string& folder_name, std::string* which) {
 }  // namespace
 
 const FieldTable<TumRgbdOptions>& TumRgbdOptions::Fields() {
-  static const auto table =
-      FieldTable<TumRgbdOptions>()
-          .Double("max_difference", &TumRgbdOptions::max_difference_s, "s", 0.0, 10.0,
-                  "largest stamp difference of an associated colour/depth pair")
-          .Double("offset", &TumRgbdOptions::offset_s, "s", -1000.0, 1000.0,
-                  "time offset added to the depth stamps before matching");
+  static const auto table = FieldTable<TumRgbdOptions>()
+                                .Double("max_difference", &TumRgbdOptions::max_difference_s, "s", 0.0, 10.0,
+                                        "largest stamp difference of an associated colour/depth pair")
+                                .Double("offset", &TumRgbdOptions::offset_s, "s", -1000.0, 1000.0,
+                                        "time offset added to the depth stamps before matching");
   return table;
 }
 
@@ -235,7 +235,8 @@ Expected<SensorLog> ReadTumRgbdSequence(const std::string& folder, const TumRgbd
     frame.SetLoader(loader);
     events.push_back(std::move(frame));
   }
-  if (fs::exists(dir / "accelerometer.txt", ec)) LS_RETURN_IF_ERROR(ReadAccelerometer(dir / "accelerometer.txt", &events));
+  if (fs::exists(dir / "accelerometer.txt", ec))
+    LS_RETURN_IF_ERROR(ReadAccelerometer(dir / "accelerometer.txt", &events));
   if (fs::exists(dir / "groundtruth.txt", ec)) LS_RETURN_IF_ERROR(ReadGroundTruth(dir / "groundtruth.txt", &events));
   // Stable: equal stamps keep the order frames, accelerometer, ground truth.
   std::stable_sort(events.begin(), events.end(),

@@ -31,7 +31,8 @@ const FieldTable<GridMapperConfig>& GridMapperConfig::Fields() {
           .Double("no_return_free", &C::no_return_free_m, "m", 0.0, 1000.0,
                   "free space a no-return reading clears (0 = none)")
           .Double("margin", &C::margin_m, "m", 0.0, 100.0, "border added around the mapped area")
-          .Double("occupied_thresh", &C::occupied_thresh, "", 0.0, 1.0, "probability at or above which a cell is occupied")
+          .Double("occupied_thresh", &C::occupied_thresh, "", 0.0, 1.0,
+                  "probability at or above which a cell is occupied")
           .Double("free_thresh", &C::free_thresh, "", 0.0, 1.0, "probability at or below which a cell is free")
           .Int("min_observations", &C::min_observations, "", 1, 65535, "updates a cell needs to be known")
           .Choice("output", &C::output, {"trinary", "percent"},
@@ -54,8 +55,8 @@ OccupancyThresholds GridMapperConfig::Thresholds() const {
   return {occupied_thresh, free_thresh, min_observations, output != "percent"};
 }
 
-Expected<GridMapResult> BuildGridMap(const SensorLog& log, const Trajectory& T_map_base,
-                                     const GridMapperConfig& config, const ProgressFn& progress) {
+Expected<GridMapResult> BuildGridMap(const SensorLog& log, const Trajectory& T_map_base, const GridMapperConfig& config,
+                                     const ProgressFn& progress) {
   LS_RETURN_IF_ERROR(ValidateConfig(config, "mapping"));
   const LogOddsModel model = config.Model();
   GridMapResult result;
@@ -89,8 +90,8 @@ Expected<GridMapResult> BuildGridMap(const SensorLog& log, const Trajectory& T_m
   const Eigen::Vector2d cells = ((hi - origin) / res).array().ceil();
   if (!cells.allFinite() || cells.x() * cells.y() > kMaxCells) {
     std::ostringstream what;
-    what << "mapping: the mapped area is " << (hi - lo).x() << " x " << (hi - lo).y() << " m, more than "
-         << kMaxCells << " cells at resolution " << res << " m (check the poses or raise the resolution)";
+    what << "mapping: the mapped area is " << (hi - lo).x() << " x " << (hi - lo).y() << " m, more than " << kMaxCells
+         << " cells at resolution " << res << " m (check the poses or raise the resolution)";
     return InvalidArgument(what.str());
   }
   LogOddsGrid grid(static_cast<int>(cells.x()), static_cast<int>(cells.y()), res, origin, model);

@@ -30,10 +30,10 @@ struct GridMapperConfig {
   // No-return readings (>= the scan's range_max) clear free space up to this
   // length (capped at max_range_m); 0 leaves the cells they cross untouched.
   double no_return_free_m = 0.0;
-  double margin_m = 1.0;          // added around the mapped area on each side
-  double occupied_thresh = 0.65;  // p >= this -> occupied (map_server's occupied_thresh)
-  double free_thresh = 0.196;     // p <= this -> free (map_server's free_thresh)
-  int min_observations = 1;       // cells updated fewer times stay unknown
+  double margin_m = 1.0;           // added around the mapped area on each side
+  double occupied_thresh = 0.65;   // p >= this -> occupied (map_server's occupied_thresh)
+  double free_thresh = 0.196;      // p <= this -> free (map_server's free_thresh)
+  int min_observations = 1;        // cells updated fewer times stay unknown
   std::string output = "trinary";  // "trinary" (-1/0/100) or "percent" (round(100 p))
   std::string laser;               // only scans of this sensor ("front"); empty = every laser
 
@@ -53,7 +53,7 @@ struct GridMapResult {
 
 // Errors: invalid config (naming the field), no scan with a pose, an extent
 // larger than 2e8 cells (naming the size and resolution).
-Expected<GridMapResult> BuildGridMap(const SensorLog& log, const Trajectory& T_map_base,
-                                     const GridMapperConfig& config, const ProgressFn& progress = {});
+Expected<GridMapResult> BuildGridMap(const SensorLog& log, const Trajectory& T_map_base, const GridMapperConfig& config,
+                                     const ProgressFn& progress = {});
 
 }  // namespace locstudio

@@ -88,8 +88,8 @@ std::optional<Eigen::AlignedBox2d> LogOddsGrid::ScanBounds(const LaserScan& scan
   for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
     const Beam beam = ClassifyBeam(scan.ranges_m[i], scan, model);
     if (beam.kind == BeamKind::kSkip) continue;
-    const double a = static_cast<double>(scan.angle_min_rad) + static_cast<double>(i) *
-                                                                  static_cast<double>(scan.angle_increment_rad);
+    const double a = static_cast<double>(scan.angle_min_rad) +
+                     static_cast<double>(i) * static_cast<double>(scan.angle_increment_rad);
     box.extend(T_map_laser * Eigen::Vector2d(beam.length_m * std::cos(a), beam.length_m * std::sin(a)));
   }
   if (box.isEmpty()) return std::nullopt;
@@ -221,8 +221,9 @@ bool LogOddsGrid::GrowToContain(const Eigen::AlignedBox2d& box_m, double padding
     std::copy_n(observations_.begin() + static_cast<std::ptrdiff_t>(from), width_,
                 grown.observations_.begin() + static_cast<std::ptrdiff_t>(to));
   }
-  if (!touched_.isEmpty()) grown.touched_ = Eigen::AlignedBox2i(touched_.min() + Eigen::Vector2i(dx, dy),
-                                                                touched_.max() + Eigen::Vector2i(dx, dy));
+  if (!touched_.isEmpty())
+    grown.touched_ =
+        Eigen::AlignedBox2i(touched_.min() + Eigen::Vector2i(dx, dy), touched_.max() + Eigen::Vector2i(dx, dy));
   grown.scans_integrated_ = scans_integrated_;
   *this = std::move(grown);
   return true;

@@ -59,8 +59,7 @@ struct OccupancyThresholds {
 class LogOddsGrid {
  public:
   LogOddsGrid() = default;
-  LogOddsGrid(int width, int height, double resolution_m, const Eigen::Vector2d& origin_m,
-              const LogOddsModel& model);
+  LogOddsGrid(int width, int height, double resolution_m, const Eigen::Vector2d& origin_m, const LogOddsModel& model);
 
   // Box (map frame) holding the laser origin and every cell the scan would
   // update from T_map_base; nullopt when the scan updates nothing.

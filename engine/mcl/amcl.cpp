@@ -20,8 +20,7 @@ const FieldTable<AmclConfig>& AmclConfig::Fields() {
               "restart w_slow and w_fast after each random injection (nav2); false: Probabilistic Robotics 8.3")
         .Double("update_min_d", &AmclConfig::update_min_d, "m", 0, 100,
                 "translation that triggers a filter update (0 with update_min_a 0: every scan)")
-        .Double("update_min_a", &AmclConfig::update_min_a, "rad", 0, 2 * M_PI,
-                "rotation that triggers a filter update")
+        .Double("update_min_a", &AmclConfig::update_min_a, "rad", 0, 2 * M_PI, "rotation that triggers a filter update")
         .Int("resample_interval", &AmclConfig::resample_interval, "", 1, 1000, "filter updates between resamplings")
         .Double("resample_ess_ratio", &AmclConfig::resample_ess_ratio, "", 0, 1,
                 "also require ESS < ratio * N to resample (1: always, as nav2)");
@@ -125,8 +124,6 @@ bool Amcl::Resample() {
   return injected;
 }
 
-void Amcl::UpdateEstimate() {
-  estimate_ = HeaviestCluster(particles_, histogram_, &scratch_bins_, &scratch_).stats;
-}
+void Amcl::UpdateEstimate() { estimate_ = HeaviestCluster(particles_, histogram_, &scratch_bins_, &scratch_).stats; }
 
 }  // namespace locstudio

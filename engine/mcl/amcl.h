@@ -44,8 +44,8 @@ struct AmclConfig : OdomMotionConfig, LaserModelConfig {
   double recovery_alpha_slow = 0.0;  // 0 disables injection (nav2 default)
   double recovery_alpha_fast = 0.0;
   bool recovery_reset_averages = false;  // true: nav2's restart of w_slow, w_fast after an injection
-  double update_min_d = 0.25;  // m
-  double update_min_a = 0.2;   // rad
+  double update_min_d = 0.25;            // m
+  double update_min_a = 0.2;             // rad
   int resample_interval = 1;
   double resample_ess_ratio = 1.0;  // 1: resample at every interval, as nav2
 

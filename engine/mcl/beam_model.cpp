@@ -30,8 +30,7 @@ double BeamModel::Likelihood(const Pose2& T_map_base) const {
   const Eigen::Vector2d origin = T_map_base * Eigen::Vector2d(beams_.origin_x(), beams_.origin_y());
   double sum = 1.0;
   for (std::size_t b = 0; b < beams_.size(); ++b) {
-    const double expected =
-        CastRay(grid_, origin, T_map_base.yaw() + beams_.bearing()[b], beams_.range_max());
+    const double expected = CastRay(grid_, origin, T_map_base.yaw() + beams_.bearing()[b], beams_.range_max());
     const double pz = BeamProbability(beams_.range()[b], expected);
     sum += pz * pz * pz;
   }

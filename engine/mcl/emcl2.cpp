@@ -57,8 +57,8 @@ Status Emcl2Config::Validate() const {
 
 Emcl2::Emcl2(std::shared_ptr<const OccupancyGrid> map, const Emcl2Config& config, std::uint64_t seed)
     : ParticleFilter(map,
-                     {"emcl2", static_cast<std::size_t>(config.num_particles), config.update_min_d,
-                      config.update_min_a, /*free_max=*/50},
+                     {"emcl2", static_cast<std::size_t>(config.num_particles), config.update_min_d, config.update_min_a,
+                      /*free_max=*/50},
                      seed),
       config_(config),
       scan_model_(*map, config.laser_likelihood_max_dist) {}
@@ -142,8 +142,7 @@ bool Emcl2::WeighAndTestForReset(std::size_t valid_beams) {
       alpha_ = sum / static_cast<double>(valid_beams);
       return alpha_ < config_.alpha_threshold && scan_model_.valid_fraction() > config_.open_space_threshold;
     }
-    case Emcl2AlphaMode::kNonPenetration:
-      break;
+    case Emcl2AlphaMode::kNonPenetration: break;
   }
   // emcl2 weighs first and then checks for penetration. The check reads
   // only poses, so it goes first here, and the weighing is skipped when an

@@ -47,16 +47,16 @@ struct Emcl2Config {
   int num_particles = 1000;
   double alpha_threshold = 0.5;
   Emcl2AlphaMode alpha_mode = Emcl2AlphaMode::kNonPenetration;
-  double open_space_threshold = 0.05;          // likelihood mode only
-  double expansion_radius_position = 0.1;      // m
-  double expansion_radius_orientation = 0.2;   // rad
+  double open_space_threshold = 0.05;         // likelihood mode only
+  double expansion_radius_position = 0.1;     // m
+  double expansion_radius_orientation = 0.2;  // rad
   double extraction_rate = 0.1;
   double range_threshold = 0.1;  // rad
   bool sensor_reset = true;
-  double odom_fw_dev_per_fw = 0.19;     // m/m
-  double odom_fw_dev_per_rot = 0.0001;  // m/rad
-  double odom_rot_dev_per_fw = 0.13;    // rad/m
-  double odom_rot_dev_per_rot = 0.2;    // rad/rad
+  double odom_fw_dev_per_fw = 0.19;        // m/m
+  double odom_fw_dev_per_rot = 0.0001;     // m/rad
+  double odom_rot_dev_per_fw = 0.13;       // rad/m
+  double odom_rot_dev_per_rot = 0.2;       // rad/rad
   double laser_likelihood_max_dist = 0.2;  // m
   int scan_increment = 1;
   double laser_min_range = 0.0;  // m; <= 0: the scan's range_min
@@ -70,8 +70,8 @@ struct Emcl2Config {
 
 class Emcl2 : public ParticleFilter {
  public:
-  static Expected<std::unique_ptr<Emcl2>> Create(std::shared_ptr<const OccupancyGrid> map,
-                                                 const Emcl2Config& config, std::uint64_t seed);
+  static Expected<std::unique_ptr<Emcl2>> Create(std::shared_ptr<const OccupancyGrid> map, const Emcl2Config& config,
+                                                 std::uint64_t seed);
 
   // emcl2's motion update and ExpResetMcl2::sensorUpdate (see emcl2.cpp).
   // GlobalLocalization is emcl2's simpleReset over the free space.

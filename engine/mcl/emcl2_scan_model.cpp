@@ -47,7 +47,8 @@ Emcl2ScanModel::Emcl2ScanModel(const OccupancyGrid& grid, double max_dist)
   for (int iy = 0; iy < height_; ++iy) {
     for (int ix = 0; ix < width_; ++ix) {
       const double dist_m = static_cast<double>(field_.AtCell(ix, iy));
-      const std::size_t i = static_cast<std::size_t>(iy) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(ix);
+      const std::size_t i =
+          static_cast<std::size_t>(iy) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(ix);
       const float v = static_cast<float>(std::max(0.0, 1.0 - std::min(dist_m, max_dist) / max_dist));
       value_[i] = v;
       table_[(static_cast<std::size_t>(iy) + 1) * stride + static_cast<std::size_t>(ix) + 1] = v;
@@ -60,8 +61,7 @@ Emcl2ScanModel::Emcl2ScanModel(const OccupancyGrid& grid, double max_dist)
   }
 }
 
-std::size_t Emcl2ScanModel::SetScan(const LaserScan& scan, double min_range_m, double max_range_m,
-                                    int scan_increment) {
+std::size_t Emcl2ScanModel::SetScan(const LaserScan& scan, double min_range_m, double max_range_m, int scan_increment) {
   beams_.Prepare(scan, min_range_m, max_range_m, /*max_beams=*/0, scan_increment);
   valid_x_.clear();
   valid_y_.clear();

@@ -105,8 +105,8 @@ class Emcl2ScanModel {
   double inv_resolution_ = 20.0;
   int width_ = 0, height_ = 0;
   ScanBeams beams_;
-  std::vector<double> valid_x_, valid_y_;  // valid endpoints in the base frame, cell units
-  std::vector<std::size_t> valid_index_;   // selected-beam index of each valid beam
+  std::vector<double> valid_x_, valid_y_;      // valid endpoints in the base frame, cell units
+  std::vector<std::size_t> valid_index_;       // selected-beam index of each valid beam
   std::vector<double> valid_cos_, valid_sin_;  // of each valid beam's bearing
   // Likelihood(): the field with a one-cell zero border, the valid
   // endpoints as floats padded to a multiple of 8, and their cells.

@@ -9,8 +9,9 @@ FreeSpaceSampler::FreeSpaceSampler(const OccupancyGrid& grid, int free_max)
   for (int iy = 0; iy < grid.height(); ++iy) {
     for (int ix = 0; ix < grid.width(); ++ix) {
       const int v = grid.At(ix, iy);
-      if (v >= 0 && v <= free_max) cells_.push_back(static_cast<std::uint32_t>(iy) * static_cast<std::uint32_t>(width_) +
-                                                    static_cast<std::uint32_t>(ix));
+      if (v >= 0 && v <= free_max)
+        cells_.push_back(static_cast<std::uint32_t>(iy) * static_cast<std::uint32_t>(width_) +
+                         static_cast<std::uint32_t>(ix));
     }
   }
 }

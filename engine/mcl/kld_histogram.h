@@ -26,7 +26,7 @@ int KldSampleLimit(int k, double pf_err, double pf_z, int min_particles, int max
 
 class KldHistogram {
  public:
-  static constexpr double kBinXY = 0.5;                    // m
+  static constexpr double kBinXY = 0.5;                   // m
   static constexpr double kBinYaw = 10.0 * M_PI / 180.0;  // rad
 
   // Empties the histogram, sized for up to `max_samples` insertions.

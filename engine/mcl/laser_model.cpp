@@ -40,11 +40,9 @@ double LaserModel::Weigh(std::vector<PoseSample>& particles) const {
 
 std::unique_ptr<LaserModel> MakeLaserModel(const OccupancyGrid& grid, const LaserModelConfig& config) {
   switch (config.laser_model_type) {
-    case LaserModelType::kBeam:
-      return std::make_unique<BeamModel>(grid, config);
+    case LaserModelType::kBeam: return std::make_unique<BeamModel>(grid, config);
     case LaserModelType::kLikelihoodField:
-    case LaserModelType::kLikelihoodFieldProb:
-      break;
+    case LaserModelType::kLikelihoodFieldProb: break;
   }
   return std::make_unique<LikelihoodFieldModel>(grid, config);
 }

@@ -45,17 +45,17 @@ struct LaserModelConfig {
   double laser_z_short = 0.05;  // beam model only
   double laser_z_max = 0.05;    // beam model only
   double laser_z_rand = 0.5;
-  double laser_sigma_hit = 0.2;             // m
-  double laser_lambda_short = 0.1;          // 1/m, beam model only
-  double laser_likelihood_max_dist = 2.0;   // m, distance field clamp (likelihood field)
-  double laser_max_range = 100.0;           // m; <= 0: the scan's range_max
-  double laser_min_range = -1.0;            // m; <= 0: the scan's range_min
-  int max_beams = 60;                       // beams used per scan, evenly spread
+  double laser_sigma_hit = 0.2;            // m
+  double laser_lambda_short = 0.1;         // 1/m, beam model only
+  double laser_likelihood_max_dist = 2.0;  // m, distance field clamp (likelihood field)
+  double laser_max_range = 100.0;          // m; <= 0: the scan's range_max
+  double laser_min_range = -1.0;           // m; <= 0: the scan's range_min
+  int max_beams = 60;                      // beams used per scan, evenly spread
   // Beam skipping (likelihood_field_prob only; nav2 names and defaults).
   bool do_beamskip = false;
-  double beam_skip_distance = 0.5;          // m: an endpoint this close to an obstacle agrees with the map
-  double beam_skip_threshold = 0.3;         // a beam is used when this share of particles agree
-  double beam_skip_error_threshold = 0.9;   // skipping more than this share of beams: use them all
+  double beam_skip_distance = 0.5;         // m: an endpoint this close to an obstacle agrees with the map
+  double beam_skip_threshold = 0.3;        // a beam is used when this share of particles agree
+  double beam_skip_error_threshold = 0.9;  // skipping more than this share of beams: use them all
 };
 
 // Adds the LaserModelConfig fields to the table of a config C derived from it.

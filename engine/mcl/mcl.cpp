@@ -8,8 +8,7 @@ const FieldTable<MclConfig>& MclConfig::Fields() {
     t.Int("particles", &MclConfig::particles, "", 1, 1000000, "number of particles (fixed)")
         .Double("update_min_d", &MclConfig::update_min_d, "m", 0, 100,
                 "translation that triggers a filter update (0 with update_min_a 0: every scan)")
-        .Double("update_min_a", &MclConfig::update_min_a, "rad", 0, 2 * M_PI,
-                "rotation that triggers a filter update")
+        .Double("update_min_a", &MclConfig::update_min_a, "rad", 0, 2 * M_PI, "rotation that triggers a filter update")
         .Int("resample_interval", &MclConfig::resample_interval, "", 1, 1000,
              "filter updates between resampling checks")
         .Double("resample_ess_ratio", &MclConfig::resample_ess_ratio, "", 0, 1,

@@ -18,9 +18,9 @@ namespace locstudio {
 
 struct MclConfig : OdomMotionConfig, LaserModelConfig {
   int particles = 1000;
-  double update_min_d = 0.25;      // m
-  double update_min_a = 0.2;       // rad
-  int resample_interval = 1;       // filter updates between resampling checks
+  double update_min_d = 0.25;       // m
+  double update_min_a = 0.2;        // rad
+  int resample_interval = 1;        // filter updates between resampling checks
   double resample_ess_ratio = 0.5;  // resample when ESS < ratio * N
 
   static const FieldTable<MclConfig>& Fields();

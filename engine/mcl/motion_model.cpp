@@ -67,8 +67,7 @@ Pose2 OdomMotionModel::Sample(const Pose2& pose, const Step& k, Rng& rng) const 
   const double trans_hat = k.trans - rng.Gaussian(0.0, k.sd_trans_diff);
   const double rot2_hat = AngleDiff(k.rot2, rng.Gaussian(0.0, k.sd_rot2));
   const double heading = pose.yaw() + rot1_hat;
-  return {pose.x() + trans_hat * std::cos(heading), pose.y() + trans_hat * std::sin(heading),
-          heading + rot2_hat};
+  return {pose.x() + trans_hat * std::cos(heading), pose.y() + trans_hat * std::sin(heading), heading + rot2_hat};
 }
 
 Pose2 OdomMotionModel::Sample(const Pose2& pose, const Pose2& motion, Rng& rng) const {

@@ -2,8 +2,7 @@
 
 namespace locstudio {
 
-ParticleFilter::ParticleFilter(std::shared_ptr<const OccupancyGrid> map, const Settings& settings,
-                               std::uint64_t seed)
+ParticleFilter::ParticleFilter(std::shared_ptr<const OccupancyGrid> map, const Settings& settings, std::uint64_t seed)
     : rng_(seed), free_space_(*map, settings.free_max), map_(std::move(map)), settings_(settings) {}
 
 void ParticleFilter::SetPose(const Pose2& T_map_base, const Eigen::Matrix3d& covariance) {

@@ -32,8 +32,8 @@ double EffectiveSampleSize(const std::vector<PoseSample>& samples) {
   return sum * sum / sum_sq;  // equals 1 / sum(w^2) for normalized weights
 }
 
-void LowVarianceResample(const std::vector<PoseSample>& in, std::size_t count, Rng& rng,
-                         std::vector<PoseSample>* out, bool keep_weights) {
+void LowVarianceResample(const std::vector<PoseSample>& in, std::size_t count, Rng& rng, std::vector<PoseSample>* out,
+                         bool keep_weights) {
   LS_CHECK(out != &in) << "LowVarianceResample: output aliases input";
   out->clear();
   if (in.empty() || count == 0) return;

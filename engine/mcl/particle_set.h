@@ -25,8 +25,8 @@ struct PoseSample {
 struct PoseStatistics {
   Pose2 mean;                                            // circular mean for yaw
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // x, y, yaw (yaw deviations wrapped)
-  double spread_m = 0.0;    // sqrt of the largest eigenvalue of the xy block
-  double spread_rad = 0.0;  // sqrt of the yaw variance
+  double spread_m = 0.0;                                 // sqrt of the largest eigenvalue of the xy block
+  double spread_rad = 0.0;                               // sqrt of the yaw variance
 };
 
 // Divides by the weight sum and returns it; a sum that is not positive and
@@ -43,8 +43,8 @@ double EffectiveSampleSize(const std::vector<PoseSample>& samples);
 // keep_weights the drawn particles' own weights (as emcl2's resampling
 // copies them, which compounds past likelihoods). `out` must not alias
 // `in`; its capacity is reused.
-void LowVarianceResample(const std::vector<PoseSample>& in, std::size_t count, Rng& rng,
-                         std::vector<PoseSample>* out, bool keep_weights = false);
+void LowVarianceResample(const std::vector<PoseSample>& in, std::size_t count, Rng& rng, std::vector<PoseSample>* out,
+                         bool keep_weights = false);
 
 // Weighted statistics of the (not necessarily normalized) weights.
 PoseStatistics ComputeStatistics(const std::vector<PoseSample>& samples);

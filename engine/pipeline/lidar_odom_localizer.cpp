@@ -64,14 +64,11 @@ void LidarOdomLocalizer::ProcessScan(const LaserScan& scan) {
   if (!config_.laser.empty() && scan.sensor != config_.laser) return;
   std::optional<Pose2> odom_now;
   switch (config_.odometry) {
-    case OdometrySource::kEvents:
-      odom_now = latest_odom_;
-      break;
+    case OdometrySource::kEvents: odom_now = latest_odom_; break;
     case OdometrySource::kScan:
       if (scan.has_odom_pose) odom_now = scan.T_odom_base;
       break;
-    case OdometrySource::kNone:
-      break;
+    case OdometrySource::kNone: break;
   }
   std::optional<Pose2> delta;
   if (odom_now && odom_at_prev_scan_) delta = odom_at_prev_scan_->Inverse() * *odom_now;

@@ -48,17 +48,17 @@ struct PoseEstimate {
 struct StepDiagnostics {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   Timestamp stamp = 0;
-  bool updated = false;        // a measurement update ran on this event
+  bool updated = false;  // a measurement update ran on this event
   double update_time_ms = kNaN;
   int particles = -1;
-  double ess = kNaN;           // effective sample size
-  double spread_m = kNaN;      // sqrt of the position covariance's largest eigenvalue
-  double spread_rad = kNaN;    // heading standard deviation
-  double emcl_alpha = kNaN;    // EMCL2 non-penetration / likelihood ratio
+  double ess = kNaN;         // effective sample size
+  double spread_m = kNaN;    // sqrt of the position covariance's largest eigenvalue
+  double spread_rad = kNaN;  // heading standard deviation
+  double emcl_alpha = kNaN;  // EMCL2 non-penetration / likelihood ratio
   double scan_match_score = kNaN;
-  double rank_ratio = kNaN;    // smallest/largest eigenvalue of the scan's point spread (VACF 2.1)
-  bool reset = false;          // random injection, expansion or sensor reset happened
-  bool degenerate = false;     // e.g. corridor scan flagged rank-deficient
+  double rank_ratio = kNaN;  // smallest/largest eigenvalue of the scan's point spread (VACF 2.1)
+  bool reset = false;        // random injection, expansion or sensor reset happened
+  bool degenerate = false;   // e.g. corridor scan flagged rank-deficient
   // Filled in after the run by the lost-track detector (lost_track.h).
   double map_agreement = kNaN;  // share of the scan's endpoints near a mapped obstacle at the estimate
   bool lost = false;            // inside a reported lost stretch

@@ -78,11 +78,11 @@ struct LostStretch {
 
 struct LostTrackResult {
   std::vector<LostStretch> stretches;
-  double lost_s = 0.0;          // summed duration of the stretches
-  double run_s = 0.0;           // from the first to the last estimate
+  double lost_s = 0.0;           // summed duration of the stretches
+  double run_s = 0.0;            // from the first to the last estimate
   double lost_scan_share = 0.0;  // share of the scans with an estimate that are lost
   bool whole_run_lost = false;
-  Timestamp log_start = 0;      // the times below are printed from here
+  Timestamp log_start = 0;  // the times below are printed from here
   // Per scan with an estimate, in trajectory order: the map agreement.
   std::vector<double> agreement;
 };

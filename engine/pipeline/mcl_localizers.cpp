@@ -133,8 +133,8 @@ class ParticleFilterLocalizer : public Localizer {
   std::string name_;
   std::unique_ptr<ParticleFilter> filter_;
   std::unique_ptr<LidarOdometry> lidar_odometry_;  // motion_source lidar_odom only
-  Pose2 motion_;  // odometry motion since the filter's last update
-  Pose2 lidar_motion_;  // LiDAR odometry motion since the filter's last update
+  Pose2 motion_;                                   // odometry motion since the filter's last update
+  Pose2 lidar_motion_;                             // LiDAR odometry motion since the filter's last update
   std::optional<Pose2> odom_at_prev_scan_;
   Pose2 last_odom_;
   bool have_odom_ = false;
@@ -158,8 +158,7 @@ class ParticleFilterFactory : public LocalizerFactory {
     return {ConfigView(name_, std::move(fields))};
   }
 
-  Expected<std::unique_ptr<Localizer>> Create(std::shared_ptr<const OccupancyGrid> map,
-                                              std::uint64_t seed) override {
+  Expected<std::unique_ptr<Localizer>> Create(std::shared_ptr<const OccupancyGrid> map, std::uint64_t seed) override {
     if (map == nullptr) return InvalidArgument(name_ + ": needs a map");
     LS_RETURN_IF_ERROR(ValidateConfig(motion_, name_));
     auto filter = Filter::Create(std::move(map), config_, seed);

@@ -27,8 +27,7 @@ class LocalizerFactory {
   virtual std::vector<ConfigView> Parameters() = 0;
   // Validates the parameters and builds the localizer. `map` may be null for
   // localizers that need none (LiDAR odometry). `seed` seeds the run's Rng.
-  virtual Expected<std::unique_ptr<Localizer>> Create(std::shared_ptr<const OccupancyGrid> map,
-                                                      std::uint64_t seed) = 0;
+  virtual Expected<std::unique_ptr<Localizer>> Create(std::shared_ptr<const OccupancyGrid> map, std::uint64_t seed) = 0;
 };
 
 struct LocalizerEntry {

@@ -36,7 +36,7 @@ struct RunTimings {
 
 struct RunResult {
   std::string pipeline;
-  Trajectory trajectory;  // one pose per laser scan once an estimate exists
+  Trajectory trajectory;                     // one pose per laser scan once an estimate exists
   std::vector<StepDiagnostics> diagnostics;  // one per laser scan
   std::vector<ParticleSnapshot> snapshots;
   RunTimings timings;

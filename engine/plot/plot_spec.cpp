@@ -25,8 +25,7 @@ std::string AxisTitle(const std::string& label, const std::string& unit) {
 }
 
 Series CdfSeries(const std::string& name, std::vector<double> values) {
-  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); }),
-               values.end());
+  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); }), values.end());
   std::sort(values.begin(), values.end());
   Series s;
   s.name = name;
@@ -42,9 +41,8 @@ Status ValidatePlotSpec(const PlotSpec& spec) {
   for (const auto& s : spec.series) {
     if (spec.kind == PlotKind::kBars) {
       if (s.y.size() != spec.categories.size()) {
-        return InvalidArgument("plot '" + spec.title + "': series '" + s.name + "' has " +
-                               std::to_string(s.y.size()) + " bars for " + std::to_string(spec.categories.size()) +
-                               " categories");
+        return InvalidArgument("plot '" + spec.title + "': series '" + s.name + "' has " + std::to_string(s.y.size()) +
+                               " bars for " + std::to_string(spec.categories.size()) + " categories");
       }
     } else if (s.x.size() != s.y.size()) {
       return InvalidArgument("plot '" + spec.title + "': series '" + s.name + "' has " + std::to_string(s.x.size()) +

@@ -28,21 +28,23 @@ class SetsReader {
   Expected<std::vector<ParameterSet>> Root(const YAML::Node& root) const {
     std::vector<ParameterSet> sets;
     if (root.IsNull()) return sets;
-    LS_RETURN_IF_ERROR(ForEachYamlKey(root, file_, "param_sets", [&](const YAML::Node& k, const std::string& key,
-                                                                     const YAML::Node& v) {
-      if (key == "schema_version") {
-        const auto version = v.IsScalar() ? ParseInt(v.Scalar()) : std::nullopt;
-        if (!version || *version != 1) return Error(v, "schema_version: expected 1");
-        return Status::Ok();
-      }
-      if (key == "sets") return Sets(v, &sets);
-      return Error(k, "unknown key '" + key + "' (known: schema_version, sets)");
-    }));
+    LS_RETURN_IF_ERROR(ForEachYamlKey(root, file_, "param_sets",
+                                      [&](const YAML::Node& k, const std::string& key, const YAML::Node& v) {
+                                        if (key == "schema_version") {
+                                          const auto version = v.IsScalar() ? ParseInt(v.Scalar()) : std::nullopt;
+                                          if (!version || *version != 1) return Error(v, "schema_version: expected 1");
+                                          return Status::Ok();
+                                        }
+                                        if (key == "sets") return Sets(v, &sets);
+                                        return Error(k, "unknown key '" + key + "' (known: schema_version, sets)");
+                                      }));
     return sets;
   }
 
  private:
-  Status Error(const YAML::Node& node, const std::string& what) const { return ParseError(file_, YamlLine(node), what); }
+  Status Error(const YAML::Node& node, const std::string& what) const {
+    return ParseError(file_, YamlLine(node), what);
+  }
 
   const PipelineSpec* FindPipeline(const std::string& name) const {
     for (const auto& p : pipelines_) {
@@ -80,23 +82,23 @@ class SetsReader {
     ParameterSet set;
     const std::string where = "sets[" + std::to_string(index) + "]";
     bool has_name = false;
-    LS_RETURN_IF_ERROR(ForEachYamlKey(node, file_, where, [&](const YAML::Node& k, const std::string& key,
-                                                              const YAML::Node& v) -> Status {
-      if (key == "name") {
-        if (!v.IsScalar() || v.Scalar().empty()) return Error(v, where + ".name: expected a non-empty name");
-        set.name = v.Scalar();
-        has_name = true;
-      } else if (key == "seed") {
-        LS_ASSIGN_OR_RETURN(set.seed, Seed(v, where + ".seed"));
-      } else if (key == "seeds") {
-        return Seeds(v, where + ".seeds", &set);
-      } else if (key == "params") {
-        return Params(v, where + ".params", &set);
-      } else {
-        return Error(k, "unknown key '" + where + "." + key + "' (known: name, seed, seeds, params)");
-      }
-      return Status::Ok();
-    }));
+    LS_RETURN_IF_ERROR(ForEachYamlKey(
+        node, file_, where, [&](const YAML::Node& k, const std::string& key, const YAML::Node& v) -> Status {
+          if (key == "name") {
+            if (!v.IsScalar() || v.Scalar().empty()) return Error(v, where + ".name: expected a non-empty name");
+            set.name = v.Scalar();
+            has_name = true;
+          } else if (key == "seed") {
+            LS_ASSIGN_OR_RETURN(set.seed, Seed(v, where + ".seed"));
+          } else if (key == "seeds") {
+            return Seeds(v, where + ".seeds", &set);
+          } else if (key == "params") {
+            return Params(v, where + ".params", &set);
+          } else {
+            return Error(k, "unknown key '" + where + "." + key + "' (known: name, seed, seeds, params)");
+          }
+          return Status::Ok();
+        }));
     if (!has_name) return Error(node, where + ": missing 'name'");
     return set;
   }
@@ -121,15 +123,17 @@ class SetsReader {
       auto& list = set->assignments[name];
       if (pv.IsNull()) return Status::Ok();
       // Keys are section.key (amcl.lidar_odom.search.linear_window), or nested mappings of them.
-      return ForEachYamlLeaf(pv, file_, where + "." + name, [&](const YAML::Node& k, const std::string& key,
-                                                                const YAML::Node& v) {
-        if (!v.IsScalar()) return Error(v, name + "." + key + ": expected a single value");
-        if (key.find('.') == std::string::npos) return Error(k, name + "." + key + ": expected section.key");
-        const std::string assignment = key + "=" + v.Scalar();
-        if (Status s = ApplyOverride(assignment, views); !s.ok()) return Error(k, name + ": " + s.message());
-        list.push_back(assignment);
-        return Status::Ok();
-      });
+      return ForEachYamlLeaf(pv, file_, where + "." + name,
+                             [&](const YAML::Node& k, const std::string& key, const YAML::Node& v) {
+                               if (!v.IsScalar()) return Error(v, name + "." + key + ": expected a single value");
+                               if (key.find('.') == std::string::npos)
+                                 return Error(k, name + "." + key + ": expected section.key");
+                               const std::string assignment = key + "=" + v.Scalar();
+                               if (Status s = ApplyOverride(assignment, views); !s.ok())
+                                 return Error(k, name + ": " + s.message());
+                               list.push_back(assignment);
+                               return Status::Ok();
+                             });
     });
   }
 
@@ -156,7 +160,8 @@ Expected<std::vector<ParameterSet>> ParseParameterSets(const std::string& yaml_t
   }
 }
 
-Expected<std::vector<ParameterSet>> ReadParameterSets(const std::string& path, const std::vector<PipelineSpec>& pipelines,
+Expected<std::vector<ParameterSet>> ReadParameterSets(const std::string& path,
+                                                      const std::vector<PipelineSpec>& pipelines,
                                                       const LocalizerRegistry& registry) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return std::vector<ParameterSet>{};
@@ -167,9 +172,10 @@ Expected<std::vector<ParameterSet>> ReadParameterSets(const std::string& path, c
 std::string ParameterSetsToYaml(const std::vector<ParameterSet>& sets) {
   YAML::Emitter out;
   ConfigureYamlEmitter(out);
-  out << YAML::Comment("locstudio parameter sets (the studio's Parameters dock): per pipeline of the project, the\n"
-                       "values that differ from its defaults, and the seeds. locstudio-batch report --param-set NAME\n"
-                       "runs the project with one of them.")
+  out << YAML::Comment(
+             "locstudio parameter sets (the studio's Parameters dock): per pipeline of the project, the\n"
+             "values that differ from its defaults, and the seeds. locstudio-batch report --param-set NAME\n"
+             "runs the project with one of them.")
       << YAML::Newline;
   out << YAML::BeginMap << YAML::Key << "schema_version" << YAML::Value << 1;
   out << YAML::Key << "sets" << YAML::Value;
@@ -213,8 +219,8 @@ Expected<ParameterSet> FindParameterSet(const std::vector<ParameterSet>& sets, c
     if (s.name == name) return s;
     known += (known.empty() ? "'" : ", '") + s.name + "'";
   }
-  return NotFound(file + ": no parameter set '" + name + "' (" + (known.empty() ? "the file has none" : "it has " + known) +
-                  ")");
+  return NotFound(file + ": no parameter set '" + name + "' (" +
+                  (known.empty() ? "the file has none" : "it has " + known) + ")");
 }
 
 Expected<ParamSetting> ParseAssignment(const std::string& assignment) {
@@ -223,14 +229,17 @@ Expected<ParamSetting> ParseAssignment(const std::string& assignment) {
   if (eq == std::string::npos || dot == std::string::npos || dot == 0 || dot > eq || dot + 1 == eq) {
     return InvalidArgument("'" + assignment + "': expected section.key=value");
   }
-  return ParamSetting{assignment.substr(0, dot), assignment.substr(dot + 1, eq - dot - 1), assignment.substr(eq + 1), 0};
+  return ParamSetting{assignment.substr(0, dot), assignment.substr(dot + 1, eq - dot - 1), assignment.substr(eq + 1),
+                      0};
 }
 
 Status ApplyParameterSet(const ParameterSet& set, std::vector<PipelineSpec>* pipelines) {
   for (const auto& entry : set.assignments) {
     const std::string& name = entry.first;
     const bool known = std::any_of(pipelines->begin(), pipelines->end(), [&](const auto& p) { return p.name == name; });
-    if (!known) return InvalidArgument("parameter set '" + set.name + "' names pipeline '" + name + "', which the project does not have");
+    if (!known)
+      return InvalidArgument("parameter set '" + set.name + "' names pipeline '" + name +
+                             "', which the project does not have");
   }
   for (PipelineSpec& spec : *pipelines) {
     spec.params.clear();

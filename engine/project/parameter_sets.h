@@ -32,8 +32,8 @@ namespace locstudio {
 
 struct ParameterSet {
   std::string name;
-  std::uint64_t seed = 1;                       // of every pipeline `seeds` does not name
-  std::map<std::string, std::uint64_t> seeds;   // pipeline name -> seed
+  std::uint64_t seed = 1;                      // of every pipeline `seeds` does not name
+  std::map<std::string, std::uint64_t> seeds;  // pipeline name -> seed
   // pipeline name -> "section.key=value" (non-default values, in field order)
   std::map<std::string, std::vector<std::string>> assignments;
 
@@ -46,7 +46,8 @@ inline constexpr char kParameterSetsFile[] = "param_sets.yaml";
 // A missing file is no error (no sets yet): an empty list. `pipelines` are
 // the project's: a set may name only those, and its values are checked
 // against their field tables.
-Expected<std::vector<ParameterSet>> ReadParameterSets(const std::string& path, const std::vector<PipelineSpec>& pipelines,
+Expected<std::vector<ParameterSet>> ReadParameterSets(const std::string& path,
+                                                      const std::vector<PipelineSpec>& pipelines,
                                                       const LocalizerRegistry& registry);
 Expected<std::vector<ParameterSet>> ParseParameterSets(const std::string& yaml_text, const std::string& file,
                                                        const std::vector<PipelineSpec>& pipelines,

@@ -56,8 +56,7 @@ Status ApplyParameters(const std::vector<ParamSetting>& params, std::vector<Conf
 }
 
 Expected<std::unique_ptr<LocalizerFactory>> MakeConfiguredFactory(const LocalizerRegistry& registry,
-                                                                  const PipelineSpec& spec,
-                                                                  const std::string& source) {
+                                                                  const PipelineSpec& spec, const std::string& source) {
   LS_ASSIGN_OR_RETURN(auto factory, registry.MakeFactory(spec.pipeline));
   std::vector<ConfigView> views = factory->Parameters();
   LS_RETURN_IF_ERROR(ApplyParameters(spec.params, views, source));
@@ -65,8 +64,7 @@ Expected<std::unique_ptr<LocalizerFactory>> MakeConfiguredFactory(const Localize
 }
 
 Expected<PipelineRun> RunPipelineOnLog(const LocalizerRegistry& registry, const PipelineSpec& spec,
-                                       const RunInputs& inputs, const ProgressFn& progress,
-                                       const CancelToken& cancel) {
+                                       const RunInputs& inputs, const ProgressFn& progress, const CancelToken& cancel) {
   LS_CHECK(inputs.log != nullptr) << "RunPipelineOnLog without a log";
   const LocalizerEntry* entry = registry.Find(spec.pipeline);
   if (entry == nullptr) return registry.MakeFactory(spec.pipeline).status();
@@ -82,7 +80,8 @@ Expected<PipelineRun> RunPipelineOnLog(const LocalizerRegistry& registry, const 
   LS_ASSIGN_OR_RETURN(out.initial, ParseInitialPose(spec.init, gt, spec.name + ".init"));
   out.params_yaml = ConfigToYaml(factory->Parameters(), /*with_comments=*/false);
   LS_ASSIGN_OR_RETURN(auto localizer, factory->Create(inputs.map, spec.seed));
-  LS_ASSIGN_OR_RETURN(out.run, RunLocalizer(*inputs.log, *localizer, out.initial, inputs.run_options, progress, cancel));
+  LS_ASSIGN_OR_RETURN(out.run,
+                      RunLocalizer(*inputs.log, *localizer, out.initial, inputs.run_options, progress, cancel));
   out.run.pipeline = spec.name;
   out.run.trajectory.name = spec.name;
 

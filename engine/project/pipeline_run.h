@@ -26,8 +26,7 @@ namespace locstudio {
 // "gt" (the first ground-truth pose; an error without ground truth),
 // "global", "x,y,yaw" (metres, radians), or empty: gt when there is ground
 // truth, else global. `what` prefixes error messages ("--init").
-Expected<InitialPose> ParseInitialPose(const std::string& text, const Trajectory& gt,
-                                       const std::string& what = "init");
+Expected<InitialPose> ParseInitialPose(const std::string& text, const Trajectory& gt, const std::string& what = "init");
 // "gt", "global" or "x,y,yaw" for an initial pose.
 std::string InitialPoseText(const InitialPose& init);
 
@@ -39,8 +38,8 @@ Status ApplyParameters(const std::vector<ParamSetting>& params, std::vector<Conf
 // Everything the inputs of a run are: what RunPipelineOnLog needs besides the spec.
 struct RunInputs {
   const SensorLog* log = nullptr;
-  std::shared_ptr<const OccupancyGrid> map;          // may be null for pipelines that need none
-  const Trajectory* ground_truth = nullptr;           // may be null or empty: no evaluation
+  std::shared_ptr<const OccupancyGrid> map;                  // may be null for pipelines that need none
+  const Trajectory* ground_truth = nullptr;                  // may be null or empty: no evaluation
   const std::vector<GroundTruthPoint>* gt_points = nullptr;  // may be null or empty
   EvaluationConfig evaluation = Project::DefaultEvaluation();
   LostTrackConfig lost_track;
@@ -51,10 +50,10 @@ struct PipelineRun {
   PipelineSpec spec;
   InitialPose initial;
   RunResult run;
-  std::string params_yaml;  // every parameter of the pipeline as run (section: {key: value})
+  std::string params_yaml;                     // every parameter of the pipeline as run (section: {key: value})
   std::optional<EvaluationResult> evaluation;  // when there is ground truth and an estimate
-  std::string evaluation_error;  // why there is no evaluation, when there is ground truth
-  std::optional<LostTrackResult> lost_track;  // when there is a map and an estimate
+  std::string evaluation_error;                // why there is no evaluation, when there is ground truth
+  std::optional<LostTrackResult> lost_track;   // when there is a map and an estimate
 };
 
 // The lost stretches of `run` on the inputs' log and map (nullopt without

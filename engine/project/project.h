@@ -50,9 +50,9 @@ namespace locstudio {
 
 // "input" section (flat part): exactly one of log / simulate.
 struct ProjectInput {
-  std::string log;       // any log LoadSensorLog reads (CARMEN, TUM RGB-D folder, native dataset)
-  std::string simulate;  // a scenario YAML simulated when the session opens
-  int seed = -1;         // simulate: overrides the scenario's seed when >= 0
+  std::string log;               // any log LoadSensorLog reads (CARMEN, TUM RGB-D folder, native dataset)
+  std::string simulate;          // a scenario YAML simulated when the session opens
+  int seed = -1;                 // simulate: overrides the scenario's seed when >= 0
   std::vector<std::string> set;  // simulate: "section.key=value" scenario overrides (list, own reader)
 
   static const FieldTable<ProjectInput>& Fields();
@@ -82,7 +82,7 @@ struct ProjectGtPoints {
 
 // "report" section.
 struct ReportOptions {
-  std::string title;  // empty: the project name
+  std::string title;         // empty: the project name
   bool embed_images = true;  // images also inlined as base64 in index.html
   int map_width_px = 1400;
   int map_height_px = 900;
@@ -103,8 +103,8 @@ struct ParamSetting {
 };
 
 struct PipelineSpec {
-  std::string name;      // unique within the project; names the outputs
-  std::string pipeline;  // registry name: mcl, amcl, emcl2, lidar_odom
+  std::string name;                  // unique within the project; names the outputs
+  std::string pipeline;              // registry name: mcl, amcl, emcl2, lidar_odom
   std::vector<ParamSetting> params;  // applied in order over the pipeline's defaults
   std::uint64_t seed = 1;
   std::string init = "gt";  // gt | global | x,y,yaw (metres, radians)

@@ -19,7 +19,9 @@ class ProjectReader {
  public:
   explicit ProjectReader(const std::string& file) : file_(file) {}
 
-  Status Error(const YAML::Node& node, const std::string& what) const { return ParseError(file_, YamlLine(node), what); }
+  Status Error(const YAML::Node& node, const std::string& what) const {
+    return ParseError(file_, YamlLine(node), what);
+  }
 
   // fn(key_node, key, value) per entry (ForEachYamlKey).
   template <typename Fn>
@@ -33,21 +35,23 @@ class ProjectReader {
   Status Flat(const YAML::Node& node, const std::string& section, C& config, Extra&& extra) const {
     if (node.IsNull()) return Status::Ok();
     ConfigView view = Bind(section, config);
-    if (Status flat_status = ForEachKey(node, section, [&](const YAML::Node& k, const std::string& key,
-                                                     const YAML::Node& v) -> Status {
-      if (view.Find(key) == nullptr) {
-        bool handled = false;
-        LS_RETURN_IF_ERROR(extra(key, v, &handled));
-        if (handled) return Status::Ok();
-        std::string known;
-        for (const auto& f : view.fields()) known += (known.empty() ? "" : ", ") + f.info->key;
-        return Error(k, "unknown key '" + section + "." + key + "' (known: " + known + ")");
-      }
-      if (!v.IsScalar()) return Error(v, section + "." + key + ": expected a single value");
-      Status s = view.SetFromText(key, v.Scalar());
-      if (!s.ok()) return Error(k, s.message());
-      return Status::Ok();
-    }); !flat_status.ok()) {
+    if (Status flat_status =
+            ForEachKey(node, section,
+                       [&](const YAML::Node& k, const std::string& key, const YAML::Node& v) -> Status {
+                         if (view.Find(key) == nullptr) {
+                           bool handled = false;
+                           LS_RETURN_IF_ERROR(extra(key, v, &handled));
+                           if (handled) return Status::Ok();
+                           std::string known;
+                           for (const auto& f : view.fields()) known += (known.empty() ? "" : ", ") + f.info->key;
+                           return Error(k, "unknown key '" + section + "." + key + "' (known: " + known + ")");
+                         }
+                         if (!v.IsScalar()) return Error(v, section + "." + key + ": expected a single value");
+                         Status s = view.SetFromText(key, v.Scalar());
+                         if (!s.ok()) return Error(k, s.message());
+                         return Status::Ok();
+                       });
+        !flat_status.ok()) {
       return flat_status;
     }
     Status s = config.Validate();
@@ -69,48 +73,51 @@ class ProjectReader {
     PipelineSpec spec;
     spec.name.clear();
     const std::string where = "pipelines[" + std::to_string(index) + "]";
-    if (Status pipeline_status = ForEachKey(node, where, [&](const YAML::Node& k, const std::string& key,
-                                                   const YAML::Node& v) -> Status {
-      if (key == "name") {
-        LS_ASSIGN_OR_RETURN(spec.name, Text(v, where + ".name"));
-      } else if (key == "pipeline") {
-        LS_ASSIGN_OR_RETURN(spec.pipeline, Text(v, where + ".pipeline"));
-      } else if (key == "seed") {
-        const auto seed = v.IsScalar() ? ParseInt(v.Scalar()) : std::nullopt;
-        if (!seed || *seed < 0) return Error(v, where + ".seed: expected a non-negative integer");
-        spec.seed = static_cast<std::uint64_t>(*seed);
-      } else if (key == "init") {
-        if (v.IsSequence()) {
-          if (v.size() != 3) return Error(v, where + ".init: expected [x, y, yaw]");
-          std::string text;
-          for (const auto& item : v) {
-            if (!item.IsScalar()) return Error(item, where + ".init: expected a number");
-            text += (text.empty() ? "" : ",") + item.Scalar();
-          }
-          spec.init = text;
-        } else {
-          LS_ASSIGN_OR_RETURN(spec.init, Text(v, where + ".init"));
-        }
-        auto init = ParseInitialPose(spec.init == "gt" ? "global" : spec.init, Trajectory{}, where + ".init");
-        if (!init.ok()) return Error(v, init.status().message());
-      } else if (key == "params") {
-        if (v.IsNull()) return Status::Ok();
-        return ForEachKey(v, where + ".params", [&](const YAML::Node&, const std::string& section,
-                                                                const YAML::Node& sv) -> Status {
-          // Nested groups (amcl: {lidar_odom: {search: {...}}}) give dotted keys.
-          return ForEachYamlLeaf(sv, file_, where + ".params." + section, [&](const YAML::Node& pk,
-                                                                              const std::string& pkey,
-                                                                              const YAML::Node& pv) -> Status {
-            if (!pv.IsScalar()) return Error(pv, section + "." + pkey + ": expected a single value");
-            spec.params.push_back({section, pkey, pv.Scalar(), YamlLine(pk)});
-            return Status::Ok();
-          });
-        });
-      } else {
-        return Error(k, "unknown key '" + where + "." + key + "' (known: name, pipeline, seed, init, params)");
-      }
-      return Status::Ok();
-    }); !pipeline_status.ok()) {
+    if (Status pipeline_status = ForEachKey(
+            node, where,
+            [&](const YAML::Node& k, const std::string& key, const YAML::Node& v) -> Status {
+              if (key == "name") {
+                LS_ASSIGN_OR_RETURN(spec.name, Text(v, where + ".name"));
+              } else if (key == "pipeline") {
+                LS_ASSIGN_OR_RETURN(spec.pipeline, Text(v, where + ".pipeline"));
+              } else if (key == "seed") {
+                const auto seed = v.IsScalar() ? ParseInt(v.Scalar()) : std::nullopt;
+                if (!seed || *seed < 0) return Error(v, where + ".seed: expected a non-negative integer");
+                spec.seed = static_cast<std::uint64_t>(*seed);
+              } else if (key == "init") {
+                if (v.IsSequence()) {
+                  if (v.size() != 3) return Error(v, where + ".init: expected [x, y, yaw]");
+                  std::string text;
+                  for (const auto& item : v) {
+                    if (!item.IsScalar()) return Error(item, where + ".init: expected a number");
+                    text += (text.empty() ? "" : ",") + item.Scalar();
+                  }
+                  spec.init = text;
+                } else {
+                  LS_ASSIGN_OR_RETURN(spec.init, Text(v, where + ".init"));
+                }
+                auto init = ParseInitialPose(spec.init == "gt" ? "global" : spec.init, Trajectory{}, where + ".init");
+                if (!init.ok()) return Error(v, init.status().message());
+              } else if (key == "params") {
+                if (v.IsNull()) return Status::Ok();
+                return ForEachKey(
+                    v, where + ".params",
+                    [&](const YAML::Node&, const std::string& section, const YAML::Node& sv) -> Status {
+                      // Nested groups (amcl: {lidar_odom: {search: {...}}}) give dotted keys.
+                      return ForEachYamlLeaf(
+                          sv, file_, where + ".params." + section,
+                          [&](const YAML::Node& pk, const std::string& pkey, const YAML::Node& pv) -> Status {
+                            if (!pv.IsScalar()) return Error(pv, section + "." + pkey + ": expected a single value");
+                            spec.params.push_back({section, pkey, pv.Scalar(), YamlLine(pk)});
+                            return Status::Ok();
+                          });
+                    });
+              } else {
+                return Error(k, "unknown key '" + where + "." + key + "' (known: name, pipeline, seed, init, params)");
+              }
+              return Status::Ok();
+            });
+        !pipeline_status.ok()) {
       return pipeline_status;
     }
     if (spec.pipeline.empty()) return Error(node, where + ": missing 'pipeline'");
@@ -145,51 +152,55 @@ class ProjectReader {
   Status Root(const YAML::Node& root, Project& project) const {
     if (!root.IsMap()) return Error(root, "expected a mapping of sections (name, input, map, pipelines, ...)");
     bool has_input = false;
-    if (Status root_status = ForEachKey(root, "project", [&](const YAML::Node& k, const std::string& key,
-                                                       const YAML::Node& v) -> Status {
-      if (key == "schema_version") {
-        const auto version = v.IsScalar() ? ParseInt(v.Scalar()) : std::nullopt;
-        if (!version || *version != Project::kSchemaVersion) {
-          return Error(v, "schema_version: expected " + std::to_string(Project::kSchemaVersion));
-        }
-      } else if (key == "name") {
-        project.lines.name = YamlLine(k);
-        LS_ASSIGN_OR_RETURN(project.name, Text(v, "name"));
-      } else if (key == "input") {
-        has_input = true;
-        project.lines.input = YamlLine(k);
-        return Flat(v, "input", project.input, [&](const std::string& ikey, const YAML::Node& iv, bool* handled) {
-          if (ikey != "set") return Status::Ok();
-          *handled = true;
-          return StringList(iv, "input.set", &project.input.set);
-        });
-      } else if (key == "map") {
-        project.lines.map = YamlLine(k);
-        return Flat(v, "map", project.map);
-      } else if (key == "mapping") {
-        project.lines.mapping = YamlLine(k);
-        return Flat(v, "mapping", project.mapping);
-      } else if (key == "ground_truth_points") {
-        project.lines.gt_points = YamlLine(k);
-        return Flat(v, "ground_truth_points", project.gt_points);
-      } else if (key == "evaluate") {
-        project.lines.evaluate = YamlLine(k);
-        return Flat(v, "evaluate", project.evaluation);
-      } else if (key == "lost_track") {
-        project.lines.lost_track = YamlLine(k);
-        return Flat(v, "lost_track", project.lost_track);
-      } else if (key == "report") {
-        project.lines.report = YamlLine(k);
-        return Flat(v, "report", project.report);
-      } else if (key == "pipelines") {
-        return Pipelines(v, project);
-      } else {
-        return Error(k, "unknown key '" + key +
-                            "' (known: schema_version, name, input, map, mapping, ground_truth_points, evaluate, "
-                            "lost_track, report, pipelines)");
-      }
-      return Status::Ok();
-    }); !root_status.ok()) {
+    if (Status root_status = ForEachKey(
+            root, "project",
+            [&](const YAML::Node& k, const std::string& key, const YAML::Node& v) -> Status {
+              if (key == "schema_version") {
+                const auto version = v.IsScalar() ? ParseInt(v.Scalar()) : std::nullopt;
+                if (!version || *version != Project::kSchemaVersion) {
+                  return Error(v, "schema_version: expected " + std::to_string(Project::kSchemaVersion));
+                }
+              } else if (key == "name") {
+                project.lines.name = YamlLine(k);
+                LS_ASSIGN_OR_RETURN(project.name, Text(v, "name"));
+              } else if (key == "input") {
+                has_input = true;
+                project.lines.input = YamlLine(k);
+                return Flat(v, "input", project.input,
+                            [&](const std::string& ikey, const YAML::Node& iv, bool* handled) {
+                              if (ikey != "set") return Status::Ok();
+                              *handled = true;
+                              return StringList(iv, "input.set", &project.input.set);
+                            });
+              } else if (key == "map") {
+                project.lines.map = YamlLine(k);
+                return Flat(v, "map", project.map);
+              } else if (key == "mapping") {
+                project.lines.mapping = YamlLine(k);
+                return Flat(v, "mapping", project.mapping);
+              } else if (key == "ground_truth_points") {
+                project.lines.gt_points = YamlLine(k);
+                return Flat(v, "ground_truth_points", project.gt_points);
+              } else if (key == "evaluate") {
+                project.lines.evaluate = YamlLine(k);
+                return Flat(v, "evaluate", project.evaluation);
+              } else if (key == "lost_track") {
+                project.lines.lost_track = YamlLine(k);
+                return Flat(v, "lost_track", project.lost_track);
+              } else if (key == "report") {
+                project.lines.report = YamlLine(k);
+                return Flat(v, "report", project.report);
+              } else if (key == "pipelines") {
+                return Pipelines(v, project);
+              } else {
+                return Error(k,
+                             "unknown key '" + key +
+                                 "' (known: schema_version, name, input, map, mapping, ground_truth_points, evaluate, "
+                                 "lost_track, report, pipelines)");
+              }
+              return Status::Ok();
+            });
+        !root_status.ok()) {
       return root_status;
     }
     if (!has_input) return Error(root, "missing 'input' (log: FILE or simulate: SCENARIO.yaml)");

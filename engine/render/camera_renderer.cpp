@@ -31,8 +31,8 @@ std::vector<float> UnitCylinder() {
   std::vector<float> v;
   constexpr double kTwoPi = 6.283185307179586;
   auto push = [&](double t, float h, bool on_rim) {
-    v.insert(v.end(), {on_rim ? static_cast<float>(std::cos(t)) : 0.0f,
-                       on_rim ? static_cast<float>(std::sin(t)) : 0.0f, h, static_cast<float>(t)});
+    v.insert(v.end(), {on_rim ? static_cast<float>(std::cos(t)) : 0.0f, on_rim ? static_cast<float>(std::sin(t)) : 0.0f,
+                       h, static_cast<float>(t)});
   };
   for (int i = 0; i < kCylinderSides; ++i) {
     const double t0 = kTwoPi * i / kCylinderSides, t1 = kTwoPi * (i + 1) / kCylinderSides;
@@ -130,7 +130,7 @@ struct CameraRenderer::Impl {
   GLsizei world_vertices = 0, person_vertices = 0;
   std::vector<std::uint8_t> color_readback;  // RGBA8, bottom row first
   std::vector<float> depth_readback;         // R32F, bottom row first
-  std::vector<float> instances;  // 14 floats per person
+  std::vector<float> instances;              // 14 floats per person
   Eigen::Matrix4f proj;
 
   ~Impl() {
@@ -312,18 +312,17 @@ Expected<std::unique_ptr<CameraRenderer>> CameraRenderer::Create(const GlGetProc
     return Unsupported("OpenGL loader: glDrawBuffers / glReadBuffer are not available");
   }
   (void)gl.CheckError("before camera renderer");  // drain what others left
-  LS_ASSIGN_OR_RETURN(im.world_program, GlProgram::Create(gl, "camera world", Shader("camera_world.vert"),
-                                                            Shader("camera_world.frag")));
+  LS_ASSIGN_OR_RETURN(im.world_program,
+                      GlProgram::Create(gl, "camera world", Shader("camera_world.vert"), Shader("camera_world.frag")));
   LS_ASSIGN_OR_RETURN(im.person_program, GlProgram::Create(gl, "camera people", Shader("camera_person.vert"),
-                                                             Shader("camera_person.frag")));
+                                                           Shader("camera_person.frag")));
 
   im.world_stream.Init(gl, {{0, 3, 0}, {1, 2, 3}, {2, 3, 5}, {3, 1, 8}}, 9);
   static_assert(sizeof(MeshVertex) == 9 * sizeof(float));
   im.world_stream.UploadVertices(gl, mesh.vertices().data(), mesh.vertices().size() * sizeof(MeshVertex),
                                  GL_STATIC_DRAW);
   im.world_vertices = static_cast<GLsizei>(mesh.vertices().size());
-  im.person_stream.Init(gl, {{0, 4, 0}, {1, 4, 0, true}, {2, 3, 4, true}, {3, 3, 7, true}, {4, 4, 10, true}}, 4,
-                        14);
+  im.person_stream.Init(gl, {{0, 4, 0}, {1, 4, 0, true}, {2, 3, 4, true}, {3, 3, 7, true}, {4, 4, 10, true}}, 4, 14);
   const std::vector<float> cylinder = UnitCylinder();
   im.person_stream.UploadVertices(gl, cylinder.data(), cylinder.size() * sizeof(float), GL_STATIC_DRAW);
   im.person_vertices = static_cast<GLsizei>(cylinder.size() / 4);

@@ -88,8 +88,7 @@ void DrawList::Polyline(const std::vector<Eigen::Vector2d>& points, double z, fl
   }
 }
 
-void DrawList::Circle(const Eigen::Vector3d& center, double radius, float width_px, const Rgba& color,
-                      int segments) {
+void DrawList::Circle(const Eigen::Vector3d& center, double radius, float width_px, const Rgba& color, int segments) {
   for (int i = 0; i < segments; ++i) {
     const double a0 = 2.0 * M_PI * i / segments;
     const double a1 = 2.0 * M_PI * (i + 1) / segments;

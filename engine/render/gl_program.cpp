@@ -60,8 +60,8 @@ void GlProgram::Destroy(const GlFunctions& gl) {
   id_ = 0;
 }
 
-void VertexStream::Init(const GlFunctions& gl, const std::vector<Attribute>& attributes,
-                        int vertex_stride_floats, int instance_stride_floats) {
+void VertexStream::Init(const GlFunctions& gl, const std::vector<Attribute>& attributes, int vertex_stride_floats,
+                        int instance_stride_floats) {
   gl.GenVertexArrays(1, &vao_);
   gl.GenBuffers(1, &vertex_vbo_);
   if (instance_stride_floats > 0) gl.GenBuffers(1, &instance_vbo_);

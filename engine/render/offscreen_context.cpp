@@ -35,17 +35,28 @@ struct OffscreenContext::Impl {
 
 Expected<std::unique_ptr<OffscreenContext>> OffscreenContext::Create(int width, int height) {
   LS_RETURN_IF_ERROR(CheckSize(width, height));
-  const int attribs[] = {OSMESA_FORMAT,        OSMESA_RGBA,         OSMESA_DEPTH_BITS,
-                         24,                   OSMESA_STENCIL_BITS, 8,
-                         OSMESA_ACCUM_BITS,    0,                   OSMESA_PROFILE,
-                         OSMESA_CORE_PROFILE,  OSMESA_CONTEXT_MAJOR_VERSION, 3,
-                         OSMESA_CONTEXT_MINOR_VERSION, 3,          0};
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         24,
+                         OSMESA_STENCIL_BITS,
+                         8,
+                         OSMESA_ACCUM_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         3,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         3,
+                         0};
   std::unique_ptr<OffscreenContext> ctx(new OffscreenContext());
   ctx->impl_ = std::make_unique<Impl>();
   ctx->impl_->context = OSMesaCreateContextAttribs(attribs, nullptr);
   if (ctx->impl_->context == nullptr) {
-    return Unsupported("offscreen context: OSMesa could not create an OpenGL 3.3 core-profile context "
-                       "(is Mesa's libOSMesa with llvmpipe installed?)");
+    return Unsupported(
+        "offscreen context: OSMesa could not create an OpenGL 3.3 core-profile context "
+        "(is Mesa's libOSMesa with llvmpipe installed?)");
   }
   LS_RETURN_IF_ERROR(ctx->Resize(width, height));
   return ctx;

@@ -38,9 +38,9 @@ void ExtendByGrid(const OccupancyGrid& grid, Eigen::AlignedBox2d* box) {
     y1 = grid.height() - 1;
   }
   const double r = grid.resolution();
-  for (const Eigen::Vector2d& corner : {Eigen::Vector2d(x0 * r, y0 * r), Eigen::Vector2d((x1 + 1) * r, y0 * r),
-                                       Eigen::Vector2d(x0 * r, (y1 + 1) * r),
-                                       Eigen::Vector2d((x1 + 1) * r, (y1 + 1) * r)}) {
+  for (const Eigen::Vector2d& corner :
+       {Eigen::Vector2d(x0 * r, y0 * r), Eigen::Vector2d((x1 + 1) * r, y0 * r), Eigen::Vector2d(x0 * r, (y1 + 1) * r),
+        Eigen::Vector2d((x1 + 1) * r, (y1 + 1) * r)}) {
     box->extend(grid.origin() * corner);
   }
 }

@@ -4,8 +4,7 @@
 
 namespace locstudio {
 
-Expected<Image> RenderToImage(const RenderScene& scene, int width_px, int height_px,
-                              const RendererOptions& options) {
+Expected<Image> RenderToImage(const RenderScene& scene, int width_px, int height_px, const RendererOptions& options) {
   LS_ASSIGN_OR_RETURN(auto context, OffscreenContext::Create(width_px, height_px));
   LS_ASSIGN_OR_RETURN(auto renderer, Renderer::Create(OffscreenContext::GetProcFn(), options));
   LS_RETURN_IF_ERROR(renderer->Render(scene, width_px, height_px));

@@ -121,8 +121,8 @@ Expected<std::unique_ptr<Renderer>> Renderer::Create(const GlGetProcFn& get_proc
   im.gl = gl;
   im.options = options;
   (void)gl.GetError();  // clear anything left by the context's creator
-  LS_ASSIGN_OR_RETURN(im.tri_program, GlProgram::Create(gl, "triangles", Shader("triangles.vert"),
-                                                        Shader("color.frag")));
+  LS_ASSIGN_OR_RETURN(im.tri_program,
+                      GlProgram::Create(gl, "triangles", Shader("triangles.vert"), Shader("color.frag")));
   LS_ASSIGN_OR_RETURN(im.line_program, GlProgram::Create(gl, "lines", Shader("lines.vert"), Shader("color.frag")));
   im.tri_stream.Init(gl, {{0, 3, 0}, {1, 4, 3}}, 7);
   im.line_stream.Init(gl, {{0, 3, 0}, {1, 3, 3}, {2, 3, 6}, {3, 4, 9}}, 13);

@@ -78,8 +78,9 @@ std::vector<LegendEntry> LegendEntries(const RenderScene& scene) {
   for (const auto& t : scene.trajectories) {
     const Rgba c = t.color;
     const float w = std::clamp(t.width_px, 1.5f, 4.0f);
-    e.push_back({t.name.empty() ? "trajectory" : t.name,
-                 [c, w](double x, double y, DrawList* d) { d->Line({x, y, 0}, {x + 22, y, 0}, w, c); }});
+    e.push_back({t.name.empty() ? "trajectory" : t.name, [c, w](double x, double y, DrawList* d) {
+                   d->Line({x, y, 0}, {x + 22, y, 0}, w, c);
+                 }});
   }
   if (!scene.gt_points.empty()) {
     e.push_back({"ground-truth point", [](double x, double y, DrawList* d) {
@@ -107,10 +108,10 @@ std::vector<LegendEntry> LegendEntries(const RenderScene& scene) {
                  }});
   }
   if (!scene.keyframes.empty()) {
-    e.push_back({"keyframes", [](double x, double y, DrawList* d) {
-                   d->Triangle({x + 4, y, 0}, {x + 18, y - 6, 0}, {x + 18, y + 6, 0},
-                               WithAlpha(scene_colors::kKeyframe, 0.6f));
-                 }});
+    e.push_back(
+        {"keyframes", [](double x, double y, DrawList* d) {
+           d->Triangle({x + 4, y, 0}, {x + 18, y - 6, 0}, {x + 18, y + 6, 0}, WithAlpha(scene_colors::kKeyframe, 0.6f));
+         }});
   }
   if (!scene.people.empty()) {
     e.push_back({"people", [](double x, double y, DrawList* d) {
@@ -142,7 +143,8 @@ void AddLegend(const RenderScene& scene, const OverlayView& v, const MeasureText
   for (const auto& e : entries) text_w = std::max(text_w, static_cast<double>(measure(e.text, px).width));
   const double pad = 8.0, swatch_w = 24.0, gap = 6.0;
   const double box_w = pad + swatch_w + gap + text_w + pad;
-  const double box_h = pad + row_h * static_cast<double>(entries.size()) + pad - (row_h - static_cast<double>(px) * 1.2);
+  const double box_h =
+      pad + row_h * static_cast<double>(entries.size()) + pad - (row_h - static_cast<double>(px) * 1.2);
   const double x0 = v.width_px - 10.0 - box_w;
   const double y0 = x0 < title_right + 6.0 ? title_bottom + 6.0 : 10.0;
   out->Rect(x0, y0, x0 + box_w, y0 + box_h, kPanel);
@@ -173,7 +175,8 @@ void AddScaleBar(const RenderScene& scene, const OverlayView& v, const MeasureTe
   out->Rect(x0 - 6, top - 4, x0 + std::max(len_px, static_cast<double>(ext.width)) + 6, y_bar + bar_h + 5, kPanel);
   out->Rect(x0, y_bar, x0 + len_px, y_bar + bar_h, scene_colors::kInk);
   out->Rect(x0 + 0.5 * len_px, y_bar + 1, x0 + len_px - 1, y_bar + bar_h - 1, kWhite);
-  out->texts.push_back({label, Eigen::Vector2f(static_cast<float>(x0), static_cast<float>(top)), px, scene_colors::kInk});
+  out->texts.push_back(
+      {label, Eigen::Vector2f(static_cast<float>(x0), static_cast<float>(top)), px, scene_colors::kInk});
 }
 
 void AddNorthArrow(const RenderScene& scene, const OverlayView& v, const MeasureTextFn& measure, DrawList* out) {
@@ -185,8 +188,9 @@ void AddNorthArrow(const RenderScene& scene, const OverlayView& v, const Measure
   out->Rect(cx - 14, tip - ext.height() - 6, cx + 14, bottom + 4, kPanel);
   out->Triangle({cx, tip, 0}, {cx - 8, bottom, 0}, {cx, bottom - 8, 0}, scene_colors::kInk);
   out->Triangle({cx, tip, 0}, {cx, bottom - 8, 0}, {cx + 8, bottom, 0}, Rgba::Hex(0x909090));
-  out->texts.push_back({"N", Eigen::Vector2f(static_cast<float>(cx - 0.5 * ext.width), static_cast<float>(tip - ext.height() - 2)),
-                        px, scene_colors::kInk});
+  out->texts.push_back(
+      {"N", Eigen::Vector2f(static_cast<float>(cx - 0.5 * ext.width), static_cast<float>(tip - ext.height() - 2)), px,
+       scene_colors::kInk});
 }
 
 }  // namespace
@@ -246,7 +250,8 @@ void BuildOverlay(const RenderScene& scene, const OverlayView& v, const MeasureT
     const Extent ext = MeasureD(measure, g.label, px);
     const double x = std::round(pix->x() + 8.0), y = std::round(pix->y() - 8.0 - ext.height());
     out->Rect(x - 2, y - 1, x + ext.width + 2, y + ext.height() + 1, WithAlpha(kWhite, 0.8f));
-    out->texts.push_back({g.label, Eigen::Vector2f(static_cast<float>(x), static_cast<float>(y)), px, scene_colors::kInk});
+    out->texts.push_back(
+        {g.label, Eigen::Vector2f(static_cast<float>(x), static_cast<float>(y)), px, scene_colors::kInk});
   }
   double title_right = 0.0, title_bottom = 0.0;
   if (!scene.title.empty()) {
@@ -255,8 +260,8 @@ void BuildOverlay(const RenderScene& scene, const OverlayView& v, const MeasureT
     const double x = std::round(0.5 * (v.width_px - ext.width));
     const double y = 8.0;
     out->Rect(x - 6, y - 3, x + ext.width + 6, y + ext.height() + 3, kPanel);
-    out->texts.push_back({scene.title, Eigen::Vector2f(static_cast<float>(x), static_cast<float>(y)), title_px,
-                          scene_colors::kInk});
+    out->texts.push_back(
+        {scene.title, Eigen::Vector2f(static_cast<float>(x), static_cast<float>(y)), title_px, scene_colors::kInk});
     title_right = x + ext.width + 6;
     title_bottom = y + ext.height() + 3;
   }

@@ -39,8 +39,8 @@ std::vector<char32_t> AtlasCharset() {
   for (char32_t c = 32; c < 127; ++c) cs.push_back(c);
   for (char32_t c = 160; c < 256; ++c) cs.push_back(c);
   for (char32_t c = 0x391; c <= 0x3C9; ++c) cs.push_back(c);
-  for (char32_t c : {0x2013, 0x2014, 0x2022, 0x2026, 0x2190, 0x2191, 0x2192, 0x2193, 0x2212, 0x2248, 0x2264,
-                     0x2265, 0xFFFD}) {
+  for (char32_t c :
+       {0x2013, 0x2014, 0x2022, 0x2026, 0x2190, 0x2191, 0x2192, 0x2193, 0x2212, 0x2248, 0x2264, 0x2265, 0xFFFD}) {
     cs.push_back(c);
   }
   return cs;
@@ -248,7 +248,8 @@ Status TextRenderer::Draw(const std::vector<TextItem>& items, int width_px, int 
           const float u1 = static_cast<float>(g->x + g->w) * iw, v1 = static_cast<float>(g->y + g->h) * ih;
           const float quad[6][4] = {{x0, y0, u0, v0}, {x1, y0, u1, v0}, {x1, y1, u1, v1},
                                     {x0, y0, u0, v0}, {x1, y1, u1, v1}, {x0, y1, u0, v1}};
-          for (const auto& q : quad) im.vertices.insert(im.vertices.end(), {q[0], q[1], q[2], q[3], c.r, c.g, c.b, c.a});
+          for (const auto& q : quad)
+            im.vertices.insert(im.vertices.end(), {q[0], q[1], q[2], q[3], c.r, c.g, c.b, c.a});
         }
         pen += g->advance;
       }

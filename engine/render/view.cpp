@@ -8,13 +8,11 @@
 namespace locstudio {
 
 Eigen::Vector2d View2D::WorldToPixel(const Eigen::Vector2d& p_map, int width_px, int height_px) const {
-  return {(p_map.x() - center.x()) / m_per_px + 0.5 * width_px,
-          0.5 * height_px - (p_map.y() - center.y()) / m_per_px};
+  return {(p_map.x() - center.x()) / m_per_px + 0.5 * width_px, 0.5 * height_px - (p_map.y() - center.y()) / m_per_px};
 }
 
 Eigen::Vector2d View2D::PixelToWorld(const Eigen::Vector2d& pixel, int width_px, int height_px) const {
-  return {center.x() + (pixel.x() - 0.5 * width_px) * m_per_px,
-          center.y() + (0.5 * height_px - pixel.y()) * m_per_px};
+  return {center.x() + (pixel.x() - 0.5 * width_px) * m_per_px, center.y() + (0.5 * height_px - pixel.y()) * m_per_px};
 }
 
 Eigen::Matrix4d View2D::ViewProjection(int width_px, int height_px) const {
@@ -31,8 +29,8 @@ Eigen::Matrix4d View2D::ViewProjection(int width_px, int height_px) const {
 
 Eigen::Vector3d OrbitCamera::Eye() const {
   const double c = std::cos(elevation_rad);
-  return target + distance_m * Eigen::Vector3d(c * std::cos(azimuth_rad), c * std::sin(azimuth_rad),
-                                               std::sin(elevation_rad));
+  return target +
+         distance_m * Eigen::Vector3d(c * std::cos(azimuth_rad), c * std::sin(azimuth_rad), std::sin(elevation_rad));
 }
 
 Eigen::Matrix4d OrbitCamera::ViewMatrix() const {
@@ -70,8 +68,8 @@ double OrbitCamera::MetresPerPixelAtTarget(int height_px) const {
   return 2.0 * distance_m * std::tan(0.5 * fov_y_rad) / std::max(1, height_px);
 }
 
-std::optional<Eigen::Vector2d> ProjectToPixel(const Eigen::Matrix4d& view_projection,
-                                              const Eigen::Vector3d& p_map, int width_px, int height_px) {
+std::optional<Eigen::Vector2d> ProjectToPixel(const Eigen::Matrix4d& view_projection, const Eigen::Vector3d& p_map,
+                                              int width_px, int height_px) {
   const Eigen::Vector4d c = view_projection * p_map.homogeneous();
   if (c.w() <= 1e-9) return std::nullopt;
   const double x = c.x() / c.w();

@@ -41,7 +41,7 @@ struct OrbitCamera {
 
 // Clip-space projection of a map-frame point to pixel coordinates; nullopt
 // behind the camera.
-std::optional<Eigen::Vector2d> ProjectToPixel(const Eigen::Matrix4d& view_projection,
-                                              const Eigen::Vector3d& p_map, int width_px, int height_px);
+std::optional<Eigen::Vector2d> ProjectToPixel(const Eigen::Matrix4d& view_projection, const Eigen::Vector3d& p_map,
+                                              int width_px, int height_px);
 
 }  // namespace locstudio

@@ -45,8 +45,7 @@ void VoxelLayer::Destroy(const GlFunctions& gl) {
   stream_.Destroy(gl);
 }
 
-void VoxelLayer::Draw(const GlFunctions& gl, const std::vector<RenderScene::Voxel>& voxels,
-                      const Eigen::Matrix4f& vp) {
+void VoxelLayer::Draw(const GlFunctions& gl, const std::vector<RenderScene::Voxel>& voxels, const Eigen::Matrix4f& vp) {
   instances_.clear();
   float zmin = std::numeric_limits<float>::max(), zmax = std::numeric_limits<float>::lowest();
   for (const auto& v : voxels) {

@@ -73,7 +73,7 @@ std::vector<PaintRect> WallPaint(std::uint64_t seed, std::size_t index, double l
     if (h1 - h0 < 0.2) break;
     const int type = static_cast<int>(rng() % 3);
     rects.push_back({s - 0.02, h0 - 0.02, s + w + 0.02, h1 + 0.02, Dark(rng)});  // frame
-    if (type == 0) {  // checkerboard
+    if (type == 0) {                                                             // checkerboard
       const double cell = U(rng, 0.04, 0.12);
       const Rgb a = RandomColor(rng), b = Dark(rng);
       int row = 0;
@@ -117,8 +117,8 @@ std::uint8_t ToByte(float v) { return static_cast<std::uint8_t>(std::lround(std:
 void PaintChunk(const Chunk& c, const std::vector<PaintRect>& rects, double tpm, int row_h, Image* atlas) {
   const int inner_h = row_h - 2 * kPad;
   auto px = [&](int x, int y) {
-    return atlas->data.data() + (static_cast<std::size_t>(y) * static_cast<std::size_t>(atlas->width) +
-                                 static_cast<std::size_t>(x)) * 3;
+    return atlas->data.data() +
+           (static_cast<std::size_t>(y) * static_cast<std::size_t>(atlas->width) + static_cast<std::size_t>(x)) * 3;
   };
   for (const PaintRect& r : rects) {
     if (r.s1 <= c.s0 || r.s0 >= c.s1) continue;

@@ -69,8 +69,8 @@ Expected<Manifest> BuildManifest(const std::string& project_path, const Session&
     LS_RETURN_IF_ERROR(AddInput(m, "map", yaml));
     MapServerMetadata meta;
     if (ReadMapServerMap(yaml, &meta).ok() && !meta.image.empty()) {
-      const fs::path image = fs::path(meta.image).is_absolute() ? fs::path(meta.image)
-                                                                 : fs::path(yaml).parent_path() / meta.image;
+      const fs::path image =
+          fs::path(meta.image).is_absolute() ? fs::path(meta.image) : fs::path(yaml).parent_path() / meta.image;
       LS_RETURN_IF_ERROR(AddInput(m, "map image", image.string()));
     }
   }
@@ -98,11 +98,10 @@ Expected<Manifest> BuildManifest(const std::string& project_path, const Session&
 Expected<std::string> RunKey(const Session& session, const std::string& inputs_key, const PipelineSpec& spec) {
   LS_ASSIGN_OR_RETURN(auto factory, MakeConfiguredFactory(session.registry(), spec));
   const RunOptions options = session.Inputs().run_options;
-  const std::string text = "locstudio run v1\n" + inputs_key + "\n" + spec.pipeline + "\nseed " +
-                           std::to_string(spec.seed) + "\ninit " + spec.init + "\nsnapshots " +
-                           std::to_string(options.particle_snapshot_every) + " " +
-                           std::to_string(options.particle_snapshot_max) + "\n" +
-                           ConfigToYaml(factory->Parameters(), false);
+  const std::string text =
+      "locstudio run v1\n" + inputs_key + "\n" + spec.pipeline + "\nseed " + std::to_string(spec.seed) + "\ninit " +
+      spec.init + "\nsnapshots " + std::to_string(options.particle_snapshot_every) + " " +
+      std::to_string(options.particle_snapshot_max) + "\n" + ConfigToYaml(factory->Parameters(), false);
   return Sha256Hex(text);
 }
 

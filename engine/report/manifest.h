@@ -13,7 +13,8 @@
 namespace locstudio {
 
 struct InputHash {
-  std::string role;  // "project", "log", "scenario", "scenario map", "map", "map image", "mask", "mask image", "gt points"
+  std::string
+      role;  // "project", "log", "scenario", "scenario map", "map", "map image", "mask", "mask image", "gt points"
   std::string path;  // as resolved
   std::string sha256;
 };
@@ -22,10 +23,10 @@ struct Manifest {
   std::string program_version;  // LOCSTUDIO_VERSION
   std::string git_id;           // `git describe --always --dirty` at configure time; empty when unknown
   std::vector<InputHash> inputs;
-  std::string map_cells_sha256;  // of the grid the runs use (size, resolution, origin, cells; mask applied)
-  std::string inputs_key;        // hash of the inputs a run depends on (log or simulation, map)
+  std::string map_cells_sha256;       // of the grid the runs use (size, resolution, origin, cells; mask applied)
+  std::string inputs_key;             // hash of the inputs a run depends on (log or simulation, map)
   std::vector<std::string> run_keys;  // per project pipeline
-  std::string param_set;  // the parameter set the pipelines ran with (report --param-set), or empty
+  std::string param_set;              // the parameter set the pipelines ran with (report --param-set), or empty
 };
 
 // Hashes the project's input files and the session's map.

@@ -80,9 +80,8 @@ RenderScene BuildMapScene(const Session& session, const std::vector<const Pipeli
     const PipelineRun* err = options.error_run >= 0 && options.error_run < static_cast<int>(runs.size())
                                  ? runs[static_cast<std::size_t>(options.error_run)]
                                  : nullptr;
-    const GtPointsResult* errors = err != nullptr && err->evaluation && err->evaluation->gt_points
-                                       ? &*err->evaluation->gt_points
-                                       : nullptr;
+    const GtPointsResult* errors =
+        err != nullptr && err->evaluation && err->evaluation->gt_points ? &*err->evaluation->gt_points : nullptr;
     for (std::size_t i = 0; i < session.gt_points().size(); ++i) {
       const GroundTruthPoint& p = session.gt_points()[i];
       RenderScene::GtPointLayer layer;
@@ -96,8 +95,8 @@ RenderScene BuildMapScene(const Session& session, const std::vector<const Pipeli
     }
   }
   const Timestamp start = session.log().empty() ? 0 : session.log().StartStamp();
-  const Timestamp at = options.time_s ? start + SecondsToStamp(*options.time_s)
-                                      : (session.log().empty() ? 0 : session.log().EndStamp());
+  const Timestamp at =
+      options.time_s ? start + SecondsToStamp(*options.time_s) : (session.log().empty() ? 0 : session.log().EndStamp());
   const PipelineRun* first = nullptr;
   for (const auto* r : runs) first = first != nullptr ? first : r;
   if (layers.particles && first != nullptr && !first->run.snapshots.empty()) {

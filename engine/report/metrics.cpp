@@ -132,8 +132,8 @@ std::vector<std::string> Regressions(const Comparison& comparison, double pct) {
   for (const auto& d : comparison.diffs) {
     if (!d.accuracy || !d.worse || std::abs(d.delta_pct) <= pct) continue;
     char buf[256];
-    std::snprintf(buf, sizeof buf, "%s %s: %.6g -> %.6g %s (%+.1f %%)", d.pipeline.c_str(), d.key.c_str(),
-                  d.old_value, d.new_value, d.unit.c_str(), d.delta_pct);
+    std::snprintf(buf, sizeof buf, "%s %s: %.6g -> %.6g %s (%+.1f %%)", d.pipeline.c_str(), d.key.c_str(), d.old_value,
+                  d.new_value, d.unit.c_str(), d.delta_pct);
     out.push_back(buf);
   }
   return out;

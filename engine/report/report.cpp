@@ -59,7 +59,8 @@ class Writer {
 };
 
 nlohmann::ordered_json MetricsJson(const Session& session, const std::vector<const PipelineRun*>& runs,
-                                   const std::vector<PipelineMetrics>& metrics, const std::vector<std::string>& errors) {
+                                   const std::vector<PipelineMetrics>& metrics,
+                                   const std::vector<std::string>& errors) {
   nlohmann::ordered_json j;
   j["project"] = session.project().name;
   j["log"] = session.info().log_source;
@@ -68,7 +69,8 @@ nlohmann::ordered_json MetricsJson(const Session& session, const std::vector<con
   j["pipelines"] = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const PipelineSpec& spec = session.project().pipelines[i];
-    nlohmann::ordered_json p{{"name", spec.name}, {"pipeline", spec.pipeline}, {"seed", spec.seed}, {"init", spec.init}};
+    nlohmann::ordered_json p{
+        {"name", spec.name}, {"pipeline", spec.pipeline}, {"seed", spec.seed}, {"init", spec.init}};
     if (runs[i] == nullptr) {
       p["error"] = errors[i];
       p["metrics"] = nlohmann::ordered_json::object();
@@ -105,9 +107,9 @@ std::string ManifestJson(const Manifest& m, const Session& session, const std::v
   j["pipelines"] = nlohmann::ordered_json::array();
   const auto& specs = session.project().pipelines;
   for (std::size_t i = 0; i < specs.size(); ++i) {
-    nlohmann::ordered_json p{{"name", specs[i].name},      {"pipeline", specs[i].pipeline},
-                             {"seed", specs[i].seed},      {"init", specs[i].init},
-                             {"run_key", m.run_keys[i]},   {"reused", static_cast<bool>(reused[i])}};
+    nlohmann::ordered_json p{{"name", specs[i].name},    {"pipeline", specs[i].pipeline},
+                             {"seed", specs[i].seed},    {"init", specs[i].init},
+                             {"run_key", m.run_keys[i]}, {"reused", static_cast<bool>(reused[i])}};
     nlohmann::ordered_json set = nlohmann::ordered_json::object();
     for (const auto& s : specs[i].params) set[s.section + "." + s.key] = s.value;
     p["params_set"] = set;
@@ -169,8 +171,7 @@ Status PrepareOutputFolder(const ReportRequest& request) {
 
 // Run i from out_dir/runs/<name> when its stored key matches; false when
 // there is none or it does not load.
-bool TryReuse(Session& session, std::size_t i, const std::string& run_dir, const std::string& run_key,
-              ReportRuns& r) {
+bool TryReuse(Session& session, std::size_t i, const std::string& run_dir, const std::string& run_key, ReportRuns& r) {
   const PipelineSpec& spec = session.project().pipelines[i];
   if (StoredRunKey(run_dir) != run_key) return false;
   auto loaded = LoadRun(run_dir, spec, session.Inputs());
@@ -188,8 +189,11 @@ Expected<ReportRuns> RunOrReuse(Session& session, const Manifest& manifest, cons
                                 Writer& writer, ReportSummary& summary, const ProgressFn& progress,
                                 const CancelToken& cancel) {
   const std::size_t n = session.project().pipelines.size();
-  ReportRuns r{std::vector<std::shared_ptr<const PipelineRun>>(n), std::vector<std::string>(n),
-               std::vector<bool>(n, false), {}, {}};
+  ReportRuns r{std::vector<std::shared_ptr<const PipelineRun>>(n),
+               std::vector<std::string>(n),
+               std::vector<bool>(n, false),
+               {},
+               {}};
   for (std::size_t i = 0; i < n; ++i) {
     if (cancel.cancelled()) return Cancelled();
     const PipelineSpec& spec = session.project().pipelines[i];
@@ -250,17 +254,14 @@ Status RenderMaps(const Session& session, const ReportRuns& r, Writer& writer, H
   const Project& project = session.project();
   MapSceneOptions o;
   o.title = project.name + ": ground truth and every run";
-  LS_ASSIGN_OR_RETURN(Image map, RenderMapImage(session, r.runs, o, project.report.map_width_px,
-                                                project.report.map_height_px));
+  LS_ASSIGN_OR_RETURN(Image map,
+                      RenderMapImage(session, r.runs, o, project.report.map_width_px, project.report.map_height_px));
   const std::string file = "map.png";
   LS_RETURN_IF_ERROR(WritePng(writer.Path(file), map));
   writer.Note(file);
-  HtmlImage img{file,
-                "The map with the ground truth (green), every run's trajectory and the ground-truth points.",
-                "map",
-                "",
-                map.width,
-                map.height};
+  HtmlImage img{file,      "The map with the ground truth (green), every run's trajectory and the ground-truth points.",
+                "map",     "",
+                map.width, map.height};
   if (html.embed_images) {
     LS_ASSIGN_OR_RETURN(img.png, ReadFileToString(writer.Path(file)));
   }
@@ -269,8 +270,8 @@ Status RenderMaps(const Session& session, const ReportRuns& r, Writer& writer, H
 }
 
 // plots/<stem>.png, each drawn by the renderer the caller handed in.
-Status DrawPlots(const Session& session, const ReportRuns& r, const plots::PlotRenderer& plot_renderer,
-                 Writer& writer, HtmlReport& html) {
+Status DrawPlots(const Session& session, const ReportRuns& r, const plots::PlotRenderer& plot_renderer, Writer& writer,
+                 HtmlReport& html) {
   const int pw = session.project().report.plot_width_px, ph = session.project().report.plot_height_px;
   for (const NamedPlot& plot : BuildReportPlots(session, r.runs)) {
     const std::string file = "plots/" + plot.stem + ".png";
@@ -365,7 +366,8 @@ Expected<ReportSummary> WriteProjectReport(const std::string& project_path,
   const double open_s = Since(t0);
   ProgressFn rest;
   if (progress) rest = [&](double f, std::string_view stage) { progress(0.1 + 0.9 * f, stage); };
-  LS_ASSIGN_OR_RETURN(ReportSummary summary, WriteSessionReport(*session, project_path, plot_renderer, request, rest, cancel));
+  LS_ASSIGN_OR_RETURN(ReportSummary summary,
+                      WriteSessionReport(*session, project_path, plot_renderer, request, rest, cancel));
   summary.timings.open_s = open_s;
   summary.timings.total_s = Since(t0);
   return summary;

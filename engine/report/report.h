@@ -42,13 +42,13 @@ struct ReportTimings {
   double runs_s = 0.0;    // pipeline runs (or reading reused ones)
   double render_s = 0.0;  // map renders
   double plots_s = 0.0;
-  double write_s = 0.0;   // tables, HTML, manifest
+  double write_s = 0.0;  // tables, HTML, manifest
   double total_s = 0.0;
 };
 
 struct ReportSummary {
   std::string out_dir;
-  std::string index_html;  // path of index.html
+  std::string index_html;          // path of index.html
   std::vector<std::string> files;  // every file written, relative to out_dir
   std::size_t runs_executed = 0;
   std::size_t runs_reused = 0;

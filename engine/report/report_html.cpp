@@ -12,7 +12,8 @@ namespace locstudio {
 
 namespace {
 
-const char* kCss = R"(body{font-family:"DejaVu Sans",Helvetica,Arial,sans-serif;margin:0;color:#202020;background:#f6f7f9}
+const char* kCss =
+    R"(body{font-family:"DejaVu Sans",Helvetica,Arial,sans-serif;margin:0;color:#202020;background:#f6f7f9}
 main{max-width:1440px;margin:0 auto;padding:16px 24px 48px}
 header{background:#27313d;color:#fff;padding:18px 24px}header h1{margin:0 0 4px;font-size:22px}
 header p{margin:2px 0;color:#c9d1da;font-size:13px}
@@ -87,7 +88,8 @@ void SummaryTable(std::ostringstream& out, const HtmlReport& r) {
       out << "<td>" << (x ? Num(x->value) : "–") << "</td>";
     }
     out << "<td class=l>" << (r.reused[i] ? "reused" : "ran");
-    if (!r.runs[i]->evaluation_error.empty()) out << " (no evaluation: " << HtmlEscape(r.runs[i]->evaluation_error) << ")";
+    if (!r.runs[i]->evaluation_error.empty())
+      out << " (no evaluation: " << HtmlEscape(r.runs[i]->evaluation_error) << ")";
     out << "</td></tr>\n";
   }
   out << "</table>\n";
@@ -96,13 +98,15 @@ void SummaryTable(std::ostringstream& out, const HtmlReport& r) {
 void ErrorTables(std::ostringstream& out, const HtmlReport& r) {
   out << "<p class=note>MAX / MEAN / RMS / SSE of the translation errors, as the RGB-TOF paper's Tables II-IV "
          "tabulate them (ATE: per pose, no alignment; RPE: over "
-      << Num(r.session->project().evaluation.rpe_delta) << " " << HtmlEscape(r.session->project().evaluation.rpe_delta_unit)
+      << Num(r.session->project().evaluation.rpe_delta) << " "
+      << HtmlEscape(r.session->project().evaluation.rpe_delta_unit)
       << ").</p>\n<table><tr><th class=l>pipeline</th><th class=l>error</th><th>count</th><th>MAX [m]</th>"
          "<th>MEAN [m]</th><th>RMS [m]</th><th>SSE [m²]</th></tr>\n";
   for (std::size_t i = 0; i < r.runs.size(); ++i) {
     if (r.runs[i] == nullptr || !r.runs[i]->evaluation) continue;
     const EvaluationResult& e = *r.runs[i]->evaluation;
-    for (const auto& [label, t] : {std::pair<const char*, const ErrorTable*>{"ATE", &e.ate_table}, {"RPE", &e.rpe_table}}) {
+    for (const auto& [label, t] :
+         {std::pair<const char*, const ErrorTable*>{"ATE", &e.ate_table}, {"RPE", &e.rpe_table}}) {
       out << "<tr><td class=l>" << HtmlEscape(r.runs[i]->spec.name) << "</td><td class=l>" << label << "</td><td>"
           << t->count << "</td><td>" << Fixed(t->max, 4) << "</td><td>" << Fixed(t->mean, 4) << "</td><td>"
           << Fixed(t->rms, 4) << "</td><td>" << Num(t->sse, 5) << "</td></tr>\n";
@@ -125,8 +129,8 @@ void GtPointTable(std::ostringstream& out, const HtmlReport& r) {
   out << "</tr>\n";
   const Timestamp start = r.session->log().empty() ? 0 : r.session->log().StartStamp();
   for (std::size_t k = 0; k < points.size(); ++k) {
-    out << "<tr><td class=l>" << HtmlEscape(points[k].name) << "</td><td>" << Fixed(StampToSeconds(points[k].stamp - start), 1)
-        << "</td>";
+    out << "<tr><td class=l>" << HtmlEscape(points[k].name) << "</td><td>"
+        << Fixed(StampToSeconds(points[k].stamp - start), 1) << "</td>";
     for (const auto* g : results) {
       if (k >= g->points.size() || !g->points[k].matched) {
         out << "<td colspan=3>no estimate</td>";
@@ -168,8 +172,8 @@ void ComparisonTable(std::ostringstream& out, const HtmlReport& r) {
          "never count as a regression.</p>\n";
   const auto regressions = Regressions(c, r.regression_pct);
   if (!regressions.empty()) {
-    out << "<p class=worse>" << regressions.size() << " accuracy metric(s) worse by more than "
-        << Num(r.regression_pct) << " %:</p><ul>";
+    out << "<p class=worse>" << regressions.size() << " accuracy metric(s) worse by more than " << Num(r.regression_pct)
+        << " %:</p><ul>";
     for (const auto& s : regressions) out << "<li>" << HtmlEscape(s) << "</li>";
     out << "</ul>\n";
   }
@@ -191,8 +195,8 @@ void Parameters(std::ostringstream& out, const HtmlReport& r) {
   const auto& specs = r.session->project().pipelines;
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const PipelineSpec& s = specs[i];
-    out << "<h3>" << HtmlEscape(s.name) << " (" << HtmlEscape(s.pipeline) << ")</h3>\n<p class=note>seed "
-        << s.seed << ", initial pose " << HtmlEscape(s.init);
+    out << "<h3>" << HtmlEscape(s.name) << " (" << HtmlEscape(s.pipeline) << ")</h3>\n<p class=note>seed " << s.seed
+        << ", initial pose " << HtmlEscape(s.init);
     if (r.runs[i] != nullptr) out << " = " << HtmlEscape(InitialPoseText(r.runs[i]->initial));
     out << "; set in the project:";
     if (s.params.empty()) out << " nothing (all defaults)";
@@ -209,7 +213,8 @@ void ManifestTable(std::ostringstream& out, const HtmlReport& r) {
   const Manifest& m = *r.manifest;
   out << "<p class=note>locstudio " << HtmlEscape(m.program_version)
       << (m.git_id.empty() ? "" : ", build " + HtmlEscape(m.git_id)) << ". Also in <a href=\"manifest.json\">"
-      << "manifest.json</a>.</p>\n<table><tr><th class=l>input</th><th class=l>path</th><th class=l>SHA-256</th></tr>\n";
+      << "manifest.json</a>.</p>\n<table><tr><th class=l>input</th><th class=l>path</th><th "
+         "class=l>SHA-256</th></tr>\n";
   for (const auto& in : m.inputs) {
     out << "<tr><td class=l>" << HtmlEscape(in.role) << "</td><td class=l>" << HtmlEscape(in.path)
         << "</td><td class=l><code>" << in.sha256 << "</code></td></tr>\n";
@@ -235,11 +240,12 @@ std::string BuildIndexHtml(const HtmlReport& r) {
   std::ostringstream out;
   const Session& s = *r.session;
   out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << HtmlEscape(r.title)
-      << "</title>\n<style>" << kCss << "</style></head><body>\n<header><h1>" << HtmlEscape(r.title) << "</h1>\n<p>project <b>"
-      << HtmlEscape(s.project().name) << "</b> · log: " << HtmlEscape(s.info().log_source) << " ("
-      << Fixed(StampToSeconds(s.log().DurationNs()), 1) << " s, " << s.log().Count(SensorKind::kLaserScan)
+      << "</title>\n<style>" << kCss << "</style></head><body>\n<header><h1>" << HtmlEscape(r.title)
+      << "</h1>\n<p>project <b>" << HtmlEscape(s.project().name) << "</b> · log: " << HtmlEscape(s.info().log_source)
+      << " (" << Fixed(StampToSeconds(s.log().DurationNs()), 1) << " s, " << s.log().Count(SensorKind::kLaserScan)
       << " scans, " << s.ground_truth().size() << " ground-truth poses) · map: " << HtmlEscape(s.info().map_source);
-  if (s.map()) out << " (" << s.map()->width() << "×" << s.map()->height() << " cells at " << Num(s.map()->resolution()) << " m)";
+  if (s.map())
+    out << " (" << s.map()->width() << "×" << s.map()->height() << " cells at " << Num(s.map()->resolution()) << " m)";
   out << "</p>\n<p>" << s.gt_points().size() << " ground-truth points · generated " << HtmlEscape(r.generated)
       << "</p></header>\n<main>\n<nav><a href=\"#summary\">Summary</a><a href=\"#map\">Map</a><a href=\"#errors\">"
          "Errors</a><a href=\"#tables\">MAX/MEAN/RMS/SSE</a><a href=\"#gt_points\">Ground-truth points</a><a "

@@ -11,7 +11,7 @@
 namespace locstudio {
 
 struct HtmlImage {
-  std::string file;     // relative to the report folder
+  std::string file;  // relative to the report folder
   std::string caption;
   std::string section;  // "map", "errors", "gt_points", "health"
   std::string png;      // the bytes, for embedding (may be empty: referenced only)

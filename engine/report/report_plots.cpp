@@ -37,8 +37,8 @@ bool AnyFinite(const std::vector<double>& v) {
 
 // One health signal over time per run; runs without it are left out.
 void AddHealth(std::vector<NamedPlot>& out, const std::vector<const PipelineRun*>& runs, Timestamp start,
-               const std::string& stem, const std::string& title, const std::string& y_label,
-               const std::string& y_unit, const std::function<double(const StepDiagnostics&)>& value) {
+               const std::string& stem, const std::string& title, const std::string& y_label, const std::string& y_unit,
+               const std::function<double(const StepDiagnostics&)>& value) {
   PlotSpec spec = Spec(PlotKind::kLine, title, "time", "s", y_label, y_unit);
   spec.y_from_zero = true;
   for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -143,8 +143,8 @@ std::vector<NamedPlot> BuildReportPlots(const Session& session, const std::vecto
             [](const StepDiagnostics& d) { return d.ess; });
   AddHealth(out, runs, start, "health_particles", "Particle count", "particles", "",
             [](const StepDiagnostics& d) { return d.particles >= 0 ? d.particles : StepDiagnostics::kNaN; });
-  AddHealth(out, runs, start, "health_spread", "Position spread (largest std of the particle cloud)", "spread",
-            "m", [](const StepDiagnostics& d) { return d.spread_m; });
+  AddHealth(out, runs, start, "health_spread", "Position spread (largest std of the particle cloud)", "spread", "m",
+            [](const StepDiagnostics& d) { return d.spread_m; });
   AddHealth(out, runs, start, "health_scan_match", "Scan-match score", "score", "",
             [](const StepDiagnostics& d) { return d.scan_match_score; });
   AddHealth(out, runs, start, "health_update_time", "Update time per scan", "update time", "ms",

@@ -90,7 +90,9 @@ Expected<std::vector<StepDiagnostics>> ParseDiagnosticsCsv(const std::string& te
     if (f.size() != 14 && f.size() != 12) {
       return ParseError(file, line_no, "expected 14 fields, got " + std::to_string(f.size()));
     }
-    auto num = [&](std::string_view s) { return s.empty() ? StepDiagnostics::kNaN : ParseDouble(s).value_or(StepDiagnostics::kNaN); };
+    auto num = [&](std::string_view s) {
+      return s.empty() ? StepDiagnostics::kNaN : ParseDouble(s).value_or(StepDiagnostics::kNaN);
+    };
     StepDiagnostics d;
     const auto stamp = ParseSeconds(f[0]);
     if (!stamp) return ParseError(file, line_no, "expected a stamp in seconds, got '" + std::string(f[0]) + "'");
@@ -145,8 +147,8 @@ Expected<PipelineRun> LoadRun(const std::string& dir, const PipelineSpec& spec, 
   run.lost_track = LostTrackOf(run, inputs);
   if (inputs.ground_truth != nullptr && !inputs.ground_truth->empty() && !run.run.trajectory.empty()) {
     const bool with_points = inputs.gt_points != nullptr && !inputs.gt_points->empty();
-    auto eval = Evaluate(*inputs.ground_truth, run.run.trajectory, inputs.evaluation,
-                         with_points ? inputs.gt_points : nullptr);
+    auto eval =
+        Evaluate(*inputs.ground_truth, run.run.trajectory, inputs.evaluation, with_points ? inputs.gt_points : nullptr);
     if (eval.ok()) {
       run.evaluation = std::move(*eval);
     } else {

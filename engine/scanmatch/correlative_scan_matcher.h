@@ -29,9 +29,9 @@
 namespace locstudio {
 
 struct CorrelativeSearchParams {
-  double linear_window_m = 0.2;       // +- in x and y
-  double angular_window_rad = 0.2;    // +- in theta
-  double angular_step_rad = 0.0;      // 0 = from the scan's range
+  double linear_window_m = 0.2;          // +- in x and y
+  double angular_window_rad = 0.2;       // +- in theta
+  double angular_step_rad = 0.0;         // 0 = from the scan's range
   double translation_cost_weight = 0.1;  // 1/m
   double rotation_cost_weight = 0.1;     // 1/rad
 
@@ -43,7 +43,7 @@ struct CorrelativeMatch {
   Pose2 T_map_base;
   double score = 0.0;           // mean likelihood of the points at the best candidate, [0, 1]
   double weighted_score = 0.0;  // score x delta cost weight (what was maximized)
-  int candidates = 0;  // full-resolution candidates scored
+  int candidates = 0;           // full-resolution candidates scored
 };
 
 // Cells the search shifts points by at most (MatchGrid padding must be
@@ -63,8 +63,8 @@ CorrelativeRotations CorrelativeSearchRotations(const std::vector<Eigen::Vector2
 
 class CorrelativeScanMatcher {
  public:
-  CorrelativeMatch Match(const MatchGrid& grid, const std::vector<Eigen::Vector2d>& points_base,
-                         const Pose2& predicted, const CorrelativeSearchParams& params);
+  CorrelativeMatch Match(const MatchGrid& grid, const std::vector<Eigen::Vector2d>& points_base, const Pose2& predicted,
+                         const CorrelativeSearchParams& params);
 
  private:
   struct Rotation {
@@ -85,12 +85,12 @@ class CorrelativeScanMatcher {
   void Descend(const MatchGrid& grid, const Rotation& rot, int rotation, int level, int dx0, int dy0,
                const Pose2& predicted, const CorrelativeSearchParams& params, CorrelativeMatch* best);
 
-  std::vector<int> cells_;       // linear cell index at the window centre of the points inside, per rotation
+  std::vector<int> cells_;  // linear cell index at the window centre of the points inside, per rotation
   std::vector<Rotation> rotations_;
-  std::vector<Node> nodes_;      // top-level nodes, one per rotation
-  std::vector<double> ranges_;   // scratch for the step
-  int window_ = 0;               // w: candidates dx, dy in [-w, w]
-  int width_ = 0;                // of the grid
+  std::vector<Node> nodes_;     // top-level nodes, one per rotation
+  std::vector<double> ranges_;  // scratch for the step
+  int window_ = 0;              // w: candidates dx, dy in [-w, w]
+  int width_ = 0;               // of the grid
   double resolution_ = 0.0;
   double inv_n_ = 0.0;
 };

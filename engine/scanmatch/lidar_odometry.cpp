@@ -98,8 +98,8 @@ bool LidarOdometry::Insert(const LaserScan& scan, const Pose2& T_map_base) {
   const std::optional<Eigen::AlignedBox2d> box = LogOddsGrid::ScanBounds(scan, T_map_base, model_);
   if (!box) return false;
   if (submaps_.empty() || submaps_.back().scans >= config_.submap.scans) {
-    submaps_.push_back({LogOddsGrid(0, 0, config_.submap.resolution_m, Eigen::Vector2d::Zero(), model_), 0,
-                        ++submaps_started_});
+    submaps_.push_back(
+        {LogOddsGrid(0, 0, config_.submap.resolution_m, Eigen::Vector2d::Zero(), model_), 0, ++submaps_started_});
     if (submaps_.size() > 2) submaps_.pop_front();
   }
   // The scan's cells plus one cell of slack; a submap that does not hold
@@ -152,7 +152,8 @@ void LidarOdometry::PrepareMatchGrid(const Pose2& predicted) {
       match_region_.contains(reach)) {
     return;  // still current
   }
-  match_region_ = Eigen::AlignedBox2d(reach.min().array() - kMatchRegionSlackM, reach.max().array() + kMatchRegionSlackM);
+  match_region_ =
+      Eigen::AlignedBox2d(reach.min().array() - kMatchRegionSlackM, reach.max().array() + kMatchRegionSlackM);
   match_grid_.Build(target.grid, match_params_, &match_region_);
   match_grid_submap_ = target.id;
   match_grid_scans_ = static_cast<std::size_t>(target.scans);
@@ -165,9 +166,9 @@ void LidarOdometry::Match(const Pose2& predicted, ScanMatchResult* r) {
   // 3. Refinement; a result far outside the search window is not trusted.
   const PoseRefineResult fine = RefinePose(match_grid_, points_, coarse.T_map_base, predicted, config_.refine);
   const double jump = (fine.T_map_base.translation() - coarse.T_map_base.translation()).norm();
-  const bool kept = jump <= config_.search.linear_window_m + 2.0 * config_.submap.resolution_m &&
-                    std::abs(AngleDiff(fine.T_map_base.yaw(), coarse.T_map_base.yaw())) <=
-                        config_.search.angular_window_rad + 0.05;
+  const bool kept =
+      jump <= config_.search.linear_window_m + 2.0 * config_.submap.resolution_m &&
+      std::abs(AngleDiff(fine.T_map_base.yaw(), coarse.T_map_base.yaw())) <= config_.search.angular_window_rad + 0.05;
   r->T_map_base = kept ? fine.T_map_base : coarse.T_map_base;
   r->iterations = fine.iterations;
   r->converged = kept && fine.converged;

@@ -77,11 +77,11 @@ struct LidarOdometryConfig {
 struct ScanMatchResult {
   Pose2 T_map_base;
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();  // x, y, yaw
-  double score = 0.0;  // mean likelihood of the points at the result, [0, 1]
+  double score = 0.0;                                        // mean likelihood of the points at the result, [0, 1]
   int iterations = 0;
   bool converged = false;
-  bool matched = false;    // false for the first scan, too few points or a score below min_score
-  bool inserted = false;   // the scan went into the submaps
+  bool matched = false;   // false for the first scan, too few points or a score below min_score
+  bool inserted = false;  // the scan went into the submaps
   int points = 0;
   double rank_ratio = 0.0;     // point spread eigenvalue ratio (VACF 2.1)
   double hessian_ratio = 0.0;  // DegeneracyRatio of the scan's Hessian

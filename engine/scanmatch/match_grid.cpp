@@ -7,16 +7,15 @@ namespace locstudio {
 
 const FieldTable<MatchGridParams>& MatchGridParams::Fields() {
   using C = MatchGridParams;
-  static const auto table =
-      FieldTable<C>()
-          .Double("occupied_prob", &C::occupied_prob, "", 0.01, 0.99,
-                  "submap cells above this probability are what scans are matched to")
-          .Double("max_distance", &C::max_distance_m, "m", 0.02, 5.0,
-                  "distance field truncation; points farther from any obstacle are outliers")
-          .Double("sigma", &C::sigma_m, "m", 0.005, 2.0,
-                  "endpoint noise: likelihood width and refinement residual standard deviation")
-          .Double("normal_radius", &C::normal_radius_m, "m", 0.02, 2.0,
-                  "neighbourhood of the line / blob fit to the submap's obstacles");
+  static const auto table = FieldTable<C>()
+                                .Double("occupied_prob", &C::occupied_prob, "", 0.01, 0.99,
+                                        "submap cells above this probability are what scans are matched to")
+                                .Double("max_distance", &C::max_distance_m, "m", 0.02, 5.0,
+                                        "distance field truncation; points farther from any obstacle are outliers")
+                                .Double("sigma", &C::sigma_m, "m", 0.005, 2.0,
+                                        "endpoint noise: likelihood width and refinement residual standard deviation")
+                                .Double("normal_radius", &C::normal_radius_m, "m", 0.02, 2.0,
+                                        "neighbourhood of the line / blob fit to the submap's obstacles");
   return table;
 }
 
@@ -210,7 +209,8 @@ double MatchGrid::Interpolate(const std::vector<float>& layer, double outside, c
   const double v01 = static_cast<double>(layer[i00 + static_cast<std::size_t>(width_)]);
   const double v11 = static_cast<double>(layer[i00 + static_cast<std::size_t>(width_) + 1]);
   if (gradient != nullptr) {
-    *gradient = inv * Eigen::Vector2d((1 - fy) * (v10 - v00) + fy * (v11 - v01), (1 - fx) * (v01 - v00) + fx * (v11 - v10));
+    *gradient =
+        inv * Eigen::Vector2d((1 - fy) * (v10 - v00) + fy * (v11 - v01), (1 - fx) * (v01 - v00) + fx * (v11 - v10));
   }
   return (1 - fy) * ((1 - fx) * v00 + fx * v10) + fy * ((1 - fx) * v01 + fx * v11);
 }

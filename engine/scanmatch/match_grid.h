@@ -44,11 +44,11 @@
 namespace locstudio {
 
 struct MatchGridParams {
-  double occupied_prob = 0.5;   // submap cells with p > this are obstacles
-  double max_distance_m = 0.3;  // distances are truncated here
-  double sigma_m = 0.05;        // width of the likelihood (and the refinement's residual sigma)
+  double occupied_prob = 0.5;    // submap cells with p > this are obstacles
+  double max_distance_m = 0.3;   // distances are truncated here
+  double sigma_m = 0.05;         // width of the likelihood (and the refinement's residual sigma)
   double normal_radius_m = 0.3;  // neighbourhood of the surface fit
-  int padding_cells = 0;  // not in the field table: set from the search window by the user of the grid
+  int padding_cells = 0;         // not in the field table: set from the search window by the user of the grid
 
   bool operator==(const MatchGridParams&) const = default;
   static const FieldTable<MatchGridParams>& Fields();
@@ -121,10 +121,10 @@ class MatchGrid {
   Eigen::AlignedBox2d covered_m_;
   std::vector<float> distance_;
   std::vector<float> likelihood_;
-  std::vector<std::int32_t> nearest_;  // obstacle index per cell, -1 = none
-  mutable std::vector<Obstacle> obstacles_;    // surfaces fitted on first use
-  mutable std::vector<std::uint8_t> fitted_;   // per obstacle
-  std::vector<std::vector<float>> max_levels_;  // levels 1.. of the search
+  std::vector<std::int32_t> nearest_;            // obstacle index per cell, -1 = none
+  mutable std::vector<Obstacle> obstacles_;      // surfaces fitted on first use
+  mutable std::vector<std::uint8_t> fitted_;     // per obstacle
+  std::vector<std::vector<float>> max_levels_;   // levels 1.. of the search
   std::vector<Eigen::Vector2i> obstacle_cells_;  // grid cell of each obstacle
   std::vector<KernelCell> kernel_;
   std::vector<Eigen::Vector2i> neighbourhood_;

@@ -33,7 +33,7 @@ namespace locstudio {
 // sigma_m): the endpoint noise the likelihood is made for.
 struct PoseRefineParams {
   int max_iterations = 20;
-  double huber_m = 0.1;   // residuals beyond this get linear cost
+  double huber_m = 0.1;                    // residuals beyond this get linear cost
   double prior_translation_sigma_m = 0.1;  // per scan
   double prior_rotation_sigma_rad = 0.2;   // per scan
 

@@ -61,8 +61,8 @@ class SensorLog {
   }
 
   // Metadata.
-  std::string name;    // "intel-corrected"
-  std::string source;  // path it was read from
+  std::string name;                           // "intel-corrected"
+  std::string source;                         // path it was read from
   std::map<std::string, std::string> params;  // CARMEN PARAM lines, dataset.yaml extras
   std::vector<Extrinsics> extrinsics;
   bool has_camera = false;

@@ -33,9 +33,7 @@ struct LaserScan {
   bool has_odom_pose = false;
   Pose2 T_odom_base;
 
-  float AngleOf(std::size_t beam) const {
-    return angle_min_rad + static_cast<float>(beam) * angle_increment_rad;
-  }
+  float AngleOf(std::size_t beam) const { return angle_min_rad + static_cast<float>(beam) * angle_increment_rad; }
 };
 
 // Wheel odometry: the pose of the base in the odometry frame, with optional

@@ -63,9 +63,8 @@ CameraInfo MakeCameraInfo(const CameraSettings& s) {
 }
 
 Expected<std::unique_ptr<CameraSim>> CameraSim::Create(const CameraSettings& settings, const World& world,
-                                                       const std::string& default_appearance,
-                                                       std::uint64_t noise_seed, std::uint64_t texture_seed,
-                                                       const GlGetProcFn& get_proc) {
+                                                       const std::string& default_appearance, std::uint64_t noise_seed,
+                                                       std::uint64_t texture_seed, const GlGetProcFn& get_proc) {
   LS_RETURN_IF_ERROR(settings.Validate());
   std::unique_ptr<CameraSim> cam(new CameraSim());
   cam->settings_ = settings;

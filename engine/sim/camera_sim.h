@@ -63,8 +63,7 @@ class CameraSim {
   // within people_range and is not hidden by a wall: the ray from the camera
   // to the person's near side is cast on `grid` (maps/raycast.h). People do
   // not hide each other here.
-  int CountVisible(const Pose2& T_world_base, const std::vector<CameraPerson>& people,
-                   const OccupancyGrid& grid) const;
+  int CountVisible(const Pose2& T_world_base, const std::vector<CameraPerson>& people, const OccupancyGrid& grid) const;
 
  private:
   CameraSim() : rng_(0) {}
@@ -74,7 +73,7 @@ class CameraSim {
   CameraInfo info_;
   Pose3 T_base_camera_;
   Rng rng_;
-  std::vector<float> gaussian_;             // 65536 standard normal deviates
+  std::vector<float> gaussian_;            // 65536 standard normal deviates
   std::vector<std::int16_t> color_delta_;  // round(color_sigma * gaussian_)
   std::unique_ptr<CameraRenderer> renderer_;
 };

@@ -220,8 +220,8 @@ Status CameraSettings::Validate() const {
 }
 
 std::vector<ConfigView> Scenario::Views() {
-  return {Bind("scenario", settings), Bind("world", world),       Bind("robot", robot), Bind("lidar", lidar),
-          Bind("odometry", odometry), Bind("imu", imu),           Bind("camera", camera)};
+  return {Bind("scenario", settings), Bind("world", world), Bind("robot", robot),  Bind("lidar", lidar),
+          Bind("odometry", odometry), Bind("imu", imu),     Bind("camera", camera)};
 }
 
 int Scenario::PeopleCount() const {

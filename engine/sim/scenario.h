@@ -197,9 +197,9 @@ struct CameraSettings {
   int height = 480;
   double fx = 525.0;
   double fy = 525.0;
-  double cx = -1.0;  // < 0: the image centre, (width - 1) / 2
-  double cy = -1.0;  // < 0: (height - 1) / 2
-  double near_m = 0.1;       // render clip planes
+  double cx = -1.0;     // < 0: the image centre, (width - 1) / 2
+  double cy = -1.0;     // < 0: (height - 1) / 2
+  double near_m = 0.1;  // render clip planes
   double far_m = 100.0;
   double max_depth_m = 10.0;  // farther surfaces give no depth (0)
   double depth_sigma_a_m = 0.0012;

@@ -19,12 +19,13 @@ namespace locstudio {
 
 namespace {
 
-
 class Reader {
  public:
   explicit Reader(const std::string& file) : file_(file) {}
 
-  Status Error(const YAML::Node& node, const std::string& what) const { return ParseError(file_, YamlLine(node), what); }
+  Status Error(const YAML::Node& node, const std::string& what) const {
+    return ParseError(file_, YamlLine(node), what);
+  }
 
   Expected<double> Number(const YAML::Node& node, const std::string& name, double lo, double hi) const {
     if (!node.IsScalar()) return Error(node, name + ": expected a number");
@@ -332,17 +333,16 @@ Expected<Scenario> Parse(std::string_view text, const std::string& file) {
     return views.front();  // not reached: every section below has a view
   };
   LS_RETURN_IF_ERROR(r.ForEachKey(root, "scenario file", [&](const std::string& key, const YAML::Node& v) -> Status {
-    if (key == "scenario" || key == "lidar" || key == "odometry" || key == "imu" ||
-        key == "camera") {
+    if (key == "scenario" || key == "lidar" || key == "odometry" || key == "imu" || key == "camera") {
       return ReadSection(r, v, view(key.c_str()), {}, sc);
     }
     if (key == "world") return ReadSection(r, v, view("world"), {{"walls", ReadWall}, {"regions", ReadRegion}}, sc);
     if (key == "robot") return ReadSection(r, v, view("robot"), {{"waypoints", ReadWaypoint}}, sc);
     if (key == "people") return ReadList(r, v, "people", ReadPeopleGroup, sc);
     if (key == "kidnaps") return ReadList(r, v, "kidnaps", ReadKidnap, sc);
-    return r.Error(
-        KeyNode(root, key),
-        "unknown section '" + key + "' (expected scenario, world, robot, people, kidnaps, lidar, odometry, imu, camera)");
+    return r.Error(KeyNode(root, key),
+                   "unknown section '" + key +
+                       "' (expected scenario, world, robot, people, kidnaps, lidar, odometry, imu, camera)");
   }));
   Status s = sc.Validate();
   if (!s.ok()) return ParseError(file, 0, s.message());

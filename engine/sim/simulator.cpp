@@ -55,7 +55,8 @@ Status SimulateCamera(const Scenario& scenario, const World& world, const RobotM
   }
   Rng rng(seed);
   const std::uint64_t noise_seed = rng.Fork(), texture_seed = rng.Fork();
-  auto camera = CameraSim::Create(scenario.camera, world, scenario.world.appearance, noise_seed, texture_seed, get_proc);
+  auto camera =
+      CameraSim::Create(scenario.camera, world, scenario.world.appearance, noise_seed, texture_seed, get_proc);
   if (!camera.ok()) return Status(camera.status().code(), "camera: " + camera.status().message());
   const std::vector<Timestamp> stamps = SampleStamps(scenario.camera.rate_hz, scenario.settings.duration_s);
   frames->reserve(stamps.size());

@@ -85,8 +85,8 @@ SyntheticRun MakeSyntheticRun(const SyntheticRunConfig& c) {
       const double d = std::hypot(delta.x(), delta.y());
       const double st = c.drift_translation_sigma * std::sqrt(d);
       const double sr = c.drift_rotation_sigma_rad * std::sqrt(d);
-      est = est * Pose2(delta.x() + rng.Gaussian(0, st), delta.y() + rng.Gaussian(0, st),
-                        delta.yaw() + rng.Gaussian(0, sr));
+      est = est *
+            Pose2(delta.x() + rng.Gaussian(0, st), delta.y() + rng.Gaussian(0, st), delta.yaw() + rng.Gaussian(0, sr));
       if (correction_every > 0 && k % correction_every == 0) {
         const Pose2 err = truth.Inverse() * est;  // est relative to truth
         est = truth * Pose2(err.x() * (1 - c.correction_gain), err.y() * (1 - c.correction_gain),

@@ -20,10 +20,10 @@ struct SyntheticRunConfig {
   double speed_mps = 0.8;
   double loop_width_m = 20.0;
   double loop_height_m = 8.0;
-  double drift_translation_sigma = 0.02;  // per sqrt(metre), fraction of distance
+  double drift_translation_sigma = 0.02;    // per sqrt(metre), fraction of distance
   double drift_rotation_sigma_rad = 0.004;  // per sqrt(metre)
-  double correction_interval_s = 10.0;  // estimate snaps back toward truth this often; 0 = never
-  double correction_gain = 0.8;         // fraction of the error removed at a correction
+  double correction_interval_s = 10.0;      // estimate snaps back toward truth this often; 0 = never
+  double correction_gain = 0.8;             // fraction of the error removed at a correction
   int gt_points = 8;
   int seed = 1;
 

@@ -62,8 +62,8 @@ TEST(BatchCliTest, ExampleThenEvaluateWritesMetricsAndTables) {
   const auto r = RunBatch("evaluate --gt " + in + "/ground_truth.tum --est " + in + "/estimate.tum --gt-points " + in +
                           "/gt_points.csv --align se2 --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* f : {"metrics.json", "metrics.md", "metrics.csv", "metrics.tex", "ate_errors.csv",
-                        "rpe_errors.csv", "gt_points.csv", "evaluate.yaml"}) {
+  for (const char* f : {"metrics.json", "metrics.md", "metrics.csv", "metrics.tex", "ate_errors.csv", "rpe_errors.csv",
+                        "gt_points.csv", "evaluate.yaml"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
   }
   const auto j = ReadJson(out + "/metrics.json");
@@ -277,8 +277,8 @@ TEST(BatchCliTest, GeneratedDefaultsCoverEveryPipelineAndLoadStrictly) {
   const Status s = LoadConfigYamlFile(LOCSTUDIO_DEFAULTS_YAML, views);  // strict: every section must be known
   EXPECT_TRUE(s.ok()) << s.ToString();
   const auto text = RunBatch("defaults");
-  for (const char* section : {"amcl:", "emcl2:", "mcl:", "lidar_odom:", "mapping:", "lost_track:", "alpha1:",
-                              "laser_z_hit:"}) {
+  for (const char* section :
+       {"amcl:", "emcl2:", "mcl:", "lidar_odom:", "mapping:", "lost_track:", "alpha1:", "laser_z_hit:"}) {
     EXPECT_NE(text.output.find(section), std::string::npos) << section;
   }
 }

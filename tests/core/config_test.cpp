@@ -172,13 +172,11 @@ TEST(ConfigTest, NestedConfigsWriteNestedYamlThatReadsBack) {
 TEST(ConfigTest, DuplicateKeysAreErrorsNamingFileAndLine) {
   FilterConfig f;
   std::vector<ConfigView> views{Bind("filter", f)};
-  const Status key = LoadConfigYamlText("filter:\n  particles: 10\n  sigma_hit: 0.1\n  particles: 20\n", "params.yaml",
-                                        views);
+  const Status key =
+      LoadConfigYamlText("filter:\n  particles: 10\n  sigma_hit: 0.1\n  particles: 20\n", "params.yaml", views);
   ASSERT_FALSE(key.ok());
-  EXPECT_NE(key.message().find("params.yaml:4: duplicate key 'filter.particles'"), std::string::npos)
-      << key.message();
-  const Status section =
-      LoadConfigYamlText("filter:\n  particles: 10\nfilter:\n  label: x\n", "params.yaml", views);
+  EXPECT_NE(key.message().find("params.yaml:4: duplicate key 'filter.particles'"), std::string::npos) << key.message();
+  const Status section = LoadConfigYamlText("filter:\n  particles: 10\nfilter:\n  label: x\n", "params.yaml", views);
   ASSERT_FALSE(section.ok());
   EXPECT_NE(section.message().find("params.yaml:3: duplicate key"), std::string::npos) << section.message();
   // A skipped section repeated is still a malformed file.

@@ -22,8 +22,8 @@ TEST(TrajectoryTest, KeepsPosesSortedWhateverTheInsertOrder) {
 TEST(TrajectoryTest, InterpolatesHandComputedCases) {
   Trajectory t;
   t.Add(0, Pose3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0, 0, 0)));
-  t.Add(kNanosPerSecond, Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ())),
-                               Eigen::Vector3d(1, 1, 0)));
+  t.Add(kNanosPerSecond,
+        Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(1, 1, 0)));
   const auto se3 = t.At(kNanosPerSecond / 2);
   ASSERT_TRUE(se3);
   EXPECT_NEAR(se3->translation().x(), 0.5, 1e-12);  // chord

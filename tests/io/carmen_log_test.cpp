@@ -15,7 +15,8 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-Expected<SensorLog> ReadText(const testing::TempDir& dir, const std::string& text, const CarmenReadOptions& options = {}) {
+Expected<SensorLog> ReadText(const testing::TempDir& dir, const std::string& text,
+                             const CarmenReadOptions& options = {}) {
   const std::string path = dir.File("log.txt");
   testing::WriteText(path, text);
   return ReadCarmenLog(path, options);
@@ -86,7 +87,7 @@ TEST(CarmenLogTest, ReadsEveryFieldOfEachMessageType) {
   EXPECT_EQ(r.sensor, "rear");
   EXPECT_EQ(r.stamp, 11'250'000'000);
   EXPECT_EQ(r.ranges_m, (std::vector<float>{3.0f, 4.0f}));
-  EXPECT_FLOAT_EQ(r.range_max_m, 80.0f);       // no robot_rear_laser_max
+  EXPECT_FLOAT_EQ(r.range_max_m, 80.0f);        // no robot_rear_laser_max
   ExpectPose(r.T_base_laser, -0.2, 0.0, M_PI);  // CARMEN: offset along theta + pi
 
   const LaserScan& n = *scans[2];
@@ -119,11 +120,13 @@ TEST(CarmenLogTest, ReadsEveryFieldOfEachMessageType) {
   EXPECT_EQ(Param(*log, "locstudio.odom_anchors"), "0");  // the ODOM before FLASER is not right before NEFF
 }
 
-std::string Flaser(int n, double stamp, double x = 0, double y = 0, double th = 0, double ox = 0, double oy = 0, double oth = 0) {
+std::string Flaser(int n, double stamp, double x = 0, double y = 0, double th = 0, double ox = 0, double oy = 0,
+                   double oth = 0) {
   std::string s = "FLASER " + std::to_string(n);
   for (int i = 0; i < n; ++i) s += " 1.0";
   char buf[256];
-  std::snprintf(buf, sizeof(buf), " %.9g %.9g %.9g %.9g %.9g %.9g %.6f pippo %.6f\n", x, y, th, ox, oy, oth, stamp, stamp);
+  std::snprintf(buf, sizeof(buf), " %.9g %.9g %.9g %.9g %.9g %.9g %.6f pippo %.6f\n", x, y, th, ox, oy, oth, stamp,
+                stamp);
   return s + buf;
 }
 
@@ -159,8 +162,8 @@ TEST(CarmenLogTest, RawOdometryIsChainedAcrossReanchoringLines) {
 
 TEST(CarmenLogTest, FlaserBeamGeometryFollowsCarmenReadlogGuesses) {
   testing::TempDir dir;
-  const std::map<int, double> increments = {{180, kDeg}, {181, kDeg}, {360, 0.5 * kDeg}, {361, 0.5 * kDeg},
-                                            {401, 0.25 * kDeg}, {5, M_PI / 4}};
+  const std::map<int, double> increments = {{180, kDeg},       {181, kDeg},        {360, 0.5 * kDeg},
+                                            {361, 0.5 * kDeg}, {401, 0.25 * kDeg}, {5, M_PI / 4}};
   for (const auto& [n, inc] : increments) {
     auto log = ReadText(dir, Flaser(n, 1.0));
     ASSERT_TRUE(log.ok()) << log.status().ToString();
@@ -228,7 +231,7 @@ TEST(CarmenLogTest, CorrectedLogStampsAreRepairedAndAnchorsTakeTheScanStamp) {
       "FLASER 1 2.0 0 0 0 0 0 0 1.0 pippo 1.0\n"
       "ODOM 0 0 0 0 0 0 0 pippo 3.65796e-86\n"  // re-anchor line: garbage stamp
       "NEFF 10\n"
-      "ODOM 0.1 0 0 0 0 0 0.9 pippo 0.9\n"      // backwards
+      "ODOM 0.1 0 0 0 0 0 0.9 pippo 0.9\n"  // backwards
       "ODOM 0.2 0 0 0 0 0 1.2 pippo 1.2\n"
       "FLASER 1 2.0 0 0 0 0 0 0 1.1 pippo 1.1\n"  // backwards
       "ODOM 0.2 0 0 0 0 0 0 pippo 0\n"            // zero after non-zero
@@ -265,7 +268,8 @@ TEST(CarmenLogTest, ZeroOrCoarseStampsAreSynthesizedAtANominalRate) {
     for (const SensorEvent& e : *log) {
       if (!std::holds_alternative<GroundTruthPose>(e)) stamps.push_back(StampOf(e));
     }
-    const std::vector<Timestamp> expected = {0, 100'000'000, 200'000'000, 300'000'000, 400'000'000, 500'000'000, 500'000'000};
+    const std::vector<Timestamp> expected = {0,           100'000'000, 200'000'000, 300'000'000,
+                                             400'000'000, 500'000'000, 500'000'000};
     EXPECT_EQ(stamps, expected) << stamp;
     EXPECT_EQ(Param(*log, "locstudio.timestamps"), "synthesized");
   }
@@ -322,11 +326,11 @@ TEST(CarmenLogTest, MalformedLinesAreErrorsNamingFileAndLine) {
 
 TEST(CarmenLogTest, MutatedLogsGiveAValueOrAnErrorNamingFileAndLine) {
   testing::TempDir dir;
-  const std::string valid =
-      "PARAM robot_frontlaser_offset 0.1 nohost 0\n" + Flaser(4, 1.0, 1, 2, 0.5, 1, 2, 0.5) +
-      "ODOM 1 2 0.5 0 0 0 0 pippo 0\nNEFF 10\nODOM 1.1 2 0.5 0.1 0 0 1.1 pippo 1.1\n" +
-      "RLASER 2 3 4 5 6 1 0 0 0 1.2 pippo 1.2\n" +
-      "ROBOTLASER1 0 -1.5 3 0.75 20 0.01 0 2 1 2 1 9 0 0 0 0 0 0 0 0 0 0 0 1.3 h 1.3\n" + Flaser(4, 1.4);
+  const std::string valid = "PARAM robot_frontlaser_offset 0.1 nohost 0\n" + Flaser(4, 1.0, 1, 2, 0.5, 1, 2, 0.5) +
+                            "ODOM 1 2 0.5 0 0 0 0 pippo 0\nNEFF 10\nODOM 1.1 2 0.5 0.1 0 0 1.1 pippo 1.1\n" +
+                            "RLASER 2 3 4 5 6 1 0 0 0 1.2 pippo 1.2\n" +
+                            "ROBOTLASER1 0 -1.5 3 0.75 20 0.01 0 2 1 2 1 9 0 0 0 0 0 0 0 0 0 0 0 1.3 h 1.3\n" +
+                            Flaser(4, 1.4);
   const std::string path = dir.File("fuzz.log");
   int values = 0, errors = 0;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
@@ -440,12 +444,12 @@ TEST(CarmenLogTest, EveryRealCarmenLogLoadsWithTheRightScanCountsAndMonotonicSta
   LS_REQUIRE_DATA("carmen/intel-corrected.log.gz");
   // Scan (FLASER line) counts and beam counts counted independently with zcat | awk.
   const std::map<std::string, Expect> expected = {
-      {"acapulco-corrected", {861, 181, false}},         {"aces-corrected", {440, 180, false}},
-      {"belgioioso-corrected", {395, 361, true}},        {"csail-corrected", {406, 361, true}},
-      {"edmonton-corrected", {340, 180, false}},         {"fhw-corrected", {488, 180, false}},
-      {"freiburg-079-corrected", {4791, 360, false}},    {"freiburg-101-corrected", {292, 360, false}},
-      {"freiburg-campus-corrected", {2008, 360, true}},  {"infinite-corridor-corrected", {1941, 180, true}},
-      {"intel-corrected", {910, 180, false}},            {"orebro-corrected", {237, 181, true}},
+      {"acapulco-corrected", {861, 181, false}},        {"aces-corrected", {440, 180, false}},
+      {"belgioioso-corrected", {395, 361, true}},       {"csail-corrected", {406, 361, true}},
+      {"edmonton-corrected", {340, 180, false}},        {"fhw-corrected", {488, 180, false}},
+      {"freiburg-079-corrected", {4791, 360, false}},   {"freiburg-101-corrected", {292, 360, false}},
+      {"freiburg-campus-corrected", {2008, 360, true}}, {"infinite-corridor-corrected", {1941, 180, true}},
+      {"intel-corrected", {910, 180, false}},           {"orebro-corrected", {237, 181, true}},
       {"seattle-corrected", {241, 361, false}},
   };
   std::size_t files = 0;
@@ -469,11 +473,11 @@ TEST(CarmenLogTest, EveryRealCarmenLogLoadsWithTheRightScanCountsAndMonotonicSta
     for (const LaserScan* s : scans) ASSERT_EQ(s->ranges_m.size(), it->second.beams) << log->name;
     EXPECT_EQ(Param(*log, "locstudio.timestamps") == "synthesized", it->second.synthesized) << log->name;
     EXPECT_EQ(Param(*log, "locstudio.odom_anchors"), Param(*log, "locstudio.skipped.NEFF")) << log->name;
-    std::printf("%-28s scans %5zu odom %6zu beams %zu range_max %.2f mount x %.2f duration %8.2f s stamps %s (%s repaired)\n",
-                log->name.c_str(), scans.size(), log->Count(SensorKind::kOdometry), scans[0]->ranges_m.size(),
-                static_cast<double>(scans[0]->range_max_m), scans[0]->T_base_laser.x(),
-                StampToSeconds(log->DurationNs()), Param(*log, "locstudio.timestamps").c_str(),
-                Param(*log, "locstudio.timestamps_repaired").c_str());
+    std::printf(
+        "%-28s scans %5zu odom %6zu beams %zu range_max %.2f mount x %.2f duration %8.2f s stamps %s (%s repaired)\n",
+        log->name.c_str(), scans.size(), log->Count(SensorKind::kOdometry), scans[0]->ranges_m.size(),
+        static_cast<double>(scans[0]->range_max_m), scans[0]->T_base_laser.x(), StampToSeconds(log->DurationNs()),
+        Param(*log, "locstudio.timestamps").c_str(), Param(*log, "locstudio.timestamps_repaired").c_str());
   }
   EXPECT_EQ(files, expected.size());
   // intel's clock is usable: the repaired log still spans its 2691 s.
@@ -495,8 +499,9 @@ TEST(CarmenLogTest, MrptExportsLoadWithTheirLaserMount) {
     std::size_t scans;
     double mount_x;
   };
-  for (const Case& c : {Case{"mrpt/localization_demo_flaser.clf.gz", 37, 0.78}, Case{"mrpt/simul_flaser.clf.gz", 1733, 0.2},
-                        Case{"mrpt/range_030_bearing_015_flaser.clf.gz", 1460, 0.2}}) {
+  for (const Case& c :
+       {Case{"mrpt/localization_demo_flaser.clf.gz", 37, 0.78}, Case{"mrpt/simul_flaser.clf.gz", 1733, 0.2},
+        Case{"mrpt/range_030_bearing_015_flaser.clf.gz", 1460, 0.2}}) {
     auto log = ReadCarmenLog(testing::DataPath(c.file).string());
     ASSERT_TRUE(log.ok()) << log.status().ToString();
     const auto scans = log->All<LaserScan>();

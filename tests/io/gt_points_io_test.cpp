@@ -94,8 +94,7 @@ TEST(GtPointsIo, MalformedLinesGiveErrorsWithFileAndLine) {
             path + ":1: expected the header 'name,stamp_s,x_m,y_m,yaw_deg', got 'name,stamp,x,y'");
   EXPECT_EQ(error_of(header + "a,1,2,3,4\nb,1.x,2,3,4\n"),
             path + ":3: expected seconds for column 'stamp_s', got '1.x'");
-  EXPECT_EQ(error_of(header + "a,1,2,3\n"),
-            path + ":2: expected 5 fields (name,stamp_s,x_m,y_m,yaw_deg), got 4");
+  EXPECT_EQ(error_of(header + "a,1,2,3\n"), path + ":2: expected 5 fields (name,stamp_s,x_m,y_m,yaw_deg), got 4");
   EXPECT_EQ(error_of(header + "a,1,nan,3,4\n"), path + ":2: expected a finite number for column 'x_m', got 'nan'");
   EXPECT_EQ(error_of(header + ",1,2,3,4\n"), path + ":2: expected a point name in column 'name', got nothing");
   EXPECT_EQ(error_of(header + "\"a,1,2,3,4\n"), path + ":2: expected a closing '\"' in field 1");

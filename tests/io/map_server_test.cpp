@@ -83,7 +83,8 @@ TEST(MapServerTest, NegateScaleAndRawModes) {
 TEST(MapServerTest, SixteenBitPgmIsBigEndianAndScaledByMaxval) {
   testing::TempDir dir;
   std::string pgm = "P5\n5 1\n65535\n";
-  for (int v : {0, 65535, 50000, 0x00FF, 0xFF00}) pgm += std::string{static_cast<char>(v >> 8), static_cast<char>(v & 0xFF)};
+  for (int v : {0, 65535, 50000, 0x00FF, 0xFF00})
+    pgm += std::string{static_cast<char>(v >> 8), static_cast<char>(v & 0xFF)};
   auto g = ReadWith(dir, pgm, "");
   ASSERT_TRUE(g.ok()) << g.status().ToString();
   EXPECT_EQ(CellsTopDown(*g), (std::vector<int>{100, 0, -1, 100, 0}));
@@ -98,7 +99,8 @@ std::string Png(int w, int h, int color_type, int channels, const std::vector<st
   const auto chunk = [](const std::string& type, const std::string& data) {
     const std::string td = type + data;
     return Be32(static_cast<std::uint32_t>(data.size())) + td +
-           Be32(static_cast<std::uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(td.data()), static_cast<uInt>(td.size()))));
+           Be32(static_cast<std::uint32_t>(
+               crc32(0, reinterpret_cast<const Bytef*>(td.data()), static_cast<uInt>(td.size()))));
   };
   std::string raw;
   for (int r = 0; r < h; ++r) {
@@ -107,7 +109,8 @@ std::string Png(int w, int h, int color_type, int channels, const std::vector<st
   }
   uLongf n = compressBound(static_cast<uLong>(raw.size()));
   std::string z(n, '\0');
-  compress(reinterpret_cast<Bytef*>(z.data()), &n, reinterpret_cast<const Bytef*>(raw.data()), static_cast<uLong>(raw.size()));
+  compress(reinterpret_cast<Bytef*>(z.data()), &n, reinterpret_cast<const Bytef*>(raw.data()),
+           static_cast<uLong>(raw.size()));
   z.resize(n);
   const std::string ihdr = Be32(static_cast<std::uint32_t>(w)) + Be32(static_cast<std::uint32_t>(h)) +
                            std::string{8, static_cast<char>(color_type), 0, 0, 0};
@@ -168,7 +171,8 @@ TEST(MapServerTest, YamlIsStrictAndErrorsNameFileAndLine) {
     EXPECT_TRUE(Names(g.status().message(), path, what));
   }
   // Trailing comments (the MRPT files) and "negate: false" are fine; free_thresh before occupied_thresh too.
-  testing::WriteText(path, Yaml("m.pgm", "free_thresh: 0.7\noccupied_thresh: 0.8\nnegate: false\n# trinary counts: x\n"));
+  testing::WriteText(path,
+                     Yaml("m.pgm", "free_thresh: 0.7\noccupied_thresh: 0.8\nnegate: false\n# trinary counts: x\n"));
   EXPECT_TRUE(ReadMapServerMap(path).ok());
 }
 
@@ -335,7 +339,8 @@ TEST(MapServerTest, EveryRealMapLoadsWithItsSizeOriginAndCellCounts) {
     EXPECT_EQ(c.occupied, e.occupied) << e.file;
     EXPECT_EQ(c.free, e.free) << e.file;
     EXPECT_EQ(c.unknown, e.unknown) << e.file;
-    std::printf("%-42s %d x %d at %.2f m = %.1f x %.1f m\n", e.file, g->width(), g->height(), g->resolution(), g->WidthM(), g->HeightM());
+    std::printf("%-42s %d x %d at %.2f m = %.1f x %.1f m\n", e.file, g->width(), g->height(), g->resolution(),
+                g->WidthM(), g->HeightM());
   }
 }
 
@@ -359,7 +364,9 @@ TEST(MapServerTest, MutatedYamlAndImagesGiveAValueOrAnErrorNamingTheFile) {
   std::string p5 = "P5\n# CREATOR: test\n6 3\n255\n";
   for (int i = 0; i < 18; ++i) p5 += static_cast<char>(i % 3 == 0 ? 0 : i % 3 == 1 ? 254 : 205);
   testing::WriteText(pgm, p5);
-  const std::string valid_yaml = "image: fuzz.pgm\nmode: trinary\nresolution: 0.05\norigin: [-1.5, 2.25, 0.1]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n# comment\n";
+  const std::string valid_yaml =
+      "image: fuzz.pgm\nmode: trinary\nresolution: 0.05\norigin: [-1.5, 2.25, 0.1]\nnegate: 0\noccupied_thresh: "
+      "0.65\nfree_thresh: 0.196\n# comment\n";
   const std::string valid_p2 = "P2\n# comment\n4 2\n255\n0 254 205 206\n89 90 166 255\n";
   int values = 0, errors = 0;
   MapServerMetadata md;
@@ -374,7 +381,8 @@ TEST(MapServerTest, MutatedYamlAndImagesGiveAValueOrAnErrorNamingTheFile) {
       ++errors;
       const std::string& msg = g.status().message();
       EXPECT_NE(msg.find(yaml), std::string::npos) << m.name << ": " << msg;
-      const bool whole_file = msg.find("missing required key") != std::string::npos || msg.find("empty map YAML") != std::string::npos;
+      const bool whole_file =
+          msg.find("missing required key") != std::string::npos || msg.find("empty map YAML") != std::string::npos;
       if (!whole_file && msg.find("invalid YAML") == std::string::npos) {
         EXPECT_TRUE(NamesLine(msg, yaml)) << m.name << ": " << msg;
       }

@@ -61,7 +61,8 @@ TEST(NativeDatasetPng, NoisyColourAndDepthReadBackExactlyAtEveryLevel) {
     rgb.data[i] = static_cast<std::uint8_t>(100 + (i % 3) * 40 + NextRandom(&state) % 7);  // noise of a few levels
   }
   auto* z = reinterpret_cast<std::uint16_t*>(depth.data.data());
-  for (int i = 0; i < 167 * 141; ++i) z[i] = static_cast<std::uint16_t>(i < 100 ? 0 : 9000 + i + NextRandom(&state) % 300);
+  for (int i = 0; i < 167 * 141; ++i)
+    z[i] = static_cast<std::uint16_t>(i < 100 ? 0 : 9000 + i + NextRandom(&state) % 300);
   for (const int level : {0, 1, 2, 6, 9}) {
     const std::size_t rgb_size = ExpectRoundTrip(rgb, level, dir.File("rgb.png"));
     const std::size_t depth_size = ExpectRoundTrip(depth, level, dir.File("depth.png"));

@@ -81,12 +81,13 @@ SensorLog MakeLog(const fs::path& image_dir) {
   log.camera.cy = 0.1 + 0.2;
   log.camera.distortion = {0.2624, -0.9531, -0.0054, 0.0026, 1.1633};
   log.camera.width = 320;
-  log.extrinsics = {{"front", Pose3(Eigen::Quaterniond(0.9, 0.1, 0.2, 0.3), Eigen::Vector3d(0.1 + 0.2, 1e-300, -1e300))},
-                    {"camera", Pose3()}};
+  log.extrinsics = {
+      {"front", Pose3(Eigen::Quaterniond(0.9, 0.1, 0.2, 0.3), Eigen::Vector3d(0.1 + 0.2, 1e-300, -1e300))},
+      {"camera", Pose3()}};
   const Pose2 front(0.1 + 0.2, -1e-300, 3.0);
   const float inf = std::numeric_limits<float>::infinity();
-  LaserScan s1 = Scan("front", 1000, front, {0.1f, 0.2f, inf, -inf, 1e-38f, 12345.678f, -0.0f,
-                                             std::numeric_limits<float>::quiet_NaN()});
+  LaserScan s1 = Scan("front", 1000, front,
+                      {0.1f, 0.2f, inf, -inf, 1e-38f, 12345.678f, -0.0f, std::numeric_limits<float>::quiet_NaN()});
   s1.has_odom_pose = true;
   s1.T_odom_base = Pose2(0.1 + 0.2, 1e300, -2.5);
   log.Add(s1);
@@ -120,7 +121,7 @@ SensorLog MakeLog(const fs::path& image_dir) {
   memory.SetRgb(TestImage(4, 3, 3, PixelType::kU8, 1));
   memory.SetDepth(TestImage(4, 3, 1, PixelType::kU16, 2));
   log.Add(memory);
-  RgbdFrame grey_only;  // grey colour image, no depth at all
+  RgbdFrame grey_only;     // grey colour image, no depth at all
   grey_only.stamp = 8000;  // same stamp as the frame above: unique file names
   grey_only.depth_stamp = 8000;
   grey_only.SetRgb(TestImage(2, 2, 1, PixelType::kU8, 3));
@@ -289,7 +290,7 @@ TEST(NativeDataset, WritingOverAnExistingDatasetReplacesItsFiles) {
   small.Add(frame);
   ASSERT_TRUE(WriteNativeDataset(folder.string(), small).ok());
   EXPECT_EQ(Files(folder), (std::set<std::string>{"dataset.yaml", "laser_front.csv", "odometry.csv", "imu.csv",
-                                                   "ground_truth.csv", "rgbd.csv", "rgb/20.png", "notes.txt"}));
+                                                  "ground_truth.csv", "rgbd.csv", "rgb/20.png", "notes.txt"}));
   auto read = ReadNativeDataset(folder.string());
   ASSERT_TRUE(read.ok()) << read.status().ToString();
   ExpectSameLog(small, *read);
@@ -398,12 +399,14 @@ TEST(NativeDataset, MalformedFilesGiveErrorsWithFileAndLine) {
             p + "event_order.csv:2: expected a stream name (laser_front,laser_rear,odometry,imu,rgbd,ground_truth), "
                 "got 'laser_side'");
   const std::string yaml = *ReadFileToString(p + "dataset.yaml");
-  EXPECT_EQ(error_of("dataset.yaml", yaml + "colour: red\n").rfind(p + "dataset.yaml:" , 0), 0u);
+  EXPECT_EQ(error_of("dataset.yaml", yaml + "colour: red\n").rfind(p + "dataset.yaml:", 0), 0u);
   EXPECT_NE(error_of("dataset.yaml", yaml + "colour: red\n").find("unknown key 'colour'"), std::string::npos);
-  EXPECT_EQ(error_of("dataset.yaml", "format: locstudio-dataset\nschema_version: 1\nsensors:\n  camera:\n    fx: big\n"),
-            p + "dataset.yaml:5: expected a finite number for 'sensors.camera.fx', got 'big'");
-  EXPECT_EQ(error_of("dataset.yaml", "format: locstudio-dataset\nschema_version: 1\nsensors:\n  lasers:\n"
-                                     "    side:\n      T_base_laser: {x_m: 0}\n"),
+  EXPECT_EQ(
+      error_of("dataset.yaml", "format: locstudio-dataset\nschema_version: 1\nsensors:\n  camera:\n    fx: big\n"),
+      p + "dataset.yaml:5: expected a finite number for 'sensors.camera.fx', got 'big'");
+  EXPECT_EQ(error_of("dataset.yaml",
+                     "format: locstudio-dataset\nschema_version: 1\nsensors:\n  lasers:\n"
+                     "    side:\n      T_base_laser: {x_m: 0}\n"),
             p + "dataset.yaml:6: laser 'side': expected its scans in laser_side.csv, which does not exist");
   EXPECT_NE(error_of("dataset.yaml", "format: locstudio-dataset\nschema_version: 2\n").find("newer"),
             std::string::npos);
@@ -427,8 +430,8 @@ TEST(NativeDataset, FuzzedFilesGiveAValueOrAnErrorNamingTheFile) {
       ++variants;
       if (r.ok()) continue;
       ++errors;
-      EXPECT_NE(r.status().message().find(path), std::string::npos) << file << ", " << m.name << ": "
-                                                                     << r.status().message();
+      EXPECT_NE(r.status().message().find(path), std::string::npos)
+          << file << ", " << m.name << ": " << r.status().message();
     }
     testing::WriteText(path, valid);
   }

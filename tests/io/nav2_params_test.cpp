@@ -126,10 +126,9 @@ TEST(Nav2ParamsTest, LoadsTheAmclBlockOfARealParamsFile) {
   EXPECT_DOUBLE_EQ(c.beam_skip_threshold, 0.3);
   EXPECT_DOUBLE_EQ(c.beam_skip_error_threshold, 0.9);
   EXPECT_TRUE(ValidateConfig(c, "amcl").ok());
-  const std::vector<std::string> want = {"use_sim_time",   "base_frame_id",       "global_frame_id",
-                                         "odom_frame_id",  "save_pose_rate",      "tf_broadcast",
-                                         "transform_tolerance", "scan_topic",     "set_initial_pose",
-                                         "initial_pose"};
+  const std::vector<std::string> want = {"use_sim_time",     "base_frame_id", "global_frame_id",     "odom_frame_id",
+                                         "save_pose_rate",   "tf_broadcast",  "transform_tolerance", "scan_topic",
+                                         "set_initial_pose", "initial_pose"};
   EXPECT_EQ(ignored, want);
 }
 
@@ -169,8 +168,8 @@ TEST(Nav2ParamsTest, BadValuesAndMissingNodesAreErrors) {
   Status s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    max_particles: lots\n", "p.yaml", view);
   EXPECT_NE(s.message().find("p.yaml:3"), std::string::npos) << s.message();
   EXPECT_NE(s.message().find("max_particles"), std::string::npos) << s.message();
-  s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    laser_model_type: likelihood_field_probe\n",
-                             "p.yaml", view);
+  s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    laser_model_type: likelihood_field_probe\n", "p.yaml",
+                             view);
   EXPECT_NE(s.message().find("laser_model_type"), std::string::npos) << s.message();
   s = LoadNav2AmclParamsText(
       "amcl:\n  ros__parameters:\n    laser_model_type: likelihood_field_prob\n    do_beamskip: True\n", "p.yaml",
@@ -195,9 +194,10 @@ TEST(Nav2ParamsTest, AnErrorLeavesEveryValueAsItWas) {
   AmclConfig c;
   const AmclConfig before = c;
   ConfigView view = Bind("amcl", c);
-  const Status s = LoadNav2AmclParamsText("amcl:\n  ros__parameters:\n    alpha1: 0.31\n    z_hit: 0.7\n"
-                                          "    max_particles: lots\n",
-                                          "p.yaml", view);
+  const Status s = LoadNav2AmclParamsText(
+      "amcl:\n  ros__parameters:\n    alpha1: 0.31\n    z_hit: 0.7\n"
+      "    max_particles: lots\n",
+      "p.yaml", view);
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("p.yaml:5"), std::string::npos) << s.message();
   EXPECT_EQ(c.alpha1, before.alpha1) << "applied before the bad value, and put back";

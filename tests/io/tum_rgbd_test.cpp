@@ -72,8 +72,10 @@ fs::path MakeSequence(const fs::path& root, const std::string& name, double dept
   testing::WriteText((dir / "accelerometer.txt").string(), kAccelerometer);
   testing::WriteText((dir / "groundtruth.txt").string(), kGroundTruth);
   EXPECT_TRUE(WritePng((dir / "rgb/10.000000.png").string(), SmallRgb()).ok());
-  EXPECT_TRUE(WritePng((dir / ("depth/" + FormatSeconds(S("10.005") + SecondsToStamp(depth_shift_s), 6) + ".png"))
-                           .string(), SmallDepth(7500)).ok());
+  EXPECT_TRUE(
+      WritePng((dir / ("depth/" + FormatSeconds(S("10.005") + SecondsToStamp(depth_shift_s), 6) + ".png")).string(),
+               SmallDepth(7500))
+          .ok());
   return dir;
 }
 
@@ -265,8 +267,8 @@ TEST(TumRgbd, FuzzedFilesGiveAValueOrAnErrorNamingTheFile) {
       ++variants;
       if (!log.ok()) {
         ++errors;
-        EXPECT_NE(log.status().message().find(path), std::string::npos) << file << ", " << m.name << ": "
-                                                                         << log.status().message();
+        EXPECT_NE(log.status().message().find(path), std::string::npos)
+            << file << ", " << m.name << ": " << log.status().message();
       }
     }
     testing::WriteText(path, valid);

@@ -29,7 +29,8 @@ double EndpointConsistency(const SensorLog& log, const Trajectory& poses, const 
     const Pose2 T_map_laser = pose->ToPose2() * scan.T_base_laser;
     for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
       const double r = static_cast<double>(scan.ranges_m[i]);
-      if (!(r > static_cast<double>(scan.range_min_m) && r < static_cast<double>(scan.range_max_m) && r < 30.0)) continue;
+      if (!(r > static_cast<double>(scan.range_min_m) && r < static_cast<double>(scan.range_max_m) && r < 30.0))
+        continue;
       const double a = static_cast<double>(scan.AngleOf(i));
       const auto c = map.WorldToCell(T_map_laser * Eigen::Vector2d(r * std::cos(a), r * std::sin(a)));
       if (!c) continue;
@@ -37,7 +38,8 @@ double EndpointConsistency(const SensorLog& log, const Trajectory& poses, const 
       bool found = false;
       for (int dy = -1; dy <= 1 && !found; ++dy) {
         for (int dx = -1; dx <= 1 && !found; ++dx) {
-          found = map.InBounds(c->x() + dx, c->y() + dy) && map.At(c->x() + dx, c->y() + dy) == OccupancyGrid::kOccupied;
+          found =
+              map.InBounds(c->x() + dx, c->y() + dy) && map.At(c->x() + dx, c->y() + dy) == OccupancyGrid::kOccupied;
         }
       }
       on_wall += found ? 1 : 0;

@@ -34,8 +34,8 @@ struct RoomLog {
 // the base; the truth trajectory holds the base poses.
 RoomLog MakeRoomLog(const OccupancyGrid& world) {
   RoomLog r;
-  const std::vector<Pose2> path = testing::PathThrough(
-      {{2.5, 2.5}, {9.5, 2.5}, {9.5, 7.0}, {2.5, 7.0}, {2.5, 2.6}}, 0.25, 0.3);
+  const std::vector<Pose2> path =
+      testing::PathThrough({{2.5, 2.5}, {9.5, 2.5}, {9.5, 7.0}, {2.5, 7.0}, {2.5, 2.6}}, 0.25, 0.3);
   Rng rng(7);
   testing::ScanSimConfig sim;
   sim.noise_sigma_m = 0.01;
@@ -90,7 +90,8 @@ TEST_F(GridMapperRoomTest, WallSurfacesAreOccupiedWithinOneCell) {
       if (world_.At(wx, wy) != OccupancyGrid::kOccupied) continue;
       // Surface cells facing the room's inside (outer faces are never seen).
       bool faces_inside = false;
-      for (const auto& d : {Eigen::Vector2i(1, 0), Eigen::Vector2i(-1, 0), Eigen::Vector2i(0, 1), Eigen::Vector2i(0, -1)}) {
+      for (const auto& d :
+           {Eigen::Vector2i(1, 0), Eigen::Vector2i(-1, 0), Eigen::Vector2i(0, 1), Eigen::Vector2i(0, -1)}) {
         const Eigen::Vector2i n(wx + d.x(), wy + d.y());
         const Eigen::Vector2d c = world_.CellCenter(n.x(), n.y());
         if (world_.InBounds(n.x(), n.y()) && world_.At(n.x(), n.y()) == OccupancyGrid::kFree && c.x() > 1.1 &&

@@ -110,8 +110,7 @@ TEST(LogOddsGridTest, NoReturnMaxRangeAndInvalidReadingsFollowTheBeamRules) {
   }
   {  // below range_min, zero, NaN, inf: ignored
     LogOddsGrid g = Row();
-    g.Integrate(Beams({0.05f, 0.0f, std::numeric_limits<float>::quiet_NaN(),
-                       std::numeric_limits<float>::infinity()}),
+    g.Integrate(Beams({0.05f, 0.0f, std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}),
                 kLaser);
     EXPECT_TRUE(g.touched_cells().isEmpty());
   }

@@ -16,8 +16,7 @@ namespace locstudio::testing {
 // A free world of w x h metres, origin at (0, 0).
 inline OccupancyGrid MakeFreeWorld(double w_m, double h_m, double resolution_m) {
   return OccupancyGrid(static_cast<int>(std::lround(w_m / resolution_m)),
-                       static_cast<int>(std::lround(h_m / resolution_m)), resolution_m, Pose2(),
-                       OccupancyGrid::kFree);
+                       static_cast<int>(std::lround(h_m / resolution_m)), resolution_m, Pose2(), OccupancyGrid::kFree);
 }
 
 // Marks every cell whose centre lies in [x0, x1] x [y0, y1] occupied.
@@ -46,8 +45,8 @@ struct ScanSimConfig {
 };
 
 // A scan from T_world_base (laser at the base); no-hit beams read range_max.
-inline LaserScan SimulateScan(const OccupancyGrid& world, const Pose2& T_world_base, const ScanSimConfig& c,
-                              Rng* rng, Timestamp stamp = 0) {
+inline LaserScan SimulateScan(const OccupancyGrid& world, const Pose2& T_world_base, const ScanSimConfig& c, Rng* rng,
+                              Timestamp stamp = 0) {
   LaserScan scan;
   scan.stamp = stamp;
   scan.angle_increment_rad = static_cast<float>(c.fov_rad / c.beams);

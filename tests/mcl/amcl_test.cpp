@@ -76,7 +76,7 @@ TEST(AmclTest, ParticleCountStaysInItsBoundsAndStopsWhereTheKldBoundDoesAtEveryR
   });
   std::printf("%zu resamplings, %zu below max_particles, smallest count %zu\n", resamplings, below_max, smallest);
   EXPECT_GT(resamplings, 20u);
-  EXPECT_GT(below_max, 10u);  // the bound did bite
+  EXPECT_GT(below_max, 10u);   // the bound did bite
   EXPECT_LT(smallest, 1000u);  // converged: a few bins' worth
 }
 

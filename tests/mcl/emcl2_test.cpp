@@ -19,7 +19,7 @@ using testing::SimulateScan;
 TEST(Emcl2ScanModelTest, FieldIsOneOnObstaclesAndZeroBeyondTheMaxDistance) {
   const auto grid = MakeRoomGrid();
   const Emcl2ScanModel model(*grid, 0.2);
-  EXPECT_FLOAT_EQ(model.Value(4.05, 1.0), 1.0f);   // inside the wall from the bottom
+  EXPECT_FLOAT_EQ(model.Value(4.05, 1.0), 1.0f);                   // inside the wall from the bottom
   EXPECT_NEAR(model.Value(4.225, 1.025), 1.0 - 0.15 / 0.2, 1e-6);  // 3 cells right of its face cell
   EXPECT_FLOAT_EQ(model.Value(5.0, 1.0), 0.0f);
   EXPECT_FLOAT_EQ(model.Value(-50.0, 1.0), 0.0f);  // off the map

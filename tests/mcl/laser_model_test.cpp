@@ -216,7 +216,8 @@ TEST(BeamModelTest, HandComputedMixture) {
   const double pz1 = 0.5 * std::exp(-(0.05 * 0.05) / denom) + 0.05 * 0.1 * std::exp(-0.1 * 0.4) + 0.5 / 10.0;
   // +90 deg: 0.3 m read, nothing expected within range: short + rand.
   const double pz2 = 0.5 * std::exp(-(9.7 * 9.7) / denom) + 0.05 * 0.1 * std::exp(-0.1 * 0.3) + 0.5 / 10.0;
-  EXPECT_NEAR(model.Likelihood(Pose2(0.55, 1.05, 0.0)), 1.0 + Cube(pz0) + Cube(pz1) + Cube(pz2), 1e-7);  // float readings
+  EXPECT_NEAR(model.Likelihood(Pose2(0.55, 1.05, 0.0)), 1.0 + Cube(pz0) + Cube(pz1) + Cube(pz2),
+              1e-7);  // float readings
 }
 
 TEST(LaserModelTest, FactoryAndValidation) {

@@ -34,7 +34,7 @@ struct Outcome {
 };
 
 Outcome RunPipeline(const LocalizerEntry& entry, const std::vector<std::string>& overrides, const SimRun& sim,
-            const InitialPose& initial, std::uint64_t seed = 1) {
+                    const InitialPose& initial, std::uint64_t seed = 1) {
   Outcome o;
   auto factory = entry.make_factory();
   std::vector<ConfigView> views = factory->Parameters();
@@ -57,9 +57,9 @@ Outcome RunPipeline(const LocalizerEntry& entry, const std::vector<std::string>&
     o.yaw_err.push_back(std::abs(AngleDiff(est.yaw(), sim.truth[i].yaw())));
     if (trace) {
       const StepDiagnostics& d = o.result.diagnostics[i];
-      std::printf("%s %zu err %.3f %.2f upd %d n %d ess %.0f spread %.3f %.2f alpha %.3f reset %d\n", entry.name.c_str(),
-                  i, o.pos_err.back(), o.yaw_err.back() / kDeg, d.updated ? 1 : 0, d.particles, d.ess, d.spread_m, d.spread_rad / kDeg,
-                  d.emcl_alpha, d.reset ? 1 : 0);
+      std::printf("%s %zu err %.3f %.2f upd %d n %d ess %.0f spread %.3f %.2f alpha %.3f reset %d\n",
+                  entry.name.c_str(), i, o.pos_err.back(), o.yaw_err.back() / kDeg, d.updated ? 1 : 0, d.particles,
+                  d.ess, d.spread_m, d.spread_rad / kDeg, d.emcl_alpha, d.reset ? 1 : 0);
     }
   }
   return o;
@@ -130,11 +130,12 @@ TEST(LocalizationTest, AmclGlobalLocalizationConverges) {
   // the first updates, which is what the KLD checks below need. (The
   // product model, our default, collapses it onto the pose at the first
   // scan of this simulated office.)
-  const Outcome o = RunPipeline(AmclEntry(), {"amcl.max_particles=20000", "amcl.recovery_alpha_slow=0.001",
-                                      "amcl.recovery_alpha_fast=0.1", "amcl.laser_model_type=likelihood_field"},
-                        sim, InitialPose::Global());
+  const Outcome o = RunPipeline(AmclEntry(),
+                                {"amcl.max_particles=20000", "amcl.recovery_alpha_slow=0.001",
+                                 "amcl.recovery_alpha_fast=0.1", "amcl.laser_model_type=likelihood_field"},
+                                sim, InitialPose::Global());
   ASSERT_FALSE(o.pos_err.empty());
-  EXPECT_GT(o.pos_err.front(), 1.0);  // it did start lost
+  EXPECT_GT(o.pos_err.front(), 1.0);                         // it did start lost
   EXPECT_EQ(o.result.diagnostics.front().particles, 20000);  // KLD keeps them all while spread out
   EXPECT_LT(o.result.diagnostics.back().particles, 0.3 * 20000);
   EXPECT_LT(o.final_pos(), 0.1);
@@ -147,10 +148,14 @@ SimRun KidnapSim(const Pose2& jump, std::size_t* kidnap_index) {
   std::vector<Pose2> truth = DriveRoute({{2.5, 1.5}, {2.5, 4.5}, {6.0, 4.5}}, 0.0);
   *kidnap_index = truth.size();
   const Pose2 landing = truth.back() * jump;
-  const std::vector<Pose2> after = DriveRoute(
-      {landing.translation(), landing.translation() + Eigen::Vector2d(0.0, -1.0), {7.0, 1.5}, {10.5, 3.5},
-       {10.5, 4.5}, {7.0, 4.5}, {7.0, 2.0}},
-      landing.yaw());
+  const std::vector<Pose2> after = DriveRoute({landing.translation(),
+                                               landing.translation() + Eigen::Vector2d(0.0, -1.0),
+                                               {7.0, 1.5},
+                                               {10.5, 3.5},
+                                               {10.5, 4.5},
+                                               {7.0, 4.5},
+                                               {7.0, 2.0}},
+                                              landing.yaw());
   truth.insert(truth.end(), after.begin(), after.end());
   SimOptions o;
   o.seed = 9;

@@ -23,7 +23,7 @@ void FillRect(OccupancyGrid& g, double x0, double x1, double y0, double y1) {
 std::shared_ptr<const OccupancyGrid> MakeRoomGrid() {
   // 12 m x 8 m at 5 cm, plus a 0.5 m unknown margin outside the walls.
   auto g = std::make_shared<OccupancyGrid>(260, 180, 0.05, Pose2(-0.5, -0.5, 0.0), OccupancyGrid::kUnknown);
-  FillRect(*g, 0.0, 12.0, 0.0, 8.0);  // walls everywhere ...
+  FillRect(*g, 0.0, 12.0, 0.0, 8.0);          // walls everywhere ...
   for (int iy = 0; iy < g->height(); ++iy) {  // ... then free inside
     for (int ix = 0; ix < g->width(); ++ix) {
       const Eigen::Vector2d c = g->CellCenter(ix, iy);

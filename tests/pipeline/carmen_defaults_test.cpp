@@ -29,7 +29,7 @@ namespace locstudio {
 namespace {
 
 struct Outcome {
-  double ate_rmse_m = std::nan("");  // over every pose
+  double ate_rmse_m = std::nan("");      // over every pose
   double tracked_rmse_m = std::nan("");  // over the poses outside the reported lost stretches
   std::size_t tracked = 0;
   LostTrackResult lost;
@@ -81,10 +81,11 @@ Outcome RunAmcl(const std::string& rel, const std::string& nav2_file = "") {
     ++out.tracked;
   }
   out.tracked_rmse_m = out.tracked > 0 ? std::sqrt(sse / static_cast<double>(out.tracked)) : std::nan("");
-  std::printf("%s amcl %s: ATE %.3f m over %zu poses; %.3f m over the %zu outside %zu lost stretch(es) (%.1f of "
-              "%.1f s)\n",
-              rel.c_str(), nav2_file.empty() ? "defaults" : "nav2 defaults", out.ate_rmse_m, result->ate.pairs,
-              out.tracked_rmse_m, out.tracked, out.lost.stretches.size(), out.lost.lost_s, out.lost.run_s);
+  std::printf(
+      "%s amcl %s: ATE %.3f m over %zu poses; %.3f m over the %zu outside %zu lost stretch(es) (%.1f of "
+      "%.1f s)\n",
+      rel.c_str(), nav2_file.empty() ? "defaults" : "nav2 defaults", out.ate_rmse_m, result->ate.pairs,
+      out.tracked_rmse_m, out.tracked, out.lost.stretches.size(), out.lost.lost_s, out.lost.run_s);
   for (const auto& line : LostTrackSummary("amcl", out.lost)) std::printf("  %s\n", line.c_str());
   return out;
 }

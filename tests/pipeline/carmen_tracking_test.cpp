@@ -93,8 +93,8 @@ TEST_P(CarmenTrackingTest, TracksTheWholeLogAgainstTheCorrectedPoses) {
   const double rmse_m = result->ate.translation_m.rmse;
   const double rmse_deg = result->ate.rotation_deg.rmse;
   std::printf("%s %s (%s): ATE %.3f m, %.2f deg over %zu poses (max %.3f m); %.2f s CPU, median update %.3f ms\n",
-              c.log, c.pipeline, c.params, rmse_m, rmse_deg, result->ate.pairs, result->ate.translation_m.max, run->timings.cpu_s,
-              run->timings.update_median_ms);
+              c.log, c.pipeline, c.params, rmse_m, rmse_deg, result->ate.pairs, result->ate.translation_m.max,
+              run->timings.cpu_s, run->timings.update_median_ms);
   EXPECT_LT(rmse_m, c.max_rmse_m);
   EXPECT_LT(rmse_deg, c.max_rmse_deg);
 }
@@ -108,32 +108,33 @@ std::string CaseName(const Case& c) {
 }
 
 // Bounds sit about 30 % above the figures measured with seed 1.
-INSTANTIATE_TEST_SUITE_P(Logs, CarmenTrackingTest,
-                         ::testing::Values(Case{"carmen/intel-corrected.log.gz", "mcl", 0.08, 1.2},
-                                           Case{"carmen/intel-corrected.log.gz", "amcl", 0.08, 1.2},
-                                           Case{"carmen/intel-corrected.log.gz", "emcl2", 0.18, 4.2},
-                                           Case{"carmen/aces-corrected.log.gz", "mcl", 0.11, 0.7},
-                                           Case{"carmen/aces-corrected.log.gz", "amcl", 0.12, 0.7},
-                                           Case{"carmen/aces-corrected.log.gz", "emcl2", 0.2, 1.7},
-                                           // All three leave the reference for about 40 s (303-342 s)
-                                           // and rejoin it after: the robot reverses 3.3 m there while
-                                           // the raw odometry reports forward motion (see
-                                           // Freiburg079OdometryReportsReversingAsForwardMotion).
-                                           Case{"carmen/freiburg-079-corrected.log.gz", "mcl", 0.9, 13.0},
-                                           Case{"carmen/freiburg-079-corrected.log.gz", "amcl", 1.0, 15.0},
-                                           Case{"carmen/freiburg-079-corrected.log.gz", "emcl2", 0.9, 15.0},
-                                           // Moved by LiDAR odometry (params_lidar_odom.yaml), all three
-                                           // track freiburg-079 too, and MCL and AMCL reach 0.05 m on intel.
-                                           Case{"carmen/intel-corrected.log.gz", "mcl", 0.055, 0.85, "params_lidar_odom.yaml"},
-                                           Case{"carmen/intel-corrected.log.gz", "amcl", 0.056, 0.9, "params_lidar_odom.yaml"},
-                                           Case{"carmen/intel-corrected.log.gz", "emcl2", 0.12, 1.3, "params_lidar_odom.yaml"},
-                                           Case{"carmen/aces-corrected.log.gz", "mcl", 0.095, 0.6, "params_lidar_odom.yaml"},
-                                           Case{"carmen/aces-corrected.log.gz", "amcl", 0.1, 0.65, "params_lidar_odom.yaml"},
-                                           Case{"carmen/aces-corrected.log.gz", "emcl2", 0.33, 0.8, "params_lidar_odom.yaml"},
-                                           Case{"carmen/freiburg-079-corrected.log.gz", "mcl", 0.12, 1.4, "params_lidar_odom.yaml"},
-                                           Case{"carmen/freiburg-079-corrected.log.gz", "amcl", 0.12, 1.4, "params_lidar_odom.yaml"},
-                                           Case{"carmen/freiburg-079-corrected.log.gz", "emcl2", 0.12, 2.1, "params_lidar_odom.yaml"}),
-                         [](const auto& test_info) { return CaseName(test_info.param); });
+INSTANTIATE_TEST_SUITE_P(
+    Logs, CarmenTrackingTest,
+    ::testing::Values(Case{"carmen/intel-corrected.log.gz", "mcl", 0.08, 1.2},
+                      Case{"carmen/intel-corrected.log.gz", "amcl", 0.08, 1.2},
+                      Case{"carmen/intel-corrected.log.gz", "emcl2", 0.18, 4.2},
+                      Case{"carmen/aces-corrected.log.gz", "mcl", 0.11, 0.7},
+                      Case{"carmen/aces-corrected.log.gz", "amcl", 0.12, 0.7},
+                      Case{"carmen/aces-corrected.log.gz", "emcl2", 0.2, 1.7},
+                      // All three leave the reference for about 40 s (303-342 s)
+                      // and rejoin it after: the robot reverses 3.3 m there while
+                      // the raw odometry reports forward motion (see
+                      // Freiburg079OdometryReportsReversingAsForwardMotion).
+                      Case{"carmen/freiburg-079-corrected.log.gz", "mcl", 0.9, 13.0},
+                      Case{"carmen/freiburg-079-corrected.log.gz", "amcl", 1.0, 15.0},
+                      Case{"carmen/freiburg-079-corrected.log.gz", "emcl2", 0.9, 15.0},
+                      // Moved by LiDAR odometry (params_lidar_odom.yaml), all three
+                      // track freiburg-079 too, and MCL and AMCL reach 0.05 m on intel.
+                      Case{"carmen/intel-corrected.log.gz", "mcl", 0.055, 0.85, "params_lidar_odom.yaml"},
+                      Case{"carmen/intel-corrected.log.gz", "amcl", 0.056, 0.9, "params_lidar_odom.yaml"},
+                      Case{"carmen/intel-corrected.log.gz", "emcl2", 0.12, 1.3, "params_lidar_odom.yaml"},
+                      Case{"carmen/aces-corrected.log.gz", "mcl", 0.095, 0.6, "params_lidar_odom.yaml"},
+                      Case{"carmen/aces-corrected.log.gz", "amcl", 0.1, 0.65, "params_lidar_odom.yaml"},
+                      Case{"carmen/aces-corrected.log.gz", "emcl2", 0.33, 0.8, "params_lidar_odom.yaml"},
+                      Case{"carmen/freiburg-079-corrected.log.gz", "mcl", 0.12, 1.4, "params_lidar_odom.yaml"},
+                      Case{"carmen/freiburg-079-corrected.log.gz", "amcl", 0.12, 1.4, "params_lidar_odom.yaml"},
+                      Case{"carmen/freiburg-079-corrected.log.gz", "emcl2", 0.12, 2.1, "params_lidar_odom.yaml"}),
+    [](const auto& test_info) { return CaseName(test_info.param); });
 
 // Why the filters lose freiburg-079 for a while: its raw odometry carries
 // no sign. It never reports a backward step, while the corrected poses
@@ -168,7 +169,8 @@ std::optional<std::size_t> ConvergedAt(const RunResult& run, const Trajectory& g
       continue;
     }
     const Pose2 t = truth->ToPose2(), e = s.pose.ToPose2();
-    ok.push_back((e.translation() - t.translation()).norm() < 0.3 && std::abs(AngleDiff(e.yaw(), t.yaw())) < 10 * M_PI / 180);
+    ok.push_back((e.translation() - t.translation()).norm() < 0.3 &&
+                 std::abs(AngleDiff(e.yaw(), t.yaw())) < 10 * M_PI / 180);
   }
   std::vector<std::size_t> good_from(ok.size() + 1, 0);  // suffix counts
   for (std::size_t i = ok.size(); i-- > 0;) good_from[i] = good_from[i + 1] + (ok[i] ? 1 : 0);

@@ -120,9 +120,9 @@ struct Filter {
   // Bounds: measured over the 20 seeds, AMCL re-converges after 95 % of
   // the kidnaps (median 16.0 s; 19 of 57 on the true pose) and 8 runs end
   // on the true pose; EMCL2 78 % (median 6.3 s; 15 of 47) and 15 runs.
-  double min_success;    // share of all kidnaps re-converged
-  double max_median_s;   // median recovery time
-  double min_true_end;   // share of the runs that end on the true pose
+  double min_success;   // share of all kidnaps re-converged
+  double max_median_s;  // median recovery time
+  double min_true_end;  // share of the runs that end on the true pose
 };
 
 class KidnapTest : public ::testing::TestWithParam<Filter> {};
@@ -170,25 +170,27 @@ TEST_P(KidnapTest, RecoversFromEveryTeleportOverTwentySeeds) {
   const double median = times.empty() ? std::nan("") : times[times.size() / 2];
   const double p90 = times.empty() ? std::nan("") : times[std::min(times.size() - 1, times.size() * 9 / 10)];
   const double success = static_cast<double>(recovered) / total;
-  std::printf("%s: re-converged after %d/%d kidnaps (%.0f %%; %d on the true pose, %d on a look-alike room), %d of "
-              "%d runs missed one, %d ended on the true pose; recovery median %.1f s, p90 %.1f s, max %.1f s\n",
-              f.pipeline, recovered, total, 100.0 * success, true_pose, recovered - true_pose, lost_runs, kSeeds,
-              true_end, median, p90, times.empty() ? std::nan("") : times.back());
+  std::printf(
+      "%s: re-converged after %d/%d kidnaps (%.0f %%; %d on the true pose, %d on a look-alike room), %d of "
+      "%d runs missed one, %d ended on the true pose; recovery median %.1f s, p90 %.1f s, max %.1f s\n",
+      f.pipeline, recovered, total, 100.0 * success, true_pose, recovered - true_pose, lost_runs, kSeeds, true_end,
+      median, p90, times.empty() ? std::nan("") : times.back());
   EXPECT_GE(success, f.min_success);
   EXPECT_LE(median, f.max_median_s);
   EXPECT_GE(static_cast<double>(true_end) / kSeeds, f.min_true_end);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Filters, KidnapTest,
-    ::testing::Values(Filter{"amcl",
-                             {"amcl.recovery_alpha_slow=0.001", "amcl.recovery_alpha_fast=0.1",
-                              "amcl.laser_model_type=likelihood_field_prob", "amcl.alpha1=0.05", "amcl.alpha2=0.05",
-                              "amcl.alpha3=0.05", "amcl.alpha4=0.05"},
-                             0.75, 20.0, 0.3},
-                      // 90 of the 1081 beams.
-                      Filter{"emcl2", {"emcl2.scan_increment=12"}, 0.7, 20.0, 0.6}),
-    [](const auto& test_info) { return std::string(test_info.param.pipeline); });
+INSTANTIATE_TEST_SUITE_P(Filters, KidnapTest,
+                         ::testing::Values(Filter{"amcl",
+                                                  {"amcl.recovery_alpha_slow=0.001", "amcl.recovery_alpha_fast=0.1",
+                                                   "amcl.laser_model_type=likelihood_field_prob", "amcl.alpha1=0.05",
+                                                   "amcl.alpha2=0.05", "amcl.alpha3=0.05", "amcl.alpha4=0.05"},
+                                                  0.75,
+                                                  20.0,
+                                                  0.3},
+                                           // 90 of the 1081 beams.
+                                           Filter{"emcl2", {"emcl2.scan_increment=12"}, 0.7, 20.0, 0.6}),
+                         [](const auto& test_info) { return std::string(test_info.param.pipeline); });
 
 }  // namespace
 }  // namespace locstudio

@@ -81,14 +81,16 @@ TEST(ParameterSetsFile, NamesThatYamlWouldMisreadComeBackAsWritten) {
 
 TEST(ParameterSetsFile, NestedParametersReadAsMappingsOrDottedKeys) {
   const std::string head = "schema_version: 1\nsets:\n  - name: a\n    params:\n      amcl:\n";
-  auto nested = Parse(head + "        amcl:\n          lidar_odom: {search: {linear_window: 0.3}}\n"
-                             "          motion_source: lidar_odom\n");
+  auto nested = Parse(head +
+                      "        amcl:\n          lidar_odom: {search: {linear_window: 0.3}}\n"
+                      "          motion_source: lidar_odom\n");
   ASSERT_TRUE(nested.ok()) << nested.status().message();
   ASSERT_EQ(nested->size(), 1u);
   EXPECT_EQ((*nested)[0].assignments.at("amcl"),
             (std::vector<std::string>{"amcl.lidar_odom.search.linear_window=0.3", "amcl.motion_source=lidar_odom"}));
-  auto twice = Parse(head + "        amcl.lidar_odom.search.linear_window: 0.3\n"
-                            "        amcl: {lidar_odom: {search: {linear_window: 0.4}}}\n");
+  auto twice = Parse(head +
+                     "        amcl.lidar_odom.search.linear_window: 0.3\n"
+                     "        amcl: {lidar_odom: {search: {linear_window: 0.4}}}\n");
   ASSERT_FALSE(twice.ok());
   EXPECT_NE(twice.status().message().find("sets.yaml:7: duplicate key"), std::string::npos) << twice.status().message();
   // Applied to the project's pipelines, the nested value is the embedded odometry's.
@@ -165,7 +167,8 @@ TEST(ParameterSetsFile, FuzzedVariantsGiveSetsOrAnErrorNamingTheFile) {
             EXPECT_TRUE(!number || std::isfinite(*number)) << m.name << ": " << p.key << "=" << p.value;
             EXPECT_TRUE(ApplyOverride(p.section + "." + p.key + "=" + p.value, views).ok()) << m.name;
           }
-          for (const ConfigView& v : views) EXPECT_TRUE(v.CheckRanges().ok()) << m.name << ": " << v.CheckRanges().message();
+          for (const ConfigView& v : views)
+            EXPECT_TRUE(v.CheckRanges().ok()) << m.name << ": " << v.CheckRanges().message();
         }
       }
     }

@@ -95,25 +95,28 @@ void ExpectError(const std::string& text, const std::string& where, const std::s
 TEST(ProjectTest, UnknownKeysAreErrorsNamingFileAndLine) {
   ExpectError("name: x\ninput: {log: a.log}\ncolour: red\n", "/p/project.yaml:3", "unknown key 'colour'");
   ExpectError("name: x\ninput:\n  log: a.log\n  sped: 3\n", "/p/project.yaml:4", "input.sped");
-  ExpectError("name: x\ninput: {log: a.log}\npipelines:\n  - {pipeline: lidar_odom, colour: 1}\n",
-              "/p/project.yaml:4", "colour");
+  ExpectError("name: x\ninput: {log: a.log}\npipelines:\n  - {pipeline: lidar_odom, colour: 1}\n", "/p/project.yaml:4",
+              "colour");
 }
 
 TEST(ProjectTest, ParametersAreCheckedAgainstThePipelinesFieldTables) {
-  const std::string head = "name: x\ninput: {log: a.log}\nmap: {file: m.yaml}\npipelines:\n  - pipeline: amcl\n"
-                           "    params:\n      amcl:\n";
+  const std::string head =
+      "name: x\ninput: {log: a.log}\nmap: {file: m.yaml}\npipelines:\n  - pipeline: amcl\n"
+      "    params:\n      amcl:\n";
   ExpectError(head + "        max_particles: 300\n        no_such_key: 1\n", "/p/project.yaml:9", "no_such_key");
   ExpectError(head + "        max_particles: -5\n", "/p/project.yaml:8", "max_particles");
-  ExpectError("name: x\ninput: {log: a.log}\nmap: {file: m.yaml}\npipelines:\n  - pipeline: amcl\n"
-              "    params:\n      emcl2: {num_particles: 10}\n",
-              "/p/project.yaml:7", "emcl2");
+  ExpectError(
+      "name: x\ninput: {log: a.log}\nmap: {file: m.yaml}\npipelines:\n  - pipeline: amcl\n"
+      "    params:\n      emcl2: {num_particles: 10}\n",
+      "/p/project.yaml:7", "emcl2");
 }
 
 TEST(ProjectTest, NestedPipelineParametersReadAsDottedKeysAndSaveBack) {
-  const std::string text = "name: x\ninput: {log: a.log}\nmap: {file: m.yaml}\npipelines:\n  - pipeline: amcl\n"
-                           "    params:\n      amcl:\n        motion_source: lidar_odom\n"
-                           "        lidar_odom:\n          search: {linear_window: 0.3}\n"
-                           "          refine.prior_rotation_sigma: 0.1\n";
+  const std::string text =
+      "name: x\ninput: {log: a.log}\nmap: {file: m.yaml}\npipelines:\n  - pipeline: amcl\n"
+      "    params:\n      amcl:\n        motion_source: lidar_odom\n"
+      "        lidar_odom:\n          search: {linear_window: 0.3}\n"
+      "          refine.prior_rotation_sigma: 0.1\n";
   auto p = ParseAt(text);
   ASSERT_TRUE(p.ok()) << p.status().ToString();
   const std::vector<ParamSetting>& params = p->pipelines[0].params;
@@ -127,9 +130,10 @@ TEST(ProjectTest, NestedPipelineParametersReadAsDottedKeysAndSaveBack) {
   ASSERT_EQ(q->pipelines[0].params.size(), 3u);
   EXPECT_EQ(q->pipelines[0].params[1].key, "lidar_odom.search.linear_window");
   // Checked against the nested tables, with the line.
-  ExpectError("name: x\ninput: {log: a.log}\nmap: {file: m.yaml}\npipelines:\n  - pipeline: amcl\n"
-              "    params:\n      amcl:\n        lidar_odom:\n          search: {linear_windw: 0.3}\n",
-              "/p/project.yaml:9", "amcl.lidar_odom.search.linear_windw");
+  ExpectError(
+      "name: x\ninput: {log: a.log}\nmap: {file: m.yaml}\npipelines:\n  - pipeline: amcl\n"
+      "    params:\n      amcl:\n        lidar_odom:\n          search: {linear_windw: 0.3}\n",
+      "/p/project.yaml:9", "amcl.lidar_odom.search.linear_windw");
   ExpectError(text + "          search.linear_window: 0.4\n", "/p/project.yaml:12", "duplicate key");
 }
 
@@ -142,8 +146,8 @@ TEST(ProjectTest, InputMapAndPipelinesAreChecked) {
   ExpectError("name: x\ninput: {log: a.log}\npipelines: [{pipeline: amcl}]\n", "/p/project.yaml", "needs a map");
   ExpectError("name: x\ninput: {log: a.log}\npipelines: [{pipeline: lidar_odom}, {pipeline: lidar_odom}]\n",
               "/p/project.yaml", "duplicate name");
-  ExpectError("name: x\ninput: {log: a.log}\npipelines: [{pipeline: lidar_odom, init: north}]\n",
-              "/p/project.yaml:3", "x,y,yaw");
+  ExpectError("name: x\ninput: {log: a.log}\npipelines: [{pipeline: lidar_odom, init: north}]\n", "/p/project.yaml:3",
+              "x,y,yaw");
   ExpectError("schema_version: 2\nname: x\ninput: {log: a.log}\n", "/p/project.yaml:1", "schema_version");
   ExpectError("name: x\ninput: {log: a.log}\nmap: [\n", "/p/project.yaml", "invalid YAML");
 }
@@ -234,8 +238,8 @@ TEST(ProjectTest, CrossSectionFailuresNameTheLineOfTheEntryAtFault) {
   const std::string head = "name: x\ninput: {log: a.log}\npipelines:\n";
   ExpectError(head + "  - {pipeline: lidar_odom}\n  - name: b\n    pipeline: lidar_odom\n  - {pipeline: lidar_odom}\n",
               "/p/project.yaml:7: ", "duplicate name 'lidar_odom'");
-  ExpectError(head + "  - {pipeline: lidar_odom}\n  - name: b\n    pipeline: vo2\n", "/p/project.yaml:5: ",
-              "unknown pipeline 'vo2'");
+  ExpectError(head + "  - {pipeline: lidar_odom}\n  - name: b\n    pipeline: vo2\n",
+              "/p/project.yaml:5: ", "unknown pipeline 'vo2'");
   ExpectError(head + "  - {pipeline: lidar_odom}\n  - {pipeline: amcl}\n", "/p/project.yaml:5: ", "needs a map");
   ExpectError(head + "  - {pipeline: lidar_odom, name: a/b}\n", "/p/project.yaml:4: ", "may not contain '/'");
   ExpectError("name: x\ninput:\nmap: {file: m.yaml}\n", "/p/project.yaml:2: ", "exactly one");
@@ -247,7 +251,8 @@ TEST(ProjectTest, CrossSectionFailuresNameTheLineOfTheEntryAtFault) {
   p.pipelines[0].name = p.pipelines[1].name = "a";
   p.pipelines[0].pipeline = p.pipelines[1].pipeline = "lidar_odom";
   EXPECT_EQ(p.Validate(*testing::Registry()).message(), "pipelines: duplicate name 'a'");
-  EXPECT_EQ(p.Validate(*testing::Registry(), "/q/project.yaml").message(), "/q/project.yaml: pipelines: duplicate name 'a'");
+  EXPECT_EQ(p.Validate(*testing::Registry(), "/q/project.yaml").message(),
+            "/q/project.yaml: pipelines: duplicate name 'a'");
 }
 
 // An accepted project passes its own checks, and every number in it (the

@@ -18,12 +18,13 @@ namespace fs = std::filesystem;
 Project SmallProject(const std::string& map_yaml) {
   const std::string scenario =
       (fs::path(LOCSTUDIO_PROJECT_TEST_SOURCE_DIR) / "projects/static-corridor/scenario.yaml").string();
-  const std::string text = "name: small\ninput:\n  simulate: " + scenario +
-                           "\n  set: [scenario.duration=8, lidar.beams=120]\nmap:\n" + map_yaml +
-                           "ground_truth_points: {every: 2}\n"
-                           "pipelines:\n"
-                           "  - {name: amcl, pipeline: amcl, params: {amcl: {max_particles: 300, min_particles: 100}}}\n"
-                           "  - {name: odom, pipeline: lidar_odom}\n";
+  const std::string text =
+      "name: small\ninput:\n  simulate: " + scenario + "\n  set: [scenario.duration=8, lidar.beams=120]\nmap:\n" +
+      map_yaml +
+      "ground_truth_points: {every: 2}\n"
+      "pipelines:\n"
+      "  - {name: amcl, pipeline: amcl, params: {amcl: {max_particles: 300, min_particles: 100}}}\n"
+      "  - {name: odom, pipeline: lidar_odom}\n";
   auto p = Project::Parse(text, "small/project.yaml", *testing::Registry());
   EXPECT_TRUE(p.ok()) << p.status().ToString();
   return p.ok() ? *p : Project{};
@@ -144,7 +145,8 @@ TEST(SessionTest, TheMaskBesideTheProjectIsAppliedToTheMapEveryRunUses) {
   // Mask the left half of the map.
   OccupancyGrid mask = EmptyMask(*(*plain)->map());
   for (int y = 0; y < mask.height(); ++y) {
-    for (int x = 0; x < mask.width() / 2; ++x) mask.mutable_cells()[static_cast<std::size_t>(y * mask.width() + x)] = 100;
+    for (int x = 0; x < mask.width() / 2; ++x)
+      mask.mutable_cells()[static_cast<std::size_t>(y * mask.width() + x)] = 100;
   }
   ASSERT_TRUE(WriteMask(dir.File(kMaskFile), mask).ok());
   auto masked = Session::Open(SmallProjectIn(dir, "  build: ground_truth\n"), testing::Registry());

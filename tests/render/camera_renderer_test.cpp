@@ -118,8 +118,8 @@ TEST_F(CameraRendererTest, PersonInFrontOfTheWallOccludesIt) {
   Image rgb, depth;
   const CameraPerson person{{3.0, 0.0}, 0.3, 20.0, 1};  // tall: fills the centre column
   ASSERT_TRUE(renderer_->Render(LookAlongX(0.0, 0.0, 10.0), {person}, &rgb, &depth).ok());
-  EXPECT_NEAR(DepthAt(depth, 320, 240), 2.7, 0.01);   // the cylinder's near side (20-gon: within 1 cm)
-  EXPECT_NEAR(DepthAt(depth, 20, 240), 5.0, 1e-3);    // beside the person: the wall
+  EXPECT_NEAR(DepthAt(depth, 320, 240), 2.7, 0.01);     // the cylinder's near side (20-gon: within 1 cm)
+  EXPECT_NEAR(DepthAt(depth, 20, 240), 5.0, 1e-3);      // beside the person: the wall
   const CameraPerson behind{{6.0, 0.0}, 0.3, 20.0, 1};  // behind the wall: hidden
   ASSERT_TRUE(renderer_->Render(LookAlongX(0.0, 0.0, 10.0), {behind}, &rgb, &depth).ok());
   EXPECT_NEAR(DepthAt(depth, 320, 240), 5.0, 1e-3);

@@ -21,7 +21,7 @@ inline OccupancyGrid DemoRoomGrid() {
     }
   };
   fill(20, 20, 380, 280, OccupancyGrid::kFree);
-  fill(20, 20, 380, 24, OccupancyGrid::kOccupied);    // walls
+  fill(20, 20, 380, 24, OccupancyGrid::kOccupied);  // walls
   fill(20, 276, 380, 280, OccupancyGrid::kOccupied);
   fill(20, 20, 24, 280, OccupancyGrid::kOccupied);
   fill(376, 20, 380, 280, OccupancyGrid::kOccupied);
@@ -72,7 +72,8 @@ inline RenderScene DemoScene2D(const OccupancyGrid* grid) {
   for (int i = 0; i < 180; ++i) {
     const double a = -M_PI / 2 + M_PI * i / 179.0;
     const double r = CastRay(*grid, robot.translation(), robot.yaw() + a, 8.0);
-    if (r < 8.0) scan.points_laser.emplace_back(static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)));
+    if (r < 8.0)
+      scan.points_laser.emplace_back(static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)));
   }
   s.scan = scan;
   for (int i = 0; i < 6; ++i) {
@@ -92,7 +93,9 @@ inline std::vector<RenderScene::Voxel> DemoWallVoxels(const OccupancyGrid& grid)
       if (grid.At(ix, iy) < 100) continue;
       const Eigen::Vector2d c = grid.CellCenter(ix, iy);
       for (int k = 0; k < 10; ++k) {
-        v.push_back({Eigen::Vector3f(static_cast<float>(c.x()), static_cast<float>(c.y()), 0.1f + 0.2f * static_cast<float>(k)), 0.2f});
+        v.push_back(
+            {Eigen::Vector3f(static_cast<float>(c.x()), static_cast<float>(c.y()), 0.1f + 0.2f * static_cast<float>(k)),
+             0.2f});
       }
     }
   }

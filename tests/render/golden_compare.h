@@ -16,9 +16,9 @@ namespace locstudio::testing {
 
 struct TileBudget {
   int tile_px = 16;
-  int tolerance = 32;            // per channel, of 255
+  int tolerance = 32;  // per channel, of 255
   int max_differing_per_tile = 3;
-  double max_tile_mean = 4.0;    // mean of the per-pixel worst channel difference
+  double max_tile_mean = 4.0;  // mean of the per-pixel worst channel difference
 };
 
 struct GoldenDiff {
@@ -44,7 +44,8 @@ inline GoldenDiff CompareTiles(const Image& actual, const Image& golden, const T
   auto worst_at = [&](int x, int y) {
     const std::size_t i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)) * 3;
     int worst = 0;
-    for (std::size_t c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int{actual.data[i + c]} - int{golden.data[i + c]}));
+    for (std::size_t c = 0; c < 3; ++c)
+      worst = std::max(worst, std::abs(int{actual.data[i + c]} - int{golden.data[i + c]}));
     return worst;
   };
   for (int ty = 0; ty < h; ty += budget.tile_px) {
@@ -69,7 +70,8 @@ inline GoldenDiff CompareTiles(const Image& actual, const Image& golden, const T
       ++d.failing_tiles;
       for (int y = ty; y < y1; ++y) {
         for (int x = tx; x < x1; ++x) {
-          auto& m = d.mask.data[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)];
+          auto& m =
+              d.mask.data[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)];
           m = std::max<std::uint8_t>(m, 96);
         }
       }

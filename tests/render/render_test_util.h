@@ -23,8 +23,9 @@ struct Rgb {
 };
 
 inline Rgb PixelAt(const Image& image, int x, int y) {
-  const std::size_t i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) +
-                         static_cast<std::size_t>(x)) * static_cast<std::size_t>(image.channels);
+  const std::size_t i =
+      (static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x)) *
+      static_cast<std::size_t>(image.channels);
   return {image.data[i], image.data[i + 1], image.data[i + 2]};
 }
 

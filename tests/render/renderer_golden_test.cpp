@@ -29,7 +29,9 @@ bool UpdateGolden() {
   return env != nullptr && std::string(env) == "1";
 }
 
-std::string GoldenPath(const std::string& name) { return std::string(LOCSTUDIO_RENDER_GOLDEN_DIR) + "/" + name + ".png"; }
+std::string GoldenPath(const std::string& name) {
+  return std::string(LOCSTUDIO_RENDER_GOLDEN_DIR) + "/" + name + ".png";
+}
 
 // The tile comparison of `actual` with golden/<name>.png; the rendered
 // image is written as <out>/<label>.png and, on a mismatch, the mask as
@@ -65,9 +67,9 @@ void CompareWithGolden(const Image& actual, const std::string& name) {
 bool PassesWholeImageBudget(const Image& actual, const std::string& name) {
   auto golden = ReadImage(GoldenPath(name));
   if (!golden.ok()) return false;
-  const testing::GoldenDiff loose = testing::CompareTiles(actual, *golden, {.tile_px = 1 << 20, .tolerance = 48,
-                                                                            .max_differing_per_tile = kW * kH / 100,
-                                                                            .max_tile_mean = 255.0});
+  const testing::GoldenDiff loose = testing::CompareTiles(
+      actual, *golden,
+      {.tile_px = 1 << 20, .tolerance = 48, .max_differing_per_tile = kW * kH / 100, .max_tile_mean = 255.0});
   return loose.matches();
 }
 

@@ -59,14 +59,14 @@ TEST(RendererPixelTest, OccupiedCellsAreDarkFreeLightUnknownGrey) {
   const Image img = Render(BareScene(&grid));
   ASSERT_EQ(img.width, 200);
   Save(img, "pixel_grid.png");
-  EXPECT_TRUE(IsDark(PixelAt(img, 140, 60))) << PixelAt(img, 140, 60);    // map (7, 7)
-  EXPECT_TRUE(IsDark(PixelAt(img, 121, 79))) << PixelAt(img, 121, 79);    // just inside (6.05, 7.95)
-  EXPECT_TRUE(IsLight(PixelAt(img, 118, 60))) << PixelAt(img, 118, 60);   // just left of it, x = 5.9
-  EXPECT_TRUE(IsLight(PixelAt(img, 60, 140))) << PixelAt(img, 60, 140);   // map (3, 3)
-  const Rgb unknown = PixelAt(img, 10, 100);                               // map (0.5, 5)
+  EXPECT_TRUE(IsDark(PixelAt(img, 140, 60))) << PixelAt(img, 140, 60);   // map (7, 7)
+  EXPECT_TRUE(IsDark(PixelAt(img, 121, 79))) << PixelAt(img, 121, 79);   // just inside (6.05, 7.95)
+  EXPECT_TRUE(IsLight(PixelAt(img, 118, 60))) << PixelAt(img, 118, 60);  // just left of it, x = 5.9
+  EXPECT_TRUE(IsLight(PixelAt(img, 60, 140))) << PixelAt(img, 60, 140);  // map (3, 3)
+  const Rgb unknown = PixelAt(img, 10, 100);                             // map (0.5, 5)
   EXPECT_GT(unknown[0], 150);
   EXPECT_LT(unknown[0], 225);
-  EXPECT_TRUE(IsLight(PixelAt(img, 21, 100))) << PixelAt(img, 21, 100);    // x = 1.05: free
+  EXPECT_TRUE(IsLight(PixelAt(img, 21, 100))) << PixelAt(img, 21, 100);  // x = 1.05: free
 }
 
 TEST(RendererPixelTest, OutsideTheGridIsBackground) {
@@ -103,8 +103,8 @@ TEST(RendererPixelTest, GtMarkerSitsAtItsPixelWithErrorVectorToEstimate) {
   const OccupancyGrid grid = StandardGrid();
   RenderScene scene = BareScene(&grid);
   RenderScene::GtPointLayer gt;
-  gt.gt = {3.0, 8.0};         // pixel (60, 40)
-  gt.estimate = {4.0, 8.0};   // pixel (80, 40): the error vector runs along row 40
+  gt.gt = {3.0, 8.0};        // pixel (60, 40)
+  gt.estimate = {4.0, 8.0};  // pixel (80, 40): the error vector runs along row 40
   scene.gt_points.push_back(gt);
   const Image img = Render(scene);
   Save(img, "pixel_gt.png");
@@ -113,7 +113,7 @@ TEST(RendererPixelTest, GtMarkerSitsAtItsPixelWithErrorVectorToEstimate) {
   EXPECT_GT(centre[1], 130) << centre;
   EXPECT_LT(centre[2], 80) << centre;
   EXPECT_TRUE(IsDark(PixelAt(img, 54, 40))) << PixelAt(img, 54, 40);  // its dark ring at 4.5 .. 6 px
-  const Rgb error = PixelAt(img, 72, 40);                              // on the red error vector
+  const Rgb error = PixelAt(img, 72, 40);                             // on the red error vector
   EXPECT_GT(error[0], 180) << error;
   EXPECT_LT(error[1], 90) << error;
   EXPECT_TRUE(IsLight(PixelAt(img, 60, 60))) << PixelAt(img, 60, 60);

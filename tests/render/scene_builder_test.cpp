@@ -49,7 +49,8 @@ TEST(SceneBuilderTest, WorldLayersScaleMarkersByMetresPerPixel) {
   BuildWorldLayers(scene, 0.1, 0.0, &list);
   ASSERT_FALSE(list.tris.empty());
   double max_r = 0.0;
-  for (const TriVertex& v : list.tris) max_r = std::max(max_r, std::hypot(static_cast<double>(v.x) - 1.0, static_cast<double>(v.y) - 2.0));
+  for (const TriVertex& v : list.tris)
+    max_r = std::max(max_r, std::hypot(static_cast<double>(v.x) - 1.0, static_cast<double>(v.y) - 2.0));
   EXPECT_NEAR(max_r, 0.6, 1e-5);  // the 6-pixel outer ring at 0.1 m per pixel
 }
 
@@ -68,9 +69,12 @@ TEST(SceneBuilderTest, OverlayHasLegendRowsForEachLayerKind) {
   v.height_px = 200;
   v.m_per_px = 0.05;
   DrawList list;  // scale bar: at most 200 / 4 = 50 px = 2.5 m -> 2 m
-  BuildOverlay(scene, v, [](const std::string& s, float px) {
-    return TextExtent{static_cast<float>(s.size()) * px * 0.5f, px * 0.8f, px * 0.2f};
-  }, &list);
+  BuildOverlay(
+      scene, v,
+      [](const std::string& s, float px) {
+        return TextExtent{static_cast<float>(s.size()) * px * 0.5f, px * 0.8f, px * 0.2f};
+      },
+      &list);
   std::vector<std::string> texts;
   for (const auto& t : list.texts) texts.push_back(t.text);
   EXPECT_THAT(texts, ::testing::UnorderedElementsAre("P1", "T", "mcl", "amcl", "ground-truth point",
@@ -80,7 +84,9 @@ TEST(SceneBuilderTest, OverlayHasLegendRowsForEachLayerKind) {
 TEST(TextTest, DecodeUtf8HandlesMultibyteAndInvalidBytes) {
   EXPECT_EQ(DecodeUtf8("a\xce\xb8"), (std::vector<char32_t>{U'a', 0x3B8}));
   EXPECT_EQ(DecodeUtf8("\xe2\x86\x92"), (std::vector<char32_t>{0x2192}));
-  EXPECT_EQ(DecodeUtf8("\xff" "b"), (std::vector<char32_t>{0xFFFD, U'b'}));
+  EXPECT_EQ(DecodeUtf8("\xff"
+                       "b"),
+            (std::vector<char32_t>{0xFFFD, U'b'}));
   EXPECT_EQ(DecodeUtf8("\xce"), (std::vector<char32_t>{0xFFFD}));  // truncated
 }
 

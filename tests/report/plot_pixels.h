@@ -20,8 +20,16 @@ struct PixelXY {
 struct ColourPixels {
   int width = 0, height = 0;  // of the image; 0 when the PNG does not decode
   std::vector<PixelXY> at;
-  int min_x() const { int m = width; for (const auto& p : at) m = std::min(m, p.x); return m; }
-  int max_x() const { int m = -1; for (const auto& p : at) m = std::max(m, p.x); return m; }
+  int min_x() const {
+    int m = width;
+    for (const auto& p : at) m = std::min(m, p.x);
+    return m;
+  }
+  int max_x() const {
+    int m = -1;
+    for (const auto& p : at) m = std::max(m, p.x);
+    return m;
+  }
   // Columns between the first and the last that hold at least one pixel.
   double ColumnCoverage() const {
     if (at.empty()) return 0.0;

@@ -19,7 +19,8 @@ inline std::string SmallProjectYaml(int amcl_particles = 300) {
          "report: {title: Small corridor, map_width: 640, map_height: 320, plot_width: 480, plot_height: 240}\n"
          "pipelines:\n"
          "  - {name: amcl, pipeline: amcl, seed: 3, params: {amcl: {max_particles: " +
-         std::to_string(amcl_particles) + ", min_particles: 100}}}\n"
+         std::to_string(amcl_particles) +
+         ", min_particles: 100}}}\n"
          "  - {name: odom, pipeline: lidar_odom}\n";
 }
 

@@ -32,8 +32,8 @@ TEST(Sha256Test, FilesAreHashedInPiecesAndFoldersByTheirFiles) {
   testing::WriteText(dir.File("a.bin"), bytes);
   EXPECT_EQ(Sha256OfPath(dir.File("a.bin")).value(), Sha256Hex(bytes));
   testing::WriteText(dir.File("b.txt"), "abc");
-  const std::string folder = "a.bin" + std::string(1, '\0') + Sha256Hex(bytes) + "\n" + "b.txt" +
-                             std::string(1, '\0') + Sha256Hex("abc") + "\n";
+  const std::string folder = "a.bin" + std::string(1, '\0') + Sha256Hex(bytes) + "\n" + "b.txt" + std::string(1, '\0') +
+                             Sha256Hex("abc") + "\n";
   EXPECT_EQ(Sha256OfPath(dir.path().string()).value(), Sha256Hex(folder));
   EXPECT_FALSE(Sha256OfPath(dir.File("none")).ok());
 }
@@ -154,7 +154,7 @@ TEST(PlotsTest, LinesAreDrawnAlongTheirData) {
     ASSERT_EQ(px.width, 480);
     ASSERT_GT(px.at.size(), 300u) << colour.HexText();
     EXPECT_GT(px.max_x() - px.min_x(), 480 / 2) << colour.HexText();  // across the plot area
-    EXPECT_GT(px.ColumnCoverage(), 0.97) << colour.HexText();          // one unbroken line
+    EXPECT_GT(px.ColumnCoverage(), 0.97) << colour.HexText();         // one unbroken line
     if (rises) {
       EXPECT_LT(px.Slope(), -0.3) << colour.HexText();
     } else {

@@ -97,8 +97,8 @@ TEST(ReportBrowserTest, ChromiumLoadsTheSimulatedReportWithEveryImage) {
   const std::string html = ReadFileToString(summary->index_html).value();
   const std::string dom = ChromiumDom(summary->index_html);
   ASSERT_FALSE(dom.empty());
-  for (const char* id : {"summary", "map", "errors", "tables", "gt_points", "timing", "health", "parameters",
-                         "manifest"}) {
+  for (const char* id :
+       {"summary", "map", "errors", "tables", "gt_points", "timing", "health", "parameters", "manifest"}) {
     EXPECT_NE(dom.find(std::string("<section id=\"") + id + "\">"), std::string::npos) << id;
   }
   EXPECT_EQ(Count(dom, "<img "), Count(html, "<img "));

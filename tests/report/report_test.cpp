@@ -38,20 +38,20 @@ TEST(ReportTest, WritesEverySectionFileAndTable) {
   EXPECT_EQ(summary->runs_executed, 2u);
   EXPECT_EQ(summary->runs_reused, 0u);
   const std::string html = ReadFileToString(summary->index_html).value();
-  for (const char* id : {"summary", "map", "errors", "tables", "gt_points", "timing", "health", "parameters",
-                         "manifest"}) {
+  for (const char* id :
+       {"summary", "map", "errors", "tables", "gt_points", "timing", "health", "parameters", "manifest"}) {
     EXPECT_NE(html.find(std::string("<section id=") + id + ">"), std::string::npos) << id;
   }
   EXPECT_EQ(html.find("<section id=compare>"), std::string::npos);
-  EXPECT_EQ(html.find("<script"), std::string::npos);  // static page
-  EXPECT_EQ(html.find("http"), std::string::npos);     // nothing from the network
+  EXPECT_EQ(html.find("<script"), std::string::npos);                            // static page
+  EXPECT_EQ(html.find("http"), std::string::npos);                               // nothing from the network
   EXPECT_NE(html.find("data:image/png;base64,iVBORw0KGgo"), std::string::npos);  // embedded PNGs
-  EXPECT_NE(html.find("max_particles: 300"), std::string::npos);                // parameters as run
-  for (const char* f : {"index.html", "map.png", "metrics.json", "metrics.csv", "metrics.md", "metrics.tex",
-                        "manifest.json", "plots/ate_over_time.png", "plots/ate_cdf.png", "plots/gt_points_x.png",
-                        "plots/gt_points_y.png", "plots/gt_points_yaw.png", "plots/health_ess.png",
-                        "plots/health_particles.png", "plots/health_scan_match.png", "runs/amcl/trajectory.tum",
-                        "runs/odom/diagnostics.csv", "runs/odom/run.json"}) {
+  EXPECT_NE(html.find("max_particles: 300"), std::string::npos);                 // parameters as run
+  for (const char* f :
+       {"index.html", "map.png", "metrics.json", "metrics.csv", "metrics.md", "metrics.tex", "manifest.json",
+        "plots/ate_over_time.png", "plots/ate_cdf.png", "plots/gt_points_x.png", "plots/gt_points_y.png",
+        "plots/gt_points_yaw.png", "plots/health_ess.png", "plots/health_particles.png", "plots/health_scan_match.png",
+        "runs/amcl/trajectory.tum", "runs/odom/diagnostics.csv", "runs/odom/run.json"}) {
     EXPECT_TRUE(fs::exists(request.out_dir + "/" + f)) << f;
   }
   for (const auto& f : summary->files) EXPECT_TRUE(fs::exists(request.out_dir + "/" + f)) << f;
@@ -112,11 +112,10 @@ TEST(ReportTest, ReuseSkipsUnchangedRunsAndRerunsChangedOnes) {
   ReportRequest request;
   request.out_dir = dir.File("report");
   request.reuse = true;
-  ASSERT_TRUE(WriteProjectReport(
-      WriteProject(dir, "a.yaml"), testing::Registry(), testing::PlotRenderer(), request).ok());
+  ASSERT_TRUE(
+      WriteProjectReport(WriteProject(dir, "a.yaml"), testing::Registry(), testing::PlotRenderer(), request).ok());
   const nlohmann::json first = Json(request.out_dir + "/metrics.json");
-  auto again = WriteProjectReport(
-      WriteProject(dir, "a.yaml"), testing::Registry(), testing::PlotRenderer(), request);
+  auto again = WriteProjectReport(WriteProject(dir, "a.yaml"), testing::Registry(), testing::PlotRenderer(), request);
   ASSERT_TRUE(again.ok()) << again.status().ToString();
   EXPECT_EQ(again->runs_reused, 2u);
   EXPECT_EQ(again->runs_executed, 0u);
@@ -124,8 +123,8 @@ TEST(ReportTest, ReuseSkipsUnchangedRunsAndRerunsChangedOnes) {
   EXPECT_NEAR(second["pipelines"][0]["metrics"]["ate_rmse_m"].get<double>(),
               first["pipelines"][0]["metrics"]["ate_rmse_m"].get<double>(), 1e-6);
   // Another particle count: AMCL runs again, the odometry is reused.
-  auto changed = WriteProjectReport(
-      WriteProject(dir, "b.yaml", 200), testing::Registry(), testing::PlotRenderer(), request);
+  auto changed =
+      WriteProjectReport(WriteProject(dir, "b.yaml", 200), testing::Registry(), testing::PlotRenderer(), request);
   ASSERT_TRUE(changed.ok());
   EXPECT_EQ(changed->runs_executed, 1u);
   EXPECT_EQ(changed->runs_reused, 1u);
@@ -135,14 +134,15 @@ TEST(ReportTest, CompareFindsTheChangedMetricAndWritesCompareJson) {
   testing::TempDir dir;
   ReportRequest old_request;
   old_request.out_dir = dir.File("old");
-  ASSERT_TRUE(WriteProjectReport(
-      WriteProject(dir, "a.yaml", 300), testing::Registry(), testing::PlotRenderer(), old_request).ok());
+  ASSERT_TRUE(
+      WriteProjectReport(WriteProject(dir, "a.yaml", 300), testing::Registry(), testing::PlotRenderer(), old_request)
+          .ok());
   ReportRequest request;
   request.out_dir = dir.File("new");
   request.compare_dir = old_request.out_dir;
   request.regression_pct = 0.0;
-  auto summary = WriteProjectReport(
-      WriteProject(dir, "b.yaml", 120), testing::Registry(), testing::PlotRenderer(), request);
+  auto summary =
+      WriteProjectReport(WriteProject(dir, "b.yaml", 120), testing::Registry(), testing::PlotRenderer(), request);
   ASSERT_TRUE(summary.ok()) << summary.status().ToString();
   EXPECT_TRUE(summary->compared);
   const nlohmann::json c = Json(request.out_dir + "/compare.json");
@@ -159,20 +159,22 @@ TEST(ReportTest, CompareFindsTheChangedMetricAndWritesCompareJson) {
   EXPECT_NE(html.find("<section id=compare>"), std::string::npos);
   // A missing old report is an error naming its metrics.json.
   request.compare_dir = dir.File("nowhere");
-  auto bad = WriteProjectReport(
-      WriteProject(dir, "b.yaml", 120), testing::Registry(), testing::PlotRenderer(), request);
+  auto bad =
+      WriteProjectReport(WriteProject(dir, "b.yaml", 120), testing::Registry(), testing::PlotRenderer(), request);
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("nowhere/metrics.json"), std::string::npos);
 }
 
 TEST(ReportTest, CompareMetricsHandComputed) {
-  std::vector<PipelineMetrics> old_m{{"amcl", {{"ate_rmse_m", "", "m", 0.10, true, true},
-                                               {"cpu_s", "", "s", 1.0, true, false},
-                                               {"real_time_factor", "", "x", 10.0, false, false}}},
+  std::vector<PipelineMetrics> old_m{{"amcl",
+                                      {{"ate_rmse_m", "", "m", 0.10, true, true},
+                                       {"cpu_s", "", "s", 1.0, true, false},
+                                       {"real_time_factor", "", "x", 10.0, false, false}}},
                                      {"gone", {}}};
-  std::vector<PipelineMetrics> new_m{{"amcl", {{"ate_rmse_m", "", "m", 0.12, true, true},
-                                               {"cpu_s", "", "s", 3.0, true, false},
-                                               {"real_time_factor", "", "x", 20.0, false, false}}},
+  std::vector<PipelineMetrics> new_m{{"amcl",
+                                      {{"ate_rmse_m", "", "m", 0.12, true, true},
+                                       {"cpu_s", "", "s", 3.0, true, false},
+                                       {"real_time_factor", "", "x", 20.0, false, false}}},
                                      {"fresh", {}}};
   const Comparison c = CompareMetrics(old_m, new_m, "old");
   ASSERT_EQ(c.diffs.size(), 3u);

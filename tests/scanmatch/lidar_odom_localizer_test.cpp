@@ -31,8 +31,7 @@ TEST(LidarOdomEntryTest, InvalidParametersAreAnErrorFromCreate) {
   ASSERT_TRUE(ApplyOverride("lidar_odom.match.max_distance=0.05", params).ok());
   auto loc = factory->Create(nullptr, 1);
   ASSERT_FALSE(loc.ok());
-  EXPECT_NE(loc.status().message().find("lidar_odom.match.max_distance"), std::string::npos)
-      << loc.status().message();
+  EXPECT_NE(loc.status().message().find("lidar_odom.match.max_distance"), std::string::npos) << loc.status().message();
 }
 
 TEST(LidarOdomLocalizerTest, RunnerReplaysALogWithOdometryAndFillsTheDiagnostics) {

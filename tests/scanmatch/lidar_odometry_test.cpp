@@ -57,7 +57,8 @@ TEST(LidarOdometryTest, DriftStaysBelowOnePercentWithNoisyOdometry) {
   EXPECT_LT(final_error, 0.01 * length) << "final error " << final_error << " m over " << length << " m";
   EXPECT_LT(std::abs(AngleDiff(results.back().T_map_base.yaw(), scene.path.back().yaw())), 0.01);
   double max_error = 0.0;
-  for (std::size_t i = 0; i < results.size(); ++i) max_error = std::max(max_error, PositionError(results[i], scene.path[i]));
+  for (std::size_t i = 0; i < results.size(); ++i)
+    max_error = std::max(max_error, PositionError(results[i], scene.path[i]));
   EXPECT_LT(max_error, 0.01 * length);
   // The wheel odometry alone is far worse (so the test can fail).
   Pose2 odom_end;
@@ -93,7 +94,7 @@ TEST(LidarOdometryTest, ScoreCovarianceAndDiagnosticsAreSaneInAStructuredWorld) 
     EXPECT_GT(r.iterations, 0);
     EXPECT_GT(r.rank_ratio, 0.05);
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(r.covariance);
-    EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);             // positive definite
+    EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);                          // positive definite
     EXPECT_LT((r.covariance.topLeftCorner<2, 2>().trace()), 0.05 * 0.05);  // position sigma < 5 cm
     EXPECT_TRUE((r.covariance - r.covariance.transpose()).isZero(1e-15));
   }
@@ -142,9 +143,9 @@ TEST(LidarOdometryTest, CorridorLeavesTheAlongAxisToOdometryAndIsFlaggedDegenera
   }
   const auto along = [&](std::size_t i) { return results[i].T_map_base.x() - scene.path[i].x(); };
   const std::size_t n = results.size();
-  EXPECT_GT(along(n - 1), 0.4);             // ~4 % of 20 m, following the odometry
+  EXPECT_GT(along(n - 1), 0.4);                 // ~4 % of 20 m, following the odometry
   EXPECT_GT(along(n - 1), 2.0 * along(n / 4));  // and growing
-  EXPECT_LT(max_cross, 0.05);               // the walls pin the cross axis
+  EXPECT_LT(max_cross, 0.05);                   // the walls pin the cross axis
   EXPECT_LT(std::abs(AngleDiff(results.back().T_map_base.yaw(), scene.path.back().yaw())), 0.01);
   EXPECT_GE(static_cast<double>(degenerate), 0.9 * static_cast<double>(matched)) << degenerate << " / " << matched;
   // Its covariance says so: far larger along the corridor than across.

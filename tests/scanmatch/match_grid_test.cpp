@@ -45,7 +45,7 @@ TEST(MatchGridTest, DistanceAndLikelihoodAroundAnObstacleCell) {
   EXPECT_FLOAT_EQ(m.DistanceCell(cx + 1, cy + 1), static_cast<float>(0.1 * std::sqrt(2.0)));
   EXPECT_FLOAT_EQ(m.LikelihoodCell(cx, cy + 2), static_cast<float>(std::exp(-0.5 * 4.0)));
   EXPECT_FLOAT_EQ(m.DistanceCell(cx + 2, cy + 1), static_cast<float>(std::hypot(2.0, 1.0) * 0.1));  // 0.224
-  EXPECT_FLOAT_EQ(m.DistanceCell(cx + 3, cy), 0.25f);      // truncated
+  EXPECT_FLOAT_EQ(m.DistanceCell(cx + 3, cy), 0.25f);                                               // truncated
   EXPECT_FLOAT_EQ(m.LikelihoodCell(cx + 3, cy), 0.0f);
   // Bilinear between centres: half-way from the obstacle to its right neighbour.
   const Eigen::Vector2d centre(0.55, 0.55);
@@ -69,7 +69,7 @@ TEST(MatchGridTest, SurfacesAreFittedToTheObstacleNeighbourhood) {
   LogOddsGrid g(100, 100, 0.05, Eigen::Vector2d::Zero(), {});
   for (double x = 0.525; x < 2.5; x += 0.05) Hit(g, x, 1.01);  // a wall along y = 1
   for (double x = 3.0; x < 4.0; x += 0.25) Hit(g, x, 3.01);    // dots 0.25 m apart along y = 3
-  Hit(g, 1.0, 4.0);                                             // a lone hit
+  Hit(g, 1.0, 4.0);                                            // a lone hit
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) Hit(g, 4.01 + 0.05 * i, 1.01 + 0.05 * j);  // a 3 x 3 pillar
   }
@@ -134,7 +134,8 @@ TEST(CorrelativeScanMatcherTest, RecoversAPoseOffsetWithinTheWindow) {
   EXPECT_GT(m.score, 0.6);
   EXPECT_GE(m.candidates, 1);
   // Far outside the window the best candidate scores much lower.
-  const CorrelativeMatch off = matcher.Match(s.grid, s.points, s.truth * Pose2(1.0, 0.0, 0.0), CorrelativeSearchParams{});
+  const CorrelativeMatch off =
+      matcher.Match(s.grid, s.points, s.truth * Pose2(1.0, 0.0, 0.0), CorrelativeSearchParams{});
   EXPECT_LT(off.score, 0.5 * m.score);
 }
 
@@ -163,8 +164,8 @@ double ExhaustiveBestWeighted(const MatchGrid& grid, const std::vector<Eigen::Ve
         }
         ++*count;
         const double score = static_cast<double>(sum) / static_cast<double>(points.size());
-        const double cost = std::hypot(dx, dy) * res * params.translation_cost_weight +
-                            std::abs(dtheta) * params.rotation_cost_weight;
+        const double cost =
+            std::hypot(dx, dy) * res * params.translation_cost_weight + std::abs(dtheta) * params.rotation_cost_weight;
         best = std::max(best, score * std::exp(-cost * cost));
       }
     }

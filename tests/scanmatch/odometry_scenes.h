@@ -66,8 +66,8 @@ inline OdometryScene RoomScene() {
 }
 
 struct OdometryNoise {
-  double scale_bias = 0.0;     // fraction added to every forward motion
-  double scale_sigma = 0.0;    // random fraction per step
+  double scale_bias = 0.0;   // fraction added to every forward motion
+  double scale_sigma = 0.0;  // random fraction per step
   double lateral_sigma_m = 0.0;
   double yaw_sigma_rad = 0.0;
 };

@@ -77,9 +77,8 @@ TEST_F(CameraSimTest, DepthNoiseAtAFixedRangeHasTheConfiguredSigma) {
   settings.depth_sigma_a_m = 0.004;
   settings.depth_sigma_b_per_m = 0.0016;  // sigma(3 m) = 0.004 + 0.0144 = 0.0184 m
   settings.color_sigma = 0.0;
-  const World world = World::FromWalls({{{4, -20}, {4, 20}, ""}, {{-2, -20}, {-2, 20}, ""}}, {}, "plain", 0.05, 1.0,
-                                       {{1, 0}})
-                          .value();
+  const World world =
+      World::FromWalls({{{4, -20}, {4, 20}, ""}, {{-2, -20}, {-2, 20}, ""}}, {}, "plain", 0.05, 1.0, {{1, 0}}).value();
   auto cam = MakeCamera(settings, world);
   ASSERT_NE(cam, nullptr);
   auto frame = cam->Capture(0, Pose2(1.0, 0.0, 0.0), {});  // the wall is 3 m ahead
@@ -163,8 +162,8 @@ TEST(CameraSimulationTest, SameSeedSameImagesAndTheCameraLeavesTheOtherStreamsUn
   const auto sa = a->log.All<LaserScan>(), sc_ = c->log.All<LaserScan>();
   ASSERT_EQ(sa.size(), sc_.size());
   for (std::size_t i = 0; i < sa.size(); ++i) ASSERT_EQ(sa[i]->ranges_m, sc_[i]->ranges_m);
-  EXPECT_TRUE(sim_testing::SamePose2(a->log.All<Odometry>().back()->T_odom_base,
-                                     c->log.All<Odometry>().back()->T_odom_base));
+  EXPECT_TRUE(
+      sim_testing::SamePose2(a->log.All<Odometry>().back()->T_odom_base, c->log.All<Odometry>().back()->T_odom_base));
   EXPECT_EQ(c->log.Count(SensorKind::kRgbd), 0u);
   Scenario other = sc;
   other.settings.seed += 1;

@@ -52,8 +52,7 @@ inline bool SamePose3(const Pose3& a, const Pose3& b) {
 }
 
 inline bool SameImage(const Image& a, const Image& b) {
-  return a.width == b.width && a.height == b.height && a.channels == b.channels && a.type == b.type &&
-         a.data == b.data;
+  return a.width == b.width && a.height == b.height && a.channels == b.channels && a.type == b.type && a.data == b.data;
 }
 
 // Every event (images included) and every metadata field, bit for bit.

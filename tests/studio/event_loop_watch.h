@@ -55,7 +55,8 @@ class EventLoopWatch {
   void Beat() {
     const qint64 now = clock_.elapsed();
     if (now - last_ms_ > 80 && qEnvironmentVariableIsSet("LOCSTUDIO_TRACE")) {
-      std::fprintf(stderr, "gap %lld ms ending at %lld\n", now - last_ms_, QDateTime::currentMSecsSinceEpoch() % 100000);
+      std::fprintf(stderr, "gap %lld ms ending at %lld\n", now - last_ms_,
+                   QDateTime::currentMSecsSinceEpoch() % 100000);
     }
     max_gap_ms_ = std::max(max_gap_ms_, static_cast<double>(now - last_ms_));
     last_ms_ = now;

@@ -24,7 +24,7 @@ TEST(RecoveryStoreTest, ProjectPathsWithIniSpecialCharactersReadBack) {
   const RecoveryStore store(QString::fromStdString(tmp.File("recovery")));
   const OccupancyGrid map = SmallMap();
   for (const QString& path : {QString("/data/runs, 2024/project.yaml"), QString("/data/a;b=c/\"q\" #1/project.yaml"),
-                             QString(" /lead/and trail /project.yaml "), QString("/data/ünï/東京/project.yaml")}) {
+                              QString(" /lead/and trail /project.yaml "), QString("/data/ünï/東京/project.yaml")}) {
     ASSERT_TRUE(store.save(path, map, map, {}).ok());
     ASSERT_TRUE(store.exists());
     auto back = store.load();

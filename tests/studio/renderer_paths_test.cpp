@@ -63,7 +63,8 @@ TEST(RendererPaths, OsMesaAndMapViewDrawTheSameScene) {
   }
   const double mean = sum / (3.0 * kW * kH);
   const double large_fraction = static_cast<double>(large) / (kW * kH);
-  std::printf("OSMesa vs MapView: mean |diff| %.3f levels, %.3f %% of pixels > 24 levels\n", mean, 100 * large_fraction);
+  std::printf("OSMesa vs MapView: mean |diff| %.3f levels, %.3f %% of pixels > 24 levels\n", mean,
+              100 * large_fraction);
   if (mean >= 2.0 || large_fraction >= 0.01) {
     grabbed.save(QString::fromStdString(::testing::TempDir() + "/mapview.png"));
   }

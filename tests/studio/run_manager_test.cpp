@@ -115,9 +115,8 @@ TEST(RunManager, ANewerScheduleReplacesThePendingOneAndStaleRunsNeverReport) {
   QObject::connect(&manager, &RunManager::runFinished,
                    [&](std::shared_ptr<RunRecord> r) { finished_sets.push_back(r->parameter_set); });
   QStringList superseded;
-  QObject::connect(&manager, &RunManager::runCancelled, [&](int, const QString& pipeline, const QString& why) {
-    superseded << pipeline + " " + why;
-  });
+  QObject::connect(&manager, &RunManager::runCancelled,
+                   [&](int, const QString& pipeline, const QString& why) { superseded << pipeline + " " + why; });
   QSignalSpy done(&manager, &RunManager::allFinished);
   manager.startNow({Request("amcl", "stale", Long()), Request("lidar_odom", "stale", Long())});
   manager.schedule({Request("amcl", "pending")});

@@ -183,7 +183,8 @@ TEST_F(StudioFeaturesTest, NamedParameterSetsAreSavedWithTheProjectShownPerRunAn
   // Copy batch command: the saved set, on the clipboard.
   const std::string project_file = (fs::path(Dir()) / "project.yaml").string();
   const QString command = window_->copyBatchCommand();
-  EXPECT_EQ(command.toStdString(), "locstudio-batch report " + project_file + " --param-set fewer --out out/corridor-fewer");
+  EXPECT_EQ(command.toStdString(),
+            "locstudio-batch report " + project_file + " --param-set fewer --out out/corridor-fewer");
   EXPECT_EQ(QGuiApplication::clipboard()->text(), command);
   // Changed values are no saved set: they are saved under the given name first.
   ASSERT_TRUE(params->setValue("amcl", "amcl.max_particles", "1400").isEmpty());
@@ -206,7 +207,8 @@ TEST_F(StudioFeaturesTest, NamedParameterSetsAreSavedWithTheProjectShownPerRunAn
   EXPECT_EQ(params->value("amcl", "amcl.max_particles"), "1500");
 
   // A corrupt file: the project still opens, the message names file:line.
-  testing::WriteText(file, "schema_version: 1\nsets:\n  - name: bad\n    params:\n      amcl: {amcl.max_particles: -4}\n");
+  testing::WriteText(file,
+                     "schema_version: 1\nsets:\n  - name: bad\n    params:\n      amcl: {amcl.max_particles: -4}\n");
   Open();
   EXPECT_TRUE(window_->lastError().contains(QString::fromStdString(file) + ":5")) << window_->lastError().toStdString();
   EXPECT_FALSE(params->setNames().contains("bad"));

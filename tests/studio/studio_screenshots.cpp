@@ -106,7 +106,8 @@ int main(int argc, char** argv) {
   runs->selectionModel()->clearSelection();
   for (int row = 0; row < w.runsModel()->rowCount(); ++row) {
     if (w.runsModel()->runAt(row)->pipeline == "amcl") {
-      runs->selectionModel()->select(w.runsModel()->index(row, 0), QItemSelectionModel::Select | QItemSelectionModel::Rows);
+      runs->selectionModel()->select(w.runsModel()->index(row, 0),
+                                     QItemSelectionModel::Select | QItemSelectionModel::Rows);
     }
   }
   QTest::qWait(200);

@@ -225,10 +225,10 @@ TEST_F(StudioWindowTest, ChangingAThresholdRerunsInTheBackgroundWithNewMetrics) 
   ASSERT_NE(previous, nullptr);
   EXPECT_EQ(fresh->assignments, (std::vector<std::string>{"amcl.laser_likelihood_max_dist=0.3"}));
   EXPECT_NE(fresh->metrics.ate_rmse_m, previous->metrics.ate_rmse_m);
-  EXPECT_FALSE(runs->data(runs->index(runs->rowOfId(fresh->id), RunsModel::kAteDelta), Qt::DisplayRole).toString().isEmpty());
+  EXPECT_FALSE(
+      runs->data(runs->index(runs->rowOfId(fresh->id), RunsModel::kAteDelta), Qt::DisplayRole).toString().isEmpty());
   std::printf("threshold change + re-run: largest event-loop gap %.1f ms CPU (%.1f wall) (ATE %.3f -> %.3f m)\n", gap,
-              watch.max_wall_gap_ms(),
-              previous->metrics.ate_rmse_m, fresh->metrics.ate_rmse_m);
+              watch.max_wall_gap_ms(), previous->metrics.ate_rmse_m, fresh->metrics.ate_rmse_m);
   RecordProperty("rerun_max_gap_ms", std::to_string(gap));
   EXPECT_LT(gap, kMaxGapMs);
 }

@@ -10,8 +10,8 @@ std::vector<std::pair<std::size_t, std::size_t>> NumberSpans(const std::string& 
   std::vector<std::pair<std::size_t, std::size_t>> spans;
   std::size_t i = 0;
   while (i < s.size()) {
-    const bool starts = (s[i] >= '0' && s[i] <= '9') || ((s[i] == '-' || s[i] == '.') && i + 1 < s.size() &&
-                                                         s[i + 1] >= '0' && s[i + 1] <= '9');
+    const bool starts = (s[i] >= '0' && s[i] <= '9') ||
+                        ((s[i] == '-' || s[i] == '.') && i + 1 < s.size() && s[i + 1] >= '0' && s[i + 1] <= '9');
     if (!starts) {
       ++i;
       continue;
@@ -48,7 +48,8 @@ std::vector<Mutation> Mutate(const std::string& valid, std::uint64_t seed, int r
     out.push_back({"truncated at " + std::to_string(pct) + "%", valid.substr(0, valid.size() * pct / 100)});
   }
   out.push_back({"binary junk line", valid + "\x01\x02\xff\xfe garbage \x7f\n"});
-  out.push_back({"NUL byte", valid.substr(0, valid.size() / 2) + std::string(1, '\0') + valid.substr(valid.size() / 2)});
+  out.push_back(
+      {"NUL byte", valid.substr(0, valid.size() / 2) + std::string(1, '\0') + valid.substr(valid.size() / 2)});
   out.push_back({"very long line", valid + std::string(200000, '9') + "\n"});
   out.push_back({"CRLF line ends", [&] {
                    std::string s;
@@ -61,8 +62,9 @@ std::vector<Mutation> Mutate(const std::string& valid, std::uint64_t seed, int r
 
   const auto numbers = NumberSpans(valid);
   const auto lines = LineSpans(valid);
-  static const char* kBadNumbers[] = {"1e308", "-1e308", "1e999", "nan", "inf", "-inf", "-1", "0",
-                                      "99999999999999999999999", "4294967297", "x", "", "--3", "1.2.3"};
+  static const char* kBadNumbers[] = {
+      "1e308",      "-1e308", "1e999", "nan", "inf",  "-inf", "-1", "0", "99999999999999999999999",
+      "4294967297", "x",      "",      "--3", "1.2.3"};
   for (int k = 0; k < random_variants; ++k) {
     std::string s = valid;
     const int kind = static_cast<int>(rng() % 5);

@@ -14,13 +14,13 @@ std::filesystem::path DataDir();
 // Skips the calling test with a message when the data folder or `relative`
 // inside it is missing; fails instead when LOCSTUDIO_REQUIRE_DATA=1 (CI).
 // Use: LS_REQUIRE_DATA("carmen/intel-corrected.log.gz");
-#define LS_REQUIRE_DATA(relative)                                                   \
-  do {                                                                             \
-    std::string ls_why_;                                                           \
-    if (!::locstudio::testing::DataAvailable(relative, &ls_why_)) {                \
-      if (::locstudio::testing::DataRequired()) FAIL() << ls_why_;                 \
-      GTEST_SKIP() << ls_why_;                                                     \
-    }                                                                              \
+#define LS_REQUIRE_DATA(relative)                                   \
+  do {                                                              \
+    std::string ls_why_;                                            \
+    if (!::locstudio::testing::DataAvailable(relative, &ls_why_)) { \
+      if (::locstudio::testing::DataRequired()) FAIL() << ls_why_;  \
+      GTEST_SKIP() << ls_why_;                                      \
+    }                                                               \
   } while (false)
 
 bool DataAvailable(const std::string& relative, std::string* why);

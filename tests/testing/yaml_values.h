@@ -11,9 +11,27 @@ namespace locstudio::testing {
 
 inline const std::vector<std::string>& AwkwardYamlStrings() {
   static const std::vector<std::string> kValues = {
-      "Null", "~", "null", "true", "123", "1e3", "a: b", "#x", "x #y", "- item", "[1, 2]", "{a: 1}", "'single'",
-      "\"double\"", "  leading spaces", "trailing spaces  ", "two\nlines", "tab\there", "back\\slash",
-      "ünïcødé — 東京 €", "",
+      "Null",
+      "~",
+      "null",
+      "true",
+      "123",
+      "1e3",
+      "a: b",
+      "#x",
+      "x #y",
+      "- item",
+      "[1, 2]",
+      "{a: 1}",
+      "'single'",
+      "\"double\"",
+      "  leading spaces",
+      "trailing spaces  ",
+      "two\nlines",
+      "tab\there",
+      "back\\slash",
+      "ünïcødé — 東京 €",
+      "",
   };
   return kValues;
 }

@@ -27,7 +27,8 @@ QString Q(const std::string& s) { return QString::fromStdString(s); }
 std::vector<QList<QPointF>> Runs(const Series& s, PlotKind kind, int max_points) {
   std::vector<QList<QPointF>> runs(1);
   const std::size_t n = s.x.size();
-  const std::size_t bucket = n > static_cast<std::size_t>(max_points) ? n / static_cast<std::size_t>(max_points / 4) : 1;
+  const std::size_t bucket =
+      n > static_cast<std::size_t>(max_points) ? n / static_cast<std::size_t>(max_points / 4) : 1;
   for (std::size_t i0 = 0; i0 < n; i0 += bucket) {
     const std::size_t i1 = std::min(n, i0 + bucket);
     std::size_t lo = n, hi = n;
@@ -40,7 +41,8 @@ std::vector<QList<QPointF>> Runs(const Series& s, PlotKind kind, int max_points)
       if (hi == n || s.y[i] > s.y[hi]) hi = i;
       if (bucket == 1 || i == i0 || i + 1 == i1 || i == lo || i == hi) {
         const QPointF p(s.x[i], s.y[i]);
-        if (kind == PlotKind::kStep && !runs.back().isEmpty()) runs.back().append(QPointF(p.x(), runs.back().last().y()));
+        if (kind == PlotKind::kStep && !runs.back().isEmpty())
+          runs.back().append(QPointF(p.x(), runs.back().last().y()));
         runs.back().append(p);
       }
     }
@@ -103,8 +105,8 @@ void AddLines(const PlotSpec& spec, QChart* chart) {
   double x0, x1, y0, y1;
   Range(spec, &x0, &x1, &y0, &y1);
   QValueAxis* x = ValueAxis(AxisTitle(spec.x_label, spec.x_unit), x0, x1, true);
-  QValueAxis* y = ValueAxis(AxisTitle(spec.y_label, spec.y_unit), y0, y1 + (spec.y_max ? 0 : 0.03 * (y1 - y0)),
-                            !spec.y_max);
+  QValueAxis* y =
+      ValueAxis(AxisTitle(spec.y_label, spec.y_unit), y0, y1 + (spec.y_max ? 0 : 0.03 * (y1 - y0)), !spec.y_max);
   chart->addAxis(x, Qt::AlignBottom);
   chart->addAxis(y, Qt::AlignLeft);
   for (std::size_t k = 0; k < spec.series.size(); ++k) {

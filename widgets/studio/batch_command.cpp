@@ -11,7 +11,8 @@ namespace {
 
 std::string OutDir(const std::string& stem, const std::string& suffix) {
   std::string out = "out/" + stem + (suffix.empty() ? "" : "-" + suffix);
-  std::replace_if(out.begin() + 4, out.end(), [](char c) { return c == '/' || c == ' '; }, '_');
+  std::replace_if(
+      out.begin() + 4, out.end(), [](char c) { return c == '/' || c == ' '; }, '_');
   return out;
 }
 
@@ -27,7 +28,8 @@ std::string LocalizeCommand(const BatchCommandInputs& in, const PipelineSpec& sp
 
 std::string ShellQuote(const std::string& text) {
   const bool plain = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || std::string_view("_./:=,+-@%").find(c) != std::string_view::npos;
+    return std::isalnum(static_cast<unsigned char>(c)) ||
+           std::string_view("_./:=,+-@%").find(c) != std::string_view::npos;
   });
   if (plain) return text;
   std::string out = "'";
@@ -43,7 +45,8 @@ Expected<std::string> BatchCommand(const BatchCommandInputs& in) {
     return cmd + " --out " + ShellQuote(OutDir(stem.empty() ? "report" : stem, in.param_set));
   }
   if (in.log_path.empty()) {
-    return InvalidArgument("the batch tool runs projects: this preset has no project.yaml (the presets in projects/ do)");
+    return InvalidArgument(
+        "the batch tool runs projects: this preset has no project.yaml (the presets in projects/ do)");
   }
   if (in.masked) {
     return InvalidArgument("localize has no mask: to reproduce runs on a masked map, run them from a project.yaml");

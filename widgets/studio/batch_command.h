@@ -14,12 +14,12 @@
 namespace locstudio {
 
 struct BatchCommandInputs {
-  std::string project_file;  // a project.yaml: `report`
-  std::string param_set;     // a set of param_sets.yaml beside it; empty: the project's own values
-  std::string log_path;      // no project file: the log ...
-  std::string map_path;      // ... and the map of `localize`
+  std::string project_file;         // a project.yaml: `report`
+  std::string param_set;            // a set of param_sets.yaml beside it; empty: the project's own values
+  std::string log_path;             // no project file: the log ...
+  std::string map_path;             // ... and the map of `localize`
   std::vector<PipelineSpec> specs;  // no project file: the pipelines to localize with
-  bool masked = false;       // the studio's mask has masked cells
+  bool masked = false;              // the studio's mask has masked cells
 };
 
 // Error when the workspace has nothing the batch tool can reproduce (a

@@ -144,7 +144,8 @@ QVariant GtPointsModel::data(const QModelIndex& index, int role) const {
 }
 
 QVariant GtPointsModel::headerData(int section, Qt::Orientation orientation, int role) const {
-  if (role != Qt::DisplayRole || orientation != Qt::Horizontal) return QAbstractTableModel::headerData(section, orientation, role);
+  if (role != Qt::DisplayRole || orientation != Qt::Horizontal)
+    return QAbstractTableModel::headerData(section, orientation, role);
   static const char* const kNames[] = {"name", "time [s]", "x [m]", "y [m]", "heading [deg]"};
   return section >= 0 && section < kColumns ? tr(kNames[section]) : QVariant();
 }
@@ -181,8 +182,10 @@ bool GtPointsModel::setData(const QModelIndex& index, const QVariant& value, int
       p.has_yaw = true;
     }
   }
-  if (Same(after[static_cast<std::size_t>(index.row())], (*points_)[static_cast<std::size_t>(index.row())])) return true;
-  const QString what = tr("Edit GT point %1").arg(headerData(index.column(), Qt::Horizontal, Qt::DisplayRole).toString());
+  if (Same(after[static_cast<std::size_t>(index.row())], (*points_)[static_cast<std::size_t>(index.row())]))
+    return true;
+  const QString what =
+      tr("Edit GT point %1").arg(headerData(index.column(), Qt::Horizontal, Qt::DisplayRole).toString());
   commit(std::move(after), what);
   return true;
 }

@@ -19,13 +19,19 @@ namespace locstudio {
 
 namespace {
 
-QString Metric(double v, int decimals = 3) { return std::isfinite(v) ? QString::number(v, 'f', decimals) : QStringLiteral("–"); }
+QString Metric(double v, int decimals = 3) {
+  return std::isfinite(v) ? QString::number(v, 'f', decimals) : QStringLiteral("–");
+}
 
 }  // namespace
 
 GtPointsPanel::GtPointsPanel(GtPointsModel* model, QWidget* parent)
-    : QWidget(parent), model_(model), table_(new QTableView(this)), rmse_(new QTableWidget(this)),
-      place_(new QPushButton(tr("Place on map"), this)), status_(new QLabel(this)) {
+    : QWidget(parent),
+      model_(model),
+      table_(new QTableView(this)),
+      rmse_(new QTableWidget(this)),
+      place_(new QPushButton(tr("Place on map"), this)),
+      status_(new QLabel(this)) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 4, 4, 4);
   auto* buttons = new QHBoxLayout;
@@ -49,7 +55,8 @@ GtPointsPanel::GtPointsPanel(GtPointsModel* model, QWidget* parent)
   rmse_label->setStyleSheet("font-weight: bold");
   layout->addWidget(rmse_label);
   rmse_->setColumnCount(6);
-  rmse_->setHorizontalHeaderLabels({tr("run"), tr("matched"), tr("x [m]"), tr("y [m]"), tr("xy [m]"), tr("heading [deg]")});
+  rmse_->setHorizontalHeaderLabels(
+      {tr("run"), tr("matched"), tr("x [m]"), tr("y [m]"), tr("xy [m]"), tr("heading [deg]")});
   rmse_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
   rmse_->verticalHeader()->hide();
   rmse_->verticalHeader()->setDefaultSectionSize(22);
@@ -65,7 +72,8 @@ GtPointsPanel::GtPointsPanel(GtPointsModel* model, QWidget* parent)
     if (Status s = importCsv(path.toStdString()); !s.ok()) emit message(QString::fromStdString(s.message()));
   });
   connect(exp, &QPushButton::clicked, this, [this] {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export ground-truth points"), "gt_points.csv", tr("CSV (*.csv)"));
+    const QString path =
+        QFileDialog::getSaveFileName(this, tr("Export ground-truth points"), "gt_points.csv", tr("CSV (*.csv)"));
     if (path.isEmpty()) return;
     if (Status s = exportCsv(path.toStdString()); !s.ok()) emit message(QString::fromStdString(s.message()));
   });

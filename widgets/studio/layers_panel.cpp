@@ -17,18 +17,24 @@
 namespace locstudio {
 
 LayersPanel::LayersPanel(QWidget* parent)
-    : QWidget(parent), tools_(new QButtonGroup(this)), value_(new QComboBox(this)), size_(new QSpinBox(this)),
+    : QWidget(parent),
+      tools_(new QButtonGroup(this)),
+      value_(new QComboBox(this)),
+      size_(new QSpinBox(this)),
       undo_box_(new QWidget(this)) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 4, 4, 4);
   auto* layers = new QGroupBox(tr("Layers"), this);
   auto* lg = new QGridLayout(layers);
   lg->setVerticalSpacing(1);
-  const std::pair<const char*, bool LayerFlags::*> kLayers[] = {
-      {"grid", &LayerFlags::grid},       {"ground truth", &LayerFlags::ground_truth},
-      {"trajectories", &LayerFlags::trajectories}, {"particles", &LayerFlags::particles},
-      {"scan", &LayerFlags::scan},       {"keyframes", &LayerFlags::keyframes},
-      {"GT points", &LayerFlags::gt_points}, {"people", &LayerFlags::people}};
+  const std::pair<const char*, bool LayerFlags::*> kLayers[] = {{"grid", &LayerFlags::grid},
+                                                                {"ground truth", &LayerFlags::ground_truth},
+                                                                {"trajectories", &LayerFlags::trajectories},
+                                                                {"particles", &LayerFlags::particles},
+                                                                {"scan", &LayerFlags::scan},
+                                                                {"keyframes", &LayerFlags::keyframes},
+                                                                {"GT points", &LayerFlags::gt_points},
+                                                                {"people", &LayerFlags::people}};
   int i = 0;
   for (const auto& [name, member] : kLayers) {
     auto* cb = new QCheckBox(tr(name), layers);

@@ -45,8 +45,14 @@ std::vector<int> LineCells(const OccupancyGrid& grid, const Eigen::Vector2i& a, 
     AddDisk(grid, x, y, r, &out);
     if (x == b.x() && y == b.y()) break;
     const int e2 = 2 * err;
-    if (e2 >= dy) { err += dy; x += sx; }
-    if (e2 <= dx) { err += dx; y += sy; }
+    if (e2 >= dy) {
+      err += dy;
+      x += sx;
+    }
+    if (e2 <= dx) {
+      err += dx;
+      y += sy;
+    }
   }
   Unique(&out);
   return out;

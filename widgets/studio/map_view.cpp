@@ -47,7 +47,8 @@ class GlCanvas : public QOpenGLWidget {
  protected:
   void initializeGL() override {
     QOpenGLContext* ctx = context();
-    connect(ctx, &QOpenGLContext::aboutToBeDestroyed, this, [this] { release(); }, Qt::DirectConnection);
+    connect(
+        ctx, &QOpenGLContext::aboutToBeDestroyed, this, [this] { release(); }, Qt::DirectConnection);
     QElapsedTimer trace;
     trace.start();
     auto renderer = Renderer::Create([ctx](const char* name) -> GlProc { return ctx->getProcAddress(name); });
@@ -116,11 +117,15 @@ MapView::~MapView() {
   if (soft_renderer_ && soft_context_ && soft_context_->MakeCurrent().ok()) soft_renderer_.reset();
 }
 
-QString MapView::canvasKind() const { return gl_canvas_ ? QStringLiteral("opengl") : QStringLiteral("software (OSMesa)"); }
+QString MapView::canvasKind() const {
+  return gl_canvas_ ? QStringLiteral("opengl") : QStringLiteral("software (OSMesa)");
+}
 
 void MapView::refresh() {
-  if (gl_canvas_) gl_canvas_->update();
-  else update();
+  if (gl_canvas_)
+    gl_canvas_->update();
+  else
+    update();
 }
 
 void MapView::resizeEvent(QResizeEvent* event) {
@@ -151,8 +156,10 @@ void MapView::drawFrame(Renderer& renderer, int w, int h) {
   if (pressed_ && (tool_ == Tool::kLine || tool_ == Tool::kRect || tool_ == Tool::kPlaceGtPoint)) {
     const Eigen::Vector2d a = toMap(press_pos_), b = toMap(last_pos_);
     RenderScene::TrajectoryLayer preview{"", {}, Rgba::Hex(0xff7f0e), 2.0f};
-    if (tool_ == Tool::kRect) preview.points = {a, {b.x(), a.y()}, b, {a.x(), b.y()}, a};
-    else preview.points = {a, b};
+    if (tool_ == Tool::kRect)
+      preview.points = {a, {b.x(), a.y()}, b, {a.x(), b.y()}, a};
+    else
+      preview.points = {a, b};
     scene_.trajectories.push_back(std::move(preview));
   }
   QElapsedTimer trace;
@@ -178,11 +185,13 @@ QImage MapView::renderSoftware() {
     soft_context_ = std::move(*context);
   }
   Status s = soft_context_->width() == w && soft_context_->height() == h ? soft_context_->MakeCurrent()
-                                                                          : soft_context_->Resize(w, h);
+                                                                         : soft_context_->Resize(w, h);
   if (s.ok() && !soft_renderer_) {
     auto renderer = Renderer::Create(OffscreenContext::GetProcFn());
-    if (renderer.ok()) soft_renderer_ = std::move(*renderer);
-    else s = renderer.status();
+    if (renderer.ok())
+      soft_renderer_ = std::move(*renderer);
+    else
+      s = renderer.status();
   }
   if (!s.ok()) {
     reportRenderStatus(s);
@@ -310,8 +319,10 @@ void MapView::mouseMoveEvent(QMouseEvent* event) {
   if (drag_ != Drag::kNone && static_cast<std::size_t>(drag_index_) < scene_.gt_points.size()) {
     auto& g = scene_.gt_points[static_cast<std::size_t>(drag_index_)];  // preview until the release
     const Eigen::Vector2d p = toMap(pos);
-    if (drag_ == Drag::kMove) g.gt = p;
-    else g.yaw = std::atan2(p.y() - g.gt.y(), p.x() - g.gt.x());
+    if (drag_ == Drag::kMove)
+      g.gt = p;
+    else
+      g.yaw = std::atan2(p.y() - g.gt.y(), p.x() - g.gt.x());
     g.estimate.reset();
     refresh();
   } else if (panning_) {

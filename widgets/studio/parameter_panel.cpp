@@ -26,7 +26,7 @@
 namespace locstudio {
 
 struct ParameterPanel::Pipeline {
-  PipelineSpec spec;  // as the project gives it: name, pipeline type, initial pose
+  PipelineSpec spec;                           // as the project gives it: name, pipeline type, initial pose
   std::unique_ptr<LocalizerFactory> factory;   // edited values
   std::unique_ptr<LocalizerFactory> defaults;  // never edited
   std::vector<ConfigView> views, default_views;
@@ -51,11 +51,12 @@ namespace {
 constexpr int kMaxSeed = 2147483647;
 
 QString RangeText(const FieldInfo& f) {
-  if (f.has_choices()) return QString::fromStdString([&] {
-    std::string s;
-    for (const auto& c : f.choices) s += (s.empty() ? "" : " | ") + c;
-    return s;
-  }());
+  if (f.has_choices())
+    return QString::fromStdString([&] {
+      std::string s;
+      for (const auto& c : f.choices) s += (s.empty() ? "" : " | ") + c;
+      return s;
+    }());
   if (f.type == FieldType::kBool || f.type == FieldType::kString) return {};
   auto num = [](double v) { return std::isinf(v) ? QString(v < 0 ? "-∞" : "∞") : QString::number(v, 'g', 6); };
   return "[" + num(f.min) + ", " + num(f.max) + "]";
@@ -81,8 +82,13 @@ QWidget* MakeEditor(const FieldInfo& info, QObject* context, const std::function
 }  // namespace
 
 ParameterPanel::ParameterPanel(QWidget* parent)
-    : QWidget(parent), search_(new QLineEdit(this)), sets_box_(new QComboBox(this)), seed_(new QSpinBox(this)),
-      ticks_(new QWidget(this)), ticks_layout_(nullptr), scroll_(new QScrollArea(this)) {
+    : QWidget(parent),
+      search_(new QLineEdit(this)),
+      sets_box_(new QComboBox(this)),
+      seed_(new QSpinBox(this)),
+      ticks_(new QWidget(this)),
+      ticks_layout_(nullptr),
+      scroll_(new QScrollArea(this)) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 4, 4, 4);
   auto* top = new QHBoxLayout;
@@ -107,8 +113,9 @@ ParameterPanel::ParameterPanel(QWidget* parent)
   seed_->setRange(-1, kMaxSeed);
   seed_->setSpecialValueText(tr("mixed"));
   seed_->setValue(1);
-  seed_->setToolTip(tr("Random seed of every pipeline's runs (the same seed gives the same run); each pipeline's own "
-                       "seed is beside its name below"));
+  seed_->setToolTip(
+      tr("Random seed of every pipeline's runs (the same seed gives the same run); each pipeline's own "
+         "seed is beside its name below"));
   seed_->setKeyboardTracking(false);
   connect(seed_, &QSpinBox::valueChanged, this, [this](int v) {
     if (v < 0) return;  // "mixed" is a display state, not a seed
@@ -132,7 +139,8 @@ ParameterPanel::ParameterPanel(QWidget* parent)
                                                tr("set %1").arg(sets_.size()), &ok);
     if (!ok || name.trimmed().isEmpty()) return;
     if (!saveSet(name.trimmed())) {
-      QMessageBox::warning(this, tr("Save parameter set"), tr("'%1' is a built-in set; choose another name.").arg(name.trimmed()));
+      QMessageBox::warning(this, tr("Save parameter set"),
+                           tr("'%1' is a built-in set; choose another name.").arg(name.trimmed()));
     }
   });
   connect(compare, &QPushButton::clicked, this, [this] {
@@ -141,8 +149,8 @@ ParameterPanel::ParameterPanel(QWidget* parent)
     const QString first = QInputDialog::getItem(this, tr("Compare parameter sets"), tr("First set:"), names,
                                                 std::max(0, static_cast<int>(names.indexOf(current_set_))), false, &ok);
     if (!ok) return;
-    const QString other = QInputDialog::getItem(this, tr("Compare parameter sets"),
-                                                tr("Compare '%1' with:").arg(first), names, 0, false, &ok);
+    const QString other = QInputDialog::getItem(this, tr("Compare parameter sets"), tr("Compare '%1' with:").arg(first),
+                                                names, 0, false, &ok);
     if (!ok) return;
     const QString diff = compareSets(first, other);
     QMessageBox::information(this, tr("%1 vs %2").arg(first, other), diff.isEmpty() ? tr("No differences.") : diff);
@@ -212,8 +220,8 @@ void ParameterPanel::buildBlocks() {
     const QString name = QString::fromStdString(p->spec.name);
     p->run = new QCheckBox(name, ticks_);
     p->run->setChecked(true);
-    p->run->setToolTip(tr("Re-run %1 (%2) when a parameter or the map changes")
-                           .arg(name, QString::fromStdString(p->spec.pipeline)));
+    p->run->setToolTip(
+        tr("Re-run %1 (%2) when a parameter or the map changes").arg(name, QString::fromStdString(p->spec.pipeline)));
     connect(p->run, &QCheckBox::toggled, this, &ParameterPanel::parametersChanged);
     ticks_layout_->addWidget(p->run);
     auto* header = new QLabel("<b>" + name.toHtmlEscaped() + "</b> <span style='color:#666'>(" +
@@ -268,7 +276,8 @@ void ParameterPanel::addRows(Pipeline& p, int* r) {
       auto* reset = new QToolButton;
       reset->setText("↺");
       reset->setToolTip(tr("Reset to the default (%1)").arg(QString::fromStdString(rp->default_text)));
-      connect(reset, &QToolButton::clicked, this, [this, rp] { applyRow(*rp, QString::fromStdString(rp->default_text)); });
+      connect(reset, &QToolButton::clicked, this,
+              [this, rp] { applyRow(*rp, QString::fromStdString(rp->default_text)); });
       rp->error = new QLabel;
       rp->error->setStyleSheet("color: #c0392b");
       rp->error->setWordWrap(true);
@@ -281,7 +290,8 @@ void ParameterPanel::addRows(Pipeline& p, int* r) {
       grid_->addWidget(rp->error, *r + 1, 0, 1, 5);
       *r += 2;
       rp->widgets = {name, rp->editor, unit, range, reset};
-      rp->search_text = QString::fromStdString(p.spec.name) + "." + key + " " + QString::fromStdString(info.description);
+      rp->search_text =
+          QString::fromStdString(p.spec.name) + "." + key + " " + QString::fromStdString(info.description);
       showRowValue(*rp);
       rows_.push_back(std::move(row));
     }
@@ -291,9 +301,12 @@ void ParameterPanel::addRows(Pipeline& p, int* r) {
 void ParameterPanel::showRowValue(Row& row) {
   const QString text = QString::fromStdString(row.pipeline->views[row.view].GetText(*row.field));
   const QSignalBlocker block(row.editor);
-  if (auto* cb = qobject_cast<QCheckBox*>(row.editor)) cb->setChecked(text == "true");
-  else if (auto* combo = qobject_cast<QComboBox*>(row.editor)) combo->setCurrentText(text);
-  else if (auto* edit = qobject_cast<QLineEdit*>(row.editor)) edit->setText(text);
+  if (auto* cb = qobject_cast<QCheckBox*>(row.editor))
+    cb->setChecked(text == "true");
+  else if (auto* combo = qobject_cast<QComboBox*>(row.editor))
+    combo->setCurrentText(text);
+  else if (auto* edit = qobject_cast<QLineEdit*>(row.editor))
+    edit->setText(text);
   const bool changed = text.toStdString() != row.default_text;
   row.widgets.front()->setStyleSheet(changed ? "font-weight: bold" : "");
 }
@@ -321,7 +334,8 @@ void ParameterPanel::showCommonSeed() {
     return;
   }
   const std::uint64_t first = pipelines_.front()->seed;
-  const bool common = std::all_of(pipelines_.begin(), pipelines_.end(), [&](const auto& p) { return p->seed == first; });
+  const bool common =
+      std::all_of(pipelines_.begin(), pipelines_.end(), [&](const auto& p) { return p->seed == first; });
   seed_->setValue(common ? static_cast<int>(std::min<std::uint64_t>(first, kMaxSeed)) : -1);
 }
 
@@ -535,8 +549,9 @@ QString ParameterPanel::compareSets(const QString& a, const QString& b) const {
   QStringList lines;
   for (const auto& [k, v] : diff) {
     if (v.first == v.second) continue;
-    lines << QString("%1: %2 | %3").arg(QString::fromStdString(k), v.first.empty() ? tr("default") : QString::fromStdString(v.first),
-                                        v.second.empty() ? tr("default") : QString::fromStdString(v.second));
+    lines << QString("%1: %2 | %3")
+                 .arg(QString::fromStdString(k), v.first.empty() ? tr("default") : QString::fromStdString(v.first),
+                      v.second.empty() ? tr("default") : QString::fromStdString(v.second));
   }
   for (const auto& p : pipelines_) {
     const std::uint64_t sa = ia->second.SeedOf(p->spec.name), sb = ib->second.SeedOf(p->spec.name);

@@ -89,7 +89,11 @@ plots::PlotSpec Spec(plots::PlotKind kind, std::string title, std::string x_labe
 }  // namespace
 
 PlotsPanel::PlotsPanel(QWidget* parent)
-    : QWidget(parent), tabs_(new QTabWidget(this)), error_(MakeView(this)), cdf_(MakeView(this)), health_(MakeView(this)) {
+    : QWidget(parent),
+      tabs_(new QTabWidget(this)),
+      error_(MakeView(this)),
+      cdf_(MakeView(this)),
+      health_(MakeView(this)) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   tabs_->addTab(error_, tr("Error over time"));

@@ -23,9 +23,9 @@ namespace locstudio {
 
 struct RunRequest {
   std::shared_ptr<const Session> session;
-  PipelineSpec spec;                       // name, pipeline, params, seed, init
-  std::string parameter_set = "project";   // name shown in the runs table
-  std::vector<std::string> assignments;    // the spec's non-default values as "section.key=value" (tooltip)
+  PipelineSpec spec;                         // name, pipeline, params, seed, init
+  std::string parameter_set = "project";     // name shown in the runs table
+  std::vector<std::string> assignments;      // the spec's non-default values as "section.key=value" (tooltip)
   std::shared_ptr<const OccupancyGrid> map;  // the edited map with the mask applied; null: the session's
   std::vector<GroundTruthPoint> gt_points;   // the studio's points at the time of the request
 };
@@ -47,8 +47,8 @@ struct RunRecord {
   std::vector<std::string> assignments;
   std::uint64_t seed = 1;
   std::string init;
-  std::shared_ptr<const PipelineRun> run;   // what Session::Run returned
-  std::shared_ptr<const RunResult> result;  // &run->run
+  std::shared_ptr<const PipelineRun> run;        // what Session::Run returned
+  std::shared_ptr<const RunResult> result;       // &run->run
   const EvaluationResult* evaluation = nullptr;  // run->evaluation (ATE, RPE), or null without ground truth
   // The errors at the studio's current GT points (re-evaluated when they are
   // edited; also on a log without ground truth).

@@ -71,7 +71,8 @@ void RunManager::startNow(std::vector<RunRequest> requests) {
 void RunManager::cancel() {
   debounce_->stop();
   for (const auto& [pipeline, request] : pending_) {
-    if (running_.count(pipeline) == 0) emit runCancelled(0, QString::fromStdString(pipeline), tr("cancelled before it started"));
+    if (running_.count(pipeline) == 0)
+      emit runCancelled(0, QString::fromStdString(pipeline), tr("cancelled before it started"));
   }
   pending_.clear();
   for (auto it = running_.begin(); it != running_.end();) {
@@ -115,9 +116,12 @@ void RunManager::launch(RunRequest request) {
       const auto now = std::chrono::steady_clock::now();
       if (now - last < std::chrono::milliseconds(100)) return;
       last = now;
-      QMetaObject::invokeMethod(self, [self, id, pipeline, f] {
-        if (self) self->onWorkerProgress(id, pipeline, f);
-      }, Qt::QueuedConnection);
+      QMetaObject::invokeMethod(
+          self,
+          [self, id, pipeline, f] {
+            if (self) self->onWorkerProgress(id, pipeline, f);
+          },
+          Qt::QueuedConnection);
     };
     auto run = ExecuteRun(request, progress, cancel);
     std::shared_ptr<RunRecord> record;
@@ -129,9 +133,12 @@ void RunManager::launch(RunRequest request) {
       record = std::make_shared<RunRecord>(FailedRecord(request, run.status().message()));
     }
     record->id = id;
-    QMetaObject::invokeMethod(self, [self, id, pipeline, record, error] {
-      if (self) self->onWorkerDone(id, pipeline, record, error);
-    }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        self,
+        [self, id, pipeline, record, error] {
+          if (self) self->onWorkerDone(id, pipeline, record, error);
+        },
+        Qt::QueuedConnection);
   });
 }
 

@@ -69,7 +69,7 @@ class RunManager : public QObject {
   QThreadPool* pool_;
   QTimer* debounce_;
   std::map<std::string, RunRequest> pending_;  // by pipeline name
-  std::map<std::string, Job> running_;        // by pipeline name
+  std::map<std::string, Job> running_;         // by pipeline name
   int next_id_ = 1;
   int finished_count_ = 0;
 };

@@ -11,7 +11,9 @@ namespace locstudio {
 
 namespace {
 
-QString Num(double v, int decimals) { return std::isfinite(v) ? QString::number(v, 'f', decimals) : QStringLiteral("–"); }
+QString Num(double v, int decimals) {
+  return std::isfinite(v) ? QString::number(v, 'f', decimals) : QStringLiteral("–");
+}
 
 QString Delta(double now, double before, int decimals) {
   if (!std::isfinite(now) || !std::isfinite(before)) return {};
@@ -62,7 +64,9 @@ const RunRecord* RunsModel::previousOf(int row) const {
   return nullptr;
 }
 
-int RunsModel::rowCount(const QModelIndex& parent) const { return parent.isValid() ? 0 : static_cast<int>(runs_.size()); }
+int RunsModel::rowCount(const QModelIndex& parent) const {
+  return parent.isValid() ? 0 : static_cast<int>(runs_.size());
+}
 int RunsModel::columnCount(const QModelIndex& parent) const { return parent.isValid() ? 0 : kColumns; }
 
 QVariant RunsModel::FailedData(const RunRecord& r, int column, int role) {
@@ -86,7 +90,8 @@ QVariant RunsModel::data(const QModelIndex& index, int role) const {
   if (!index.isValid()) return {};
   const RunRecord& r = *runs_[static_cast<std::size_t>(index.row())];
   const RunRecord* prev = previousOf(index.row());
-  const double prev_ate = prev ? prev->metrics.ate_rmse_m : std::nan(""), prev_gt = prev ? prev->metrics.gt_rmse_xy_m : std::nan("");
+  const double prev_ate = prev ? prev->metrics.ate_rmse_m : std::nan(""),
+               prev_gt = prev ? prev->metrics.gt_rmse_xy_m : std::nan("");
   if (!r.error.empty()) return FailedData(r, index.column(), role);
   if (role == Qt::DisplayRole) {
     switch (index.column()) {
@@ -119,8 +124,10 @@ QVariant RunsModel::data(const QModelIndex& index, int role) const {
 }
 
 QVariant RunsModel::headerData(int section, Qt::Orientation orientation, int role) const {
-  if (role != Qt::DisplayRole || orientation != Qt::Horizontal) return QAbstractTableModel::headerData(section, orientation, role);
-  static const char* const kNames[] = {"#", "pipeline", "parameters", "seed", "ATE [m]", "Δ ATE", "GT xy [m]", "Δ GT", "update [ms]", "wall [s]"};
+  if (role != Qt::DisplayRole || orientation != Qt::Horizontal)
+    return QAbstractTableModel::headerData(section, orientation, role);
+  static const char* const kNames[] = {"#",     "pipeline",  "parameters", "seed",        "ATE [m]",
+                                       "Δ ATE", "GT xy [m]", "Δ GT",       "update [ms]", "wall [s]"};
   return section >= 0 && section < kColumns ? tr(kNames[section]) : QVariant();
 }
 

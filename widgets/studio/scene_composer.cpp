@@ -20,8 +20,8 @@ RenderScene::TrajectoryLayer RobotMarker(const Pose2& T_map_base) {
   layer.name = "robot";
   layer.color = Rgba::Hex(0x111111);
   layer.width_px = 2.5f;
-  for (const Eigen::Vector2d& p : {Eigen::Vector2d(0.4, 0.0), Eigen::Vector2d(-0.25, 0.22), Eigen::Vector2d(-0.25, -0.22),
-                                    Eigen::Vector2d(0.4, 0.0)}) {
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(0.4, 0.0), Eigen::Vector2d(-0.25, 0.22),
+                                   Eigen::Vector2d(-0.25, -0.22), Eigen::Vector2d(0.4, 0.0)}) {
     layer.points.push_back(T_map_base * p);
   }
   return layer;
@@ -92,8 +92,8 @@ void ComposeScene(const SceneInputs& in, RenderScene* scene) {
       scene->keyframes.push_back(k.T_map_camera);
       if (k.stamp == in.highlighted_keyframe) {  // outline of the shown frame, larger than the marker
         RenderScene::TrajectoryLayer outline{"camera frame shown", {}, Rgba::Hex(0x111111), 2.0f};
-        for (const Eigen::Vector2d& p : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.55, 0.35), Eigen::Vector2d(0.55, -0.35),
-                                          Eigen::Vector2d(0.0, 0.0)}) {
+        for (const Eigen::Vector2d& p : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.55, 0.35),
+                                         Eigen::Vector2d(0.55, -0.35), Eigen::Vector2d(0.0, 0.0)}) {
           outline.points.push_back(k.T_map_camera * p);
         }
         scene->trajectories.push_back(std::move(outline));

@@ -17,8 +17,12 @@ constexpr Timestamp kStepNs = 10'000'000;  // slider resolution: 10 ms
 }
 
 TimelineWidget::TimelineWidget(QWidget* parent)
-    : QWidget(parent), slider_(new QSlider(Qt::Horizontal, this)), label_(new QLabel(this)), play_(new QToolButton(this)),
-      speed_(new QComboBox(this)), timer_(new QTimer(this)) {
+    : QWidget(parent),
+      slider_(new QSlider(Qt::Horizontal, this)),
+      label_(new QLabel(this)),
+      play_(new QToolButton(this)),
+      speed_(new QComboBox(this)),
+      timer_(new QTimer(this)) {
   auto* layout = new QHBoxLayout(this);
   layout->setContentsMargins(6, 2, 6, 2);
   play_->setCheckable(true);
@@ -96,7 +100,8 @@ void TimelineWidget::advance() {
 }
 
 void TimelineWidget::updateLabel() {
-  label_->setText(QString::fromStdString(FormatSeconds(cursor_ - start_, 2) + " / " + FormatSeconds(end_ - start_, 2) + " s"));
+  label_->setText(
+      QString::fromStdString(FormatSeconds(cursor_ - start_, 2) + " / " + FormatSeconds(end_ - start_, 2) + " s"));
 }
 
 }  // namespace locstudio

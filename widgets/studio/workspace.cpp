@@ -109,8 +109,10 @@ Expected<Workspace> OpenPreset(const std::string& path, std::shared_ptr<const Lo
   project.base_dir = dir.string();
   project.input.simulate = fs::path(scenario_path).filename().string();
   const bool has_map = fs::exists(dir / "map.yaml", ec);
-  if (has_map) project.map.file = "map.yaml";
-  else project.map.build = "world";
+  if (has_map)
+    project.map.file = "map.yaml";
+  else
+    project.map.build = "world";
   project.pipelines = DefaultPipelines(*registry);
   LS_ASSIGN_OR_RETURN(Workspace ws, OpenSession(std::move(project), std::move(registry), progress, cancel));
   ws.source_path = path;
@@ -136,12 +138,16 @@ void LoadStudioFiles(Workspace* ws, std::vector<std::string>* warnings) {
   const std::string mask_path = MaskPath(*ws);
   if (fs::exists(mask_path, ec)) {
     auto mask = ReadMask(mask_path, ws->map);
-    if (mask.ok()) ws->mask = std::move(*mask);
-    else warnings->push_back("mask not loaded: " + mask.status().message());
+    if (mask.ok())
+      ws->mask = std::move(*mask);
+    else
+      warnings->push_back("mask not loaded: " + mask.status().message());
   }
   auto sets = ReadParameterSets(ParameterSetsPath(*ws), ws->pipelines(), ws->session->registry());
-  if (sets.ok()) ws->parameter_sets = std::move(*sets);
-  else warnings->push_back("parameter sets not loaded: " + sets.status().message());
+  if (sets.ok())
+    ws->parameter_sets = std::move(*sets);
+  else
+    warnings->push_back("parameter sets not loaded: " + sets.status().message());
 }
 
 Status SaveMask(const Workspace& ws) {

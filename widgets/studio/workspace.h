@@ -39,7 +39,7 @@ struct Workspace {
   std::shared_ptr<const SensorLog> log;  // the session's log (shares its ownership)
   OccupancyGrid map;                     // the edited map (starts as the session's)
   MapServerMetadata map_metadata;
-  OccupancyGrid mask;  // same geometry as map; kOccupied = ignore for localization
+  OccupancyGrid mask;                       // same geometry as map; kOccupied = ignore for localization
   std::vector<GroundTruthPoint> gt_points;  // edited (start as the session's)
   std::vector<KeyframeMarker> keyframes;    // logs with a camera
   // The studio's own files beside the project (LoadStudioFiles): the named
