@@ -4,6 +4,7 @@
 #include <QSettings>
 #include <QStandardPaths>
 
+#include "engine/core/published_output.h"
 #include "engine/io/gt_points_io.h"
 #include "engine/io/map_server.h"
 
@@ -17,8 +18,10 @@ bool RecoveryStore::exists() const { return QFile::exists(dir_ + "/info.ini"); }
 
 Status RecoveryStore::save(const QString& project_path, const OccupancyGrid& map, const OccupancyGrid& mask,
                            const std::vector<GroundTruthPoint>& points) const {
-  if (!QDir().mkpath(dir_)) return IoError(dir_.toStdString() + ": cannot create the recovery folder");
-  const std::string d = dir_.toStdString() + "/";
+  // Staged and published as one folder: a reader sees the previous
+  // recovery set or this one, never this map beside the previous mask.
+  LS_ASSIGN_OR_RETURN(const auto output, PublishedOutput::Begin(dir_.toStdString(), PublishedOutput::Start::kEmpty));
+  const std::string d = output->staging() + "/";
   // A raw-mode map keeps every cell value (map_server "raw": value = grey).
   MapServerMetadata raw;
   raw.resolution_m = map.resolution();
@@ -27,17 +30,18 @@ Status RecoveryStore::save(const QString& project_path, const OccupancyGrid& map
   LS_RETURN_IF_ERROR(WriteMapServerMap(d + "map.yaml", map, raw));
   LS_RETURN_IF_ERROR(WriteMapServerMap(d + "mask.yaml", mask, raw));
   LS_RETURN_IF_ERROR(WriteGtPointsCsv(d + "gt_points.csv", points));
-  // info.ini last, so it names a complete set of files. QSettings writes it
-  // (through a temporary file and a rename) and quotes and escapes what
-  // INI syntax needs, the way load() reads it back: a path with a comma,
-  // a semicolon or an '=' in it stays one value.
-  QSettings info(dir_ + "/info.ini", QSettings::IniFormat);
-  info.clear();
-  info.setValue("recovery/project", project_path);
-  info.setValue("recovery/saved_at", QDateTime::currentDateTime().toString(Qt::ISODate));
-  info.sync();
-  if (info.status() != QSettings::NoError) return IoError(dir_.toStdString() + "/info.ini: cannot write");
-  return Status::Ok();
+  // QSettings writes info.ini (through a temporary file and a rename) and
+  // quotes and escapes what INI syntax needs, the way load() reads it back:
+  // a path with a comma, a semicolon or an '=' in it stays one value.
+  {
+    QSettings info(QString::fromStdString(d) + "info.ini", QSettings::IniFormat);
+    info.clear();
+    info.setValue("recovery/project", project_path);
+    info.setValue("recovery/saved_at", QDateTime::currentDateTime().toString(Qt::ISODate));
+    info.sync();
+    if (info.status() != QSettings::NoError) return IoError(dir_.toStdString() + "/info.ini: cannot write");
+  }
+  return output->Publish();
 }
 
 Expected<RecoveredEdits> RecoveryStore::load() const {

@@ -4,6 +4,8 @@ locstudio_add_library(core
     config.cpp
     config_io.cpp
     file_util.cpp
+    published_output.cpp
+    sha256.cpp
     parse.cpp
     pose.cpp
     rng.cpp
@@ -13,4 +15,4 @@ locstudio_add_library(core
     yaml_emit.cpp
     yaml_keys.cpp
   DEPS Eigen3::Eigen
-  PRIVATE_DEPS yaml-cpp)
+  PRIVATE_DEPS yaml-cpp PkgConfig::NETTLE)

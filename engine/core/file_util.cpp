@@ -1,14 +1,22 @@
 #include "engine/core/file_util.h"
 
 #include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <set>
 #include <sstream>
+
+#include "engine/core/published_output.h"
 
 namespace locstudio {
 
@@ -24,13 +32,56 @@ Expected<std::string> ReadFileToString(const std::string& path) {
   return ss.str();
 }
 
+namespace {
+
+// RemoveStaleStaging once per folder and process: the folders written to
+// so far.
+void RemoveStaleOnce(const std::string& dir) {
+  static std::mutex mutex;
+  static std::set<std::string> done;
+  {
+    std::lock_guard lock(mutex);
+    if (!done.insert(dir).second) return;
+  }
+  RemoveStaleStaging(dir);
+}
+
+}  // namespace
+
+namespace {
+
+std::atomic<long>& KillAfter() {
+  static std::atomic<long> n{[] {
+    const char* v = std::getenv("LOCSTUDIO_KILL_AFTER_RENAME");
+    return v == nullptr ? 0L : std::strtol(v, nullptr, 10);
+  }()};
+  return n;
+}
+
+std::atomic<long> g_renames{0};
+
+}  // namespace
+
+void AfterRename() {
+  const long kill_after = KillAfter().load();
+  if (kill_after > 0 && ++g_renames == kill_after) ::kill(::getpid(), SIGKILL);
+}
+
+void KillAfterRenameForTesting(long n) {
+  g_renames = 0;
+  KillAfter() = n;
+}
+
 Status WriteFileAtomic(const std::string& path, std::string_view content) {
   const std::filesystem::path target(path);
   std::error_code ec;
+  const std::string dir = target.parent_path().string();
   if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path(), ec);
+  if (!InsideStaging(path)) RemoveStaleOnce(dir);
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) return IoError(path + ": cannot create temporary file: " + std::strerror(errno));
+  ::flock(fd, LOCK_EX);  // RemoveStaleStaging leaves a locked temporary alone
   const char* data = content.data();
   std::size_t left = content.size();
   while (left > 0) {
@@ -55,6 +106,10 @@ Status WriteFileAtomic(const std::string& path, std::string_view content) {
     ::unlink(tmp.c_str());
     return IoError(path + ": rename failed: " + err);
   }
+  AfterRename();
+  // The rename publishes the file: make it survive a power cut. Inside a
+  // staging folder PublishedOutput::Publish does that for all files at once.
+  if (!InsideStaging(path)) return FsyncFolder(dir);
   return Status::Ok();
 }
 

@@ -6,6 +6,7 @@ locstudio_add_library(io
     carmen_log_records.cpp
     carmen_log_writer.cpp
     map_server.cpp
+    map_publish.cpp
     # parameter files of other tools
     nav2_params.cpp
     # trajectories

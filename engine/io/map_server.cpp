@@ -16,8 +16,10 @@
 
 #include "engine/core/file_util.h"
 #include "engine/core/parse.h"
+#include "engine/core/sha256.h"
 #include "engine/core/yaml_emit.h"
 #include "engine/core/yaml_keys.h"
+#include "engine/io/map_publish.h"
 
 namespace locstudio {
 namespace {
@@ -228,15 +230,23 @@ OccupancyGrid ToGrid(const RawImage& img, const MapServerMetadata& md) {
   return grid;
 }
 
-Expected<RawImage> DecodeImageFile(const std::string& path) {
-  LS_ASSIGN_OR_RETURN(const std::string bytes, ReadFileToString(path));
+Expected<RawImage> DecodeImageBytes(const std::string& bytes, const std::string& path) {
   if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '2' || bytes[1] == '5')) return DecodePgm(bytes, path);
   return DecodeWithOpenCv(bytes, path);
+}
+
+Expected<RawImage> DecodeImageFile(const std::string& path) {
+  LS_ASSIGN_OR_RETURN(const std::string bytes, ReadFileToString(path));
+  return DecodeImageBytes(bytes, path);
 }
 
 // Where ParseYaml found what it checks after the walk.
 struct MapYamlLines {
   long image = 0;
+  // image_sha256: the SHA-256 of the image file as the writer wrote it
+  // (map_publish.h), or empty; map_server and nav2 ignore the key.
+  std::string image_sha256;
+  long image_sha256_line = 0;
   long thresholds = 0;  // the later of the two threshold keys
 };
 
@@ -265,11 +275,12 @@ Status ParseMapKey(const std::string& key, const YAML::Node& v, const std::strin
   };
   if (key == "origin") return ParseOrigin(v, path, line, md);
   const bool known = key == "image" || key == "resolution" || key == "occupied_thresh" || key == "free_thresh" ||
-                     key == "negate" || key == "mode";
+                     key == "negate" || key == "mode" || key == "image_sha256";
   if (!known) {
     return ParseError(path, line,
                       "unknown key '" + Show(key) +
-                          "' (a map YAML has image, resolution, origin, negate, occupied_thresh, free_thresh, mode)");
+                          "' (a map YAML has image, resolution, origin, negate, occupied_thresh, free_thresh, mode, "
+                          "image_sha256)");
   }
   if (!v.IsScalar()) return fail("expected a scalar");
   const std::string& s = v.Scalar();
@@ -277,6 +288,12 @@ Status ParseMapKey(const std::string& key, const YAML::Node& v, const std::strin
     if (s.empty()) return fail("expected an image file name");
     md->image = s;
     lines->image = line;
+  } else if (key == "image_sha256") {
+    if (s.size() != 64 || s.find_first_not_of("0123456789abcdef") != std::string::npos) {
+      return fail("expected 64 lowercase hex digits");
+    }
+    lines->image_sha256 = s;
+    lines->image_sha256_line = line;
   } else if (key == "negate") {
     if (s != "0" && s != "1" && s != "true" && s != "false") return fail("expected 0 or 1");
     md->negate = s == "1" || s == "true";
@@ -295,7 +312,7 @@ Status ParseMapKey(const std::string& key, const YAML::Node& v, const std::strin
 }
 
 // Strict map YAML: the seven map_server keys, no others, no duplicates.
-Expected<MapServerMetadata> ParseYaml(const std::string& text, const std::string& path, long* image_line) {
+Expected<MapServerMetadata> ParseYaml(const std::string& text, const std::string& path, MapYamlLines* lines_out) {
   MapServerMetadata md;
   MapYamlLines lines;
   try {
@@ -325,8 +342,19 @@ Expected<MapServerMetadata> ParseYaml(const std::string& text, const std::string
   }
   const Status st = ValidateMetadata(md, "");
   if (!st.ok()) return ParseError(path, 0, st.message());
-  *image_line = lines.image;
+  *lines_out = lines;
   return md;
+}
+
+// The image the map YAML at `path` names now; "" when there is none.
+std::string CurrentImage(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return "";
+  auto text = ReadFileToString(path);
+  if (!text.ok() || text->size() > kMaxYamlBytes) return "";
+  MapYamlLines lines;
+  auto md = ParseYaml(*text, path, &lines);
+  return md.ok() ? md->image : "";
 }
 
 }  // namespace
@@ -335,15 +363,23 @@ Expected<OccupancyGrid> ReadMapServerMap(const std::string& yaml_path, MapServer
   LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(yaml_path));
   if (text.size() > kMaxYamlBytes)
     return ParseError(yaml_path, 0, "too large for a map YAML (" + std::to_string(text.size()) + " bytes)");
-  long image_line = 0;
-  LS_ASSIGN_OR_RETURN(const MapServerMetadata md, ParseYaml(text, yaml_path, &image_line));
+  MapYamlLines lines;
+  LS_ASSIGN_OR_RETURN(const MapServerMetadata md, ParseYaml(text, yaml_path, &lines));
   const std::filesystem::path image(md.image);
   const std::string image_path =
       image.is_absolute() ? image.string() : (std::filesystem::path(yaml_path).parent_path() / image).string();
-  Expected<RawImage> img = DecodeImageFile(image_path);
+  Expected<std::string> bytes = ReadFileToString(image_path);
+  Expected<RawImage> img = bytes.ok() ? DecodeImageBytes(*bytes, image_path) : Expected<RawImage>(bytes.status());
   if (!img.ok()) {
-    return Status(img.status().code(), yaml_path + ":" + std::to_string(image_line) + ": image '" + Show(md.image) +
+    return Status(img.status().code(), yaml_path + ":" + std::to_string(lines.image) + ": image '" + Show(md.image) +
                                            "': " + img.status().message());
+  }
+  if (!lines.image_sha256.empty() && Sha256Hex(*bytes) != lines.image_sha256) {
+    return ParseError(yaml_path, lines.image_sha256_line,
+                      "image '" + Show(md.image) +
+                          "' is not the file this YAML was written with (its SHA-256 differs): a torn map, the YAML "
+                          "of one write beside the image of another (an interrupted write, or a file replaced by "
+                          "hand); rebuild the map or restore the pair");
   }
   if (metadata_out != nullptr) *metadata_out = md;
   return ToGrid(*img, md);
@@ -401,8 +437,6 @@ Status WriteMapServerMap(const std::string& yaml_path, const OccupancyGrid& grid
     }
     lut[v + 1] = static_cast<std::uint8_t>(g);
   }
-  const std::filesystem::path yaml(yaml_path);
-  const std::string image_name = yaml.stem().string() + ".pgm";
   std::string pgm = "P5\n# CREATOR: locstudio map_server.cpp " + Num(md.resolution_m) + " m/pix\n" +
                     std::to_string(grid.width()) + " " + std::to_string(grid.height()) + "\n255\n";
   const std::size_t header = pgm.size();
@@ -415,21 +449,23 @@ Status WriteMapServerMap(const std::string& yaml_path, const OccupancyGrid& grid
           static_cast<char>(lut[v < -1 || v > 100 ? 0 : v + 1]);
     }
   }
-  LS_RETURN_IF_ERROR(WriteFileAtomic((yaml.parent_path() / image_name).string(), pgm));
   // map_saver's layout, through the YAML writer: an image name such as
   // "floor #2.pgm" or "a: b.pgm" is quoted.
-  YAML::Emitter out;
-  ConfigureYamlEmitter(out);
-  out << YAML::BeginMap << YAML::Key << "image" << YAML::Value << image_name;
-  out << YAML::Key << "mode" << YAML::Value << md.mode;
-  out << YAML::Key << "resolution" << YAML::Value << Num(md.resolution_m);
-  out << YAML::Key << "origin" << YAML::Value << YAML::Flow << YAML::BeginSeq << Num(md.origin.x())
-      << Num(md.origin.y()) << Num(md.origin.yaw()) << YAML::EndSeq;
-  out << YAML::Key << "negate" << YAML::Value << (md.negate ? "1" : "0");
-  out << YAML::Key << "occupied_thresh" << YAML::Value << Num(md.occupied_thresh);
-  out << YAML::Key << "free_thresh" << YAML::Value << Num(md.free_thresh) << YAML::EndMap;
-  const std::string text = YamlText(out);
-  return WriteFileAtomic(yaml_path, text);
+  const auto yaml_text = [&](const std::string& image, const std::string& sha) {
+    YAML::Emitter out;
+    ConfigureYamlEmitter(out);
+    out << YAML::BeginMap << YAML::Key << "image" << YAML::Value << image;
+    out << YAML::Key << "mode" << YAML::Value << md.mode;
+    out << YAML::Key << "resolution" << YAML::Value << Num(md.resolution_m);
+    out << YAML::Key << "origin" << YAML::Value << YAML::Flow << YAML::BeginSeq << Num(md.origin.x())
+        << Num(md.origin.y()) << Num(md.origin.yaw()) << YAML::EndSeq;
+    out << YAML::Key << "negate" << YAML::Value << (md.negate ? "1" : "0");
+    out << YAML::Key << "occupied_thresh" << YAML::Value << Num(md.occupied_thresh);
+    out << YAML::Key << "free_thresh" << YAML::Value << Num(md.free_thresh);
+    out << YAML::Key << "image_sha256" << YAML::Value << sha << YAML::EndMap;
+    return YamlText(out);
+  };
+  return map_internal::PublishMapPair(yaml_path, pgm, CurrentImage(yaml_path), yaml_text);
 }
 
 }  // namespace locstudio

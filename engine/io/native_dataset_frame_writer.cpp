@@ -47,6 +47,7 @@ std::string UniqueName(const char* folder, Timestamp stamp, std::set<std::string
 struct NativeDatasetFrameWriter::State {
   std::string folder;
   std::string staging;
+  std::unique_ptr<PublishedOutput> output;  // removes the staging folder unless published
   NativeDatasetWriteOptions options;
   std::set<std::string> used_names;  // Add's thread only
   bool finished = false;
@@ -88,23 +89,16 @@ struct NativeDatasetFrameWriter::State {
 
 NativeDatasetFrameWriter::NativeDatasetFrameWriter(std::unique_ptr<State> state) : state_(std::move(state)) {}
 
-NativeDatasetFrameWriter::~NativeDatasetFrameWriter() {
-  StopWorkers();
-  if (!state_->finished) {
-    std::error_code ec;
-    fs::remove_all(state_->staging, ec);
-  }
-}
+NativeDatasetFrameWriter::~NativeDatasetFrameWriter() { StopWorkers(); }
 
 Expected<std::unique_ptr<NativeDatasetFrameWriter>> NativeDatasetFrameWriter::Open(
     const std::string& folder, const NativeDatasetWriteOptions& options) {
   std::error_code ec;
-  if (fs::exists(folder, ec) && !fs::is_directory(folder, ec)) return IoError(folder + ": exists and is not a folder");
   auto state = std::make_unique<State>();
   state->folder = folder;
-  state->staging = native_internal::StagingFolder(folder);
+  LS_ASSIGN_OR_RETURN(state->output, PublishedOutput::Begin(folder, PublishedOutput::Start::kCopyOfCurrent));
+  state->staging = state->output->staging();
   state->options = options;
-  fs::remove_all(state->staging, ec);
   for (const char* sub : {nl::kRgbFolder, nl::kDepthFolder}) {
     fs::create_directories(fs::path(state->staging) / sub, ec);
     if (ec) return IoError(folder + ": cannot create the dataset folder: " + ec.message());
@@ -175,8 +169,8 @@ Status NativeDatasetFrameWriter::Finish(const SensorLog& log, const ProgressFn& 
   ReportProgress(progress, 0.0, "writing images");
   StopWorkers();
   LS_RETURN_IF_ERROR(s.error);
-  s.finished = true;  // the commit below removes the staging folder however it ends
-  return native_internal::WriteNativeDatasetStaged(s.folder, log, s.options, progress, &s.written);
+  s.finished = true;
+  return native_internal::WriteNativeDatasetStaged(s.folder, log, s.options, progress, &s.written, s.output.get());
 }
 
 }  // namespace locstudio

@@ -1,9 +1,8 @@
 // Writer of the native dataset folder (layout: native_dataset_layout.h,
-// docs/formats.md). Every output is staged in a private folder inside the
-// target first, then renamed into place (dataset.yaml last), so a failure
-// before the commit leaves an existing dataset as it was.
-#include <unistd.h>
-
+// docs/formats.md). The new version is built in a staging folder beside the
+// target that starts as a hard-linked copy of the current one, then
+// published with one rename (PublishedOutput): a reader, and a write that
+// fails or is killed, sees the previous dataset or the new one, never a mix.
 #include <algorithm>
 #include <atomic>
 #include <bit>
@@ -15,6 +14,7 @@
 #include <thread>
 
 #include "engine/core/file_util.h"
+#include "engine/core/published_output.h"
 #include "engine/io/csv_row.h"
 #include "engine/io/image_io.h"
 #include "engine/io/native_dataset.h"
@@ -29,22 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 namespace nl = native_layout;
-
-// Removes the staging folder however the write ends.
-class Staging {
- public:
-  explicit Staging(const fs::path& folder) : dir_(native_internal::StagingFolder(folder.string())) {}
-  ~Staging() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  Staging(const Staging&) = delete;
-  Staging& operator=(const Staging&) = delete;
-  const fs::path& dir() const { return dir_; }
-
- private:
-  fs::path dir_;
-};
 
 bool SameBits(const Pose2& a, const Pose2& b) {
   return std::bit_cast<std::uint64_t>(a.x()) == std::bit_cast<std::uint64_t>(b.x()) &&
@@ -122,15 +106,17 @@ bool IsPng(const std::string& path) {
   return ext == ".png";
 }
 
-// Puts the job's image into the staging folder; `*staged` is false when the
-// image already is that very file of the dataset.
+// Puts the job's image into the staging folder (a copy of the current
+// dataset, so an image that already is that very file of the dataset is
+// there). A file of the copy is replaced, never written through: it is a
+// hard link to the current dataset's file.
 Status StageImage(const ImageJob& job, const fs::path& folder, const fs::path& staging, int png_level,
-                  const native_internal::Prestaged* prestaged, bool* staged) {
+                  const native_internal::Prestaged* prestaged) {
   const RgbdFrame& f = *job.frame;
   const fs::path target = staging / job.rel;
-  *staged = true;
   const std::string& path = job.depth ? f.depth_path : f.rgb_path;
-  if (prestaged != nullptr && prestaged->rel.count(job.rel) != 0 && fs::path(path) == folder / job.rel) {
+  if (prestaged != nullptr && prestaged->rel.count(job.rel) != 0 &&
+      fs::absolute(path).lexically_normal() == folder / job.rel) {
     return Status::Ok();  // a frame writer put it there
   }
   if (job.depth ? f.HasDepthBuffer() : f.HasRgbBuffer()) {
@@ -142,17 +128,15 @@ Status StageImage(const ImageJob& job, const fs::path& folder, const fs::path& s
   }
   const std::string& source = job.depth ? f.depth_path : f.rgb_path;
   std::error_code ec;
-  if (fs::equivalent(source, folder / job.rel, ec)) {
-    *staged = false;
-    return Status::Ok();
-  }
+  if (fs::equivalent(source, folder / job.rel, ec)) return Status::Ok();
   if (!IsPng(source)) {
     LS_ASSIGN_OR_RETURN(const Image image, ReadImage(source));
     return WritePng(target.string(), image);
   }
   if (!fs::is_regular_file(source, ec)) return NotFound(source + ": no such image file (RGB-D frame source)");
   fs::create_directories(target.parent_path(), ec);
-  if (!fs::copy_file(source, target, fs::copy_options::overwrite_existing, ec)) {
+  fs::remove(target, ec);
+  if (!fs::copy_file(source, target, ec)) {
     return IoError(source + ": cannot copy into the dataset: " + ec.message());
   }
   return Status::Ok();
@@ -243,11 +227,12 @@ Status BuildStreams(const SensorLog& log, Streams* out, std::vector<ImageJob>* i
   return CheckSensors(log);
 }
 
-// Removes what an earlier write left that the new dataset does not use.
-// `images` are the new rgbd.csv's files; `sources` (canonical paths) the
-// files the written log's frames still load from, which stay too.
-void RemoveStale(const fs::path& dir, const Streams& streams, const std::set<std::string>& images,
-                 const std::set<std::string>& sources) {
+// Removes from the staging folder `dir` what the current dataset `folder`
+// holds that the new one does not use. `images` are the new rgbd.csv's
+// files; `sources` (canonical paths) the files the written log's frames
+// still load from, which stay too.
+void RemoveStale(const fs::path& dir, const fs::path& folder, const Streams& streams,
+                 const std::set<std::string>& images, const std::set<std::string>& sources) {
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
@@ -260,7 +245,7 @@ void RemoveStale(const fs::path& dir, const Streams& streams, const std::set<std
     for (const auto& entry : fs::directory_iterator(dir / sub, ec)) {
       const std::string rel = std::string(sub) + "/" + entry.path().filename().string();
       if (!entry.is_regular_file(ec) || !IsPng(rel) || images.count(rel) != 0) continue;
-      if (sources.count(fs::weakly_canonical(entry.path(), ec).string()) == 0) fs::remove(entry.path(), ec);
+      if (sources.count(fs::weakly_canonical(folder / rel, ec).string()) == 0) fs::remove(entry.path(), ec);
     }
   }
 }
@@ -285,10 +270,9 @@ std::vector<std::pair<std::string, std::string>> StreamTexts(const Streams& stre
   return texts;
 }
 
-// What staging the images did: the files to commit, every image file of the
-// new rgbd.csv, and the canonical paths the log's frames load from.
+// What staging the images did: every image file of the new rgbd.csv, and
+// the canonical paths the log's frames load from.
 struct StagedImages {
-  std::vector<std::string> staged;
   std::set<std::string> names;
   std::set<std::string> sources;
 };
@@ -300,13 +284,10 @@ Expected<StagedImages> StageImages(const std::vector<ImageJob>& images, const fs
                                    int png_level, const native_internal::Prestaged* prestaged,
                                    const ProgressFn& progress) {
   std::vector<Status> results(images.size());
-  std::vector<char> was_staged(images.size(), 0);
   std::atomic<std::size_t> next{0}, done{0};
   const auto stage = [&](bool report) {
     for (std::size_t i = next++; i < images.size(); i = next++) {
-      bool s = false;
-      results[i] = StageImage(images[i], dir, staging, png_level, prestaged, &s);
-      was_staged[i] = s ? 1 : 0;
+      results[i] = StageImage(images[i], dir, staging, png_level, prestaged);
       const std::size_t d = ++done;
       if (report) {
         ReportProgress(progress, 0.9 * static_cast<double>(d) / static_cast<double>(images.size()), "writing images");
@@ -325,26 +306,12 @@ Expected<StagedImages> StageImages(const std::vector<ImageJob>& images, const fs
   std::error_code ec;
   for (std::size_t i = 0; i < images.size(); ++i) {
     LS_RETURN_IF_ERROR(results[i]);
-    if (was_staged[i] != 0) out.staged.push_back(images[i].rel);
     out.names.insert(images[i].rel);
     const RgbdFrame& f = *images[i].frame;
     const std::string& source = images[i].depth ? f.depth_path : f.rgb_path;
     if (!source.empty()) out.sources.insert(fs::weakly_canonical(source, ec).string());
   }
   return out;
-}
-
-// Moves the staged files into the dataset: each rename replaces one file
-// atomically.
-Status Commit(const fs::path& dir, const fs::path& staging, const std::vector<std::string>& staged) {
-  std::error_code ec;
-  for (const auto& rel : staged) {
-    const fs::path target = dir / rel;
-    fs::create_directories(target.parent_path(), ec);
-    fs::rename(staging / rel, target, ec);
-    if (ec) return IoError(target.string() + ": cannot move into place: " + ec.message());
-  }
-  return Status::Ok();
 }
 
 }  // namespace
@@ -355,42 +322,33 @@ Status WriteNativeDataset(const std::string& folder, const SensorLog& log, const
 
 Status WriteNativeDataset(const std::string& folder, const SensorLog& log, const NativeDatasetWriteOptions& options,
                           const ProgressFn& progress) {
-  return native_internal::WriteNativeDatasetStaged(folder, log, options, progress, nullptr);
+  return native_internal::WriteNativeDatasetStaged(folder, log, options, progress, nullptr, nullptr);
 }
 
 namespace native_internal {
 
-std::string StagingFolder(const std::string& folder) {
-  return (fs::path(folder) / (".locstudio-staging-" + std::to_string(::getpid()))).string();
-}
-
 Status WriteNativeDatasetStaged(const std::string& folder, const SensorLog& log,
                                 const NativeDatasetWriteOptions& options, const ProgressFn& progress,
-                                const Prestaged* prestaged) {
+                                const Prestaged* prestaged, PublishedOutput* output) {
   Streams streams;
   std::vector<ImageJob> images;
   LS_RETURN_IF_ERROR(BuildStreams(log, &streams, &images));
-
-  const fs::path dir(folder);
-  std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) return IoError(folder + ": exists and is not a folder");
-  fs::create_directories(dir, ec);
-  if (ec) return IoError(folder + ": cannot create the dataset folder: " + ec.message());
-  const Staging staging(dir);
-  if (prestaged == nullptr) fs::remove_all(staging.dir(), ec);
+  std::unique_ptr<PublishedOutput> own;
+  if (output == nullptr) {
+    LS_ASSIGN_OR_RETURN(own, PublishedOutput::Begin(folder, PublishedOutput::Start::kCopyOfCurrent));
+    output = own.get();
+  }
+  const fs::path dir(output->target());
+  const fs::path staging(output->staging());
 
   // Stage everything; nothing in the dataset changes until all of it worked.
   const std::vector<std::pair<std::string, std::string>> texts = StreamTexts(streams);
   LS_ASSIGN_OR_RETURN(StagedImages staged,
-                      StageImages(images, dir, staging.dir(), options.png_compression, prestaged, progress));
+                      StageImages(images, dir, staging, options.png_compression, prestaged, progress));
   ReportProgress(progress, 0.9, "writing streams");
-  for (const auto& [rel, text] : texts) {
-    LS_RETURN_IF_ERROR(WriteFileAtomic((staging.dir() / rel).string(), text));
-    staged.staged.push_back(rel);
-  }
-
-  LS_RETURN_IF_ERROR(Commit(dir, staging.dir(), staged.staged));
-  RemoveStale(dir, streams, staged.names, staged.sources);
+  for (const auto& [rel, text] : texts) LS_RETURN_IF_ERROR(WriteFileAtomic((staging / rel).string(), text));
+  RemoveStale(staging, dir, streams, staged.names, staged.sources);
+  LS_RETURN_IF_ERROR(output->Publish());
   ReportProgress(progress, 1.0, "dataset written");
   return Status::Ok();
 }

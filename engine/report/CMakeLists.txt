@@ -10,7 +10,6 @@ if(GIT_FOUND)
 endif()
 locstudio_add_library(report
   SOURCES
-    sha256.cpp
     metrics.cpp
     run_store.cpp
     manifest.cpp
@@ -19,6 +18,6 @@ locstudio_add_library(report
     report_html.cpp
     report.cpp
   DEPS locstudio::project locstudio::render locstudio::plot
-  PRIVATE_DEPS nlohmann_json::nlohmann_json PkgConfig::NETTLE)
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)
 set_source_files_properties(manifest.cpp PROPERTIES COMPILE_DEFINITIONS
   "LOCSTUDIO_VERSION=\"${PROJECT_VERSION}\";LOCSTUDIO_GIT_ID=\"${LOCSTUDIO_GIT_ID}\"")

@@ -7,7 +7,7 @@
 
 #include "engine/core/config_io.h"
 #include "engine/io/map_server.h"
-#include "engine/report/sha256.h"
+#include "engine/core/sha256.h"
 #include "engine/sim/scenario.h"
 
 #ifndef LOCSTUDIO_VERSION

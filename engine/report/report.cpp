@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "engine/core/file_util.h"
+#include "engine/core/published_output.h"
 #include "engine/eval/eval_report.h"
 #include "engine/io/image_io.h"
 #include "engine/project/parameter_sets.h"
@@ -161,12 +162,13 @@ std::vector<std::string> LostTrackLines(const Project& project,
   return lines;
 }
 
-Status PrepareOutputFolder(const ReportRequest& request) {
+// The report is built in a staging folder that starts as a copy of the
+// current report (so `--reuse` finds its runs and files the report does not
+// rewrite stay) and is published with one rename at the end: a reader, and
+// a report killed midway, sees the previous report or the new one.
+Expected<std::unique_ptr<PublishedOutput>> PrepareOutputFolder(const ReportRequest& request) {
   if (request.out_dir.empty()) return InvalidArgument("report: no output folder given");
-  std::error_code ec;
-  fs::create_directories(request.out_dir, ec);
-  if (ec) return IoError(request.out_dir + ": cannot create the report folder: " + ec.message());
-  return Status::Ok();
+  return PublishedOutput::Begin(request.out_dir, PublishedOutput::Start::kCopyOfCurrent);
 }
 
 // Run i from out_dir/runs/<name> when its stored key matches; false when
@@ -314,14 +316,14 @@ Status WriteDocuments(const Session& session, const ReportRuns& r, const Manifes
 Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& project_path,
                                            const plots::PlotRenderer& plot_renderer, const ReportRequest& request,
                                            const ProgressFn& progress, const CancelToken& cancel) {
-  // 1. The output folder; 2. the manifest (input hashes, run keys); 3. the
-  // runs, reused or executed, and their metrics; 4. the map render; 5. the
-  // plots; 6. tables, manifest, comparison and index.html.
+  // 1. The output folder (staged); 2. the manifest (input hashes, run keys);
+  // 3. the runs, reused or executed, and their metrics; 4. the map render;
+  // 5. the plots; 6. tables, manifest, comparison and index.html; 7. publish.
   const auto t_total = Clock::now();
-  LS_RETURN_IF_ERROR(PrepareOutputFolder(request));
+  LS_ASSIGN_OR_RETURN(const std::unique_ptr<PublishedOutput> output, PrepareOutputFolder(request));
   ReportSummary summary;
   summary.out_dir = request.out_dir;
-  Writer writer(request.out_dir);
+  Writer writer(output->staging());
   LS_ASSIGN_OR_RETURN(Manifest manifest, BuildManifest(project_path, session));
   manifest.param_set = request.param_set;
 
@@ -343,8 +345,9 @@ Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& 
   ReportProgress(progress, 0.97, "writing");
   t = Clock::now();
   LS_RETURN_IF_ERROR(WriteDocuments(session, runs, manifest, request, writer, html, summary));
+  LS_RETURN_IF_ERROR(output->Publish());
   summary.timings.write_s = Since(t);
-  summary.index_html = writer.Path("index.html");
+  summary.index_html = (fs::path(request.out_dir) / "index.html").string();
   summary.files = writer.files();
   summary.timings.total_s = Since(t_total);
   ReportProgress(progress, 1.0, "done");

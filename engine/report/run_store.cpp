@@ -9,6 +9,7 @@
 
 #include "engine/core/file_util.h"
 #include "engine/core/parse.h"
+#include "engine/core/published_output.h"
 #include "engine/io/trajectory_io.h"
 
 namespace locstudio {
@@ -43,10 +44,12 @@ nlohmann::ordered_json LostTrackJson(const LostTrackResult& r) {
 
 }  // namespace
 
-Status SaveRun(const std::string& dir, const PipelineRun& run, const std::string& run_key) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) return IoError(dir + ": cannot create folder: " + ec.message());
+Status SaveRun(const std::string& run_dir, const PipelineRun& run, const std::string& run_key) {
+  // The run's files are staged and published as one folder: a reader sees
+  // the previous run or this one, never a run.json beside another run's
+  // trajectory.
+  LS_ASSIGN_OR_RETURN(const auto output, PublishedOutput::Begin(run_dir, PublishedOutput::Start::kEmpty));
+  const std::string& dir = output->staging();
   LS_RETURN_IF_ERROR(WriteTumTrajectory(dir + "/trajectory.tum", run.run.trajectory));
   LS_RETURN_IF_ERROR(WriteFileAtomic(dir + "/diagnostics.csv", DiagnosticsCsv(run.run.diagnostics)));
   if (run.lost_track) LS_RETURN_IF_ERROR(WriteFileAtomic(dir + "/lost_track.csv", LostTrackCsv(*run.lost_track)));
@@ -67,7 +70,8 @@ Status SaveRun(const std::string& dir, const PipelineRun& run, const std::string
                              {"log_duration_s", t.log_duration_s},
                              {"real_time_factor", t.real_time_factor}}}};
   if (run.lost_track) j["lost_track"] = LostTrackJson(*run.lost_track);
-  return WriteFileAtomic(dir + "/run.json", j.dump(2) + "\n");
+  LS_RETURN_IF_ERROR(WriteFileAtomic(dir + "/run.json", j.dump(2) + "\n"));
+  return output->Publish();
 }
 
 std::optional<std::string> StoredRunKey(const std::string& dir) {

@@ -8,7 +8,7 @@
 #include "engine/report/metrics.h"
 #include "engine/report/report_html.h"
 #include "engine/report/run_store.h"
-#include "engine/report/sha256.h"
+#include "engine/core/sha256.h"
 #include "tests/testing/test_data.h"
 #include "engine/plot/plot_spec.h"
 #include "tests/report/plot_pixels.h"

@@ -1,6 +1,6 @@
 // SHA-256 (FIPS 180-4) through nettle's implementation.
 
-#include "engine/report/sha256.h"
+#include "engine/core/sha256.h"
 
 #include <nettle/sha2.h>
 

@@ -1,6 +1,6 @@
 #pragma once
 // SHA-256 (FIPS 180-4) of bytes, files and folders, as lowercase hex, for
-// the report manifest and the reuse check.
+// the report manifest, the reuse check and the map YAML's image_sha256.
 
 #include <string>
 #include <string_view>
