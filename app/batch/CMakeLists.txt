@@ -10,6 +10,7 @@ locstudio_add_executable(locstudio-batch
     evaluate_command.cpp
     example_command.cpp
     info_command.cpp
+    interrupt.cpp
     output.cpp
     report_command.cpp
     render_command.cpp

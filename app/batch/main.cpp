@@ -16,6 +16,7 @@
 
 #include "app/batch/commands.h"
 #include "app/batch/exit_codes.h"
+#include "app/batch/interrupt.h"
 #include "engine/core/status.h"
 #include "engine/pipeline/default_registry.h"
 #include "widgets/plots/qt_plot_renderer.h"
@@ -47,6 +48,7 @@ void PrepareQtEnvironment() {
 
 int main(int argc, char** argv) {
   using namespace locstudio::batch;
+  HandleInterrupts();
   CLI::App app{"locstudio-batch: build maps, run and evaluate robot localization, headless."};
   app.footer(kExitCodeHelp);
   app.require_subcommand(1);
