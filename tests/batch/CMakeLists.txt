@@ -11,3 +11,12 @@ locstudio_add_test(batch_report
 target_compile_definitions(test_batch_report PRIVATE LOCSTUDIO_BATCH="$<TARGET_FILE:locstudio-batch>"
                                                      LOCSTUDIO_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_batch_report locstudio-batch)
+
+# Kills locstudio-batch's writers at each rename and at random moments
+# (about 20 s).
+locstudio_add_test(batch_publish_kill
+  SOURCES publish_kill_test.cpp
+  DEPS locstudio::core nlohmann_json::nlohmann_json)
+target_compile_definitions(test_batch_publish_kill PRIVATE LOCSTUDIO_BATCH="$<TARGET_FILE:locstudio-batch>"
+                                                           LOCSTUDIO_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_batch_publish_kill locstudio-batch)

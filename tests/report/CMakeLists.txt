@@ -4,3 +4,7 @@ locstudio_add_test(report
   SOURCES report_test.cpp report_parts_test.cpp report_real_data_test.cpp ../testing/qt_test_main.cpp
   DEPS locstudio::report locstudio::pipeline locstudio::plots nlohmann_json::nlohmann_json)
 target_compile_definitions(test_report PRIVATE LOCSTUDIO_REPORT_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+locstudio_add_test(report_store_kill
+  SOURCES store_kill_test.cpp
+  DEPS locstudio::report locstudio::project)

@@ -5,6 +5,14 @@
 
 #include <QFile>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "engine/core/published_output.h"
+
 #include "app/gui/recovery_store.h"
 #include "tests/testing/test_data.h"
 
@@ -36,6 +44,47 @@ TEST(RecoveryStoreTest, ProjectPathsWithIniSpecialCharactersReadBack) {
   }
   store.clear();
   EXPECT_FALSE(store.exists());
+}
+
+// SIGKILLed (in a forked child) right after each of its renames over an
+// older recovery set: load() gives the old set or the new one, never the
+// new map beside the old mask, and the next save leaves nothing behind.
+TEST(RecoveryStoreTest, KillAtEachRenameLeavesTheOldSetOrTheNewOne) {
+  testing::TempDir tmp;
+  const RecoveryStore store(QString::fromStdString(tmp.File("recovery")));
+  const OccupancyGrid old_map = SmallMap();
+  OccupancyGrid new_map = SmallMap(), new_mask = SmallMap();
+  new_map.Set(0, 0, 90);
+  new_mask.Set(0, 2, OccupancyGrid::kOccupied);
+  int trials = 0, olds = 0, news = 0;
+  for (long n = 1; n < 60; ++n) {
+    ASSERT_TRUE(store.save("/old/project.yaml", old_map, old_map, {}).ok());
+    const pid_t pid = fork();
+    if (pid == 0) {
+      KillAfterRenameForTesting(n);
+      ::_exit(store.save("/new/project.yaml", new_map, new_mask, {}).ok() ? 0 : 1);
+    }
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    if (!WIFSIGNALED(status)) break;
+    ++trials;
+    auto back = store.load();
+    ASSERT_TRUE(back.ok()) << "kill after rename " << n << ": " << back.status().message();
+    const bool is_old = back->project_path == "/old/project.yaml" && back->map.cells() == old_map.cells() &&
+                        back->mask.cells() == old_map.cells();
+    const bool is_new = back->project_path == "/new/project.yaml" && back->map.cells() == new_map.cells() &&
+                        back->mask.cells() == new_mask.cells();
+    EXPECT_TRUE(is_old || is_new) << "kill after rename " << n << ": a mixed recovery set";
+    olds += is_old;
+    news += is_new;
+  }
+  EXPECT_GE(trials, 5);
+  EXPECT_GT(olds, 0);
+  EXPECT_GT(news, 0);
+  ASSERT_TRUE(store.save("/new/project.yaml", new_map, new_mask, {}).ok());
+  for (const auto& e : std::filesystem::directory_iterator(tmp.path())) {
+    EXPECT_EQ(e.path().filename().string().rfind(".locstudio-", 0), std::string::npos) << e.path();
+  }
 }
 
 }  // namespace
