@@ -153,10 +153,10 @@ TEST(PublishKill, BuildMapLeavesTheOldPairOrTheNewOneAfterEveryKill) {
     if (tree[image] == new_tree.at("map.pgm") && yaml.find("resolution: 0.1") != std::string::npos) return "new";
     return "a mixed pair";
   };
-  const KillCounts c = KillAtEachRename(root / "old", work,
-                                        {"build-map", log, "--poses", "log", "--out", (work / "m/map.yaml").string(),
-                                         "--set", "mapping.resolution=0.1"},
-                                        check, 4, 1500);
+  const KillCounts c = KillAtEachRename(
+      root / "old", work,
+      {"build-map", log, "--poses", "log", "--out", (work / "m/map.yaml").string(), "--set", "mapping.resolution=0.1"},
+      check, 4, 1500);
   EXPECT_GE(c.trials, 4);
   EXPECT_GT(c.old_kept, 0);
   EXPECT_GT(c.new_complete, 0);
@@ -170,8 +170,11 @@ TEST(PublishKill, SimulateAndConvertLeaveOneDatasetAfterEveryKill) {
   const fs::path root(tmp.path());
   const std::string scenario = kCorridor + "/scenario.yaml";
   const auto sim = [&](const fs::path& out, const std::string& seed) {
-    return std::vector<std::string>{"simulate", scenario,     "--out", out.string(), "--seed", seed,
-                                    "--set",    "scenario.duration=4", "--set",      "camera.enabled=false"};
+    return std::vector<std::string>{"simulate", scenario,
+                                    "--out",    out.string(),
+                                    "--seed",   seed,
+                                    "--set",    "scenario.duration=4",
+                                    "--set",    "camera.enabled=false"};
   };
   ASSERT_EQ(Batch(sim(root / "old/ds", "5")), 0);
   ASSERT_EQ(Batch(sim(root / "new/ds", "6")), 0);
