@@ -25,7 +25,7 @@ struct ConvertArgs {
   std::string out;
   std::string from;
   std::string to;
-  double resolution_m = 0.05;
+  double resolution_m = 0.0;  // 0: not given (a bare map image needs it)
   std::string origin = "0,0,0";
 };
 
@@ -90,6 +90,11 @@ Status Convert(const ConvertArgs& a) {
         const auto y = f.size() == 3 ? ParseDouble(f[1]) : std::nullopt;
         const auto yaw = f.size() == 3 ? ParseDouble(f[2]) : std::nullopt;
         if (!x || !y || !yaw) return InvalidArgument("--origin: expected x,y,yaw, got '" + a.origin + "'");
+        if (!(a.resolution_m > 0.0)) {
+          return InvalidArgument("--resolution: " + a.in +
+                                 " is a bare map image, which does not say its resolution; give --resolution M "
+                                 "(m/cell)");
+        }
         meta.resolution_m = a.resolution_m;
         meta.origin = Pose2(*x, *y, *yaw);
         LS_ASSIGN_OR_RETURN(grid, ReadMapImage(a.in, meta));
@@ -103,8 +108,7 @@ Status Convert(const ConvertArgs& a) {
     }
     case FileFormat::kUnknown: break;
   }
-  std::error_code ec;
-  if (!std::filesystem::exists(a.in, ec)) return NotFound(a.in + ": no such file or folder");
+  LS_RETURN_IF_ERROR(CheckDetectable(a.in));
   return Unsupported(a.in + ": unrecognized input format; give --from");
 }
 
@@ -122,7 +126,7 @@ void RegisterConvert(CLI::App& app, int* exit_code) {
   cmd->add_option("output", args->out, "output file or folder")->required();
   cmd->add_option("--from", args->from, "input format, when detection is not enough");
   cmd->add_option("--to", args->to, "output format: carmen, native, tum, kitti, map, gt-points");
-  cmd->add_option("--resolution", args->resolution_m, "resolution of a bare map image, m/cell")
+  cmd->add_option("--resolution", args->resolution_m, "resolution of a bare map image, m/cell (required for one)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--origin", args->origin, "origin x,y,yaw of a bare map image");
   cmd->callback([args, exit_code] {

@@ -9,7 +9,8 @@ namespace locstudio::batch {
 
 enum ExitCode : int {
   kExitOk = 0,
-  kExitInputError = 1,   // an input file is missing, unreadable or malformed
+  kExitInputError = 1,   // an input file is missing, unreadable, malformed or too large, or its data cannot
+                         // give what was asked (no common time range, too few poses)
   kExitUsageError = 2,   // bad command line or parameter value
   kExitOutputError = 3,  // an output could not be written
   kExitInternalError = 4,
@@ -19,8 +20,10 @@ enum ExitCode : int {
 inline constexpr const char* kExitCodeHelp =
     "Exit codes:\n"
     "  0  success\n"
-    "  1  input error: a file is missing, unreadable or malformed (the message names file and line)\n"
-    "  2  usage error: unknown option, bad parameter value or out-of-range setting\n"
+    "  1  input error: a file is missing, unreadable, not a regular file, too large or malformed (the message "
+    "names file and line), or its data cannot give what was asked (e.g. no common time range to evaluate)\n"
+    "  2  usage error: unknown option, bad parameter value or out-of-range setting (e.g. an initial pose off "
+    "the map)\n"
     "  3  output error: an output file or folder could not be written\n"
     "  4  internal error\n"
     "  5  report --fail-on-regression: an accuracy metric is worse than the --compare report's by more than PCT\n";

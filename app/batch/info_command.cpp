@@ -188,8 +188,7 @@ Expected<ordered_json> Describe(const std::string& path, const InfoArgs& a) {
     }
     case FileFormat::kUnknown: break;
   }
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return NotFound(path + ": no such file or folder");
+  LS_RETURN_IF_ERROR(CheckDetectable(path));
   return Unsupported(path +
                      ": unrecognized format (supported: CARMEN logs, TUM RGB-D folders, locstudio datasets, "
                      "TUM/KITTI trajectories, map_server maps, ground-truth point CSVs)");

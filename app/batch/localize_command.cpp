@@ -160,8 +160,11 @@ int RunLocalize(const LocalizeArgs& a, const std::shared_ptr<const LocalizerRegi
     for (const auto& line : LostTrackSummary(a.pipeline, *pipeline_run.lost_track)) std::printf("%s\n", line.c_str());
   }
 
+  // The run succeeded; a log too short (or without the overlap) to evaluate
+  // leaves its metrics out, with a warning.
   if (!pipeline_run.evaluation_error.empty()) {
-    return Fail(InvalidArgument("evaluation: " + pipeline_run.evaluation_error));
+    std::fprintf(stderr, "locstudio-batch: warning: no metrics.json: evaluation: %s\n",
+                 pipeline_run.evaluation_error.c_str());
   }
   if (pipeline_run.evaluation) {
     const EvaluationResult& eval = *pipeline_run.evaluation;
@@ -177,10 +180,11 @@ int RunLocalize(const LocalizeArgs& a, const std::shared_ptr<const LocalizerRegi
 
 void RegisterLocalize(CLI::App& app, const BatchContext& context, int* exit_code) {
   auto args = std::make_shared<LocalizeArgs>();
-  CLI::App* cmd =
-      app.add_subcommand("localize",
-                         "Run a localization pipeline over a log (on a map) and write its trajectory (TUM), per-scan "
-                         "diagnostics (CSV) and, when the log has ground truth, metrics.json.");
+  CLI::App* cmd = app.add_subcommand(
+      "localize",
+      "Run a localization pipeline over a log (on a map) and write its trajectory (TUM), per-scan "
+      "diagnostics (CSV) and, when the log has ground truth, metrics.json (a run its ground truth cannot "
+      "evaluate, e.g. a one-scan log, still succeeds: no metrics.json, a warning on stderr).");
   cmd->add_option("log", args->log_path, "log (CARMEN, TUM RGB-D folder, locstudio dataset)")->required();
   cmd->add_option("--pipeline", args->pipeline, "mcl, amcl, emcl2 or lidar_odom")->required();
   cmd->add_option("--map", args->map_path, "map_server YAML");

@@ -26,6 +26,8 @@ int ExitCodeFor(const Status& status) {
   switch (status.code()) {
     case StatusCode::kOk: return kExitOk;
     case StatusCode::kInvalidArgument: return kExitUsageError;
+    case StatusCode::kUnreadable:  // an input we cannot read, or whose data cannot give what was asked
+    case StatusCode::kDataError: return kExitInputError;
     case StatusCode::kIoError: return kExitOutputError;
     case StatusCode::kInternal: return kExitInternalError;
     default: return kExitInputError;

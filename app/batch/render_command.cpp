@@ -3,7 +3,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 
 #include "app/batch/commands.h"
@@ -42,7 +44,18 @@ Expected<std::pair<int, int>> ParseSize(const std::string& text) {
   return InvalidArgument("--size: expected WxH with 16..16384 pixels a side, got '" + text + "'");
 }
 
+bool EndsWithPng(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  return ext == ".png" || ext == ".PNG";
+}
+
 int RunRender(const RenderArgs& a, const std::shared_ptr<const LocalizerRegistry>& registry) {
+  if (!EndsWithPng(a.out)) {
+    return Fail(InvalidArgument("--out: render writes PNG images; name the file .png, got '" + a.out + "'"));
+  }
+  if (!std::isfinite(a.time_s) || (a.time_s < 0.0 && a.time_s != -1.0)) {
+    return Fail(InvalidArgument("--time: expected seconds >= 0 from the log's start, got " + std::to_string(a.time_s)));
+  }
   auto size = ParseSize(a.size);
   if (!size.ok()) return Fail(size.status());
   auto layers = MapLayers::Parse(a.layers);
@@ -101,7 +114,7 @@ void RegisterRender(CLI::App& app, const BatchContext& context, int* exit_code) 
       "Render a map (map_server YAML) or a project (its map, ground truth, ground-truth points and, for "
       "the trajectories and particles layers, every pipeline's run) to a PNG, offscreen.");
   cmd->add_option("input", args->input, "map_server YAML or project.yaml")->required();
-  cmd->add_option("--out", args->out, "output PNG")->required();
+  cmd->add_option("--out", args->out, "output PNG (the name must end in .png)")->required();
   cmd->add_option("--size", args->size, "image size WxH in pixels")->capture_default_str();
   cmd->add_option("--layers", args->layers, "comma list of grid, trajectories, gt_points, particles, scan, people")
       ->capture_default_str();

@@ -91,7 +91,8 @@ void RegisterSimulate(CLI::App& app, int* exit_code) {
       "write a locstudio dataset folder. Presets are in projects/*/scenario.yaml.");
   cmd->add_option("scenario", args->scenario_path, "scenario YAML")->required();
   cmd->add_option("--out", args->out_dir, "output dataset folder")->required();
-  cmd->add_option("--seed", args->seed, "random seed (overrides the scenario's)");
+  cmd->add_option("--seed", args->seed, "random seed 0..2147483647 (overrides the scenario's scenario.seed)")
+      ->check(CLI::Range(0, 2147483647));
   cmd->add_option("--set", args->sets, "override a parameter, e.g. --set lidar.range_sigma=0.02");
   cmd->add_option("--png-compression", args->png_compression,
                   "zlib level of the camera images: 0 = stored (fastest, default) .. 9")

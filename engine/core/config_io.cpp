@@ -147,7 +147,7 @@ Status LoadConfigYamlText(std::string_view yaml_text, const std::string& source,
 }
 
 Status LoadConfigYamlFile(const std::string& path, std::vector<ConfigView>& views, bool allow_unknown_sections) {
-  LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path));
+  LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path, kMaxConfigFileBytes));
   return LoadConfigYamlText(text, path, views, allow_unknown_sections);
 }
 

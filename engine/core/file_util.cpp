@@ -1,27 +1,94 @@
 #include "engine/core/file_util.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 namespace locstudio {
 
-Expected<std::string> ReadFileToString(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return NotFound(path + ": no such file");
-  if (std::filesystem::is_directory(path, ec)) return IoError(path + ": is a directory, expected a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return IoError(path + ": cannot open for reading: " + std::strerror(errno));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return IoError(path + ": read failed");
-  return ss.str();
+namespace {
+
+const char* FileTypeName(const struct stat& st) {
+  if (S_ISDIR(st.st_mode)) return "a directory";
+  if (S_ISFIFO(st.st_mode)) return "a FIFO";
+  if (S_ISCHR(st.st_mode)) return "a character device";
+  if (S_ISBLK(st.st_mode)) return "a block device";
+  if (S_ISSOCK(st.st_mode)) return "a socket";
+  return "not a regular file";
+}
+
+// Opens `path` for reading after the checks of CheckInputFile; returns the
+// descriptor, or -1 with *status set.
+int OpenInputFile(const std::string& path, Status* status) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    *status = errno == ENOENT ? NotFound(path + ": no such file")
+                              : Unreadable(path + ": cannot read: " + std::strerror(errno));
+    return -1;
+  }
+  if (S_ISDIR(st.st_mode)) {
+    *status = Unreadable(path + ": is a directory, expected a file");
+    return -1;
+  }
+  if (!S_ISREG(st.st_mode)) {
+    *status = Unreadable(path + ": is " + FileTypeName(st) + ", expected a regular file");
+    return -1;
+  }
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) *status = Unreadable(path + ": cannot open for reading: " + std::strerror(errno));
+  return fd;
+}
+
+}  // namespace
+
+std::string ByteSizeText(std::size_t bytes) {
+  if (bytes >= (std::size_t{1} << 30) && bytes % (std::size_t{1} << 30) == 0) {
+    return std::to_string(bytes >> 30) + " GiB";
+  }
+  if (bytes >= (std::size_t{1} << 20) && bytes % (std::size_t{1} << 20) == 0) {
+    return std::to_string(bytes >> 20) + " MiB";
+  }
+  return std::to_string(bytes) + " bytes";
+}
+
+Status CheckInputFile(const std::string& path) {
+  Status status;
+  const int fd = OpenInputFile(path, &status);
+  if (fd >= 0) ::close(fd);
+  return status;
+}
+
+Expected<std::string> ReadFileToString(const std::string& path, std::size_t max_bytes) {
+  Status status;
+  const int fd = OpenInputFile(path, &status);
+  if (fd < 0) return status;
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && static_cast<unsigned long long>(st.st_size) > max_bytes) {
+    ::close(fd);
+    return Unreadable(path + ": larger than " + ByteSizeText(max_bytes));
+  }
+  // Read up to one byte past the limit: the size on disk may change meanwhile.
+  std::string content;
+  char buf[1 << 16];
+  while (content.size() <= max_bytes) {
+    const ssize_t n = ::read(fd, buf, sizeof(buf));
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const std::string err = std::strerror(errno);
+      ::close(fd);
+      return Unreadable(path + ": read failed: " + err);
+    }
+    if (n == 0) break;
+    content.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  if (content.size() > max_bytes) return Unreadable(path + ": larger than " + ByteSizeText(max_bytes));
+  return content;
 }
 
 Status WriteFileAtomic(const std::string& path, std::string_view content) {

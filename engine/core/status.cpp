@@ -8,6 +8,8 @@ const char* StatusCodeName(StatusCode code) {
     case StatusCode::kInvalidArgument: return "invalid argument";
     case StatusCode::kParseError: return "parse error";
     case StatusCode::kNotFound: return "not found";
+    case StatusCode::kUnreadable: return "cannot read input";
+    case StatusCode::kDataError: return "data error";
     case StatusCode::kIoError: return "i/o error";
     case StatusCode::kUnsupported: return "unsupported";
     case StatusCode::kCancelled: return "cancelled";

@@ -17,7 +17,9 @@ enum class StatusCode {
   kInvalidArgument,  // a parameter or option is wrong
   kParseError,       // a file's content is malformed
   kNotFound,         // a file or key does not exist
-  kIoError,          // reading or writing failed
+  kUnreadable,       // an input exists but cannot be read: not a regular file, no permission, too large
+  kDataError,        // the inputs are well-formed but cannot give what was asked (too few poses, no overlap)
+  kIoError,          // writing an output failed
   kUnsupported,      // valid input we do not handle
   kCancelled,        // the caller's CancelToken fired
   kInternal,
@@ -45,6 +47,8 @@ class [[nodiscard]] Status {
 
 inline Status InvalidArgument(std::string m) { return {StatusCode::kInvalidArgument, std::move(m)}; }
 inline Status NotFound(std::string m) { return {StatusCode::kNotFound, std::move(m)}; }
+inline Status Unreadable(std::string m) { return {StatusCode::kUnreadable, std::move(m)}; }
+inline Status DataError(std::string m) { return {StatusCode::kDataError, std::move(m)}; }
 inline Status IoError(std::string m) { return {StatusCode::kIoError, std::move(m)}; }
 inline Status Unsupported(std::string m) { return {StatusCode::kUnsupported, std::move(m)}; }
 inline Status Cancelled(std::string m = "cancelled") { return {StatusCode::kCancelled, std::move(m)}; }

@@ -64,7 +64,7 @@ Expected<AlignmentResult> Align(const std::vector<Eigen::Vector3d>& gt, const st
     return InvalidArgument("alignment needs as many estimated as ground-truth positions, got " +
                            std::to_string(est.size()) + " and " + std::to_string(gt.size()));
   }
-  if (gt.empty()) return InvalidArgument("alignment needs at least one position pair, got none");
+  if (gt.empty()) return DataError("alignment needs at least one position pair, got none");
   AlignmentResult result;
   result.points_used = gt.size();
   switch (mode) {
@@ -73,7 +73,7 @@ Expected<AlignmentResult> Align(const std::vector<Eigen::Vector3d>& gt, const st
     case AlignMode::kSim3: {
       const Similarity<3> sim = Umeyama<3>(gt, est, mode == AlignMode::kSim3);
       if (mode == AlignMode::kSim3 && !(sim.est_variance > 0.0 && sim.scale > 0.0 && std::isfinite(sim.scale))) {
-        return InvalidArgument("sim3 alignment needs estimated positions that are not all at one point");
+        return DataError("sim3 alignment needs estimated positions that are not all at one point");
       }
       result.T_gt_est = Pose3(Eigen::Quaterniond(sim.rotation), sim.translation);
       result.scale = sim.scale;

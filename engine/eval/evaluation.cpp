@@ -80,15 +80,15 @@ Expected<AteResult> ComputeAte(const Trajectory& gt_in, const Trajectory& est_in
   const Trajectory gt = tum_compat::LastPosePerStamp(gt_in);
   const Trajectory est = tum_compat::LastPosePerStamp(est_in);
   LS_ASSIGN_OR_RETURN(const AlignMode mode, ParseAlignMode(config.align));
-  if (gt.empty()) return InvalidArgument("ATE: the ground-truth trajectory" + Named(gt) + " is empty");
-  if (est.empty()) return InvalidArgument("ATE: the estimated trajectory" + Named(est) + " is empty");
+  if (gt.empty()) return DataError("ATE: the ground-truth trajectory" + Named(gt) + " is empty");
+  if (est.empty()) return DataError("ATE: the estimated trajectory" + Named(est) + " is empty");
 
   // 1. Associate stamps (associate.py).
   const std::vector<AssociatedPair> pairs = Associate(gt, est, {config.max_difference_s, config.offset_s});
   if (pairs.empty()) {
-    return InvalidArgument("ATE: no pose of the estimate" + Named(est) + " is within " +
-                           std::to_string(config.max_difference_s) + " s of a pose of the ground truth" + Named(gt) +
-                           " (same clock? see evaluate.offset)");
+    return DataError("ATE: no pose of the estimate" + Named(est) + " is within " +
+                     std::to_string(config.max_difference_s) + " s of a pose of the ground truth" + Named(gt) +
+                     " (same clock? see evaluate.offset)");
   }
 
   // 2. Align the estimate onto the ground truth (Umeyama; evaluate_ate.py's align()).

@@ -13,8 +13,8 @@ constexpr double kRadToDeg = 180.0 / M_PI;
 Expected<GtPointsResult> ComputeGtPointErrors(const std::vector<GroundTruthPoint>& points, const Trajectory& est,
                                               const EvaluationConfig& config) {
   LS_RETURN_IF_ERROR(ValidateConfig(config, "evaluate"));
-  if (points.empty()) return InvalidArgument("ground-truth points: none given");
-  if (est.empty()) return InvalidArgument("ground-truth points: the estimated trajectory is empty");
+  if (points.empty()) return DataError("ground-truth points: none given");
+  if (est.empty()) return DataError("ground-truth points: the estimated trajectory is empty");
   const Duration max_difference = SecondsToStamp(config.gt_point_max_difference_s);
 
   GtPointsResult r;
@@ -47,9 +47,9 @@ Expected<GtPointsResult> ComputeGtPointErrors(const std::vector<GroundTruthPoint
     r.points.push_back(std::move(e));
   }
   if (r.matched == 0) {
-    return InvalidArgument("ground-truth points: none of the " + std::to_string(points.size()) +
-                           " points has an estimated pose within " + std::to_string(config.gt_point_max_difference_s) +
-                           " s of its stamp (evaluate.gt_point_max_difference)");
+    return DataError("ground-truth points: none of the " + std::to_string(points.size()) +
+                     " points has an estimated pose within " + std::to_string(config.gt_point_max_difference_s) +
+                     " s of its stamp (evaluate.gt_point_max_difference)");
   }
   const auto n = static_cast<double>(r.matched);
   r.rmse_x_m = std::sqrt(sum_x / n);

@@ -69,9 +69,8 @@ Expected<RpeResult> ComputeRpe(const Trajectory& gt_in, const Trajectory& est_in
   // One pose per stamp, the last, as the script's dicts keep them.
   const Trajectory gt = tum_compat::LastPosePerStamp(gt_in);
   const Trajectory est = tum_compat::LastPosePerStamp(est_in);
-  if (gt.size() < 2)
-    return InvalidArgument("RPE needs at least 2 ground-truth poses, got " + std::to_string(gt.size()));
-  if (est.size() < 2) return InvalidArgument("RPE needs at least 2 estimated poses, got " + std::to_string(est.size()));
+  if (gt.size() < 2) return DataError("RPE needs at least 2 ground-truth poses, got " + std::to_string(gt.size()));
+  if (est.size() < 2) return DataError("RPE needs at least 2 estimated poses, got " + std::to_string(est.size()));
 
   // The script's --scale: for sim3, the scale of the ATE alignment.
   double scale = 1.0;
@@ -106,9 +105,9 @@ Expected<RpeResult> ComputeRpe(const Trajectory& gt_in, const Trajectory& est_in
     r.rotation_errors_deg.push_back(error.RotationAngle() * kRadToDeg);
   }
   if (r.stamps.empty()) {
-    return InvalidArgument("RPE: no pose pair " + std::to_string(config.rpe_delta) + " " + config.rpe_delta_unit +
-                           " apart has ground-truth poses within " + std::to_string(max_gt_gap) +
-                           " s (2 x the median ground-truth period) of both its stamps");
+    return DataError("RPE: no pose pair " + std::to_string(config.rpe_delta) + " " + config.rpe_delta_unit +
+                     " apart has ground-truth poses within " + std::to_string(max_gt_gap) +
+                     " s (2 x the median ground-truth period) of both its stamps");
   }
   r.pairs = r.stamps.size();
   r.translation_m = ComputeStats(r.translation_errors_m);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "engine/core/file_util.h"
 #include "engine/core/parse.h"
 #include "engine/io/carmen_log.h"
 #include "engine/io/native_dataset.h"
@@ -95,6 +96,13 @@ FileFormat DetectFileFormat(const std::string& path) {
   return DetectTextFormat(path);
 }
 
+Status CheckDetectable(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) return Status::Ok();
+  if (!fs::exists(path, ec)) return NotFound(path + ": no such file or folder");
+  return CheckInputFile(path);
+}
+
 Expected<SensorLog> LoadSensorLog(const std::string& path, FileFormat format) {
   if (format == FileFormat::kUnknown) format = DetectFileFormat(path);
   switch (format) {
@@ -103,8 +111,7 @@ Expected<SensorLog> LoadSensorLog(const std::string& path, FileFormat format) {
     case FileFormat::kNativeDataset: return ReadNativeDataset(path);
     default: break;
   }
-  std::error_code ec;
-  if (!fs::exists(path, ec)) return NotFound(path + ": no such file or folder");
+  LS_RETURN_IF_ERROR(CheckDetectable(path));
   return Unsupported(path +
                      ": not a sensor log (expected a CARMEN log, a TUM RGB-D folder or a locstudio dataset "
                      "folder; detected: " +
@@ -139,8 +146,7 @@ Expected<Trajectory> LoadTrajectory(const std::string& path, FileFormat format) 
       return t;
     }
     default: {
-      std::error_code ec;
-      if (!fs::exists(path, ec)) return NotFound(path + ": no such file");
+      LS_RETURN_IF_ERROR(CheckDetectable(path));
       return Unsupported(path +
                          ": not a trajectory (expected TUM 't tx ty tz qx qy qz qw' lines, KITTI 3x4 "
                          "poses, or a log with ground truth; detected: " +

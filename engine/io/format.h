@@ -34,6 +34,11 @@ std::vector<std::string> FileFormatNames();
 // Looks at the first lines of the file (decompressing gzip) or the folder's
 // contents. Never fails: unreadable or unrecognized input is kUnknown.
 FileFormat DetectFileFormat(const std::string& path);
+// Why DetectFileFormat could not look inside `path`: NotFound when it does
+// not exist, Unreadable when it is not a folder or a regular file that can be
+// opened (a FIFO, a device, no permission). OK when it could read it, so an
+// unknown format means the content is not one we know.
+Status CheckDetectable(const std::string& path);
 
 // Reads any log-like input (CARMEN, TUM RGB-D folder, native dataset).
 Expected<SensorLog> LoadSensorLog(const std::string& path, FileFormat format = FileFormat::kUnknown);

@@ -332,9 +332,7 @@ Expected<MapServerMetadata> ParseYaml(const std::string& text, const std::string
 }  // namespace
 
 Expected<OccupancyGrid> ReadMapServerMap(const std::string& yaml_path, MapServerMetadata* metadata_out) {
-  LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(yaml_path));
-  if (text.size() > kMaxYamlBytes)
-    return ParseError(yaml_path, 0, "too large for a map YAML (" + std::to_string(text.size()) + " bytes)");
+  LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(yaml_path, kMaxYamlBytes));
   long image_line = 0;
   LS_ASSIGN_OR_RETURN(const MapServerMetadata md, ParseYaml(text, yaml_path, &image_line));
   const std::filesystem::path image(md.image);

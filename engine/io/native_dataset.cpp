@@ -242,7 +242,7 @@ Expected<SensorLog> ReadNativeDataset(const std::string& folder, const ProgressF
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return NotFound(folder + ": no such folder (expected a locstudio dataset)");
   const std::string yaml_path = (dir / nl::kYamlFile).string();
-  LS_ASSIGN_OR_RETURN(const std::string yaml, ReadFileToString(yaml_path));
+  LS_ASSIGN_OR_RETURN(const std::string yaml, ReadFileToString(yaml_path, kMaxConfigFileBytes));
   LS_ASSIGN_OR_RETURN(const NativeDatasetHeader header, ParseNativeDatasetYaml(yaml, yaml_path));
 
   // One stream per file, in merge rank order.

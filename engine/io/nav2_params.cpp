@@ -147,7 +147,7 @@ void Restore(ConfigView& view, const std::vector<std::string>& values) {
 }  // namespace
 
 bool IsNav2ParamsFile(const std::string& path) {
-  auto text = ReadFileToString(path);
+  auto text = ReadFileToString(path, kMaxConfigFileBytes);
   if (!text.ok()) return false;
   try {
     const YAML::Node root = YAML::Load(*text);
@@ -187,7 +187,7 @@ Status LoadNav2AmclParamsText(std::string_view text, const std::string& source, 
 }
 
 Status LoadNav2AmclParams(const std::string& path, ConfigView& amcl, std::vector<std::string>* ignored) {
-  LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path));
+  LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path, kMaxConfigFileBytes));
   return LoadNav2AmclParamsText(text, path, amcl, ignored);
 }
 

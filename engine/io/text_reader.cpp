@@ -4,18 +4,19 @@
 
 #include <filesystem>
 
+#include "engine/core/file_util.h"
+
 namespace locstudio {
 
 Expected<std::unique_ptr<TextReader>> TextReader::Open(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return NotFound(path + ": no such file");
-  if (std::filesystem::is_directory(path, ec)) return IoError(path + ": is a directory, expected a file");
+  LS_RETURN_IF_ERROR(CheckInputFile(path));
   gzFile gz = gzopen(path.c_str(), "rb");
-  if (gz == nullptr) return IoError(path + ": cannot open for reading");
+  if (gz == nullptr) return Unreadable(path + ": cannot open for reading");
   gzbuffer(gz, 1 << 17);
   std::unique_ptr<TextReader> r(new TextReader());
   r->gz_ = gz;
   r->path_ = path;
+  std::error_code ec;
   r->file_size_ = static_cast<long long>(std::filesystem::file_size(path, ec));
   return r;
 }
@@ -49,6 +50,10 @@ bool TextReader::NextLine(std::string* line) {
     return false;
   }
   if (!got_any) return false;
+  if (line_number_ >= kMaxLines) {
+    status_ = Unreadable(path_ + ": larger than " + std::to_string(kMaxLines) + " lines");
+    return false;
+  }
   ++line_number_;
   while (!line->empty() && (line->back() == '\n' || line->back() == '\r')) line->pop_back();
   return true;

@@ -19,7 +19,8 @@ class TextReader {
 
   // Reads the next line without its '\n' (and '\r'). Returns false at end of
   // file or on a read error (then status() says which). Lines longer than
-  // kMaxLineBytes are an error, not a memory blow-up.
+  // kMaxLineBytes, and more than kMaxLines lines (a small .gz can expand to
+  // gigabytes), are an error, not a memory blow-up.
   bool NextLine(std::string* line);
   long line_number() const { return line_number_; }  // 1-based, of the last line read
   const std::string& path() const { return path_; }
@@ -30,6 +31,9 @@ class TextReader {
   Status Error(const std::string& what) const { return ParseError(path_, line_number_, what); }
 
   static constexpr std::size_t kMaxLineBytes = 64u << 20;
+  // Seven times the lines of a one-hour simulated dataset's largest file
+  // (imu.csv at 200 Hz); a log of more would not fit in memory anyway.
+  static constexpr long kMaxLines = 5'000'000;
 
  private:
   TextReader() = default;

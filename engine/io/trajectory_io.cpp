@@ -4,9 +4,11 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "engine/core/file_util.h"
@@ -22,6 +24,12 @@ constexpr std::size_t kTumValues = 8;
 constexpr std::size_t kKittiValues = 12;
 constexpr Duration kKittiDefaultPeriod = kNanosPerSecond / 10;  // 10 Hz, the KITTI camera rate
 constexpr double kMaxOrthonormalityError = 1e-3;
+// Two lines with one stamp: the TUM benchmark's own ground truth has a few,
+// their poses a millimetre apart (stamps printed to 0.1 ms at 100 Hz); the
+// later one is kept, as associate.py does. Farther apart, the file holds two
+// trajectories or a bad clock, and the evaluation would be meaningless.
+constexpr double kDuplicateStampTolerance_m = 0.05;
+constexpr double kDuplicateStampTolerance_rad = 0.05;
 
 // A token as shown in an error message: at most 32 characters, control and
 // non-ASCII bytes replaced, so a garbled file still gives a readable message.
@@ -63,6 +71,31 @@ std::string StampText(Timestamp stamp) {
   if (s.back() == '.') s += '0';
   return s;
 }
+
+// Poses of one stamp: an error naming both lines when they disagree.
+class DuplicateStamps {
+ public:
+  Status Check(const TextReader& reader, Timestamp stamp, const Pose3& pose) {
+    const auto [it, inserted] = first_.try_emplace(stamp, First{reader.line_number(), pose});
+    if (inserted) return Status::Ok();
+    const Pose3 d = it->second.pose.Inverse() * pose;
+    const double dt = d.translation().norm(), dr = d.RotationAngle();
+    if (dt <= kDuplicateStampTolerance_m && dr <= kDuplicateStampTolerance_rad) return Status::Ok();
+    char what[200];
+    std::snprintf(what, sizeof what,
+                  "timestamp %s is also on line %ld with a pose %.3f m and %.1f deg away; a trajectory has one pose "
+                  "per stamp",
+                  StampText(stamp).c_str(), it->second.line, dt, dr * 180.0 / M_PI);
+    return reader.Error(what);
+  }
+
+ private:
+  struct First {
+    long line;
+    Pose3 pose;
+  };
+  std::unordered_map<Timestamp, First> first_;
+};
 
 // Normalizes q; fails for a zero quaternion. Scales by the largest component
 // first so that 1e-300 or 1e300 components do not underflow or overflow.
@@ -116,6 +149,7 @@ Expected<std::vector<Timestamp>> ReadTimes(const std::string& times_path) {
 Expected<Trajectory> ReadTumTrajectory(const std::string& path) {
   LS_ASSIGN_OR_RETURN(std::unique_ptr<TextReader> reader, TextReader::Open(path));
   std::vector<StampedPose> poses;
+  DuplicateStamps duplicates;
   std::string line;
   while (reader->NextLine(&line)) {
     if (!IsContentLine(line)) continue;
@@ -129,6 +163,7 @@ Expected<Trajectory> ReadTumTrajectory(const std::string& path) {
     const auto q = NormalizedQuaternion(v[3], v[4], v[5], v[6]);
     if (!q) return reader->Error("expected a rotation quaternion 'qx qy qz qw', got the zero quaternion");
     poses.push_back({*stamp, Pose3(*q, Eigen::Vector3d(v[0], v[1], v[2]))});
+    LS_RETURN_IF_ERROR(duplicates.Check(*reader, *stamp, poses.back().pose));
   }
   LS_RETURN_IF_ERROR(reader->status());
   if (poses.empty()) return ParseError(path, 0, "expected poses 'timestamp tx ty tz qx qy qz qw', found none");

@@ -165,7 +165,7 @@ Expected<std::vector<ParameterSet>> ReadParameterSets(const std::string& path,
                                                       const LocalizerRegistry& registry) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return std::vector<ParameterSet>{};
-  LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path));
+  LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path, kMaxConfigFileBytes));
   return ParseParameterSets(text, path, pipelines, registry);
 }
 

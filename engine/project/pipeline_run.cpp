@@ -2,6 +2,7 @@
 
 #include "engine/project/pipeline_run.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include "engine/core/config_io.h"
@@ -20,9 +21,32 @@ Expected<InitialPose> ParseInitialPose(const std::string& text, const Trajectory
   if (f.size() == 3) {
     const auto x = ParseDouble(TrimWhitespace(f[0])), y = ParseDouble(TrimWhitespace(f[1])),
                yaw = ParseDouble(TrimWhitespace(f[2]));
-    if (x && y && yaw) return InitialPose::At(Pose2(*x, *y, *yaw));
+    if (x && y && yaw && std::isfinite(*x) && std::isfinite(*y) && std::isfinite(*yaw)) {
+      return InitialPose::At(Pose2(*x, *y, *yaw));
+    }
   }
   return InvalidArgument(what + ": expected gt, global or x,y,yaw (metres, radians), got '" + text + "'");
+}
+
+Status CheckInitialPoseInMap(const InitialPose& init, const OccupancyGrid* map, const std::string& what) {
+  if (init.global) return Status::Ok();
+  const Eigen::Vector2d p = init.T_map_base.translation();
+  char where[96];
+  std::snprintf(where, sizeof where, "(%g, %g)", p.x(), p.y());
+  if (map == nullptr || map->empty()) {
+    if (std::abs(p.x()) <= kMaxCoordinate_m && std::abs(p.y()) <= kMaxCoordinate_m) return Status::Ok();
+    return InvalidArgument(what + ": the initial position " + where + " is more than 1e5 m from the origin");
+  }
+  // In the grid's frame the map spans [0, width * res] x [0, height * res].
+  const Eigen::Vector2d q = map->origin().Inverse() * p;
+  const double w = map->width() * map->resolution(), h = map->height() * map->resolution();
+  const double m = kInitialPoseMargin_m;
+  if (q.x() >= -m && q.y() >= -m && q.x() <= w + m && q.y() <= h + m) return Status::Ok();
+  const Eigen::Vector2d lo = map->origin() * Eigen::Vector2d(0, 0), hi = map->origin() * Eigen::Vector2d(w, h);
+  char span[160];
+  std::snprintf(span, sizeof span, "(%g, %g) .. (%g, %g)", lo.x(), lo.y(), hi.x(), hi.y());
+  return InvalidArgument(what + ": the initial position " + where + " is outside the map " + span + " by more than " +
+                         std::to_string(static_cast<int>(m)) + " m");
 }
 
 std::string InitialPoseText(const InitialPose& init) {
@@ -78,6 +102,7 @@ Expected<PipelineRun> RunPipelineOnLog(const LocalizerRegistry& registry, const 
   PipelineRun out;
   out.spec = spec;
   LS_ASSIGN_OR_RETURN(out.initial, ParseInitialPose(spec.init, gt, spec.name + ".init"));
+  LS_RETURN_IF_ERROR(CheckInitialPoseInMap(out.initial, inputs.map.get(), spec.name + ".init"));
   out.params_yaml = ConfigToYaml(factory->Parameters(), /*with_comments=*/false);
   LS_ASSIGN_OR_RETURN(auto localizer, factory->Create(inputs.map, spec.seed));
   LS_ASSIGN_OR_RETURN(out.run,

@@ -27,6 +27,12 @@ namespace locstudio {
 // "global", "x,y,yaw" (metres, radians), or empty: gt when there is ground
 // truth, else global. `what` prefixes error messages ("--init").
 Expected<InitialPose> ParseInitialPose(const std::string& text, const Trajectory& gt, const std::string& what = "init");
+// A given initial pose lies on the map, or within kInitialPoseMargin_m of
+// it; without a map, within kMaxCoordinate_m of the origin. `what` prefixes
+// the message ("--init").
+inline constexpr double kInitialPoseMargin_m = 5.0;
+inline constexpr double kMaxCoordinate_m = 1e5;
+Status CheckInitialPoseInMap(const InitialPose& init, const OccupancyGrid* map, const std::string& what);
 // "gt", "global" or "x,y,yaw" for an initial pose.
 std::string InitialPoseText(const InitialPose& init);
 

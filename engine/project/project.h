@@ -125,6 +125,7 @@ struct ProjectLines {
   long evaluate = 0;
   long lost_track = 0;
   long report = 0;
+  long pipelines = 0;
 };
 
 struct Project {

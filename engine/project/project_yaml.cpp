@@ -191,6 +191,7 @@ class ProjectReader {
                 project.lines.report = YamlLine(k);
                 return Flat(v, "report", project.report);
               } else if (key == "pipelines") {
+                project.lines.pipelines = YamlLine(k);
                 return Pipelines(v, project);
               } else {
                 return Error(k,
@@ -233,7 +234,7 @@ Expected<Project> Project::Parse(std::string_view yaml_text, const std::string& 
 }
 
 Expected<Project> Project::Load(const std::string& path, const LocalizerRegistry& registry) {
-  LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path));
+  LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path, kMaxConfigFileBytes));
   return Parse(text, path, registry);
 }
 

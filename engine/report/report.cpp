@@ -357,12 +357,24 @@ Expected<ReportSummary> WriteProjectReport(const std::string& project_path,
                                            const ProgressFn& progress, const CancelToken& cancel) {
   const auto t0 = Clock::now();
   LS_ASSIGN_OR_RETURN(Project project, Project::Load(project_path, *registry));
+  // A project without pipelines is a studio's start; a report of one would be empty.
+  if (project.pipelines.empty()) {
+    return ParseError(project_path, project.lines.pipelines,
+                      "pipelines: the report needs at least one pipeline, got none");
+  }
   if (!request.param_set.empty()) {
     LS_RETURN_IF_ERROR(ApplyParameterSetFromFile(request.param_set, *registry, &project));
   }
   ProgressFn open_progress;
   if (progress) open_progress = [&](double f, std::string_view stage) { progress(0.1 * f, stage); };
   LS_ASSIGN_OR_RETURN(auto session, Session::Open(std::move(project), std::move(registry), {}, open_progress, cancel));
+  // Every run's start on the map before any runs: a report of a run that
+  // cannot start would say nothing.
+  for (const auto& spec : session->project().pipelines) {
+    const std::string what = project_path + ": pipelines." + spec.name + ".init";
+    LS_ASSIGN_OR_RETURN(const InitialPose init, ParseInitialPose(spec.init, session->ground_truth(), what));
+    LS_RETURN_IF_ERROR(CheckInitialPoseInMap(init, session->map().get(), what));
+  }
   const double open_s = Since(t0);
   ProgressFn rest;
   if (progress) rest = [&](double f, std::string_view stage) { progress(0.1 + 0.9 * f, stage); };

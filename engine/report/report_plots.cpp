@@ -97,9 +97,14 @@ void AddErrorPlots(std::vector<NamedPlot>& out, const std::vector<const Pipeline
   if (!rpe.series.empty()) out.push_back({"rpe_over_time", "errors", std::move(rpe)});
 }
 
-// Ground-truth points: |error| in x, y and heading at each point, one bar per run.
+// Ground-truth points: |error| in x, y and heading at each point, one bar per
+// run; past kMaxBarPoints points, markers over the point's time instead (a
+// bar chart's category axis costs time quadratic in its categories, and
+// thousands of bars are no longer readable).
+constexpr std::size_t kMaxBarPoints = 200;
+
 void AddGtPointPlots(std::vector<NamedPlot>& out, const std::vector<GroundTruthPoint>& points,
-                     const std::vector<const PipelineRun*>& runs) {
+                     const std::vector<const PipelineRun*>& runs, Timestamp start) {
   if (points.empty()) return;
   struct Axis {
     const char* stem;
@@ -113,9 +118,13 @@ void AddGtPointPlots(std::vector<NamedPlot>& out, const std::vector<GroundTruthP
       {"gt_points_yaw", "Heading error at each ground-truth point", "deg",
        [](const GtPointError& e) { return e.dyaw_deg; }},
   };
+  const bool as_bars = points.size() <= kMaxBarPoints;
   for (const Axis& axis : axes) {
-    PlotSpec bars = Spec(PlotKind::kBars, axis.title, "ground-truth point", "", "|error|", axis.unit);
-    for (const auto& p : points) bars.categories.push_back(p.name);
+    PlotSpec plot = as_bars ? Spec(PlotKind::kBars, axis.title, "ground-truth point", "", "|error|", axis.unit)
+                            : Spec(PlotKind::kScatter, axis.title, "time of the point", "s", "|error|", axis.unit);
+    if (as_bars) {
+      for (const auto& p : points) plot.categories.push_back(p.name);
+    }
     for (std::size_t i = 0; i < runs.size(); ++i) {
       if (runs[i] == nullptr || !runs[i]->evaluation || !runs[i]->evaluation->gt_points) continue;
       const auto& errors = runs[i]->evaluation->gt_points->points;
@@ -123,10 +132,14 @@ void AddGtPointPlots(std::vector<NamedPlot>& out, const std::vector<GroundTruthP
       Series s;
       s.name = runs[i]->spec.name;
       s.color = RunColor(i);
-      for (const auto& e : errors) s.y.push_back(e.matched ? std::abs(axis.get(e)) : 0.0);
-      bars.series.push_back(std::move(s));
+      for (const auto& e : errors) {
+        if (!as_bars && !e.matched) continue;
+        if (!as_bars) s.x.push_back(StampToSeconds(e.stamp - start));
+        s.y.push_back(e.matched ? std::abs(axis.get(e)) : 0.0);
+      }
+      plot.series.push_back(std::move(s));
     }
-    if (!bars.series.empty()) out.push_back({axis.stem, "gt_points", std::move(bars)});
+    if (!plot.series.empty()) out.push_back({axis.stem, "gt_points", std::move(plot)});
   }
 }
 
@@ -138,7 +151,7 @@ std::vector<NamedPlot> BuildReportPlots(const Session& session, const std::vecto
   std::vector<NamedPlot> out;
   const Timestamp start = session.log().empty() ? 0 : session.log().StartStamp();
   AddErrorPlots(out, runs, start);
-  AddGtPointPlots(out, session.gt_points(), runs);
+  AddGtPointPlots(out, session.gt_points(), runs, start);
   AddHealth(out, runs, start, "health_ess", "Effective sample size", "ESS", "particles",
             [](const StepDiagnostics& d) { return d.ess; });
   AddHealth(out, runs, start, "health_particles", "Particle count", "particles", "",

@@ -48,7 +48,7 @@ Expected<std::string> HashFile(const std::string& path) {
     in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
     sha.Update(std::string_view(buf.data(), static_cast<std::size_t>(in.gcount())));
   }
-  if (in.bad()) return IoError(path + ": read error while hashing");
+  if (in.bad()) return Unreadable(path + ": read error while hashing");
   return sha.HexDigest();
 }
 
@@ -69,7 +69,7 @@ Expected<std::string> Sha256OfPath(const std::string& path) {
        it.increment(ec)) {
     if (it->is_regular_file(ec)) files.push_back(fs::relative(it->path(), path, ec).generic_string());
   }
-  if (ec) return IoError(path + ": cannot list for hashing: " + ec.message());
+  if (ec) return Unreadable(path + ": cannot list for hashing: " + ec.message());
   std::sort(files.begin(), files.end());
   Sha256 sha;
   for (const auto& f : files) {

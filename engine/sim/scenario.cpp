@@ -231,6 +231,11 @@ int Scenario::PeopleCount() const {
 }
 
 Status Scenario::Validate() const {
+  LS_RETURN_IF_ERROR(ValidateFields());
+  return ValidateSize();
+}
+
+Status Scenario::ValidateFields() const {
   LS_RETURN_IF_ERROR(ValidateConfig(settings, "scenario"));
   LS_RETURN_IF_ERROR(ValidateConfig(world, "world"));
   LS_RETURN_IF_ERROR(ValidateConfig(robot, "robot"));
@@ -292,7 +297,10 @@ Status Scenario::Validate() const {
                              std::to_string(waypoints.size()));
     }
   }
+  return Status::Ok();
+}
 
+Status Scenario::ValidateSize() const {
   // Size guards (a rate or duration typo must not allocate gigabytes).
   const double d = settings.duration_s;
   const double scans = lidar.enabled ? d * lidar.rate_hz : 0.0;

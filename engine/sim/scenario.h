@@ -236,13 +236,21 @@ struct Scenario {
 
   // The flat sections as config views (parameter panel, overrides, params).
   std::vector<ConfigView> Views();
-  // Ranges, cross-field and list checks; the message names the bad item.
+  // Ranges, cross-field and list checks, then the size guards; the message
+  // names the bad item.
   Status Validate() const;
+  // The first part alone: what the file says, before the command line's or
+  // a project's overrides (which may turn the camera off or shorten the run).
+  Status ValidateFields() const;
+  // The second: the data the run would make stays within bounds.
+  Status ValidateSize() const;
   // Total number of people over all groups.
   int PeopleCount() const;
 };
 
 // Strict reader. `file` names the source in messages ("scenario.yaml:12: ...").
+// It checks the fields (ValidateFields), not the sizes: the caller applies its
+// overrides, then calls Validate (Simulate does).
 Expected<Scenario> ParseScenarioYaml(std::string_view text, const std::string& file);
 // Reads the file; a relative world.map is made relative to the file's folder.
 Expected<Scenario> LoadScenarioFile(const std::string& path);

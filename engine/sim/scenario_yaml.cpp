@@ -344,7 +344,7 @@ Expected<Scenario> Parse(std::string_view text, const std::string& file) {
                    "unknown section '" + key +
                        "' (expected scenario, world, robot, people, kidnaps, lidar, odometry, imu, camera)");
   }));
-  Status s = sc.Validate();
+  Status s = sc.ValidateFields();
   if (!s.ok()) return ParseError(file, 0, s.message());
   return sc;
 }
@@ -360,7 +360,7 @@ Expected<Scenario> ParseScenarioYaml(std::string_view text, const std::string& f
 }
 
 Expected<Scenario> LoadScenarioFile(const std::string& path) {
-  LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path));
+  LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path, kMaxConfigFileBytes));
   LS_ASSIGN_OR_RETURN(Scenario sc, ParseScenarioYaml(text, path));
   if (!sc.world.map.empty() && std::filesystem::path(sc.world.map).is_relative()) {
     sc.world.map = (std::filesystem::path(path).parent_path() / sc.world.map).lexically_normal().string();

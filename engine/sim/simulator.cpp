@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <future>
 #include <limits>
 #include <optional>
@@ -25,6 +26,34 @@ std::vector<Eigen::Vector2d> FreeSeeds(const Scenario& sc) {
   for (const auto& w : sc.waypoints) seeds.emplace_back(w.x_m, w.y_m);
   for (const auto& k : sc.kidnaps) seeds.push_back(k.pose.translation());
   return seeds;
+}
+
+std::string PointText(const Eigen::Vector2d& p) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "(%g, %g)", p.x(), p.y());
+  return buf;
+}
+
+// The robot drives waypoint to waypoint: no leg may pass through a wall (a
+// waypoint outside the world would take it through one).
+Status CheckPathClear(const Scenario& scenario, const World& world) {
+  const auto& wp = scenario.waypoints;
+  for (std::size_t i = 0; i + 1 < wp.size(); ++i) {
+    const Eigen::Vector2d a(wp[i].x_m, wp[i].y_m), b(wp[i + 1].x_m, wp[i + 1].y_m);
+    const World::Crossing c = world.FirstCrossing(a, b);
+    if (!c.crosses) continue;
+    std::string wall;
+    if (c.wall >= 0) {
+      const WallSegment& w = world.walls()[static_cast<std::size_t>(c.wall)];
+      wall = "the wall " + PointText(w.a) + "-" + PointText(w.b);
+    } else {
+      wall = "an occupied cell of world.map";
+    }
+    return InvalidArgument("robot.waypoints[" + std::to_string(i + 1) + "] " + PointText(b) +
+                           ": the path from robot.waypoints[" + std::to_string(i) + "] " + PointText(a) + " crosses " +
+                           wall + " at " + PointText(c.at) + "; move the waypoint or add one around the wall");
+  }
+  return Status::Ok();
 }
 
 std::vector<CameraPerson> PeopleAt(const std::vector<PersonTrack>& tracks, double t, double height_m) {
@@ -285,6 +314,7 @@ Expected<SimulationResult> Simulate(const Scenario& scenario, const OccupancyGri
                                     const CameraFrameSink& frame_sink) {
   LS_RETURN_IF_ERROR(scenario.Validate());
   LS_ASSIGN_OR_RETURN(const World world, BuildWorld(scenario, map));
+  LS_RETURN_IF_ERROR(CheckPathClear(scenario, world));
   const ComponentSeeds seeds = ForkSeeds(scenario.settings.seed);
   SimulationResult result;
 

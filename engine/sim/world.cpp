@@ -166,4 +166,31 @@ bool World::IsFree(const Eigen::Vector2d& p, double radius_m) const {
   return static_cast<double>(clearance_.AtCell(c->x(), c->y())) > radius_m;
 }
 
+World::Crossing World::FirstCrossing(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+  Crossing first;
+  const double length = (b - a).norm();
+  if (length == 0.0) return first;
+  const Eigen::Vector2d u = (b - a) / length;
+  if (!prepared_.empty()) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < prepared_.size(); ++i) {
+      const double t = RaySegmentDistance(a, u, prepared_[i].a, prepared_[i].d);
+      if (t >= 0.0 && t <= length && t < nearest) {
+        nearest = t;
+        first = {true, static_cast<int>(i), a + t * u};
+      }
+    }
+    return first;
+  }
+  // A grid: every half cell along the segment, the first occupied cell.
+  const double step = 0.5 * grid_.resolution();
+  const auto steps = static_cast<long>(std::ceil(length / step));
+  for (long k = 0; k <= steps; ++k) {
+    const Eigen::Vector2d p = a + std::min(length, static_cast<double>(k) * step) * u;
+    const auto c = grid_.WorldToCell(p);
+    if (c && grid_.At(c->x(), c->y()) >= kOccupiedMin) return {true, -1, p};
+  }
+  return first;
+}
+
 }  // namespace locstudio

@@ -45,6 +45,16 @@ class World {
   // A disc of `radius_m` at `p` lies in known free space (people moves).
   bool IsFree(const Eigen::Vector2d& p, double radius_m) const;
 
+  // Where the straight segment a-b first meets a wall: the wall's index in
+  // walls() for a world of walls (-1 for a grid, whose occupied cell at `at`
+  // stops it). `crosses` is false when the segment is clear.
+  struct Crossing {
+    bool crosses = false;
+    int wall = -1;
+    Eigen::Vector2d at = Eigen::Vector2d::Zero();
+  };
+  Crossing FirstCrossing(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
+
  private:
   struct PreparedWall {
     Eigen::Vector2d a;

@@ -1,6 +1,7 @@
 locstudio_add_test(batch
-  SOURCES batch_cli_test.cpp
-  DEPS locstudio::io locstudio::eval locstudio::sim locstudio::mapping locstudio::pipeline nlohmann_json::nlohmann_json)
+  SOURCES batch_cli_test.cpp inputs_cli_test.cpp
+  DEPS locstudio::io locstudio::eval locstudio::sim locstudio::mapping locstudio::pipeline nlohmann_json::nlohmann_json
+       ZLIB::ZLIB)
 target_compile_definitions(test_batch PRIVATE LOCSTUDIO_BATCH="$<TARGET_FILE:locstudio-batch>"
                                               LOCSTUDIO_DEFAULTS_YAML="${PROJECT_BINARY_DIR}/defaults.yaml")
 add_dependencies(test_batch locstudio-batch defaults_yaml)

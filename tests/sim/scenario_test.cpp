@@ -85,6 +85,12 @@ Status ErrorOf(const std::string& text) {
   return sc.ok() ? Status::Ok() : sc.status();
 }
 
+// The size guards run on the scenario as it will be simulated (after overrides).
+Status SizeErrorOf(const std::string& text) {
+  auto sc = ParseScenarioYaml(text, "big.yaml");
+  return sc.ok() ? sc->Validate() : sc.status();
+}
+
 TEST(ScenarioTest, UnknownKeyIsAnErrorNamingKeyFileAndLine) {
   std::string text = kValid;
   text.replace(text.find("  speed: 0.9"), 12, "  sped: 0.9");
@@ -165,11 +171,11 @@ TEST(ScenarioTest, WorldNeedsWallsOrAMapAndSizesAreCapped) {
   // 86400 s of 20000-beam scans at 200 Hz would be 3.5e11 floats.
   const std::string base =
       "scenario: {duration: 86400}\nworld: {walls: [[0, 0, 1, 0]]}\nrobot: {waypoints: [[0, 0]]}\n";
-  Status s = ErrorOf(base + "lidar: {rate: 200, beams: 20000}\n");
+  Status s = SizeErrorOf(base + "lidar: {rate: 200, beams: 20000}\n");
   EXPECT_NE(s.message().find("range readings"), std::string::npos) << s.message();
-  s = ErrorOf(base + "imu: {rate: 2000}\n");
+  s = SizeErrorOf(base + "imu: {rate: 2000}\n");
   EXPECT_NE(s.message().find("sensor events"), std::string::npos) << s.message();
-  EXPECT_TRUE(ErrorOf(base + "lidar: {enabled: false}\nimu: {rate: 100}\n").ok());
+  EXPECT_TRUE(SizeErrorOf(base + "lidar: {enabled: false}\nimu: {rate: 100}\n").ok());
 }
 
 TEST(ScenarioTest, MapPathIsResolvedAgainstTheScenarioFile) {
