@@ -48,3 +48,22 @@ TEST(TextReaderTest, TruncatedGzipIsAnErrorNotAnEndOfFile) {
 
 }  // namespace
 }  // namespace locstudio
+
+namespace locstudio {
+namespace {
+
+TEST(TextReaderTest, DevicesFifosAndFoldersAreRefusedBeforeAnyRead) {
+  testing::TempDir dir;
+  EXPECT_EQ(TextReader::Open("/dev/zero").status().code(), StatusCode::kUnreadable);
+  EXPECT_NE(TextReader::Open("/dev/zero").status().message().find("/dev/zero: is a character device"),
+            std::string::npos);
+  EXPECT_EQ(TextReader::Open(dir.path().string()).status().code(), StatusCode::kUnreadable);
+  EXPECT_EQ(ReadFileToString("/dev/zero").status().code(), StatusCode::kUnreadable);
+  testing::WriteText(dir.File("big.yaml"), std::string((std::size_t{1} << 20) + 1, '#'));
+  const auto big = ReadFileToString(dir.File("big.yaml"), kMaxConfigFileBytes);
+  EXPECT_EQ(big.status().message(), dir.File("big.yaml") + ": larger than 1 MiB");
+  EXPECT_TRUE(ReadFileToString(dir.File("big.yaml")).ok());
+}
+
+}  // namespace
+}  // namespace locstudio

@@ -166,3 +166,36 @@ TEST(SimulatorTest, GridWorldNeedsTheCallersMapAndCancelStops) {
 
 }  // namespace
 }  // namespace locstudio
+
+namespace locstudio {
+namespace {
+
+TEST(SimulatorTest, APathThroughAWallIsRefusedNamingTheWaypointAndTheWall) {
+  Scenario sc = sim_testing::RoomScenario(10, 6);
+  sc.camera.enabled = false;
+  sc.waypoints = {{1.0, 1.0, 0.0, 0.0}, {8.0, 1.0, 0.0, 0.0}, {14.0, 1.0, 0.0, 0.0}};
+  const auto r = Simulate(sc, nullptr, {});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(r.status().message().find("robot.waypoints[2] (14, 1)"), std::string::npos) << r.status().message();
+  EXPECT_NE(r.status().message().find("the wall (10, 0)-(10, 6) at (10, 1)"), std::string::npos)
+      << r.status().message();
+  sc.waypoints.pop_back();
+  EXPECT_TRUE(Simulate(sc, nullptr, {}).ok());
+}
+
+TEST(SimulatorTest, TheSizeGuardsApplyToTheScenarioAsOverriddenNotAsRead) {
+  // An hour with the default camera is too much data; the reader must not
+  // refuse it, since an override may turn the camera off.
+  const std::string text =
+      "scenario: {duration: 3600}\nworld:\n  walls:\n    - {points: [[0, 0], [10, 0], [10, 6], [0, 6], [0, 0]]}\n"
+      "robot:\n  waypoints: [[1, 1], [8, 1]]\ncamera: {enabled: true}\n";
+  auto sc = ParseScenarioYaml(text, "hour.yaml");
+  ASSERT_TRUE(sc.ok()) << sc.status().ToString();
+  EXPECT_NE(sc->Validate().message().find("12 GB"), std::string::npos) << sc->Validate().message();
+  sc->camera.enabled = false;
+  EXPECT_TRUE(sc->Validate().ok()) << sc->Validate().message();
+}
+
+}  // namespace
+}  // namespace locstudio
