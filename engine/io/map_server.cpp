@@ -360,9 +360,7 @@ std::string CurrentImage(const std::string& path) {
 }  // namespace
 
 Expected<OccupancyGrid> ReadMapServerMap(const std::string& yaml_path, MapServerMetadata* metadata_out) {
-  LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(yaml_path));
-  if (text.size() > kMaxYamlBytes)
-    return ParseError(yaml_path, 0, "too large for a map YAML (" + std::to_string(text.size()) + " bytes)");
+  LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(yaml_path, kMaxYamlBytes));
   MapYamlLines lines;
   LS_ASSIGN_OR_RETURN(const MapServerMetadata md, ParseYaml(text, yaml_path, &lines));
   const std::filesystem::path image(md.image);
