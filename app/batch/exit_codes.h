@@ -26,7 +26,8 @@ inline constexpr const char* kExitCodeHelp =
     "the map)\n"
     "  3  output error: an output file or folder could not be written\n"
     "  4  internal error\n"
-    "  5  report --fail-on-regression: an accuracy metric is worse than the --compare report's by more than PCT\n";
+    "  5  report --fail-on-regression: an accuracy metric is worse than the --compare report's by more than PCT\n"
+    "  130, 143  stopped by SIGINT or SIGTERM: outputs being written are removed, earlier ones stay as they were\n";
 
 // Maps an engine Status to the exit code a script should see.
 int ExitCodeFor(const Status& status);

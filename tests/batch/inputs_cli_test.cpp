@@ -73,7 +73,7 @@ TEST(BatchInputsTest, HelpListsEveryExitCodeWithRegression) {
   const Result r = Batch("--help");
   ASSERT_EQ(r.exit_code, 0);
   for (const char* line : {"0  success", "1  input error", "2  usage error", "3  output error", "4  internal error",
-                           "5  report --fail-on-regression"}) {
+                           "5  report --fail-on-regression", "130, 143  stopped by SIGINT or SIGTERM"}) {
     EXPECT_TRUE(Has(r, line)) << line << "\n" << r.output;
   }
 }
