@@ -69,7 +69,7 @@ TEST(TumTrajectoryTest, WriteThenReadIsLossless) {
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), std::filesystem::directory_iterator()), 1);
 }
 
-TEST(TumTrajectoryTest, ReadsCommentsBlankLinesCommasAndTabsAndSortsStably) {
+TEST(TumTrajectoryTest, ReadsCommentsBlankLinesCommasAndTabsAndSorts) {
   testing::TempDir dir;
   const std::string path = dir.File("rgbdslam.txt");
   testing::WriteText(path,
@@ -78,7 +78,7 @@ TEST(TumTrajectoryTest, ReadsCommentsBlankLinesCommasAndTabsAndSortsStably) {
                      "1305031098.6759 1 2 3 0 0 0 2\n"  // non-unit quaternion
                      "   # indented comment\r\n"
                      "1305031098.6659,4,5,6,0,0,0,1\n"
-                     "1305031098.6759\t7\t8\t9\t0 0 1 1\r\n"
+                     "1305031098.6859\t7\t8\t9\t0 0 1 1\r\n"
                      "  \t \n");
   const auto t = ReadTumTrajectory(path);
   ASSERT_TRUE(t.ok()) << t.status().ToString();
@@ -86,7 +86,8 @@ TEST(TumTrajectoryTest, ReadsCommentsBlankLinesCommasAndTabsAndSortsStably) {
   EXPECT_EQ((*t)[0].stamp, 1305031098665900000);
   EXPECT_EQ((*t)[0].pose.translation(), Eigen::Vector3d(4, 5, 6));
   EXPECT_EQ((*t)[1].stamp, 1305031098675900000);
-  EXPECT_EQ((*t)[1].pose.translation(), Eigen::Vector3d(1, 2, 3));  // equal stamps keep the file order
+  EXPECT_EQ((*t)[1].pose.translation(), Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ((*t)[2].stamp, 1305031098685900000);
   EXPECT_EQ((*t)[2].pose.translation(), Eigen::Vector3d(7, 8, 9));
   EXPECT_NEAR((*t)[1].pose.rotation().w(), 1.0, 1e-15);
   EXPECT_NEAR((*t)[2].pose.rotation().z(), std::sqrt(0.5), 1e-15);

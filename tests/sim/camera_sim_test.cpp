@@ -254,9 +254,16 @@ TEST(CameraSimulationTest, AFailedStreamedImageWriteStopsTheSimulationNamingTheF
   const auto before = FolderFiles(out);
   auto writer = NativeDatasetFrameWriter::Open(out);
   ASSERT_TRUE(writer.ok());
-  // A folder where the writer's temporary file of the frame at 0.1 s goes.
+  // A folder where the writer's temporary file of the frame at 0.1 s goes,
+  // inside the staging folder the writer opened beside the dataset.
   const std::string pid = std::to_string(::getpid());
-  std::filesystem::create_directories(out + "/.locstudio-staging-" + pid + "/depth/100000000.png.tmp." + pid);
+  std::string staging;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+    const std::string name = e.path().filename().string();
+    if (e.is_directory() && name.rfind(".locstudio-staging-" + pid + "-", 0) == 0) staging = e.path().string();
+  }
+  ASSERT_FALSE(staging.empty()) << "no staging folder beside " << out;
+  std::filesystem::create_directories(staging + "/depth/100000000.png.tmp." + pid);
   auto r = Simulate(sc, nullptr, {}, nullptr, nullptr, (*writer)->Sink());
   Status s = r.ok() ? (*writer)->Finish(r->log) : r.status();
   ASSERT_FALSE(s.ok());

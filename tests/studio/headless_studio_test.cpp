@@ -33,7 +33,7 @@ world:
     - {box: [4, 1.2, 4.6, 1.8]}
 robot:
   speed: 0.8
-  waypoints: [[1, 1.5], [10, 1.5], [10, 0.8]]
+  waypoints: [[1, 1.5], [3.5, 0.6], [5.1, 0.6], [10, 1.5], [10, 0.8]]  # around the pillar
 lidar: {rate: 10, beams: 180, fov: 6.283185307179586, range_max: 15}
 odometry: {rate: 50}
 )";

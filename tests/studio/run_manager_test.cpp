@@ -27,7 +27,7 @@ world:
     - {box: [4, 1.2, 4.6, 1.8]}
 robot:
   speed: 0.8
-  waypoints: [[1, 1.5], [10, 1.5], [10, 0.8]]
+  waypoints: [[1, 1.5], [3.5, 0.6], [5.1, 0.6], [10, 1.5], [10, 0.8]]  # around the pillar
 lidar: {rate: 10, beams: 180, fov: 6.283185307179586, range_max: 15}
 odometry: {rate: 50}
 )";
@@ -140,7 +140,8 @@ TEST(RunManager, ARequestForOnePipelineLeavesTheOthersRunning) {
   std::vector<std::string> finished;
   QObject::connect(&manager, &RunManager::runFinished,
                    [&](std::shared_ptr<RunRecord> r) { finished.push_back(r->pipeline + " " + r->parameter_set); });
-  manager.startNow({Request("lidar_odom", "a"), Request("amcl", "a")});
+  // amcl a runs the long session, so it is still running when b replaces it.
+  manager.startNow({Request("lidar_odom", "a"), Request("amcl", "a", Long())});
   manager.schedule({Request("amcl", "b")});
   ASSERT_TRUE(testing::WaitUntil([&] { return !manager.isBusy(); }));
   std::sort(finished.begin(), finished.end());
