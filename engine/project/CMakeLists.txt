@@ -2,6 +2,7 @@ locstudio_add_library(project
   SOURCES
     project.cpp
     project_yaml.cpp
+    project_save.cpp
     pipeline_run.cpp
     mask.cpp
     parameter_sets.cpp

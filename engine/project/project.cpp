@@ -12,7 +12,9 @@
 
 #include "engine/core/config_io.h"
 #include "engine/core/file_util.h"
+#include "engine/core/sha256.h"
 #include "engine/core/yaml_emit.h"
+#include "engine/project/mask.h"
 #include "engine/project/pipeline_run.h"
 
 namespace locstudio {
@@ -39,6 +41,12 @@ Status ProjectInput::Validate() const {
 const FieldTable<ProjectMap>& ProjectMap::Fields() {
   static const auto table = FieldTable<ProjectMap>()
                                 .String("file", &ProjectMap::file, "map_server YAML")
+                                .String("file_sha256", &ProjectMap::file_sha256,
+                                        "SHA-256 of the map YAML this project was saved with (checked on load)")
+                                .String("mask", &ProjectMap::mask,
+                                        "ignore-for-localization mask YAML (default: mask.yaml beside the project)")
+                                .String("mask_sha256", &ProjectMap::mask_sha256,
+                                        "SHA-256 of the mask YAML this project was saved with (checked on load)")
                                 .String("build", &ProjectMap::build,
                                         "ground_truth: build the map from the log's ground truth (mapping section); "
                                         "world: the simulated world's grid (input.simulate only)");
@@ -50,6 +58,8 @@ Status ProjectMap::Validate() const {
     return InvalidArgument("build: expected ground_truth or world, got '" + build + "'");
   }
   if (!file.empty() && !build.empty()) return InvalidArgument("file: give one of map.file and map.build");
+  if (!file_sha256.empty() && file.empty()) return InvalidArgument("file_sha256: map.file_sha256 needs map.file");
+  if (!mask_sha256.empty() && mask.empty()) return InvalidArgument("mask_sha256: map.mask_sha256 needs map.mask");
   return Status::Ok();
 }
 
@@ -57,6 +67,8 @@ const FieldTable<ProjectGtPoints>& ProjectGtPoints::Fields() {
   static const auto table =
       FieldTable<ProjectGtPoints>()
           .String("file", &ProjectGtPoints::file, "ground-truth points CSV (name,stamp_s,x_m,y_m,yaw_deg)")
+          .String("file_sha256", &ProjectGtPoints::file_sha256,
+                  "SHA-256 of the CSV this project was saved with (checked on load)")
           .Double("every", &ProjectGtPoints::every_s, "s", 0, 1e6,
                   "sample a point from the ground truth every this many seconds (0 = off)")
           .Bool("heading", &ProjectGtPoints::heading, "sampled points carry the ground-truth heading");
@@ -65,6 +77,7 @@ const FieldTable<ProjectGtPoints>& ProjectGtPoints::Fields() {
 
 Status ProjectGtPoints::Validate() const {
   if (!file.empty() && every_s > 0) return InvalidArgument("every: give one of file and every");
+  if (!file_sha256.empty() && file.empty()) return InvalidArgument("file_sha256: needs ground_truth_points.file");
   return Status::Ok();
 }
 
@@ -182,6 +195,39 @@ std::string Project::Resolve(const std::string& path) const {
   return (fs::path(base_dir) / path).lexically_normal().string();
 }
 
+std::string Project::MaskPath() const { return Resolve(map.mask.empty() ? std::string(kMaskFile) : map.mask); }
+
+Status Project::VerifyParts(const std::string& file) const {
+  struct Part {
+    const char* key;
+    const std::string& path;
+    const std::string& sha;
+    long line;
+  };
+  const Part parts[] = {{"map.file", map.file, map.file_sha256, lines.map_file_sha256},
+                        {"map.mask", map.mask, map.mask_sha256, lines.map_mask_sha256},
+                        {"ground_truth_points.file", gt_points.file, gt_points.file_sha256, lines.gt_file_sha256}};
+  for (const Part& part : parts) {
+    if (part.sha.empty() || part.path.empty()) continue;
+    const std::string what = std::string(part.key) + " '" + part.path + "'";
+    auto bytes = ReadFileToString(Resolve(part.path));
+    if (!bytes.ok()) {
+      return ParseError(file, part.line,
+                        what + " is missing (" + bytes.status().message() +
+                            "): the project was saved with it; restore it or save the project again");
+    }
+    if (Sha256Hex(*bytes) != part.sha) {
+      return ParseError(file, part.line,
+                        what +
+                            " is not the file this project was saved with (its SHA-256 differs): a mixed "
+                            "project, a part of one save beside the project file of another (an interrupted "
+                            "save, or a file replaced by hand); restore the files of one save, or remove the "
+                            "hash to accept the file as it is");
+    }
+  }
+  return Status::Ok();
+}
+
 int Project::FindPipeline(const std::string& pipeline_name) const {
   for (std::size_t i = 0; i < pipelines.size(); ++i) {
     if (pipelines[i].name == pipeline_name) return static_cast<int>(i);
@@ -277,7 +323,8 @@ Status Project::Save(const std::string& path) const {
   const bool moved = fs::absolute(to_dir.empty() ? "." : to_dir).lexically_normal() !=
                      fs::absolute(base_dir.empty() ? "." : base_dir).lexically_normal();
   if (moved) {
-    for (std::string* p : {&copy.input.log, &copy.input.simulate, &copy.map.file, &copy.gt_points.file}) {
+    for (std::string* p :
+         {&copy.input.log, &copy.input.simulate, &copy.map.file, &copy.map.mask, &copy.gt_points.file}) {
       *p = Rebase(*p, base_dir, to_dir);
     }
   }

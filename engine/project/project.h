@@ -13,10 +13,13 @@
 //     set: [scenario.duration=60]       # simulate only; scenario overrides
 //   map:
 //     build: ground_truth               # or  file: map.yaml
+//     # mask: mask.yaml                 # the mask (default: mask.yaml beside the project, if any)
+//     # file_sha256: <hex>, mask_sha256: <hex>   # the parts' hashes, written by the studio's Save
+//                                       # (engine/project/project_save.h) and checked by Load
 //   mapping: {resolution: 0.05}         # GridMapperConfig (build: ground_truth)
 //   ground_truth_points:
 //     every: 10                         # sampled from the ground truth every 10 s
-//     # file: gt_points.csv             # or a ground-truth points CSV
+//     # file: gt_points.csv             # or a ground-truth points CSV (file_sha256: its hash)
 //   evaluate: {align: none}             # EvaluationConfig
 //   lost_track: {min_duration_s: 2}     # LostTrackConfig (engine/pipeline/lost_track.h)
 //   report: {title: Dynamic corridor, embed_images: true}
@@ -61,9 +64,12 @@ struct ProjectInput {
 
 // "map" section: exactly one of file / build.
 struct ProjectMap {
-  std::string file;   // map_server YAML
-  std::string build;  // "ground_truth": BuildGridMap over the log's ground truth with `mapping`;
-                      // "world": the simulator's world grid (simulated input only)
+  std::string file;         // map_server YAML
+  std::string file_sha256;  // optional: SHA-256 of `file` as saved with this project (see Save below)
+  std::string mask;         // ignore-for-localization mask YAML; empty: mask.yaml beside the project, if any
+  std::string mask_sha256;  // optional: SHA-256 of `mask` as saved with this project
+  std::string build;        // "ground_truth": BuildGridMap over the log's ground truth with `mapping`;
+                            // "world": the simulator's world grid (simulated input only)
 
   static const FieldTable<ProjectMap>& Fields();
   Status Validate() const;
@@ -72,9 +78,10 @@ struct ProjectMap {
 // "ground_truth_points" section: a CSV, or points sampled from the ground
 // truth (named P1, P2, ...), or none.
 struct ProjectGtPoints {
-  std::string file;      // ground-truth points CSV (engine/io/gt_points_io.h)
-  double every_s = 0.0;  // > 0: one point every this many seconds of ground truth, from its start
-  bool heading = true;   // sampled points carry the ground-truth heading
+  std::string file;         // ground-truth points CSV (engine/io/gt_points_io.h)
+  std::string file_sha256;  // optional: SHA-256 of `file` as saved with this project
+  double every_s = 0.0;     // > 0: one point every this many seconds of ground truth, from its start
+  bool heading = true;      // sampled points carry the ground-truth heading
 
   static const FieldTable<ProjectGtPoints>& Fields();
   Status Validate() const;
@@ -126,6 +133,9 @@ struct ProjectLines {
   long lost_track = 0;
   long report = 0;
   long pipelines = 0;
+  long map_file_sha256 = 0;  // the hash keys (VerifyParts reports there)
+  long map_mask_sha256 = 0;
+  long gt_file_sha256 = 0;
 };
 
 struct Project {
@@ -144,12 +154,14 @@ struct Project {
   // The folder relative paths are resolved against (the project file's
   // folder after Load; empty = the working directory).
   std::string base_dir;
+  std::string source_file;  // the file Parse read (names it in VerifyParts' messages); empty when made in code
   ProjectLines lines;
 
   // Strict reader; `file` names the source in messages and sets base_dir.
   // Pipelines and their parameters are checked against `registry`.
   static Expected<Project> Parse(std::string_view yaml_text, const std::string& file,
                                  const LocalizerRegistry& registry);
+  // Parse, then VerifyParts.
   static Expected<Project> Load(const std::string& path, const LocalizerRegistry& registry);
   // YAML that Parse reads back to an equal project.
   std::string ToYaml() const;
@@ -162,6 +174,16 @@ struct Project {
   // each failure is a parse error at `file`:line of the entry at fault (a
   // pipeline's entry, a section's key, a parameter's line).
   Status Validate(const LocalizerRegistry& registry, const std::string& file = "") const;
+  // The parts a project file saved with hashes (map.file_sha256,
+  // map.mask_sha256, ground_truth_points.file_sha256) are the files it was
+  // saved with: a part missing or with another hash is a mixed project (the
+  // project file of one save beside a part of another), refused with a parse
+  // error at `file`:line of the hash. Parts without a hash are not checked,
+  // so projects written before the hashes (or by hand) load as before.
+  Status VerifyParts(const std::string& file) const;
+  // The mask YAML the project uses, resolved: map.mask, else mask.yaml
+  // (kMaskFile) beside the project file.
+  std::string MaskPath() const;
   // `path` resolved against base_dir (absolute paths unchanged; empty stays empty).
   std::string Resolve(const std::string& path) const;
   // Index of the pipeline named `name`, or -1.

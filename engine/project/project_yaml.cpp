@@ -64,6 +64,15 @@ class ProjectReader {
     return Flat(node, section, config, [](const std::string&, const YAML::Node&, bool*) { return Status::Ok(); });
   }
 
+  // The line of `key` in the mapping `node` (`fallback` when absent).
+  static long KeyLine(const YAML::Node& node, const char* key, long fallback) {
+    if (!node.IsMap()) return fallback;
+    for (const auto& entry : node) {
+      if (entry.first.IsScalar() && entry.first.Scalar() == key) return YamlLine(entry.first);
+    }
+    return fallback;
+  }
+
   Expected<std::string> Text(const YAML::Node& node, const std::string& name) const {
     if (!node.IsScalar()) return Error(node, name + ": expected a single value");
     return node.Scalar();
@@ -174,12 +183,15 @@ class ProjectReader {
                             });
               } else if (key == "map") {
                 project.lines.map = YamlLine(k);
+                project.lines.map_file_sha256 = KeyLine(v, "file_sha256", project.lines.map);
+                project.lines.map_mask_sha256 = KeyLine(v, "mask_sha256", project.lines.map);
                 return Flat(v, "map", project.map);
               } else if (key == "mapping") {
                 project.lines.mapping = YamlLine(k);
                 return Flat(v, "mapping", project.mapping);
               } else if (key == "ground_truth_points") {
                 project.lines.gt_points = YamlLine(k);
+                project.lines.gt_file_sha256 = KeyLine(v, "file_sha256", project.lines.gt_points);
                 return Flat(v, "ground_truth_points", project.gt_points);
               } else if (key == "evaluate") {
                 project.lines.evaluate = YamlLine(k);
@@ -224,6 +236,7 @@ Expected<Project> Project::Parse(std::string_view yaml_text, const std::string& 
   }
   Project project;
   project.base_dir = std::filesystem::path(file).parent_path().string();
+  project.source_file = file;
   try {
     LS_RETURN_IF_ERROR(ProjectReader(file).Root(root, project));
   } catch (const YAML::Exception& e) {
@@ -235,7 +248,9 @@ Expected<Project> Project::Parse(std::string_view yaml_text, const std::string& 
 
 Expected<Project> Project::Load(const std::string& path, const LocalizerRegistry& registry) {
   LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path, kMaxConfigFileBytes));
-  return Parse(text, path, registry);
+  LS_ASSIGN_OR_RETURN(Project project, Parse(text, path, registry));
+  LS_RETURN_IF_ERROR(project.VerifyParts(path));
+  return project;
 }
 
 }  // namespace locstudio

@@ -85,6 +85,7 @@ Expected<std::unique_ptr<Session>> Session::Open(Project project, std::shared_pt
                                                  const CancelToken& cancel) {
   LS_CHECK(registry != nullptr) << "Session::Open without a registry";
   LS_RETURN_IF_ERROR(project.Validate(*registry));
+  LS_RETURN_IF_ERROR(project.VerifyParts(project.source_file.empty() ? "project" : project.source_file));
   const auto t_open = std::chrono::steady_clock::now();
   std::unique_ptr<Session> s(new Session());
   s->registry_ = std::move(registry);
@@ -142,7 +143,7 @@ Status Session::LoadMap(const SessionOptions& options, const ProgressFn& progres
   }
   world_grid_ = OccupancyGrid();
   run_map_ = map_;
-  const std::string mask_path = project_.Resolve(kMaskFile);
+  const std::string mask_path = project_.MaskPath();
   std::error_code ec;
   if (!options.read_mask || !map_ || project_.base_dir.empty() || !std::filesystem::exists(mask_path, ec)) {
     return Status::Ok();

@@ -10,6 +10,7 @@
 //   auto registry = std::make_shared<const LocalizerRegistry>(MakeDefaultRegistry());
 //   LS_ASSIGN_OR_RETURN(Project project, Project::Load(path, *registry));
 //   LS_ASSIGN_OR_RETURN(auto session, Session::Open(std::move(project), registry));
+//   // (Open, like Load, refuses a mixed project: Project::VerifyParts)
 //   LS_ASSIGN_OR_RETURN(auto run, session->RunPipeline(0));
 //   // live tuning: the project's spec with other values, on an edited map
 //   PipelineSpec tuned = session->project().pipelines[0];
@@ -39,7 +40,8 @@
 namespace locstudio {
 
 struct SessionOptions {
-  // Read the mask beside the project (Project::base_dir/mask.yaml) and run
+  // Read the project's mask (Project::MaskPath(): map.mask, else mask.yaml
+  // beside the project) and run
   // every pipeline on the masked map; a malformed or mismatched mask is an
   // error. The studio reads the mask itself (a bad one is a warning there)
   // and passes the masked map of its edits with each run.

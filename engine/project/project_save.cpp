@@ -1,0 +1,151 @@
+// Saving a project with its parts as one commit (design in project_save.h).
+
+#include "engine/project/project_save.h"
+
+#include <filesystem>
+#include <set>
+
+#include "engine/core/file_util.h"
+#include "engine/core/sha256.h"
+#include "engine/io/gt_points_io.h"
+#include "engine/project/mask.h"
+
+namespace locstudio {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Normal(const std::string& path) {
+  return fs::absolute(path.empty() ? fs::path(".") : fs::path(path)).lexically_normal().string();
+}
+
+// <stem>.saving<ext> beside `path`.
+std::string StagedName(const std::string& path) {
+  const fs::path p(path);
+  return (p.parent_path() / (p.stem().string() + ".saving" + p.extension().string())).string();
+}
+
+// Where the parts go (absolute; empty = the part is not written).
+struct PartPaths {
+  std::string map, mask, gt;
+  std::vector<const std::string*> All() const { return {&map, &mask, &gt}; }
+};
+
+struct PartHashes {
+  std::string map, mask, gt;
+};
+
+// The part files the project, as committed, uses (absolute, normalized).
+std::set<std::string> CommittedParts(const Project& p) {
+  std::set<std::string> out{Normal(p.MaskPath())};
+  if (!p.map.file.empty()) out.insert(Normal(p.Resolve(p.map.file)));
+  if (!p.gt_points.file.empty()) out.insert(Normal(p.Resolve(p.gt_points.file)));
+  return out;
+}
+
+Expected<std::string> FileSha256(const std::string& path) {
+  LS_ASSIGN_OR_RETURN(const std::string bytes, ReadFileToString(path));
+  return Sha256Hex(bytes);
+}
+
+Expected<PartHashes> WriteParts(const ProjectParts& parts, const PartPaths& at) {
+  PartHashes h;
+  if (!at.map.empty()) {
+    MapServerMetadata md = parts.map_metadata;
+    md.image = fs::path(at.map).stem().string() + ".pgm";
+    LS_RETURN_IF_ERROR(WriteMapServerMap(at.map, *parts.map, md));
+    LS_ASSIGN_OR_RETURN(h.map, FileSha256(at.map));
+  }
+  if (!at.mask.empty()) {
+    LS_RETURN_IF_ERROR(WriteMask(at.mask, *parts.mask));
+    LS_ASSIGN_OR_RETURN(h.mask, FileSha256(at.mask));
+  }
+  if (!at.gt.empty()) {
+    LS_RETURN_IF_ERROR(WriteGtPointsCsv(at.gt, *parts.gt_points));
+    LS_ASSIGN_OR_RETURN(h.gt, FileSha256(at.gt));
+  }
+  return h;
+}
+
+// Writes the project file naming the parts at `at` with their hashes: the
+// commit. `*project` becomes what was written.
+Status Commit(Project* project, const std::string& project_file, const std::string& dir, const PartPaths& at,
+              const PartHashes& h) {
+  Project next = *project;
+  const auto relative = [&](const std::string& path) {
+    const fs::path r = fs::path(path).lexically_relative(dir);
+    return r.empty() ? path : r.string();
+  };
+  if (!at.map.empty()) {
+    next.map.file = relative(at.map);
+    next.map.file_sha256 = h.map;
+    next.map.build.clear();
+  }
+  if (!at.mask.empty()) {
+    next.map.mask = relative(at.mask);
+    next.map.mask_sha256 = h.mask;
+  }
+  if (!at.gt.empty()) {
+    next.gt_points.file = relative(at.gt);
+    next.gt_points.file_sha256 = h.gt;
+    next.gt_points.every_s = 0.0;
+  }
+  LS_RETURN_IF_ERROR(next.Save(project_file));
+  *project = std::move(next);
+  return Status::Ok();
+}
+
+// The staged files of the parts at `at` (what the two-commit save, or a
+// killed one, leaves beside them), removed once the project names `at`.
+void RemoveStaged(const PartPaths& at) {
+  std::error_code ec;
+  for (const std::string* path : at.All()) {
+    if (path->empty()) continue;
+    const fs::path staged(StagedName(*path));
+    fs::remove(staged, ec);
+    if (path != &at.gt) {  // the map YAMLs' images (engine/io/map_publish.h)
+      fs::remove(staged.parent_path() / (staged.stem().string() + ".pgm"), ec);
+      fs::remove(staged.parent_path() / (staged.stem().string() + ".next.pgm"), ec);
+    }
+  }
+}
+
+}  // namespace
+
+Status SaveProjectWithParts(Project* project, const std::string& project_file, const ProjectParts& parts) {
+  const std::string dir = Normal(fs::path(project_file).parent_path().string());
+  if (Normal(project->base_dir) != dir) {
+    return InvalidArgument(project_file + ": the project's paths are relative to " + project->base_dir +
+                           ", not to the project file's folder");
+  }
+  PartPaths final_at;
+  if (!parts.map_yaml.empty() && parts.map != nullptr) final_at.map = Normal(parts.map_yaml);
+  if (!parts.mask_yaml.empty() && parts.mask != nullptr) final_at.mask = Normal(parts.mask_yaml);
+  if (!parts.gt_csv.empty() && parts.gt_points != nullptr) final_at.gt = Normal(parts.gt_csv);
+  const std::set<std::string> committed = CommittedParts(*project);
+  bool staged = false;
+  for (const std::string* path : final_at.All()) staged = staged || committed.count(*path) > 0;
+  if (staged) {
+    // The current version uses a final path: commit the new one under the
+    // staged names first.
+    PartPaths staged_at;
+    for (auto [from, to] : {std::pair{&final_at.map, &staged_at.map}, std::pair{&final_at.mask, &staged_at.mask},
+                            std::pair{&final_at.gt, &staged_at.gt}}) {
+      if (from->empty()) continue;
+      *to = StagedName(*from);
+      if (committed.count(*to) > 0) {
+        return InvalidArgument(project_file + ": the project names both " + *from + " and " + *to +
+                               "; save it under another name");
+      }
+    }
+    LS_ASSIGN_OR_RETURN(const PartHashes h, WriteParts(parts, staged_at));
+    LS_RETURN_IF_ERROR(Commit(project, project_file, dir, staged_at, h));
+  }
+  LS_ASSIGN_OR_RETURN(const PartHashes h, WriteParts(parts, final_at));
+  LS_RETURN_IF_ERROR(Commit(project, project_file, dir, final_at, h));
+  RemoveStaged(final_at);
+  return Status::Ok();
+}
+
+}  // namespace locstudio

@@ -1,0 +1,60 @@
+#pragma once
+// Saving a project with its parts (the map YAML + PGM, the mask YAML + PGM,
+// the ground-truth points CSV) as one commit: whenever the writer is killed,
+// the project file opens as the previous save, complete, or the new one,
+// complete; a project file beside parts of another save is refused.
+//
+// The choice: the project file is the commit point and names and hashes its
+// parts (map.file + map.file_sha256, map.mask + map.mask_sha256,
+// ground_truth_points.file + file_sha256), as a map YAML names and hashes
+// its image (engine/io/map_publish.h); each map YAML hashes its PGM in turn.
+// The project folder is the user's (their own files, a project file of any
+// name), so the folder is not swapped (PublishedOutput) and only the files
+// the project names are written:
+//  - When the project file, as last committed, names none of the parts'
+//    final paths (a first save, a Save Map As under a new name, or a save
+//    killed after its first commit): write the parts at their final paths,
+//    then the project file naming them (one rename commits).
+//  - Else: write the parts under staged names beside them (<stem>.saving.yaml
+//    and .pgm, <stem>.saving.csv), then the project file naming those (the
+//    new version is committed), then the parts at their final paths, then
+//    the project file naming those, then remove the staged files. A kill
+//    anywhere leaves a project file naming a complete set of parts; the
+//    steady state is the plain names users expect.
+// Every file is written by WriteFileAtomic (one rename each); the project
+// file through Project::Save (the YAML::Emitter writer). Project::Load and
+// Session::Open check the hashes (Project::VerifyParts); projects saved
+// without them load as before.
+
+#include <string>
+#include <vector>
+
+#include "engine/core/status.h"
+#include "engine/io/map_server.h"
+#include "engine/project/project.h"
+#include "engine/sensors/sensor_types.h"
+#include "maps/occupancy_grid.h"
+
+namespace locstudio {
+
+// What a save writes besides the project file; a part with an empty path
+// (or no data) is not written and the project keeps what it names for it.
+struct ProjectParts {
+  std::string map_yaml;  // where the map goes
+  const OccupancyGrid* map = nullptr;
+  MapServerMetadata map_metadata;  // its image is named after map_yaml's stem
+  std::string mask_yaml;
+  const OccupancyGrid* mask = nullptr;
+  std::string gt_csv;
+  const std::vector<GroundTruthPoint>* gt_points = nullptr;
+};
+
+// Saves `*project` to `project_file` with `parts` as one commit (see the
+// header comment). `*project` is the project as last committed to
+// `project_file` (its names tell which files the current version uses); on
+// success it names the parts relative to the project file's folder, with
+// their hashes, and base_dir is that folder. On an error it names what the
+// last commit made.
+Status SaveProjectWithParts(Project* project, const std::string& project_file, const ProjectParts& parts);
+
+}  // namespace locstudio
