@@ -185,14 +185,21 @@ void StudioWindow::adoptWorkspace(std::unique_ptr<Workspace> ws, const QString& 
 
 Status StudioWindow::saveProject(const QString& map_yaml_path) {
   if (!ws_) return InvalidArgument("no project is open");
-  LS_RETURN_IF_ERROR(doc_->save(map_yaml_path.toStdString()));
-  LS_RETURN_IF_ERROR(SaveMask(*ws_));
-  ws_->map_path = doc_->path();
-  const std::string gt = GtPointsPathBeside(ws_->map_path);
+  const std::string target = map_yaml_path.isEmpty() ? doc_->path() : map_yaml_path.toStdString();
+  const std::string gt = GtPointsPathBeside(target.empty() ? ws_->map_path : target);
   const bool write_gt = !ws_->gt_points.empty() || QFileInfo::exists(QString::fromStdString(gt));
-  if (write_gt) LS_RETURN_IF_ERROR(WriteGtPointsCsv(gt, ws_->gt_points));
-  // A project file now names the saved map (instead of building one) and the points.
-  LS_RETURN_IF_ERROR(SaveProjectFile(*ws_, ws_->map_path, write_gt ? gt : std::string()));
+  if (ws_->project) {
+    // One commit: the map, the mask, the points, then the project file
+    // naming and hashing them (engine/project/project_save.h).
+    if (target.empty()) return InvalidArgument("the map has no file name; use Save Map As");
+    LS_RETURN_IF_ERROR(SaveProject(*ws_, target, write_gt ? gt : std::string()));
+    doc_->markSaved(ws_->map_path);
+  } else {
+    LS_RETURN_IF_ERROR(doc_->save(target));
+    LS_RETURN_IF_ERROR(SaveMask(*ws_));
+    ws_->map_path = doc_->path();
+    if (write_gt) LS_RETURN_IF_ERROR(WriteGtPointsCsv(GtPointsPathBeside(ws_->map_path), ws_->gt_points));
+  }
   gt_dirty_ = autosave_dirty_ = false;
   recovery_->clear();
   logMessage(tr("saved %1").arg(QString::fromStdString(ws_->map_path)));

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <set>
+#include <string_view>
 
 #include "engine/core/file_util.h"
 #include "engine/core/sha256.h"
@@ -112,6 +113,16 @@ void RemoveStaged(const PartPaths& at) {
 }
 
 }  // namespace
+
+std::string FinalPartPath(const std::string& path) {
+  const fs::path p(path);
+  const std::string stem = p.stem().string();
+  constexpr std::string_view kStaged = ".saving";
+  if (stem.size() <= kStaged.size() || stem.compare(stem.size() - kStaged.size(), kStaged.size(), kStaged) != 0) {
+    return path;
+  }
+  return (p.parent_path() / (stem.substr(0, stem.size() - kStaged.size()) + p.extension().string())).string();
+}
 
 Status SaveProjectWithParts(Project* project, const std::string& project_file, const ProjectParts& parts) {
   const std::string dir = Normal(fs::path(project_file).parent_path().string());

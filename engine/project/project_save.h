@@ -57,4 +57,9 @@ struct ProjectParts {
 // last commit made.
 Status SaveProjectWithParts(Project* project, const std::string& project_file, const ProjectParts& parts);
 
+// The final path of a part a project file names: `path` itself, or, for a
+// staged name (<stem>.saving<ext>, what a save killed between its two
+// commits leaves named), the path it was staged for.
+std::string FinalPartPath(const std::string& path);
+
 }  // namespace locstudio

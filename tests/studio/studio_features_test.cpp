@@ -344,8 +344,38 @@ TEST_F(StudioFeaturesTest, TheMaskIsSavedWithTheProjectReloadedAndUsedByTheRuns)
   EXPECT_EQ(amcl->parameter_set, "project");
   EXPECT_NE(amcl->metrics.ate_rmse_m, first_amcl_ate_) << "same parameters and seed, masked map";
   std::printf("amcl ATE without the mask %.4f m, with it %.4f m\n", first_amcl_ate_, amcl->metrics.ate_rmse_m);
-  // A corrupt mask: the project opens with an empty mask and a message naming the file.
+  // A mask replaced by hand: the saved project names and hashes its mask,
+  // so it is a mixed project, refused naming the project file and the mask;
+  // the open project stays.
+  const std::string project_file = (fs::path(Dir()) / "project.yaml").string();
+  const std::string saved = *ReadFileToString(project_file);
+  ASSERT_NE(saved.find("mask_sha256:"), std::string::npos) << saved;
   testing::WriteText((fs::path(Dir()) / "mask.yaml").string(), "image: mask.pgm\nresolution: -1\n");
+  bool opened = false, ok = true;
+  auto c = QObject::connect(window_, &StudioWindow::projectOpened, [&](bool success, const QString&) {
+    opened = true;
+    ok = success;
+  });
+  window_->openProject(QString::fromStdString(Dir()));
+  ASSERT_TRUE(testing::WaitUntil([&] { return opened; }, 180000));
+  QObject::disconnect(c);
+  EXPECT_FALSE(ok);
+  EXPECT_TRUE(window_->lastError().contains(QString::fromStdString(project_file + ":")))
+      << window_->lastError().toStdString();
+  EXPECT_TRUE(window_->lastError().contains("map.mask 'mask.yaml'")) << window_->lastError().toStdString();
+  EXPECT_TRUE(window_->hasProject());
+  DismissMessages();
+  // Without the hash (a project written by hand, or before the hashes) a
+  // corrupt mask is a warning: the project opens with an empty mask and a
+  // message naming the file.
+  std::string unhashed;
+  for (std::size_t at = 0, end; at < saved.size(); at = end + 1) {
+    end = saved.find('\n', at);
+    if (end == std::string::npos) end = saved.size();
+    const std::string line = saved.substr(at, end - at);
+    if (line.find("mask_sha256:") == std::string::npos) unhashed += line + "\n";
+  }
+  testing::WriteText(project_file, unhashed);
   Open();
   EXPECT_TRUE(window_->lastError().contains("mask.yaml")) << window_->lastError().toStdString();
   const auto& cells = window_->workspace()->mask.cells();

@@ -27,6 +27,7 @@
 #include <QUndoStack>
 
 #include "app/gui/studio_window.h"
+#include "engine/core/file_util.h"
 #include "tests/studio/event_loop_watch.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/gt_points_model.h"
@@ -186,6 +187,10 @@ TEST_F(StudioWindowTest, PaintedWallUndoesRedoesAndSurvivesSaveAndReopen) {
   view->setTool(MapView::Tool::kPan);
   ASSERT_TRUE(window_->saveProject().ok());
   EXPECT_FALSE(doc->isModified());
+  // One commit: the project file names and hashes the parts it was saved with.
+  const std::string saved = *ReadFileToString(tmp_->File("dynamic-corridor/project.yaml"));
+  EXPECT_NE(saved.find("file: map.yaml"), std::string::npos) << saved;
+  EXPECT_NE(saved.find("file_sha256:"), std::string::npos) << saved;
   const double edit_gap = watch.Stop();
   const double edit_wall = watch.max_wall_gap_ms();
   double reopen_wall = 0;
@@ -280,6 +285,24 @@ TEST_F(StudioWindowTest, AMissingProjectGivesAClearMessageAndKeepsTheOpenOne) {
   EXPECT_TRUE(window_->lastError().contains("no-such-project")) << window_->lastError().toStdString();
   EXPECT_TRUE(window_->hasProject());
   EXPECT_EQ(window_->workspace()->name, "dynamic-corridor");
+}
+
+TEST_F(StudioWindowTest, AMixedProjectIsRefusedNamingTheProjectFile) {
+  ASSERT_TRUE(window_->hasProject());
+  // The saved project (the paint test saved it) with another map pair
+  // beside its project file: a save torn by hand.
+  const fs::path mixed = tmp_->path() / "mixed";
+  fs::copy(tmp_->path() / "dynamic-corridor", mixed, fs::copy_options::recursive);
+  const std::string file = (mixed / "project.yaml").string();
+  ASSERT_NE(ReadFileToString(file)->find("file_sha256:"), std::string::npos);
+  OccupancyGrid other(20, 10, 0.1, Pose2(), OccupancyGrid::kFree);
+  ASSERT_TRUE(WriteMapServerMap((mixed / "map.yaml").string(), other).ok());
+  auto ws = OpenWorkspace(mixed.string(), window_->workspace()->session->shared_registry());
+  ASSERT_FALSE(ws.ok());
+  EXPECT_NE(ws.status().message().find(file + ":"), std::string::npos) << ws.status().message();
+  EXPECT_NE(ws.status().message().find("map.file 'map.yaml' is not the file this project was saved with"),
+            std::string::npos)
+      << ws.status().message();
 }
 
 TEST_F(StudioWindowTest, AutosavedEditsAreRecoveredAfterARestart) {

@@ -130,9 +130,13 @@ Status MapDocument::save(const std::string& yaml_path) {
   const std::string target = yaml_path.empty() ? path_ : yaml_path;
   if (target.empty()) return InvalidArgument("the map has no file name; use Save Map As");
   LS_RETURN_IF_ERROR(WriteMapServerMap(target, *map_, metadata_));
-  path_ = target;
-  undo_->setClean();
+  markSaved(target);
   return Status::Ok();
+}
+
+void MapDocument::markSaved(const std::string& yaml_path) {
+  path_ = yaml_path;
+  undo_->setClean();
 }
 
 }  // namespace locstudio

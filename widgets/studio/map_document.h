@@ -59,6 +59,9 @@ class MapDocument : public QObject {
 
   // Writes to path() (or `yaml_path` when given, which becomes path()).
   Status save(const std::string& yaml_path = {});
+  // The map was saved to `yaml_path` by someone else (a project save): it
+  // becomes path() and the document is clean.
+  void markSaved(const std::string& yaml_path);
 
  signals:
   void changed();

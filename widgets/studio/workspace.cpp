@@ -7,6 +7,7 @@
 #include "engine/core/config_io.h"
 #include "engine/project/mask.h"
 #include "engine/project/pipeline_run.h"
+#include "engine/project/project_save.h"
 #include "engine/sim/scenario.h"
 
 namespace locstudio {
@@ -129,7 +130,10 @@ std::string StudioDir(const Workspace& ws) {
   return fs::path(ws.map_path).parent_path().string();
 }
 
-std::string MaskPath(const Workspace& ws) { return (fs::path(StudioDir(ws)) / kMaskFile).string(); }
+std::string MaskPath(const Workspace& ws) {
+  if (ws.project) return FinalPartPath(ws.project->MaskPath());
+  return (fs::path(StudioDir(ws)) / kMaskFile).string();
+}
 
 std::string ParameterSetsPath(const Workspace& ws) { return (fs::path(StudioDir(ws)) / kParameterSetsFile).string(); }
 
@@ -157,23 +161,25 @@ Status SaveMask(const Workspace& ws) {
   return WriteMask(path, ws.mask);
 }
 
-Status SaveProjectFile(Workspace& ws, const std::string& map_yaml, const std::string& gt_csv) {
-  if (!ws.project) return Status::Ok();
-  const fs::path dir = fs::path(ws.project_file).parent_path();
-  auto relative = [&](const std::string& p) {
-    std::error_code ec;
-    const fs::path r = fs::relative(p, dir, ec);
-    return ec || r.empty() ? p : r.string();
-  };
-  if (!map_yaml.empty()) {
-    ws.project->map.file = relative(map_yaml);
-    ws.project->map.build.clear();
+Status SaveProject(Workspace& ws, const std::string& map_yaml, const std::string& gt_csv) {
+  if (!ws.project) return InvalidArgument("no project file to save: the workspace was not opened from one");
+  ProjectParts parts;
+  parts.map_yaml = FinalPartPath(map_yaml);
+  parts.map = &ws.map;
+  parts.map_metadata = ws.map_metadata;
+  const std::string mask_path = MaskPath(ws);
+  std::error_code ec;
+  if (MaskedCellCount(ws.mask) > 0 || fs::exists(mask_path, ec)) {
+    parts.mask_yaml = mask_path;
+    parts.mask = &ws.mask;
   }
   if (!gt_csv.empty()) {
-    ws.project->gt_points.file = relative(gt_csv);
-    ws.project->gt_points.every_s = 0.0;
+    parts.gt_csv = FinalPartPath(gt_csv);
+    parts.gt_points = &ws.gt_points;
   }
-  return ws.project->Save(ws.project_file);
+  LS_RETURN_IF_ERROR(SaveProjectWithParts(ws.project.get(), ws.project_file, parts));
+  ws.map_path = parts.map_yaml;
+  return Status::Ok();
 }
 
 Expected<Workspace> OpenWorkspace(const std::string& path, std::shared_ptr<const LocalizerRegistry> registry,

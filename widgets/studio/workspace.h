@@ -67,14 +67,20 @@ Expected<Workspace> OpenLogAndMap(const std::string& log_path, const std::string
                                   std::shared_ptr<const LocalizerRegistry> registry, const ProgressFn& progress = {},
                                   const CancelToken& cancel = {});
 
-// Saves the project file of a workspace opened from one, pointing it at the
-// map and GT-point files just written (map_yaml, gt_csv; empty = unchanged).
-Status SaveProjectFile(Workspace& ws, const std::string& map_yaml, const std::string& gt_csv);
+// Saves a workspace opened from a project file as one commit
+// (SaveProjectWithParts, engine/project/project_save.h): the map to
+// `map_yaml`, the mask (MaskPath; when any cell is masked or the file
+// exists), the GT points to `gt_csv` (empty: not written) and last the
+// project file naming and hashing them. Afterwards ws.project and
+// ws.map_path name what was saved. A kill at any instant leaves the project
+// as it was or as saved, never a mix.
+Status SaveProject(Workspace& ws, const std::string& map_yaml, const std::string& gt_csv);
 
 // The folder of the studio's own files: the project's folder (for a preset
 // or a log + map: the preset's or the map's folder).
 std::string StudioDir(const Workspace& ws);
-// StudioDir/mask.yaml (map_server: occupied = ignore for localization).
+// The project's mask (map.mask, else StudioDir/mask.yaml; map_server:
+// occupied = ignore for localization).
 std::string MaskPath(const Workspace& ws);
 // StudioDir/param_sets.yaml (engine/project/parameter_sets.h).
 std::string ParameterSetsPath(const Workspace& ws);
@@ -83,7 +89,8 @@ std::string ParameterSetsPath(const Workspace& ws);
 // and is left out: the workspace still opens, with an empty mask or no sets.
 void LoadStudioFiles(Workspace* ws, std::vector<std::string>* warnings);
 // Writes the mask atomically when any cell is masked, or when a mask file
-// exists already (so clearing the mask is saved too).
+// exists already (so clearing the mask is saved too). For a workspace
+// without a project file; SaveProject saves a project's mask.
 Status SaveMask(const Workspace& ws);
 
 }  // namespace locstudio
