@@ -50,3 +50,6 @@ add_executable(studio_screenshots studio_screenshots.cpp)
 target_link_libraries(studio_screenshots PRIVATE locstudio::gui_app Qt6::Test)
 set_target_properties(studio_screenshots PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
 locstudio_apply_warnings(studio_screenshots)
+# The studio's Save killed after each rename (forked child): the project
+# opens as the old or the new version.
+locstudio_add_studio_test(workspace_save SOURCES workspace_save_test.cpp DEPS locstudio::studio)

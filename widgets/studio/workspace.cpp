@@ -131,7 +131,7 @@ std::string StudioDir(const Workspace& ws) {
 }
 
 std::string MaskPath(const Workspace& ws) {
-  if (ws.project) return FinalPartPath(ws.project->MaskPath());
+  if (ws.project) return ws.project->MaskPath();
   return (fs::path(StudioDir(ws)) / kMaskFile).string();
 }
 
@@ -170,7 +170,7 @@ Status SaveProject(Workspace& ws, const std::string& map_yaml, const std::string
   const std::string mask_path = MaskPath(ws);
   std::error_code ec;
   if (MaskedCellCount(ws.mask) > 0 || fs::exists(mask_path, ec)) {
-    parts.mask_yaml = mask_path;
+    parts.mask_yaml = FinalPartPath(mask_path);  // the mask as committed may be staged (a killed save)
     parts.mask = &ws.mask;
   }
   if (!gt_csv.empty()) {
