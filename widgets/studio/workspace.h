@@ -45,8 +45,9 @@ struct Workspace {
   // The studio's own files beside the project (LoadStudioFiles): the named
   // parameter sets and, in the mask, the ignore-for-localization areas.
   std::vector<ParameterSet> parameter_sets;
-  // Opened from a project.yaml: the project as written (saving updates its
-  // map and GT-point files); null otherwise.
+  // Opened from a project.yaml: the project as last committed to
+  // project_file (SaveProject updates it with the parts it names and
+  // hashes); null otherwise.
   std::shared_ptr<Project> project;
   std::string project_file;
 
