@@ -75,6 +75,7 @@ FilterUpdate Amcl::Update(const Pose2& motion, const LaserScan& scan) {
   }
   NormalizeWeights(particles_);
   r.ess = EffectiveSampleSize(particles_);
+  r.weighed = static_cast<int>(particles_.size());
   // Lines 11-17 at every resample_interval-th update (nav2), optionally only
   // when the weights have degenerated.
   if (ResampleDue(config_.resample_interval) &&

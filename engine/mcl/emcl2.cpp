@@ -177,6 +177,7 @@ FilterUpdate Emcl2::Update(const Pose2& motion, const LaserScan& scan) {
   }
   const double sum = NormalizeWeights(particles_);  // 4
   r.ess = EffectiveSampleSize(particles_);
+  r.weighed = static_cast<int>(particles_.size());
   if (sum > 1e-6) {
     LowVarianceResample(particles_, particles_.size(), rng_, &scratch_, /*keep_weights=*/true);
     particles_.swap(scratch_);

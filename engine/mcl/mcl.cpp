@@ -44,6 +44,7 @@ FilterUpdate Mcl::Update(const Pose2& motion, const LaserScan& scan) {
   if (r.beams > 0) laser_model_->Weigh(particles_);
   NormalizeWeights(particles_);
   r.ess = EffectiveSampleSize(particles_);
+  r.weighed = static_cast<int>(particles_.size());
   // Resampling (lines 8-11), when the weights have degenerated.
   if (ResampleDue(config_.resample_interval) &&
       r.ess < config_.resample_ess_ratio * static_cast<double>(particles_.size())) {

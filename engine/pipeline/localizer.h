@@ -50,8 +50,9 @@ struct StepDiagnostics {
   Timestamp stamp = 0;
   bool updated = false;  // a measurement update ran on this event
   double update_time_ms = kNaN;
-  int particles = -1;
-  double ess = kNaN;         // effective sample size
+  int particles = -1;        // kept after the update (AMCL's KLD resampling may shrink the set)
+  int weighed = -1;          // particles weighed by the update, the set `ess` is over (ess <= weighed)
+  double ess = kNaN;         // effective sample size of the weighed set, before resampling
   double spread_m = kNaN;    // sqrt of the position covariance's largest eigenvalue
   double spread_rad = kNaN;  // heading standard deviation
   double emcl_alpha = kNaN;  // EMCL2 non-penetration / likelihood ratio

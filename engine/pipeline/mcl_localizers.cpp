@@ -102,6 +102,7 @@ class ParticleFilterLocalizer : public Localizer {
     d.update_time_ms = ms;
     d.particles = static_cast<int>(filter_->particles().size());
     d.ess = u.ess;
+    if (u.updated) d.weighed = u.weighed;
     d.spread_m = filter_->estimate().spread_m;
     d.spread_rad = filter_->estimate().spread_rad;
     d.emcl_alpha = u.emcl_alpha;

@@ -91,7 +91,7 @@ Expected<RunResult> RunLocalizer(const SensorLog& log, Localizer& localizer, con
 std::string DiagnosticsCsv(const std::vector<StepDiagnostics>& diagnostics) {
   std::ostringstream out;
   out << "stamp_s,updated,update_time_ms,particles,ess,spread_m,spread_deg,emcl_alpha,scan_match_score,rank_ratio,"
-         "reset,degenerate,map_agreement,lost\n";
+         "reset,degenerate,map_agreement,lost,weighed\n";
   auto num = [&](double v) {
     if (std::isfinite(v)) out << v;
     out << ",";
@@ -109,7 +109,9 @@ std::string DiagnosticsCsv(const std::vector<StepDiagnostics>& diagnostics) {
     num(d.rank_ratio);
     out << (d.reset ? 1 : 0) << "," << (d.degenerate ? 1 : 0) << ",";
     num(d.map_agreement);
-    out << (d.lost ? 1 : 0) << "\n";
+    out << (d.lost ? 1 : 0) << ",";
+    if (d.weighed >= 0) out << d.weighed;
+    out << "\n";
   }
   return out.str();
 }

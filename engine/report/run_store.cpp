@@ -90,9 +90,9 @@ Expected<std::vector<StepDiagnostics>> ParseDiagnosticsCsv(const std::string& te
     pos = end + 1;
     if (++line_no == 1 || line.empty()) continue;
     const auto f = SplitFields(line, ',');
-    // 12 fields before the lost-track columns were added.
-    if (f.size() != 14 && f.size() != 12) {
-      return ParseError(file, line_no, "expected 14 fields, got " + std::to_string(f.size()));
+    // 12 fields before the lost-track columns were added, 14 before `weighed`.
+    if (f.size() != 15 && f.size() != 14 && f.size() != 12) {
+      return ParseError(file, line_no, "expected 15 fields, got " + std::to_string(f.size()));
     }
     auto num = [&](std::string_view s) {
       return s.empty() ? StepDiagnostics::kNaN : ParseDouble(s).value_or(StepDiagnostics::kNaN);
@@ -117,6 +117,7 @@ Expected<std::vector<StepDiagnostics>> ParseDiagnosticsCsv(const std::string& te
       d.map_agreement = num(f[12]);
       d.lost = f[13] == "1";
     }
+    if (f.size() == 15) d.weighed = f[14].empty() ? -1 : static_cast<int>(ParseInt(f[14]).value_or(-1));
     out.push_back(d);
   }
   return out;

@@ -52,6 +52,12 @@ TEST(AmclTest, ParticleCountStaysInItsBoundsAndStopsWhereTheKldBoundDoesAtEveryR
   ReplayFilter(*amcl, run, [&](std::size_t i, const FilterUpdate& u) {
     const std::vector<PoseSample>& p = amcl->particles();
     ASSERT_EQ(static_cast<std::size_t>(u.particles), p.size()) << i;
+    if (u.updated) {
+      // The ESS is of the set weighed, before KLD shrinks it: never above
+      // the weighed count, though it may be above the count kept.
+      ASSERT_EQ(static_cast<std::size_t>(u.weighed), previous) << i;
+      ASSERT_LE(u.ess, u.weighed + 1e-6) << i;
+    }
     ASSERT_GE(p.size(), 300u) << i;
     ASSERT_LE(p.size(), 8000u) << i;
     if (!u.resampled) {
@@ -78,6 +84,26 @@ TEST(AmclTest, ParticleCountStaysInItsBoundsAndStopsWhereTheKldBoundDoesAtEveryR
   EXPECT_GT(resamplings, 20u);
   EXPECT_GT(below_max, 10u);   // the bound did bite
   EXPECT_LT(smallest, 1000u);  // converged: a few bins' worth
+}
+
+TEST(AmclTest, TheEssIsOfTheWeighedSetWhichKldThenShrinks) {
+  // Tracking from a known pose with nav2's counts: the first update weighs
+  // max_particles close to the truth (similar weights, a high ESS) and KLD
+  // keeps a few hundred. The ESS can exceed the kept count, never the
+  // weighed one; the health plots show both counts for that reason.
+  AmclConfig c;
+  c.update_min_d = c.update_min_a = 0.0;
+  auto amcl = MakeAmcl(c, 4);
+  ASSERT_NE(amcl, nullptr);
+  const Pose2 home(2.5, 1.5, 0.0);
+  amcl->SetPose(home, Eigen::Vector3d(0.05 * 0.05, 0.05 * 0.05, 0.02 * 0.02).asDiagonal());
+  SimOptions o;
+  const FilterUpdate u = amcl->Update(Pose2(), SimulateScan(*MakeRoomGrid(), home, o, 7));
+  ASSERT_TRUE(u.updated);
+  EXPECT_EQ(u.weighed, c.max_particles);
+  EXPECT_LT(u.particles, u.weighed);
+  EXPECT_LE(u.ess, u.weighed + 1e-6);
+  EXPECT_GT(u.ess, u.particles) << "weighed " << u.weighed << ", kept " << u.particles;
 }
 
 // The robot stands at `home` for 30 scans (each with its own range

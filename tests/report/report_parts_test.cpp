@@ -86,6 +86,7 @@ TEST(RunStoreTest, DiagnosticsCsvReadsBack) {
   a.updated = true;
   a.update_time_ms = 2.25;
   a.particles = 500;
+  a.weighed = 2000;
   a.ess = 321.5;
   a.spread_rad = 0.1;
   a.reset = true;
@@ -100,9 +101,11 @@ TEST(RunStoreTest, DiagnosticsCsvReadsBack) {
   EXPECT_TRUE((*back)[0].updated);
   EXPECT_DOUBLE_EQ((*back)[0].ess, 321.5);
   EXPECT_EQ((*back)[0].particles, 500);
+  EXPECT_EQ((*back)[0].weighed, 2000);
   EXPECT_NEAR((*back)[0].spread_rad, 0.1, 1e-6);
   EXPECT_TRUE((*back)[0].reset);
   EXPECT_EQ((*back)[1].particles, -1);
+  EXPECT_EQ((*back)[1].weighed, -1);
   EXPECT_TRUE(std::isnan((*back)[1].ess));
   EXPECT_DOUBLE_EQ((*back)[1].scan_match_score, 0.75);
   EXPECT_TRUE((*back)[1].degenerate);

@@ -138,22 +138,28 @@ void PlotsPanel::setRuns(const std::vector<const RunRecord*>& runs, Timestamp lo
   error_cursor_ = CursorLine(Show(error_, error), &error_max_);
   Show(cdf_, cdf);
 
-  // Health of the first run: ESS and particle count for a particle filter,
-  // else the scan-match score.
+  // Health of the first run: ESS, the particles it is taken over (weighed
+  // before resampling) and the particles kept after it, for a particle
+  // filter; else the scan-match score. AMCL's KLD resampling keeps fewer
+  // particles than it weighed, so the ESS can exceed the kept count.
   plots::PlotSpec health = Spec(plots::PlotKind::kLine, "Health", "time", "s", "particles / ESS", "");
   if (!runs.empty() && runs.front()->result) {
     const RunRecord& r = *runs.front();
     tabs_->setTabText(2, tr("Health: %1 #%2").arg(QString::fromStdString(r.pipeline)).arg(r.id));
     plots::Series ess{"ESS", {}, {}, plots::PaletteColor(0)}, count{"particles", {}, {}, plots::PaletteColor(1)},
-        score{"scan-match score", {}, {}, plots::PaletteColor(2)};
+        score{"scan-match score", {}, {}, plots::PaletteColor(2)},
+        weighed{"particles weighed", {}, {}, plots::PaletteColor(3)};
+    count.name = "particles kept";
     for (const StepDiagnostics& d : r.result->diagnostics) {
       const double t = StampToSeconds(d.stamp - start_);
       if (std::isfinite(d.ess)) ess.x.push_back(t), ess.y.push_back(d.ess);
       if (d.particles >= 0) count.x.push_back(t), count.y.push_back(static_cast<double>(d.particles));
+      if (d.weighed >= 0) weighed.x.push_back(t), weighed.y.push_back(static_cast<double>(d.weighed));
       if (std::isfinite(d.scan_match_score)) score.x.push_back(t), score.y.push_back(d.scan_match_score);
     }
     if (!count.y.empty()) {
       if (!ess.y.empty()) health.series.push_back(std::move(ess));
+      if (!weighed.y.empty()) health.series.push_back(std::move(weighed));
       health.series.push_back(std::move(count));
     } else if (!score.y.empty()) {
       health.y_label = "scan-match score";
