@@ -240,21 +240,31 @@ void StudioWindow::buildMenus() {
   recent_menu_ = file->addMenu(tr("Open &recent"));
   refreshRecentMenu();
   file->addSeparator();
-  file->addAction(tr("&Save map and GT points"), QKeySequence::Save, this, [this] {
+  // Save and Save As have nothing to save until a project is open (adoptWorkspace enables them).
+  QAction* save = file->addAction(tr("&Save map and GT points"), QKeySequence::Save, this, [this] {
     if (Status s = saveProject(); !s.ok()) showError(tr("Save"), QString::fromStdString(s.message()));
   });
-  file->addAction(tr("Save map &as…"), QKeySequence::SaveAs, this, [this] {
+  save->setObjectName("save");
+  QAction* save_as = file->addAction(tr("Save map &as…"), QKeySequence::SaveAs, this, [this] {
     const QString p = QFileDialog::getSaveFileName(this, tr("Save map as"), "map.yaml", tr("map_server YAML (*.yaml)"));
     if (p.isEmpty()) return;
     if (Status s = saveProject(p); !s.ok()) showError(tr("Save"), QString::fromStdString(s.message()));
   });
+  save_as->setObjectName("save_as");
+  for (QAction* a : {save, save_as}) {
+    a->setEnabled(false);
+    save_actions_.push_back(a);
+  }
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
   QMenu* edit = menuBar()->addMenu(tr("&Edit"));
   QAction* undo = doc_->undoStack()->createUndoAction(this, tr("&Undo"));
   undo->setShortcut(QKeySequence::Undo);
   QAction* redo = doc_->undoStack()->createRedoAction(this, tr("&Redo"));
-  redo->setShortcut(QKeySequence::Redo);
+  // Ctrl+Y as well as the platform's redo keys (Ctrl+Shift+Z here).
+  QList<QKeySequence> redo_keys = QKeySequence::keyBindings(QKeySequence::Redo);
+  if (!redo_keys.contains(QKeySequence(Qt::CTRL | Qt::Key_Y))) redo_keys.append(QKeySequence(Qt::CTRL | Qt::Key_Y));
+  redo->setShortcuts(redo_keys);
   edit->addAction(undo);
   edit->addAction(redo);
   QMenu* run = menuBar()->addMenu(tr("&Run"));

@@ -15,6 +15,7 @@
 
 #include "engine/core/status.h"
 
+class QAction;
 class QDockWidget;
 class QLabel;
 class QMenu;
@@ -148,6 +149,7 @@ class StudioWindow : public QMainWindow {
   QProgressBar* progress_;
   QLabel* hover_;
   QMenu* recent_menu_ = nullptr;
+  std::vector<QAction*> save_actions_;  // Save, Save As: enabled while a project is open
   QTimer* autosave_;
   bool loading_ = false;
   bool gt_dirty_ = false;

@@ -1,5 +1,6 @@
 // StudioWindow: opening, saving, recent projects and recovery.
 
+#include <QAction>
 #include <QApplication>
 #include <QCryptographicHash>
 #include <QDir>
@@ -167,6 +168,7 @@ void StudioWindow::adoptWorkspace(std::unique_ptr<Workspace> ws, const QString& 
   camera_->setCursor(ws_->StartStamp());
   setWindowTitle(QString("locstudio — %1 [*]").arg(QString::fromStdString(ws_->name)));
   setWindowModified(false);
+  for (QAction* a : save_actions_) a->setEnabled(true);
   addRecent(path);
   logMessage(tr("opened %1: %2 events (%3 camera frames), %4 x %5 cells at %6 m")
                  .arg(path)

@@ -1,0 +1,115 @@
+// The main window's file and edit actions on a copy of the dynamic-corridor
+// project shortened to 10 s (under Xvfb): Save is disabled until a project
+// is open, and Ctrl+Y redoes as well as Ctrl+Shift+Z.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include <QAction>
+#include <QApplication>
+#include <QTest>
+
+#include "app/gui/studio_window.h"
+#include "engine/core/file_util.h"
+#include "tests/studio/event_loop_watch.h"
+#include "tests/testing/test_data.h"
+#include "widgets/studio/gt_points_model.h"
+#include "widgets/studio/run_manager.h"
+#include "widgets/studio/workspace.h"
+
+namespace locstudio {
+namespace {
+
+namespace fs = std::filesystem;
+
+class StudioEditActionsTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    tmp_ = new testing::TempDir;
+    const fs::path dir = tmp_->path() / "corridor";
+    fs::copy(fs::path(LOCSTUDIO_TEST_SOURCE_DIR) / "projects/dynamic-corridor", dir);
+    auto text = ReadFileToString((dir / "project.yaml").string());
+    ASSERT_TRUE(text.ok());
+    std::string yaml = *text;
+    const std::string from = "scenario.duration=60";
+    const auto at = yaml.find(from);
+    ASSERT_NE(at, std::string::npos);
+    yaml.replace(at, from.size(), "scenario.duration=10");
+    testing::WriteText((dir / "project.yaml").string(), yaml);
+    window_ = new StudioWindow(QString::fromStdString(tmp_->File("recovery")));
+    window_->show();
+    (void)QTest::qWaitForWindowExposed(window_);
+  }
+  static void TearDownTestSuite() {
+    delete window_;
+    delete tmp_;
+  }
+
+  static bool Open() {
+    bool opened = false, ok = false;
+    auto c = QObject::connect(window_, &StudioWindow::projectOpened, [&](bool success, const QString&) {
+      opened = true;
+      ok = success;
+    });
+    window_->openProject(QString::fromStdString(tmp_->File("corridor")));
+    const bool done = testing::WaitUntil([&] { return opened; }, 180000);
+    QObject::disconnect(c);
+    return done && ok && testing::WaitUntil([&] { return !window_->runManager()->isBusy(); }, 180000);
+  }
+
+  static GroundTruthPoint SomePoint() {
+    GroundTruthPoint p;
+    p.stamp = window_->workspace()->StartStamp();
+    p.x_m = 1.0;
+    p.y_m = 1.0;
+    return p;
+  }
+
+  static testing::TempDir* tmp_;
+  static StudioWindow* window_;
+};
+
+testing::TempDir* StudioEditActionsTest::tmp_ = nullptr;
+StudioWindow* StudioEditActionsTest::window_ = nullptr;
+
+TEST_F(StudioEditActionsTest, SaveIsDisabledUntilAProjectIsOpen) {
+  ASSERT_FALSE(window_->hasProject());
+  QAction *save = nullptr, *save_as = nullptr;  // File > Save and Save As, by their menu texts
+  for (QAction* a : window_->findChildren<QAction*>()) {
+    if (a->text() == "&Save map and GT points") save = a;
+    if (a->text() == QString::fromUtf8("Save map &as…")) save_as = a;
+  }
+  ASSERT_NE(save, nullptr);
+  ASSERT_NE(save_as, nullptr);
+  EXPECT_FALSE(save->isEnabled()) << "nothing to save without a project";
+  EXPECT_FALSE(save_as->isEnabled());
+  ASSERT_TRUE(Open()) << window_->lastError().toStdString();
+  EXPECT_TRUE(save->isEnabled());
+  EXPECT_TRUE(save_as->isEnabled());
+}
+
+TEST_F(StudioEditActionsTest, CtrlYRedoesAsWellAsCtrlShiftZ) {
+  ASSERT_TRUE(window_->hasProject());
+  window_->activateWindow();
+  window_->setFocus();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(window_)) << "shortcuts need the window active";
+  GtPointsModel* model = window_->gtModel();
+  const int n0 = model->rowCount();
+  model->addPoint(SomePoint());
+  ASSERT_EQ(model->rowCount(), n0 + 1);
+  QTest::keyClick(window_, Qt::Key_Z, Qt::ControlModifier);
+  ASSERT_EQ(model->rowCount(), n0) << "Ctrl+Z undoes";
+  QTest::keyClick(window_, Qt::Key_Y, Qt::ControlModifier);
+  EXPECT_EQ(model->rowCount(), n0 + 1) << "Ctrl+Y redoes";
+  QTest::keyClick(window_, Qt::Key_Z, Qt::ControlModifier);
+  ASSERT_EQ(model->rowCount(), n0);
+  QTest::keyClick(window_, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+  EXPECT_EQ(model->rowCount(), n0 + 1) << "Ctrl+Shift+Z redoes";
+  QTest::keyClick(window_, Qt::Key_Z, Qt::ControlModifier);
+  EXPECT_EQ(model->rowCount(), n0);
+}
+
+}  // namespace
+}  // namespace locstudio
