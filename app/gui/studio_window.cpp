@@ -348,7 +348,7 @@ void StudioWindow::onRunFinished(std::shared_ptr<RunRecord> record) {
 
 void StudioWindow::onGtPointsChanged() {
   if (!ws_) return;
-  gt_dirty_ = autosave_dirty_ = true;
+  autosave_dirty_ = true;
   for (const auto& r : runs_model_->runs()) UpdateGtPointMetrics(*r, *ws_->session, ws_->gt_points);
   runs_model_->metricsChanged();
   refreshViews();
@@ -429,7 +429,7 @@ QString StudioWindow::copyBatchCommand(const QString& save_as) {
   const QString text = QString::fromStdString(*command);
   QGuiApplication::clipboard()->setText(text);
   logMessage(tr("batch command (copied): %1").arg(text));
-  if (doc_->isModified() || gt_dirty_) {
+  if (doc_->isModified()) {
     logMessage(tr("the map, mask or GT points have unsaved edits: the batch tool reads the saved files; save first"));
   }
   return text;

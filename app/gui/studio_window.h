@@ -152,7 +152,6 @@ class StudioWindow : public QMainWindow {
   std::vector<QAction*> save_actions_;  // Save, Save As: enabled while a project is open
   QTimer* autosave_;
   bool loading_ = false;
-  bool gt_dirty_ = false;
   bool autosave_dirty_ = false;
   QString last_error_;
   QString last_log_line_;

@@ -51,7 +51,7 @@ QString StudioWindow::defaultProjectPath() {
 }
 
 bool StudioWindow::confirmDiscard() {
-  if (!ws_ || (!doc_->isModified() && !gt_dirty_)) return true;
+  if (!ws_ || !doc_->isModified()) return true;  // map, mask and GT-point edits share the undo stack
   const auto answer = QMessageBox::question(
       this, tr("Unsaved edits"), tr("The map or the ground-truth points have unsaved edits. Save them first?"),
       QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
@@ -161,7 +161,7 @@ void StudioWindow::adoptWorkspace(std::unique_ptr<Workspace> ws, const QString& 
   restoreTicks(path);
   if (!problems.isEmpty()) logMessage(tr("project parameters: %1").arg(problems));
   params_->importSets(ws_->parameter_sets);
-  gt_dirty_ = autosave_dirty_ = false;
+  autosave_dirty_ = false;
   camera_->setLog(ws_->log.get());
   timeline_->setRange(ws_->StartStamp(), ws_->EndStamp());
   timeline_->setCursor(ws_->StartStamp());
@@ -202,7 +202,7 @@ Status StudioWindow::saveProject(const QString& map_yaml_path) {
     ws_->map_path = doc_->path();
     if (write_gt) LS_RETURN_IF_ERROR(WriteGtPointsCsv(GtPointsPathBeside(ws_->map_path), ws_->gt_points));
   }
-  gt_dirty_ = autosave_dirty_ = false;
+  autosave_dirty_ = false;
   recovery_->clear();
   logMessage(tr("saved %1").arg(QString::fromStdString(ws_->map_path)));
   return Status::Ok();
@@ -216,7 +216,7 @@ Status StudioWindow::saveParameterSets() {
 
 void StudioWindow::autosaveNow() {
   if (!ws_) return;
-  if (!doc_->isModified() && !gt_dirty_) {
+  if (!doc_->isModified()) {
     if (recovery_->exists()) recovery_->clear();
     return;
   }

@@ -1,6 +1,7 @@
 // The main window's file and edit actions on a copy of the dynamic-corridor
 // project shortened to 10 s (under Xvfb): Save is disabled until a project
-// is open, and Ctrl+Y redoes as well as Ctrl+Shift+Z.
+// is open, Ctrl+Y redoes as well as Ctrl+Shift+Z, an edit and its undo
+// leave nothing to save (no "unsaved edits" question).
 
 #include <gtest/gtest.h>
 
@@ -9,13 +10,18 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QMessageBox>
+#include <QPushButton>
 #include <QTest>
+#include <QTimer>
+#include <QUndoStack>
 
 #include "app/gui/studio_window.h"
 #include "engine/core/file_util.h"
 #include "tests/studio/event_loop_watch.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/gt_points_model.h"
+#include "widgets/studio/map_document.h"
 #include "widgets/studio/run_manager.h"
 #include "widgets/studio/workspace.h"
 
@@ -67,6 +73,22 @@ class StudioEditActionsTest : public ::testing::Test {
     return p;
   }
 
+  // Reopens the project; true when the "unsaved edits" question came up
+  // (answered Discard, as a user would to go on).
+  static bool ReopenAsksAboutUnsavedEdits() {
+    bool asked = false;
+    QTimer::singleShot(300, [&] {
+      for (QWidget* w : QApplication::topLevelWidgets()) {
+        auto* box = qobject_cast<QMessageBox*>(w);
+        if (box == nullptr || !box->isVisible() || box->button(QMessageBox::Discard) == nullptr) continue;
+        asked = true;
+        box->button(QMessageBox::Discard)->click();
+      }
+    });
+    EXPECT_TRUE(Open());
+    return asked;
+  }
+
   static testing::TempDir* tmp_;
   static StudioWindow* window_;
 };
@@ -109,6 +131,22 @@ TEST_F(StudioEditActionsTest, CtrlYRedoesAsWellAsCtrlShiftZ) {
   EXPECT_EQ(model->rowCount(), n0 + 1) << "Ctrl+Shift+Z redoes";
   QTest::keyClick(window_, Qt::Key_Z, Qt::ControlModifier);
   EXPECT_EQ(model->rowCount(), n0);
+}
+
+TEST_F(StudioEditActionsTest, AnEditAndItsUndoLeaveNothingToSave) {
+  ASSERT_TRUE(window_->hasProject());
+  QUndoStack* stack = window_->document()->undoStack();
+  ASSERT_TRUE(stack->isClean());
+  // A GT point placed and undone: back at the saved state.
+  window_->gtModel()->addPoint(SomePoint());
+  EXPECT_TRUE(window_->isWindowModified());
+  stack->undo();
+  EXPECT_TRUE(stack->isClean());
+  EXPECT_FALSE(window_->isWindowModified());
+  EXPECT_FALSE(ReopenAsksAboutUnsavedEdits()) << "an edit and its undo are no unsaved edits";
+  // A point left in is asked about (the question still comes when due).
+  window_->gtModel()->addPoint(SomePoint());
+  EXPECT_TRUE(ReopenAsksAboutUnsavedEdits());
 }
 
 }  // namespace
