@@ -12,6 +12,9 @@
 // in QT_QPA_PLATFORM) the studio prints one line naming the headless ways
 // (locstudio-batch, xvfb-run, the offscreen platform) and exits with 2,
 // instead of Qt's abort.
+//
+// A PROJECT that cannot be opened is reported in the window and as one line
+// on stderr ("locstudio: cannot open PROJECT: why").
 
 #include <QApplication>
 #include <QCommandLineParser>
@@ -57,6 +60,18 @@ void ScreenshotWhenDone(locstudio::StudioWindow& window, const QString& file) {
                    });
 }
 
+// The project named on the command line: when it cannot be opened, one line
+// on stderr naming it as well as the window's message box.
+void ReportOpenFailure(locstudio::StudioWindow& window, const QString& project) {
+  QObject::connect(
+      &window, &locstudio::StudioWindow::projectOpened, &window,
+      [project](bool ok, const QString& message) {
+        if (ok) return;
+        std::fprintf(stderr, "locstudio: cannot open %s: %s\n", qPrintable(project), qPrintable(message.simplified()));
+      },
+      Qt::SingleShotConnection);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -98,6 +113,9 @@ int main(int argc, char** argv) {
     return app.exec();
   }
   window.show();
-  if (!window.offerRecovery()) window.openProject(project);
+  if (!window.offerRecovery()) {
+    ReportOpenFailure(window, project);
+    window.openProject(project);
+  }
   return app.exec();
 }

@@ -1,7 +1,8 @@
 // The main window's file and edit actions on a copy of the dynamic-corridor
 // project shortened to 10 s (under Xvfb): Save is disabled until a project
 // is open, Ctrl+Y redoes as well as Ctrl+Shift+Z, an edit and its undo
-// leave nothing to save (no "unsaved edits" question).
+// leave nothing to save (no "unsaved edits" question), and the real
+// executable reports a project it cannot open on stderr as well.
 
 #include <gtest/gtest.h>
 
@@ -11,6 +12,8 @@
 #include <QAction>
 #include <QApplication>
 #include <QMessageBox>
+#include <QProcess>
+#include <QProcessEnvironment>
 #include <QPushButton>
 #include <QTest>
 #include <QTimer>
@@ -147,6 +150,32 @@ TEST_F(StudioEditActionsTest, AnEditAndItsUndoLeaveNothingToSave) {
   // A point left in is asked about (the question still comes when due).
   window_->gtModel()->addPoint(SomePoint());
   EXPECT_TRUE(ReopenAsksAboutUnsavedEdits());
+}
+
+TEST(StudioCommandLine, AProjectThatCannotBeOpenedIsReportedOnStderrNamingIt) {
+  testing::TempDir home;
+  const std::string missing = home.File("no-such-project");
+  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+  env.insert("QT_QPA_PLATFORM", "offscreen");
+  for (const char* name : {"HOME", "XDG_CONFIG_HOME", "XDG_DATA_HOME", "XDG_CACHE_HOME"})
+    env.insert(name, QString::fromStdString(home.path().string()));
+  QProcess p;
+  p.setProcessEnvironment(env);
+  p.start(QStringLiteral(LOCSTUDIO_GUI), {QString::fromStdString(missing)});
+  ASSERT_TRUE(p.waitForStarted());
+  // The studio stays open (with its message box); the line comes on stderr.
+  QByteArray err;
+  const bool said = testing::WaitUntil(
+      [&] {
+        err += p.readAllStandardError();
+        return err.contains("cannot open") && err.endsWith('\n');
+      },
+      30000);
+  p.kill();
+  p.waitForFinished();
+  ASSERT_TRUE(said) << err.toStdString();
+  const QString line = QString::fromUtf8(err).split('\n').filter("cannot open").value(0);
+  EXPECT_TRUE(line.startsWith("locstudio: cannot open " + QString::fromStdString(missing))) << line.toStdString();
 }
 
 }  // namespace
