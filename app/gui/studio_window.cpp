@@ -314,7 +314,12 @@ std::vector<const RunRecord*> StudioWindow::displayedRuns() const {
 void StudioWindow::refreshViews() {
   const auto runs = displayedRuns();
   gt_panel_->setRuns(runs);
-  plots_->setRuns(runs, ws_ ? ws_->StartStamp() : 0);
+  // One colour per run shown, the same in the map view, the plots and the runs table.
+  const std::vector<std::uint32_t> rgb = ShownRunColors(ws_.get(), runs);
+  std::map<int, std::uint32_t> rgb_by_id;
+  for (std::size_t i = 0; i < runs.size(); ++i) rgb_by_id[runs[i]->id] = rgb[i];
+  runs_model_->setShownColors(std::move(rgb_by_id));
+  plots_->setRuns(runs, ws_ ? ws_->StartStamp() : 0, rgb);
   refreshScene();
 }
 

@@ -4,4 +4,5 @@
 locstudio_add_library(plot
   SOURCES
     plot_spec.cpp
+    palette.cpp
   DEPS locstudio::core)

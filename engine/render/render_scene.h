@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "engine/core/pose.h"
+#include "engine/plot/palette.h"
 #include "engine/render/view.h"
 #include "maps/occupancy_grid.h"
 
@@ -28,7 +29,8 @@ struct Rgba {
   }
 };
 
-// A distinct colour for layer i (the "tab10" palette, cycled).
+// A distinct colour for layer i (the "tab10" palette, cycled); runs take
+// theirs from engine/plot/palette.h.
 Rgba PaletteColor(std::size_t i);
 
 struct RenderScene {
@@ -43,7 +45,7 @@ struct RenderScene {
   struct TrajectoryLayer {
     std::string name;  // legend entry
     std::vector<Eigen::Vector2d> points;
-    Rgba color = Rgba::Hex(0x1f77b4);
+    Rgba color = Rgba::Hex(RunRgb(0));
     float width_px = 2.0f;
   };
   std::vector<TrajectoryLayer> trajectories;
@@ -67,7 +69,7 @@ struct RenderScene {
   struct Scan {
     Pose2 T_map_laser;
     std::vector<Eigen::Vector2f> points_laser;
-    Rgba color = Rgba::Hex(0xd62728);
+    Rgba color = Rgba::Hex(kErrorRgb);
   };
   std::optional<Scan> scan;
 

@@ -18,8 +18,8 @@ using MeasureTextFn = std::function<TextExtent(const std::string& text, float px
 
 // Colours shared by the layers and the legend.
 namespace scene_colors {
-inline constexpr Rgba kGt = Rgba::Hex(0x2ca02c);
-inline constexpr Rgba kError = Rgba::Hex(0xd62728);
+inline constexpr Rgba kGt = Rgba::Hex(kGroundTruthRgb);
+inline constexpr Rgba kError = Rgba::Hex(kErrorRgb);
 inline constexpr Rgba kParticle = Rgba::Hex(0x9467bd);
 inline constexpr Rgba kKeyframe = Rgba::Hex(0xff7f0e);
 inline constexpr Rgba kPerson = Rgba::Hex(0xe377c2);

@@ -67,12 +67,12 @@ RenderScene BuildMapScene(const Session& session, const std::vector<const Pipeli
   if (layers.grid && session.map()) scene.grid = session.map().get();
   if (layers.trajectories) {
     if (!session.ground_truth().empty()) {
-      scene.trajectories.push_back({"ground truth", Points(session.ground_truth()), Rgba::Hex(0x2ca02c), 3.0f});
+      scene.trajectories.push_back({"ground truth", Points(session.ground_truth()), Rgba::Hex(kGroundTruthRgb), 3.0f});
     }
     for (std::size_t i = 0; i < runs.size(); ++i) {
       if (runs[i] == nullptr) continue;
-      // Palette colours after green (the ground truth's).
-      Rgba color = PaletteColor(i < 2 ? i : i + 1);
+      // Run i is the project's i-th pipeline entry: its slot (engine/plot/palette.h).
+      const Rgba color = Rgba::Hex(RunRgb(i));
       scene.trajectories.push_back({runs[i]->spec.name, Points(runs[i]->run.trajectory), color, 2.0f});
     }
   }

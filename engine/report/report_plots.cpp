@@ -5,6 +5,8 @@
 #include <cmath>
 #include <functional>
 
+#include "engine/plot/palette.h"
+
 namespace locstudio {
 
 namespace {
@@ -12,9 +14,6 @@ namespace {
 using plots::PlotKind;
 using plots::PlotSpec;
 using plots::Series;
-
-// Palette index of run i: green (index 2) belongs to the ground truth.
-std::size_t PaletteIndex(std::size_t i) { return i < 2 ? i : i + 1; }
 
 PlotSpec Spec(PlotKind kind, std::string title, std::string x_label, std::string x_unit, std::string y_label,
               std::string y_unit) {
@@ -145,7 +144,7 @@ void AddGtPointPlots(std::vector<NamedPlot>& out, const std::vector<GroundTruthP
 
 }  // namespace
 
-plots::Color RunColor(std::size_t i) { return plots::PaletteColor(PaletteIndex(i)); }
+plots::Color RunColor(std::size_t i) { return plots::Color::Hex(RunRgb(i)); }
 
 std::vector<NamedPlot> BuildReportPlots(const Session& session, const std::vector<const PipelineRun*>& runs) {
   std::vector<NamedPlot> out;

@@ -21,7 +21,8 @@ struct NamedPlot {
 // Null runs are skipped; plots without any data are left out.
 std::vector<NamedPlot> BuildReportPlots(const Session& session, const std::vector<const PipelineRun*>& runs);
 
-// Series colour of run i, the same as its trajectory in the map render.
+// Series colour of run i (the project's i-th pipeline entry; engine/plot/
+// palette.h), the same as its trajectory in the map render.
 plots::Color RunColor(std::size_t i);
 
 }  // namespace locstudio

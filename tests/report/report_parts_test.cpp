@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+#include <string>
+#include <vector>
+
 #include "engine/core/file_util.h"
 #include "engine/io/csv_row.h"
 #include "engine/pipeline/runner.h"
@@ -10,7 +14,9 @@
 #include "engine/report/run_store.h"
 #include "engine/core/sha256.h"
 #include "tests/testing/test_data.h"
+#include "engine/plot/palette.h"
 #include "engine/plot/plot_spec.h"
+#include "engine/report/report_plots.h"
 #include "tests/report/plot_pixels.h"
 #include "tests/testing/qt_plots.h"
 
@@ -202,6 +208,26 @@ TEST(PlotsTest, BadSpecsAndSizesAreErrors) {
   EXPECT_FALSE(testing::PlotRenderer().RenderPng(line, 8, 200).ok());
   EXPECT_EQ(plots::AxisTitle("error", "m"), "error [m]");
   EXPECT_EQ(plots::PaletteColor(0).HexText(), "#1f77b4");
+}
+
+// The run palette (engine/plot/palette.h): the report's run i (the
+// project's i-th pipeline) never takes the ground truth's green or the
+// errors' red, and no two of the first eight runs share a colour.
+TEST(ReportParts, RunColoursAreDistinctAndNeverTheGroundTruthsOrTheErrors) {
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < kRunRgb.size(); ++i) {
+    const std::string c = RunColor(i).HexText();
+    EXPECT_NE(c, plots::Color::Hex(kGroundTruthRgb).HexText()) << "run " << i;
+    EXPECT_NE(c, plots::Color::Hex(kErrorRgb).HexText()) << "run " << i;
+    EXPECT_TRUE(seen.insert(c).second) << "run " << i << " repeats " << c;
+  }
+  // A pipeline's slot is its place in the project, whatever else is shown.
+  const std::vector<std::string> project = {"mcl", "amcl", "emcl2", "lidar_odom"};
+  EXPECT_EQ(PipelineSlot(project, "emcl2"), 2u);
+  EXPECT_GE(PipelineSlot(project, "not-in-the-project"), project.size());
+  // Two runs of amcl shown together: the second takes a slot no shown run prefers.
+  EXPECT_EQ(AssignRunSlots({1, 3, 1}), (std::vector<std::size_t>{1, 3, 0}));
+  EXPECT_EQ(AssignRunSlots({0, 0, 0, 1}), (std::vector<std::size_t>{0, 2, 3, 1}));
 }
 
 }  // namespace

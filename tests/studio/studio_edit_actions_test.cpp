@@ -1,15 +1,25 @@
 // The main window's file and edit actions on a copy of the dynamic-corridor
 // project shortened to 10 s (under Xvfb): Save is disabled until a project
 // is open, Ctrl+Y redoes as well as Ctrl+Shift+Z, an edit and its undo
-// leave nothing to save (no "unsaved edits" question), and the real
-// executable reports a project it cannot open on stderr as well.
+// leave nothing to save (no "unsaved edits" question), each run keeps one
+// colour (never the ground truth's) in the map view, the plots and the
+// runs table, and the real executable reports a project it cannot open on
+// stderr as well.
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <map>
+#include <set>
 #include <string>
 
 #include <QAction>
+#include <QChartView>
+#include <QColor>
+#include <QTabWidget>
+#include <QTableView>
+#include <QXYSeries>
 #include <QApplication>
 #include <QMessageBox>
 #include <QProcess>
@@ -25,6 +35,10 @@
 #include "tests/testing/test_data.h"
 #include "widgets/studio/gt_points_model.h"
 #include "widgets/studio/map_document.h"
+#include "widgets/studio/map_view.h"
+#include "widgets/studio/plots_panel.h"
+#include "widgets/studio/runs_model.h"
+#include "engine/plot/palette.h"
 #include "widgets/studio/run_manager.h"
 #include "widgets/studio/workspace.h"
 
@@ -150,6 +164,73 @@ TEST_F(StudioEditActionsTest, AnEditAndItsUndoLeaveNothingToSave) {
   // A point left in is asked about (the question still comes when due).
   window_->gtModel()->addPoint(SomePoint());
   EXPECT_TRUE(ReopenAsksAboutUnsavedEdits());
+}
+
+// "amcl #3" -> "amcl".
+std::string PipelineOf(const std::string& layer) { return layer.substr(0, layer.rfind(" #")); }
+
+std::uint32_t Hex(const Rgba& c) {
+  const auto byte = [](float v) { return static_cast<std::uint32_t>(std::lround(v * 255.0f)); };
+  return byte(c.r) << 16 | byte(c.g) << 8 | byte(c.b);
+}
+
+// The run trajectories of the map view by layer name, and the ground truth's colour.
+std::map<std::string, std::uint32_t> MapColours(StudioWindow* window, std::uint32_t* gt) {
+  std::map<std::string, std::uint32_t> out;
+  for (const auto& t : window->mapView()->scene().trajectories) {
+    if (t.name == "ground truth")
+      *gt = Hex(t.color);
+    else if (t.name.find(" #") != std::string::npos)
+      out[t.name] = Hex(t.color);
+  }
+  return out;
+}
+
+TEST_F(StudioEditActionsTest, EachRunKeepsItsColourInTheMapThePlotsAndTheRunsTable) {
+  ASSERT_TRUE(window_->hasProject());
+  QTableView* table = window_->runsView();
+  table->clearSelection();  // the latest run of each pipeline
+  QTest::qWait(50);
+  std::uint32_t gt = 0;
+  const std::map<std::string, std::uint32_t> all = MapColours(window_, &gt);
+  ASSERT_EQ(all.size(), 4u);
+  EXPECT_EQ(gt, kGroundTruthRgb);
+  std::set<std::uint32_t> distinct;
+  for (const auto& [name, rgb] : all) {
+    EXPECT_NE(rgb, kGroundTruthRgb) << name << " has the ground truth's colour";
+    EXPECT_NE(rgb, kErrorRgb) << name << " has the error vectors' colour";
+    distinct.insert(rgb);
+  }
+  EXPECT_EQ(distinct.size(), all.size()) << "two runs shown together share a colour";
+  RunsModel* runs = window_->runsModel();
+  for (int row = 0; row < runs->rowCount(); ++row) {
+    const RunRecord* r = runs->runAt(row);
+    const std::string name = r->pipeline + " #" + std::to_string(r->id);
+    if (all.count(name) == 0) continue;
+    // The swatch in the runs table is the map's colour.
+    table->clearSelection();
+    QTest::qWait(20);
+    const QVariant swatch = runs->data(runs->index(row, RunsModel::kPipeline), Qt::DecorationRole);
+    EXPECT_EQ(swatch.value<QColor>().rgb() & 0xffffffu, all.at(name)) << name << " swatch";
+    // Shown alone, the run keeps its colour, in the map and in the error plot.
+    table->selectRow(row);
+    QTest::qWait(20);
+    const auto alone = MapColours(window_, &gt);
+    ASSERT_EQ(alone.size(), 1u) << name;
+    EXPECT_EQ(alone.begin()->second, all.at(name)) << name << " recoloured when shown alone";
+    auto* view = qobject_cast<QChartView*>(window_->plots()->tabs()->widget(0));
+    ASSERT_NE(view, nullptr);
+    bool plotted = false;
+    for (QAbstractSeries* s : view->chart()->series()) {
+      auto* xy = qobject_cast<QXYSeries*>(s);
+      if (xy == nullptr || xy->name().toStdString() != name) continue;
+      plotted = true;
+      EXPECT_EQ(xy->color().rgb() & 0xffffffu, all.at(name)) << name << " in the error plot";
+    }
+    EXPECT_TRUE(plotted) << name;
+    EXPECT_EQ(PipelineOf(name), r->pipeline);
+  }
+  table->clearSelection();
 }
 
 TEST(StudioCommandLine, AProjectThatCannotBeOpenedIsReportedOnStderrNamingIt) {

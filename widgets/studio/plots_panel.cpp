@@ -13,19 +13,13 @@
 
 #include "engine/render/render_scene.h"
 #include "widgets/plots/chart_builder.h"
+#include "engine/plot/palette.h"
 #include "engine/plot/plot_spec.h"
 #include "widgets/studio/run_job.h"
 
 namespace locstudio {
 
 namespace {
-
-// The run colours of the map view (scene_composer.cpp).
-plots::Color RunColor(std::size_t i) {
-  const Rgba c = PaletteColor(i == 1 ? 3 : i);
-  auto byte = [](float v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
-  return {byte(c.r), byte(c.g), byte(c.b)};
-}
 
 QChartView* MakeView(QWidget* parent) {
   auto* view = new QChartView(new QChart, parent);
@@ -108,10 +102,13 @@ int PlotsPanel::seriesCount(int tab) const {
   return static_cast<int>(v->chart()->series().size());
 }
 
-void PlotsPanel::setRuns(const std::vector<const RunRecord*>& runs, Timestamp log_start) {
-  // Charts are costly to rebuild: only when the runs shown change.
-  std::vector<int> key{static_cast<int>(log_start % 1000003)};
+void PlotsPanel::setRuns(const std::vector<const RunRecord*>& runs, Timestamp log_start,
+                         const std::vector<std::uint32_t>& rgb) {
+  // Charts are costly to rebuild: only when the runs shown (or their colours) change.
+  std::vector<std::int64_t> key{log_start};
   for (const RunRecord* r : runs) key.push_back(r->id);
+  for (std::uint32_t c : rgb) key.push_back(c);
+  const auto RunColor = [&](std::size_t i) { return plots::Color::Hex(i < rgb.size() ? rgb[i] : RunRgb(i)); };
   if (built_ && key == shown_) return;
   built_ = true;
   shown_ = key;

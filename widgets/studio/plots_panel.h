@@ -5,6 +5,7 @@
 // PlotSpecs drawn by widgets/plots' BuildChart, the component the batch
 // report renders its PNGs with.
 
+#include <cstdint>
 #include <vector>
 
 #include <QWidget>
@@ -25,7 +26,10 @@ class PlotsPanel : public QWidget {
  public:
   explicit PlotsPanel(QWidget* parent = nullptr);
 
-  void setRuns(const std::vector<const RunRecord*>& runs, Timestamp log_start);
+  // `rgb`: each run's colour (ShownRunColors, the map view's); empty: the
+  // run palette in order.
+  void setRuns(const std::vector<const RunRecord*>& runs, Timestamp log_start,
+               const std::vector<std::uint32_t>& rgb = {});
   void setCursor(Timestamp stamp);
   QTabWidget* tabs() const { return tabs_; }
   int seriesCount(int tab) const;
@@ -41,7 +45,7 @@ class PlotsPanel : public QWidget {
   double health_max_ = 1.0;
   Timestamp start_ = 0;
   bool built_ = false;
-  std::vector<int> shown_;  // log start and run ids of the charts as built
+  std::vector<std::int64_t> shown_;  // log start, run ids and colours of the charts as built
   Timestamp cursor_ = 0;
 };
 

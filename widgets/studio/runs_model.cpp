@@ -86,9 +86,19 @@ QVariant RunsModel::FailedData(const RunRecord& r, int column, int role) {
   return {};
 }
 
+void RunsModel::setShownColors(std::map<int, std::uint32_t> rgb_by_id) {
+  if (rgb_by_id == shown_rgb_) return;
+  shown_rgb_ = std::move(rgb_by_id);
+  if (!runs_.empty()) emit dataChanged(index(0, kPipeline), index(rowCount() - 1, kPipeline), {Qt::DecorationRole});
+}
+
 QVariant RunsModel::data(const QModelIndex& index, int role) const {
   if (!index.isValid()) return {};
   const RunRecord& r = *runs_[static_cast<std::size_t>(index.row())];
+  if (role == Qt::DecorationRole && index.column() == kPipeline) {
+    const auto it = shown_rgb_.find(r.id);
+    return it == shown_rgb_.end() ? QVariant() : QVariant(QColor(static_cast<QRgb>(it->second)));
+  }
   const RunRecord* prev = previousOf(index.row());
   const double prev_ate = prev ? prev->metrics.ate_rmse_m : std::nan(""),
                prev_gt = prev ? prev->metrics.gt_rmse_xy_m : std::nan("");

@@ -4,6 +4,8 @@
 // pipeline, coloured green when better (lower) and red when worse; a failed
 // run is a row too, in red, with its error.
 
+#include <cstdint>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -24,6 +26,9 @@ class RunsModel : public QAbstractTableModel {
   void addRun(std::shared_ptr<RunRecord> run);
   void clear();
   void metricsChanged();  // after GT points changed the records' metrics
+  // The colours (0xRRGGBB) of the runs on display, by run id: a swatch
+  // beside their pipeline, as in the map view and the plots.
+  void setShownColors(std::map<int, std::uint32_t> rgb_by_id);
   const std::vector<std::shared_ptr<RunRecord>>& runs() const { return runs_; }
   RunRecord* runAt(int row) const;
   int rowOfId(int id) const;
@@ -39,6 +44,7 @@ class RunsModel : public QAbstractTableModel {
   // A failed run's row: its pipeline, set and seed, "failed" and the error.
   static QVariant FailedData(const RunRecord& r, int column, int role);
   std::vector<std::shared_ptr<RunRecord>> runs_;
+  std::map<int, std::uint32_t> shown_rgb_;
 };
 
 }  // namespace locstudio

@@ -46,6 +46,22 @@ const LaserScan* ScanAt(const SensorLog& log, Timestamp stamp) {
 
 }  // namespace
 
+std::vector<std::uint32_t> ShownRunColors(const Workspace* ws, const std::vector<const RunRecord*>& runs) {
+  std::vector<std::string> names;
+  if (ws != nullptr && ws->session) {
+    for (const PipelineSpec& p : ws->pipelines()) names.push_back(p.name);
+  }
+  std::vector<std::size_t> order(runs.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return runs[a]->id < runs[b]->id; });
+  std::vector<std::size_t> preferred;
+  for (std::size_t i : order) preferred.push_back(PipelineSlot(names, runs[i]->pipeline));
+  const std::vector<std::size_t> slots = AssignRunSlots(preferred);
+  std::vector<std::uint32_t> out(runs.size());
+  for (std::size_t k = 0; k < order.size(); ++k) out[order[k]] = RunRgb(slots[k]);
+  return out;
+}
+
 void ComposeScene(const SceneInputs& in, RenderScene* scene) {
   scene->trajectories.clear();
   scene->gt_points.clear();
@@ -60,14 +76,15 @@ void ComposeScene(const SceneInputs& in, RenderScene* scene) {
   const Workspace& ws = *in.workspace;
 
   if (in.layers.ground_truth && !ws.ground_truth().empty()) {
-    scene->trajectories.push_back({"ground truth", Positions(ws.ground_truth()), Rgba::Hex(0x2ca02c), 2.0f});
+    scene->trajectories.push_back({"ground truth", Positions(ws.ground_truth()), Rgba::Hex(kGroundTruthRgb), 2.0f});
   }
   if (in.layers.trajectories) {
+    const std::vector<std::uint32_t> colors = ShownRunColors(in.workspace, in.runs);
     for (std::size_t i = 0; i < in.runs.size(); ++i) {
       const RunRecord* r = in.runs[i];
       if (!r->result) continue;
-      scene->trajectories.push_back({r->pipeline + " #" + std::to_string(r->id), Positions(r->result->trajectory),
-                                     PaletteColor(i == 1 ? 3 : i), 2.0f});
+      scene->trajectories.push_back(
+          {r->pipeline + " #" + std::to_string(r->id), Positions(r->result->trajectory), Rgba::Hex(colors[i]), 2.0f});
     }
   }
   const RunRecord* primary = in.runs.empty() ? nullptr : in.runs.front();

@@ -5,6 +5,7 @@
 // vectors, the camera keyframes, and at the cursor the robot, the nearest particle snapshot, the
 // scan and the people.
 
+#include <cstdint>
 #include <vector>
 
 #include "engine/render/render_scene.h"
@@ -33,6 +34,11 @@ struct SceneInputs {
   LayerFlags layers;
   Timestamp highlighted_keyframe = -1;  // the keyframe the camera dock shows (outlined)
 };
+
+// The colour (0xRRGGBB, engine/plot/palette.h) of each of `runs` shown
+// together: its pipeline's slot in the workspace's project; of two runs of
+// one pipeline the older (lower id) keeps it, the newer takes a free slot.
+std::vector<std::uint32_t> ShownRunColors(const Workspace* ws, const std::vector<const RunRecord*>& runs);
 
 // Fills everything but the view (view_2d / fit_view are left as they are).
 void ComposeScene(const SceneInputs& in, RenderScene* scene);
