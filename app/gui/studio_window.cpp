@@ -240,21 +240,31 @@ void StudioWindow::buildMenus() {
   recent_menu_ = file->addMenu(tr("Open &recent"));
   refreshRecentMenu();
   file->addSeparator();
-  file->addAction(tr("&Save map and GT points"), QKeySequence::Save, this, [this] {
+  // Save and Save As have nothing to save until a project is open (adoptWorkspace enables them).
+  QAction* save = file->addAction(tr("&Save map and GT points"), QKeySequence::Save, this, [this] {
     if (Status s = saveProject(); !s.ok()) showError(tr("Save"), QString::fromStdString(s.message()));
   });
-  file->addAction(tr("Save map &as…"), QKeySequence::SaveAs, this, [this] {
+  save->setObjectName("save");
+  QAction* save_as = file->addAction(tr("Save map &as…"), QKeySequence::SaveAs, this, [this] {
     const QString p = QFileDialog::getSaveFileName(this, tr("Save map as"), "map.yaml", tr("map_server YAML (*.yaml)"));
     if (p.isEmpty()) return;
     if (Status s = saveProject(p); !s.ok()) showError(tr("Save"), QString::fromStdString(s.message()));
   });
+  save_as->setObjectName("save_as");
+  for (QAction* a : {save, save_as}) {
+    a->setEnabled(false);
+    save_actions_.push_back(a);
+  }
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
   QMenu* edit = menuBar()->addMenu(tr("&Edit"));
   QAction* undo = doc_->undoStack()->createUndoAction(this, tr("&Undo"));
   undo->setShortcut(QKeySequence::Undo);
   QAction* redo = doc_->undoStack()->createRedoAction(this, tr("&Redo"));
-  redo->setShortcut(QKeySequence::Redo);
+  // Ctrl+Y as well as the platform's redo keys (Ctrl+Shift+Z here).
+  QList<QKeySequence> redo_keys = QKeySequence::keyBindings(QKeySequence::Redo);
+  if (!redo_keys.contains(QKeySequence(Qt::CTRL | Qt::Key_Y))) redo_keys.append(QKeySequence(Qt::CTRL | Qt::Key_Y));
+  redo->setShortcuts(redo_keys);
   edit->addAction(undo);
   edit->addAction(redo);
   QMenu* run = menuBar()->addMenu(tr("&Run"));
@@ -304,7 +314,12 @@ std::vector<const RunRecord*> StudioWindow::displayedRuns() const {
 void StudioWindow::refreshViews() {
   const auto runs = displayedRuns();
   gt_panel_->setRuns(runs);
-  plots_->setRuns(runs, ws_ ? ws_->StartStamp() : 0);
+  // One colour per run shown, the same in the map view, the plots and the runs table.
+  const std::vector<std::uint32_t> rgb = ShownRunColors(ws_.get(), runs);
+  std::map<int, std::uint32_t> rgb_by_id;
+  for (std::size_t i = 0; i < runs.size(); ++i) rgb_by_id[runs[i]->id] = rgb[i];
+  runs_model_->setShownColors(std::move(rgb_by_id));
+  plots_->setRuns(runs, ws_ ? ws_->StartStamp() : 0, rgb);
   refreshScene();
 }
 
@@ -338,7 +353,7 @@ void StudioWindow::onRunFinished(std::shared_ptr<RunRecord> record) {
 
 void StudioWindow::onGtPointsChanged() {
   if (!ws_) return;
-  gt_dirty_ = autosave_dirty_ = true;
+  autosave_dirty_ = true;
   for (const auto& r : runs_model_->runs()) UpdateGtPointMetrics(*r, *ws_->session, ws_->gt_points);
   runs_model_->metricsChanged();
   refreshViews();
@@ -419,7 +434,7 @@ QString StudioWindow::copyBatchCommand(const QString& save_as) {
   const QString text = QString::fromStdString(*command);
   QGuiApplication::clipboard()->setText(text);
   logMessage(tr("batch command (copied): %1").arg(text));
-  if (doc_->isModified() || gt_dirty_) {
+  if (doc_->isModified()) {
     logMessage(tr("the map, mask or GT points have unsaved edits: the batch tool reads the saved files; save first"));
   }
   return text;
