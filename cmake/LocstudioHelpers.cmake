@@ -22,10 +22,13 @@ function(locstudio_apply_warnings target)
   # concatenation (`":" + std::to_string(n)`, GCC bug 105329, fixed in 13)
   # and -Wmaybe-uninitialized on moved-from Expected/std::string temporaries
   # (GCC bug 105593 and its kin); both are false positives that -O2 and -O0
-  # do not show. Off for that compiler and level only; RelWithDebInfo and
-  # Debug keep them.
+  # do not show; likewise -Wnull-dereference inside Eigen's evaluators of
+  # dynamic-size expressions (the empty-matrix branch of Eigen::umeyama's
+  # centring, unreachable). Off for that compiler and level only;
+  # RelWithDebInfo and Debug keep them.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-    target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-Wno-restrict -Wno-maybe-uninitialized>)
+    target_compile_options(${target} PRIVATE
+                           $<$<CONFIG:Release>:-Wno-restrict -Wno-maybe-uninitialized -Wno-null-dereference>)
   endif()
 endfunction()
 
