@@ -23,23 +23,9 @@
 namespace locstudio {
 namespace {
 
-struct RunResult {
-  int exit_code = -1;
-  std::string output;  // stdout + stderr
-};
+using RunResult = testing::CommandResult;  // output: stdout + stderr
 
-RunResult RunBatch(const std::string& args) {
-  const std::string cmd = std::string(LOCSTUDIO_BATCH) + " " + args + " 2>&1";
-  RunResult r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+RunResult RunBatch(const std::string& args) { return testing::RunCommand(std::string(LOCSTUDIO_BATCH) + " " + args); }
 
 nlohmann::json ReadJson(const std::string& path) {
   std::ifstream in(path);

@@ -20,23 +20,9 @@
 namespace locstudio {
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout + stderr
-};
+using Result = testing::CommandResult;  // output: stdout + stderr
 
-Result Batch(const std::string& args) {
-  const std::string cmd = std::string(LOCSTUDIO_BATCH) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+Result Batch(const std::string& args) { return testing::RunCommand(std::string(LOCSTUDIO_BATCH) + " " + args); }
 
 bool Has(const Result& r, const std::string& text) { return r.output.find(text) != std::string::npos; }
 

@@ -31,22 +31,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct BatchResult {
-  int exit_code = -1;
-  std::string output;
-};
+using BatchResult = testing::CommandResult;
 
-BatchResult RunShell(const std::string& command) {
-  BatchResult r;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+BatchResult RunShell(const std::string& command) { return testing::RunCommand(command); }
 
 std::shared_ptr<const LocalizerRegistry> Registry() {
   static const auto registry = std::make_shared<const LocalizerRegistry>(MakeDefaultRegistry());

@@ -44,4 +44,12 @@ class TempDir {
 // Writes `content` to `path` (test fixtures).
 void WriteText(const std::string& path, const std::string& content);
 
+// What a shell command printed (stdout and stderr together) and its exit
+// code (-1 when it did not exit normally).
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;
+};
+CommandResult RunCommand(const std::string& command);
+
 }  // namespace locstudio::testing
