@@ -35,12 +35,15 @@ int RunBuildMap(const BuildMapArgs& a) {
     if (Status s = ApplyOverride(set, views); !s.ok()) return Fail(s);
   }
   if (Status s = ValidateConfig(config, "mapping"); !s.ok()) return Fail(s);
-  auto log = LoadSensorLog(a.log_path);
+  // A dataset is streamed (twice: the extent, then the scans), not held.
+  auto log = OpenLogSource(a.log_path);
   if (!log.ok()) return Fail(log.status());
   Trajectory poses;
   if (a.poses == "gt" || a.poses == "log") {
     // A CARMEN log's corrected poses are its ground truth.
-    poses = GroundTruthTrajectory(*log);
+    auto gt = GroundTruthTrajectory(**log);
+    if (!gt.ok()) return Fail(gt.status());
+    poses = std::move(*gt);
     if (poses.empty()) return Fail(NotFound(a.log_path + ": the log has no ground-truth (corrected) poses"));
   } else {
     auto t = LoadTrajectory(a.poses);
@@ -48,7 +51,7 @@ int RunBuildMap(const BuildMapArgs& a) {
     poses = std::move(*t);
   }
   ProgressBar bar("mapping");
-  auto result = BuildGridMap(*log, poses, config, bar.Callback());
+  auto result = BuildGridMap(**log, poses, config, bar.Callback());
   bar.Finish();
   if (!result.ok()) return Fail(result.status());
   MapServerMetadata meta;

@@ -107,7 +107,7 @@ int RunLocalize(const LocalizeArgs& a, const std::shared_ptr<const LocalizerRegi
   auto project = LocalizeProject(*registry, a, &params_yaml);
   if (!project.ok()) return Fail(project.status());
   ProgressBar bar(a.pipeline);
-  auto session = Session::Open(std::move(*project), registry, {}, bar.Callback());
+  auto session = Session::Open(std::move(*project), registry, {.stream_log = true}, bar.Callback());
   if (!session.ok()) {
     bar.Finish();
     return Fail(session.status());

@@ -78,7 +78,7 @@ int RunRender(const RenderArgs& a, const std::shared_ptr<const LocalizerRegistry
     auto project = Project::Load(a.input, *registry);
     if (!project.ok()) return Fail(project.status());
     ProgressBar bar("render");
-    auto session = Session::Open(std::move(*project), registry, {}, bar.Callback());
+    auto session = Session::Open(std::move(*project), registry, {.stream_log = true}, bar.Callback());
     if (!session.ok()) return Fail(session.status());
     // Trajectories, particles and the scan at the estimate need the runs.
     std::vector<std::shared_ptr<const PipelineRun>> kept;

@@ -118,6 +118,52 @@ Expected<SensorLog> LoadSensorLog(const std::string& path, FileFormat format) {
                      FileFormatName(format) + ")");
 }
 
+namespace {
+
+// A native dataset streamed from its folder; `kinds` as NativeDatasetStreamOptions.
+class DatasetSource final : public LogSource {
+ public:
+  DatasetSource(std::string folder, SensorLogInfo info, unsigned kinds)
+      : folder_(std::move(folder)), info_(std::move(info)), kinds_(kinds) {}
+  Expected<std::unique_ptr<SensorStream>> Open() const override {
+    NativeDatasetStreamOptions options;
+    options.kinds = kinds_;
+    return OpenNativeDatasetStream(folder_, options);
+  }
+  const SensorLogInfo& info() const override { return info_; }
+
+ private:
+  std::string folder_;
+  SensorLogInfo info_;
+  unsigned kinds_;
+};
+
+Expected<std::shared_ptr<const LogSource>> OpenDatasetSource(const std::string& folder, unsigned kinds) {
+  // Opening checks dataset.yaml and every file's header and first row now.
+  NativeDatasetStreamOptions options;
+  options.kinds = kinds;
+  LS_ASSIGN_OR_RETURN(auto first, OpenNativeDatasetStream(folder, options));
+  return std::shared_ptr<const LogSource>(std::make_shared<DatasetSource>(folder, first->info(), kinds));
+}
+
+}  // namespace
+
+Expected<std::shared_ptr<const LogSource>> OpenLogSource(const std::string& path, FileFormat format) {
+  if (format == FileFormat::kUnknown) format = DetectFileFormat(path);
+  if (format == FileFormat::kNativeDataset) return OpenDatasetSource(path, ~0u);
+  LS_ASSIGN_OR_RETURN(SensorLog log, LoadSensorLog(path, format));
+  return InMemoryLogSource(std::make_shared<const SensorLog>(std::move(log)));
+}
+
+Expected<Trajectory> GroundTruthTrajectory(const LogSource& source) {
+  LS_ASSIGN_OR_RETURN(auto stream, source.Open());
+  Trajectory t;
+  t.name = source.info().name.empty() ? "ground truth" : source.info().name + " ground truth";
+  LS_RETURN_IF_ERROR(
+      ForEachEvent<GroundTruthPose>(*stream, [&](const GroundTruthPose& g) { t.Add(g.stamp, g.T_world_base); }));
+  return t;
+}
+
 Trajectory GroundTruthTrajectory(const SensorLog& log) {
   Trajectory t;
   t.name = log.name.empty() ? "ground truth" : log.name + " ground truth";
@@ -137,9 +183,15 @@ Expected<Trajectory> LoadTrajectory(const std::string& path, FileFormat format) 
       result = ReadKittiPoses(path);
       break;
     }
-    case FileFormat::kCarmenLog:
-    case FileFormat::kTumRgbdFolder:
     case FileFormat::kNativeDataset: {
+      // Only ground_truth.csv is read, a row at a time.
+      LS_ASSIGN_OR_RETURN(auto source, OpenDatasetSource(path, 1u << static_cast<unsigned>(SensorKind::kGroundTruth)));
+      LS_ASSIGN_OR_RETURN(Trajectory t, GroundTruthTrajectory(*source));
+      if (t.empty()) return NotFound(path + ": the log has no ground-truth poses");
+      return t;
+    }
+    case FileFormat::kCarmenLog:
+    case FileFormat::kTumRgbdFolder: {
       LS_ASSIGN_OR_RETURN(const SensorLog log, LoadSensorLog(path, format));
       Trajectory t = GroundTruthTrajectory(log);
       if (t.empty()) return NotFound(path + ": the log has no ground-truth poses");

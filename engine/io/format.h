@@ -3,12 +3,14 @@
 // content is ambiguous, their name), and loading any of them through one
 // entry point per kind of data.
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "engine/core/status.h"
 #include "engine/core/trajectory.h"
 #include "engine/sensors/sensor_log.h"
+#include "engine/sensors/sensor_stream.h"
 #include "maps/occupancy_grid.h"
 
 namespace locstudio {
@@ -42,6 +44,18 @@ Status CheckDetectable(const std::string& path);
 
 // Reads any log-like input (CARMEN, TUM RGB-D folder, native dataset).
 Expected<SensorLog> LoadSensorLog(const std::string& path, FileFormat format = FileFormat::kUnknown);
+
+// Any log-like input as a source of streams: a native dataset is streamed
+// from its files on every Open (memory does not grow with the log); CARMEN
+// logs and TUM RGB-D folders, whose readers need the whole file before the
+// first event (CARMEN's mount, ground-truth and timestamp decisions), are
+// read once here and held. Errors of a streamed dataset's rows come from the
+// streams.
+Expected<std::shared_ptr<const LogSource>> OpenLogSource(const std::string& path,
+                                                         FileFormat format = FileFormat::kUnknown);
+
+// The ground-truth poses of a source, read in one pass.
+Expected<Trajectory> GroundTruthTrajectory(const LogSource& source);
 
 // Reads a trajectory from a trajectory file (TUM, KITTI) or the ground truth
 // of a log (CARMEN corrected poses, TUM RGB-D groundtruth.txt, native

@@ -21,15 +21,34 @@
 // bit. (Pose3 re-normalizes its quaternion on construction, which can move a
 // unit quaternion by one ulp; the file itself holds the exact bits.)
 
+#include <limits>
+#include <memory>
 #include <string>
 
 #include "engine/core/progress.h"
 #include "engine/core/status.h"
 #include "engine/sensors/sensor_log.h"
+#include "engine/sensors/sensor_stream.h"
 
 namespace locstudio {
 
-// Reads the folder. RGB-D frames load their images lazily from rgb/ and
+struct NativeDatasetStreamOptions {
+  // Lines per file beyond which reading fails (the stream holds one row at
+  // a time, so by default there is no limit).
+  long max_lines = std::numeric_limits<long>::max();
+  // The kinds of event to read, a bit (1 << SensorKind) each; the files of
+  // the others are not opened (e.g. only ground_truth.csv for evaluation).
+  unsigned kinds = ~0u;
+};
+
+// The folder's events in log order, read a row at a time from each file and
+// merged as they go, so memory does not grow with the log. Each file must
+// hold its stream in time order (the writer's order); errors name FILE:LINE
+// as ReadNativeDataset's do, when the stream reaches them.
+Expected<std::unique_ptr<SensorStream>> OpenNativeDatasetStream(const std::string& folder,
+                                                                const NativeDatasetStreamOptions& options = {});
+
+// Reads the folder whole (the stream above, drained). RGB-D frames load their images lazily from rgb/ and
 // depth/. Malformed files give "FILE:LINE: expected ..., got ..." errors.
 Expected<SensorLog> ReadNativeDataset(const std::string& folder, const ProgressFn& progress = {});
 

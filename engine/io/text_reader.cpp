@@ -8,7 +8,7 @@
 
 namespace locstudio {
 
-Expected<std::unique_ptr<TextReader>> TextReader::Open(const std::string& path) {
+Expected<std::unique_ptr<TextReader>> TextReader::Open(const std::string& path, long max_lines) {
   LS_RETURN_IF_ERROR(CheckInputFile(path));
   gzFile gz = gzopen(path.c_str(), "rb");
   if (gz == nullptr) return Unreadable(path + ": cannot open for reading");
@@ -16,6 +16,7 @@ Expected<std::unique_ptr<TextReader>> TextReader::Open(const std::string& path) 
   std::unique_ptr<TextReader> r(new TextReader());
   r->gz_ = gz;
   r->path_ = path;
+  r->max_lines_ = max_lines;
   std::error_code ec;
   r->file_size_ = static_cast<long long>(std::filesystem::file_size(path, ec));
   return r;
@@ -50,8 +51,8 @@ bool TextReader::NextLine(std::string* line) {
     return false;
   }
   if (!got_any) return false;
-  if (line_number_ >= kMaxLines) {
-    status_ = Unreadable(path_ + ": larger than " + std::to_string(kMaxLines) + " lines");
+  if (line_number_ >= max_lines_) {
+    status_ = Unreadable(path_ + ": larger than " + std::to_string(max_lines_) + " lines");
     return false;
   }
   ++line_number_;

@@ -2,6 +2,7 @@
 // Line-by-line reading of text files, gzip-compressed or not (detected from
 // the content, not the name), with the line number kept for error messages.
 
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -11,8 +12,9 @@ namespace locstudio {
 
 class TextReader {
  public:
-  // Opens `path`; an error names the file.
-  static Expected<std::unique_ptr<TextReader>> Open(const std::string& path);
+  // Opens `path`; an error names the file. More than `max_lines` lines is an
+  // error (readers that stream, holding one line at a time, pass kNoLineLimit).
+  static Expected<std::unique_ptr<TextReader>> Open(const std::string& path, long max_lines = kMaxLines);
   ~TextReader();
   TextReader(const TextReader&) = delete;
   TextReader& operator=(const TextReader&) = delete;
@@ -31,15 +33,17 @@ class TextReader {
   Status Error(const std::string& what) const { return ParseError(path_, line_number_, what); }
 
   static constexpr std::size_t kMaxLineBytes = 64u << 20;
-  // Seven times the lines of a one-hour simulated dataset's largest file
-  // (imu.csv at 200 Hz); a log of more would not fit in memory anyway.
+  // For readers that hold the whole file: seven times the lines of a
+  // one-hour simulated dataset's largest file (imu.csv at 200 Hz).
   static constexpr long kMaxLines = 5'000'000;
+  static constexpr long kNoLineLimit = std::numeric_limits<long>::max();
 
  private:
   TextReader() = default;
   void* gz_ = nullptr;  // gzFile; zlib reads plain files transparently
   std::string path_;
   long line_number_ = 0;
+  long max_lines_ = kMaxLines;
   long long file_size_ = 0;
   Status status_;
 };

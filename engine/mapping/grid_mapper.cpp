@@ -1,6 +1,7 @@
 #include "engine/mapping/grid_mapper.h"
 
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -10,10 +11,13 @@ namespace {
 
 constexpr double kMaxCells = 2.0e8;  // same limit as LogOddsGrid::GrowToContain
 
-struct PosedScan {
-  const LaserScan* scan;
-  Pose2 T_map_base;
-};
+// The pose of `scan` in the trajectory, when the config maps it.
+std::optional<Pose2> PoseOf(const LaserScan& scan, const Trajectory& T_map_base, const GridMapperConfig& config) {
+  if (!config.laser.empty() && scan.sensor != config.laser) return std::nullopt;
+  const std::optional<Pose3> pose = T_map_base.At(scan.stamp, InterpolationMode::kSE2);
+  if (!pose) return std::nullopt;
+  return pose->ToPose2();
+}
 
 }  // namespace
 
@@ -55,34 +59,31 @@ OccupancyThresholds GridMapperConfig::Thresholds() const {
   return {occupied_thresh, free_thresh, min_observations, output != "percent"};
 }
 
-Expected<GridMapResult> BuildGridMap(const SensorLog& log, const Trajectory& T_map_base, const GridMapperConfig& config,
+Expected<GridMapResult> BuildGridMap(const LogSource& log, const Trajectory& T_map_base, const GridMapperConfig& config,
                                      const ProgressFn& progress) {
   LS_RETURN_IF_ERROR(ValidateConfig(config, "mapping"));
   const LogOddsModel model = config.Model();
   GridMapResult result;
-  // Poses at the scan stamps, and the extent they and their beams cover.
-  std::vector<PosedScan> scans;
+  // Pass 1: the extent the poses at the scan stamps and their beams cover.
   Eigen::AlignedBox2d extent;
-  log.ForEach<LaserScan>([&](const LaserScan& scan) {
-    if (!config.laser.empty() && scan.sensor != config.laser) {
-      ++result.scans_skipped;
-      return;
-    }
-    const std::optional<Pose3> pose = T_map_base.At(scan.stamp, InterpolationMode::kSE2);
-    if (!pose) {
-      ++result.scans_skipped;
-      return;
-    }
-    const Pose2 T = pose->ToPose2();
-    scans.push_back({&scan, T});
-    if (auto box = LogOddsGrid::ScanBounds(scan, T, model)) extent.extend(*box);
-  });
-  if (scans.empty()) {
+  {
+    LS_ASSIGN_OR_RETURN(auto stream, log.Open());
+    LS_RETURN_IF_ERROR(ForEachEvent<LaserScan>(*stream, [&](const LaserScan& scan) {
+      const std::optional<Pose2> T = PoseOf(scan, T_map_base, config);
+      if (!T) {
+        ++result.scans_skipped;
+        return;
+      }
+      ++result.scans_used;
+      extent.extend(T->translation());
+      if (auto box = LogOddsGrid::ScanBounds(scan, *T, model)) extent.extend(*box);
+    }));
+  }
+  if (result.scans_used == 0) {
     return InvalidArgument("mapping: none of the log's " + std::to_string(result.scans_skipped) +
                            " laser scans has a pose in trajectory '" + T_map_base.name + "'" +
                            (config.laser.empty() ? "" : " (or is from laser '" + config.laser + "')"));
   }
-  for (const PosedScan& s : scans) extent.extend(s.T_map_base.translation());
   const double res = config.resolution_m;
   const Eigen::Vector2d lo = extent.min() - Eigen::Vector2d::Constant(config.margin_m);
   const Eigen::Vector2d hi = extent.max() + Eigen::Vector2d::Constant(config.margin_m);
@@ -94,16 +95,29 @@ Expected<GridMapResult> BuildGridMap(const SensorLog& log, const Trajectory& T_m
          << " cells at resolution " << res << " m (check the poses or raise the resolution)";
     return InvalidArgument(what.str());
   }
+  // Pass 2: every mapped scan into the grid, in log order.
   LogOddsGrid grid(static_cast<int>(cells.x()), static_cast<int>(cells.y()), res, origin, model);
-  for (std::size_t i = 0; i < scans.size(); ++i) {
-    grid.Integrate(*scans[i].scan, scans[i].T_map_base);
-    if ((i & 63) == 0) ReportProgress(progress, static_cast<double>(i) / static_cast<double>(scans.size()), "mapping");
-  }
+  std::size_t i = 0;
+  LS_ASSIGN_OR_RETURN(auto stream, log.Open());
+  LS_RETURN_IF_ERROR(ForEachEvent<LaserScan>(*stream, [&](const LaserScan& scan) {
+    const std::optional<Pose2> T = PoseOf(scan, T_map_base, config);
+    if (!T) return;
+    grid.Integrate(scan, *T);
+    if ((i++ & 63) == 0) {
+      ReportProgress(progress, static_cast<double>(i) / static_cast<double>(result.scans_used), "mapping");
+    }
+  }));
   ReportProgress(progress, 1.0, "mapping");
-  result.scans_used = scans.size();
   result.grid = grid.ToOccupancyGrid(config.Thresholds());
   result.log_odds = std::move(grid);
   return result;
+}
+
+Expected<GridMapResult> BuildGridMap(const SensorLog& log, const Trajectory& T_map_base, const GridMapperConfig& config,
+                                     const ProgressFn& progress) {
+  // A source over the caller's log without owning it.
+  const std::shared_ptr<const SensorLog> view(&log, [](const SensorLog*) {});
+  return BuildGridMap(*InMemoryLogSource(view), T_map_base, config, progress);
 }
 
 }  // namespace locstudio

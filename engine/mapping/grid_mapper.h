@@ -15,6 +15,7 @@
 #include "engine/core/trajectory.h"
 #include "engine/mapping/log_odds_grid.h"
 #include "engine/sensors/sensor_log.h"
+#include "engine/sensors/sensor_stream.h"
 #include "maps/occupancy_grid.h"
 
 namespace locstudio {
@@ -53,6 +54,10 @@ struct GridMapResult {
 
 // Errors: invalid config (naming the field), no scan with a pose, an extent
 // larger than 2e8 cells (naming the size and resolution).
+// Two passes over the log (the extent, then the scans), so a streamed log
+// is never held.
+Expected<GridMapResult> BuildGridMap(const LogSource& log, const Trajectory& T_map_base, const GridMapperConfig& config,
+                                     const ProgressFn& progress = {});
 Expected<GridMapResult> BuildGridMap(const SensorLog& log, const Trajectory& T_map_base, const GridMapperConfig& config,
                                      const ProgressFn& progress = {});
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/core/check.h"
 #include "maps/distance_field.h"
 
 namespace locstudio {
@@ -59,22 +60,33 @@ double MapAgreement(const LaserScan& scan, const Pose2& T_map_base, const Distan
 }
 
 // The agreement of every pose of `trajectory` with the scan of its stamp
-// (the scans in log order, each pose taking the next scan of its stamp).
-std::vector<double> Agreements(const SensorLog& log, const DistanceField& field, const Trajectory& trajectory,
-                               double tolerance_m) {
+// (the scans in log order, each pose taking the next scan of its stamp), in
+// one pass over the stream; the log's first stamp goes to *log_start.
+Expected<std::vector<double>> Agreements(SensorStream& stream, const DistanceField& field, const Trajectory& trajectory,
+                                         double tolerance_m, Timestamp* log_start) {
   std::vector<double> out;
   out.reserve(trajectory.size());
-  const auto scans = log.All<LaserScan>();
-  std::size_t s = 0;
+  const LaserScan* scan = nullptr;  // the stream's current scan, not yet used
+  bool first = true;
+  const auto next_scan = [&]() {
+    scan = nullptr;
+    while (const SensorEvent* e = stream.Next()) {
+      if (first) *log_start = StampOf(*e);
+      first = false;
+      if ((scan = std::get_if<LaserScan>(e)) != nullptr) return;
+    }
+  };
+  next_scan();
   for (const auto& pose : trajectory) {
-    while (s < scans.size() && scans[s]->stamp < pose.stamp - kStampTolerance) ++s;
-    if (s < scans.size() && scans[s]->stamp <= pose.stamp + kStampTolerance) {
-      out.push_back(MapAgreement(*scans[s], pose.pose.ToPose2(), field, tolerance_m));
-      ++s;
+    while (scan != nullptr && scan->stamp < pose.stamp - kStampTolerance) next_scan();
+    if (scan != nullptr && scan->stamp <= pose.stamp + kStampTolerance) {
+      out.push_back(MapAgreement(*scan, pose.pose.ToPose2(), field, tolerance_m));
+      next_scan();
     } else {
       out.push_back(std::nan(""));
     }
   }
+  LS_RETURN_IF_ERROR(stream.status());
   return out;
 }
 
@@ -129,12 +141,23 @@ std::vector<LostStretch> Stretches(const Trajectory& trajectory, const std::vect
 }  // namespace
 
 LostTrackResult DetectLostTrack(const SensorLog& log, const OccupancyGrid& map, const Trajectory& trajectory,
-                                const std::vector<StepDiagnostics>& diagnostics, const LostTrackConfig& c) {
+                                const std::vector<StepDiagnostics>& diagnostics, const LostTrackConfig& config) {
+  const auto stream = StreamOf(log);
+  auto r = DetectLostTrack(*stream, map, trajectory, diagnostics, config);
+  LS_CHECK(r.ok()) << r.status().message();  // a log in memory cannot fail
+  return std::move(*r);
+}
+
+Expected<LostTrackResult> DetectLostTrack(SensorStream& stream, const OccupancyGrid& map, const Trajectory& trajectory,
+                                          const std::vector<StepDiagnostics>& diagnostics, const LostTrackConfig& c) {
   LostTrackResult r;
-  r.log_start = log.empty() ? 0 : log.StartStamp();
-  if (trajectory.empty() || map.empty()) return r;
+  if (trajectory.empty() || map.empty()) {
+    if (const SensorEvent* e = stream.Next()) r.log_start = StampOf(*e);
+    LS_RETURN_IF_ERROR(stream.status());
+    return r;
+  }
   const DistanceField field(map, 2.0 * c.agreement_tolerance_m);
-  r.agreement = Agreements(log, field, trajectory, c.agreement_tolerance_m);
+  LS_ASSIGN_OR_RETURN(r.agreement, Agreements(stream, field, trajectory, c.agreement_tolerance_m, &r.log_start));
   const std::vector<double> spread = Spreads(trajectory, diagnostics);
   const double run_median = Median(r.agreement.begin(), r.agreement.end());
   const double floor = std::max(c.min_agreement, std::isfinite(run_median) ? c.relative_agreement * run_median : 0.0);

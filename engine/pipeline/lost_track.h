@@ -52,6 +52,7 @@
 #include "engine/core/trajectory.h"
 #include "engine/pipeline/localizer.h"
 #include "engine/sensors/sensor_log.h"
+#include "engine/sensors/sensor_stream.h"
 #include "maps/occupancy_grid.h"
 
 namespace locstudio {
@@ -90,6 +91,10 @@ struct LostTrackResult {
 // The per-scan agreement of `trajectory` (one pose per laser scan of `log`,
 // as RunLocalizer makes it) with `map`, and the lost stretches from it and
 // `diagnostics` (one per laser scan processed, same order as the poses).
+// One pass over `stream` (from the log's start); its read errors are the result's.
+Expected<LostTrackResult> DetectLostTrack(SensorStream& stream, const OccupancyGrid& map, const Trajectory& trajectory,
+                                          const std::vector<StepDiagnostics>& diagnostics,
+                                          const LostTrackConfig& config);
 LostTrackResult DetectLostTrack(const SensorLog& log, const OccupancyGrid& map, const Trajectory& trajectory,
                                 const std::vector<StepDiagnostics>& diagnostics, const LostTrackConfig& config);
 

@@ -31,9 +31,19 @@ std::vector<PoseSample> Subsample(const std::vector<PoseSample>& all, int max_co
   return out;
 }
 
+// Past `kept` snapshots, every other one is dropped and the interval
+// doubles, so a long run keeps between kept/2 and kept, evenly spread.
+void ThinSnapshots(int kept, int* every, std::vector<ParticleSnapshot>* snapshots) {
+  if (kept <= 1 || snapshots->size() <= static_cast<std::size_t>(kept)) return;
+  std::vector<ParticleSnapshot> thinned;
+  for (std::size_t i = 0; i < snapshots->size(); i += 2) thinned.push_back(std::move((*snapshots)[i]));
+  *snapshots = std::move(thinned);
+  *every *= 2;
+}
+
 }  // namespace
 
-Expected<RunResult> RunLocalizer(const SensorLog& log, Localizer& localizer, const InitialPose& initial,
+Expected<RunResult> RunLocalizer(SensorStream& stream, Localizer& localizer, const InitialPose& initial,
                                  const RunOptions& options, const ProgressFn& progress, const CancelToken& cancel) {
   LS_RETURN_IF_ERROR(localizer.Reset(initial));
   RunResult result;
@@ -41,41 +51,48 @@ Expected<RunResult> RunLocalizer(const SensorLog& log, Localizer& localizer, con
   result.trajectory.name = localizer.Name();
   std::vector<double> update_ms;
   int scans = 0;
+  int snapshot_every = options.particle_snapshot_every;
   const auto wall_start = std::chrono::steady_clock::now();
   const double cpu_start = CpuSeconds();
-  const std::size_t n = log.size();
+  std::optional<Timestamp> first_stamp;
+  Timestamp last_stamp = 0;
   // Before the initial pose's stamp only the latest odometry reading
   // matters: it becomes the localizer's odometry reference.
-  std::size_t first = 0;
-  if (initial.stamp) {
-    std::optional<std::size_t> last_odometry;
-    while (first < n && StampOf(log[first]) < *initial.stamp) {
-      if (KindOf(log[first]) == SensorKind::kOdometry) last_odometry = first;
-      ++first;
+  std::optional<Odometry> last_odometry;
+  bool started = !initial.stamp.has_value();
+  while (const SensorEvent* event = stream.Next()) {
+    const Timestamp stamp = StampOf(*event);
+    if (!first_stamp) first_stamp = stamp;
+    last_stamp = stamp;
+    if (!started) {
+      if (stamp < *initial.stamp) {
+        if (const auto* o = std::get_if<Odometry>(event)) last_odometry = *o;
+        continue;
+      }
+      started = true;
+      if (last_odometry) localizer.Process(SensorEvent(*last_odometry));
     }
-    if (last_odometry) localizer.Process(log[*last_odometry]);
-  }
-  for (std::size_t i = first; i < n; ++i) {
-    const SensorEvent& event = log[i];
-    localizer.Process(event);
-    if (KindOf(event) != SensorKind::kLaserScan) continue;
+    localizer.Process(*event);
+    if (KindOf(*event) != SensorKind::kLaserScan) continue;
     StepDiagnostics d = localizer.Diagnostics();
-    d.stamp = StampOf(event);
+    d.stamp = stamp;
     if (d.updated && std::isfinite(d.update_time_ms)) update_ms.push_back(d.update_time_ms);
     result.diagnostics.push_back(d);
     if (auto est = localizer.Estimate()) result.trajectory.Add(d.stamp, est->T_map_base);
-    if (options.particle_snapshot_every > 0 && scans % options.particle_snapshot_every == 0) {
+    if (snapshot_every > 0 && scans % snapshot_every == 0) {
       auto particles = localizer.Particles();
       if (!particles.empty()) {
         result.snapshots.push_back({d.stamp, Subsample(particles, options.particle_snapshot_max)});
       }
+      ThinSnapshots(options.particle_snapshots_kept, &snapshot_every, &result.snapshots);
     }
     ++scans;
     if ((scans & 31) == 0) {
       if (cancel.cancelled()) return Cancelled("run of " + localizer.Name() + " cancelled");
-      ReportProgress(progress, static_cast<double>(i + 1) / static_cast<double>(n), "localizing");
+      ReportProgress(progress, stream.Fraction(), "localizing");
     }
   }
+  LS_RETURN_IF_ERROR(stream.status());
   ReportProgress(progress, 1.0, "localizing");
   RunTimings& t = result.timings;
   t.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -83,9 +100,15 @@ Expected<RunResult> RunLocalizer(const SensorLog& log, Localizer& localizer, con
   t.updates = update_ms.size();
   t.update_median_ms = Percentile(update_ms, 0.5);
   t.update_p95_ms = Percentile(update_ms, 0.95);
-  t.log_duration_s = StampToSeconds(log.DurationNs());
+  t.log_duration_s = first_stamp ? StampToSeconds(last_stamp - *first_stamp) : 0.0;
   t.real_time_factor = t.total_s > 0 ? t.log_duration_s / t.total_s : 0.0;
   return result;
+}
+
+Expected<RunResult> RunLocalizer(const SensorLog& log, Localizer& localizer, const InitialPose& initial,
+                                 const RunOptions& options, const ProgressFn& progress, const CancelToken& cancel) {
+  const auto stream = StreamOf(log);
+  return RunLocalizer(*stream, localizer, initial, options, progress, cancel);
 }
 
 std::string DiagnosticsCsv(const std::vector<StepDiagnostics>& diagnostics) {

@@ -1,7 +1,9 @@
 #pragma once
-// Runner: replays a SensorLog through a Localizer and collects what the
-// studio and the reports show. Synchronous and deterministic; the GUI calls
-// it on a worker thread.
+// Runner: replays a log (a SensorStream, or a SensorLog in memory) through a
+// Localizer and collects what the studio and the reports show. Synchronous
+// and deterministic; the GUI calls it on a worker thread. What it keeps
+// grows with the run only by a pose and a diagnostics entry per scan (and
+// at most particle_snapshots_kept snapshots), not by the log's events.
 
 #include <memory>
 #include <vector>
@@ -9,6 +11,7 @@
 #include "engine/core/progress.h"
 #include "engine/core/trajectory.h"
 #include "engine/pipeline/localizer.h"
+#include "engine/sensors/sensor_stream.h"
 
 namespace locstudio {
 
@@ -17,6 +20,9 @@ struct RunOptions {
   int particle_snapshot_every = 10;
   // Largest number of particles kept per snapshot (a stratified subset).
   int particle_snapshot_max = 2000;
+  // Most snapshots kept: past it, every other one is dropped and the
+  // interval doubles (a one-hour run keeps its memory bounded).
+  int particle_snapshots_kept = 256;
 };
 
 struct ParticleSnapshot {
@@ -42,6 +48,9 @@ struct RunResult {
   RunTimings timings;
 };
 
+Expected<RunResult> RunLocalizer(SensorStream& stream, Localizer& localizer, const InitialPose& initial,
+                                 const RunOptions& options = {}, const ProgressFn& progress = {},
+                                 const CancelToken& cancel = {});
 Expected<RunResult> RunLocalizer(const SensorLog& log, Localizer& localizer, const InitialPose& initial,
                                  const RunOptions& options = {}, const ProgressFn& progress = {},
                                  const CancelToken& cancel = {});

@@ -105,12 +105,13 @@ Expected<PipelineRun> RunPipelineOnLog(const LocalizerRegistry& registry, const 
   LS_RETURN_IF_ERROR(CheckInitialPoseInMap(out.initial, inputs.map.get(), spec.name + ".init"));
   out.params_yaml = ConfigToYaml(factory->Parameters(), /*with_comments=*/false);
   LS_ASSIGN_OR_RETURN(auto localizer, factory->Create(inputs.map, spec.seed));
-  LS_ASSIGN_OR_RETURN(out.run,
-                      RunLocalizer(*inputs.log, *localizer, out.initial, inputs.run_options, progress, cancel));
+  LS_ASSIGN_OR_RETURN(auto stream, inputs.log->Open());
+  LS_ASSIGN_OR_RETURN(out.run, RunLocalizer(*stream, *localizer, out.initial, inputs.run_options, progress, cancel));
+  stream.reset();
   out.run.pipeline = spec.name;
   out.run.trajectory.name = spec.name;
 
-  out.lost_track = LostTrackOf(out, inputs);
+  LS_ASSIGN_OR_RETURN(out.lost_track, LostTrackOf(out, inputs));
   if (out.lost_track) AnnotateDiagnostics(*out.lost_track, out.run.trajectory, &out.run.diagnostics);
   if (!gt.empty()) {
     if (out.run.trajectory.empty()) {
@@ -128,9 +129,12 @@ Expected<PipelineRun> RunPipelineOnLog(const LocalizerRegistry& registry, const 
   return out;
 }
 
-std::optional<LostTrackResult> LostTrackOf(const PipelineRun& run, const RunInputs& inputs) {
-  if (inputs.log == nullptr || !inputs.map || run.run.trajectory.empty()) return std::nullopt;
-  return DetectLostTrack(*inputs.log, *inputs.map, run.run.trajectory, run.run.diagnostics, inputs.lost_track);
+Expected<std::optional<LostTrackResult>> LostTrackOf(const PipelineRun& run, const RunInputs& inputs) {
+  if (inputs.log == nullptr || !inputs.map || run.run.trajectory.empty()) return std::optional<LostTrackResult>();
+  LS_ASSIGN_OR_RETURN(auto stream, inputs.log->Open());
+  LS_ASSIGN_OR_RETURN(LostTrackResult lost, DetectLostTrack(*stream, *inputs.map, run.run.trajectory,
+                                                            run.run.diagnostics, inputs.lost_track));
+  return std::optional<LostTrackResult>(std::move(lost));
 }
 
 Expected<std::vector<std::string>> NonDefaultAssignments(const LocalizerRegistry& registry, const PipelineSpec& spec) {

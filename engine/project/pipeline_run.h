@@ -19,6 +19,7 @@
 #include "engine/pipeline/runner.h"
 #include "engine/project/project.h"
 #include "engine/sensors/sensor_log.h"
+#include "engine/sensors/sensor_stream.h"
 #include "maps/occupancy_grid.h"
 
 namespace locstudio {
@@ -43,9 +44,9 @@ Status ApplyParameters(const std::vector<ParamSetting>& params, std::vector<Conf
 
 // Everything the inputs of a run are: what RunPipelineOnLog needs besides the spec.
 struct RunInputs {
-  const SensorLog* log = nullptr;
-  std::shared_ptr<const OccupancyGrid> map;                  // may be null for pipelines that need none
-  const Trajectory* ground_truth = nullptr;                  // may be null or empty: no evaluation
+  const LogSource* log = nullptr;            // opened once for the run, once more for the lost-track check
+  std::shared_ptr<const OccupancyGrid> map;  // may be null for pipelines that need none
+  const Trajectory* ground_truth = nullptr;  // may be null or empty: no evaluation
   const std::vector<GroundTruthPoint>* gt_points = nullptr;  // may be null or empty
   EvaluationConfig evaluation = Project::DefaultEvaluation();
   LostTrackConfig lost_track;
@@ -63,8 +64,8 @@ struct PipelineRun {
 };
 
 // The lost stretches of `run` on the inputs' log and map (nullopt without
-// a map or an estimate).
-std::optional<LostTrackResult> LostTrackOf(const PipelineRun& run, const RunInputs& inputs);
+// a map or an estimate); an error when the log cannot be read.
+Expected<std::optional<LostTrackResult>> LostTrackOf(const PipelineRun& run, const RunInputs& inputs);
 
 // Builds the pipeline from `registry` with spec.params over its defaults,
 // resets it at spec.init, replays the log (progress, cancel) and evaluates

@@ -90,7 +90,7 @@ Expected<std::unique_ptr<Session>> Session::Open(Project project, std::shared_pt
   std::unique_ptr<Session> s(new Session());
   s->registry_ = std::move(registry);
   s->project_ = std::move(project);
-  LS_RETURN_IF_ERROR(s->LoadInput(progress, cancel));
+  LS_RETURN_IF_ERROR(s->LoadInput(options, progress, cancel));
   if (cancel.cancelled()) return Cancelled();
   LS_RETURN_IF_ERROR(s->LoadMap(options, progress));
   if (cancel.cancelled()) return Cancelled();
@@ -101,23 +101,45 @@ Expected<std::unique_ptr<Session>> Session::Open(Project project, std::shared_pt
   return s;
 }
 
-Status Session::LoadInput(const ProgressFn& progress, const CancelToken& cancel) {
+Status Session::LoadInput(const SessionOptions& options, const ProgressFn& progress, const CancelToken& cancel) {
   if (!project_.input.simulate.empty()) {
     const auto t0 = std::chrono::steady_clock::now();
     LS_ASSIGN_OR_RETURN(Simulated sim, SimulateInput(project_, Slice(progress, 0.0, 0.6), cancel));
-    log_ = std::move(sim.log);
+    log_ = std::make_shared<const SensorLog>(std::move(sim.log));
     people_ = std::move(sim.people);
     world_grid_ = std::move(sim.world_grid);
     info_.simulate_s = SecondsSince(t0);
     info_.log_source = "simulated from " + project_.input.simulate;
+  } else if (options.stream_log) {
+    ReportProgress(progress, 0.0, "reading log");
+    LS_ASSIGN_OR_RETURN(source_, OpenLogSource(project_.Resolve(project_.input.log)));
+    if (const SensorLog* held = source_->InMemory()) log_ = std::shared_ptr<const SensorLog>(source_, held);
+    info_.log_source = project_.input.log;
   } else {
     ReportProgress(progress, 0.0, "reading log");
-    LS_ASSIGN_OR_RETURN(log_, LoadSensorLog(project_.Resolve(project_.input.log)));
+    LS_ASSIGN_OR_RETURN(SensorLog log, LoadSensorLog(project_.Resolve(project_.input.log)));
+    log_ = std::make_shared<const SensorLog>(std::move(log));
     info_.log_source = project_.input.log;
   }
-  ground_truth_ = GroundTruthTrajectory(log_);
+  if (!source_) source_ = InMemoryLogSource(log_);
+  // One pass for the ground truth and the log's extent and counts.
+  LS_ASSIGN_OR_RETURN(auto stream, source_->Open());
+  bool first = true;
+  while (const SensorEvent* e = stream->Next()) {
+    if (first) info_.log_start = StampOf(*e);
+    first = false;
+    info_.log_end = StampOf(*e);
+    ++info_.event_counts[static_cast<std::size_t>(KindOf(*e))];
+    if (const auto* g = std::get_if<GroundTruthPose>(e)) ground_truth_.Add(g->stamp, g->T_world_base);
+  }
+  LS_RETURN_IF_ERROR(stream->status());
   ground_truth_.name = "ground truth";
   return Status::Ok();
+}
+
+const SensorLog& Session::log() const {
+  LS_CHECK(log_ != nullptr) << "Session::log() on a streamed log (see log_in_memory())";
+  return *log_;
 }
 
 Status Session::LoadMap(const SessionOptions& options, const ProgressFn& progress) {
@@ -136,7 +158,7 @@ Status Session::LoadMap(const SessionOptions& options, const ProgressFn& progres
     }
     const auto t0 = std::chrono::steady_clock::now();
     LS_ASSIGN_OR_RETURN(GridMapResult built,
-                        BuildGridMap(log_, ground_truth_, project_.mapping, Slice(progress, 0.6, 0.95)));
+                        BuildGridMap(*source_, ground_truth_, project_.mapping, Slice(progress, 0.6, 0.95)));
     map_ = std::make_shared<const OccupancyGrid>(std::move(built.grid));
     info_.mapping_s = SecondsSince(t0);
     info_.map_source = "built from ground truth";
@@ -167,7 +189,7 @@ Status Session::LoadGtPoints() {
 
 RunInputs Session::Inputs() const {
   RunInputs in;
-  in.log = &log_;
+  in.log = source_.get();
   in.map = run_map_;
   in.ground_truth = &ground_truth_;
   in.gt_points = &gt_points_;

@@ -22,6 +22,7 @@
 // several Run calls may proceed at once on different threads while no
 // RunPipeline / SetResult is in progress.
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -34,6 +35,7 @@
 #include "engine/project/pipeline_run.h"
 #include "engine/project/project.h"
 #include "engine/sensors/sensor_log.h"
+#include "engine/sensors/sensor_stream.h"
 #include "engine/sim/people.h"
 #include "maps/occupancy_grid.h"
 
@@ -46,6 +48,11 @@ struct SessionOptions {
   // error. The studio reads the mask itself (a bad one is a warning there)
   // and passes the masked map of its edits with each run.
   bool read_mask = true;
+  // Stream a recorded log from its files on every run instead of holding
+  // it (engine/io's OpenLogSource: native datasets stream, other formats
+  // are held anyway), so memory does not grow with the log; the batch
+  // commands set it. log() is then unavailable (log_source() is).
+  bool stream_log = false;
 };
 
 struct SessionInfo {
@@ -53,6 +60,11 @@ struct SessionInfo {
   std::string map_source;   // the map path, "built from ground truth" or "simulated world"
   std::string mask_source;  // the mask file applied, or empty
   std::size_t masked_cells = 0;
+  Timestamp log_start = 0;  // the log's first and last stamps (0 for an empty log)
+  Timestamp log_end = 0;
+  std::array<std::size_t, kSensorKindCount> event_counts{};  // by SensorKind
+  double log_duration_s() const { return StampToSeconds(log_end - log_start); }
+  std::size_t count(SensorKind kind) const { return event_counts[static_cast<std::size_t>(kind)]; }
   double open_s = 0.0;  // wall time of Open (loading/simulating + mapping)
   double simulate_s = 0.0;
   double mapping_s = 0.0;
@@ -75,7 +87,11 @@ class Session {
 
   const Project& project() const { return project_; }
   const SessionInfo& info() const { return info_; }
-  const SensorLog& log() const { return log_; }
+  // The log held in memory (not with SessionOptions::stream_log on a
+  // streamable log: log_in_memory() says).
+  const SensorLog& log() const;
+  bool log_in_memory() const { return log_ != nullptr; }
+  std::shared_ptr<const LogSource> log_source() const { return source_; }
   const Trajectory& ground_truth() const { return ground_truth_; }
   // The map as loaded or built (null when the project has none).
   std::shared_ptr<const OccupancyGrid> map() const { return map_; }
@@ -114,14 +130,15 @@ class Session {
 
  private:
   Session() = default;
-  Status LoadInput(const ProgressFn& progress, const CancelToken& cancel);
+  Status LoadInput(const SessionOptions& options, const ProgressFn& progress, const CancelToken& cancel);
   Status LoadMap(const SessionOptions& options, const ProgressFn& progress);
   Status LoadGtPoints();
 
   Project project_;
   SessionInfo info_;
   std::shared_ptr<const LocalizerRegistry> registry_;
-  SensorLog log_;
+  std::shared_ptr<const SensorLog> log_;  // null when streamed
+  std::shared_ptr<const LogSource> source_;
   Trajectory ground_truth_;
   OccupancyGrid world_grid_;  // simulated input: the simulator's world grid
   std::shared_ptr<const OccupancyGrid> map_, run_map_, mask_;

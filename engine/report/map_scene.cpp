@@ -3,6 +3,7 @@
 #include "engine/report/map_scene.h"
 
 #include <cmath>
+#include <optional>
 
 #include "engine/core/parse.h"
 #include "engine/render/render_to_image.h"
@@ -18,15 +19,19 @@ std::vector<Eigen::Vector2d> Points(const Trajectory& t) {
   return out;
 }
 
-// The last laser scan at or before `stamp`.
-const LaserScan* ScanAt(const SensorLog& log, Timestamp stamp) {
-  const LaserScan* best = nullptr;
-  for (const auto& e : log) {
-    const auto* s = std::get_if<LaserScan>(&e);
+// The last laser scan at or before `stamp` (the first one when all are
+// later), read from the log's start; none when the log cannot be read.
+std::optional<LaserScan> ScanAt(const LogSource& log, Timestamp stamp) {
+  auto stream = log.Open();
+  if (!stream.ok()) return std::nullopt;
+  std::optional<LaserScan> best;
+  while (const SensorEvent* e = (*stream)->Next()) {
+    const auto* s = std::get_if<LaserScan>(e);
     if (s == nullptr) continue;
-    if (s->stamp > stamp && best != nullptr) break;
-    best = s;
+    if (s->stamp > stamp && best) break;
+    best = *s;
   }
+  if (!(*stream)->status().ok()) return std::nullopt;
   return best;
 }
 
@@ -94,9 +99,8 @@ RenderScene BuildMapScene(const Session& session, const std::vector<const Pipeli
       scene.gt_points.push_back(layer);
     }
   }
-  const Timestamp start = session.log().empty() ? 0 : session.log().StartStamp();
-  const Timestamp at =
-      options.time_s ? start + SecondsToStamp(*options.time_s) : (session.log().empty() ? 0 : session.log().EndStamp());
+  const Timestamp start = session.info().log_start;
+  const Timestamp at = options.time_s ? start + SecondsToStamp(*options.time_s) : session.info().log_end;
   const PipelineRun* first = nullptr;
   for (const auto* r : runs) first = first != nullptr ? first : r;
   if (layers.particles && first != nullptr && !first->run.snapshots.empty()) {
@@ -107,7 +111,7 @@ RenderScene BuildMapScene(const Session& session, const std::vector<const Pipeli
     for (const auto& p : best->particles) scene.particles.push_back({p.pose, static_cast<float>(p.weight)});
   }
   if (layers.scan) {
-    if (const LaserScan* scan = ScanAt(session.log(), at)) {
+    if (const std::optional<LaserScan> scan = ScanAt(*session.log_source(), at)) {
       // At the run's estimate when there is one, else at the ground truth.
       std::optional<Pose3> base;
       if (first != nullptr && !first->run.trajectory.empty()) {

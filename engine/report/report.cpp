@@ -370,7 +370,8 @@ Expected<ReportSummary> WriteProjectReport(const std::string& project_path,
   }
   ProgressFn open_progress;
   if (progress) open_progress = [&](double f, std::string_view stage) { progress(0.1 * f, stage); };
-  LS_ASSIGN_OR_RETURN(auto session, Session::Open(std::move(project), std::move(registry), {}, open_progress, cancel));
+  LS_ASSIGN_OR_RETURN(auto session, Session::Open(std::move(project), std::move(registry), {.stream_log = true},
+                                                  open_progress, cancel));
   // Every run's start on the map before any runs: a report of a run that
   // cannot start would say nothing.
   for (const auto& spec : session->project().pipelines) {

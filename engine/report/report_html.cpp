@@ -127,7 +127,7 @@ void GtPointTable(std::ostringstream& out, const HtmlReport& r) {
     out << "<th colspan=3>" << HtmlEscape(run->spec.name) << " Δx, Δy [m], Δθ [deg]</th>";
   }
   out << "</tr>\n";
-  const Timestamp start = r.session->log().empty() ? 0 : r.session->log().StartStamp();
+  const Timestamp start = r.session->info().log_start;
   for (std::size_t k = 0; k < points.size(); ++k) {
     out << "<tr><td class=l>" << HtmlEscape(points[k].name) << "</td><td>"
         << Fixed(StampToSeconds(points[k].stamp - start), 1) << "</td>";
@@ -242,8 +242,8 @@ std::string BuildIndexHtml(const HtmlReport& r) {
   out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << HtmlEscape(r.title)
       << "</title>\n<style>" << kCss << "</style></head><body>\n<header><h1>" << HtmlEscape(r.title)
       << "</h1>\n<p>project <b>" << HtmlEscape(s.project().name) << "</b> · log: " << HtmlEscape(s.info().log_source)
-      << " (" << Fixed(StampToSeconds(s.log().DurationNs()), 1) << " s, " << s.log().Count(SensorKind::kLaserScan)
-      << " scans, " << s.ground_truth().size() << " ground-truth poses) · map: " << HtmlEscape(s.info().map_source);
+      << " (" << Fixed(s.info().log_duration_s(), 1) << " s, " << s.info().count(SensorKind::kLaserScan) << " scans, "
+      << s.ground_truth().size() << " ground-truth poses) · map: " << HtmlEscape(s.info().map_source);
   if (s.map())
     out << " (" << s.map()->width() << "×" << s.map()->height() << " cells at " << Num(s.map()->resolution()) << " m)";
   out << "</p>\n<p>" << s.gt_points().size() << " ground-truth points · generated " << HtmlEscape(r.generated)

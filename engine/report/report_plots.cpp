@@ -148,7 +148,7 @@ plots::Color RunColor(std::size_t i) { return plots::Color::Hex(RunRgb(i)); }
 
 std::vector<NamedPlot> BuildReportPlots(const Session& session, const std::vector<const PipelineRun*>& runs) {
   std::vector<NamedPlot> out;
-  const Timestamp start = session.log().empty() ? 0 : session.log().StartStamp();
+  const Timestamp start = session.info().log_start;
   AddErrorPlots(out, runs, start);
   AddGtPointPlots(out, session.gt_points(), runs, start);
   AddHealth(out, runs, start, "health_ess", "Effective sample size", "ESS", "particles",

@@ -149,7 +149,7 @@ Expected<PipelineRun> LoadRun(const std::string& dir, const PipelineSpec& spec, 
   LS_ASSIGN_OR_RETURN(const std::string csv, ReadFileToString(dir + "/diagnostics.csv"));
   LS_ASSIGN_OR_RETURN(run.run.diagnostics, ParseDiagnosticsCsv(csv, dir + "/diagnostics.csv"));
   LS_ASSIGN_OR_RETURN(run.params_yaml, ReadFileToString(dir + "/params.yaml"));
-  run.lost_track = LostTrackOf(run, inputs);
+  LS_ASSIGN_OR_RETURN(run.lost_track, LostTrackOf(run, inputs));
   if (inputs.ground_truth != nullptr && !inputs.ground_truth->empty() && !run.run.trajectory.empty()) {
     const bool with_points = inputs.gt_points != nullptr && !inputs.gt_points->empty();
     auto eval =

@@ -21,7 +21,18 @@ const char* SensorKindName(SensorKind kind);  // "laser_scan", ...
 SensorKind KindOf(const SensorEvent& event);
 Timestamp StampOf(const SensorEvent& event);
 
-class SensorLog {
+// What a log says about itself besides its events: shared by the in-memory
+// SensorLog and the streams that read a log from disk (sensor_stream.h).
+struct SensorLogInfo {
+  std::string name;                           // "intel-corrected"
+  std::string source;                         // path it was read from
+  std::map<std::string, std::string> params;  // CARMEN PARAM lines, dataset.yaml extras
+  std::vector<Extrinsics> extrinsics;
+  bool has_camera = false;
+  CameraInfo camera;
+};
+
+class SensorLog : public SensorLogInfo {
  public:
   // Appends; if the stamp is older than the last event, the event is inserted
   // in order (after events with the same stamp).
@@ -59,14 +70,6 @@ class SensorLog {
       if (const T* p = std::get_if<T>(&e)) fn(*p);
     }
   }
-
-  // Metadata.
-  std::string name;                           // "intel-corrected"
-  std::string source;                         // path it was read from
-  std::map<std::string, std::string> params;  // CARMEN PARAM lines, dataset.yaml extras
-  std::vector<Extrinsics> extrinsics;
-  bool has_camera = false;
-  CameraInfo camera;
 
  private:
   std::vector<SensorEvent> events_;

@@ -237,6 +237,92 @@ TEST(NativeDataset, RoundTripIsBitExactForEveryEventType) {
   ExpectSameLog(log, *back);
 }
 
+// Drains a stream into a log, copying each event.
+SensorLog Drain(SensorStream& stream, std::vector<double>* fractions = nullptr) {
+  SensorLog out;
+  static_cast<SensorLogInfo&>(out) = stream.info();
+  while (const SensorEvent* e = stream.Next()) {
+    out.Add(*e);
+    if (fractions != nullptr) fractions->push_back(stream.Fraction());
+  }
+  return out;
+}
+
+TEST(NativeDataset, TheStreamGivesTheLogsEventsInLogOrder) {
+  testing::TempDir tmp;
+  fs::create_directories(tmp.path() / "src");
+  const SensorLog log = MakeLog(tmp.path() / "src");
+  const std::string folder = (tmp.path() / "ds").string();
+  ASSERT_TRUE(WriteNativeDataset(folder, log).ok());
+  ASSERT_TRUE(fs::exists(tmp.path() / "ds/event_order.csv"));  // merged by the order file
+  for (int pass = 0; pass < 2; ++pass) {                       // every Open starts over
+    auto stream = OpenNativeDatasetStream(folder);
+    ASSERT_TRUE(stream.ok()) << stream.status().ToString();
+    std::vector<double> fractions;
+    const SensorLog back = Drain(**stream, &fractions);
+    ASSERT_TRUE((*stream)->status().ok()) << (*stream)->status().ToString();
+    EXPECT_EQ(back.source, folder);
+    ExpectSameLog(log, back);
+    EXPECT_TRUE(std::is_sorted(fractions.begin(), fractions.end()));
+    EXPECT_DOUBLE_EQ((*stream)->Fraction(), 1.0);
+    EXPECT_EQ((*stream)->Next(), nullptr);  // stays at the end
+  }
+  // Without ties the files are merged by stamp: the same events again.
+  SensorLog plain;
+  for (const auto& e : log) {
+    if (KindOf(e) != SensorKind::kOdometry) plain.Add(e);
+  }
+  const std::string plain_folder = (tmp.path() / "plain").string();
+  ASSERT_TRUE(WriteNativeDataset(plain_folder, plain).ok());
+  ASSERT_FALSE(fs::exists(tmp.path() / "plain/event_order.csv"));
+  auto stream = OpenNativeDatasetStream(plain_folder);
+  ASSERT_TRUE(stream.ok());
+  ExpectSameLog(plain, Drain(**stream));
+}
+
+TEST(NativeDataset, TheStreamReadsOnlyTheKindsAsked) {
+  testing::TempDir tmp;
+  fs::create_directories(tmp.path() / "src");
+  const SensorLog log = MakeLog(tmp.path() / "src");
+  const std::string folder = (tmp.path() / "ds").string();
+  ASSERT_TRUE(WriteNativeDataset(folder, log).ok());
+  // A broken laser file does not matter to a ground-truth reader.
+  testing::WriteText(folder + "/laser_front.csv", "garbage\n");
+  NativeDatasetStreamOptions options;
+  options.kinds = 1u << static_cast<unsigned>(SensorKind::kGroundTruth);
+  auto stream = OpenNativeDatasetStream(folder, options);
+  ASSERT_TRUE(stream.ok()) << stream.status().ToString();
+  const SensorLog gt = Drain(**stream);
+  ASSERT_TRUE((*stream)->status().ok()) << (*stream)->status().ToString();
+  ASSERT_EQ(gt.size(), log.Count(SensorKind::kGroundTruth));
+  EXPECT_EQ(gt.Count(SensorKind::kGroundTruth), gt.size());
+  EXPECT_FALSE(OpenNativeDatasetStream(folder).ok());  // all kinds: the laser file's header is checked at open
+}
+
+TEST(NativeDataset, AStreamStopsAtAMalformedRowNamingFileAndLine) {
+  testing::TempDir tmp;
+  const std::string folder = (tmp.path() / "ds").string();
+  SensorLog log;
+  for (int i = 0; i < 50; ++i) {
+    Odometry o;
+    o.stamp = 1000 * i;
+    o.T_odom_base = Pose2(0.1 * i, 0, 0);
+    log.Add(o);
+  }
+  ASSERT_TRUE(WriteNativeDataset(folder, log).ok());
+  std::string text = *ReadFileToString(folder + "/odometry.csv");
+  text += "50000,1,2,3,4\n";  // line 52: a field short
+  testing::WriteText(folder + "/odometry.csv", text);
+  auto stream = OpenNativeDatasetStream(folder);
+  ASSERT_TRUE(stream.ok()) << stream.status().ToString();
+  std::size_t n = 0;
+  while ((*stream)->Next() != nullptr) ++n;
+  EXPECT_EQ(n, 49u);  // the row before the bad one is the head read ahead
+  EXPECT_EQ((*stream)->status().message(),
+            folder + "/odometry.csv:52: expected 6 fields (stamp_ns,x,y,yaw,v,omega), got 5");
+  EXPECT_EQ(ReadNativeDataset(folder).status().message(), (*stream)->status().message());
+}
+
 TEST(NativeDataset, FilesHoldShortestRoundTripText) {
   testing::TempDir tmp;
   SensorLog log;
@@ -374,8 +460,12 @@ TEST(NativeDataset, MalformedFilesGiveErrorsWithFileAndLine) {
     return r.ok() ? std::string("ok") : r.status().message();
   };
   const std::string p = folder.string() + "/";
-  EXPECT_EQ(error_of("odometry.csv", "stamp_ns,x,y,yaw,v,omega\n1,2,3,4,5,6\n2,2,3,x,5,6\n"),
+  // (Files are read as the merge reaches their rows: the first data row at
+  // once, the others in log order.)
+  EXPECT_EQ(error_of("odometry.csv", "stamp_ns,x,y,yaw,v,omega\n# a comment\n1,2,3,x,5,6\n2,2,3,4,5,6\n"),
             p + "odometry.csv:3: expected a finite number for column 'yaw', got 'x'");
+  EXPECT_EQ(error_of("imu.csv", "stamp_ns,gx,gy,gz,ax,ay,az,has_gyro\n7000,0,0,0,0,0,0,1\n6500,0,0,0,0,0,0,1\n"),
+            p + "imu.csv:3: expected rows in time order, got stamp_ns 6500 after 7000 (line 2)");
   EXPECT_EQ(error_of("odometry.csv", "stamp_ns,x,y,yaw,v\n"),
             p + "odometry.csv:1: expected the header 'stamp_ns,x,y,yaw,v,omega', got 'stamp_ns,x,y,yaw,v'");
   EXPECT_EQ(error_of("imu.csv", "stamp_ns,gx,gy,gz,ax,ay,az,has_gyro\n1.5,0,0,0,0,0,0,1\n"),

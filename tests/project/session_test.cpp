@@ -4,6 +4,8 @@
 
 #include <filesystem>
 
+#include "engine/core/file_util.h"
+#include "engine/io/native_dataset.h"
 #include "engine/project/mask.h"
 #include "engine/project/session.h"
 #include "tests/testing/registry.h"
@@ -233,6 +235,52 @@ TEST(SessionTest, RunTakesTheCallersMapAndPointsAndEvaluatesLikeTheSession) {
   auto again = session.EvaluateGtPoints((*run)->run.trajectory, points);
   ASSERT_TRUE(again.ok());
   EXPECT_EQ(again->rmse_xy_m, (*run)->evaluation->gt_points->rmse_xy_m);
+}
+
+TEST(SessionTest, AStreamedLogRunsLikeTheLogHeldInMemory) {
+  // The simulated input written as a dataset, then opened both ways.
+  auto simulated = Session::Open(SmallProject("  build: ground_truth\n"), testing::Registry());
+  ASSERT_TRUE(simulated.ok());
+  testing::TempDir tmp;
+  const std::string folder = (tmp.path() / "ds").string();
+  ASSERT_TRUE(WriteNativeDataset(folder, (*simulated)->log()).ok());
+  Project recorded = (*simulated)->project();
+  recorded.input.simulate.clear();
+  recorded.input.set.clear();
+  recorded.input.log = folder;
+  auto held = Session::Open(recorded, testing::Registry());
+  auto streamed = Session::Open(recorded, testing::Registry(), {.stream_log = true});
+  ASSERT_TRUE(held.ok()) << held.status().message();
+  ASSERT_TRUE(streamed.ok()) << streamed.status().message();
+  EXPECT_TRUE((*held)->log_in_memory());
+  EXPECT_FALSE((*streamed)->log_in_memory());
+  const SessionInfo &a = (*held)->info(), &b = (*streamed)->info();
+  EXPECT_EQ(a.log_start, b.log_start);
+  EXPECT_EQ(a.log_end, b.log_end);
+  EXPECT_EQ(a.event_counts, b.event_counts);
+  EXPECT_EQ(b.count(SensorKind::kLaserScan), (*held)->log().Count(SensorKind::kLaserScan));
+  EXPECT_TRUE(SamePoses((*held)->ground_truth(), (*streamed)->ground_truth()));
+  ASSERT_TRUE((*held)->map() && (*streamed)->map());
+  EXPECT_EQ((*held)->map()->cells(), (*streamed)->map()->cells());  // built from the ground truth in two passes
+  for (std::size_t i = 0; i < recorded.pipelines.size(); ++i) {
+    auto x = (*held)->RunPipeline(i);
+    auto y = (*streamed)->RunPipeline(i);
+    ASSERT_TRUE(x.ok() && y.ok());
+    EXPECT_TRUE(SamePoses((*x)->run.trajectory, (*y)->run.trajectory)) << recorded.pipelines[i].name;
+    ASSERT_TRUE((*x)->evaluation && (*y)->evaluation);
+    EXPECT_EQ((*x)->evaluation->ate.translation_m.rmse, (*y)->evaluation->ate.translation_m.rmse);
+    ASSERT_TRUE((*x)->lost_track && (*y)->lost_track);
+    EXPECT_EQ((*x)->lost_track->agreement.size(), (*y)->lost_track->agreement.size());
+    EXPECT_EQ((*x)->lost_track->lost_s, (*y)->lost_track->lost_s);
+  }
+  // A row broken after the open: the run fails, naming the file and line.
+  const std::string odometry = folder + "/odometry.csv";
+  std::string text = *ReadFileToString(odometry);
+  text += "999999999999,1,2\n";
+  testing::WriteText(odometry, text);
+  auto broken = (*streamed)->Run(recorded.pipelines[1]);
+  ASSERT_FALSE(broken.ok());
+  EXPECT_NE(broken.status().message().find(odometry + ":"), std::string::npos) << broken.status().message();
 }
 
 }  // namespace
