@@ -11,6 +11,7 @@ locstudio_add_library(sim
     lidar_sim.cpp
     odometry_sim.cpp
     imu_sim.cpp
+    sensor_streams.cpp
     simulator.cpp
     camera_sim.cpp
   DEPS locstudio::core locstudio::sensors locstudio::maps locstudio::render

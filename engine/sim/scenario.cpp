@@ -310,7 +310,8 @@ Status Scenario::ValidateSize() const {
   if (scans * lidar.beams > kMaxRanges) {
     return InvalidArgument("lidar: more than 2e8 range readings in all; lower beams, rate or duration");
   }
-  // The frames stay in memory (colour 3 + depth 2 bytes a pixel).
+  // The frames take this much in memory (Simulate) or on disk, before PNG
+  // compression (colour 3 + depth 2 bytes a pixel).
   if (camera.enabled && d * camera.rate_hz * camera.width * camera.height * 5.0 > kMaxImageBytes) {
     return InvalidArgument("camera: the frames would take more than 12 GB; lower rate, size or duration");
   }

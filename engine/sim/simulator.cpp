@@ -1,23 +1,17 @@
 #include "engine/sim/simulator.h"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <future>
-#include <limits>
-#include <optional>
 #include <string>
 
-#include "engine/core/rng.h"
-#include "engine/render/offscreen_context.h"
 #include "engine/sim/camera_sim.h"
-#include "engine/sim/imu_sim.h"
-#include "engine/sim/lidar_sim.h"
-#include "engine/sim/odometry_sim.h"
+#include "engine/sim/sensor_streams.h"
 
 namespace locstudio {
 
 namespace {
+
+using sim_internal::Mounts;
 
 constexpr int kCancelCheckEvery = 64;
 
@@ -56,207 +50,7 @@ Status CheckPathClear(const Scenario& scenario, const World& world) {
   return Status::Ok();
 }
 
-std::vector<CameraPerson> PeopleAt(const std::vector<PersonTrack>& tracks, double t, double height_m) {
-  std::vector<CameraPerson> people(tracks.size());
-  for (std::size_t p = 0; p < tracks.size(); ++p) {
-    people[p] = {tracks[p].PositionAt(t), tracks[p].radius_m, height_m, tracks[p].id};
-  }
-  return people;
-}
-
-// The camera's frames and their ground truth, on `gl` or a context of our own.
-Status SimulateCamera(const Scenario& scenario, const World& world, const RobotMotion& motion, std::uint64_t seed,
-                      const GlGetProcFn* gl, const ProgressFn& progress, const CancelToken* cancel,
-                      const CameraFrameSink& sink, SimulationResult* result, std::vector<RgbdFrame>* frames) {
-  std::unique_ptr<OffscreenContext> own;
-  GlGetProcFn get_proc;
-  if (gl != nullptr) {
-    get_proc = *gl;
-  } else {
-    auto ctx = OffscreenContext::Create(1, 1);
-    if (!ctx.ok()) {
-      return Status(ctx.status().code(), "camera: the RGB-D camera needs OpenGL and none is available (" +
-                                             ctx.status().message() + "); set camera.enabled=false");
-    }
-    own = std::move(*ctx);
-    LS_RETURN_IF_ERROR(own->MakeCurrent());
-    get_proc = OffscreenContext::GetProcFn();
-  }
-  Rng rng(seed);
-  const std::uint64_t noise_seed = rng.Fork(), texture_seed = rng.Fork();
-  auto camera =
-      CameraSim::Create(scenario.camera, world, scenario.world.appearance, noise_seed, texture_seed, get_proc);
-  if (!camera.ok()) return Status(camera.status().code(), "camera: " + camera.status().message());
-  const std::vector<Timestamp> stamps = SampleStamps(scenario.camera.rate_hz, scenario.settings.duration_s);
-  frames->reserve(stamps.size());
-  result->camera_truth.reserve(stamps.size());
-  std::future<RgbdFrame> pending;  // after `camera`: waited for before the camera goes
-  const auto take = [&]() -> Status {
-    RgbdFrame frame = pending.get();
-    if (sink) LS_RETURN_IF_ERROR(sink(&frame));
-    frames->push_back(std::move(frame));
-    return Status::Ok();
-  };
-  for (std::size_t i = 0; i < stamps.size(); ++i) {
-    if (cancel != nullptr && cancel->cancelled()) return Cancelled();
-    if (i % 8 == 0) {
-      ReportProgress(progress, 0.2 + 0.7 * static_cast<double>(i) / static_cast<double>(stamps.size()), "camera");
-    }
-    const double t = StampToSeconds(stamps[i]);
-    const Pose2 pose = motion.PoseAt(t);
-    const std::vector<CameraPerson> people = PeopleAt(result->people, t, scenario.camera.person_height_m);
-    LS_ASSIGN_OR_RETURN(CameraSim::Rendered rendered, (*camera)->Render(stamps[i], pose, people));
-    // The previous frame's noise ran on a worker while this one rendered.
-    if (pending.valid()) LS_RETURN_IF_ERROR(take());
-    pending = std::async(std::launch::async, [sim = camera->get(), r = std::move(rendered)]() mutable {
-      return sim->Finish(std::move(r));
-    });
-    result->camera_truth.push_back({stamps[i], (*camera)->CountVisible(pose, people, world.grid())});
-  }
-  if (pending.valid()) LS_RETURN_IF_ERROR(take());
-  camera->reset();  // GL objects go while the context is current
-  return Status::Ok();
-}
-
-// The mounts of the simulated sensors (unset: the sensor is disabled).
-struct Mounts {
-  std::optional<Pose2> T_base_laser;
-  std::optional<Pose2> T_base_imu;
-};
-
-// The streams, each in time order.
-struct Streams {
-  std::vector<LaserScan> scans;
-  std::vector<Odometry> odometry;
-  std::vector<Imu> imu;
-  std::vector<RgbdFrame> frames;
-  std::vector<GroundTruthPose> truth;
-  Mounts mounts;
-};
-
-// The LiDAR's scans along the motion, the people as circles where they are
-// at each scan's time.
-Status ScanLidar(const Scenario& scenario, const World& world, const RobotMotion& motion, LidarSim& lidar,
-                 const std::vector<PersonTrack>& tracks, const ProgressFn& progress, const CancelToken* cancel,
-                 std::vector<LaserScan>* scans) {
-  const double lidar_share = scenario.camera.enabled ? 0.2 : 0.9;
-  const std::vector<Timestamp> stamps = SampleStamps(scenario.lidar.rate_hz, scenario.settings.duration_s);
-  std::vector<Circle> people(tracks.size());
-  scans->reserve(stamps.size());
-  for (std::size_t i = 0; i < stamps.size(); ++i) {
-    if (i % kCancelCheckEvery == 0) {
-      if (cancel != nullptr && cancel->cancelled()) return Cancelled();
-      ReportProgress(progress, lidar_share * static_cast<double>(i) / static_cast<double>(stamps.size()), "lidar");
-    }
-    const double t = StampToSeconds(stamps[i]);
-    for (std::size_t p = 0; p < people.size(); ++p) people[p] = {tracks[p].PositionAt(t), tracks[p].radius_m};
-    scans->push_back(lidar.Scan(stamps[i], motion.PoseAt(t), world, people));
-  }
-  return Status::Ok();
-}
-
-// Wheel odometry: the driven motion between consecutive stamps, with drift.
-std::vector<Odometry> DriveOdometry(const Scenario& scenario, const RobotMotion& motion, std::uint64_t seed) {
-  OdometrySim sim(scenario.odometry, seed);
-  const std::vector<Timestamp> stamps = SampleStamps(scenario.odometry.rate_hz, scenario.settings.duration_s);
-  std::vector<Odometry> odometry;
-  odometry.reserve(stamps.size());
-  odometry.push_back(sim.Start(stamps.front()));
-  for (std::size_t i = 1; i < stamps.size(); ++i) {
-    const double t0 = StampToSeconds(stamps[i - 1]), t1 = StampToSeconds(stamps[i]);
-    odometry.push_back(sim.Step(stamps[i], motion.DrivenMotion(t0, t1), t1 - t0));
-  }
-  return odometry;
-}
-
-std::vector<Imu> SampleImu(const Scenario& scenario, const RobotMotion& motion, ImuSim& sim) {
-  const std::vector<Timestamp> stamps = SampleStamps(scenario.imu.rate_hz, scenario.settings.duration_s);
-  std::vector<Imu> imu;
-  imu.reserve(stamps.size());
-  for (const Timestamp stamp : stamps) {
-    imu.push_back(sim.Sample(stamp, motion.StateAt(StampToSeconds(stamp)), 1.0 / scenario.imu.rate_hz));
-  }
-  return imu;
-}
-
-// One Rng per component, forked from the scenario's seed in a fixed order
-// (append new ones last).
-struct ComponentSeeds {
-  std::uint64_t lidar = 0, odometry = 0, imu = 0, people = 0, camera = 0;
-};
-
-ComponentSeeds ForkSeeds(int seed) {
-  Rng master(static_cast<std::uint64_t>(seed));
-  ComponentSeeds seeds;
-  seeds.lidar = master.Fork();
-  seeds.odometry = master.Fork();
-  seeds.imu = master.Fork();
-  seeds.people = master.Fork();
-  seeds.camera = master.Fork();
-  return seeds;
-}
-
-// Step 2: every enabled sensor along the planned motion (the people of
-// `result` in the LiDAR and the camera; the camera's truth into `result`),
-// then the ground-truth poses.
-Expected<Streams> RenderSensors(const Scenario& scenario, const World& world, const RobotMotion& motion,
-                                const ComponentSeeds& seeds, const GlGetProcFn* gl, const ProgressFn& progress,
-                                const CancelToken* cancel, const CameraFrameSink& frame_sink,
-                                SimulationResult* result) {
-  Streams streams;
-  if (scenario.lidar.enabled) {
-    LidarSim lidar(scenario.lidar, seeds.lidar);
-    LS_RETURN_IF_ERROR(ScanLidar(scenario, world, motion, lidar, result->people, progress, cancel, &streams.scans));
-    streams.mounts.T_base_laser = lidar.T_base_laser();
-  }
-  if (scenario.odometry.enabled) streams.odometry = DriveOdometry(scenario, motion, seeds.odometry);
-  if (scenario.imu.enabled) {
-    ImuSim imu(scenario.imu, seeds.imu);
-    streams.imu = SampleImu(scenario, motion, imu);
-    streams.mounts.T_base_imu = imu.T_base_imu();
-  }
-  if (scenario.camera.enabled) {
-    LS_RETURN_IF_ERROR(SimulateCamera(scenario, world, motion, seeds.camera, gl, progress, cancel, frame_sink, result,
-                                      &streams.frames));
-  }
-  for (const Timestamp stamp : SampleStamps(scenario.settings.ground_truth_rate_hz, scenario.settings.duration_s)) {
-    streams.truth.push_back({stamp, Pose3::FromPose2(motion.PoseAt(StampToSeconds(stamp)))});
-  }
-  return streams;
-}
-
-// Step 3: the streams into one log, by stamp; ties in stream order laser,
-// odometry, imu, rgbd, ground truth.
-void MergeStreams(Streams& streams, SensorLog* log) {
-  std::vector<LaserScan>& scans = streams.scans;
-  const std::vector<Odometry>& odometry = streams.odometry;
-  const std::vector<Imu>& imu = streams.imu;
-  std::vector<RgbdFrame>& frames = streams.frames;
-  const std::vector<GroundTruthPose>& truth = streams.truth;
-  std::size_t a = 0, b = 0, c = 0, d = 0, e = 0;
-  constexpr Timestamp kNone = std::numeric_limits<Timestamp>::max();
-  while (a < scans.size() || b < odometry.size() || c < imu.size() || d < truth.size() || e < frames.size()) {
-    const Timestamp ta = a < scans.size() ? scans[a].stamp : kNone;
-    const Timestamp tb = b < odometry.size() ? odometry[b].stamp : kNone;
-    const Timestamp tc = c < imu.size() ? imu[c].stamp : kNone;
-    const Timestamp td = d < truth.size() ? truth[d].stamp : kNone;
-    const Timestamp te = e < frames.size() ? frames[e].stamp : kNone;
-    const Timestamp t = std::min({ta, tb, tc, td, te});
-    if (ta == t) {
-      log->Add(std::move(scans[a++]));
-    } else if (tb == t) {
-      log->Add(odometry[b++]);
-    } else if (tc == t) {
-      log->Add(imu[c++]);
-    } else if (te == t) {
-      log->Add(std::move(frames[e++]));
-    } else {
-      log->Add(truth[d++]);
-    }
-  }
-}
-
-// Step 4: the scenario and what the log cannot carry otherwise, as params
+// Step 3: the scenario and what the log cannot carry otherwise, as params
 // and extrinsics.
 void FillMetadata(const Scenario& scenario, const SimulationResult& r, const Mounts& mounts, SensorLog& log) {
   log.name = scenario.settings.name;
@@ -309,13 +103,13 @@ Expected<World> BuildWorld(const Scenario& scenario, const OccupancyGrid* map) {
                           scenario.world.margin_m, FreeSeeds(scenario));
 }
 
-Expected<SimulationResult> Simulate(const Scenario& scenario, const OccupancyGrid* map, const ProgressFn& progress,
-                                    const CancelToken* cancel, const GlGetProcFn* gl,
-                                    const CameraFrameSink& frame_sink) {
+Expected<SimulationResult> SimulateToSink(const Scenario& scenario, const SensorEventSink& sink,
+                                          const OccupancyGrid* map, const ProgressFn& progress,
+                                          const CancelToken* cancel, const GlGetProcFn* gl) {
   LS_RETURN_IF_ERROR(scenario.Validate());
   LS_ASSIGN_OR_RETURN(const World world, BuildWorld(scenario, map));
   LS_RETURN_IF_ERROR(CheckPathClear(scenario, world));
-  const ComponentSeeds seeds = ForkSeeds(scenario.settings.seed);
+  const sim_internal::ComponentSeeds seeds = sim_internal::ForkSeeds(scenario.settings.seed);
   SimulationResult result;
 
   // 1. Plan the motion: the robot's path with its kidnaps, the people's tracks.
@@ -325,17 +119,49 @@ Expected<SimulationResult> Simulate(const Scenario& scenario, const OccupancyGri
   LS_ASSIGN_OR_RETURN(result.people, SimulatePeople(scenario.people, world, scenario.settings.duration_s,
                                                     scenario.settings.people_step_s, seeds.people));
 
-  // 2. Render the sensors along it.
-  LS_ASSIGN_OR_RETURN(Streams streams,
-                      RenderSensors(scenario, world, motion, seeds, gl, progress, cancel, frame_sink, &result));
+  // 2. Run the sensors along it, handing each event on in log order.
+  LS_ASSIGN_OR_RETURN(auto streams,
+                      sim_internal::SensorStreams::Create(scenario, world, motion, result.people, seeds, gl));
+  for (std::size_t i = 0; !streams->done(); ++i) {
+    if (i % kCancelCheckEvery == 0) {
+      if (cancel != nullptr && cancel->cancelled()) return Cancelled();
+      ReportProgress(progress, 0.99 * streams->Fraction(), "sensors");
+    }
+    LS_ASSIGN_OR_RETURN(SensorEvent event, streams->Next());
+    LS_RETURN_IF_ERROR(sink(std::move(event)));
+  }
+  result.camera_truth = streams->camera_truth();
+  const Mounts mounts = streams->mounts();
+  streams.reset();  // the camera's GL objects go while its context is current
 
-  // 3. Stage everything in one log, with the world a localizer gets.
-  ReportProgress(progress, 0.95, "merging");
-  MergeStreams(streams, &result.log);
+  // 3. The world a localizer gets, and the log's metadata.
   result.world_grid = world.grid();
   result.walls = world.walls();
-  FillMetadata(scenario, result, streams.mounts, result.log);
+  FillMetadata(scenario, result, mounts, result.log);
   ReportProgress(progress, 1.0, "done");
+  return result;
+}
+
+Expected<SimulationResult> Simulate(const Scenario& scenario, const OccupancyGrid* map, const ProgressFn& progress,
+                                    const CancelToken* cancel, const GlGetProcFn* gl,
+                                    const CameraFrameSink& frame_sink) {
+  SensorLog events;
+  const SensorEventSink keep = [&](SensorEvent&& event) -> Status {
+    if (auto* frame = std::get_if<RgbdFrame>(&event); frame != nullptr && frame_sink) {
+      LS_RETURN_IF_ERROR(frame_sink(frame));
+    }
+    events.Add(std::move(event));
+    return Status::Ok();
+  };
+  LS_ASSIGN_OR_RETURN(SimulationResult result, SimulateToSink(scenario, keep, map, progress, cancel, gl));
+  // The metadata with the events.
+  events.name = std::move(result.log.name);
+  events.source = std::move(result.log.source);
+  events.params = std::move(result.log.params);
+  events.extrinsics = std::move(result.log.extrinsics);
+  events.has_camera = result.log.has_camera;
+  events.camera = std::move(result.log.camera);
+  result.log = std::move(events);
   return result;
 }
 

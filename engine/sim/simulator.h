@@ -1,26 +1,34 @@
 #pragma once
-// The 2-D simulator: a Scenario in, an in-memory SensorLog out (LiDAR scans,
-// wheel odometry, IMU, ground-truth poses, the scenario as params), plus the
-// ground truth a log cannot carry: people tracks, kidnap events and the
-// world grid. Nothing touches the disk; engine/io's WriteNativeDataset
-// writes the log as a dataset folder (or, for long camera runs, a
-// CameraFrameSink writes the images while the simulation goes on).
+// The 2-D simulator: a Scenario in, a stream of sensor events out (LiDAR
+// scans, wheel odometry, IMU, RGB-D frames, ground-truth poses) with the
+// scenario as the log's params, plus the ground truth a log cannot carry:
+// people tracks, kidnap events and the world grid. Nothing touches the disk.
 //
-// Deterministic: the same scenario gives the same log bit for bit (camera
-// images included). The seed is forked in a fixed order into one Rng per
-// component (LiDAR, odometry, IMU, people, camera), so e.g. adding people
-// leaves the LiDAR noise and the odometry drift unchanged, and a scenario
-// without the camera gives the same streams as before the camera existed.
+// SimulateToSink hands each event to a sink as soon as it is produced, in
+// log order, and keeps none of them: memory stays flat however long the run
+// (the motion plan, the people's tracks, the sample stamps and one camera
+// frame in flight are all it holds). engine/io's NativeDatasetStreamWriter
+// is such a sink: it appends the events to a dataset folder as they come.
+// Simulate is SimulateToSink with a sink that appends to an in-memory
+// SensorLog (the studio, Session, the tests).
+//
+// Deterministic: the same scenario gives the same events bit for bit (camera
+// images included), whichever sink takes them. The seed is forked in a
+// fixed order into one Rng per component (LiDAR, odometry, IMU, people,
+// camera), so e.g. adding people leaves the LiDAR noise and the odometry
+// drift unchanged, and a scenario without the camera gives the same streams
+// as before the camera existed.
 //
 // The RGB-D camera (scenario `camera`, camera_sim.h) renders with OpenGL:
 // on the context the caller makes current and passes as `gl`, or, without
 // one, on an OSMesa OffscreenContext the simulator creates (and makes
 // current on the calling thread) for the run. When none can be made, an
-// enabled camera is an error that says so.
+// enabled camera is an error that says so. Each frame's noise is added on a
+// worker thread while the next frame renders.
 //
-// Events with equal stamps are ordered laser, odometry, IMU, RGB-D, ground
-// truth (the native dataset's merge order, so a written log reads back the
-// same).
+// Log order: by stamp; events with equal stamps are ordered laser, odometry,
+// IMU, RGB-D, ground truth (the native dataset's merge order, so a written
+// log reads back the same).
 
 #include <functional>
 #include <vector>
@@ -44,7 +52,7 @@ struct CameraTruth {
 };
 
 struct SimulationResult {
-  SensorLog log;
+  SensorLog log;  // SimulateToSink: the metadata only (name, params, extrinsics, camera), no events
   std::vector<PersonTrack> people;
   std::vector<KidnapEvent> kidnaps;
   OccupancyGrid world_grid;        // the map a localizer gets (walls rasterized, or the given map)
@@ -60,16 +68,27 @@ struct SimulationResult {
 Expected<World> BuildWorld(const Scenario& scenario, const OccupancyGrid* map = nullptr);
 
 // Takes each camera frame as soon as it is complete, in frame order, on the
-// thread that called Simulate, before it goes into the log. It may replace
+// thread that called Simulate, before it goes into the log (Simulate only). It may replace
 // the frame (e.g. by one that loads its images from files it is writing,
 // engine/io's NativeDatasetFrameWriter), so a long run need not hold every
 // image in memory, and writing overlaps with rendering. An error stops the
 // simulation and is its result.
 using CameraFrameSink = std::function<Status(RgbdFrame* frame)>;
 
+// Takes each event as soon as it is produced, in log order, on the thread
+// that called SimulateToSink. An error stops the simulation and is its
+// result.
+using SensorEventSink = std::function<Status(SensorEvent&& event)>;
+
 // `gl`: the GL context current on this thread for the camera (null: make
-// an OSMesa one when the camera is enabled). `frame_sink`: see above (empty:
-// the frames stay in memory).
+// an OSMesa one when the camera is enabled). The result's log holds the
+// metadata only; the events went to `sink`.
+Expected<SimulationResult> SimulateToSink(const Scenario& scenario, const SensorEventSink& sink,
+                                          const OccupancyGrid* map = nullptr, const ProgressFn& progress = {},
+                                          const CancelToken* cancel = nullptr, const GlGetProcFn* gl = nullptr);
+
+// SimulateToSink into the result's log. `frame_sink`: see above (empty: the
+// frames stay in memory).
 Expected<SimulationResult> Simulate(const Scenario& scenario, const OccupancyGrid* map = nullptr,
                                     const ProgressFn& progress = {}, const CancelToken* cancel = nullptr,
                                     const GlGetProcFn* gl = nullptr, const CameraFrameSink& frame_sink = {});

@@ -1,0 +1,202 @@
+#include "engine/sim/sensor_streams.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "engine/core/rng.h"
+
+namespace locstudio::sim_internal {
+
+namespace {
+
+constexpr Timestamp kNone = std::numeric_limits<Timestamp>::max();
+
+std::vector<CameraPerson> PeopleAt(const std::vector<PersonTrack>& tracks, double t, double height_m) {
+  std::vector<CameraPerson> people(tracks.size());
+  for (std::size_t p = 0; p < tracks.size(); ++p) {
+    people[p] = {tracks[p].PositionAt(t), tracks[p].radius_m, height_m, tracks[p].id};
+  }
+  return people;
+}
+
+}  // namespace
+
+ComponentSeeds ForkSeeds(int seed) {
+  Rng master(static_cast<std::uint64_t>(seed));
+  ComponentSeeds seeds;
+  seeds.lidar = master.Fork();
+  seeds.odometry = master.Fork();
+  seeds.imu = master.Fork();
+  seeds.people = master.Fork();
+  seeds.camera = master.Fork();
+  return seeds;
+}
+
+// ---- the camera ----
+
+CameraStream::CameraStream(const Scenario& scenario, const World& world, const RobotMotion& motion,
+                           const std::vector<PersonTrack>& people)
+    : scenario_(scenario),
+      world_(world),
+      motion_(motion),
+      people_(people),
+      stamps_(SampleStamps(scenario.camera.rate_hz, scenario.settings.duration_s)) {}
+
+CameraStream::~CameraStream() {
+  if (pending_.valid()) pending_.wait();
+}
+
+Expected<std::unique_ptr<CameraStream>> CameraStream::Create(const Scenario& scenario, const World& world,
+                                                             const RobotMotion& motion,
+                                                             const std::vector<PersonTrack>& people, std::uint64_t seed,
+                                                             const GlGetProcFn* gl) {
+  std::unique_ptr<CameraStream> stream(new CameraStream(scenario, world, motion, people));
+  GlGetProcFn get_proc;
+  if (gl != nullptr) {
+    get_proc = *gl;
+  } else {
+    auto ctx = OffscreenContext::Create(1, 1);
+    if (!ctx.ok()) {
+      return Status(ctx.status().code(), "camera: the RGB-D camera needs OpenGL and none is available (" +
+                                             ctx.status().message() + "); set camera.enabled=false");
+    }
+    stream->own_context_ = std::move(*ctx);
+    LS_RETURN_IF_ERROR(stream->own_context_->MakeCurrent());
+    get_proc = OffscreenContext::GetProcFn();
+  }
+  Rng rng(seed);
+  const std::uint64_t noise_seed = rng.Fork(), texture_seed = rng.Fork();
+  auto camera =
+      CameraSim::Create(scenario.camera, world, scenario.world.appearance, noise_seed, texture_seed, get_proc);
+  if (!camera.ok()) return Status(camera.status().code(), "camera: " + camera.status().message());
+  stream->camera_ = std::move(*camera);
+  stream->truth_.reserve(stream->stamps_.size());
+  if (!stream->stamps_.empty()) LS_RETURN_IF_ERROR(stream->Start(0));
+  return stream;
+}
+
+Status CameraStream::Start(std::size_t i) {
+  const double t = StampToSeconds(stamps_[i]);
+  const Pose2 pose = motion_.PoseAt(t);
+  const std::vector<CameraPerson> people = PeopleAt(people_, t, scenario_.camera.person_height_m);
+  LS_ASSIGN_OR_RETURN(CameraSim::Rendered rendered, camera_->Render(stamps_[i], pose, people));
+  pending_ = std::async(std::launch::async,
+                        [sim = camera_.get(), r = std::move(rendered)]() mutable { return sim->Finish(std::move(r)); });
+  truth_.push_back({stamps_[i], camera_->CountVisible(pose, people, world_.grid())});
+  return Status::Ok();
+}
+
+Expected<RgbdFrame> CameraStream::Take() {
+  // Frame next_ has its noise added on a worker; render the next one meanwhile.
+  std::optional<CameraSim::Rendered> ahead;
+  const std::size_t after = next_ + 1;
+  Pose2 pose_after;
+  std::vector<CameraPerson> people_after;
+  if (after < stamps_.size()) {
+    const double t = StampToSeconds(stamps_[after]);
+    pose_after = motion_.PoseAt(t);
+    people_after = PeopleAt(people_, t, scenario_.camera.person_height_m);
+    auto rendered = camera_->Render(stamps_[after], pose_after, people_after);
+    if (!rendered.ok()) return rendered.status();
+    ahead = std::move(*rendered);
+  }
+  RgbdFrame frame = pending_.get();
+  ++next_;
+  if (ahead) {
+    pending_ = std::async(std::launch::async,
+                          [sim = camera_.get(), r = std::move(*ahead)]() mutable { return sim->Finish(std::move(r)); });
+    truth_.push_back({stamps_[after], camera_->CountVisible(pose_after, people_after, world_.grid())});
+  }
+  return frame;
+}
+
+// ---- all sensors, merged ----
+
+SensorStreams::SensorStreams(const Scenario& scenario, const World& world, const RobotMotion& motion,
+                             const std::vector<PersonTrack>& people, const ComponentSeeds& seeds)
+    : scenario_(scenario), world_(world), motion_(motion), people_(people) {
+  const double d = scenario.settings.duration_s;
+  if (scenario.lidar.enabled) {
+    lidar_.emplace(scenario.lidar, seeds.lidar);
+    scans_.stamps = SampleStamps(scenario.lidar.rate_hz, d);
+    mounts_.T_base_laser = lidar_->T_base_laser();
+  }
+  if (scenario.odometry.enabled) {
+    odometry_.emplace(scenario.odometry, seeds.odometry);
+    odom_.stamps = SampleStamps(scenario.odometry.rate_hz, d);
+  }
+  if (scenario.imu.enabled) {
+    imu_.emplace(scenario.imu, seeds.imu);
+    imu_samples_.stamps = SampleStamps(scenario.imu.rate_hz, d);
+    mounts_.T_base_imu = imu_->T_base_imu();
+  }
+  truth_.stamps = SampleStamps(scenario.settings.ground_truth_rate_hz, d);
+  total_ = scans_.stamps.size() + odom_.stamps.size() + imu_samples_.stamps.size() + truth_.stamps.size();
+}
+
+Expected<std::unique_ptr<SensorStreams>> SensorStreams::Create(const Scenario& scenario, const World& world,
+                                                               const RobotMotion& motion,
+                                                               const std::vector<PersonTrack>& people,
+                                                               const ComponentSeeds& seeds, const GlGetProcFn* gl) {
+  std::unique_ptr<SensorStreams> streams(new SensorStreams(scenario, world, motion, people, seeds));
+  if (scenario.camera.enabled) {
+    LS_ASSIGN_OR_RETURN(streams->camera_, CameraStream::Create(scenario, world, motion, people, seeds.camera, gl));
+    streams->total_ += streams->camera_->frames();
+  }
+  return streams;
+}
+
+bool SensorStreams::done() const { return produced_ >= total_; }
+
+double SensorStreams::Fraction() const {
+  return total_ == 0 ? 1.0 : static_cast<double>(produced_) / static_cast<double>(total_);
+}
+
+std::vector<CameraTruth> SensorStreams::camera_truth() const {
+  return camera_ ? camera_->truth() : std::vector<CameraTruth>{};
+}
+
+// The people as circles where they are at each scan's time.
+LaserScan SensorStreams::NextScan() {
+  const Timestamp stamp = scans_.stamps[scans_.next++];
+  const double t = StampToSeconds(stamp);
+  std::vector<Circle> people(people_.size());
+  for (std::size_t p = 0; p < people.size(); ++p) people[p] = {people_[p].PositionAt(t), people_[p].radius_m};
+  return lidar_->Scan(stamp, motion_.PoseAt(t), world_, people);
+}
+
+// Wheel odometry: the driven motion between consecutive stamps, with drift.
+Odometry SensorStreams::NextOdometry() {
+  const std::size_t i = odom_.next++;
+  if (i == 0) return odometry_->Start(odom_.stamps[0]);
+  const double t0 = StampToSeconds(odom_.stamps[i - 1]), t1 = StampToSeconds(odom_.stamps[i]);
+  return odometry_->Step(odom_.stamps[i], motion_.DrivenMotion(t0, t1), t1 - t0);
+}
+
+Imu SensorStreams::NextImu() {
+  const Timestamp stamp = imu_samples_.stamps[imu_samples_.next++];
+  return imu_->Sample(stamp, motion_.StateAt(StampToSeconds(stamp)), 1.0 / scenario_.imu.rate_hz);
+}
+
+GroundTruthPose SensorStreams::NextTruth() {
+  const Timestamp stamp = truth_.stamps[truth_.next++];
+  return {stamp, Pose3::FromPose2(motion_.PoseAt(StampToSeconds(stamp)))};
+}
+
+Expected<SensorEvent> SensorStreams::Next() {
+  const auto at = [](const Cursor& c) { return c.done() ? kNone : c.stamps[c.next]; };
+  const Timestamp ta = at(scans_), tb = at(odom_), tc = at(imu_samples_), te = at(truth_);
+  const Timestamp td = camera_ && !camera_->done() ? camera_->next_stamp() : kNone;
+  const Timestamp t = std::min({ta, tb, tc, td, te});
+  ++produced_;
+  if (ta == t) return SensorEvent(NextScan());
+  if (tb == t) return SensorEvent(NextOdometry());
+  if (tc == t) return SensorEvent(NextImu());
+  if (td == t) {
+    LS_ASSIGN_OR_RETURN(RgbdFrame frame, camera_->Take());
+    return SensorEvent(std::move(frame));
+  }
+  return SensorEvent(NextTruth());
+}
+
+}  // namespace locstudio::sim_internal
