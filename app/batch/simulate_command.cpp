@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <array>
 #include <cstdio>
 
 #include "app/batch/commands.h"
@@ -11,7 +12,7 @@
 #include "engine/core/config_io.h"
 #include "engine/io/map_server.h"
 #include "engine/io/native_dataset.h"
-#include "engine/io/native_dataset_frame_writer.h"
+#include "engine/io/native_dataset_stream_writer.h"
 #include "engine/render/offscreen_context.h"
 #include "engine/sim/scenario.h"
 #include "engine/sim/simulator.h"
@@ -26,6 +27,19 @@ struct SimulateArgs {
   std::vector<std::string> sets;
   int seed = -1;
   int png_compression = 0;
+};
+
+// What the summary line says of the events written.
+struct EventTally {
+  std::array<std::size_t, kSensorKindCount> counts{};
+  std::size_t total = 0;
+  Timestamp first = 0, last = 0;
+  void Add(const SensorEvent& event) {
+    const Timestamp stamp = StampOf(event);
+    if (total++ == 0) first = stamp;
+    last = stamp;
+    ++counts[static_cast<std::size_t>(KindOf(event))];
+  }
 };
 
 int RunSimulate(const SimulateArgs& a) {
@@ -56,27 +70,33 @@ int RunSimulate(const SimulateArgs& a) {
     if (Status s = gl_context->MakeCurrent(); !s.ok()) return Fail(s);
     get_proc = OffscreenContext::GetProcFn();
   }
-  // Camera frames are encoded and written on workers while the simulation
-  // goes on; nothing in the dataset folder changes before Finish commits.
+  // Each event goes into the dataset's staging folder as it is simulated
+  // (camera images encoded and written on workers); nothing in the dataset
+  // folder changes before Finish publishes it.
   NativeDatasetWriteOptions write_options;
   write_options.png_compression = a.png_compression;
-  auto writer = NativeDatasetFrameWriter::Open(a.out_dir, write_options);
+  auto writer = NativeDatasetStreamWriter::Open(a.out_dir, write_options);
   if (!writer.ok()) return Fail(writer.status());
+  EventTally tally;
+  const SensorEventSink sink = [&](SensorEvent&& event) {
+    tally.Add(event);
+    return (*writer)->Add(event);
+  };
   ProgressBar bar("simulating");
-  auto result = Simulate(*scenario, scenario->world.map.empty() ? nullptr : &map, bar.Callback(), nullptr,
-                         gl_context ? &get_proc : nullptr, (*writer)->Sink());
+  auto result = SimulateToSink(*scenario, sink, scenario->world.map.empty() ? nullptr : &map, bar.Callback(), nullptr,
+                               gl_context ? &get_proc : nullptr);
   bar.Finish();
   if (!result.ok()) return Fail(result.status());
   ProgressBar writing("writing");
   if (Status s = (*writer)->Finish(result->log, writing.Callback()); !s.ok()) return Fail(s);
   writing.Finish();
-  const SensorLog& log = result->log;
+  const auto count = [&](SensorKind k) { return tally.counts[static_cast<std::size_t>(k)]; };
   std::printf(
       "wrote %s: %.1f s, %zu laser scans, %zu odometry, %zu imu, %zu rgb-d frames, %zu ground-truth poses, "
       "%zu people, %zu kidnaps\n",
-      a.out_dir.c_str(), StampToSeconds(log.DurationNs()), log.Count(SensorKind::kLaserScan),
-      log.Count(SensorKind::kOdometry), log.Count(SensorKind::kImu), log.Count(SensorKind::kRgbd),
-      log.Count(SensorKind::kGroundTruth), result->people.size(), result->kidnaps.size());
+      a.out_dir.c_str(), StampToSeconds(tally.last - tally.first), count(SensorKind::kLaserScan),
+      count(SensorKind::kOdometry), count(SensorKind::kImu), count(SensorKind::kRgbd), count(SensorKind::kGroundTruth),
+      result->people.size(), result->kidnaps.size());
   return kExitOk;
 }
 

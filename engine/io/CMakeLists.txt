@@ -18,6 +18,9 @@ locstudio_add_library(io
     native_dataset.cpp
     native_dataset_writer.cpp
     native_dataset_frame_writer.cpp
+    native_dataset_image_queue.cpp
+    native_dataset_rows.cpp
+    native_dataset_stream_writer.cpp
     native_dataset_yaml.cpp
     native_dataset_png.cpp
     deflate_huffman.cpp

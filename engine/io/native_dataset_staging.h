@@ -5,6 +5,7 @@
 // share: the dataset's PublishedOutput (a staging folder beside the target,
 // published with one rename) and the write that fills and publishes it.
 
+#include <filesystem>
 #include <set>
 #include <string>
 
@@ -12,6 +13,7 @@
 #include "engine/core/published_output.h"
 #include "engine/core/status.h"
 #include "engine/io/native_dataset.h"
+#include "engine/io/native_dataset_rows.h"
 #include "engine/sensors/sensor_log.h"
 
 namespace locstudio::native_internal {
@@ -23,6 +25,30 @@ namespace locstudio::native_internal {
 struct Prestaged {
   std::set<std::string> rel;
 };
+
+// One image of a frame to stage: its colour or depth, as `rel` inside the
+// dataset.
+struct ImageJob {
+  const RgbdFrame* frame = nullptr;
+  bool depth = false;
+  std::string rel;
+};
+
+// Puts the job's image into `staging` (a copy of the current dataset
+// `folder`, so an image that already is that very file of the dataset is
+// there). A file of the copy is replaced, never written through: it is a
+// hard link to the current dataset's file. Images in memory are encoded at
+// `png_level`; images given by path are copied (PNG) or re-encoded.
+Status StageImage(const ImageJob& job, const std::filesystem::path& folder, const std::filesystem::path& staging,
+                  int png_level, const Prestaged* prestaged);
+
+// Removes from the staging folder `dir` what the current dataset `folder`
+// holds that the new one does not use: laser_*.csv of sensors `index` has
+// not seen, event_order.csv when it is not needed, PNGs in rgb/ and depth/
+// that are neither among `images` (the new rgbd.csv's files) nor among
+// `sources` (canonical paths the written frames still load from).
+void RemoveStale(const std::filesystem::path& dir, const std::filesystem::path& folder, const StreamIndex& index,
+                 const std::set<std::string>& images, const std::set<std::string>& sources);
 
 // WriteNativeDataset with images staged beforehand into `output`'s staging
 // folder (`prestaged` and `output` may be null: then it begins its own
