@@ -43,6 +43,9 @@ Expected<SensorLog> ReadNativeDataset(const std::string& folder, const ProgressF
 // Fails with InvalidArgument for what the format cannot hold: a laser sensor
 // name that is not a file-name part, scans of one sensor with different
 // T_base_laser, non-finite values outside the laser ranges.
+// The log is held in memory whole; NativeDatasetStreamWriter
+// (native_dataset_stream_writer.h) writes the same folder from events
+// handed over one at a time (the simulator's), holding none of them.
 Status WriteNativeDataset(const std::string& folder, const SensorLog& log, const ProgressFn& progress = {});
 
 struct NativeDatasetWriteOptions {

@@ -14,6 +14,10 @@
 // in memory. A failed image write is reported, naming the file, by the next
 // Add and by Finish.
 //
+// For a caller that keeps the log (Simulate with a CameraFrameSink);
+// `locstudio-batch simulate` keeps nothing and uses
+// NativeDatasetStreamWriter (native_dataset_stream_writer.h) instead.
+//
 //   auto writer = NativeDatasetFrameWriter::Open(out);
 //   auto sim = Simulate(scenario, nullptr, {}, nullptr, nullptr, (*writer)->Sink());
 //   (*writer)->Finish(sim->log);

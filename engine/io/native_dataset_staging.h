@@ -1,9 +1,11 @@
 #pragma once
 // INTERNAL to engine/io: what the native dataset writer
-// (native_dataset_writer.cpp) and the frame writer that streams a run's
-// images into a dataset while it is simulated (native_dataset_frame_writer)
+// (native_dataset_writer.cpp), the frame writer that streams a run's images
+// into a dataset while it is simulated (native_dataset_frame_writer) and the
+// stream writer that appends whole events (native_dataset_stream_writer)
 // share: the dataset's PublishedOutput (a staging folder beside the target,
-// published with one rename) and the write that fills and publishes it.
+// published with one rename), the staging of one image, the removal of what
+// the new version no longer uses, and the write that fills and publishes it.
 
 #include <filesystem>
 #include <set>

@@ -18,5 +18,6 @@ locstudio_add_test(io_datasets
     native_dataset_test.cpp
     native_dataset_yaml_test.cpp
     native_dataset_png_test.cpp
+    native_dataset_stream_writer_test.cpp
     gt_points_io_test.cpp
   DEPS locstudio::io)
