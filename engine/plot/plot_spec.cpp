@@ -49,6 +49,13 @@ Status ValidatePlotSpec(const PlotSpec& spec) {
                              " x values and " + std::to_string(s.y.size()) + " y values");
     }
   }
+  for (const auto& b : spec.bands) {
+    if (b.x.size() != b.y_low.size() || b.x.size() != b.y_high.size()) {
+      return InvalidArgument("plot '" + spec.title + "': band '" + b.name + "' has " + std::to_string(b.x.size()) +
+                             " x values, " + std::to_string(b.y_low.size()) + " low and " +
+                             std::to_string(b.y_high.size()) + " high values");
+    }
+  }
   if (spec.max_points_per_series < 2) return InvalidArgument("plot '" + spec.title + "': max_points_per_series < 2");
   return Status::Ok();
 }

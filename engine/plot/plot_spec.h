@@ -46,12 +46,22 @@ struct Series {
   std::optional<Color> color;  // default: PaletteColor(index)
 };
 
+// A shaded band between two curves (a mean ± its standard deviation),
+// drawn under the lines; one legend entry, none when it has no name.
+struct Band {
+  std::string name;
+  std::vector<double> x;
+  std::vector<double> y_low, y_high;
+  std::optional<Color> color;  // default: PaletteColor(index); drawn translucent
+};
+
 struct PlotSpec {
   PlotKind kind = PlotKind::kLine;
   std::string title;
   std::string x_label, x_unit;  // axis title "x_label [x_unit]"
   std::string y_label, y_unit;
   std::vector<Series> series;
+  std::vector<Band> bands;              // kLine, kStep
   std::vector<std::string> categories;  // kBars
   bool legend = true;
   bool y_from_zero = false;  // the y axis starts at 0 (errors, counts)

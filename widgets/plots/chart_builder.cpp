@@ -2,6 +2,7 @@
 
 #include "widgets/plots/chart_builder.h"
 
+#include <QtCharts/QAreaSeries>
 #include <QtCharts/QBarCategoryAxis>
 #include <QtCharts/QBarSeries>
 #include <QtCharts/QBarSet>
@@ -60,6 +61,13 @@ void Range(const PlotSpec& spec, double* x0, double* x1, double* y0, double* y1)
       if (std::isfinite(s.y[i])) *y0 = std::min(*y0, s.y[i]), *y1 = std::max(*y1, s.y[i]);
     }
   }
+  for (const auto& b : spec.bands) {
+    for (std::size_t i = 0; i < b.x.size() && i < b.y_low.size() && i < b.y_high.size(); ++i) {
+      if (!std::isfinite(b.x[i]) || !std::isfinite(b.y_low[i]) || !std::isfinite(b.y_high[i])) continue;
+      *x0 = std::min(*x0, b.x[i]), *x1 = std::max(*x1, b.x[i]);
+      *y0 = std::min(*y0, b.y_low[i]), *y1 = std::max(*y1, b.y_high[i]);
+    }
+  }
   if (!std::isfinite(*x0)) *x0 = 0, *x1 = 1;
   if (!std::isfinite(*y0)) *y0 = 0, *y1 = 1;
   if (spec.y_from_zero) *y0 = std::min(0.0, *y0);
@@ -101,6 +109,32 @@ void AddBars(const PlotSpec& spec, QChart* chart) {
   bars->attachAxis(y);
 }
 
+// A translucent area between the band's low and high curves (points with
+// a non-finite value dropped), every k-th point kept past `max_points`.
+void AddBand(const Band& b, const QColor& color, int max_points, QChart* chart, QValueAxis* x, QValueAxis* y) {
+  if (b.x.size() != b.y_low.size() || b.x.size() != b.y_high.size()) return;
+  const std::size_t step = std::max<std::size_t>(1, b.x.size() / static_cast<std::size_t>(std::max(2, max_points)));
+  auto* low = new QLineSeries();
+  auto* high = new QLineSeries();
+  for (std::size_t i = 0; i < b.x.size(); i += step) {
+    if (!std::isfinite(b.x[i]) || !std::isfinite(b.y_low[i]) || !std::isfinite(b.y_high[i])) continue;
+    low->append(b.x[i], b.y_low[i]);
+    high->append(b.x[i], b.y_high[i]);
+  }
+  auto* area = new QAreaSeries(high, low);  // takes the curves
+  area->setName(Q(b.name));
+  QColor fill = color;
+  fill.setAlpha(80);
+  area->setBrush(fill);
+  area->setPen(QPen(Qt::NoPen));
+  chart->addSeries(area);
+  area->attachAxis(x);
+  area->attachAxis(y);
+  if (b.name.empty()) {
+    for (QLegendMarker* m : chart->legend()->markers(area)) m->setVisible(false);
+  }
+}
+
 void AddLines(const PlotSpec& spec, QChart* chart) {
   double x0, x1, y0, y1;
   Range(spec, &x0, &x1, &y0, &y1);
@@ -109,6 +143,10 @@ void AddLines(const PlotSpec& spec, QChart* chart) {
       ValueAxis(AxisTitle(spec.y_label, spec.y_unit), y0, y1 + (spec.y_max ? 0 : 0.03 * (y1 - y0)), !spec.y_max);
   chart->addAxis(x, Qt::AlignBottom);
   chart->addAxis(y, Qt::AlignLeft);
+  for (std::size_t k = 0; k < spec.bands.size(); ++k) {
+    const Band& b = spec.bands[k];
+    AddBand(b, ToQColor(b.color.value_or(PaletteColor(k))), spec.max_points_per_series, chart, x, y);
+  }
   for (std::size_t k = 0; k < spec.series.size(); ++k) {
     const Series& s = spec.series[k];
     if (s.x.size() != s.y.size()) continue;
@@ -159,7 +197,7 @@ QChart* BuildChart(const PlotSpec& spec) {
   } else {
     AddLines(spec, chart);
   }
-  chart->legend()->setVisible(spec.legend && !spec.series.empty());
+  chart->legend()->setVisible(spec.legend && !(spec.series.empty() && spec.bands.empty()));
   chart->legend()->setAlignment(Qt::AlignBottom);
   return chart;
 }
