@@ -107,5 +107,31 @@ TEST(MapDocument, SaveWithoutAPathIsAClearError) {
   EXPECT_NE(s.message().find("Save Map As"), std::string::npos);
 }
 
+TEST(MapDocument, EachEditGetsANewRevisionNumberAndUndoGoesBackToTheOneBefore) {
+  OccupancyGrid map = FreeGrid();
+  OccupancyGrid mask(20, 10, 0.1, Pose2(1.0, -2.0, 0.0), OccupancyGrid::kFree);
+  MapDocument doc;
+  doc.reset(&map, &mask, "", {});
+  EXPECT_EQ(doc.revisionLabel(), "original");
+  doc.paint(MapLayer::kMap, {3, 4}, OccupancyGrid::kOccupied, "wall");
+  EXPECT_EQ(doc.revisionLabel(), "edit 1");
+  EXPECT_EQ(doc.revisionText(), "wall");
+  doc.paint(MapLayer::kMask, {7}, OccupancyGrid::kOccupied, "mask");
+  EXPECT_EQ(doc.revisionLabel(), "edit 2 + mask");
+  doc.undoStack()->undo();
+  EXPECT_EQ(doc.revisionLabel(), "edit 1") << "the mask edit undone: the map of edit 1, no mask";
+  // A stroke made after the undo is another map than edit 2 was: a new number.
+  doc.beginStroke(MapLayer::kMap);
+  doc.strokeCells({9}, OccupancyGrid::kOccupied);
+  EXPECT_EQ(doc.revisionLabel(), "edit 1") << "mid-stroke: no edit yet";
+  doc.endStroke("stroke");
+  EXPECT_EQ(doc.revisionLabel(), "edit 3");
+  doc.undoStack()->undo();
+  doc.undoStack()->undo();
+  EXPECT_EQ(doc.revisionLabel(), "original");
+  doc.undoStack()->redo();
+  EXPECT_EQ(doc.revisionLabel(), "edit 1");
+}
+
 }  // namespace
 }  // namespace locstudio

@@ -3,29 +3,46 @@
 #include <QUndoCommand>
 #include <QUndoStack>
 
+#include "engine/project/mask.h"
+
 namespace locstudio {
 
 namespace {
 
-// Stores only the changed cells: (index, before, after).
+// Stores only the changed cells: (index, before, after), and the document
+// revision it makes and the one it leaves.
 class MapEditCommand : public QUndoCommand {
  public:
   MapEditCommand(MapDocument* doc, MapLayer layer, std::vector<CellChange> changes, bool applied, const QString& text)
-      : QUndoCommand(text), doc_(doc), layer_(layer), changes_(std::move(changes)), skip_redo_(applied) {}
+      : QUndoCommand(text),
+        doc_(doc),
+        layer_(layer),
+        changes_(std::move(changes)),
+        skip_redo_(applied),
+        revision_(doc->takeRevisionNumber()),
+        before_(doc->revision()),
+        before_text_(doc->revisionText()) {}
   void redo() override {
+    doc_->setRevision(revision_, text().toStdString());
     if (skip_redo_) {
       skip_redo_ = false;
       return;
     }
     doc_->apply(layer_, changes_, true);
   }
-  void undo() override { doc_->apply(layer_, changes_, false); }
+  void undo() override {
+    doc_->setRevision(before_, before_text_);
+    doc_->apply(layer_, changes_, false);
+  }
 
  private:
   MapDocument* doc_;
   MapLayer layer_;
   std::vector<CellChange> changes_;
   bool skip_redo_;
+  int revision_;
+  int before_;
+  std::string before_text_;
 };
 
 }  // namespace
@@ -42,10 +59,23 @@ void MapDocument::reset(OccupancyGrid* map, OccupancyGrid* mask, std::string yam
   stroking_ = false;
   stroke_.clear();
   undo_->setClean();
+  revision_ = last_revision_ = 0;
+  revision_text_ = "as opened";
   touched();
 }
 
 bool MapDocument::isModified() const { return !undo_->isClean(); }
+
+std::string MapDocument::revisionLabel() const {
+  std::string label = revision_ == 0 ? "original" : "edit " + std::to_string(revision_);
+  if (mask_ != nullptr && MaskedCellCount(*mask_) > 0) label += " + mask";
+  return label;
+}
+
+void MapDocument::setRevision(int revision, std::string text) {
+  revision_ = revision;
+  revision_text_ = std::move(text);
+}
 
 void MapDocument::touched() {
   ++version_;

@@ -4,6 +4,10 @@
 // only the cells they changed; origin and resolution are never edited.
 // Every change bumps version() (RenderScene::grid_version) and emits
 // changed(). Saving writes the map_server YAML + PGM atomically.
+// Each map or mask edit gets the next number when it is made ("edit 3");
+// revision() is the number of the latest edit in effect (0: the map and
+// mask as opened), so undo goes back to the number before and an edit made
+// after an undo gets a new number, never one already shown.
 
 #include <cstdint>
 #include <string>
@@ -43,6 +47,11 @@ class MapDocument : public QObject {
   std::uint64_t version() const { return version_; }
   bool isModified() const;
   const std::string& path() const { return path_; }
+  int revision() const { return revision_; }
+  // "original", "edit 3", "edit 3 + mask" (the mask masks some cells).
+  std::string revisionLabel() const;
+  // The edit's text ("paint wall"), or "as opened" for revision 0.
+  std::string revisionText() const { return revision_text_; }
 
   // One undoable edit: sets `cells` of `layer` to `value` (unchanged cells
   // are not stored; nothing is pushed when no cell changes).
@@ -56,6 +65,8 @@ class MapDocument : public QObject {
 
   // Used by the undo command.
   void apply(MapLayer layer, const std::vector<CellChange>& changes, bool forward);
+  int takeRevisionNumber() { return ++last_revision_; }
+  void setRevision(int revision, std::string text);
 
   // Writes to path() (or `yaml_path` when given, which becomes path()).
   Status save(const std::string& yaml_path = {});
@@ -74,6 +85,9 @@ class MapDocument : public QObject {
   MapServerMetadata metadata_;
   QUndoStack* undo_;
   std::uint64_t version_ = 1;
+  int revision_ = 0;
+  int last_revision_ = 0;
+  std::string revision_text_ = "as opened";
   bool stroking_ = false;
   MapLayer stroke_layer_ = MapLayer::kMap;
   std::vector<CellChange> stroke_;
