@@ -41,6 +41,7 @@
 #include "widgets/studio/plots_panel.h"
 #include "widgets/studio/run_manager.h"
 #include "widgets/studio/runs_model.h"
+#include "widgets/studio/runs_view.h"
 #include "widgets/studio/scene_composer.h"
 #include "widgets/studio/timeline_widget.h"
 #include "widgets/studio/workspace.h"
@@ -60,7 +61,7 @@ StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
       gt_model_(new GtPointsModel(this)),
       gt_panel_(new GtPointsPanel(gt_model_, this)),
       runs_model_(new RunsModel(this)),
-      runs_view_(new QTableView(this)),
+      runs_view_(new RunsView(runs_model_, this)),
       plots_(new PlotsPanel(this)),
       camera_(new CameraPanel(this)),
       log_(new QPlainTextEdit(this)),
@@ -72,13 +73,6 @@ StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
   setCentralWidget(map_);
   map_->setDocument(doc_);
   layers_->setUndoStack(doc_->undoStack());
-  runs_view_->setModel(runs_model_);
-  runs_view_->setSelectionBehavior(QAbstractItemView::SelectRows);
-  runs_view_->setSelectionMode(QAbstractItemView::ExtendedSelection);
-  runs_view_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-  runs_view_->horizontalHeader()->setStretchLastSection(true);
-  runs_view_->verticalHeader()->hide();
-  runs_view_->verticalHeader()->setDefaultSectionSize(22);
   log_->setReadOnly(true);
   log_->setMaximumBlockCount(2000);
   progress_->setMaximumWidth(220);
@@ -181,7 +175,15 @@ StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
     if (why != tr("superseded")) run_keys_.erase(pipeline.toStdString());  // not run: runs again next time
     logMessage(id > 0 ? tr("%1 #%2 %3").arg(pipeline).arg(id).arg(why) : tr("%1 %2").arg(pipeline, why));
   });
-  connect(runs_view_->selectionModel(), &QItemSelectionModel::selectionChanged, this, &StudioWindow::refreshViews);
+  connect(runs_view_->selectionModel(), &QItemSelectionModel::selectionChanged, this, [this] {
+    selection_mark_ = 0;  // runs finish out of launch order: the highest id, not the last row's
+    for (const auto& r : runs_model_->runs()) selection_mark_ = std::max(selection_mark_, r->id);
+    refreshViews();
+  });
+  connect(runs_view_, &RunsView::baselineChanged, this, [this](int id) {
+    logMessage(id == 0 ? tr("baseline unpinned") : tr("run #%1 pinned as the baseline").arg(id));
+    refreshViews();
+  });
   autosave_->setInterval(20000);
   connect(autosave_, &QTimer::timeout, this, &StudioWindow::autosaveNow);
   autosave_->start();
@@ -224,6 +226,7 @@ void StudioWindow::buildDocks() {
   timeline->setTitleBarWidget(new QWidget(timeline));  // a slim strip: no title bar
   resizeDocks({params}, {400}, Qt::Horizontal);
   resizeDocks({runs}, {260}, Qt::Vertical);
+  resizeDocks({runs, plots}, {760, 520}, Qt::Horizontal);  // the runs table is wide: its Δ columns in view
   resizeDocks({dock(tr("Layers"))}, {210}, Qt::Horizontal);
 }
 
@@ -269,7 +272,17 @@ void StudioWindow::buildMenus() {
   edit->addAction(redo);
   QMenu* run = menuBar()->addMenu(tr("&Run"));
   run->addAction(tr("Re-run selected pipelines"), QKeySequence(Qt::Key_F5), this, [this] { rerun(false, true); });
+  run->addAction(tr("Run over N &seeds…"), this, [this] {
+    bool ok = false;
+    const int n = QInputDialog::getInt(this, tr("Run over seeds"), tr("Seeds (from each pipeline's seed on):"), 5, 2,
+                                       100, 1, &ok);
+    if (ok) runOverSeeds(n);
+  });
   run->addAction(tr("Cancel"), QKeySequence(Qt::Key_Escape), runner_, &RunManager::cancel);
+  run->addSeparator();
+  run->addAction(runs_view_->pinAction());
+  run->addAction(runs_view_->unpinAction());
+  run->addAction(runs_view_->compareAction());
   run->addSeparator();
   run->addAction(tr("Copy &batch command"), this, [this] { (void)copyBatchCommand(); });
   QMenu* view = menuBar()->addMenu(tr("&View"));
@@ -293,21 +306,22 @@ void StudioWindow::showError(const QString& title, const QString& message) {
 }
 
 std::vector<const RunRecord*> StudioWindow::displayedRuns() const {
-  std::vector<const RunRecord*> out;
-  if (runs_view_->selectionModel()) {
-    for (const QModelIndex& i : runs_view_->selectionModel()->selectedRows()) {
-      if (const RunRecord* r = runs_model_->runAt(i.row())) out.push_back(r);
-    }
-  }
-  if (!out.empty()) return out;
-  // Nothing selected: the latest run of each pipeline that has a result, newest first.
+  std::vector<const RunRecord*> out = runs_view_->selectedRuns();
+  const bool selected = !out.empty();
+  const auto shown = [&](const RunRecord* r) { return std::find(out.begin(), out.end(), r) != out.end(); };
+  // The latest run of each pipeline that has a result, newest first: all
+  // of them with nothing selected, else those newer than the selection (a
+  // re-run made while comparing is drawn too).
   const auto& runs = runs_model_->runs();
+  std::vector<std::string> seen;
   for (auto it = runs.rbegin(); it != runs.rend(); ++it) {
-    if (!(*it)->result) continue;  // a failed run: its row says why
-    const bool seen =
-        std::any_of(out.begin(), out.end(), [&](const RunRecord* r) { return r->pipeline == (*it)->pipeline; });
-    if (!seen) out.push_back(it->get());
+    const RunRecord* r = it->get();
+    if (!r->result || std::find(seen.begin(), seen.end(), r->pipeline) != seen.end())
+      continue;  // failed: its row says why
+    seen.push_back(r->pipeline);
+    if ((!selected || r->id > selection_mark_) && !shown(r)) out.push_back(r);
   }
+  if (const RunRecord* b = runs_model_->baseline(); b && b->result && !shown(b)) out.push_back(b);
   return out;
 }
 
@@ -387,6 +401,7 @@ void StudioWindow::rerun(bool debounce, bool all) {
     r.parameter_set = set;
     r.assignments = params_->assignments(name);
     r.map = cache_->Snapshot(ws_->map, ws_->mask, doc_->version());
+    r.map_revision = doc_->revisionLabel();
     r.gt_points = ws_->gt_points;
     requests.push_back(std::move(r));
   }
@@ -398,6 +413,30 @@ void StudioWindow::rerun(bool debounce, bool all) {
     runner_->schedule(std::move(requests));
   else
     runner_->startNow(std::move(requests));
+}
+
+void StudioWindow::runOverSeeds(int seeds) {
+  if (!ws_ || loading_ || seeds < 1) return;
+  for (const std::string& name : params_->selectedPipelines()) {
+    std::vector<RunRequest> requests;
+    for (int k = 0; k < seeds; ++k) {
+      RunRequest r;
+      r.session = ws_->session;
+      r.spec = params_->spec(name);
+      r.spec.seed += static_cast<std::uint64_t>(k);  // the one run path, with the seed changed
+      r.parameter_set = params_->currentSetLabel().toStdString();
+      r.assignments = params_->assignments(name);
+      r.map = cache_->Snapshot(ws_->map, ws_->mask, doc_->version());
+      r.map_revision = doc_->revisionLabel();
+      r.gt_points = ws_->gt_points;
+      requests.push_back(std::move(r));
+    }
+    logMessage(tr("running %1 over seeds %2-%3")
+                   .arg(QString::fromStdString(name))
+                   .arg(requests.front().spec.seed)
+                   .arg(requests.back().spec.seed));
+    runner_->runSeeds(std::move(requests));
+  }
 }
 
 QString StudioWindow::copyBatchCommand(const QString& save_as) {

@@ -41,6 +41,7 @@ class PlotsPanel;
 class RecoveryStore;
 class RunManager;
 class RunsModel;
+class RunsView;
 class TimelineWidget;
 struct OccupancyGridCache;
 struct RunRecord;
@@ -75,6 +76,9 @@ class StudioWindow : public QMainWindow {
   // values are no saved set, they are saved as `save_as` first (asked for
   // when empty). Empty when there is nothing to reproduce.
   QString copyBatchCommand(const QString& save_as = {});
+  // Runs each ticked pipeline's current parameters over `seeds` seeds (its
+  // seed and the next ones), as one row of mean ± std (Run > Run over N seeds…).
+  void runOverSeeds(int seeds);
   void autosaveNow();
   // When the recovery folder holds edits: asks (or, with ask = false, just
   // accepts), reopens their project and re-applies them as one undoable edit.
@@ -90,7 +94,11 @@ class StudioWindow : public QMainWindow {
   GtPointsPanel* gtPanel() const { return gt_panel_; }
   ParameterPanel* parameterPanel() const { return params_; }
   RunsModel* runsModel() const { return runs_model_; }
-  QTableView* runsView() const { return runs_view_; }
+  RunsView* runsView() const { return runs_view_; }
+  // The runs the map view and the plots draw: the selected ones (or, with
+  // none selected, the latest of each pipeline), the latest of each
+  // pipeline that finished after the selection was made, and the baseline.
+  std::vector<const RunRecord*> displayedRuns() const;
   RunManager* runManager() const { return runner_; }
   TimelineWidget* timeline() const { return timeline_; }
   PlotsPanel* plots() const { return plots_; }
@@ -123,7 +131,6 @@ class StudioWindow : public QMainWindow {
   void onGtPointsChanged();
   void refreshViews();
   void refreshScene();
-  std::vector<const RunRecord*> displayedRuns() const;
 
   std::shared_ptr<const LocalizerRegistry> registry_;  // one for every session the window opens
   std::unique_ptr<Workspace> ws_;
@@ -139,7 +146,8 @@ class StudioWindow : public QMainWindow {
   GtPointsModel* gt_model_;
   GtPointsPanel* gt_panel_;
   RunsModel* runs_model_;
-  QTableView* runs_view_;
+  RunsView* runs_view_;
+  int selection_mark_ = 0;  // the newest run id when the user last changed the selection
   PlotsPanel* plots_;
   CameraPanel* camera_;
   std::uint64_t run_map_version_ = 0;            // the map version the last runs used

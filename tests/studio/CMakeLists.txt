@@ -58,3 +58,6 @@ locstudio_apply_warnings(studio_screenshots)
 # The studio's Save killed after each rename (forked child): the project
 # opens as the old or the new version.
 locstudio_add_studio_test(workspace_save SOURCES workspace_save_test.cpp DEPS locstudio::studio)
+# The pinned baseline, Δ and parameter-diff columns, the map edit a run
+# used, re-runs drawn while comparing, Compare… by value, runs over seeds.
+locstudio_add_studio_test(compare XVFB SOURCES studio_compare_test.cpp DEPS locstudio::gui_app)

@@ -54,7 +54,7 @@ TEST(ParameterPanel, SavedSetsLoadBackAndCompare) {
   EXPECT_EQ(panel.currentSetLabel(), "fewer");
   ASSERT_TRUE(panel.loadSet("default"));
   EXPECT_TRUE(panel.assignments("amcl").empty());
-  EXPECT_EQ(panel.compareSets("default", "fewer"), "amcl.amcl.max_particles: default | 1500");
+  EXPECT_EQ(panel.compareSets("default", "fewer"), "amcl:\n  amcl.max_particles: 2000 | 1500");
   ASSERT_TRUE(panel.loadSet("fewer"));
   EXPECT_EQ(panel.value("amcl", "amcl.max_particles"), "1500");
   EXPECT_FALSE(panel.loadSet("no such set"));

@@ -185,5 +185,39 @@ TEST(RunManager, AFailedRunIsARecordWithItsError) {
   EXPECT_NE(failed->error.find("min_particles"), std::string::npos) << failed->error;
 }
 
+TEST(RunManager, ARunOverSeedsReportsOnceWithEachSeedsOwnRunAndTheirMean) {
+  RunManager manager;
+  manager.setDebounceMs(10);
+  std::vector<std::shared_ptr<RunRecord>> finished;
+  QObject::connect(&manager, &RunManager::runFinished, [&](std::shared_ptr<RunRecord> r) { finished.push_back(r); });
+  std::vector<RunRequest> seeds;
+  for (std::uint64_t seed : {5u, 6u, 7u}) {
+    RunRequest r = Request("amcl", "three seeds");
+    r.spec.seed = seed;
+    seeds.push_back(r);
+  }
+  manager.runSeeds(seeds);
+  // A re-run of the same pipeline meanwhile supersedes none of the seeds.
+  manager.schedule({Request("amcl", "single")});
+  ASSERT_TRUE(testing::WaitUntil([&] { return !manager.isBusy(); }));
+  ASSERT_EQ(finished.size(), 2u);
+  const auto group = std::find_if(finished.begin(), finished.end(), [](const auto& r) { return r->isSeedGroup(); });
+  ASSERT_NE(group, finished.end());
+  const RunRecord& g = **group;
+  EXPECT_EQ(g.parameter_set, "three seeds");
+  ASSERT_EQ(g.seed_runs.size(), 3u);
+  double sum = 0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(g.seed_runs[i]->seed, 5u + i);
+    // The seed's run is the one the engine's run path gives for that seed.
+    auto alone = ExecuteRun(seeds[i], {}, {});
+    ASSERT_TRUE(alone.ok()) << alone.status().message();
+    EXPECT_EQ(g.seed_runs[i]->metrics.ate_rmse_m, alone->metrics.ate_rmse_m) << "seed " << 5 + i;
+    sum += alone->metrics.ate_rmse_m;
+  }
+  EXPECT_NEAR(g.metrics.ate_rmse_m, sum / 3, 1e-12);
+  EXPECT_GT(g.metrics_std.ate_rmse_m, 0.0) << "three seeds, three particle sets";
+}
+
 }  // namespace
 }  // namespace locstudio

@@ -38,6 +38,7 @@
 #include "widgets/studio/map_view.h"
 #include "widgets/studio/plots_panel.h"
 #include "widgets/studio/runs_model.h"
+#include "widgets/studio/runs_view.h"
 #include "engine/plot/palette.h"
 #include "widgets/studio/run_manager.h"
 #include "widgets/studio/workspace.h"

@@ -200,9 +200,9 @@ TEST_F(StudioFeaturesTest, NamedParameterSetsAreSavedWithTheProjectShownPerRunAn
   EXPECT_TRUE(params->setNames().contains("fewer"));
   EXPECT_EQ(params->currentSetLabel(), "project");
   // "fewer" was saved over the project's values: only amcl differs.
-  EXPECT_EQ(params->compareSets("project", "fewer").toStdString(), "amcl.amcl.max_particles: default | 1500");
+  EXPECT_EQ(params->compareSets("project", "fewer").toStdString(), "amcl:\n  amcl.max_particles: 2000 | 1500");
   EXPECT_EQ(params->compareSets("default", "fewer").toStdString(),
-            "amcl.amcl.max_particles: default | 1500\nemcl2.emcl2.num_particles: default | 500");
+            "amcl:\n  amcl.max_particles: 2000 | 1500\nemcl2:\n  emcl2.num_particles: 1000 | 500");
   ASSERT_TRUE(params->loadSet("fewer"));
   EXPECT_EQ(params->value("amcl", "amcl.max_particles"), "1500");
 

@@ -20,6 +20,8 @@
 #include "widgets/studio/gt_points_model.h"
 #include "widgets/studio/keyframes.h"
 #include "widgets/studio/parameter_panel.h"
+#include "widgets/studio/run_compare.h"
+#include "widgets/studio/seed_group.h"
 
 namespace locstudio {
 namespace {
@@ -54,7 +56,7 @@ TEST(ParameterPanelSets, TheProjectsPipelinesByTheirNamesWithTheirValuesSeedsAnd
   ASSERT_EQ(spec.params.size(), 1u);
   EXPECT_EQ(spec.params[0].section + "." + spec.params[0].key + "=" + spec.params[0].value, "emcl2.num_particles=500");
   EXPECT_EQ(panel.compareSets("default", "project").toStdString(),
-            "emcl2_fast.emcl2.num_particles: default | 500\nseed amcl: 1 | 4\nseed emcl2_fast: 1 | 4");
+            "amcl:\n  seed: 1 | 4\nemcl2_fast:\n  seed: 1 | 4\n  emcl2.num_particles: 1000 | 500");
   // The tick boxes carry the project's names.
   QStringList ticks;
   for (QCheckBox* cb : panel.findChildren<QCheckBox*>()) {
@@ -90,7 +92,7 @@ TEST(ParameterPanelSets, SeedsPerPipelineTheSeedBoxSetsThemAllAndSetsRoundTrip) 
   ASSERT_TRUE(panel.loadSet("project"));
   EXPECT_EQ(panel.seed(), 4u);
   EXPECT_EQ(panel.compareSets("project", "nine").toStdString(),
-            "amcl.amcl.max_particles: default | 1500\nseed amcl: 4 | 9\nseed emcl2_fast: 4 | 2");
+            "amcl:\n  seed: 4 | 9\n  amcl.max_particles: 2000 | 1500\nemcl2_fast:\n  seed: 4 | 2");
   const auto exported = panel.exportSets();
   ASSERT_EQ(exported.size(), 1u);
   EXPECT_EQ(exported[0].SeedOf("amcl"), 9u);
@@ -171,6 +173,60 @@ TEST(GtPointsUndo, EveryEditIsOneUndoableCommand) {
   EXPECT_EQ(points[0].x_m, 3.0);
   EXPECT_EQ(model.rowCount(), 1);
   EXPECT_GE(changed.count(), 9);
+}
+
+TEST(RunCompare, TheDiffNamesEachChangedValueBeforeAndAfterWithItsSectionOnce) {
+  RunRecord base, run;
+  base.pipeline = run.pipeline = "amcl";
+  base.params = {{"amcl.alpha1", "0.2"}, {"amcl.alpha2", "0.2"}, {"amcl.max_particles", "2000"}, {"lost.window", "5"}};
+  run.params = {{"amcl.alpha1", "0.6"}, {"amcl.alpha2", "0.2"}, {"amcl.max_particles", "500"}, {"lost.window", "7"}};
+  run.seed = 7;
+  EXPECT_EQ(ParameterDiff(base, run), "amcl.alpha1 0.2→0.6, max_particles 2000→500, lost.window 5→7, seed 1→7");
+  EXPECT_EQ(ParameterDiff(base, base), "same parameters");
+  RunRecord mcl;
+  mcl.pipeline = "mcl";
+  mcl.params = {{"mcl.particles", "1000"}};
+  EXPECT_EQ(ParameterDiff(base, mcl), "pipeline amcl→mcl");
+}
+
+TEST(RunCompare, ATableRowDiffersWhenItsValuesAreNotAllEqual) {
+  const ParameterTable t = CompareParameters(
+      {"a", "b"}, {{{"amcl", {{"seed", "1"}, {"amcl.x", "2"}}}}, {{"amcl", {{"seed", "1"}, {"amcl.x", "3"}}}}});
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_FALSE(t.rows[0].differs);
+  EXPECT_TRUE(t.rows[1].differs);
+  EXPECT_EQ(t.differing(), 1);
+  EXPECT_EQ(DifferencesText(t), "amcl:\n  amcl.x: 2 | 3");
+}
+
+TEST(SeedGroup, MeanAndSampleStdOverTheSeedsAndTheBandAtTheStampsEverySeedHas) {
+  // Three seeds' ATE errors: at t = 1 s 1, 2 and 3 m (mean 2, sample std 1);
+  // the third has no pose at t = 2 s, so the band leaves that stamp out.
+  std::vector<EvaluationResult> evals(3);
+  std::vector<std::shared_ptr<RunRecord>> seeds;
+  const double ate[] = {0.1, 0.2, 0.6};
+  for (int i = 0; i < 3; ++i) {
+    evals[i].ate.stamps = {SecondsToStamp(101.0)};
+    evals[i].ate.errors_m = {1.0 + i};
+    if (i < 2) evals[i].ate.stamps.push_back(SecondsToStamp(102.0)), evals[i].ate.errors_m.push_back(5.0);
+    auto r = std::make_shared<RunRecord>();
+    r->pipeline = "amcl";
+    r->seed = static_cast<std::uint64_t>(i + 1);
+    r->evaluation = &evals[i];
+    r->metrics.ate_rmse_m = ate[i];
+    seeds.push_back(r);
+  }
+  const RunRecord group = MakeSeedGroup(seeds, {});
+  ASSERT_TRUE(group.isSeedGroup());
+  EXPECT_NEAR(group.metrics.ate_rmse_m, 0.3, 1e-12);
+  EXPECT_NEAR(group.metrics_std.ate_rmse_m, std::sqrt((0.04 + 0.01 + 0.09) / 2), 1e-12);
+  EXPECT_TRUE(std::isnan(group.metrics.gt_rmse_xy_m)) << "no seed has GT-point errors";
+  EXPECT_EQ(SeedText(group), "1–3");
+  const ErrorBand band = SeedErrorBand(group, SecondsToStamp(100.0));
+  ASSERT_EQ(band.t_s.size(), 1u);
+  EXPECT_DOUBLE_EQ(band.t_s[0], 1.0);
+  EXPECT_DOUBLE_EQ(band.mean_m[0], 2.0);
+  EXPECT_DOUBLE_EQ(band.std_m[0], 1.0);
 }
 
 }  // namespace

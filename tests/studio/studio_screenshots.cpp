@@ -28,6 +28,7 @@
 #include "widgets/studio/plots_panel.h"
 #include "widgets/studio/run_manager.h"
 #include "widgets/studio/runs_model.h"
+#include "widgets/studio/runs_view.h"
 #include "widgets/studio/timeline_widget.h"
 #include "widgets/studio/workspace.h"
 #include "widgets/studio/keyframes.h"

@@ -1,12 +1,14 @@
 # locstudio::studio — the GUI's docks and views (Qt 6 Widgets, OpenGL
 # widgets, Charts) over the engine. Qt-free helpers (workspace, run_job,
-# map_tools, scene_composer) sit beside the widgets that use them.
+# map_tools, scene_composer, run_compare, seed_group) sit beside the widgets that use them.
 locstudio_add_library(studio
   SOURCES
     workspace.cpp
     batch_command.cpp
     keyframes.cpp
     run_job.cpp
+    run_compare.cpp
+    seed_group.cpp
     map_tools.cpp
     scene_composer.cpp
     map_document.cpp
@@ -16,6 +18,8 @@ locstudio_add_library(studio
     gt_points_panel.cpp
     parameter_panel.cpp
     runs_model.cpp
+    compare_dialog.cpp
+    runs_view.cpp
     timeline_widget.cpp
     plots_panel.cpp
     camera_panel.cpp

@@ -22,6 +22,7 @@
 #include "engine/pipeline/registry.h"
 #include "engine/project/pipeline_run.h"
 #include "engine/project/project.h"
+#include "widgets/studio/compare_dialog.h"
 
 namespace locstudio {
 
@@ -152,8 +153,9 @@ ParameterPanel::ParameterPanel(QWidget* parent)
     const QString other = QInputDialog::getItem(this, tr("Compare parameter sets"), tr("Compare '%1' with:").arg(first),
                                                 names, 0, false, &ok);
     if (!ok) return;
-    const QString diff = compareSets(first, other);
-    QMessageBox::information(this, tr("%1 vs %2").arg(first, other), diff.isEmpty() ? tr("No differences.") : diff);
+    auto* dialog = new CompareDialog(compareTable({first, other}), tr("%1 vs %2").arg(first, other), this);
+    dialog->setAttribute(Qt::WA_DeleteOnClose);
+    dialog->show();
   });
   connect(reset, &QPushButton::clicked, this, [this] {
     resetAll();
@@ -528,36 +530,37 @@ QStringList ParameterPanel::setNames() const {
   return out;
 }
 
-QString ParameterPanel::compareSets(const QString& a, const QString& b) const {
-  const auto ia = sets_.find(a), ib = sets_.find(b);
-  if (ia == sets_.end() || ib == sets_.end()) return tr("unknown parameter set");
-  // Values as "pipeline.section.key" -> value; a missing one is the default.
-  auto flatten = [](const ParameterSet& set) {
-    std::map<std::string, std::string> out;
-    for (const auto& [pipeline, list] : set.assignments) {
-      for (const auto& s : list) {
-        const auto eq = s.find('=');
-        out[pipeline + "." + s.substr(0, eq)] = s.substr(eq + 1);
+ParameterTable ParameterPanel::compareTable(const QStringList& names) const {
+  // Per pipeline, its seed and every parameter's value as the set gives it (over the defaults).
+  std::vector<ColumnValues> columns;
+  std::vector<std::string> column_names, order;
+  for (const auto& p : pipelines_) order.push_back(p->spec.name);
+  for (const QString& name : names) {
+    const auto it = sets_.find(name);
+    if (it == sets_.end()) continue;
+    ColumnValues values;
+    for (const auto& p : pipelines_) {
+      PipelineSpec spec = p->spec;
+      spec.params.clear();
+      if (const auto a = it->second.assignments.find(spec.name); a != it->second.assignments.end()) {
+        for (const std::string& text : a->second) {
+          if (auto setting = ParseAssignment(text); setting.ok()) spec.params.push_back(*setting);
+        }
       }
+      ParamValues list{{"seed", std::to_string(it->second.SeedOf(spec.name))}};
+      if (auto effective = EffectiveParameters(*registry_, spec); effective.ok())
+        list.insert(list.end(), effective->begin(), effective->end());
+      values[spec.name] = std::move(list);
     }
-    return out;
-  };
-  const auto fa = flatten(ia->second), fb = flatten(ib->second);
-  std::map<std::string, std::pair<std::string, std::string>> diff;
-  for (const auto& [k, v] : fa) diff[k].first = v;
-  for (const auto& [k, v] : fb) diff[k].second = v;
-  QStringList lines;
-  for (const auto& [k, v] : diff) {
-    if (v.first == v.second) continue;
-    lines << QString("%1: %2 | %3")
-                 .arg(QString::fromStdString(k), v.first.empty() ? tr("default") : QString::fromStdString(v.first),
-                      v.second.empty() ? tr("default") : QString::fromStdString(v.second));
+    columns.push_back(std::move(values));
+    column_names.push_back(name.toStdString());
   }
-  for (const auto& p : pipelines_) {
-    const std::uint64_t sa = ia->second.SeedOf(p->spec.name), sb = ib->second.SeedOf(p->spec.name);
-    if (sa != sb) lines << QString("seed %1: %2 | %3").arg(QString::fromStdString(p->spec.name)).arg(sa).arg(sb);
-  }
-  return lines.join('\n');
+  return CompareParameters(column_names, columns, order);
+}
+
+QString ParameterPanel::compareSets(const QString& a, const QString& b) const {
+  if (sets_.count(a) == 0 || sets_.count(b) == 0) return tr("unknown parameter set");
+  return QString::fromStdString(DifferencesText(compareTable({a, b})));
 }
 
 void ParameterPanel::setFilter(const QString& text) {

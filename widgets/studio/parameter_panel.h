@@ -22,6 +22,7 @@
 #include <QWidget>
 
 #include "engine/project/parameter_sets.h"
+#include "widgets/studio/run_compare.h"
 
 class QLineEdit;
 class QComboBox;
@@ -84,8 +85,11 @@ class ParameterPanel : public QWidget {
   bool saveSet(const QString& name);
   bool loadSet(const QString& name);
   QStringList setNames() const;
-  // One line per differing value: "amcl.amcl.laser_z_hit: 0.9 | 0.8" (and
-  // "seed amcl: 1 | 7").
+  // The sets' values side by side (the Compare… dialog): per pipeline its
+  // seed and every section.key, as the set has it over the defaults.
+  ParameterTable compareTable(const QStringList& names) const;
+  // The differing values, per pipeline: "amcl:\n  amcl.laser_z_hit: 0.9 | 0.8"
+  // (and "  seed: 1 | 7").
   QString compareSets(const QString& a, const QString& b) const;
   void setFilter(const QString& text);
 

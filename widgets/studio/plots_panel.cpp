@@ -16,6 +16,7 @@
 #include "engine/plot/palette.h"
 #include "engine/plot/plot_spec.h"
 #include "widgets/studio/run_job.h"
+#include "widgets/studio/seed_group.h"
 
 namespace locstudio {
 
@@ -80,6 +81,33 @@ plots::PlotSpec Spec(plots::PlotKind kind, std::string title, std::string x_labe
   return spec;
 }
 
+// A run over seeds: the mean error over time with a band of ± one standard
+// deviation (clamped at 0), and the CDF of every seed's errors pooled.
+// False when the seeds have no common stamps (no evaluation).
+bool AddSeedGroup(const RunRecord& r, Timestamp start, plots::Color color, plots::PlotSpec* error,
+                  plots::PlotSpec* cdf) {
+  const ErrorBand band = SeedErrorBand(r, start);
+  if (band.t_s.empty()) return false;
+  const std::string n = std::to_string(r.seed_runs.size());
+  const std::string name = r.pipeline + " #" + std::to_string(r.id);
+  plots::Band b{"", band.t_s, {}, {}, color};  // no legend entry of its own: the mean's names both
+  for (std::size_t i = 0; i < band.t_s.size(); ++i) {
+    b.y_low.push_back(std::max(0.0, band.mean_m[i] - band.std_m[i]));
+    b.y_high.push_back(band.mean_m[i] + band.std_m[i]);
+  }
+  error->series.push_back({name + " mean ± sd", band.t_s, band.mean_m, color});
+  error->bands.push_back(std::move(b));
+  std::vector<double> pooled;
+  for (const auto& s : r.seed_runs) {
+    const auto& e = s->evaluation->ate.errors_m;
+    pooled.insert(pooled.end(), e.begin(), e.end());
+  }
+  plots::Series c = plots::CdfSeries(name + " (" + n + " seeds)", pooled);
+  c.color = color;
+  cdf->series.push_back(std::move(c));
+  return true;
+}
+
 }  // namespace
 
 PlotsPanel::PlotsPanel(QWidget* parent)
@@ -95,6 +123,12 @@ PlotsPanel::PlotsPanel(QWidget* parent)
   tabs_->addTab(health_, tr("Health"));
   layout->addWidget(tabs_);
   setRuns({}, 0);
+}
+
+int PlotsPanel::bandCount() const {
+  int n = 0;
+  for (QAbstractSeries* s : error_->chart()->series()) n += s->type() == QAbstractSeries::SeriesTypeArea ? 1 : 0;
+  return n;
 }
 
 int PlotsPanel::seriesCount(int tab) const {
@@ -122,6 +156,7 @@ void PlotsPanel::setRuns(const std::vector<const RunRecord*>& runs, Timestamp lo
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunRecord& r = *runs[i];
     if (!r.evaluation) continue;
+    if (r.isSeedGroup() && AddSeedGroup(r, start_, RunColor(i), &error, &cdf)) continue;
     const std::string name = r.pipeline + " #" + std::to_string(r.id);
     const auto& ate = r.evaluation->ate;
     plots::Series s{name, {}, ate.errors_m, RunColor(i)};

@@ -3,7 +3,8 @@
 // or the scan-match score of a localizer without particles) of the runs on
 // display, with a cursor line at the timeline time. The charts are
 // PlotSpecs drawn by widgets/plots' BuildChart, the component the batch
-// report renders its PNGs with.
+// report renders its PNGs with. A run over seeds is its mean error with a
+// band of ± one standard deviation.
 
 #include <cstdint>
 #include <vector>
@@ -33,6 +34,7 @@ class PlotsPanel : public QWidget {
   void setCursor(Timestamp stamp);
   QTabWidget* tabs() const { return tabs_; }
   int seriesCount(int tab) const;
+  int bandCount() const;  // bands (runs over seeds) in the error plot
 
  private:
   QTabWidget* tabs_;

@@ -2,9 +2,17 @@
 
 #include <chrono>
 
+#include "widgets/studio/run_compare.h"
+#include "widgets/studio/seed_group.h"
+
 namespace locstudio {
 
 void UpdateGtPointMetrics(RunRecord& record, const Session& session, const std::vector<GroundTruthPoint>& points) {
+  if (record.isSeedGroup()) {
+    for (const auto& seed_run : record.seed_runs) UpdateGtPointMetrics(*seed_run, session, points);
+    SummarizeSeedRuns(record);
+    return;
+  }
   record.gt_points.reset();
   record.metrics.gt_rmse_xy_m = std::numeric_limits<double>::quiet_NaN();
   record.metrics.gt_rmse_yaw_deg = std::numeric_limits<double>::quiet_NaN();
@@ -23,6 +31,7 @@ RunRecord FailedRecord(const RunRequest& request, const std::string& error) {
   record.assignments = request.assignments;
   record.seed = request.spec.seed;
   record.init = request.spec.init;
+  record.map_revision = request.map_revision;
   record.error = error;
   return record;
 }
@@ -42,6 +51,9 @@ Expected<RunRecord> ExecuteRun(const RunRequest& request, const ProgressFn& prog
   record.assignments = request.assignments;
   record.seed = request.spec.seed;
   record.init = request.spec.init;
+  record.map_revision = request.map_revision;
+  if (auto params = EffectiveParameters(request.session->registry(), request.spec); params.ok())
+    record.params = std::move(*params);
   record.run = run;
   record.result = std::shared_ptr<const RunResult>(run, &run->run);
   record.evaluation = run->evaluation ? &*run->evaluation : nullptr;
@@ -49,6 +61,8 @@ Expected<RunRecord> ExecuteRun(const RunRequest& request, const ProgressFn& prog
     record.metrics.ate_rmse_m = record.evaluation->ate.translation_m.rmse;
     record.metrics.ate_max_m = record.evaluation->ate.translation_m.max;
   }
+  if (run->lost_track && run->lost_track->run_s > 0)
+    record.metrics.lost_share = run->lost_track->lost_s / run->lost_track->run_s;
   UpdateGtPointMetrics(record, *request.session, request.gt_points);
   record.metrics.update_median_ms = run->run.timings.update_median_ms;
   record.metrics.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

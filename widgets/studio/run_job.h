@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/core/progress.h"
@@ -28,6 +29,8 @@ struct RunRequest {
   std::vector<std::string> assignments;      // the spec's non-default values as "section.key=value" (tooltip)
   std::shared_ptr<const OccupancyGrid> map;  // the edited map with the mask applied; null: the session's
   std::vector<GroundTruthPoint> gt_points;   // the studio's points at the time of the request
+  std::string map_revision = "original";     // which map edit the run uses (MapDocument::revisionLabel)
+  int seed_group = 0;                        // > 0: one of a run over several seeds (RunManager::runSeeds)
 };
 
 // The figures the runs table shows (NaN when not available).
@@ -38,6 +41,7 @@ struct RunMetrics {
   double gt_rmse_yaw_deg = std::numeric_limits<double>::quiet_NaN();
   double update_median_ms = std::numeric_limits<double>::quiet_NaN();
   double wall_s = std::numeric_limits<double>::quiet_NaN();
+  double lost_share = std::numeric_limits<double>::quiet_NaN();  // share of the run's time the track was lost
 };
 
 struct RunRecord {
@@ -55,6 +59,17 @@ struct RunRecord {
   std::optional<GtPointsResult> gt_points;
   RunMetrics metrics;
   std::string error;  // a failed run: why (no run, no result)
+  std::string map_revision = "original";
+  // Every parameter as run, "section.key" -> value in field order (the runs
+  // table's diff against its baseline, Compare runs).
+  std::vector<std::pair<std::string, std::string>> params;
+  // A run over several seeds (seed_group.h): its per-seed records; then
+  // `metrics` are their means, `metrics_std` their standard deviations, and
+  // run/result/evaluation are the first seed's (drawn on the map).
+  std::vector<std::shared_ptr<RunRecord>> seed_runs;
+  RunMetrics metrics_std;
+  std::vector<std::string> seed_errors;  // seeds of the group that failed: "seed 4: why"
+  bool isSeedGroup() const { return !seed_runs.empty(); }
 };
 
 // Session::Run on the request, and its record.

@@ -5,7 +5,10 @@
 #include <QThreadPool>
 #include <QTimer>
 
+#include <algorithm>
 #include <chrono>
+
+#include "widgets/studio/seed_group.h"
 
 #ifdef __linux__
 #include <sys/resource.h>
@@ -23,6 +26,13 @@ void LowerThisThreadPriority() {
 #ifdef __linux__
   (void)setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 10);
 #endif
+}
+
+// The job a request is: its pipeline's (a newer request replaces it), or
+// for a seed of a run over seeds one of its own.
+std::string JobKey(const RunRequest& r) {
+  if (r.seed_group == 0) return r.spec.name;
+  return r.spec.name + " seed " + std::to_string(r.spec.seed) + " (over seeds " + std::to_string(r.seed_group) + ")";
 }
 
 }  // namespace
@@ -52,8 +62,8 @@ std::vector<std::string> RunManager::activePipelines() const {
 
 void RunManager::schedule(std::vector<RunRequest> requests) {
   for (RunRequest& r : requests) {
-    const std::string name = r.spec.name;
-    pending_[name] = std::move(r);
+    const std::string key = JobKey(r);
+    pending_[key] = std::move(r);
   }
   debounce_->start();
   changed();
@@ -61,11 +71,40 @@ void RunManager::schedule(std::vector<RunRequest> requests) {
 
 void RunManager::startNow(std::vector<RunRequest> requests) {
   for (RunRequest& r : requests) {
-    const std::string name = r.spec.name;
-    pending_[name] = std::move(r);
+    const std::string key = JobKey(r);
+    pending_[key] = std::move(r);
   }
   debounce_->stop();
   launchPending();
+}
+
+int RunManager::runSeeds(std::vector<RunRequest> requests) {
+  if (requests.empty()) return 0;
+  const int group = next_group_++;
+  groups_[group].expected = requests.size();
+  for (RunRequest& r : requests) r.seed_group = group;
+  startNow(std::move(requests));
+  return group;
+}
+
+void RunManager::seedDone(int group, std::shared_ptr<RunRecord> record, const QString& error) {
+  const auto it = groups_.find(group);
+  if (it == groups_.end()) return;
+  SeedGroup& g = it->second;
+  if (error.isEmpty()) {
+    g.done.push_back(std::move(record));
+  } else {
+    g.errors.push_back("seed " + std::to_string(record->seed) + ": " + error.toStdString());
+  }
+  if (g.done.size() + g.errors.size() < g.expected) return;
+  SeedGroup finished = std::move(g);
+  groups_.erase(it);
+  if (finished.done.empty()) return;  // every seed failed: their rows say why
+  std::sort(finished.done.begin(), finished.done.end(), [](const auto& a, const auto& b) { return a->seed < b->seed; });
+  auto summary = std::make_shared<RunRecord>(MakeSeedGroup(std::move(finished.done), std::move(finished.errors)));
+  summary->id = next_id_++;
+  ++finished_count_;
+  emit runFinished(std::move(summary));
 }
 
 void RunManager::cancel() {
@@ -80,6 +119,7 @@ void RunManager::cancel() {
     emit runCancelled(it->second.id, QString::fromStdString(it->first), tr("cancelled"));
     it = running_.erase(it);  // its result, if any, is dropped
   }
+  groups_.clear();
   changed();
 }
 
@@ -102,11 +142,12 @@ void RunManager::launchPending() {
 }
 
 void RunManager::launch(RunRequest request) {
-  const std::string pipeline = request.spec.name;
+  const std::string pipeline = JobKey(request);
   Job& job = running_[pipeline];
   job.id = next_id_++;
   job.cancel = CancelToken();
   job.fraction = 0.0;
+  job.group = request.seed_group;
   emit runStarted(job.id, QString::fromStdString(pipeline));
   QPointer<RunManager> self(this);
   pool_->start([self, request = std::move(request), cancel = job.cancel, id = job.id, pipeline]() {
@@ -159,8 +200,12 @@ void RunManager::emitProgress() {
 void RunManager::onWorkerDone(int id, const std::string& pipeline, std::shared_ptr<RunRecord> record, QString error) {
   const auto it = running_.find(pipeline);
   if (it == running_.end() || it->second.id != id) return;  // stale: cancelled or superseded
+  const int group = it->second.group;
   running_.erase(it);
-  if (error.isEmpty()) {
+  if (group > 0) {
+    if (!error.isEmpty()) emit runFailed(record);  // a failed seed is a row; the group reports the others
+    seedDone(group, std::move(record), error);
+  } else if (error.isEmpty()) {
     ++finished_count_;
     emit runFinished(std::move(record));
   } else {
