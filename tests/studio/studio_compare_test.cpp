@@ -242,7 +242,19 @@ TEST_F(StudioCompareTest, SelectingRunsToCompareDoesNotHideALaterReRun) {
   EXPECT_TRUE(Contains(MapTrajectories(), old_name)) << "the selected run is still drawn";
   EXPECT_FALSE(runs->data(runs->index(runs->rowOfId(fresh->id), RunsModel::kPipeline), Qt::DecorationRole).isNull())
       << "its row has the swatch of a drawn run";
+  // The pinned baseline is drawn too, beside the latest runs.
   view->clearSelection();
+  const RunRecord* first_amcl = First("amcl");
+  ASSERT_NE(first_amcl, fresh);
+  view->setCurrentIndex(runs->index(runs->rowOfId(first_amcl->id), RunsModel::kId));
+  view->clearSelection();
+  view->pinAction()->trigger();
+  QTest::qWait(20);
+  EXPECT_TRUE(Contains(MapTrajectories(), "amcl #" + std::to_string(first_amcl->id)));
+  EXPECT_TRUE(Contains(MapTrajectories(), fresh_name));
+  view->unpinAction()->trigger();
+  QTest::qWait(20);
+  EXPECT_FALSE(Contains(MapTrajectories(), "amcl #" + std::to_string(first_amcl->id)));
   params->setSelectedPipelines({"mcl", "amcl", "emcl2", "lidar_odom"});
 }
 

@@ -83,8 +83,10 @@ void ComposeScene(const SceneInputs& in, RenderScene* scene) {
     for (std::size_t i = 0; i < in.runs.size(); ++i) {
       const RunRecord* r = in.runs[i];
       if (!r->result) continue;
-      scene->trajectories.push_back(
-          {r->pipeline + " #" + std::to_string(r->id), Positions(r->result->trajectory), Rgba::Hex(colors[i]), 2.0f});
+      // A run over seeds draws its first seed's trajectory, and says so.
+      const std::string seed = r->isSeedGroup() ? " seed " + std::to_string(r->seed_runs.front()->seed) : "";
+      scene->trajectories.push_back({r->pipeline + " #" + std::to_string(r->id) + seed,
+                                     Positions(r->result->trajectory), Rgba::Hex(colors[i]), 2.0f});
     }
   }
   const RunRecord* primary = in.runs.empty() ? nullptr : in.runs.front();
