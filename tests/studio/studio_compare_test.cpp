@@ -29,6 +29,7 @@
 #include "tests/studio/event_loop_watch.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/compare_dialog.h"
+#include "widgets/studio/gt_points_model.h"
 #include "widgets/studio/map_document.h"
 #include "widgets/studio/map_tools.h"
 #include "widgets/studio/map_view.h"
@@ -348,6 +349,16 @@ TEST_F(StudioCompareTest, ARunOverSeedsIsOneRowOfMeanAndStdAndABandInTheErrorPlo
         QString("seed %1 (#%2): ATE [m] %3").arg(s->seed).arg(s->id).arg(s->metrics.ate_rmse_m, 0, 'f', 3)))
         << tip.toStdString();
   }
+  // A GT point moved 1 m: every seed is re-evaluated, and the row's mean with them.
+  const GroundTruthPoint p0 = window_->workspace()->gt_points.at(0);
+  const double gt_before = group->metrics.gt_rmse_xy_m;
+  window_->gtModel()->movePoint(0, p0.x_m, p0.y_m + 1.0);
+  double gt_sum = 0;
+  for (const auto& s : group->seed_runs) gt_sum += s->metrics.gt_rmse_xy_m;
+  EXPECT_GT(group->metrics.gt_rmse_xy_m, gt_before + 0.1);
+  EXPECT_NEAR(group->metrics.gt_rmse_xy_m, gt_sum / 3, 1e-12);
+  window_->document()->undoStack()->undo();
+  EXPECT_NEAR(group->metrics.gt_rmse_xy_m, gt_before, 1e-12);
   // Drawn as the latest amcl run: its mean line and the band of ± std.
   QTest::qWait(20);
   EXPECT_EQ(window_->plots()->bandCount(), 2) << "amcl's and emcl2's";

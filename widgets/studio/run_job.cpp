@@ -11,6 +11,7 @@ void UpdateGtPointMetrics(RunRecord& record, const Session& session, const std::
   if (record.isSeedGroup()) {
     for (const auto& seed_run : record.seed_runs) UpdateGtPointMetrics(*seed_run, session, points);
     SummarizeSeedRuns(record);
+    record.gt_points = record.seed_runs.front()->gt_points;  // the error vectors of the seed on the map
     return;
   }
   record.gt_points.reset();

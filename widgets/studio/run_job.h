@@ -79,7 +79,7 @@ Expected<RunRecord> ExecuteRun(const RunRequest& request, const ProgressFn& prog
 RunRecord FailedRecord(const RunRequest& request, const std::string& error);
 
 // Re-evaluates a finished run at (new) GT points, judged as the session
-// judges its runs; cheap.
+// judges its runs; cheap. A run over seeds: each seed, then their mean.
 void UpdateGtPointMetrics(RunRecord& record, const Session& session, const std::vector<GroundTruthPoint>& points);
 
 }  // namespace locstudio
