@@ -152,6 +152,18 @@ int main(int argc, char** argv) {
   w.mapView()->zoomBy(0.18, w.mapView()->toWidget({22.5, 1.2}));
   Save(w, out, "map_edit");
   WaitIdle(w);
+  // The first run (#1) pinned as the baseline, then amcl over three seeds:
+  // the runs table's Δ and diff columns against it, the error plot's band.
+  w.runsView()->setCurrentIndex(w.runsModel()->index(w.runsModel()->rowOfId(1), RunsModel::kId));
+  runs->selectionModel()->clearSelection();
+  w.runsView()->pinCurrent();
+  w.parameterPanel()->setSelectedPipelines({"amcl"});
+  w.runOverSeeds(3);
+  WaitIdle(w);
+  w.parameterPanel()->setSelectedPipelines(w.parameterPanel()->pipelines());
+  w.dock("Runs")->raise();
+  w.plots()->tabs()->setCurrentIndex(0);
+  Save(w, out, "runs_baseline_seeds");
   if (own_copy && !ws.keyframes.empty()) {
     // Keyframes of the camera; a click on one shows its frame in the camera dock.
     w.mapView()->fitView();
