@@ -251,7 +251,13 @@ void RemoveOwnStaging() {
   std::lock_guard lock(OwnMutex());
   std::error_code ec;
   for (const auto& dir : Own()) {
-    fs::remove_all(dir, ec);
+    // Renamed first, so a worker still writing by path into the folder
+    // fails instead of adding entries while it is being removed (which
+    // would leave it behind, not empty); the new name keeps the staging
+    // prefix, so RemoveStaleStaging takes whatever survives.
+    const std::string doomed = dir + ".removing";
+    fs::rename(dir, doomed, ec);
+    fs::remove_all(ec ? dir : doomed, ec);
     fs::remove(dir + ".lock", ec);
   }
 }

@@ -260,9 +260,10 @@ TEST(PublishKill, SigtermRemovesTheStagingFolderAndExits143) {
             "scenario.duration=30", nullptr);
     ::_exit(127);
   }
-  // Wait until the frames are being staged, then terminate.
+  // Wait until the frames are being staged (a loaded machine may take many
+  // seconds to start the camera), then terminate.
   bool staging = false;
-  for (int i = 0; i < 400 && !staging; ++i) {
+  for (int i = 0; i < 2400 && !staging; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(25));
     staging = !Leftovers(root).empty();
   }
