@@ -14,5 +14,6 @@ locstudio_add_library(core
     trajectory.cpp
     yaml_emit.cpp
     yaml_keys.cpp
+    yaml_text_edit.cpp
   DEPS Eigen3::Eigen
   PRIVATE_DEPS yaml-cpp PkgConfig::NETTLE)

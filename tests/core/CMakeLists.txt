@@ -6,4 +6,5 @@ locstudio_add_test(core
     trajectory_test.cpp
     status_test.cpp
     yaml_emit_test.cpp
+    yaml_text_edit_test.cpp
   DEPS locstudio::core yaml-cpp)
