@@ -3,6 +3,7 @@ locstudio_add_library(project
     project.cpp
     project_yaml.cpp
     project_save.cpp
+    project_edit.cpp
     pipeline_run.cpp
     mask.cpp
     parameter_sets.cpp

@@ -10,6 +10,7 @@
 #include "engine/core/sha256.h"
 #include "engine/io/gt_points_io.h"
 #include "engine/project/mask.h"
+#include "engine/project/project_edit.h"
 
 namespace locstudio {
 
@@ -69,6 +70,17 @@ Expected<PartHashes> WriteParts(const ProjectParts& parts, const PartPaths& at) 
   return h;
 }
 
+// `next` to `project_file`: the file's own text edited in Save's keys, or,
+// for a new file, the whole project.
+Status WriteProjectFile(const Project& next, const std::string& project_file) {
+  std::error_code ec;
+  if (!fs::exists(project_file, ec)) return next.Save(project_file);
+  LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(project_file, kMaxConfigFileBytes));
+  LS_ASSIGN_OR_RETURN(const std::string edited, EditProjectText(text, project_file, next));
+  if (edited == text) return Status::Ok();
+  return WriteFileAtomic(project_file, edited);
+}
+
 // Writes the project file naming the parts at `at` with their hashes: the
 // commit. `*project` becomes what was written.
 Status Commit(Project* project, const std::string& project_file, const std::string& dir, const PartPaths& at,
@@ -92,7 +104,7 @@ Status Commit(Project* project, const std::string& project_file, const std::stri
     next.gt_points.file_sha256 = h.gt;
     next.gt_points.every_s = 0.0;
   }
-  LS_RETURN_IF_ERROR(next.Save(project_file));
+  LS_RETURN_IF_ERROR(WriteProjectFile(next, project_file));
   *project = std::move(next);
   return Status::Ok();
 }
@@ -135,6 +147,14 @@ Status SaveProjectWithParts(Project* project, const std::string& project_file, c
   if (!parts.mask_yaml.empty() && parts.mask != nullptr) final_at.mask = Normal(parts.mask_yaml);
   if (!parts.gt_csv.empty() && parts.gt_points != nullptr) final_at.gt = Normal(parts.gt_csv);
   const std::set<std::string> committed = CommittedParts(*project);
+  if (!parts.update_project_file) {
+    for (const std::string* path : final_at.All()) {
+      if (committed.count(*path) > 0) {
+        return InvalidArgument(*path + ": the project uses this file; it is replaced only with the project file");
+      }
+    }
+    return WriteParts(parts, final_at).status();
+  }
   bool staged = false;
   for (const std::string* path : final_at.All()) staged = staged || committed.count(*path) > 0;
   if (staged) {

@@ -21,8 +21,12 @@
 //    the project file naming those, then remove the staged files. A kill
 //    anywhere leaves a project file naming a complete set of parts; the
 //    steady state is the plain names users expect.
-// Every file is written by WriteFileAtomic (one rename each); the project
-// file through Project::Save (the YAML::Emitter writer). Project::Load and
+// Every file is written by WriteFileAtomic (one rename each). The project
+// file is the user's too: an existing one is edited in place, only in the
+// keys Save owns (the parts' names and hashes, map.build,
+// ground_truth_points.every, the pipelines' params; engine/project/
+// project_edit.h), its comments and other lines kept byte for byte; a new
+// one is written by Project::Save. Project::Load and
 // Session::Open check the hashes (Project::VerifyParts); projects saved
 // without them load as before.
 
@@ -47,14 +51,20 @@ struct ProjectParts {
   const OccupancyGrid* mask = nullptr;
   std::string gt_csv;
   const std::vector<GroundTruthPoint>* gt_points = nullptr;
+  // false: only the parts are written, at paths the project file does not
+  // name (a path it names is refused), and the project file stays as it is
+  // byte for byte (the user declined to change it).
+  bool update_project_file = true;
 };
 
 // Saves `*project` to `project_file` with `parts` as one commit (see the
 // header comment). `*project` is the project as last committed to
 // `project_file` (its names tell which files the current version uses); on
 // success it names the parts relative to the project file's folder, with
-// their hashes, and base_dir is that folder. On an error it names what the
-// last commit made.
+// their hashes, and base_dir is that folder; the project file is made to
+// read as `*project` in the keys Save owns (so pipelines' params changed in
+// `*project` are saved too). On an error it names what the last commit
+// made. With update_project_file false, `*project` and its file stay.
 Status SaveProjectWithParts(Project* project, const std::string& project_file, const ProjectParts& parts);
 
 // The final path of a part a project file names: `path` itself, or, for a

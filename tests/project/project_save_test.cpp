@@ -224,5 +224,41 @@ TEST(ProjectSave, AHandMadeMixedProjectIsRefusedNamingTheFileAndLine) {
       << missing.status().ToString();
 }
 
+TEST(ProjectSave, TheProjectFileKeepsItsCommentsAndWithoutAnUpdateStaysByteForByte) {
+  testing::TempDir tmp;
+  const fs::path dir = fs::path(tmp.path()) / "p";
+  const Version old_v = MakeVersion(40, 3), new_v = MakeVersion(50, 7);
+  WriteLegacyProject(dir, old_v);
+  const std::string file = (dir / "project.yaml").string();
+  const std::string commented = "# my notes\n" + ProjectText() + "# the end\n";
+  ASSERT_TRUE(WriteFileAtomic(file, commented).ok());
+  // Declined: the parts go to files the project does not name; the project file stays.
+  auto p = Project::Load(file, *testing::Registry());
+  ASSERT_TRUE(p.ok()) << p.status().ToString();
+  ProjectParts parts;
+  parts.map_yaml = (dir / "map_edited.yaml").string();
+  parts.map = &new_v.map;
+  parts.update_project_file = false;
+  ASSERT_TRUE(SaveProjectWithParts(&*p, file, parts).ok());
+  EXPECT_EQ(*ReadFileToString(file), commented);
+  EXPECT_TRUE(fs::exists(dir / "map_edited.pgm"));
+  EXPECT_EQ(p->map.file, "map.yaml");
+  parts.map_yaml = (dir / "map.yaml").string();  // a file the project names is not replaced without it
+  EXPECT_FALSE(SaveProjectWithParts(&*p, file, parts).ok());
+  EXPECT_EQ(*ReadFileToString(file), commented);
+  // Updated: the comments stay, the keys change in place.
+  parts.map_yaml = (dir / "map_edited.yaml").string();
+  parts.update_project_file = true;
+  ASSERT_TRUE(SaveProjectWithParts(&*p, file, parts).ok());
+  const std::string text = *ReadFileToString(file);
+  EXPECT_EQ(text.rfind("# my notes\nname: saved\ninput:\n  log: run.log\nmap:\n  file: map_edited.yaml\n  file_sha256: ", 0), 0u)
+      << text;
+  EXPECT_NE(text.find("\nground_truth_points: {file: gt_points.csv}\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("# the end\n"), std::string::npos) << text;
+  auto back = Project::Load(file, *testing::Registry());
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  EXPECT_EQ(back->map.file, "map_edited.yaml");
+}
+
 }  // namespace
 }  // namespace locstudio
