@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "engine/core/file_util.h"
+#include "engine/core/yaml_emit.h"
 #include "engine/core/yaml_keys.h"
 
 namespace locstudio {
@@ -49,6 +50,7 @@ constexpr std::string_view kIgnoredKeys[] = {
 struct Rename {
   std::string_view from, to;
 };
+constexpr std::size_t kNav2Renames = 6;  // the first ones are nav2's own spellings (the writer's)
 constexpr Rename kRenames[] = {
     {"z_hit", "laser_z_hit"},
     {"z_short", "laser_z_short"},
@@ -184,6 +186,32 @@ Status LoadNav2AmclParamsText(std::string_view text, const std::string& source, 
   } catch (const YAML::Exception& e) {
     return ParseError(source, e.mark.line >= 0 ? e.mark.line + 1 : 0, "invalid YAML: " + e.msg);
   }
+}
+
+std::string Nav2AmclParamsText(const ConfigView& amcl, const std::vector<std::string>& comment) {
+  YAML::Emitter out;
+  ConfigureYamlEmitter(out);
+  out << YAML::BeginMap << YAML::Key << "amcl" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "ros__parameters" << YAML::Value << YAML::BeginMap;
+  for (const BoundField& f : amcl.fields()) {
+    std::string key = f.info->key;
+    for (std::size_t i = 0; i < kNav2Renames; ++i) {
+      if (key == kRenames[i].to) key = std::string(kRenames[i].from);
+    }
+    std::string value = amcl.GetText(f);
+    if (key == "robot_model_type") {
+      value = value == "omnidirectional" ? "nav2_amcl::OmniMotionModel" : "nav2_amcl::DifferentialMotionModel";
+    }
+    out << YAML::Key << key << YAML::Value << value;
+  }
+  out << YAML::EndMap << YAML::EndMap << YAML::EndMap;
+  std::string head;
+  for (const std::string& line : comment) head += "# " + line + "\n";
+  return head + YamlText(out);
+}
+
+Status WriteNav2AmclParams(const std::string& path, const ConfigView& amcl, const std::vector<std::string>& comment) {
+  return WriteFileAtomic(path, Nav2AmclParamsText(amcl, comment));
 }
 
 Status LoadNav2AmclParams(const std::string& path, ConfigView& amcl, std::vector<std::string>* ignored) {

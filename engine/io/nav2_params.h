@@ -18,6 +18,13 @@
 //  * keys that mean nothing offline (frame ids, topics, TF, initial pose,
 //    beam skipping, use_sim_time, ...) are accepted and reported as ignored;
 //  * any other key is an error naming the key, the file and the line.
+//
+// Writing (a parameter set of the amcl pipeline exported for nav2): every
+// field of the AMCL section under amcl: ros__parameters:, in nav2's
+// spellings where nav2 has its own (z_hit, sigma_hit, lambda_short, ...,
+// robot_model_type nav2_amcl::DifferentialMotionModel), the others under
+// our names, which LoadNav2AmclParams reads too: what is written reads
+// back to the same values.
 
 #include <string>
 #include <string_view>
@@ -41,5 +48,12 @@ Status LoadNav2AmclParams(const std::string& path, ConfigView& amcl, std::vector
 // Same for text; `source` names the file in messages.
 Status LoadNav2AmclParamsText(std::string_view text, const std::string& source, ConfigView& amcl,
                               std::vector<std::string>* ignored = nullptr);
+
+// The AMCL section's values as a nav2 params file (see above); `comment`
+// lines (without '#') head the file.
+std::string Nav2AmclParamsText(const ConfigView& amcl, const std::vector<std::string>& comment = {});
+// Writes that text to `path` atomically.
+Status WriteNav2AmclParams(const std::string& path, const ConfigView& amcl,
+                           const std::vector<std::string>& comment = {});
 
 }  // namespace locstudio

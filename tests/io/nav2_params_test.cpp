@@ -245,5 +245,47 @@ TEST(Nav2ParamsTest, ShippedNav2DefaultsRestoreNav2sValues) {
   EXPECT_EQ(differ, want);
 }
 
+TEST(Nav2ParamsTest, WhatTheWriterWritesReadsBackToTheSameValues) {
+  AmclConfig c;
+  c.max_particles = 1234;
+  c.pf_err = 0.037;
+  c.laser_z_hit = 0.61;
+  c.laser_sigma_hit = 0.17;
+  c.alpha5 = 0.03;
+  c.robot_model_type = RobotModelType::kOmnidirectional;
+  c.laser_model_type = LaserModelType::kBeam;
+  c.recovery_reset_averages = !AmclConfig().recovery_reset_averages;
+  ConfigView view = Bind("amcl", c);
+  const std::string text = Nav2AmclParamsText(view, {"exported by a test"});
+  EXPECT_EQ(text.rfind("# exported by a test\namcl:\n  ros__parameters:\n", 0), 0u) << text;
+  EXPECT_NE(text.find("    z_hit: 0.61\n"), std::string::npos) << "nav2's spelling: " << text;
+  EXPECT_NE(text.find("    robot_model_type: nav2_amcl::OmniMotionModel\n"), std::string::npos) << text;
+  testing::TempDir tmp;
+  const std::string path = tmp.File("amcl.yaml");
+  ASSERT_TRUE(WriteNav2AmclParams(path, view, {"exported by a test"}).ok());
+  EXPECT_TRUE(IsNav2ParamsFile(path));
+  AmclConfig back;
+  ConfigView back_view = Bind("amcl", back);
+  std::vector<std::string> ignored;
+  const Status s = LoadNav2AmclParams(path, back_view, &ignored);
+  ASSERT_TRUE(s.ok()) << s.ToString() << "\n" << text;
+  EXPECT_TRUE(ignored.empty());
+  for (std::size_t i = 0; i < view.fields().size(); ++i) {
+    EXPECT_EQ(back_view.GetText(back_view.fields()[i]), view.GetText(view.fields()[i])) << view.fields()[i].info->key;
+  }
+  // nav2's own defaults file goes through the writer unchanged in value.
+  AmclConfig nav2;
+  ConfigView nav2_view = Bind("amcl", nav2);
+  const char* source_dir = std::getenv("LOCSTUDIO_SOURCE_DIR");
+  ASSERT_NE(source_dir, nullptr);
+  ASSERT_TRUE(LoadNav2AmclParams(std::string(source_dir) + "/projects/nav2/amcl_defaults.yaml", nav2_view).ok());
+  AmclConfig again;
+  ConfigView again_view = Bind("amcl", again);
+  ASSERT_TRUE(LoadNav2AmclParamsText(Nav2AmclParamsText(nav2_view), "written", again_view).ok());
+  for (std::size_t i = 0; i < nav2_view.fields().size(); ++i) {
+    EXPECT_EQ(again_view.GetText(again_view.fields()[i]), nav2_view.GetText(nav2_view.fields()[i]));
+  }
+}
+
 }  // namespace
 }  // namespace locstudio
