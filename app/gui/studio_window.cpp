@@ -133,6 +133,7 @@ StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
       showError(tr("Parameter sets"), QString::fromStdString(s.message()));
     else
       logMessage(tr("parameter sets saved to %1").arg(QString::fromStdString(ParameterSetsPath(*ws_))));
+    updateModified();
   });
   connect(map_, &MapView::gtPointMoved, this, [this](int row, double x, double y) { gt_model_->movePoint(row, x, y); });
   connect(map_, &MapView::gtPointTurned, this, [this](int row, double yaw) { gt_model_->setHeading(row, yaw); });
@@ -147,14 +148,17 @@ StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
     dock(tr("Camera"))->raise();
     logMessage(tr("keyframe %1 at %2 s").arg(k + 1).arg(StampToSeconds(marker.stamp - ws_->StartStamp()), 0, 'f', 2));
   });
-  connect(doc_->undoStack(), &QUndoStack::cleanChanged, this, [this](bool clean) { setWindowModified(!clean); });
+  connect(doc_->undoStack(), &QUndoStack::cleanChanged, this, &StudioWindow::updateModified);
   connect(timeline_, &TimelineWidget::cursorChanged, this, [this](long long t) {
     gt_panel_->setCursorStamp(t);
     plots_->setCursor(t);
     camera_->setCursor(t);
     refreshScene();
   });
-  connect(params_, &ParameterPanel::parametersChanged, this, [this] { rerun(true); });
+  connect(params_, &ParameterPanel::parametersChanged, this, [this] {
+    updateModified();  // parameter edits are unsaved edits too
+    rerun(true);
+  });
   connect(runner_, &RunManager::activeChanged, this, [this](int active) {
     if (active == 0) {
       progress_->hide();
@@ -241,17 +245,28 @@ void StudioWindow::buildMenus() {
   refreshRecentMenu();
   file->addSeparator();
   // Save and Save As have nothing to save until a project is open (adoptWorkspace enables them).
-  QAction* save = file->addAction(tr("&Save map and GT points"), QKeySequence::Save, this, [this] {
-    if (Status s = saveProject(); !s.ok()) showError(tr("Save"), QString::fromStdString(s.message()));
+  QAction* save = file->addAction(tr("&Save map, GT points and parameters…"), QKeySequence::Save, this, [this] {
+    if (Status s = saveProject(); !s.ok() && s.code() != StatusCode::kCancelled)
+      showError(tr("Save"), QString::fromStdString(s.message()));
   });
   save->setObjectName("save");
   QAction* save_as = file->addAction(tr("Save map &as…"), QKeySequence::SaveAs, this, [this] {
     const QString p = QFileDialog::getSaveFileName(this, tr("Save map as"), "map.yaml", tr("map_server YAML (*.yaml)"));
     if (p.isEmpty()) return;
-    if (Status s = saveProject(p); !s.ok()) showError(tr("Save"), QString::fromStdString(s.message()));
+    if (Status s = saveProject(p); !s.ok() && s.code() != StatusCode::kCancelled)
+      showError(tr("Save"), QString::fromStdString(s.message()));
   });
   save_as->setObjectName("save_as");
-  for (QAction* a : {save, save_as}) {
+  QAction* save_set = file->addAction(tr("Save parameters as &set…"), this, [this] { (void)saveParametersAsSet(); });
+  save_set->setObjectName("save_parameter_set");
+  QAction* nav2 = file->addAction(tr("Export as &nav2 params…"), this, [this] {
+    const QString p = QFileDialog::getSaveFileName(this, tr("Export as nav2 params"), "amcl_params.yaml",
+                                                   tr("nav2 params YAML (*.yaml)"));
+    if (p.isEmpty()) return;
+    if (Status s = exportNav2Params(p); !s.ok()) showError(tr("Export as nav2 params"), QString::fromStdString(s.message()));
+  });
+  nav2->setObjectName("export_nav2");
+  for (QAction* a : {save, save_as, save_set, nav2}) {
     a->setEnabled(false);
     save_actions_.push_back(a);
   }

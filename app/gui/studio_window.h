@@ -45,6 +45,7 @@ class TimelineWidget;
 struct OccupancyGridCache;
 struct RunRecord;
 struct RecoveredEdits;
+struct SavePlan;
 struct Workspace;
 
 class StudioWindow : public QMainWindow {
@@ -60,11 +61,26 @@ class StudioWindow : public QMainWindow {
   void openLogAndMap(const QString& log_path, const QString& map_path);
   bool isLoading() const { return loading_; }
   bool hasProject() const { return ws_ != nullptr; }
-  // Writes the map (and gt_points.csv beside it) atomically.
-  Status saveProject(const QString& map_yaml_path = {});
+  // Save (workspace.h, SavePlan): the edited map, mask and GT points go to
+  // new files beside the project and the parameter panel's unsaved values
+  // into its pipelines; project.yaml changes (in place, only those keys)
+  // when `change` says so, or, with kAsk, when the user agrees in a dialog
+  // listing the files written and the keys changed. Cancelled when the
+  // dialog is cancelled. A workspace without a project file writes the map
+  // (and gt_points.csv beside it) as before.
+  enum class ProjectFileChange { kAsk, kUpdate, kKeep };
+  Status saveProject(const QString& map_yaml_path = {}, ProjectFileChange change = ProjectFileChange::kAsk);
   // Writes the parameter panel's named sets to param_sets.yaml beside the
   // project (atomically); done whenever a set is saved.
   Status saveParameterSets();
+  // Saves the panel's values as the named set `name` (asked for when
+  // empty); false when not saved (cancelled, or a built-in name).
+  bool saveParametersAsSet(const QString& name = {});
+  // Writes the amcl pipeline `pipeline` (the first amcl one when empty)
+  // with the panel's values as a nav2 amcl params file.
+  Status exportNav2Params(const QString& path, const QString& pipeline = {});
+  // Map, mask, GT-point or parameter edits not saved (the title's '*').
+  bool hasUnsavedEdits() const;
   // Re-runs the pipelines ticked in the parameter panel whose inputs
   // (parameters, seed, initial pose, map or mask) changed since their last
   // run, debounced or now; `all`: every ticked pipeline (Run > Re-run, F5).
@@ -114,6 +130,9 @@ class StudioWindow : public QMainWindow {
   void showError(const QString& title, const QString& message);
   void logMessage(const QString& text);
   bool confirmDiscard();
+  void updateModified();
+  // The project-change dialog: kUpdate, kKeep, or kAsk for Cancel.
+  ProjectFileChange askProjectChange(const SavePlan& plan);
   void addRecent(const QString& path);
   // The tick boxes per project (QSettings): which pipelines re-run.
   void restoreTicks(const QString& project_path);

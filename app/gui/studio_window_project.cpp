@@ -1,15 +1,20 @@
 // StudioWindow: opening, saving, recent projects and recovery.
 
+#include <algorithm>
+
 #include <QAction>
 #include <QApplication>
 #include <QCryptographicHash>
 #include <QDir>
 #include <QDateTime>
 #include <QFileInfo>
+#include <QInputDialog>
+#include <QLineEdit>
 #include <QMenu>
 #include <QMessageBox>
 #include <QPointer>
 #include <QProgressBar>
+#include <QPushButton>
 #include <QSettings>
 #include <QThreadPool>
 #include <QUndoStack>
@@ -50,17 +55,28 @@ QString StudioWindow::defaultProjectPath() {
   return QFileInfo::exists(dir + "/project.yaml") ? dir + "/project.yaml" : dir;
 }
 
+bool StudioWindow::hasUnsavedEdits() const {
+  return ws_ != nullptr && (doc_->isModified() || params_->isModified());  // map, mask and GT points share the undo stack
+}
+
+void StudioWindow::updateModified() { setWindowModified(hasUnsavedEdits()); }
+
 bool StudioWindow::confirmDiscard() {
-  if (!ws_ || !doc_->isModified()) return true;  // map, mask and GT-point edits share the undo stack
-  const auto answer = QMessageBox::question(
-      this, tr("Unsaved edits"), tr("The map or the ground-truth points have unsaved edits. Save them first?"),
-      QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+  if (!hasUnsavedEdits()) return true;
+  QStringList what;
+  if (doc_->isModified()) what << tr("the map or the ground-truth points");
+  if (params_->isModified()) what << tr("the parameters");
+  const auto answer = QMessageBox::question(this, tr("Unsaved edits"),
+                                            tr("%1 have unsaved edits. Save them first?").arg(what.join(tr(" and "))),
+                                            QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
   if (answer == QMessageBox::Cancel) return false;
   if (answer == QMessageBox::Save) {
     if (Status s = saveProject(); !s.ok()) {
-      showError(tr("Save"), QString::fromStdString(s.message()));
+      if (s.code() != StatusCode::kCancelled) showError(tr("Save"), QString::fromStdString(s.message()));
       return false;
     }
+    // project.yaml kept as it was: the parameters can still go to a named set.
+    if (params_->isModified() && !saveParametersAsSet()) return false;
   }
   return true;
 }
@@ -185,26 +201,66 @@ void StudioWindow::adoptWorkspace(std::unique_ptr<Workspace> ws, const QString& 
   emit projectOpened(true, path);
 }
 
-Status StudioWindow::saveProject(const QString& map_yaml_path) {
+StudioWindow::ProjectFileChange StudioWindow::askProjectChange(const SavePlan& plan) {
+  const QDir dir(QString::fromStdString(StudioDir(*ws_)));
+  const QString project = QFileInfo(QString::fromStdString(ws_->project_file)).fileName();
+  QStringList files, keys;
+  for (const std::string& f : plan.written) {
+    const bool replaced = std::find(plan.replaced.begin(), plan.replaced.end(), f) != plan.replaced.end();
+    files << "  " + dir.relativeFilePath(QString::fromStdString(f)) + (replaced ? tr(" (replaced)") : tr(" (new)"));
+  }
+  for (const ProjectKeyChange& c : plan.changes) keys << "  " + QString::fromStdString(DescribeChange(c));
+  QMessageBox box(QMessageBox::Question, tr("Save"), {}, QMessageBox::Cancel, this);
+  box.setObjectName("project_change");
+  box.setText(files.isEmpty() ? tr("Update %1 with the parameters?").arg(project)
+                              : tr("Save writes the edits to:\n%1\n\nUpdate %2 to use them?").arg(files.join('\n'), project));
+  box.setInformativeText(tr("Only these keys of %1 change; its comments and other lines stay as they are:\n%2\n\n"
+                            "Keep %1: the edits go to new files only and %1 stays byte for byte.")
+                             .arg(project, keys.join('\n')));
+  QPushButton* update = box.addButton(tr("Update %1").arg(project), QMessageBox::AcceptRole);
+  update->setObjectName("update_project");
+  QPushButton* keep = box.addButton(tr("Keep %1").arg(project), QMessageBox::RejectRole);
+  keep->setObjectName("keep_project");
+  box.setDefaultButton(update);
+  box.setEscapeButton(box.button(QMessageBox::Cancel));
+  box.exec();
+  if (box.clickedButton() == update) return ProjectFileChange::kUpdate;
+  if (box.clickedButton() == keep) return ProjectFileChange::kKeep;
+  return ProjectFileChange::kAsk;
+}
+
+Status StudioWindow::saveProject(const QString& map_yaml_path, ProjectFileChange change) {
   if (!ws_) return InvalidArgument("no project is open");
-  const std::string target = map_yaml_path.isEmpty() ? doc_->path() : map_yaml_path.toStdString();
-  const std::string gt = GtPointsPathBeside(target.empty() ? ws_->map_path : target);
-  const bool write_gt = !ws_->gt_points.empty() || QFileInfo::exists(QString::fromStdString(gt));
-  if (ws_->project) {
-    // One commit: the map, the mask, the points, then the project file
-    // naming and hashing them (engine/project/project_save.h).
-    if (target.empty()) return InvalidArgument("the map has no file name; use Save Map As");
-    LS_RETURN_IF_ERROR(SaveProject(*ws_, target, write_gt ? gt : std::string()));
-    doc_->markSaved(ws_->map_path);
-  } else {
+  if (!ws_->project) {
+    const std::string target = map_yaml_path.isEmpty() ? doc_->path() : map_yaml_path.toStdString();
+    const std::string gt = GtPointsPathBeside(target.empty() ? ws_->map_path : target);
+    const bool write_gt = !ws_->gt_points.empty() || QFileInfo::exists(QString::fromStdString(gt));
     LS_RETURN_IF_ERROR(doc_->save(target));
     LS_RETURN_IF_ERROR(SaveMask(*ws_));
     ws_->map_path = doc_->path();
     if (write_gt) LS_RETURN_IF_ERROR(WriteGtPointsCsv(GtPointsPathBeside(ws_->map_path), ws_->gt_points));
+  } else {
+    std::vector<PipelineSpec> specs;  // the panel's values, when they are unsaved edits
+    if (params_->isModified()) {
+      for (const std::string& name : params_->pipelines()) specs.push_back(params_->spec(name));
+    }
+    LS_ASSIGN_OR_RETURN(SavePlan plan, PlanSave(*ws_, true, specs, map_yaml_path.toStdString()));
+    if (change == ProjectFileChange::kAsk) change = plan.changes.empty() ? ProjectFileChange::kUpdate : askProjectChange(plan);
+    if (change == ProjectFileChange::kAsk) return Cancelled("save cancelled");
+    if (change == ProjectFileChange::kKeep) {
+      LS_ASSIGN_OR_RETURN(plan, PlanSave(*ws_, false, {}, map_yaml_path.toStdString()));
+    }
+    LS_RETURN_IF_ERROR(SaveProject(*ws_, plan));
+    if (plan.update_project && !specs.empty()) params_->markProjectSaved();
+    QStringList files;
+    for (const std::string& f : plan.written) files << QString::fromStdString(f);
+    logMessage(plan.update_project ? tr("saved %1 and %2").arg(files.join(", "), QString::fromStdString(ws_->project_file))
+                                   : tr("saved %1; %2 unchanged").arg(files.join(", "), QString::fromStdString(ws_->project_file)));
   }
+  doc_->markSaved(ws_->map_path);
   autosave_dirty_ = false;
   recovery_->clear();
-  logMessage(tr("saved %1").arg(QString::fromStdString(ws_->map_path)));
+  updateModified();
   return Status::Ok();
 }
 
@@ -212,6 +268,37 @@ Status StudioWindow::saveParameterSets() {
   if (!ws_) return InvalidArgument("no project is open");
   ws_->parameter_sets = params_->exportSets();
   return WriteParameterSets(ParameterSetsPath(*ws_), ws_->parameter_sets);
+}
+
+bool StudioWindow::saveParametersAsSet(const QString& name) {
+  if (!ws_) return false;
+  QString set = name;
+  if (set.isEmpty()) {
+    bool ok = false;
+    set = QInputDialog::getText(this, tr("Save parameter set"), tr("Save the parameters as the set:"), QLineEdit::Normal,
+                                tr("set %1").arg(params_->setNames().size()), &ok)
+              .trimmed();
+    if (!ok || set.isEmpty()) return false;
+  }
+  if (!params_->saveSet(set)) {  // setsChanged writes param_sets.yaml
+    showError(tr("Save parameter set"), tr("'%1' is a built-in set; choose another name.").arg(set));
+    return false;
+  }
+  updateModified();
+  return true;
+}
+
+Status StudioWindow::exportNav2Params(const QString& path, const QString& pipeline) {
+  if (!ws_) return InvalidArgument("no project is open");
+  std::string name = pipeline.toStdString();
+  for (const std::string& p : params_->pipelines()) {
+    if (name.empty() && params_->spec(p).pipeline == "amcl") name = p;
+  }
+  if (name.empty()) return InvalidArgument("the project has no amcl pipeline");
+  LS_RETURN_IF_ERROR(ExportNav2Params(*ws_, params_->spec(name), path.toStdString()));
+  logMessage(tr("%1's parameters (%2) exported as nav2 params to %3")
+                 .arg(QString::fromStdString(name), params_->currentSetLabel(), path));
+  return Status::Ok();
 }
 
 void StudioWindow::autosaveNow() {

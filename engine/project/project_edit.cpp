@@ -128,6 +128,14 @@ Status ParamEdits(const YAML::Node& root, const std::string& file, std::string_v
       for (const Leaf& l : before) had = l.section == p.section && l.key == p.key ? &l : had;
       if (had == nullptr || had->value != p.value) change(p.section, p.key, had ? had->value : "", p.value);
     }
+    const YAML::Node seed = pipelines[i].IsMap() ? pipelines[i]["seed"] : YAML::Node();
+    const std::string seed_before = seed && seed.IsScalar() ? seed.Scalar() : "";
+    const std::string seed_after = std::to_string(spec.seed);
+    if (seed_before != seed_after && !(seed_before.empty() && spec.seed == PipelineSpec().seed)) {
+      YamlPath seed_path = params_path;
+      seed_path.back() = {"seed"};
+      out->push_back({{"pipelines[" + std::to_string(i) + "].seed", seed_before, seed_after, spec.name}, seed_path});
+    }
     std::vector<std::string> emptied;  // sections left with no parameter go whole (an empty one reads as null)
     for (const Leaf& l : before) {
       bool kept = false, section_kept = false;

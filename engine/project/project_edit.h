@@ -4,7 +4,7 @@
 // comments, layout, every other key — stays byte for byte:
 //   map.file, map.file_sha256, map.mask, map.mask_sha256, map.build,
 //   ground_truth_points.file, ground_truth_points.file_sha256,
-//   ground_truth_points.every, pipelines[i].params.
+//   ground_truth_points.every, pipelines[i].params, pipelines[i].seed.
 // A key whose new value is empty (every: 0) is removed; a parameter the new
 // project does not set is removed (it runs at its default); an unchanged
 // value keeps its spelling. Other differences between the file and the

@@ -24,7 +24,7 @@
 // Every file is written by WriteFileAtomic (one rename each). The project
 // file is the user's too: an existing one is edited in place, only in the
 // keys Save owns (the parts' names and hashes, map.build,
-// ground_truth_points.every, the pipelines' params; engine/project/
+// ground_truth_points.every, the pipelines' params and seeds; engine/project/
 // project_edit.h), its comments and other lines kept byte for byte; a new
 // one is written by Project::Save. Project::Load and
 // Session::Open check the hashes (Project::VerifyParts); projects saved

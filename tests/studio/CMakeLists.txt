@@ -50,6 +50,10 @@ locstudio_add_studio_test(edit_actions XVFB SOURCES studio_edit_actions_test.cpp
 target_compile_definitions(test_studio_edit_actions PRIVATE LOCSTUDIO_GUI="$<TARGET_FILE:locstudio_gui>")
 add_dependencies(test_studio_edit_actions locstudio_gui)
 
+# Save never overwrites silently: the project-change dialog declined and
+# confirmed, parameter edits as unsaved edits, the nav2 params export.
+locstudio_add_studio_test(save XVFB SOURCES studio_save_test.cpp DEPS locstudio::gui_app)
+
 # Not a test: saves screenshots of the main window's docks (see the file).
 add_executable(studio_screenshots studio_screenshots.cpp)
 target_link_libraries(studio_screenshots PRIVATE locstudio::gui_app Qt6::Test)

@@ -332,9 +332,10 @@ TEST_F(StudioFeaturesTest, TheMaskIsSavedWithTheProjectReloadedAndUsedByTheRuns)
              OccupancyGrid::kOccupied, "mask");
   const OccupancyGrid mask = window_->workspace()->mask;
   ASSERT_TRUE(testing::WaitUntil([&] { return !window_->runManager()->isBusy(); }, 180000));
-  ASSERT_TRUE(window_->saveProject().ok()) << window_->lastError().toStdString();
-  EXPECT_TRUE(fs::exists(fs::path(Dir()) / "mask.yaml"));
-  EXPECT_TRUE(fs::exists(fs::path(Dir()) / "mask.pgm"));
+  ASSERT_TRUE(window_->saveProject({}, StudioWindow::ProjectFileChange::kUpdate).ok())
+      << window_->lastError().toStdString();
+  EXPECT_TRUE(fs::exists(fs::path(Dir()) / "mask_edited.yaml"));
+  EXPECT_TRUE(fs::exists(fs::path(Dir()) / "mask_edited.pgm"));
   Record("mask edit + save", watch);
   Open();
   EXPECT_EQ(window_->workspace()->mask, mask) << "the mask came back";
@@ -350,7 +351,7 @@ TEST_F(StudioFeaturesTest, TheMaskIsSavedWithTheProjectReloadedAndUsedByTheRuns)
   const std::string project_file = (fs::path(Dir()) / "project.yaml").string();
   const std::string saved = *ReadFileToString(project_file);
   ASSERT_NE(saved.find("mask_sha256:"), std::string::npos) << saved;
-  testing::WriteText((fs::path(Dir()) / "mask.yaml").string(), "image: mask.pgm\nresolution: -1\n");
+  testing::WriteText((fs::path(Dir()) / "mask_edited.yaml").string(), "image: mask_edited.pgm\nresolution: -1\n");
   bool opened = false, ok = true;
   auto c = QObject::connect(window_, &StudioWindow::projectOpened, [&](bool success, const QString&) {
     opened = true;
@@ -362,7 +363,7 @@ TEST_F(StudioFeaturesTest, TheMaskIsSavedWithTheProjectReloadedAndUsedByTheRuns)
   EXPECT_FALSE(ok);
   EXPECT_TRUE(window_->lastError().contains(QString::fromStdString(project_file + ":")))
       << window_->lastError().toStdString();
-  EXPECT_TRUE(window_->lastError().contains("map.mask 'mask.yaml'")) << window_->lastError().toStdString();
+  EXPECT_TRUE(window_->lastError().contains("map.mask 'mask_edited.yaml'")) << window_->lastError().toStdString();
   EXPECT_TRUE(window_->hasProject());
   DismissMessages();
   // Without the hash (a project written by hand, or before the hashes) a
@@ -377,11 +378,11 @@ TEST_F(StudioFeaturesTest, TheMaskIsSavedWithTheProjectReloadedAndUsedByTheRuns)
   }
   testing::WriteText(project_file, unhashed);
   Open();
-  EXPECT_TRUE(window_->lastError().contains("mask.yaml")) << window_->lastError().toStdString();
+  EXPECT_TRUE(window_->lastError().contains("mask_edited.yaml")) << window_->lastError().toStdString();
   const auto& cells = window_->workspace()->mask.cells();
   EXPECT_TRUE(std::all_of(cells.begin(), cells.end(), [](std::int8_t v) { return v < 50; }));
   DismissMessages();
-  fs::remove(fs::path(Dir()) / "mask.yaml");
+  fs::remove(fs::path(Dir()) / "mask_edited.yaml");
 }
 
 TEST_F(StudioFeaturesTest, CameraKeyframesAreALayerAndClickingOneShowsItsFrame) {

@@ -185,11 +185,11 @@ TEST_F(StudioWindowTest, PaintedWallUndoesRedoesAndSurvivesSaveAndReopen) {
   doc->undoStack()->redo();
   EXPECT_EQ(window_->workspace()->map, painted);
   view->setTool(MapView::Tool::kPan);
-  ASSERT_TRUE(window_->saveProject().ok());
+  ASSERT_TRUE(window_->saveProject({}, StudioWindow::ProjectFileChange::kUpdate).ok());
   EXPECT_FALSE(doc->isModified());
   // One commit: the project file names and hashes the parts it was saved with.
   const std::string saved = *ReadFileToString(tmp_->File("dynamic-corridor/project.yaml"));
-  EXPECT_NE(saved.find("file: map.yaml"), std::string::npos) << saved;
+  EXPECT_NE(saved.find("file: map_edited.yaml"), std::string::npos) << saved;
   EXPECT_NE(saved.find("file_sha256:"), std::string::npos) << saved;
   const double edit_gap = watch.Stop();
   const double edit_wall = watch.max_wall_gap_ms();

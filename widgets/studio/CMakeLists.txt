@@ -4,6 +4,7 @@
 locstudio_add_library(studio
   SOURCES
     workspace.cpp
+    workspace_save.cpp
     batch_command.cpp
     keyframes.cpp
     run_job.cpp

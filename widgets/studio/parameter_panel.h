@@ -83,6 +83,12 @@ class ParameterPanel : public QWidget {
   // user set. The built-in names cannot be overwritten (returns false).
   bool saveSet(const QString& name);
   bool loadSet(const QString& name);
+  // Whether the values or seeds differ from the current set's (its label
+  // has '*'): unsaved parameter edits.
+  bool isModified() const { return currentSetLabel().endsWith('*'); }
+  // The current values and seeds become the "project" set, made current
+  // (Save wrote them into the project file).
+  void markProjectSaved() { storeSet("project"); }
   QStringList setNames() const;
   // One line per differing value: "amcl.amcl.laser_z_hit: 0.9 | 0.8" (and
   // "seed amcl: 1 | 7").

@@ -7,7 +7,6 @@
 #include "engine/core/config_io.h"
 #include "engine/project/mask.h"
 #include "engine/project/pipeline_run.h"
-#include "engine/project/project_save.h"
 #include "engine/sim/scenario.h"
 
 namespace locstudio {
@@ -78,6 +77,7 @@ Expected<Workspace> OpenSession(Project project, std::shared_ptr<const Localizer
   ws.mask = EmptyMask(ws.map);
   ws.gt_points = session->gt_points();
   ws.keyframes = SelectKeyframes(*ws.log, session->ground_truth());
+  MarkSaved(&ws);
   return ws;
 }
 
@@ -143,7 +143,7 @@ void LoadStudioFiles(Workspace* ws, std::vector<std::string>* warnings) {
   if (fs::exists(mask_path, ec)) {
     auto mask = ReadMask(mask_path, ws->map);
     if (mask.ok())
-      ws->mask = std::move(*mask);
+      ws->mask = ws->saved_mask = std::move(*mask);
     else
       warnings->push_back("mask not loaded: " + mask.status().message());
   }
@@ -159,27 +159,6 @@ Status SaveMask(const Workspace& ws) {
   std::error_code ec;
   if (MaskedCellCount(ws.mask) == 0 && !fs::exists(path, ec)) return Status::Ok();
   return WriteMask(path, ws.mask);
-}
-
-Status SaveProject(Workspace& ws, const std::string& map_yaml, const std::string& gt_csv) {
-  if (!ws.project) return InvalidArgument("no project file to save: the workspace was not opened from one");
-  ProjectParts parts;
-  parts.map_yaml = FinalPartPath(map_yaml);
-  parts.map = &ws.map;
-  parts.map_metadata = ws.map_metadata;
-  const std::string mask_path = MaskPath(ws);
-  std::error_code ec;
-  if (MaskedCellCount(ws.mask) > 0 || fs::exists(mask_path, ec)) {
-    parts.mask_yaml = FinalPartPath(mask_path);  // the mask as committed may be staged (a killed save)
-    parts.mask = &ws.mask;
-  }
-  if (!gt_csv.empty()) {
-    parts.gt_csv = FinalPartPath(gt_csv);
-    parts.gt_points = &ws.gt_points;
-  }
-  LS_RETURN_IF_ERROR(SaveProjectWithParts(ws.project.get(), ws.project_file, parts));
-  ws.map_path = parts.map_yaml;
-  return Status::Ok();
 }
 
 Expected<Workspace> OpenWorkspace(const std::string& path, std::shared_ptr<const LocalizerRegistry> registry,

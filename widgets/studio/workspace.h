@@ -25,6 +25,7 @@
 #include "engine/core/trajectory.h"
 #include "engine/io/map_server.h"
 #include "engine/project/parameter_sets.h"
+#include "engine/project/project_edit.h"
 #include "engine/project/session.h"
 #include "maps/occupancy_grid.h"
 #include "widgets/studio/keyframes.h"
@@ -50,6 +51,13 @@ struct Workspace {
   // hashes); null otherwise.
   std::shared_ptr<Project> project;
   std::string project_file;
+  // The parts as last saved (or opened): a Save writes only the parts that
+  // differ from these (MarkSaved).
+  OccupancyGrid saved_map, saved_mask;
+  std::vector<GroundTruthPoint> saved_gt_points;
+  // Files this workspace's Saves wrote (absolute): a later Save may write
+  // them again without asking.
+  std::vector<std::string> written_files;
 
   const Trajectory& ground_truth() const { return session->ground_truth(); }
   const std::vector<PersonTrack>& people() const { return session->people(); }
@@ -76,6 +84,43 @@ Expected<Workspace> OpenLogAndMap(const std::string& log_path, const std::string
 // ws.map_path name what was saved. A kill at any instant leaves the project
 // as it was or as saved, never a mix.
 Status SaveProject(Workspace& ws, const std::string& map_yaml, const std::string& gt_csv);
+
+// What the studio's Save of a project writes. Save never overwrites a file
+// silently: each part edited since the last save (map, mask, GT points)
+// goes to a file of its own beside the project — map_edited.yaml (+ .pgm),
+// mask_edited.yaml (+ .pgm), gt_points.csv, numbered (_2, _3, ...) past
+// files that exist already and were not written by this workspace — and
+// the project file changes only when the user agrees (update_project):
+//  * update_project: a part the project names in a file of an earlier Save
+//    (its name starts as above) is saved over it; the project file is
+//    edited in place (engine/project/project_edit.h) to name and hash the
+//    parts and to hold `pipelines` (params and seeds), in one commit
+//    (SaveProjectWithParts);
+//  * else: the parts go to files the project does not name, and the
+//    project file stays byte for byte.
+struct SavePlan {
+  bool update_project = false;
+  std::string map_yaml, mask_yaml, gt_csv;  // absolute; empty: the part is not written
+  std::vector<std::string> written;         // the files written, in order (map YAML and PGM, ...)
+  std::vector<std::string> replaced;        // of those, the ones that exist now
+  std::vector<PipelineSpec> pipelines;      // update_project: the pipelines as saved; empty: as they are
+  std::vector<ProjectKeyChange> changes;    // update_project: what the project file changes (hashes as placeholders)
+  bool empty() const { return written.empty() && changes.empty(); }
+};
+// `map_yaml`: where the map goes when it is written (Save Map As); empty:
+// as above. `pipelines`: the values to save into the project file (the
+// parameter panel's), empty for none.
+Expected<SavePlan> PlanSave(const Workspace& ws, bool update_project, const std::vector<PipelineSpec>& pipelines = {},
+                            const std::string& map_yaml = "");
+// Carries the plan out; afterwards the saved parts are the workspace's
+// baseline (MarkSaved), and with update_project ws.project and ws.map_path
+// name what was saved.
+Status SaveProject(Workspace& ws, const SavePlan& plan);
+// The parts as they are now become the baseline of the next Save.
+void MarkSaved(Workspace* ws);
+// Writes pipeline `spec` of the workspace (an amcl pipeline) with its
+// parameters as a nav2 amcl params file (engine/io/nav2_params.h).
+Status ExportNav2Params(const Workspace& ws, const PipelineSpec& spec, const std::string& path);
 
 // The folder of the studio's own files: the project's folder (for a preset
 // or a log + map: the preset's or the map's folder).
