@@ -263,7 +263,8 @@ void StudioWindow::buildMenus() {
     const QString p = QFileDialog::getSaveFileName(this, tr("Export as nav2 params"), "amcl_params.yaml",
                                                    tr("nav2 params YAML (*.yaml)"));
     if (p.isEmpty()) return;
-    if (Status s = exportNav2Params(p); !s.ok()) showError(tr("Export as nav2 params"), QString::fromStdString(s.message()));
+    if (Status s = exportNav2Params(p); !s.ok())
+      showError(tr("Export as nav2 params"), QString::fromStdString(s.message()));
   });
   nav2->setObjectName("export_nav2");
   for (QAction* a : {save, save_as, save_set, nav2}) {

@@ -56,7 +56,8 @@ QString StudioWindow::defaultProjectPath() {
 }
 
 bool StudioWindow::hasUnsavedEdits() const {
-  return ws_ != nullptr && (doc_->isModified() || params_->isModified());  // map, mask and GT points share the undo stack
+  return ws_ != nullptr &&
+         (doc_->isModified() || params_->isModified());  // map, mask and GT points share the undo stack
 }
 
 void StudioWindow::updateModified() { setWindowModified(hasUnsavedEdits()); }
@@ -212,8 +213,9 @@ StudioWindow::ProjectFileChange StudioWindow::askProjectChange(const SavePlan& p
   for (const ProjectKeyChange& c : plan.changes) keys << "  " + QString::fromStdString(DescribeChange(c));
   QMessageBox box(QMessageBox::Question, tr("Save"), {}, QMessageBox::Cancel, this);
   box.setObjectName("project_change");
-  box.setText(files.isEmpty() ? tr("Update %1 with the parameters?").arg(project)
-                              : tr("Save writes the edits to:\n%1\n\nUpdate %2 to use them?").arg(files.join('\n'), project));
+  box.setText(files.isEmpty()
+                  ? tr("Update %1 with the parameters?").arg(project)
+                  : tr("Save writes the edits to:\n%1\n\nUpdate %2 to use them?").arg(files.join('\n'), project));
   box.setInformativeText(tr("Only these keys of %1 change; its comments and other lines stay as they are:\n%2\n\n"
                             "Keep %1: the edits go to new files only and %1 stays byte for byte.")
                              .arg(project, keys.join('\n')));
@@ -245,7 +247,8 @@ Status StudioWindow::saveProject(const QString& map_yaml_path, ProjectFileChange
       for (const std::string& name : params_->pipelines()) specs.push_back(params_->spec(name));
     }
     LS_ASSIGN_OR_RETURN(SavePlan plan, PlanSave(*ws_, true, specs, map_yaml_path.toStdString()));
-    if (change == ProjectFileChange::kAsk) change = plan.changes.empty() ? ProjectFileChange::kUpdate : askProjectChange(plan);
+    if (change == ProjectFileChange::kAsk)
+      change = plan.changes.empty() ? ProjectFileChange::kUpdate : askProjectChange(plan);
     if (change == ProjectFileChange::kAsk) return Cancelled("save cancelled");
     if (change == ProjectFileChange::kKeep) {
       LS_ASSIGN_OR_RETURN(plan, PlanSave(*ws_, false, {}, map_yaml_path.toStdString()));
@@ -254,8 +257,9 @@ Status StudioWindow::saveProject(const QString& map_yaml_path, ProjectFileChange
     if (plan.update_project && !specs.empty()) params_->markProjectSaved();
     QStringList files;
     for (const std::string& f : plan.written) files << QString::fromStdString(f);
-    logMessage(plan.update_project ? tr("saved %1 and %2").arg(files.join(", "), QString::fromStdString(ws_->project_file))
-                                   : tr("saved %1; %2 unchanged").arg(files.join(", "), QString::fromStdString(ws_->project_file)));
+    logMessage(plan.update_project
+                   ? tr("saved %1 and %2").arg(files.join(", "), QString::fromStdString(ws_->project_file))
+                   : tr("saved %1; %2 unchanged").arg(files.join(", "), QString::fromStdString(ws_->project_file)));
   }
   doc_->markSaved(ws_->map_path);
   autosave_dirty_ = false;
@@ -275,8 +279,8 @@ bool StudioWindow::saveParametersAsSet(const QString& name) {
   QString set = name;
   if (set.isEmpty()) {
     bool ok = false;
-    set = QInputDialog::getText(this, tr("Save parameter set"), tr("Save the parameters as the set:"), QLineEdit::Normal,
-                                tr("set %1").arg(params_->setNames().size()), &ok)
+    set = QInputDialog::getText(this, tr("Save parameter set"), tr("Save the parameters as the set:"),
+                                QLineEdit::Normal, tr("set %1").arg(params_->setNames().size()), &ok)
               .trimmed();
     if (!ok || set.isEmpty()) return false;
   }

@@ -16,17 +16,17 @@ constexpr std::size_t kNone = std::string::npos;
 struct Node {
   enum Kind { kNull, kScalar, kBlockMap, kBlockSeq, kFlowMap, kOpaque } kind = kNull;
   std::string key;
-  int line = -1;                 // the line of the key or dash (block)
-  int col = 0;                   // the key's column (block)
-  bool on_dash_line = false;     // a block key sharing its line with '- '
-  bool in_flow = false;          // an entry of a flow mapping
-  std::size_t entry_begin = 0;   // flow entry: from its key ...
-  std::size_t entry_end = 0;     // ... to the end of its value
-  std::size_t value_begin = 0;   // scalar: its span; null: just after ':'; flow mapping: '{' ...
-  std::size_t value_end = 0;     // ... and after '}'
-  std::size_t comment = kNone;   // block line: where the comment after the value starts
-  int child_indent = -1;         // block mapping or sequence: the children's column
-  int last_line = -1;            // the last line of the node's content
+  int line = -1;                // the line of the key or dash (block)
+  int col = 0;                  // the key's column (block)
+  bool on_dash_line = false;    // a block key sharing its line with '- '
+  bool in_flow = false;         // an entry of a flow mapping
+  std::size_t entry_begin = 0;  // flow entry: from its key ...
+  std::size_t entry_end = 0;    // ... to the end of its value
+  std::size_t value_begin = 0;  // scalar: its span; null: just after ':'; flow mapping: '{' ...
+  std::size_t value_end = 0;    // ... and after '}'
+  std::size_t comment = kNone;  // block line: where the comment after the value starts
+  int child_indent = -1;        // block mapping or sequence: the children's column
+  int last_line = -1;           // the last line of the node's content
   std::vector<Node> children;
 };
 
@@ -179,7 +179,8 @@ class Reader {
       logical_.push_back({l, static_cast<int>(p - begin), true});
       p = SkipSpaces(t_, p + 1, end);
     }
-    if (p < end && t_[p] != '#' && CommentStart(t_, p, end) > p) logical_.push_back({l, static_cast<int>(p - begin), false});
+    if (p < end && t_[p] != '#' && CommentStart(t_, p, end) > p)
+      logical_.push_back({l, static_cast<int>(p - begin), false});
   }
 
   std::size_t Offset(const Logical& g) const { return LineBegin(g.line) + static_cast<std::size_t>(g.col); }

@@ -107,15 +107,14 @@ Status ParamEdits(const YAML::Node& root, const std::string& file, std::string_v
     std::vector<Leaf> before;
     const YAML::Node params = pipelines[i].IsMap() ? pipelines[i]["params"] : YAML::Node();
     if (params && params.IsMap()) {
-      LS_RETURN_IF_ERROR(ForEachYamlKey(params, file, where,
-                                        [&](const YAML::Node&, const std::string& section, const YAML::Node& sv) {
-                                          return ForEachYamlLeaf(sv, file, where + "." + section,
-                                                                 [&](const YAML::Node&, const std::string& key,
-                                                                     const YAML::Node& v) {
-                                                                   before.push_back({section, key, v.Scalar()});
-                                                                   return Status::Ok();
-                                                                 });
-                                        }));
+      LS_RETURN_IF_ERROR(
+          ForEachYamlKey(params, file, where, [&](const YAML::Node&, const std::string& section, const YAML::Node& sv) {
+            return ForEachYamlLeaf(sv, file, where + "." + section,
+                                   [&](const YAML::Node&, const std::string& key, const YAML::Node& v) {
+                                     before.push_back({section, key, v.Scalar()});
+                                     return Status::Ok();
+                                   });
+          }));
     }
     const auto change = [&](const std::string& section, const std::string& key, const std::string& b,
                             const std::string& a) {

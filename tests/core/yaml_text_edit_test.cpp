@@ -79,8 +79,9 @@ TEST(YamlTextEdit, FlowMappingsAreEditedInsideTheirBraces) {
   YamlPath path{{"pipelines"}, YamlStep::Item(0), {"seed"}};
   EXPECT_NE(Edited(kProject, path, "7").find("  - {name: mcl, pipeline: mcl, seed: 7}\n"), std::string::npos);
   path = {{"pipelines"}, YamlStep::Item(0), {"params"}, {"mcl"}, {"particles"}};
-  EXPECT_NE(Edited(kProject, path, "900").find("  - {name: mcl, pipeline: mcl, seed: 1, params: {mcl: {particles: 900}}}\n"),
-            std::string::npos);
+  EXPECT_NE(
+      Edited(kProject, path, "900").find("  - {name: mcl, pipeline: mcl, seed: 1, params: {mcl: {particles: 900}}}\n"),
+      std::string::npos);
   EXPECT_EQ(Edited("a: {}\n", Keys({"a", "b"}), "1"), "a: {b: 1}\n");
   EXPECT_EQ(Edited("a: {b: {c: 1}}  # x\n", Keys({"a", "b", "c"}), "22"), "a: {b: {c: 22}}  # x\n");
   EXPECT_EQ(Edited(kProject, Keys({"report", "map_height"}), "500").substr(std::string(kProject).find("report")),

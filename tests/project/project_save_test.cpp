@@ -251,7 +251,9 @@ TEST(ProjectSave, TheProjectFileKeepsItsCommentsAndWithoutAnUpdateStaysByteForBy
   parts.update_project_file = true;
   ASSERT_TRUE(SaveProjectWithParts(&*p, file, parts).ok());
   const std::string text = *ReadFileToString(file);
-  EXPECT_EQ(text.rfind("# my notes\nname: saved\ninput:\n  log: run.log\nmap:\n  file: map_edited.yaml\n  file_sha256: ", 0), 0u)
+  EXPECT_EQ(
+      text.rfind("# my notes\nname: saved\ninput:\n  log: run.log\nmap:\n  file: map_edited.yaml\n  file_sha256: ", 0),
+      0u)
       << text;
   EXPECT_NE(text.find("\nground_truth_points: {file: gt_points.csv}\n"), std::string::npos) << text;
   EXPECT_NE(text.find("# the end\n"), std::string::npos) << text;

@@ -117,7 +117,7 @@ TEST_F(StudioEditActionsTest, SaveIsDisabledUntilAProjectIsOpen) {
   ASSERT_FALSE(window_->hasProject());
   QAction *save = nullptr, *save_as = nullptr;  // File > Save and Save As, by their menu texts
   for (QAction* a : window_->findChildren<QAction*>()) {
-    if (a->text() == "&Save map and GT points") save = a;
+    if (a->text() == QString::fromUtf8("&Save map, GT points and parameters…")) save = a;
     if (a->text() == QString::fromUtf8("Save map &as…")) save_as = a;
   }
   ASSERT_NE(save, nullptr);

@@ -176,7 +176,7 @@ TEST_F(StudioSaveTest, DecliningTheProjectChangeLeavesProjectYamlAndTheBundledMa
   // project names, nor any file it did not write itself.
   testing::WriteText((dir_ / "map_edited_2.yaml").string(), "mine\n");
   window_->document()->paint(MapLayer::kMap, {window_->workspace()->map.width() * 10 + 10}, OccupancyGrid::kOccupied,
-                              "dot");
+                             "dot");
   DialogClicker again("keep_project");
   Save();
   ASSERT_TRUE(again.clicked());
@@ -204,8 +204,8 @@ TEST_F(StudioSaveTest, ConfirmedTheProjectKeepsItsCommentsAndOtherLinesAndReopen
     if (std::find(after.begin(), after.end(), l) == after.end()) gone.push_back(l);
   for (const auto& l : after)
     if (std::find(before.begin(), before.end(), l) == before.end()) added.push_back(l);
-  EXPECT_EQ(gone, (std::vector<std::string>{"  build: ground_truth     # mapped from the simulated scans at the true poses",
-                                            "  every: 10"}))
+  EXPECT_EQ(gone, (std::vector<std::string>{
+                      "  build: ground_truth     # mapped from the simulated scans at the true poses", "  every: 10"}))
       << saved;
   ASSERT_EQ(added.size(), 4u) << saved;
   EXPECT_EQ(added[0], "  file: map_edited.yaml");
@@ -226,7 +226,7 @@ TEST_F(StudioSaveTest, ConfirmedTheProjectKeepsItsCommentsAndOtherLinesAndReopen
   EXPECT_EQ(window_->gtModel()->rowCount(), points);
   // A further edit, confirmed, goes over the project's own map_edited.yaml (staged, one commit).
   window_->document()->paint(MapLayer::kMap, {window_->workspace()->map.width() * 10 + 10}, OccupancyGrid::kOccupied,
-                              "dot");
+                             "dot");
   const OccupancyGrid dotted = window_->workspace()->map;
   DialogClicker over("update_project");
   Save();

@@ -236,6 +236,11 @@ TEST_F(StudioWindowTest, ChangingAThresholdRerunsInTheBackgroundWithNewMetrics) 
               watch.max_wall_gap_ms(), previous->metrics.ate_rmse_m, fresh->metrics.ate_rmse_m);
   RecordProperty("rerun_max_gap_ms", std::to_string(gap));
   EXPECT_LT(gap, kMaxGapMs);
+  // The edited value is an unsaved edit: back to the project's, so the
+  // tests after this one open projects without the unsaved-edits question.
+  EXPECT_TRUE(window_->isWindowModified());
+  ASSERT_TRUE(params->loadSet("project"));
+  EXPECT_FALSE(window_->hasUnsavedEdits());
 }
 
 TEST_F(StudioWindowTest, AFailedRunIsARowAndCancelSaysWhatItCancelled) {
@@ -296,11 +301,11 @@ TEST_F(StudioWindowTest, AMixedProjectIsRefusedNamingTheProjectFile) {
   const std::string file = (mixed / "project.yaml").string();
   ASSERT_NE(ReadFileToString(file)->find("file_sha256:"), std::string::npos);
   OccupancyGrid other(20, 10, 0.1, Pose2(), OccupancyGrid::kFree);
-  ASSERT_TRUE(WriteMapServerMap((mixed / "map.yaml").string(), other).ok());
+  ASSERT_TRUE(WriteMapServerMap((mixed / "map_edited.yaml").string(), other).ok());
   auto ws = OpenWorkspace(mixed.string(), window_->workspace()->session->shared_registry());
   ASSERT_FALSE(ws.ok());
   EXPECT_NE(ws.status().message().find(file + ":"), std::string::npos) << ws.status().message();
-  EXPECT_NE(ws.status().message().find("map.file 'map.yaml' is not the file this project was saved with"),
+  EXPECT_NE(ws.status().message().find("map.file 'map_edited.yaml' is not the file this project was saved with"),
             std::string::npos)
       << ws.status().message();
 }

@@ -38,7 +38,9 @@ struct PartName {
   std::string named;  // absolute; empty when the project names none
 };
 
-std::string ImageOf(const std::string& yaml) { return (fs::path(yaml).parent_path() / fs::path(yaml).stem()).string() + ".pgm"; }
+std::string ImageOf(const std::string& yaml) {
+  return (fs::path(yaml).parent_path() / fs::path(yaml).stem()).string() + ".pgm";
+}
 
 // Where a part goes (see SavePlan in workspace.h).
 std::string Target(const Workspace& ws, const PartName& part, const std::set<std::string>& named, bool update) {
@@ -58,7 +60,7 @@ std::string Target(const Workspace& ws, const PartName& part, const std::set<std
   }
 }
 
-// The project as the plan would commit it, with "<SHA-256 of the new file>" for the hashes to come.
+// The project as the plan would commit it, with placeholders for the hashes to come.
 Project Planned(const Workspace& ws, const SavePlan& plan) {
   Project next = *ws.project;
   const std::string dir = Normal(StudioDir(ws));
