@@ -15,5 +15,6 @@ locstudio_add_library(core
     yaml_emit.cpp
     yaml_keys.cpp
     yaml_text_edit.cpp
+    yaml_text_tree.cpp
   DEPS Eigen3::Eigen
   PRIVATE_DEPS yaml-cpp PkgConfig::NETTLE)

@@ -1,4 +1,5 @@
-// The studio's Save (SaveProject, as StudioWindow::saveProject calls it) of
+// The studio's Save (PlanSave + SaveProject, as StudioWindow::saveProject
+// calls them when the user agrees to update project.yaml) of
 // an edited project over an older one, SIGKILLed in a forked child right
 // after each of its renames in turn. After every kill the project opens in
 // the studio (OpenWorkspace + LoadStudioFiles, no warning) as the old
@@ -92,8 +93,10 @@ Status EditAndSave(const fs::path& dir, const Version& v) {
   ws.map = v.map;
   ws.mask = v.mask;
   ws.gt_points = v.gt;
-  ws.project->pipelines[0].Set("amcl", "max_particles", v.particles);
-  return SaveProject(ws, ws.map_path, (dir / "gt_points.csv").string());
+  std::vector<PipelineSpec> pipelines = ws.project->pipelines;
+  pipelines[0].Set("amcl", "max_particles", v.particles);
+  LS_ASSIGN_OR_RETURN(const SavePlan plan, PlanSave(ws, /*update_project=*/true, pipelines));
+  return SaveProject(ws, plan);
 }
 
 bool KilledAfter(long n, const std::function<Status()>& save) {

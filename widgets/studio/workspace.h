@@ -76,15 +76,6 @@ Expected<Workspace> OpenLogAndMap(const std::string& log_path, const std::string
                                   std::shared_ptr<const LocalizerRegistry> registry, const ProgressFn& progress = {},
                                   const CancelToken& cancel = {});
 
-// Saves a workspace opened from a project file as one commit
-// (SaveProjectWithParts, engine/project/project_save.h): the map to
-// `map_yaml`, the mask (MaskPath; when any cell is masked or the file
-// exists), the GT points to `gt_csv` (empty: not written) and last the
-// project file naming and hashing them. Afterwards ws.project and
-// ws.map_path name what was saved. A kill at any instant leaves the project
-// as it was or as saved, never a mix.
-Status SaveProject(Workspace& ws, const std::string& map_yaml, const std::string& gt_csv);
-
 // What the studio's Save of a project writes. Save never overwrites a file
 // silently: each part edited since the last save (map, mask, GT points)
 // goes to a file of its own beside the project — map_edited.yaml (+ .pgm),
@@ -114,7 +105,8 @@ Expected<SavePlan> PlanSave(const Workspace& ws, bool update_project, const std:
                             const std::string& map_yaml = "");
 // Carries the plan out; afterwards the saved parts are the workspace's
 // baseline (MarkSaved), and with update_project ws.project and ws.map_path
-// name what was saved.
+// name what was saved. A kill at any instant leaves the project as it was
+// or as saved, never a mix (test_studio_workspace_save).
 Status SaveProject(Workspace& ws, const SavePlan& plan);
 // The parts as they are now become the baseline of the next Save.
 void MarkSaved(Workspace* ws);

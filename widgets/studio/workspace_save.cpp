@@ -170,28 +170,6 @@ Status SaveProject(Workspace& ws, const SavePlan& plan) {
   return Status::Ok();
 }
 
-Status SaveProject(Workspace& ws, const std::string& map_yaml, const std::string& gt_csv) {
-  if (!ws.project) return InvalidArgument("no project file to save: the workspace was not opened from one");
-  ProjectParts parts;
-  parts.map_yaml = FinalPartPath(map_yaml);
-  parts.map = &ws.map;
-  parts.map_metadata = ws.map_metadata;
-  const std::string mask_path = MaskPath(ws);
-  std::error_code ec;
-  if (MaskedCellCount(ws.mask) > 0 || fs::exists(mask_path, ec)) {
-    parts.mask_yaml = FinalPartPath(mask_path);  // the mask as committed may be staged (a killed save)
-    parts.mask = &ws.mask;
-  }
-  if (!gt_csv.empty()) {
-    parts.gt_csv = FinalPartPath(gt_csv);
-    parts.gt_points = &ws.gt_points;
-  }
-  LS_RETURN_IF_ERROR(SaveProjectWithParts(ws.project.get(), ws.project_file, parts));
-  ws.map_path = parts.map_yaml;
-  MarkSaved(&ws);
-  return Status::Ok();
-}
-
 Status ExportNav2Params(const Workspace& ws, const PipelineSpec& spec, const std::string& path) {
   if (spec.pipeline != "amcl") {
     return InvalidArgument(spec.name + " is a " + spec.pipeline + " pipeline; nav2 params are amcl's");
