@@ -247,6 +247,12 @@ Status StudioWindow::saveProject(const QString& map_yaml_path, ProjectFileChange
       for (const std::string& name : params_->pipelines()) specs.push_back(params_->spec(name));
     }
     LS_ASSIGN_OR_RETURN(SavePlan plan, PlanSave(*ws_, true, specs, map_yaml_path.toStdString()));
+    if (plan.empty()) {
+      logMessage(tr("nothing to save: the map, mask, GT points and parameters are as saved"));
+      doc_->markSaved(ws_->map_path);
+      updateModified();
+      return Status::Ok();
+    }
     if (change == ProjectFileChange::kAsk)
       change = plan.changes.empty() ? ProjectFileChange::kUpdate : askProjectChange(plan);
     if (change == ProjectFileChange::kAsk) return Cancelled("save cancelled");

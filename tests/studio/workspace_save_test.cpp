@@ -118,22 +118,28 @@ TEST(WorkspaceSave, AnEditedProjectIsTheOldOrTheNewAfterAKillAfterEveryRename) {
   WriteLegacyProject(dir, old_v);
   ASSERT_EQ(Open(dir, old_v, new_v), "old");
   int trials = 0, olds = 0, news = 0;
-  for (long n = 1; n < 60; ++n) {
-    fs::remove_all(dir);
-    WriteLegacyProject(dir, old_v);
-    if (n % 2 == 0) {  // over a project saved with hashes, too
-      ASSERT_TRUE(EditAndSave(dir, old_v).ok());
+  const Version mid_v = MakeVersion(4);
+  for (const bool hashed : {false, true}) {
+    for (long n = 1; n < 60; ++n) {
+      fs::remove_all(dir);
+      WriteLegacyProject(dir, old_v);
+      if (hashed) {  // over a project saved with hashes, its parts in the files of earlier Saves
+        ASSERT_TRUE(EditAndSave(dir, mid_v).ok());
+        ASSERT_TRUE(EditAndSave(dir, old_v).ok());
+        ASSERT_EQ(Open(dir, old_v, new_v), "old");
+      }
+      if (!KilledAfter(n, [&] { return EditAndSave(dir, new_v); })) break;
+      ++trials;
+      const std::string opened = Open(dir, old_v, new_v);
+      olds += opened == "old";
+      news += opened == "new";
+      EXPECT_TRUE(opened == "old" || opened == "new")
+          << (hashed ? "hashed, " : "legacy, ") << "kill after rename " << n << ": " << opened;
+      // Saving again from what opened completes the save.
+      RemoveStaleStaging(dir.string());
+      ASSERT_TRUE(EditAndSave(dir, new_v).ok()) << "after kill " << n;
+      EXPECT_EQ(Open(dir, old_v, new_v), "new") << "after kill " << n;
     }
-    if (!KilledAfter(n, [&] { return EditAndSave(dir, new_v); })) break;
-    ++trials;
-    const std::string opened = Open(dir, old_v, new_v);
-    olds += opened == "old";
-    news += opened == "new";
-    EXPECT_TRUE(opened == "old" || opened == "new") << "kill after rename " << n << ": " << opened;
-    // Saving again from what opened completes the save.
-    RemoveStaleStaging(dir.string());
-    ASSERT_TRUE(EditAndSave(dir, new_v).ok()) << "after kill " << n;
-    EXPECT_EQ(Open(dir, old_v, new_v), "new") << "after kill " << n;
   }
   EXPECT_GE(trials, 16);
   EXPECT_GT(olds, 0);
