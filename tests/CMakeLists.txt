@@ -1,8 +1,8 @@
-add_library(locstudio_testing STATIC testing/test_data.cpp testing/mutations.cpp)
+add_library(locstudio_testing STATIC testing/test_data.cpp testing/mutations.cpp testing/kill.cpp)
 add_library(locstudio::testing ALIAS locstudio_testing)
 target_include_directories(locstudio_testing PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(locstudio_testing PRIVATE LOCSTUDIO_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
-target_link_libraries(locstudio_testing PUBLIC GTest::gtest)
+target_link_libraries(locstudio_testing PUBLIC GTest::gtest locstudio::core)
 locstudio_apply_warnings(locstudio_testing)
 locstudio_apply_sanitizers(locstudio_testing)
 

@@ -6,8 +6,6 @@
 // naming the project file and the line of the hash.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <algorithm>
@@ -20,6 +18,7 @@
 #include "engine/project/project_save.h"
 #include "engine/project/session.h"
 #include "tests/testing/registry.h"
+#include "tests/testing/kill.h"
 #include "tests/testing/test_data.h"
 
 namespace locstudio {
@@ -105,18 +104,6 @@ std::string Open(const fs::path& dir, const Version& old_v, const Version& new_v
   return "mixed";
 }
 
-bool KilledAfter(long n, const std::function<Status()>& save) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    KillAfterRenameForTesting(n);
-    ::_exit(save().ok() ? 0 : 1);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  EXPECT_TRUE(WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) == 0)) << "rename " << n;
-  return WIFSIGNALED(status);
-}
-
 std::vector<std::string> Staged(const fs::path& dir) {
   std::vector<std::string> out;
   for (const auto& e : fs::directory_iterator(dir)) {
@@ -157,7 +144,7 @@ TEST(ProjectSave, ProjectIsTheOldOrTheNewAfterAKillAfterEveryRename) {
   for (long n = 1; n < 60; ++n) {
     fs::remove_all(dir);
     WriteLegacyProject(dir, old_v);
-    if (!KilledAfter(n, [&] { return SaveVersion(dir, new_v); })) break;
+    if (!testing::KilledAfter(n, [&] { return SaveVersion(dir, new_v); })) break;
     ++trials;
     const std::string opened = Open(dir, old_v, new_v);
     olds += opened == "old";

@@ -19,6 +19,7 @@
 #include "engine/core/published_output.h"
 #include "engine/project/parameter_sets.h"
 #include "engine/report/run_store.h"
+#include "tests/testing/kill.h"
 #include "tests/testing/test_data.h"
 
 namespace locstudio {
@@ -46,20 +47,6 @@ std::vector<std::string> Leftovers(const fs::path& dir) {
   return out;
 }
 
-// Runs `save` in a child killed after its nth rename; true when the kill
-// came (false: the save completed first).
-bool KilledAfter(long n, const std::function<Status()>& save) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    KillAfterRenameForTesting(n);
-    ::_exit(save().ok() ? 0 : 1);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  EXPECT_TRUE(WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) == 0));
-  return WIFSIGNALED(status);
-}
-
 PipelineRun MakeRun(const std::string& name, int poses, bool lost_track) {
   PipelineRun run;
   run.spec.name = name;
@@ -84,7 +71,7 @@ TEST(StoreKill, StoredRunIsTheOldOrTheNewAfterEveryKill) {
   for (long n = 1; n < 50; ++n) {
     fs::remove_all(root / "runs");
     ASSERT_TRUE(SaveRun(work.string(), old_run, "key-old").ok());
-    if (!KilledAfter(n, [&] { return SaveRun(work.string(), new_run, "key-new"); })) break;
+    if (!testing::KilledAfter(n, [&] { return SaveRun(work.string(), new_run, "key-new"); })) break;
     ++trials;
     const auto tree = Tree(work);
     olds += tree == old_tree;
@@ -115,7 +102,7 @@ TEST(StoreKill, ParameterSetsAreTheOldOrTheNewAfterEveryKill) {
   const std::string new_text = *ReadFileToString(path);
   // Kills after the one rename, then at random moments of a child that
   // saves the two versions in turn.
-  EXPECT_TRUE(KilledAfter(1, [&] { return WriteParameterSets(path, old_sets); }));
+  EXPECT_TRUE(testing::KilledAfter(1, [&] { return WriteParameterSets(path, old_sets); }));
   EXPECT_EQ(*ReadFileToString(path), old_text);
   std::mt19937 rng(3);
   int leftovers = 0;

@@ -9,8 +9,6 @@
 // the project file refuses it.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -21,6 +19,7 @@
 #include "engine/io/gt_points_io.h"
 #include "engine/pipeline/default_registry.h"
 #include "engine/project/mask.h"
+#include "tests/testing/kill.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/workspace.h"
 
@@ -99,18 +98,6 @@ Status EditAndSave(const fs::path& dir, const Version& v) {
   return SaveProject(ws, plan);
 }
 
-bool KilledAfter(long n, const std::function<Status()>& save) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    KillAfterRenameForTesting(n);
-    ::_exit(save().ok() ? 0 : 1);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  EXPECT_TRUE(WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) == 0)) << "rename " << n;
-  return WIFSIGNALED(status);
-}
-
 TEST(WorkspaceSave, AnEditedProjectIsTheOldOrTheNewAfterAKillAfterEveryRename) {
   testing::TempDir tmp;
   const fs::path dir = fs::path(tmp.path()) / "box";
@@ -128,7 +115,7 @@ TEST(WorkspaceSave, AnEditedProjectIsTheOldOrTheNewAfterAKillAfterEveryRename) {
         ASSERT_TRUE(EditAndSave(dir, old_v).ok());
         ASSERT_EQ(Open(dir, old_v, new_v), "old");
       }
-      if (!KilledAfter(n, [&] { return EditAndSave(dir, new_v); })) break;
+      if (!testing::KilledAfter(n, [&] { return EditAndSave(dir, new_v); })) break;
       ++trials;
       const std::string opened = Open(dir, old_v, new_v);
       olds += opened == "old";
