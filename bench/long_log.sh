@@ -9,6 +9,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${1:-$root/build}/bin/locstudio-batch"
 work="${2:-$(mktemp -d /tmp/locstudio-long-log.XXXXXX)}"
+mkdir -p "$work"
 scenario="$root/projects/static-corridor/scenario.yaml"
 map="$root/projects/static-corridor/map.yaml"
 [[ -x /usr/bin/time ]] || { echo "needs /usr/bin/time (Debian package 'time')" >&2; exit 1; }
