@@ -12,6 +12,7 @@ namespace {
 class LidarOdomFactory : public LocalizerFactory {
  public:
   std::vector<ConfigView> Parameters() override { return {Bind("lidar_odom", config_)}; }
+  Status Validate() const override { return ValidateConfig(config_, "lidar_odom"); }
   Expected<std::unique_ptr<Localizer>> Create(std::shared_ptr<const OccupancyGrid> /*map*/,
                                               std::uint64_t /*seed*/) override {
     LS_RETURN_IF_ERROR(ValidateConfig(config_, "lidar_odom"));

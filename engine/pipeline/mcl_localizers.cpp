@@ -159,6 +159,11 @@ class ParticleFilterFactory : public LocalizerFactory {
     return {ConfigView(name_, std::move(fields))};
   }
 
+  Status Validate() const override {
+    LS_RETURN_IF_ERROR(ValidateConfig(config_, name_));
+    return ValidateConfig(motion_, name_);
+  }
+
   Expected<std::unique_ptr<Localizer>> Create(std::shared_ptr<const OccupancyGrid> map, std::uint64_t seed) override {
     if (map == nullptr) return InvalidArgument(name_ + ": needs a map");
     LS_RETURN_IF_ERROR(ValidateConfig(motion_, name_));

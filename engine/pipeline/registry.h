@@ -25,6 +25,10 @@ class LocalizerFactory {
   virtual ~LocalizerFactory() = default;
   // Views onto this factory's config instances, editable in place.
   virtual std::vector<ConfigView> Parameters() = 0;
+  // The checks Create makes on the parameters (ranges and the cross-field
+  // ones, e.g. amcl.min_particles <= max_particles), without building: for
+  // the studio's panel, which flags an inconsistent set before a run.
+  virtual Status Validate() const { return Status::Ok(); }
   // Validates the parameters and builds the localizer. `map` may be null for
   // localizers that need none (LiDAR odometry). `seed` seeds the run's Rng.
   virtual Expected<std::unique_ptr<Localizer>> Create(std::shared_ptr<const OccupancyGrid> map, std::uint64_t seed) = 0;

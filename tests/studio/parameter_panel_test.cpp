@@ -47,6 +47,31 @@ TEST(ParameterPanel, OutOfRangeValueShowsAMessageAndIsNotApplied) {
   EXPECT_EQ(panel.currentSetLabel(), "project*");
 }
 
+TEST(ParameterPanel, ABrokenRuleBetweenFieldsIsFlaggedOnBothFields) {
+  DefaultPanel panel;
+  QSignalSpy changed(&panel, &ParameterPanel::parametersChanged);
+  // In range on its own (min 1), but below amcl.min_particles (500).
+  const QString message = panel.setValue("amcl", "amcl.max_particles", "300");
+  EXPECT_TRUE(message.contains("min_particles: must not exceed max_particles")) << message.toStdString();
+  EXPECT_EQ(panel.value("amcl", "amcl.max_particles"), "300");  // applied: the user fixes the other field next
+  EXPECT_EQ(changed.count(), 1);  // the re-run goes ahead and fails as a row (studio_window_test)
+  // Both fields are red with the message.
+  int flagged = 0;
+  for (QLabel* label : panel.findChildren<QLabel*>()) {
+    if (!label->isHidden() && label->text().contains("must not exceed")) ++flagged;
+  }
+  EXPECT_EQ(flagged, 2);
+  // Fixing the other field clears both and starts the run.
+  EXPECT_TRUE(panel.setValue("amcl", "amcl.min_particles", "100").isEmpty());
+  EXPECT_EQ(changed.count(), 2);
+  flagged = 0;
+  for (QLabel* label : panel.findChildren<QLabel*>()) {
+    if (!label->isHidden() && label->text().contains("must not exceed")) ++flagged;
+  }
+  EXPECT_EQ(flagged, 0);
+  EXPECT_EQ(panel.assignments("amcl"), (std::vector<std::string>{"amcl.min_particles=100", "amcl.max_particles=300"}));
+}
+
 TEST(ParameterPanel, SavedSetsLoadBackAndCompare) {
   DefaultPanel panel;
   ASSERT_TRUE(panel.setValue("amcl", "amcl.max_particles", "1500").isEmpty());

@@ -249,8 +249,9 @@ TEST_F(StudioWindowTest, AFailedRunIsARowAndCancelSaysWhatItCancelled) {
   RunsModel* runs = window_->runsModel();
   ParameterPanel* params = window_->parameterPanel();
   const int before = runs->rowCount();
-  // Within max_particles' range, below min_particles: the run fails, as a row.
-  ASSERT_TRUE(params->setValue("amcl", "amcl.max_particles", "300").isEmpty());
+  // Within max_particles' range, below min_particles: the panel flags it
+  // and the run fails, as a row.
+  ASSERT_TRUE(params->setValue("amcl", "amcl.max_particles", "300").contains("must not exceed max_particles"));
   ASSERT_TRUE(testing::WaitUntil([&] { return runs->rowCount() == before + 1 && !window_->runManager()->isBusy(); }));
   const RunRecord* failed = runs->runAt(before);
   ASSERT_NE(failed, nullptr);

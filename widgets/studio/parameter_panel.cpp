@@ -45,6 +45,7 @@ struct ParameterPanel::Row {
   QLabel* error = nullptr;
   std::vector<QWidget*> widgets;  // everything shown in the row, for the filter
   QString search_text;
+  bool inconsistent = false;  // flagged by the pipeline's cross-field check, not by its own value
 };
 
 namespace {
@@ -326,7 +327,38 @@ void ParameterPanel::applyRow(Row& row, const QString& text) {
   row.error->hide();
   row.editor->setStyleSheet("");
   showRowValue(row);
+  // A value in range may still break a rule between fields (amcl's
+  // min_particles <= max_particles): flagged here on both fields. The value
+  // stays applied (the user fixes the other field next) and the re-run goes
+  // ahead, so its failure is a row in the runs table as well.
+  checkPipeline(*row.pipeline, &row);
   if (view.GetText(*row.field) != before) emit parametersChanged();
+}
+
+bool ParameterPanel::checkPipeline(Pipeline& p, Row* edited) {
+  for (auto& r : rows_) {
+    if (r->pipeline != &p || !r->inconsistent) continue;
+    r->inconsistent = false;
+    r->error->hide();
+    r->editor->setStyleSheet("");
+  }
+  const Status s = p.factory->Validate();
+  if (s.ok()) return true;
+  // The message names the field first: "amcl.min_particles: must not exceed ...".
+  const std::string& m = s.message();
+  const std::string key = m.substr(0, m.find(':'));
+  const QString text = QString::fromStdString(m) + tr(" — fix it or the run fails");
+  const auto flag = [&](Row& r) {
+    r.inconsistent = true;
+    r.error->setText(text);
+    r.error->show();
+    r.editor->setStyleSheet("border: 1px solid #c0392b");
+  };
+  for (auto& r : rows_) {
+    if (r->pipeline == &p && p.views[r->view].section() + "." + r->field->info->key == key) flag(*r);
+  }
+  if (edited != nullptr) flag(*edited);
+  return false;
 }
 
 void ParameterPanel::showCommonSeed() {
@@ -418,6 +450,7 @@ void ParameterPanel::resetAll() {
     (void)row->pipeline->views[row->view].SetFromText(row->field->info->key, row->default_text);
     row->error->hide();
     row->editor->setStyleSheet("");
+    row->inconsistent = false;
     showRowValue(*row);
   }
 }

@@ -109,6 +109,9 @@ class ParameterPanel : public QWidget {
   void buildBlocks();
   void addRows(Pipeline& p, int* r);
   void applyRow(Row& row, const QString& text);
+  // Runs the pipeline's cross-field checks; on a failure flags the field the
+  // message names and `edited`. True when the values are consistent.
+  bool checkPipeline(Pipeline& p, Row* edited);
   void showRowValue(Row& row);
   void showCommonSeed();
   ParameterSet currentValues(const QString& name) const;
