@@ -110,15 +110,16 @@ Status Session::LoadInput(const SessionOptions& options, const ProgressFn& progr
     world_grid_ = std::move(sim.world_grid);
     info_.simulate_s = SecondsSince(t0);
     info_.log_source = "simulated from " + project_.input.simulate;
-  } else if (options.stream_log) {
-    ReportProgress(progress, 0.0, "reading log");
-    LS_ASSIGN_OR_RETURN(source_, OpenLogSource(project_.Resolve(project_.input.log)));
-    if (const SensorLog* held = source_->InMemory()) log_ = std::shared_ptr<const SensorLog>(source_, held);
-    info_.log_source = project_.input.log;
   } else {
     ReportProgress(progress, 0.0, "reading log");
-    LS_ASSIGN_OR_RETURN(SensorLog log, LoadSensorLog(project_.Resolve(project_.input.log)));
-    log_ = std::make_shared<const SensorLog>(std::move(log));
+    const std::string path = project_.Resolve(project_.input.log);
+    if (options.stream_log) {
+      LS_ASSIGN_OR_RETURN(source_, OpenLogSource(path));
+      if (const SensorLog* held = source_->InMemory()) log_ = std::shared_ptr<const SensorLog>(source_, held);
+    } else {
+      LS_ASSIGN_OR_RETURN(SensorLog log, LoadSensorLog(path));
+      log_ = std::make_shared<const SensorLog>(std::move(log));
+    }
     info_.log_source = project_.input.log;
   }
   if (!source_) source_ = InMemoryLogSource(log_);

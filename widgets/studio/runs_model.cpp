@@ -141,18 +141,23 @@ int RunsModel::rowCount(const QModelIndex& parent) const {
 }
 int RunsModel::columnCount(const QModelIndex& parent) const { return parent.isValid() ? 0 : kColumns; }
 
+QVariant RunsModel::IdentityData(const RunRecord& r, int column) {
+  switch (column) {
+    case kId: return r.id;
+    case kPipeline: return QString::fromStdString(r.pipeline);
+    case kSet: return QString::fromStdString(r.parameter_set);
+    case kSeed: return QString::fromStdString(SeedText(r));
+    case kMap: return QString::fromStdString(r.map_revision);
+    default: return {};
+  }
+}
+
 QVariant RunsModel::FailedData(const RunRecord& r, int column, int role) {
   if (role == Qt::DisplayRole) {
-    switch (column) {
-      case kId: return r.id;
-      case kPipeline: return QString::fromStdString(r.pipeline);
-      case kSet: return QString::fromStdString(r.parameter_set);
-      case kSeed: return QString::fromStdString(SeedText(r));
-      case kMap: return QString::fromStdString(r.map_revision);
-      case kAte: return tr("failed");
-      case kDiff: return QString::fromStdString(r.error);
-      default: return {};
-    }
+    if (QVariant id = IdentityData(r, column); id.isValid()) return id;
+    if (column == kAte) return tr("failed");
+    if (column == kDiff) return QString::fromStdString(r.error);
+    return {};
   }
   if (role == Qt::ForegroundRole) return QBrush(QColor(0xc0392b));
   if (role == Qt::ToolTipRole) return QString::fromStdString(r.error);
@@ -171,12 +176,8 @@ QVariant RunsModel::displayData(const RunRecord& r, const RunRecord* ref, int co
     if (ref == nullptr) return {};
     return Delta(r.metrics.*m->member * m->scale, ref->metrics.*m->member * m->scale, m->decimals);
   }
+  if (QVariant id = IdentityData(r, column); id.isValid()) return id;
   switch (column) {
-    case kId: return r.id;
-    case kPipeline: return QString::fromStdString(r.pipeline);
-    case kSet: return QString::fromStdString(r.parameter_set);
-    case kSeed: return QString::fromStdString(SeedText(r));
-    case kMap: return QString::fromStdString(r.map_revision);
     case kUpdateMs: return Num(r.metrics.update_median_ms, 2);
     case kWall: return Num(r.metrics.wall_s, 2);
     case kDiff:

@@ -70,6 +70,8 @@ class RunsModel : public QAbstractTableModel {
   QVariant headerData(int section, Qt::Orientation orientation, int role) const override;
 
  private:
+  // The columns that name a run (id, pipeline, set, seed, map); invalid for the others.
+  static QVariant IdentityData(const RunRecord& r, int column);
   // A failed run's row: its pipeline, set and seed, "failed" and the error.
   static QVariant FailedData(const RunRecord& r, int column, int role);
   QVariant displayData(const RunRecord& r, const RunRecord* ref, int column) const;
