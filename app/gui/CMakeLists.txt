@@ -3,6 +3,7 @@
 add_library(locstudio_gui_app STATIC
   studio_window.cpp
   studio_window_project.cpp
+  studio_window_report.cpp
   recovery_store.cpp
   new_project_dialog.cpp)
 add_library(locstudio::gui_app ALIAS locstudio_gui_app)

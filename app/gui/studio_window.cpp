@@ -195,6 +195,7 @@ StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
 }
 
 StudioWindow::~StudioWindow() {
+  stopReport();
   // Children outlive the members: stop their signals reaching this window.
   doc_->undoStack()->disconnect(this);
   doc_->disconnect(this);
@@ -270,7 +271,9 @@ void StudioWindow::buildMenus() {
       showError(tr("Export as nav2 params"), QString::fromStdString(s.message()));
   });
   nav2->setObjectName("export_nav2");
-  for (QAction* a : {save, save_as, save_set, nav2}) {
+  QAction* report = file->addAction(tr("Export &report…"), this, [this] { (void)exportReport(); });
+  report->setObjectName("export_report");
+  for (QAction* a : {save, save_as, save_set, nav2, report}) {
     a->setEnabled(false);
     save_actions_.push_back(a);
   }

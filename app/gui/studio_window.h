@@ -9,10 +9,12 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <QMainWindow>
 
+#include "engine/core/progress.h"
 #include "engine/core/status.h"
 
 class QAction;
@@ -95,6 +97,12 @@ class StudioWindow : public QMainWindow {
   // Runs each ticked pipeline's current parameters over `seeds` seeds (its
   // seed and the next ones), as one row of mean ± std (Run > Run over N seeds…).
   void runOverSeeds(int seeds);
+  // Writes the batch tool's HTML report of the runs shown (displayedRuns:
+  // their results as they stand, the map as edited, the current GT points)
+  // into `out_dir` (asked for when empty) on a worker; reportExported()
+  // says when it is written. False when nothing was started.
+  bool exportReport(const QString& out_dir = {});
+  bool isExportingReport() const { return report_thread_.joinable(); }
   void autosaveNow();
   // When the recovery folder holds edits: asks (or, with ask = false, just
   // accepts), reopens their project and re-applies them as one undoable edit.
@@ -123,6 +131,8 @@ class StudioWindow : public QMainWindow {
 
  signals:
   void projectOpened(bool ok, const QString& message);
+  // An export finished: ok with the path of index.html, or the error.
+  void reportExported(bool ok, const QString& message);
 
  protected:
   void closeEvent(QCloseEvent* event) override;
@@ -150,6 +160,7 @@ class StudioWindow : public QMainWindow {
   void onGtPointsChanged();
   void refreshViews();
   void refreshScene();
+  void stopReport();  // cancels a report being written and waits for it
 
   std::shared_ptr<const LocalizerRegistry> registry_;  // one for every session the window opens
   std::unique_ptr<Workspace> ws_;
@@ -182,6 +193,8 @@ class StudioWindow : public QMainWindow {
   bool autosave_dirty_ = false;
   QString last_error_;
   QString last_log_line_;
+  std::thread report_thread_;  // File > Export report… (studio_window_report.cpp)
+  CancelToken report_cancel_;
 };
 
 }  // namespace locstudio

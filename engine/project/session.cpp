@@ -224,6 +224,27 @@ Expected<GtPointsResult> Session::EvaluateGtPoints(const Trajectory& estimate,
   return ComputeGtPointErrors(points, estimate, project_.evaluation);
 }
 
+Expected<std::unique_ptr<Session>> Session::Derive(SessionDerivation d) const {
+  std::unique_ptr<Session> s(new Session());
+  s->project_ = project_;
+  s->project_.pipelines = std::move(d.pipelines);
+  LS_RETURN_IF_ERROR(s->project_.Validate(*registry_));
+  s->info_ = info_;
+  s->registry_ = registry_;
+  s->log_ = log_;
+  s->source_ = source_;
+  s->ground_truth_ = ground_truth_;
+  s->world_grid_ = world_grid_;
+  s->map_ = d.map ? std::move(d.map) : map_;
+  s->run_map_ = d.run_map ? std::move(d.run_map) : (s->map_ == map_ ? run_map_ : s->map_);
+  s->mask_ = mask_;
+  s->gt_points_ = d.gt_points ? std::move(*d.gt_points) : gt_points_;
+  s->people_ = people_;
+  if (!d.map_source.empty()) s->info_.map_source = std::move(d.map_source);
+  s->results_.resize(s->project_.pipelines.size());
+  return s;
+}
+
 std::shared_ptr<const PipelineRun> Session::Result(std::size_t index) const {
   return index < results_.size() ? results_[index] : nullptr;
 }

@@ -79,6 +79,17 @@ struct RunOverrides {
   const std::vector<GroundTruthPoint>* gt_points = nullptr;
 };
 
+// What a derived session (Session::Derive) takes instead of its base's:
+// the studio's report of its current runs names them, the edited map and
+// the edited GT points here.
+struct SessionDerivation {
+  std::vector<PipelineSpec> pipelines;                     // replace the project's (each name unique)
+  std::shared_ptr<const OccupancyGrid> map;                // the map as edited; null: the base's
+  std::shared_ptr<const OccupancyGrid> run_map;            // the map the runs used (mask applied); null: `map`
+  std::optional<std::vector<GroundTruthPoint>> gt_points;  // nullopt: the base's
+  std::string map_source;                                  // info().map_source; empty: the base's
+};
+
 class Session {
  public:
   static Expected<std::unique_ptr<Session>> Open(Project project, std::shared_ptr<const LocalizerRegistry> registry,
@@ -122,6 +133,11 @@ class Session {
   // (the project's evaluation settings); for points edited after a run.
   Expected<GtPointsResult> EvaluateGtPoints(const Trajectory& estimate,
                                             const std::vector<GroundTruthPoint>& points) const;
+
+  // A session on the same log, ground truth and people with `d`'s
+  // pipelines, map and points, and no kept results; cheap (the log is
+  // shared, not copied). Validates the pipelines against the registry.
+  Expected<std::unique_ptr<Session>> Derive(SessionDerivation d) const;
 
   // The kept result of pipeline `index`, or null.
   std::shared_ptr<const PipelineRun> Result(std::size_t index) const;

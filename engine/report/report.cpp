@@ -200,27 +200,32 @@ Expected<ReportRuns> RunOrReuse(Session& session, const Manifest& manifest, cons
     if (cancel.cancelled()) return Cancelled();
     const PipelineSpec& spec = session.project().pipelines[i];
     const std::string run_dir = writer.Path("runs/" + spec.name);
-    if (request.reuse && TryReuse(session, i, run_dir, manifest.run_keys[i], r)) {
+    std::shared_ptr<const PipelineRun> run = session.Result(i);
+    if (run != nullptr) {
+      ++summary.runs_kept;  // run by the caller (the studio's runs)
+    } else if (request.reuse && TryReuse(session, i, run_dir, manifest.run_keys[i], r)) {
       ++summary.runs_reused;
       continue;
+    } else {
+      const double lo = static_cast<double>(i) / static_cast<double>(n);
+      const double hi = static_cast<double>(i + 1) / static_cast<double>(n);
+      ProgressFn sub;
+      if (progress) sub = [&](double f, std::string_view) { progress(0.8 * (lo + (hi - lo) * f), spec.name); };
+      auto executed = session.RunPipeline(i, sub, cancel);
+      if (!executed.ok()) {
+        if (executed.status().code() == StatusCode::kCancelled) return executed.status();
+        r.errors[i] = executed.status().message();
+        continue;
+      }
+      run = *executed;
+      ++summary.runs_executed;
     }
-    const double lo = static_cast<double>(i) / static_cast<double>(n);
-    const double hi = static_cast<double>(i + 1) / static_cast<double>(n);
-    ProgressFn sub;
-    if (progress) sub = [&](double f, std::string_view) { progress(0.8 * (lo + (hi - lo) * f), spec.name); };
-    auto run = session.RunPipeline(i, sub, cancel);
-    if (!run.ok()) {
-      if (run.status().code() == StatusCode::kCancelled) return run.status();
-      r.errors[i] = run.status().message();
-      continue;
-    }
-    r.kept[i] = *run;
-    ++summary.runs_executed;
-    LS_RETURN_IF_ERROR(SaveRun(run_dir, **run, manifest.run_keys[i]));
+    r.kept[i] = run;
+    LS_RETURN_IF_ERROR(SaveRun(run_dir, *run, manifest.run_keys[i]));
     for (const char* f : {"trajectory.tum", "diagnostics.csv", "params.yaml", "run.json"}) {
       writer.Note("runs/" + spec.name + "/" + f);
     }
-    if ((*run)->lost_track) writer.Note("runs/" + spec.name + "/lost_track.csv");
+    if (run->lost_track) writer.Note("runs/" + spec.name + "/lost_track.csv");
   }
   summary.lost_track = LostTrackLines(session.project(), r.kept);
   r.runs.resize(n);

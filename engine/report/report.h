@@ -52,6 +52,7 @@ struct ReportSummary {
   std::vector<std::string> files;  // every file written, relative to out_dir
   std::size_t runs_executed = 0;
   std::size_t runs_reused = 0;
+  std::size_t runs_kept = 0;  // results the session already held (WriteSessionReport), not run again
   bool compared = false;
   std::vector<std::string> regressions;  // accuracy metrics worse than regression_pct
   std::vector<std::string> lost_track;   // LostTrackSummary lines of every run
@@ -67,7 +68,9 @@ Expected<ReportSummary> WriteProjectReport(const std::string& project_path,
                                            const plots::PlotRenderer& plot_renderer, const ReportRequest& request,
                                            const ProgressFn& progress = {}, const CancelToken& cancel = {});
 
-// The same on an open session (its kept results are used and filled in).
+// The same on an open session: a pipeline whose result the session holds
+// (Session::Result, e.g. the studio's runs on a Session::Derive) is
+// reported as it is, the others are run (or reused) and kept.
 Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& project_path,
                                            const plots::PlotRenderer& plot_renderer, const ReportRequest& request,
                                            const ProgressFn& progress = {}, const CancelToken& cancel = {});

@@ -65,3 +65,7 @@ locstudio_add_studio_test(workspace_save SOURCES workspace_save_test.cpp DEPS lo
 # The pinned baseline, Δ and parameter-diff columns, the map edit a run
 # used, re-runs drawn while comparing, Compare… by value, runs over seeds.
 locstudio_add_studio_test(compare XVFB SOURCES studio_compare_test.cpp DEPS locstudio::gui_app)
+
+# File > Export report…: the shown runs as they stand, the points as edited.
+locstudio_add_studio_test(report_export XVFB SOURCES studio_report_export_test.cpp
+                          DEPS locstudio::gui_app nlohmann_json::nlohmann_json)

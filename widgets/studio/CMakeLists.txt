@@ -10,6 +10,7 @@ locstudio_add_library(studio
     run_job.cpp
     run_compare.cpp
     seed_group.cpp
+    report_export.cpp
     map_tools.cpp
     scene_composer.cpp
     map_document.cpp
@@ -26,7 +27,7 @@ locstudio_add_library(studio
     camera_panel.cpp
     layers_panel.cpp
   DEPS
-    locstudio::project locstudio::pipeline locstudio::eval locstudio::io locstudio::sim locstudio::render locstudio::plots
+    locstudio::project locstudio::pipeline locstudio::eval locstudio::io locstudio::sim locstudio::render locstudio::report locstudio::plots
     Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts
   PRIVATE_DEPS yaml-cpp)
 set_target_properties(locstudio_studio PROPERTIES AUTOMOC ON)
