@@ -70,9 +70,9 @@ bool StudioWindow::exportReport(const QString& out_dir) {
   }
   QString dir = out_dir;
   if (dir.isEmpty()) {
-    const std::filesystem::path beside =
-        ws_->project_file.empty() ? std::filesystem::path("report")
-                                  : std::filesystem::path(ws_->project_file).parent_path() / "studio-report";
+    const std::filesystem::path beside = ws_->project_file.empty()
+                                             ? std::filesystem::path("report")
+                                             : std::filesystem::path(ws_->project_file).parent_path() / "studio-report";
     dir = QFileDialog::getSaveFileName(this, tr("Export report to folder"), QString::fromStdString(beside.string()),
                                        tr("Report folder (*)"));
     if (dir.isEmpty()) return false;
@@ -96,8 +96,9 @@ bool StudioWindow::exportReport(const QString& out_dir) {
   report_cancel_ = CancelToken();
   auto plots = std::make_shared<GuiThreadPlotRenderer>(std::shared_ptr<plots::QtPlotRenderer>(std::move(*renderer)),
                                                        report_cancel_);
-  logMessage(tr("writing the report of %n run(s) to %1", nullptr, static_cast<int>((*session)->project().pipelines.size()))
-                 .arg(dir));
+  logMessage(
+      tr("writing the report of %n run(s) to %1", nullptr, static_cast<int>((*session)->project().pipelines.size()))
+          .arg(dir));
   std::shared_ptr<Session> report_session(std::move(*session));
   const std::string project_file = ws_->project_file;
   const CancelToken cancel = report_cancel_;
@@ -114,8 +115,8 @@ bool StudioWindow::exportReport(const QString& out_dir) {
     };
     auto summary = WriteSessionReport(*report_session, project_file, *plots, report, progress, cancel);
     const bool ok = summary.ok();
-    const QString message = ok ? QString::fromStdString(summary->index_html)
-                               : QString::fromStdString(summary.status().message());
+    const QString message =
+        ok ? QString::fromStdString(summary->index_html) : QString::fromStdString(summary.status().message());
     QMetaObject::invokeMethod(
         this,
         [this, ok, message] {

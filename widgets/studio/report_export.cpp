@@ -50,7 +50,8 @@ Expected<std::unique_ptr<Session>> ReportSessionOf(const Workspace& ws, const Re
   d.run_map = request.run_map;
   d.gt_points = ws.gt_points;
   const std::string base_source = ws.session->info().map_source;
-  if (request.map_revision != "original") d.map_source = base_source + ", edited in the studio (" + request.map_revision + ")";
+  if (request.map_revision != "original")
+    d.map_source = base_source + ", edited in the studio (" + request.map_revision + ")";
   LS_ASSIGN_OR_RETURN(std::unique_ptr<Session> session, ws.session->Derive(std::move(d)));
   for (std::size_t i = 0; i < reported.size(); ++i) session->SetResult(i, reported[i].run);
   return session;

@@ -28,10 +28,10 @@ struct Workspace;
 
 struct ReportExport {
   std::string out_dir;
-  std::vector<const RunRecord*> runs;           // the runs to report; those without a result are left out
-  std::shared_ptr<const OccupancyGrid> map;     // the map as edited; null: the session's
-  std::shared_ptr<const OccupancyGrid> run_map; // with the mask applied; null: `map`
-  std::string map_revision = "original";        // MapDocument::revisionLabel of `map`
+  std::vector<const RunRecord*> runs;            // the runs to report; those without a result are left out
+  std::shared_ptr<const OccupancyGrid> map;      // the map as edited; null: the session's
+  std::shared_ptr<const OccupancyGrid> run_map;  // with the mask applied; null: `map`
+  std::string map_revision = "original";         // MapDocument::revisionLabel of `map`
 };
 
 // The report's pipeline name of a run (a seed of a run over seeds: `seed`).
