@@ -6,6 +6,7 @@ locstudio_add_library(eval
     rpe.cpp
     tum_compat.cpp
     gt_points.cpp
+    nearest_pass.cpp
     eval_report.cpp
     odometry_check.cpp
   DEPS locstudio::core locstudio::sensors

@@ -5,6 +5,7 @@ locstudio_add_test(eval
     evaluation_test.cpp
     rpe_test.cpp
     gt_points_test.cpp
+    nearest_pass_test.cpp
     eval_report_test.cpp
     tum_reference_test.cpp
     odometry_check_test.cpp
