@@ -91,15 +91,11 @@ StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
                            : tr("x %1 m  y %2 m  (outside the map)").arg(x, 0, 'f', 2).arg(y, 0, 'f', 2));
   });
   connect(map_, &MapView::renderFailed, this, [this](const QString& m) { showError(tr("Map view"), m); });
+  // Timed from the nearest pass of the panel's reference (the cursor only without one).
   connect(map_, &MapView::gtPointPlaced, this, [this](double x, double y, double yaw, bool has_yaw) {
-    GroundTruthPoint p;
-    p.stamp = timeline_->cursor();
-    p.x_m = x;
-    p.y_m = y;
-    p.yaw_rad = yaw;
-    p.has_yaw = has_yaw;
-    gt_model_->addPoint(p);
+    gt_model_->placePoint(x, y, yaw, has_yaw, timeline_->cursor());
   });
+  gt_panel_->setRunsModel(runs_model_);  // the runs a point can be timed from
   auto apply_tool = [this] {
     map_->setTool(layers_->tool());
     map_->setPaint(layers_->paintLayer(), layers_->paintValue(), layers_->brushRadius());

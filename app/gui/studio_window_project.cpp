@@ -27,6 +27,7 @@
 #include "engine/project/project.h"
 #include "widgets/studio/camera_panel.h"
 #include "widgets/studio/gt_points_model.h"
+#include "widgets/studio/gt_points_panel.h"
 #include "widgets/studio/map_document.h"
 #include "widgets/studio/map_view.h"
 #include "widgets/studio/parameter_panel.h"
@@ -172,6 +173,7 @@ void StudioWindow::adoptWorkspace(std::unique_ptr<Workspace> ws, const QString& 
   *cache_ = OccupancyGridCache();
   doc_->reset(&ws_->map, &ws_->mask, ws_->map_path, ws_->map_metadata);
   gt_model_->reset(&ws_->gt_points, ws_->StartStamp());
+  gt_panel_->setGroundTruth(std::shared_ptr<const Trajectory>(ws_->session, &ws_->session->ground_truth()));
   // The parameter panel starts from the project's pipelines: their names,
   // parameters, seeds and initial poses.
   const QString problems = params_->setPipelines(ws_->session->shared_registry(), ws_->pipelines());

@@ -316,7 +316,8 @@ TEST_F(StudioFeaturesTest, GtPointEditsUndoWithCtrlZAndPointsDragOnTheMap) {
   ASSERT_TRUE(model->setData(model->index(n0, GtPointsModel::kTime), "16.5", Qt::EditRole));
   EXPECT_EQ(ws.gt_points.back().stamp, ws.StartStamp() + SecondsToStamp(16.5));
   QTest::keyClick(view, Qt::Key_Z, Qt::ControlModifier);
-  EXPECT_EQ(ws.gt_points.back().stamp, t);
+  EXPECT_EQ(ws.gt_points.back().stamp, placed.stamp) << "the time of the truth's nearest pass";
+  EXPECT_NEAR(StampToSeconds(placed.stamp - t), 0.0, 0.05);
   EXPECT_FALSE(window_->runManager()->isBusy()) << "GT-point edits re-evaluate, they do not re-run";
   Record("GT point edits, drags and undo", watch);
 }

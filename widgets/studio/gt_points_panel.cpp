@@ -1,7 +1,10 @@
 #include "widgets/studio/gt_points_panel.h"
 
+#include <algorithm>
 #include <cmath>
 
+#include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -14,6 +17,7 @@
 #include "engine/io/gt_points_io.h"
 #include "widgets/studio/gt_points_model.h"
 #include "widgets/studio/run_job.h"
+#include "widgets/studio/runs_model.h"
 
 namespace locstudio {
 
@@ -23,6 +27,11 @@ QString Metric(double v, int decimals = 3) {
   return std::isfinite(v) ? QString::number(v, 'f', decimals) : QStringLiteral("–");
 }
 
+// A run as the runs table and the RMSE table name it: "amcl #3".
+QString RunLabel(const RunRecord& r) { return QString::fromStdString(r.pipeline) + " #" + QString::number(r.id); }
+
+bool HasTrajectory(const RunRecord& r) { return r.result && !r.result->trajectory.empty(); }
+
 }  // namespace
 
 GtPointsPanel::GtPointsPanel(GtPointsModel* model, QWidget* parent)
@@ -31,12 +40,16 @@ GtPointsPanel::GtPointsPanel(GtPointsModel* model, QWidget* parent)
       table_(new QTableView(this)),
       rmse_(new QTableWidget(this)),
       place_(new QPushButton(tr("Place on map"), this)),
+      reference_(new QComboBox(this)),
+      far_(new QDoubleSpinBox(this)),
+      pass_heading_(new QPushButton(tr("Use pass heading"), this)),
       status_(new QLabel(this)) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 4, 4, 4);
   auto* buttons = new QHBoxLayout;
   place_->setCheckable(true);
-  place_->setToolTip(tr("Click on the map to place a point at the timeline time; drag to give it a heading"));
+  place_->setToolTip(
+      tr("Click on the map to place a point, timed from the nearest pass of the reference; drag to give it a heading"));
   auto* bind = new QPushButton(tr("Bind to cursor"), this);
   bind->setToolTip(tr("Set the selected points' time to the timeline cursor"));
   auto* del = new QPushButton(tr("Delete"), this);
@@ -45,6 +58,28 @@ GtPointsPanel::GtPointsPanel(GtPointsModel* model, QWidget* parent)
   for (QPushButton* b : {place_, bind, del, imp, exp}) buttons->addWidget(b);
   buttons->addStretch();
   layout->addLayout(buttons);
+  auto* timing = new QHBoxLayout;
+  reference_->setObjectName("gt_reference");
+  reference_->setToolTip(tr("New and moved points take the time of this trajectory's nearest pass"));
+  reference_->setSizeAdjustPolicy(QComboBox::AdjustToContents);
+  far_->setObjectName("gt_far_threshold");
+  far_->setRange(0.05, 50.0);
+  far_->setSingleStep(0.25);
+  far_->setDecimals(2);
+  far_->setSuffix(tr(" m"));
+  far_->setValue(model_->farThreshold());
+  far_->setToolTip(tr("Flag a point farther than this from every pass of the reference"));
+  pass_heading_->setObjectName("use_pass_heading");
+  pass_heading_->setToolTip(
+      tr("Give the selected points the reference's heading at their nearest pass (a point's heading is otherwise "
+         "what you measured: none until dragged or typed)"));
+  timing->addWidget(new QLabel(tr("Time from"), this));
+  timing->addWidget(reference_);
+  timing->addWidget(new QLabel(tr("flag beyond"), this));
+  timing->addWidget(far_);
+  timing->addWidget(pass_heading_);
+  timing->addStretch();
+  layout->addLayout(timing);
   table_->setModel(model_);
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
@@ -82,6 +117,76 @@ GtPointsPanel::GtPointsPanel(GtPointsModel* model, QWidget* parent)
     status_->setStyleSheet("color: #c0392b");
   });
   connect(model_, &GtPointsModel::pointsChanged, this, [this] { status_->clear(); });
+  connect(model_, &GtPointsModel::message, this, &GtPointsPanel::message);
+  connect(reference_, &QComboBox::currentIndexChanged, this, [this] {
+    picked_id_ = reference_->currentData().toInt();  // refreshReferences blocks this: a pick by the user
+    applyReference();
+  });
+  connect(far_, &QDoubleSpinBox::valueChanged, model_, &GtPointsModel::setFarThreshold);
+  connect(pass_heading_, &QPushButton::clicked, this, [this] { model_->usePassHeading(selectedRows()); });
+  refreshReferences();
+}
+
+void GtPointsPanel::setGroundTruth(std::shared_ptr<const Trajectory> ground_truth) {
+  ground_truth_ = std::move(ground_truth);
+  picked_id_ = -1;
+  refreshReferences();
+}
+
+void GtPointsPanel::setRunsModel(const RunsModel* runs) {
+  if (runs_) runs_->disconnect(this);
+  runs_ = runs;
+  if (runs_) {
+    connect(runs_, &QAbstractItemModel::rowsInserted, this, &GtPointsPanel::refreshReferences);
+    connect(runs_, &QAbstractItemModel::modelReset, this, &GtPointsPanel::refreshReferences);
+    connect(runs_, &QAbstractItemModel::headerDataChanged, this, &GtPointsPanel::refreshReferences);  // the baseline
+  }
+  refreshReferences();
+}
+
+int GtPointsPanel::defaultReferenceId() const {
+  if (ground_truth_ && !ground_truth_->empty()) return 0;
+  if (!runs_) return -1;
+  if (const RunRecord* b = runs_->baseline(); b && HasTrajectory(*b)) return b->id;
+  for (auto it = runs_->runs().rbegin(); it != runs_->runs().rend(); ++it) {
+    if (HasTrajectory(**it)) return (*it)->id;
+  }
+  return -1;
+}
+
+void GtPointsPanel::refreshReferences() {
+  {
+    const QSignalBlocker block(reference_);
+    reference_->clear();
+    if (ground_truth_ && !ground_truth_->empty()) reference_->addItem(tr("ground truth"), 0);
+    if (runs_) {
+      for (const auto& r : runs_->runs()) {
+        if (HasTrajectory(*r)) reference_->addItem(RunLabel(*r), r->id);
+      }
+    }
+    if (reference_->count() == 0) reference_->addItem(tr("none: the cursor time"), -1);
+    int at = picked_id_ >= 0 ? reference_->findData(picked_id_) : -1;
+    if (at < 0) {
+      picked_id_ = -1;  // nothing picked, or the pick is gone: the default
+      at = std::max(0, reference_->findData(defaultReferenceId()));
+    }
+    reference_->setCurrentIndex(at);
+  }
+  applyReference();
+}
+
+void GtPointsPanel::applyReference() {
+  const int id = reference_->currentData().toInt();
+  if (id == 0) {
+    model_->setReference(ground_truth_, tr("ground truth"));
+    return;
+  }
+  const RunRecord* run = runs_ && id > 0 ? runs_->runAt(runs_->rowOfId(id)) : nullptr;
+  if (run == nullptr || !HasTrajectory(*run)) {
+    model_->setReference(nullptr, {});
+    return;
+  }
+  model_->setReference(std::shared_ptr<const Trajectory>(run->result, &run->result->trajectory), RunLabel(*run));
 }
 
 void GtPointsPanel::setRuns(const std::vector<const RunRecord*>& runs) {
@@ -89,7 +194,7 @@ void GtPointsPanel::setRuns(const std::vector<const RunRecord*>& runs) {
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunRecord& r = *runs[i];
     const GtPointsResult* gt = r.gt_points ? &*r.gt_points : nullptr;
-    const QStringList cells = {QString::fromStdString(r.pipeline) + " #" + QString::number(r.id),
+    const QStringList cells = {RunLabel(r),
                                gt ? QString("%1/%2").arg(gt->matched).arg(gt->points.size()) : "0",
                                gt ? Metric(gt->rmse_x_m) : "–",
                                gt ? Metric(gt->rmse_y_m) : "–",
@@ -112,13 +217,15 @@ Status GtPointsPanel::exportCsv(const std::string& path) const {
 }
 
 void GtPointsPanel::bindSelectedToCursor() {
-  for (const QModelIndex& i : table_->selectionModel()->selectedRows()) model_->setStamp(i.row(), cursor_);
+  for (int row : selectedRows()) model_->setStamp(row, cursor_);
 }
 
-void GtPointsPanel::deleteSelected() {
+std::vector<int> GtPointsPanel::selectedRows() const {
   std::vector<int> rows;
   for (const QModelIndex& i : table_->selectionModel()->selectedRows()) rows.push_back(i.row());
-  model_->removeRows(rows);
+  return rows;
 }
+
+void GtPointsPanel::deleteSelected() { model_->removeRows(selectedRows()); }
 
 }  // namespace locstudio

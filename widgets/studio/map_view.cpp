@@ -290,7 +290,8 @@ void MapView::mousePressEvent(QMouseEvent* event) {
       drag_ = Drag::kTurn;
       drag_index_ = h;
     } else if (const int m = gtPointAt(press_pos_, false); m >= 0) {
-      drag_ = Drag::kMove;
+      // Shift: turn it by its marker, which also gives a point without a heading (no tick to grab) one.
+      drag_ = event->modifiers().testFlag(Qt::ShiftModifier) ? Drag::kTurn : Drag::kMove;
       drag_index_ = m;
     }
     if (drag_ != Drag::kNone) {

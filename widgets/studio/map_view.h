@@ -11,8 +11,9 @@
 // MapDocument (brush, line, rectangle) or place a ground-truth point
 // (press at the position, drag for the heading; a new point may sit on an
 // old one). With the pan tool, an existing GT point is dragged by its marker (position) or by the
-// tip of its heading tick (heading); a click without a drag reports the map
-// point (keyframe picking). With LOCSTUDIO_TRACE set,
+// tip of its heading tick (heading), or by its marker with Shift held
+// (heading: the way to give one to a point without a tick); a click without
+// a drag reports the map point (keyframe picking). With LOCSTUDIO_TRACE set,
 // the GL set-up and frame times are printed to stderr.
 
 #include <cstdint>
