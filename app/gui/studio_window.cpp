@@ -380,8 +380,14 @@ void StudioWindow::onRunFinished(std::shared_ptr<RunRecord> record) {
 void StudioWindow::onGtPointsChanged() {
   if (!ws_) return;
   autosave_dirty_ = true;
-  for (const auto& r : runs_model_->runs()) UpdateGtPointMetrics(*r, *ws_->session, ws_->gt_points);
-  runs_model_->metricsChanged();
+  // Finished runs whose figures change are marked in the runs table and named in the log.
+  const std::vector<int> changed = runs_model_->recomputeGtPoints(
+      [this](RunRecord& r) { UpdateGtPointMetrics(r, *ws_->session, ws_->gt_points); }, QTime::currentTime());
+  if (!changed.empty()) {
+    QStringList ids;
+    for (int id : changed) ids << QString("#%1").arg(id);
+    logMessage(tr("GT points changed: recomputed point metrics of runs %1").arg(ids.join(", ")));
+  }
   refreshViews();
 }
 

@@ -91,12 +91,53 @@ void RunsModel::clear() {
   beginResetModel();
   runs_.clear();
   baseline_id_ = 0;
+  recomputed_.clear();
   endResetModel();
   emit headerDataChanged(Qt::Horizontal, 0, kColumns - 1);
 }
 
 void RunsModel::metricsChanged() {
   if (!runs_.empty()) emit dataChanged(index(0, 0), index(rowCount() - 1, kColumns - 1));
+}
+
+namespace {
+// Equal figures, NaN (not evaluated) equal to NaN.
+bool SameFigure(double a, double b) { return std::isnan(a) ? std::isnan(b) : a == b; }
+}  // namespace
+
+std::vector<int> RunsModel::recomputeGtPoints(const std::function<void(RunRecord&)>& evaluate, const QTime& at) {
+  std::vector<int> changed;
+  for (const auto& r : runs_) {
+    if (!r->result) continue;  // failed: nothing to evaluate
+    const RunMetrics before = r->metrics;
+    evaluate(*r);
+    if (SameFigure(before.gt_rmse_xy_m, r->metrics.gt_rmse_xy_m) &&
+        SameFigure(before.gt_rmse_yaw_deg, r->metrics.gt_rmse_yaw_deg))
+      continue;
+    changed.push_back(r->id);
+    auto it = recomputed_.find(r->id);
+    if (it == recomputed_.end()) {
+      recomputed_[r->id] = {before.gt_rmse_xy_m, before.gt_rmse_yaw_deg, at};
+    } else if (SameFigure(it->second.was_xy_m, r->metrics.gt_rmse_xy_m) &&
+               SameFigure(it->second.was_yaw_deg, r->metrics.gt_rmse_yaw_deg)) {
+      recomputed_.erase(it);  // undone back to the figures it had
+    } else {
+      it->second.at = at;
+    }
+  }
+  metricsChanged();
+  return changed;
+}
+
+bool RunsModel::isGtRecomputed(int row) const {
+  const RunRecord* r = runAt(row);
+  return r != nullptr && recomputed_.count(r->id) > 0;
+}
+
+void RunsModel::acknowledgeGtRecompute(int row) {
+  const RunRecord* r = runAt(row);
+  if (r == nullptr || recomputed_.erase(r->id) == 0) return;
+  emit dataChanged(index(row, kGt), index(row, kGt));
 }
 
 RunRecord* RunsModel::runAt(int row) const {
@@ -172,6 +213,7 @@ void RunsModel::setShownColors(std::map<int, std::uint32_t> rgb_by_id) {
 
 QVariant RunsModel::displayData(const RunRecord& r, const RunRecord* ref, int column) const {
   if (const Metric* m = MetricOf(column)) {
+    if (column == kGt && recomputed_.count(r.id) > 0) return Value(r, *m) + QStringLiteral(" ↻");
     if (column == m->value_column) return Value(r, *m);
     if (ref == nullptr) return {};
     return Delta(r.metrics.*m->member * m->scale, ref->metrics.*m->member * m->scale, m->decimals);
@@ -195,6 +237,14 @@ QVariant RunsModel::toolTip(const RunRecord& r, const RunRecord* ref, int column
   if (column == kDiff && ref) {
     return tr("what differs from %1:\n%2")
         .arg(RefName(*ref, against_baseline), QString::fromStdString(ParameterDiff(*ref, r)).replace(", ", "\n"));
+  }
+  if (const auto it = recomputed_.find(r.id); column == kGt && it != recomputed_.end()) {
+    QString tip = tr("recomputed after a GT point edit at %1; was %2 m")
+                      .arg(it->second.at.toString("HH:mm:ss"), Num(it->second.was_xy_m, 3));
+    if (!SameFigure(it->second.was_yaw_deg, r.metrics.gt_rmse_yaw_deg)) {
+      tip += tr(" (heading %1 deg, now %2 deg)").arg(Num(it->second.was_yaw_deg, 2), Num(r.metrics.gt_rmse_yaw_deg, 2));
+    }
+    return tip + tr("\nclick to acknowledge");
   }
   if (r.isSeedGroup() && (MetricOf(column) || column == kSeed)) return SeedLines(r);
   QString tip;
@@ -224,6 +274,7 @@ QVariant RunsModel::data(const QModelIndex& index, int role) const {
       return {};
     case Qt::BackgroundRole: return r.id == baseline_id_ ? QVariant(QBrush(QColor(0xfff3c4))) : QVariant();
     case Qt::ForegroundRole: {
+      if (column == kGt && recomputed_.count(r.id) > 0) return QBrush(QColor(0xd35400));
       const Metric* m = MetricOf(column);
       if (m == nullptr || column != m->delta_column || ref == nullptr) return {};
       const double now = r.metrics.*m->member * m->scale, before = ref->metrics.*m->member * m->scale;

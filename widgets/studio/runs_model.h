@@ -7,14 +7,24 @@
 // differ from the reference's. A run over several seeds is one row with
 // mean ± std (its tooltip lists the seeds); a failed run is a row too, in
 // red, with its error.
+//
+// GT-point edits re-evaluate finished runs (recomputeGtPoints), and a run
+// whose point figures changed says so until the user acknowledges it: its
+// GT xy cell reads "0.412 ↻", in orange, with the tooltip "recomputed after
+// a GT point edit at HH:MM:SS; was 0.362 m" (the figure it finished with, or
+// last acknowledged). A click on the cell acknowledges it (RunsView); an
+// edit undone back to that figure clears it; a new run starts without one,
+// being evaluated at the points as they are.
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <QAbstractTableModel>
+#include <QTime>
 
 namespace locstudio {
 
@@ -47,6 +57,12 @@ class RunsModel : public QAbstractTableModel {
   void addRun(std::shared_ptr<RunRecord> run);
   void clear();
   void metricsChanged();  // after GT points changed the records' metrics
+  // Re-evaluates every finished run with `evaluate` (UpdateGtPointMetrics
+  // at the edited points) and marks those whose GT-point RMSE (xy or
+  // heading) changed, at `at`; returns their ids, in table order.
+  std::vector<int> recomputeGtPoints(const std::function<void(RunRecord&)>& evaluate, const QTime& at);
+  bool isGtRecomputed(int row) const;
+  void acknowledgeGtRecompute(int row);  // clears the row's marker
   // The colours (0xRRGGBB) of the runs on display, by run id: a swatch
   // beside their pipeline, as in the map view and the plots.
   void setShownColors(std::map<int, std::uint32_t> rgb_by_id);
@@ -79,6 +95,13 @@ class RunsModel : public QAbstractTableModel {
   std::vector<std::shared_ptr<RunRecord>> runs_;
   std::map<int, std::uint32_t> shown_rgb_;
   int baseline_id_ = 0;
+  // A run's GT-point figures before the edits not yet acknowledged, and the last edit's time.
+  struct GtRecompute {
+    double was_xy_m = 0.0;
+    double was_yaw_deg = 0.0;
+    QTime at;
+  };
+  std::map<int, GtRecompute> recomputed_;  // by run id
 };
 
 }  // namespace locstudio

@@ -50,6 +50,10 @@ RunsView::RunsView(RunsModel* model, QWidget* parent)
     updateActions();
   });
   connect(compare_, &QAction::triggered, this, [this] { (void)compareSelected(); });
+  // A click on a GT xy cell marked as recomputed acknowledges it (runs_model.h).
+  connect(this, &QTableView::clicked, this, [this](const QModelIndex& index) {
+    if (index.column() == RunsModel::kGt) model_->acknowledgeGtRecompute(index.row());
+  });
   connect(selectionModel(), &QItemSelectionModel::selectionChanged, this, &RunsView::updateActions);
   connect(selectionModel(), &QItemSelectionModel::currentChanged, this, &RunsView::updateActions);
   updateActions();

@@ -3,7 +3,8 @@
 // start with, the parameter diff taking the rest, long text elided with the
 // whole in the tooltip); a context menu to pin the run under the cursor as
 // the baseline (or unpin it) and to compare the selected runs' parameters
-// value by value (CompareDialog).
+// value by value (CompareDialog). A click on a GT xy cell marked "↻"
+// (recomputed after a GT point edit) acknowledges it.
 
 #include <vector>
 
