@@ -65,3 +65,6 @@ locstudio_add_studio_test(workspace_save SOURCES workspace_save_test.cpp DEPS lo
 # The pinned baseline, Δ and parameter-diff columns, the map edit a run
 # used, re-runs drawn while comparing, Compare… by value, runs over seeds.
 locstudio_add_studio_test(compare XVFB SOURCES studio_compare_test.cpp DEPS locstudio::gui_app)
+# GT points timed from the nearest pass of the ground truth or a run, far
+# points flagged, the runs table's recompute marker, heading drags.
+locstudio_add_studio_test(gt_points XVFB SOURCES studio_gt_points_test.cpp DEPS locstudio::gui_app)
