@@ -99,7 +99,7 @@ class GtPointsModel : public QAbstractTableModel {
  private:
   // One undoable edit from the current points to `after`.
   void commit(std::vector<GroundTruthPoint> after, std::vector<GtPointTime> times, const QString& text);
-  // Times point `p` (named `name`) from the reference's nearest pass; false without a reference.
+  // Gives `p` the stamp of the reference's nearest pass by it; false without a reference.
   bool timeFromPass(GroundTruthPoint& p) const;
   void updatePassDistances();
   void reportIfFar(int row);
