@@ -69,3 +69,7 @@ locstudio_add_studio_test(compare XVFB SOURCES studio_compare_test.cpp DEPS locs
 # File > Export report…: the shown runs as they stand, the points as edited.
 locstudio_add_studio_test(report_export XVFB SOURCES studio_report_export_test.cpp
                           DEPS locstudio::gui_app nlohmann_json::nlohmann_json)
+
+# GT points timed from the nearest pass of the ground truth or a run, far
+# points flagged, the runs table's recompute marker, heading drags.
+locstudio_add_studio_test(gt_points XVFB SOURCES studio_gt_points_test.cpp DEPS locstudio::gui_app)
