@@ -1,0 +1,5 @@
+locstudio_add_library(vision
+  SOURCES
+    gabor_bank.cpp
+  DEPS locstudio::core locstudio::sensors
+  PRIVATE_DEPS opencv_core opencv_imgproc)

@@ -1,0 +1,4 @@
+locstudio_add_test(vision
+  SOURCES
+    gabor_bank_test.cpp
+  DEPS locstudio::vision)
