@@ -1,5 +1,6 @@
 locstudio_add_library(vision
   SOURCES
     gabor_bank.cpp
+    gist.cpp
   DEPS locstudio::core locstudio::sensors
   PRIVATE_DEPS opencv_core opencv_imgproc)

@@ -1,4 +1,6 @@
 locstudio_add_test(vision
   SOURCES
     gabor_bank_test.cpp
-  DEPS locstudio::vision)
+    gist_images.cpp
+    gist_test.cpp
+  DEPS locstudio::vision opencv_core opencv_imgproc)
