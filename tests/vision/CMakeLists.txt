@@ -3,4 +3,5 @@ locstudio_add_test(vision
     gabor_bank_test.cpp
     gist_images.cpp
     gist_test.cpp
+    gist_index_test.cpp
   DEPS locstudio::vision opencv_core opencv_imgproc)
