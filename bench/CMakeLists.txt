@@ -28,3 +28,5 @@ locstudio_add_benchmark(png_deflate SOURCES png_deflate_bench.cpp
                         DEPS locstudio::sim locstudio::render locstudio::io ZLIB::ZLIB PkgConfig::LIBDEFLATE)
 target_compile_definitions(bench_png_deflate PRIVATE LOCSTUDIO_PNG_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 locstudio_add_benchmark(evaluation SOURCES evaluation_bench.cpp DEPS locstudio::eval locstudio::io)
+locstudio_add_benchmark(gist SOURCES gist_bench.cpp ${PROJECT_SOURCE_DIR}/tests/vision/gist_images.cpp
+                        DEPS locstudio::vision opencv_core opencv_imgproc)
