@@ -169,10 +169,13 @@ Expected<std::vector<GistMatch>> GistIndex::TopN(std::span<const float> query, i
   }
   std::nth_element(upper.begin(), upper.begin() + (n - 1), upper.end());
   const float threshold = upper[n - 1];
-  // 2. Exact re-rank of every row that may be among the n nearest.
+  // 2. Exact re-rank of every row that may be among the n nearest. A row
+  // beyond half precision's range has an infinite distance and bound here
+  // (inf - inf): `!(lower > threshold)` keeps it.
   std::vector<std::size_t> candidates;
   for (std::size_t r = 0; r < size(); ++r) {
-    if (approx[r] * (1.0f - kRoundingSlack) - half_error_[r] <= threshold) candidates.push_back(r);
+    const float lower = approx[r] * (1.0f - kRoundingSlack) - half_error_[r];
+    if (!(lower > threshold)) candidates.push_back(r);
   }
   return RankRows(query, std::move(candidates), n);
 #else

@@ -100,6 +100,10 @@ TEST(GistIndexTest, TopNEqualsTheExactScan) {
       for (std::size_t i = 1; i < fast.size(); ++i) EXPECT_LE(fast[i - 1].distance, fast[i].distance);
     }
   }
+  // The row with a value half precision cannot hold is still found.
+  const std::vector<GistMatch> huge = Top(index, rows[1234], 1);
+  ASSERT_EQ(huge.size(), 1u);
+  EXPECT_EQ(huge[0], (GistMatch{2234, 0.0f}));
 }
 
 }  // namespace
