@@ -5,8 +5,9 @@
 //     means), at the default 64 px with 8 px of padding (an 80-point DFT),
 //     and at 64 / 16 (96) and 128 / 16 (160).
 //   BM_TopN/<keyframes>, BM_TopNExact/<keyframes>: the 10 nearest of 1 000
-//     or 10 000 random 960-value descriptors, by the two-pass TopN and by
-//     the single exact pass it is tested against.
+//     or 10 000 random 960-value descriptors, by the two-pass TopN (7-bit
+//     first pass, exact re-rank) and by the single exact pass it is tested
+//     against.
 //
 // Medians: --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 

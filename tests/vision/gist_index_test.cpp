@@ -56,6 +56,7 @@ TEST(GistIndexTest, BadDescriptorsAndQueriesAreErrors) {
   EXPECT_EQ(index.Add(std::vector<float>{1, 2}, 1).code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(index.Add(std::vector<float>{1, NAN, 2}, 1).code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(index.Add(std::vector<float>{1, INFINITY, 2}, 1).code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(index.Add(std::vector<float>{1, -2e15f, 2}, 1).code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(index.size(), 0u);
   ASSERT_TRUE(index.Add(std::vector<float>{1, 2, 3}, 1).ok());
   EXPECT_EQ(index.TopN(std::vector<float>{1, 2}, 1).status().code(), StatusCode::kInvalidArgument);
@@ -65,11 +66,11 @@ TEST(GistIndexTest, BadDescriptorsAndQueriesAreErrors) {
 }
 
 // Random 960-value descriptors, with near-duplicates (distances that differ
-// in the last bits, where a half-precision pass alone would misorder them),
-// exact duplicates and values beyond half precision's range: the two-pass
+// far below the 7-bit pass's resolution), exact duplicates, one row with a
+// value far outside the others' range and negative queries: the two-pass
 // TopN gives what the exact scan gives, bit for bit.
 TEST(GistIndexTest, TopNEqualsTheExactScan) {
-  if (!GistIndex::HasFastPath()) GTEST_LOG_(INFO) << "no AVX2/F16C here: TopN is the exact scan";
+  if (!GistIndex::HasFastPath()) GTEST_LOG_(INFO) << "no AVX2 here: TopN is the exact scan";
   Rng rng(5);
   const int dimension = 960;
   GistIndex index(dimension);
@@ -85,12 +86,14 @@ TEST(GistIndexTest, TopNEqualsTheExactScan) {
       for (float& value : row) value = static_cast<float>(rng.Uniform(0.0, 0.3));
     }
     if (k == 1234) row[17] = 1e6f;
+    if (k == 2000) row[3] = -50.0f;
     ASSERT_TRUE(index.Add(row, 1000 + k).ok());
     rows.push_back(row);
   }
   for (int q = 0; q < 40; ++q) {
     std::vector<float> query = rows[rng.UniformInt(0, rows.size() - 1)];
     for (float& value : query) value += static_cast<float>(rng.Gaussian(0.0, q % 2 == 0 ? 0.001 : 0.05));
+    if (q % 5 == 0) query[q] = -1.0f;
     for (int n : {1, 10, 50}) {
       const std::vector<GistMatch> fast = Top(index, query, n);
       const Expected<std::vector<GistMatch>> exact = index.TopNExact(query, n);
@@ -100,10 +103,13 @@ TEST(GistIndexTest, TopNEqualsTheExactScan) {
       for (std::size_t i = 1; i < fast.size(); ++i) EXPECT_LE(fast[i - 1].distance, fast[i].distance);
     }
   }
-  // The row with a value half precision cannot hold is still found.
+  // The rows with a value outside the others' range are found.
   const std::vector<GistMatch> huge = Top(index, rows[1234], 1);
   ASSERT_EQ(huge.size(), 1u);
   EXPECT_EQ(huge[0], (GistMatch{2234, 0.0f}));
+  const std::vector<GistMatch> negative = Top(index, rows[2000], 2);
+  ASSERT_EQ(negative.size(), 2u);
+  EXPECT_EQ(negative[0], (GistMatch{3000, 0.0f}));
 }
 
 }  // namespace
