@@ -1,7 +1,11 @@
 locstudio_add_library(vision
   SOURCES
+    area_resize.cpp
     gabor_bank.cpp
     gist.cpp
     gist_index.cpp
   DEPS locstudio::core locstudio::sensors
   PRIVATE_DEPS opencv_core opencv_imgproc)
+# The row pass of the resize is written for the vectorizer; GCC's -O2 cost
+# model ("very cheap") leaves loops with a remainder scalar.
+set_source_files_properties(area_resize.cpp PROPERTIES COMPILE_OPTIONS -fvect-cost-model=dynamic)

@@ -10,6 +10,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "engine/vision/area_resize.h"
+
 namespace locstudio {
 
 namespace {
@@ -140,11 +142,8 @@ Expected<GistDescriptor> GistExtractor::Compute(const Image& rgb) const {
   const int boundary = config_.boundary_px;
 
   // 1. Resize (area averaging) to size x size.
-  const cv::Mat source(rgb.height, rgb.width, CV_8UC3, const_cast<std::uint8_t*>(rgb.data.data()));
-  cv::Mat resized;
-  cv::resize(source, resized, cv::Size(size, size), 0, 0, cv::INTER_AREA);
-  cv::Mat image;
-  resized.convertTo(image, CV_32F);
+  std::vector<float> resized = AreaResizeRgb(rgb, size);
+  cv::Mat image(size, size, CV_32FC3, resized.data());
 
   // 2. Intensities to [0, 255], one range for the three channels. A flat
   // image has no structure: it stays 0 and gives the zero descriptor.

@@ -7,8 +7,9 @@
 // itself is Oliva and Torralba's (IJCV 42(3), 2001, and their reference
 // implementation); one Compute():
 //
-//  1. resizes the image to image_size_px x image_size_px (area averaging; the
-//     whole field of view is kept, the aspect ratio is not);
+//  1. resizes the image to image_size_px x image_size_px (area averaging,
+//     area_resize.h; the whole field of view is kept, the aspect ratio is
+//     not);
 //  2. scales its intensities to [0, 255] (one minimum and maximum over all
 //     three channels, so the colour balance is kept);
 //  3. pads it by boundary_px on every side, mirroring the edge (edge pixel

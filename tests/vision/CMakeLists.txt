@@ -1,5 +1,6 @@
 locstudio_add_test(vision
   SOURCES
+    area_resize_test.cpp
     gabor_bank_test.cpp
     gist_images.cpp
     gist_test.cpp
