@@ -228,7 +228,7 @@ void WindowChange(benchmark::State& state, const std::string& pipeline, const st
 }
 
 void BM_Window_AmclChangeToMetrics(benchmark::State& state) {
-  WindowChange(state, "amcl", "amcl.laser_likelihood_max_dist", {"1.5", "2.0"});
+  WindowChange(state, "amcl", "amcl.alpha1", {"0.2", "0.3"});
 }
 void BM_Window_LidarOdomChangeToMetrics(benchmark::State& state) {
   WindowChange(state, "lidar_odom", "lidar_odom.min_score", {"0.3", "0.35"});
