@@ -12,6 +12,7 @@ locstudio_add_library(render
     render_scene.cpp
     draw_list.cpp
     scene_builder.cpp
+    overlay_placement.cpp
     text.cpp
     grid_layer.cpp
     voxel_layer.cpp

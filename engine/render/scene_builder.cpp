@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/render/overlay_placement.h"
+
 namespace locstudio {
 namespace {
 
@@ -132,11 +134,11 @@ float TitlePx(const RenderScene& scene, const OverlayView& v) {
   return std::min(scene.title_px, std::max(12.0f, scene.title_px * SizeScale(v)));
 }
 
-// Below the title box when they would overlap.
-void AddLegend(const RenderScene& scene, const OverlayView& v, const MeasureTextFn& measure, double title_right,
-               double title_bottom, DrawList* out) {
+// The legend box: a swatch and a text per layer kind.
+PixelBox AddLegend(const RenderScene& scene, const OverlayView& v, const MeasureTextFn& measure,
+                   OverlayPlacement* place, DrawList* out) {
   const std::vector<LegendEntry> entries = LegendEntries(scene);
-  if (entries.empty()) return;
+  if (entries.empty()) return {};
   const float px = LabelPx(scene, v);
   const double row_h = std::ceil(static_cast<double>(px) * 1.5);
   double text_w = 0.0;
@@ -145,8 +147,9 @@ void AddLegend(const RenderScene& scene, const OverlayView& v, const MeasureText
   const double box_w = pad + swatch_w + gap + text_w + pad;
   const double box_h =
       pad + row_h * static_cast<double>(entries.size()) + pad - (row_h - static_cast<double>(px) * 1.2);
-  const double x0 = v.width_px - 10.0 - box_w;
-  const double y0 = x0 < title_right + 6.0 ? title_bottom + 6.0 : 10.0;
+  using C = OverlayPlacement::Corner;
+  const PixelBox box = place->Place({box_w, box_h}, {C::kTopRight, C::kTopLeft, C::kBottomRight, C::kBottomLeft}, 10.0);
+  const double x0 = box.min().x(), y0 = box.min().y();
   out->Rect(x0, y0, x0 + box_w, y0 + box_h, kPanel);
   out->Line({x0, y0, 0}, {x0 + box_w, y0, 0}, 1.0f, WithAlpha(scene_colors::kInk, 0.5f));
   out->Line({x0 + box_w, y0, 0}, {x0 + box_w, y0 + box_h, 0}, 1.0f, WithAlpha(scene_colors::kInk, 0.5f));
@@ -160,37 +163,49 @@ void AddLegend(const RenderScene& scene, const OverlayView& v, const MeasureText
                           Eigen::Vector2f(static_cast<float>(x0 + pad + swatch_w + gap), static_cast<float>(top)), px,
                           scene_colors::kInk});
   }
+  return box;
 }
 
-void AddScaleBar(const RenderScene& scene, const OverlayView& v, const MeasureTextFn& measure, DrawList* out) {
+PixelBox AddScaleBar(const RenderScene& scene, const OverlayView& v, const MeasureTextFn& measure,
+                     OverlayPlacement* place, DrawList* out) {
   const double max_px = std::clamp(0.25 * v.width_px, 40.0, 220.0);
   const double len_m = NiceLength(max_px * v.m_per_px);
   const double len_px = len_m / v.m_per_px;
   const std::string label = FormatLength(len_m);
   const float px = LabelPx(scene, v);
   const Extent ext = MeasureD(measure, label, px);
-  const double x0 = 14.0, bar_h = 6.0;
-  const double y_bar = v.height_px - 14.0 - bar_h;
-  const double top = y_bar - 4.0 - ext.height();
-  out->Rect(x0 - 6, top - 4, x0 + std::max(len_px, static_cast<double>(ext.width)) + 6, y_bar + bar_h + 5, kPanel);
+  const double bar_h = 6.0;
+  // The panel: 6 px around the bar and its label (4 px above the bar).
+  const Eigen::Vector2d size(std::max(len_px, ext.width) + 12.0, 4.0 + ext.height() + 4.0 + bar_h + 5.0);
+  using C = OverlayPlacement::Corner;
+  const PixelBox box = place->Place(size, {C::kBottomLeft, C::kTopLeft, C::kBottomRight, C::kTopRight}, 8.0);
+  const double x0 = box.min().x() + 6.0, top = box.min().y() + 4.0;
+  const double y_bar = top + ext.height() + 4.0;
+  out->Rect(box.min().x(), box.min().y(), box.max().x(), box.max().y(), kPanel);
   out->Rect(x0, y_bar, x0 + len_px, y_bar + bar_h, scene_colors::kInk);
   out->Rect(x0 + 0.5 * len_px, y_bar + 1, x0 + len_px - 1, y_bar + bar_h - 1, kWhite);
   out->texts.push_back(
       {label, Eigen::Vector2f(static_cast<float>(x0), static_cast<float>(top)), px, scene_colors::kInk});
+  return box;
 }
 
-void AddNorthArrow(const RenderScene& scene, const OverlayView& v, const MeasureTextFn& measure, DrawList* out) {
+PixelBox AddNorthArrow(const RenderScene& scene, const OverlayView& v, const MeasureTextFn& measure,
+                       OverlayPlacement* place, DrawList* out) {
   const float px = LabelPx(scene, v);
   const Extent ext = MeasureD(measure, "N", px);
-  const double cx = v.width_px - 26.0;
-  const double bottom = v.height_px - 14.0;
+  const Eigen::Vector2d size(28.0, ext.height() + 6.0 + 34.0 + 4.0);
+  using C = OverlayPlacement::Corner;
+  const PixelBox box = place->Place(size, {C::kBottomRight, C::kTopRight, C::kBottomLeft, C::kTopLeft}, 10.0);
+  const double cx = box.center().x();
+  const double bottom = box.max().y() - 4.0;
   const double tip = bottom - 34.0;
-  out->Rect(cx - 14, tip - ext.height() - 6, cx + 14, bottom + 4, kPanel);
+  out->Rect(box.min().x(), box.min().y(), box.max().x(), box.max().y(), kPanel);
   out->Triangle({cx, tip, 0}, {cx - 8, bottom, 0}, {cx, bottom - 8, 0}, scene_colors::kInk);
   out->Triangle({cx, tip, 0}, {cx, bottom - 8, 0}, {cx + 8, bottom, 0}, Rgba::Hex(0x909090));
   out->texts.push_back(
       {"N", Eigen::Vector2f(static_cast<float>(cx - 0.5 * ext.width), static_cast<float>(tip - ext.height() - 2)), px,
        scene_colors::kInk});
+  return box;
 }
 
 }  // namespace
@@ -241,7 +256,9 @@ void BuildWorldLayers(const RenderScene& scene, double m_per_px, double z, DrawL
   AddGtPoints(scene, s, z, out);
 }
 
-void BuildOverlay(const RenderScene& scene, const OverlayView& v, const MeasureTextFn& measure, DrawList* out) {
+OverlayLayout BuildOverlay(const RenderScene& scene, const OverlayView& v, const MeasureTextFn& measure,
+                           DrawList* out) {
+  OverlayLayout layout;
   const float px = LabelPx(scene, v);
   for (const auto& g : scene.gt_points) {
     if (g.label.empty() || !g.gt.allFinite()) continue;
@@ -252,8 +269,9 @@ void BuildOverlay(const RenderScene& scene, const OverlayView& v, const MeasureT
     out->Rect(x - 2, y - 1, x + ext.width + 2, y + ext.height() + 1, WithAlpha(kWhite, 0.8f));
     out->texts.push_back(
         {g.label, Eigen::Vector2f(static_cast<float>(x), static_cast<float>(y)), px, scene_colors::kInk});
+    layout.gt_labels.emplace_back(Vector2d(x - 2, y - 1), Vector2d(x + ext.width + 2, y + ext.height() + 1));
   }
-  double title_right = 0.0, title_bottom = 0.0;
+  OverlayPlacement place(scene, v.view_projection, v.z, v.width_px, v.height_px, layout.gt_labels);
   if (!scene.title.empty()) {
     const float title_px = TitlePx(scene, v);
     const Extent ext = MeasureD(measure, scene.title, title_px);
@@ -262,12 +280,13 @@ void BuildOverlay(const RenderScene& scene, const OverlayView& v, const MeasureT
     out->Rect(x - 6, y - 3, x + ext.width + 6, y + ext.height() + 3, kPanel);
     out->texts.push_back(
         {scene.title, Eigen::Vector2f(static_cast<float>(x), static_cast<float>(y)), title_px, scene_colors::kInk});
-    title_right = x + ext.width + 6;
-    title_bottom = y + ext.height() + 3;
+    layout.title = PixelBox(Vector2d(x - 6, y - 3), Vector2d(x + ext.width + 6, y + ext.height() + 3));
+    place.Reserve(layout.title);
   }
-  if (scene.legend) AddLegend(scene, v, measure, title_right, title_bottom, out);
-  if (v.m_per_px > 0.0 && scene.scale_bar) AddScaleBar(scene, v, measure, out);
-  if (v.m_per_px > 0.0 && scene.north_arrow) AddNorthArrow(scene, v, measure, out);
+  if (scene.legend) layout.legend = AddLegend(scene, v, measure, &place, out);
+  if (v.m_per_px > 0.0 && scene.scale_bar) layout.scale_bar = AddScaleBar(scene, v, measure, &place, out);
+  if (v.m_per_px > 0.0 && scene.north_arrow) layout.north_arrow = AddNorthArrow(scene, v, measure, &place, out);
+  return layout;
 }
 
 }  // namespace locstudio

@@ -3,10 +3,14 @@
 //  * world layers, in map coordinates (markers sized in pixels through
 //    `m_per_px`, the size of one pixel in metres at the content);
 //  * the overlay, in pixel coordinates: GT labels, title, legend, scale
-//    bar and north arrow.
+//    bar and north arrow, the last three in the corners the data leaves
+//    free (overlay_placement.h).
 
 #include <functional>
 #include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
 
 #include "engine/render/draw_list.h"
 #include "engine/render/render_scene.h"
@@ -36,7 +40,17 @@ struct OverlayView {
   double z = 0.0;         // height of the layers in 3-D
 };
 
-void BuildOverlay(const RenderScene& scene, const OverlayView& view, const MeasureTextFn& measure, DrawList* out);
+// Where the overlay's boxes went (pixels; empty when not drawn). The legend,
+// scale bar and north arrow each take the corner covering the least data
+// (overlay_placement.h), so they never hide a GT point or its label while
+// a free corner is left.
+struct OverlayLayout {
+  Eigen::AlignedBox2d title, legend, scale_bar, north_arrow;
+  std::vector<Eigen::AlignedBox2d> gt_labels;
+};
+
+OverlayLayout BuildOverlay(const RenderScene& scene, const OverlayView& view, const MeasureTextFn& measure,
+                           DrawList* out);
 
 // 1, 2 or 5 times a power of ten, the largest not above `max_m`.
 double NiceLength(double max_m);
