@@ -12,6 +12,7 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QMessageBox>
+#include <QPainter>
 #include <QPushButton>
 #include <QScrollArea>
 #include <QSpinBox>
@@ -51,6 +52,31 @@ struct ParameterPanel::Row {
 namespace {
 
 constexpr int kMaxSeed = 2147483647;
+
+// A parameter's name as drawn: without the pipeline's own section (the
+// block's header names it: "particles" under "mcl (mcl)", "lidar_odom.x"
+// under amcl), elided in the middle when the dock is narrow, so the editor,
+// range and reset button stay in view without scrolling sideways. text()
+// and the tooltip keep the whole key.
+class KeyLabel : public QLabel {
+ public:
+  KeyLabel(const QString& key, const QString& shown) : QLabel(key), shown_(shown) {}
+  QSize sizeHint() const override { return {fontMetrics().horizontalAdvance(shown_) + 2, QLabel::sizeHint().height()}; }
+  QSize minimumSizeHint() const override {
+    return {fontMetrics().horizontalAdvance(QStringLiteral("upda…min_d")), QLabel::minimumSizeHint().height()};
+  }
+
+ protected:
+  void paintEvent(QPaintEvent*) override {
+    QPainter painter(this);
+    painter.setPen(palette().color(foregroundRole()));
+    const QRect r = contentsRect();
+    painter.drawText(r, Qt::AlignLeft | Qt::AlignVCenter, fontMetrics().elidedText(shown_, Qt::ElideMiddle, r.width()));
+  }
+
+ private:
+  QString shown_;
+};
 
 QString RangeText(const FieldInfo& f) {
   if (f.has_choices())
@@ -268,13 +294,16 @@ void ParameterPanel::addRows(Pipeline& p, int* r) {
       const QString tip = QString::fromStdString(info.description) + "\n" +
                           tr("default: %1").arg(QString::fromStdString(rp->default_text)) +
                           (range_text.isEmpty() ? QString() : "\n" + tr("range: %1").arg(range_text));
-      auto* name = new QLabel(key);
-      name->setToolTip(tip);
+      const QString own = QString::fromStdString(p.spec.pipeline) + ".";
+      auto* name = new KeyLabel(key, key.startsWith(own) ? key.mid(own.size()) : key);
+      name->setToolTip(key + "\n" + tip);
       rp->editor = MakeEditor(info, this, [this, rp](const QString& text) { applyRow(*rp, text); });
       rp->editor->setToolTip(tip);
       rp->editor->setMaximumWidth(120);
       auto* unit = new QLabel(QString::fromStdString(info.unit));
-      auto* range = new QLabel(range_text);
+      // A choice's range is its combo box's list (and the tooltip): the
+      // column shows numeric ranges only, so it stays narrow.
+      auto* range = new QLabel(info.has_choices() ? QString() : range_text);
       range->setStyleSheet("color: #666");
       auto* reset = new QToolButton;
       reset->setText("↺");
