@@ -4,6 +4,8 @@ add_library(locstudio_gui_app STATIC
   studio_window.cpp
   studio_window_project.cpp
   studio_window_report.cpp
+  studio_window_layout.cpp
+  empty_state_hint.cpp
   recovery_store.cpp
   new_project_dialog.cpp)
 add_library(locstudio::gui_app ALIAS locstudio_gui_app)

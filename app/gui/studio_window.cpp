@@ -19,6 +19,8 @@
 #include <QPlainTextEdit>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QStatusBar>
 #include <QTableView>
 #include <QTime>
@@ -82,6 +84,7 @@ StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
   statusBar()->addPermanentWidget(progress_);
   buildDocks();
   buildMenus();
+  buildEmptyState();
 
   connect(map_, &MapView::hovered, this, [this](double x, double y, bool on_map, int value) {
     hover_->setText(on_map ? tr("x %1 m  y %2 m  cell %3")
@@ -208,7 +211,16 @@ void StudioWindow::buildDocks() {
     addDockWidget(area, d);
     return d;
   };
-  add(tr("Layers"), layers_, Qt::LeftDockWidgetArea);
+  // Scrolled rather than tall: the left column's height would otherwise
+  // hold the bottom docks down when the window is short.
+  auto* layers_scroll = new QScrollArea(this);
+  layers_scroll->setWidget(layers_);
+  layers_scroll->setWidgetResizable(true);
+  layers_scroll->setFrameShape(QFrame::NoFrame);
+  layers_scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  layers_scroll->setMinimumWidth(layers_->minimumSizeHint().width() +
+                                 layers_scroll->verticalScrollBar()->sizeHint().width());
+  add(tr("Layers"), layers_scroll, Qt::LeftDockWidgetArea);
   add(tr("Camera"), camera_, Qt::LeftDockWidgetArea);
   auto* params = add(tr("Parameters"), params_, Qt::RightDockWidgetArea);
   auto* gt = add(tr("GT points"), gt_panel_, Qt::RightDockWidgetArea);
@@ -225,22 +237,23 @@ void StudioWindow::buildDocks() {
   timeline->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
   timeline_->setMaximumHeight(40);
   timeline->setTitleBarWidget(new QWidget(timeline));  // a slim strip: no title bar
-  resizeDocks({params}, {400}, Qt::Horizontal);
-  resizeDocks({runs}, {260}, Qt::Vertical);
-  resizeDocks({runs, plots}, {760, 520}, Qt::Horizontal);  // the runs table is wide: its Δ columns in view
-  resizeDocks({dock(tr("Layers"))}, {210}, Qt::Horizontal);
+  applyDockProportions();
+  default_layout_ = saveState();  // View > Reset layout goes back to this
 }
 
 QDockWidget* StudioWindow::dock(const QString& name) const { return findChild<QDockWidget*>(name); }
 
 void StudioWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
-  file->addAction(tr("&Open project…"), QKeySequence::Open, this, [this] {
+  QAction* open = file->addAction(tr("&Open project…"), QKeySequence::Open, this, [this] {
     const QString p = QFileDialog::getOpenFileName(this, tr("Open project"), project_path_,
                                                    tr("Projects (project.yaml scenario.yaml)"));
     if (!p.isEmpty()) openProject(p);
   });
-  file->addAction(tr("&New project from log + map…"), QKeySequence::New, this, [this] { newProject(); });
+  open->setObjectName("open_project");
+  QAction* create =
+      file->addAction(tr("&New project from log + map…"), QKeySequence::New, this, [this] { newProject(); });
+  create->setObjectName("new_project");
   recent_menu_ = file->addMenu(tr("Open &recent"));
   refreshRecentMenu();
   file->addSeparator();
@@ -302,6 +315,8 @@ void StudioWindow::buildMenus() {
   run->addAction(tr("Copy &batch command"), this, [this] { (void)copyBatchCommand(); });
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->addAction(tr("Fit map"), QKeySequence(Qt::Key_Home), map_, &MapView::fitView);
+  view->addAction(tr("&Reset layout"), this, &StudioWindow::resetLayout)->setObjectName("reset_layout");
+  view->addSeparator();
   for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
 }
 

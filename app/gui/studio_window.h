@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include <QByteArray>
 #include <QMainWindow>
 
 #include "engine/core/progress.h"
@@ -33,6 +34,7 @@ class LocalizerRegistry;
 namespace locstudio {
 
 class CameraPanel;
+class EmptyStateHint;
 class GtPointsModel;
 class GtPointsPanel;
 class LayersPanel;
@@ -128,6 +130,12 @@ class StudioWindow : public QMainWindow {
   PlotsPanel* plots() const { return plots_; }
   CameraPanel* cameraPanel() const { return camera_; }
   QDockWidget* dock(const QString& name) const;
+  // View > Reset layout: every dock back where buildDocks put it, at the
+  // default proportions (studio_window_layout.cpp).
+  void resetLayout();
+  // The hint over the map view while no project is open (open, new, the
+  // recent projects); hidden once one opens.
+  QWidget* emptyStateHint() const;
 
  signals:
   void projectOpened(bool ok, const QString& message);
@@ -136,10 +144,19 @@ class StudioWindow : public QMainWindow {
 
  protected:
   void closeEvent(QCloseEvent* event) override;
+  // The bottom docks keep their share of the height across window resizes
+  // (a separator drag sets a new share).
+  void resizeEvent(QResizeEvent* event) override;
+  bool event(QEvent* event) override;
 
  private:
+  static constexpr double kDefaultBottomShare = 1.0 / 3.0;
   void buildDocks();
   void buildMenus();
+  void buildEmptyState();
+  void applyDockProportions();
+  void applyBottomShare();
+  QDockWidget* bottomReference() const;
   void newProject();
   void finishOpen(const QString& path, const std::shared_ptr<Workspace>& result, const QString& error,
                   const QString& title);
@@ -187,7 +204,10 @@ class StudioWindow : public QMainWindow {
   QProgressBar* progress_;
   QLabel* hover_;
   QMenu* recent_menu_ = nullptr;
-  std::vector<QAction*> save_actions_;  // Save, Save As: enabled while a project is open
+  EmptyStateHint* empty_state_ = nullptr;
+  QByteArray default_layout_;                  // saveState() right after buildDocks
+  double bottom_share_ = kDefaultBottomShare;  // the Plots dock's height / the window's
+  std::vector<QAction*> save_actions_;         // Save, Save As: enabled while a project is open
   QTimer* autosave_;
   bool loading_ = false;
   bool autosave_dirty_ = false;

@@ -19,6 +19,7 @@
 #include <QThreadPool>
 #include <QUndoStack>
 
+#include "app/gui/empty_state_hint.h"
 #include "app/gui/grid_cache.h"
 #include "app/gui/new_project_dialog.h"
 #include "app/gui/recovery_store.h"
@@ -410,6 +411,7 @@ void StudioWindow::refreshRecentMenu() {
   const QStringList recent = QSettings().value("recentProjects").toStringList();
   for (const QString& p : recent) recent_menu_->addAction(p, this, [this, p] { openProject(p); });
   recent_menu_->setEnabled(!recent.isEmpty());
+  if (empty_state_) empty_state_->setRecent(recent);
 }
 
 }  // namespace locstudio

@@ -74,5 +74,6 @@ locstudio_add_studio_test(report_export XVFB SOURCES studio_report_export_test.c
 # points flagged, the runs table's recompute marker, heading drags.
 locstudio_add_studio_test(gt_points XVFB SOURCES studio_gt_points_test.cpp DEPS locstudio::gui_app)
 
-# The main window's layout: the parameter panel's columns in view.
+# Dock proportions across a resize, View > Reset layout, the empty-state
+# hint, the parameter panel's columns in view.
 locstudio_add_studio_test(layout XVFB SOURCES studio_layout_test.cpp DEPS locstudio::gui_app)

@@ -1,6 +1,7 @@
 // The main window's layout under Xvfb, on a copy of the dynamic-corridor
-// project: the parameter panel's ranges and reset buttons in view at the
-// default dock width.
+// project: the bottom docks' height across a window resize and a separator
+// drag, View > Reset layout, the empty-state hint, and the parameter
+// panel's ranges and reset buttons in view at the default dock width.
 
 #include <gtest/gtest.h>
 
@@ -41,6 +42,21 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The texts QtCharts elided ("..." or "…") in the plots dock's current chart.
+int ElidedChartTexts(PlotsPanel* plots) {
+  auto* view = plots->tabs()->currentWidget()->findChild<QChartView*>();
+  if (!view) view = qobject_cast<QChartView*>(plots->tabs()->currentWidget());
+  if (!view || !view->scene()) return -1;
+  int elided = 0;
+  for (QGraphicsItem* item : view->scene()->items()) {
+    auto* t = dynamic_cast<QGraphicsTextItem*>(item);
+    if (!t || !t->isVisible()) continue;
+    const QString text = t->toPlainText();
+    if (text.contains(QChar(0x2026)) || text.contains("...")) ++elided;
+  }
+  return elided;
+}
+
 bool Opened(StudioWindow* w, const std::function<void()>& open) {
   bool done = false;
   auto c = QObject::connect(w, &StudioWindow::projectOpened, [&](bool, const QString&) { done = true; });
@@ -51,6 +67,8 @@ bool Opened(StudioWindow* w, const std::function<void()>& open) {
   QTest::qWait(100);
   return ok;
 }
+
+QAction* Action(StudioWindow* w, const char* name) { return w->findChild<QAction*>(name); }
 
 class StudioLayoutTest : public ::testing::Test {
  protected:
@@ -76,6 +94,7 @@ class StudioLayoutTest : public ::testing::Test {
     QTest::qWait(300);
   }
   static QDockWidget* Dock(const char* name) { return window_->dock(name); }
+  static int RunsHeight() { return Dock("Runs")->height(); }
 
   static testing::TempDir* tmp_;
   static StudioWindow* window_;
@@ -83,6 +102,100 @@ class StudioLayoutTest : public ::testing::Test {
 
 testing::TempDir* StudioLayoutTest::tmp_ = nullptr;
 StudioWindow* StudioLayoutTest::window_ = nullptr;
+
+TEST_F(StudioLayoutTest, BottomDocksGetTheirHeightBackAfterTheWindowShrinksAndGrows) {
+  Open();
+  ResizeTo(1280, 800);
+  window_->plots()->tabs()->setCurrentIndex(0);  // error over time
+  QTest::qWait(200);
+  const int runs_h = RunsHeight(), plots_h = Dock("Plots")->height(), plots_w = Dock("Plots")->width();
+  EXPECT_GT(runs_h, 800 / 4) << "a quarter of the window or more at the default size";
+  EXPECT_EQ(ElidedChartTexts(window_->plots()), 0);
+  ResizeTo(1024, 700);
+  EXPECT_GT(RunsHeight(), 700 / 4) << "the bottom docks keep their share when the window shrinks";
+  EXPECT_EQ(ElidedChartTexts(window_->plots()), 0) << "plot axis labels readable at 1024 x 700";
+  ResizeTo(1280, 800);
+  EXPECT_NEAR(RunsHeight(), runs_h, 0.05 * runs_h) << "back to about the original height, not the shrunk one";
+  EXPECT_NEAR(Dock("Plots")->height(), plots_h, 0.05 * plots_h);
+  EXPECT_NEAR(Dock("Plots")->width(), plots_w, 0.05 * plots_w);
+  EXPECT_EQ(ElidedChartTexts(window_->plots()), 0);
+}
+
+TEST_F(StudioLayoutTest, ASeparatorDragSetsTheShareTheBottomDocksKeep) {
+  Open();
+  ResizeTo(1280, 800);
+  const auto share = [] { return static_cast<double>(Dock("Plots")->height()) / window_->height(); };
+  // A drag of the separator above the bottom docks ends with a release on
+  // the window: the new height is then the bottom docks' share.
+  window_->resizeDocks({Dock("Plots")}, {350}, Qt::Vertical);
+  QTest::qWait(100);
+  const double dragged = share();
+  ASSERT_GT(dragged, 0.4);
+  QMouseEvent release(QEvent::MouseButtonRelease, QPointF(600, 480), QPointF(600, 480), Qt::LeftButton, Qt::NoButton,
+                      Qt::NoModifier);
+  QApplication::sendEvent(window_, &release);
+  ResizeTo(1100, 720);
+  EXPECT_NEAR(share(), dragged, 0.02);
+  ResizeTo(1280, 800);
+  EXPECT_NEAR(share(), dragged, 0.02);
+  window_->resetLayout();
+  QTest::qWait(200);
+  EXPECT_NEAR(share(), 1.0 / 3.0, 0.02) << "Reset layout: the default share";
+}
+
+TEST_F(StudioLayoutTest, ResetLayoutBringsBackClosedFloatingAndResizedDocks) {
+  Open();
+  ResizeTo(1280, 800);
+  window_->resetLayout();
+  QTest::qWait(200);
+  const int runs_h = RunsHeight(), params_w = Dock("Parameters")->width(), plots_w = Dock("Plots")->width();
+  Dock("Plots")->close();
+  Dock("Runs")->setFloating(true);
+  Dock("Camera")->close();
+  window_->resizeDocks({Dock("Parameters")}, {700}, Qt::Horizontal);
+  QTest::qWait(200);
+  ASSERT_NE(Action(window_, "reset_layout"), nullptr) << "View > Reset layout";
+  Action(window_, "reset_layout")->trigger();
+  QTest::qWait(300);
+  for (const char* name : {"Layers", "Camera", "Parameters", "Timeline", "Runs", "Plots"}) {
+    EXPECT_TRUE(Dock(name)->isVisible()) << name;
+    EXPECT_FALSE(Dock(name)->isFloating()) << name;
+  }
+  EXPECT_EQ(window_->dockWidgetArea(Dock("Runs")), Qt::BottomDockWidgetArea);
+  EXPECT_EQ(window_->dockWidgetArea(Dock("Parameters")), Qt::RightDockWidgetArea);
+  EXPECT_EQ(window_->dockWidgetArea(Dock("Layers")), Qt::LeftDockWidgetArea);
+  EXPECT_NEAR(RunsHeight(), runs_h, 0.05 * runs_h);
+  EXPECT_NEAR(Dock("Parameters")->width(), params_w, 0.05 * params_w);
+  EXPECT_NEAR(Dock("Plots")->width(), plots_w, 0.05 * plots_w);
+}
+
+TEST_F(StudioLayoutTest, EmptyStateOffersOpenNewAndTheRecentProjectsUntilOneOpens) {
+  QSettings().setValue("recentProjects", QStringList{ProjectPath(), "/nowhere/else/project.yaml"});
+  StudioWindow w(QString::fromStdString(tmp_->File("recovery-empty")));
+  w.resize(1280, 800);
+  w.show();
+  (void)QTest::qWaitForWindowExposed(&w);
+  QTest::qWait(200);
+  QWidget* hint = w.emptyStateHint();
+  ASSERT_NE(hint, nullptr);
+  EXPECT_TRUE(hint->isVisible());
+  QStringList texts;
+  for (auto* b : hint->findChildren<QPushButton*>()) texts << b->text();
+  EXPECT_TRUE(texts.contains("Open a project… (Ctrl+O)")) << texts.join(" / ").toStdString();
+  EXPECT_TRUE(texts.contains("New project from log + map… (Ctrl+N)"));
+  // The hint names the keys the File menu really has.
+  EXPECT_EQ(w.findChild<QAction*>("open_project")->shortcut().toString(), "Ctrl+O");
+  EXPECT_EQ(w.findChild<QAction*>("new_project")->shortcut().toString(), "Ctrl+N");
+  QList<QPushButton*> recent = hint->findChildren<QPushButton*>("recent");
+  ASSERT_EQ(recent.size(), 2);
+  EXPECT_TRUE(recent[0]->text().contains(ProjectPath()));
+  EXPECT_TRUE(recent[1]->text().contains("/nowhere/else/project.yaml"));
+  // Within the map view, centred.
+  const QRect in_map(hint->mapTo(&w, QPoint(0, 0)), hint->size());
+  EXPECT_TRUE(QRect(w.mapView()->mapTo(&w, QPoint(0, 0)), w.mapView()->size()).contains(in_map));
+  ASSERT_TRUE(Opened(&w, [&] { QTest::mouseClick(recent[0], Qt::LeftButton); })) << w.lastError().toStdString();
+  EXPECT_FALSE(hint->isVisible()) << "gone once a project is open";
+}
 
 // Every reset button and range label of the first screen lies inside the
 // scroll area's viewport, and no horizontal scroll bar shows.
@@ -115,6 +228,7 @@ void ExpectColumnsInView(ParameterPanel* panel) {
 TEST_F(StudioLayoutTest, ParameterRangesAndResetButtonsAreInViewAtTheDefaultDockWidth) {
   Open();
   ResizeTo(1280, 800);
+  window_->resetLayout();
   Dock("Parameters")->raise();
   QTest::qWait(200);
   ExpectColumnsInView(window_->parameterPanel());
