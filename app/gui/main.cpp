@@ -25,6 +25,7 @@
 #include <cstdlib>
 
 #include "app/gui/studio_window.h"
+#include "engine/report/manifest.h"
 #include "widgets/studio/run_manager.h"
 
 namespace {
@@ -90,7 +91,7 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   QCoreApplication::setOrganizationName("locstudio");
   QCoreApplication::setApplicationName("locstudio");
-  QCoreApplication::setApplicationVersion("0.1.0");
+  QCoreApplication::setApplicationVersion(QString::fromStdString(locstudio::ProgramVersion()));
 
   QCommandLineParser parser;
   parser.setApplicationDescription("locstudio: build maps, run and tune localization pipelines.");

@@ -318,6 +318,7 @@ void StudioWindow::buildMenus() {
   view->addAction(tr("&Reset layout"), this, &StudioWindow::resetLayout)->setObjectName("reset_layout");
   view->addSeparator();
   for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
+  buildHelpMenu();
 }
 
 void StudioWindow::logMessage(const QString& text) {

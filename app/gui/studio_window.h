@@ -153,6 +153,7 @@ class StudioWindow : public QMainWindow {
   static constexpr double kDefaultBottomShare = 1.0 / 3.0;
   void buildDocks();
   void buildMenus();
+  void buildHelpMenu();  // studio_window_help.cpp
   void buildEmptyState();
   void applyDockProportions();
   void applyBottomShare();

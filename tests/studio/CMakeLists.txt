@@ -74,6 +74,9 @@ locstudio_add_studio_test(report_export XVFB SOURCES studio_report_export_test.c
 # points flagged, the runs table's recompute marker, heading drags.
 locstudio_add_studio_test(gt_points XVFB SOURCES studio_gt_points_test.cpp DEPS locstudio::gui_app)
 
-# Dock proportions across a resize, View > Reset layout, the empty-state
-# hint, the parameter panel's columns in view.
+# Dock proportions across a resize, View > Reset layout, the Help menu,
+# the empty-state hint, the parameter panel's columns in view.
 locstudio_add_studio_test(layout XVFB SOURCES studio_layout_test.cpp DEPS locstudio::gui_app)
+target_compile_definitions(test_studio_layout PRIVATE LOCSTUDIO_BATCH="$<TARGET_FILE:locstudio-batch>"
+                                                      LOCSTUDIO_TEST_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+add_dependencies(test_studio_layout locstudio-batch)

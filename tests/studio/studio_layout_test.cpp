@@ -1,7 +1,9 @@
 // The main window's layout under Xvfb, on a copy of the dynamic-corridor
 // project: the bottom docks' height across a window resize and a separator
-// drag, View > Reset layout, the empty-state hint, and the parameter
-// panel's ranges and reset buttons in view at the default dock width.
+// drag, View > Reset layout, the Help menu (shortcuts read from the menus,
+// the README's studio section, About with the batch tool's version), the
+// empty-state hint, and the parameter panel's ranges and reset buttons in
+// view at the default dock width.
 
 #include <gtest/gtest.h>
 
@@ -167,6 +169,74 @@ TEST_F(StudioLayoutTest, ResetLayoutBringsBackClosedFloatingAndResizedDocks) {
   EXPECT_NEAR(RunsHeight(), runs_h, 0.05 * runs_h);
   EXPECT_NEAR(Dock("Parameters")->width(), params_w, 0.05 * params_w);
   EXPECT_NEAR(Dock("Plots")->width(), plots_w, 0.05 * plots_w);
+}
+
+TEST_F(StudioLayoutTest, KeyboardShortcutsListsTheMenusActionsAsTheyAre) {
+  Open();
+  const auto shown = [] {
+    Action(window_, "help_shortcuts")->trigger();
+    QTest::qWait(50);
+    QStringList rows;
+    for (auto* dialog : window_->findChildren<QDialog*>("shortcuts_dialog")) {
+      if (!dialog->isVisible()) continue;
+      auto* table = dialog->findChild<QTableWidget*>("shortcuts");
+      for (int r = 0; table && r < table->rowCount(); ++r)
+        rows << table->item(r, 0)->text() + " | " + table->item(r, 1)->text() + " | " + table->item(r, 2)->text();
+      dialog->close();
+    }
+    QTest::qWait(50);
+    return rows.join("\n");
+  };
+  ASSERT_NE(Action(window_, "help_shortcuts"), nullptr) << "Help > Keyboard shortcuts";
+  const QString text = shown();
+  for (const char* row : {"File | Open project… | Ctrl+O", "File | Save map, GT points and parameters… | Ctrl+S",
+                          "Edit | Undo | Ctrl+Z", "Edit | Redo | Ctrl+Shift+Z, Ctrl+Y",
+                          "Run | Re-run selected pipelines | F5", "Run | Cancel | Esc", "View | Fit map | Home"})
+    EXPECT_TRUE(text.contains(row)) << row << "\nnot in:\n" << text.toStdString();
+  // An action added later is listed too: the dialog reads the menus when shown.
+  QMenu* view = nullptr;
+  for (QAction* a : window_->menuBar()->actions()) {
+    if (a->menu() && a->text().remove('&') == "View") view = a->menu();
+  }
+  ASSERT_NE(view, nullptr);
+  QAction* added = view->addAction("Test action", QKeySequence(Qt::CTRL | Qt::ALT | Qt::Key_K), [] {});
+  EXPECT_TRUE(shown().contains("View | Test action | Ctrl+Alt+K"));
+  delete added;
+  EXPECT_FALSE(shown().contains("Test action"));
+}
+
+TEST_F(StudioLayoutTest, StudioGuideShowsTheReadmesStudioSection) {
+  ASSERT_NE(Action(window_, "help_guide"), nullptr) << "Help > Studio guide";
+  Action(window_, "help_guide")->trigger();
+  QTest::qWait(50);
+  auto* text = window_->findChild<QTextBrowser*>("studio_guide");
+  ASSERT_NE(text, nullptr);
+  const QString plain = text->toPlainText();
+  EXPECT_TRUE(plain.startsWith("The studio")) << plain.left(200).toStdString();
+  EXPECT_TRUE(plain.contains("Save never overwrites silently")) << "a paragraph of README.md's studio section";
+  EXPECT_FALSE(plain.contains("Real logs")) << "the next section is not shown";
+  text->window()->close();
+  QTest::qWait(50);
+}
+
+TEST_F(StudioLayoutTest, AboutShowsTheBatchToolsVersionAndTheBuild) {
+  QProcess batch;
+  batch.start(LOCSTUDIO_BATCH, {"--version"});
+  ASSERT_TRUE(batch.waitForFinished(30000));
+  const QString version = QString::fromUtf8(batch.readAllStandardOutput()).trimmed().section(' ', -1);
+  ASSERT_FALSE(version.isEmpty());
+  ASSERT_NE(Action(window_, "help_about"), nullptr) << "Help > About locstudio";
+  Action(window_, "help_about")->trigger();
+  QTest::qWait(50);
+  auto* box = window_->findChild<QMessageBox*>("about_dialog");
+  ASSERT_NE(box, nullptr);
+  const QString text = box->text();
+  EXPECT_TRUE(text.contains("locstudio " + version)) << text.toStdString();
+  EXPECT_TRUE(text.contains(LOCSTUDIO_TEST_BUILD_TYPE)) << text.toStdString();
+  EXPECT_TRUE(text.contains("GCC") || text.contains("Clang")) << text.toStdString();
+  EXPECT_TRUE(text.contains(QStringLiteral(__DATE__).section(' ', -1))) << "the build year";
+  box->close();
+  QTest::qWait(50);
 }
 
 TEST_F(StudioLayoutTest, EmptyStateOffersOpenNewAndTheRecentProjectsUntilOneOpens) {
