@@ -115,7 +115,7 @@ void StudioWindow::buildHelpMenu() {
     }
     table->resizeColumnsToContents();
     table->horizontalHeader()->setStretchLastSection(true);
-    ShowDialog(this, "shortcuts_dialog", tr("Keyboard shortcuts"), table, {560, 420});
+    ShowDialog(this, "shortcuts_dialog", tr("Keyboard shortcuts"), table, {680, 440});
   });
   keys->setObjectName("help_shortcuts");
   QAction* guide = help->addAction(tr("Studio &guide"), this, [this] {

@@ -9,7 +9,9 @@
 
 #include <cstdio>
 
+#include <QAction>
 #include <QApplication>
+#include <QDialog>
 #include <QDockWidget>
 #include <QItemSelectionModel>
 #include <QStandardPaths>
@@ -71,6 +73,7 @@ int main(int argc, char** argv) {
   w.resize(1280, 800);
   w.show();
   (void)QTest::qWaitForWindowExposed(&w);
+  Save(w, out, "empty_state");  // no project yet: the hint over the map view
   w.openProject(argc > 2 ? argv[2] : StudioWindow::defaultProjectPath());
   WaitIdle(w);
   if (!w.hasProject()) {
@@ -173,6 +176,27 @@ int main(int argc, char** argv) {
     QTest::qWait(100);
     QTest::mouseClick(w.mapView(), Qt::LeftButton, {}, w.mapView()->toWidget(k.T_map_camera.translation()).toPoint());
     Save(w, out, "keyframes_camera");
+  }
+  // The window shrunk to 1024 x 700 and back: the bottom docks' height comes back.
+  w.mapView()->fitView();
+  w.resize(1024, 700);
+  QTest::qWait(300);
+  Save(w, out, "resized_small");
+  w.resize(1280, 800);
+  QTest::qWait(300);
+  Save(w, out, "resized_back");
+  // The Help menu's dialogs.
+  for (const char* name : {"help_shortcuts", "help_guide", "help_about"}) {
+    w.findChild<QAction*>(name)->trigger();
+    QTest::qWait(200);
+    for (QWidget* d : QApplication::topLevelWidgets()) {
+      if (d == &w || !d->isVisible() || !qobject_cast<QDialog*>(d)) continue;
+      const QString path = out + "/gui_" + name + ".png";
+      d->grab().save(path);
+      std::printf("%s %dx%d\n", qPrintable(path), d->width(), d->height());
+      d->close();
+    }
+    QTest::qWait(100);
   }
   if (own_copy && !ws.gt_points.empty()) {
     // Compare the two sets (the dialog's text, as in the Compare… button).
