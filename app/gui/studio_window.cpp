@@ -20,7 +20,6 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QScrollArea>
-#include <QScrollBar>
 #include <QStatusBar>
 #include <QTableView>
 #include <QTime>
@@ -217,9 +216,7 @@ void StudioWindow::buildDocks() {
   layers_scroll->setWidget(layers_);
   layers_scroll->setWidgetResizable(true);
   layers_scroll->setFrameShape(QFrame::NoFrame);
-  layers_scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-  layers_scroll->setMinimumWidth(layers_->minimumSizeHint().width() +
-                                 layers_scroll->verticalScrollBar()->sizeHint().width());
+  layers_scroll->setMinimumWidth(layers_->minimumSizeHint().width());
   add(tr("Layers"), layers_scroll, Qt::LeftDockWidgetArea);
   add(tr("Camera"), camera_, Qt::LeftDockWidgetArea);
   auto* params = add(tr("Parameters"), params_, Qt::RightDockWidgetArea);

@@ -150,7 +150,9 @@ class StudioWindow : public QMainWindow {
   bool event(QEvent* event) override;
 
  private:
-  static constexpr double kDefaultBottomShare = 1.0 / 3.0;
+  // The plots' share of the window's height by default: 240 px at 800, and
+  // still room for the whole Layers panel above the camera.
+  static constexpr double kDefaultBottomShare = 0.3;
   void buildDocks();
   void buildMenus();
   void buildHelpMenu();  // studio_window_help.cpp

@@ -14,6 +14,7 @@
 
 #include "app/gui/empty_state_hint.h"
 #include "app/gui/studio_window.h"
+#include "widgets/studio/layers_panel.h"
 #include "widgets/studio/map_view.h"
 
 namespace locstudio {
@@ -33,8 +34,12 @@ bool Docked(const QDockWidget* d) { return d && d->isVisible() && !d->isFloating
 void StudioWindow::applyDockProportions() {
   if (QDockWidget* params = dock(tr("Parameters")); params && !params->isFloating())
     resizeDocks({params}, {kParametersWidth}, Qt::Horizontal);
-  if (QDockWidget* layers = dock(tr("Layers")); layers && !layers->isFloating())
+  if (QDockWidget* layers = dock(tr("Layers")); layers && !layers->isFloating()) {
     resizeDocks({layers}, {kLayersWidth}, Qt::Horizontal);
+    // All of it (and the title bar, ~30 px) in view at the default size; it
+    // scrolls only in a short window.
+    resizeDocks({layers}, {layers_->sizeHint().height() + 30}, Qt::Vertical);
+  }
   QDockWidget* runs = dock(tr("Runs"));
   QDockWidget* plots = dock(tr("Plots"));
   if (Docked(runs) && Docked(plots)) resizeDocks({runs, plots}, {kRunsWidth, kPlotsWidth}, Qt::Horizontal);

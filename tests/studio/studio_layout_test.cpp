@@ -111,10 +111,10 @@ TEST_F(StudioLayoutTest, BottomDocksGetTheirHeightBackAfterTheWindowShrinksAndGr
   window_->plots()->tabs()->setCurrentIndex(0);  // error over time
   QTest::qWait(200);
   const int runs_h = RunsHeight(), plots_h = Dock("Plots")->height(), plots_w = Dock("Plots")->width();
-  EXPECT_GT(runs_h, 800 / 4) << "a quarter of the window or more at the default size";
+  EXPECT_GT(plots_h, 800 / 4) << "a quarter of the window or more at the default size";
   EXPECT_EQ(ElidedChartTexts(window_->plots()), 0);
   ResizeTo(1024, 700);
-  EXPECT_GT(RunsHeight(), 700 / 4) << "the bottom docks keep their share when the window shrinks";
+  EXPECT_GT(Dock("Plots")->height(), 700 / 4) << "the bottom docks keep their share when the window shrinks";
   EXPECT_EQ(ElidedChartTexts(window_->plots()), 0) << "plot axis labels readable at 1024 x 700";
   ResizeTo(1280, 800);
   EXPECT_NEAR(RunsHeight(), runs_h, 0.05 * runs_h) << "back to about the original height, not the shrunk one";
@@ -142,7 +142,7 @@ TEST_F(StudioLayoutTest, ASeparatorDragSetsTheShareTheBottomDocksKeep) {
   EXPECT_NEAR(share(), dragged, 0.02);
   window_->resetLayout();
   QTest::qWait(200);
-  EXPECT_NEAR(share(), 1.0 / 3.0, 0.02) << "Reset layout: the default share";
+  EXPECT_NEAR(share(), 0.3, 0.02) << "Reset layout: the default share";
 }
 
 TEST_F(StudioLayoutTest, ResetLayoutBringsBackClosedFloatingAndResizedDocks) {
