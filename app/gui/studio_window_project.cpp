@@ -245,8 +245,10 @@ Status StudioWindow::saveProject(const QString& map_yaml_path, ProjectFileChange
     ws_->map_path = doc_->path();
     if (write_gt) LS_RETURN_IF_ERROR(WriteGtPointsCsv(GtPointsPathBeside(ws_->map_path), ws_->gt_points));
   } else {
-    std::vector<PipelineSpec> specs;  // the panel's values, when they are unsaved edits
-    if (params_->isModified()) {
+    // The panel's values when they are not the project's: unsaved edits, or
+    // a named set loaded (the dialog lists what would change).
+    std::vector<PipelineSpec> specs;
+    if (params_->isModified() || params_->currentSetName() != "project") {
       for (const std::string& name : params_->pipelines()) specs.push_back(params_->spec(name));
     }
     LS_ASSIGN_OR_RETURN(SavePlan plan, PlanSave(*ws_, true, specs, map_yaml_path.toStdString()));

@@ -80,3 +80,6 @@ locstudio_add_studio_test(layout XVFB SOURCES studio_layout_test.cpp DEPS locstu
 target_compile_definitions(test_studio_layout PRIVATE LOCSTUDIO_BATCH="$<TARGET_FILE:locstudio-batch>"
                                                       LOCSTUDIO_TEST_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 add_dependencies(test_studio_layout locstudio-batch)
+
+# A whole tuning session: open, tune, paint, place, compare, save, quit, reopen.
+locstudio_add_studio_test(tuning_session XVFB SOURCES studio_tuning_session_test.cpp DEPS locstudio::gui_app)

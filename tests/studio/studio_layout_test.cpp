@@ -113,7 +113,9 @@ TEST_F(StudioLayoutTest, BottomDocksGetTheirHeightBackAfterTheWindowShrinksAndGr
   const int runs_h = RunsHeight(), plots_h = Dock("Plots")->height(), plots_w = Dock("Plots")->width();
   EXPECT_GT(plots_h, 800 / 4) << "a quarter of the window or more at the default size";
   EXPECT_EQ(ElidedChartTexts(window_->plots()), 0);
+  EXPECT_LE(Dock("Parameters")->width(), 420) << "the right dock at its default width: no panel in it is wider";
   ResizeTo(1024, 700);
+  EXPECT_EQ(window_->width(), 1024) << "no dock's minimum width holds the window wider";
   EXPECT_GT(Dock("Plots")->height(), 700 / 4) << "the bottom docks keep their share when the window shrinks";
   EXPECT_EQ(ElidedChartTexts(window_->plots()), 0) << "plot axis labels readable at 1024 x 700";
   ResizeTo(1280, 800);

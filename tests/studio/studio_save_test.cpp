@@ -34,6 +34,7 @@
 #include "engine/io/map_server.h"
 #include "engine/io/nav2_params.h"
 #include "engine/project/pipeline_run.h"
+#include "tests/studio/dialog_clicker.h"
 #include "tests/studio/event_loop_watch.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/gt_points_model.h"
@@ -55,36 +56,7 @@ std::vector<std::string> Lines(const std::string& text) {
   return out;
 }
 
-// Clicks the button named `button` of the first message box whose buttons
-// include one so named, once it is shown (polled, since Save's dialog runs
-// its own event loop); `grab_to` saves a picture of the box first.
-class DialogClicker {
- public:
-  DialogClicker(const QString& button, const QString& grab_to = {}) : button_(button), grab_to_(grab_to) {
-    timer_.setInterval(50);
-    QObject::connect(&timer_, &QTimer::timeout, [this] {
-      for (QWidget* w : QApplication::topLevelWidgets()) {
-        auto* box = qobject_cast<QMessageBox*>(w);
-        if (box == nullptr || !box->isVisible()) continue;
-        for (QAbstractButton* b : box->buttons()) {
-          if (b->objectName() != button_ && b->text().remove('&') != button_) continue;
-          text_ = box->text() + "\n" + box->informativeText();
-          if (!grab_to_.isEmpty()) box->grab().save(grab_to_);
-          timer_.stop();
-          b->click();
-          return;
-        }
-      }
-    });
-    timer_.start();
-  }
-  bool clicked() const { return !text_.isEmpty(); }
-  QString text() const { return text_; }
-
- private:
-  QString button_, grab_to_, text_;
-  QTimer timer_;
-};
+using testing::DialogClicker;
 
 class StudioSaveTest : public ::testing::Test {
  protected:

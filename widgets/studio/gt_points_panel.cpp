@@ -39,7 +39,7 @@ GtPointsPanel::GtPointsPanel(GtPointsModel* model, QWidget* parent)
       model_(model),
       table_(new QTableView(this)),
       rmse_(new QTableWidget(this)),
-      place_(new QPushButton(tr("Place on map"), this)),
+      place_(new QPushButton(tr("Place"), this)),
       reference_(new QComboBox(this)),
       far_(new QDoubleSpinBox(this)),
       pass_heading_(new QPushButton(tr("Use pass heading"), this)),
@@ -50,18 +50,25 @@ GtPointsPanel::GtPointsPanel(GtPointsModel* model, QWidget* parent)
   place_->setCheckable(true);
   place_->setToolTip(
       tr("Click on the map to place a point, timed from the nearest pass of the reference; drag to give it a heading"));
-  auto* bind = new QPushButton(tr("Bind to cursor"), this);
+  auto* bind = new QPushButton(tr("To cursor"), this);
   bind->setToolTip(tr("Set the selected points' time to the timeline cursor"));
   auto* del = new QPushButton(tr("Delete"), this);
   auto* imp = new QPushButton(tr("Import…"), this);
   auto* exp = new QPushButton(tr("Export…"), this);
-  for (QPushButton* b : {place_, bind, del, imp, exp}) buttons->addWidget(b);
+  // Short labels and rows, so the panel fits the right dock's default
+  // width (400 px) and leaves the bottom docks their height.
+  for (QPushButton* b : {place_, bind, del, imp, exp}) {
+    b->setMinimumWidth(b->fontMetrics().horizontalAdvance(b->text()) + 20);  // not the style's 80 px
+    buttons->addWidget(b);
+  }
   buttons->addStretch();
   layout->addLayout(buttons);
   auto* timing = new QHBoxLayout;
   reference_->setObjectName("gt_reference");
   reference_->setToolTip(tr("New and moved points take the time of this trajectory's nearest pass"));
-  reference_->setSizeAdjustPolicy(QComboBox::AdjustToContents);
+  // Run labels grow with the runs: the combo does not widen the dock.
+  reference_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  reference_->setMinimumContentsLength(14);
   far_->setObjectName("gt_far_threshold");
   far_->setRange(0.05, 50.0);
   far_->setSingleStep(0.25);
@@ -74,12 +81,14 @@ GtPointsPanel::GtPointsPanel(GtPointsModel* model, QWidget* parent)
       tr("Give the selected points the reference's heading at their nearest pass (a point's heading is otherwise "
          "what you measured: none until dragged or typed)"));
   timing->addWidget(new QLabel(tr("Time from"), this));
-  timing->addWidget(reference_);
-  timing->addWidget(new QLabel(tr("flag beyond"), this));
-  timing->addWidget(far_);
-  timing->addWidget(pass_heading_);
-  timing->addStretch();
+  timing->addWidget(reference_, 1);
   layout->addLayout(timing);
+  auto* flagging = new QHBoxLayout;
+  flagging->addWidget(new QLabel(tr("Flag beyond"), this));
+  flagging->addWidget(far_);
+  flagging->addWidget(pass_heading_);
+  flagging->addStretch();
+  layout->addLayout(flagging);
   table_->setModel(model_);
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);

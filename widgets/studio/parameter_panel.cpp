@@ -78,7 +78,8 @@ class KeyLabel : public QLabel {
   QString shown_;
 };
 
-QString RangeText(const FieldInfo& f) {
+// `digits` significant digits: the tooltip's range is exact, the column's short.
+QString RangeText(const FieldInfo& f, int digits = 6) {
   if (f.has_choices())
     return QString::fromStdString([&] {
       std::string s;
@@ -86,7 +87,9 @@ QString RangeText(const FieldInfo& f) {
       return s;
     }());
   if (f.type == FieldType::kBool || f.type == FieldType::kString) return {};
-  auto num = [](double v) { return std::isinf(v) ? QString(v < 0 ? "-∞" : "∞") : QString::number(v, 'g', 6); };
+  auto num = [digits](double v) {
+    return std::isinf(v) ? QString(v < 0 ? "-∞" : "∞") : QString::number(v, 'g', digits);
+  };
   return "[" + num(f.min) + ", " + num(f.max) + "]";
 }
 
@@ -99,6 +102,9 @@ QWidget* MakeEditor(const FieldInfo& info, QObject* context, const std::function
   if (info.has_choices()) {  // kChoice (a string member) or kEnum: the same names
     auto* combo = new QComboBox;
     for (const auto& c : info.choices) combo->addItem(QString::fromStdString(c));
+    // As narrow as a line edit: a long choice is elided, listed in full when open.
+    combo->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    combo->setMinimumContentsLength(5);
     QObject::connect(combo, &QComboBox::activated, context, [apply, combo](int i) { apply(combo->itemText(i)); });
     return combo;
   }
@@ -122,22 +128,28 @@ ParameterPanel::ParameterPanel(QWidget* parent)
   auto* top = new QHBoxLayout;
   search_->setPlaceholderText(tr("Search parameters…"));
   search_->setClearButtonEnabled(true);
+  // Three short rows (search and set; set actions and seed; re-run
+  // ticks), so the panel fits the right dock's default width (400 px).
   top->addWidget(search_, 1);
-  top->addWidget(sets_box_);
+  top->addWidget(sets_box_, 1);
+  layout->addLayout(top);
+  auto* actions = new QHBoxLayout;
   auto* save = new QPushButton(tr("Save set…"), this);
   auto* compare = new QPushButton(tr("Compare…"), this);
   auto* reset = new QPushButton(tr("Defaults"), this);
-  top->addWidget(save);
-  top->addWidget(compare);
-  top->addWidget(reset);
-  layout->addLayout(top);
+  for (QPushButton* b : {save, compare, reset}) {
+    b->setMinimumWidth(b->fontMetrics().horizontalAdvance(b->text()) + 20);  // not the style's 80 px
+    actions->addWidget(b);
+  }
+  actions->addStretch();
+  layout->addLayout(actions);
   auto* runs = new QHBoxLayout;
   runs->addWidget(new QLabel(tr("Re-run:"), this));
   ticks_layout_ = new QHBoxLayout(ticks_);
   ticks_layout_->setContentsMargins(0, 0, 0, 0);
   runs->addWidget(ticks_);
   runs->addStretch();
-  runs->addWidget(new QLabel(tr("Seed:"), this));
+  actions->addWidget(new QLabel(tr("Seed:"), this));
   seed_->setRange(-1, kMaxSeed);
   seed_->setSpecialValueText(tr("mixed"));
   seed_->setValue(1);
@@ -150,7 +162,7 @@ ParameterPanel::ParameterPanel(QWidget* parent)
     for (auto& p : pipelines_) setSeedOf(p->spec.name, static_cast<std::uint64_t>(v));
     emit parametersChanged();
   });
-  runs->addWidget(seed_);
+  actions->addWidget(seed_);
   layout->addLayout(runs);
   scroll_->setWidgetResizable(true);
   layout->addWidget(scroll_, 1);
@@ -299,11 +311,12 @@ void ParameterPanel::addRows(Pipeline& p, int* r) {
       name->setToolTip(key + "\n" + tip);
       rp->editor = MakeEditor(info, this, [this, rp](const QString& text) { applyRow(*rp, text); });
       rp->editor->setToolTip(tip);
-      rp->editor->setMaximumWidth(120);
-      auto* unit = new QLabel(QString::fromStdString(info.unit));
+      rp->editor->setMaximumWidth(100);
+      // Units as read ("rad²/rad²", not "rad^2/rad^2"): the column stays narrow.
+      auto* unit = new QLabel(QString::fromStdString(info.unit).replace("^2", "²").replace("^3", "³"));
       // A choice's range is its combo box's list (and the tooltip): the
       // column shows numeric ranges only, so it stays narrow.
-      auto* range = new QLabel(info.has_choices() ? QString() : range_text);
+      auto* range = new QLabel(info.has_choices() ? QString() : RangeText(info, 4));
       range->setStyleSheet("color: #666");
       auto* reset = new QToolButton;
       reset->setText("↺");
