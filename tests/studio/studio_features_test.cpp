@@ -317,7 +317,12 @@ TEST_F(StudioFeaturesTest, GtPointEditsUndoWithCtrlZAndPointsDragOnTheMap) {
   EXPECT_EQ(ws.gt_points.back().stamp, ws.StartStamp() + SecondsToStamp(16.5));
   QTest::keyClick(view, Qt::Key_Z, Qt::ControlModifier);
   EXPECT_EQ(ws.gt_points.back().stamp, placed.stamp) << "the time of the truth's nearest pass";
-  EXPECT_NEAR(StampToSeconds(placed.stamp - t), 0.0, 0.05);
+  // The click lands on a pixel, not on the truth's exact point: the pass
+  // found is within a pixel of where the point is, and near t.
+  const double m_per_px = view->scene().view_2d.m_per_px * view->devicePixelRatioF();
+  const Eigen::Vector2d at_pass = ws.ground_truth().At(placed.stamp)->translation().head<2>();
+  EXPECT_LE((at_pass - Eigen::Vector2d(placed.x_m, placed.y_m)).norm(), 1.5 * m_per_px + 1e-3);
+  EXPECT_NEAR(StampToSeconds(placed.stamp - t), 0.0, 0.5);
   EXPECT_FALSE(window_->runManager()->isBusy()) << "GT-point edits re-evaluate, they do not re-run";
   Record("GT point edits, drags and undo", watch);
 }

@@ -176,8 +176,7 @@ TEST(StudioTuningSession, OpenTuneEditCompareSaveQuitReopen) {
 
   // 5. A GT point on the path, with the cursor at the start: timed from the nearest pass.
   const std::size_t points = ws.gt_points.size();
-  const Eigen::Vector2d on_path =
-      ws.ground_truth().At(ws.StartStamp() + SecondsToStamp(12.0))->translation().head<2>();
+  const Eigen::Vector2d on_path = ws.ground_truth().At(ws.StartStamp() + SecondsToStamp(12.0))->translation().head<2>();
   w->gtPanel()->placeButton()->click();
   QTest::mouseClick(view, Qt::LeftButton, {}, view->toWidget(on_path).toPoint());
   w->gtPanel()->placeButton()->click();
@@ -227,10 +226,10 @@ TEST(StudioTuningSession, OpenTuneEditCompareSaveQuitReopen) {
   TuningSession::Idle(w.get());
   session.Shot(w.get(), "reopened");
   {
-    testing::DialogClicker update("update_project", qEnvironmentVariable("LOCSTUDIO_SCREENSHOT_DIR").isEmpty()
-                                                        ? QString()
-                                                        : qEnvironmentVariable("LOCSTUDIO_SCREENSHOT_DIR") +
-                                                              "/session_project_change.png");
+    testing::DialogClicker update(
+        "update_project", qEnvironmentVariable("LOCSTUDIO_SCREENSHOT_DIR").isEmpty()
+                              ? QString()
+                              : qEnvironmentVariable("LOCSTUDIO_SCREENSHOT_DIR") + "/session_project_change.png");
     ASSERT_TRUE(w->saveProject().ok()) << w->lastError().toStdString();
     EXPECT_TRUE(update.clicked());
   }
