@@ -84,7 +84,27 @@ StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
   buildDocks();
   buildMenus();
   buildEmptyState();
+  wireMapView();
+  wireEdits();
+  wireRuns();
+  autosave_->setInterval(20000);
+  connect(autosave_, &QTimer::timeout, this, &StudioWindow::autosaveNow);
+  autosave_->start();
+  resize(1280, 800);
+}
 
+StudioWindow::~StudioWindow() {
+  stopReport();
+  // Children outlive the members: stop their signals reaching this window.
+  doc_->undoStack()->disconnect(this);
+  doc_->disconnect(this);
+  runner_->disconnect(this);
+  timeline_->disconnect(this);
+  runner_->cancel();
+}
+
+// The map view: hover read-out, GT points placed, dragged and turned, keyframes clicked.
+void StudioWindow::wireMapView() {
   connect(map_, &MapView::hovered, this, [this](double x, double y, bool on_map, int value) {
     hover_->setText(on_map ? tr("x %1 m  y %2 m  cell %3")
                                  .arg(x, 0, 'f', 2)
@@ -97,6 +117,23 @@ StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
   connect(map_, &MapView::gtPointPlaced, this, [this](double x, double y, double yaw, bool has_yaw) {
     gt_model_->placePoint(x, y, yaw, has_yaw, timeline_->cursor());
   });
+  connect(map_, &MapView::gtPointMoved, this, [this](int row, double x, double y) { gt_model_->movePoint(row, x, y); });
+  connect(map_, &MapView::gtPointTurned, this, [this](int row, double yaw) { gt_model_->setHeading(row, yaw); });
+  connect(map_, &MapView::clicked, this, [this](double x, double y) {
+    if (!ws_ || !layers_->layers().keyframes || ws_->keyframes.empty()) return;
+    const double radius = 12.0 * map_->scene().view_2d.m_per_px * map_->devicePixelRatioF();
+    const int k = NearestKeyframe(ws_->keyframes, {x, y}, std::max(radius, 0.15));
+    if (k < 0) return;
+    const KeyframeMarker& marker = ws_->keyframes[static_cast<std::size_t>(k)];
+    timeline_->setCursor(marker.stamp);
+    camera_->setCursor(marker.stamp);
+    dock(tr("Camera"))->raise();
+    logMessage(tr("keyframe %1 at %2 s").arg(k + 1).arg(StampToSeconds(marker.stamp - ws_->StartStamp()), 0, 'f', 2));
+  });
+}
+
+// Tools, GT points, map edits and their undo, the timeline cursor.
+void StudioWindow::wireEdits() {
   gt_panel_->setRunsModel(runs_model_);  // the runs a point can be timed from
   auto apply_tool = [this] {
     map_->setTool(layers_->tool());
@@ -120,32 +157,24 @@ StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
   connect(doc_->undoStack(), &QUndoStack::indexChanged, this, [this] {
     if (doc_->version() != run_map_version_) rerun(true);
   });
-  connect(params_, &ParameterPanel::setsChanged, this, [this] {
-    if (Status s = saveParameterSets(); !s.ok())
-      showError(tr("Parameter sets"), QString::fromStdString(s.message()));
-    else
-      logMessage(tr("parameter sets saved to %1").arg(QString::fromStdString(ParameterSetsPath(*ws_))));
-    updateModified();
-  });
-  connect(map_, &MapView::gtPointMoved, this, [this](int row, double x, double y) { gt_model_->movePoint(row, x, y); });
-  connect(map_, &MapView::gtPointTurned, this, [this](int row, double yaw) { gt_model_->setHeading(row, yaw); });
-  connect(map_, &MapView::clicked, this, [this](double x, double y) {
-    if (!ws_ || !layers_->layers().keyframes || ws_->keyframes.empty()) return;
-    const double radius = 12.0 * map_->scene().view_2d.m_per_px * map_->devicePixelRatioF();
-    const int k = NearestKeyframe(ws_->keyframes, {x, y}, std::max(radius, 0.15));
-    if (k < 0) return;
-    const KeyframeMarker& marker = ws_->keyframes[static_cast<std::size_t>(k)];
-    timeline_->setCursor(marker.stamp);
-    camera_->setCursor(marker.stamp);
-    dock(tr("Camera"))->raise();
-    logMessage(tr("keyframe %1 at %2 s").arg(k + 1).arg(StampToSeconds(marker.stamp - ws_->StartStamp()), 0, 'f', 2));
-  });
   connect(doc_->undoStack(), &QUndoStack::cleanChanged, this, &StudioWindow::updateModified);
   connect(timeline_, &TimelineWidget::cursorChanged, this, [this](long long t) {
     gt_panel_->setCursorStamp(t);
     plots_->setCursor(t);
     camera_->setCursor(t);
     refreshScene();
+  });
+}
+
+// Parameters and runs: re-runs on a change, progress, results, failures,
+// cancels, the selection and the baseline.
+void StudioWindow::wireRuns() {
+  connect(params_, &ParameterPanel::setsChanged, this, [this] {
+    if (Status s = saveParameterSets(); !s.ok())
+      showError(tr("Parameter sets"), QString::fromStdString(s.message()));
+    else
+      logMessage(tr("parameter sets saved to %1").arg(QString::fromStdString(ParameterSetsPath(*ws_))));
+    updateModified();
   });
   connect(params_, &ParameterPanel::parametersChanged, this, [this] {
     updateModified();  // parameter edits are unsaved edits too
@@ -186,20 +215,6 @@ StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
     logMessage(id == 0 ? tr("baseline unpinned") : tr("run #%1 pinned as the baseline").arg(id));
     refreshViews();
   });
-  autosave_->setInterval(20000);
-  connect(autosave_, &QTimer::timeout, this, &StudioWindow::autosaveNow);
-  autosave_->start();
-  resize(1280, 800);
-}
-
-StudioWindow::~StudioWindow() {
-  stopReport();
-  // Children outlive the members: stop their signals reaching this window.
-  doc_->undoStack()->disconnect(this);
-  doc_->disconnect(this);
-  runner_->disconnect(this);
-  timeline_->disconnect(this);
-  runner_->cancel();
 }
 
 void StudioWindow::buildDocks() {

@@ -155,6 +155,9 @@ class StudioWindow : public QMainWindow {
   static constexpr double kDefaultBottomShare = 0.3;
   void buildDocks();
   void buildMenus();
+  void wireMapView();
+  void wireEdits();
+  void wireRuns();
   void buildHelpMenu();  // studio_window_help.cpp
   void buildEmptyState();
   void applyDockProportions();

@@ -7,5 +7,7 @@ locstudio_add_library(vision
   DEPS locstudio::core locstudio::sensors
   PRIVATE_DEPS opencv_core opencv_imgproc)
 # The row pass of the resize is written for the vectorizer; GCC's -O2 cost
-# model ("very cheap") leaves loops with a remainder scalar.
-set_source_files_properties(area_resize.cpp PROPERTIES COMPILE_OPTIONS -fvect-cost-model=dynamic)
+# model ("very cheap") leaves loops with a remainder scalar, -O3's
+# ("dynamic") vectorizes them. -O3 rather than -fvect-cost-model, which
+# clang (and so clang-tidy in scripts/check-function-size.sh) does not know.
+set_source_files_properties(area_resize.cpp PROPERTIES COMPILE_OPTIONS -O3)
