@@ -7,3 +7,6 @@ locstudio_add_test(vision
     gist_test.cpp
     gist_index_test.cpp
   DEPS locstudio::vision opencv_core opencv_imgproc)
+# Retrieval on simulated loops (the camera rendered through OSMesa).
+locstudio_add_test(vision_retrieval SOURCES gist_retrieval_loop_test.cpp DEPS locstudio::vision locstudio::sim)
+target_compile_definitions(test_vision_retrieval PRIVATE LOCSTUDIO_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
