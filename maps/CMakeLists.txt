@@ -3,4 +3,8 @@ locstudio_add_library(maps
     distance_field.cpp
     occupancy_grid.cpp
     raycast.cpp
-  DEPS locstudio::core locstudio::sensors)
+    # the hybrid map
+    keyframe.cpp
+    hybrid_map.cpp
+  DEPS locstudio::core locstudio::sensors
+  PRIVATE_DEPS opencv_core opencv_imgcodecs)
