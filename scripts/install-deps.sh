@@ -11,7 +11,7 @@ PACKAGES=(
   libopencv-dev libopencv-contrib-dev
   libeigen3-dev liboctomap-dev libpcl-dev
   libosmesa6-dev libfreetype-dev zlib1g-dev libdeflate-dev nettle-dev
-  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   # system fonts for the studio's widgets and the headless browser (the
   # engine's renders and the report's plots use the bundled resources/fonts)
