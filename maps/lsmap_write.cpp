@@ -110,24 +110,24 @@ Status WriteKeyframe(Statement& q, const Keyframe& k) {
   LS_RETURN_IF_ERROR(q.BindDouble(6, c.fy));
   LS_RETURN_IF_ERROR(q.BindDouble(7, c.cx));
   LS_RETURN_IF_ERROR(q.BindDouble(8, c.cy));
+  LS_RETURN_IF_ERROR(q.BindDouble(9, c.depth_scale));
   // Bound without a copy: every packed blob lives until Run().
   const std::string distortion = lsmap::PackDoubles(c.distortion);
-  LS_RETURN_IF_ERROR(q.BindBlob(9, distortion));
-  LS_RETURN_IF_ERROR(q.BindDouble(10, c.depth_scale));
+  LS_RETURN_IF_ERROR(q.BindBlob(10, distortion));
   LS_RETURN_IF_ERROR(BindPose(q, 11, k.T_map_base));
   LS_RETURN_IF_ERROR(BindPose(q, 18, k.T_base_camera));
-  LS_RETURN_IF_ERROR(q.BindBlob(25, k.rgb_png));
-  LS_RETURN_IF_ERROR(q.BindBlob(26, k.depth_png));
+  LS_RETURN_IF_ERROR(q.BindInt(25, static_cast<std::int64_t>(k.keypoints.size())));
+  LS_RETURN_IF_ERROR(q.BindInt(26, static_cast<std::int64_t>(k.PointCount())));
   const std::string gist = lsmap::PackFloats(k.gist);
   const std::string keypoints = lsmap::PackKeypoints(k.keypoints);
   const std::string descriptors = lsmap::PackDescriptors(k.descriptors);
   const std::string points = lsmap::PackPoints(k.points_map);
   LS_RETURN_IF_ERROR(q.BindBlob(27, gist));
-  LS_RETURN_IF_ERROR(q.BindInt(28, static_cast<std::int64_t>(k.keypoints.size())));
-  LS_RETURN_IF_ERROR(q.BindInt(29, static_cast<std::int64_t>(k.PointCount())));
-  LS_RETURN_IF_ERROR(q.BindBlob(30, keypoints));
-  LS_RETURN_IF_ERROR(q.BindBlob(31, descriptors));
-  LS_RETURN_IF_ERROR(q.BindBlob(32, points));
+  LS_RETURN_IF_ERROR(q.BindBlob(28, keypoints));
+  LS_RETURN_IF_ERROR(q.BindBlob(29, descriptors));
+  LS_RETURN_IF_ERROR(q.BindBlob(30, points));
+  LS_RETURN_IF_ERROR(q.BindBlob(31, k.rgb_png));
+  LS_RETURN_IF_ERROR(q.BindBlob(32, k.depth_png));
   LS_RETURN_IF_ERROR(q.BindCrc(33));
   return q.Run();  // before the packed blobs go: they are bound without a copy
 }
@@ -197,7 +197,9 @@ Status WriteAnnotations(Db& db, const HybridMap& map) {
 Status WriteTables(Db& db, const HybridMap& map, const ProgressFn& progress) {
   // The temporary needs no journal: a failed save deletes it, and nobody
   // reads it before the rename.
-  LS_RETURN_IF_ERROR(db.Exec("PRAGMA journal_mode = OFF; PRAGMA synchronous = OFF;", "setting up"));
+  // 16 KiB pages: a 400 KB image spans 25 overflow pages, not 100.
+  LS_RETURN_IF_ERROR(
+      db.Exec("PRAGMA page_size = 16384; PRAGMA journal_mode = OFF; PRAGMA synchronous = OFF;", "setting up"));
   const std::string app_id = "PRAGMA application_id = " + std::to_string(kLsmapApplicationId) + ";";
   LS_RETURN_IF_ERROR(db.Exec(app_id.c_str(), "setting up"));
   LS_RETURN_IF_ERROR(db.Exec("BEGIN", "starting the transaction"));

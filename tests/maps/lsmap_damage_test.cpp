@@ -21,7 +21,7 @@ namespace {
 class LsmapDamage : public ::testing::Test {
  protected:
   void SetUp() override {
-    map_ = testing::SyntheticHybridMap(5, 12);
+    map_ = testing::SyntheticHybridMap(5, 12, 64);  // images fill most pages
     ASSERT_TRUE(WriteLsmap(valid_path(), map_).ok());
     bytes_ = ReadFileToString(valid_path()).value();
   }
@@ -96,7 +96,7 @@ TEST_F(LsmapDamage, TruncatedAtTwentyLengthsIsAnError) {
 
 // 50 trials, each with one random byte of the file changed (a seeded Rng):
 // an error naming the file, or the map intact when SQLite never reads the
-// byte (free space in a page, the header's change counter).
+// byte (the unused tail of a page, the header's change counter).
 TEST_F(LsmapDamage, AFlippedByteIsAnErrorOrChangesNothing) {
   Rng rng(20261224);
   int errors = 0;
@@ -114,7 +114,9 @@ TEST_F(LsmapDamage, AFlippedByteIsAnErrorOrChangesNothing) {
     }
     (void)ReadLsmapInfo(path);  // must not crash either
   }
-  EXPECT_GT(errors, 25);  // images fill most of the file, and every image byte is checked
+  // Not vacuous: about half the file is bytes a read uses (the rest is the
+  // unused tail of 16 KiB pages); 28 of these 50 are errors.
+  EXPECT_GE(errors, 15);
 }
 
 TEST_F(LsmapDamage, FiftyFlippedBytesAtOnceAreAnError) {
