@@ -30,3 +30,5 @@ target_compile_definitions(bench_png_deflate PRIVATE LOCSTUDIO_PNG_BENCH_SOURCE_
 locstudio_add_benchmark(evaluation SOURCES evaluation_bench.cpp DEPS locstudio::eval locstudio::io)
 locstudio_add_benchmark(gist SOURCES gist_bench.cpp ${PROJECT_SOURCE_DIR}/tests/vision/gist_images.cpp
                         DEPS locstudio::vision opencv_core opencv_imgproc)
+locstudio_add_benchmark(lsmap SOURCES lsmap_bench.cpp ${PROJECT_SOURCE_DIR}/tests/maps/lsmap_test_maps.cpp
+                        DEPS locstudio::maps)
