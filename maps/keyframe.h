@@ -40,7 +40,8 @@ inline constexpr std::size_t kOrbDescriptorBytes = 32;
 using OrbDescriptor = std::array<std::uint8_t, kOrbDescriptorBytes>;
 
 // An ORB keypoint as OpenCV's detector reports it, in the pixel coordinates
-// of the keyframe's colour image (origin at the top-left pixel's corner).
+// of the keyframe's colour image (x right, y down; the top-left pixel's
+// centre is (0, 0), as in OpenCV).
 struct OrbKeypoint {
   float x_px = 0.0f;
   float y_px = 0.0f;
