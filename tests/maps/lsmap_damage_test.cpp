@@ -133,6 +133,10 @@ TEST_F(LsmapDamage, AChangedImageByteIsACrcError) {
   const std::string path =
       Edited("UPDATE keyframes SET rgb_png = CAST(replace(rgb_png, X'49444154', X'49444155') AS BLOB) WHERE id = 103");
   EXPECT_NE(ReadError(path).find("keyframe 103: checksum mismatch"), std::string::npos);
+  // ReadLsmapInfo reads no image bytes, so it still gives the counts.
+  const Expected<LsmapInfo> info = ReadLsmapInfo(path);
+  ASSERT_TRUE(info.ok()) << info.status().ToString();
+  EXPECT_EQ(info->keyframes, map_.keyframes.size());
 }
 
 TEST_F(LsmapDamage, ABlobOfTheWrongSizeNamesTheRowAndTheSizes) {

@@ -46,7 +46,7 @@ TEST(LsmapFile, AMapWithoutOptionalPartsReadsBackWithoutThem) {
   EXPECT_FALSE(read->annotations.mask.has_value());
 }
 
-TEST(LsmapFile, InfoCountsWithoutReadingTheKeyframes) {
+TEST(LsmapFile, InfoCountsWhatTheMapHolds) {
   testing::TempDir dir;
   const HybridMap map = testing::SyntheticHybridMap(11, 20);
   ASSERT_TRUE(WriteLsmap(dir.File("map.lsmap"), map).ok());
