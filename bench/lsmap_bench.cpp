@@ -13,7 +13,7 @@
 // encoded once; plus a GIST, 500 ORB keypoints with descriptors and 3-D
 // points for 70 % of them. The file's size is the `file_bytes` counter.
 // The file lives in $TMPDIR (the page cache makes the open a memory read
-// after the save).
+// after the save) and is removed at exit.
 //
 // Medians: --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 
@@ -138,7 +138,6 @@ void BM_LsmapInfo(benchmark::State& state) {
     benchmark::DoNotOptimize(info.ok());
   }
   SetFileBytes(state, path);
-  std::filesystem::remove(path);
 }
 
 BENCHMARK(BM_LsmapSave)->Arg(2000)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
@@ -148,4 +147,13 @@ BENCHMARK(BM_LsmapInfo)->Arg(2000)->Iterations(20)->UseRealTime()->Unit(benchmar
 }  // namespace
 }  // namespace locstudio
 
-BENCHMARK_MAIN();
+// The benchmarks share one file per size; it goes when they are done, whichever ran.
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  std::error_code ec;
+  std::filesystem::remove(locstudio::BenchPath(2000), ec);
+  return 0;
+}
