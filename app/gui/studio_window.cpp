@@ -308,6 +308,8 @@ void StudioWindow::buildMenus() {
   QList<QKeySequence> redo_keys = QKeySequence::keyBindings(QKeySequence::Redo);
   if (!redo_keys.contains(QKeySequence(Qt::CTRL | Qt::Key_Y))) redo_keys.append(QKeySequence(Qt::CTRL | Qt::Key_Y));
   redo->setShortcuts(redo_keys);
+  undo->setProperty("shortcut_name", tr("Undo"));
+  redo->setProperty("shortcut_name", tr("Redo"));
   edit->addAction(undo);
   edit->addAction(redo);
   QMenu* run = menuBar()->addMenu(tr("&Run"));

@@ -30,7 +30,10 @@ namespace {
 void CollectShortcuts(const QMenu* menu, const QString& path, std::vector<ShortcutRow>* out) {
   for (const QAction* a : menu->actions()) {
     if (a->isSeparator()) continue;
-    const QString text = QString(a->text()).remove('&');
+    // An action whose text follows its state (Undo "mask") lists by its
+    // stable name, given as a property (StudioWindow::buildMenus).
+    const QVariant name = a->property("shortcut_name");
+    const QString text = name.isValid() ? name.toString() : QString(a->text()).remove('&');
     if (a->menu()) {
       CollectShortcuts(a->menu(), path + " > " + text, out);
       continue;

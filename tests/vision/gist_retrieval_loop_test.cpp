@@ -131,7 +131,8 @@ void ExpectRetrieval(const std::string& preset, double min_share, double min_sha
   const double share = static_cast<double>(r.hits) / r.reachable;
   const double share5 = static_cast<double>(r.hits5) / r.reachable;
   std::printf(
-      "%s: %d keyframes, %d queries (%d with a keyframe within 1 m and 45 deg); of those, within 1 m first %d = %.1f %%, "
+      "%s: %d keyframes, %d queries (%d with a keyframe within 1 m and 45 deg); of those, within 1 m first %d = %.1f "
+      "%%, "
       "among the first 5 %d = %.1f %%\n",
       preset.c_str(), r.keyframes, r.queries, r.reachable, r.hits, 100.0 * share, r.hits5, 100.0 * share5);
   ::testing::Test::RecordProperty("top1_within_1m_share", std::to_string(share));
