@@ -80,9 +80,9 @@ std::size_t Keyframe::PointCount() const {
 
 Status Keyframe::Validate() const {
   const std::string name = KeyframeName(*this);
-  if (gist.size() != kGistSize) {
+  if (gist.size() != kKeyframeGistSize) {
     return InvalidArgument(name + ": gist has " + std::to_string(gist.size()) + " values, expected " +
-                           std::to_string(kGistSize));
+                           std::to_string(kKeyframeGistSize));
   }
   if (descriptors.size() != keypoints.size()) {
     return InvalidArgument(name + ": " + std::to_string(descriptors.size()) + " descriptors for " +

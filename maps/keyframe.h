@@ -32,8 +32,10 @@
 
 namespace locstudio {
 
-// Values in a keyframe's GIST descriptor; the layout is engine/vision/gist.h's.
-inline constexpr std::size_t kGistSize = 960;
+// Values in a keyframe's GIST descriptor; the layout is engine/vision/gist.h's
+// (its kGistSize: maps cannot include vision, so the builder,
+// engine/vision/keyframe_builder.cpp, asserts the two agree).
+inline constexpr std::size_t kKeyframeGistSize = 960;
 // Bytes in one ORB (rBRIEF) descriptor: 256 binary tests.
 inline constexpr std::size_t kOrbDescriptorBytes = 32;
 
@@ -63,7 +65,7 @@ struct Keyframe {
   Pose3 T_base_camera;      // camera optical frame in the base frame
   std::string rgb_png;      // 8-bit RGB (or grey) PNG
   std::string depth_png;    // 16-bit grey PNG, camera.depth_scale units per metre, 0 = no depth
-  std::vector<float> gist;  // kGistSize values (engine/vision/gist.h layout)
+  std::vector<float> gist;  // kKeyframeGistSize values (engine/vision/gist.h layout)
   std::vector<OrbKeypoint> keypoints;
   std::vector<OrbDescriptor> descriptors;  // one per keypoint, same order
   // One per keypoint, same order: the keypoint's 3-D point in the map frame
@@ -74,7 +76,7 @@ struct Keyframe {
   Pose3 T_map_camera() const { return T_map_base * T_base_camera; }
   // Keypoints that have a 3-D point.
   std::size_t PointCount() const;
-  // The per-keypoint arrays agree in length, the GIST has kGistSize values,
+  // The per-keypoint arrays agree in length, the GIST has kKeyframeGistSize values,
   // the intrinsics are positive; the message names the keyframe's id.
   Status Validate() const;
 };

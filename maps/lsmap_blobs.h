@@ -2,7 +2,7 @@
 // Internal to maps/lsmap_*.cpp: the byte layouts of the .lsmap blobs, all
 // little-endian, packed without padding (docs/formats.md, ".lsmap"):
 //
-//   gist         kGistSize float32
+//   gist         kKeyframeGistSize float32
 //   keypoints    per keypoint: x_px, y_px, size_px, angle_deg, response
 //                (float32 each), octave (int32): 24 bytes
 //   descriptors  per keypoint: 32 bytes

@@ -95,7 +95,7 @@ Status ReadKeyframe(Db& db, Statement& q, Keyframe* k) {
   }
   const auto count = static_cast<std::size_t>(n);
   LS_RETURN_IF_ERROR(InRow(db, row, lsmap::UnpackDoubles(distortion, "distortion", &k->camera.distortion)));
-  LS_RETURN_IF_ERROR(InRow(db, row, lsmap::UnpackFloats(gist, kGistSize, "gist", &k->gist)));
+  LS_RETURN_IF_ERROR(InRow(db, row, lsmap::UnpackFloats(gist, kKeyframeGistSize, "gist", &k->gist)));
   LS_RETURN_IF_ERROR(InRow(db, row, lsmap::UnpackKeypoints(keypoints, count, &k->keypoints)));
   LS_RETURN_IF_ERROR(InRow(db, row, lsmap::UnpackDescriptors(descriptors, count, &k->descriptors)));
   LS_RETURN_IF_ERROR(InRow(db, row, lsmap::UnpackPoints(points, count, &k->points_map)));

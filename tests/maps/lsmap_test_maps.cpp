@@ -71,7 +71,7 @@ Keyframe SyntheticKeyframe(Rng& rng, std::int64_t id, const std::string& rgb_png
   k.T_base_camera = RandomPose(rng);
   k.rgb_png = rgb_png;
   k.depth_png = depth_png;
-  k.gist.resize(kGistSize);
+  k.gist.resize(kKeyframeGistSize);
   for (float& g : k.gist) g = static_cast<float>(rng.Uniform(0, 0.3));
   const int n = static_cast<int>(rng.UniformInt(0, 40));
   for (int i = 0; i < n; ++i) {
