@@ -4,8 +4,9 @@ locstudio_add_library(vision
     gabor_bank.cpp
     gist.cpp
     gist_index.cpp
-  DEPS locstudio::core locstudio::sensors
-  PRIVATE_DEPS opencv_core opencv_imgproc)
+    keyframe_builder.cpp
+  DEPS locstudio::core locstudio::sensors locstudio::maps
+  PRIVATE_DEPS opencv_core opencv_imgproc opencv_features2d)
 # The row pass of the resize is written for the vectorizer; GCC's -O2 cost
 # model ("very cheap") leaves loops with a remainder scalar, -O3's
 # ("dynamic") vectorizes them. -O3 rather than -fvect-cost-model, which

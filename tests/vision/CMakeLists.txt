@@ -10,3 +10,6 @@ locstudio_add_test(vision
 # Retrieval on simulated loops (the camera rendered through OSMesa).
 locstudio_add_test(vision_retrieval SOURCES gist_retrieval_loop_test.cpp DEPS locstudio::vision locstudio::sim)
 target_compile_definitions(test_vision_retrieval PRIVATE LOCSTUDIO_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The keyframe library of a simulated log, checked against the world's walls.
+locstudio_add_test(vision_keyframes SOURCES keyframe_builder_test.cpp DEPS locstudio::vision locstudio::sim)
+target_compile_definitions(test_vision_keyframes PRIVATE LOCSTUDIO_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,215 @@
+// The keyframe library builder on a simulated log (the fast-textureless
+// preset's loop with textured walls, 20 s, camera at 3 Hz): keyframes are the frames the rule of
+// section 4 picks, computed here from the true poses by hand; each carries
+// a GIST, ORB features and images that decode; and the 3-D points of its
+// keypoints lie on the simulated walls, which checks the pinhole
+// back-projection and the chain of frames (T_map_base * T_base_camera) end
+// to end against geometry the builder never sees.
+
+#include "engine/vision/keyframe_builder.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/sim/scenario.h"
+#include "engine/sim/simulator.h"
+
+namespace locstudio {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string PresetPath(const std::string& preset) {
+  const char* src = std::getenv("LOCSTUDIO_SOURCE_DIR");
+  return std::string(src != nullptr && *src != '\0' ? src : LOCSTUDIO_TEST_SOURCE_DIR) + "/projects/" + preset +
+         "/scenario.yaml";
+}
+
+double DistanceToSegment(const Eigen::Vector2d& p, const WallSegment& w) {
+  const Eigen::Vector2d ab = w.b - w.a;
+  const double t = std::clamp((p - w.a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
+  return (w.a + t * ab - p).norm();
+}
+
+double DistanceToWalls(const Eigen::Vector2d& p, const std::vector<WallSegment>& walls) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const WallSegment& w : walls) best = std::min(best, DistanceToSegment(p, w));
+  return best;
+}
+
+class KeyframeBuilderTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    auto scenario = LoadScenarioFile(PresetPath("fast-textureless"));
+    ASSERT_TRUE(scenario.ok()) << scenario.status().message();
+    scenario->settings.duration_s = 20.0;
+    // The preset's plain walls give ORB a handful of corners a frame (none
+    // on many); textured walls give it a few hundred, all on the walls.
+    scenario->world.appearance = "textured";
+    for (WallSegment& w : scenario->walls) w.appearance.clear();
+    scenario->camera.enabled = true;
+    scenario->camera.rate_hz = 3.0;
+    auto sim = Simulate(*scenario);
+    ASSERT_TRUE(sim.ok()) << sim.status().message();
+    sim_ = std::make_shared<SimulationResult>(std::move(*sim));
+    log_ = InMemoryLogSource(std::shared_ptr<const SensorLog>(sim_, &sim_->log));
+    truth_ = std::make_shared<Trajectory>();
+    sim_->log.ForEach<GroundTruthPose>([](const GroundTruthPose& p) { truth_->Add(p.stamp, p.T_world_base); });
+  }
+  static void TearDownTestSuite() {
+    log_.reset();
+    truth_.reset();
+    sim_.reset();
+  }
+
+  static inline std::shared_ptr<SimulationResult> sim_;
+  static inline std::shared_ptr<const LogSource> log_;
+  static inline std::shared_ptr<Trajectory> truth_;
+};
+
+TEST(KeyframeRule, AKeyframeOnDistanceOrTurnOrTime) {
+  const KeyframeBuilderConfig c;  // 0.5 m, 15 deg, 1 s
+  const Pose3 start;
+  const Timestamp t0 = 0;
+  const Timestamp half_s = 500'000'000;
+  EXPECT_FALSE(IsKeyframe(start, t0, Pose3::FromPose2(Pose2(0.4, 0.2, 0.2)), half_s, c));
+  EXPECT_TRUE(IsKeyframe(start, t0, Pose3::FromPose2(Pose2(0.5, 0.0, 0.0)), half_s, c));
+  EXPECT_TRUE(IsKeyframe(start, t0, Pose3::FromPose2(Pose2(0.0, 0.0, 15.1 * kPi / 180.0)), half_s, c));
+  EXPECT_TRUE(IsKeyframe(start, t0, start, 2 * half_s, c));
+  EXPECT_FALSE(IsKeyframe(start, t0, start, 2 * half_s - 1, c));
+}
+
+TEST_F(KeyframeBuilderTest, KeyframesAreTheFramesTheRulePicks) {
+  ASSERT_NE(log_, nullptr);
+  const KeyframeBuilderConfig config;
+  auto result = BuildKeyframeLibrary(*log_, *truth_, config);
+  ASSERT_TRUE(result.ok()) << result.status().message();
+  // The selection worked out here from the true poses, frame by frame.
+  std::vector<Timestamp> expected;
+  std::optional<StampedPose> last;
+  std::size_t frames = 0;
+  sim_->log.ForEach<RgbdFrame>([&](const RgbdFrame& f) {
+    ++frames;
+    const std::optional<Pose3> T = truth_->At(f.stamp);
+    if (!T) return;
+    bool take = !last;
+    if (last) {
+      const double moved_m = (T->translation() - last->pose.translation()).norm();
+      const double turned_deg = std::abs(std::remainder(T->Yaw() - last->pose.Yaw(), 2 * kPi)) * 180.0 / kPi;
+      const double elapsed_s = static_cast<double>(f.stamp - last->stamp) * 1e-9;
+      take = moved_m >= 0.5 || turned_deg >= 15.0 || elapsed_s >= 1.0;
+    }
+    if (take) {
+      expected.push_back(f.stamp);
+      last = StampedPose{f.stamp, *T};
+    }
+  });
+  std::vector<Timestamp> got;
+  for (const Keyframe& k : result->keyframes) got.push_back(k.stamp);
+  EXPECT_EQ(result->frames, frames);
+  EXPECT_EQ(got, expected);
+  // At 1.2 m/s and 3 Hz the robot moves 0.4 m a frame: mostly every second frame.
+  EXPECT_GT(got.size(), frames / 3);
+  EXPECT_LT(got.size(), frames);
+  std::printf("keyframes: %zu of %zu frames, %zu points\n", got.size(), frames, result->points);
+}
+
+TEST_F(KeyframeBuilderTest, EachKeyframeHasGistFeaturesAndImages) {
+  ASSERT_NE(log_, nullptr);
+  auto result = BuildKeyframeLibrary(*log_, *truth_, {});
+  ASSERT_TRUE(result.ok()) << result.status().message();
+  ASSERT_FALSE(result->keyframes.empty());
+  for (const Keyframe& k : result->keyframes) {
+    SCOPED_TRACE("keyframe " + std::to_string(k.id));
+    EXPECT_TRUE(k.Validate().ok()) << k.Validate().message();
+    EXPECT_EQ(k.gist.size(), 960u);
+    EXPECT_GT(k.keypoints.size(), 10u);
+    EXPECT_LE(k.keypoints.size(), 500u);
+    EXPECT_EQ(k.descriptors.size(), k.keypoints.size());
+    auto rgb = DecodeRgb(k);
+    auto depth = DecodeDepth(k);
+    ASSERT_TRUE(rgb.ok() && depth.ok());
+    EXPECT_EQ(rgb->width, k.camera.width);
+    EXPECT_EQ(rgb->channels, 3);
+    EXPECT_EQ(depth->type, PixelType::kU16);
+  }
+}
+
+// Share of the library's 3-D points within 0.1 m (plus one cell of the
+// world grid, which the rendered walls are not aligned to) of a wall.
+double ShareOnWalls(const KeyframeLibraryResult& r, const std::vector<WallSegment>& walls, double cell_m,
+                    std::size_t* points) {
+  std::size_t near = 0;
+  *points = 0;
+  for (const Keyframe& k : r.keyframes) {
+    for (const auto& p : k.points_map) {
+      if (!p) continue;
+      ++*points;
+      if (DistanceToWalls(p->head<2>(), walls) <= 0.1 + cell_m) ++near;
+    }
+  }
+  return *points == 0 ? 0.0 : static_cast<double>(near) / static_cast<double>(*points);
+}
+
+TEST_F(KeyframeBuilderTest, BackProjectedPointsLieOnTheWalls) {
+  ASSERT_NE(log_, nullptr);
+  ASSERT_FALSE(sim_->walls.empty());
+  for (KeypointDetector detector : {KeypointDetector::kOrb, KeypointDetector::kGftt}) {
+    KeyframeBuilderConfig config;
+    config.orb_detector = detector;
+    auto result = BuildKeyframeLibrary(*log_, *truth_, config);
+    ASSERT_TRUE(result.ok()) << result.status().message();
+    std::size_t points = 0;
+    const double share = ShareOnWalls(*result, sim_->walls, sim_->world_grid.resolution(), &points);
+    std::printf("%s: %zu points, %.1f %% within 0.1 m of a wall\n", detector == KeypointDetector::kOrb ? "orb" : "gftt",
+                points, 100.0 * share);
+    EXPECT_EQ(points, result->points);
+    EXPECT_GT(points, 100u);
+    EXPECT_GE(share, 0.9);
+  }
+}
+
+TEST_F(KeyframeBuilderTest, AWrongCameraMountMovesThePointsOffTheWalls) {
+  // The same check with the camera frame's rotation left out: it must fail,
+  // or the test above would prove nothing about the frames.
+  ASSERT_NE(log_, nullptr);
+  auto result = BuildKeyframeLibrary(*log_, *truth_, {});
+  ASSERT_TRUE(result.ok()) << result.status().message();
+  for (Keyframe& k : result->keyframes) {
+    const Pose3 wrong = k.T_map_base;  // camera taken as the base frame
+    for (std::size_t i = 0; i < k.points_map.size(); ++i) {
+      if (k.points_map[i]) k.points_map[i] = wrong * (k.T_map_camera().Inverse() * *k.points_map[i]);
+    }
+  }
+  std::size_t points = 0;
+  EXPECT_LT(ShareOnWalls(*result, sim_->walls, sim_->world_grid.resolution(), &points), 0.5);
+}
+
+TEST_F(KeyframeBuilderTest, UnknownCameraSensorIsAnError) {
+  ASSERT_NE(log_, nullptr);
+  KeyframeBuilderConfig config;
+  config.camera_sensor = "kinect";
+  auto result = BuildKeyframeLibrary(*log_, *truth_, config);
+  ASSERT_FALSE(result.ok());
+  EXPECT_NE(result.status().message().find("'kinect'"), std::string::npos) << result.status().message();
+}
+
+TEST_F(KeyframeBuilderTest, CancelStops) {
+  ASSERT_NE(log_, nullptr);
+  CancelToken cancel;
+  cancel.Cancel();
+  auto result = BuildKeyframeLibrary(*log_, *truth_, {}, {}, &cancel);
+  ASSERT_FALSE(result.ok());
+  EXPECT_EQ(result.status().code(), StatusCode::kCancelled);
+}
+
+}  // namespace
+}  // namespace locstudio
