@@ -1,7 +1,10 @@
-// locstudio-batch build-map: an occupancy grid from a log and known poses.
+// locstudio-batch build-map: an occupancy grid from a log and known poses,
+// written as a map_server map (.yaml) or, with the log's keyframe library,
+// as a hybrid map (.lsmap, maps/hybrid_map.h).
 
 #include <CLI/CLI.hpp>
 
+#include <chrono>
 #include <cstdio>
 
 #include "app/batch/commands.h"
@@ -11,7 +14,10 @@
 #include "engine/core/config_io.h"
 #include "engine/io/format.h"
 #include "engine/io/map_server.h"
+#include "engine/core/sha256.h"
 #include "engine/mapping/grid_mapper.h"
+#include "engine/vision/keyframe_builder.h"
+#include "maps/lsmap_file.h"
 
 namespace locstudio::batch {
 
@@ -23,45 +29,111 @@ struct BuildMapArgs {
   std::string out;
   std::string config_path;
   std::vector<std::string> sets;
+  std::string keyframes;  // "on", "off"; empty: on when the log has a camera (.lsmap only)
 };
 
-int RunBuildMap(const BuildMapArgs& a) {
-  GridMapperConfig config;
-  std::vector<ConfigView> views{Bind("mapping", config)};
+bool EndsWith(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+struct BuildMapConfig {
+  GridMapperConfig mapping;
+  KeyframeBuilderConfig keyframes;
+
+  std::vector<ConfigView> Views() { return {Bind("mapping", mapping), Bind("keyframes", keyframes)}; }
+};
+
+Status LoadConfig(const BuildMapArgs& a, BuildMapConfig* config) {
+  std::vector<ConfigView> views = config->Views();
   if (!a.config_path.empty()) {
-    if (Status s = LoadConfigYamlFile(a.config_path, views, /*allow_unknown_sections=*/true); !s.ok()) return Fail(s);
+    LS_RETURN_IF_ERROR(LoadConfigYamlFile(a.config_path, views, /*allow_unknown_sections=*/true));
   }
-  for (const auto& set : a.sets) {
-    if (Status s = ApplyOverride(set, views); !s.ok()) return Fail(s);
+  for (const auto& set : a.sets) LS_RETURN_IF_ERROR(ApplyOverride(set, views));
+  LS_RETURN_IF_ERROR(ValidateConfig(config->mapping, "mapping"));
+  return ValidateConfig(config->keyframes, "keyframes");
+}
+
+Expected<Trajectory> LoadPoses(const BuildMapArgs& a, const LogSource& log) {
+  if (a.poses != "gt" && a.poses != "log") return LoadTrajectory(a.poses);
+  // A CARMEN log's corrected poses are its ground truth.
+  LS_ASSIGN_OR_RETURN(Trajectory poses, GroundTruthTrajectory(log));
+  if (poses.empty()) return NotFound(a.log_path + ": the log has no ground-truth (corrected) poses");
+  return poses;
+}
+
+void PrintGrid(const std::string& out, const GridMapResult& r) {
+  const auto c = r.grid.Count();
+  std::printf("wrote %s: %d x %d cells at %.3f m (%zu scans used, %zu skipped; free %zu, occupied %zu, unknown %zu)\n",
+              out.c_str(), r.grid.width(), r.grid.height(), r.grid.resolution(), r.scans_used, r.scans_skipped, c.free,
+              c.occupied, c.unknown);
+}
+
+// The keyframe library, when asked for and the log has a camera; an empty
+// one otherwise (the message says why).
+Expected<std::vector<Keyframe>> BuildKeyframes(const BuildMapArgs& a, const LogSource& log, const Trajectory& poses,
+                                               const KeyframeBuilderConfig& config) {
+  if (a.keyframes == "off") {
+    std::printf("keyframes: off\n");
+    return std::vector<Keyframe>{};
   }
-  if (Status s = ValidateConfig(config, "mapping"); !s.ok()) return Fail(s);
+  if (!log.info().has_camera) {
+    if (a.keyframes == "on") return InvalidArgument(a.log_path + ": --keyframes on, but the log has no camera");
+    std::printf("keyframes: none (the log has no camera)\n");
+    return std::vector<Keyframe>{};
+  }
+  const auto start = std::chrono::steady_clock::now();
+  ProgressBar bar("keyframes");
+  auto result = BuildKeyframeLibrary(log, poses, config, bar.Callback());
+  bar.Finish();
+  if (!result.ok()) return result.status();
+  const std::chrono::duration<double> took = std::chrono::steady_clock::now() - start;
+  std::printf("keyframes: %zu of %zu camera frames (%zu without a pose), %zu 3-D points, in %.1f s\n",
+              result->keyframes.size(), result->frames, result->frames_without_pose, result->points, took.count());
+  return std::move(result->keyframes);
+}
+
+Status WriteHybridMap(const BuildMapArgs& a, const LogSource& log, const Trajectory& poses, BuildMapConfig& config,
+                      OccupancyGrid grid) {
+  HybridMap map;
+  LS_ASSIGN_OR_RETURN(map.keyframes, BuildKeyframes(a, log, poses, config.keyframes));
+  map.grids.emplace(kLocalizationGrid, std::move(grid));
+  map.provenance.source_log_path = a.log_path;
+  LS_ASSIGN_OR_RETURN(map.provenance.source_log_sha256, Sha256OfPath(a.log_path));
+  map.provenance.parameters = "poses: " + a.poses + "\n" + ConfigToYaml(config.Views(), /*with_comments=*/false);
+  map.provenance.program_version = std::string("locstudio-batch ") + LOCSTUDIO_VERSION;
+  ProgressBar bar("writing");
+  Status s = WriteLsmap(a.out, map, bar.Callback());
+  bar.Finish();
+  return s;
+}
+
+int RunBuildMap(const BuildMapArgs& a) {
+  const auto start = std::chrono::steady_clock::now();
+  BuildMapConfig config;
+  if (Status s = LoadConfig(a, &config); !s.ok()) return Fail(s);
+  const bool lsmap = EndsWith(a.out, ".lsmap");
+  if (!a.keyframes.empty() && !lsmap) return Fail(InvalidArgument("--keyframes needs an .lsmap output"));
   // A dataset is streamed (twice: the extent, then the scans), not held.
   auto log = OpenLogSource(a.log_path);
   if (!log.ok()) return Fail(log.status());
-  Trajectory poses;
-  if (a.poses == "gt" || a.poses == "log") {
-    // A CARMEN log's corrected poses are its ground truth.
-    auto gt = GroundTruthTrajectory(**log);
-    if (!gt.ok()) return Fail(gt.status());
-    poses = std::move(*gt);
-    if (poses.empty()) return Fail(NotFound(a.log_path + ": the log has no ground-truth (corrected) poses"));
-  } else {
-    auto t = LoadTrajectory(a.poses);
-    if (!t.ok()) return Fail(t.status());
-    poses = std::move(*t);
-  }
+  auto poses = LoadPoses(a, **log);
+  if (!poses.ok()) return Fail(poses.status());
   ProgressBar bar("mapping");
-  auto result = BuildGridMap(**log, poses, config, bar.Callback());
+  auto result = BuildGridMap(**log, *poses, config.mapping, bar.Callback());
   bar.Finish();
   if (!result.ok()) return Fail(result.status());
-  MapServerMetadata meta;
-  meta.occupied_thresh = config.occupied_thresh;
-  meta.free_thresh = config.free_thresh;
-  if (Status s = WriteMapServerMap(a.out, result->grid, meta); !s.ok()) return Fail(s);
-  const auto c = result->grid.Count();
-  std::printf("wrote %s: %d x %d cells at %.3f m (%zu scans used, %zu skipped; free %zu, occupied %zu, unknown %zu)\n",
-              a.out.c_str(), result->grid.width(), result->grid.height(), result->grid.resolution(), result->scans_used,
-              result->scans_skipped, c.free, c.occupied, c.unknown);
+  if (lsmap) {
+    if (Status s = WriteHybridMap(a, **log, *poses, config, result->grid); !s.ok()) return Fail(s);
+    PrintGrid(a.out, *result);
+  } else {
+    MapServerMetadata meta;
+    meta.occupied_thresh = config.mapping.occupied_thresh;
+    meta.free_thresh = config.mapping.free_thresh;
+    if (Status s = WriteMapServerMap(a.out, result->grid, meta); !s.ok()) return Fail(s);
+    PrintGrid(a.out, *result);
+  }
+  const std::chrono::duration<double> took = std::chrono::steady_clock::now() - start;
+  std::printf("build-map: %.1f s\n", took.count());
   return kExitOk;
 }
 
@@ -72,15 +144,20 @@ void RegisterBuildMap(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "build-map",
       "Build an occupancy grid (log-odds with ray tracing) from a log's laser scans at known poses, and "
-      "write it as a ROS map_server YAML + PGM.");
+      "write it as a ROS map_server YAML + PGM, or (--out MAP.lsmap) as a hybrid map with the keyframe library of "
+      "the log's camera frames.");
   cmd->add_option("log", args->log_path, "log with laser scans (CARMEN, locstudio dataset)")->required();
   cmd->add_option("--poses", args->poses,
                   "where the scan poses come from: gt or log (the log's ground truth / corrected poses), or a "
                   "trajectory file")
       ->capture_default_str();
-  cmd->add_option("--out", args->out, "output map YAML (the PGM is written beside it)")->required();
-  cmd->add_option("--config", args->config_path, "YAML file with a 'mapping' section");
-  cmd->add_option("--set", args->sets, "override a parameter, e.g. --set mapping.resolution=0.1");
+  cmd->add_option("--out", args->out, "output map: MAP.yaml (the PGM is written beside it) or MAP.lsmap")->required();
+  cmd->add_option("--keyframes", args->keyframes,
+                  "with an .lsmap output: build the keyframe library (default: on when the log has a camera)")
+      ->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option("--config", args->config_path, "YAML file with 'mapping' and 'keyframes' sections");
+  cmd->add_option("--set", args->sets,
+                  "override a parameter, e.g. --set mapping.resolution=0.1 --set keyframes.min_distance=1");
   cmd->callback([args, exit_code] { *exit_code = RunBuildMap(*args); });
 }
 

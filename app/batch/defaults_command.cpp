@@ -14,6 +14,7 @@
 #include "engine/pipeline/lost_track.h"
 #include "engine/pipeline/registry.h"
 #include "engine/sim/synthetic_run.h"
+#include "engine/vision/keyframe_builder.h"
 
 namespace locstudio::batch {
 
@@ -23,9 +24,10 @@ int RunDefaults(const LocalizerRegistry& registry, const std::string& out_path) 
   EvaluationConfig evaluate;
   SyntheticRunConfig synthetic;
   GridMapperConfig mapping;
+  KeyframeBuilderConfig keyframes;
   LostTrackConfig lost_track;
   std::vector<ConfigView> views{Bind("evaluate", evaluate), Bind("synthetic_run", synthetic), Bind("mapping", mapping),
-                                Bind("lost_track", lost_track)};
+                                Bind("keyframes", keyframes), Bind("lost_track", lost_track)};
   // Every pipeline's sections, from the factories that own them.
   std::vector<std::unique_ptr<LocalizerFactory>> factories;
   for (const auto& name : registry.Names()) {

@@ -1,7 +1,7 @@
 locstudio_add_test(batch
   SOURCES batch_cli_test.cpp inputs_cli_test.cpp
-  DEPS locstudio::io locstudio::eval locstudio::sim locstudio::mapping locstudio::pipeline nlohmann_json::nlohmann_json
-       ZLIB::ZLIB)
+  DEPS locstudio::io locstudio::eval locstudio::sim locstudio::mapping locstudio::vision locstudio::pipeline
+       nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_compile_definitions(test_batch PRIVATE LOCSTUDIO_BATCH="$<TARGET_FILE:locstudio-batch>"
                                               LOCSTUDIO_DEFAULTS_YAML="${PROJECT_BINARY_DIR}/defaults.yaml")
 add_dependencies(test_batch locstudio-batch defaults_yaml)
@@ -21,3 +21,10 @@ locstudio_add_test(batch_publish_kill
 target_compile_definitions(test_batch_publish_kill PRIVATE LOCSTUDIO_BATCH="$<TARGET_FILE:locstudio-batch>"
                                                            LOCSTUDIO_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_batch_publish_kill locstudio-batch)
+
+# build-map --out MAP.lsmap on short simulated logs (about 10 s).
+locstudio_add_test(batch_lsmap
+  SOURCES build_map_lsmap_test.cpp
+  DEPS locstudio::io locstudio::maps)
+target_compile_definitions(test_batch_lsmap PRIVATE LOCSTUDIO_BATCH="$<TARGET_FILE:locstudio-batch>")
+add_dependencies(test_batch_lsmap locstudio-batch)

@@ -18,6 +18,7 @@
 #include "engine/mapping/grid_mapper.h"
 #include "engine/pipeline/default_registry.h"
 #include "engine/pipeline/lost_track.h"
+#include "engine/vision/keyframe_builder.h"
 #include "tests/testing/test_data.h"
 
 namespace locstudio {
@@ -251,9 +252,10 @@ TEST(BatchCliTest, GeneratedDefaultsCoverEveryPipelineAndLoadStrictly) {
   EvaluationConfig evaluate;
   SyntheticRunConfig synthetic;
   GridMapperConfig mapping;
+  KeyframeBuilderConfig keyframes;
   LostTrackConfig lost_track;
   std::vector<ConfigView> views{Bind("evaluate", evaluate), Bind("synthetic_run", synthetic), Bind("mapping", mapping),
-                                Bind("lost_track", lost_track)};
+                                Bind("keyframes", keyframes), Bind("lost_track", lost_track)};
   const LocalizerRegistry registry = MakeDefaultRegistry();
   std::vector<std::unique_ptr<LocalizerFactory>> factories;
   for (const auto& name : registry.Names()) {
@@ -264,7 +266,7 @@ TEST(BatchCliTest, GeneratedDefaultsCoverEveryPipelineAndLoadStrictly) {
   EXPECT_TRUE(s.ok()) << s.ToString();
   const auto text = RunBatch("defaults");
   for (const char* section :
-       {"amcl:", "emcl2:", "mcl:", "lidar_odom:", "mapping:", "lost_track:", "alpha1:", "laser_z_hit:"}) {
+       {"amcl:", "emcl2:", "mcl:", "lidar_odom:", "mapping:", "keyframes:", "lost_track:", "alpha1:", "laser_z_hit:"}) {
     EXPECT_NE(text.output.find(section), std::string::npos) << section;
   }
 }
