@@ -4,6 +4,7 @@ locstudio_add_library(maps
     occupancy_grid.cpp
     raycast.cpp
     # the hybrid map and its .lsmap file
+    image_codec.cpp
     keyframe.cpp
     hybrid_map.cpp
     lsmap_blobs.cpp

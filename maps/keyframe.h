@@ -29,6 +29,7 @@
 #include "engine/core/time.h"
 #include "engine/sensors/image.h"
 #include "engine/sensors/sensor_types.h"
+#include "maps/image_codec.h"
 
 namespace locstudio {
 
@@ -81,12 +82,7 @@ struct Keyframe {
   Status Validate() const;
 };
 
-// PNG bytes of `image` (1 or 3 channels, kU8 or kU16), lossless.
-Expected<std::string> EncodePng(const Image& image);
-// Decodes PNG (or any format OpenCV reads) bytes; `what` names them in errors
-// ("map.lsmap: keyframe 12: rgb"). Colour comes back RGB, 16-bit stays kU16.
-Expected<Image> DecodeImage(std::string_view bytes, const std::string& what);
-
+// The images, decoded (maps/image_codec.h).
 Expected<Image> DecodeRgb(const Keyframe& keyframe);
 Expected<Image> DecodeDepth(const Keyframe& keyframe);
 

@@ -1,5 +1,5 @@
 #pragma once
-// Image files <-> engine Images, through OpenCV's codecs (only in the .cpp).
+// Image files <-> engine Images: the bytes of maps/image_codec.h on disk.
 //
 // Read: 8-bit grey stays 1 channel, 8-bit colour becomes RGB (OpenCV's BGR
 // and BGRA are converted, alpha dropped), 16-bit grey (a depth PNG) stays
