@@ -32,6 +32,7 @@
 #include "app/gui/studio_window.h"
 #include "engine/core/file_util.h"
 #include "tests/studio/event_loop_watch.h"
+#include "tests/studio/corridor_project.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/gt_points_model.h"
 #include "widgets/studio/map_document.h"
@@ -53,15 +54,7 @@ class StudioEditActionsTest : public ::testing::Test {
   static void SetUpTestSuite() {
     tmp_ = new testing::TempDir;
     const fs::path dir = tmp_->path() / "corridor";
-    fs::copy(fs::path(LOCSTUDIO_TEST_SOURCE_DIR) / "projects/dynamic-corridor", dir);
-    auto text = ReadFileToString((dir / "project.yaml").string());
-    ASSERT_TRUE(text.ok());
-    std::string yaml = *text;
-    const std::string from = "scenario.duration=60";
-    const auto at = yaml.find(from);
-    ASSERT_NE(at, std::string::npos);
-    yaml.replace(at, from.size(), "scenario.duration=10");
-    testing::WriteText((dir / "project.yaml").string(), yaml);
+    ASSERT_TRUE(testing::CopyCorridorProject(dir, 10));
     window_ = new StudioWindow(QString::fromStdString(tmp_->File("recovery")));
     window_->show();
     (void)QTest::qWaitForWindowExposed(window_);

@@ -36,6 +36,7 @@
 #include "engine/project/pipeline_run.h"
 #include "tests/studio/dialog_clicker.h"
 #include "tests/studio/event_loop_watch.h"
+#include "tests/studio/corridor_project.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/gt_points_model.h"
 #include "widgets/studio/map_document.h"
@@ -75,12 +76,7 @@ class StudioSaveTest : public ::testing::Test {
   void SetUp() override {
     const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = tmp_->path() / info->name();
-    fs::copy(fs::path(LOCSTUDIO_TEST_SOURCE_DIR) / "projects/dynamic-corridor", dir_);
-    std::string yaml = Read("project.yaml");
-    const std::string from = "scenario.duration=60";
-    ASSERT_NE(yaml.find(from), std::string::npos);
-    yaml.replace(yaml.find(from), from.size(), "scenario.duration=10");
-    testing::WriteText((dir_ / "project.yaml").string(), yaml);
+    ASSERT_TRUE(testing::CopyCorridorProject(dir_, 10));
     ASSERT_TRUE(Open());
   }
 

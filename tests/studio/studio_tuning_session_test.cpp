@@ -35,6 +35,7 @@
 #include "engine/io/map_server.h"
 #include "tests/studio/dialog_clicker.h"
 #include "tests/studio/event_loop_watch.h"
+#include "tests/studio/corridor_project.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/gt_points_model.h"
 #include "widgets/studio/gt_points_panel.h"
@@ -108,14 +109,7 @@ QString Cell(const RunsModel* runs, const RunRecord* r, int column) {
 TEST(StudioTuningSession, OpenTuneEditCompareSaveQuitReopen) {
   testing::TempDir tmp;
   const fs::path dir = tmp.path() / "corridor";
-  fs::copy(fs::path(LOCSTUDIO_TEST_SOURCE_DIR) / "projects/dynamic-corridor", dir);
-  {
-    std::string yaml = *ReadFileToString((dir / "project.yaml").string());
-    const std::string from = "scenario.duration=60";
-    ASSERT_NE(yaml.find(from), std::string::npos);
-    yaml.replace(yaml.find(from), from.size(), "scenario.duration=20");
-    testing::WriteText((dir / "project.yaml").string(), yaml);
-  }
+  ASSERT_TRUE(testing::CopyCorridorProject(dir, 20));
   TuningSession session(dir);
   const std::string project_yaml = session.Read("project.yaml");
   const std::string bundled_map = session.Read("map.pgm");
