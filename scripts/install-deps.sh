@@ -9,7 +9,7 @@ PACKAGES=(
   # libraries
   qt6-base-dev libqt6opengl6-dev qt6-charts-dev qt6-svg-dev
   libopencv-dev libopencv-contrib-dev
-  libeigen3-dev liboctomap-dev libpcl-dev
+  libeigen3-dev liboctomap-dev libpcl-dev libceres-dev
   libosmesa6-dev libfreetype-dev zlib1g-dev libdeflate-dev nettle-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
