@@ -33,6 +33,7 @@
 #include "engine/project/project.h"
 #include "widgets/studio/batch_command.h"
 #include "widgets/studio/camera_panel.h"
+#include "widgets/studio/keyframe_browser.h"
 #include "widgets/studio/gt_points_model.h"
 #include "widgets/studio/gt_points_panel.h"
 #include "widgets/studio/layers_panel.h"
@@ -65,6 +66,7 @@ StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
       runs_view_(new RunsView(runs_model_, this)),
       plots_(new PlotsPanel(this)),
       camera_(new CameraPanel(this)),
+      keyframes_(new KeyframeBrowser(this)),
       log_(new QPlainTextEdit(this)),
       runner_(new RunManager(this)),
       progress_(new QProgressBar(this)),
@@ -119,12 +121,26 @@ void StudioWindow::wireMapView() {
   });
   connect(map_, &MapView::gtPointMoved, this, [this](int row, double x, double y) { gt_model_->movePoint(row, x, y); });
   connect(map_, &MapView::gtPointTurned, this, [this](int row, double yaw) { gt_model_->setHeading(row, yaw); });
+  connect(keyframes_, &KeyframeBrowser::keyframeSelected, this, [this] { refreshScene(); });
+  connect(keyframes_, &KeyframeBrowser::queryChanged, this, [this](const std::vector<int>& found) {
+    QStringList names;
+    for (std::size_t i = 0; i < found.size(); ++i) {
+      names << tr("%1 (%2)").arg(found[i] + 1).arg(keyframes_->hits()[i].distance, 0, 'f', 3);
+    }
+    logMessage(tr("retrieval, %1: keyframes %2").arg(keyframes_->statusText(), names.join(", ")));
+    refreshScene();
+  });
   connect(map_, &MapView::clicked, this, [this](double x, double y) {
     if (!ws_ || !layers_->layers().keyframes || ws_->keyframes.empty()) return;
     const double radius = 12.0 * map_->scene().view_2d.m_per_px * map_->devicePixelRatioF();
     const int k = NearestKeyframe(ws_->keyframes, {x, y}, std::max(radius, 0.15));
     if (k < 0) return;
     const KeyframeMarker& marker = ws_->keyframes[static_cast<std::size_t>(k)];
+    if (marker.library_index >= 0) {  // the map's library: the browser shows it
+      keyframes_->select(marker.library_index);
+      dock(tr("Keyframes"))->raise();
+      if (marker.stamp < ws_->StartStamp() || marker.stamp > ws_->EndStamp()) return;  // built from another log
+    }
     timeline_->setCursor(marker.stamp);
     camera_->setCursor(marker.stamp);
     dock(tr("Camera"))->raise();
@@ -162,6 +178,7 @@ void StudioWindow::wireEdits() {
     gt_panel_->setCursorStamp(t);
     plots_->setCursor(t);
     camera_->setCursor(t);
+    keyframes_->setCursor(t);
     refreshScene();
   });
 }
@@ -237,6 +254,11 @@ void StudioWindow::buildDocks() {
   auto* params = add(tr("Parameters"), params_, Qt::RightDockWidgetArea);
   auto* gt = add(tr("GT points"), gt_panel_, Qt::RightDockWidgetArea);
   tabifyDockWidget(params, gt);
+  auto* keyframes_scroll = new QScrollArea(this);  // scrolled, as the layers: it must not hold the bottom docks down
+  keyframes_scroll->setWidget(keyframes_);
+  keyframes_scroll->setWidgetResizable(true);
+  keyframes_scroll->setFrameShape(QFrame::NoFrame);
+  tabifyDockWidget(gt, add(tr("Keyframes"), keyframes_scroll, Qt::RightDockWidgetArea));
   params->raise();
   auto* timeline = add(tr("Timeline"), timeline_, Qt::BottomDockWidgetArea);
   auto* runs = add(tr("Runs"), runs_view_, Qt::BottomDockWidgetArea);
@@ -393,6 +415,8 @@ void StudioWindow::refreshScene() {
   in.cursor = timeline_->cursor();
   in.layers = layers_->layers();
   in.highlighted_keyframe = camera_->shownStamp();
+  in.selected_library_keyframe = keyframes_->selected();
+  for (const KeyframeQueryHit& h : keyframes_->hits()) in.retrieved_keyframes.push_back(h.index);
   ComposeScene(in, &map_->scene());
   map_->refresh();
 }

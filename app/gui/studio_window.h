@@ -34,6 +34,7 @@ class LocalizerRegistry;
 namespace locstudio {
 
 class CameraPanel;
+class KeyframeBrowser;
 class EmptyStateHint;
 class GtPointsModel;
 class GtPointsPanel;
@@ -129,6 +130,7 @@ class StudioWindow : public QMainWindow {
   TimelineWidget* timeline() const { return timeline_; }
   PlotsPanel* plots() const { return plots_; }
   CameraPanel* cameraPanel() const { return camera_; }
+  KeyframeBrowser* keyframeBrowser() const { return keyframes_; }
   QDockWidget* dock(const QString& name) const;
   // View > Reset layout: every dock back where buildDocks put it, at the
   // default proportions (studio_window_layout.cpp).
@@ -203,6 +205,7 @@ class StudioWindow : public QMainWindow {
   int selection_mark_ = 0;  // the newest run id when the user last changed the selection
   PlotsPanel* plots_;
   CameraPanel* camera_;
+  KeyframeBrowser* keyframes_;
   std::uint64_t run_map_version_ = 0;            // the map version the last runs used
   std::map<std::string, std::string> run_keys_;  // per pipeline: the inputs of its latest run
   QPlainTextEdit* log_;

@@ -27,6 +27,7 @@
 #include "engine/io/gt_points_io.h"
 #include "engine/project/project.h"
 #include "widgets/studio/camera_panel.h"
+#include "widgets/studio/keyframe_browser.h"
 #include "widgets/studio/gt_points_model.h"
 #include "widgets/studio/gt_points_panel.h"
 #include "widgets/studio/map_document.h"
@@ -168,6 +169,8 @@ void StudioWindow::adoptWorkspace(std::unique_ptr<Workspace> ws, const QString& 
   runner_->cancel();
   run_keys_.clear();
   camera_->setLog(nullptr);  // before the old log goes
+  keyframes_->setLibrary(nullptr);
+  keyframes_->setLog(nullptr, {});
   runs_model_->clear();
   ws_ = std::move(ws);
   project_path_ = path;
@@ -183,6 +186,8 @@ void StudioWindow::adoptWorkspace(std::unique_ptr<Workspace> ws, const QString& 
   params_->importSets(ws_->parameter_sets);
   autosave_dirty_ = false;
   camera_->setLog(ws_->log.get());
+  keyframes_->setLog(ws_->log, ws_->ground_truth());
+  keyframes_->setLibrary(ws_->hybrid_map);
   timeline_->setRange(ws_->StartStamp(), ws_->EndStamp());
   timeline_->setCursor(ws_->StartStamp());
   camera_->setCursor(ws_->StartStamp());

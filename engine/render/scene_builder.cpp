@@ -77,7 +77,13 @@ struct LegendEntry {
 
 std::vector<LegendEntry> LegendEntries(const RenderScene& scene) {
   std::vector<LegendEntry> e;
-  for (const auto& t : scene.trajectories) {
+  for (std::size_t i = 0; i < scene.trajectories.size(); ++i) {
+    const auto& t = scene.trajectories[i];
+    // Layers that share a name (outlines drawn as several pieces) share one entry.
+    const auto same = [&t](const RenderScene::TrajectoryLayer& o) { return !t.name.empty() && o.name == t.name; };
+    if (std::any_of(scene.trajectories.begin(), scene.trajectories.begin() + static_cast<std::ptrdiff_t>(i), same)) {
+      continue;
+    }
     const Rgba c = t.color;
     const float w = std::clamp(t.width_px, 1.5f, 4.0f);
     e.push_back({t.name.empty() ? "trajectory" : t.name, [c, w](double x, double y, DrawList* d) {

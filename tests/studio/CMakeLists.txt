@@ -37,6 +37,8 @@ locstudio_add_studio_test(model SOURCES studio_model_test.cpp DEPS locstudio::st
 locstudio_add_studio_test(one_run_path SOURCES one_run_path_test.cpp DEPS locstudio::studio nlohmann_json::nlohmann_json)
 target_compile_definitions(test_studio_one_run_path PRIVATE LOCSTUDIO_BATCH="$<TARGET_FILE:locstudio-batch>")
 add_dependencies(test_studio_one_run_path locstudio-batch)
+# The keyframe browser on a library built from a simulated loop.
+locstudio_add_studio_test(keyframe_browser XVFB SOURCES keyframe_browser_test.cpp DEPS locstudio::studio locstudio::vision)
 locstudio_add_studio_test(recovery_store SOURCES recovery_store_test.cpp DEPS locstudio::gui_app)
 # No OpenGL from the platform, no display: the map view on OSMesa and the
 # real executable on the offscreen / minimal platforms.

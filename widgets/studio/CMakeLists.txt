@@ -25,9 +25,11 @@ locstudio_add_library(studio
     timeline_widget.cpp
     plots_panel.cpp
     camera_panel.cpp
+    keyframe_browser.cpp
     layers_panel.cpp
   DEPS
     locstudio::project locstudio::pipeline locstudio::eval locstudio::io locstudio::sim locstudio::render locstudio::report locstudio::plots
+    locstudio::vision
     Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts
   PRIVATE_DEPS yaml-cpp)
 set_target_properties(locstudio_studio PROPERTIES AUTOMOC ON)

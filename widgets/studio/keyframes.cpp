@@ -7,16 +7,21 @@ namespace locstudio {
 
 namespace {
 
-// The camera mount as a floor pose: its position and the optical axis's
+// A camera pose as a floor pose: its position and the optical axis's
 // heading (camera z for an optical frame; x when z points up or down).
+Pose2 FloorPose(const Pose3& T) {
+  const Eigen::Matrix3d R = T.rotation().toRotationMatrix();
+  Eigen::Vector3d axis = R.col(2);
+  if (std::hypot(axis.x(), axis.y()) < 0.3) axis = R.col(0);
+  const Eigen::Vector3d t = T.translation();
+  return Pose2(t.x(), t.y(), std::atan2(axis.y(), axis.x()));
+}
+
+// The camera mount as a floor pose.
 Pose2 FloorMount(const SensorLog& log) {
   for (const Extrinsics& e : log.extrinsics) {
     if (e.sensor.find("camera") == std::string::npos && e.sensor.find("rgb") == std::string::npos) continue;
-    const Eigen::Matrix3d R = e.T_base_sensor.rotation().toRotationMatrix();
-    Eigen::Vector3d axis = R.col(2);
-    if (std::hypot(axis.x(), axis.y()) < 0.3) axis = R.col(0);
-    const Eigen::Vector3d t = e.T_base_sensor.translation();
-    return Pose2(t.x(), t.y(), std::atan2(axis.y(), axis.x()));
+    return FloorPose(e.T_base_sensor);
   }
   return Pose2();
 }
@@ -41,6 +46,15 @@ std::vector<KeyframeMarker> SelectKeyframes(const SensorLog& log, const Trajecto
     }
     out.push_back({f.stamp, cam});
   });
+  return out;
+}
+
+std::vector<KeyframeMarker> LibraryKeyframes(const std::vector<Keyframe>& library) {
+  std::vector<KeyframeMarker> out;
+  out.reserve(library.size());
+  for (std::size_t i = 0; i < library.size(); ++i) {
+    out.push_back({library[i].stamp, FloorPose(library[i].T_map_camera()), static_cast<int>(i)});
+  }
   return out;
 }
 

@@ -44,6 +44,36 @@ const LaserScan* ScanAt(const SensorLog& log, Timestamp stamp) {
   return nullptr;
 }
 
+// A camera outline around a keyframe marker, larger than the marker.
+RenderScene::TrajectoryLayer KeyframeOutline(const Pose2& T_map_camera, std::string name, Rgba color, double scale) {
+  RenderScene::TrajectoryLayer outline{std::move(name), {}, color, 2.0f};
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.55, 0.35), Eigen::Vector2d(0.55, -0.35),
+                                   Eigen::Vector2d(0.0, 0.0)}) {
+    outline.points.push_back(T_map_camera * (scale * p));
+  }
+  return outline;
+}
+
+// The keyframe markers, with outlines for the one the camera dock or the
+// keyframe browser shows and for the browser's retrieved keyframes.
+void AddKeyframes(const SceneInputs& in, RenderScene* scene) {
+  const Workspace& ws = *in.workspace;
+  scene->keyframes.reserve(ws.keyframes.size());
+  for (const KeyframeMarker& k : ws.keyframes) {
+    scene->keyframes.push_back(k.T_map_camera);
+    const bool shown =
+        k.library_index >= 0 ? k.library_index == in.selected_library_keyframe : k.stamp == in.highlighted_keyframe;
+    if (shown)
+      scene->trajectories.push_back(KeyframeOutline(k.T_map_camera, "keyframe shown", Rgba::Hex(0x111111), 1.0));
+  }
+  for (int r : in.retrieved_keyframes) {
+    const auto k = std::find_if(ws.keyframes.begin(), ws.keyframes.end(),
+                                [r](const KeyframeMarker& m) { return m.library_index == r; });
+    if (k == ws.keyframes.end()) continue;
+    scene->trajectories.push_back(KeyframeOutline(k->T_map_camera, "retrieved keyframes", Rgba::Hex(0xd62728), 1.3));
+  }
+}
+
 }  // namespace
 
 std::vector<std::uint32_t> ShownRunColors(const Workspace* ws, const std::vector<const RunRecord*>& runs) {
@@ -105,20 +135,7 @@ void ComposeScene(const SceneInputs& in, RenderScene* scene) {
     }
   }
 
-  if (in.layers.keyframes) {
-    scene->keyframes.reserve(ws.keyframes.size());
-    for (const KeyframeMarker& k : ws.keyframes) {
-      scene->keyframes.push_back(k.T_map_camera);
-      if (k.stamp == in.highlighted_keyframe) {  // outline of the shown frame, larger than the marker
-        RenderScene::TrajectoryLayer outline{"camera frame shown", {}, Rgba::Hex(0x111111), 2.0f};
-        for (const Eigen::Vector2d& p : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.55, 0.35),
-                                         Eigen::Vector2d(0.55, -0.35), Eigen::Vector2d(0.0, 0.0)}) {
-          outline.points.push_back(k.T_map_camera * p);
-        }
-        scene->trajectories.push_back(std::move(outline));
-      }
-    }
-  }
+  if (in.layers.keyframes) AddKeyframes(in, scene);
 
   // At the cursor.
   std::optional<Pose2> robot;

@@ -32,7 +32,9 @@ struct SceneInputs {
   std::vector<const RunRecord*> runs;  // the first is the primary run (particles, scan, GT errors)
   Timestamp cursor = 0;
   LayerFlags layers;
-  Timestamp highlighted_keyframe = -1;  // the keyframe the camera dock shows (outlined)
+  Timestamp highlighted_keyframe = -1;   // the keyframe the camera dock shows (outlined)
+  int selected_library_keyframe = -1;    // the keyframe browser's (library index; outlined)
+  std::vector<int> retrieved_keyframes;  // the browser's query results (library indices; outlined)
 };
 
 // The colour (0xRRGGBB, engine/plot/palette.h) of each of `runs` shown

@@ -27,6 +27,7 @@
 #include "engine/project/parameter_sets.h"
 #include "engine/project/project_edit.h"
 #include "engine/project/session.h"
+#include "maps/hybrid_map.h"
 #include "maps/occupancy_grid.h"
 #include "widgets/studio/keyframes.h"
 
@@ -42,7 +43,11 @@ struct Workspace {
   MapServerMetadata map_metadata;
   OccupancyGrid mask;                       // same geometry as map; kOccupied = ignore for localization
   std::vector<GroundTruthPoint> gt_points;  // edited (start as the session's)
-  std::vector<KeyframeMarker> keyframes;    // logs with a camera
+  std::vector<KeyframeMarker> keyframes;    // the map's keyframe library, else the log's camera frames
+  // An .lsmap map as opened: its keyframe library, OctoMap and provenance
+  // (the grid, mask and GT points above are the edited copies); null for a
+  // map_server map.
+  std::shared_ptr<const HybridMap> hybrid_map;
   // The studio's own files beside the project (LoadStudioFiles): the named
   // parameter sets and, in the mask, the ignore-for-localization areas.
   std::vector<ParameterSet> parameter_sets;
