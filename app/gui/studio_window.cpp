@@ -351,6 +351,15 @@ void StudioWindow::buildMenus() {
   run->addAction(tr("Copy &batch command"), this, [this] { (void)copyBatchCommand(); });
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->addAction(tr("Fit map"), QKeySequence(Qt::Key_Home), map_, &MapView::fitView);
+  QAction* view_3d = view->addAction(tr("&3-D view"), QKeySequence(Qt::Key_F3));
+  view_3d->setObjectName("view_3d");
+  view_3d->setCheckable(true);
+  view_3d->setToolTip(
+      tr("The map, runs and OctoMap from an orbit camera: drag to orbit, Shift-drag to move, wheel to zoom"));
+  connect(view_3d, &QAction::toggled, this, [this](bool on) {
+    map_->setView3D(on);
+    logMessage(on ? tr("3-D view: %1 OctoMap voxels").arg(ws_ ? ws_->octomap_voxels.size() : 0) : tr("2-D view"));
+  });
   view->addAction(tr("&Reset layout"), this, &StudioWindow::resetLayout)->setObjectName("reset_layout");
   view->addSeparator();
   for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());

@@ -31,7 +31,8 @@ namespace {
 class KeyframeBrowserTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    auto scenario = LoadScenarioFile(std::string(LOCSTUDIO_TEST_SOURCE_DIR) + "/projects/fast-textureless/scenario.yaml");
+    auto scenario =
+        LoadScenarioFile(std::string(LOCSTUDIO_TEST_SOURCE_DIR) + "/projects/fast-textureless/scenario.yaml");
     ASSERT_TRUE(scenario.ok()) << scenario.status().message();
     scenario->settings.duration_s = 20.0;
     scenario->world.appearance = "textured";
@@ -161,7 +162,8 @@ TEST_F(KeyframeBrowserTest, TheCameraFrameAtTheCursorRetrievesANearbyKeyframe) {
   int near = 0, asked = 0;
   for (std::size_t i = stamps.size() / 2; i < stamps.size(); i += 3) {
     browser.setCursor(stamps[i]);
-    ASSERT_TRUE(browser.runQuery(KeyframeBrowser::QuerySource::kCameraAtCursor, 3)) << browser.statusText().toStdString();
+    ASSERT_TRUE(browser.runQuery(KeyframeBrowser::QuerySource::kCameraAtCursor, 3))
+        << browser.statusText().toStdString();
     ASSERT_FALSE(browser.hits().empty());
     ASSERT_TRUE(browser.hits()[0].offset_m.has_value());
     EXPECT_GT(browser.hits()[0].distance, 0.0);  // not a keyframe's own image

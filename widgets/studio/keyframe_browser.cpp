@@ -152,8 +152,9 @@ KeyframeBrowser::KeyframeBrowser(QWidget* parent) : QWidget(parent) {
   image_->setMinimumSize(200, 150);
   image_->setStyleSheet("background: #2b2b2b; color: #bbbbbb");
   gist_ = new GistPicture(this);
-  gist_->setToolTip(tr("GIST: per tile, one spoke per Gabor filter along the structure it responds to; "
-                       "yellow, blue, pink: fine to coarse scale; length: energy (mean of R, G, B)"));
+  gist_->setToolTip(
+      tr("GIST: per tile, one spoke per Gabor filter along the structure it responds to; "
+         "yellow, blue, pink: fine to coarse scale; length: energy (mean of R, G, B)"));
   pictures->addWidget(image_, 3);
   pictures->addWidget(gist_, 2);
   layout->addLayout(pictures, 1);
@@ -329,7 +330,8 @@ bool KeyframeBrowser::runQuery(QuerySource source, int top_n) {
   for (const GistMatch& m : *matches) {
     KeyframeQueryHit hit{static_cast<int>(m.id), m.distance, std::nullopt};
     if (truth) {
-      hit.offset_m = (map_->keyframes[static_cast<std::size_t>(m.id)].T_map_base.ToPose2().translation() - *truth).norm();
+      hit.offset_m =
+          (map_->keyframes[static_cast<std::size_t>(m.id)].T_map_base.ToPose2().translation() - *truth).norm();
     }
     hits_.push_back(hit);
   }

@@ -46,8 +46,8 @@ class GistExtractor;
 class GistPicture;
 
 struct KeyframeQueryHit {
-  int index = -1;           // into the library's keyframes
-  double distance = 0.0;    // GIST L2 distance
+  int index = -1;                  // into the library's keyframes
+  double distance = 0.0;           // GIST L2 distance
   std::optional<double> offset_m;  // from the query's true position, where known
 };
 

@@ -34,7 +34,8 @@ LayersPanel::LayersPanel(QWidget* parent)
                                                                 {"scan", &LayerFlags::scan},
                                                                 {"keyframes", &LayerFlags::keyframes},
                                                                 {"GT points", &LayerFlags::gt_points},
-                                                                {"people", &LayerFlags::people}};
+                                                                {"people", &LayerFlags::people},
+                                                                {"OctoMap (3-D)", &LayerFlags::voxels}};
   int i = 0;
   for (const auto& [name, member] : kLayers) {
     auto* cb = new QCheckBox(tr(name), layers);

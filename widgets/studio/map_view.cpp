@@ -145,11 +145,24 @@ void MapView::reportRenderStatus(const Status& s) {
   emit renderFailed(render_error_);
 }
 
+void MapView::setView3D(bool on) {
+  if (on == view3D()) return;
+  scene_.view = on ? RenderScene::ViewMode::k3D : RenderScene::ViewMode::k2D;
+  pressed_ = panning_ = false;
+  orbit_ = Orbit::kNone;
+  refresh();
+}
+
 void MapView::drawFrame(Renderer& renderer, int w, int h) {
   scene_.fit_view = false;
   if (fit_pending_ && w > 0 && h > 0) {
     scene_.view_2d = FitView2D(scene_, w, h);
+    fit_3d_pending_ = true;  // a new scene: the 3-D camera frames it too
     fit_pending_ = false;
+  }
+  if (view3D() && fit_3d_pending_ && w > 0 && h > 0) {
+    scene_.camera_3d = FitOrbitCamera(scene_, w, h);
+    fit_3d_pending_ = false;
   }
   // Preview of a line / rectangle being drawn, or of a GT point's heading.
   const std::size_t layers = scene_.trajectories.size();
@@ -284,6 +297,11 @@ int MapView::gtPointAt(QPointF pos, bool handle) const {
 void MapView::mousePressEvent(QMouseEvent* event) {
   last_pos_ = press_pos_ = event->position();
   drag_ = Drag::kNone;
+  if (view3D()) {
+    const bool move = event->button() == Qt::RightButton || event->modifiers().testFlag(Qt::ShiftModifier);
+    orbit_ = move ? Orbit::kMove : Orbit::kTurn;
+    return;
+  }
   if (event->button() == Qt::LeftButton && tool_ == Tool::kPan) {
     // The heading tip first: it may lie on another point's marker.
     if (const int h = gtPointAt(press_pos_, true); h >= 0) {
@@ -317,6 +335,11 @@ void MapView::mousePressEvent(QMouseEvent* event) {
 
 void MapView::mouseMoveEvent(QMouseEvent* event) {
   const QPointF pos = event->position();
+  if (view3D()) {
+    orbit3D(pos - last_pos_);
+    last_pos_ = pos;
+    return;
+  }
   if (drag_ != Drag::kNone && static_cast<std::size_t>(drag_index_) < scene_.gt_points.size()) {
     auto& g = scene_.gt_points[static_cast<std::size_t>(drag_index_)];  // preview until the release
     const Eigen::Vector2d p = toMap(pos);
@@ -352,6 +375,10 @@ void MapView::mouseMoveEvent(QMouseEvent* event) {
 }
 
 void MapView::mouseReleaseEvent(QMouseEvent* event) {
+  if (view3D()) {
+    orbit_ = Orbit::kNone;
+    return;
+  }
   const QPointF moved = event->position() - press_pos_;
   const bool was_click = std::hypot(moved.x(), moved.y()) < 4.0;
   if (drag_ != Drag::kNone) {
@@ -397,9 +424,34 @@ void MapView::mouseReleaseEvent(QMouseEvent* event) {
   refresh();
 }
 
+// A drag of `d` widget pixels in the 3-D view: orbit (about a quarter turn
+// per 150 px), or move the target over the floor under the cursor's motion.
+void MapView::orbit3D(QPointF d) {
+  OrbitCamera& cam = scene_.camera_3d;
+  if (orbit_ == Orbit::kTurn) {
+    cam.azimuth_rad -= 0.01 * d.x();
+    cam.elevation_rad = std::clamp(cam.elevation_rad + 0.01 * d.y(), 0.05, 1.55);
+  } else if (orbit_ == Orbit::kMove) {
+    const double m =
+        cam.MetresPerPixelAtTarget(std::max(1, static_cast<int>(height() * devicePixelRatioF()))) * devicePixelRatioF();
+    // The camera looks from its azimuth towards the target: right and forward on the floor.
+    const Eigen::Vector3d forward(-std::cos(cam.azimuth_rad), -std::sin(cam.azimuth_rad), 0.0);
+    const Eigen::Vector3d right(forward.y(), -forward.x(), 0.0);
+    cam.target += m * (-d.x() * right + d.y() * forward / std::max(0.2, std::sin(cam.elevation_rad)));
+  } else {
+    return;
+  }
+  refresh();
+}
+
 void MapView::wheelEvent(QWheelEvent* event) {
   const double steps = event->angleDelta().y() / 120.0;
-  if (steps != 0.0) zoomBy(std::pow(0.85, steps), event->position());
+  if (steps != 0.0 && view3D()) {
+    scene_.camera_3d.distance_m = std::clamp(scene_.camera_3d.distance_m * std::pow(0.85, steps), 0.5, 5000.0);
+    refresh();
+  } else if (steps != 0.0) {
+    zoomBy(std::pow(0.85, steps), event->position());
+  }
   event->accept();
 }
 

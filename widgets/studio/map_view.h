@@ -15,6 +15,11 @@
 // (heading: the way to give one to a point without a tick); a click without
 // a drag reports the map point (keyframe picking). With LOCSTUDIO_TRACE set,
 // the GL set-up and frame times are printed to stderr.
+//
+// The 3-D view (setView3D) shows the same scene from an orbit camera, with
+// the OctoMap's voxels: drag to orbit (left or middle button), Shift-drag or
+// right-drag to move the target over the floor, wheel to come closer. Tools
+// do not edit in 3-D and clicks pick nothing.
 
 #include <cstdint>
 #include <memory>
@@ -54,6 +59,8 @@ class MapView : public QWidget {
     fit_pending_ = true;
     refresh();
   }
+  void setView3D(bool on);
+  bool view3D() const { return scene_.view == RenderScene::ViewMode::k3D; }
   void zoomBy(double factor, QPointF pixel);
   QString renderError() const { return render_error_; }
   // Renders the current view now and returns it (the framebuffer of the GL
@@ -92,6 +99,7 @@ class MapView : public QWidget {
   // Draws the scene (with the preview of a shape being drawn) into the
   // current context's framebuffer of w x h device pixels.
   void drawFrame(Renderer& renderer, int w, int h);
+  void orbit3D(QPointF delta);
   void reportRenderStatus(const Status& s);
   // The software canvas: one OSMesa context and renderer, made on first use.
   QImage renderSoftware();
@@ -113,6 +121,9 @@ class MapView : public QWidget {
   int paint_radius_ = 1;
   bool fit_pending_ = true;
   bool panning_ = false;
+  enum class Orbit { kNone, kTurn, kMove };
+  Orbit orbit_ = Orbit::kNone;  // a drag in the 3-D view
+  bool fit_3d_pending_ = true;
   bool pressed_ = false;
   QPointF last_pos_;
   QPointF press_pos_;

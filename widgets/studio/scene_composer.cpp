@@ -74,6 +74,19 @@ void AddKeyframes(const SceneInputs& in, RenderScene* scene) {
   }
 }
 
+// The OctoMap's voxels (copied only when they are not the ones the scene
+// holds: a cursor move recomposes the scene, and a map has many voxels).
+void SetVoxels(const std::vector<RenderScene::Voxel>& voxels, RenderScene* scene) {
+  const auto same = [](const RenderScene::Voxel& a, const RenderScene::Voxel& b) {
+    return a.center == b.center && a.size_m == b.size_m;
+  };
+  if (scene->voxels.size() == voxels.size() &&
+      (voxels.empty() || (same(scene->voxels.front(), voxels.front()) && same(scene->voxels.back(), voxels.back())))) {
+    return;
+  }
+  scene->voxels = voxels;
+}
+
 }  // namespace
 
 std::vector<std::uint32_t> ShownRunColors(const Workspace* ws, const std::vector<const RunRecord*>& runs) {
@@ -136,6 +149,7 @@ void ComposeScene(const SceneInputs& in, RenderScene* scene) {
   }
 
   if (in.layers.keyframes) AddKeyframes(in, scene);
+  SetVoxels(in.layers.voxels ? ws.octomap_voxels : std::vector<RenderScene::Voxel>{}, scene);
 
   // At the cursor.
   std::optional<Pose2> robot;

@@ -23,6 +23,7 @@ struct LayerFlags {
   bool keyframes = true;
   bool gt_points = true;
   bool people = true;
+  bool voxels = true;  // the map's OctoMap, in the 3-D view
 };
 
 struct SceneInputs {

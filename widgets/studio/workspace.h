@@ -27,6 +27,7 @@
 #include "engine/project/parameter_sets.h"
 #include "engine/project/project_edit.h"
 #include "engine/project/session.h"
+#include "engine/render/render_scene.h"
 #include "maps/hybrid_map.h"
 #include "maps/occupancy_grid.h"
 #include "widgets/studio/keyframes.h"
@@ -48,6 +49,7 @@ struct Workspace {
   // (the grid, mask and GT points above are the edited copies); null for a
   // map_server map.
   std::shared_ptr<const HybridMap> hybrid_map;
+  std::vector<RenderScene::Voxel> octomap_voxels;  // the hybrid map's OctoMap, occupied leaves
   // The studio's own files beside the project (LoadStudioFiles): the named
   // parameter sets and, in the mask, the ignore-for-localization areas.
   std::vector<ParameterSet> parameter_sets;
