@@ -12,6 +12,10 @@
 //    under those figures; 90 % first is not reached on plain walls, which
 //    is why relocalization takes the top n and checks them against the
 //    grid (the paper's sections 5.2-5.3).
+//  * the office of office-kidnap (posters on the room walls, plain
+//    tables: the paper's office room) toured twice the same way, without
+//    the kidnaps: the acceptance case. Measured: first within 1 m 97.9 %,
+//    among the first five 98.7 % (385 queries, 133 keyframes); bound 90 %.
 //  * office-kidnap: posters, but its kidnaps teleport the robot, so few
 //    places of the second half were seen the same way in the first
 //    (28 of 241 queries); of those 60.7 % find one within 1 m first, and
@@ -22,9 +26,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "engine/sim/motion_plan.h"
 #include "engine/sim/scenario.h"
 #include "engine/sim/simulator.h"
 #include "engine/vision/gist.h"
@@ -46,11 +52,13 @@ std::string PresetPath(const std::string& preset) {
          "/scenario.yaml";
 }
 
-// The camera frames of the preset (at 3 Hz) with their true planar poses and GIST.
-std::vector<Frame> Frames(const std::string& preset) {
+// The camera frames of the preset (at 3 Hz) with their true planar poses
+// and GIST; `change` edits the scenario first.
+std::vector<Frame> Frames(const std::string& preset, const std::function<void(Scenario*)>& change = {}) {
   auto scenario = LoadScenarioFile(PresetPath(preset));
   EXPECT_TRUE(scenario.ok()) << scenario.status().message();
   if (!scenario.ok()) return {};
+  if (change) change(&*scenario);
   scenario->camera.enabled = true;
   scenario->camera.rate_hz = 3.0;
   auto sim = Simulate(*scenario);
@@ -124,8 +132,9 @@ Retrieval RetrieveSecondHalf(const std::vector<Frame>& frames) {
   return r;
 }
 
-void ExpectRetrieval(const std::string& preset, double min_share, double min_share5) {
-  const Retrieval r = RetrieveSecondHalf(Frames(preset));
+void ExpectRetrieval(const std::string& preset, double min_share, double min_share5,
+                     const std::function<void(Scenario*)>& change = {}) {
+  const Retrieval r = RetrieveSecondHalf(Frames(preset, change));
   ASSERT_GT(r.queries, 0);
   ASSERT_GT(r.reachable, 0);
   const double share = static_cast<double>(r.hits) / r.reachable;
@@ -142,6 +151,28 @@ void ExpectRetrieval(const std::string& preset, double min_share, double min_sha
 
 TEST(GistRetrievalLoop, TheSecondLapOfThePlainLoopFindsAKeyframeWithinAMetreFirst) {
   ExpectRetrieval("fast-textureless", 0.8, 0.95);
+}
+
+// The office of office-kidnap (posters on the room walls, plain tables, as
+// the paper's office room) toured twice without kidnaps: the hallway, room
+// S1, room N2 and back, the same way both laps.
+TEST(GistRetrievalLoop, TheSecondLapOfTheOfficeTourFindsAKeyframeWithinAMetreFirst) {
+  ExpectRetrieval("office-kidnap", 0.9, 0.95, [](Scenario* s) {
+    s->kidnaps.clear();
+    const std::vector<Waypoint> lap(s->waypoints.begin(), s->waypoints.begin() + 13);  // [2, 8] .. S1 .. N2 .. [12, 8]
+    s->waypoints.clear();
+    for (int i = 0; i < 2; ++i) s->waypoints.insert(s->waypoints.end(), lap.begin(), lap.end());
+    s->waypoints.push_back(lap.front());
+    // Until the robot is back at the start (no frames of it standing there).
+    std::vector<LegPoint> points;
+    for (std::size_t i = 1; i < s->waypoints.size(); ++i) {
+      points.push_back({{s->waypoints[i].x_m, s->waypoints[i].y_m}, 0.0, 0.0, static_cast<int>(i)});
+    }
+    const Eigen::Vector2d a(s->waypoints[0].x_m, s->waypoints[0].y_m);
+    const Eigen::Vector2d d = points.front().p - a;
+    const auto plan = PlanLeg(Pose2(a.x(), a.y(), std::atan2(d.y(), d.x())), 0.0, 0.0, points, s->robot);
+    s->settings.duration_s = plan.back().t0_s + plan.back().duration_s;
+  });
 }
 
 TEST(GistRetrievalLoop, TheSecondHalfOfTheOfficeFindsAKeyframeWithinAMetreFirst) {
