@@ -53,15 +53,38 @@ Features DetectAndDescribe(const Image& rgb, const KeyframeBuilderConfig& config
 
 // Step 5: the keypoint's 3-D point in the map frame, from the depth image
 // (kU16, camera.depth_scale units per metre, registered to the colour image).
+std::uint16_t DepthAt(const Image& depth, int u, int v) {
+  std::uint16_t raw = 0;
+  std::memcpy(&raw, depth.data.data() + 2 * (static_cast<std::size_t>(v) * depth.width + u), sizeof raw);
+  return raw;
+}
+
+// Whether the depth around (u, v) is one surface: every reading within
+// depth_edge_px is valid and within depth_edge_ratio * z of z (corners on a
+// silhouette sit on a depth step, where the reading at the pixel may belong
+// to either side).
+bool OnOneSurface(const Image& depth, int u, int v, double z_raw, const KeyframeBuilderConfig& config) {
+  const int r = config.depth_edge_px;
+  const double tolerance = config.depth_edge_ratio * z_raw;
+  for (int dv = -r; dv <= r; ++dv) {
+    for (int du = -r; du <= r; ++du) {
+      const int x = std::clamp(u + du, 0, depth.width - 1), y = std::clamp(v + dv, 0, depth.height - 1);
+      const std::uint16_t d = DepthAt(depth, x, y);
+      if (d == 0 || std::abs(d - z_raw) > tolerance) return false;
+    }
+  }
+  return true;
+}
+
 std::optional<Eigen::Vector3d> BackProject(const OrbKeypoint& k, const Image& depth, const CameraInfo& camera,
-                                           const Pose3& T_map_camera, double max_depth_m) {
+                                           const Pose3& T_map_camera, const KeyframeBuilderConfig& config) {
   const int u = static_cast<int>(std::lround(k.x_px));
   const int v = static_cast<int>(std::lround(k.y_px));
   if (u < 0 || v < 0 || u >= depth.width || v >= depth.height) return std::nullopt;
-  std::uint16_t raw = 0;
-  std::memcpy(&raw, depth.data.data() + 2 * (static_cast<std::size_t>(v) * depth.width + u), sizeof raw);
+  const std::uint16_t raw = DepthAt(depth, u, v);
   const double z = raw / camera.depth_scale;
-  if (raw == 0 || z > max_depth_m) return std::nullopt;
+  if (raw == 0 || z > config.max_depth_m) return std::nullopt;
+  if (config.depth_edge_px > 0 && !OnOneSurface(depth, u, v, raw, config)) return std::nullopt;
   const double x_px = k.x_px;
   const double y_px = k.y_px;
   const Eigen::Vector3d p_camera((x_px - camera.cx) * z / camera.fx, (y_px - camera.cy) * z / camera.fy, z);
@@ -102,7 +125,7 @@ Expected<Keyframe> MakeKeyframe(const RgbdFrame& frame, const Pose3& T_map_base,
   const Pose3 T_map_camera = k.T_map_camera();
   k.points_map.reserve(k.keypoints.size());
   for (const OrbKeypoint& kp : k.keypoints) {
-    k.points_map.push_back(BackProject(kp, *depth, camera, T_map_camera, config.max_depth_m));
+    k.points_map.push_back(BackProject(kp, *depth, camera, T_map_camera, config));
   }
   LS_ASSIGN_OR_RETURN(k.rgb_png, EncodePng(*rgb));
   LS_ASSIGN_OR_RETURN(k.depth_png, EncodePng(*depth));
@@ -135,6 +158,10 @@ const FieldTable<KeyframeBuilderConfig>& KeyframeBuilderConfig::Fields() {
           .Enum("orb_detector", &C::orb_detector, {{"orb", KeypointDetector::kOrb}, {"gftt", KeypointDetector::kGftt}},
                 "keypoint detector: orb (oriented FAST) or gftt (Shi-Tomasi corners); both described by ORB")
           .Double("max_depth", &C::max_depth_m, "m", 0.01, 1000.0, "deeper readings give a keypoint no 3-D point")
+          .Int("depth_edge_px", &C::depth_edge_px, "px", 0, 10,
+               "no 3-D point where a reading this close is missing or off the keypoint's depth (0: no check)")
+          .Double("depth_edge_ratio", &C::depth_edge_ratio, "", 0.0, 10.0,
+                  "largest depth difference around a keypoint, as a share of its depth")
           .String("camera_sensor", &C::camera_sensor, "extrinsics entry of the camera in the log")
           .Nested("gist", &C::gist);
   return table;

@@ -17,6 +17,9 @@
 //     model (the paper's pre-processing step of section 5.3):
 //       z = depth / depth_scale, X = (u - cx) z / fx, Y = (v - cy) z / fy,
 //     and moves the point into the map frame with T_map_base * T_base_camera;
+//     a keypoint on a depth step (a corner against the background, where
+//     the reading at its pixel may be either side's) gets no point (our
+//     choice: the paper does not say; a 5 x 5 window, 5 % of the depth);
 //  6. keeps the colour and depth images PNG-encoded (maps/keyframe.h).
 //
 // The keyframe rule. Section 4 collects keyframes "according to the
@@ -58,6 +61,10 @@ struct KeyframeBuilderConfig {
   int orb_features = 500;          // keypoints per keyframe, at most
   KeypointDetector orb_detector = KeypointDetector::kOrb;
   double max_depth_m = 8.0;  // deeper readings give a keypoint no 3-D point
+  // Nor does a keypoint on a depth step: every reading within depth_edge_px
+  // pixels must be valid and within depth_edge_ratio * z of its depth z.
+  int depth_edge_px = 2;
+  double depth_edge_ratio = 0.05;
   // Extrinsics entry of the camera (SensorLogInfo::extrinsics): T_base_camera.
   std::string camera_sensor = "camera";
   GistConfig gist;

@@ -177,6 +177,37 @@ TEST_F(KeyframeBuilderTest, BackProjectedPointsLieOnTheWalls) {
   }
 }
 
+// The preset as it is, plain walls: ORB finds few corners, most where a
+// wall's edge stands against the corridor behind it. Those sit on a depth
+// step and get no 3-D point (depth_edge_px); measured, the share on the
+// walls goes from 90.3 % (145 points) without the check to 100 % (72).
+TEST(KeyframeBuilderPlainWalls, CornersOnADepthStepGetNoPoint) {
+  auto scenario = LoadScenarioFile(PresetPath("fast-textureless"));
+  ASSERT_TRUE(scenario.ok()) << scenario.status().message();
+  scenario->settings.duration_s = 20.0;
+  scenario->camera.enabled = true;
+  scenario->camera.rate_hz = 3.0;
+  auto sim = Simulate(*scenario);
+  ASSERT_TRUE(sim.ok()) << sim.status().message();
+  auto log = InMemoryLogSource(std::shared_ptr<const SensorLog>(&sim->log, [](const SensorLog*) {}));
+  Trajectory truth;
+  sim->log.ForEach<GroundTruthPose>([&](const GroundTruthPose& p) { truth.Add(p.stamp, p.T_world_base); });
+  std::size_t checked_points = 0, unchecked_points = 0;
+  KeyframeBuilderConfig unchecked;
+  unchecked.depth_edge_px = 0;
+  auto with = BuildKeyframeLibrary(*log, truth, KeyframeBuilderConfig{});
+  auto without = BuildKeyframeLibrary(*log, truth, unchecked);
+  ASSERT_TRUE(with.ok() && without.ok());
+  const double checked = ShareOnWalls(*with, sim->walls, sim->world_grid.resolution(), &checked_points);
+  const double all = ShareOnWalls(*without, sim->walls, sim->world_grid.resolution(), &unchecked_points);
+  std::printf("plain walls, orb: %zu points, %.1f %% on the walls; without the depth-step check %zu, %.1f %%\n",
+              checked_points, 100.0 * checked, unchecked_points, 100.0 * all);
+  EXPECT_GT(checked_points, 20u);
+  EXPECT_LT(checked_points, unchecked_points);
+  EXPECT_GE(checked, 0.98);
+  EXPECT_LT(all, checked);
+}
+
 TEST_F(KeyframeBuilderTest, AWrongCameraMountMovesThePointsOffTheWalls) {
   // The same check with the camera frame's rotation left out: it must fail,
   // or the test above would prove nothing about the frames.
