@@ -3,6 +3,7 @@ locstudio_add_library(maps
     distance_field.cpp
     occupancy_grid.cpp
     raycast.cpp
+    octomap_voxels.cpp
     # the hybrid map and its .lsmap file
     image_codec.cpp
     keyframe.cpp

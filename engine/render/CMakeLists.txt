@@ -16,6 +16,7 @@ locstudio_add_library(render
     text.cpp
     grid_layer.cpp
     voxel_layer.cpp
+    octomap_scene.cpp
     renderer.cpp
     render_to_image.cpp
     world_mesh.cpp

@@ -12,3 +12,8 @@ locstudio_add_test(maps_lsmap
     lsmap_damage_test.cpp
     lsmap_kill_test.cpp
   DEPS locstudio::maps SQLite::SQLite3 ZLIB::ZLIB)
+
+# The OctoMap's .bt bytes read into occupied voxels (checked against OctoMap itself).
+locstudio_add_test(maps_octomap
+  SOURCES octomap_voxels_test.cpp
+  DEPS locstudio::maps octomap octomath)
