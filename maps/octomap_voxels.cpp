@@ -67,8 +67,8 @@ Expected<Header> ParseHeader(std::string_view bytes, std::string_view what) {
   for (std::size_t line_no = 1; line_no <= kMaxHeaderLines; ++line_no) {
     const std::size_t eol = bytes.find('\n', pos);
     if (eol == std::string_view::npos) {
-      return DataError(std::string(what) + ": .bt header ends without a 'data' line (line " +
-                       std::to_string(line_no) + ")");
+      return DataError(std::string(what) + ": .bt header ends without a 'data' line (line " + std::to_string(line_no) +
+                       ")");
     }
     const std::string_view line = Trim(bytes.substr(pos, eol - pos));
     pos = eol + 1;
@@ -80,9 +80,9 @@ Expected<Header> ParseHeader(std::string_view bytes, std::string_view what) {
     if (key == "data") {
       h.data_offset = pos;
       if (h.id != "OcTree") {
-        return HeaderError(what, line_no,
-                           h.id.empty() ? "no 'id' line before 'data'"
-                                        : "tree type '" + h.id + "' is not supported (only OcTree)");
+        return HeaderError(
+            what, line_no,
+            h.id.empty() ? "no 'id' line before 'data'" : "tree type '" + h.id + "' is not supported (only OcTree)");
       }
       if (!h.size) return HeaderError(what, line_no, "no 'size' line before 'data'");
       if (!h.res) return HeaderError(what, line_no, "no 'res' line before 'data'");
@@ -116,9 +116,8 @@ class TreeReader {
       const unsigned code = (bits >> (2 * i)) & 3u;
       if (code == 0u) continue;
       ++out_->nodes;
-      const Eigen::Vector3d child_lower = lower + child_size * Eigen::Vector3d((i & 1) ? 1.0 : 0.0,
-                                                                                (i & 2) ? 1.0 : 0.0,
-                                                                                (i & 4) ? 1.0 : 0.0);
+      const Eigen::Vector3d child_lower =
+          lower + child_size * Eigen::Vector3d((i & 1) ? 1.0 : 0.0, (i & 2) ? 1.0 : 0.0, (i & 4) ? 1.0 : 0.0);
       if (code == 2u) {
         out_->occupied.push_back({child_lower + Eigen::Vector3d::Constant(0.5 * child_size), child_size});
       } else if (code == 1u) {

@@ -20,8 +20,8 @@ namespace locstudio {
 namespace {
 
 // Step 1: the sampled pixels with a valid depth, in the map frame.
-Status BackProject(const Image& depth, const CameraInfo& camera, const Pose3& T_map_camera,
-                   const OctomapConfig& config, pcl::PointCloud<pcl::PointXYZ>* cloud) {
+Status BackProject(const Image& depth, const CameraInfo& camera, const Pose3& T_map_camera, const OctomapConfig& config,
+                   pcl::PointCloud<pcl::PointXYZ>* cloud) {
   if (depth.channels != 1 || (depth.type != PixelType::kU16 && depth.type != PixelType::kF32)) {
     return InvalidArgument("octomap: the depth image is not 16-bit or float single-channel");
   }
@@ -154,9 +154,9 @@ Status OctomapBuilder::Insert(const Image& depth, const CameraInfo& camera, cons
   for (const pcl::PointXYZ& p : points->points) m.scan.push_back(p.x, p.y, p.z);
   m.stats.points_inserted += m.scan.size();
   const Eigen::Vector3d o = T_map_camera.translation();
-  m.tree->insertPointCloud(m.scan, octomap::point3d(static_cast<float>(o.x()), static_cast<float>(o.y()),
-                                                    static_cast<float>(o.z())),
-                           m.config.max_range_m);
+  m.tree->insertPointCloud(
+      m.scan, octomap::point3d(static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z())),
+      m.config.max_range_m);
   return Status::Ok();
 }
 

@@ -52,11 +52,11 @@
 namespace locstudio {
 
 struct OctomapConfig {
-  double resolution_m = 0.05;   // leaf size of the octree
-  double filter_leaf_m = 0.05;  // PCL VoxelGrid leaf; 0 = no filter
-  double min_depth_m = 0.1;     // nearer readings are dropped (sensor dead zone)
-  double max_range_m = 5.0;     // farther readings clear free space up to here, no hit
-  int pixel_stride = 4;         // every n-th pixel of every n-th row
+  double resolution_m = 0.05;        // leaf size of the octree
+  double filter_leaf_m = 0.05;       // PCL VoxelGrid leaf; 0 = no filter
+  double min_depth_m = 0.1;          // nearer readings are dropped (sensor dead zone)
+  double max_range_m = 5.0;          // farther readings clear free space up to here, no hit
+  int pixel_stride = 4;              // every n-th pixel of every n-th row
   std::string source = "keyframes";  // "keyframes" or "frames"
   int frame_stride = 1;              // source frames: every n-th camera frame with a pose
   double prob_hit = 0.7;
@@ -72,12 +72,12 @@ struct OctomapConfig {
 };
 
 struct OctomapResult {
-  std::string bt;               // the .bt bytes (HybridMap::octomap_bt)
+  std::string bt;  // the .bt bytes (HybridMap::octomap_bt)
   double resolution_m = 0.0;
-  std::size_t images = 0;       // depth images inserted
-  std::size_t points = 0;       // sampled pixels with a valid depth
+  std::size_t images = 0;           // depth images inserted
+  std::size_t points = 0;           // sampled pixels with a valid depth
   std::size_t points_inserted = 0;  // after the voxel filter
-  std::size_t nodes = 0;        // nodes of the pruned tree
+  std::size_t nodes = 0;            // nodes of the pruned tree
   std::size_t occupied_leaves = 0;
   std::size_t free_leaves = 0;
   double occupied_volume_m3 = 0.0;

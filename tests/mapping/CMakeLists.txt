@@ -4,3 +4,10 @@ locstudio_add_test(mapping
     grid_mapper_test.cpp
     grid_mapper_intel_test.cpp
   DEPS locstudio::mapping locstudio::io)
+
+# The OctoMap and the grid against the simulator's true world; the OctoMap
+# rendered in the 3-D voxel layer (OSMesa).
+locstudio_add_test(mapping_accuracy
+  SOURCES map_accuracy_test.cpp
+  DEPS locstudio::mapping locstudio::sim locstudio::render locstudio::io)
+target_compile_definitions(test_mapping_accuracy PRIVATE LOCSTUDIO_MAPPING_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
