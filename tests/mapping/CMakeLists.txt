@@ -3,7 +3,8 @@ locstudio_add_test(mapping
     log_odds_grid_test.cpp
     grid_mapper_test.cpp
     grid_mapper_intel_test.cpp
-  DEPS locstudio::mapping locstudio::io)
+    octomap_builder_test.cpp
+  DEPS locstudio::mapping locstudio::io octomap octomath)
 
 # The OctoMap and the grid against the simulator's true world; the OctoMap
 # rendered in the 3-D voxel layer (OSMesa).

@@ -126,12 +126,13 @@ OctomapRun BuildAndCheckOctomap(const std::string& preset, double duration_s) {
   run.built = std::move(*built);
   run.figures = CheckOctomap(run.sim, run.scenario, run.built);
   run.figures.seconds = took.count();
-  std::printf("%s OctoMap (%.1f s drive, %zu depth images, %zu points inserted): %zu occupied voxels at %.2f m; "
-              "within one voxel of a surface %.2f %%, within half a voxel %.2f %%, within one voxel of a wall "
-              "%.2f %%; built in %.2f s\n",
-              preset.c_str(), duration_s, run.built.images, run.built.points_inserted, run.figures.voxels,
-              run.built.resolution_m, 100.0 * run.figures.near_surface, 100.0 * run.figures.near_surface_half,
-              100.0 * run.figures.near_wall, run.figures.seconds);
+  std::printf(
+      "%s OctoMap (%.1f s drive, %zu depth images, %zu points inserted): %zu occupied voxels at %.2f m; "
+      "within one voxel of a surface %.2f %%, within half a voxel %.2f %%, within one voxel of a wall "
+      "%.2f %%; built in %.2f s\n",
+      preset.c_str(), duration_s, run.built.images, run.built.points_inserted, run.figures.voxels,
+      run.built.resolution_m, 100.0 * run.figures.near_surface, 100.0 * run.figures.near_surface_half,
+      100.0 * run.figures.near_wall, run.figures.seconds);
   return run;
 }
 
@@ -244,11 +245,12 @@ GridFigures CheckGrid(const std::string& preset, double duration_s, const Eigen:
   f.agreement = static_cast<double>(occ_ok + free_ok) / std::max<double>(1.0, static_cast<double>(f.known));
   f.occupied_agreement = static_cast<double>(occ_ok) / std::max<double>(1.0, static_cast<double>(f.occupied));
   f.free_agreement = static_cast<double>(free_ok) / std::max<double>(1.0, static_cast<double>(f.free));
-  std::printf("%s grid from ground truth%s (%.0f s drive, %zu scans): %zu known cells (%zu occupied, %zu free) at "
-              "%.2f m; agreement %.3f %% (occupied %.2f %%, free %.3f %%; occupied with the wall on the cell itself %.2f %%)\n",
-              preset.c_str(), pose_offset.isZero() ? "" : " 0.1 m off", duration_s, built->scans_used, f.known, f.occupied, f.free, r, 100.0 * f.agreement,
-              100.0 * f.occupied_agreement, 100.0 * f.free_agreement,
-              100.0 * static_cast<double>(occ_strict) / std::max<double>(1.0, static_cast<double>(f.occupied)));
+  std::printf(
+      "%s grid from ground truth%s (%.0f s drive, %zu scans): %zu known cells (%zu occupied, %zu free) at "
+      "%.2f m; agreement %.3f %% (occupied %.2f %%, free %.3f %%; occupied with the wall on the cell itself %.2f %%)\n",
+      preset.c_str(), pose_offset.isZero() ? "" : " 0.1 m off", duration_s, built->scans_used, f.known, f.occupied,
+      f.free, r, 100.0 * f.agreement, 100.0 * f.occupied_agreement, 100.0 * f.free_agreement,
+      100.0 * static_cast<double>(occ_strict) / std::max<double>(1.0, static_cast<double>(f.occupied)));
   return f;
 }
 
