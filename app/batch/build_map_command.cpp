@@ -1,11 +1,12 @@
 // locstudio-batch build-map: an occupancy grid from a log and known poses,
-// written as a map_server map (.yaml) or, with the log's keyframe library,
-// as a hybrid map (.lsmap, maps/hybrid_map.h).
+// written as a map_server map (.yaml) or, with the log's keyframe library
+// and OctoMap, as a hybrid map (.lsmap, maps/hybrid_map.h).
 
 #include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cstdio>
+#include <optional>
 
 #include "app/batch/commands.h"
 #include "app/batch/exit_codes.h"
@@ -14,8 +15,10 @@
 #include "engine/core/config_io.h"
 #include "engine/io/format.h"
 #include "engine/io/map_server.h"
+#include "engine/core/file_util.h"
 #include "engine/core/sha256.h"
 #include "engine/mapping/grid_mapper.h"
+#include "engine/mapping/octomap_builder.h"
 #include "engine/vision/keyframe_builder.h"
 #include "maps/lsmap_file.h"
 
@@ -29,7 +32,9 @@ struct BuildMapArgs {
   std::string out;
   std::string config_path;
   std::vector<std::string> sets;
-  std::string keyframes;  // "on", "off"; empty: on when the log has a camera (.lsmap only)
+  std::string keyframes;   // "on", "off"; empty: on when the log has a camera (.lsmap only)
+  std::string octomap;     // "on", "off"; empty: on when the log has a camera (.lsmap only)
+  std::string octomap_bt;  // also write the OctoMap to this .bt file
 };
 
 bool EndsWith(const std::string& s, const std::string& tail) {
@@ -39,8 +44,11 @@ bool EndsWith(const std::string& s, const std::string& tail) {
 struct BuildMapConfig {
   GridMapperConfig mapping;
   KeyframeBuilderConfig keyframes;
+  OctomapConfig octomap;
 
-  std::vector<ConfigView> Views() { return {Bind("mapping", mapping), Bind("keyframes", keyframes)}; }
+  std::vector<ConfigView> Views() {
+    return {Bind("mapping", mapping), Bind("keyframes", keyframes), Bind("octomap", octomap)};
+  }
 };
 
 Status LoadConfig(const BuildMapArgs& a, BuildMapConfig* config) {
@@ -50,6 +58,7 @@ Status LoadConfig(const BuildMapArgs& a, BuildMapConfig* config) {
   }
   for (const auto& set : a.sets) LS_RETURN_IF_ERROR(ApplyOverride(set, views));
   LS_RETURN_IF_ERROR(ValidateConfig(config->mapping, "mapping"));
+  LS_RETURN_IF_ERROR(ValidateConfig(config->octomap, "octomap"));
   return ValidateConfig(config->keyframes, "keyframes");
 }
 
@@ -92,10 +101,50 @@ Expected<std::vector<Keyframe>> BuildKeyframes(const BuildMapArgs& a, const LogS
   return std::move(result->keyframes);
 }
 
+// The OctoMap (engine/mapping/octomap_builder.h), when asked for and the
+// log has a camera: from the keyframes' depth images (octomap.source
+// keyframes, when there are keyframes) or the log's camera frames; nullopt
+// otherwise (the message says why). With --octomap-bt, also written there.
+Expected<std::optional<std::string>> BuildOctomapLayer(const BuildMapArgs& a, const LogSource& log,
+                                                       const Trajectory& poses, const OctomapConfig& config,
+                                                       const std::vector<Keyframe>& keyframes) {
+  if (a.octomap == "off") {
+    std::printf("octomap: off\n");
+    return std::optional<std::string>();
+  }
+  if (!log.info().has_camera) {
+    if (a.octomap == "on") return InvalidArgument(a.log_path + ": --octomap on, but the log has no camera");
+    std::printf("octomap: none (the log has no camera)\n");
+    return std::optional<std::string>();
+  }
+  const bool from_keyframes = config.source == "keyframes" && !keyframes.empty();
+  if (config.source == "keyframes" && keyframes.empty()) {
+    std::printf("octomap: no keyframes, inserting the log's camera frames instead\n");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  ProgressBar bar("octomap");
+  auto result = from_keyframes ? BuildOctomap(keyframes, config, bar.Callback())
+                               : BuildOctomap(log, poses, config, bar.Callback());
+  bar.Finish();
+  if (!result.ok()) return result.status();
+  const std::chrono::duration<double> took = std::chrono::steady_clock::now() - start;
+  std::printf(
+      "octomap: %zu occupied voxels (%.1f m^3) and %zu free at %.3f m, from %zu depth images of the %s (%zu points, "
+      "%zu after the voxel filter), %zu bytes, in %.1f s\n",
+      result->occupied_leaves, result->occupied_volume_m3, result->free_leaves, result->resolution_m, result->images,
+      from_keyframes ? "keyframes" : "log", result->points, result->points_inserted, result->bt.size(), took.count());
+  if (!a.octomap_bt.empty()) {
+    LS_RETURN_IF_ERROR(WriteFileAtomic(a.octomap_bt, result->bt));
+    std::printf("wrote %s\n", a.octomap_bt.c_str());
+  }
+  return std::optional<std::string>(std::move(result->bt));
+}
+
 Status WriteHybridMap(const BuildMapArgs& a, const LogSource& log, const Trajectory& poses, BuildMapConfig& config,
                       OccupancyGrid grid) {
   HybridMap map;
   LS_ASSIGN_OR_RETURN(map.keyframes, BuildKeyframes(a, log, poses, config.keyframes));
+  LS_ASSIGN_OR_RETURN(map.octomap_bt, BuildOctomapLayer(a, log, poses, config.octomap, map.keyframes));
   map.grids.emplace(kLocalizationGrid, std::move(grid));
   map.provenance.source_log_path = a.log_path;
   LS_ASSIGN_OR_RETURN(map.provenance.source_log_sha256, Sha256OfPath(a.log_path));
@@ -113,6 +162,10 @@ int RunBuildMap(const BuildMapArgs& a) {
   if (Status s = LoadConfig(a, &config); !s.ok()) return Fail(s);
   const bool lsmap = EndsWith(a.out, ".lsmap");
   if (!a.keyframes.empty() && !lsmap) return Fail(InvalidArgument("--keyframes needs an .lsmap output"));
+  if ((!a.octomap.empty() || !a.octomap_bt.empty()) && !lsmap) {
+    return Fail(InvalidArgument("--octomap and --octomap-bt need an .lsmap output"));
+  }
+  if (!a.octomap_bt.empty() && a.octomap == "off") return Fail(InvalidArgument("--octomap-bt with --octomap off"));
   // A dataset is streamed (twice: the extent, then the scans), not held.
   auto log = OpenLogSource(a.log_path);
   if (!log.ok()) return Fail(log.status());
@@ -145,7 +198,7 @@ void RegisterBuildMap(CLI::App& app, int* exit_code) {
       "build-map",
       "Build an occupancy grid (log-odds with ray tracing) from a log's laser scans at known poses, and "
       "write it as a ROS map_server YAML + PGM, or (--out MAP.lsmap) as a hybrid map with the keyframe library of "
-      "the log's camera frames.");
+      "the log's camera frames and the OctoMap of their depth images.");
   cmd->add_option("log", args->log_path, "log with laser scans (CARMEN, locstudio dataset)")->required();
   cmd->add_option("--poses", args->poses,
                   "where the scan poses come from: gt or log (the log's ground truth / corrected poses), or a "
@@ -155,9 +208,15 @@ void RegisterBuildMap(CLI::App& app, int* exit_code) {
   cmd->add_option("--keyframes", args->keyframes,
                   "with an .lsmap output: build the keyframe library (default: on when the log has a camera)")
       ->check(CLI::IsMember({"on", "off"}));
-  cmd->add_option("--config", args->config_path, "YAML file with 'mapping' and 'keyframes' sections");
+  cmd->add_option("--octomap", args->octomap,
+                  "with an .lsmap output: build the OctoMap from the camera's depth images (default: on when the log "
+                  "has a camera)")
+      ->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option("--octomap-bt", args->octomap_bt, "with an .lsmap output: also write the OctoMap as this .bt file");
+  cmd->add_option("--config", args->config_path, "YAML file with 'mapping', 'keyframes' and 'octomap' sections");
   cmd->add_option("--set", args->sets,
-                  "override a parameter, e.g. --set mapping.resolution=0.1 --set keyframes.min_distance=1");
+                  "override a parameter, e.g. --set mapping.resolution=0.1 --set keyframes.min_distance=1 --set "
+                  "octomap.resolution=0.1");
   cmd->callback([args, exit_code] { *exit_code = RunBuildMap(*args); });
 }
 

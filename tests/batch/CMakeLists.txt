@@ -28,3 +28,10 @@ locstudio_add_test(batch_lsmap
   DEPS locstudio::io locstudio::maps)
 target_compile_definitions(test_batch_lsmap PRIVATE LOCSTUDIO_BATCH="$<TARGET_FILE:locstudio-batch>")
 add_dependencies(test_batch_lsmap locstudio-batch)
+
+# build-map --octomap on short simulated logs (about 8 s).
+locstudio_add_test(batch_octomap
+  SOURCES build_map_octomap_test.cpp
+  DEPS locstudio::io locstudio::maps)
+target_compile_definitions(test_batch_octomap PRIVATE LOCSTUDIO_BATCH="$<TARGET_FILE:locstudio-batch>")
+add_dependencies(test_batch_octomap locstudio-batch)

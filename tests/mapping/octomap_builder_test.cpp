@@ -59,14 +59,12 @@ std::unique_ptr<octomap::OcTree> ReadTree(const std::string& bt) {
 }
 
 bool Occupied(const octomap::OcTree& tree, double x, double y, double z) {
-  const octomap::OcTreeNode* n =
-      tree.search(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
+  const octomap::OcTreeNode* n = tree.search(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
   return n != nullptr && tree.isNodeOccupied(n);
 }
 
 bool Free(const octomap::OcTree& tree, double x, double y, double z) {
-  const octomap::OcTreeNode* n =
-      tree.search(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
+  const octomap::OcTreeNode* n = tree.search(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
   return n != nullptr && !tree.isNodeOccupied(n);
 }
 
@@ -217,9 +215,8 @@ TEST(OctomapBuilderTest, ErrorsNameWhatIsWrong) {
 TEST(OctomapBuilderTest, FieldTableReachesEveryTunable) {
   std::vector<std::string> keys;
   for (const auto& f : OctomapConfig::Fields().infos()) keys.push_back(f.key);
-  for (const char* k : {"resolution", "filter_leaf", "min_depth", "max_range", "pixel_stride", "source",
-                        "frame_stride", "prob_hit", "prob_miss", "clamp_min", "clamp_max", "occupied_thresh",
-                        "camera_sensor"}) {
+  for (const char* k : {"resolution", "filter_leaf", "min_depth", "max_range", "pixel_stride", "source", "frame_stride",
+                        "prob_hit", "prob_miss", "clamp_min", "clamp_max", "occupied_thresh", "camera_sensor"}) {
     EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
   }
 }
