@@ -32,3 +32,5 @@ locstudio_add_benchmark(gist SOURCES gist_bench.cpp ${PROJECT_SOURCE_DIR}/tests/
                         DEPS locstudio::vision opencv_core opencv_imgproc)
 locstudio_add_benchmark(lsmap SOURCES lsmap_bench.cpp ${PROJECT_SOURCE_DIR}/tests/maps/lsmap_test_maps.cpp
                         DEPS locstudio::maps)
+locstudio_add_benchmark(octomap SOURCES octomap_bench.cpp DEPS locstudio::mapping locstudio::sim locstudio::io)
+target_compile_definitions(bench_octomap PRIVATE LOCSTUDIO_OCTOMAP_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

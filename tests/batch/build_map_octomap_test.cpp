@@ -26,9 +26,8 @@ std::string Preset() {
 
 std::string Simulate(const testing::TempDir& dir, const std::string& name, bool camera) {
   const std::string out = dir.File(name);
-  const auto r =
-      Batch("simulate " + Preset() + " --set scenario.duration=8 --set camera.rate=3 --set camera.enabled=" +
-            (camera ? "true" : "false") + " --out " + out);
+  const auto r = Batch("simulate " + Preset() + " --set scenario.duration=8 --set camera.rate=3 --set camera.enabled=" +
+                       (camera ? "true" : "false") + " --out " + out);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return out;
 }
@@ -36,8 +35,8 @@ std::string Simulate(const testing::TempDir& dir, const std::string& name, bool 
 TEST(BuildMapOctomap, StoresTheOctomapOfTheDepthImagesAndExportsIt) {
   testing::TempDir dir;
   const std::string log = Simulate(dir, "ft", /*camera=*/true);
-  auto r = Batch("build-map " + log + " --poses gt --out " + dir.File("map.lsmap") + " --octomap-bt " +
-                 dir.File("map.bt"));
+  auto r =
+      Batch("build-map " + log + " --poses gt --out " + dir.File("map.lsmap") + " --octomap-bt " + dir.File("map.bt"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   auto map = ReadLsmap(dir.File("map.lsmap"));
   ASSERT_TRUE(map.ok()) << map.status().message();
