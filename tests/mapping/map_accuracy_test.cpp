@@ -3,8 +3,9 @@
 //  * the OctoMap built from simulated depth at ground-truth poses
 //    (engine/mapping/octomap_builder.h): the share of occupied voxels whose
 //    centre lies within one voxel size (the leaf's edge) of a true surface
-//    (a wall, the floor or the ceiling) must be >= 95 %; the share near a
-//    wall alone is printed beside it;
+//    (a wall, the floor or the ceiling) must be >= 95 %, and so must the
+//    share within one voxel size of a wall among the voxels off the floor
+//    and the ceiling (centre farther than a voxel size from both);
 //  * the occupancy grid built from ground-truth poses (BuildGridMap) agrees
 //    with the true walls in >= 98 % of its observed (known) cells.
 //
@@ -67,9 +68,11 @@ Scenario Preset(const std::string& name, double duration_s, bool camera) {
 
 struct OctomapFigures {
   std::size_t voxels = 0;
-  double near_surface = 0.0;       // share within one voxel size of a wall, the floor or the ceiling
-  double near_surface_half = 0.0;  // ... within half a voxel size (the voxel contains an axis-aligned surface)
-  double near_wall = 0.0;          // share within one voxel size of a wall
+  double near_surface = 0.0;          // share within one voxel size of a wall, the floor or the ceiling
+  double near_surface_half = 0.0;     // ... within half a voxel size (the voxel contains an axis-aligned surface)
+  double near_wall = 0.0;             // share within one voxel size of a wall
+  std::size_t mid_height = 0;         // voxels off the floor and the ceiling (centre more than a voxel size away)
+  double mid_height_near_wall = 0.0;  // share of those within one voxel size of a wall
   double seconds = 0.0;
 };
 
@@ -78,13 +81,18 @@ OctomapFigures CheckOctomap(const SimulationResult& sim, const Scenario& sc, con
   EXPECT_TRUE(voxels.ok()) << voxels.status().ToString();
   OctomapFigures f;
   if (!voxels.ok()) return f;
-  std::size_t near = 0, near_half = 0, wall = 0;
+  std::size_t near = 0, near_half = 0, wall = 0, mid_wall = 0;
   for (const OctomapVoxel& v : voxels->occupied) {
     const auto d = DistancesToSurfaces(v.center, sim.walls, sc.camera.wall_height_m);
     near += d.Min() <= v.size_m;
     near_half += d.Min() <= 0.5 * v.size_m + 1e-9;
     wall += d.wall <= v.size_m;
+    if (d.floor > v.size_m && d.ceiling > v.size_m) {
+      ++f.mid_height;
+      mid_wall += d.wall <= v.size_m;
+    }
   }
+  f.mid_height_near_wall = static_cast<double>(mid_wall) / std::max<double>(1.0, static_cast<double>(f.mid_height));
   f.voxels = voxels->occupied.size();
   const double n = std::max<double>(1.0, static_cast<double>(f.voxels));
   f.near_surface = static_cast<double>(near) / n;
@@ -129,10 +137,11 @@ OctomapRun BuildAndCheckOctomap(const std::string& preset, double duration_s) {
   std::printf(
       "%s OctoMap (%.1f s drive, %zu depth images, %zu points inserted): %zu occupied voxels at %.2f m; "
       "within one voxel of a surface %.2f %%, within half a voxel %.2f %%, within one voxel of a wall "
-      "%.2f %%; built in %.2f s\n",
+      "%.2f %% (of the %zu off the floor and ceiling: %.2f %%); built in %.2f s\n",
       preset.c_str(), duration_s, run.built.images, run.built.points_inserted, run.figures.voxels,
       run.built.resolution_m, 100.0 * run.figures.near_surface, 100.0 * run.figures.near_surface_half,
-      100.0 * run.figures.near_wall, run.figures.seconds);
+      100.0 * run.figures.near_wall, run.figures.mid_height, 100.0 * run.figures.mid_height_near_wall,
+      run.figures.seconds);
   return run;
 }
 
@@ -156,6 +165,7 @@ TEST(MapAccuracyTest, OctomapOfStaticCorridorLiesOnTheWorldsSurfaces) {
   EXPECT_GT(run.figures.voxels, 5000u);
   EXPECT_GE(run.figures.near_surface, 0.95);
   EXPECT_GT(run.figures.near_wall, 0.3);  // the walls are seen, not only floor and ceiling
+  EXPECT_GE(run.figures.mid_height_near_wall, 0.95);
   ExpectShiftedPosesFail(run);
 }
 
@@ -164,6 +174,7 @@ TEST(MapAccuracyTest, OctomapOfFastTexturelessLiesOnTheWorldsSurfaces) {
   EXPECT_GT(run.figures.voxels, 5000u);
   EXPECT_GE(run.figures.near_surface, 0.95);
   EXPECT_GT(run.figures.near_wall, 0.3);
+  EXPECT_GE(run.figures.mid_height_near_wall, 0.95);
 }
 
 // The OctoMap as the 3-D voxel layer shows it, rendered offscreen to a PNG
@@ -171,6 +182,8 @@ TEST(MapAccuracyTest, OctomapOfFastTexturelessLiesOnTheWorldsSurfaces) {
 TEST(MapAccuracyTest, OctomapRendersInTheVoxelLayer) {
   const OctomapRun run = BuildAndCheckOctomap("office-kidnap", 10.0);
   ASSERT_FALSE(run.built.bt.empty());
+  EXPECT_GE(run.figures.near_surface, 0.95);
+  EXPECT_GE(run.figures.mid_height_near_wall, 0.95);
   HybridMap map;
   map.grids.emplace(kLocalizationGrid, run.sim.world_grid);
   map.octomap_bt = run.built.bt;
