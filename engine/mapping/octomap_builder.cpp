@@ -156,13 +156,14 @@ Status OctomapBuilder::Insert(const Image& depth, const CameraInfo& camera, cons
   const Eigen::Vector3d o = T_map_camera.translation();
   m.tree->insertPointCloud(
       m.scan, octomap::point3d(static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z())),
-      m.config.max_range_m);
+      m.config.max_range_m, /*lazy_eval=*/true);
   return Status::Ok();
 }
 
 Expected<OctomapResult> OctomapBuilder::Finish() {
   Impl& m = *impl_;
   // Step 4. writeBinary turns the leaves to their maximum likelihood and prunes again.
+  m.tree->updateInnerOccupancy();  // the inserts ran lazily (leaves only)
   m.tree->prune();
   std::ostringstream out;
   if (!m.tree->writeBinary(out)) return IoError("octomap: writing the binary tree failed");

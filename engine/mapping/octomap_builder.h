@@ -15,7 +15,9 @@
 //     centre as the sensor origin (OcTree::insertPointCloud): the end cells
 //     are hits, the cells each ray crosses are misses, so free space is
 //     cleared; a reading farther than max_range clears free space up to
-//     max_range and is no hit;
+//     max_range and is no hit; the inserts update the leaves only
+//     (OctoMap's lazy_eval) and the inner nodes are computed once at the
+//     end: the same tree, about a third less time (bench_octomap);
 //  4. after the last image the tree is pruned and written as an OctoMap
 //     binary tree (.bt bytes, OcTree::writeBinary, maps/octomap_voxels.h
 //     describes the format) for HybridMap::octomap_bt.
