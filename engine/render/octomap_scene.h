@@ -20,14 +20,22 @@ struct OctomapViewOptions {
   // Leaves whose centre is above this height are left out (nullopt: none),
   // so a ceiling the camera saw does not hide the rooms from above.
   std::optional<double> max_z_m;
+  // Without max_z_m: leave out a ceiling found by CeilingHeight (below).
+  bool hide_ceiling = false;
   // Above this many voxels, every k-th is kept (k the smallest that fits),
   // so a large map stays drawable; 0 = no limit.
   std::size_t max_voxels = 2'000'000;
 };
 
+// The height of a ceiling in `voxels`, or nullopt: the highest layer one
+// leaf thick (leaves of the finest size, binned by centre height) that is
+// above the median height and holds at least 10 % of those leaves. Walls
+// spread over their whole height (a 2.5 m wall at 5 cm is 2 % a layer), a
+// floor or a ceiling the camera saw is one dense layer.
+std::optional<double> CeilingHeight(const OctomapVoxels& voxels);
+
 // The occupied leaves as voxels (centre and edge length).
-std::vector<RenderScene::Voxel> OctomapRenderVoxels(const OctomapVoxels& voxels,
-                                                    const OctomapViewOptions& options = {});
+std::vector<RenderScene::Voxel> OctomapRenderVoxels(const OctomapVoxels& voxels, OctomapViewOptions options = {});
 
 // A 3-D scene of `map`: its localization grid (borrowed: keep `map` alive
 // while the scene is drawn), its OctoMap's voxels, framed to fit

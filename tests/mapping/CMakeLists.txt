@@ -10,5 +10,5 @@ locstudio_add_test(mapping
 # rendered in the 3-D voxel layer (OSMesa).
 locstudio_add_test(mapping_accuracy
   SOURCES map_accuracy_test.cpp
-  DEPS locstudio::mapping locstudio::sim locstudio::render locstudio::io)
+  DEPS locstudio::mapping locstudio::sim locstudio::render locstudio::report locstudio::io)
 target_compile_definitions(test_mapping_accuracy PRIVATE LOCSTUDIO_MAPPING_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -39,6 +39,7 @@
 #include "engine/mapping/octomap_builder.h"
 #include "engine/render/octomap_scene.h"
 #include "engine/render/render_to_image.h"
+#include "engine/report/octomap_render.h"
 #include "engine/sim/simulator.h"
 #include "maps/octomap_voxels.h"
 #include "tests/mapping/world_truth.h"
@@ -187,14 +188,29 @@ TEST(MapAccuracyTest, OctomapRendersInTheVoxelLayer) {
   HybridMap map;
   map.grids.emplace(kLocalizationGrid, run.sim.world_grid);
   map.octomap_bt = run.built.bt;
+  // The ceiling (2.5 m) is found and left out, to see into the rooms; the walls stay.
+  auto voxels = ReadOctomapVoxels(run.built.bt);
+  ASSERT_TRUE(voxels.ok());
+  const std::optional<double> ceiling = CeilingHeight(*voxels);
+  ASSERT_TRUE(ceiling.has_value());
+  EXPECT_NEAR(*ceiling, run.scenario.camera.wall_height_m, 0.05);
   OctomapViewOptions view;
-  view.max_z_m = 2.0;  // leave the ceiling out, to see into the rooms
+  view.hide_ceiling = true;
   auto scene = OctomapScene(map, "office-kidnap: OctoMap (10 s drive)", view);
   ASSERT_TRUE(scene.ok()) << scene.status().ToString();
   EXPECT_GT(scene->voxels.size(), 1000u);
-  for (const auto& v : scene->voxels) ASSERT_LE(v.center.z(), 2.0f);
-  auto image = RenderToImage(*scene, 960, 640);
-  ASSERT_TRUE(image.ok()) << image.status().ToString();
+  float top = 0.0f;
+  for (const auto& v : scene->voxels) top = std::max(top, v.center.z());
+  EXPECT_LT(top, 2.45f);
+  EXPECT_GT(top, 2.2f);
+  // The report's render of the same map.
+  auto render = RenderOctomapImage(map, "office-kidnap: OctoMap (10 s drive)", 960, 640);
+  ASSERT_TRUE(render.ok()) << render.status().ToString();
+  ASSERT_TRUE(render->has_value());
+  std::printf("caption: %s\n", (*render)->caption.c_str());
+  EXPECT_NE((*render)->caption.find(std::to_string(voxels->occupied.size()) + " occupied voxels"), std::string::npos);
+  EXPECT_NE((*render)->caption.find("ceiling at 2.5"), std::string::npos) << (*render)->caption;
+  const Image* image = &(*render)->image;
   const char* out_env = std::getenv("LOCSTUDIO_RENDER_OUT");
   const std::filesystem::path dir = out_env != nullptr && *out_env != '\0'
                                         ? std::filesystem::path(out_env)
@@ -213,8 +229,12 @@ TEST(MapAccuracyTest, OctomapRendersInTheVoxelLayer) {
   // No OctoMap, or garbled bytes: an error, not a scene.
   map.octomap_bt.reset();
   EXPECT_FALSE(OctomapScene(map, "").ok());
+  auto none = RenderOctomapImage(map, "", 64, 64);
+  ASSERT_TRUE(none.ok());
+  EXPECT_FALSE(none->has_value());
   map.octomap_bt = std::string("# Octomap OcTree binary file\nid OcTree\nsize 9\nres 0.05\ndata\n\x03");
   EXPECT_FALSE(OctomapScene(map, "").ok());
+  EXPECT_FALSE(RenderOctomapImage(map, "", 64, 64).ok());
 }
 
 struct GridFigures {
