@@ -113,7 +113,10 @@ Expected<std::optional<std::string>> BuildOctomapLayer(const BuildMapArgs& a, co
     return std::optional<std::string>();
   }
   if (!log.info().has_camera) {
-    if (a.octomap == "on") return InvalidArgument(a.log_path + ": --octomap on, but the log has no camera");
+    if (a.octomap == "on" || !a.octomap_bt.empty()) {
+      return InvalidArgument(a.log_path + ": --octomap " + (a.octomap == "on" ? "on" : "-bt") +
+                             ", but the log has no camera");
+    }
     std::printf("octomap: none (the log has no camera)\n");
     return std::optional<std::string>();
   }

@@ -8,8 +8,8 @@
 
 namespace locstudio {
 
-Expected<std::optional<OctomapRender>> RenderOctomapImage(const HybridMap& map, const std::string& title,
-                                                          int width_px, int height_px) {
+Expected<std::optional<OctomapRender>> RenderOctomapImage(const HybridMap& map, const std::string& title, int width_px,
+                                                          int height_px) {
   if (!map.octomap_bt) return std::optional<OctomapRender>();
   LS_ASSIGN_OR_RETURN(const OctomapVoxels voxels, ReadOctomapVoxels(*map.octomap_bt, "map: octomap"));
   OctomapViewOptions view;
@@ -19,7 +19,7 @@ Expected<std::optional<OctomapRender>> RenderOctomapImage(const HybridMap& map, 
   OctomapRender out;
   LS_ASSIGN_OR_RETURN(out.image, RenderToImage(scene, width_px, height_px));
   char text[200];
-  std::snprintf(text, sizeof text, "The OctoMap of the map's depth images: %zu occupied voxels at %.3g m", 
+  std::snprintf(text, sizeof text, "The OctoMap of the map's depth images: %zu occupied voxels at %.3g m",
                 voxels.occupied.size(), voxels.resolution_m);
   out.caption = text;
   if (ceiling) {

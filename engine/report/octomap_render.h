@@ -21,7 +21,7 @@ struct OctomapRender {
 
 // nullopt when the map has no OctoMap. Errors: .bt bytes that do not read
 // (the message says what is wrong), no offscreen context.
-Expected<std::optional<OctomapRender>> RenderOctomapImage(const HybridMap& map, const std::string& title,
-                                                          int width_px, int height_px);
+Expected<std::optional<OctomapRender>> RenderOctomapImage(const HybridMap& map, const std::string& title, int width_px,
+                                                          int height_px);
 
 }  // namespace locstudio

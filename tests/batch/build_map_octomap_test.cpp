@@ -91,6 +91,9 @@ TEST(BuildMapOctomap, ALogWithoutCameraGetsNoOctomapAndSaysSo) {
   r = Batch("build-map " + log + " --poses gt --octomap on --out " + dir.File("on.lsmap"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("no camera"), std::string::npos) << r.output;
+  r = Batch("build-map " + log + " --poses gt --octomap-bt " + dir.File("m.bt") + " --out " + dir.File("bt.lsmap"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("no camera"), std::string::npos) << r.output;
   r = Batch("build-map " + log + " --poses gt --octomap on --out " + dir.File("m.yaml"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("need an .lsmap output"), std::string::npos) << r.output;
