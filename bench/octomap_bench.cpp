@@ -4,7 +4,7 @@
 // every ~0.3 m), at ground-truth poses. Arguments: resolution in cm, pixel
 // stride, PCL voxel filter on (1) or off (0). Counters: images_per_s, the
 // occupied voxels and points inserted per image. The simulation runs once,
-// outside the timing.
+// outside the timing. BM_ReadOctomapVoxels: reading the result back.
 
 #include <benchmark/benchmark.h>
 
@@ -15,6 +15,7 @@
 #include "engine/io/format.h"
 #include "engine/mapping/octomap_builder.h"
 #include "engine/sim/simulator.h"
+#include "maps/octomap_voxels.h"
 
 namespace locstudio {
 namespace {
@@ -81,6 +82,34 @@ BENCHMARK(BM_OctomapStaticCorridor20s)
     ->Args({5, 4, 0})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
+
+// Reading the .bt bytes of that OctoMap (at the defaults) into its occupied
+// voxels (maps/octomap_voxels.h), as the 3-D view and the report do.
+void BM_ReadOctomapVoxels(benchmark::State& state) {
+  const Drive& drive = StaticCorridor20s();
+  OctomapConfig config;
+  config.source = "frames";
+  config.frame_stride = 10;
+  auto built = BuildOctomap(*drive.log, drive.gt, config);
+  if (!built.ok()) {
+    state.SkipWithError(built.status().ToString().c_str());
+    return;
+  }
+  std::size_t voxels = 0;
+  for (auto _ : state) {
+    auto v = ReadOctomapVoxels(built->bt);
+    if (!v.ok()) {
+      state.SkipWithError(v.status().ToString().c_str());
+      return;
+    }
+    voxels = v->occupied.size();
+    benchmark::DoNotOptimize(v->occupied.data());
+  }
+  state.counters["voxels"] = static_cast<double>(voxels);
+  state.counters["voxels_per_s"] =
+      benchmark::Counter(static_cast<double>(voxels), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_ReadOctomapVoxels)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace locstudio
