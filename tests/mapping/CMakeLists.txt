@@ -3,4 +3,12 @@ locstudio_add_test(mapping
     log_odds_grid_test.cpp
     grid_mapper_test.cpp
     grid_mapper_intel_test.cpp
-  DEPS locstudio::mapping locstudio::io)
+    octomap_builder_test.cpp
+  DEPS locstudio::mapping locstudio::io octomap octomath)
+
+# The OctoMap and the grid against the simulator's true world; the OctoMap
+# rendered in the 3-D voxel layer (OSMesa).
+locstudio_add_test(mapping_accuracy
+  SOURCES map_accuracy_test.cpp
+  DEPS locstudio::mapping locstudio::sim locstudio::render locstudio::report locstudio::io)
+target_compile_definitions(test_mapping_accuracy PRIVATE LOCSTUDIO_MAPPING_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
