@@ -14,6 +14,7 @@
 #include "engine/pipeline/lost_track.h"
 #include "engine/pipeline/registry.h"
 #include "engine/sim/synthetic_run.h"
+#include "engine/mapping/octomap_builder.h"
 #include "engine/vision/keyframe_builder.h"
 
 namespace locstudio::batch {
@@ -25,9 +26,11 @@ int RunDefaults(const LocalizerRegistry& registry, const std::string& out_path) 
   SyntheticRunConfig synthetic;
   GridMapperConfig mapping;
   KeyframeBuilderConfig keyframes;
+  OctomapConfig octomap;
   LostTrackConfig lost_track;
-  std::vector<ConfigView> views{Bind("evaluate", evaluate), Bind("synthetic_run", synthetic), Bind("mapping", mapping),
-                                Bind("keyframes", keyframes), Bind("lost_track", lost_track)};
+  std::vector<ConfigView> views{Bind("evaluate", evaluate), Bind("synthetic_run", synthetic),
+                                Bind("mapping", mapping),   Bind("keyframes", keyframes),
+                                Bind("octomap", octomap),   Bind("lost_track", lost_track)};
   // Every pipeline's sections, from the factories that own them.
   std::vector<std::unique_ptr<LocalizerFactory>> factories;
   for (const auto& name : registry.Names()) {

@@ -16,6 +16,7 @@
 #include "engine/io/trajectory_io.h"
 #include "engine/sim/synthetic_run.h"
 #include "engine/mapping/grid_mapper.h"
+#include "engine/mapping/octomap_builder.h"
 #include "engine/pipeline/default_registry.h"
 #include "engine/pipeline/lost_track.h"
 #include "engine/vision/keyframe_builder.h"
@@ -253,9 +254,11 @@ TEST(BatchCliTest, GeneratedDefaultsCoverEveryPipelineAndLoadStrictly) {
   SyntheticRunConfig synthetic;
   GridMapperConfig mapping;
   KeyframeBuilderConfig keyframes;
+  OctomapConfig octomap;
   LostTrackConfig lost_track;
-  std::vector<ConfigView> views{Bind("evaluate", evaluate), Bind("synthetic_run", synthetic), Bind("mapping", mapping),
-                                Bind("keyframes", keyframes), Bind("lost_track", lost_track)};
+  std::vector<ConfigView> views{Bind("evaluate", evaluate), Bind("synthetic_run", synthetic),
+                                Bind("mapping", mapping),   Bind("keyframes", keyframes),
+                                Bind("octomap", octomap),   Bind("lost_track", lost_track)};
   const LocalizerRegistry registry = MakeDefaultRegistry();
   std::vector<std::unique_ptr<LocalizerFactory>> factories;
   for (const auto& name : registry.Names()) {
@@ -265,8 +268,8 @@ TEST(BatchCliTest, GeneratedDefaultsCoverEveryPipelineAndLoadStrictly) {
   const Status s = LoadConfigYamlFile(LOCSTUDIO_DEFAULTS_YAML, views);  // strict: every section must be known
   EXPECT_TRUE(s.ok()) << s.ToString();
   const auto text = RunBatch("defaults");
-  for (const char* section :
-       {"amcl:", "emcl2:", "mcl:", "lidar_odom:", "mapping:", "keyframes:", "lost_track:", "alpha1:", "laser_z_hit:"}) {
+  for (const char* section : {"amcl:", "emcl2:", "mcl:", "lidar_odom:", "mapping:", "keyframes:", "octomap:",
+                              "lost_track:", "alpha1:", "laser_z_hit:"}) {
     EXPECT_NE(text.output.find(section), std::string::npos) << section;
   }
 }
