@@ -3,6 +3,7 @@ locstudio_add_executable(locstudio-batch
     main.cpp
     build_map_command.cpp
     localize_command.cpp
+    lsmap_export.cpp
     progress_bar.cpp
     simulate_command.cpp
     convert_command.cpp

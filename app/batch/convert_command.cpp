@@ -7,6 +7,7 @@
 
 #include "app/batch/commands.h"
 #include "app/batch/exit_codes.h"
+#include "app/batch/lsmap_export.h"
 #include "app/batch/output.h"
 #include "engine/core/parse.h"
 #include "engine/io/carmen_log.h"
@@ -27,6 +28,7 @@ struct ConvertArgs {
   std::string to;
   double resolution_m = 0.0;  // 0: not given (a bare map image needs it)
   std::string origin = "0,0,0";
+  std::string grid;  // .lsmap input: the grid a map output takes
 };
 
 bool EndsWith(const std::string& s, const std::string& suffix) {
@@ -38,6 +40,7 @@ FileFormat TargetFromName(const std::string& out) {
     return FileFormat::kCarmenLog;
   }
   if (EndsWith(out, ".yaml")) return FileFormat::kMapServerYaml;
+  if (EndsWith(out, ".lsmap")) return FileFormat::kLsmap;
   if (EndsWith(out, ".tum") || EndsWith(out, ".txt")) return FileFormat::kTumTrajectory;
   if (EndsWith(out, ".kitti")) return FileFormat::kKittiPoses;
   if (EndsWith(out, ".csv")) return FileFormat::kGtPointsCsv;
@@ -55,11 +58,13 @@ Status Convert(const ConvertArgs& a) {
   FileFormat from = a.from.empty() ? DetectFileFormat(a.in) : FileFormatFromName(a.from);
   if (!a.from.empty() && from == FileFormat::kUnknown)
     return InvalidArgument("--from: unknown format '" + a.from + "'");
+  if (from == FileFormat::kLsmap) return ExportLsmap(a.in, a.out, a.to, a.grid);
+  if (!a.grid.empty()) return InvalidArgument("--grid: applies to an .lsmap input only");
   FileFormat to = a.to.empty() ? TargetFromName(a.out) : FileFormatFromName(a.to);
   if (to == FileFormat::kUnknown) {
     return InvalidArgument("cannot tell the output format of '" + a.out +
                            "'; give --to (one of: carmen, native, "
-                           "tum, kitti, map, gt-points)");
+                           "tum, kitti, map, lsmap, gt-points)");
   }
   switch (from) {
     case FileFormat::kCarmenLog:
@@ -79,7 +84,9 @@ Status Convert(const ConvertArgs& a) {
     }
     case FileFormat::kMapServerYaml:
     case FileFormat::kMapImage: {
-      if (to != FileFormat::kMapServerYaml) return InvalidArgument("a map converts to a map_server YAML (.yaml)");
+      if (to != FileFormat::kMapServerYaml && to != FileFormat::kLsmap) {
+        return InvalidArgument("a map converts to a map_server YAML (.yaml) or a hybrid map (.lsmap)");
+      }
       MapServerMetadata meta;
       OccupancyGrid grid;
       if (from == FileFormat::kMapServerYaml) {
@@ -99,6 +106,7 @@ Status Convert(const ConvertArgs& a) {
         meta.origin = Pose2(*x, *y, *yaw);
         LS_ASSIGN_OR_RETURN(grid, ReadMapImage(a.in, meta));
       }
+      if (to == FileFormat::kLsmap) return WriteGridAsLsmap(grid, a.in, a.out);
       return WriteMapServerMap(a.out, grid, meta);
     }
     case FileFormat::kGtPointsCsv: {
@@ -106,6 +114,7 @@ Status Convert(const ConvertArgs& a) {
       LS_ASSIGN_OR_RETURN(const auto points, ReadGtPointsCsv(a.in));
       return WriteGtPointsCsv(a.out, points);
     }
+    case FileFormat::kLsmap:
     case FileFormat::kUnknown: break;
   }
   LS_RETURN_IF_ERROR(CheckDetectable(a.in));
@@ -120,12 +129,18 @@ void RegisterConvert(CLI::App& app, int* exit_code) {
       "convert",
       "Convert between formats: logs (CARMEN, TUM RGB-D folder, locstudio dataset folder) to CARMEN or a dataset "
       "folder, or their ground truth to TUM/KITTI; trajectories between TUM and KITTI; maps (map_server YAML or a bare "
-      "PGM/PNG) to map_server YAML+PGM. The output format follows the output name (.log/.log.gz carmen, no "
-      "extension dataset folder, .tum/.txt TUM, .kitti KITTI, .yaml map, .csv points) or --to.");
+      "PGM/PNG) to map_server YAML+PGM or a hybrid map (.lsmap); a hybrid map (.lsmap) to its grid (.yaml), its "
+      "OctoMap (.bt) or its keyframes (a folder: rgb/, depth/, poses.tum, cameras.csv, gist.csv, orb.csv). The "
+      "output format follows the output name (.log/.log.gz carmen, no extension dataset folder (keyframes folder "
+      "for an .lsmap), .tum/.txt TUM, .kitti KITTI, .yaml map, .lsmap hybrid map, .bt OctoMap, .csv points) or "
+      "--to.");
   cmd->add_option("input", args->in, "input file or folder")->required();
   cmd->add_option("output", args->out, "output file or folder")->required();
   cmd->add_option("--from", args->from, "input format, when detection is not enough");
-  cmd->add_option("--to", args->to, "output format: carmen, native, tum, kitti, map, gt-points");
+  cmd->add_option("--to", args->to,
+                  "output format: carmen, native, tum, kitti, map, lsmap, gt-points; of an .lsmap: map, octomap, "
+                  "keyframes");
+  cmd->add_option("--grid", args->grid, "of an .lsmap: the grid to write as a map (default: localization)");
   cmd->add_option("--resolution", args->resolution_m, "resolution of a bare map image, m/cell (required for one)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--origin", args->origin, "origin x,y,yaw of a bare map image");

@@ -15,6 +15,7 @@
 #include "engine/io/format.h"
 #include "engine/io/gt_points_io.h"
 #include "engine/io/map_server.h"
+#include "maps/lsmap_file.h"
 
 namespace locstudio::batch {
 
@@ -127,6 +128,38 @@ ordered_json DescribeMap(const OccupancyGrid& g, const MapServerMetadata& meta) 
           {"cells", {{"free", c.free}, {"occupied", c.occupied}, {"unknown", c.unknown}, {"other", c.intermediate}}}};
 }
 
+// ReadLsmapInfo's counts (no images or cells read), with each grid's cells.
+Expected<ordered_json> DescribeLsmap(const std::string& path) {
+  LS_ASSIGN_OR_RETURN(const LsmapInfo info, ReadLsmapInfo(path));
+  ordered_json grids = ordered_json::object();
+  for (const LsmapInfo::Grid& g : info.grids) {
+    grids[g.name] = {{"width_cells", g.width},
+                     {"height_cells", g.height},
+                     {"cells", static_cast<long long>(g.width) * g.height},
+                     {"resolution_m", g.resolution_m},
+                     {"size_m", {Round(g.width * g.resolution_m, 4), Round(g.height * g.resolution_m, 4)}}};
+  }
+  const MapProvenance& p = info.provenance;
+  return ordered_json{
+      {"schema_version", info.schema_version},
+      {"writer_version", info.writer_version},
+      {"created_utc", info.created_utc},
+      {"grids", grids},
+      {"keyframes",
+       {{"count", info.keyframes},
+        {"keypoints", info.keypoints},
+        {"points_3d", info.keypoint_points},
+        {"image_bytes", info.image_bytes}}},
+      {"octomap", info.has_octomap ? ordered_json{{"bytes", info.octomap_bytes}} : ordered_json("none")},
+      {"annotations", {{"gt_points", info.gt_points}, {"mask", info.has_mask}, {"regions", info.regions}}},
+      {"provenance",
+       {{"source_log", p.source_log_path},
+        {"source_log_sha256", p.source_log_sha256},
+        {"seed", p.seed},
+        {"program_version", p.program_version},
+        {"parameters", p.parameters}}}};
+}
+
 void PrintText(const ordered_json& j, int indent) {
   const std::string pad(static_cast<std::size_t>(indent) * 2, ' ');
   for (const auto& [key, value] : j.items()) {
@@ -135,6 +168,16 @@ void PrintText(const ordered_json& j, int indent) {
       PrintText(value, indent + 1);
     } else {
       std::string text = value.is_string() ? value.get<std::string>() : value.dump();
+      if (text.find('\n') != std::string::npos) {
+        // A block (an .lsmap's builder parameters): one indented line each.
+        std::printf("%s%s: |\n", pad.c_str(), key.c_str());
+        for (std::string_view rest = text; !rest.empty();) {
+          const std::size_t end = rest.find('\n');
+          std::printf("%s  %.*s\n", pad.c_str(), static_cast<int>(rest.substr(0, end).size()), rest.data());
+          rest = end == std::string_view::npos ? std::string_view() : rest.substr(end + 1);
+        }
+        continue;
+      }
       std::printf("%s%s: %s\n", pad.c_str(), key.c_str(), text.c_str());
     }
   }
@@ -186,12 +229,16 @@ Expected<ordered_json> Describe(const std::string& path, const InfoArgs& a) {
       j["gt_points"] = {{"count", points.size()}, {"points", list}};
       return j;
     }
+    case FileFormat::kLsmap: {
+      LS_ASSIGN_OR_RETURN(j["hybrid_map"], DescribeLsmap(path));
+      return j;
+    }
     case FileFormat::kUnknown: break;
   }
   LS_RETURN_IF_ERROR(CheckDetectable(path));
   return Unsupported(path +
                      ": unrecognized format (supported: CARMEN logs, TUM RGB-D folders, locstudio datasets, "
-                     "TUM/KITTI trajectories, map_server maps, ground-truth point CSVs)");
+                     "TUM/KITTI trajectories, map_server maps, .lsmap hybrid maps, ground-truth point CSVs)");
 }
 
 int RunInfo(const InfoArgs& a) {
@@ -220,7 +267,8 @@ void RegisterInfo(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "info",
       "Describe logs (messages per type, duration, sensor parameters), maps (size, resolution, origin, cell "
-      "counts), trajectories and ground-truth point files.");
+      "counts), hybrid maps (.lsmap: grids, keyframes, 3-D points, OctoMap size, annotations, provenance), "
+      "trajectories and ground-truth point files.");
   cmd->add_option("files", args->files, "files or folders to describe")->required();
   cmd->add_flag("--json", args->json, "print JSON instead of text");
   cmd->add_option("--resolution", args->resolution_m, "resolution of a bare map image, m/cell")

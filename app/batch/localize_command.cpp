@@ -76,7 +76,8 @@ Expected<Project> LocalizeProject(const LocalizerRegistry& registry, const Local
   const LocalizerEntry* entry = registry.Find(a.pipeline);
   if (entry == nullptr) return registry.MakeFactory(a.pipeline).status();
   if (entry->needs_map && a.map_path.empty() && !a.map_from_gt) {
-    return InvalidArgument("pipeline '" + a.pipeline + "' needs a map: give --map MAP.yaml or --map-from-gt");
+    return InvalidArgument("pipeline '" + a.pipeline +
+                           "' needs a map: give --map MAP.yaml (or MAP.lsmap) or --map-from-gt");
   }
   if (!a.init.empty() && a.init != "gt" && a.init != "global") {
     LS_RETURN_IF_ERROR(ParseInitialPose(a.init, Trajectory{}, "--init").status());
@@ -187,7 +188,9 @@ void RegisterLocalize(CLI::App& app, const BatchContext& context, int* exit_code
       "evaluate, e.g. a one-scan log, still succeeds: no metrics.json, a warning on stderr).");
   cmd->add_option("log", args->log_path, "log (CARMEN, TUM RGB-D folder, locstudio dataset)")->required();
   cmd->add_option("--pipeline", args->pipeline, "mcl, amcl, emcl2 or lidar_odom")->required();
-  cmd->add_option("--map", args->map_path, "map_server YAML");
+  cmd->add_option("--map", args->map_path,
+                  "map_server YAML, or an .lsmap hybrid map (its localization grid; its mask and GT points "
+                  "unless --gt-points is given)");
   cmd->add_flag("--map-from-gt", args->map_from_gt, "build the map from the log's ground truth first");
   cmd->add_option("--init", args->init,
                   "gt (first ground-truth pose; the default when there is one), global, or "

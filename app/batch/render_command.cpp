@@ -18,6 +18,7 @@
 #include "engine/io/map_server.h"
 #include "engine/render/render_to_image.h"
 #include "engine/report/map_scene.h"
+#include "maps/lsmap_file.h"
 
 namespace locstudio::batch {
 
@@ -27,7 +28,7 @@ struct RenderArgs {
   std::string input;
   std::string out;
   std::string size = "1280x960";
-  std::string layers = "grid,trajectories,gt_points";
+  std::string layers = "grid,trajectories,gt_points,keyframes";
   std::string view = "2d";
   std::string title;
   double time_s = -1.0;
@@ -64,7 +65,25 @@ int RunRender(const RenderArgs& a, const std::shared_ptr<const LocalizerRegistry
   const RenderScene::ViewMode view = a.view == "3d" ? RenderScene::ViewMode::k3D : RenderScene::ViewMode::k2D;
 
   Expected<Image> image = InvalidArgument("nothing rendered");
-  if (DetectFileFormat(a.input) == FileFormat::kMapServerYaml) {
+  const FileFormat format = DetectFileFormat(a.input);
+  if (format == FileFormat::kLsmap) {
+    // A hybrid map: its localization grid, its keyframes and GT points.
+    auto map = ReadLsmap(a.input);
+    if (!map.ok()) return Fail(map.status());
+    RenderScene scene;
+    if (layers->grid) scene.grid = map->Grid(kLocalizationGrid);
+    if (layers->keyframes) scene.keyframes = KeyframeGlyphs(*map);
+    if (layers->gt_points) {
+      for (const GroundTruthPoint& p : map->annotations.gt_points) {
+        scene.gt_points.push_back({p.name, Eigen::Vector2d(p.x_m, p.y_m),
+                                   p.has_yaw ? std::optional<double>(p.yaw_rad) : std::nullopt, std::nullopt});
+      }
+    }
+    scene.title = a.title;
+    scene.view = view;
+    scene.fit_view = true;
+    image = RenderToImage(scene, size->first, size->second);
+  } else if (format == FileFormat::kMapServerYaml) {
     // A bare map: the grid only.
     auto grid = ReadMapServerMap(a.input);
     if (!grid.ok()) return Fail(grid.status());
@@ -111,12 +130,14 @@ void RegisterRender(CLI::App& app, const BatchContext& context, int* exit_code) 
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand(
       "render",
-      "Render a map (map_server YAML) or a project (its map, ground truth, ground-truth points and, for "
-      "the trajectories and particles layers, every pipeline's run) to a PNG, offscreen.");
-  cmd->add_option("input", args->input, "map_server YAML or project.yaml")->required();
+      "Render a map (map_server YAML), a hybrid map (.lsmap: its grid, its keyframes as camera glyphs at their "
+      "poses, its GT points) or a project (its map, ground truth, ground-truth points, an .lsmap map's keyframes "
+      "and, for the trajectories and particles layers, every pipeline's run) to a PNG, offscreen.");
+  cmd->add_option("input", args->input, "map_server YAML, MAP.lsmap or project.yaml")->required();
   cmd->add_option("--out", args->out, "output PNG (the name must end in .png)")->required();
   cmd->add_option("--size", args->size, "image size WxH in pixels")->capture_default_str();
-  cmd->add_option("--layers", args->layers, "comma list of grid, trajectories, gt_points, particles, scan, people")
+  cmd->add_option("--layers", args->layers,
+                  "comma list of grid, trajectories, gt_points, particles, scan, people, keyframes")
       ->capture_default_str();
   cmd->add_option("--view", args->view, "2d (top-down) or 3d (orbit)")->capture_default_str();
   cmd->add_option("--time", args->time_s,

@@ -26,6 +26,7 @@ constexpr NameEntry kNames[] = {
     {FileFormat::kNativeDataset, "native"}, {FileFormat::kTumTrajectory, "tum"},
     {FileFormat::kKittiPoses, "kitti"},     {FileFormat::kMapServerYaml, "map"},
     {FileFormat::kMapImage, "map-image"},   {FileFormat::kGtPointsCsv, "gt-points"},
+    {FileFormat::kLsmap, "lsmap"},
 };
 
 std::string Lower(std::string s) {
@@ -93,8 +94,11 @@ FileFormat DetectFileFormat(const std::string& path) {
   if (!fs::is_regular_file(path, ec)) return FileFormat::kUnknown;
   const std::string ext = Lower(fs::path(path).extension().string());
   if (ext == ".pgm" || ext == ".png") return FileFormat::kMapImage;
+  if (IsLsmapPath(path)) return FileFormat::kLsmap;
   return DetectTextFormat(path);
 }
+
+bool IsLsmapPath(const std::string& path) { return Lower(fs::path(path).extension().string()) == ".lsmap"; }
 
 Status CheckDetectable(const std::string& path) {
   std::error_code ec;

@@ -25,17 +25,20 @@ enum class FileFormat {
   kMapServerYaml,  // map_server YAML (image: ..., resolution: ...)
   kMapImage,       // bare PGM/PNG occupancy image
   kGtPointsCsv,    // name,stamp_s,x_m,y_m,yaw_deg
+  kLsmap,          // *.lsmap hybrid map (maps/lsmap_file.h)
 };
 
 const char* FileFormatName(FileFormat format);  // "carmen", "tum", ...
 // Parses a user-given name ("carmen", "tum", "kitti", "native", "tum-rgbd",
-// "map", "gt-points"); kUnknown if none matches.
+// "map", "gt-points", "lsmap"); kUnknown if none matches.
 FileFormat FileFormatFromName(const std::string& name);
 std::vector<std::string> FileFormatNames();
 
 // Looks at the first lines of the file (decompressing gzip) or the folder's
 // contents. Never fails: unreadable or unrecognized input is kUnknown.
 FileFormat DetectFileFormat(const std::string& path);
+// The name ends in .lsmap (any case): a hybrid map, whether or not it exists.
+bool IsLsmapPath(const std::string& path);
 // Why DetectFileFormat could not look inside `path`: NotFound when it does
 // not exist, Unreadable when it is not a folder or a regular file that can be
 // opened (a FIFO, a device, no permission). OK when it could read it, so an

@@ -8,6 +8,8 @@ locstudio_add_library(project
     mask.cpp
     parameter_sets.cpp
     session.cpp
+    session_map.cpp
+    slam_trajectory.cpp
   DEPS locstudio::core locstudio::sensors locstudio::maps locstudio::io locstudio::eval locstudio::sim
        locstudio::mapping locstudio::pipeline
   PRIVATE_DEPS yaml-cpp)

@@ -40,7 +40,7 @@ Status ProjectInput::Validate() const {
 
 const FieldTable<ProjectMap>& ProjectMap::Fields() {
   static const auto table = FieldTable<ProjectMap>()
-                                .String("file", &ProjectMap::file, "map_server YAML")
+                                .String("file", &ProjectMap::file, "map_server YAML, or an .lsmap hybrid map")
                                 .String("file_sha256", &ProjectMap::file_sha256,
                                         "SHA-256 of the map YAML this project was saved with (checked on load)")
                                 .String("mask", &ProjectMap::mask,
@@ -49,13 +49,14 @@ const FieldTable<ProjectMap>& ProjectMap::Fields() {
                                         "SHA-256 of the mask YAML this project was saved with (checked on load)")
                                 .String("build", &ProjectMap::build,
                                         "ground_truth: build the map from the log's ground truth (mapping section); "
+                                        "slam: build it over the poses SLAM estimates from the log; "
                                         "world: the simulated world's grid (input.simulate only)");
   return table;
 }
 
 Status ProjectMap::Validate() const {
-  if (!build.empty() && build != "ground_truth" && build != "world") {
-    return InvalidArgument("build: expected ground_truth or world, got '" + build + "'");
+  if (!build.empty() && build != "ground_truth" && build != "slam" && build != "world") {
+    return InvalidArgument("build: expected ground_truth, slam or world, got '" + build + "'");
   }
   if (!file.empty() && !build.empty()) return InvalidArgument("file: give one of map.file and map.build");
   if (!file_sha256.empty() && file.empty()) return InvalidArgument("file_sha256: map.file_sha256 needs map.file");

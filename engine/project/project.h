@@ -12,7 +12,7 @@
 //     seed: 11                          # simulate only; -1 = the scenario's seed
 //     set: [scenario.duration=60]       # simulate only; scenario overrides
 //   map:
-//     build: ground_truth               # or  file: map.yaml
+//     build: ground_truth               # or  file: map.yaml | map.lsmap, or  build: slam
 //     # mask: mask.yaml                 # the mask (default: mask.yaml beside the project, if any)
 //     # file_sha256: <hex>, mask_sha256: <hex>   # the parts' hashes, written by the studio's Save
 //                                       # (engine/project/project_save.h) and checked by Load
@@ -64,11 +64,12 @@ struct ProjectInput {
 
 // "map" section: exactly one of file / build.
 struct ProjectMap {
-  std::string file;         // map_server YAML
+  std::string file;         // map_server YAML, or an .lsmap hybrid map (Session: precedence of its annotations)
   std::string file_sha256;  // optional: SHA-256 of `file` as saved with this project (see Save below)
   std::string mask;         // ignore-for-localization mask YAML; empty: mask.yaml beside the project, if any
   std::string mask_sha256;  // optional: SHA-256 of `mask` as saved with this project
   std::string build;        // "ground_truth": BuildGridMap over the log's ground truth with `mapping`;
+                            // "slam": BuildGridMap over SLAM's poses (engine/project/slam_trajectory.h);
                             // "world": the simulator's world grid (simulated input only)
 
   static const FieldTable<ProjectMap>& Fields();

@@ -4,16 +4,12 @@
 
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 
 #include "engine/core/check.h"
 
 #include "engine/core/config_io.h"
 #include "engine/io/format.h"
-#include "engine/io/gt_points_io.h"
 #include "engine/io/map_server.h"
-#include "engine/mapping/grid_mapper.h"
-#include "engine/project/mask.h"
 #include "engine/sim/scenario.h"
 #include "engine/sim/simulator.h"
 
@@ -143,51 +139,6 @@ const SensorLog& Session::log() const {
   return *log_;
 }
 
-Status Session::LoadMap(const SessionOptions& options, const ProgressFn& progress) {
-  const ProjectMap& m = project_.map;
-  if (!m.file.empty()) {
-    ReportProgress(progress, 0.6, "reading map");
-    LS_ASSIGN_OR_RETURN(OccupancyGrid grid, ReadMapServerMap(project_.Resolve(m.file)));
-    map_ = std::make_shared<const OccupancyGrid>(std::move(grid));
-    info_.map_source = m.file;
-  } else if (m.build == "world") {
-    map_ = std::make_shared<const OccupancyGrid>(std::move(world_grid_));
-    info_.map_source = "simulated world";
-  } else if (m.build == "ground_truth") {
-    if (ground_truth_.empty()) {
-      return InvalidArgument("map.build: ground_truth: the log (" + info_.log_source + ") has no ground truth");
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    LS_ASSIGN_OR_RETURN(GridMapResult built,
-                        BuildGridMap(*source_, ground_truth_, project_.mapping, Slice(progress, 0.6, 0.95)));
-    map_ = std::make_shared<const OccupancyGrid>(std::move(built.grid));
-    info_.mapping_s = SecondsSince(t0);
-    info_.map_source = "built from ground truth";
-  }
-  world_grid_ = OccupancyGrid();
-  run_map_ = map_;
-  const std::string mask_path = project_.MaskPath();
-  std::error_code ec;
-  if (!options.read_mask || !map_ || project_.base_dir.empty() || !std::filesystem::exists(mask_path, ec)) {
-    return Status::Ok();
-  }
-  LS_ASSIGN_OR_RETURN(OccupancyGrid mask, ReadMask(mask_path, *map_));
-  info_.mask_source = mask_path;
-  info_.masked_cells = MaskedCellCount(mask);
-  run_map_ = std::make_shared<const OccupancyGrid>(MaskedMap(*map_, mask));
-  mask_ = std::make_shared<const OccupancyGrid>(std::move(mask));
-  return Status::Ok();
-}
-
-Status Session::LoadGtPoints() {
-  if (!project_.gt_points.file.empty()) {
-    LS_ASSIGN_OR_RETURN(gt_points_, ReadGtPointsCsv(project_.Resolve(project_.gt_points.file)));
-  } else if (project_.gt_points.every_s > 0) {
-    gt_points_ = SampleGtPoints(ground_truth_, project_.gt_points.every_s, project_.gt_points.heading);
-  }
-  return Status::Ok();
-}
-
 RunInputs Session::Inputs() const {
   RunInputs in;
   in.log = source_.get();
@@ -238,6 +189,7 @@ Expected<std::unique_ptr<Session>> Session::Derive(SessionDerivation d) const {
   s->map_ = d.map ? std::move(d.map) : map_;
   s->run_map_ = d.run_map ? std::move(d.run_map) : (s->map_ == map_ ? run_map_ : s->map_);
   s->mask_ = mask_;
+  s->hybrid_map_ = hybrid_map_;
   s->gt_points_ = d.gt_points ? std::move(*d.gt_points) : gt_points_;
   s->people_ = people_;
   if (!d.map_source.empty()) s->info_.map_source = std::move(d.map_source);

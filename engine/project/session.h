@@ -17,6 +17,17 @@
 //   tuned.Set("amcl", "max_particles", "500");
 //   LS_ASSIGN_OR_RETURN(auto trial, session->Run(tuned, {.map = edited_and_masked}));
 //
+// A map file named .lsmap is a hybrid map (maps/hybrid_map.h): its
+// localization grid is map(); hybrid_map() gives the rest (keyframes,
+// OctoMap, other grids). Its annotations fill in what the project does not
+// say itself (precedence, highest first):
+//   mask:      map.mask, else mask.yaml beside the project when it exists,
+//              else the .lsmap's annotation mask, else none;
+//   GT points: ground_truth_points.file or .every, else the .lsmap's
+//              annotation points, else none.
+// SessionInfo::mask_from_map / gt_points_from_map say when the .lsmap's
+// were used (the studio's Save writes edits of those back into it).
+//
 // No globals: the registry is shared by everything the session makes.
 // Threads: Open and RunPipeline mutate; Run and the accessors only read, so
 // several Run calls may proceed at once on different threads while no
@@ -37,6 +48,7 @@
 #include "engine/sensors/sensor_log.h"
 #include "engine/sensors/sensor_stream.h"
 #include "engine/sim/people.h"
+#include "maps/hybrid_map.h"
 #include "maps/occupancy_grid.h"
 
 namespace locstudio {
@@ -56,9 +68,11 @@ struct SessionOptions {
 };
 
 struct SessionInfo {
-  std::string log_source;   // the log path, or "simulated from <scenario>"
-  std::string map_source;   // the map path, "built from ground truth" or "simulated world"
-  std::string mask_source;  // the mask file applied, or empty
+  std::string log_source;           // the log path, or "simulated from <scenario>"
+  std::string map_source;           // the map path, "built from ground truth" or "simulated world"
+  std::string mask_source;          // the mask file applied (or found), or empty
+  bool mask_from_map = false;       // the mask is the .lsmap's annotation mask
+  bool gt_points_from_map = false;  // the GT points are the .lsmap's annotation points
   std::size_t masked_cells = 0;
   Timestamp log_start = 0;  // the log's first and last stamps (0 for an empty log)
   Timestamp log_end = 0;
@@ -106,6 +120,9 @@ class Session {
   const Trajectory& ground_truth() const { return ground_truth_; }
   // The map as loaded or built (null when the project has none).
   std::shared_ptr<const OccupancyGrid> map() const { return map_; }
+  // The hybrid map when map.file is an .lsmap (map() is its localization
+  // grid); null for map_server maps and built maps.
+  std::shared_ptr<const HybridMap> hybrid_map() const { return hybrid_map_; }
   // The map the runs use: map() with the mask applied (map() without one).
   std::shared_ptr<const OccupancyGrid> run_map() const { return run_map_; }
   // The mask read beside the project, or null.
@@ -149,6 +166,10 @@ class Session {
   Status LoadInput(const SessionOptions& options, const ProgressFn& progress, const CancelToken& cancel);
   Status LoadMap(const SessionOptions& options, const ProgressFn& progress);
   Status LoadGtPoints();
+  Status ReadMapFile(const ProgressFn& progress);       // session_map.cpp
+  Status BuildMapFromSlam(const ProgressFn& progress);  // session_map.cpp: map.build: slam
+  Status BuildMapFromGroundTruth(const ProgressFn& progress);
+  Status ApplyMask(const SessionOptions& options);
 
   Project project_;
   SessionInfo info_;
@@ -158,6 +179,7 @@ class Session {
   Trajectory ground_truth_;
   OccupancyGrid world_grid_;  // simulated input: the simulator's world grid
   std::shared_ptr<const OccupancyGrid> map_, run_map_, mask_;
+  std::shared_ptr<const HybridMap> hybrid_map_;
   std::vector<GroundTruthPoint> gt_points_;
   std::vector<PersonTrack> people_;
   std::vector<std::shared_ptr<const PipelineRun>> results_;

@@ -37,9 +37,22 @@ std::optional<LaserScan> ScanAt(const LogSource& log, Timestamp stamp) {
 
 }  // namespace
 
+std::vector<Pose2> KeyframeGlyphs(const HybridMap& map) {
+  std::vector<Pose2> out;
+  out.reserve(map.keyframes.size());
+  for (const Keyframe& k : map.keyframes) {
+    const Pose3 camera = k.T_map_camera();
+    // The optical axis (camera +z) projected on the floor gives the heading.
+    const Eigen::Vector3d axis = camera.rotationMatrix().col(2);
+    const double yaw = std::hypot(axis.x(), axis.y()) > 1e-9 ? std::atan2(axis.y(), axis.x()) : camera.Yaw();
+    out.emplace_back(camera.translation().x(), camera.translation().y(), yaw);
+  }
+  return out;
+}
+
 Expected<MapLayers> MapLayers::Parse(const std::string& list) {
   MapLayers l;
-  l.grid = l.trajectories = l.gt_points = false;
+  l.grid = l.trajectories = l.gt_points = l.keyframes = false;
   for (std::string_view item : SplitFields(list, ',')) {
     item = TrimWhitespace(item);
     if (item == "grid") {
@@ -54,9 +67,11 @@ Expected<MapLayers> MapLayers::Parse(const std::string& list) {
       l.scan = true;
     } else if (item == "people") {
       l.people = true;
+    } else if (item == "keyframes") {
+      l.keyframes = true;
     } else if (!item.empty()) {
       return InvalidArgument("--layers: unknown layer '" + std::string(item) +
-                             "' (expected grid, trajectories, gt_points, particles, scan, people)");
+                             "' (expected grid, trajectories, gt_points, particles, scan, people, keyframes)");
     }
   }
   return l;
@@ -70,6 +85,7 @@ RenderScene BuildMapScene(const Session& session, const std::vector<const Pipeli
   scene.fit_view = true;
   const MapLayers& layers = options.layers;
   if (layers.grid && session.map()) scene.grid = session.map().get();
+  if (layers.keyframes && session.hybrid_map()) scene.keyframes = KeyframeGlyphs(*session.hybrid_map());
   if (layers.trajectories) {
     if (!session.ground_truth().empty()) {
       scene.trajectories.push_back({"ground truth", Points(session.ground_truth()), Rgba::Hex(kGroundTruthRgb), 3.0f});

@@ -1,7 +1,8 @@
 #pragma once
-// The map of a session as a RenderScene: the grid, the ground truth and each
-// run's trajectory, the ground-truth points (with the error vector of one
-// run), and at one moment the particles, the laser scan and the people.
+// The map of a session as a RenderScene: the grid, the keyframes of an
+// .lsmap map, the ground truth and each run's trajectory, the ground-truth
+// points (with the error vector of one run), and at one moment the
+// particles, the laser scan and the people.
 // Used by the report's map renders and by `locstudio-batch render`.
 
 #include <optional>
@@ -22,8 +23,9 @@ struct MapLayers {
   bool particles = false;
   bool scan = false;
   bool people = false;
+  bool keyframes = true;  // the .lsmap's keyframes (camera glyphs at T_map_base) when the map has them
 
-  // "grid,trajectories,gt_points,particles,scan,people" (any subset, any order).
+  // "grid,trajectories,gt_points,particles,scan,people,keyframes" (any subset, any order).
   static Expected<MapLayers> Parse(const std::string& list);
 };
 
@@ -40,6 +42,11 @@ struct MapSceneOptions {
 // `runs` may hold null entries (skipped). The scene borrows the session's grid.
 RenderScene BuildMapScene(const Session& session, const std::vector<const PipelineRun*>& runs,
                           const MapSceneOptions& options);
+
+// The keyframe layer of a hybrid map: each keyframe's camera pose
+// (T_map_base * T_base_camera) on the floor plane, facing along the
+// camera's optical axis.
+std::vector<Pose2> KeyframeGlyphs(const HybridMap& map);
 
 // BuildMapScene rendered offscreen (OSMesa) to an RGB image.
 Expected<Image> RenderMapImage(const Session& session, const std::vector<const PipelineRun*>& runs,
