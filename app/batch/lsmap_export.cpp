@@ -102,7 +102,8 @@ Status WriteKeyframeFolder(const std::string& in, const HybridMap& map, const st
   const fs::path dir(publish->staging());
   std::error_code ec;
   for (const char* sub : {"rgb", "depth"}) {
-    if (!fs::create_directories(dir / sub, ec) && ec) return IoError(out + ": cannot make " + sub + "/: " + ec.message());
+    if (!fs::create_directories(dir / sub, ec) && ec)
+      return IoError(out + ": cannot make " + sub + "/: " + ec.message());
   }
   Trajectory poses;
   for (const Keyframe& k : map.keyframes) {
@@ -130,9 +131,10 @@ Status ExportLsmap(const std::string& in, const std::string& out, const std::str
     if (ext.empty()) target = "keyframes";
   }
   if (target != "map" && target != "octomap" && target != "keyframes") {
-    return InvalidArgument("an .lsmap converts to a map_server map (.yaml), its OctoMap (.bt) or its keyframes (a "
-                           "folder; --to keyframes), not '" +
-                           (to.empty() ? out : to) + "'");
+    return InvalidArgument(
+        "an .lsmap converts to a map_server map (.yaml), its OctoMap (.bt) or its keyframes (a "
+        "folder; --to keyframes), not '" +
+        (to.empty() ? out : to) + "'");
   }
   if (!grid.empty() && target != "map") return InvalidArgument("--grid: applies to a map (.yaml) output only");
   LS_ASSIGN_OR_RETURN(const HybridMap map, ReadLsmap(in));

@@ -6,11 +6,13 @@
 #include <set>
 #include <string_view>
 
+#include "engine/core/check.h"
 #include "engine/core/file_util.h"
 #include "engine/core/sha256.h"
 #include "engine/io/gt_points_io.h"
 #include "engine/project/mask.h"
 #include "engine/project/project_edit.h"
+#include "maps/lsmap_file.h"
 
 namespace locstudio {
 
@@ -36,6 +38,7 @@ struct PartPaths {
 
 struct PartHashes {
   std::string map, mask, gt;
+  std::string lsmap;  // the .lsmap written into, when the project hashes it
 };
 
 // The part files the project, as committed, uses (absolute, normalized).
@@ -104,6 +107,7 @@ Status Commit(Project* project, const std::string& project_file, const std::stri
     next.gt_points.file_sha256 = h.gt;
     next.gt_points.every_s = 0.0;
   }
+  if (!h.lsmap.empty()) next.map.file_sha256 = h.lsmap;
   LS_RETURN_IF_ERROR(WriteProjectFile(next, project_file));
   *project = std::move(next);
   return Status::Ok();
@@ -122,6 +126,35 @@ void RemoveStaged(const PartPaths& at) {
       fs::remove(staged.parent_path() / (staged.stem().string() + ".next.pgm"), ec);
     }
   }
+}
+
+// The edits into the project's .lsmap (see the header comment); the new
+// map's hash when the project hashes it (for the last commit), else "".
+Expected<std::string> SaveIntoLsmap(Project* project, const std::string& project_file, const LsmapEdits& e) {
+  LS_CHECK(e.base != nullptr) << "LsmapEdits without the map as opened";
+  if (project->map.file.empty() || Normal(project->Resolve(project->map.file)) != Normal(e.path)) {
+    return InvalidArgument(e.path + ": not the project's map (map.file); edits go into the map the project names");
+  }
+  HybridMap next = *e.base;
+  if (e.grid != nullptr) next.grids[kLocalizationGrid] = *e.grid;
+  if (e.mask != nullptr) {
+    if (MaskedCellCount(*e.mask) == 0) {
+      next.annotations.mask.reset();
+    } else {
+      next.annotations.mask = *e.mask;
+    }
+  }
+  if (e.gt_points != nullptr) next.annotations.gt_points = *e.gt_points;
+  const bool hashed = !project->map.file_sha256.empty();
+  if (hashed) {
+    Project unhashed = *project;
+    unhashed.map.file_sha256.clear();
+    LS_RETURN_IF_ERROR(WriteProjectFile(unhashed, project_file));
+    *project = std::move(unhashed);
+  }
+  LS_RETURN_IF_ERROR(WriteLsmap(e.path, next));
+  if (!hashed) return std::string();
+  return FileSha256(e.path);
 }
 
 }  // namespace
@@ -147,6 +180,14 @@ Status SaveProjectWithParts(Project* project, const std::string& project_file, c
   if (!parts.mask_yaml.empty() && parts.mask != nullptr) final_at.mask = Normal(parts.mask_yaml);
   if (!parts.gt_csv.empty() && parts.gt_points != nullptr) final_at.gt = Normal(parts.gt_csv);
   const std::set<std::string> committed = CommittedParts(*project);
+  std::string lsmap_hash;
+  if (!parts.lsmap.path.empty()) {
+    if (!parts.update_project_file) {
+      return InvalidArgument(parts.lsmap.path +
+                             ": the project uses this map; it is written only with the project file");
+    }
+    LS_ASSIGN_OR_RETURN(lsmap_hash, SaveIntoLsmap(project, project_file, parts.lsmap));
+  }
   if (!parts.update_project_file) {
     for (const std::string* path : final_at.All()) {
       if (committed.count(*path) > 0) {
@@ -170,10 +211,12 @@ Status SaveProjectWithParts(Project* project, const std::string& project_file, c
                                "; save it under another name");
       }
     }
-    LS_ASSIGN_OR_RETURN(const PartHashes h, WriteParts(parts, staged_at));
+    LS_ASSIGN_OR_RETURN(PartHashes h, WriteParts(parts, staged_at));
+    h.lsmap = lsmap_hash;
     LS_RETURN_IF_ERROR(Commit(project, project_file, dir, staged_at, h));
   }
-  LS_ASSIGN_OR_RETURN(const PartHashes h, WriteParts(parts, final_at));
+  LS_ASSIGN_OR_RETURN(PartHashes h, WriteParts(parts, final_at));
+  h.lsmap = lsmap_hash;
   LS_RETURN_IF_ERROR(Commit(project, project_file, dir, final_at, h));
   RemoveStaged(final_at);
   return Status::Ok();

@@ -21,6 +21,15 @@
 //    the project file naming those, then remove the staged files. A kill
 //    anywhere leaves a project file naming a complete set of parts; the
 //    steady state is the plain names users expect.
+// An .lsmap map (map.file: X.lsmap) is one file that holds the map and its
+// annotations: the edits that belong to it (ProjectParts::lsmap) are
+// written into it by one WriteLsmap (maps/lsmap_file.h: one SQLite
+// transaction in a temporary, renamed over the file), never to side files,
+// so a killed save leaves the old map or the new one, whole. When the
+// project file hashes the .lsmap (map.file_sha256), the hash is first
+// removed from the project file (a commit naming the old map unhashed),
+// then the map is written, then the last commit hashes the new map: a kill
+// anywhere leaves a project that opens.
 // Every file is written by WriteFileAtomic (one rename each). The project
 // file is the user's too: an existing one is edited in place, only in the
 // keys Save owns (the parts' names and hashes, map.build,
@@ -37,9 +46,20 @@
 #include "engine/io/map_server.h"
 #include "engine/project/project.h"
 #include "engine/sensors/sensor_types.h"
+#include "maps/hybrid_map.h"
 #include "maps/occupancy_grid.h"
 
 namespace locstudio {
+
+// The edits that go into the project's .lsmap map (see the header comment).
+struct LsmapEdits {
+  std::string path;                     // the .lsmap the project names in map.file; empty: none
+  const HybridMap* base = nullptr;      // the map as opened: keyframes, OctoMap, other grids, provenance are kept
+  const OccupancyGrid* grid = nullptr;  // replaces the localization grid; null: kept
+  // Replaces the annotation mask (a mask with no cell masked removes it); null: kept.
+  const OccupancyGrid* mask = nullptr;
+  const std::vector<GroundTruthPoint>* gt_points = nullptr;  // replaces the annotation points; null: kept
+};
 
 // What a save writes besides the project file; a part with an empty path
 // (or no data) is not written and the project keeps what it names for it.
@@ -51,6 +71,7 @@ struct ProjectParts {
   const OccupancyGrid* mask = nullptr;
   std::string gt_csv;
   const std::vector<GroundTruthPoint>* gt_points = nullptr;
+  LsmapEdits lsmap;  // needs update_project_file (the project names the .lsmap)
   // false: only the parts are written, at paths the project file does not
   // name (a path it names is refused), and the project file stays as it is
   // byte for byte (the user declined to change it).

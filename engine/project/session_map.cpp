@@ -65,8 +65,7 @@ Status Session::BuildMapFromSlam(const ProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   LS_ASSIGN_OR_RETURN(const Trajectory poses, SlamTrajectory(*source_, project_.mapping, Slice(progress, 0.6, 0.8)));
   if (poses.empty()) return InvalidArgument("map.build: slam: the SLAM builder gave no poses for " + info_.log_source);
-  LS_ASSIGN_OR_RETURN(GridMapResult built,
-                      BuildGridMap(*source_, poses, project_.mapping, Slice(progress, 0.8, 0.95)));
+  LS_ASSIGN_OR_RETURN(GridMapResult built, BuildGridMap(*source_, poses, project_.mapping, Slice(progress, 0.8, 0.95)));
   map_ = std::make_shared<const OccupancyGrid>(std::move(built.grid));
   info_.mapping_s = SecondsSince(t0);
   info_.map_source = "built by SLAM";

@@ -24,7 +24,6 @@ inline constexpr char kSlamNotWiredMessage[] =
     "build-map LOG --poses slam --out MAP.lsmap` and name it in map.file";
 
 // Poses of the robot's base in the map frame over the log, estimated by SLAM.
-Expected<Trajectory> SlamTrajectory(const LogSource& log, const GridMapperConfig& mapping,
-                                    const ProgressFn& progress);
+Expected<Trajectory> SlamTrajectory(const LogSource& log, const GridMapperConfig& mapping, const ProgressFn& progress);
 
 }  // namespace locstudio

@@ -2,3 +2,9 @@ locstudio_add_test(project
   SOURCES project_test.cpp session_test.cpp parameter_sets_test.cpp project_save_test.cpp project_edit_test.cpp
   DEPS locstudio::project locstudio::io)
 target_compile_definitions(test_project PRIVATE LOCSTUDIO_PROJECT_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# A project on an .lsmap map: reading, precedence, saving into it, killed saves.
+locstudio_add_test(project_lsmap
+  SOURCES session_lsmap_test.cpp ${PROJECT_SOURCE_DIR}/tests/maps/lsmap_test_maps.cpp
+  DEPS locstudio::project locstudio::io locstudio::maps)
+target_compile_definitions(test_project_lsmap PRIVATE LOCSTUDIO_PROJECT_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -62,6 +62,9 @@ locstudio_apply_warnings(studio_screenshots)
 # The studio's Save killed after each rename (forked child): the project
 # opens as the old or the new version.
 locstudio_add_studio_test(workspace_save SOURCES workspace_save_test.cpp DEPS locstudio::studio)
+# The studio's Save of a project on an .lsmap map: edits go back into it.
+locstudio_add_studio_test(workspace_lsmap SOURCES workspace_lsmap_test.cpp ${PROJECT_SOURCE_DIR}/tests/maps/lsmap_test_maps.cpp
+                          DEPS locstudio::studio locstudio::maps)
 # The pinned baseline, Δ and parameter-diff columns, the map edit a run
 # used, re-runs drawn while comparing, Compare… by value, runs over seeds.
 locstudio_add_studio_test(compare XVFB SOURCES studio_compare_test.cpp DEPS locstudio::gui_app)

@@ -75,6 +75,8 @@ Expected<Workspace> OpenSession(Project project, std::shared_ptr<const Localizer
   ws.map_metadata.origin = ws.map.origin();
   ws.map_metadata.image = "map.pgm";
   ws.mask = EmptyMask(ws.map);
+  // An .lsmap's own mask (the project has none of its own: Session::Open).
+  if (session->info().mask_from_map && session->mask()) ws.mask = *session->mask();
   ws.gt_points = session->gt_points();
   ws.keyframes = SelectKeyframes(*ws.log, session->ground_truth());
   MarkSaved(&ws);

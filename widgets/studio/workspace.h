@@ -89,9 +89,20 @@ Expected<Workspace> OpenLogAndMap(const std::string& log_path, const std::string
 //    (SaveProjectWithParts);
 //  * else: the parts go to files the project does not name, and the
 //    project file stays byte for byte.
+// When the project's map is an .lsmap (map.file: X.lsmap) and the project
+// file is updated, the map goes into that .lsmap (its localization grid
+// replaced), and so do the mask and the GT points when they are the
+// .lsmap's (the project names no mask file and none is beside it; it
+// names no GT points file or sampling): one WriteLsmap, atomic
+// (SaveProjectWithParts, ProjectParts::lsmap); no map_edited / mask_edited
+// side files then. Keeping the project file sends the edits to side files
+// as above (the .lsmap stays as it is).
 struct SavePlan {
   bool update_project = false;
   std::string map_yaml, mask_yaml, gt_csv;  // absolute; empty: the part is not written
+  std::string lsmap;                        // absolute: the project's .lsmap the edits below go into; empty: none
+  bool lsmap_mask = false;                  // the mask is the .lsmap's: it goes there, not to mask_yaml
+  bool lsmap_gt = false;                    // the GT points are the .lsmap's: they go there, not to gt_csv
   std::vector<std::string> written;         // the files written, in order (map YAML and PGM, ...)
   std::vector<std::string> replaced;        // of those, the ones that exist now
   std::vector<PipelineSpec> pipelines;      // update_project: the pipelines as saved; empty: as they are

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "engine/core/file_util.h"
+#include "engine/io/format.h"
 #include "engine/io/nav2_params.h"
 #include "engine/project/mask.h"
 #include "engine/project/pipeline_run.h"
@@ -79,11 +80,29 @@ Project Planned(const Workspace& ws, const SavePlan& plan) {
     next.gt_points.file_sha256 = "<SHA-256 of the new file>";
     next.gt_points.every_s = 0.0;
   }
+  if (!plan.lsmap.empty() && !next.map.file_sha256.empty()) next.map.file_sha256 = "<SHA-256 of the new file>";
   for (std::size_t i = 0; i < plan.pipelines.size() && i < next.pipelines.size(); ++i) {
     next.pipelines[i].params = plan.pipelines[i].params;
     next.pipelines[i].seed = plan.pipelines[i].seed;
   }
   return next;
+}
+
+// The project's map is an .lsmap that Save writes into (see SavePlan):
+// the map, and the mask and GT points where they are the .lsmap's.
+bool PlanLsmapSave(const Workspace& ws, bool update_project, const std::string& map_yaml, SavePlan* plan) {
+  const Project& p = *ws.project;
+  if (!update_project || !map_yaml.empty() || p.map.file.empty() || !IsLsmapPath(p.map.file) ||
+      !ws.session->hybrid_map()) {
+    return false;
+  }
+  std::error_code ec;
+  plan->lsmap_mask = p.map.mask.empty() && !fs::exists(p.MaskPath(), ec);
+  plan->lsmap_gt = p.gt_points.file.empty() && !(p.gt_points.every_s > 0);
+  const bool edited = !(ws.map == ws.saved_map) || (plan->lsmap_mask && !(ws.mask == ws.saved_mask)) ||
+                      (plan->lsmap_gt && !SamePoints(ws.gt_points, ws.saved_gt_points));
+  if (edited) plan->lsmap = Normal(p.Resolve(p.map.file));
+  return true;
 }
 
 }  // namespace
@@ -115,11 +134,15 @@ Expected<SavePlan> PlanSave(const Workspace& ws, bool update_project, const std:
     if (!update_project && named.count(plan.map_yaml) > 0) {
       return InvalidArgument(plan.map_yaml + ": the project uses this file; it is replaced only with the project file");
     }
-  } else if (!(ws.map == ws.saved_map)) {
+  }
+  const bool into_lsmap = PlanLsmapSave(ws, update_project, map_yaml, &plan);
+  if (!into_lsmap && map_yaml.empty() && !(ws.map == ws.saved_map)) {
     plan.map_yaml = Target(ws, map, named, update_project);
   }
-  if (!(ws.mask == ws.saved_mask)) plan.mask_yaml = Target(ws, mask, named, update_project);
-  if (!SamePoints(ws.gt_points, ws.saved_gt_points)) plan.gt_csv = Target(ws, gt, named, update_project);
+  if (!plan.lsmap_mask && !(ws.mask == ws.saved_mask)) plan.mask_yaml = Target(ws, mask, named, update_project);
+  if (!plan.lsmap_gt && !SamePoints(ws.gt_points, ws.saved_gt_points))
+    plan.gt_csv = Target(ws, gt, named, update_project);
+  if (!plan.lsmap.empty()) plan.written.push_back(plan.lsmap);
   for (const std::string* part : {&plan.map_yaml, &plan.mask_yaml, &plan.gt_csv}) {
     if (part->empty()) continue;
     plan.written.push_back(*part);
@@ -152,6 +175,15 @@ Status SaveProject(Workspace& ws, const SavePlan& plan) {
   if (!plan.gt_csv.empty()) {
     parts.gt_csv = plan.gt_csv;
     parts.gt_points = &ws.gt_points;
+  }
+  if (!plan.lsmap.empty()) {
+    // The whole of the .lsmap's parts as they are now (not only what this
+    // Save changed: the base is the map as opened, before earlier Saves).
+    parts.lsmap.path = plan.lsmap;
+    parts.lsmap.base = ws.session->hybrid_map().get();
+    parts.lsmap.grid = &ws.map;
+    if (plan.lsmap_mask) parts.lsmap.mask = &ws.mask;
+    if (plan.lsmap_gt) parts.lsmap.gt_points = &ws.gt_points;
   }
   Project next = *ws.project;
   for (std::size_t i = 0; i < plan.pipelines.size() && i < next.pipelines.size(); ++i) {
