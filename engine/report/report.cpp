@@ -255,7 +255,7 @@ HtmlReport HtmlFor(const Session& session, const ReportRuns& r, const Manifest& 
   return html;
 }
 
-// map.png: the map with the ground truth, every trajectory and the GT points.
+// map.png: the map (with an .lsmap's keyframes) with the ground truth, every trajectory and the GT points.
 Status RenderMaps(const Session& session, const ReportRuns& r, Writer& writer, HtmlReport& html) {
   if (!session.map() && session.ground_truth().empty()) return Status::Ok();
   const Project& project = session.project();
@@ -266,9 +266,16 @@ Status RenderMaps(const Session& session, const ReportRuns& r, Writer& writer, H
   const std::string file = "map.png";
   LS_RETURN_IF_ERROR(WritePng(writer.Path(file), map));
   writer.Note(file);
-  HtmlImage img{file,      "The map with the ground truth (green), every run's trajectory and the ground-truth points.",
-                "map",     "",
-                map.width, map.height};
+  const bool keyframes = session.hybrid_map() && !session.hybrid_map()->keyframes.empty();
+  HtmlImage img{file,
+                keyframes
+                    ? "The map with its keyframes (orange camera glyphs at their poses), the ground truth "
+                      "(green), every run's trajectory and the ground-truth points."
+                    : "The map with the ground truth (green), every run's trajectory and the ground-truth points.",
+                "map",
+                "",
+                map.width,
+                map.height};
   if (html.embed_images) {
     LS_ASSIGN_OR_RETURN(img.png, ReadFileToString(writer.Path(file)));
   }

@@ -28,3 +28,11 @@ locstudio_add_test(batch_lsmap
   DEPS locstudio::io locstudio::maps)
 target_compile_definitions(test_batch_lsmap PRIVATE LOCSTUDIO_BATCH="$<TARGET_FILE:locstudio-batch>")
 add_dependencies(test_batch_lsmap locstudio-batch)
+
+# An .lsmap through info, render, convert and localize (about 15 s).
+locstudio_add_test(batch_lsmap_cli
+  SOURCES lsmap_cli_test.cpp
+  DEPS locstudio::io locstudio::maps nlohmann_json::nlohmann_json)
+target_compile_definitions(test_batch_lsmap_cli PRIVATE LOCSTUDIO_BATCH="$<TARGET_FILE:locstudio-batch>"
+                                                        LOCSTUDIO_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_batch_lsmap_cli locstudio-batch)

@@ -32,8 +32,8 @@ std::string Scenario() {
 
 // The static corridor cut to 4 s; `map` and `extra` are YAML lines.
 std::string ProjectText(const std::string& map, const std::string& extra = "") {
-  return "name: lsmap\ninput:\n  simulate: " + Scenario() +
-         "\n  set: [scenario.duration=4, lidar.beams=120]\nmap:\n" + map + extra +
+  return "name: lsmap\ninput:\n  simulate: " + Scenario() + "\n  set: [scenario.duration=4, lidar.beams=120]\nmap:\n" +
+         map + extra +
          "pipelines:\n  - {name: amcl, pipeline: amcl, params: {amcl: {max_particles: 300, min_particles: 100}}}\n";
 }
 

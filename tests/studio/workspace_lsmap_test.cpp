@@ -148,7 +148,7 @@ TEST(WorkspaceLsmap, AMaskBesideTheProjectStaysTheProjectsOwn) {
   ws->map.Set(10, 10, OccupancyGrid::kOccupied);
   auto plan = PlanSave(*ws, true);
   ASSERT_TRUE(plan.ok()) << plan.status().ToString();
-  EXPECT_FALSE(plan->lsmap.empty());  // the map goes into the .lsmap
+  EXPECT_FALSE(plan->lsmap.empty());      // the map goes into the .lsmap
   EXPECT_FALSE(plan->mask_yaml.empty());  // the mask to the project's mask file
   ASSERT_TRUE(SaveProject(*ws, *plan).ok());
   auto read = ReadLsmap(tmp.File("map.lsmap"));
