@@ -157,10 +157,10 @@ TEST_F(LsmapCli, ConvertExportsTheGridTheKeyframesAndTheOctomap) {
 
 TEST_F(LsmapCli, AnUnreadableLsmapIsAnErrorNamingIt) {
   testing::WriteText(File("bad.lsmap"), "image: map.pgm\n");
-  for (const std::string& args : {"info " + File("bad.lsmap"), "convert " + File("bad.lsmap") + " " + File("x.yaml"),
-                                  "render " + File("bad.lsmap") + " --out " + File("x.png"),
-                                  "localize " + Log() + " --pipeline amcl --map " + File("bad.lsmap") + " --out " +
-                                      File("x")}) {
+  for (const std::string& args :
+       {"info " + File("bad.lsmap"), "convert " + File("bad.lsmap") + " " + File("x.yaml"),
+        "render " + File("bad.lsmap") + " --out " + File("x.png"),
+        "localize " + Log() + " --pipeline amcl --map " + File("bad.lsmap") + " --out " + File("x")}) {
     const auto r = Batch(args);
     EXPECT_NE(r.exit_code, 0) << args;
     EXPECT_NE(r.output.find(File("bad.lsmap")), std::string::npos) << args << ": " << r.output;
@@ -207,8 +207,9 @@ TEST_F(LsmapCli, LocalizeOnTheLsmapIsLocalizeOnItsGrid) {
 // A project naming the .lsmap: its render (and so the report's map.png) shows the keyframes.
 TEST_F(LsmapCli, AProjectOnTheLsmapRendersItsKeyframes) {
   const std::string project = File("project.yaml");
-  testing::WriteText(project, "name: ft-lsmap\ninput: {log: ft}\nmap: {file: map.lsmap}\n"
-                              "pipelines:\n  - {name: amcl, pipeline: amcl}\n");
+  testing::WriteText(project,
+                     "name: ft-lsmap\ninput: {log: ft}\nmap: {file: map.lsmap}\n"
+                     "pipelines:\n  - {name: amcl, pipeline: amcl}\n");
   auto r = Batch("render " + project + " --size 640x400 --layers grid,keyframes --out " + File("p_with.png"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = Batch("render " + project + " --size 640x400 --layers grid --out " + File("p_without.png"));

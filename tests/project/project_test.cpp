@@ -140,7 +140,8 @@ TEST(ProjectTest, NestedPipelineParametersReadAsDottedKeysAndSaveBack) {
 TEST(ProjectTest, InputMapAndPipelinesAreChecked) {
   ExpectError("name: x\n", "/p/project.yaml", "missing 'input'");
   ExpectError("name: x\ninput: {log: a.log, simulate: s.yaml}\n", "/p/project.yaml", "exactly one");
-  ExpectError("name: x\ninput: {log: a.log}\nmap: {build: slam}\n", "/p/project.yaml:3", "ground_truth");
+  ExpectError("name: x\ninput: {log: a.log}\nmap: {build: magic}\n", "/p/project.yaml:3",
+              "ground_truth, slam or world");
   ExpectError("name: x\ninput: {log: a.log}\npipelines: [{pipeline: vo2}]\n", "/p/project.yaml:3",
               "unknown pipeline 'vo2'");
   ExpectError("name: x\ninput: {log: a.log}\npipelines: [{pipeline: amcl}]\n", "/p/project.yaml", "needs a map");
