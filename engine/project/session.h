@@ -69,7 +69,7 @@ struct SessionOptions {
 
 struct SessionInfo {
   std::string log_source;           // the log path, or "simulated from <scenario>"
-  std::string map_source;           // the map path, "built from ground truth" or "simulated world"
+  std::string map_source;           // the map path, "built from ground truth", "built by SLAM" or "simulated world"
   std::string mask_source;          // the mask file applied (or found), or empty
   bool mask_from_map = false;       // the mask is the .lsmap's annotation mask
   bool gt_points_from_map = false;  // the GT points are the .lsmap's annotation points
@@ -125,7 +125,9 @@ class Session {
   std::shared_ptr<const HybridMap> hybrid_map() const { return hybrid_map_; }
   // The map the runs use: map() with the mask applied (map() without one).
   std::shared_ptr<const OccupancyGrid> run_map() const { return run_map_; }
-  // The mask read beside the project, or null.
+  // The mask read beside the project (with SessionOptions::read_mask), or
+  // the .lsmap's annotation mask (kept even without read_mask, applied to
+  // run_map() only with it), or null.
   std::shared_ptr<const OccupancyGrid> mask() const { return mask_; }
   const std::vector<GroundTruthPoint>& gt_points() const { return gt_points_; }
   // Simulated people (empty for recorded logs), for the people layer.

@@ -53,6 +53,9 @@ add_dependencies(test_studio_edit_actions locstudio_gui)
 # Save never overwrites silently: the project-change dialog declined and
 # confirmed, parameter edits as unsaved edits, the nav2 params export.
 locstudio_add_studio_test(save XVFB SOURCES studio_save_test.cpp DEPS locstudio::gui_app)
+# Save of a project on an .lsmap map through the main window: into the .lsmap, undo as ever.
+locstudio_add_studio_test(lsmap_save XVFB SOURCES studio_lsmap_save_test.cpp
+                          ${PROJECT_SOURCE_DIR}/tests/maps/lsmap_test_maps.cpp DEPS locstudio::gui_app locstudio::maps)
 
 # Not a test: saves screenshots of the main window's docks (see the file).
 add_executable(studio_screenshots studio_screenshots.cpp)
