@@ -59,6 +59,11 @@ struct LsmapInfo {
   bool has_mask = false;
   bool has_octomap = false;
   std::size_t octomap_bytes = 0;
+  // The OctoMap's occupied leaves and leaf size (maps/octomap_voxels.h), or
+  // why its bytes do not read as an OctoMap (the counts then stay 0).
+  std::size_t octomap_voxels = 0;
+  double octomap_resolution_m = 0.0;
+  std::string octomap_problem;
   MapProvenance provenance;
 };
 

@@ -7,6 +7,7 @@
 
 #include "maps/lsmap_blobs.h"
 #include "maps/lsmap_file.h"
+#include "maps/octomap_voxels.h"
 #include "maps/lsmap_open.h"
 #include "maps/lsmap_schema.h"
 #include "maps/lsmap_sqlite.h"
@@ -212,6 +213,28 @@ Expected<HybridMap> ReadLsmap(const std::string& path) {
   return map;
 }
 
+namespace {
+
+// The OctoMap row's occupied leaves (its CRC checked; bytes that are not an
+// OctoMap are a problem to report, not an error: the rest of the map reads).
+Status CountOctomapVoxels(Db& db, LsmapInfo* info) {
+  LS_ASSIGN_OR_RETURN(Statement q, Statement::Prepare(db, "SELECT bt, crc FROM octomap", "octomap"));
+  LS_ASSIGN_OR_RETURN(const bool row, q.Next());
+  if (!row) return Status::Ok();
+  const std::string_view bt = q.Blob(0);
+  LS_RETURN_IF_ERROR(q.RowStatus(1, "octomap"));
+  auto voxels = ReadOctomapVoxels(bt, db.label() + ": octomap");
+  if (!voxels.ok()) {
+    info->octomap_problem = voxels.status().message();
+    return Status::Ok();
+  }
+  info->octomap_voxels = voxels->occupied.size();
+  info->octomap_resolution_m = voxels->resolution_m;
+  return Status::Ok();
+}
+
+}  // namespace
+
 Expected<LsmapInfo> ReadLsmapInfo(const std::string& path) {
   lsmap::Meta meta;
   LS_ASSIGN_OR_RETURN(Db db, lsmap::OpenForReading(path, /*check_pages=*/false, &meta));
@@ -254,6 +277,7 @@ Expected<LsmapInfo> ReadLsmapInfo(const std::string& path) {
   LS_ASSIGN_OR_RETURN(const std::int64_t octomaps, QueryInt(db, "SELECT count(*) FROM octomap", "counting rows"));
   info.has_mask = masks > 0;
   info.has_octomap = octomaps > 0;
+  if (info.has_octomap) LS_RETURN_IF_ERROR(CountOctomapVoxels(db, &info));
   return info;
 }
 

@@ -150,7 +150,12 @@ Expected<ordered_json> DescribeLsmap(const std::string& path) {
         {"keypoints", info.keypoints},
         {"points_3d", info.keypoint_points},
         {"image_bytes", info.image_bytes}}},
-      {"octomap", info.has_octomap ? ordered_json{{"bytes", info.octomap_bytes}} : ordered_json("none")},
+      {"octomap", !info.has_octomap ? ordered_json("none")
+                  : info.octomap_problem.empty()
+                      ? ordered_json{{"bytes", info.octomap_bytes},
+                                     {"voxels", info.octomap_voxels},
+                                     {"resolution_m", info.octomap_resolution_m}}
+                      : ordered_json{{"bytes", info.octomap_bytes}, {"problem", info.octomap_problem}}},
       {"annotations", {{"gt_points", info.gt_points}, {"mask", info.has_mask}, {"regions", info.regions}}},
       {"provenance",
        {{"source_log", p.source_log_path},

@@ -188,6 +188,13 @@ void StudioWindow::adoptWorkspace(std::unique_ptr<Workspace> ws, const QString& 
   camera_->setLog(ws_->log.get());
   keyframes_->setLog(ws_->log, ws_->ground_truth());
   keyframes_->setLibrary(ws_->hybrid_map);
+  if (ws_->hybrid_map) {
+    logMessage(tr("hybrid map: %1 keyframes, %2 OctoMap voxels")
+                   .arg(ws_->hybrid_map->keyframes.size())
+                   .arg(ws_->octomap_voxels.size()));
+  }
+  if (!ws_->octomap_problem.empty())
+    logMessage(tr("OctoMap not shown: %1").arg(QString::fromStdString(ws_->octomap_problem)));
   timeline_->setRange(ws_->StartStamp(), ws_->EndStamp());
   timeline_->setCursor(ws_->StartStamp());
   camera_->setCursor(ws_->StartStamp());

@@ -15,6 +15,7 @@
 #include "engine/project/parameter_sets.h"
 #include "engine/report/manifest.h"
 #include "engine/report/map_scene.h"
+#include "engine/report/octomap_render.h"
 #include "engine/report/metrics.h"
 #include "engine/report/report_html.h"
 #include "engine/report/report_plots.h"
@@ -283,6 +284,24 @@ Status RenderMaps(const Session& session, const ReportRuns& r, Writer& writer, H
   return Status::Ok();
 }
 
+// octomap.png: an .lsmap's OctoMap in 3-D over the grid (nothing when the map has none).
+Status RenderOctomap(const Session& session, Writer& writer, HtmlReport& html) {
+  if (!session.hybrid_map()) return Status::Ok();
+  const Project& project = session.project();
+  LS_ASSIGN_OR_RETURN(auto octo, RenderOctomapImage(*session.hybrid_map(), project.name + ": OctoMap",
+                                                    project.report.map_width_px, project.report.map_height_px));
+  if (!octo) return Status::Ok();
+  const std::string file = "octomap.png";
+  LS_RETURN_IF_ERROR(WritePng(writer.Path(file), octo->image));
+  writer.Note(file);
+  HtmlImage img{file, octo->caption, "map", "", octo->image.width, octo->image.height};
+  if (html.embed_images) {
+    LS_ASSIGN_OR_RETURN(img.png, ReadFileToString(writer.Path(file)));
+  }
+  html.images.push_back(std::move(img));
+  return Status::Ok();
+}
+
 // plots/<stem>.png, each drawn by the renderer the caller handed in.
 Status DrawPlots(const Session& session, const ReportRuns& r, const plots::PlotRenderer& plot_renderer, Writer& writer,
                  HtmlReport& html) {
@@ -347,6 +366,7 @@ Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& 
   ReportProgress(progress, 0.82, "rendering maps");
   t = Clock::now();
   LS_RETURN_IF_ERROR(RenderMaps(session, runs, writer, html));
+  LS_RETURN_IF_ERROR(RenderOctomap(session, writer, html));
   summary.timings.render_s = Since(t);
 
   ReportProgress(progress, 0.9, "plotting");

@@ -80,10 +80,14 @@ TEST_F(LsmapCli, InfoSummarizesGridsKeyframesPointsOctomapAnnotationsAndProvenan
   std::size_t points = 0;
   for (const Keyframe& k : map->keyframes) points += k.PointCount();
   EXPECT_EQ(h["keyframes"]["points_3d"], points);
-  EXPECT_EQ(h["octomap"], "none");
+  EXPECT_EQ(h["octomap"]["bytes"], map->octomap_bt->size());
   EXPECT_EQ(h["annotations"]["gt_points"], 0);
   EXPECT_EQ(h["provenance"]["source_log"], Log());
   EXPECT_GT(map->keyframes.size(), 5u);
+  // The OctoMap build-map made from the camera, read back to its voxels.
+  ASSERT_TRUE(h["octomap"].is_object()) << h["octomap"].dump();
+  EXPECT_GT(h["octomap"]["voxels"].get<long>(), 1000);
+  EXPECT_DOUBLE_EQ(h["octomap"]["resolution_m"].get<double>(), 0.05);
   // The text form says the same.
   const auto text = Batch("info " + Map());
   ASSERT_EQ(text.exit_code, 0) << text.output;
@@ -100,18 +104,19 @@ TEST_F(LsmapCli, ConvertExportsTheGridTheKeyframesAndTheOctomap) {
   EXPECT_TRUE(grid->cells() == map->Grid(kLocalizationGrid)->cells());
   EXPECT_NEAR(grid->origin().x(), map->Grid(kLocalizationGrid)->origin().x(), 1e-9);
 
-  // No OctoMap in this map: an error naming the file, nothing written.
+  // build-map made an OctoMap from the camera: its bytes as stored.
+  ASSERT_TRUE(map->octomap_bt.has_value());
   r = Batch("convert " + Map() + " " + File("octo.bt"));
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.output.find(Map() + ": the map has no OctoMap"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(File("octo.bt")));
-  // With one, its bytes as stored.
-  HybridMap with_octomap = *map;
-  with_octomap.octomap_bt = std::string("# Octomap OcTree binary file\nid OcTree\n") + std::string(100, '\x5a');
-  ASSERT_TRUE(WriteLsmap(File("octo.lsmap"), with_octomap).ok());
-  r = Batch("convert " + File("octo.lsmap") + " " + File("octo.bt"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(*ReadFileToString(File("octo.bt")), *with_octomap.octomap_bt);
+  EXPECT_EQ(*ReadFileToString(File("octo.bt")), *map->octomap_bt);
+  // Without one: an error naming the file, nothing written.
+  HybridMap without_octomap = *map;
+  without_octomap.octomap_bt.reset();
+  ASSERT_TRUE(WriteLsmap(File("no-octo.lsmap"), without_octomap).ok());
+  r = Batch("convert " + File("no-octo.lsmap") + " " + File("none.bt"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find(File("no-octo.lsmap") + ": the map has no OctoMap"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(File("none.bt")));
 
   r = Batch("convert " + Map() + " " + File("keyframes"));
   ASSERT_EQ(r.exit_code, 0) << r.output;

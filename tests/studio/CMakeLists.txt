@@ -39,6 +39,8 @@ target_compile_definitions(test_studio_one_run_path PRIVATE LOCSTUDIO_BATCH="$<T
 add_dependencies(test_studio_one_run_path locstudio-batch)
 # The keyframe browser on a library built from a simulated loop.
 locstudio_add_studio_test(keyframe_browser XVFB SOURCES keyframe_browser_test.cpp DEPS locstudio::studio locstudio::vision)
+# The main window on a real hybrid map: keyframe markers, browser, retrieval, the OctoMap in 3-D.
+locstudio_add_studio_test(hybrid_map XVFB SOURCES studio_hybrid_map_test.cpp DEPS locstudio::gui_app locstudio::mapping locstudio::vision)
 locstudio_add_studio_test(recovery_store SOURCES recovery_store_test.cpp DEPS locstudio::gui_app)
 # No OpenGL from the platform, no display: the map view on OSMesa and the
 # real executable on the offscreen / minimal platforms.

@@ -161,7 +161,11 @@ void MapView::drawFrame(Renderer& renderer, int w, int h) {
     fit_pending_ = false;
   }
   if (view3D() && fit_3d_pending_ && w > 0 && h > 0) {
+    // Framed on the map, runs and voxels: people walk far off the map.
+    auto people = std::move(scene_.people);
+    scene_.people.clear();
     scene_.camera_3d = FitOrbitCamera(scene_, w, h);
+    scene_.people = std::move(people);
     fit_3d_pending_ = false;
   }
   // Preview of a line / rectangle being drawn, or of a GT point's heading.

@@ -7,7 +7,9 @@
 #include "engine/core/config_io.h"
 #include "engine/project/mask.h"
 #include "engine/project/pipeline_run.h"
+#include "engine/render/octomap_scene.h"
 #include "engine/sim/scenario.h"
+#include "maps/octomap_voxels.h"
 
 namespace locstudio {
 
@@ -58,6 +60,24 @@ Status PreviewCamera(const LocalizerRegistry& registry, Project* project) {
   return Status::Ok();
 }
 
+// The keyframe markers (the map's library, else the log's camera frames)
+// and the OctoMap's voxels; a damaged OctoMap leaves the 3-D view empty
+// and says why in octomap_problem.
+void AdoptHybridMap(Workspace* ws) {
+  const HybridMap* hm = ws->hybrid_map.get();
+  ws->keyframes = hm != nullptr && !hm->keyframes.empty() ? LibraryKeyframes(hm->keyframes)
+                                                          : SelectKeyframes(*ws->log, ws->ground_truth());
+  if (hm == nullptr || !hm->octomap_bt) return;
+  auto voxels = ReadOctomapVoxels(*hm->octomap_bt, ws->session->info().map_source + ": OctoMap");
+  if (!voxels.ok()) {
+    ws->octomap_problem = voxels.status().message();
+    return;
+  }
+  OctomapViewOptions view;
+  view.hide_ceiling = true;  // the rooms seen from above
+  ws->octomap_voxels = OctomapRenderVoxels(*voxels, view);
+}
+
 // Opens `project` (as the studio runs it) and makes the workspace around it.
 Expected<Workspace> OpenSession(Project project, std::shared_ptr<const LocalizerRegistry> registry,
                                 const ProgressFn& progress, const CancelToken& cancel) {
@@ -78,7 +98,8 @@ Expected<Workspace> OpenSession(Project project, std::shared_ptr<const Localizer
   // An .lsmap's own mask (the project has none of its own: Session::Open).
   if (session->info().mask_from_map && session->mask()) ws.mask = *session->mask();
   ws.gt_points = session->gt_points();
-  ws.keyframes = SelectKeyframes(*ws.log, session->ground_truth());
+  ws.hybrid_map = session->hybrid_map();
+  AdoptHybridMap(&ws);
   MarkSaved(&ws);
   return ws;
 }

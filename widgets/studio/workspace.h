@@ -50,6 +50,7 @@ struct Workspace {
   // map_server map.
   std::shared_ptr<const HybridMap> hybrid_map;
   std::vector<RenderScene::Voxel> octomap_voxels;  // the hybrid map's OctoMap, occupied leaves
+  std::string octomap_problem;                     // why octomap_voxels is empty though the map has an OctoMap
   // The studio's own files beside the project (LoadStudioFiles): the named
   // parameter sets and, in the mask, the ignore-for-localization areas.
   std::vector<ParameterSet> parameter_sets;
