@@ -89,6 +89,7 @@ void LidarOdometry::Reset(const Pose2& start) {
   submaps_.clear();
   scans_inserted_ = 0;
   submaps_started_ = 0;
+  finished_.clear();
   match_grid_submap_ = 0;
   match_grid_scans_ = 0;
   match_region_.setEmpty();
@@ -98,9 +99,15 @@ bool LidarOdometry::Insert(const LaserScan& scan, const Pose2& T_map_base) {
   const std::optional<Eigen::AlignedBox2d> box = LogOddsGrid::ScanBounds(scan, T_map_base, model_);
   if (!box) return false;
   if (submaps_.empty() || submaps_.back().scans >= config_.submap.scans) {
-    submaps_.push_back(
-        {LogOddsGrid(0, 0, config_.submap.resolution_m, Eigen::Vector2d::Zero(), model_), 0, ++submaps_started_});
-    if (submaps_.size() > 2) submaps_.pop_front();
+    submaps_.push_back({LogOddsGrid(0, 0, config_.submap.resolution_m, Eigen::Vector2d::Zero(), model_), 0,
+                        ++submaps_started_, T_map_base});
+    if (submaps_.size() > 2) {
+      if (keep_finished_) {
+        Submap& old = submaps_.front();
+        finished_.push_back({old.id, old.origin, std::move(old.grid), old.scans});
+      }
+      submaps_.pop_front();
+    }
   }
   // The scan's cells plus one cell of slack; a submap that does not hold
   // them grows by kSubmapPaddingM beyond them, so it is reallocated every
@@ -118,6 +125,21 @@ bool LidarOdometry::Insert(const LaserScan& scan, const Pose2& T_map_base) {
   last_insert_ = T_map_base;
   ++scans_inserted_;
   return true;
+}
+
+std::vector<std::pair<std::size_t, Pose2>> LidarOdometry::active_submaps() const {
+  std::vector<std::pair<std::size_t, Pose2>> out;
+  for (const Submap& s : submaps_) out.emplace_back(s.id, s.origin);
+  return out;
+}
+
+std::vector<FinishedSubmap> LidarOdometry::TakeFinishedSubmaps(bool flush) {
+  std::vector<FinishedSubmap> out = std::move(finished_);
+  finished_.clear();
+  if (flush) {
+    for (const Submap& s : submaps_) out.push_back({s.id, s.origin, s.grid, s.scans});
+  }
+  return out;
 }
 
 void LidarOdometry::PrepareMatchGrid(const Pose2& predicted) {

@@ -16,6 +16,11 @@
 //     and the older is then dropped, so the one matched against (the older)
 //     always holds between submap.scans and 2 submap.scans scans.
 //
+// For SLAM (engine/mapping/slam), KeepFinishedSubmaps(true) keeps each
+// dropped submap (its origin, the local pose of the first scan inserted into
+// it, and its grid) for TakeFinishedSubmaps; active_submap_ids() names the
+// submaps the last inserted scan went into.
+//
 // Each result reports the rank-deficiency measure of the VACF paper
 // (section 2.1): rank_ratio, the eigenvalue ratio of the scan's point spread,
 // and `degenerate` when the refinement's Hessian leaves the position
@@ -24,6 +29,7 @@
 #include <deque>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -88,6 +94,14 @@ struct ScanMatchResult {
   bool degenerate = false;
 };
 
+// A submap the odometry no longer matches against (KeepFinishedSubmaps).
+struct FinishedSubmap {
+  std::size_t id = 0;  // 1, 2, ... in the order they were started
+  Pose2 origin;        // local pose of the first scan inserted into it
+  LogOddsGrid grid;    // in the odometry's local frame
+  int scans = 0;
+};
+
 class LidarOdometry {
  public:
   // `config` must be valid (ValidateConfig(config, "lidar_odom")).
@@ -105,12 +119,22 @@ class LidarOdometry {
   std::size_t submaps_started() const { return submaps_started_; }
   // The submap scans are matched against (nullptr before the first scan).
   const LogOddsGrid* matching_submap() const { return submaps_.empty() ? nullptr : &submaps_.front().grid; }
+  std::size_t matching_submap_id() const { return submaps_.empty() ? 0 : submaps_.front().id; }
+  // Ids and origins (local pose of their first scan) of the active submaps, oldest first.
+  std::vector<std::pair<std::size_t, Pose2>> active_submaps() const;
+
+  // Off by default: dropped submaps are discarded.
+  void KeepFinishedSubmaps(bool keep) { keep_finished_ = keep; }
+  // The submaps dropped since the last call, oldest first; with `flush`
+  // also the active ones (at the end of a log).
+  std::vector<FinishedSubmap> TakeFinishedSubmaps(bool flush = false);
 
  private:
   struct Submap {
     LogOddsGrid grid;
     int scans = 0;
     std::size_t id = 0;
+    Pose2 origin;
   };
   bool Insert(const LaserScan& scan, const Pose2& T_map_base);
   // Rebuilds match_grid_ when the submap changed or the scan (points_ at
@@ -130,6 +154,8 @@ class LidarOdometry {
   std::deque<Submap> submaps_;
   std::size_t scans_inserted_ = 0;
   std::size_t submaps_started_ = 0;
+  bool keep_finished_ = false;
+  std::vector<FinishedSubmap> finished_;
   MatchGrid match_grid_;
   std::size_t match_grid_submap_ = 0;  // id of the submap and its scan count when built
   std::size_t match_grid_scans_ = 0;
