@@ -52,6 +52,11 @@ struct MapProvenance {
   std::string parameters;         // the builder's parameters as text (YAML)
   std::uint64_t seed = 0;         // the builder's Rng seed
   std::string program_version;    // version of the program that built the map
+  // The trajectory the grid was built from when the builder estimated it
+  // (build-map --poses slam): TUM text, one "t tx ty tz qx qy qz qw" line a
+  // pose. Empty otherwise. Stored as the optional meta row
+  // `slam_trajectory_tum`, so older files read as empty.
+  std::string slam_trajectory_tum;
 
   bool operator==(const MapProvenance&) const = default;
 };

@@ -137,6 +137,15 @@ Status ReadProvenance(Db& db, MapProvenance* p) {
   LS_RETURN_IF_ERROR(q.RowStatus(5, "provenance"));
   LS_ASSIGN_OR_RETURN(const bool second, q.Next());
   if (second) return ParseError(db.label(), 0, "provenance: more than one row");
+  const std::string sql =
+      std::string("SELECT key, value, crc FROM meta WHERE key = '") + lsmap::kSlamTrajectoryKey + "'";
+  LS_ASSIGN_OR_RETURN(Statement t, Statement::Prepare(db, sql.c_str(), "meta"));
+  LS_ASSIGN_OR_RETURN(const bool has_trajectory, t.Next());
+  if (has_trajectory) {
+    t.Text(0);  // the key: every column before the crc is read for it
+    p->slam_trajectory_tum = t.Text(1);
+    LS_RETURN_IF_ERROR(t.RowStatus(2, std::string("meta ") + lsmap::kSlamTrajectoryKey));
+  }
   return Status::Ok();
 }
 

@@ -6,6 +6,9 @@
 namespace locstudio::lsmap {
 
 inline constexpr char kFormatName[] = "locstudio-map";
+// Optional meta row (MapProvenance::slam_trajectory_tum); readers that do not
+// know it ignore it, files without it read as an empty trajectory.
+inline constexpr char kSlamTrajectoryKey[] = "slam_trajectory_tum";
 
 inline constexpr const char* kTables[] = {"meta",      "provenance", "grids",   "mask",
                                           "keyframes", "gt_points",  "regions", "octomap"};

@@ -137,8 +137,10 @@ Status WriteMeta(Db& db, const MapProvenance& p) {
   const std::pair<const char*, std::string> rows[] = {{"format", lsmap::kFormatName},
                                                       {"schema_version", std::to_string(kLsmapSchemaVersion)},
                                                       {"writer_version", LOCSTUDIO_VERSION},
-                                                      {"created_utc", NowUtc()}};
+                                                      {"created_utc", NowUtc()},
+                                                      {lsmap::kSlamTrajectoryKey, p.slam_trajectory_tum}};
   for (const auto& [key, value] : rows) {
+    if (std::string_view(key) == lsmap::kSlamTrajectoryKey && value.empty()) continue;  // optional row
     LS_RETURN_IF_ERROR(meta.BindText(1, key));
     LS_RETURN_IF_ERROR(meta.BindText(2, value));
     LS_RETURN_IF_ERROR(meta.BindCrc(3));

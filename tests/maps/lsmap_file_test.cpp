@@ -145,5 +145,25 @@ TEST(LsmapFile, KeyframeImagesDecodeToWhatWasEncoded) {
   EXPECT_NE(DecodeDepth(k).status().message().find("keyframe 0: depth"), std::string::npos);
 }
 
+TEST(LsmapFile, SlamTrajectoryInTheProvenanceRoundTripsAndIsEmptyWithout) {
+  testing::TempDir dir;
+  const std::string with = dir.File("slam.lsmap");
+  HybridMap map = testing::SyntheticHybridMap(4, 2);
+  map.provenance.slam_trajectory_tum = "1.000000000 0.5 -0.25 0 0 0 0.0998 0.995\n2.000000000 1 0 0 0 0 0 1\n";
+  ASSERT_TRUE(WriteLsmap(with, map).ok());
+  const Expected<HybridMap> read = ReadLsmap(with);
+  ASSERT_TRUE(read.ok()) << read.status().ToString();
+  EXPECT_EQ(read->provenance.slam_trajectory_tum, map.provenance.slam_trajectory_tum);
+  const Expected<LsmapInfo> info = ReadLsmapInfo(with);
+  ASSERT_TRUE(info.ok()) << info.status().ToString();
+  EXPECT_TRUE(info->provenance == map.provenance);
+  // A map written without one (as every file before the field) reads as empty.
+  const std::string without = dir.File("plain.lsmap");
+  ASSERT_TRUE(WriteLsmap(without, testing::SyntheticHybridMap(4, 2)).ok());
+  const Expected<HybridMap> plain = ReadLsmap(without);
+  ASSERT_TRUE(plain.ok()) << plain.status().ToString();
+  EXPECT_TRUE(plain->provenance.slam_trajectory_tum.empty());
+}
+
 }  // namespace
 }  // namespace locstudio

@@ -123,8 +123,12 @@ HybridMap SyntheticHybridMap(std::uint64_t seed, int keyframes, int image_side) 
   map.annotations.mask = mask;
   map.annotations.regions.push_back({"dock", {{0, 0}, {1, 0}, {1, 1}, {0, 1}}});
   map.annotations.regions.push_back({"glass wall", {{2, 0}, {2.5, 0.1}, {2.2, 1.5}}});
-  map.provenance = {"logs/corridor.log", std::string(64, 'a'), "mapping:\n  resolution_m: 0.05\n",
-                    0xfedcba9876543210ULL, "0.1.0"};
+  map.provenance = {"logs/corridor.log",
+                    std::string(64, 'a'),
+                    "mapping:\n  resolution_m: 0.05\n",
+                    0xfedcba9876543210ULL,
+                    "0.1.0",
+                    ""};
   return map;
 }
 
