@@ -1,11 +1,16 @@
 // locstudio-batch build-map: an occupancy grid from a log and known poses,
 // written as a map_server map (.yaml) or, with the log's keyframe library,
-// as a hybrid map (.lsmap, maps/hybrid_map.h).
+// as a hybrid map (.lsmap, maps/hybrid_map.h). With --poses slam the poses
+// are estimated from the log's scans and raw odometry first
+// (engine/mapping/slam/slam.h) and written beside the map as MAP.slam.tum.
 
 #include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "app/batch/commands.h"
 #include "app/batch/exit_codes.h"
@@ -15,7 +20,9 @@
 #include "engine/io/format.h"
 #include "engine/io/map_server.h"
 #include "engine/core/sha256.h"
+#include "engine/io/trajectory_io.h"
 #include "engine/mapping/grid_mapper.h"
+#include "engine/mapping/slam/slam.h"
 #include "engine/vision/keyframe_builder.h"
 #include "maps/lsmap_file.h"
 
@@ -39,8 +46,17 @@ bool EndsWith(const std::string& s, const std::string& tail) {
 struct BuildMapConfig {
   GridMapperConfig mapping;
   KeyframeBuilderConfig keyframes;
+  SlamConfig slam;  // --poses slam
 
-  std::vector<ConfigView> Views() { return {Bind("mapping", mapping), Bind("keyframes", keyframes)}; }
+  std::vector<ConfigView> Views() {
+    return {Bind("mapping", mapping), Bind("keyframes", keyframes), Bind("slam", slam)};
+  }
+  // What the map's provenance records: the slam section only when it was used.
+  std::vector<ConfigView> UsedViews(bool with_slam) {
+    std::vector<ConfigView> views = Views();
+    if (!with_slam) views.pop_back();
+    return views;
+  }
 };
 
 Status LoadConfig(const BuildMapArgs& a, BuildMapConfig* config) {
@@ -50,7 +66,38 @@ Status LoadConfig(const BuildMapArgs& a, BuildMapConfig* config) {
   }
   for (const auto& set : a.sets) LS_RETURN_IF_ERROR(ApplyOverride(set, views));
   LS_RETURN_IF_ERROR(ValidateConfig(config->mapping, "mapping"));
+  LS_RETURN_IF_ERROR(ValidateConfig(config->slam, "slam"));
   return ValidateConfig(config->keyframes, "keyframes");
+}
+
+// MAP.yaml / MAP.lsmap -> MAP.slam.tum.
+std::string SlamTrajectoryPath(const std::string& out) {
+  return std::filesystem::path(out).replace_extension(".slam.tum").string();
+}
+
+// --poses slam: runs the SLAM, prints its figures, writes MAP.slam.tum and
+// returns its text in *tum_text (for the .lsmap provenance).
+Expected<Trajectory> RunSlamPoses(const BuildMapArgs& a, const LogSource& log, const SlamConfig& config,
+                                  std::string* tum_text) {
+  ProgressBar bar("SLAM");
+  auto slam = RunSlam(log, config, bar.Callback());
+  bar.Finish();
+  if (!slam.ok()) return slam.status();
+  const SlamResult& r = *slam;
+  std::printf(
+      "slam: %zu scans, %zu submaps, %zu loop closures (of %zu searches), %zu optimizations in %.2f s; "
+      "front end %.1f s, loop search %.1f s; total %.1f s for %.0f s of log (%.0fx real time)\n",
+      r.scans, r.submaps, r.loop_closures, r.loop_attempts, r.optimizations, r.optimization_s, r.front_end_s,
+      r.loop_closure_s, r.total_s, r.log_duration_s, r.total_s > 0.0 ? r.log_duration_s / r.total_s : 0.0);
+  const std::string path = SlamTrajectoryPath(a.out);
+  LS_RETURN_IF_ERROR(WriteTumTrajectory(path, r.trajectory));
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) return IoError(path + ": cannot read back the SLAM trajectory just written");
+  *tum_text = text.str();
+  std::printf("wrote %s (%zu poses)\n", path.c_str(), r.trajectory.size());
+  return std::move(slam->trajectory);
 }
 
 Expected<Trajectory> LoadPoses(const BuildMapArgs& a, const LogSource& log) {
@@ -93,13 +140,15 @@ Expected<std::vector<Keyframe>> BuildKeyframes(const BuildMapArgs& a, const LogS
 }
 
 Status WriteHybridMap(const BuildMapArgs& a, const LogSource& log, const Trajectory& poses, BuildMapConfig& config,
-                      OccupancyGrid grid) {
+                      OccupancyGrid grid, std::string slam_tum) {
   HybridMap map;
   LS_ASSIGN_OR_RETURN(map.keyframes, BuildKeyframes(a, log, poses, config.keyframes));
   map.grids.emplace(kLocalizationGrid, std::move(grid));
   map.provenance.source_log_path = a.log_path;
   LS_ASSIGN_OR_RETURN(map.provenance.source_log_sha256, Sha256OfPath(a.log_path));
-  map.provenance.parameters = "poses: " + a.poses + "\n" + ConfigToYaml(config.Views(), /*with_comments=*/false);
+  map.provenance.parameters =
+      "poses: " + a.poses + "\n" + ConfigToYaml(config.UsedViews(a.poses == "slam"), /*with_comments=*/false);
+  map.provenance.slam_trajectory_tum = std::move(slam_tum);
   map.provenance.program_version = std::string("locstudio-batch ") + LOCSTUDIO_VERSION;
   ProgressBar bar("writing");
   Status s = WriteLsmap(a.out, map, bar.Callback());
@@ -116,14 +165,15 @@ int RunBuildMap(const BuildMapArgs& a) {
   // A dataset is streamed (twice: the extent, then the scans), not held.
   auto log = OpenLogSource(a.log_path);
   if (!log.ok()) return Fail(log.status());
-  auto poses = LoadPoses(a, **log);
+  std::string slam_tum;
+  auto poses = a.poses == "slam" ? RunSlamPoses(a, **log, config.slam, &slam_tum) : LoadPoses(a, **log);
   if (!poses.ok()) return Fail(poses.status());
   ProgressBar bar("mapping");
   auto result = BuildGridMap(**log, *poses, config.mapping, bar.Callback());
   bar.Finish();
   if (!result.ok()) return Fail(result.status());
   if (lsmap) {
-    if (Status s = WriteHybridMap(a, **log, *poses, config, result->grid); !s.ok()) return Fail(s);
+    if (Status s = WriteHybridMap(a, **log, *poses, config, result->grid, std::move(slam_tum)); !s.ok()) return Fail(s);
     PrintGrid(a.out, *result);
   } else {
     MapServerMetadata meta;
@@ -148,14 +198,14 @@ void RegisterBuildMap(CLI::App& app, int* exit_code) {
       "the log's camera frames.");
   cmd->add_option("log", args->log_path, "log with laser scans (CARMEN, locstudio dataset)")->required();
   cmd->add_option("--poses", args->poses,
-                  "where the scan poses come from: gt or log (the log's ground truth / corrected poses), or a "
-                  "trajectory file")
+                  "where the scan poses come from: gt or log (the log's ground truth / corrected poses), slam "
+                  "(estimated from the scans and raw odometry; written as MAP.slam.tum), or a trajectory file")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "output map: MAP.yaml (the PGM is written beside it) or MAP.lsmap")->required();
   cmd->add_option("--keyframes", args->keyframes,
                   "with an .lsmap output: build the keyframe library (default: on when the log has a camera)")
       ->check(CLI::IsMember({"on", "off"}));
-  cmd->add_option("--config", args->config_path, "YAML file with 'mapping' and 'keyframes' sections");
+  cmd->add_option("--config", args->config_path, "YAML file with 'mapping', 'keyframes' and 'slam' sections");
   cmd->add_option("--set", args->sets,
                   "override a parameter, e.g. --set mapping.resolution=0.1 --set keyframes.min_distance=1");
   cmd->callback([args, exit_code] { *exit_code = RunBuildMap(*args); });

@@ -38,11 +38,12 @@ SlamFigures RunOn(const std::string& relative) {
   if (!ate.ok()) return f;
   f.ate_rmse_m = ate->translation_m.rmse;
   f.result = std::move(*result);
-  std::printf("%s: %zu scans, %zu submaps, %zu loop closures of %zu searches, ATE RMSE %.3f m (max %.3f), %.1f s "
-              "(front end %.1f, loops %.1f, optimization %.2f), real-time factor %.0f\n",
-              relative.c_str(), f.result.scans, f.result.submaps, f.result.loop_closures, f.result.loop_attempts,
-              f.ate_rmse_m, ate->translation_m.max, f.result.total_s, f.result.front_end_s, f.result.loop_closure_s,
-              f.result.optimization_s, f.result.log_duration_s / f.result.total_s);
+  std::printf(
+      "%s: %zu scans, %zu submaps, %zu loop closures of %zu searches, ATE RMSE %.3f m (max %.3f), %.1f s "
+      "(front end %.1f, loops %.1f, optimization %.2f), real-time factor %.0f\n",
+      relative.c_str(), f.result.scans, f.result.submaps, f.result.loop_closures, f.result.loop_attempts, f.ate_rmse_m,
+      ate->translation_m.max, f.result.total_s, f.result.front_end_s, f.result.loop_closure_s, f.result.optimization_s,
+      f.result.log_duration_s / f.result.total_s);
   ::testing::Test::RecordProperty("ate_rmse_m", std::to_string(f.ate_rmse_m));
   ::testing::Test::RecordProperty("loop_closures", std::to_string(f.result.loop_closures));
   return f;

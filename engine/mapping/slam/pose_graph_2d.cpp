@@ -102,8 +102,7 @@ PoseGraphSolveSummary PoseGraph2D::Optimize(const PoseGraphSolveOptions& options
   for (const PoseGraphEdge& e : edges_) {
     auto* cost = new ceres::AutoDiffCostFunction<RelativePoseCost, 3, 3, 3>(
         new RelativePoseCost(e.measurement, e.sqrt_information));
-    problem.AddResidualBlock(cost, e.robust ? MakeLoss(options) : nullptr, poses_[e.from].data(),
-                             poses_[e.to].data());
+    problem.AddResidualBlock(cost, e.robust ? MakeLoss(options) : nullptr, poses_[e.from].data(), poses_[e.to].data());
   }
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;

@@ -1,5 +1,6 @@
 #include "engine/mapping/slam/slam.h"
 
+#include <algorithm>
 #include <chrono>
 #include <limits>
 #include <map>
@@ -17,6 +18,16 @@ namespace locstudio {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Keeps max_points of the points, evenly spaced in scan order (all when
+// max_points is 0 or not smaller).
+void Thin(int max_points, std::vector<Eigen::Vector2d>* points) {
+  const std::size_t n = points->size();
+  if (max_points <= 0 || n <= static_cast<std::size_t>(max_points)) return;
+  const std::size_t m = static_cast<std::size_t>(max_points);
+  for (std::size_t k = 0; k < m; ++k) (*points)[k] = (*points)[k * n / m];
+  points->resize(m);
+}
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -46,7 +57,7 @@ class SlamBuilder {
   void AddLocalEdge(std::size_t submap_id, std::size_t node);
   void TakeFinishedSubmaps();
   void SearchLoops(std::size_t node);
-  bool Near(const Submap& submap, const Eigen::Vector2d& p) const;
+  double NearestDistance(const Submap& submap, const Eigen::Vector2d& p) const;
   void Optimize();
 
   SlamConfig config_;
@@ -82,6 +93,7 @@ void SlamBuilder::AddScan(const LaserScan& scan, const std::optional<Pose2>& odo
   t0 = Clock::now();
   if (node % static_cast<std::size_t>(config_.loop.every_n_nodes) == 0) {
     ScanToPoints(scan, config_.front_end.max_range_m, &points_);
+    Thin(config_.loop.max_points, &points_);
     if (static_cast<int>(points_.size()) >= config_.loop.min_points) SearchLoops(node);
   }
   result_.loop_closure_s += Since(t0);
@@ -118,20 +130,28 @@ void SlamBuilder::TakeFinishedSubmaps() {
   }
 }
 
-bool SlamBuilder::Near(const Submap& submap, const Eigen::Vector2d& p) const {
-  const double d2 = config_.loop.max_distance_m * config_.loop.max_distance_m;
-  for (std::size_t n : submap.nodes) {
-    if ((graph_.pose(nodes_[n].vertex).translation() - p).squaredNorm() <= d2) return true;
-  }
-  return false;
+double SlamBuilder::NearestDistance(const Submap& submap, const Eigen::Vector2d& p) const {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t n : submap.nodes) best = std::min(best, (graph_.pose(nodes_[n].vertex).translation() - p).norm());
+  return best;
 }
 
 void SlamBuilder::SearchLoops(std::size_t node) {
   const Pose2 global = graph_.pose(nodes_[node].vertex);
+  // The eligible submaps by the distance of their nearest scan.
+  std::vector<std::pair<double, std::size_t>> near;
   for (const auto& [id, s] : submaps_) {
     if (!s.finished || s.nodes.empty()) continue;
     if (s.nodes.back() + static_cast<std::size_t>(config_.loop.min_node_gap) > node) continue;
-    if (!Near(s, global.translation())) continue;
+    const double d = NearestDistance(s, global.translation());
+    if (d <= config_.loop.max_distance_m) near.emplace_back(d, id);
+  }
+  std::sort(near.begin(), near.end());
+  if (near.size() > static_cast<std::size_t>(config_.loop.max_submaps_per_node)) {
+    near.resize(static_cast<std::size_t>(config_.loop.max_submaps_per_node));
+  }
+  for (const auto& [distance, id] : near) {
+    const Submap& s = submaps_.at(id);
     // The node's pose in the submap's grid frame, from the current estimate.
     const Pose2 predicted = s.origin * graph_.pose(s.vertex).Inverse() * global;
     const std::optional<LoopMatch> match = closer_.Match(id, points_, predicted);
@@ -193,7 +213,9 @@ Expected<SlamResult> RunSlam(const LogSource& log, const SlamConfig& config, con
     }
   }
   LS_RETURN_IF_ERROR(stream->status());
-  if (scans == 0) return NotFound(log.info().source + ": no laser scan" + (config.laser.empty() ? "" : " of sensor '" + config.laser + "'"));
+  if (scans == 0)
+    return NotFound(log.info().source + ": no laser scan" +
+                    (config.laser.empty() ? "" : " of sensor '" + config.laser + "'"));
   SlamResult result = builder.Finish();
   result.total_s = Since(t0);
   ReportProgress(progress, 1.0, "SLAM");

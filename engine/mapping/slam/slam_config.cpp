@@ -11,7 +11,10 @@ const FieldTable<LoopClosureParams>& LoopClosureParams::Fields() {
                   "search a finished submap when one of its scans is this close in the current estimate")
           .Int("min_node_gap", &C::min_node_gap, "", 0, 1000000,
                "skip submaps whose newest scan is fewer scans back than this")
+          .Int("max_submaps_per_node", &C::max_submaps_per_node, "", 1, 100000,
+               "search at most this many of the near submaps (those with the nearest scans)")
           .Int("min_points", &C::min_points, "", 3, 100000, "scans with fewer valid points are not searched")
+          .Int("max_points", &C::max_points, "", 0, 100000, "scan points a loop search uses, taken evenly (0 = all)")
           .Double("min_score", &C::min_score, "", 0.0, 1.0,
                   "accept a loop closure when the mean point likelihood reaches this")
           .Int("cached_grids", &C::cached_grids, "", 1, 10000, "submap match grids kept in memory")
