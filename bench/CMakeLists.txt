@@ -13,6 +13,7 @@ locstudio_add_benchmark(render SOURCES render_bench.cpp DEPS locstudio::render l
 locstudio_add_benchmark(sim SOURCES sim_bench.cpp DEPS locstudio::sim)
 target_compile_definitions(bench_sim PRIVATE LOCSTUDIO_SIM_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 locstudio_add_benchmark(scanmatch SOURCES scanmatch_bench.cpp DEPS locstudio::scanmatch locstudio::mapping locstudio::pipeline locstudio::io)
+locstudio_add_benchmark(slam SOURCES slam_bench.cpp DEPS locstudio::slam locstudio::eval locstudio::io)
 if(TARGET locstudio::studio)
   locstudio_add_benchmark(gui_tuning SOURCES gui_tuning_bench.cpp DEPS locstudio::studio locstudio::gui_app Qt6::Test)
   target_compile_definitions(bench_gui_tuning PRIVATE LOCSTUDIO_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

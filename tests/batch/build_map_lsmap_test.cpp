@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "engine/core/sha256.h"
@@ -97,6 +99,43 @@ TEST(BuildMapLsmap, ALogWithoutCameraGetsNoKeyframesAndSaysSo) {
   EXPECT_NE(r.output.find("no camera"), std::string::npos) << r.output;
   r = Batch("build-map " + log + " --poses gt --keyframes on --out " + dir.File("m.yaml"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
+// --poses slam: the poses come from the scans and the raw odometry; the
+// trajectory is written beside the map and kept in the .lsmap provenance
+// with the slam parameters.
+TEST(BuildMapLsmap, SlamPosesAreWrittenBesideTheMapAndIntoItsProvenance) {
+  testing::TempDir dir;
+  const std::string log = Simulate(dir, "slam", /*camera=*/false);
+  auto r = Batch("build-map " + log + " --poses slam --set slam.loop.min_node_gap=10 --out " + dir.File("map.lsmap"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("slam: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("loop closures"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("real time"), std::string::npos) << r.output;
+  std::ifstream in(dir.File("map.slam.tum"));
+  ASSERT_TRUE(in.good()) << "no map.slam.tum beside map.lsmap";
+  std::stringstream tum;
+  tum << in.rdbuf();
+  EXPECT_GT(tum.str().size(), 100u);
+  auto map = ReadLsmap(dir.File("map.lsmap"));
+  ASSERT_TRUE(map.ok()) << map.status().message();
+  EXPECT_EQ(map->provenance.slam_trajectory_tum, tum.str());
+  EXPECT_NE(map->provenance.parameters.find("poses: slam"), std::string::npos);
+  EXPECT_NE(map->provenance.parameters.find("optimize_every"), std::string::npos) << map->provenance.parameters;
+
+  // A map_server output gets its MAP.slam.tum too; gt poses record no slam section.
+  r = Batch("build-map " + log + " --poses slam --out " + dir.File("grid.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::ifstream(dir.File("grid.slam.tum")).good());
+  r = Batch("build-map " + log + " --poses gt --keyframes off --out " + dir.File("gt.lsmap"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto gt = ReadLsmap(dir.File("gt.lsmap"));
+  ASSERT_TRUE(gt.ok()) << gt.status().message();
+  EXPECT_TRUE(gt->provenance.slam_trajectory_tum.empty());
+  EXPECT_EQ(gt->provenance.parameters.find("optimize_every"), std::string::npos);
+  r = Batch("build-map " + log + " --poses slam --set slam.loop.min_score=2 --out " + dir.File("bad.yaml"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("slam.loop.min_score"), std::string::npos) << r.output;
 }
 
 }  // namespace

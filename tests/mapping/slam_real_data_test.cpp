@@ -1,7 +1,9 @@
 // SLAM on real data: CARMEN "-corrected" logs of the Radish repository run
 // from their raw odometry only (the reader rebuilds it from the ODOM
 // increments); the reference is the log's corrected poses. ATE after an
-// SE(2) alignment (engine/eval/evaluation.h).
+// SE(2) alignment (engine/eval/evaluation.h). Measured with the defaults:
+// intel 0.070 m (447 loop closures), aces 0.071 m (78); freiburg-079
+// (0.107 m, 2254) runs in bench/slam_bench.cpp, about 30 s here.
 
 #include <cstdio>
 #include <string>
@@ -21,14 +23,14 @@ struct SlamFigures {
   SlamResult result;
 };
 
-SlamFigures RunOn(const std::string& relative) {
+SlamFigures RunOn(const std::string& relative, const SlamConfig& config = SlamConfig{}) {
   SlamFigures f;
   auto log = OpenLogSource(testing::DataPath(relative).string());
   EXPECT_TRUE(log.ok()) << log.status().ToString();
   if (!log.ok()) return f;
   auto reference = GroundTruthTrajectory(**log);
   EXPECT_TRUE(reference.ok()) << reference.status().ToString();
-  auto result = RunSlam(**log, SlamConfig{});
+  auto result = RunSlam(**log, config);
   EXPECT_TRUE(result.ok()) << result.status().ToString();
   if (!result.ok() || !reference.ok()) return f;
   EvaluationConfig eval;
@@ -55,6 +57,14 @@ TEST(SlamRealDataTest, IntelWithinTenCentimetresAte) {
   EXPECT_EQ(f.result.scans, 910u);
   EXPECT_GT(f.result.loop_closures, 10u);
   EXPECT_LE(f.ate_rmse_m, 0.10);
+
+  // The loop closures do the work: the front end alone (no loop search)
+  // drifts to several times the error (measured 0.36 m against 0.07 m).
+  SlamConfig no_loops;
+  no_loops.loop.every_n_nodes = 1000000;
+  const SlamFigures front_end = RunOn("carmen/intel-corrected.log.gz", no_loops);
+  EXPECT_EQ(front_end.result.loop_closures, 0u);
+  EXPECT_GT(front_end.ate_rmse_m, 3.0 * f.ate_rmse_m);
 }
 
 TEST(SlamRealDataTest, AcesWithinTenCentimetresAte) {
