@@ -46,6 +46,48 @@ TEST(LidarOdometryTest, FirstScanIsInsertedAtTheStartPose) {
   EXPECT_EQ(lo.pose().x(), 0.0);
 }
 
+TEST(LidarOdometryTest, KeptSubmapsAreHandedOverWithTheirOriginsWhenDropped) {
+  const OdometryScene scene = testing::OfficeScene();
+  LidarOdometryConfig config;
+  config.submap.scans = 5;
+  config.submap.motion_min_distance_m = 0.0;  // every scan is inserted
+  config.submap.motion_min_angle_rad = 0.0;
+  LidarOdometry lo(config);
+  lo.KeepFinishedSubmaps(true);
+  lo.Reset(scene.path.front());
+  std::vector<Pose2> inserted;
+  std::vector<FinishedSubmap> finished;
+  for (std::size_t k = 0; k < 22; ++k) {
+    const ScanMatchResult r =
+        lo.AddScan(testing::SimulateScan(scene.world, scene.path[k], scene.sim, nullptr), std::nullopt);
+    ASSERT_TRUE(r.inserted);
+    inserted.push_back(r.T_map_base);
+    const auto active = lo.active_submaps();
+    ASSERT_FALSE(active.empty());
+    EXPECT_EQ(lo.matching_submap_id(), active.front().first);
+    for (FinishedSubmap& f : lo.TakeFinishedSubmaps()) finished.push_back(std::move(f));
+  }
+  // Submap n (1-based) starts at scan 5 (n - 1) and is dropped, holding 10
+  // scans, when submap n + 2 starts: after 22 scans submaps 1, 2 and 3 are
+  // finished, 4 and 5 active.
+  ASSERT_EQ(finished.size(), 3u);
+  for (std::size_t i = 0; i < finished.size(); ++i) {
+    EXPECT_EQ(finished[i].id, i + 1);
+    EXPECT_EQ(finished[i].origin.x(), inserted[5 * i].x());
+    EXPECT_EQ(finished[i].origin.yaw(), inserted[5 * i].yaw());
+    EXPECT_EQ(finished[i].scans, 10);
+    EXPECT_GT(finished[i].grid.width(), 0);
+  }
+  // Flushing hands over the active ones too; without keeping, nothing is kept.
+  EXPECT_EQ(lo.TakeFinishedSubmaps(/*flush=*/true).size(), 2u);
+  LidarOdometry plain(config);
+  plain.Reset(scene.path.front());
+  for (std::size_t k = 0; k < 22; ++k) {
+    plain.AddScan(testing::SimulateScan(scene.world, scene.path[k], scene.sim, nullptr), std::nullopt);
+  }
+  EXPECT_TRUE(plain.TakeFinishedSubmaps().empty());
+}
+
 TEST(LidarOdometryTest, DriftStaysBelowOnePercentWithNoisyOdometry) {
   const OdometryScene scene = testing::OfficeScene();
   const SensorLog log = testing::SceneLog(scene, TypicalWheelNoise(), 11);
