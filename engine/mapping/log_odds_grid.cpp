@@ -150,6 +150,7 @@ void LogOddsGrid::Integrate(const LaserScan& scan, const Pose2& T_map_base) {
     std::fill(last_update_.begin(), last_update_.end(), 0u);
     update_id_ = 1;
   }
+  if (last_update_.size() != log_odds_.size()) last_update_.assign(log_odds_.size(), 0u);  // after Cropped()
   const double inv_res = 1.0 / resolution_m_;
   const Pose2 T_map_laser = T_map_base * scan.T_base_laser;
   const Eigen::Vector2d o = (T_map_laser.translation() - origin_m_) * inv_res;
@@ -227,6 +228,28 @@ bool LogOddsGrid::GrowToContain(const Eigen::AlignedBox2d& box_m, double padding
   grown.scans_integrated_ = scans_integrated_;
   *this = std::move(grown);
   return true;
+}
+
+LogOddsGrid LogOddsGrid::Cropped() const {
+  if (touched_.isEmpty() || width_ == 0 || height_ == 0) {
+    LogOddsGrid empty(0, 0, resolution_m_, origin_m_, model_);
+    empty.scans_integrated_ = scans_integrated_;
+    return empty;
+  }
+  const Eigen::Vector2i lo = touched_.min(), size = touched_.max() - touched_.min() + Eigen::Vector2i::Ones();
+  LogOddsGrid out(size.x(), size.y(), resolution_m_, origin_m_ + resolution_m_ * lo.cast<double>(), model_);
+  for (int iy = 0; iy < size.y(); ++iy) {
+    const std::size_t from = Index(lo.x(), lo.y() + iy);
+    const std::size_t to = out.Index(0, iy);
+    std::copy_n(log_odds_.begin() + static_cast<std::ptrdiff_t>(from), size.x(),
+                out.log_odds_.begin() + static_cast<std::ptrdiff_t>(to));
+    std::copy_n(observations_.begin() + static_cast<std::ptrdiff_t>(from), size.x(),
+                out.observations_.begin() + static_cast<std::ptrdiff_t>(to));
+  }
+  out.last_update_ = {};
+  out.touched_ = Eigen::AlignedBox2i(Eigen::Vector2i::Zero(), size - Eigen::Vector2i::Ones());
+  out.scans_integrated_ = scans_integrated_;
+  return out;
 }
 
 OccupancyGrid LogOddsGrid::ToOccupancyGrid(const OccupancyThresholds& th) const {

@@ -96,6 +96,11 @@ class LogOddsGrid {
 
   OccupancyGrid ToOccupancyGrid(const OccupancyThresholds& thresholds = {}) const;
 
+  // A copy cut to the touched cells (same lattice, values and observation
+  // counts), without the per-scan update marks (4 of a cell's 10 bytes;
+  // Integrate re-creates them): for keeping many finished submaps (SLAM).
+  LogOddsGrid Cropped() const;
+
  private:
   std::size_t Index(int ix, int iy) const {
     return static_cast<std::size_t>(iy) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(ix);

@@ -42,6 +42,29 @@ TEST(LogOddsGridTest, SingleBeamMissesCellsBeforeTheHitAndHitsTheEndpointCell) {
   EXPECT_EQ(g.touched_cells().max(), Eigen::Vector2i(5, 1));
 }
 
+TEST(LogOddsGridTest, CroppedKeepsTheTouchedCellsOnTheSameLatticeAndCanStillIntegrate) {
+  LogOddsGrid g = Row();
+  g.Integrate(Beams({3.0f}), kLaser);  // touches cells 0..3 of row 1
+  const LogOddsGrid c = g.Cropped();
+  ASSERT_EQ(c.width(), 4);
+  ASSERT_EQ(c.height(), 1);
+  EXPECT_EQ(c.origin(), Eigen::Vector2d(0.0, 1.0));
+  for (int ix = 0; ix < 4; ++ix) {
+    EXPECT_EQ(c.LogOdds(ix, 0), g.LogOdds(ix, 1)) << ix;
+    EXPECT_EQ(c.Observations(ix, 0), g.Observations(ix, 1)) << ix;
+  }
+  EXPECT_EQ(c.touched_cells().min(), Eigen::Vector2i(0, 0));
+  EXPECT_EQ(c.touched_cells().max(), Eigen::Vector2i(3, 0));
+  EXPECT_EQ(c.scans_integrated(), 1u);
+  // Integrating into the crop updates it like the original (the update
+  // marks are re-created).
+  LogOddsGrid more = c;
+  more.Integrate(Beams({3.0f}), kLaser);
+  g.Integrate(Beams({3.0f}), kLaser);
+  for (int ix = 0; ix < 4; ++ix) EXPECT_EQ(more.LogOdds(ix, 0), g.LogOdds(ix, 1)) << ix;
+  EXPECT_EQ(Row().Cropped().width(), 0);  // nothing touched: no cells
+}
+
 TEST(LogOddsGridTest, RepeatedScansAddLogOddsUntilTheClamp) {
   LogOddsGrid g = Row();
   for (int k = 1; k <= 10; ++k) {

@@ -10,7 +10,9 @@ namespace locstudio {
 LoopCloser::LoopCloser(const LoopClosureParams& params, const MatchGridParams& match)
     : params_(params), match_(match) {}
 
-void LoopCloser::AddSubmap(std::size_t key, LogOddsGrid grid) { submaps_.insert_or_assign(key, std::move(grid)); }
+void LoopCloser::AddSubmap(std::size_t key, const LogOddsGrid& grid) {
+  submaps_.insert_or_assign(key, grid.Cropped());  // a few of these are kept per metre of travel
+}
 
 const MatchGrid& LoopCloser::Grid(std::size_t key) {
   for (auto it = cache_.begin(); it != cache_.end(); ++it) {

@@ -39,7 +39,8 @@ class LoopCloser {
  public:
   LoopCloser(const LoopClosureParams& params, const MatchGridParams& match);
 
-  void AddSubmap(std::size_t key, LogOddsGrid grid);
+  // Keeps a copy cut to the submap's touched cells (LogOddsGrid::Cropped).
+  void AddSubmap(std::size_t key, const LogOddsGrid& grid);
   bool has_submap(std::size_t key) const { return submaps_.count(key) != 0; }
 
   // nullopt when the submap is unknown, the search finds nothing above

@@ -126,7 +126,7 @@ void SlamBuilder::TakeFinishedSubmaps() {
     auto it = submaps_.find(f.id);
     LS_CHECK(it != submaps_.end());
     it->second.finished = true;
-    closer_.AddSubmap(f.id, std::move(f.grid));
+    closer_.AddSubmap(f.id, f.grid);
   }
 }
 

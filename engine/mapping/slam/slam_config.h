@@ -31,9 +31,14 @@
 //  * loop.min_score = 0.55: Cartographer's constraint_builder.min_score;
 //    our score is the mean likelihood (exp(-d^2 / 2 sigma^2)) of the
 //    points at the refined pose, the same kind of [0, 1] figure.
-//  * loop.cached_grids = 6: match grids of finished submaps kept (least
-//    recently used dropped), each a few tens of MB at 5 cm with the window's
-//    padding.
+//  * loop.cached_grids = 3: match grids of finished submaps kept (least
+//    recently used dropped). One is ~40 bytes a cell (distance, likelihood,
+//    nearest obstacle, the branch-and-bound levels) over the submap plus the
+//    window's padding: tens of MB at 5 cm, ~80 MB for aces' 30 m scans.
+//    3 against 6: the same loop closures, aces 0.81 GB peak instead of
+//    1.08 GB, intel 0.39 / 0.48 GB, freiburg-079 0.44 / 0.50 GB, no slower.
+//    The finished submaps themselves are kept cut to their touched cells
+//    (LogOddsGrid::Cropped, 6 bytes a cell).
 //  * local / loop sigmas 0.05 m and 0.01 rad: Cartographer weights local
 //    and loop constraints alike (translation weights 1e4 and 1.1e4, i.e.
 //    sigma ~0.01 m); we take 0.05 m, our point-to-line refinement's
@@ -68,7 +73,7 @@ struct LoopClosureParams {
   int min_points = 50;
   int max_points = 120;  // 0: all
   double min_score = 0.55;
-  int cached_grids = 6;
+  int cached_grids = 3;
   CorrelativeSearchParams search = {3.0, 0.5, 0.0, 0.1, 0.1};
   PoseRefineParams refine = {20, 0.1, 0.3, 0.1};
 
