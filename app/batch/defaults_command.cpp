@@ -15,6 +15,7 @@
 #include "engine/pipeline/registry.h"
 #include "engine/sim/synthetic_run.h"
 #include "engine/mapping/octomap_builder.h"
+#include "engine/mapping/slam/slam_config.h"
 #include "engine/vision/keyframe_builder.h"
 
 namespace locstudio::batch {
@@ -27,10 +28,12 @@ int RunDefaults(const LocalizerRegistry& registry, const std::string& out_path) 
   GridMapperConfig mapping;
   KeyframeBuilderConfig keyframes;
   OctomapConfig octomap;
+  SlamConfig slam;
   LostTrackConfig lost_track;
-  std::vector<ConfigView> views{Bind("evaluate", evaluate), Bind("synthetic_run", synthetic),
-                                Bind("mapping", mapping),   Bind("keyframes", keyframes),
-                                Bind("octomap", octomap),   Bind("lost_track", lost_track)};
+  std::vector<ConfigView> views{Bind("evaluate", evaluate),    Bind("synthetic_run", synthetic),
+                                Bind("mapping", mapping),      Bind("keyframes", keyframes),
+                                Bind("octomap", octomap),      Bind("slam", slam),
+                                Bind("lost_track", lost_track)};
   // Every pipeline's sections, from the factories that own them.
   std::vector<std::unique_ptr<LocalizerFactory>> factories;
   for (const auto& name : registry.Names()) {

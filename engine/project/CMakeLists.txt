@@ -9,7 +9,6 @@ locstudio_add_library(project
     parameter_sets.cpp
     session.cpp
     session_map.cpp
-    slam_trajectory.cpp
   DEPS locstudio::core locstudio::sensors locstudio::maps locstudio::io locstudio::eval locstudio::sim
-       locstudio::mapping locstudio::pipeline
+       locstudio::mapping locstudio::slam locstudio::pipeline
   PRIVATE_DEPS yaml-cpp)

@@ -16,7 +16,8 @@
 //     # mask: mask.yaml                 # the mask (default: mask.yaml beside the project, if any)
 //     # file_sha256: <hex>, mask_sha256: <hex>   # the parts' hashes, written by the studio's Save
 //                                       # (engine/project/project_save.h) and checked by Load
-//   mapping: {resolution: 0.05}         # GridMapperConfig (build: ground_truth)
+//   mapping: {resolution: 0.05}         # GridMapperConfig (build: ground_truth or slam)
+//   slam: {loop: {min_score: 0.6}}      # SlamConfig (build: slam)
 //   ground_truth_points:
 //     every: 10                         # sampled from the ground truth every 10 s
 //     # file: gt_points.csv             # or a ground-truth points CSV (file_sha256: its hash)
@@ -46,6 +47,7 @@
 #include "engine/core/status.h"
 #include "engine/eval/evaluation.h"
 #include "engine/mapping/grid_mapper.h"
+#include "engine/mapping/slam/slam_config.h"
 #include "engine/pipeline/lost_track.h"
 #include "engine/pipeline/registry.h"
 
@@ -129,6 +131,7 @@ struct ProjectLines {
   long input = 0;
   long map = 0;
   long mapping = 0;
+  long slam = 0;
   long gt_points = 0;
   long evaluate = 0;
   long lost_track = 0;
@@ -146,6 +149,7 @@ struct Project {
   ProjectInput input;
   ProjectMap map;
   GridMapperConfig mapping;
+  SlamConfig slam;  // map.build: slam
   ProjectGtPoints gt_points;
   EvaluationConfig evaluation = DefaultEvaluation();
   LostTrackConfig lost_track;

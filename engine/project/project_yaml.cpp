@@ -189,6 +189,9 @@ class ProjectReader {
               } else if (key == "mapping") {
                 project.lines.mapping = YamlLine(k);
                 return Flat(v, "mapping", project.mapping);
+              } else if (key == "slam") {
+                project.lines.slam = YamlLine(k);
+                return Flat(v, "slam", project.slam);
               } else if (key == "ground_truth_points") {
                 project.lines.gt_points = YamlLine(k);
                 project.lines.gt_file_sha256 = KeyLine(v, "file_sha256", project.lines.gt_points);
@@ -206,10 +209,10 @@ class ProjectReader {
                 project.lines.pipelines = YamlLine(k);
                 return Pipelines(v, project);
               } else {
-                return Error(k,
-                             "unknown key '" + key +
-                                 "' (known: schema_version, name, input, map, mapping, ground_truth_points, evaluate, "
-                                 "lost_track, report, pipelines)");
+                return Error(
+                    k, "unknown key '" + key +
+                           "' (known: schema_version, name, input, map, mapping, slam, ground_truth_points, evaluate, "
+                           "lost_track, report, pipelines)");
               }
               return Status::Ok();
             });

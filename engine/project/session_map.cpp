@@ -11,7 +11,7 @@
 #include "engine/mapping/grid_mapper.h"
 #include "engine/project/mask.h"
 #include "engine/project/session.h"
-#include "engine/project/slam_trajectory.h"
+#include "engine/mapping/slam/slam.h"
 #include "maps/lsmap_file.h"
 
 namespace locstudio {
@@ -59,12 +59,15 @@ Status Session::BuildMapFromGroundTruth(const ProgressFn& progress) {
   return Status::Ok();
 }
 
-// The seam: SlamTrajectory (slam_trajectory.h) gives the poses, the grid is
-// built over them as for ground_truth.
+// Our LiDAR SLAM (engine/mapping/slam/slam.h, the project's `slam` section)
+// gives the poses from the log's scans and odometry; the grid is built over
+// them as for ground_truth.
 Status Session::BuildMapFromSlam(const ProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
-  LS_ASSIGN_OR_RETURN(const Trajectory poses, SlamTrajectory(*source_, project_.mapping, Slice(progress, 0.6, 0.8)));
-  if (poses.empty()) return InvalidArgument("map.build: slam: the SLAM builder gave no poses for " + info_.log_source);
+  LS_RETURN_IF_ERROR(ValidateConfig(project_.slam, "slam"));
+  LS_ASSIGN_OR_RETURN(const SlamResult slam, RunSlam(*source_, project_.slam, Slice(progress, 0.6, 0.8)));
+  const Trajectory& poses = slam.trajectory;
+  if (poses.empty()) return InvalidArgument("map.build: slam: no poses from SLAM for " + info_.log_source);
   LS_ASSIGN_OR_RETURN(GridMapResult built, BuildGridMap(*source_, poses, project_.mapping, Slice(progress, 0.8, 0.95)));
   map_ = std::make_shared<const OccupancyGrid>(std::move(built.grid));
   info_.mapping_s = SecondsSince(t0);

@@ -17,6 +17,7 @@
 #include "engine/sim/synthetic_run.h"
 #include "engine/mapping/grid_mapper.h"
 #include "engine/mapping/octomap_builder.h"
+#include "engine/mapping/slam/slam_config.h"
 #include "engine/pipeline/default_registry.h"
 #include "engine/pipeline/lost_track.h"
 #include "engine/vision/keyframe_builder.h"
@@ -255,10 +256,12 @@ TEST(BatchCliTest, GeneratedDefaultsCoverEveryPipelineAndLoadStrictly) {
   GridMapperConfig mapping;
   KeyframeBuilderConfig keyframes;
   OctomapConfig octomap;
+  SlamConfig slam;
   LostTrackConfig lost_track;
-  std::vector<ConfigView> views{Bind("evaluate", evaluate), Bind("synthetic_run", synthetic),
-                                Bind("mapping", mapping),   Bind("keyframes", keyframes),
-                                Bind("octomap", octomap),   Bind("lost_track", lost_track)};
+  std::vector<ConfigView> views{Bind("evaluate", evaluate),    Bind("synthetic_run", synthetic),
+                                Bind("mapping", mapping),      Bind("keyframes", keyframes),
+                                Bind("octomap", octomap),      Bind("slam", slam),
+                                Bind("lost_track", lost_track)};
   const LocalizerRegistry registry = MakeDefaultRegistry();
   std::vector<std::unique_ptr<LocalizerFactory>> factories;
   for (const auto& name : registry.Names()) {
@@ -268,7 +271,7 @@ TEST(BatchCliTest, GeneratedDefaultsCoverEveryPipelineAndLoadStrictly) {
   const Status s = LoadConfigYamlFile(LOCSTUDIO_DEFAULTS_YAML, views);  // strict: every section must be known
   EXPECT_TRUE(s.ok()) << s.ToString();
   const auto text = RunBatch("defaults");
-  for (const char* section : {"amcl:", "emcl2:", "mcl:", "lidar_odom:", "mapping:", "keyframes:", "octomap:",
+  for (const char* section : {"amcl:", "emcl2:", "mcl:", "lidar_odom:", "mapping:", "keyframes:", "octomap:", "slam:",
                               "lost_track:", "alpha1:", "laser_z_hit:"}) {
     EXPECT_NE(text.output.find(section), std::string::npos) << section;
   }

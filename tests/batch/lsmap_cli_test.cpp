@@ -222,5 +222,22 @@ TEST_F(LsmapCli, AProjectOnTheLsmapRendersItsKeyframes) {
   EXPECT_GT(DifferentPixels(File("p_with.png"), File("p_without.png")), 300u);
 }
 
+// Its report: the map with the keyframes, and the OctoMap in 3-D (octomap.png, in the page).
+TEST_F(LsmapCli, TheReportOfAProjectOnTheLsmapShowsItsOctomap) {
+  const std::string project = File("report-project.yaml");
+  testing::WriteText(project,
+                     "name: ft-lsmap\ninput: {log: ft}\nmap: {file: map.lsmap}\n"
+                     "pipelines:\n  - {name: amcl, pipeline: amcl, params: {amcl: {max_particles: 300}}}\n");
+  const auto r = Batch("report " + project + " --out " + File("report"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const fs::path octo = fs::path(File("report")) / "octomap.png";
+  ASSERT_TRUE(fs::exists(octo)) << r.output;
+  EXPECT_GT(fs::file_size(octo), 10000u);
+  const auto html = ReadFileToString(File("report") + "/index.html");
+  ASSERT_TRUE(html.ok());
+  EXPECT_NE(html->find("occupied voxels"), std::string::npos);
+  EXPECT_NE(html->find("keyframes (orange camera glyphs"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace locstudio

@@ -12,3 +12,8 @@ locstudio_add_test(mapping_accuracy
   SOURCES map_accuracy_test.cpp
   DEPS locstudio::mapping locstudio::sim locstudio::render locstudio::report locstudio::io)
 target_compile_definitions(test_mapping_accuracy PRIVATE LOCSTUDIO_MAPPING_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+locstudio_add_test(slam
+  SOURCES
+    pose_graph_2d_test.cpp
+    slam_real_data_test.cpp
+  DEPS locstudio::slam locstudio::eval locstudio::io)

@@ -1,8 +1,8 @@
 // A project whose map is an .lsmap: Session reads its localization grid,
 // takes its mask and GT points where the project gives none (and not where
 // it does), exposes the hybrid map; SaveProjectWithParts writes edits back
-// into it in one atomic write, whenever it is killed; map.build: slam is
-// accepted and says what to do until its builder is wired.
+// into it in one atomic write, whenever it is killed; map.build: slam
+// builds the map over our SLAM's poses.
 
 #include <gtest/gtest.h>
 
@@ -14,7 +14,6 @@
 #include "engine/project/mask.h"
 #include "engine/project/project_save.h"
 #include "engine/project/session.h"
-#include "engine/project/slam_trajectory.h"
 #include "maps/lsmap_file.h"
 #include "tests/maps/lsmap_test_maps.h"
 #include "tests/testing/kill.h"
@@ -144,14 +143,39 @@ TEST(SessionLsmap, AMissingOrDamagedLsmapIsAnErrorNamingIt) {
   EXPECT_EQ(s.status().code(), StatusCode::kNotFound);
 }
 
-TEST(SessionLsmap, BuildSlamIsAcceptedAndSaysHowToMakeTheMapUntilItIsWired) {
-  auto p = Project::Parse(ProjectText("  build: slam\n"), "s/project.yaml", *testing::Registry());
+// map.build: slam runs our LiDAR SLAM over the log's scans and odometry
+// and builds the run map over its poses; the project's `slam` section is
+// its parameters, checked like any section.
+TEST(SessionLsmap, BuildSlamBuildsTheMapFromTheSlamPoses) {
+  auto p = Project::Parse(ProjectText("  build: slam\n", "slam: {loop: {min_score: 0.6}}\n"), "s/project.yaml",
+                          *testing::Registry());
   ASSERT_TRUE(p.ok()) << p.status().ToString();
+  EXPECT_DOUBLE_EQ(p->slam.loop.min_score, 0.6);
   auto s = Session::Open(*p, testing::Registry());
-  ASSERT_FALSE(s.ok());
-  EXPECT_EQ(s.status().code(), StatusCode::kUnsupported);
-  EXPECT_EQ(s.status().message(), kSlamNotWiredMessage);
-  EXPECT_NE(s.status().message().find("build-map LOG --poses slam --out MAP.lsmap"), std::string::npos);
+  ASSERT_TRUE(s.ok()) << s.status().ToString();
+  EXPECT_EQ((*s)->info().map_source, "built by SLAM");
+  ASSERT_NE((*s)->map(), nullptr);
+  // The corridor's walls are in the map: about as many occupied cells as
+  // the map from the true poses has.
+  auto gt = Project::Parse(ProjectText("  build: ground_truth\n"), "g/project.yaml", *testing::Registry());
+  ASSERT_TRUE(gt.ok());
+  auto g = Session::Open(*gt, testing::Registry());
+  ASSERT_TRUE(g.ok());
+  const auto occupied = [](const OccupancyGrid& m) {
+    std::size_t n = 0;
+    for (int y = 0; y < m.height(); ++y) {
+      for (int x = 0; x < m.width(); ++x) n += m.At(x, y) == OccupancyGrid::kOccupied;
+    }
+    return n;
+  };
+  const double ratio = static_cast<double>(occupied(*(*s)->map())) / static_cast<double>(occupied(*(*g)->map()));
+  EXPECT_GT(ratio, 0.7);
+  EXPECT_LT(ratio, 1.4);
+
+  auto bad_key =
+      Project::Parse(ProjectText("  build: slam\n", "slam: {loops: 3}\n"), "s/project.yaml", *testing::Registry());
+  ASSERT_FALSE(bad_key.ok());
+  EXPECT_NE(bad_key.status().message().find("loops"), std::string::npos) << bad_key.status().message();
   auto bad = Project::Parse(ProjectText("  build: slammer\n"), "s/project.yaml", *testing::Registry());
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("ground_truth, slam or world"), std::string::npos) << bad.status().message();
