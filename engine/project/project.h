@@ -17,7 +17,7 @@
 //     # file_sha256: <hex>, mask_sha256: <hex>   # the parts' hashes, written by the studio's Save
 //                                       # (engine/project/project_save.h) and checked by Load
 //   mapping: {resolution: 0.05}         # GridMapperConfig (build: ground_truth or slam)
-//   slam: {loop: {min_score: 0.6}}      # SlamConfig (build: slam)
+//   slam: {loop.min_score: 0.6}         # SlamConfig (build: slam)
 //   ground_truth_points:
 //     every: 10                         # sampled from the ground truth every 10 s
 //     # file: gt_points.csv             # or a ground-truth points CSV (file_sha256: its hash)

@@ -147,7 +147,7 @@ TEST(SessionLsmap, AMissingOrDamagedLsmapIsAnErrorNamingIt) {
 // and builds the run map over its poses; the project's `slam` section is
 // its parameters, checked like any section.
 TEST(SessionLsmap, BuildSlamBuildsTheMapFromTheSlamPoses) {
-  auto p = Project::Parse(ProjectText("  build: slam\n", "slam: {loop: {min_score: 0.6}}\n"), "s/project.yaml",
+  auto p = Project::Parse(ProjectText("  build: slam\n", "slam: {loop.min_score: 0.6}\n"), "s/project.yaml",
                           *testing::Registry());
   ASSERT_TRUE(p.ok()) << p.status().ToString();
   EXPECT_DOUBLE_EQ(p->slam.loop.min_score, 0.6);
