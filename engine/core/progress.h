@@ -2,6 +2,7 @@
 // Progress reporting and cooperative cancellation for long engine calls.
 
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <string_view>
@@ -25,6 +26,18 @@ class CancelToken {
 
 inline void ReportProgress(const ProgressFn& fn, double fraction, std::string_view stage) {
   if (fn) fn(fraction, stage);
+}
+
+// A sub-step's progress mapped into [lo, hi] of the caller's bar (empty
+// when `progress` is).
+inline ProgressFn ProgressSlice(const ProgressFn& progress, double lo, double hi) {
+  if (!progress) return {};
+  return [progress, lo, hi](double f, std::string_view stage) { progress(lo + (hi - lo) * f, stage); };
+}
+
+// Wall seconds since `t0` (the timings engine calls report).
+inline double SecondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace locstudio

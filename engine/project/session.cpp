@@ -17,16 +17,6 @@ namespace locstudio {
 
 namespace {
 
-double SecondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// Progress of a sub-step mapped into [lo, hi] of the caller's bar.
-ProgressFn Slice(const ProgressFn& progress, double lo, double hi) {
-  if (!progress) return {};
-  return [progress, lo, hi](double f, std::string_view stage) { progress(lo + (hi - lo) * f, stage); };
-}
-
 struct Simulated {
   SensorLog log;
   std::vector<PersonTrack> people;
@@ -100,7 +90,7 @@ Expected<std::unique_ptr<Session>> Session::Open(Project project, std::shared_pt
 Status Session::LoadInput(const SessionOptions& options, const ProgressFn& progress, const CancelToken& cancel) {
   if (!project_.input.simulate.empty()) {
     const auto t0 = std::chrono::steady_clock::now();
-    LS_ASSIGN_OR_RETURN(Simulated sim, SimulateInput(project_, Slice(progress, 0.0, 0.6), cancel));
+    LS_ASSIGN_OR_RETURN(Simulated sim, SimulateInput(project_, ProgressSlice(progress, 0.0, 0.6), cancel));
     log_ = std::make_shared<const SensorLog>(std::move(sim.log));
     people_ = std::move(sim.people);
     world_grid_ = std::move(sim.world_grid);

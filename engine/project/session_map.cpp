@@ -16,19 +16,6 @@
 
 namespace locstudio {
 
-namespace {
-
-double SecondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-ProgressFn Slice(const ProgressFn& progress, double lo, double hi) {
-  if (!progress) return {};
-  return [progress, lo, hi](double f, std::string_view stage) { progress(lo + (hi - lo) * f, stage); };
-}
-
-}  // namespace
-
 Status Session::ReadMapFile(const ProgressFn& progress) {
   const std::string path = project_.Resolve(project_.map.file);
   ReportProgress(progress, 0.6, "reading map");
@@ -52,7 +39,7 @@ Status Session::BuildMapFromGroundTruth(const ProgressFn& progress) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   LS_ASSIGN_OR_RETURN(GridMapResult built,
-                      BuildGridMap(*source_, ground_truth_, project_.mapping, Slice(progress, 0.6, 0.95)));
+                      BuildGridMap(*source_, ground_truth_, project_.mapping, ProgressSlice(progress, 0.6, 0.95)));
   map_ = std::make_shared<const OccupancyGrid>(std::move(built.grid));
   info_.mapping_s = SecondsSince(t0);
   info_.map_source = "built from ground truth";
@@ -65,10 +52,10 @@ Status Session::BuildMapFromGroundTruth(const ProgressFn& progress) {
 Status Session::BuildMapFromSlam(const ProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   LS_RETURN_IF_ERROR(ValidateConfig(project_.slam, "slam"));
-  LS_ASSIGN_OR_RETURN(const SlamResult slam, RunSlam(*source_, project_.slam, Slice(progress, 0.6, 0.8)));
+  LS_ASSIGN_OR_RETURN(const SlamResult slam, RunSlam(*source_, project_.slam, ProgressSlice(progress, 0.6, 0.8)));
   const Trajectory& poses = slam.trajectory;
   if (poses.empty()) return InvalidArgument("map.build: slam: no poses from SLAM for " + info_.log_source);
-  LS_ASSIGN_OR_RETURN(GridMapResult built, BuildGridMap(*source_, poses, project_.mapping, Slice(progress, 0.8, 0.95)));
+  LS_ASSIGN_OR_RETURN(GridMapResult built, BuildGridMap(*source_, poses, project_.mapping, ProgressSlice(progress, 0.8, 0.95)));
   map_ = std::make_shared<const OccupancyGrid>(std::move(built.grid));
   info_.mapping_s = SecondsSince(t0);
   info_.map_source = "built by SLAM";
