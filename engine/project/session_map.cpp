@@ -55,7 +55,8 @@ Status Session::BuildMapFromSlam(const ProgressFn& progress) {
   LS_ASSIGN_OR_RETURN(const SlamResult slam, RunSlam(*source_, project_.slam, ProgressSlice(progress, 0.6, 0.8)));
   const Trajectory& poses = slam.trajectory;
   if (poses.empty()) return InvalidArgument("map.build: slam: no poses from SLAM for " + info_.log_source);
-  LS_ASSIGN_OR_RETURN(GridMapResult built, BuildGridMap(*source_, poses, project_.mapping, ProgressSlice(progress, 0.8, 0.95)));
+  LS_ASSIGN_OR_RETURN(GridMapResult built,
+                      BuildGridMap(*source_, poses, project_.mapping, ProgressSlice(progress, 0.8, 0.95)));
   map_ = std::make_shared<const OccupancyGrid>(std::move(built.grid));
   info_.mapping_s = SecondsSince(t0);
   info_.map_source = "built by SLAM";
