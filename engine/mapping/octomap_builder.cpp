@@ -59,13 +59,6 @@ Status BackProject(const Image& depth, const CameraInfo& camera, const Pose3& T_
   return Status::Ok();
 }
 
-Expected<Pose3> CameraExtrinsics(const SensorLogInfo& info, const std::string& sensor) {
-  for (const Extrinsics& e : info.extrinsics) {
-    if (e.sensor == sensor) return e.T_base_sensor;
-  }
-  return NotFound("octomap: the log has no extrinsics for camera '" + sensor + "'; set octomap.camera_sensor");
-}
-
 }  // namespace
 
 const FieldTable<OctomapConfig>& OctomapConfig::Fields() {
@@ -203,7 +196,7 @@ Expected<OctomapResult> BuildOctomap(const LogSource& log, const Trajectory& T_m
   LS_ASSIGN_OR_RETURN(OctomapBuilder builder, OctomapBuilder::Create(config));
   const SensorLogInfo& info = log.info();
   if (!info.has_camera) return InvalidArgument("octomap: the log has no camera");
-  LS_ASSIGN_OR_RETURN(const Pose3 T_base_camera, CameraExtrinsics(info, config.camera_sensor));
+  LS_ASSIGN_OR_RETURN(const Pose3 T_base_camera, info.ExtrinsicsOf(config.camera_sensor, "octomap.camera_sensor"));
   LS_ASSIGN_OR_RETURN(auto stream, log.Open());
   std::size_t with_pose = 0;
   while (const SensorEvent* e = stream->Next()) {

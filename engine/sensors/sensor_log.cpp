@@ -6,6 +6,16 @@
 
 namespace locstudio {
 
+Expected<Pose3> SensorLogInfo::ExtrinsicsOf(const std::string& sensor, const std::string& setting) const {
+  std::string known;
+  for (const Extrinsics& e : extrinsics) {
+    if (e.sensor == sensor) return e.T_base_sensor;
+    known += (known.empty() ? "" : ", ") + e.sensor;
+  }
+  return NotFound("the log has no extrinsics for '" + sensor + "' (it has: " + (known.empty() ? "none" : known) +
+                  "); set " + setting);
+}
+
 const char* SensorKindName(SensorKind kind) {
   switch (kind) {
     case SensorKind::kLaserScan: return "laser_scan";

@@ -30,6 +30,11 @@ struct SensorLogInfo {
   std::vector<Extrinsics> extrinsics;
   bool has_camera = false;
   CameraInfo camera;
+
+  // T_base_sensor of the extrinsics entry named `sensor`; kNotFound naming
+  // the entries the log has and `setting`, the parameter that names it
+  // ("keyframes.camera_sensor").
+  Expected<Pose3> ExtrinsicsOf(const std::string& sensor, const std::string& setting) const;
 };
 
 class SensorLog : public SensorLogInfo {

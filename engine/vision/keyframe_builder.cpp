@@ -132,16 +132,6 @@ Expected<Keyframe> MakeKeyframe(const RgbdFrame& frame, const Pose3& T_map_base,
   return k;
 }
 
-Expected<Pose3> CameraExtrinsics(const SensorLogInfo& info, const std::string& sensor) {
-  std::string known;
-  for (const Extrinsics& e : info.extrinsics) {
-    if (e.sensor == sensor) return e.T_base_sensor;
-    known += (known.empty() ? "" : ", ") + e.sensor;
-  }
-  return NotFound("keyframes: the log has no extrinsics for camera '" + sensor +
-                  "' (it has: " + (known.empty() ? "none" : known) + "); set keyframes.camera_sensor");
-}
-
 }  // namespace
 
 const FieldTable<KeyframeBuilderConfig>& KeyframeBuilderConfig::Fields() {
@@ -186,7 +176,7 @@ Expected<KeyframeLibraryResult> BuildKeyframeLibrary(const LogSource& log, const
   LS_RETURN_IF_ERROR(ValidateConfig(config, "keyframes"));
   const SensorLogInfo& info = log.info();
   if (!info.has_camera) return InvalidArgument("keyframes: the log has no camera");
-  LS_ASSIGN_OR_RETURN(const Pose3 T_base_camera, CameraExtrinsics(info, config.camera_sensor));
+  LS_ASSIGN_OR_RETURN(const Pose3 T_base_camera, info.ExtrinsicsOf(config.camera_sensor, "keyframes.camera_sensor"));
   LS_ASSIGN_OR_RETURN(const GistExtractor gist, GistExtractor::Create(config.gist));
   KeyframeLibraryResult result;
   std::optional<std::pair<Pose3, Timestamp>> last;  // pose and stamp of the last keyframe
