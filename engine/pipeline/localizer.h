@@ -4,6 +4,7 @@
 // time order and keeps a pose estimate of the robot base in the map frame.
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -41,6 +42,9 @@ struct PoseEstimate {
   Timestamp stamp = 0;
   Pose2 T_map_base;
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // x, y, yaw
+  // The full 6-DoF pose where the localizer estimates one (visual odometry,
+  // the VO+IMU EKF); T_map_base is its planar projection.
+  std::optional<Pose3> T_map_base_3d;
 };
 
 // Health signals of the last processed event, for the studio's timeline and
@@ -60,9 +64,35 @@ struct StepDiagnostics {
   double rank_ratio = kNaN;  // smallest/largest eigenvalue of the scan's point spread (VACF 2.1)
   bool reset = false;        // random injection, expansion or sensor reset happened
   bool degenerate = false;   // e.g. corridor scan flagged rank-deficient
+  // Visual odometry and the VO+IMU EKF (RGB-TOF paper, Sec. 3-4).
+  int features = -1;             // keypoints with valid depth in the frame
+  int matches = -1;              // descriptor matches against the local map
+  int inliers = -1;              // RANSAC PnP inliers
+  int ransac_iterations = -1;    // N_ran of Eq. (9) used for this frame
+  double nis = kNaN;             // normalized innovation squared of the EKF's last update
+  bool tracking_failed = false;  // the step's motion is unknown (VO lost: too few features, matches or inliers)
   // Filled in after the run by the lost-track detector (lost_track.h).
   double map_agreement = kNaN;  // share of the scan's endpoints near a mapped obstacle at the estimate
   bool lost = false;            // inside a reported lost stretch
+};
+
+// What a visual localizer saw in one frame, for the studio's camera dock:
+// each keypoint at (u, v) in the colour image; a matched one also at
+// (ref_u, ref_v) in the reference (key)frame it was matched to.
+struct FeatureMark {
+  enum class State : std::uint8_t { kDetected, kMatched, kInlier };
+  float u = 0.0f;
+  float v = 0.0f;
+  float ref_u = std::numeric_limits<float>::quiet_NaN();
+  float ref_v = std::numeric_limits<float>::quiet_NaN();
+  State state = State::kDetected;
+};
+
+struct FrameFeatures {
+  Timestamp stamp = 0;
+  int width = 0;  // of the image the marks are in
+  int height = 0;
+  std::vector<FeatureMark> marks;
 };
 
 class Localizer {
@@ -78,6 +108,12 @@ class Localizer {
   virtual StepDiagnostics Diagnostics() const = 0;
   // Current particle set (empty for non-particle localizers).
   virtual std::vector<PoseSample> Particles() const { return {}; }
+  // The kind of event that is one step of this localizer: the runner keeps
+  // a pose and a diagnostics entry after each (laser scans for the LiDAR
+  // pipelines, RGB-D frames for the visual ones).
+  virtual SensorKind StepKind() const { return SensorKind::kLaserScan; }
+  // The features of the last step's frame; null for non-visual localizers.
+  virtual const FrameFeatures* LastFeatures() const { return nullptr; }
 };
 
 }  // namespace locstudio

@@ -41,6 +41,18 @@ void ThinSnapshots(int kept, int* every, std::vector<ParticleSnapshot>* snapshot
   *every *= 2;
 }
 
+void KeepFeatures(const FrameFeatures* features, int max_marks, RunResult* result) {
+  if (features == nullptr) return;
+  FrameFeatures kept = *features;
+  if (max_marks >= 0 && kept.marks.size() > static_cast<std::size_t>(max_marks)) {
+    // Inliers first, so the subset shows what the estimate rests on.
+    std::stable_sort(kept.marks.begin(), kept.marks.end(),
+                     [](const FeatureMark& a, const FeatureMark& b) { return a.state > b.state; });
+    kept.marks.resize(static_cast<std::size_t>(max_marks));
+  }
+  result->features.push_back(std::move(kept));
+}
+
 }  // namespace
 
 Expected<RunResult> RunLocalizer(SensorStream& stream, Localizer& localizer, const InitialPose& initial,
@@ -60,6 +72,7 @@ Expected<RunResult> RunLocalizer(SensorStream& stream, Localizer& localizer, con
   // matters: it becomes the localizer's odometry reference.
   std::optional<Odometry> last_odometry;
   bool started = !initial.stamp.has_value();
+  const SensorKind step_kind = localizer.StepKind();
   while (const SensorEvent* event = stream.Next()) {
     const Timestamp stamp = StampOf(*event);
     if (!first_stamp) first_stamp = stamp;
@@ -73,12 +86,13 @@ Expected<RunResult> RunLocalizer(SensorStream& stream, Localizer& localizer, con
       if (last_odometry) localizer.Process(SensorEvent(*last_odometry));
     }
     localizer.Process(*event);
-    if (KindOf(*event) != SensorKind::kLaserScan) continue;
+    if (KindOf(*event) != step_kind) continue;
     StepDiagnostics d = localizer.Diagnostics();
     d.stamp = stamp;
     if (d.updated && std::isfinite(d.update_time_ms)) update_ms.push_back(d.update_time_ms);
     result.diagnostics.push_back(d);
     if (auto est = localizer.Estimate()) result.trajectory.Add(d.stamp, est->T_map_base);
+    if (options.keep_features) KeepFeatures(localizer.LastFeatures(), options.features_max_per_frame, &result);
     if (snapshot_every > 0 && scans % snapshot_every == 0) {
       auto particles = localizer.Particles();
       if (!particles.empty()) {
@@ -114,7 +128,7 @@ Expected<RunResult> RunLocalizer(const SensorLog& log, Localizer& localizer, con
 std::string DiagnosticsCsv(const std::vector<StepDiagnostics>& diagnostics) {
   std::ostringstream out;
   out << "stamp_s,updated,update_time_ms,particles,ess,spread_m,spread_deg,emcl_alpha,scan_match_score,rank_ratio,"
-         "reset,degenerate,map_agreement,lost,weighed\n";
+         "reset,degenerate,map_agreement,lost,weighed,features,matches,inliers,ransac_iterations,nis,tracking_failed\n";
   auto num = [&](double v) {
     if (std::isfinite(v)) out << v;
     out << ",";
@@ -133,8 +147,17 @@ std::string DiagnosticsCsv(const std::vector<StepDiagnostics>& diagnostics) {
     out << (d.reset ? 1 : 0) << "," << (d.degenerate ? 1 : 0) << ",";
     num(d.map_agreement);
     out << (d.lost ? 1 : 0) << ",";
-    if (d.weighed >= 0) out << d.weighed;
-    out << "\n";
+    auto count = [&](int v) {
+      if (v >= 0) out << v;
+      out << ",";
+    };
+    count(d.weighed);
+    count(d.features);
+    count(d.matches);
+    count(d.inliers);
+    count(d.ransac_iterations);
+    num(d.nis);
+    out << (d.tracking_failed ? 1 : 0) << "\n";
   }
   return out.str();
 }

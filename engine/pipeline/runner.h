@@ -2,8 +2,9 @@
 // Runner: replays a log (a SensorStream, or a SensorLog in memory) through a
 // Localizer and collects what the studio and the reports show. Synchronous
 // and deterministic; the GUI calls it on a worker thread. What it keeps
-// grows with the run only by a pose and a diagnostics entry per scan (and
-// at most particle_snapshots_kept snapshots), not by the log's events.
+// grows with the run only by a pose and a diagnostics entry per step (a
+// scan, or a frame for visual localizers; at most particle_snapshots_kept
+// snapshots; features per frame when asked), not by the log's events.
 
 #include <memory>
 #include <vector>
@@ -23,6 +24,10 @@ struct RunOptions {
   // Most snapshots kept: past it, every other one is dropped and the
   // interval doubles (a one-hour run keeps its memory bounded).
   int particle_snapshots_kept = 256;
+  // Keep each step's FrameFeatures (visual localizers), at most this many
+  // marks per frame (an even subset), for the studio's camera overlay.
+  bool keep_features = false;
+  int features_max_per_frame = 400;
 };
 
 struct ParticleSnapshot {
@@ -42,9 +47,10 @@ struct RunTimings {
 
 struct RunResult {
   std::string pipeline;
-  Trajectory trajectory;                     // one pose per laser scan once an estimate exists
-  std::vector<StepDiagnostics> diagnostics;  // one per laser scan
+  Trajectory trajectory;                     // one pose per step (Localizer::StepKind) once an estimate exists
+  std::vector<StepDiagnostics> diagnostics;  // one per step
   std::vector<ParticleSnapshot> snapshots;
+  std::vector<FrameFeatures> features;  // RunOptions::keep_features
   RunTimings timings;
 };
 

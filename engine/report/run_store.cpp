@@ -90,10 +90,12 @@ Expected<std::vector<StepDiagnostics>> ParseDiagnosticsCsv(const std::string& te
     pos = end + 1;
     if (++line_no == 1 || line.empty()) continue;
     const auto f = SplitFields(line, ',');
-    // 12 fields before the lost-track columns were added, 14 before `weighed`.
-    if (f.size() != 15 && f.size() != 14 && f.size() != 12) {
-      return ParseError(file, line_no, "expected 15 fields, got " + std::to_string(f.size()));
+    // 12 fields before the lost-track columns were added, 14 before
+    // `weighed`, 15 before the visual-odometry columns.
+    if (f.size() != 21 && f.size() != 15 && f.size() != 14 && f.size() != 12) {
+      return ParseError(file, line_no, "expected 21 fields, got " + std::to_string(f.size()));
     }
+    auto count = [&](std::string_view s) { return s.empty() ? -1 : static_cast<int>(ParseInt(s).value_or(-1)); };
     auto num = [&](std::string_view s) {
       return s.empty() ? StepDiagnostics::kNaN : ParseDouble(s).value_or(StepDiagnostics::kNaN);
     };
@@ -113,11 +115,19 @@ Expected<std::vector<StepDiagnostics>> ParseDiagnosticsCsv(const std::string& te
     d.rank_ratio = num(f[9]);
     d.reset = f[10] == "1";
     d.degenerate = f[11] == "1";
-    if (f.size() == 14) {
+    if (f.size() >= 14) {
       d.map_agreement = num(f[12]);
       d.lost = f[13] == "1";
     }
-    if (f.size() == 15) d.weighed = f[14].empty() ? -1 : static_cast<int>(ParseInt(f[14]).value_or(-1));
+    if (f.size() >= 15) d.weighed = count(f[14]);
+    if (f.size() == 21) {
+      d.features = count(f[15]);
+      d.matches = count(f[16]);
+      d.inliers = count(f[17]);
+      d.ransac_iterations = count(f[18]);
+      d.nis = num(f[19]);
+      d.tracking_failed = f[20] == "1";
+    }
     out.push_back(d);
   }
   return out;
