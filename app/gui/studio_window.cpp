@@ -269,7 +269,7 @@ void StudioWindow::buildDocks() {
   tabifyDockWidget(runs, log);
   runs->raise();
   timeline->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
-  timeline_->setMaximumHeight(40);
+  timeline_->setMaximumHeight(56);
   timeline->setTitleBarWidget(new QWidget(timeline));  // a slim strip: no title bar
   applyDockProportions();
   default_layout_ = saveState();  // View > Reset layout goes back to this
@@ -410,7 +410,27 @@ void StudioWindow::refreshViews() {
   for (std::size_t i = 0; i < runs.size(); ++i) rgb_by_id[runs[i]->id] = rgb[i];
   runs_model_->setShownColors(std::move(rgb_by_id));
   plots_->setRuns(runs, ws_ ? ws_->StartStamp() : 0, rgb);
+  showRunHealth(runs);
   refreshScene();
+}
+
+// The camera dock's overlay and the timeline's health lane follow one run:
+// the first shown with visual steps (features kept), else the first shown.
+void StudioWindow::showRunHealth(const std::vector<const RunRecord*>& runs) {
+  const RunRecord* health = nullptr;
+  for (const RunRecord* r : runs) {
+    if (r->result && !r->result->features.empty()) {
+      health = r;
+      break;
+    }
+  }
+  if (health == nullptr && !runs.empty() && runs.front()->result) health = runs.front();
+  const QString name =
+      health ? QStringLiteral("%1 #%2").arg(QString::fromStdString(health->pipeline)).arg(health->id) : QString();
+  const bool visual = health != nullptr && !health->result->features.empty();
+  camera_->setRun(visual ? health->result.get() : nullptr, name);
+  static const std::vector<StepDiagnostics> kNone;
+  timeline_->healthLane()->setHealth(health ? health->result->diagnostics : kNone, name);
 }
 
 void StudioWindow::refreshScene() {

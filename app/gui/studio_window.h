@@ -184,6 +184,7 @@ class StudioWindow : public QMainWindow {
   void onRunFinished(std::shared_ptr<RunRecord> record);
   void onGtPointsChanged();
   void refreshViews();
+  void showRunHealth(const std::vector<const RunRecord*>& runs);
   void refreshScene();
   void stopReport();  // cancels a report being written and waits for it
 

@@ -145,6 +145,7 @@ Expected<std::shared_ptr<const PipelineRun>> Session::Run(const PipelineSpec& sp
   RunInputs inputs = Inputs();
   if (overrides.map) inputs.map = overrides.map;
   if (overrides.gt_points != nullptr) inputs.gt_points = overrides.gt_points;
+  inputs.run_options.keep_features = overrides.keep_features;
   LS_ASSIGN_OR_RETURN(PipelineRun run, RunPipelineOnLog(*registry_, spec, inputs, progress, cancel));
   return std::shared_ptr<const PipelineRun>(std::make_shared<PipelineRun>(std::move(run)));
 }

@@ -91,6 +91,9 @@ struct RunOverrides {
   std::shared_ptr<const OccupancyGrid> map;
   // Ground-truth points to evaluate at; null: the session's.
   const std::vector<GroundTruthPoint>* gt_points = nullptr;
+  // Keep each step's FrameFeatures (RunOptions::keep_features): the
+  // studio's camera overlay.
+  bool keep_features = false;
 };
 
 // What a derived session (Session::Derive) takes instead of its base's:

@@ -29,6 +29,8 @@ endfunction()
 locstudio_add_studio_test(map_document SOURCES map_document_test.cpp DEPS locstudio::studio)
 locstudio_add_studio_test(parameter_panel SOURCES parameter_panel_test.cpp DEPS locstudio::studio)
 locstudio_add_studio_test(layers_panel SOURCES layers_panel_test.cpp DEPS locstudio::studio)
+# The camera dock's feature overlay and the timeline's health lane.
+locstudio_add_studio_test(visual_health SOURCES visual_health_test.cpp DEPS locstudio::studio)
 locstudio_add_studio_test(run_manager SOURCES run_manager_test.cpp DEPS locstudio::studio)
 locstudio_add_studio_test(renderer_paths XVFB SOURCES renderer_paths_test.cpp DEPS locstudio::studio)
 locstudio_add_studio_test(window XVFB SOURCES studio_window_test.cpp DEPS locstudio::gui_app)

@@ -1,11 +1,69 @@
 #include "widgets/studio/camera_panel.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <QImage>
+#include <QPainter>
 #include <QPixmap>
 
+#include "engine/pipeline/runner.h"
 #include "engine/sensors/sensor_log.h"
 
 namespace locstudio {
+
+namespace {
+
+// The step of `run` at exactly `stamp` (features and diagnostics are kept
+// in stamp order, one per frame).
+template <typename T>
+const T* AtStamp(const std::vector<T>& items, Timestamp stamp) {
+  const auto it =
+      std::lower_bound(items.begin(), items.end(), stamp, [](const T& x, Timestamp t) { return x.stamp < t; });
+  return it != items.end() && it->stamp == stamp ? &*it : nullptr;
+}
+
+QColor MarkColor(FeatureMark::State s) {
+  switch (s) {
+    case FeatureMark::State::kInlier: return QColor(60, 220, 90);
+    case FeatureMark::State::kMatched: return QColor(240, 200, 40);
+    case FeatureMark::State::kDetected: break;
+  }
+  return QColor(170, 170, 170);
+}
+
+void DrawFeatures(const FrameFeatures& f, QImage* image) {
+  QPainter p(image);
+  p.setRenderHint(QPainter::Antialiasing);
+  const double sx = f.width > 0 ? static_cast<double>(image->width()) / f.width : 1.0;
+  const double sy = f.height > 0 ? static_cast<double>(image->height()) / f.height : 1.0;
+  const double r = std::max(2.0, 3.0 * sx);
+  for (const FeatureMark& m : f.marks) {
+    const QColor c = MarkColor(m.state);
+    const QPointF at(static_cast<double>(m.u) * sx, static_cast<double>(m.v) * sy);
+    if (m.state != FeatureMark::State::kDetected && std::isfinite(m.ref_u) && std::isfinite(m.ref_v)) {
+      p.setPen(QPen(c, 1.0));
+      p.drawLine(at, QPointF(static_cast<double>(m.ref_u) * sx, static_cast<double>(m.ref_v) * sy));
+    }
+    p.setPen(QPen(c, m.state == FeatureMark::State::kInlier ? 1.6 : 1.0));
+    p.setBrush(Qt::NoBrush);
+    p.drawEllipse(at, r, r);
+  }
+}
+
+QString CaptionOf(const QString& name, const StepDiagnostics* d, const FrameFeatures* f) {
+  if (d == nullptr && f == nullptr) return name + QObject::tr(": no step at this frame");
+  QString s = name + ": ";
+  if (d != nullptr && d->features >= 0) s += QObject::tr("%1 features").arg(d->features);
+  if (d != nullptr && d->matches >= 0) s += QObject::tr(", %1 matches").arg(d->matches);
+  if (d != nullptr && d->inliers >= 0) s += QObject::tr(", %1 inliers").arg(d->inliers);
+  if (d != nullptr && d->ransac_iterations >= 0) s += QObject::tr(", %1 RANSAC it.").arg(d->ransac_iterations);
+  if (d != nullptr && std::isfinite(d->nis)) s += QObject::tr(", NIS %1").arg(d->nis, 0, 'f', 1);
+  if (d != nullptr && d->tracking_failed) s += QObject::tr(" — tracking failed (motion unknown)");
+  return s;
+}
+
+}  // namespace
 
 CameraPanel::CameraPanel(QWidget* parent) : QLabel(parent) {
   setAlignment(Qt::AlignCenter);
@@ -16,10 +74,21 @@ CameraPanel::CameraPanel(QWidget* parent) : QLabel(parent) {
 
 void CameraPanel::setLog(const SensorLog* log) {
   log_ = log;
+  run_ = nullptr;
+  frame_ = nullptr;
   shown_ = -1;
   shows_image_ = false;
+  shown_features_ = nullptr;
+  caption_.clear();
   setPixmap({});
   setText(log_ && log_->has_camera ? tr("camera: move the timeline") : tr("No camera in this log"));
+}
+
+void CameraPanel::setRun(const RunResult* run, const QString& name) {
+  if (run == run_ && name == run_name_) return;
+  run_ = run;
+  run_name_ = name;
+  redraw();
 }
 
 void CameraPanel::setCursor(Timestamp stamp) {
@@ -30,7 +99,16 @@ void CameraPanel::setCursor(Timestamp stamp) {
   while (i > 0 && frame == nullptr) frame = std::get_if<RgbdFrame>(&(*log_)[--i]);
   if (frame == nullptr || frame->stamp == shown_) return;
   shown_ = frame->stamp;
-  auto rgb = frame->Rgb();
+  frame_ = frame;
+  redraw();
+}
+
+void CameraPanel::redraw() {
+  shown_features_ = nullptr;
+  caption_.clear();
+  if (!log_ || shown_ < 0) return;
+  if (frame_ == nullptr) return;
+  auto rgb = frame_->Rgb();
   if (!rgb.ok() || (*rgb)->type != PixelType::kU8 || ((*rgb)->channels != 3 && (*rgb)->channels != 1)) {
     shows_image_ = false;
     setPixmap({});
@@ -40,7 +118,18 @@ void CameraPanel::setCursor(Timestamp stamp) {
   const Image& im = **rgb;
   const QImage view(im.data.data(), im.width, im.height, im.width * im.channels,
                     im.channels == 3 ? QImage::Format_RGB888 : QImage::Format_Grayscale8);
-  setPixmap(QPixmap::fromImage(view.scaled(size(), Qt::KeepAspectRatio, Qt::SmoothTransformation)));
+  QImage shown =
+      view.scaled(size(), Qt::KeepAspectRatio, Qt::SmoothTransformation).convertToFormat(QImage::Format_RGB32);
+  if (run_ != nullptr) {
+    shown_features_ = AtStamp(run_->features, shown_);
+    if (shown_features_ != nullptr) DrawFeatures(*shown_features_, &shown);
+    caption_ = CaptionOf(run_name_, AtStamp(run_->diagnostics, shown_), shown_features_);
+    QPainter p(&shown);
+    p.fillRect(QRect(0, shown.height() - 18, shown.width(), 18), QColor(0, 0, 0, 160));
+    p.setPen(Qt::white);
+    p.drawText(QRect(4, shown.height() - 18, shown.width() - 8, 18), Qt::AlignVCenter | Qt::AlignLeft, caption_);
+  }
+  setPixmap(QPixmap::fromImage(shown));
   shows_image_ = true;
 }
 

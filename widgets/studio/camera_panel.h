@@ -1,6 +1,10 @@
 #pragma once
 // CameraPanel: the colour image of the RGB-D frame nearest the timeline
-// cursor, or a placeholder when the log has no camera.
+// cursor, or a placeholder when the log has no camera. With a visual run set
+// (setRun), the frame's features are drawn over it, as that run saw them
+// (FrameFeatures kept per step): detected keypoints grey, descriptor matches
+// yellow with a line to where they were in the matched keyframe, RANSAC
+// inliers green; a caption gives the counts, or says the step failed.
 
 #include <QLabel>
 
@@ -9,6 +13,10 @@
 namespace locstudio {
 
 class SensorLog;
+class RgbdFrame;
+struct RunResult;
+struct FrameFeatures;
+struct StepDiagnostics;
 
 class CameraPanel : public QLabel {
   Q_OBJECT
@@ -17,14 +25,26 @@ class CameraPanel : public QLabel {
   explicit CameraPanel(QWidget* parent = nullptr);
   void setLog(const SensorLog* log);
   void setCursor(Timestamp stamp);
+  // The run whose features are overlaid (null: none). Not owned; the caller
+  // keeps it alive while set.
+  void setRun(const RunResult* run, const QString& name = {});
   bool showsImage() const { return shows_image_; }
   // The stamp of the RGB-D frame on display, -1 when none.
   Timestamp shownStamp() const { return shows_image_ ? shown_ : -1; }
+  // The overlay on display: its features (null when none) and caption.
+  const FrameFeatures* shownFeatures() const { return shown_features_; }
+  QString caption() const { return caption_; }
 
  private:
+  void redraw();
   const SensorLog* log_ = nullptr;
+  const RunResult* run_ = nullptr;
+  const RgbdFrame* frame_ = nullptr;  // in log_, on display
+  QString run_name_;
   Timestamp shown_ = -1;
   bool shows_image_ = false;
+  const FrameFeatures* shown_features_ = nullptr;
+  QString caption_;
 };
 
 }  // namespace locstudio

@@ -43,6 +43,7 @@ Expected<RunRecord> ExecuteRun(const RunRequest& request, const ProgressFn& prog
   RunOverrides overrides;
   overrides.map = request.map;
   overrides.gt_points = &request.gt_points;
+  overrides.keep_features = true;  // the camera dock draws them
   LS_ASSIGN_OR_RETURN(auto run, request.session->Run(request.spec, overrides, progress, cancel));
   if (cancel.cancelled()) return Cancelled("run cancelled");
 

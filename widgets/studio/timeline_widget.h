@@ -1,7 +1,16 @@
 #pragma once
 // TimelineWidget: a scrubber over the log's time with play/pause and a
 // speed choice. One cursor time (ns) that the map, camera and plots follow.
+// Under the slider, a health lane for one run: stretches where the run's
+// tracking failed (visual odometry lost: motion unknown) in red, where the
+// lost-track detector flagged it in orange, and the VO+IMU EKF's normalized
+// innovation squared as a line (scaled to the lane; the chi-square 95 %
+// bound of its dimension, when given, as a dashed line).
 
+#include <utility>
+#include <vector>
+
+#include <QString>
 #include <QWidget>
 
 #include "engine/core/time.h"
@@ -13,6 +22,38 @@ class QComboBox;
 class QTimer;
 
 namespace locstudio {
+
+struct StepDiagnostics;
+
+class HealthLane : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit HealthLane(QWidget* parent = nullptr);
+  void setRange(Timestamp start, Timestamp end);
+  void setCursor(Timestamp stamp);
+  // One run's per-step diagnostics (copied in the parts drawn); empty: none.
+  void setHealth(const std::vector<StepDiagnostics>& diagnostics, const QString& run_name, double nis_bound = 0.0);
+  using Span = std::pair<Timestamp, Timestamp>;
+  const std::vector<Span>& failureSpans() const { return failed_; }
+  const std::vector<Span>& lostSpans() const { return lost_; }
+  const std::vector<std::pair<Timestamp, double>>& nis() const { return nis_; }
+  QSize sizeHint() const override { return {200, 16}; }
+
+ protected:
+  void paintEvent(QPaintEvent* event) override;
+
+ private:
+  double XOf(Timestamp t) const;
+  Timestamp start_ = 0;
+  Timestamp end_ = 0;
+  Timestamp cursor_ = 0;
+  std::vector<Span> failed_;
+  std::vector<Span> lost_;
+  std::vector<std::pair<Timestamp, double>> nis_;
+  double nis_top_ = 1.0;
+  double nis_bound_ = 0.0;
+};
 
 class TimelineWidget : public QWidget {
   Q_OBJECT
@@ -26,6 +67,7 @@ class TimelineWidget : public QWidget {
   bool isPlaying() const;
   void setPlaying(bool on);
   void setSpeed(double factor);
+  HealthLane* healthLane() const { return lane_; }
 
  signals:
   void cursorChanged(long long stamp);
@@ -34,6 +76,7 @@ class TimelineWidget : public QWidget {
   void advance();
   void updateLabel();
   QSlider* slider_;
+  HealthLane* lane_;
   QLabel* label_;
   QToolButton* play_;
   QComboBox* speed_;
