@@ -153,6 +153,12 @@ std::string ToJson(const EvaluationResult& r, bool include_per_pair) {
     rpe["rotation_errors_deg"] = r.rpe.rotation_errors_deg;
   }
   j["rpe"] = std::move(rpe);
+  if (r.drift_10m_m.count > 0) {
+    j["drift_10m"] = {{"segments", r.drift_10m_m.count},
+                      {"mean_m", r.drift_10m_m.mean},
+                      {"rmse_m", r.drift_10m_m.rmse},
+                      {"max_m", r.drift_10m_m.max}};
+  }
   j["ate_table"] = TableJson(r.ate_table);
   j["rpe_table"] = TableJson(r.rpe_table);
 

@@ -137,6 +137,10 @@ Expected<EvaluationResult> Evaluate(const Trajectory& gt, const Trajectory& est,
   LS_ASSIGN_OR_RETURN(r.rpe, ComputeRpe(gt, est, config));
   r.ate_table = FromStats(r.ate.translation_m);
   r.rpe_table = FromStats(r.rpe.translation_m);
+  EvaluationConfig per_10m = config;
+  per_10m.rpe_delta = 10.0;
+  per_10m.rpe_delta_unit = "m";
+  if (auto drift = ComputeRpe(gt, est, per_10m); drift.ok()) r.drift_10m_m = drift->translation_m;
   if (gt_points != nullptr && !gt_points->empty()) {
     LS_ASSIGN_OR_RETURN(GtPointsResult points, ComputeGtPointErrors(*gt_points, est, config));
     r.gt_points = std::move(points);

@@ -119,6 +119,10 @@ struct EvaluationResult {
   ErrorTable rpe_table;  // of the RPE translation errors
   ErrorTable ate_table;  // of the ATE translation errors
   std::optional<GtPointsResult> gt_points;
+  // Drift per 10 m: the RPE translation errors over every 10 m of travelled
+  // path (rpe_delta_unit m), whatever rpe_delta says; count 0 when the run
+  // covers less than 10 m.
+  ErrorStats drift_10m_m;
 };
 
 Expected<EvaluationResult> Evaluate(const Trajectory& gt, const Trajectory& est, const EvaluationConfig& config,

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -22,6 +23,9 @@ std::vector<Metric> MetricsOf(const PipelineRun& run) {
     m.push_back({"ate_max_m", "ATE max", "m", e.ate.translation_m.max, true, true});
     m.push_back({"ate_rot_rmse_deg", "ATE rotation RMSE", "deg", e.ate.rotation_deg.rmse, true, true});
     m.push_back({"rpe_rmse_m", "RPE RMSE", "m", e.rpe.translation_m.rmse, true, true});
+    if (e.drift_10m_m.count > 0) {
+      m.push_back({"drift_10m_mean_m", "drift per 10 m", "m", e.drift_10m_m.mean, true, true});
+    }
     if (e.gt_points && e.gt_points->matched > 0) {
       m.push_back({"gt_rmse_x_m", "GT-point RMSE x", "m", e.gt_points->rmse_x_m, true, true});
       m.push_back({"gt_rmse_y_m", "GT-point RMSE y", "m", e.gt_points->rmse_y_m, true, true});
@@ -35,7 +39,53 @@ std::vector<Metric> MetricsOf(const PipelineRun& run) {
   m.push_back({"cpu_s", "CPU", "s", t.cpu_s, true, false});
   m.push_back({"real_time_factor", "real-time factor", "x", t.real_time_factor, false, false});
   m.push_back({"poses", "poses", "", static_cast<double>(run.run.trajectory.size()), false, false});
+  if (const auto v = VisualHealthOf(run.run.diagnostics)) {
+    m.push_back({"tracking_failed_pct", "tracking failed", "%", v->failed_pct, true, true});
+    m.push_back({"tracking_failed_longest_s", "longest tracking failure", "s", v->longest_failure_s, true, true});
+    m.push_back({"inliers_median", "RANSAC inliers (median)", "", v->inliers_median, false, false});
+    if (v->nis_updates > 0) m.push_back({"nis_mean", "NIS mean", "", v->nis_mean, true, false});
+  }
   return m;
+}
+
+std::optional<VisualHealth> VisualHealthOf(const std::vector<StepDiagnostics>& steps) {
+  VisualHealth v;
+  std::vector<double> features, matches, inliers, iterations;
+  double nis_sum = 0.0;
+  Timestamp failed_since = -1;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const StepDiagnostics& d = steps[i];
+    if (d.features < 0 && !std::isfinite(d.nis)) continue;
+    ++v.steps;
+    if (d.features >= 0) features.push_back(d.features);
+    if (d.matches >= 0) matches.push_back(d.matches);
+    if (d.inliers >= 0) inliers.push_back(d.inliers);
+    if (d.ransac_iterations >= 0) iterations.push_back(d.ransac_iterations);
+    if (std::isfinite(d.nis)) nis_sum += d.nis, ++v.nis_updates;
+    if (d.tracking_failed) {
+      ++v.failed;
+      if (failed_since < 0) failed_since = d.stamp, ++v.failure_stretches;
+    }
+    // A stretch lasts until the next step that tracks (or the last step).
+    const bool ends = failed_since >= 0 && (!d.tracking_failed || i + 1 == steps.size());
+    if (ends) {
+      v.longest_failure_s = std::max(v.longest_failure_s, StampToSeconds(d.stamp - failed_since));
+      failed_since = -1;
+    }
+  }
+  if (v.steps == 0) return std::nullopt;
+  auto median = [](std::vector<double> x) {
+    if (x.empty()) return std::nan("");
+    std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(x.size() / 2), x.end());
+    return x[x.size() / 2];
+  };
+  v.failed_pct = 100.0 * static_cast<double>(v.failed) / static_cast<double>(v.steps);
+  v.features_median = median(features);
+  v.matches_median = median(matches);
+  v.inliers_median = median(inliers);
+  v.ransac_iterations_median = median(iterations);
+  v.nis_mean = v.nis_updates > 0 ? nis_sum / static_cast<double>(v.nis_updates) : std::nan("");
+  return v;
 }
 
 std::string MetricsCsv(const std::vector<const PipelineRun*>& runs) {

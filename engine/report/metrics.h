@@ -3,6 +3,7 @@
 // metrics for metrics.json, the summary tables and the comparison with an
 // older report.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,9 +21,24 @@ struct Metric {
   bool accuracy = true;  // false: timing (noisy; never a regression)
 };
 
-// ATE rmse/mean/max, RPE rmse, ATE rotation rmse, GT-point RMSE x/y/yaw/xy
-// (when there are points), update median/p95, CPU s, real-time factor, poses.
+// ATE rmse/mean/max, RPE rmse, drift per 10 m, ATE rotation rmse, GT-point
+// RMSE x/y/yaw/xy (when there are points), update median/p95, CPU s,
+// real-time factor, poses; for visual runs the tracking health below.
 std::vector<Metric> MetricsOf(const PipelineRun& run);
+
+// The tracking health of a visual run (visual odometry, the VO+IMU EKF)
+// from its per-frame diagnostics; nullopt for a run without them.
+struct VisualHealth {
+  std::size_t steps = 0;              // frames with visual diagnostics
+  std::size_t failed = 0;             // frames whose motion is unknown
+  std::size_t failure_stretches = 0;  // runs of consecutive failed frames
+  double failed_pct = 0.0;
+  double longest_failure_s = 0.0;  // from a stretch's first failed frame to the next tracked one
+  double features_median = 0.0, matches_median = 0.0, inliers_median = 0.0, ransac_iterations_median = 0.0;
+  std::size_t nis_updates = 0;
+  double nis_mean = 0.0;
+};
+std::optional<VisualHealth> VisualHealthOf(const std::vector<StepDiagnostics>& steps);
 
 // metrics.csv: "pipeline," + ToCsvTable's columns, one row per metric of
 // each evaluated run (null runs and runs without evaluation are skipped);

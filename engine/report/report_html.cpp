@@ -2,6 +2,7 @@
 
 #include "engine/report/report_html.h"
 
+#include "engine/report/metrics.h"
 #include "engine/report/report_plots.h"
 
 #include <cmath>
@@ -165,6 +166,34 @@ void TimingTable(std::ostringstream& out, const HtmlReport& r) {
          "replay.</p>\n";
 }
 
+// The tracking health of the visual runs (none: no table).
+void VisualHealthTable(std::ostringstream& out, const HtmlReport& r) {
+  bool header = false;
+  for (const auto* run : r.runs) {
+    if (run == nullptr) continue;
+    const auto v = VisualHealthOf(run->run.diagnostics);
+    if (!v) continue;
+    if (!header) {
+      out << "<table><tr><th class=l>pipeline</th><th>frames</th><th>tracking failed</th><th>failure stretches</th>"
+             "<th>longest [s]</th><th>features</th><th>matches</th><th>inliers</th><th>RANSAC iterations</th>"
+             "<th>NIS mean</th></tr>\n";
+      header = true;
+    }
+    out << "<tr><td class=l>" << HtmlEscape(run->spec.name) << "</td><td>" << v->steps << "</td><td>" << v->failed
+        << " (" << Fixed(v->failed_pct, 1) << " %)</td><td>" << v->failure_stretches << "</td><td>"
+        << Fixed(v->longest_failure_s, 2) << "</td><td>" << Num(v->features_median) << "</td><td>"
+        << Num(v->matches_median) << "</td><td>" << Num(v->inliers_median) << "</td><td>"
+        << Num(v->ransac_iterations_median) << "</td><td>" << (v->nis_updates > 0 ? Fixed(v->nis_mean, 2) : "")
+        << "</td></tr>\n";
+  }
+  if (header) {
+    out << "</table>\n<p class=note>Visual runs, per camera frame: medians of the keypoints with depth, their "
+           "matches against the local map, the RANSAC PnP inliers and iterations (Eq. 9 of the RGB-TOF paper); a "
+           "failed frame's motion is unknown (not zero). NIS: the EKF's normalized innovation squared of its VO "
+           "updates.</p>\n";
+  }
+}
+
 void ComparisonTable(std::ostringstream& out, const HtmlReport& r) {
   const Comparison& c = *r.comparison;
   out << "<p class=note>Against the report in <code>" << HtmlEscape(c.old_dir)
@@ -270,6 +299,7 @@ std::string BuildIndexHtml(const HtmlReport& r) {
   out << "</section>\n<section id=timing><h2>Timing</h2>\n";
   TimingTable(out, r);
   out << "</section>\n<section id=health><h2>Health</h2>\n";
+  VisualHealthTable(out, r);
   Figures(out, r, "health");
   out << "</section>\n";
   if (r.comparison != nullptr) {

@@ -159,6 +159,10 @@ std::vector<NamedPlot> BuildReportPlots(const Session& session, const std::vecto
             [](const StepDiagnostics& d) { return d.spread_m; });
   AddHealth(out, runs, start, "health_scan_match", "Scan-match score", "score", "",
             [](const StepDiagnostics& d) { return d.scan_match_score; });
+  AddHealth(out, runs, start, "health_inliers", "RANSAC PnP inliers per frame (visual odometry)", "inliers", "",
+            [](const StepDiagnostics& d) { return d.inliers >= 0 ? d.inliers : StepDiagnostics::kNaN; });
+  AddHealth(out, runs, start, "health_nis", "Normalized innovation squared of the EKF's VO updates", "NIS", "",
+            [](const StepDiagnostics& d) { return d.nis; });
   AddHealth(out, runs, start, "health_update_time", "Update time per scan", "update time", "ms",
             [](const StepDiagnostics& d) { return d.update_time_ms; });
   return out;

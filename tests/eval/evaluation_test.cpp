@@ -203,3 +203,36 @@ TEST(AteTest, OfPosesWithTheSameStampTheLastCounts) {
 
 }  // namespace
 }  // namespace locstudio
+
+namespace locstudio {
+namespace {
+
+// 30 m straight at 1 m/s, the estimate 1 % long: every 10 m of path its
+// endpoint is 0.1 m ahead, whatever rpe_delta is set to.
+TEST(DriftTest, DriftPer10MetresOfPath) {
+  Trajectory gt, est;
+  for (int i = 0; i <= 300; ++i) {
+    const double x = 0.1 * i;
+    gt.Add(SecondsToStamp(0.1 * i), YawPose(0, x, 0, 0));
+    est.Add(SecondsToStamp(0.1 * i), YawPose(0, 1.01 * x, 0, 0));
+  }
+  EvaluationConfig config;
+  config.align = "none";
+  auto r = Evaluate(gt, est, config);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_GT(r->drift_10m_m.count, 150u);
+  EXPECT_NEAR(r->drift_10m_m.mean, 0.1, 0.002);
+  EXPECT_NEAR(r->drift_10m_m.max, 0.1, 0.002);
+  // Shorter than 10 m: no drift figure.
+  Trajectory short_gt, short_est;
+  for (int i = 0; i <= 50; ++i) {
+    short_gt.Add(SecondsToStamp(0.1 * i), YawPose(0, 0.1 * i, 0, 0));
+    short_est.Add(SecondsToStamp(0.1 * i), YawPose(0, 0.1 * i, 0, 0));
+  }
+  auto s = Evaluate(short_gt, short_est, config);
+  ASSERT_TRUE(s.ok());
+  EXPECT_EQ(s->drift_10m_m.count, 0u);
+}
+
+}  // namespace
+}  // namespace locstudio

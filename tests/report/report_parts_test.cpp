@@ -100,6 +100,13 @@ TEST(RunStoreTest, DiagnosticsCsvReadsBack) {
   b.stamp = SecondsToStamp(1.6);
   b.scan_match_score = 0.75;
   b.degenerate = true;
+  b.features = 310;
+  b.matches = 140;
+  b.inliers = 97;
+  b.ransac_iterations = 23;
+  b.nis = 11.5;
+  b.tracking_failed = true;
+  b.map_agreement = 0.5;
   auto back = ParseDiagnosticsCsv(DiagnosticsCsv({a, b}), "d.csv");
   ASSERT_TRUE(back.ok()) << back.status().ToString();
   ASSERT_EQ(back->size(), 2u);
@@ -115,9 +122,59 @@ TEST(RunStoreTest, DiagnosticsCsvReadsBack) {
   EXPECT_TRUE(std::isnan((*back)[1].ess));
   EXPECT_DOUBLE_EQ((*back)[1].scan_match_score, 0.75);
   EXPECT_TRUE((*back)[1].degenerate);
+  EXPECT_EQ((*back)[0].features, -1);
+  EXPECT_TRUE(std::isnan((*back)[0].nis));
+  EXPECT_FALSE((*back)[0].tracking_failed);
+  EXPECT_EQ((*back)[1].features, 310);
+  EXPECT_EQ((*back)[1].matches, 140);
+  EXPECT_EQ((*back)[1].inliers, 97);
+  EXPECT_EQ((*back)[1].ransac_iterations, 23);
+  EXPECT_DOUBLE_EQ((*back)[1].nis, 11.5);
+  EXPECT_TRUE((*back)[1].tracking_failed);
+  EXPECT_DOUBLE_EQ((*back)[1].map_agreement, 0.5);
+  // A file of the 15-column layout (before the visual columns) still reads.
+  const std::string old = "h\n1.5,1,2.25,500,321.5,,5.7,,,,1,0,0.25,1,2000\n";
+  auto older = ParseDiagnosticsCsv(old, "old.csv");
+  ASSERT_TRUE(older.ok()) << older.status().ToString();
+  EXPECT_EQ((*older)[0].weighed, 2000);
+  EXPECT_DOUBLE_EQ((*older)[0].map_agreement, 0.25);
+  EXPECT_EQ((*older)[0].features, -1);
   auto bad = ParseDiagnosticsCsv("header\n1.0,1,2\n", "d.csv");
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("d.csv:2"), std::string::npos);
+}
+
+// Frames at 10 Hz: tracked, two failed, tracked, three failed (the last
+// stretch ends with the log), with NIS on the tracked ones.
+TEST(VisualHealthTest, CountsFailuresStretchesAndMedians) {
+  std::vector<StepDiagnostics> steps;
+  const bool failed[] = {false, true, true, false, false, true, true, true};
+  for (int i = 0; i < 8; ++i) {
+    StepDiagnostics d;
+    d.stamp = SecondsToStamp(0.1 * i);
+    d.features = 100 + i;
+    d.matches = 50;
+    d.inliers = failed[i] ? 3 : 40 + i;
+    d.ransac_iterations = 10;
+    d.tracking_failed = failed[i];
+    if (!failed[i]) d.nis = 2.0 * i;
+    steps.push_back(d);
+  }
+  StepDiagnostics scan;  // a LiDAR step without visual diagnostics
+  scan.stamp = SecondsToStamp(0.05);
+  steps.insert(steps.begin() + 1, scan);
+  const auto v = VisualHealthOf(steps);
+  ASSERT_TRUE(v.has_value());
+  EXPECT_EQ(v->steps, 8u);
+  EXPECT_EQ(v->failed, 5u);
+  EXPECT_EQ(v->failure_stretches, 2u);
+  EXPECT_DOUBLE_EQ(v->failed_pct, 62.5);
+  EXPECT_NEAR(v->longest_failure_s, 0.2, 1e-9);  // 0.1 -> 0.3 and 0.5 -> 0.7 (the last frame)
+  EXPECT_DOUBLE_EQ(v->features_median, 104.0);
+  EXPECT_DOUBLE_EQ(v->inliers_median, 3.0);  // the upper middle of 3 3 3 3 3 40 43 44
+  EXPECT_EQ(v->nis_updates, 3u);
+  EXPECT_DOUBLE_EQ(v->nis_mean, (0.0 + 6.0 + 8.0) / 3.0);
+  EXPECT_FALSE(VisualHealthOf({scan}).has_value());
 }
 
 TEST(PlotsTest, RendersPngOfEveryKindWithoutADisplay) {

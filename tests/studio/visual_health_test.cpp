@@ -147,8 +147,8 @@ TEST(VisualHealthTest, HealthLanePaintsTrackingFailuresAndNis) {
     return n;
   };
   const int w = image.width();  // the timeline's layout decides it
-  EXPECT_GE(red_rows(w / 2), image.height() - 4) << w << "x" << image.height() << " "
-                                                 << image.pixelColor(w / 2, 2).name().toStdString();
+  EXPECT_GE(red_rows(w / 2), image.height() - 4)
+      << w << "x" << image.height() << " " << image.pixelColor(w / 2, 2).name().toStdString();
   EXPECT_EQ(red_rows(w / 8), 0);
   EXPECT_EQ(red_rows(w * 7 / 8), 0);
 }
