@@ -35,3 +35,4 @@ locstudio_add_benchmark(lsmap SOURCES lsmap_bench.cpp ${PROJECT_SOURCE_DIR}/test
                         DEPS locstudio::maps)
 locstudio_add_benchmark(octomap SOURCES octomap_bench.cpp DEPS locstudio::mapping locstudio::sim locstudio::io)
 target_compile_definitions(bench_octomap PRIVATE LOCSTUDIO_OCTOMAP_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+locstudio_add_benchmark(vio_ekf SOURCES bench_vio_ekf.cpp DEPS locstudio::fusion)

@@ -1,0 +1,5 @@
+locstudio_add_library(fusion
+  SOURCES
+    vio_ekf.cpp
+    vio_ekf_config.cpp
+  DEPS locstudio::core Eigen3::Eigen)

@@ -1,0 +1,5 @@
+locstudio_add_test(fusion
+  SOURCES
+    vio_ekf_test.cpp
+    vio_ekf_localizer_test.cpp
+  DEPS locstudio::fusion locstudio::pipeline)

@@ -1,0 +1,188 @@
+// VioEkfLocalizer around a stand-in visual odometry: the filter bridges a
+// stretch where the VO loses track (the RGB-TOF paper's fast-motion and
+// white-wall case) with the gyro, and the entry exposes both sections.
+
+#include "engine/pipeline/vio_ekf_localizer.h"
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "engine/core/config_io.h"
+#include "engine/core/rng.h"
+
+namespace locstudio {
+namespace {
+
+// Circle of radius 2 m at 0.5 m/s, counter-clockwise, starting at the origin
+// heading +x.
+constexpr double kRadius = 2.0, kSpeed = 0.5, kOmega = kSpeed / kRadius;
+Pose2 Truth(double t) {
+  const double a = kOmega * t;
+  return {kRadius * std::sin(a), kRadius * (1.0 - std::cos(a)), a};
+}
+
+// A VO that reports the true pose plus Gaussian noise, and loses track
+// (tracking_failed, holding its last pose) inside [fail_from_s, fail_to_s).
+class NoisyTruthVo : public Localizer {
+ public:
+  NoisyTruthVo(double fail_from_s, double fail_to_s, double sigma_m, double sigma_rad, std::uint64_t seed)
+      : from_(fail_from_s), to_(fail_to_s), sigma_m_(sigma_m), sigma_rad_(sigma_rad), rng_(seed) {}
+  std::string Name() const override { return "noisy_truth_vo"; }
+  Status Reset(const InitialPose& initial) override {
+    estimate_ = PoseEstimate{0, initial.T_map_base, initial.covariance, std::nullopt};
+    return Status::Ok();
+  }
+  void Process(const SensorEvent& event) override {
+    const auto* frame = std::get_if<RgbdFrame>(&event);
+    if (frame == nullptr) return;
+    const double t = StampToSeconds(frame->stamp);
+    diagnostics_ = StepDiagnostics{};
+    diagnostics_.stamp = frame->stamp;
+    diagnostics_.tracking_failed = t >= from_ && t < to_;
+    diagnostics_.features = diagnostics_.tracking_failed ? 12 : 300;
+    diagnostics_.inliers = diagnostics_.tracking_failed ? 0 : 120;
+    if (diagnostics_.tracking_failed) return;  // holds the last pose
+    const Pose2 p = Truth(t);
+    estimate_->stamp = frame->stamp;
+    estimate_->T_map_base = Pose2(p.x() + rng_.Gaussian(0, sigma_m_), p.y() + rng_.Gaussian(0, sigma_m_),
+                                  p.yaw() + rng_.Gaussian(0, sigma_rad_));
+  }
+  std::optional<PoseEstimate> Estimate() const override { return estimate_; }
+  StepDiagnostics Diagnostics() const override { return diagnostics_; }
+  SensorKind StepKind() const override { return SensorKind::kRgbd; }
+
+ private:
+  double from_, to_, sigma_m_, sigma_rad_;
+  Rng rng_;
+  std::optional<PoseEstimate> estimate_;
+  StepDiagnostics diagnostics_;
+};
+
+TEST(VioEkfLocalizerTest, KeepsPredictingWithTheGyroWhileTheVoHasLostTrack) {
+  VioEkfConfig config;
+  config.two_d_mode = true;
+  config.vo_position_sigma_m = 0.005;
+  config.vo_orientation_sigma_rad = 0.002;
+  config.vo_velocity_sigma_mps = 0.08;
+  config.vo_acceleration_sigma_mps2 = 1.2;
+  config.imu_gyro_sigma_rps = 0.005;
+  config.q_linear_velocity = 0.005;  // a smooth robot
+  config.q_linear_acceleration = 0.001;
+  constexpr double kFailFrom = 8.0, kFailTo = 12.0, kEnd = 20.0;
+  VioEkfLocalizer loc(config, std::make_unique<NoisyTruthVo>(kFailFrom, kFailTo, 0.005, 0.002, 3));
+  ASSERT_TRUE(loc.Reset(InitialPose::At(Truth(0.0), Timestamp{0})).ok());
+  EXPECT_EQ(loc.StepKind(), SensorKind::kRgbd);
+
+  Rng rng(11);
+  double ekf_sq = 0.0, hold_sq = 0.0, ekf_end_of_window = 0.0, hold_end_of_window = 0.0;
+  int frames = 0;
+  for (int i = 1; i <= static_cast<int>(kEnd * 100); ++i) {  // 100 Hz IMU, every 10th a 10 Hz camera frame
+    const double t = i * 0.01;
+    Imu imu;
+    imu.stamp = SecondsToStamp(t);
+    imu.gyro_rps = Eigen::Vector3d(rng.Gaussian(0, 0.005), rng.Gaussian(0, 0.005), kOmega + rng.Gaussian(0, 0.005));
+    imu.accel_mps2 = Eigen::Vector3d(0, kSpeed * kOmega, 9.80665);
+    loc.Process(imu);
+    if (i % 10 != 0) continue;
+    RgbdFrame frame;
+    frame.stamp = SecondsToStamp(t);
+    loc.Process(frame);
+    const StepDiagnostics d = loc.Diagnostics();
+    const bool failed = t >= kFailFrom && t < kFailTo;
+    ASSERT_EQ(d.tracking_failed, failed) << t;
+    EXPECT_EQ(d.features, failed ? 12 : 300);
+    if (failed) {
+      EXPECT_FALSE(d.updated) << t;
+      EXPECT_TRUE(std::isnan(d.nis)) << t;
+    } else {
+      EXPECT_TRUE(d.updated) << t;
+      EXPECT_TRUE(std::isfinite(d.nis)) << t;
+    }
+    const auto e = loc.Estimate();
+    ASSERT_TRUE(e && e->T_map_base_3d);
+    EXPECT_EQ(e->T_map_base_3d->translation().z(), 0.0);
+    const Eigen::Vector2d truth = Truth(t).translation();
+    const double ekf_err = (e->T_map_base.translation() - truth).norm();
+    const double hold_err = (loc.inner().Estimate()->T_map_base.translation() - truth).norm();
+    ekf_sq += ekf_err * ekf_err;
+    hold_sq += hold_err * hold_err;
+    if (std::abs(t - (kFailTo - 0.1)) < 1e-6) {
+      ekf_end_of_window = ekf_err;
+      hold_end_of_window = hold_err;
+    }
+    ++frames;
+  }
+  const double ekf_rms = std::sqrt(ekf_sq / frames), hold_rms = std::sqrt(hold_sq / frames);
+  RecordProperty("ekf_rms_m", std::to_string(ekf_rms));
+  RecordProperty("hold_rms_m", std::to_string(hold_rms));
+  std::printf("position RMS over the run: EKF %.3f m, VO holding its last pose %.3f m; at the end of the 4 s "
+              "window: EKF %.3f m, holding %.3f m\n",
+              ekf_rms, hold_rms, ekf_end_of_window, hold_end_of_window);
+  EXPECT_GT(hold_end_of_window, 1.8);  // the chord of the 1 rad turned in the window: 1.92 m
+  EXPECT_LT(ekf_rms, 0.25 * hold_rms);
+  EXPECT_LT(ekf_end_of_window, 0.2 * hold_end_of_window);
+}
+
+// A stand-in VO factory with one setting in section "vo".
+struct StubVoConfig {
+  double sigma_m = 0.01;
+  static const FieldTable<StubVoConfig>& Fields() {
+    static const auto table = FieldTable<StubVoConfig>().Double("sigma", &StubVoConfig::sigma_m, "m", 0, 1, "noise");
+    return table;
+  }
+  Status Validate() const { return Status::Ok(); }
+};
+class StubVoFactory : public LocalizerFactory {
+ public:
+  explicit StubVoFactory(double* created_sigma) : created_sigma_(created_sigma) {}
+  std::vector<ConfigView> Parameters() override { return {Bind("vo", config_)}; }
+  Expected<std::unique_ptr<Localizer>> Create(std::shared_ptr<const OccupancyGrid>, std::uint64_t seed) override {
+    *created_sigma_ = config_.sigma_m;
+    return std::unique_ptr<Localizer>(std::make_unique<NoisyTruthVo>(1e9, 1e9, config_.sigma_m, 0.0, seed));
+  }
+
+ private:
+  StubVoConfig config_;
+  double* created_sigma_;
+};
+
+TEST(VioEkfEntryTest, ExposesItsSectionAndTheVoSectionAndWrapsTheVo) {
+  double created_sigma = -1.0;
+  const LocalizerEntry entry = VioEkfEntry([&] { return std::make_unique<StubVoFactory>(&created_sigma); });
+  EXPECT_EQ(entry.name, "vio_ekf");
+  EXPECT_FALSE(entry.needs_map);
+  EXPECT_TRUE(entry.needs_camera);
+  auto factory = entry.make_factory();
+  std::vector<ConfigView> params = factory->Parameters();
+  ASSERT_EQ(params.size(), 2u);
+  EXPECT_EQ(params[0].section(), "vio_ekf");
+  EXPECT_EQ(params[1].section(), "vo");
+  ASSERT_TRUE(ApplyOverride("vo.sigma=0.03", params).ok());
+  ASSERT_TRUE(ApplyOverride("vio_ekf.two_d_mode=true", params).ok());
+  auto loc = factory->Create(nullptr, 5);
+  ASSERT_TRUE(loc.ok()) << loc.status().ToString();
+  EXPECT_EQ((*loc)->Name(), "vio_ekf");
+  EXPECT_DOUBLE_EQ(created_sigma, 0.03);
+  EXPECT_TRUE(dynamic_cast<VioEkfLocalizer&>(**loc).filter().two_d_mode());
+
+  params = factory->Parameters();
+  ASSERT_TRUE(ApplyOverride("vio_ekf.vo_mask=1 1 1", params).ok());  // a string field takes any text ...
+  auto bad = factory->Create(nullptr, 5);
+  ASSERT_FALSE(bad.ok());  // ... and Create names what is wrong with it
+  EXPECT_NE(bad.status().message().find("vio_ekf.vo_mask"), std::string::npos) << bad.status().message();
+  EXPECT_FALSE(factory->Validate().ok());
+}
+
+TEST(VioEkfLocalizerTest, ImuRotationComesFromTheLogsExtrinsicsOrIsIdentity) {
+  SensorLogInfo info;
+  EXPECT_TRUE(ImuRotationOf(info).isIdentity());
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()));
+  info.extrinsics.push_back({"imu", Pose3(q, Eigen::Vector3d(0.1, 0, 0.3))});
+  EXPECT_LT((ImuRotationOf(info) - q.toRotationMatrix()).norm(), 1e-12);
+}
+
+}  // namespace
+}  // namespace locstudio
