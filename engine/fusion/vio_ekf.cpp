@@ -197,9 +197,9 @@ Eigen::Vector3d RpyOf(const Eigen::Matrix3d& R) {
 
 State ProcessNoiseOf(const VioEkfConfig& c) {
   State q;
-  q << c.q_position, c.q_position, c.q_position, c.q_orientation, c.q_orientation, c.q_orientation,
-      c.q_linear_velocity, c.q_linear_velocity, c.q_linear_velocity, c.q_angular_velocity, c.q_angular_velocity,
-      c.q_angular_velocity, c.q_linear_acceleration, c.q_linear_acceleration, c.q_linear_acceleration;
+  q << c.q_position, c.q_position, c.q_position, c.q_orientation, c.q_orientation, c.q_orientation, c.q_linear_velocity,
+      c.q_linear_velocity, c.q_linear_velocity, c.q_angular_velocity, c.q_angular_velocity, c.q_angular_velocity,
+      c.q_linear_acceleration, c.q_linear_acceleration, c.q_linear_acceleration;
   return q;
 }
 
@@ -213,8 +213,8 @@ Covariance DiagonalOf(double s0, double s1, double s2, double s3, double s4) {
 }  // namespace
 
 Covariance VoCovarianceOf(const VioEkfConfig& c) {
-  return DiagonalOf(c.vo_position_sigma_m, c.vo_orientation_sigma_rad, c.vo_velocity_sigma_mps,
-                    c.imu_gyro_sigma_rps, c.vo_acceleration_sigma_mps2);
+  return DiagonalOf(c.vo_position_sigma_m, c.vo_orientation_sigma_rad, c.vo_velocity_sigma_mps, c.imu_gyro_sigma_rps,
+                    c.vo_acceleration_sigma_mps2);
 }
 
 Covariance ImuCovarianceOf(const VioEkfConfig& c) {

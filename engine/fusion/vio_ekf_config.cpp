@@ -19,7 +19,8 @@ Expected<StateMask> ParseStateMask(const std::string& text, const std::string& w
     ++n;
   }
   if (n != kEkfStateSize) {
-    return InvalidArgument(what + ": " + std::to_string(n) + " entries, expected 15 digits 0/1 (x y z roll pitch "
+    return InvalidArgument(what + ": " + std::to_string(n) +
+                           " entries, expected 15 digits 0/1 (x y z roll pitch "
                            "yaw vx vy vz vroll vpitch vyaw ax ay az)");
   }
   return mask;
@@ -30,10 +31,8 @@ const FieldTable<VioEkfConfig>& VioEkfConfig::Fields() {
   static const auto table =
       FieldTable<C>()
           .Double("q_position", &C::q_position, "m^2/s", 0, 1e6, "process noise density of x, y, z")
-          .Double("q_orientation", &C::q_orientation, "rad^2/s", 0, 1e6,
-                  "process noise density of roll, pitch, yaw")
-          .Double("q_linear_velocity", &C::q_linear_velocity, "m^2/s^3", 0, 1e6,
-                  "process noise density of vx, vy, vz")
+          .Double("q_orientation", &C::q_orientation, "rad^2/s", 0, 1e6, "process noise density of roll, pitch, yaw")
+          .Double("q_linear_velocity", &C::q_linear_velocity, "m^2/s^3", 0, 1e6, "process noise density of vx, vy, vz")
           .Double("q_angular_velocity", &C::q_angular_velocity, "rad^2/s^3", 0, 1e6,
                   "process noise density of the angular rates")
           .Double("q_linear_acceleration", &C::q_linear_acceleration, "m^2/s^5", 0, 1e6,

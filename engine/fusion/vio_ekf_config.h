@@ -36,11 +36,11 @@ Expected<StateMask> ParseStateMask(const std::string& text, const std::string& w
 
 struct VioEkfConfig {
   // Process noise spectral densities (Q = diag(q) * dt, per second).
-  double q_position = 0.01;              // m^2/s
-  double q_orientation = 0.01;           // rad^2/s
-  double q_linear_velocity = 0.05;       // (m/s)^2/s
-  double q_angular_velocity = 0.05;      // (rad/s)^2/s
-  double q_linear_acceleration = 0.25;   // (m/s^2)^2/s
+  double q_position = 0.01;             // m^2/s
+  double q_orientation = 0.01;          // rad^2/s
+  double q_linear_velocity = 0.05;      // (m/s)^2/s
+  double q_angular_velocity = 0.05;     // (rad/s)^2/s
+  double q_linear_acceleration = 0.25;  // (m/s^2)^2/s
   // Measurement sigmas (R diagonal).
   double vo_position_sigma_m = 0.02;
   double vo_orientation_sigma_rad = 0.01;
@@ -50,7 +50,7 @@ struct VioEkfConfig {
   double imu_accel_sigma_mps2 = 0.2;  // only used when imu_mask selects ax ay az
   // Initial covariance (square of these) of the states InitialPose does not
   // give; x, y, yaw come from InitialPose::covariance.
-  double initial_position_sigma_m = 0.1;  // z (and x, y on a global start)
+  double initial_position_sigma_m = 0.1;        // z (and x, y on a global start)
   double initial_orientation_sigma_rad = 0.05;  // roll, pitch (and yaw on a global start)
   double initial_velocity_sigma_mps = 0.5;
   double initial_angular_velocity_sigma_rps = 0.5;

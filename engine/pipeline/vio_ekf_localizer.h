@@ -18,7 +18,12 @@
 //      - acceleration: the change of that body-frame velocity over the
 //        frame interval — only when the previous velocity exists (three
 //        tracked frames in a row).
-//    Components not available are left out of the mask. When the VO fails
+//    Components not available are left out of the mask. The velocity and
+//    acceleration errors are correlated with the pose errors and from one
+//    frame to the next, which the filter does not model (nor does
+//    robot_localization, the paper's EKF): set vo_velocity_sigma and
+//    vo_acceleration_sigma from the VO's frame-to-frame precision, or mask
+//    them out. When the VO fails
 //    there is no VO update: the filter keeps predicting, corrected by the
 //    gyro (the paper's point: fast motion and white walls).
 //  * Imu: predict to the IMU stamp, then update with the gyro rates rotated

@@ -12,6 +12,7 @@
 
 #include "engine/core/config_io.h"
 #include "engine/core/rng.h"
+#include "engine/pipeline/runner.h"
 
 namespace locstudio {
 namespace {
@@ -61,7 +62,7 @@ class NoisyTruthVo : public Localizer {
   StepDiagnostics diagnostics_;
 };
 
-TEST(VioEkfLocalizerTest, KeepsPredictingWithTheGyroWhileTheVoHasLostTrack) {
+VioEkfConfig CircleConfig() {
   VioEkfConfig config;
   config.two_d_mode = true;
   config.vo_position_sigma_m = 0.005;
@@ -71,25 +72,42 @@ TEST(VioEkfLocalizerTest, KeepsPredictingWithTheGyroWhileTheVoHasLostTrack) {
   config.imu_gyro_sigma_rps = 0.005;
   config.q_linear_velocity = 0.005;  // a smooth robot
   config.q_linear_acceleration = 0.001;
-  constexpr double kFailFrom = 8.0, kFailTo = 12.0, kEnd = 20.0;
-  VioEkfLocalizer loc(config, std::make_unique<NoisyTruthVo>(kFailFrom, kFailTo, 0.005, 0.002, 3));
-  ASSERT_TRUE(loc.Reset(InitialPose::At(Truth(0.0), Timestamp{0})).ok());
-  EXPECT_EQ(loc.StepKind(), SensorKind::kRgbd);
+  return config;
+}
 
+// 100 Hz gyro (sigma 0.005 rad/s) and accelerometer samples along the
+// circle, every 10th followed by a 10 Hz camera frame.
+std::vector<SensorEvent> CircleEvents(double end_s) {
   Rng rng(11);
-  double ekf_sq = 0.0, hold_sq = 0.0, ekf_end_of_window = 0.0, hold_end_of_window = 0.0;
-  int frames = 0;
-  for (int i = 1; i <= static_cast<int>(kEnd * 100); ++i) {  // 100 Hz IMU, every 10th a 10 Hz camera frame
+  std::vector<SensorEvent> events;
+  for (int i = 1; i <= static_cast<int>(end_s * 100); ++i) {
     const double t = i * 0.01;
     Imu imu;
     imu.stamp = SecondsToStamp(t);
     imu.gyro_rps = Eigen::Vector3d(rng.Gaussian(0, 0.005), rng.Gaussian(0, 0.005), kOmega + rng.Gaussian(0, 0.005));
     imu.accel_mps2 = Eigen::Vector3d(0, kSpeed * kOmega, 9.80665);
-    loc.Process(imu);
+    events.emplace_back(imu);
     if (i % 10 != 0) continue;
     RgbdFrame frame;
     frame.stamp = SecondsToStamp(t);
-    loc.Process(frame);
+    events.emplace_back(frame);
+  }
+  return events;
+}
+
+constexpr double kFailFrom = 8.0, kFailTo = 12.0, kEnd = 20.0;
+
+TEST(VioEkfLocalizerTest, KeepsPredictingWithTheGyroWhileTheVoHasLostTrack) {
+  VioEkfLocalizer loc(CircleConfig(), std::make_unique<NoisyTruthVo>(kFailFrom, kFailTo, 0.005, 0.002, 3));
+  ASSERT_TRUE(loc.Reset(InitialPose::At(Truth(0.0), Timestamp{0})).ok());
+  EXPECT_EQ(loc.StepKind(), SensorKind::kRgbd);
+
+  double ekf_sq = 0.0, hold_sq = 0.0, ekf_end_of_window = 0.0, hold_end_of_window = 0.0;
+  int frames = 0;
+  for (const SensorEvent& event : CircleEvents(kEnd)) {
+    loc.Process(event);
+    if (!std::holds_alternative<RgbdFrame>(event)) continue;
+    const double t = StampToSeconds(StampOf(event));
     const StepDiagnostics d = loc.Diagnostics();
     const bool failed = t >= kFailFrom && t < kFailTo;
     ASSERT_EQ(d.tracking_failed, failed) << t;
@@ -118,12 +136,42 @@ TEST(VioEkfLocalizerTest, KeepsPredictingWithTheGyroWhileTheVoHasLostTrack) {
   const double ekf_rms = std::sqrt(ekf_sq / frames), hold_rms = std::sqrt(hold_sq / frames);
   RecordProperty("ekf_rms_m", std::to_string(ekf_rms));
   RecordProperty("hold_rms_m", std::to_string(hold_rms));
-  std::printf("position RMS over the run: EKF %.3f m, VO holding its last pose %.3f m; at the end of the 4 s "
-              "window: EKF %.3f m, holding %.3f m\n",
-              ekf_rms, hold_rms, ekf_end_of_window, hold_end_of_window);
+  std::printf(
+      "position RMS over the run: EKF %.3f m, VO holding its last pose %.3f m; at the end of the 4 s "
+      "window: EKF %.3f m, holding %.3f m\n",
+      ekf_rms, hold_rms, ekf_end_of_window, hold_end_of_window);
   EXPECT_GT(hold_end_of_window, 1.8);  // the chord of the 1 rad turned in the window: 1.92 m
   EXPECT_LT(ekf_rms, 0.25 * hold_rms);
   EXPECT_LT(ekf_end_of_window, 0.2 * hold_end_of_window);
+}
+
+TEST(VioEkfLocalizerTest, TheRunnerKeepsOnePoseAndDiagnosticsEntryPerCameraFrame) {
+  SensorLog log;
+  for (SensorEvent& e : CircleEvents(4.0)) log.Add(std::move(e));
+  VioEkfLocalizer loc(CircleConfig(), std::make_unique<NoisyTruthVo>(1.0, 2.0, 0.005, 0.002, 4));
+  auto run = RunLocalizer(log, loc, InitialPose::At(Truth(0.0), Timestamp{0}));
+  ASSERT_TRUE(run.ok()) << run.status().ToString();
+  ASSERT_EQ(run->trajectory.size(), 40u);
+  ASSERT_EQ(run->diagnostics.size(), 40u);
+  double nis_sum = 0.0;
+  int nis_count = 0;
+  for (const StepDiagnostics& d : run->diagnostics) {
+    const double t = StampToSeconds(d.stamp);
+    EXPECT_EQ(d.tracking_failed, t >= 1.0 && t < 2.0) << t;
+    if (std::isfinite(d.nis)) {
+      nis_sum += d.nis;
+      ++nis_count;
+    }
+  }
+  EXPECT_EQ(nis_count, 30);
+  // 2-D mode: x y yaw vx vy ax ay measured. The VO's velocity and acceleration
+  // come from the same noisy poses (errors correlated, which the filter does
+  // not model), so the mean is only checked to be of the dimension's order.
+  std::printf("mean VO NIS over the tracked frames: %.2f (dimension up to 7)\n", nis_sum / nis_count);
+  EXPECT_GT(nis_sum / nis_count, 1.0);
+  EXPECT_LT(nis_sum / nis_count, 20.0);
+  const Eigen::Vector3d end = run->trajectory.poses().back().pose.translation();
+  EXPECT_LT((end.head<2>() - Truth(4.0).translation()).norm(), 0.05);
 }
 
 // A stand-in VO factory with one setting in section "vo".
@@ -182,6 +230,19 @@ TEST(VioEkfLocalizerTest, ImuRotationComesFromTheLogsExtrinsicsOrIsIdentity) {
   const Eigen::Quaterniond q(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()));
   info.extrinsics.push_back({"imu", Pose3(q, Eigen::Vector3d(0.1, 0, 0.3))});
   EXPECT_LT((ImuRotationOf(info) - q.toRotationMatrix()).norm(), 1e-12);
+
+  // An IMU mounted with its y axis along the base's z: its y rate is the yaw rate.
+  VioEkfLocalizer loc(VioEkfConfig{}, std::make_unique<NoisyTruthVo>(0, 1e9, 0, 0, 1));
+  loc.SetImuRotation(ImuRotationOf(info));
+  ASSERT_TRUE(loc.Reset(InitialPose::At(Pose2(), Timestamp{0})).ok());
+  for (int i = 1; i <= 50; ++i) {
+    Imu imu;
+    imu.stamp = SecondsToStamp(0.01 * i);
+    imu.gyro_rps = Eigen::Vector3d(0, 0.4, 0);
+    loc.Process(imu);
+  }
+  EXPECT_NEAR(loc.filter().state()(VioEkf::kVYaw), 0.4, 1e-3);
+  EXPECT_NEAR(loc.filter().state()(VioEkf::kVPitch), 0.0, 1e-3);
 }
 
 }  // namespace

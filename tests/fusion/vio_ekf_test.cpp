@@ -159,7 +159,7 @@ TEST(VioEkfTwoDTest, HoldsZRollPitchAndTheirRatesAtZero) {
     const EkfUpdateResult r = ekf.Update(z, *vo, Covariance::Identity() * 0.01);
     EXPECT_EQ(r.dim, 7);  // x y yaw vx vy ax ay
   }
-  const int held[] = {VioEkf::kZ,  VioEkf::kRoll,   VioEkf::kPitch, VioEkf::kVz,
+  const int held[] = {VioEkf::kZ,     VioEkf::kRoll,   VioEkf::kPitch, VioEkf::kVz,
                       VioEkf::kVRoll, VioEkf::kVPitch, VioEkf::kAz};
   for (int i : held) {
     EXPECT_EQ(ekf.state()(i), 0.0) << i;
@@ -237,10 +237,11 @@ TEST(VioEkfConsistencyTest, AverageNisLiesWithinTheChiSquare95PercentBounds) {
   for (double nis : run.vo_mean_nis) inside += nis >= lo && nis <= hi ? 1 : 0;
   EXPECT_GE(inside, static_cast<int>(0.85 * static_cast<double>(run.vo_mean_nis.size())))
       << "bounds [" << lo << ", " << hi << "]";
-  std::printf("mean NIS: VO %.3f (dim 12, %d updates), gyro %.3f (dim 3, %d updates); %d of %zu VO steps within "
-              "[%.2f, %.2f]\n",
-              run.vo_total / run.vo_updates, run.vo_updates, run.imu_total / run.imu_updates, run.imu_updates, inside,
-              run.vo_mean_nis.size(), lo, hi);
+  std::printf(
+      "mean NIS: VO %.3f (dim 12, %d updates), gyro %.3f (dim 3, %d updates); %d of %zu VO steps within "
+      "[%.2f, %.2f]\n",
+      run.vo_total / run.vo_updates, run.vo_updates, run.imu_total / run.imu_updates, run.imu_updates, inside,
+      run.vo_mean_nis.size(), lo, hi);
   // Over every update: the mean NIS of the VO (12-d) and of the gyro (3-d).
   const double vo_dof = 12.0 * run.vo_updates;
   EXPECT_GE(run.vo_total, ChiSquareQuantile(vo_dof, -kZ975));
