@@ -63,20 +63,32 @@ class VioEkfFactory : public LocalizerFactory {
   }
 
  private:
-  VioEkfConfig config_;
+  VioEkfPipelineConfig config_;
   std::unique_ptr<LocalizerFactory> vo_;
 };
 
 }  // namespace
 
-VioEkfLocalizer::VioEkfLocalizer(const VioEkfConfig& config, std::unique_ptr<Localizer> inner_vo)
+const FieldTable<VioEkfPipelineConfig>& VioEkfPipelineConfig::Fields() {
+  using C = VioEkfPipelineConfig;
+  static const auto table =
+      FieldTable<C>()
+          .Include(&C::filter)
+          .Enum("vo_after_loss", &C::vo_after_loss,
+                {{"reanchor", VoAfterLoss::kReanchor}, {"absolute", VoAfterLoss::kAbsolute}},
+                "VO poses after a loss: tied to the filter's pose at the first tracked frame (reanchor), or taken "
+                "as map poses (absolute, a relocalizing VO)");
+  return table;
+}
+
+VioEkfLocalizer::VioEkfLocalizer(const VioEkfPipelineConfig& config, std::unique_ptr<Localizer> inner_vo)
     : config_(config),
       inner_(std::move(inner_vo)),
-      filter_(ProcessNoiseOf(config), config.two_d_mode),
-      vo_mask_(MaskOrDie(config.vo_mask, "vio_ekf.vo_mask")),
-      imu_mask_(MaskOrDie(config.imu_mask, "vio_ekf.imu_mask")),
-      vo_R_(VoCovarianceOf(config)),
-      imu_R_(ImuCovarianceOf(config)) {
+      filter_(ProcessNoiseOf(config.filter), config.filter.two_d_mode),
+      vo_mask_(MaskOrDie(config.filter.vo_mask, "vio_ekf.vo_mask")),
+      imu_mask_(MaskOrDie(config.filter.imu_mask, "vio_ekf.imu_mask")),
+      vo_R_(VoCovarianceOf(config.filter)),
+      imu_R_(ImuCovarianceOf(config.filter)) {
   LS_CHECK(inner_ != nullptr) << "VioEkfLocalizer without an inner visual odometry";
 }
 
@@ -85,7 +97,7 @@ Status VioEkfLocalizer::Reset(const InitialPose& initial) {
   // Eq. 30: the start pose (the origin on a global start, as lidar_odom)
   // with zero velocities; P_0 from the config, x, y, yaw from `initial`.
   VioEkf::State x0 = VioEkf::State::Zero();
-  VioEkf::Covariance P0 = InitialCovarianceOf(config_);
+  VioEkf::Covariance P0 = InitialCovarianceOf(config_.filter);
   if (!initial.global) {
     x0(VioEkf::kX) = initial.T_map_base.x();
     x0(VioEkf::kY) = initial.T_map_base.y();
@@ -98,6 +110,8 @@ Status VioEkfLocalizer::Reset(const InitialPose& initial) {
   filter_.Reset(x0, P0);
   filter_stamp_ = initial.stamp;
   prev_vo_.reset();
+  T_map_vo_ = Pose3();  // the VO starts at the same pose
+  vo_lost_ = false;
   diagnostics_ = StepDiagnostics{};
   estimate_.reset();
   PublishEstimate(initial.stamp.value_or(0));
@@ -135,13 +149,19 @@ void VioEkfLocalizer::ProcessFrame(const SensorEvent& event, Timestamp stamp) {
 
   PredictTo(stamp);
   if (!vo.tracking_failed && vo_pose) {
-    VoSample sample{stamp, vo_pose->T_map_base_3d.value_or(Pose3::FromPose2(vo_pose->T_map_base)), std::nullopt};
-    const EkfUpdateResult r = UpdateWithVo(sample);
-    diagnostics_.updated = r.applied;
-    if (r.applied) diagnostics_.nis = r.nis;
+    const Pose3 T_vo_base = vo_pose->T_map_base_3d.value_or(Pose3::FromPose2(vo_pose->T_map_base));
+    if (vo_lost_ && config_.vo_after_loss == VoAfterLoss::kReanchor) T_map_vo_ = FilterPose() * T_vo_base.Inverse();
+    VoSample sample{stamp, T_map_vo_ * T_vo_base, std::nullopt};
+    if (!vo_lost_ || config_.vo_after_loss == VoAfterLoss::kAbsolute) {
+      const EkfUpdateResult r = UpdateWithVo(sample);
+      diagnostics_.updated = r.applied;
+      if (r.applied) diagnostics_.nis = r.nis;
+    }
     prev_vo_ = sample;
+    vo_lost_ = false;
   } else {
     prev_vo_.reset();  // the next velocity needs two tracked frames in a row
+    vo_lost_ = true;
   }
   PublishEstimate(stamp);
   diagnostics_.update_time_ms =
@@ -186,15 +206,19 @@ void VioEkfLocalizer::ProcessImu(const Imu& imu) {
   PublishEstimate(imu.stamp);
 }
 
+Pose3 VioEkfLocalizer::FilterPose() const {
+  const VioEkf::State& x = filter_.state();
+  const Eigen::Quaterniond q(RotationOfRpy(x(VioEkf::kRoll), x(VioEkf::kPitch), x(VioEkf::kYaw)));
+  return Pose3(q.normalized(), x.segment<3>(VioEkf::kX));
+}
+
 void VioEkfLocalizer::PublishEstimate(Timestamp stamp) {
   const VioEkf::State& x = filter_.state();
   const VioEkf::Covariance& P = filter_.covariance();
-  const Eigen::Quaterniond q(RotationOfRpy(x(VioEkf::kRoll), x(VioEkf::kPitch), x(VioEkf::kYaw)));
-  const Pose3 pose(q.normalized(), x.segment<3>(VioEkf::kX));
   PoseEstimate e;
   e.stamp = stamp;
   e.T_map_base = Pose2(x(VioEkf::kX), x(VioEkf::kY), x(VioEkf::kYaw));
-  e.T_map_base_3d = pose;
+  e.T_map_base_3d = FilterPose();
   const int planar[3] = {VioEkf::kX, VioEkf::kY, VioEkf::kYaw};
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) e.covariance(r, c) = P(planar[r], planar[c]);

@@ -18,7 +18,15 @@
 //      - acceleration: the change of that body-frame velocity over the
 //        frame interval — only when the previous velocity exists (three
 //        tracked frames in a row).
-//    Components not available are left out of the mask. The velocity and
+//    Components not available are left out of the mask. After a loss, the
+//    VO's poses are taken as `vo_after_loss` says:
+//      - "reanchor" (default): the VO's frame may have moved (a
+//        frame-to-frame VO restarts from the pose it held): the first
+//        tracked frame after the loss ties the VO's pose to the filter's
+//        (T_map_vo = T_map_base(filter) * T_vo_base^-1) and updates nothing;
+//        later VO poses measure T_map_vo * T_vo_base;
+//      - "absolute": the VO relocalized in the map frame; its poses update
+//        the filter as they come. The velocity and
 //    acceleration errors are correlated with the pose errors and from one
 //    frame to the next, which the filter does not model (nor does
 //    robot_localization, the paper's EKF): set vo_velocity_sigma and
@@ -56,10 +64,24 @@
 
 namespace locstudio {
 
+enum class VoAfterLoss {
+  kReanchor,  // "reanchor"
+  kAbsolute,  // "absolute"
+};
+
+// Section "vio_ekf": the filter's keys (VioEkfConfig) and vo_after_loss.
+struct VioEkfPipelineConfig {
+  VioEkfConfig filter;  // its keys directly under the section
+  VoAfterLoss vo_after_loss = VoAfterLoss::kReanchor;
+
+  static const FieldTable<VioEkfPipelineConfig>& Fields();
+  Status Validate() const { return Status::Ok(); }
+};
+
 class VioEkfLocalizer : public Localizer {
  public:
-  // `inner_vo` must not be null.
-  VioEkfLocalizer(const VioEkfConfig& config, std::unique_ptr<Localizer> inner_vo);
+  // `inner_vo` must not be null; `config` validated.
+  VioEkfLocalizer(const VioEkfPipelineConfig& config, std::unique_ptr<Localizer> inner_vo);
 
   std::string Name() const override { return "vio_ekf"; }
   Status Reset(const InitialPose& initial) override;
@@ -90,8 +112,9 @@ class VioEkfLocalizer : public Localizer {
   // previous sample) and updates; returns the update's result.
   EkfUpdateResult UpdateWithVo(VoSample& sample);
   void PublishEstimate(Timestamp stamp);
+  Pose3 FilterPose() const;
 
-  VioEkfConfig config_;
+  VioEkfPipelineConfig config_;
   std::unique_ptr<Localizer> inner_;
   VioEkf filter_;
   StateMask vo_mask_{};
@@ -101,6 +124,8 @@ class VioEkfLocalizer : public Localizer {
   Eigen::Matrix3d R_base_imu_ = Eigen::Matrix3d::Identity();
   std::optional<Timestamp> filter_stamp_;
   std::optional<VoSample> prev_vo_;  // the previous frame's, if it was tracked
+  Pose3 T_map_vo_;                   // the VO's frame in the map (reanchor)
+  bool vo_lost_ = false;             // a frame failed since the last tracked one
   std::optional<PoseEstimate> estimate_;
   StepDiagnostics diagnostics_;
 };
@@ -110,7 +135,7 @@ class VioEkfLocalizer : public Localizer {
 Eigen::Matrix3d ImuRotationOf(const SensorLogInfo& info, const std::string& imu_sensor = "imu");
 
 // name "vio_ekf", needs_map = false, needs_camera = true. Its factory's
-// Parameters() are its own section "vio_ekf" (VioEkfConfig) followed by the
+// Parameters() are its own section "vio_ekf" (VioEkfPipelineConfig) followed by the
 // inner VO factory's views (e.g. "vo"), so `--set vio_ekf.two_d_mode=true`
 // and `--set vo.<key>=...` both reach a run. Create builds the inner VO
 // through the VO factory (same map and seed) and wraps it.

@@ -27,10 +27,14 @@ Pose2 Truth(double t) {
 
 // A VO that reports the true pose plus Gaussian noise, and loses track
 // (tracking_failed, holding its last pose) inside [fail_from_s, fail_to_s).
+// After the loss it either reports map poses again (a VO that relocalized)
+// or, with `resumes`, carries on from the pose it held (a frame-to-frame VO:
+// the motion made during the loss is missing from all its later poses).
 class NoisyTruthVo : public Localizer {
  public:
-  NoisyTruthVo(double fail_from_s, double fail_to_s, double sigma_m, double sigma_rad, std::uint64_t seed)
-      : from_(fail_from_s), to_(fail_to_s), sigma_m_(sigma_m), sigma_rad_(sigma_rad), rng_(seed) {}
+  NoisyTruthVo(double fail_from_s, double fail_to_s, double sigma_m, double sigma_rad, std::uint64_t seed,
+               bool resumes = false)
+      : from_(fail_from_s), to_(fail_to_s), sigma_m_(sigma_m), sigma_rad_(sigma_rad), resumes_(resumes), rng_(seed) {}
   std::string Name() const override { return "noisy_truth_vo"; }
   Status Reset(const InitialPose& initial) override {
     estimate_ = PoseEstimate{0, initial.T_map_base, initial.covariance, std::nullopt};
@@ -40,13 +44,15 @@ class NoisyTruthVo : public Localizer {
     const auto* frame = std::get_if<RgbdFrame>(&event);
     if (frame == nullptr) return;
     const double t = StampToSeconds(frame->stamp);
+    const bool was_failed = diagnostics_.tracking_failed;
     diagnostics_ = StepDiagnostics{};
     diagnostics_.stamp = frame->stamp;
     diagnostics_.tracking_failed = t >= from_ && t < to_;
     diagnostics_.features = diagnostics_.tracking_failed ? 12 : 300;
     diagnostics_.inliers = diagnostics_.tracking_failed ? 0 : 120;
     if (diagnostics_.tracking_failed) return;  // holds the last pose
-    const Pose2 p = Truth(t);
+    if (was_failed && resumes_) drift_ = estimate_->T_map_base * Truth(t).Inverse();
+    const Pose2 p = drift_ * Truth(t);
     estimate_->stamp = frame->stamp;
     estimate_->T_map_base = Pose2(p.x() + rng_.Gaussian(0, sigma_m_), p.y() + rng_.Gaussian(0, sigma_m_),
                                   p.yaw() + rng_.Gaussian(0, sigma_rad_));
@@ -57,21 +63,25 @@ class NoisyTruthVo : public Localizer {
 
  private:
   double from_, to_, sigma_m_, sigma_rad_;
+  bool resumes_;
   Rng rng_;
+  Pose2 drift_;
   std::optional<PoseEstimate> estimate_;
   StepDiagnostics diagnostics_;
 };
 
-VioEkfConfig CircleConfig() {
-  VioEkfConfig config;
-  config.two_d_mode = true;
-  config.vo_position_sigma_m = 0.005;
-  config.vo_orientation_sigma_rad = 0.002;
-  config.vo_velocity_sigma_mps = 0.08;
-  config.vo_acceleration_sigma_mps2 = 1.2;
-  config.imu_gyro_sigma_rps = 0.005;
-  config.q_linear_velocity = 0.005;  // a smooth robot
-  config.q_linear_acceleration = 0.001;
+VioEkfPipelineConfig CircleConfig(VoAfterLoss after_loss) {
+  VioEkfPipelineConfig config;
+  config.vo_after_loss = after_loss;
+  VioEkfConfig& f = config.filter;
+  f.two_d_mode = true;
+  f.vo_position_sigma_m = 0.005;
+  f.vo_orientation_sigma_rad = 0.002;
+  f.vo_velocity_sigma_mps = 0.08;
+  f.vo_acceleration_sigma_mps2 = 1.2;
+  f.imu_gyro_sigma_rps = 0.005;
+  f.q_linear_velocity = 0.005;  // a smooth robot
+  f.q_linear_acceleration = 0.001;
   return config;
 }
 
@@ -98,7 +108,9 @@ std::vector<SensorEvent> CircleEvents(double end_s) {
 constexpr double kFailFrom = 8.0, kFailTo = 12.0, kEnd = 20.0;
 
 TEST(VioEkfLocalizerTest, KeepsPredictingWithTheGyroWhileTheVoHasLostTrack) {
-  VioEkfLocalizer loc(CircleConfig(), std::make_unique<NoisyTruthVo>(kFailFrom, kFailTo, 0.005, 0.002, 3));
+  // The VO relocalizes after the loss: its poses are map poses again.
+  VioEkfLocalizer loc(CircleConfig(VoAfterLoss::kAbsolute),
+                      std::make_unique<NoisyTruthVo>(kFailFrom, kFailTo, 0.005, 0.002, 3));
   ASSERT_TRUE(loc.Reset(InitialPose::At(Truth(0.0), Timestamp{0})).ok());
   EXPECT_EQ(loc.StepKind(), SensorKind::kRgbd);
 
@@ -145,10 +157,56 @@ TEST(VioEkfLocalizerTest, KeepsPredictingWithTheGyroWhileTheVoHasLostTrack) {
   EXPECT_LT(ekf_end_of_window, 0.2 * hold_end_of_window);
 }
 
+// RMS position error over the frames after `from_s`.
+double RmsAfter(VioEkfLocalizer& loc, const std::vector<SensorEvent>& events, double from_s) {
+  EXPECT_TRUE(loc.Reset(InitialPose::At(Truth(0.0), Timestamp{0})).ok());
+  double sq = 0.0;
+  int n = 0;
+  for (const SensorEvent& event : events) {
+    loc.Process(event);
+    const double t = StampToSeconds(StampOf(event));
+    if (!std::holds_alternative<RgbdFrame>(event) || t < from_s) continue;
+    sq += (loc.Estimate()->T_map_base.translation() - Truth(t).translation()).squaredNorm();
+    ++n;
+  }
+  return std::sqrt(sq / n);
+}
+
+TEST(VioEkfLocalizerTest, ReanchoringAfterALossKeepsAResumingVoFromPullingTheFilterBack) {
+  // A frame-to-frame VO carries on from the pose it held: all its later
+  // poses miss the 1.9 m made during the loss.
+  const std::vector<SensorEvent> events = CircleEvents(kEnd);
+  VioEkfLocalizer reanchor(CircleConfig(VoAfterLoss::kReanchor),
+                           std::make_unique<NoisyTruthVo>(kFailFrom, kFailTo, 0.005, 0.002, 3, true));
+  VioEkfLocalizer absolute(CircleConfig(VoAfterLoss::kAbsolute),
+                           std::make_unique<NoisyTruthVo>(kFailFrom, kFailTo, 0.005, 0.002, 3, true));
+  const double rms_reanchor = RmsAfter(reanchor, events, kFailTo);
+  const double rms_absolute = RmsAfter(absolute, events, kFailTo);
+  const double rms_vo = [&] {
+    double sq = 0.0;
+    int n = 0;
+    NoisyTruthVo vo(kFailFrom, kFailTo, 0.005, 0.002, 3, true);
+    EXPECT_TRUE(vo.Reset(InitialPose::At(Truth(0.0))).ok());
+    for (const SensorEvent& event : events) {
+      vo.Process(event);
+      const double t = StampToSeconds(StampOf(event));
+      if (!std::holds_alternative<RgbdFrame>(event) || t < kFailTo) continue;
+      sq += (vo.Estimate()->T_map_base.translation() - Truth(t).translation()).squaredNorm();
+      ++n;
+    }
+    return std::sqrt(sq / n);
+  }();
+  std::printf("position RMS after the loss: reanchor %.3f m, absolute %.3f m, the VO alone %.3f m\n", rms_reanchor,
+              rms_absolute, rms_vo);
+  EXPECT_GT(rms_vo, 1.0);
+  EXPECT_GT(rms_absolute, 0.5 * rms_vo);  // follows the VO back to its offset frame
+  EXPECT_LT(rms_reanchor, 0.2 * rms_vo);
+}
+
 TEST(VioEkfLocalizerTest, TheRunnerKeepsOnePoseAndDiagnosticsEntryPerCameraFrame) {
   SensorLog log;
   for (SensorEvent& e : CircleEvents(4.0)) log.Add(std::move(e));
-  VioEkfLocalizer loc(CircleConfig(), std::make_unique<NoisyTruthVo>(1.0, 2.0, 0.005, 0.002, 4));
+  VioEkfLocalizer loc(CircleConfig(VoAfterLoss::kReanchor), std::make_unique<NoisyTruthVo>(1.0, 2.0, 0.005, 0.002, 4));
   auto run = RunLocalizer(log, loc, InitialPose::At(Truth(0.0), Timestamp{0}));
   ASSERT_TRUE(run.ok()) << run.status().ToString();
   ASSERT_EQ(run->trajectory.size(), 40u);
@@ -163,7 +221,7 @@ TEST(VioEkfLocalizerTest, TheRunnerKeepsOnePoseAndDiagnosticsEntryPerCameraFrame
       ++nis_count;
     }
   }
-  EXPECT_EQ(nis_count, 30);
+  EXPECT_EQ(nis_count, 29);  // the first frame after the loss re-anchors the VO
   // 2-D mode: x y yaw vx vy ax ay measured. The VO's velocity and acceleration
   // come from the same noisy poses (errors correlated, which the filter does
   // not model), so the mean is only checked to be of the dimension's order.
@@ -232,7 +290,7 @@ TEST(VioEkfLocalizerTest, ImuRotationComesFromTheLogsExtrinsicsOrIsIdentity) {
   EXPECT_LT((ImuRotationOf(info) - q.toRotationMatrix()).norm(), 1e-12);
 
   // An IMU mounted with its y axis along the base's z: its y rate is the yaw rate.
-  VioEkfLocalizer loc(VioEkfConfig{}, std::make_unique<NoisyTruthVo>(0, 1e9, 0, 0, 1));
+  VioEkfLocalizer loc(VioEkfPipelineConfig{}, std::make_unique<NoisyTruthVo>(0, 1e9, 0, 0, 1));
   loc.SetImuRotation(ImuRotationOf(info));
   ASSERT_TRUE(loc.Reset(InitialPose::At(Pose2(), Timestamp{0})).ok());
   for (int i = 1; i <= 50; ++i) {
