@@ -18,29 +18,32 @@
 //      - acceleration: the change of that body-frame velocity over the
 //        frame interval — only when the previous velocity exists (three
 //        tracked frames in a row).
-//    Components not available are left out of the mask. After a loss, the
-//    VO's poses are taken as `vo_after_loss` says:
-//      - "reanchor" (default): the VO's frame may have moved (a
-//        frame-to-frame VO restarts from the pose it held): the first
-//        tracked frame after the loss ties the VO's pose to the filter's
-//        (T_map_vo = T_map_base(filter) * T_vo_base^-1) and updates nothing;
-//        later VO poses measure T_map_vo * T_vo_base;
-//      - "absolute": the VO relocalized in the map frame; its poses update
-//        the filter as they come. The velocity and
+//    Components not available are left out of the mask. The velocity and
 //    acceleration errors are correlated with the pose errors and from one
 //    frame to the next, which the filter does not model (nor does
 //    robot_localization, the paper's EKF): set vo_velocity_sigma and
 //    vo_acceleration_sigma from the VO's frame-to-frame precision, or mask
-//    them out. When the VO fails
-//    there is no VO update: the filter keeps predicting, corrected by the
-//    gyro (the paper's point: fast motion and white walls).
+//    them out.
+//    When the VO fails there is no VO update: the filter keeps predicting,
+//    corrected by the gyro (the paper's point: fast motion and white
+//    walls). Once the VO tracks again, its poses are taken as
+//    `vo_after_loss` says:
+//      - "reanchor" (default): the VO's frame may have moved (a
+//        frame-to-frame VO carries on from the pose it held): the first
+//        tracked frame after the loss ties the VO's pose to the filter's
+//        (T_map_vo = T_map_base(filter) * T_vo_base^-1) and updates nothing;
+//        later VO poses measure T_map_vo * T_vo_base;
+//      - "absolute": the VO relocalized in the map frame; its poses update
+//        the filter as they come.
 //  * Imu: predict to the IMU stamp, then update with the gyro rates rotated
 //    into the base frame (IMU mask). The rotation base <- IMU is identity,
 //    as the paper assumes (Sec. 4.1, end: the IMU sits on the camera's
 //    origin), unless SetImuRotation gives the log's extrinsics
 //    (ImuRotationOf). A sample without gyro (TUM) updates only the
 //    accelerations, if the mask selects them (gravity removed with the
-//    filter's roll and pitch).
+//    filter's roll and pitch). Table I does not fuse the accelerometer; on
+//    a curve it measures the inertial acceleration, which differs from the
+//    state's rate of the body-frame velocity by w x v (vio_ekf.h).
 //  * Other events go to the inner VO unchanged.
 // One step per camera frame (StepKind kRgbd). Diagnostics of a step: the
 // inner VO's features, matches, inliers, ransac_iterations and
