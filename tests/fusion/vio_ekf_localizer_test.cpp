@@ -282,6 +282,24 @@ TEST(VioEkfEntryTest, ExposesItsSectionAndTheVoSectionAndWrapsTheVo) {
   EXPECT_FALSE(factory->Validate().ok());
 }
 
+TEST(VioEkfEntryTest, ParametersRoundTripThroughYaml) {
+  double created_sigma = -1.0;
+  auto factory = VioEkfEntry([&] { return std::make_unique<StubVoFactory>(&created_sigma); }).make_factory();
+  std::vector<ConfigView> params = factory->Parameters();
+  ASSERT_TRUE(ApplyOverride("vio_ekf.imu_mask=0 0 0 0 0 0 0 0 0 0 0 1 0 0 0", params).ok());
+  ASSERT_TRUE(ApplyOverride("vio_ekf.vo_after_loss=absolute", params).ok());
+  ASSERT_TRUE(ApplyOverride("vo.sigma=0.02", params).ok());
+  const std::string yaml = ConfigToYaml(params, /*with_comments=*/true);
+
+  auto fresh = VioEkfEntry([&] { return std::make_unique<StubVoFactory>(&created_sigma); }).make_factory();
+  std::vector<ConfigView> views = fresh->Parameters();
+  ASSERT_TRUE(LoadConfigYamlText(yaml, "test.yaml", views).ok()) << yaml;
+  EXPECT_EQ(ConfigToYaml(views, false), ConfigToYaml(params, false));
+  EXPECT_EQ(views[0].GetText(*views[0].Find("imu_mask")), "0 0 0 0 0 0 0 0 0 0 0 1 0 0 0");
+  EXPECT_EQ(views[0].GetText(*views[0].Find("vo_after_loss")), "absolute");
+  EXPECT_TRUE(fresh->Validate().ok());
+}
+
 TEST(VioEkfLocalizerTest, ImuRotationComesFromTheLogsExtrinsicsOrIsIdentity) {
   SensorLogInfo info;
   EXPECT_TRUE(ImuRotationOf(info).isIdentity());
