@@ -91,7 +91,14 @@ Expected<RunResult> RunLocalizer(SensorStream& stream, Localizer& localizer, con
     d.stamp = stamp;
     if (d.updated && std::isfinite(d.update_time_ms)) update_ms.push_back(d.update_time_ms);
     result.diagnostics.push_back(d);
-    if (auto est = localizer.Estimate()) result.trajectory.Add(d.stamp, est->T_map_base);
+    if (auto est = localizer.Estimate()) {
+      // The 6-DoF pose where the localizer has one (visual odometry, the EKF).
+      if (est->T_map_base_3d) {
+        result.trajectory.Add(d.stamp, *est->T_map_base_3d);
+      } else {
+        result.trajectory.Add(d.stamp, est->T_map_base);
+      }
+    }
     if (options.keep_features) KeepFeatures(localizer.LastFeatures(), options.features_max_per_frame, &result);
     if (snapshot_every > 0 && scans % snapshot_every == 0) {
       auto particles = localizer.Particles();
