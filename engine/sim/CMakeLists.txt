@@ -14,5 +14,6 @@ locstudio_add_library(sim
     sensor_streams.cpp
     simulator.cpp
     camera_sim.cpp
+    camera_effects.cpp
   DEPS locstudio::core locstudio::sensors locstudio::maps locstudio::render
   PRIVATE_DEPS yaml-cpp)

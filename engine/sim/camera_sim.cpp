@@ -5,6 +5,7 @@
 #include <cstring>
 #include <numeric>
 
+#include "engine/sim/camera_effects.h"
 #include "maps/raycast.h"
 
 namespace locstudio {
@@ -115,22 +116,38 @@ Expected<std::unique_ptr<CameraSim>> CameraSim::Create(const CameraSettings& set
 }
 
 Expected<RgbdFrame> CameraSim::Capture(Timestamp stamp, const Pose2& T_world_base,
-                                       const std::vector<CameraPerson>& people) {
-  LS_ASSIGN_OR_RETURN(Rendered rendered, Render(stamp, T_world_base, people));
+                                       const std::vector<CameraPerson>& people, const BaseVelocity& velocity) {
+  LS_ASSIGN_OR_RETURN(Rendered rendered, Render(stamp, T_world_base, people, velocity));
   return Finish(std::move(rendered));
 }
 
 Expected<CameraSim::Rendered> CameraSim::Render(Timestamp stamp, const Pose2& T_world_base,
-                                                const std::vector<CameraPerson>& people) {
+                                                const std::vector<CameraPerson>& people, const BaseVelocity& velocity) {
   const Pose3 T_world_camera = Pose3::FromPose2(T_world_base) * T_base_camera_;
   Rendered r;
   r.stamp = stamp;
+  r.velocity = velocity;
   LS_RETURN_IF_ERROR(renderer_->Render(T_world_camera, people, &r.rgb, &r.depth_m));
   r.noise_seed = rng_.engine()();
   return r;
 }
 
 RgbdFrame CameraSim::Finish(Rendered rendered) const {
+  // Blur first (it needs the clean depth), then the depth returns (they need
+  // the clean, unblurred colour), then the noise.
+  const bool blur = settings_.exposure_s > 0.0;
+  const bool invalid = settings_.max_incidence_deg > 0.0 || settings_.dark_level > 0.0;
+  Image clean_rgb;
+  if (blur && invalid) clean_rgb = rendered.rgb;
+  if (blur) {
+    const sim_internal::CameraTwist twist =
+        sim_internal::TwistOfCamera(T_base_camera_, rendered.velocity.v_mps, rendered.velocity.omega_rps);
+    sim_internal::ApplyMotionBlur(info_, twist, settings_.exposure_s, rendered.depth_m, &rendered.rgb);
+  }
+  if (invalid) {
+    sim_internal::InvalidateDepth(info_, settings_.max_incidence_deg, settings_.dark_level,
+                                  blur ? clean_rgb : rendered.rgb, &rendered.depth_m);
+  }
   Image depth;
   AddNoise(rendered.depth_m, rendered.noise_seed, &rendered.rgb, &depth);
   RgbdFrame frame;

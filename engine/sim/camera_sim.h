@@ -11,6 +11,11 @@
 // standard deviation 1) indexed by a splitmix64 stream seeded per frame
 // from the camera's Rng: fast, and the same seed gives the same bytes.
 //
+// Before the noise, the clean render gets the VO failure modes of
+// engine/sim/camera_effects.h (CameraSettings exposure, max_incidence_deg,
+// dark_level): motion blur from the base's velocity at the stamp, and no
+// depth on grazing or dark surfaces.
+//
 // It renders on the GL context current on the calling thread (`get_proc`
 // looks up its functions); destroy it while that context is current.
 
@@ -34,6 +39,13 @@ Pose3 CameraMount(const CameraSettings& settings);
 // The intrinsics the log carries (depth_scale 5000, no distortion).
 CameraInfo MakeCameraInfo(const CameraSettings& settings);
 
+// The base's velocity at a frame's stamp (MotionState v and omega), for the
+// motion blur.
+struct BaseVelocity {
+  double v_mps = 0.0;
+  double omega_rps = 0.0;
+};
+
 class CameraSim {
  public:
   // `default_appearance` is the look of grid worlds' walls (wall worlds
@@ -42,21 +54,25 @@ class CameraSim {
                                                      const std::string& default_appearance, std::uint64_t noise_seed,
                                                      std::uint64_t texture_seed, const GlGetProcFn& get_proc);
 
-  // One frame at `stamp` from the robot at T_world_base (colour and depth
-  // share the stamp).
-  Expected<RgbdFrame> Capture(Timestamp stamp, const Pose2& T_world_base, const std::vector<CameraPerson>& people);
+  // One frame at `stamp` from the robot at T_world_base moving at
+  // `velocity` (colour and depth share the stamp).
+  Expected<RgbdFrame> Capture(Timestamp stamp, const Pose2& T_world_base, const std::vector<CameraPerson>& people,
+                              const BaseVelocity& velocity = {});
 
   // Capture in two halves, so that one frame's noise can be added on another
   // thread while the next frame renders: Render (on the GL thread, in frame
   // order) draws the frame and takes its noise seed; Finish (any thread)
-  // adds the noise. Finish(Render(...)) is Capture(...), byte for byte.
+  // adds the blur, the invalid depth and the noise. Finish(Render(...)) is
+  // Capture(...), byte for byte.
   struct Rendered {
     Timestamp stamp = 0;
     Image rgb;
     Image depth_m;  // float metres, 0 = nothing
     std::uint64_t noise_seed = 0;
+    BaseVelocity velocity;
   };
-  Expected<Rendered> Render(Timestamp stamp, const Pose2& T_world_base, const std::vector<CameraPerson>& people);
+  Expected<Rendered> Render(Timestamp stamp, const Pose2& T_world_base, const std::vector<CameraPerson>& people,
+                            const BaseVelocity& velocity = {});
   RgbdFrame Finish(Rendered rendered) const;
 
   // People whose centre (at half their height) projects into the image, lies

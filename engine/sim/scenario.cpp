@@ -201,6 +201,12 @@ const FieldTable<CameraSettings>& CameraSettings::Fields() {
           .Double("depth_sigma_a", &C::depth_sigma_a_m, "m", 0.0, 1.0, "depth noise sigma = a + b z^2: constant part")
           .Double("depth_sigma_b", &C::depth_sigma_b_per_m, "1/m", 0.0, 1.0, "depth noise: quadratic part")
           .Double("color_sigma", &C::color_sigma, "", 0.0, 100.0, "colour noise per channel (8-bit levels)")
+          .Double("exposure", &C::exposure_s, "s", 0.0, 0.2,
+                  "exposure time for the motion blur along each pixel's image motion; 0 = no blur")
+          .Double("max_incidence_deg", &C::max_incidence_deg, "deg", 0.0, 90.0,
+                  "no depth where the view meets the surface more than this from its normal; 0 = off")
+          .Double("dark_level", &C::dark_level, "", 0.0, 255.0,
+                  "no depth where the intensity (0..255) is below this (weak return); 0 = off")
           .Double("x", &C::x_m, "m", -100.0, 100.0, "camera x in the base frame")
           .Double("y", &C::y_m, "m", -100.0, 100.0, "camera y in the base frame")
           .Double("z", &C::height_m, "m", 0.01, 10.0, "camera height above the floor")

@@ -189,6 +189,11 @@ struct ImuSettings {
 // Lovell 2012 fit 0.0012 + 0.0019 (z - 0.4)^2 m for the Kinect).
 // T_base_camera: the optical frame (z forward, x right, y down) at (x, y,
 // height), turned by yaw about the base z axis and pitched down by pitch.
+// The VO failure modes (engine/sim/camera_effects.h): motion blur over
+// `exposure` seconds along each pixel's image-space motion, no depth where
+// the viewing ray meets the surface at more than max_incidence_deg from its
+// normal or the colour's intensity is below dark_level. All three are off
+// (0) by default, so a camera without them renders what it did before.
 struct CameraSettings {
   bool enabled = false;
   std::string sensor = "camera";
@@ -204,7 +209,10 @@ struct CameraSettings {
   double max_depth_m = 10.0;  // farther surfaces give no depth (0)
   double depth_sigma_a_m = 0.0012;
   double depth_sigma_b_per_m = 0.0019;
-  double color_sigma = 2.0;  // Gaussian noise per channel, in 8-bit levels
+  double color_sigma = 2.0;        // Gaussian noise per channel, in 8-bit levels
+  double exposure_s = 0.0;         // shutter open time centred on the stamp; 0 = no motion blur
+  double max_incidence_deg = 0.0;  // steeper viewing angles give no depth; 0 = off
+  double dark_level = 0.0;         // intensities (0..255) below this give no depth; 0 = off
   double x_m = 0.1;
   double y_m = 0.0;
   double height_m = 1.0;

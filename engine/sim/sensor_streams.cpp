@@ -77,9 +77,11 @@ Expected<std::unique_ptr<CameraStream>> CameraStream::Create(const Scenario& sce
 
 Status CameraStream::Start(std::size_t i) {
   const double t = StampToSeconds(stamps_[i]);
-  const Pose2 pose = motion_.PoseAt(t);
+  const MotionState state = motion_.StateAt(t);
+  const Pose2 pose = state.T_world_base;
   const std::vector<CameraPerson> people = PeopleAt(people_, t, scenario_.camera.person_height_m);
-  LS_ASSIGN_OR_RETURN(CameraSim::Rendered rendered, camera_->Render(stamps_[i], pose, people));
+  LS_ASSIGN_OR_RETURN(CameraSim::Rendered rendered,
+                      camera_->Render(stamps_[i], pose, people, {state.v_mps, state.omega_rps}));
   pending_ = std::async(std::launch::async,
                         [sim = camera_.get(), r = std::move(rendered)]() mutable { return sim->Finish(std::move(r)); });
   truth_.push_back({stamps_[i], camera_->CountVisible(pose, people, world_.grid())});
@@ -94,9 +96,10 @@ Expected<RgbdFrame> CameraStream::Take() {
   std::vector<CameraPerson> people_after;
   if (after < stamps_.size()) {
     const double t = StampToSeconds(stamps_[after]);
-    pose_after = motion_.PoseAt(t);
+    const MotionState state = motion_.StateAt(t);
+    pose_after = state.T_world_base;
     people_after = PeopleAt(people_, t, scenario_.camera.person_height_m);
-    auto rendered = camera_->Render(stamps_[after], pose_after, people_after);
+    auto rendered = camera_->Render(stamps_[after], pose_after, people_after, {state.v_mps, state.omega_rps});
     if (!rendered.ok()) return rendered.status();
     ahead = std::move(*rendered);
   }
