@@ -35,3 +35,6 @@ locstudio_add_benchmark(lsmap SOURCES lsmap_bench.cpp ${PROJECT_SOURCE_DIR}/test
                         DEPS locstudio::maps)
 locstudio_add_benchmark(octomap SOURCES octomap_bench.cpp DEPS locstudio::mapping locstudio::sim locstudio::io)
 target_compile_definitions(bench_octomap PRIVATE LOCSTUDIO_OCTOMAP_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+locstudio_add_benchmark(camera_effects SOURCES camera_effects_bench.cpp
+                        DEPS locstudio::sim locstudio::render opencv_core opencv_imgproc)
+target_compile_definitions(bench_camera_effects PRIVATE LOCSTUDIO_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

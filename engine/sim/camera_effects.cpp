@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
+#include <thread>
 #include <vector>
 
 #include "engine/core/check.h"
@@ -11,6 +13,8 @@
 namespace locstudio::sim_internal {
 
 namespace {
+
+constexpr float kMaxBlurPixels = 255.0f;  // longer segments are cut to this (modular sums)
 
 // Pixel motion per second of exposure, per unit inverse depth and constant
 // part, for one pixel: (du, dv) = (a_u + b_u / z, a_v + b_v / z) * exposure.
@@ -41,32 +45,78 @@ inline void Displacement(const Flow& f, float u, float v, float z, float* du, fl
   *dv = f.fy * ((-f.vy + y * f.vz) * inv + (1.0f + y * y) * f.wx - x * y * f.wy - x * f.wz);
 }
 
-// Mean colour of `src` along (u, v) + t (du, dv), t in [-1/2, 1/2], at `n`
-// taps at the middles of n equal pieces, interpolated linearly along the dominant axis (nearest row or column
-// across it), clamped to the image.
-void SegmentMean(const std::uint8_t* src, int w, int h, float u, float v, float du, float dv, int n, float out[3]) {
-  const bool along_u = std::fabs(du) >= std::fabs(dv);
-  float acc[3] = {0.0f, 0.0f, 0.0f};
-  const float step = 1.0f / static_cast<float>(n);
-  for (int i = 0; i < n; ++i) {
-    const float t = -0.5f + step * (static_cast<float>(i) + 0.5f);
-    const float pu = std::clamp(u + t * du, 0.0f, static_cast<float>(w - 1));
-    const float pv = std::clamp(v + t * dv, 0.0f, static_cast<float>(h - 1));
-    const float major = along_u ? pu : pv;
-    const int limit = along_u ? w - 1 : h - 1;
-    const int i0 = std::min(static_cast<int>(major), limit);
-    const int i1 = std::min(i0 + 1, limit);
-    const float a = major - static_cast<float>(i0);
-    const int minor = static_cast<int>((along_u ? pv : pu) + 0.5f);
-    const std::size_t p0 = along_u ? (static_cast<std::size_t>(minor) * w + i0) * 3
-                                   : (static_cast<std::size_t>(i0) * w + minor) * 3;
-    const std::size_t p1 = along_u ? (static_cast<std::size_t>(minor) * w + i1) * 3
-                                   : (static_cast<std::size_t>(i1) * w + minor) * 3;
-    for (int c = 0; c < 3; ++c) {
-      acc[c] += static_cast<float>(src[p0 + c]) + a * (static_cast<float>(src[p1 + c]) - static_cast<float>(src[p0 + c]));
+// Running sums of an RGB8 image along its rows (lines = rows, n = width)
+// or its columns (lines = columns, n = height): sum[(l (n + 1) + j) 3 + c]
+// is the sum of channel c over the first j pixels of line l, modulo 2^16
+// (differences over up to 257 pixels are exact; segments are capped at
+// kMaxBlurPixels).
+struct LineSums {
+  int lines = 0, n = 0;
+  std::unique_ptr<std::uint16_t[]> sum;
+
+  void Build(const std::uint8_t* src, int w, int h, bool columns) {
+    lines = columns ? w : h;
+    n = columns ? h : w;
+    sum.reset(new std::uint16_t[static_cast<std::size_t>(lines) * (n + 1) * 3]);  // every entry is set below
+    const std::size_t stride = columns ? static_cast<std::size_t>(w) * 3 : 3;
+    for (int l = 0; l < lines; ++l) {
+      std::uint16_t* s = &sum[static_cast<std::size_t>(l) * (n + 1) * 3];
+      const std::uint8_t* px = src + (columns ? static_cast<std::size_t>(l) * 3 : static_cast<std::size_t>(l) * w * 3);
+      s[0] = s[1] = s[2] = 0;
+      for (int j = 0; j < n; ++j, px += stride, s += 3) {
+        s[3] = static_cast<std::uint16_t>(s[0] + px[0]);
+        s[4] = static_cast<std::uint16_t>(s[1] + px[1]);
+        s[5] = static_cast<std::uint16_t>(s[2] + px[2]);
+      }
     }
   }
-  for (int c = 0; c < 3; ++c) out[c] = acc[c] / static_cast<float>(n);
+
+  // The integral of line l from x0 to x1 (pixel j covers [j - 1/2, j + 1/2),
+  // the end pixels extend beyond the image), added to out.
+  void Add(int l, float x0, float x1, float out[3]) const {
+    const std::uint16_t* s = &sum[static_cast<std::size_t>(l) * (n + 1) * 3];
+    const float y0 = x0 + 0.5f, y1 = x1 + 0.5f;
+    const int j0 = std::clamp(static_cast<int>(y0), 0, n - 1), j1 = std::clamp(static_cast<int>(y1), 0, n - 1);
+    const float f0 = y0 - static_cast<float>(j0), f1 = y1 - static_cast<float>(j1);  // outside [0, 1]: extrapolates
+    const std::uint16_t* a = s + j0 * 3;
+    const std::uint16_t* b = s + j1 * 3;
+    for (int c = 0; c < 3; ++c) {
+      const auto whole = static_cast<std::uint16_t>(b[c] - a[c]);
+      const auto pa = static_cast<std::uint16_t>(a[c + 3] - a[c]), pb = static_cast<std::uint16_t>(b[c + 3] - b[c]);
+      out[c] += static_cast<float>(whole) + f1 * static_cast<float>(pb) - f0 * static_cast<float>(pa);
+    }
+  }
+};
+
+// floor(m + 1/2) without a libm call, for m > -4096 (lines beyond -4096
+// are clamped to line 0 anyway).
+inline int RoundToLine(float m) { return static_cast<int>(std::max(m, -4096.0f) + 4096.5f) - 4096; }
+
+// Mean colour along the segment from (a, m0) to (b, m0 + (b - a) slope) in
+// (major, minor) coordinates, a < b, |slope| <= 1: the box integral of the
+// image (nearest line across the segment), piece by piece where the segment
+// crosses from one line to the next.
+void SegmentMean(const LineSums& sums, float a, float b, float m0, float slope, float out[3]) {
+  float acc[3] = {0.0f, 0.0f, 0.0f};
+  int line = RoundToLine(m0);
+  const int last = RoundToLine(m0 + (b - a) * slope);
+  if (line == last) {
+    sums.Add(std::clamp(line, 0, sums.lines - 1), a, b, acc);
+  } else {
+    const int step = slope > 0.0f ? 1 : -1;
+    const float inv_slope = 1.0f / slope;
+    float x = a;
+    for (; line != last + step && x < b; line += step) {
+      const float end =
+          line == last
+              ? b
+              : std::clamp(a + (static_cast<float>(line) + 0.5f * static_cast<float>(step) - m0) * inv_slope, x, b);
+      sums.Add(std::clamp(line, 0, sums.lines - 1), x, end, acc);
+      x = end;
+    }
+  }
+  const float inv = 1.0f / (b - a);
+  for (int c = 0; c < 3; ++c) out[c] = acc[c] * inv;
 }
 
 }  // namespace
@@ -86,6 +136,30 @@ Eigen::Vector2d PixelMotion(const CameraInfo& k, const CameraTwist& twist, doubl
   return {du, dv};
 }
 
+namespace {
+
+// Blurs rows [v0, v1) of dst from the clean image's line sums.
+void BlurRows(const Flow& f, const float* z, const LineSums& rows, const LineSums& columns, int w, int v0, int v1,
+              std::uint8_t* dst) {
+  for (int v = v0; v < v1; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      float du = 0.0f, dv = 0.0f;
+      Displacement(f, static_cast<float>(u), static_cast<float>(v), z[i], &du, &dv);
+      const bool along_u = std::fabs(du) >= std::fabs(dv);
+      const float major = along_u ? du : dv, minor = along_u ? dv : du;
+      if (std::fabs(major) < 0.25f) continue;  // under a quarter pixel: as rendered
+      const float pm = static_cast<float>(along_u ? u : v), pn = static_cast<float>(along_u ? v : u);
+      const float half = std::min(0.5f * std::fabs(major), 0.5f * kMaxBlurPixels), slope = minor / major;
+      float mean[3];
+      SegmentMean(along_u ? rows : columns, pm - half, pm + half, pn - half * slope, slope, mean);
+      for (int c = 0; c < 3; ++c) dst[i * 3 + c] = static_cast<std::uint8_t>(std::clamp(mean[c] + 0.5f, 0.0f, 255.0f));
+    }
+  }
+}
+
+}  // namespace
+
 void ApplyMotionBlur(const CameraInfo& k, const CameraTwist& twist, double exposure_s, const Image& depth_m,
                      Image* rgb) {
   if (exposure_s <= 0.0) return;
@@ -97,27 +171,30 @@ void ApplyMotionBlur(const CameraInfo& k, const CameraTwist& twist, double expos
   const float* z = reinterpret_cast<const float*>(depth_m.data.data());
   std::uint8_t* dst = rgb->data.data();
   const Flow f = MakeFlow(k, twist, exposure_s);
-  for (int v = 0; v < h; ++v) {
-    for (int u = 0; u < w; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      float du = 0.0f, dv = 0.0f;
-      Displacement(f, static_cast<float>(u), static_cast<float>(v), z[i], &du, &dv);
-      const float extent = std::max(std::fabs(du), std::fabs(dv));
-      if (extent < 0.25f) continue;  // under a quarter pixel: as rendered
-      const int n = std::clamp(static_cast<int>(std::ceil(extent)), 2, kMaxBlurTaps);
-      float mean[3];
-      SegmentMean(src.data(), w, h, static_cast<float>(u), static_cast<float>(v), du, dv, n, mean);
-      for (int c = 0; c < 3; ++c) dst[i * 3 + c] = static_cast<std::uint8_t>(std::min(255.0f, mean[c] + 0.5f));
-    }
-  }
+  // Two threads: the row and the column sums, then the top and the bottom
+  // half of the image (disjoint rows, so the bytes do not depend on them).
+  LineSums rows, columns;
+  std::thread helper([&] { columns.Build(src.data(), w, h, true); });
+  rows.Build(src.data(), w, h, false);
+  helper.join();
+  const int mid = h / 2;
+  std::thread top([&] { BlurRows(f, z, rows, columns, w, 0, mid, dst); });
+  BlurRows(f, z, rows, columns, w, mid, h, dst);
+  top.join();
 }
 
 namespace {
 
-// The back-projected point of pixel (u, v) at depth z.
-inline Eigen::Vector3f BackProject(const CameraInfo& k, int u, int v, float z) {
-  return {z * static_cast<float>((u - k.cx) / k.fx), z * static_cast<float>((v - k.cy) / k.fy), z};
-}
+// Normalized image coordinates of the columns and rows, x = (u - cx) / fx.
+struct Rays {
+  std::vector<float> x, y;
+  Rays(const CameraInfo& k, int w, int h) : x(w), y(h) {
+    for (int u = 0; u < w; ++u) x[u] = static_cast<float>((u - k.cx) / k.fx);
+    for (int v = 0; v < h; ++v) y[v] = static_cast<float>((v - k.cy) / k.fy);
+  }
+  // The back-projected point of pixel (u, v) at depth z.
+  Eigen::Vector3f At(int u, int v, float z) const { return {z * x[u], z * y[v], z}; }
+};
 
 // The neighbour of depth `z` (at index `i`) whose depth differs less, of the
 // two at offsets -step and +step (`has_lo`, `has_hi`: inside the image);
@@ -131,14 +208,14 @@ inline int CloserNeighbour(const float* depth, std::size_t i, std::ptrdiff_t ste
   return std::fabs(hi - z) < std::fabs(lo - z) ? 1 : -1;
 }
 
-bool Grazing(const CameraInfo& k, const float* depth, int w, int h, int u, int v, float cos2_max) {
+bool Grazing(const Rays& rays, const float* depth, int w, int h, int u, int v, float cos2_max) {
   const std::size_t i = static_cast<std::size_t>(v) * w + u;
   const int su = CloserNeighbour(depth, i, 1, u > 0, u + 1 < w);
   const int sv = CloserNeighbour(depth, i, w, v > 0, v + 1 < h);
   if (su == 0 || sv == 0) return false;
-  const Eigen::Vector3f p = BackProject(k, u, v, depth[i]);
-  const Eigen::Vector3f tu = BackProject(k, u + su, v, depth[i + su]) - p;
-  const Eigen::Vector3f tv = BackProject(k, u, v + sv, depth[static_cast<std::ptrdiff_t>(i) + sv * w]) - p;
+  const Eigen::Vector3f p = rays.At(u, v, depth[i]);
+  const Eigen::Vector3f tu = rays.At(u + su, v, depth[i + su]) - p;
+  const Eigen::Vector3f tv = rays.At(u, v + sv, depth[static_cast<std::ptrdiff_t>(i) + sv * w]) - p;
   const Eigen::Vector3f n = tu.cross(tv);
   const float dot = n.dot(p);
   return dot * dot < cos2_max * n.squaredNorm() * p.squaredNorm();
@@ -151,7 +228,8 @@ void InvalidateDepth(const CameraInfo& k, double max_incidence_deg, double dark_
   const bool grazing = max_incidence_deg > 0.0, dark = dark_level > 0.0;
   if (!grazing && !dark) return;
   const int w = depth_m->width, h = depth_m->height;
-  LS_CHECK(rgb.width == w && rgb.height == h && rgb.channels == 3) << "invalid depth: RGB8 of the depth's size expected";
+  LS_CHECK(rgb.width == w && rgb.height == h && rgb.channels == 3)
+      << "invalid depth: RGB8 of the depth's size expected";
   float* out = reinterpret_cast<float*>(depth_m->data.data());
   std::vector<float> clean;
   if (grazing) clean.assign(out, out + static_cast<std::size_t>(w) * h);
@@ -159,12 +237,13 @@ void InvalidateDepth(const CameraInfo& k, double max_incidence_deg, double dark_
   const float cos2_max = static_cast<float>(c * c);
   const int dark_x1000 = static_cast<int>(std::ceil(dark_level * 1000.0));
   const std::uint8_t* px = rgb.data.data();
+  const Rays rays(k, w, h);
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
       if (out[i] <= 0.0f) continue;
       const int luma_x1000 = 299 * px[i * 3] + 587 * px[i * 3 + 1] + 114 * px[i * 3 + 2];
-      if ((dark && luma_x1000 < dark_x1000) || (grazing && Grazing(k, clean.data(), w, h, u, v, cos2_max))) {
+      if ((dark && luma_x1000 < dark_x1000) || (grazing && Grazing(rays, clean.data(), w, h, u, v, cos2_max))) {
         out[i] = 0.0f;
       }
     }

@@ -17,11 +17,14 @@
 //   dv/dt = fy [(-vy + y vz) / z + (1 + y^2) wx - x y wy - x wz]
 // (x, y the normalized coordinates, v and w the camera's linear and angular
 // velocity in the optical frame; z = 0, no surface, counts as infinitely
-// far: rotation only). The segment u +- (exposure / 2) du/dt is cut into n
-// equal pieces, n = ceil(its extent along the dominant axis) (2 to
-// kMaxBlurTaps), and sampled at their middles, linearly interpolated along
-// the dominant axis (nearest pixel across it); under a quarter pixel the
-// pixel stays as rendered. So the blur length is proportional to the
+// far: rotation only). The pixel becomes the mean of the image over the
+// segment u +- (exposure / 2) du/dt: the box integral along the segment's
+// dominant axis (from running sums of the rows or the columns, so the cost
+// does not grow with the length), on the nearest row (column) across it,
+// split where the segment crosses into the next one; beyond the image the
+// edge pixels extend. Under a quarter pixel the pixel stays as rendered;
+// segments longer than 255 pixels are cut to 255.
+// So the blur length is proportional to the
 // image-space speed: rotation blurs everything, translation blurs near
 // surfaces more. The motion is taken at the output pixel (a gather), so a
 // near object's blur does not spill over the background; depth is not
@@ -44,8 +47,6 @@
 #include "engine/sensors/sensor_types.h"
 
 namespace locstudio::sim_internal {
-
-constexpr int kMaxBlurTaps = 32;
 
 // The camera's velocity in its own optical frame.
 struct CameraTwist {

@@ -1,7 +1,9 @@
-# fast-textureless: two laps of a 30 x 16 m loop corridor at 1-1.5 m/s with
-# smooth turns, past plain walls: the fast-motion / low-texture failure case
-# of RGB-D odometry ("Accurate 3D Localization Using RGB-TOF Camera and IMU",
-# Sec. V). Odometry and IMU at 100 Hz for VO+IMU fusion.
+# fast-textureless: two laps of a 30 x 16 m loop corridor (2.5 m wide) at
+# 1-1.5 m/s with smooth turns, past mostly plain walls: the fast-motion /
+# low-texture failure case of RGB-D odometry in "Accurate 3D Localization
+# Using RGB-TOF Camera and IMU for Industrial Mobile Robots", Sec. 5 (fast
+# motion at 1 m/s and more, white walls with few features, matches lost
+# during rotation along curves). Odometry and IMU at 100 Hz for VO+IMU fusion.
 scenario:
   name: fast-textureless
   seed: 9
@@ -10,9 +12,24 @@ world:
   resolution: 0.05
   margin: 1.0
   appearance: plain
+  # White walls (appearance: plain) with six short textured stretches of
+  # 3 m (posters, doors: 18 of the 164 m of wall), one on each straight, so
+  # that a camera sees features for a few metres and then none; the walls it
+  # faces when it approaches a corner are plain. The walls are split where a
+  # stretch begins and ends (the same lines as two boxes: the bundled map is
+  # unchanged).
   walls:
-    - {box: [0, 0, 30, 16]}
-    - {box: [2.5, 2.5, 27.5, 13.5]}
+    - {points: [[0, 0], [8, 0], [11, 0], [30, 0], [30, 6], [30, 9], [30, 16], [20, 16], [17, 16], [0, 16], [0, 10],
+                [0, 7]], closed: true}
+    - {points: [[2.5, 2.5], [16, 2.5], [19, 2.5], [27.5, 2.5], [27.5, 13.5], [12, 13.5], [9, 13.5], [2.5, 13.5]],
+       closed: true}
+  regions:
+    - {box: [7.9, -0.1, 11.1, 0.1], appearance: textured}     # outer wall, bottom straight
+    - {box: [15.9, 2.4, 19.1, 2.6], appearance: textured}     # inner wall, bottom straight
+    - {box: [29.9, 5.9, 30.1, 9.1], appearance: textured}     # outer wall, right straight
+    - {box: [16.9, 15.9, 20.1, 16.1], appearance: textured}   # outer wall, top straight
+    - {box: [8.9, 13.4, 12.1, 13.6], appearance: textured}    # inner wall, top straight
+    - {box: [-0.1, 6.9, 0.1, 10.1], appearance: textured}     # outer wall, left straight
 robot:
   speed: 1.2
   max_accel: 1.0
@@ -41,8 +58,14 @@ odometry:
   rate: 100
 imu:
   rate: 100
-# RGB-D camera (640 x 480 at 30 Hz, fx = fy = 525) at 1 m: the plain walls
-# give it almost no features (the low-texture case).
+# RGB-D camera (640 x 480 at 30 Hz, fx = fy = 525) at 1 m. The paper
+# (Sec. 5) names blur during fast motion, too few features on white walls
+# and lost matches in turns, but gives no exposure or depth-return figures;
+# ours: a 15 ms exposure (indoor auto-exposure under artificial light is
+# 10-33 ms), so a smooth turn at ~1.2 rad/s smears the image over ~10 px
+# (omega fx exposure) and the near walls blur at 1.5 m/s; no depth beyond
+# 75 degrees of incidence (the side walls farther than ~4.7 m ahead and the
+# floor beyond ~3.7 m) or below intensity 20 of 255 (dark poster parts).
 camera:
   enabled: true
   rate: 30
@@ -51,6 +74,9 @@ camera:
   fx: 525
   fy: 525
   max_depth: 10
+  exposure: 0.015
+  max_incidence_deg: 75
+  dark_level: 20
   x: 0.1
   z: 1.0
   wall_height: 2.5

@@ -98,7 +98,7 @@ TEST(CameraEffectsTest, PixelMotionIsTheProjectionOfTheMovedCamera) {
   };
   const CameraTwist twist = TwistOfCamera(mount, v, omega);
   for (const Eigen::Vector3d& p_cam : {Eigen::Vector3d(0.0, 0.0, 2.0), Eigen::Vector3d(-0.8, 0.4, 1.5),
-                                      Eigen::Vector3d(1.5, -0.6, 4.0), Eigen::Vector3d(0.2, 0.7, 0.8)}) {
+                                       Eigen::Vector3d(1.5, -0.6, 4.0), Eigen::Vector3d(0.2, 0.7, 0.8)}) {
     const Eigen::Vector3d p_world = cam0 * p_cam;
     const Eigen::Vector2d a = project(cam0, p_world), b = project(cam1, p_world);
     const Eigen::Vector2d expected = (b - a) * (exposure / dt);

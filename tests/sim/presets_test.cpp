@@ -150,7 +150,7 @@ TEST(PresetsTest, EveryPresetHasAThirtyHertzVgaCameraThatSeesTheWorld) {
   }
 }
 
-TEST(PresetsTest, OfficeHasThreeKidnapsAndFastTexturelessDrivesFastPastPlainWalls) {
+TEST(PresetsTest, OfficeHasThreeKidnapsAndFastTexturelessDrivesFastPastMostlyPlainWalls) {
   const Scenario office = LoadPreset("office-kidnap");
   const RobotMotion motion = RobotMotion::Plan(office);
   ASSERT_EQ(motion.kidnaps().size(), 3u);
@@ -169,7 +169,26 @@ TEST(PresetsTest, OfficeHasThreeKidnapsAndFastTexturelessDrivesFastPastPlainWall
   EXPECT_GE(turning_speed_min, 1.0);  // the turns are taken at speed, not in place
   auto world = BuildWorld(fast);
   ASSERT_TRUE(world.ok());
-  for (const auto& w : world->walls()) EXPECT_EQ(w.appearance, "plain");
+  // Mostly white walls with a few short textured stretches.
+  double plain_m = 0, textured_m = 0;
+  int stretches = 0;
+  for (const auto& w : world->walls()) {
+    const double len = (w.b - w.a).norm();
+    if (w.appearance == "plain") {
+      plain_m += len;
+    } else {
+      textured_m += len;
+      ++stretches;
+      EXPECT_LE(len, 4.0) << "a short stretch";
+    }
+  }
+  EXPECT_GE(stretches, 4);
+  EXPECT_GT(textured_m, 0.05 * (plain_m + textured_m));
+  EXPECT_LT(textured_m, 0.2 * (plain_m + textured_m));
+  // The camera blurs in fast motion and loses depth on grazing and dark surfaces.
+  EXPECT_GT(fast.camera.exposure_s, 0.0);
+  EXPECT_GT(fast.camera.max_incidence_deg, 0.0);
+  EXPECT_GT(fast.camera.dark_level, 0.0);
 }
 
 }  // namespace
