@@ -67,8 +67,7 @@ void BM_FinishEffects(benchmark::State& state) {
     RgbdFrame frame = cam->Finish(rendered);
     benchmark::DoNotOptimize(frame);
   }
-  static const char* const kLabels[] = {"noise only", "blur, turn", "blur, straight", "invalid depth",
-                                        "all, turn"};
+  static const char* const kLabels[] = {"noise only", "blur, turn", "blur, straight", "invalid depth", "all, turn"};
   state.SetLabel(kLabels[mode]);
 }
 
@@ -119,22 +118,42 @@ bool SeesTexture(const std::vector<WallSegment>& walls, const Pose3& T_world_cam
   return hits >= 4;
 }
 
-int CornersWithDepth(const RgbdFrame& frame) {
+// A GFTT corner whose smaller structure-tensor eigenvalue
+// (cv::cornerMinEigenVal, block 3, Sobel 3: about (contrast / 255)^2 / 30
+// at a clean corner) is at least this: above what the colour noise alone
+// gives (sigma 2 levels: under 1e-5), as a corner of ~10 grey levels of
+// contrast has. GFTT's quality level is relative to the frame's strongest
+// corner, so in a featureless or blurred frame it also returns noise.
+constexpr float kMinEigenAbsolute = 3e-4f;
+
+struct Corners {
+  int with_depth = 0;      // GFTT corners with valid depth
+  int above_noise = 0;     // of those, the ones with kMinEigenAbsolute
+  float strongest = 0.0f;  // the frame's largest min-eigenvalue
+};
+
+Corners CornersWithDepth(const RgbdFrame& frame) {
   const Image& rgb = **frame.Rgb();
   const Image& depth = **frame.Depth();
   cv::Mat colour(rgb.height, rgb.width, CV_8UC3, const_cast<std::uint8_t*>(rgb.data.data()));
-  cv::Mat gray;
+  cv::Mat gray, eig;
   cv::cvtColor(colour, gray, cv::COLOR_RGB2GRAY);
   std::vector<cv::Point2f> corners;
   cv::goodFeaturesToTrack(gray, corners, 1000, 0.01, 7);
+  cv::cornerMinEigenVal(gray, eig, 3, 3);
   const auto* raw = reinterpret_cast<const std::uint16_t*>(depth.data.data());
-  int n = 0;
+  Corners out;
+  double lo = 0.0, hi = 0.0;
+  cv::minMaxLoc(eig, &lo, &hi);
+  out.strongest = static_cast<float>(hi);
   for (const auto& c : corners) {
     const int u = std::clamp(static_cast<int>(std::lround(c.x)), 0, depth.width - 1);
     const int v = std::clamp(static_cast<int>(std::lround(c.y)), 0, depth.height - 1);
-    n += raw[static_cast<std::size_t>(v) * depth.width + u] != 0 ? 1 : 0;
+    if (raw[static_cast<std::size_t>(v) * depth.width + u] == 0) continue;
+    ++out.with_depth;
+    if (eig.at<float>(v, u) >= kMinEigenAbsolute) ++out.above_noise;
   }
-  return n;
+  return out;
 }
 
 double Percentile(std::vector<int> v, double p) {
@@ -150,6 +169,63 @@ void Report(const char* what, const std::vector<int>& counts) {
               counts.empty() ? 0.0 : 100.0 * static_cast<double>(few) / static_cast<double>(counts.size()));
 }
 
+// LOCSTUDIO_DUMP_PPM=DIR: the frames at the stamps of LOCSTUDIO_DUMP_AT
+// (seconds, comma-separated) as DIR/<t>_{sharp,blur}.ppm, to look at.
+void DumpPpm(const std::string& path, const Image& rgb) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) return;
+  std::fprintf(f, "P6\n%d %d\n255\n", rgb.width, rgb.height);
+  std::fwrite(rgb.data.data(), 1, rgb.data.size(), f);
+  std::fclose(f);
+}
+
+void BM_DumpFrames(benchmark::State& state) {
+  const char* dir = std::getenv("LOCSTUDIO_DUMP_PPM");
+  const char* at = std::getenv("LOCSTUDIO_DUMP_AT");
+  if (dir == nullptr || at == nullptr) {
+    state.SkipWithError("set LOCSTUDIO_DUMP_PPM and LOCSTUDIO_DUMP_AT");
+    return;
+  }
+  const Scenario sc = LoadPresetOrDie("fast-textureless");
+  const World world = BuildWorld(sc).value();
+  const RobotMotion motion = RobotMotion::Plan(sc);
+  auto ctx = OffscreenContext::Create(1, 1).value();
+  if (!ctx->MakeCurrent().ok()) state.SkipWithError("no GL context");
+  CameraSettings sharp = sc.camera;
+  sharp.exposure_s = 0.0;
+  auto blur_cam = MakeCamera(sc.camera, world), sharp_cam = MakeCamera(sharp, world);
+  for (auto _ : state) {
+    std::string list = at;
+    for (std::size_t pos = 0; pos < list.size();) {
+      const std::size_t comma = std::min(list.find(',', pos), list.size());
+      const double t = std::atof(list.substr(pos, comma - pos).c_str());
+      pos = comma + 1;
+      const MotionState st = motion.StateAt(t);
+      const BaseVelocity vel{st.v_mps, st.omega_rps};
+      const std::string base = std::string(dir) + "/" + list.substr(0, 0) + std::to_string(t);
+      const RgbdFrame fs = sharp_cam->Capture(0, st.T_world_base, {}, vel).value();
+      const RgbdFrame fb = blur_cam->Capture(0, st.T_world_base, {}, vel).value();
+      {
+        Image marked = **fs.Rgb();
+        cv::Mat colour(marked.height, marked.width, CV_8UC3, marked.data.data());
+        cv::Mat gray;
+        cv::cvtColor(colour, gray, cv::COLOR_RGB2GRAY);
+        std::vector<cv::Point2f> corners;
+        cv::goodFeaturesToTrack(gray, corners, 1000, 0.01, 7);
+        for (const auto& c : corners) cv::circle(colour, c, 3, cv::Scalar(255, 0, 0), 1);
+        DumpPpm(base + "_sharp_corners.ppm", marked);
+      }
+      DumpPpm(base + "_sharp.ppm", **fs.Rgb());
+      DumpPpm(base + "_blur.ppm", **fb.Rgb());
+      const Corners cs = CornersWithDepth(fs), cb = CornersWithDepth(fb);
+      std::printf("t %.2f v %.2f omega %.2f  sharp %d (%d above noise, strongest %g)  blur %d (%d, %g)\n", t, st.v_mps,
+                  st.omega_rps, cs.with_depth, cs.above_noise, static_cast<double>(cs.strongest), cb.with_depth,
+                  cb.above_noise, static_cast<double>(cb.strongest));
+    }
+  }
+}
+BENCHMARK(BM_DumpFrames)->Iterations(1);
+
 void BM_FastTexturelessFeatures(benchmark::State& state) {
   const Scenario sc = LoadPresetOrDie("fast-textureless");
   const World world = BuildWorld(sc).value();
@@ -162,19 +238,22 @@ void BM_FastTexturelessFeatures(benchmark::State& state) {
   const CameraInfo k = MakeCameraInfo(sc.camera);
   const Pose3 mount = CameraMount(sc.camera);
   enum { kTurn, kTextured, kPlain };
-  std::vector<int> counts[2][3];
+  std::vector<int> counts[2][3], strong[2][3];
   for (auto _ : state) {
-    for (auto& c : counts) c[0].clear(), c[1].clear(), c[2].clear();
     const int frames = static_cast<int>(sc.settings.duration_s * sc.camera.rate_hz);
     for (int i = 0; i < frames; i += 3) {
       const double t = i / sc.camera.rate_hz;
       const MotionState st = motion.StateAt(t);
-      const int cls = std::fabs(st.omega_rps) > 0.3                                           ? kTurn
+      const int cls = std::fabs(st.omega_rps) > 0.3                                              ? kTurn
                       : SeesTexture(world.walls(), Pose3::FromPose2(st.T_world_base) * mount, k) ? kTextured
-                                                                                                  : kPlain;
+                                                                                                 : kPlain;
       const BaseVelocity vel{st.v_mps, st.omega_rps};
-      counts[0][cls].push_back(CornersWithDepth(sharp_cam->Capture(SecondsToStamp(t), st.T_world_base, {}, vel).value()));
-      counts[1][cls].push_back(CornersWithDepth(blur_cam->Capture(SecondsToStamp(t), st.T_world_base, {}, vel).value()));
+      for (int b = 0; b < 2; ++b) {
+        CameraSim& cam = b == 0 ? *sharp_cam : *blur_cam;
+        const Corners c = CornersWithDepth(cam.Capture(SecondsToStamp(t), st.T_world_base, {}, vel).value());
+        counts[b][cls].push_back(c.with_depth);
+        strong[b][cls].push_back(c.above_noise);
+      }
     }
   }
   for (int b = 0; b < 2; ++b) {
@@ -182,6 +261,10 @@ void BM_FastTexturelessFeatures(benchmark::State& state) {
     Report("turns", counts[b][kTurn]);
     Report("straight, textured", counts[b][kTextured]);
     Report("straight, plain", counts[b][kPlain]);
+    std::printf(" of those above the noise (min eigenvalue >= %g):\n", static_cast<double>(kMinEigenAbsolute));
+    Report("turns", strong[b][kTurn]);
+    Report("straight, textured", strong[b][kTextured]);
+    Report("straight, plain", strong[b][kPlain]);
   }
   state.counters["turn_p50_blur"] = Percentile(counts[1][kTurn], 0.5);
   state.counters["turn_p50_sharp"] = Percentile(counts[0][kTurn], 0.5);

@@ -183,6 +183,44 @@ void ApplyMotionBlur(const CameraInfo& k, const CameraTwist& twist, double expos
   top.join();
 }
 
+void ApplyLensBlur(double sigma_px, Image* rgb) {
+  if (sigma_px <= 0.0) return;
+  LS_CHECK(rgb->channels == 3 && rgb->type == PixelType::kU8) << "lens blur: RGB8 expected";
+  const int w = rgb->width, h = rgb->height;
+  const int r = std::max(1, static_cast<int>(std::ceil(2.5 * sigma_px)));
+  std::vector<int> weight(2 * r + 1);  // fixed point, summing to 1 << 12
+  std::vector<double> g(2 * r + 1);
+  double total = 0.0;
+  for (int i = -r; i <= r; ++i) total += g[i + r] = std::exp(-0.5 * i * i / (sigma_px * sigma_px));
+  int fixed = 0;
+  for (int i = 0; i <= 2 * r; ++i) fixed += weight[i] = static_cast<int>(std::lround(4096.0 * g[i] / total));
+  weight[r] += 4096 - fixed;                                               // exact unit gain
+  std::vector<std::uint16_t> across(static_cast<std::size_t>(w) * h * 3);  // the horizontal pass, times 16
+  std::uint8_t* px = rgb->data.data();
+  for (int v = 0; v < h; ++v) {
+    const std::uint8_t* row = px + static_cast<std::size_t>(v) * w * 3;
+    for (int u = 0; u < w; ++u) {
+      for (int c = 0; c < 3; ++c) {
+        int acc = 0;
+        for (int i = -r; i <= r; ++i) acc += weight[i + r] * row[std::clamp(u + i, 0, w - 1) * 3 + c];
+        across[(static_cast<std::size_t>(v) * w + u) * 3 + c] = static_cast<std::uint16_t>((acc + 128) >> 8);
+      }
+    }
+  }
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      for (int c = 0; c < 3; ++c) {
+        int acc = 0;
+        for (int i = -r; i <= r; ++i) {
+          acc += weight[i + r] * across[(static_cast<std::size_t>(std::clamp(v + i, 0, h - 1)) * w + u) * 3 + c];
+        }
+        px[(static_cast<std::size_t>(v) * w + u) * 3 + c] =
+            static_cast<std::uint8_t>(std::min(255, (acc + 32768) >> 16));
+      }
+    }
+  }
+}
+
 namespace {
 
 // Normalized image coordinates of the columns and rows, x = (u - cx) / fx.

@@ -31,6 +31,12 @@
 // blurred (a ToF / structured-light depth image is not an average of the
 // exposure in the same way, and the depth's own noise stays per pixel).
 //
+// Lens blur (camera.psf_sigma): a separable Gaussian of that sigma (pixels,
+// truncated at 2.5 sigma, at least one pixel each side, edges clamped). The
+// renderer draws without anti-aliasing, so straight edges become 1-pixel
+// staircases on which corner detectors fire; a real lens and sensor never
+// resolve those.
+//
 // Invalid depth: (a) grazing surfaces: where the angle between the viewing
 // ray and the surface normal exceeds camera.max_incidence_deg, depth = 0
 // (too little light comes back at flat angles). The normal is the cross
@@ -67,6 +73,9 @@ Eigen::Vector2d PixelMotion(const CameraInfo& k, const CameraTwist& twist, doubl
 // is the clean float depth of the same size. No-op when exposure_s <= 0.
 void ApplyMotionBlur(const CameraInfo& k, const CameraTwist& twist, double exposure_s, const Image& depth_m,
                      Image* rgb);
+
+// Blurs `rgb` (RGB8) with the lens's Gaussian; no-op when sigma_px <= 0.
+void ApplyLensBlur(double sigma_px, Image* rgb);
 
 // Sets depth_m to 0 on grazing (max_incidence_deg > 0) and dark
 // (dark_level > 0) pixels; `rgb` is the clean, unblurred colour.

@@ -133,12 +133,14 @@ Expected<CameraSim::Rendered> CameraSim::Render(Timestamp stamp, const Pose2& T_
 }
 
 RgbdFrame CameraSim::Finish(Rendered rendered) const {
-  // Blur first (it needs the clean depth), then the depth returns (they need
-  // the clean, unblurred colour), then the noise.
-  const bool blur = settings_.exposure_s > 0.0;
+  // The lens and the motion blur first (the motion needs the clean depth),
+  // then the depth returns (they need the clean, unblurred colour), then the
+  // noise.
+  const bool psf = settings_.psf_sigma_px > 0.0, blur = settings_.exposure_s > 0.0;
   const bool invalid = settings_.max_incidence_deg > 0.0 || settings_.dark_level > 0.0;
   Image clean_rgb;
-  if (blur && invalid) clean_rgb = rendered.rgb;
+  if ((psf || blur) && invalid) clean_rgb = rendered.rgb;
+  if (psf) sim_internal::ApplyLensBlur(settings_.psf_sigma_px, &rendered.rgb);
   if (blur) {
     const sim_internal::CameraTwist twist =
         sim_internal::TwistOfCamera(T_base_camera_, rendered.velocity.v_mps, rendered.velocity.omega_rps);
@@ -146,7 +148,7 @@ RgbdFrame CameraSim::Finish(Rendered rendered) const {
   }
   if (invalid) {
     sim_internal::InvalidateDepth(info_, settings_.max_incidence_deg, settings_.dark_level,
-                                  blur ? clean_rgb : rendered.rgb, &rendered.depth_m);
+                                  psf || blur ? clean_rgb : rendered.rgb, &rendered.depth_m);
   }
   Image depth;
   AddNoise(rendered.depth_m, rendered.noise_seed, &rendered.rgb, &depth);

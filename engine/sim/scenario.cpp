@@ -201,6 +201,8 @@ const FieldTable<CameraSettings>& CameraSettings::Fields() {
           .Double("depth_sigma_a", &C::depth_sigma_a_m, "m", 0.0, 1.0, "depth noise sigma = a + b z^2: constant part")
           .Double("depth_sigma_b", &C::depth_sigma_b_per_m, "1/m", 0.0, 1.0, "depth noise: quadratic part")
           .Double("color_sigma", &C::color_sigma, "", 0.0, 100.0, "colour noise per channel (8-bit levels)")
+          .Double("psf_sigma", &C::psf_sigma_px, "px", 0.0, 5.0,
+                  "lens blur (Gaussian sigma) that softens the renderer's staircase edges; 0 = off")
           .Double("exposure", &C::exposure_s, "s", 0.0, 0.2,
                   "exposure time for the motion blur along each pixel's image motion; 0 = no blur")
           .Double("max_incidence_deg", &C::max_incidence_deg, "deg", 0.0, 90.0,

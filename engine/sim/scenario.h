@@ -192,8 +192,10 @@ struct ImuSettings {
 // The VO failure modes (engine/sim/camera_effects.h): motion blur over
 // `exposure` seconds along each pixel's image-space motion, no depth where
 // the viewing ray meets the surface at more than max_incidence_deg from its
-// normal or the colour's intensity is below dark_level. All three are off
-// (0) by default, so a camera without them renders what it did before.
+// normal or the colour's intensity is below dark_level; psf_sigma softens
+// the renderer's aliased (staircase) edges as a lens would, so that feature
+// detectors do not find corners along straight edges. All four are off (0)
+// by default, so a camera without them renders what it did before.
 struct CameraSettings {
   bool enabled = false;
   std::string sensor = "camera";
@@ -210,6 +212,7 @@ struct CameraSettings {
   double depth_sigma_a_m = 0.0012;
   double depth_sigma_b_per_m = 0.0019;
   double color_sigma = 2.0;        // Gaussian noise per channel, in 8-bit levels
+  double psf_sigma_px = 0.0;       // lens point spread (Gaussian sigma, pixels); 0 = off
   double exposure_s = 0.0;         // shutter open time centred on the stamp; 0 = no motion blur
   double max_incidence_deg = 0.0;  // steeper viewing angles give no depth; 0 = off
   double dark_level = 0.0;         // intensities (0..255) below this give no depth; 0 = off

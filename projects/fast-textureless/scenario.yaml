@@ -65,7 +65,9 @@ imu:
 # 10-33 ms), so a smooth turn at ~1.2 rad/s smears the image over ~10 px
 # (omega fx exposure) and the near walls blur at 1.5 m/s; no depth beyond
 # 75 degrees of incidence (the side walls farther than ~4.7 m ahead and the
-# floor beyond ~3.7 m) or below intensity 20 of 255 (dark poster parts).
+# floor beyond ~3.7 m) or below intensity 20 of 255 (dark poster parts); a
+# lens blur of 1 px (sigma, a soft RGB camera) so that the renderer's staircase edges along
+# the wall / floor / ceiling lines are not taken for corners.
 camera:
   enabled: true
   rate: 30
@@ -74,6 +76,7 @@ camera:
   fx: 525
   fy: 525
   max_depth: 10
+  psf_sigma: 1.0
   exposure: 0.015
   max_incidence_deg: 75
   dark_level: 20

@@ -114,6 +114,25 @@ TEST(CameraEffectsTest, PixelMotionIsTheProjectionOfTheMovedCamera) {
   EXPECT_NEAR(near / far, 4.0, 1e-3);
 }
 
+TEST(CameraEffectsTest, LensBlurKeepsFlatAreasAndSoftensAStepSymmetrically) {
+  Image rgb = Rgb8(64, 48, 40);
+  for (int v = 0; v < 48; ++v) {
+    for (int u = 32; u < 64; ++u) {
+      for (int c = 0; c < 3; ++c) rgb.data[(static_cast<std::size_t>(v) * 64 + u) * 3 + c] = 200;
+    }
+  }
+  sim_internal::ApplyLensBlur(1.0, &rgb);
+  EXPECT_EQ(Red(rgb, 5, 20), 40);
+  EXPECT_EQ(Red(rgb, 60, 20), 200);
+  // The step between columns 31 and 32: a ramp over a few pixels, symmetric about 120.
+  EXPECT_GT(Red(rgb, 31, 20), 60);
+  EXPECT_LT(Red(rgb, 32, 20), 180);
+  EXPECT_NEAR(Red(rgb, 31, 20) + Red(rgb, 32, 20), 240, 1);
+  EXPECT_NEAR(Red(rgb, 30, 20) + Red(rgb, 33, 20), 240, 1);
+  EXPECT_EQ(Red(rgb, 27, 20), 40);
+  for (int u = 1; u < 64; ++u) EXPECT_GE(Red(rgb, u, 20), Red(rgb, u - 1, 20));
+}
+
 TEST(CameraEffectsTest, DarkPixelsHaveNoDepth) {
   CameraInfo k;
   Image rgb = Rgb8(640, 480, 100);
