@@ -49,7 +49,8 @@ std::unique_ptr<CameraSim> MakeCamera(const CameraSettings& s, const World& worl
 }
 
 // Arg: 0 noise only, 1 blur in a turn (v 1.2 m/s, omega 1.2 rad/s), 2 blur
-// on a straight at 1.5 m/s, 3 invalid depth only, 4 everything in a turn.
+// on a straight at 1.5 m/s, 3 invalid depth only, 4 everything in a turn,
+// 5 the lens blur only.
 void BM_FinishEffects(benchmark::State& state) {
   const Scenario sc = LoadPresetOrDie("fast-textureless");
   const World world = BuildWorld(sc).value();
@@ -57,8 +58,9 @@ void BM_FinishEffects(benchmark::State& state) {
   if (!ctx->MakeCurrent().ok()) state.SkipWithError("no GL context");
   CameraSettings s = sc.camera;
   const int mode = static_cast<int>(state.range(0));
-  if (mode == 0 || mode == 3) s.exposure_s = 0.0;
-  if (mode <= 2) s.max_incidence_deg = s.dark_level = 0.0;
+  if (mode == 0 || mode == 3 || mode == 5) s.exposure_s = 0.0;
+  if (mode <= 2 || mode == 5) s.max_incidence_deg = s.dark_level = 0.0;
+  if (mode != 4 && mode != 5) s.psf_sigma_px = 0.0;
   const BaseVelocity velocity = mode == 2 ? BaseVelocity{1.5, 0.0} : BaseVelocity{1.2, 1.2};
   auto cam = MakeCamera(s, world);
   const Pose2 pose(10.0, 1.25, 0.0);  // the bottom straight, a textured stretch ahead
@@ -67,13 +69,16 @@ void BM_FinishEffects(benchmark::State& state) {
     RgbdFrame frame = cam->Finish(rendered);
     benchmark::DoNotOptimize(frame);
   }
-  static const char* const kLabels[] = {"noise only", "blur, turn", "blur, straight", "invalid depth", "all, turn"};
+  static const char* const kLabels[] = {"noise only",    "blur, turn", "blur, straight",
+                                        "invalid depth", "all, turn",  "lens blur"};
   state.SetLabel(kLabels[mode]);
 }
 
 void BM_FastTexturelessRun(benchmark::State& state) {
   Scenario sc = LoadPresetOrDie("fast-textureless");
-  if (state.range(0) == 0) sc.camera.exposure_s = sc.camera.max_incidence_deg = sc.camera.dark_level = 0.0;
+  if (state.range(0) == 0) {
+    sc.camera.psf_sigma_px = sc.camera.exposure_s = sc.camera.max_incidence_deg = sc.camera.dark_level = 0.0;
+  }
   std::size_t frames = 0;
   for (auto _ : state) {
     auto r = Simulate(sc);
@@ -272,7 +277,7 @@ void BM_FastTexturelessFeatures(benchmark::State& state) {
   state.counters["plain_p50_blur"] = Percentile(counts[1][kPlain], 0.5);
 }
 
-BENCHMARK(BM_FinishEffects)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_FinishEffects)->DenseRange(0, 5)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_FastTexturelessRun)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_FastTexturelessFeatures)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 

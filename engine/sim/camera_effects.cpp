@@ -183,41 +183,60 @@ void ApplyMotionBlur(const CameraInfo& k, const CameraTwist& twist, double expos
   top.join();
 }
 
+namespace {
+
+// acc[x] += w src[x] for x < n, in blocks of 16 of fixed length (loops the
+// compiler vectorizes at -O2) and a scalar tail.
+template <typename T>
+void MultiplyAdd(int w, const T* __restrict src, std::size_t n, std::int32_t* __restrict acc) {
+  std::size_t x = 0;
+  for (; x + 16 <= n; x += 16) {
+    for (int k = 0; k < 16; ++k) acc[x + k] += w * static_cast<std::int32_t>(src[x + k]);
+  }
+  for (; x < n; ++x) acc[x] += w * static_cast<std::int32_t>(src[x]);
+}
+
+}  // namespace
+
 void ApplyLensBlur(double sigma_px, Image* rgb) {
   if (sigma_px <= 0.0) return;
   LS_CHECK(rgb->channels == 3 && rgb->type == PixelType::kU8) << "lens blur: RGB8 expected";
-  const int w = rgb->width, h = rgb->height;
-  const int r = std::max(1, static_cast<int>(std::ceil(2.5 * sigma_px)));
+  const int w = rgb->width, h = rgb->height, r = std::max(1, static_cast<int>(std::ceil(2.5 * sigma_px)));
   std::vector<int> weight(2 * r + 1);  // fixed point, summing to 1 << 12
   std::vector<double> g(2 * r + 1);
   double total = 0.0;
   for (int i = -r; i <= r; ++i) total += g[i + r] = std::exp(-0.5 * i * i / (sigma_px * sigma_px));
   int fixed = 0;
   for (int i = 0; i <= 2 * r; ++i) fixed += weight[i] = static_cast<int>(std::lround(4096.0 * g[i] / total));
-  weight[r] += 4096 - fixed;                                               // exact unit gain
-  std::vector<std::uint16_t> across(static_cast<std::size_t>(w) * h * 3);  // the horizontal pass, times 16
+  weight[r] += 4096 - fixed;  // exact unit gain
+  // Horizontal pass into `across` (times 16), over rows padded with their
+  // end pixels; then the vertical pass over clamped rows. Both inner loops
+  // run over whole rows of bytes, which the compiler vectorizes.
+  const std::size_t row_len = static_cast<std::size_t>(w) * 3;
+  std::vector<std::uint16_t> across(row_len * h);
+  std::vector<std::uint8_t> padded((static_cast<std::size_t>(w) + 2 * r) * 3);
+  std::vector<std::int32_t> acc(row_len);
   std::uint8_t* px = rgb->data.data();
   for (int v = 0; v < h; ++v) {
-    const std::uint8_t* row = px + static_cast<std::size_t>(v) * w * 3;
-    for (int u = 0; u < w; ++u) {
-      for (int c = 0; c < 3; ++c) {
-        int acc = 0;
-        for (int i = -r; i <= r; ++i) acc += weight[i + r] * row[std::clamp(u + i, 0, w - 1) * 3 + c];
-        across[(static_cast<std::size_t>(v) * w + u) * 3 + c] = static_cast<std::uint16_t>((acc + 128) >> 8);
-      }
+    const std::uint8_t* row = px + v * row_len;
+    for (int i = 0; i < r; ++i) {
+      std::copy(row, row + 3, padded.begin() + 3 * i);
+      std::copy(row + row_len - 3, row + row_len, padded.begin() + 3 * (w + r + i));
     }
+    std::copy(row, row + row_len, padded.begin() + 3 * r);
+    std::fill(acc.begin(), acc.end(), 0);
+    for (int i = 0; i <= 2 * r; ++i) MultiplyAdd(weight[i], padded.data() + 3 * i, row_len, acc.data());
+    std::uint16_t* out = across.data() + v * row_len;
+    for (std::size_t x = 0; x < row_len; ++x) out[x] = static_cast<std::uint16_t>((acc[x] + 128) >> 8);
   }
   for (int v = 0; v < h; ++v) {
-    for (int u = 0; u < w; ++u) {
-      for (int c = 0; c < 3; ++c) {
-        int acc = 0;
-        for (int i = -r; i <= r; ++i) {
-          acc += weight[i + r] * across[(static_cast<std::size_t>(std::clamp(v + i, 0, h - 1)) * w + u) * 3 + c];
-        }
-        px[(static_cast<std::size_t>(v) * w + u) * 3 + c] =
-            static_cast<std::uint8_t>(std::min(255, (acc + 32768) >> 16));
-      }
+    std::fill(acc.begin(), acc.end(), 0);
+    for (int i = -r; i <= r; ++i) {
+      const std::uint16_t* src = across.data() + static_cast<std::size_t>(std::clamp(v + i, 0, h - 1)) * row_len;
+      MultiplyAdd(weight[i + r], src, row_len, acc.data());
     }
+    std::uint8_t* out = px + v * row_len;
+    for (std::size_t x = 0; x < row_len; ++x) out[x] = static_cast<std::uint8_t>(std::min(255, (acc[x] + 32768) >> 16));
   }
 }
 

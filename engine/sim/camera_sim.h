@@ -12,9 +12,9 @@
 // from the camera's Rng: fast, and the same seed gives the same bytes.
 //
 // Before the noise, the clean render gets the VO failure modes of
-// engine/sim/camera_effects.h (CameraSettings exposure, max_incidence_deg,
-// dark_level): motion blur from the base's velocity at the stamp, and no
-// depth on grazing or dark surfaces.
+// engine/sim/camera_effects.h (CameraSettings psf_sigma, exposure,
+// max_incidence_deg, dark_level): a lens blur, motion blur from the base's
+// velocity at the stamp, and no depth on grazing or dark surfaces.
 //
 // It renders on the GL context current on the calling thread (`get_proc`
 // looks up its functions); destroy it while that context is current.

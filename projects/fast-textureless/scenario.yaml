@@ -66,8 +66,10 @@ imu:
 # (omega fx exposure) and the near walls blur at 1.5 m/s; no depth beyond
 # 75 degrees of incidence (the side walls farther than ~4.7 m ahead and the
 # floor beyond ~3.7 m) or below intensity 20 of 255 (dark poster parts); a
-# lens blur of 1 px (sigma, a soft RGB camera) so that the renderer's staircase edges along
-# the wall / floor / ceiling lines are not taken for corners.
+# lens blur of 1 px (sigma, a soft RGB camera), so that fewer of the
+# renderer's staircase edges along the wall / floor / ceiling lines pass for
+# corners. Nothing here is tuned to a method: bench_camera_effects measures
+# the GFTT corners this gives along the run.
 camera:
   enabled: true
   rate: 30
