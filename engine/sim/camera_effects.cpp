@@ -148,7 +148,7 @@ void BlurRows(const Flow& f, const float* z, const LineSums& rows, const LineSum
       Displacement(f, static_cast<float>(u), static_cast<float>(v), z[i], &du, &dv);
       const bool along_u = std::fabs(du) >= std::fabs(dv);
       const float major = along_u ? du : dv, minor = along_u ? dv : du;
-      if (std::fabs(major) < 0.25f) continue;  // under a quarter pixel: as rendered
+      if (std::fabs(major) < 0.5f) continue;  // under half a pixel: as rendered
       const float pm = static_cast<float>(along_u ? u : v), pn = static_cast<float>(along_u ? v : u);
       const float half = std::min(0.5f * std::fabs(major), 0.5f * kMaxBlurPixels), slope = minor / major;
       float mean[3];

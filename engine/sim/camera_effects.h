@@ -22,7 +22,7 @@
 // dominant axis (from running sums of the rows or the columns, so the cost
 // does not grow with the length), on the nearest row (column) across it,
 // split where the segment crosses into the next one; beyond the image the
-// edge pixels extend. Under a quarter pixel the pixel stays as rendered;
+// edge pixels extend. Under half a pixel the pixel stays as rendered;
 // segments longer than 255 pixels are cut to 255.
 // So the blur length is proportional to the
 // image-space speed: rotation blurs everything, translation blurs near
