@@ -16,8 +16,8 @@ namespace {
 
 constexpr float kMaxBlurPixels = 255.0f;  // longer segments are cut to this (modular sums)
 
-// Pixel motion per second of exposure, per unit inverse depth and constant
-// part, for one pixel: (du, dv) = (a_u + b_u / z, a_v + b_v / z) * exposure.
+// The intrinsics and the twist times the exposure (the camera's motion
+// while the shutter is open), for the motion field below.
 struct Flow {
   float fx, fy, cx, cy;
   float vx, vy, vz, wx, wy, wz;
