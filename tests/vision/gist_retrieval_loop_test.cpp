@@ -7,7 +7,7 @@
 // holds a keyframe within 1 m and 45° of them (a place seen from the other
 // way looks different). On the bundled presets with the camera at 3 Hz:
 //  * fast-textureless: two laps of a loop past plain walls, the hard case
-//    for appearance. Measured: first within 1 m 85.6 %, among the first
+//    for appearance. Measured: first within 1 m 83.0 %, among the first
 //    five 98.9 % (188 queries). The bounds below are regression guards
 //    under those figures; 90 % first is not reached on plain walls, which
 //    is why relocalization takes the top n and checks them against the
