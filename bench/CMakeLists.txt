@@ -35,3 +35,5 @@ locstudio_add_benchmark(lsmap SOURCES lsmap_bench.cpp ${PROJECT_SOURCE_DIR}/test
                         DEPS locstudio::maps)
 locstudio_add_benchmark(octomap SOURCES octomap_bench.cpp DEPS locstudio::mapping locstudio::sim locstudio::io)
 target_compile_definitions(bench_octomap PRIVATE LOCSTUDIO_OCTOMAP_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+locstudio_add_benchmark(vo SOURCES bench_vo.cpp DEPS locstudio::vision locstudio::sim opencv_core)
+target_compile_definitions(bench_vo PRIVATE LOCSTUDIO_VO_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -6,4 +6,5 @@ locstudio_add_library(pipeline
     mcl_localizers.cpp
     lidar_odom_localizer.cpp
     lost_track.cpp
-  DEPS locstudio::core locstudio::sensors locstudio::maps locstudio::scanmatch locstudio::mcl)
+    vo_localizer.cpp
+  DEPS locstudio::core locstudio::sensors locstudio::maps locstudio::scanmatch locstudio::mcl locstudio::vision)

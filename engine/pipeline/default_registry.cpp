@@ -2,6 +2,7 @@
 
 #include "engine/pipeline/lidar_odom_localizer.h"
 #include "engine/pipeline/mcl_localizers.h"
+#include "engine/pipeline/vo_localizer.h"
 
 namespace locstudio {
 
@@ -11,6 +12,8 @@ LocalizerRegistry MakeDefaultRegistry() {
   registry.Add(AmclEntry());
   registry.Add(Emcl2Entry());
   registry.Add(LidarOdomEntry());
+  registry.Add(VoEntry());
+  registry.Add(VoOpenCvEntry());
   return registry;
 }
 

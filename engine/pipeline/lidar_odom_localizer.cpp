@@ -43,7 +43,7 @@ LidarOdomLocalizer::LidarOdomLocalizer(const LidarOdomPipelineConfig& config)
 Status LidarOdomLocalizer::Reset(const InitialPose& initial) {
   const Pose2 start = initial.global ? Pose2() : initial.T_map_base;
   odometry_.Reset(start);
-  estimate_ = PoseEstimate{0, start, initial.global ? Eigen::Matrix3d::Zero() : initial.covariance};
+  estimate_ = PoseEstimate{0, start, initial.global ? Eigen::Matrix3d::Zero() : initial.covariance, std::nullopt};
   diagnostics_ = StepDiagnostics{};
   last_result_ = ScanMatchResult{};
   latest_odom_.reset();
@@ -80,7 +80,7 @@ void LidarOdomLocalizer::ProcessScan(const LaserScan& scan) {
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 
   const ScanMatchResult& r = last_result_;
-  estimate_ = PoseEstimate{scan.stamp, r.T_map_base, r.covariance};
+  estimate_ = PoseEstimate{scan.stamp, r.T_map_base, r.covariance, std::nullopt};
   diagnostics_.updated = r.matched;
   diagnostics_.update_time_ms = ms;
   diagnostics_.scan_match_score = r.matched ? r.score : StepDiagnostics::kNaN;

@@ -100,6 +100,10 @@ class Localizer {
   virtual ~Localizer() = default;
 
   virtual std::string Name() const = 0;
+  // What the log says about itself (camera intrinsics, extrinsics), before
+  // Reset: the runner hands it the stream's info. An error (e.g. the log has
+  // no camera the localizer needs) stops the run. Default: not needed.
+  virtual Status SetLogInfo(const SensorLogInfo& /*info*/) { return Status::Ok(); }
   virtual Status Reset(const InitialPose& initial) = 0;
   // Consumes one event (laser scans and odometry; others may be ignored).
   virtual void Process(const SensorEvent& event) = 0;

@@ -57,6 +57,7 @@ void KeepFeatures(const FrameFeatures* features, int max_marks, RunResult* resul
 
 Expected<RunResult> RunLocalizer(SensorStream& stream, Localizer& localizer, const InitialPose& initial,
                                  const RunOptions& options, const ProgressFn& progress, const CancelToken& cancel) {
+  LS_RETURN_IF_ERROR(localizer.SetLogInfo(stream.info()));
   LS_RETURN_IF_ERROR(localizer.Reset(initial));
   RunResult result;
   result.pipeline = localizer.Name();

@@ -13,3 +13,5 @@ target_compile_definitions(test_vision_retrieval PRIVATE LOCSTUDIO_TEST_SOURCE_D
 # The keyframe library of a simulated log, checked against the world's walls.
 locstudio_add_test(vision_keyframes SOURCES keyframe_builder_test.cpp DEPS locstudio::vision locstudio::sim)
 target_compile_definitions(test_vision_keyframes PRIVATE LOCSTUDIO_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# RGB-D visual odometry on simulator frames (OSMesa) and its pipelines.
+locstudio_add_test(vision_vo SOURCES rgbd_vo_test.cpp DEPS locstudio::vision locstudio::sim locstudio::pipeline)
