@@ -34,9 +34,7 @@ class OpenCvTracker : public VoTracker {
   explicit OpenCvTracker(std::unique_ptr<OpenCvRgbdOdometry> odometry) : odometry_(std::move(odometry)) {}
   void Reset(const Pose3& T) override { odometry_->Reset(T); }
   void SetPose(const Pose3& T) override { odometry_->SetPose(T); }
-  Expected<VoFrameResult> Track(const Image& rgb, const Image& depth) override {
-    return odometry_->Track(rgb, depth);
-  }
+  Expected<VoFrameResult> Track(const Image& rgb, const Image& depth) override { return odometry_->Track(rgb, depth); }
   bool HasFeatures() const override { return false; }
 
  private:
@@ -73,7 +71,8 @@ const FieldTable<VoCommonConfig>& VoCommonConfig::Fields() {
       FieldTable<C>()
           .Enum("on_failure", &C::on_failure, {{"hold", VoFailurePolicy::kHold}, {"coast", VoFailurePolicy::kCoast}},
                 "when a frame's motion is unknown: hold the last pose, or coast on the last velocity")
-          .Double("coast_max", &C::coast_max_s, "s", 0.0, 1000.0, "coast at most this long after the last tracked frame")
+          .Double("coast_max", &C::coast_max_s, "s", 0.0, 1000.0,
+                  "coast at most this long after the last tracked frame")
           .String("camera_sensor", &C::camera_sensor, "extrinsics entry of the camera in the log");
   return table;
 }

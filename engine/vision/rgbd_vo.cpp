@@ -4,8 +4,14 @@
 #include <cmath>
 #include <cstring>
 #include <deque>
+#include <mutex>
+#include <optional>
 #include <limits>
 #include <string>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
@@ -117,9 +123,12 @@ struct RgbdVo::Impl {
   cv::Mat grey;
   std::deque<MapKeyframe> map;
   int failures = 0;
+  std::optional<Pose3> velocity;  // T_prev^-1 * T_cur of the last tracked step (kept over failed frames)
 
   Features Detect(const Image& rgb, const Image& depth, const RgbdVoConfig& c, const CameraInfo& cam);
   std::vector<Match> MatchMap(const Features& f, const RgbdVoConfig& c) const;
+  std::vector<Match> InWindow(std::vector<Match> matches, const Features& f, const RgbdVoConfig& c,
+                              const Pose3& T_world_camera_prev) const;
   void AddKeyframe(const Features& f, const Pose3& T_world_camera, const RgbdVoConfig& c);
   void Solve(const Features& f, const RgbdVoConfig& c, const Pose3& T_world_camera_prev, VoFrameResult* r) const;
 };
@@ -201,10 +210,31 @@ void RgbdVo::Impl::AddKeyframe(const Features& f, const Pose3& T_world_camera, c
   while (static_cast<int>(map.size()) > c.local_map_keyframes) map.pop_front();
 }
 
+// Step 4's gate: while tracking, a match whose map point projects (at the
+// constant-velocity prediction) farther than match_window from the keypoint
+// is dropped (a poster's copy further down the corridor, say).
+std::vector<Match> RgbdVo::Impl::InWindow(std::vector<Match> matches, const Features& f, const RgbdVoConfig& c,
+                                          const Pose3& T_world_camera_prev) const {
+  if (c.match_window_px <= 0.0 || failures > 0 || !velocity) return matches;
+  const Pose3 T_camera_world = (T_world_camera_prev * *velocity).Inverse();
+  const double fx = K.at<double>(0, 0), fy = K.at<double>(1, 1), cx = K.at<double>(0, 2), cy = K.at<double>(1, 2);
+  const double window2 = c.match_window_px * c.match_window_px;
+  std::erase_if(matches, [&](const Match& m) {
+    const cv::Point3f& w = map[static_cast<std::size_t>(m.keyframe)].points_world[static_cast<std::size_t>(m.train)];
+    const Eigen::Vector3d p = T_camera_world * Eigen::Vector3d(w.x, w.y, w.z);
+    if (p.z() <= 1e-6) return true;
+    const cv::Point2f& k = f.pixels[static_cast<std::size_t>(m.query)];
+    const double du = fx * p.x() / p.z() + cx - static_cast<double>(k.x);
+    const double dv = fy * p.y() / p.z() + cy - static_cast<double>(k.y);
+    return du * du + dv * dv > window2;
+  });
+  return matches;
+}
+
 // Steps 5-6: RANSAC PnP on the matches; r->outcome = kTracked when the pose holds.
 void RgbdVo::Impl::Solve(const Features& f, const RgbdVoConfig& c, const Pose3& T_world_camera_prev,
                          VoFrameResult* r) const {
-  const std::vector<Match> matches = MatchMap(f, c);
+  const std::vector<Match> matches = InWindow(MatchMap(f, c), f, c, T_world_camera_prev);
   r->matches = static_cast<int>(matches.size());
   std::vector<cv::Point3f> object;
   std::vector<cv::Point2f> image;
@@ -223,12 +253,13 @@ void RgbdVo::Impl::Solve(const Features& f, const RgbdVoConfig& c, const Pose3& 
   r->ransac_iterations = RansacIterations(c.ransac_confidence, c.outlier_ratio, SampleSize(c.solver), c.max_iterations);
   cv::Mat rvec, tvec;
   std::vector<int> inliers;
-  const bool solved = cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, r->ransac_iterations,
-                                         static_cast<float>(c.inlier_threshold_px), c.ransac_confidence, inliers,
-                                         SolverFlag(c.solver));
+  const bool solved =
+      cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, r->ransac_iterations,
+                         static_cast<float>(c.inlier_threshold_px), c.ransac_confidence, inliers, SolverFlag(c.solver));
   if (!solved) return;
   r->inliers = static_cast<int>(inliers.size());
-  for (const int i : inliers) r->marks[static_cast<std::size_t>(matches[static_cast<std::size_t>(i)].query)].inlier = true;
+  for (const int i : inliers)
+    r->marks[static_cast<std::size_t>(matches[static_cast<std::size_t>(i)].query)].inlier = true;
   if (r->inliers < c.min_inliers) return;
   if (c.refine) {
     std::vector<cv::Point3f> object_in;
@@ -243,6 +274,11 @@ void RgbdVo::Impl::Solve(const Features& f, const RgbdVoConfig& c, const Pose3& 
   const Pose3 step = T_world_camera_prev.Inverse() * T_world_camera;
   if (step.translation().norm() > c.max_step_translation_m ||
       step.RotationAngle() * 180.0 / kPi > c.max_step_rotation_deg) {
+    return;
+  }
+  // Off the constant-velocity prediction by more than the robot can accelerate.
+  if (velocity && c.max_prediction_error_m > 0.0 &&
+      (step.translation() - velocity->translation()).norm() > c.max_prediction_error_m * (1 + failures)) {
     return;
   }
   r->T_world_camera = T_world_camera;
@@ -267,12 +303,15 @@ const FieldTable<RgbdVoConfig>& RgbdVoConfig::Fields() {
                   "largest depth difference around a keypoint, as a share of its depth")
           .Enum("matching", &C::matching, {{"ratio", VoMatching::kRatio}, {"cross_check", VoMatching::kCrossCheck}},
                 "descriptor matching: Lowe's ratio test or mutual nearest neighbours")
+          .Double("match_window", &C::match_window_px, "px", 0.0, 10000.0,
+                  "while tracking, drop matches this far from their constant-velocity prediction (0: off)")
           .Double("ratio", &C::ratio, "", 0.1, 1.0, "ratio test: best distance below this share of the second best")
           .Int("max_hamming", &C::max_hamming, "bit", 1, 256, "largest descriptor distance of a match")
           .Double("ransac_confidence", &C::ransac_confidence, "", 0.5, 0.999999, "P_ran of Eq. 9")
           .Double("outlier_ratio", &C::outlier_ratio, "", 0.0, 0.95, "o_ran of Eq. 7/9, assumed before the frame")
           .Int("max_iterations", &C::max_iterations, "", 1, 100000, "cap on the RANSAC iterations of Eq. 9")
-          .Enum("solver", &C::solver, {{"ap3p", VoPnpSolver::kAp3p}, {"p3p", VoPnpSolver::kP3p}, {"epnp", VoPnpSolver::kEpnp}},
+          .Enum("solver", &C::solver,
+                {{"ap3p", VoPnpSolver::kAp3p}, {"p3p", VoPnpSolver::kP3p}, {"epnp", VoPnpSolver::kEpnp}},
                 "minimal PnP solver inside RANSAC (sample size m = 4, 4, 5)")
           .Double("inlier_threshold", &C::inlier_threshold_px, "px", 0.1, 50.0, "RANSAC inlier reprojection error")
           .Bool("refine", &C::refine, "refine the pose on the inliers (Levenberg-Marquardt)")
@@ -280,6 +319,9 @@ const FieldTable<RgbdVoConfig>& RgbdVoConfig::Fields() {
           .Int("min_inliers", &C::min_inliers, "", 4, 10000, "fewer RANSAC inliers: the frame fails")
           .Double("max_step_translation", &C::max_step_translation_m, "m", 0.0, 100.0,
                   "a larger jump from the previous frame fails the frame")
+          .Double("max_prediction_error", &C::max_prediction_error_m, "m", 0.0, 100.0,
+                  "a step this far from the constant-velocity prediction fails the frame (times 1 + failed frames "
+                  "since the last tracked one; 0: off)")
           .Double("max_step_rotation", &C::max_step_rotation_deg, "deg", 0.0, 180.0,
                   "a larger turn from the previous frame fails the frame")
           .Int("local_map_keyframes", &C::local_map_keyframes, "", 1, 50, "keyframes of the local map tracked against")
@@ -298,6 +340,16 @@ Status RgbdVoConfig::Validate() const {
   return Status::Ok();
 }
 
+void KeepImageBuffersInHeap() {
+#if defined(__GLIBC__)
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  });
+#endif
+}
+
 int SampleSize(VoPnpSolver solver) { return solver == VoPnpSolver::kEpnp ? 5 : 4; }
 
 // Eq. (9) of the RGB-TOF paper, Sec. 3.2: N = log(1 - P) / log(1 - (1 - o)^m).
@@ -314,6 +366,7 @@ Expected<std::unique_ptr<RgbdVo>> RgbdVo::Create(const RgbdVoConfig& config, con
   if (camera.fx <= 0 || camera.fy <= 0 || camera.width <= 0 || camera.height <= 0 || camera.depth_scale <= 0) {
     return InvalidArgument("vo: camera intrinsics need positive fx, fy, size and depth_scale");
   }
+  KeepImageBuffersInHeap();
   return std::unique_ptr<RgbdVo>(new RgbdVo(config, camera));
 }
 
@@ -330,6 +383,7 @@ void RgbdVo::Reset(const Pose3& T_world_camera) {
   T_world_camera_ = T_world_camera;
   impl_->map.clear();
   impl_->failures = 0;
+  impl_->velocity.reset();
 }
 
 void RgbdVo::SetPose(const Pose3& T_world_camera) { T_world_camera_ = T_world_camera; }
@@ -345,8 +399,9 @@ Expected<VoFrameResult> RgbdVo::Track(const Image& rgb, const Image& depth) {
   r.T_world_camera = T_world_camera_;
   r.marks.resize(f.pixels.size());
   for (std::size_t i = 0; i < f.pixels.size(); ++i) {
-    r.marks[i] = {f.pixels[i].x, f.pixels[i].y, std::numeric_limits<float>::quiet_NaN(),
-                  std::numeric_limits<float>::quiet_NaN(), false, false};
+    r.marks[i] = {
+        f.pixels[i].x, f.pixels[i].y, std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::quiet_NaN(),
+        false,         false};
   }
   const bool enough = r.features >= c.min_features;
   if (impl_->map.empty()) {
@@ -360,6 +415,7 @@ Expected<VoFrameResult> RgbdVo::Track(const Image& rgb, const Image& depth) {
   if (enough) impl_->Solve(f, c, T_world_camera_, &r);
   if (r.outcome == VoFrameResult::Outcome::kTracked) {
     impl_->failures = 0;
+    impl_->velocity = T_world_camera_.Inverse() * r.T_world_camera;
     T_world_camera_ = r.T_world_camera;
     const Pose3 from_kf = impl_->map.back().T_world_camera.Inverse() * r.T_world_camera;
     if (from_kf.translation().norm() >= c.keyframe_distance_m ||
@@ -367,11 +423,14 @@ Expected<VoFrameResult> RgbdVo::Track(const Image& rgb, const Image& depth) {
       impl_->AddKeyframe(f, r.T_world_camera, c);
       r.new_keyframe = true;
     }
-  } else if (++impl_->failures >= c.max_failures && enough) {
+    return r;
+  }
+  if (++impl_->failures >= c.max_failures && enough) {
     // The old keyframes are out of view: start over at the caller's pose (still a failed step).
     impl_->map.clear();
     impl_->AddKeyframe(f, T_world_camera_, c);
     impl_->failures = 0;
+    impl_->velocity.reset();
     r.new_keyframe = true;
   }
   return r;

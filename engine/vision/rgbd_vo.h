@@ -26,7 +26,11 @@
 //     ratio test or a cross check, a largest distance), and each keypoint of
 //     the frame keeps its best match over the keyframes. Tracking against
 //     keyframes rather than the previous frame keeps the error from adding
-//     up frame by frame while the robot stays near a keyframe.
+//     up frame by frame while the robot stays near a keyframe. While
+//     tracking, a match whose map point projects farther than match_window
+//     from its keypoint at the constant-velocity prediction is dropped: the
+//     walls' posters repeat, and a copy matched further down a corridor is
+//     consistent enough to pass RANSAC (our choice; the paper is silent).
 //  5. RANSAC PnP (Algorithm 1, cv::solvePnPRansac) on the 3-D map points
 //     and the frame's 2-D keypoints, with the iteration count of Eq. 9,
 //       N_ran = ceil( log(1 - P_ran) / log(1 - (1 - o_ran)^m) ),
@@ -38,7 +42,10 @@
 //     refined by Levenberg-Marquardt on the inliers.
 //  6. The step fails (motion unknown; never a zero motion) with fewer than
 //     min_features keypoints with depth, fewer than min_inliers inliers, or
-//     a jump larger than max_step_translation / max_step_rotation. A failed
+//     a jump larger than max_step_translation / max_step_rotation, or a
+//     step more than max_prediction_error from the constant-velocity
+//     prediction (the last tracked step; at 30 Hz 0.05 m is 45 m/s^2, no
+//     robot's acceleration, but a wrong PnP solution's jump). A failed
 //     frame leaves the pose where the caller puts it (SetPose).
 //  7. Keyframes: the frame becomes a keyframe (its points placed with the
 //     estimated pose) when it moved keyframe_distance or turned
@@ -78,17 +85,18 @@ enum class VoPnpSolver {
 
 struct RgbdVoConfig {
   VoDetector detector = VoDetector::kGftt;
-  int max_features = 500;
-  double gftt_quality = 0.01;       // corner strength relative to the best corner
-  double gftt_min_distance = 8.0;   // px between corners
-  bool subpixel = true;             // refine GFTT corners to sub-pixel
+  int max_features = 800;
+  double gftt_quality = 0.01;      // corner strength relative to the best corner
+  double gftt_min_distance = 6.0;  // px between corners
+  bool subpixel = true;            // refine GFTT corners to sub-pixel
   double min_depth_m = 0.2;
   double max_depth_m = 8.0;
   int depth_edge_px = 2;
   double depth_edge_ratio = 0.05;
   VoMatching matching = VoMatching::kRatio;
   double ratio = 0.8;
-  int max_hamming = 64;  // of 256 bits
+  int max_hamming = 64;           // of 256 bits
+  double match_window_px = 40.0;  // gate around the constant-velocity prediction (0: off)
   // RANSAC (Eqs. 7-9).
   double ransac_confidence = 0.999;  // P_ran
   double outlier_ratio = 0.6;        // o_ran = 1 - u_ran, the ratio assumed a priori
@@ -100,8 +108,9 @@ struct RgbdVoConfig {
   int min_inliers = 15;
   double max_step_translation_m = 0.5;
   double max_step_rotation_deg = 30.0;
+  double max_prediction_error_m = 0.05;  // per frame, times 1 + failed frames in a row
   // Local map.
-  int local_map_keyframes = 3;
+  int local_map_keyframes = 5;
   double keyframe_distance_m = 0.3;
   double keyframe_rotation_deg = 10.0;
   int keyframe_min_inliers = 80;
@@ -110,6 +119,16 @@ struct RgbdVoConfig {
   static const FieldTable<RgbdVoConfig>& Fields();
   Status Validate() const;
 };
+
+// Keeps freed image-sized buffers in the heap (glibc: fixed mmap and trim
+// thresholds of 64 / 256 MB), once per process. OpenCV allocates its
+// working images (eigenvalue maps, pyramids, blurred copies) afresh on each
+// call; with glibc's adaptive thresholds, while the log reader frees a
+// decoded frame's images, those came as fresh mmapped pages each frame, and
+// the page faults cost 20 ms of a 640 x 480 frame's 30 ms (measured on
+// the static-corridor log in a VM; 9 ms with the heap kept). Both VO
+// trackers call it on creation. No-op off glibc.
+void KeepImageBuffersInHeap();
 
 // Eq. (9): RANSAC iterations for confidence p (P_ran), outlier ratio o
 // (o_ran) and sample size m; at least 1, at most `cap`.

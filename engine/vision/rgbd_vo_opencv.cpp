@@ -71,11 +71,12 @@ Status OpenCvRgbdOdometryConfig::Validate() const {
 }
 
 Expected<std::unique_ptr<OpenCvRgbdOdometry>> OpenCvRgbdOdometry::Create(const OpenCvRgbdOdometryConfig& config,
-                                                                        const CameraInfo& camera) {
+                                                                         const CameraInfo& camera) {
   LS_RETURN_IF_ERROR(ValidateConfig(config, "vo_opencv_rgbd"));
   if (camera.fx <= 0 || camera.fy <= 0 || camera.width <= 0 || camera.height <= 0 || camera.depth_scale <= 0) {
     return InvalidArgument("vo_opencv_rgbd: camera intrinsics need positive fx, fy, size and depth_scale");
   }
+  KeepImageBuffersInHeap();
   return std::unique_ptr<OpenCvRgbdOdometry>(new OpenCvRgbdOdometry(config, camera));
 }
 
