@@ -156,6 +156,7 @@ Expected<std::vector<std::string>> NonDefaultAssignments(const LocalizerRegistry
 std::vector<PipelineSpec> DefaultPipelines(const LocalizerRegistry& registry) {
   std::vector<PipelineSpec> specs;
   for (const std::string& name : registry.Names()) {
+    if (registry.Find(name)->needs_camera) continue;  // a log may have no camera: named in the project instead
     PipelineSpec spec;
     spec.name = name;
     spec.pipeline = name;

@@ -85,9 +85,11 @@ Expected<std::unique_ptr<LocalizerFactory>> MakeConfiguredFactory(const Localize
 // that differs from the pipeline's defaults, in field-table order.
 Expected<std::vector<std::string>> NonDefaultAssignments(const LocalizerRegistry& registry, const PipelineSpec& spec);
 
-// One spec per registry pipeline (named as the pipeline, seed 1, starting
-// at the first ground-truth pose, or globally without ground truth):
-// what a project that names no pipelines of its own runs.
+// One spec per registry pipeline that needs no camera (named as the
+// pipeline, seed 1, starting at the first ground-truth pose, or globally
+// without ground truth): what a project that names no pipelines of its own
+// runs. The camera pipelines (vo, vo_opencv_rgbd) are named explicitly, as
+// not every log has a camera.
 std::vector<PipelineSpec> DefaultPipelines(const LocalizerRegistry& registry);
 
 }  // namespace locstudio

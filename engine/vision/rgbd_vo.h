@@ -26,8 +26,10 @@
 //     ratio test or a cross check, a largest distance), and each keypoint of
 //     the frame keeps its best match over the keyframes. Tracking against
 //     keyframes rather than the previous frame keeps the error from adding
-//     up frame by frame while the robot stays near a keyframe. While
-//     tracking, a match whose map point projects farther than match_window
+//     up frame by frame while the robot stays near a keyframe. Optionally
+//     (match_window > 0; off by default: on the static-corridor log it
+//     dropped the near points' large-parallax matches and cost accuracy),
+//     while tracking, a match whose map point projects farther than match_window
 //     from its keypoint at the constant-velocity prediction is dropped: the
 //     walls' posters repeat, and a copy matched further down a corridor is
 //     consistent enough to pass RANSAC (our choice; the paper is silent).
@@ -95,8 +97,8 @@ struct RgbdVoConfig {
   double depth_edge_ratio = 0.05;
   VoMatching matching = VoMatching::kRatio;
   double ratio = 0.8;
-  int max_hamming = 64;           // of 256 bits
-  double match_window_px = 40.0;  // gate around the constant-velocity prediction (0: off)
+  int max_hamming = 64;          // of 256 bits
+  double match_window_px = 0.0;  // gate around the constant-velocity prediction (0: off)
   // RANSAC (Eqs. 7-9).
   double ransac_confidence = 0.999;  // P_ran
   double outlier_ratio = 0.6;        // o_ran = 1 - u_ran, the ratio assumed a priori
