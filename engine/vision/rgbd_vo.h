@@ -46,7 +46,7 @@
 //     min_features keypoints with depth, fewer than min_inliers inliers, or
 //     a jump larger than max_step_translation / max_step_rotation, or a
 //     step more than max_prediction_error from the constant-velocity
-//     prediction (the last tracked step; at 30 Hz 0.05 m is 45 m/s^2, no
+//     prediction (the last tracked step; at 30 Hz 0.1 m is 90 m/s^2, no
 //     robot's acceleration, but a wrong PnP solution's jump). A failed
 //     frame leaves the pose where the caller puts it (SetPose).
 //  7. Keyframes: the frame becomes a keyframe (its points placed with the
@@ -110,7 +110,7 @@ struct RgbdVoConfig {
   int min_inliers = 15;
   double max_step_translation_m = 0.5;
   double max_step_rotation_deg = 30.0;
-  double max_prediction_error_m = 0.05;  // per frame, times 1 + failed frames in a row
+  double max_prediction_error_m = 0.1;  // per frame, times 1 + failed frames in a row
   // Local map.
   int local_map_keyframes = 5;
   double keyframe_distance_m = 0.3;
