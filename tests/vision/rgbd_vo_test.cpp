@@ -3,7 +3,8 @@
 // noise off, textured walls): a known motion between two poses is recovered
 // to millimetres by RANSAC PnP; a blank image is a failed step, not a zero
 // motion; Eq. 9's iteration count against a hand computation; and the "vo"
-// and "vo_opencv_rgbd" pipelines on a three-frame log, with the camera's
+// and "vo_opencv_rgbd" pipelines on three-frame logs (a failed frame held or
+// coasted), with the camera's
 // intrinsics and extrinsics taken from the log.
 
 #include "engine/vision/rgbd_vo.h"
@@ -204,6 +205,41 @@ TEST_F(RgbdVoSimTest, PipelinesReportTheBasePoseAndTheFailedFrame) {
       ASSERT_NE((*localizer)->LastFeatures(), nullptr);
       EXPECT_FALSE((*localizer)->LastFeatures()->marks.empty());
     }
+  }
+}
+
+// Frames A and B 0.1 s apart, then a blank one 0.1 s later: held at B, or
+// coasted on to B * (A^-1 B), the last tracked step once more.
+TEST_F(RgbdVoSimTest, AFailedFrameHoldsOrCoasts) {
+  SensorLog log = ThreeFrameLog(frames_, settings_);
+  SensorLog reordered;
+  reordered.has_camera = true;
+  reordered.camera = log.camera;
+  reordered.extrinsics = log.extrinsics;
+  RgbdFrame a = std::get<RgbdFrame>(log[0]), blank = std::get<RgbdFrame>(log[1]), b = std::get<RgbdFrame>(log[2]);
+  b.stamp = b.depth_stamp = 1'100'000'000;
+  blank.stamp = blank.depth_stamp = 1'200'000'000;
+  reordered.Add(a);
+  reordered.Add(b);
+  reordered.Add(blank);
+  const LocalizerRegistry registry = MakeDefaultRegistry();
+  for (const std::string policy : {"hold", "coast"}) {
+    SCOPED_TRACE(policy);
+    auto factory = registry.MakeFactory("vo");
+    ASSERT_TRUE(factory.ok());
+    ASSERT_TRUE((*factory)->Parameters()[0].SetFromText("on_failure", policy).ok());
+    auto localizer = (*factory)->Create(nullptr, 1);
+    ASSERT_TRUE(localizer.ok());
+    auto run = RunLocalizer(reordered, **localizer, InitialPose::At(kA));
+    ASSERT_TRUE(run.ok()) << run.status().ToString();
+    ASSERT_EQ(run->diagnostics.size(), 3u);
+    EXPECT_TRUE(run->diagnostics[1].updated);
+    EXPECT_TRUE(run->diagnostics[2].tracking_failed);
+    const auto estimate = (*localizer)->Estimate();
+    ASSERT_TRUE(estimate && estimate->T_map_base_3d);
+    const Pose3 at_b = Pose3::FromPose2(kB);
+    const Pose3 want = policy == "hold" ? at_b : at_b * (Pose3::FromPose2(kA).Inverse() * at_b);
+    ExpectPoseNear(*estimate->T_map_base_3d, want, 2 * kToleranceM, 2 * kToleranceDeg);
   }
 }
 
