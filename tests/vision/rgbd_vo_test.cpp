@@ -4,8 +4,7 @@
 // to millimetres by RANSAC PnP; a blank image is a failed step, not a zero
 // motion; Eq. 9's iteration count against a hand computation; and the "vo"
 // and "vo_opencv_rgbd" pipelines on three-frame logs (a failed frame held or
-// coasted), with the camera's
-// intrinsics and extrinsics taken from the log.
+// coasted), with the camera's intrinsics and extrinsics taken from the log.
 
 #include "engine/vision/rgbd_vo.h"
 
