@@ -39,3 +39,5 @@ locstudio_add_benchmark(vio_ekf SOURCES bench_vio_ekf.cpp DEPS locstudio::fusion
 locstudio_add_benchmark(camera_effects SOURCES camera_effects_bench.cpp
                         DEPS locstudio::sim locstudio::render opencv_core opencv_imgproc)
 target_compile_definitions(bench_camera_effects PRIVATE LOCSTUDIO_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+locstudio_add_benchmark(vo SOURCES bench_vo.cpp DEPS locstudio::vision locstudio::sim opencv_core)
+target_compile_definitions(bench_vo PRIVATE LOCSTUDIO_VO_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -6,5 +6,7 @@ locstudio_add_library(pipeline
     mcl_localizers.cpp
     lidar_odom_localizer.cpp
     lost_track.cpp
+    vo_localizer.cpp
     vio_ekf_localizer.cpp
-  DEPS locstudio::core locstudio::sensors locstudio::maps locstudio::scanmatch locstudio::mcl locstudio::fusion)
+  DEPS locstudio::core locstudio::sensors locstudio::maps locstudio::scanmatch locstudio::mcl locstudio::vision
+       locstudio::fusion)

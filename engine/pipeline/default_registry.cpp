@@ -2,6 +2,8 @@
 
 #include "engine/pipeline/lidar_odom_localizer.h"
 #include "engine/pipeline/mcl_localizers.h"
+#include "engine/pipeline/vio_ekf_localizer.h"
+#include "engine/pipeline/vo_localizer.h"
 
 namespace locstudio {
 
@@ -11,6 +13,10 @@ LocalizerRegistry MakeDefaultRegistry() {
   registry.Add(AmclEntry());
   registry.Add(Emcl2Entry());
   registry.Add(LidarOdomEntry());
+  registry.Add(VoEntry());
+  registry.Add(VoOpenCvEntry());
+  // The VO+IMU EKF wraps our VO, whose parameters (section "vo") it carries.
+  registry.Add(VioEkfEntry([] { return VoEntry().make_factory(); }));
   return registry;
 }
 

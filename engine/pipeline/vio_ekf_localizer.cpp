@@ -92,6 +92,11 @@ VioEkfLocalizer::VioEkfLocalizer(const VioEkfPipelineConfig& config, std::unique
   LS_CHECK(inner_ != nullptr) << "VioEkfLocalizer without an inner visual odometry";
 }
 
+Status VioEkfLocalizer::SetLogInfo(const SensorLogInfo& info) {
+  R_base_imu_ = ImuRotationOf(info);
+  return inner_->SetLogInfo(info);
+}
+
 Status VioEkfLocalizer::Reset(const InitialPose& initial) {
   LS_RETURN_IF_ERROR(inner_->Reset(initial));
   // Eq. 30: the start pose (the origin on a global start, as lidar_odom)

@@ -38,8 +38,8 @@
 //  * Imu: predict to the IMU stamp, then update with the gyro rates rotated
 //    into the base frame (IMU mask). The rotation base <- IMU is identity,
 //    as the paper assumes (Sec. 4.1, end: the IMU sits on the camera's
-//    origin), unless SetImuRotation gives the log's extrinsics
-//    (ImuRotationOf). A sample without gyro (TUM) updates only the
+//    origin), unless the log's extrinsics give one (SetLogInfo, through
+//    ImuRotationOf; or SetImuRotation). A sample without gyro (TUM) updates only the
 //    accelerations, if the mask selects them (gravity removed with the
 //    filter's roll and pitch). Table I does not fuse the accelerometer; on
 //    a curve it measures the inertial acceleration, which differs from the
@@ -87,6 +87,9 @@ class VioEkfLocalizer : public Localizer {
   VioEkfLocalizer(const VioEkfPipelineConfig& config, std::unique_ptr<Localizer> inner_vo);
 
   std::string Name() const override { return "vio_ekf"; }
+  // Hands the log's info to the inner VO (its camera) and takes the IMU's
+  // rotation from the log's extrinsics (ImuRotationOf).
+  Status SetLogInfo(const SensorLogInfo& info) override;
   Status Reset(const InitialPose& initial) override;
   void Process(const SensorEvent& event) override;
   std::optional<PoseEstimate> Estimate() const override { return estimate_; }
