@@ -66,7 +66,10 @@ Eigen::Matrix3d EulerRateMatrix(double roll, double pitch) {
 
 }  // namespace
 
-VioEkf::VioEkf(const State& process_noise, bool two_d_mode) : q_(process_noise), two_d_mode_(two_d_mode) {}
+VioEkf::VioEkf(const State& process_noise, bool two_d_mode, double accel_time_constant_s)
+    : q_(process_noise), two_d_mode_(two_d_mode), accel_tau_s_(accel_time_constant_s) {}
+
+double VioEkf::AccelDecay(double dt_s) const { return accel_tau_s_ > 0.0 ? std::exp(-dt_s / accel_tau_s_) : 1.0; }
 
 bool VioEkf::HeldIn2d(int i) {
   return i == kZ || i == kRoll || i == kPitch || i == kVz || i == kVRoll || i == kVPitch || i == kAz;
@@ -125,14 +128,31 @@ Covariance VioEkf::Jacobian(const State& x, double dt) {
 void VioEkf::Predict(double dt) {
   if (!(dt > 0.0)) return;
   // Eq. 31: P_k^- = F P F^T + L Q L^T (L = I, Q = diag(q) dt); x_k^- = f(x).
-  const Covariance F = Jacobian(x_, dt);
+  Covariance F = Jacobian(x_, dt);
   x_ = Propagate(x_, dt);
+  const double decay = AccelDecay(dt);
+  x_.segment<3>(kAx) *= decay;
+  F.block<3, 3>(kAx, kAx) *= decay;
   P_ = F * P_ * F.transpose();
   P_.diagonal() += q_ * dt;
   HoldPlanar();
 }
 
-EkfUpdateResult VioEkf::Update(const State& z, const StateMask& mask, const Covariance& R) {
+double ChiSquareQuantile(int dof, double p) {
+  // z: the standard normal p-quantile (Acklam's rational approximation
+  // would be exact to 1e-9; the tail form of Abramowitz & Stegun 26.2.23,
+  // good to 4.5e-4, is plenty for a gate).
+  const double q = p < 0.5 ? p : 1.0 - p;
+  const double t = std::sqrt(-2.0 * std::log(q));
+  double z =
+      t - (2.515517 + 0.802853 * t + 0.010328 * t * t) / (1.0 + 1.432788 * t + 0.189269 * t * t + 0.001308 * t * t * t);
+  if (p < 0.5) z = -z;
+  const double k = static_cast<double>(dof), c = 2.0 / (9.0 * k);
+  const double cube = 1.0 - c + z * std::sqrt(c);
+  return k * cube * cube * cube;
+}
+
+EkfUpdateResult VioEkf::Update(const State& z, const StateMask& mask, const Covariance& R, double gate_probability) {
   int idx[kEkfStateSize];
   int m = 0;
   for (int i = 0; i < kEkfStateSize; ++i) {
@@ -156,6 +176,11 @@ EkfUpdateResult VioEkf::Update(const State& z, const StateMask& mask, const Cova
   }
   const Eigen::LLT<MatX> llt(S);
   if (llt.info() != Eigen::Success) return result;
+  result.nis = y.dot(llt.solve(y));
+  if (gate_probability > 0.0 && gate_probability < 1.0 && result.nis > ChiSquareQuantile(m, gate_probability)) {
+    result.rejected = true;
+    return result;
+  }
 
   // Eq. 32: K = P^- H^T S^-1, x^+ = x^- + K y, Joseph form for P^+.
   const MatX K = llt.solve(PHt.transpose()).transpose();
@@ -172,7 +197,6 @@ EkfUpdateResult VioEkf::Update(const State& z, const StateMask& mask, const Cova
   HoldPlanar();
 
   result.applied = true;
-  result.nis = y.dot(llt.solve(y));
   return result;
 }
 

@@ -17,10 +17,16 @@
 // frame. Over a step of dt seconds:
 //   p'     = p + R(rpy) (v dt + a dt^2 / 2)
 //   rpy'   = rpy + E(roll, pitch) w dt     (E maps body rates to Euler rates)
-//   v'     = v + a dt,  w' = w,  a' = a
+//   v'     = v + a dt,  w' = w,  a' = exp(-dt / tau) a
 // so `a` is the rate of change of the body-frame velocity components (no
 // Coriolis term, as in robot_localization): on a circle at constant speed
-// v and a stay constant. Pitch near +-90 degrees is singular (E), which a
+// v and a stay constant. The acceleration decays with the time constant
+// tau (a first-order Gauss-Markov process; tau = 0: constant, as
+// robot_localization): without it, an acceleration estimated just before
+// the VO loses track would be integrated twice for as long as the loss
+// lasts (metres after a few seconds); with it, the filter coasts on its
+// velocity and the gyro's rates, which is what bridges the paper's fast
+// turns and white walls. Pitch near +-90 degrees is singular (E), which a
 // ground robot never reaches.
 //
 // Steps (Sec. 4.1's summary):
@@ -41,6 +47,8 @@
 // and az are held at zero with zero covariance after every step, and are
 // left out of every update's mask.
 
+#include <limits>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -49,10 +57,16 @@
 namespace locstudio {
 
 struct EkfUpdateResult {
-  bool applied = false;  // false: empty mask, or S not positive definite
-  int dim = 0;           // measured components (after the 2-D mode removed its states)
-  double nis = 0.0;      // y^T S^-1 y
+  bool applied = false;   // false: empty mask, S not positive definite, or gated out
+  bool rejected = false;  // its NIS was above the gate: an outlier, not applied
+  int dim = 0;            // measured components (after the 2-D mode removed its states)
+  double nis = 0.0;       // y^T S^-1 y
 };
+
+// The p-quantile of the chi-square distribution with `dof` degrees of
+// freedom, by the Wilson-Hilferty cube-root normal approximation (within
+// 1 % of the exact value for dof >= 3 at p = 0.999): the NIS gate.
+double ChiSquareQuantile(int dof, double p);
 
 class VioEkf {
  public:
@@ -61,18 +75,25 @@ class VioEkf {
   enum Index : int { kX = 0, kY, kZ, kRoll, kPitch, kYaw, kVx, kVy, kVz, kVRoll, kVPitch, kVYaw, kAx, kAy, kAz };
 
   // `process_noise` is the diagonal q of Q = diag(q) dt, per state.
-  VioEkf(const State& process_noise, bool two_d_mode);
+  // `accel_time_constant_s`: tau of the acceleration's decay (0: none).
+  VioEkf(const State& process_noise, bool two_d_mode, double accel_time_constant_s = 0.0);
 
   void Reset(const State& x0, const Covariance& P0);
   // No-op for dt <= 0.
   void Predict(double dt_s);
   // `z`: measured values at the mask's indices (others ignored); `R`: their
   // covariance (rows and columns of the mask's indices used).
-  EkfUpdateResult Update(const State& z, const StateMask& mask, const Covariance& R);
+  // With `gate_probability` in (0, 1), an update whose NIS exceeds the
+  // chi-square quantile of that probability for its dimension is not
+  // applied (rejected: the Mahalanobis gate against outliers, as
+  // robot_localization's rejection thresholds); 0: no gate.
+  EkfUpdateResult Update(const State& z, const StateMask& mask, const Covariance& R, double gate_probability = 0.0);
 
   const State& state() const { return x_; }
   const Covariance& covariance() const { return P_; }
   bool two_d_mode() const { return two_d_mode_; }
+  // exp(-dt / tau), 1 without decay.
+  double AccelDecay(double dt_s) const;
   // Whether the 2-D mode holds state i at zero.
   static bool HeldIn2d(int i);
 
@@ -86,6 +107,7 @@ class VioEkf {
 
   State q_;
   bool two_d_mode_ = false;
+  double accel_tau_s_ = 0.0;
   State x_ = State::Zero();
   Covariance P_ = Covariance::Identity();
 };

@@ -56,6 +56,12 @@ const FieldTable<VioEkfConfig>& VioEkfConfig::Fields() {
                   "initial sigma of the angular rates")
           .Double("initial_acceleration_sigma", &C::initial_acceleration_sigma_mps2, "m/s^2", 0, 1000,
                   "initial sigma of ax, ay, az")
+          .Double("acceleration_time_constant", &C::acceleration_time_constant_s, "s", 0, 1e4,
+                  "the acceleration states decay toward zero with this time constant between updates, so a VO "
+                  "loss coasts on the velocity (0: constant acceleration)")
+          .Double("vo_gate_probability", &C::vo_gate_probability, "", 0, 0.999999,
+                  "a VO update whose NIS is above the chi-square quantile of this probability (for its dimension) "
+                  "is an outlier and not applied; the VO is then re-anchored as after a loss (0: no gate)")
           .Bool("two_d_mode", &C::two_d_mode, "planar robot: hold z, roll, pitch, their rates and az at zero")
           .String("vo_mask", &C::vo_mask,
                   "states the VO measures, 15 digits 0/1: x y z roll pitch yaw vx vy vz vroll vpitch vyaw ax ay az "

@@ -38,13 +38,13 @@ struct VioEkfConfig {
   // Process noise spectral densities (Q = diag(q) * dt, per second).
   double q_position = 0.01;             // m^2/s
   double q_orientation = 0.01;          // rad^2/s
-  double q_linear_velocity = 0.05;      // (m/s)^2/s
+  double q_linear_velocity = 0.01;      // (m/s)^2/s: 0.1 m/s per sqrt(s), a ground robot
   double q_angular_velocity = 0.05;     // (rad/s)^2/s
   double q_linear_acceleration = 0.25;  // (m/s^2)^2/s
   // Measurement sigmas (R diagonal).
   double vo_position_sigma_m = 0.02;
   double vo_orientation_sigma_rad = 0.01;
-  double vo_velocity_sigma_mps = 0.1;
+  double vo_velocity_sigma_mps = 0.3;  // a 33 ms difference of poses good to ~7 mm
   double vo_acceleration_sigma_mps2 = 1.0;
   double imu_gyro_sigma_rps = 0.01;
   double imu_accel_sigma_mps2 = 0.2;  // only used when imu_mask selects ax ay az
@@ -57,6 +57,9 @@ struct VioEkfConfig {
   double initial_acceleration_sigma_mps2 = 1.0;
   // Planar robot: z, roll, pitch, their rates and az held at zero.
   bool two_d_mode = false;
+  double acceleration_time_constant_s = 1.0;
+  double vo_gate_probability =
+      0.999;  // NIS gate of the VO updates (0: none)  // decay of ax ay az between updates (0: none)
   std::string vo_mask = kTableIVoMask;
   std::string imu_mask = kTableIImuMask;
 

@@ -84,7 +84,7 @@ const FieldTable<VioEkfPipelineConfig>& VioEkfPipelineConfig::Fields() {
 VioEkfLocalizer::VioEkfLocalizer(const VioEkfPipelineConfig& config, std::unique_ptr<Localizer> inner_vo)
     : config_(config),
       inner_(std::move(inner_vo)),
-      filter_(ProcessNoiseOf(config.filter), config.filter.two_d_mode),
+      filter_(ProcessNoiseOf(config.filter), config.filter.two_d_mode, config.filter.acceleration_time_constant_s),
       vo_mask_(MaskOrDie(config.filter.vo_mask, "vio_ekf.vo_mask")),
       imu_mask_(MaskOrDie(config.filter.imu_mask, "vio_ekf.imu_mask")),
       vo_R_(VoCovarianceOf(config.filter)),
@@ -117,6 +117,7 @@ Status VioEkfLocalizer::Reset(const InitialPose& initial) {
   prev_vo_.reset();
   T_map_vo_ = Pose3();  // the VO starts at the same pose
   vo_lost_ = false;
+  rejected_ = 0;
   diagnostics_ = StepDiagnostics{};
   estimate_.reset();
   PublishEstimate(initial.stamp.value_or(0));
@@ -161,6 +162,17 @@ void VioEkfLocalizer::ProcessFrame(const SensorEvent& event, Timestamp stamp) {
       const EkfUpdateResult r = UpdateWithVo(sample);
       diagnostics_.updated = r.applied;
       if (r.applied) diagnostics_.nis = r.nis;
+      if (r.rejected) {
+        // An outlier: the VO's pose disagrees with the filter beyond the
+        // gate. Its next tracked pose is re-anchored as after a loss.
+        ++rejected_;
+        prev_vo_.reset();
+        vo_lost_ = true;
+        PublishEstimate(stamp);
+        diagnostics_.update_time_ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        return;
+      }
     }
     prev_vo_ = sample;
     vo_lost_ = false;
@@ -192,7 +204,7 @@ EkfUpdateResult VioEkfLocalizer::UpdateWithVo(VoSample& sample) {
     if (!sample.velocity_base) mask[static_cast<std::size_t>(VioEkf::kVx + i)] = false;
     if (!sample.velocity_base || !prev_vo_->velocity_base) mask[static_cast<std::size_t>(VioEkf::kAx + i)] = false;
   }
-  return filter_.Update(z, mask, vo_R_);
+  return filter_.Update(z, mask, vo_R_, config_.filter.vo_gate_probability);
 }
 
 void VioEkfLocalizer::ProcessImu(const Imu& imu) {

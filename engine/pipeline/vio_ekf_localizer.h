@@ -101,6 +101,8 @@ class VioEkfLocalizer : public Localizer {
   void SetImuRotation(const Eigen::Matrix3d& R_base_imu) { R_base_imu_ = R_base_imu; }
 
   const VioEkf& filter() const { return filter_; }
+  // VO updates the NIS gate rejected since Reset.
+  int rejected_updates() const { return rejected_; }
   const Localizer& inner() const { return *inner_; }
 
  private:
@@ -132,6 +134,7 @@ class VioEkfLocalizer : public Localizer {
   std::optional<VoSample> prev_vo_;  // the previous frame's, if it was tracked
   Pose3 T_map_vo_;                   // the VO's frame in the map (reanchor)
   bool vo_lost_ = false;             // a frame failed since the last tracked one
+  int rejected_ = 0;
   std::optional<PoseEstimate> estimate_;
   StepDiagnostics diagnostics_;
 };

@@ -116,7 +116,7 @@ struct RgbdVoConfig {
   double keyframe_distance_m = 0.3;
   double keyframe_rotation_deg = 10.0;
   int keyframe_min_inliers = 80;
-  int max_failures = 15;
+  int max_failures = 5;
 
   static const FieldTable<RgbdVoConfig>& Fields();
   Status Validate() const;

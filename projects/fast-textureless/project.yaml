@@ -3,8 +3,7 @@
 schema_version: 1
 name: fast-textureless
 input:
-  simulate: scenario.yaml
-  set: [camera.enabled=false]   # the report needs no camera frames
+  simulate: scenario.yaml   # camera on: the visual pipelines below use its frames
 map:
   file: map.yaml
 ground_truth_points:
@@ -16,3 +15,6 @@ pipelines:
   - {name: amcl, pipeline: amcl, seed: 1, init: gt}
   - {name: emcl2, pipeline: emcl2, seed: 1, init: gt}
   - {name: lidar_odom, pipeline: lidar_odom, seed: 1, init: gt}
+  - {name: vo, pipeline: vo, seed: 1, init: gt}
+  - {name: vo_opencv_rgbd, pipeline: vo_opencv_rgbd, seed: 1, init: gt}
+  - {name: vio_ekf, pipeline: vio_ekf, seed: 1, init: gt}

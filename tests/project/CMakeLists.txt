@@ -8,3 +8,11 @@ locstudio_add_test(project_lsmap
   SOURCES session_lsmap_test.cpp ${PROJECT_SOURCE_DIR}/tests/maps/lsmap_test_maps.cpp
   DEPS locstudio::project locstudio::io locstudio::maps)
 target_compile_definitions(test_project_lsmap PRIVATE LOCSTUDIO_PROJECT_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The visual pipelines on the presets made for them (RGB-TOF paper, Sec. 5):
+# the EKF against VO alone on fast-textureless, ours against OpenCV's on
+# the static corridor.
+locstudio_add_test(visual_presets
+  SOURCES visual_presets_test.cpp
+  DEPS locstudio::project locstudio::report)
+target_compile_definitions(test_visual_presets PRIVATE LOCSTUDIO_PROJECT_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

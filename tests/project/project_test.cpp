@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -305,7 +306,18 @@ TEST(ProjectTest, EveryPresetProjectLoads) {
     auto p = Project::Load(file.string(), *testing::Registry());
     ASSERT_TRUE(p.ok()) << p.status().ToString();
     EXPECT_TRUE(fs::exists(p->Resolve(p->input.simulate))) << file;
-    EXPECT_EQ(p->pipelines.size(), 4u) << file;  // every LiDAR pipeline
+    std::vector<std::string> names;
+    for (const auto& spec : p->pipelines) names.push_back(spec.pipeline);
+    for (const char* lidar : {"mcl", "amcl", "emcl2", "lidar_odom"}) {
+      EXPECT_NE(std::find(names.begin(), names.end(), lidar), names.end()) << file << ": " << lidar;
+    }
+    // The RGB-TOF paper's cases compare the visual pipelines with them.
+    const std::string preset = entry.path().filename().string();
+    const bool visual = preset == "fast-textureless" || preset == "static-corridor";
+    for (const char* camera : {"vo", "vo_opencv_rgbd", "vio_ekf"}) {
+      EXPECT_EQ(std::find(names.begin(), names.end(), camera) != names.end(), visual) << file << ": " << camera;
+    }
+    EXPECT_EQ(p->pipelines.size(), visual ? 7u : 4u) << file;
     ++count;
   }
   EXPECT_EQ(count, 5);

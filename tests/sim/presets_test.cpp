@@ -169,7 +169,8 @@ TEST(PresetsTest, OfficeHasThreeKidnapsAndFastTexturelessDrivesFastPastMostlyPla
   EXPECT_GE(turning_speed_min, 1.0);  // the turns are taken at speed, not in place
   auto world = BuildWorld(fast);
   ASSERT_TRUE(world.ok());
-  // Mostly white walls with a few short textured stretches.
+  // White walls with textured stretches, staggered, and a white stretch on
+  // each straight.
   double plain_m = 0, textured_m = 0;
   int stretches = 0;
   for (const auto& w : world->walls()) {
@@ -179,12 +180,12 @@ TEST(PresetsTest, OfficeHasThreeKidnapsAndFastTexturelessDrivesFastPastMostlyPla
     } else {
       textured_m += len;
       ++stretches;
-      EXPECT_LE(len, 4.0) << "a short stretch";
+      EXPECT_LE(len, 6.0) << "a stretch, not a whole wall";
     }
   }
-  EXPECT_GE(stretches, 4);
-  EXPECT_GT(textured_m, 0.05 * (plain_m + textured_m));
-  EXPECT_LT(textured_m, 0.2 * (plain_m + textured_m));
+  EXPECT_GE(stretches, 12);
+  EXPECT_GT(textured_m, 0.3 * (plain_m + textured_m));
+  EXPECT_LT(textured_m, 0.6 * (plain_m + textured_m));
   // The camera blurs in fast motion and loses depth on grazing and dark surfaces.
   EXPECT_GT(fast.camera.exposure_s, 0.0);
   EXPECT_GT(fast.camera.max_incidence_deg, 0.0);
