@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "app/batch/commands.h"
@@ -34,11 +35,16 @@ int RunDefaults(const LocalizerRegistry& registry, const std::string& out_path) 
                                 Bind("mapping", mapping),      Bind("keyframes", keyframes),
                                 Bind("octomap", octomap),      Bind("slam", slam),
                                 Bind("lost_track", lost_track)};
-  // Every pipeline's sections, from the factories that own them.
+  // Every pipeline's sections, from the factories that own them; a section
+  // two pipelines share (vio_ekf carries vo's) once.
   std::vector<std::unique_ptr<LocalizerFactory>> factories;
   for (const auto& name : registry.Names()) {
     factories.push_back(std::move(registry.MakeFactory(name).value()));
-    for (auto& view : factories.back()->Parameters()) views.push_back(view);
+    for (auto& view : factories.back()->Parameters()) {
+      const bool seen =
+          std::any_of(views.begin(), views.end(), [&](const ConfigView& v) { return v.section() == view.section(); });
+      if (!seen) views.push_back(view);
+    }
   }
   const std::string yaml =
       "# locstudio defaults: every parameter with its default, unit, range and meaning.\n"

@@ -269,7 +269,7 @@ void StudioWindow::buildDocks() {
   tabifyDockWidget(runs, log);
   runs->raise();
   timeline->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
-  timeline_->setMaximumHeight(56);
+  timeline_->setMaximumHeight(40);
   timeline->setTitleBarWidget(new QWidget(timeline));  // a slim strip: no title bar
   applyDockProportions();
   default_layout_ = saveState();  // View > Reset layout goes back to this

@@ -204,7 +204,13 @@ std::vector<std::string> LostTrackSummary(const std::string& pipeline, const Los
                   StampToSeconds(s.start - r.log_start), StampToSeconds(s.end - r.log_start), s.duration_s());
     lines.emplace_back(buf);
   }
-  if (r.whole_run_lost) {
+  if (r.whole_run_lost && !r.map_corrected) {
+    std::snprintf(buf, sizeof buf,
+                  "%s: off the map for the whole run (%.0f %% of the scans lost): an odometry, it does not use the "
+                  "map to correct its drift; fuse it (e.g. vio_ekf for vo) or use a map-based pipeline",
+                  pipeline.c_str(), 100.0 * r.lost_scan_share);
+    lines.emplace_back(buf);
+  } else if (r.whole_run_lost) {
     std::snprintf(buf, sizeof buf,
                   "%s: track lost for the whole run (%.0f %% of the scans lost); "
                   "the parameters do not suit this log: give a parameter file (--params, e.g. "

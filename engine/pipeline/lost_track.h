@@ -83,6 +83,9 @@ struct LostTrackResult {
   double run_s = 0.0;            // from the first to the last estimate
   double lost_scan_share = 0.0;  // share of the scans with an estimate that are lost
   bool whole_run_lost = false;
+  // The pipeline corrects itself against the map (MCL, AMCL, EMCL2); false
+  // for odometry (LiDAR, visual), which drifts off it: the summary's advice.
+  bool map_corrected = true;
   Timestamp log_start = 0;  // the times below are printed from here
   // Per scan with an estimate, in trajectory order: the map agreement.
   std::vector<double> agreement;

@@ -112,6 +112,7 @@ Expected<PipelineRun> RunPipelineOnLog(const LocalizerRegistry& registry, const 
   out.run.trajectory.name = spec.name;
 
   LS_ASSIGN_OR_RETURN(out.lost_track, LostTrackOf(out, inputs));
+  if (out.lost_track) out.lost_track->map_corrected = entry->needs_map;
   if (out.lost_track) AnnotateDiagnostics(*out.lost_track, out.run.trajectory, &out.run.diagnostics);
   if (!gt.empty()) {
     if (out.run.trajectory.empty()) {

@@ -272,7 +272,7 @@ TEST(BatchCliTest, GeneratedDefaultsCoverEveryPipelineAndLoadStrictly) {
   EXPECT_TRUE(s.ok()) << s.ToString();
   const auto text = RunBatch("defaults");
   for (const char* section : {"amcl:", "emcl2:", "mcl:", "lidar_odom:", "mapping:", "keyframes:", "octomap:", "slam:",
-                              "lost_track:", "alpha1:", "laser_z_hit:"}) {
+                              "lost_track:", "alpha1:", "laser_z_hit:", "vo:", "vo_opencv_rgbd:", "vio_ekf:"}) {
     EXPECT_NE(text.output.find(section), std::string::npos) << section;
   }
 }

@@ -50,6 +50,8 @@ locstudio_add_studio_test(headless SOURCES headless_studio_test.cpp DEPS locstud
 target_compile_definitions(test_studio_headless PRIVATE LOCSTUDIO_GUI="$<TARGET_FILE:locstudio_gui>")
 add_dependencies(test_studio_headless locstudio_gui)
 locstudio_add_studio_test(features XVFB SOURCES studio_features_test.cpp DEPS locstudio::gui_app)
+# The camera dock's features and the health lane of a visual run in the main window.
+locstudio_add_studio_test(visual XVFB SOURCES studio_visual_test.cpp DEPS locstudio::gui_app)
 # Save without a project, Ctrl+Y, the clean state after undo, the run
 # colours, and the real executable's stderr line for a project it cannot open.
 locstudio_add_studio_test(edit_actions XVFB SOURCES studio_edit_actions_test.cpp DEPS locstudio::gui_app)

@@ -117,7 +117,7 @@ void TimelineWidget::updateLabel() {
 }
 
 HealthLane::HealthLane(QWidget* parent) : QWidget(parent) {
-  setMinimumHeight(14);
+  setMinimumHeight(10);
   setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);
   setToolTip(tr("Health of the run: tracking failed (red), lost (orange), EKF NIS (line)"));
 }

@@ -38,7 +38,7 @@ class HealthLane : public QWidget {
   const std::vector<Span>& failureSpans() const { return failed_; }
   const std::vector<Span>& lostSpans() const { return lost_; }
   const std::vector<std::pair<Timestamp, double>>& nis() const { return nis_; }
-  QSize sizeHint() const override { return {200, 16}; }
+  QSize sizeHint() const override { return {200, 12}; }
 
  protected:
   void paintEvent(QPaintEvent* event) override;
