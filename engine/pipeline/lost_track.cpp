@@ -205,10 +205,11 @@ std::vector<std::string> LostTrackSummary(const std::string& pipeline, const Los
     lines.emplace_back(buf);
   }
   if (r.whole_run_lost && !r.map_corrected) {
-    std::snprintf(buf, sizeof buf,
-                  "%s: off the map for the whole run (%.0f %% of the scans lost): an odometry, it does not use the "
-                  "map to correct its drift; fuse it (e.g. vio_ekf for vo) or use a map-based pipeline",
-                  pipeline.c_str(), 100.0 * r.lost_scan_share);
+    std::snprintf(
+        buf, sizeof buf,
+        "%s: off the map for the whole run (%.0f %% of the scans lost): an odometry, it does not use the "
+        "map to correct its drift; compare it over its first metres (drift per 10 m) or use a map-based pipeline",
+        pipeline.c_str(), 100.0 * r.lost_scan_share);
     lines.emplace_back(buf);
   } else if (r.whole_run_lost) {
     std::snprintf(buf, sizeof buf,

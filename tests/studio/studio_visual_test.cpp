@@ -49,8 +49,8 @@ TEST(StudioVisualTest, CameraDockAndHealthLaneFollowTheVisualRun) {
   window.openProject(QString::fromStdString(dir.string()));
   ASSERT_TRUE(testing::WaitUntil([&] { return opened; }, 180000));
   ASSERT_TRUE(ok) << window.lastError().toStdString();
-  ASSERT_TRUE(testing::WaitUntil(
-      [&] { return window.runsModel()->rowCount() >= 2 && !window.runManager()->isBusy(); }, 180000));
+  ASSERT_TRUE(testing::WaitUntil([&] { return window.runsModel()->rowCount() >= 2 && !window.runManager()->isBusy(); },
+                                 180000));
 
   // The dock follows a visual run; its features were kept for every frame.
   const RunRecord* vo = nullptr;
