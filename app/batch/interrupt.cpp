@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstring>
 #include <thread>
@@ -11,6 +12,11 @@
 #include "engine/core/published_output.h"
 
 namespace locstudio::batch {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+
+}  // namespace
 
 void HandleInterrupts() {
   sigset_t set;
@@ -23,6 +29,7 @@ void HandleInterrupts() {
   std::thread([set] {
     int sig = 0;
     if (sigwait(&set, &sig) != 0) return;
+    g_interrupted.store(true);
     const char* text = sig == SIGTERM ? "locstudio-batch: terminated (SIGTERM); partial outputs removed\n"
                                       : "locstudio-batch: interrupted (SIGINT); partial outputs removed\n";
     RemoveOwnStaging();
@@ -34,6 +41,11 @@ void HandleInterrupts() {
     (void)!::write(STDERR_FILENO, text, std::strlen(text));
     ::_exit(128 + sig);
   }).detach();
+}
+
+int ExitCodeUnlessInterrupted(int code) {
+  if (!g_interrupted.load()) return code;
+  for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));  // the signal thread calls _exit
 }
 
 }  // namespace locstudio::batch

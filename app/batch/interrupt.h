@@ -11,4 +11,11 @@ namespace locstudio::batch {
 // main, before any other thread exists.
 void HandleInterrupts();
 
+// The exit code main should return: `code`, unless a signal arrived, in
+// which case this waits for the signal thread's own exit (128 + signal).
+// The clean-up removes the staging folders under a running command, whose
+// write then fails: without the wait, main could return that output error
+// (3) before the signal thread exits with 143.
+int ExitCodeUnlessInterrupted(int code);
+
 }  // namespace locstudio::batch

@@ -48,9 +48,10 @@ void PrepareQtEnvironment() {
 
 }  // namespace locstudio::batch
 
-int main(int argc, char** argv) {
+namespace {
+
+int Run(int argc, char** argv) {
   using namespace locstudio::batch;
-  HandleInterrupts();
   CLI::App app{"locstudio-batch: build maps, run and evaluate robot localization, headless."};
   app.footer(kExitCodeHelp);
   app.require_subcommand(1);
@@ -96,4 +97,11 @@ int main(int argc, char** argv) {
     return kExitInternalError;
   }
   return exit_code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  locstudio::batch::HandleInterrupts();
+  return locstudio::batch::ExitCodeUnlessInterrupted(Run(argc, argv));
 }
