@@ -9,6 +9,8 @@ PACKAGES=(
   # libraries
   qt6-base-dev libqt6opengl6-dev qt6-charts-dev qt6-svg-dev
   libopencv-dev libopencv-contrib-dev
+  # the pedestrian video (vtest.avi) the people-detector test counts on
+  opencv-doc
   libeigen3-dev liboctomap-dev libpcl-dev libceres-dev
   libosmesa6-dev libfreetype-dev zlib1g-dev libdeflate-dev nettle-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libsqlite3-dev

@@ -3,6 +3,7 @@
 // LiDAR odometry, and later visual ones) consumes a SensorLog's events in
 // time order and keeps a pose estimate of the robot base in the map frame.
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -71,6 +72,20 @@ struct StepDiagnostics {
   int ransac_iterations = -1;    // N_ran of Eq. (9) used for this frame
   double nis = kNaN;             // normalized innovation squared of the EKF's last update
   bool tracking_failed = false;  // the step's motion is unknown (VO lost: too few features, matches or inliers)
+  // The visually adaptive consensus filter (Kang & Lee, "Robust robot
+  // localization with visually adaptive consensus filters in dynamic
+  // corridor environments", Sec. 3.2-3.3).
+  int people = -1;              // people counted in view (Algorithm 2) at the step
+  int consensus_mode = -1;      // Algorithm 3's branch: 0 LiDAR (LOE, PL), 1 all (LOE, PL, VOE), 2 visual (VOE)
+  int flow_direction = -1;      // Algorithm 1: 0 stop, 1 forward, 2 back, 3 left, 4 right (FlowDirection)
+  double flow_velocity = kNaN;  // v of Eq. (6) from the optical flow, m/s (forward positive)
+  bool flow_corrected = false;  // Eq. (6)'s v/L term was applied at this step
+  // The consensus inputs' poses at the step, in the map frame: LOE, PL, VOE
+  // (NaN where an input has none yet or the pipeline is not VACF).
+  struct InputPose {
+    double x = kNaN, y = kNaN, yaw = kNaN;
+  };
+  std::array<InputPose, 3> inputs{};
   // Filled in after the run by the lost-track detector (lost_track.h).
   double map_agreement = kNaN;  // share of the scan's endpoints near a mapped obstacle at the estimate
   bool lost = false;            // inside a reported lost stretch
@@ -88,11 +103,26 @@ struct FeatureMark {
   State state = State::kDetected;
 };
 
+// A person the detector found (Algorithm 2 of the VACF paper), a box in
+// the colour image's pixels.
+struct DetectionMark {
+  float x = 0.0f, y = 0.0f, w = 0.0f, h = 0.0f;
+  float score = 0.0f;
+};
+
+// One optical-flow track (Algorithm 1 of the VACF paper): the corner at
+// (u, v) moved by (du, dv) px since the previous frame.
+struct FlowMark {
+  float u = 0.0f, v = 0.0f, du = 0.0f, dv = 0.0f;
+};
+
 struct FrameFeatures {
   Timestamp stamp = 0;
   int width = 0;  // of the image the marks are in
   int height = 0;
   std::vector<FeatureMark> marks;
+  std::vector<DetectionMark> detections;  // the last people detection's boxes (VACF)
+  std::vector<FlowMark> flow;             // the frame's optical-flow tracks (VACF)
 };
 
 class Localizer {

@@ -139,7 +139,8 @@ void VoLocalizer::Publish(Timestamp stamp, const Pose3& T_map_base) {
 void VoLocalizer::ProcessFrame(const RgbdFrame& frame) {
   diagnostics_ = StepDiagnostics{};
   diagnostics_.stamp = frame.stamp;
-  features_ = FrameFeatures{frame.stamp, 0, 0, {}};
+  features_ = FrameFeatures{};
+  features_.stamp = frame.stamp;
   auto rgb = frame.Rgb();
   auto depth = rgb.ok() ? frame.Depth() : Expected<std::shared_ptr<const Image>>(rgb.status());
   Expected<VoFrameResult> result = depth.ok() ? Expected<VoFrameResult>(VoFrameResult{}) : depth.status();
