@@ -3,7 +3,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "app/batch/commands.h"
 #include "app/batch/exit_codes.h"
@@ -22,7 +25,29 @@ struct ReportArgs {
   std::string param_set;
   bool reuse = false;
   double fail_on_regression_pct = -1.0;
+  std::string seeds;
 };
+
+// "11,12,13" or "11-15" (or a mix: "1,4-6").
+Expected<std::vector<int>> ParseSeeds(const std::string& text) {
+  std::vector<int> seeds;
+  std::size_t at = 0;
+  while (at <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', at), text.size());
+    const std::string item = text.substr(at, comma - at);
+    int lo = 0, hi = 0, used = 0;
+    const bool range = std::sscanf(item.c_str(), "%d-%d%n", &lo, &hi, &used) == 2;
+    const bool one = !range && std::sscanf(item.c_str(), "%d%n", &lo, &used) == 1;
+    if ((!range && !one) || used != static_cast<int>(item.size()) || lo < 0 || (range && hi < lo) ||
+        (range && hi - lo > 999)) {
+      return InvalidArgument("--seeds: expected seeds >= 0 as a list or ranges (e.g. 11,12 or 11-15), got '" + item +
+                             "'");
+    }
+    for (int s = lo; s <= (range ? hi : lo); ++s) seeds.push_back(s);
+    at = comma + 1;
+  }
+  return seeds;
+}
 
 int RunReport(const ReportArgs& a, const BatchContext& context) {
   ReportRequest request;
@@ -31,6 +56,11 @@ int RunReport(const ReportArgs& a, const BatchContext& context) {
   request.reuse = a.reuse;
   request.param_set = a.param_set;
   request.regression_pct = a.fail_on_regression_pct;
+  if (!a.seeds.empty()) {
+    auto seeds = ParseSeeds(a.seeds);
+    if (!seeds.ok()) return Fail(seeds.status());
+    request.seeds = *seeds;
+  }
   ProgressBar bar("report");
   auto summary = WriteProjectReport(a.project, context.registry, *context.plot_renderer, request, bar.Callback());
   bar.Finish();
@@ -70,6 +100,9 @@ void RegisterReport(CLI::App& app, const BatchContext& context, int* exit_code) 
   cmd->add_option("--fail-on-regression", args->fail_on_regression_pct,
                   "with --compare: exit with code 5 when an accuracy metric is worse by more than PCT percent")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seeds", args->seeds,
+                  "also run every pipeline on the scenario simulated with each of these seeds (e.g. 11-15) and add "
+                  "the table over seeds: RMSE at the GT points, mean and spread (seeds.csv, seeds.md)");
   cmd->callback([args, context, exit_code] {
     if (args->fail_on_regression_pct >= 0 && args->compare.empty()) {
       *exit_code = Fail(InvalidArgument("--fail-on-regression needs --compare OLD_DIR"));

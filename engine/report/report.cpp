@@ -7,6 +7,7 @@
 #include <chrono>
 #include <ctime>
 #include <filesystem>
+#include <optional>
 
 #include "engine/core/file_util.h"
 #include "engine/core/published_output.h"
@@ -327,7 +328,13 @@ Status WriteDocuments(const Session& session, const ReportRuns& r, const Manifes
     summary.compared = true;
     summary.regressions = Regressions(comparison, html.regression_pct);
   }
-  LS_RETURN_IF_ERROR(writer.Write("metrics.json", MetricsJson(session, r.runs, r.metrics, r.errors).dump(2) + "\n"));
+  auto metrics_json = MetricsJson(session, r.runs, r.metrics, r.errors);
+  if (html.seeds != nullptr) {
+    metrics_json["seed_table"] = nlohmann::ordered_json::parse(SeedTableJson(*html.seeds));
+    LS_RETURN_IF_ERROR(writer.Write("seeds.csv", SeedTableCsv(*html.seeds)));
+    LS_RETURN_IF_ERROR(writer.Write("seeds.md", SeedTableMarkdown(*html.seeds)));
+  }
+  LS_RETURN_IF_ERROR(writer.Write("metrics.json", metrics_json.dump(2) + "\n"));
   std::string csv, md, tex;
   Tables(session, r.runs, r.metrics, &csv, &md, &tex);
   LS_RETURN_IF_ERROR(writer.Write("metrics.csv", csv));
@@ -360,8 +367,16 @@ Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& 
 
   auto t = Clock::now();
   LS_ASSIGN_OR_RETURN(const ReportRuns runs, RunOrReuse(session, manifest, request, writer, summary, progress, cancel));
+  std::optional<SeedTable> seeds;
+  if (!request.seeds.empty()) {
+    ProgressFn seed_progress;
+    if (progress) seed_progress = [&](double f, std::string_view stage) { progress(0.5 + 0.3 * f, stage); };
+    LS_ASSIGN_OR_RETURN(
+        seeds, RunSeedTable(session.project(), session.shared_registry(), request.seeds, seed_progress, cancel));
+  }
   summary.timings.runs_s = Since(t);
   HtmlReport html = HtmlFor(session, runs, manifest, request);
+  html.seeds = seeds ? &*seeds : nullptr;
 
   ReportProgress(progress, 0.82, "rendering maps");
   t = Clock::now();

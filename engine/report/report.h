@@ -12,6 +12,7 @@
 //   manifest.json  input hashes, parameters, seeds, version, git id
 //   runs/<name>/   trajectory.tum, diagnostics.csv, params.yaml, run.json, lost_track.csv
 //   compare.json   with a comparison report (ReportRequest::compare_dir)
+//   seeds.csv, seeds.md   the table over seeds (ReportRequest::seeds)
 
 #include <memory>
 #include <string>
@@ -35,6 +36,11 @@ struct ReportRequest {
   // more than this percentage; < 0: 0 % (any worsening is listed, and
   // ReportSummary::regression only matters to callers that ask).
   double regression_pct = -1.0;
+  // Also run every pipeline on the project's scenario simulated with each of
+  // these seeds: the table over seeds of engine/report/seed_table.h
+  // (seeds.csv, seeds.md, metrics.json "seed_table", a section of
+  // index.html). Empty: none.
+  std::vector<int> seeds;
 };
 
 struct ReportTimings {

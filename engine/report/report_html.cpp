@@ -151,6 +151,54 @@ void GtPointTable(std::ostringstream& out, const HtmlReport& r) {
   out << "</tr></table>\n";
 }
 
+// The table over seeds in the shape of the VACF paper's Tables 4-7: mean ±
+// std of the RMSE at the GT points, the best mean of a column in bold, the
+// second underlined (as the paper marks them), and each seed's failures.
+void SeedTableSection(std::ostringstream& out, const SeedTable& t) {
+  std::string seeds;
+  for (int s : t.seeds) seeds += (seeds.empty() ? "" : ", ") + std::to_string(s);
+  out << "<p class=note>Every pipeline on the scenario simulated with each of the seeds " << seeds
+      << " (people, noise and filters drawn anew; pipeline seed + scenario seed): RMSE at the ground-truth points "
+         "(Eq. (7)), mean ± sample std over the seeds, min–max below; bold the best mean of a column, underlined "
+         "the second (the paper's Tables 4-7).</p>\n<table><tr><th class=l>method</th><th>X [m]</th><th>Y [m]</th>"
+         "<th>θ [deg]</th><th>XY [m]</th><th>ATE [m]</th><th>runs</th></tr>\n";
+  using Pick = const Spread SeedRow::*;
+  const std::vector<std::pair<Pick, int>> columns = {
+      {&SeedRow::x, 3}, {&SeedRow::y, 3}, {&SeedRow::yaw, 2}, {&SeedRow::xy, 3}, {&SeedRow::ate, 3}};
+  const auto rank = [&](Pick pick, std::size_t row) {
+    int better = 0;
+    const Spread& mine = t.rows[row].*pick;
+    for (const SeedRow& other : t.rows) better += (other.*pick).n > 0 && (other.*pick).mean < mine.mean;
+    return better;
+  };
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    const SeedRow& row = t.rows[i];
+    out << "<tr><td class=l>" << HtmlEscape(row.pipeline) << "</td>";
+    for (const auto& [pick, decimals] : columns) {
+      const Spread& s = row.*pick;
+      if (s.n == 0) {
+        out << "<td>–</td>";
+        continue;
+      }
+      const int place = rank(pick, i);
+      const char* open = place == 0 ? "<b>" : place == 1 ? "<u>" : "";
+      const char* close = place == 0 ? "</b>" : place == 1 ? "</u>" : "";
+      out << "<td>" << open << Fixed(s.mean, decimals) << " ± " << Fixed(s.std, decimals) << close << "<br><small>"
+          << Fixed(s.min, decimals) << "–" << Fixed(s.max, decimals) << "</small></td>";
+    }
+    out << "<td>" << row.x.n << "/" << row.samples.size() << "</td></tr>\n";
+  }
+  out << "</table>\n";
+  for (const SeedRow& row : t.rows) {
+    for (const SeedSample& s : row.samples) {
+      if (!s.ok) {
+        out << "<p class=note>" << HtmlEscape(row.pipeline) << ", seed " << s.seed << ": " << HtmlEscape(s.error)
+            << "</p>\n";
+      }
+    }
+  }
+}
+
 void TimingTable(std::ostringstream& out, const HtmlReport& r) {
   out << "<table><tr><th class=l>pipeline</th><th>scans</th><th>updates</th><th>update median [ms]</th>"
          "<th>update p95 [ms]</th><th>CPU [s]</th><th>wall [s]</th><th>log [s]</th><th>real time ×</th></tr>\n";
@@ -295,6 +343,10 @@ std::string BuildIndexHtml(const HtmlReport& r) {
   } else {
     Figures(out, r, "gt_points");
     GtPointTable(out, r);
+  }
+  if (r.seeds != nullptr) {
+    out << "</section>\n<section id=seeds><h2>Over " << r.seeds->seeds.size() << " seeds</h2>\n";
+    SeedTableSection(out, *r.seeds);
   }
   out << "</section>\n<section id=timing><h2>Timing</h2>\n";
   TimingTable(out, r);

@@ -7,6 +7,7 @@
 #include "engine/project/session.h"
 #include "engine/report/manifest.h"
 #include "engine/report/metrics.h"
+#include "engine/report/seed_table.h"
 
 namespace locstudio {
 
@@ -31,7 +32,8 @@ struct HtmlReport {
   double regression_pct = 0.0;
   std::vector<HtmlImage> images;
   bool embed_images = true;
-  std::string generated;  // UTC time text
+  std::string generated;             // UTC time text
+  const SeedTable* seeds = nullptr;  // the table over seeds, or null
 };
 
 std::string BuildIndexHtml(const HtmlReport& report);

@@ -16,6 +16,8 @@
 //       - [0, 0, 10, 0]                              # one segment x0 y0 x1 y1
 //       - {points: [[0, 2], [10, 2]], appearance: plain}  # a polyline
 //       - {box: [4, 0.5, 5, 1.5]}                    # a closed rectangle
+//       - {box: [7, 0.2, 7.6, 0.8], change: added}   # in the world, not in the map
+//       - {points: [[3, 2], [4, 2]], change: removed} # in the map, gone from the world
 //     regions: [{box: [0, 0, 5, 2], appearance: textured}]
 //   robot:
 //     speed: 0.8
@@ -64,11 +66,20 @@ struct WorldSettings {
   Status Validate() const;
 };
 
-// How a wall looks to the (later) RGB-D camera. Carried, not used in 2-D.
+// What changed about a wall since the map was made (the VACF paper's
+// dynamic environment, Sec. 4.1: doors opened or closed, static obstacles
+// moved): an added wall is in the world the sensors see but not in the map
+// the localizers get (a door closed since, an obstacle put there); a
+// removed wall is in the map but gone from the world (a door opened since,
+// an obstacle taken away).
+enum class WallChange { kNone, kAdded, kRemoved };
+
+// A wall segment; its appearance is for the RGB-D camera.
 struct WallSegment {
   Eigen::Vector2d a = Eigen::Vector2d::Zero();
   Eigen::Vector2d b = Eigen::Vector2d::Zero();
   std::string appearance;  // "textured" / "plain"; empty = from regions / world default
+  WallChange change = WallChange::kNone;
 };
 
 struct AppearanceRegion {

@@ -128,12 +128,13 @@ YAML::Node KeyNode(const YAML::Node& node, const std::string& key) {
 Status ReadWall(const Reader& r, const YAML::Node& node, const std::string& name, Scenario& sc) {
   if (node.IsSequence()) {
     LS_ASSIGN_OR_RETURN(const auto v, r.Numbers(node, name, 4, "a segment [x0, y0, x1, y1]"));
-    sc.walls.push_back({{v[0], v[1]}, {v[2], v[3]}, ""});
+    sc.walls.push_back({{v[0], v[1]}, {v[2], v[3]}, "", WallChange::kNone});
     return Status::Ok();
   }
   std::vector<Eigen::Vector2d> points;
   bool closed = false, has_points = false, has_box = false;
   std::string appearance;
+  WallChange change = WallChange::kNone;
   LS_RETURN_IF_ERROR(r.ForEachKey(node, name, [&](const std::string& key, const YAML::Node& v) -> Status {
     if (key == "points") {
       LS_ASSIGN_OR_RETURN(points, r.Points(v, name + ".points"));
@@ -148,14 +149,18 @@ Status ReadWall(const Reader& r, const YAML::Node& node, const std::string& name
       LS_ASSIGN_OR_RETURN(closed, r.Bool(v, name + ".closed"));
     } else if (key == "appearance") {
       LS_ASSIGN_OR_RETURN(appearance, r.Choice(v, name + ".appearance", {"textured", "plain"}));
+    } else if (key == "change") {
+      LS_ASSIGN_OR_RETURN(const std::string c, r.Choice(v, name + ".change", {"none", "added", "removed"}));
+      change = c == "added" ? WallChange::kAdded : c == "removed" ? WallChange::kRemoved : WallChange::kNone;
     } else {
-      return r.Unknown(KeyNode(node, key), name, key, "points, box, closed, appearance");
+      return r.Unknown(KeyNode(node, key), name, key, "points, box, closed, appearance, change");
     }
     return Status::Ok();
   }));
   if (has_points == has_box) return r.Error(node, name + ": give exactly one of points or box");
-  for (std::size_t i = 0; i + 1 < points.size(); ++i) sc.walls.push_back({points[i], points[i + 1], appearance});
-  if (closed && points.size() > 2) sc.walls.push_back({points.back(), points.front(), appearance});
+  for (std::size_t i = 0; i + 1 < points.size(); ++i)
+    sc.walls.push_back({points[i], points[i + 1], appearance, change});
+  if (closed && points.size() > 2) sc.walls.push_back({points.back(), points.front(), appearance, change});
   return Status::Ok();
 }
 

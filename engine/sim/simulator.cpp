@@ -1,5 +1,6 @@
 #include "engine/sim/simulator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -20,6 +21,15 @@ std::vector<Eigen::Vector2d> FreeSeeds(const Scenario& sc) {
   for (const auto& w : sc.waypoints) seeds.emplace_back(w.x_m, w.y_m);
   for (const auto& k : sc.kidnaps) seeds.push_back(k.pose.translation());
   return seeds;
+}
+
+// The walls of `scenario` but those with change `without`.
+std::vector<WallSegment> WallsOf(const Scenario& scenario, WallChange without) {
+  std::vector<WallSegment> walls;
+  for (const WallSegment& w : scenario.walls) {
+    if (w.change != without) walls.push_back(w);
+  }
+  return walls;
 }
 
 std::string PointText(const Eigen::Vector2d& p) {
@@ -60,6 +70,12 @@ void FillMetadata(const Scenario& scenario, const SimulationResult& r, const Mou
     for (const BoundField& f : view.fields()) log.params["sim." + view.section() + "." + f.info->key] = view.GetText(f);
   }
   log.params["sim.walls"] = std::to_string(scenario.walls.size());
+  const auto changes = [&](WallChange c) {
+    return std::to_string(std::count_if(scenario.walls.begin(), scenario.walls.end(),
+                                        [c](const WallSegment& w) { return w.change == c; }));
+  };
+  log.params["sim.walls_added"] = changes(WallChange::kAdded);
+  log.params["sim.walls_removed"] = changes(WallChange::kRemoved);
   log.params["sim.people"] = std::to_string(r.people.size());
   std::string kidnaps;
   for (const auto& k : r.kidnaps) kidnaps += (kidnaps.empty() ? "" : ",") + std::to_string(k.stamp);
@@ -99,8 +115,18 @@ Expected<World> BuildWorld(const Scenario& scenario, const OccupancyGrid* map) {
     }
     return World::FromGrid(*map);
   }
-  return World::FromWalls(scenario.walls, scenario.regions, scenario.world.appearance, scenario.world.resolution_m,
-                          scenario.world.margin_m, FreeSeeds(scenario));
+  return World::FromWalls(WallsOf(scenario, WallChange::kRemoved), scenario.regions, scenario.world.appearance,
+                          scenario.world.resolution_m, scenario.world.margin_m, FreeSeeds(scenario));
+}
+
+Expected<OccupancyGrid> BuildMapGrid(const Scenario& scenario, const World& world) {
+  const bool changed = std::any_of(scenario.walls.begin(), scenario.walls.end(),
+                                   [](const WallSegment& w) { return w.change != WallChange::kNone; });
+  if (!changed || !world.has_walls()) return world.grid();
+  LS_ASSIGN_OR_RETURN(const World mapped, World::FromWalls(WallsOf(scenario, WallChange::kAdded), scenario.regions,
+                                                           scenario.world.appearance, scenario.world.resolution_m,
+                                                           scenario.world.margin_m, FreeSeeds(scenario)));
+  return mapped.grid();
 }
 
 Expected<SimulationResult> SimulateToSink(const Scenario& scenario, const SensorEventSink& sink,
@@ -135,7 +161,7 @@ Expected<SimulationResult> SimulateToSink(const Scenario& scenario, const Sensor
   streams.reset();  // the camera's GL objects go while its context is current
 
   // 3. The world a localizer gets, and the log's metadata.
-  result.world_grid = world.grid();
+  LS_ASSIGN_OR_RETURN(result.world_grid, BuildMapGrid(scenario, world));
   result.walls = world.walls();
   FillMetadata(scenario, result, mounts, result.log);
   ReportProgress(progress, 1.0, "done");

@@ -55,8 +55,12 @@ struct SimulationResult {
   SensorLog log;  // SimulateToSink: the metadata only (name, params, extrinsics, camera), no events
   std::vector<PersonTrack> people;
   std::vector<KidnapEvent> kidnaps;
-  OccupancyGrid world_grid;        // the map a localizer gets (walls rasterized, or the given map)
-  std::vector<WallSegment> walls;  // with resolved appearance (for the RGB-D camera); empty for grid worlds
+  // The map a localizer gets: the walls rasterized as they were when the
+  // map was made (without the added walls, with the removed ones:
+  // BuildMapGrid), or the given map.
+  OccupancyGrid world_grid;
+  std::vector<WallSegment>
+      walls;  // the world's, with resolved appearance (for the RGB-D camera); empty for grid worlds
   // One per RgbdFrame, in order. Also in log.params["sim.camera.visible_people"]
   // as a comma-separated list, so a written dataset keeps it (docs/formats.md).
   std::vector<CameraTruth> camera_truth;
@@ -65,7 +69,13 @@ struct SimulationResult {
 // The world of a scenario: its walls, or `map` when the scenario names a map
 // (engine/sim does not read files: the caller loads world.map, e.g. with
 // engine/io's map_server reader, and passes it).
+// Its walls are those the sensors see: all but the removed ones.
 Expected<World> BuildWorld(const Scenario& scenario, const OccupancyGrid* map = nullptr);
+
+// The map of `scenario` as it was before its changes (WallChange): all walls
+// but the added ones, rasterized like the world; the world's own grid when
+// nothing changed or the world is a grid.
+Expected<OccupancyGrid> BuildMapGrid(const Scenario& scenario, const World& world);
 
 // Takes each camera frame as soon as it is complete, in frame order, on the
 // thread that called Simulate, before it goes into the log (Simulate only). It may replace

@@ -1,9 +1,16 @@
 # dynamic-corridor: two 60 m corridors joined at a corner, as in the VACF paper
 # (Kang & Lee, Sec. 4.1: "two long corridor segments with few features",
 # "long corridor sections of about 60 m"). Corridor 1 runs along +x, corridor
-# 2 along +y; the walls have a few door recesses and nothing else.
-# map.yaml/map.pgm beside this file are rasterized from these walls by
-# tests/sim/presets_test.cpp (RegenerateBundledMaps).
+# 2 along +y; the walls have door recesses every 15 m or so and nothing else.
+# The dynamic environment of the paper's Sec. 4.1 and Table 5 differs from
+# its map: "whether the door is open or closed, changes in static obstacles,
+# and dynamic objects". Here, since the map was made (the walls marked
+# `change` below): three doors were closed and two opened, and two carts were
+# moved (taken from where the map has them and put elsewhere); 20 people walk
+# both corridors. map.yaml/map.pgm beside this file are the map as it was
+# (engine/sim/simulator.h, BuildMapGrid), rasterized from these walls by
+# tests/sim/presets_test.cpp (RegenerateBundledMaps); static-corridor is the
+# same building as that map shows it, without people.
 scenario:
   name: dynamic-corridor
   seed: 11
@@ -14,9 +21,21 @@ world:
   margin: 1.0
   appearance: textured
   walls:
-    - {points: [[0, 0], [10, 0], [10, -0.3], [11, -0.3], [11, 0], [25, 0], [25, -0.3], [26, -0.3], [26, 0], [40, 0], [40, -0.3], [41, -0.3], [41, 0], [62.4, 0], [62.4, 12], [62.7, 12], [62.7, 13], [62.4, 13], [62.4, 28], [62.7, 28], [62.7, 29], [62.4, 29], [62.4, 44], [62.7, 44], [62.7, 45], [62.4, 45], [62.4, 62.4], [60, 62.4]]}
-    - {points: [[0, 2.4], [17, 2.4], [17, 2.7], [18, 2.7], [18, 2.4], [33, 2.4], [33, 2.7], [34, 2.7], [34, 2.4], [48, 2.4], [48, 2.7], [49, 2.7], [49, 2.4], [60, 2.4], [60, 20], [59.7, 20], [59.7, 21], [60, 21], [60, 36], [59.7, 36], [59.7, 37], [60, 37], [60, 52], [59.7, 52], [59.7, 53], [60, 53], [60, 62.4]]}
+    - {points: [[0, 0], [10, 0], [10, -0.12], [11, -0.12], [11, 0], [25, 0], [25, -0.12], [26, -0.12], [26, 0], [40, 0], [40, -0.12], [41, -0.12], [41, 0], [62.4, 0], [62.4, 12], [62.52, 12], [62.52, 13], [62.4, 13], [62.4, 28], [62.52, 28], [62.52, 29], [62.4, 29], [62.4, 44], [62.52, 44], [62.52, 45], [62.4, 45], [62.4, 62.4], [60, 62.4]]}
+    - {points: [[0, 2.4], [17, 2.4], [17, 2.52], [18, 2.52], [18, 2.4], [33, 2.4], [33, 2.52], [34, 2.52], [34, 2.4], [48, 2.4], [48, 2.52], [49, 2.52], [49, 2.4], [60, 2.4], [60, 20], [59.88, 20], [59.88, 21], [60, 21], [60, 36], [59.88, 36], [59.88, 37], [60, 37], [60, 52], [59.88, 52], [59.88, 53], [60, 53], [60, 62.4]]}
     - {points: [[0, 0], [0, 2.4]]}
+    # Since the map was made: doors closed (a wall across the recess)...
+    - {points: [[25, 0], [26, 0]], change: added}
+    - {points: [[33, 2.4], [34, 2.4]], change: added}
+    - {points: [[62.4, 28], [62.4, 29]], change: added}
+    # ... doors opened (the map shows them shut: flat wall) ...
+    - {points: [[40, 0], [41, 0]], change: removed}
+    - {points: [[60, 52], [60, 53]], change: removed}
+    # ... and two carts moved: gone from where the map has them, standing elsewhere.
+    - {box: [20, 1.95, 20.8, 2.35], change: removed}
+    - {box: [44, 0.05, 44.8, 0.45], change: added}
+    - {box: [60.05, 30, 60.45, 30.8], change: removed}
+    - {box: [61.95, 40, 62.35, 40.8], change: added}
 robot:
   speed: 1.0
   max_accel: 0.5
@@ -27,27 +46,28 @@ robot:
     - [1.5, 1.2]
     - [61.2, 1.2]
     - [61.2, 61.0]
-# 14 people: walking both corridors back and forth (at random phases and
-# offsets across the corridor) and a few wandering in corridor 1.
+# 20 people: walking both corridors back and forth (at random phases and
+# offsets across the corridor) and some wandering in each corridor.
 people:
-  - {count: 6, motion: path, path: [[1.0, 1.2], [61.2, 1.2]], lateral_spread: 0.7, speed: 1.2, speed_sigma: 0.15, radius: 0.25}
-  - {count: 5, motion: path, path: [[61.2, 1.0], [61.2, 61.5]], lateral_spread: 0.7, speed: 1.1, speed_sigma: 0.15, radius: 0.25}
-  - {count: 3, motion: random_walk, spawn_box: [15, 0.5, 45, 1.9], speed: 0.6, speed_sigma: 0.1, radius: 0.25}
+  - {count: 7, motion: path, path: [[1.0, 1.2], [61.2, 1.2]], lateral_spread: 0.7, speed: 1.2, speed_sigma: 0.15, radius: 0.25}
+  - {count: 6, motion: path, path: [[61.2, 1.0], [61.2, 61.5]], lateral_spread: 0.7, speed: 1.1, speed_sigma: 0.15, radius: 0.25}
+  - {count: 4, motion: random_walk, spawn_box: [15, 0.5, 45, 1.9], speed: 0.6, speed_sigma: 0.1, radius: 0.25}
+  - {count: 3, motion: random_walk, spawn_box: [60.5, 15, 61.9, 45], speed: 0.6, speed_sigma: 0.1, radius: 0.25}
 lidar:
   rate: 10
   fov: 6.283185307179586
   beams: 360
   range_min: 0.1
-  range_max: 30
+  range_max: 20
   range_sigma: 0.01
-  dropout: 0.01
+  dropout: 0.03
   x: 0.2
 odometry:
   rate: 100
-  alpha1: 0.002
-  alpha2: 0.0005
-  alpha3: 0.0005
-  alpha4: 0.0005
+  alpha1: 0.02
+  alpha2: 0.005
+  alpha3: 0.02
+  alpha4: 0.005
 imu:
   rate: 100
 # RGB-D camera (Kinect / Xtion class, 640 x 480 at 30 Hz, fx = fy = 525 as the

@@ -66,9 +66,8 @@ TEST_F(ProjectEdit, OnlyTheChangedKeysLinesDifferAndTheFileReadsBackWithThem) {
   std::vector<std::string> described;
   for (const auto& c : *changes) described.push_back(DescribeChange(c));
   EXPECT_EQ(described, (std::vector<std::string>{
-                           "map.file: map_edited.yaml (added)",
+                           "map.file: map.yaml -> map_edited.yaml",
                            "map.file_sha256: " + std::string(64, 'a') + " (added)",
-                           "map.build: ground_truth (removed)",
                            "ground_truth_points.file: gt_points.csv (added)",
                            "ground_truth_points.every: 10 (removed)",
                            "pipelines[1].params.amcl.max_particles (amcl): 1500 (added)",
@@ -78,14 +77,14 @@ TEST_F(ProjectEdit, OnlyTheChangedKeysLinesDifferAndTheFileReadsBackWithThem) {
   ASSERT_TRUE(edited.ok()) << edited.status().ToString();
   const auto [gone, added] = Diff(text_, *edited);
   EXPECT_EQ(gone, (std::vector<std::string>{
-                      "  build: ground_truth     # mapped from the simulated scans at the true poses",
+                      "  file: map.yaml          # the building as it was mapped: before the doors and carts changed",
                       "  every: 10",
                       "  - {name: amcl, pipeline: amcl, seed: 1, init: gt}",
                       "  - {name: emcl2, pipeline: emcl2, seed: 1, init: gt, params: {emcl2: {num_particles: 500}}}",
                   }))
       << *edited;
   EXPECT_EQ(added, (std::vector<std::string>{
-                       "  file: map_edited.yaml",
+                       "  file: map_edited.yaml   # the building as it was mapped: before the doors and carts changed",
                        "  file_sha256: " + std::string(64, 'a'),
                        "  file: gt_points.csv",
                        "  - {name: amcl, pipeline: amcl, seed: 1, init: gt, params: {amcl: {max_particles: 1500}}}",

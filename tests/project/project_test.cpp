@@ -311,13 +311,16 @@ TEST(ProjectTest, EveryPresetProjectLoads) {
     for (const char* lidar : {"mcl", "amcl", "emcl2", "lidar_odom"}) {
       EXPECT_NE(std::find(names.begin(), names.end(), lidar), names.end()) << file << ": " << lidar;
     }
-    // The RGB-TOF paper's cases compare the visual pipelines with them.
+    // The RGB-TOF paper's cases compare the visual pipelines with them; the
+    // VACF paper's corridors compare VO with them.
     const std::string preset = entry.path().filename().string();
     const bool visual = preset == "fast-textureless" || preset == "static-corridor";
-    for (const char* camera : {"vo", "vo_opencv_rgbd", "vio_ekf"}) {
+    for (const char* camera : {"vo_opencv_rgbd", "vio_ekf"}) {
       EXPECT_EQ(std::find(names.begin(), names.end(), camera) != names.end(), visual) << file << ": " << camera;
     }
-    EXPECT_EQ(p->pipelines.size(), visual ? 7u : 4u) << file;
+    const bool vo = visual || preset == "dynamic-corridor";
+    EXPECT_EQ(std::find(names.begin(), names.end(), "vo") != names.end(), vo) << file;
+    EXPECT_EQ(p->pipelines.size(), visual ? 7u : vo ? 5u : 4u) << file;
     ++count;
   }
   EXPECT_EQ(count, 5);

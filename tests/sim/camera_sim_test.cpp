@@ -44,7 +44,7 @@ class CameraSimTest : public ::testing::Test {
 World Room(bool inner_wall) {
   std::vector<WallSegment> walls = {
       {{0, 0}, {12, 0}, ""}, {{12, 0}, {12, 4}, ""}, {{12, 4}, {0, 4}, ""}, {{0, 4}, {0, 0}, ""}};
-  if (inner_wall) walls.push_back({{6, 1}, {6, 3}, ""});
+  if (inner_wall) walls.push_back({{6, 1}, {6, 3}, "", WallChange::kNone});
   return World::FromWalls(walls, {}, "textured", 0.05, 1.0, {{1, 2}}).value();
 }
 

@@ -49,10 +49,10 @@ Room MakeRoom() {
       {{0, 0}, {10, 0}, ""}, {{10, 0}, {10, 6}, ""}, {{10, 6}, {0, 6}, ""}, {{0, 6}, {0, 0}, ""}};
   const auto& lo = room.pillar_lo;
   const auto& hi = room.pillar_hi;
-  walls.push_back({lo, {hi.x(), lo.y()}, ""});
-  walls.push_back({{hi.x(), lo.y()}, hi, ""});
-  walls.push_back({hi, {lo.x(), hi.y()}, ""});
-  walls.push_back({{lo.x(), hi.y()}, lo, ""});
+  walls.push_back({lo, {hi.x(), lo.y()}, "", WallChange::kNone});
+  walls.push_back({{hi.x(), lo.y()}, hi, "", WallChange::kNone});
+  walls.push_back({hi, {lo.x(), hi.y()}, "", WallChange::kNone});
+  walls.push_back({{lo.x(), hi.y()}, lo, "", WallChange::kNone});
   room.world = World::FromWalls(walls, {}, "textured", 0.05, 0.5, {{1.0, 1.0}}).value();
   return room;
 }

@@ -33,7 +33,9 @@ TEST(PresetsTest, DISABLED_RegenerateBundledMaps) {
     const Scenario sc = LoadPreset(name);
     auto world = BuildWorld(sc);
     ASSERT_TRUE(world.ok()) << name << ": " << world.status().ToString();
-    const Status s = WriteMapServerMap((PresetDir(name) / "map.yaml").string(), world->grid());
+    auto map = BuildMapGrid(sc, *world);
+    ASSERT_TRUE(map.ok()) << name << ": " << map.status().ToString();
+    const Status s = WriteMapServerMap((PresetDir(name) / "map.yaml").string(), *map);
     ASSERT_TRUE(s.ok()) << s.ToString();
   }
 }
@@ -45,7 +47,9 @@ TEST(PresetsTest, BundledMapsAreTheRasterizedWalls) {
     ASSERT_TRUE(world.ok()) << name << ": " << world.status().ToString();
     auto bundled = ReadMapServerMap((PresetDir(name) / "map.yaml").string());
     ASSERT_TRUE(bundled.ok()) << name << ": " << bundled.status().ToString();
-    EXPECT_TRUE(*bundled == world->grid()) << name << ": regenerate with RegenerateBundledMaps";
+    auto map = BuildMapGrid(sc, *world);
+    ASSERT_TRUE(map.ok()) << name << ": " << map.status().ToString();
+    EXPECT_TRUE(*bundled == *map) << name << ": regenerate with RegenerateBundledMaps";
   }
 }
 
@@ -77,10 +81,48 @@ TEST(PresetsTest, DynamicCorridorHasTwoSixtyMetreCorridorsAndTenToTwentyPeople) 
   }
   EXPECT_NEAR(hi.x() - lo.x(), 62.7, 0.5);
   EXPECT_NEAR(hi.y() - lo.y(), 62.7, 0.5);
+  // The static corridor is the dynamic one's building as its map shows it:
+  // its walls are the dynamic corridor's but the added ones, none changed.
   const Scenario still = LoadPreset("static-corridor");
   EXPECT_EQ(still.PeopleCount(), 0);
-  ASSERT_EQ(still.walls.size(), sc.walls.size());
-  for (std::size_t i = 0; i < sc.walls.size(); ++i) EXPECT_EQ(still.walls[i].a, sc.walls[i].a);
+  std::vector<WallSegment> mapped;
+  int added = 0, removed = 0;
+  for (const auto& w : sc.walls) {
+    added += w.change == WallChange::kAdded;
+    removed += w.change == WallChange::kRemoved;
+    if (w.change != WallChange::kAdded) mapped.push_back(w);
+  }
+  EXPECT_GE(added, 3);  // doors closed and carts put down since the map was made
+  EXPECT_GE(removed, 3);
+  ASSERT_EQ(still.walls.size(), mapped.size());
+  for (std::size_t i = 0; i < mapped.size(); ++i) {
+    EXPECT_EQ(still.walls[i].a, mapped[i].a);
+    EXPECT_EQ(still.walls[i].b, mapped[i].b);
+    EXPECT_EQ(still.walls[i].change, WallChange::kNone);
+  }
+  // And so the dynamic corridor's map is the static corridor's.
+  auto dynamic_map = ReadMapServerMap((PresetDir("dynamic-corridor") / "map.yaml").string());
+  auto static_map = ReadMapServerMap((PresetDir("static-corridor") / "map.yaml").string());
+  ASSERT_TRUE(dynamic_map.ok() && static_map.ok());
+  EXPECT_TRUE(*dynamic_map == *static_map);
+}
+
+TEST(PresetsTest, AChangedWallIsSeenByTheSensorsOrTheMapNotBoth) {
+  const Scenario sc = LoadPreset("dynamic-corridor");
+  auto world = BuildWorld(sc);
+  ASSERT_TRUE(world.ok()) << world.status().ToString();
+  auto map = BuildMapGrid(sc, *world);
+  ASSERT_TRUE(map.ok()) << map.status().ToString();
+  for (const auto& w : sc.walls) {
+    if (w.change == WallChange::kNone) continue;
+    const Eigen::Vector2d mid = 0.5 * (w.a + w.b);
+    const auto in_world = world->grid().WorldToCell(mid), in_map = map->WorldToCell(mid);
+    ASSERT_TRUE(in_world && in_map);
+    const bool world_occupied = world->grid().At(in_world->x(), in_world->y()) == OccupancyGrid::kOccupied;
+    const bool map_occupied = map->At(in_map->x(), in_map->y()) == OccupancyGrid::kOccupied;
+    EXPECT_EQ(world_occupied, w.change == WallChange::kAdded) << mid.transpose();
+    EXPECT_EQ(map_occupied, w.change == WallChange::kRemoved) << mid.transpose();
+  }
 }
 
 // How well a scan constrains a scan matcher in its weakest direction: the

@@ -31,6 +31,7 @@
 #include <QToolButton>
 
 #include "app/gui/studio_window.h"
+#include "tests/studio/corridor_project.h"
 #include "tests/studio/event_loop_watch.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/map_view.h"
@@ -76,7 +77,7 @@ class StudioLayoutTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     tmp_ = new testing::TempDir;
-    fs::copy(fs::path(LOCSTUDIO_TEST_SOURCE_DIR) / "projects/dynamic-corridor", tmp_->path() / "dynamic-corridor");
+    ASSERT_TRUE(testing::CopyCorridorProject(tmp_->path() / "dynamic-corridor", 30));
     window_ = new StudioWindow(QString::fromStdString(tmp_->File("recovery")));
     window_->show();
     (void)QTest::qWaitForWindowExposed(window_);

@@ -28,6 +28,7 @@
 
 #include "app/gui/studio_window.h"
 #include "engine/core/file_util.h"
+#include "tests/studio/corridor_project.h"
 #include "tests/studio/event_loop_watch.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/gt_points_model.h"
@@ -51,7 +52,7 @@ class StudioWindowTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     tmp_ = new testing::TempDir;
-    fs::copy(fs::path(LOCSTUDIO_TEST_SOURCE_DIR) / "projects/dynamic-corridor", tmp_->path() / "dynamic-corridor");
+    ASSERT_TRUE(testing::CopyCorridorProject(tmp_->path() / "dynamic-corridor", 30));
     window_ = new StudioWindow(QString::fromStdString(tmp_->File("recovery")));
     window_->show();
     (void)QTest::qWaitForWindowExposed(window_);
@@ -109,8 +110,12 @@ TEST_F(StudioWindowTest, OpensTheExampleProjectAndRunsThePipelinesWithoutBlockin
     EXPECT_EQ(r->parameter_set, "project");
     EXPECT_EQ(r->seed, 1u);
   }
+  std::vector<std::string> listed;
+  for (const auto& spec : window_->workspace()->session->project().pipelines) listed.push_back(spec.name);
   std::sort(ran.begin(), ran.end());
-  EXPECT_EQ(ran, (std::vector<std::string>{"amcl", "emcl2", "lidar_odom", "mcl"}));
+  std::sort(listed.begin(), listed.end());
+  EXPECT_GE(listed.size(), 5u);  // the LiDAR pipelines and the visual ones
+  EXPECT_EQ(ran, listed);
   RecordProperty("open_max_gap_ms", std::to_string(gap));
   std::printf("open + initial runs: largest event-loop gap %.1f ms CPU (%.1f ms wall)\n", gap, wall);
   EXPECT_LT(gap, kMaxGapMs);
@@ -125,7 +130,7 @@ TEST_F(StudioWindowTest, PlacingGtPointsOnTheMapChangesTheRmseTable) {
   watch.Start();
   window_->gtPanel()->placeButton()->click();
   ASSERT_EQ(window_->mapView()->tool(), MapView::Tool::kPlaceGtPoint);
-  const Timestamp t = ws.StartStamp() + SecondsToStamp(30.0);
+  const Timestamp t = ws.StartStamp() + SecondsToStamp(12.0);
   window_->timeline()->setCursor(t);
   const Eigen::Vector2d truth = ws.ground_truth().At(t)->translation().head<2>();
   QTest::mouseClick(window_->mapView(), Qt::LeftButton, {}, window_->mapView()->toWidget(truth).toPoint());
@@ -134,7 +139,7 @@ TEST_F(StudioWindowTest, PlacingGtPointsOnTheMapChangesTheRmseTable) {
   const QString rmse_one = RmseCell(0, 4);
   EXPECT_NE(rmse_one, "–");
   // A second point placed 1.5 m beside the truth raises the RMSE.
-  const Timestamp t2 = ws.StartStamp() + SecondsToStamp(60.0);
+  const Timestamp t2 = ws.StartStamp() + SecondsToStamp(25.0);
   window_->timeline()->setCursor(t2);
   const Eigen::Vector2d off = ws.ground_truth().At(t2)->translation().head<2>() + Eigen::Vector2d(0.0, 1.5);
   QTest::mouseClick(window_->mapView(), Qt::LeftButton, {}, window_->mapView()->toWidget(off).toPoint());
