@@ -9,7 +9,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)        # SHA-256 (engine/core)
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)  # PNG deflate (engine/io)
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGLWidgets Charts Svg Test)
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgcodecs imgproc features2d)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgcodecs imgproc features2d video objdetect videoio)
 find_package(octomap 1.9 REQUIRED)                               # the hybrid map's OctoMap (maps, engine/mapping)
 # Point-cloud filtering for the OctoMap (engine/mapping/octomap_builder.cpp only).
 find_package(PCL 1.12 REQUIRED COMPONENTS common filters)

@@ -20,13 +20,20 @@
 //     otherwise stop. A side with fewer than min_tracks tracks counts as 0
 //     (our choice: a white wall gives no flow, not a direction).
 //  5. v, the velocity Eq. (6) uses, in m/s (the paper is silent on its
-//     scale; ours): a point at depth Z and column u moving straight ahead
-//     at V flows du = (u - cx) V dt / Z, so each track with valid depth and
-//     |u - cx| >= min_offset_px gives V_i = du Z / ((u - cx) dt); v is their
-//     median (forward positive, dt the frame interval). Without depth, v is
-//     NaN. The yaw rate (for left/right) is mean(du) / fx / dt, with the
-//     sign of the base's yaw: both sides flowing right (du > 0) is a turn to
-//     the left, yaw_rate > 0.
+//     scale; ours): a point at column u of the previous frame moving
+//     straight ahead at V flows du = (u - cx) V dt / Z', Z' its depth in
+//     this frame (exact for a pure translation along the optical axis), so
+//     each track with valid depth (min_depth..max_depth, read in this
+//     frame's depth image at the track's end) and |u - cx| >= min_offset_px
+//     gives V_i = du Z' / ((u - cx) dt); v is their median (forward
+//     positive, dt the interval between the two frames' stamps). Without a
+//     depth image, or with no track that qualifies, v is NaN. The yaw rate
+//     (for left/right) is the median over all tracks of
+//     du / (fx (1 + x^2) dt), x = (u - cx) / fx (the x-flow of a turn about
+//     the camera's vertical axis), with the sign of the base's yaw: both
+//     sides flowing right (du > 0) is a turn to the left, yaw_rate > 0.
+//  A frame whose size differs from the previous one's, or whose stamp is
+//  not later, starts over (valid = false), as the first frame does.
 
 #include <memory>
 #include <vector>

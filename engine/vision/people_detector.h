@@ -22,7 +22,8 @@
 // deterministic: the frame due at detection k is handed to the worker, and
 // the count the pipeline uses from then on is detection k-1's, collected
 // (waiting, if the worker is still busy) when detection k is due. The count
-// is one detector period late, never late by a varying amount.
+// is one detector period late, never late by a varying amount. Which frame
+// is due: people_counter.cpp (a fixed grid of stamps from the first frame).
 
 #include <cstdint>
 #include <memory>
