@@ -84,7 +84,8 @@ Status RunSeed(const Project& base, const std::shared_ptr<const LocalizerRegistr
   if (!session.ok()) return Status(session.status().code(), stage + ": " + session.status().message());
   for (std::size_t i = 0; i < project.pipelines.size(); ++i) {
     const PipelineSpec& spec = project.pipelines[i];
-    ReportProgress(progress, lo + span * (0.3 + 0.7 * static_cast<double>(i) / static_cast<double>(project.pipelines.size())),
+    ReportProgress(progress,
+                   lo + span * (0.3 + 0.7 * static_cast<double>(i) / static_cast<double>(project.pipelines.size())),
                    stage + ": " + spec.name);
     auto run = (*session)->Run(spec, {}, {}, cancel);
     if (!run.ok() && cancel.cancelled()) return run.status();
@@ -116,8 +117,7 @@ Spread SpreadOf(const std::vector<double>& values) {
 }
 
 Expected<SeedTable> RunSeedTable(const Project& project, std::shared_ptr<const LocalizerRegistry> registry,
-                                 const std::vector<int>& seeds, const ProgressFn& progress,
-                                 const CancelToken& cancel) {
+                                 const std::vector<int>& seeds, const ProgressFn& progress, const CancelToken& cancel) {
   if (project.input.simulate.empty()) {
     return InvalidArgument(
         "seeds: a table over seeds needs a simulated input (input.simulate); a recorded log is one draw");

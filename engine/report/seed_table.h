@@ -28,7 +28,7 @@ namespace locstudio {
 struct SeedSample {
   int seed = 0;
   bool ok = false;
-  std::string error;  // why there is no figure (run failed, no points evaluated)
+  std::string error;                                       // why there is no figure (run failed, no points evaluated)
   double x_m = 0.0, y_m = 0.0, yaw_deg = 0.0, xy_m = 0.0;  // RMSE at the GT points, Eq. (7)
   double ate_m = 0.0;
   double real_time_factor = 0.0;

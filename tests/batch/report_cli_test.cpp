@@ -65,6 +65,22 @@ TEST(ReportCliTest, ReportRunsWithoutADisplayAndPrintsWhereTheReportIs) {
   EXPECT_NE(again.output.find("0 pipeline run(s), 1 reused"), std::string::npos) << again.output;
 }
 
+TEST(ReportCliTest, SeedsTakesListsAndRangesAndRefusesAnythingElse) {
+  testing::TempDir dir;
+  const std::string project = SmallProject(dir, 100);
+  const auto r = Headless("report " + project + " --out " + dir.File("r") + " --seeds 2,4-5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto metrics = nlohmann::json::parse(ReadFileToString(dir.File("r/metrics.json")).value());
+  EXPECT_EQ(metrics.at("seed_table").at("seeds"), nlohmann::json({2, 4, 5}));
+  EXPECT_TRUE(fs::exists(dir.File("r/seeds.md")));
+  for (const char* bad : {"x", "3-1", "-2", "1,,2", "4-"}) {
+    const auto e = Headless("report " + project + " --out " + dir.File("bad") + " --seeds=" + bad);
+    EXPECT_EQ(e.exit_code, 2) << bad << ": " << e.output;
+    EXPECT_NE(e.output.find("--seeds: expected"), std::string::npos) << e.output;
+  }
+  EXPECT_FALSE(fs::exists(dir.File("bad")));
+}
+
 TEST(ReportCliTest, FailOnRegressionIsTheOnlyWayACompareFails) {
   testing::TempDir dir;
   const std::string old_dir = dir.File("old"), new_dir = dir.File("new");
