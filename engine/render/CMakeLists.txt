@@ -21,5 +21,6 @@ locstudio_add_library(render
     render_to_image.cpp
     world_mesh.cpp
     camera_renderer.cpp
+    person_mesh.cpp
   DEPS locstudio::core locstudio::maps locstudio::plot
   PRIVATE_DEPS PkgConfig::OSMESA Freetype::Freetype locstudio::resources)

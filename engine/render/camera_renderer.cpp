@@ -1,12 +1,14 @@
 #include "engine/render/camera_renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <string>
 
 #include "engine/render/gl_functions.h"
 #include "engine/render/gl_program.h"
+#include "engine/render/person_mesh.h"
 #include "engine/render/shaders.h"
 
 namespace locstudio {
@@ -15,50 +17,13 @@ namespace {
 
 constexpr int kMaxSide = 8192;
 constexpr int kMaxMipLevel = 6;
-constexpr int kCylinderSides = 20;
 constexpr GLenum kTextureMaxAnisotropy = 0x84FE;  // GL 4.6 / EXT_texture_filter_anisotropic
 
 // p_c = u_view p_w; the fragment writes the optical z as linear depth.
 
 // Plain surfaces get only a faint (1 %) low-frequency shading.
 
-// Unit cylinder (cos t, sin t, h in [0, 1], t) scaled per instance.
-
 Eigen::Matrix4f ToFloat(const Eigen::Matrix4d& m) { return m.cast<float>(); }
-
-// Side triangles and a top cap; vertices (cos t, sin t, h, t).
-std::vector<float> UnitCylinder() {
-  std::vector<float> v;
-  constexpr double kTwoPi = 6.283185307179586;
-  auto push = [&](double t, float h, bool on_rim) {
-    v.insert(v.end(), {on_rim ? static_cast<float>(std::cos(t)) : 0.0f, on_rim ? static_cast<float>(std::sin(t)) : 0.0f,
-                       h, static_cast<float>(t)});
-  };
-  for (int i = 0; i < kCylinderSides; ++i) {
-    const double t0 = kTwoPi * i / kCylinderSides, t1 = kTwoPi * (i + 1) / kCylinderSides;
-    push(t0, 0, true), push(t1, 0, true), push(t1, 1, true);
-    push(t0, 0, true), push(t1, 1, true), push(t0, 1, true);
-    push(t0, 1, true), push(t1, 1, true), push(t0, 1, false);
-  }
-  return v;
-}
-
-// Per-person colours from the id (a fixed integer hash, not the simulator's Rng).
-void PersonColors(int id, float out[10]) {
-  std::uint32_t h = static_cast<std::uint32_t>(id) * 2654435761u + 0x6a09e667u;
-  auto next = [&]() {
-    h ^= h >> 15;
-    h *= 2246822519u;
-    h ^= h >> 13;
-    h *= 3266489917u;
-    h ^= h >> 16;
-    return static_cast<float>(h % 1000) / 1000.0f;
-  };
-  for (int k = 0; k < 3; ++k) out[k] = 0.3f + 0.7f * next();   // shirt a: bright
-  for (int k = 3; k < 6; ++k) out[k] = 0.05f + 0.3f * next();  // shirt b: dark
-  for (int k = 6; k < 9; ++k) out[k] = 0.1f + 0.35f * next();  // trousers
-  out[9] = 0.05f + 0.07f * next();                             // checker cell, m
-}
 
 // 2x2 box filter of an RGB8 level (odd sizes keep their last row / column).
 Image HalfSize(const Image& in) {
@@ -130,7 +95,7 @@ struct CameraRenderer::Impl {
   GLsizei world_vertices = 0, person_vertices = 0;
   std::vector<std::uint8_t> color_readback;  // RGBA8, bottom row first
   std::vector<float> depth_readback;         // R32F, bottom row first
-  std::vector<float> instances;              // 14 floats per person
+  std::vector<float> instances;              // 22 floats per person
   Eigen::Matrix4f proj;
 
   ~Impl() {
@@ -198,13 +163,15 @@ struct CameraRenderer::Impl {
     if (!people.empty()) {
       instances.clear();
       for (const CameraPerson& p : people) {
-        float colors[10];
-        PersonColors(p.id, colors);
+        const std::array<float, 16> look = PersonLook(p.id);
         instances.insert(instances.end(), {static_cast<float>(p.position.x()), static_cast<float>(p.position.y()),
-                                           static_cast<float>(p.radius_m), static_cast<float>(p.height_m)});
-        instances.insert(instances.end(), colors, colors + 10);
+                                           static_cast<float>(p.radius_m), static_cast<float>(p.height_m),
+                                           static_cast<float>(p.heading_rad), static_cast<float>(p.walk_phase_rad)});
+        instances.insert(instances.end(), look.begin(), look.end());
       }
       gl.UseProgram(person_program.id());
+      gl.Uniform2f(person_program.Uniform(gl, "u_swing"), static_cast<float>(kLegSwingRad),
+                   static_cast<float>(kArmSwingRad));
       gl.UniformMatrix4fv(person_program.Uniform(gl, "u_view"), 1, GL_FALSE, view.data());
       gl.UniformMatrix4fv(person_program.Uniform(gl, "u_proj"), 1, GL_FALSE, proj.data());
       person_stream.UploadInstances(gl, instances.data(), instances.size() * sizeof(float));
@@ -322,10 +289,20 @@ Expected<std::unique_ptr<CameraRenderer>> CameraRenderer::Create(const GlGetProc
   im.world_stream.UploadVertices(gl, mesh.vertices().data(), mesh.vertices().size() * sizeof(MeshVertex),
                                  GL_STATIC_DRAW);
   im.world_vertices = static_cast<GLsizei>(mesh.vertices().size());
-  im.person_stream.Init(gl, {{0, 4, 0}, {1, 4, 0, true}, {2, 3, 4, true}, {3, 3, 7, true}, {4, 4, 10, true}}, 4, 14);
-  const std::vector<float> cylinder = UnitCylinder();
-  im.person_stream.UploadVertices(gl, cylinder.data(), cylinder.size() * sizeof(float), GL_STATIC_DRAW);
-  im.person_vertices = static_cast<GLsizei>(cylinder.size() / 4);
+  im.person_stream.Init(gl,
+                        {{0, 4, 0},
+                         {1, 3, 4},
+                         {2, 4, 0, true},
+                         {3, 2, 4, true},
+                         {4, 3, 6, true},
+                         {5, 3, 9, true},
+                         {6, 3, 12, true},
+                         {7, 3, 15, true},
+                         {8, 4, 18, true}},
+                        7, 22);
+  const std::vector<PersonVertex> body = BuildPersonMesh();
+  im.person_stream.UploadVertices(gl, body.data(), body.size() * sizeof(PersonVertex), GL_STATIC_DRAW);
+  im.person_vertices = static_cast<GLsizei>(body.size());
   LS_RETURN_IF_ERROR(gl.CheckError("camera renderer buffers"));
   LS_RETURN_IF_ERROR(im.UploadAtlas(mesh.atlas()));
   LS_RETURN_IF_ERROR(im.CreateFbo(intrinsics.width, intrinsics.height));

@@ -40,12 +40,16 @@ struct PinholeIntrinsics {
   Status Validate() const;
 };
 
-// A person seen by the camera: an upright cylinder on the floor.
+// A person seen by the camera: a walking body on the floor
+// (engine/render/person_mesh.h) that fits in the upright cylinder of
+// radius_m and height_m at position.
 struct CameraPerson {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
   double radius_m = 0.25;
   double height_m = 1.7;
-  int id = 0;  // picks the clothing colours and pattern
+  int id = 0;                   // picks the clothes, skin and hair
+  double heading_rad = 0.0;     // the way the person faces (world frame)
+  double walk_phase_rad = 0.0;  // the gait cycle: legs together at 0 and pi, apart at +-pi/2
 };
 
 class CameraRenderer {

@@ -1,7 +1,9 @@
 #pragma once
 // CameraSim: the simulator's RGB-D camera. Renders the world (walls extruded
-// to camera.wall_height, floor, ceiling, people as 1.7 m patterned
-// cylinders) through engine/render's CameraRenderer, adds the sensor noise
+// to camera.wall_height, floor, ceiling, people as walking bodies with head,
+// torso, arms and legs in varied clothes, engine/render/person_mesh.h; the
+// stream gives each the heading of their walk and a gait phase of one cycle
+// per 1.4 m walked) through engine/render's CameraRenderer, adds the sensor noise
 // and counts the people it can see (the ground truth of RGB-D people
 // counting, VACF paper, Kang & Lee, Algorithm 2).
 //

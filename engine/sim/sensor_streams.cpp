@@ -1,6 +1,7 @@
 #include "engine/sim/sensor_streams.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "engine/core/rng.h"
@@ -11,10 +12,42 @@ namespace {
 
 constexpr Timestamp kNone = std::numeric_limits<Timestamp>::max();
 
-std::vector<CameraPerson> PeopleAt(const std::vector<PersonTrack>& tracks, double t, double height_m) {
+// One gait cycle (two steps) per 1.4 m walked (our choice: a 0.7 m step).
+constexpr double kGaitCycleM = 1.4;
+
+// Metres each person has walked up to each of their track's samples.
+std::vector<std::vector<double>> WalkedDistances(const std::vector<PersonTrack>& tracks) {
+  std::vector<std::vector<double>> walked(tracks.size());
+  for (std::size_t p = 0; p < tracks.size(); ++p) {
+    const auto& x = tracks[p].positions;
+    walked[p].resize(x.size(), 0.0);
+    for (std::size_t k = 1; k < x.size(); ++k) walked[p][k] = walked[p][k - 1] + (x[k] - x[k - 1]).norm();
+  }
+  return walked;
+}
+
+// The people at t: where they are, the way they walk (kept while they
+// stand), and the gait phase of the distance walked.
+std::vector<CameraPerson> PeopleAt(const std::vector<PersonTrack>& tracks,
+                                   const std::vector<std::vector<double>>& walked, double t, double height_m) {
   std::vector<CameraPerson> people(tracks.size());
   for (std::size_t p = 0; p < tracks.size(); ++p) {
-    people[p] = {tracks[p].PositionAt(t), tracks[p].radius_m, height_m, tracks[p].id};
+    const PersonTrack& track = tracks[p];
+    CameraPerson& person = people[p];
+    person = {track.PositionAt(t), track.radius_m, height_m, track.id};
+    if (track.positions.size() < 2) continue;
+    const double u = std::clamp(t / track.step_s, 0.0, static_cast<double>(track.positions.size() - 1));
+    const std::size_t k = std::min(static_cast<std::size_t>(u), track.positions.size() - 2);
+    const double f = u - static_cast<double>(k);
+    person.walk_phase_rad = 6.283185307179586 * (walked[p][k] + f * (walked[p][k + 1] - walked[p][k])) / kGaitCycleM;
+    const std::size_t oldest = k + 1 > 200 ? k + 1 - 200 : 0;  // look back 200 samples at most
+    for (std::size_t j = k + 1; j > oldest; --j) {             // the last segment with motion, at or before t
+      const Eigen::Vector2d d = track.positions[j] - track.positions[j - 1];
+      if (d.squaredNorm() > 1e-12) {
+        person.heading_rad = std::atan2(d.y(), d.x());
+        break;
+      }
+    }
   }
   return people;
 }
@@ -40,6 +73,7 @@ CameraStream::CameraStream(const Scenario& scenario, const World& world, const R
       world_(world),
       motion_(motion),
       people_(people),
+      walked_m_(WalkedDistances(people)),
       stamps_(SampleStamps(scenario.camera.rate_hz, scenario.settings.duration_s)) {}
 
 CameraStream::~CameraStream() {
@@ -79,7 +113,7 @@ Status CameraStream::Start(std::size_t i) {
   const double t = StampToSeconds(stamps_[i]);
   const MotionState state = motion_.StateAt(t);
   const Pose2 pose = state.T_world_base;
-  const std::vector<CameraPerson> people = PeopleAt(people_, t, scenario_.camera.person_height_m);
+  const std::vector<CameraPerson> people = PeopleAt(people_, walked_m_, t, scenario_.camera.person_height_m);
   LS_ASSIGN_OR_RETURN(CameraSim::Rendered rendered,
                       camera_->Render(stamps_[i], pose, people, {state.v_mps, state.omega_rps}));
   pending_ = std::async(std::launch::async,
@@ -98,7 +132,7 @@ Expected<RgbdFrame> CameraStream::Take() {
     const double t = StampToSeconds(stamps_[after]);
     const MotionState state = motion_.StateAt(t);
     pose_after = state.T_world_base;
-    people_after = PeopleAt(people_, t, scenario_.camera.person_height_m);
+    people_after = PeopleAt(people_, walked_m_, t, scenario_.camera.person_height_m);
     auto rendered = camera_->Render(stamps_[after], pose_after, people_after, {state.v_mps, state.omega_rps});
     if (!rendered.ok()) return rendered.status();
     ahead = std::move(*rendered);

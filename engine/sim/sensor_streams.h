@@ -69,6 +69,7 @@ class CameraStream {
   const World& world_;
   const RobotMotion& motion_;
   const std::vector<PersonTrack>& people_;
+  std::vector<std::vector<double>> walked_m_;  // per person, the distance walked at each track sample
   std::vector<Timestamp> stamps_;
   std::size_t next_ = 0;
   std::vector<CameraTruth> truth_;

@@ -1,6 +1,6 @@
 // The pinhole world renderer: metric depth of known walls (z, not the ray
-// length), image orientation, texture richness for ORB, people occlusion and
-// byte-identical repeats.
+// length), image orientation, texture richness for ORB, people occlusion,
+// the people's shape and gait, and byte-identical repeats.
 
 #include <gtest/gtest.h>
 
@@ -116,13 +116,48 @@ TEST_F(CameraRendererTest, TexturedWallGivesManyOrbKeypointsAndPlainWallAlmostNo
 TEST_F(CameraRendererTest, PersonInFrontOfTheWallOccludesIt) {
   MakeWall(5.0, WallLook::kPlain);
   Image rgb, depth;
-  const CameraPerson person{{3.0, 0.0}, 0.3, 20.0, 1};  // tall: fills the centre column
-  ASSERT_TRUE(renderer_->Render(LookAlongX(0.0, 0.0, 10.0), {person}, &rgb, &depth).ok());
-  EXPECT_NEAR(DepthAt(depth, 320, 240), 2.7, 0.01);     // the cylinder's near side (20-gon: within 1 cm)
-  EXPECT_NEAR(DepthAt(depth, 20, 240), 5.0, 1e-3);      // beside the person: the wall
-  const CameraPerson behind{{6.0, 0.0}, 0.3, 20.0, 1};  // behind the wall: hidden
-  ASSERT_TRUE(renderer_->Render(LookAlongX(0.0, 0.0, 10.0), {behind}, &rgb, &depth).ok());
+  const CameraPerson person{{3.0, 0.0}, 0.3, 1.7, 1};
+  ASSERT_TRUE(renderer_->Render(LookAlongX(0.0, 0.0, 1.2), {person}, &rgb, &depth).ok());
+  // The torso's near side: inside the 0.3 m footprint, nearer than its centre.
+  EXPECT_GT(DepthAt(depth, 320, 240), 2.7);
+  EXPECT_LT(DepthAt(depth, 320, 240), 2.95);
+  EXPECT_NEAR(DepthAt(depth, 20, 240), 5.0, 1e-3);     // beside the person: the wall
+  const CameraPerson behind{{6.0, 0.0}, 0.3, 1.7, 1};  // behind the wall: hidden
+  ASSERT_TRUE(renderer_->Render(LookAlongX(0.0, 0.0, 1.2), {behind}, &rgb, &depth).ok());
   EXPECT_NEAR(DepthAt(depth, 320, 240), 5.0, 1e-3);
+}
+
+// Pixels of a row on a person 3 m away (nearer than the floor at 3.7 m on
+// low rows and the wall at 5 m).
+int BodyWidth(const Image& depth, int v) {
+  int n = 0;
+  for (int u = 0; u < depth.width; ++u) n += DepthAt(depth, u, v) < 3.4 ? 1 : 0;
+  return n;
+}
+
+TEST_F(CameraRendererTest, PersonHasAHeadNarrowerThanTheShouldersAndLegsThatSwingApart) {
+  MakeWall(5.0, WallLook::kPlain);
+  Image rgb, depth;
+  // Facing the camera, camera 1 m high, 3 m away: the head's centre (1.59 m)
+  // on row 136, the shoulders (1.35 m) on row 178.
+  CameraPerson person{{3.0, 0.0}, 0.25, 1.7, 2};
+  person.heading_rad = M_PI;
+  ASSERT_TRUE(renderer_->Render(LookAlongX(0.0, 0.0, 1.0), {person}, &rgb, &depth).ok());
+  const int head = BodyWidth(depth, 136), shoulders = BodyWidth(depth, 178);
+  EXPECT_GT(head, 25);  // 0.17 m wide: 30 px
+  EXPECT_LT(head, 0.7 * shoulders) << head << " vs " << shoulders;
+  EXPECT_LT(shoulders, 2 * 0.25 * 525.0 / 3.0 + 4) << "the body fits in its footprint";
+  // Walking across the view (facing +y): legs together at phase 0, apart a
+  // quarter cycle later. Row 380 crosses the person's plane 0.2 m above the
+  // floor, between the feet, and meets the floor 3.74 m away.
+  person.heading_rad = M_PI / 2;
+  person.walk_phase_rad = 0.0;
+  ASSERT_TRUE(renderer_->Render(LookAlongX(0.0, 0.0, 1.0), {person}, &rgb, &depth).ok());
+  EXPECT_LT(DepthAt(depth, 320, 380), 3.2) << "legs together: a leg in the middle";
+  person.walk_phase_rad = M_PI / 2;
+  ASSERT_TRUE(renderer_->Render(LookAlongX(0.0, 0.0, 1.0), {person}, &rgb, &depth).ok());
+  EXPECT_NEAR(DepthAt(depth, 320, 380), 3.74, 0.02) << "legs apart: the floor between them";
+  EXPECT_GT(BodyWidth(depth, 380), 20) << "the two legs";
 }
 
 TEST_F(CameraRendererTest, SameInputsGiveTheSameBytes) {
