@@ -40,7 +40,8 @@ double DepthAt(const Image* depth, double depth_scale, float u, float v) {
   if (depth == nullptr) return std::numeric_limits<double>::quiet_NaN();
   const int x = static_cast<int>(std::lround(u)), y = static_cast<int>(std::lround(v));
   if (x < 0 || y < 0 || x >= depth->width || y >= depth->height) return std::numeric_limits<double>::quiet_NaN();
-  const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(depth->width) + static_cast<std::size_t>(x);
+  const std::size_t i =
+      static_cast<std::size_t>(y) * static_cast<std::size_t>(depth->width) + static_cast<std::size_t>(x);
   if (depth->type == PixelType::kU16) {
     std::uint16_t raw;
     std::memcpy(&raw, depth->data.data() + 2 * i, 2);

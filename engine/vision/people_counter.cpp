@@ -130,7 +130,8 @@ struct PeopleCounter::State {
         result = boxes.status();
       }
     }
-    detector_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start).count();
+    detector_ns +=
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start).count();
   }
 };
 
@@ -163,8 +164,8 @@ Expected<PeopleCount> PeopleCounter::Process(Timestamp stamp, std::size_t frame_
   if (state_ == nullptr) LS_RETURN_IF_ERROR(Reset());
   State& s = *state_;
   if (s.simulated && frame_index >= truth_.size()) {
-    return InvalidArgument("people: frame " + std::to_string(frame_index) + " has no visible-people count (the log has " +
-                           std::to_string(truth_.size()) + ")");
+    return InvalidArgument("people: frame " + std::to_string(frame_index) +
+                           " has no visible-people count (the log has " + std::to_string(truth_.size()) + ")");
   }
   if (!s.started) {
     s.started = true;

@@ -63,7 +63,8 @@ const FieldTable<HogPeopleConfig>& HogPeopleConfig::Fields() {
       FieldTable<C>()
           .Double("hit_threshold", &C::hit_threshold, "", -10.0, 10.0, "SVM margin a detection window needs")
           .Double("scale", &C::scale, "", 1.01, 2.0, "step between the image pyramid's levels")
-          .Int("win_stride", &C::win_stride_px, "px", 1, 64, "step of the detection window (a multiple of 8 is fastest)")
+          .Int("win_stride", &C::win_stride_px, "px", 1, 64,
+               "step of the detection window (a multiple of 8 is fastest)")
           .Int("padding", &C::padding_px, "px", 0, 64, "border added around the image")
           .Double("upscale", &C::upscale, "", 0.25, 4.0,
                   "image resized by this before detection (people shorter than 128 px need > 1)")

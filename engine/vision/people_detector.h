@@ -51,8 +51,13 @@ struct HogPeopleConfig {
   double scale = 1.05;         // pyramid step
   int win_stride_px = 8;
   int padding_px = 8;
-  double upscale = 1.0;  // image resized by this before detection (people smaller than 128 px need > 1)
-  double nms_overlap = 0.4;
+  // Image resized by this before detection. 0.75 suits the robot camera
+  // (640 x 480, fx 525: people 2-8 m away are 110-450 px tall; on the
+  // simulator's frames it finds more of them than 1.0 does, in 0.56 of the
+  // pixels, tests/vision/hog_sim_test.cpp); people shorter than about 128 px
+  // need > 1 (vtest.avi's: 1.5).
+  double upscale = 0.75;
+  double nms_overlap = 0.3;
   double min_score = 0.3;  // boxes below this margin dropped after NMS
 
   static const FieldTable<HogPeopleConfig>& Fields();

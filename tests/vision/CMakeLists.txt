@@ -20,3 +20,11 @@ locstudio_add_test(vision_vo SOURCES rgbd_vo_test.cpp DEPS locstudio::vision loc
 # schedule.
 locstudio_add_test(vision_flow SOURCES optical_flow_test.cpp people_counter_test.cpp
                    DEPS locstudio::vision opencv_core opencv_imgproc)
+# HOG people detection on OpenCV's pedestrian video (opencv-doc) against
+# hand-labelled frames (tests/data/vtest_people.csv).
+locstudio_add_test(vision_hog SOURCES hog_vtest_test.cpp
+                   DEPS locstudio::vision opencv_core opencv_imgproc opencv_videoio opencv_imgcodecs)
+target_compile_definitions(test_vision_hog PRIVATE LOCSTUDIO_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# HOG on the simulator's camera frames (OSMesa): people 2.5-6 m in front.
+locstudio_add_test(vision_hog_sim SOURCES hog_sim_test.cpp
+                   DEPS locstudio::vision locstudio::sim opencv_core opencv_imgproc opencv_imgcodecs)
