@@ -156,7 +156,9 @@ std::array<float, 16> PersonLook(int id) {
   std::copy(kTrousers[trousers], kTrousers[trousers] + 3, &look[6]);
   std::copy(kSkin[skin], kSkin[skin] + 3, &look[9]);
   std::copy(kHair[hair], kHair[hair] + 3, &look[12]);
-  look[15] = static_cast<float>(s.Pick(4));
+  // Solid half the time, else stripes, checks or an open jacket.
+  const int pattern = s.Pick(8);
+  look[15] = static_cast<float>(pattern < 4 ? 0 : pattern < 6 ? 1 : pattern - 4);
   return look;
 }
 

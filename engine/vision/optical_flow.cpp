@@ -12,6 +12,7 @@
 #include <opencv2/video/tracking.hpp>
 
 #include "engine/core/check.h"
+#include "engine/vision/rgbd_vo.h"  // KeepImageBuffersInHeap
 
 namespace locstudio {
 
@@ -60,23 +61,28 @@ double Median(std::vector<double> values) {
   return 0.5 * (*mid + *std::max_element(values.begin(), mid));
 }
 
-// Step 1: Shi-Tomasi corners of one side of `prev` (columns [x0, x1)).
-void SideCorners(const cv::Mat& prev, int x0, int x1, const OpticalFlowConfig& c, std::vector<cv::Point2f>* out) {
-  if (x1 <= x0) return;
-  cv::Mat mask = cv::Mat::zeros(prev.size(), CV_8UC1);
-  mask(cv::Rect(x0, 0, x1 - x0, prev.rows)).setTo(255);
+// Step 1: Shi-Tomasi corners of one side (columns [x0, x1) of the full
+// image), found on `half`, the previous image's first pyramid level (half
+// the resolution, a quarter of the eigenvalue map's cost), and doubled.
+void SideCorners(const cv::Mat& half, int x0, int x1, const OpticalFlowConfig& c, std::vector<cv::Point2f>* out) {
+  const int h0 = x0 / 2, h1 = std::min(half.cols, x1 / 2);
+  if (h1 <= h0) return;
   std::vector<cv::Point2f> corners;
-  cv::goodFeaturesToTrack(prev, corners, c.max_corners, c.quality, c.min_distance_px, mask);
-  out->insert(out->end(), corners.begin(), corners.end());
+  cv::goodFeaturesToTrack(half(cv::Rect(h0, 0, h1 - h0, half.rows)), corners, c.max_corners, c.quality,
+                          0.5 * c.min_distance_px);
+  for (const cv::Point2f& p : corners)
+    out->push_back({2.0f * (p.x + static_cast<float>(h0)) + 0.5f, 2.0f * p.y + 0.5f});
 }
 
-// Step 2: pyramidal Lucas-Kanade (Eqs. 1-4 per window) and the
-// forward-backward check.
-std::vector<Track> TrackCorners(const cv::Mat& prev, const cv::Mat& cur, const OpticalFlowConfig& c, int left_end) {
+// Step 2: pyramidal Lucas-Kanade (Eqs. 1-4 per window) between the two
+// frames' pyramids (each frame's built once: it serves as "next" now and
+// as "previous" on the next frame) and the forward-backward check.
+std::vector<Track> TrackCorners(const cv::Mat& prev, const cv::Mat& prev_half, const std::vector<cv::Mat>& prev_pyramid,
+                                const std::vector<cv::Mat>& pyramid, const OpticalFlowConfig& c, int left_end) {
   std::vector<cv::Point2f> from;
   const int side = static_cast<int>(std::lround(c.side_fraction * prev.cols));
-  SideCorners(prev, 0, side, c, &from);
-  SideCorners(prev, prev.cols - side, prev.cols, c, &from);
+  SideCorners(prev_half, 0, side, c, &from);
+  SideCorners(prev_half, prev.cols - side, prev.cols, c, &from);
   std::vector<Track> tracks;
   if (from.empty()) return tracks;
   const cv::Size window(c.window_px, c.window_px);
@@ -84,9 +90,9 @@ std::vector<Track> TrackCorners(const cv::Mat& prev, const cv::Mat& cur, const O
   std::vector<cv::Point2f> to, back;
   std::vector<unsigned char> ok, ok_back;
   std::vector<float> err;
-  cv::calcOpticalFlowPyrLK(prev, cur, from, to, ok, err, window, c.pyramid_levels, term);
+  cv::calcOpticalFlowPyrLK(prev_pyramid, pyramid, from, to, ok, err, window, c.pyramid_levels, term);
   const bool check = c.max_back_error_px > 0.0;
-  if (check) cv::calcOpticalFlowPyrLK(cur, prev, to, back, ok_back, err, window, c.pyramid_levels, term);
+  if (check) cv::calcOpticalFlowPyrLK(pyramid, prev_pyramid, to, back, ok_back, err, window, c.pyramid_levels, term);
   for (std::size_t i = 0; i < from.size(); ++i) {
     if (ok[i] == 0) continue;
     if (check && (ok_back[i] == 0 || cv::norm(back[i] - from[i]) > c.max_back_error_px)) continue;
@@ -148,7 +154,8 @@ FlowDirection ClassifyFlow(double avg_vx_left, double avg_vx_right, double thres
 }
 
 struct OpticalFlowDirection::State {
-  cv::Mat prev;
+  cv::Mat prev, prev_half;
+  std::vector<cv::Mat> prev_pyramid;
   Timestamp prev_stamp = 0;
   bool has_prev = false;
 };
@@ -157,6 +164,7 @@ OpticalFlowDirection::OpticalFlowDirection(const OpticalFlowConfig& config, cons
     : config_(config), camera_(camera), state_(std::make_unique<State>()) {
   const Status s = ValidateConfig(config, "optical_flow");
   LS_CHECK(s.ok()) << s.ToString();
+  KeepImageBuffersInHeap();  // the pyramids and eigenvalue maps are allocated afresh each frame
 }
 
 OpticalFlowDirection::~OpticalFlowDirection() = default;
@@ -177,8 +185,15 @@ Expected<OpticalFlowValue> OpticalFlowDirection::Process(Timestamp stamp, const 
   OpticalFlowValue out;
   out.stamp = stamp;
   State& s = *state_;
+  std::vector<cv::Mat> pyramid;
+  const cv::Size window(config_.window_px, config_.window_px);
+  cv::buildOpticalFlowPyramid(grey, pyramid, window, config_.pyramid_levels);
   const bool usable = s.has_prev && s.prev.size() == grey.size() && stamp > s.prev_stamp;
+  cv::Mat half;
+  cv::pyrDown(grey, half);
   if (!usable) {
+    s.prev_pyramid = std::move(pyramid);
+    s.prev_half = std::move(half);
     s.prev = std::move(grey);
     s.prev_stamp = stamp;
     s.has_prev = true;
@@ -186,7 +201,7 @@ Expected<OpticalFlowValue> OpticalFlowDirection::Process(Timestamp stamp, const 
   }
   const double dt = StampToSeconds(stamp - s.prev_stamp);
   const int left_end = static_cast<int>(std::lround(config_.side_fraction * grey.cols));
-  const std::vector<Track> tracks = TrackCorners(s.prev, grey, config_, left_end);
+  const std::vector<Track> tracks = TrackCorners(s.prev, s.prev_half, s.prev_pyramid, pyramid, config_, left_end);
 
   // Step 3: the mean x-flow of each side (Algorithm 1, lines 2-5).
   double sum_left = 0.0, sum_right = 0.0;
@@ -213,6 +228,8 @@ Expected<OpticalFlowValue> OpticalFlowDirection::Process(Timestamp stamp, const 
   out.velocity_mps = depth == nullptr ? std::numeric_limits<double>::quiet_NaN() : Median(std::move(speeds));
   out.yaw_rate_rps = yaw_rates.empty() ? 0.0 : Median(std::move(yaw_rates));
   out.valid = true;
+  s.prev_pyramid = std::move(pyramid);
+  s.prev_half = std::move(half);
   s.prev = std::move(grey);
   s.prev_stamp = stamp;
   return out;

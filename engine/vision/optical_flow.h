@@ -7,11 +7,17 @@
 // Per colour frame:
 //  1. Shi-Tomasi corners in the left part (u < side_fraction * width) and
 //     the right part (u > (1 - side_fraction) * width) of the image, at most
-//     max_corners per side, re-detected every frame on the previous image.
-//  2. Pyramidal Lucas-Kanade from the previous frame to this one; tracks
-//     that fail, or whose back-tracked position misses the start by more
-//     than max_back_error_px (our choice: the paper keeps every track), are
-//     dropped.
+//     max_corners per side, re-detected every frame on the previous image
+//     (our choice, for speed: found on its half-resolution copy, each strip
+//     on its own, positions doubled; Lucas-Kanade then tracks them at full
+//     resolution).
+//  2. Pyramidal Lucas-Kanade from the previous frame to this one (each
+//     frame's pyramid built once, used as "next" and then as "previous");
+//     tracks that fail, or whose back-tracked position misses the start by
+//     more than max_back_error_px (our choice: the paper keeps every track),
+//     are dropped. Defaults (15 px window, 2 levels above the image: motion
+//     up to about 60 px a frame) keep a 640 x 480 frame near 2 ms on one
+//     core (bench/vision_people_bench.cpp).
 //  3. Vx_left, Vx_right: the mean x-flow (px per frame) of each side's
 //     tracks (Algorithm 1, lines 2-5).
 //  4. The direction by threshold T (lines 6-16), ClassifyFlow below:
@@ -52,11 +58,11 @@ const char* FlowDirectionName(FlowDirection direction);  // "stop", "forward", .
 struct OpticalFlowConfig {
   double threshold_px = 0.5;   // T of Algorithm 1: mean x-flow per side, px per frame
   double side_fraction = 0.4;  // width share of each side
-  int max_corners = 100;       // per side
+  int max_corners = 80;        // per side
   double quality = 0.01;       // Shi-Tomasi quality relative to the best corner
   double min_distance_px = 10.0;
-  int window_px = 21;  // Lucas-Kanade window (odd)
-  int pyramid_levels = 3;
+  int window_px = 15;  // Lucas-Kanade window (odd)
+  int pyramid_levels = 2;
   double max_back_error_px = 1.0;  // forward-backward check; 0: off
   int min_tracks = 6;              // per side, else the side's mean counts as 0
   double min_offset_px = 40.0;     // |u - cx| of a track used for v

@@ -14,6 +14,7 @@
 
 #include "engine/core/check.h"
 #include "engine/core/rng.h"
+#include "engine/vision/rgbd_vo.h"  // KeepImageBuffersInHeap
 
 namespace locstudio {
 
@@ -91,6 +92,7 @@ HogPeopleDetector::HogPeopleDetector(const HogPeopleConfig& config)
   const Status s = ValidateConfig(config, "hog");
   LS_CHECK(s.ok()) << s.ToString();
   state_->hog.setSVMDetector(cv::HOGDescriptor::getDefaultPeopleDetector());
+  KeepImageBuffersInHeap();  // the pyramid levels and block histograms are allocated afresh each call
 }
 
 HogPeopleDetector::~HogPeopleDetector() = default;

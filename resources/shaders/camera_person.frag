@@ -17,10 +17,10 @@ layout(location = 1) out float o_depth;
 
 vec3 Shirt(vec3 b) {
   int pattern = int(v_hair.a + 0.5);
-  if (pattern == 1) return mod(floor(b.z / 0.055), 2.0) < 0.5 ? v_shirt_a : v_shirt_b;
+  if (pattern == 1) return mod(floor(b.z / 0.08), 2.0) < 0.5 ? v_shirt_a : v_shirt_b;
   if (pattern == 2) {
     float around = atan(b.y, b.x) * 0.13;  // metres around the body
-    return mod(floor(around / 0.05) + floor(b.z / 0.05), 2.0) < 0.5 ? v_shirt_a : v_shirt_b;
+    return mod(floor(around / 0.07) + floor(b.z / 0.07), 2.0) < 0.5 ? v_shirt_a : v_shirt_b;
   }
   if (pattern == 3 && b.x > 0.0 && abs(b.y) < 0.05 && v_part == 2) return v_shirt_b;  // open jacket
   return v_shirt_a;

@@ -140,9 +140,9 @@ TEST_F(HogSimTest, WalkingPeopleTwoToSixMetresAwayAreFoundAndTheEmptyCorridorIsN
   for (std::size_t m = 2; m < 8; ++m) {
     if (tried_by_metre[m] > 0) std::printf("  %zu-%zu m: %d of %d\n", m, m + 1, found_by_metre[m], tried_by_metre[m]);
   }
-  // Measured: 37 of 40 (0.925) at 2-6 m, 52 of 60 at 2-8 m; 1 false positive beside the people, none in the
+  // Measured: 39 of 40 (0.975) at 2-6 m, 56 of 60 at 2-8 m; 1 false positive beside the people, none in the
   // empty corridor.
-  EXPECT_GE(recall, 0.85);
+  EXPECT_GE(recall, 0.9);
   EXPECT_LE(false_positives, 4);
   EXPECT_LE(empty_false_positives, 3);
 }
