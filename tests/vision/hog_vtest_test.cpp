@@ -194,5 +194,48 @@ TEST(HogVtestTest, PrecisionAndRecallOnHandLabelledPedestrians) {
   EXPECT_GE(t.CountRecall(), 0.92);
 }
 
+// PeopleCounter with HOG on real frames: the worker thread changes nothing
+// but the wall time (every frame due: rate = the video's 10 Hz).
+TEST(HogVtestTest, CounterGivesTheSameCountsAndBoxesWithAndWithoutTheWorker) {
+  if (!std::filesystem::exists(kVideo)) {
+    const std::string why = std::string("pedestrian video not found: ") + kVideo + " (Debian package opencv-doc)";
+    if (testing::DataRequired()) FAIL() << why;
+    GTEST_SKIP() << why;
+  }
+  std::vector<LabelledFrame> labels = ReadLabels();
+  labels.resize(std::min<std::size_t>(labels.size(), 8));
+  const std::map<int, Image> frames = ReadFrames(labels);
+  std::vector<std::vector<PeopleCount>> runs;
+  for (const bool worker : {false, true}) {
+    PeopleCounterConfig config;
+    config.rate_hz = 10.0;
+    config.worker = worker;
+    PeopleCounter counter(config, {}, 1);
+    ASSERT_TRUE(counter.Reset().ok());
+    std::vector<PeopleCount> counts;
+    std::size_t k = 0;
+    for (const auto& [index, image] : frames) {
+      Expected<PeopleCount> c = counter.Process(static_cast<Timestamp>(index) * 100'000'000, k++, image);
+      ASSERT_TRUE(c.ok()) << c.status().ToString();
+      counts.push_back(*c);
+    }
+    EXPECT_GT(counter.DetectorSeconds(), 0.0);
+    runs.push_back(std::move(counts));
+  }
+  int people = 0;
+  for (std::size_t i = 0; i < runs[0].size(); ++i) {
+    EXPECT_EQ(runs[0][i].valid, i > 0) << "frame " << i << ": the first count comes one period late";
+    EXPECT_EQ(runs[0][i].count, runs[1][i].count) << i;
+    EXPECT_EQ(runs[0][i].stamp, runs[1][i].stamp) << i;
+    ASSERT_EQ(runs[0][i].boxes.size(), runs[1][i].boxes.size()) << i;
+    for (std::size_t b = 0; b < runs[0][i].boxes.size(); ++b) {
+      EXPECT_EQ(runs[0][i].boxes[b].x, runs[1][i].boxes[b].x);
+      EXPECT_EQ(runs[0][i].boxes[b].score, runs[1][i].boxes[b].score);
+    }
+    people += runs[0][i].count;
+  }
+  EXPECT_GT(people, 0);
+}
+
 }  // namespace
 }  // namespace locstudio
