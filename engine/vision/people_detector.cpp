@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include <opencv2/core.hpp>
@@ -45,8 +46,11 @@ int Poisson(double mean, Rng* rng) {
 }  // namespace
 
 std::vector<PersonBox> NonMaxSuppression(std::vector<PersonBox> boxes, double overlap) {
-  std::stable_sort(boxes.begin(), boxes.end(),
-                   [](const PersonBox& a, const PersonBox& b) { return a.score > b.score; });
+  // By falling score; ties by position and size, so the order in which
+  // detectMultiScale's threads found the windows does not matter.
+  std::sort(boxes.begin(), boxes.end(), [](const PersonBox& a, const PersonBox& b) {
+    return std::tie(b.score, a.y, a.x, a.h, a.w) < std::tie(a.score, b.y, b.x, b.h, b.w);
+  });
   std::vector<PersonBox> kept;
   for (const PersonBox& box : boxes) {
     const bool suppressed =
