@@ -1,6 +1,7 @@
 #include "engine/vision/optical_flow.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -99,6 +100,58 @@ std::vector<Track> TrackCorners(const cv::Mat& prev, const cv::Mat& prev_half, c
     tracks.push_back({from[i], to[i], from[i].x < static_cast<float>(left_end)});
   }
   return tracks;
+}
+
+// Least squares of du_i = a_i w + b_i V over the rows kept; false when singular.
+bool FitTurnAndSpeed(const std::vector<std::array<double, 3>>& rows, const std::vector<bool>& keep, double* w,
+                     double* v) {
+  double aa = 0, ab = 0, bb = 0, ad = 0, bd = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (!keep[i]) continue;
+    const auto& [a, b, du] = rows[i];
+    aa += a * a, ab += a * b, bb += b * b, ad += a * du, bd += b * du;
+  }
+  const double det = aa * bb - ab * ab;
+  if (!(std::abs(det) > 1e-12 * std::max(1.0, aa * bb))) return false;
+  *w = (bb * ad - ab * bd) / det;
+  *v = (aa * bd - ab * ad) / det;
+  return true;
+}
+
+// Step 5: the yaw rate w and the forward speed V. A track at x = (u - cx) /
+// fx flows du = fx (1 + x^2) dt w + (u - cx) dt / Z' V (a turn about the
+// camera's vertical axis plus the advance along the optical axis); with
+// depth both come from the least squares over the tracks with valid depth
+// and |u - cx| >= min_offset_px, refitted once without the tracks whose
+// residual exceeds 3 times the median one (people walking, bad tracks).
+// Without depth, or with fewer than min_tracks such tracks, w is the median
+// over all tracks of du / (fx (1 + x^2) dt) and V is NaN.
+void EstimateMotion(const std::vector<Track>& tracks, const CameraInfo& camera, const OpticalFlowConfig& c,
+                    const Image* depth, double dt, OpticalFlowValue* out) {
+  std::vector<double> yaw_rates;
+  std::vector<std::array<double, 3>> rows;
+  for (const Track& t : tracks) {
+    const double offset = static_cast<double>(t.from.x) - camera.cx, x = offset / camera.fx;
+    const double du = static_cast<double>(t.to.x - t.from.x), a = camera.fx * (1.0 + x * x) * dt;
+    yaw_rates.push_back(du / a);
+    const double z = DepthAt(depth, camera.depth_scale, t.to.x, t.to.y);
+    if (std::abs(offset) >= c.min_offset_px && z >= c.min_depth_m && z <= c.max_depth_m) {
+      rows.push_back({a, offset * dt / z, du});
+    }
+  }
+  out->yaw_rate_rps = yaw_rates.empty() ? 0.0 : Median(std::move(yaw_rates));
+  out->velocity_mps = std::numeric_limits<double>::quiet_NaN();
+  if (depth == nullptr || rows.size() < static_cast<std::size_t>(std::max(2, c.min_tracks))) return;
+  std::vector<bool> keep(rows.size(), true);
+  double w = 0.0, v = 0.0;
+  if (!FitTurnAndSpeed(rows, keep, &w, &v)) return;
+  std::vector<double> residuals;
+  for (const auto& [a, b, du] : rows) residuals.push_back(std::abs(du - a * w - b * v));
+  const double limit = 3.0 * Median(residuals);
+  for (std::size_t i = 0; i < rows.size(); ++i) keep[i] = residuals[i] <= limit;
+  if (!FitTurnAndSpeed(rows, keep, &w, &v)) return;
+  out->yaw_rate_rps = w;
+  out->velocity_mps = v;
 }
 
 }  // namespace
@@ -205,28 +258,18 @@ Expected<OpticalFlowValue> OpticalFlowDirection::Process(Timestamp stamp, const 
 
   // Step 3: the mean x-flow of each side (Algorithm 1, lines 2-5).
   double sum_left = 0.0, sum_right = 0.0;
-  std::vector<double> speeds, yaw_rates;
   for (const Track& t : tracks) {
-    const double du = static_cast<double>(t.to.x - t.from.x);
-    (t.left ? sum_left : sum_right) += du;
+    (t.left ? sum_left : sum_right) += static_cast<double>(t.to.x - t.from.x);
     (t.left ? out.tracks_left : out.tracks_right) += 1;
     out.vectors.push_back({t.from.x, t.from.y, t.to.x - t.from.x, t.to.y - t.from.y});
-    // Step 5: yaw rate (du of a pure turn is fx (1 + x^2) w dt at x = (u - cx) / fx).
-    const double x = (static_cast<double>(t.from.x) - camera_.cx) / camera_.fx;
-    yaw_rates.push_back(du / (camera_.fx * (1.0 + x * x) * dt));
-    // Step 5: forward speed from the depth where the corner is now.
-    const double offset = static_cast<double>(t.from.x) - camera_.cx;
-    const double z = DepthAt(depth, camera_.depth_scale, t.to.x, t.to.y);
-    if (std::abs(offset) < config_.min_offset_px || !(z >= config_.min_depth_m && z <= config_.max_depth_m)) continue;
-    speeds.push_back(du * z / (offset * dt));
   }
   out.avg_vx_left_px = out.tracks_left >= std::max(1, config_.min_tracks) ? sum_left / out.tracks_left : 0.0;
   out.avg_vx_right_px = out.tracks_right >= std::max(1, config_.min_tracks) ? sum_right / out.tracks_right : 0.0;
 
   // Step 4: the direction (Algorithm 1, lines 6-16).
   out.direction = ClassifyFlow(out.avg_vx_left_px, out.avg_vx_right_px, config_.threshold_px);
-  out.velocity_mps = depth == nullptr ? std::numeric_limits<double>::quiet_NaN() : Median(std::move(speeds));
-  out.yaw_rate_rps = yaw_rates.empty() ? 0.0 : Median(std::move(yaw_rates));
+  // Step 5: the yaw rate and the forward speed.
+  EstimateMotion(tracks, camera_, config_, depth, dt, &out);
   out.valid = true;
   s.prev_pyramid = std::move(pyramid);
   s.prev_half = std::move(half);

@@ -25,6 +25,7 @@ locstudio_add_test(vision_flow SOURCES optical_flow_test.cpp people_counter_test
 locstudio_add_test(vision_hog SOURCES hog_vtest_test.cpp
                    DEPS locstudio::vision opencv_core opencv_imgproc opencv_videoio opencv_imgcodecs)
 target_compile_definitions(test_vision_hog PRIVATE LOCSTUDIO_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# HOG on the simulator's camera frames (OSMesa): people 2.5-6 m in front.
-locstudio_add_test(vision_hog_sim SOURCES hog_sim_test.cpp
+# HOG (people 2-8 m in front) and the optical-flow direction (driving,
+# backing up, turning) on the simulator's camera frames (OSMesa).
+locstudio_add_test(vision_hog_sim SOURCES hog_sim_test.cpp flow_sim_test.cpp
                    DEPS locstudio::vision locstudio::sim opencv_core opencv_imgproc opencv_imgcodecs)
