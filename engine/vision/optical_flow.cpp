@@ -1,6 +1,7 @@
 #include "engine/vision/optical_flow.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -12,6 +13,7 @@
 #include <opencv2/video/tracking.hpp>
 
 #include "engine/core/check.h"
+#include "engine/vision/rgbd_vo.h"  // KeepImageBuffersInHeap
 
 namespace locstudio {
 
@@ -60,23 +62,28 @@ double Median(std::vector<double> values) {
   return 0.5 * (*mid + *std::max_element(values.begin(), mid));
 }
 
-// Step 1: Shi-Tomasi corners of one side of `prev` (columns [x0, x1)).
-void SideCorners(const cv::Mat& prev, int x0, int x1, const OpticalFlowConfig& c, std::vector<cv::Point2f>* out) {
-  if (x1 <= x0) return;
-  cv::Mat mask = cv::Mat::zeros(prev.size(), CV_8UC1);
-  mask(cv::Rect(x0, 0, x1 - x0, prev.rows)).setTo(255);
+// Step 1: Shi-Tomasi corners of one side (columns [x0, x1) of the full
+// image), found on `half`, the previous image's first pyramid level (half
+// the resolution, a quarter of the eigenvalue map's cost), and doubled.
+void SideCorners(const cv::Mat& half, int x0, int x1, const OpticalFlowConfig& c, std::vector<cv::Point2f>* out) {
+  const int h0 = x0 / 2, h1 = std::min(half.cols, x1 / 2);
+  if (h1 <= h0) return;
   std::vector<cv::Point2f> corners;
-  cv::goodFeaturesToTrack(prev, corners, c.max_corners, c.quality, c.min_distance_px, mask);
-  out->insert(out->end(), corners.begin(), corners.end());
+  cv::goodFeaturesToTrack(half(cv::Rect(h0, 0, h1 - h0, half.rows)), corners, c.max_corners, c.quality,
+                          0.5 * c.min_distance_px);
+  for (const cv::Point2f& p : corners)
+    out->push_back({2.0f * (p.x + static_cast<float>(h0)) + 0.5f, 2.0f * p.y + 0.5f});
 }
 
-// Step 2: pyramidal Lucas-Kanade (Eqs. 1-4 per window) and the
-// forward-backward check.
-std::vector<Track> TrackCorners(const cv::Mat& prev, const cv::Mat& cur, const OpticalFlowConfig& c, int left_end) {
+// Step 2: pyramidal Lucas-Kanade (Eqs. 1-4 per window) between the two
+// frames' pyramids (each frame's built once: it serves as "next" now and
+// as "previous" on the next frame) and the forward-backward check.
+std::vector<Track> TrackCorners(const cv::Mat& prev, const cv::Mat& prev_half, const std::vector<cv::Mat>& prev_pyramid,
+                                const std::vector<cv::Mat>& pyramid, const OpticalFlowConfig& c, int left_end) {
   std::vector<cv::Point2f> from;
   const int side = static_cast<int>(std::lround(c.side_fraction * prev.cols));
-  SideCorners(prev, 0, side, c, &from);
-  SideCorners(prev, prev.cols - side, prev.cols, c, &from);
+  SideCorners(prev_half, 0, side, c, &from);
+  SideCorners(prev_half, prev.cols - side, prev.cols, c, &from);
   std::vector<Track> tracks;
   if (from.empty()) return tracks;
   const cv::Size window(c.window_px, c.window_px);
@@ -84,15 +91,67 @@ std::vector<Track> TrackCorners(const cv::Mat& prev, const cv::Mat& cur, const O
   std::vector<cv::Point2f> to, back;
   std::vector<unsigned char> ok, ok_back;
   std::vector<float> err;
-  cv::calcOpticalFlowPyrLK(prev, cur, from, to, ok, err, window, c.pyramid_levels, term);
+  cv::calcOpticalFlowPyrLK(prev_pyramid, pyramid, from, to, ok, err, window, c.pyramid_levels, term);
   const bool check = c.max_back_error_px > 0.0;
-  if (check) cv::calcOpticalFlowPyrLK(cur, prev, to, back, ok_back, err, window, c.pyramid_levels, term);
+  if (check) cv::calcOpticalFlowPyrLK(pyramid, prev_pyramid, to, back, ok_back, err, window, c.pyramid_levels, term);
   for (std::size_t i = 0; i < from.size(); ++i) {
     if (ok[i] == 0) continue;
     if (check && (ok_back[i] == 0 || cv::norm(back[i] - from[i]) > c.max_back_error_px)) continue;
     tracks.push_back({from[i], to[i], from[i].x < static_cast<float>(left_end)});
   }
   return tracks;
+}
+
+// Least squares of du_i = a_i w + b_i V over the rows kept; false when singular.
+bool FitTurnAndSpeed(const std::vector<std::array<double, 3>>& rows, const std::vector<bool>& keep, double* w,
+                     double* v) {
+  double aa = 0, ab = 0, bb = 0, ad = 0, bd = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (!keep[i]) continue;
+    const auto& [a, b, du] = rows[i];
+    aa += a * a, ab += a * b, bb += b * b, ad += a * du, bd += b * du;
+  }
+  const double det = aa * bb - ab * ab;
+  if (!(std::abs(det) > 1e-12 * std::max(1.0, aa * bb))) return false;
+  *w = (bb * ad - ab * bd) / det;
+  *v = (aa * bd - ab * ad) / det;
+  return true;
+}
+
+// Step 5: the yaw rate w and the forward speed V. A track at x = (u - cx) /
+// fx flows du = fx (1 + x^2) dt w + (u - cx) dt / Z' V (a turn about the
+// camera's vertical axis plus the advance along the optical axis); with
+// depth both come from the least squares over the tracks with valid depth
+// and |u - cx| >= min_offset_px, refitted once without the tracks whose
+// residual exceeds 3 times the median one (people walking, bad tracks).
+// Without depth, or with fewer than min_tracks such tracks, w is the median
+// over all tracks of du / (fx (1 + x^2) dt) and V is NaN.
+void EstimateMotion(const std::vector<Track>& tracks, const CameraInfo& camera, const OpticalFlowConfig& c,
+                    const Image* depth, double dt, OpticalFlowValue* out) {
+  std::vector<double> yaw_rates;
+  std::vector<std::array<double, 3>> rows;
+  for (const Track& t : tracks) {
+    const double offset = static_cast<double>(t.from.x) - camera.cx, x = offset / camera.fx;
+    const double du = static_cast<double>(t.to.x - t.from.x), a = camera.fx * (1.0 + x * x) * dt;
+    yaw_rates.push_back(du / a);
+    const double z = DepthAt(depth, camera.depth_scale, t.to.x, t.to.y);
+    if (std::abs(offset) >= c.min_offset_px && z >= c.min_depth_m && z <= c.max_depth_m) {
+      rows.push_back({a, offset * dt / z, du});
+    }
+  }
+  out->yaw_rate_rps = yaw_rates.empty() ? 0.0 : Median(std::move(yaw_rates));
+  out->velocity_mps = std::numeric_limits<double>::quiet_NaN();
+  if (depth == nullptr || rows.size() < static_cast<std::size_t>(std::max(2, c.min_tracks))) return;
+  std::vector<bool> keep(rows.size(), true);
+  double w = 0.0, v = 0.0;
+  if (!FitTurnAndSpeed(rows, keep, &w, &v)) return;
+  std::vector<double> residuals;
+  for (const auto& [a, b, du] : rows) residuals.push_back(std::abs(du - a * w - b * v));
+  const double limit = 3.0 * Median(residuals);
+  for (std::size_t i = 0; i < rows.size(); ++i) keep[i] = residuals[i] <= limit;
+  if (!FitTurnAndSpeed(rows, keep, &w, &v)) return;
+  out->yaw_rate_rps = w;
+  out->velocity_mps = v;
 }
 
 }  // namespace
@@ -148,7 +207,8 @@ FlowDirection ClassifyFlow(double avg_vx_left, double avg_vx_right, double thres
 }
 
 struct OpticalFlowDirection::State {
-  cv::Mat prev;
+  cv::Mat prev, prev_half;
+  std::vector<cv::Mat> prev_pyramid;
   Timestamp prev_stamp = 0;
   bool has_prev = false;
 };
@@ -157,6 +217,7 @@ OpticalFlowDirection::OpticalFlowDirection(const OpticalFlowConfig& config, cons
     : config_(config), camera_(camera), state_(std::make_unique<State>()) {
   const Status s = ValidateConfig(config, "optical_flow");
   LS_CHECK(s.ok()) << s.ToString();
+  KeepImageBuffersInHeap();  // the pyramids and eigenvalue maps are allocated afresh each frame
 }
 
 OpticalFlowDirection::~OpticalFlowDirection() = default;
@@ -177,8 +238,15 @@ Expected<OpticalFlowValue> OpticalFlowDirection::Process(Timestamp stamp, const 
   OpticalFlowValue out;
   out.stamp = stamp;
   State& s = *state_;
+  std::vector<cv::Mat> pyramid;
+  const cv::Size window(config_.window_px, config_.window_px);
+  cv::buildOpticalFlowPyramid(grey, pyramid, window, config_.pyramid_levels);
   const bool usable = s.has_prev && s.prev.size() == grey.size() && stamp > s.prev_stamp;
+  cv::Mat half;
+  cv::pyrDown(grey, half);
   if (!usable) {
+    s.prev_pyramid = std::move(pyramid);
+    s.prev_half = std::move(half);
     s.prev = std::move(grey);
     s.prev_stamp = stamp;
     s.has_prev = true;
@@ -186,33 +254,25 @@ Expected<OpticalFlowValue> OpticalFlowDirection::Process(Timestamp stamp, const 
   }
   const double dt = StampToSeconds(stamp - s.prev_stamp);
   const int left_end = static_cast<int>(std::lround(config_.side_fraction * grey.cols));
-  const std::vector<Track> tracks = TrackCorners(s.prev, grey, config_, left_end);
+  const std::vector<Track> tracks = TrackCorners(s.prev, s.prev_half, s.prev_pyramid, pyramid, config_, left_end);
 
   // Step 3: the mean x-flow of each side (Algorithm 1, lines 2-5).
   double sum_left = 0.0, sum_right = 0.0;
-  std::vector<double> speeds, yaw_rates;
   for (const Track& t : tracks) {
-    const double du = static_cast<double>(t.to.x - t.from.x);
-    (t.left ? sum_left : sum_right) += du;
+    (t.left ? sum_left : sum_right) += static_cast<double>(t.to.x - t.from.x);
     (t.left ? out.tracks_left : out.tracks_right) += 1;
     out.vectors.push_back({t.from.x, t.from.y, t.to.x - t.from.x, t.to.y - t.from.y});
-    // Step 5: yaw rate (du of a pure turn is fx (1 + x^2) w dt at x = (u - cx) / fx).
-    const double x = (static_cast<double>(t.from.x) - camera_.cx) / camera_.fx;
-    yaw_rates.push_back(du / (camera_.fx * (1.0 + x * x) * dt));
-    // Step 5: forward speed from the depth where the corner is now.
-    const double offset = static_cast<double>(t.from.x) - camera_.cx;
-    const double z = DepthAt(depth, camera_.depth_scale, t.to.x, t.to.y);
-    if (std::abs(offset) < config_.min_offset_px || !(z >= config_.min_depth_m && z <= config_.max_depth_m)) continue;
-    speeds.push_back(du * z / (offset * dt));
   }
   out.avg_vx_left_px = out.tracks_left >= std::max(1, config_.min_tracks) ? sum_left / out.tracks_left : 0.0;
   out.avg_vx_right_px = out.tracks_right >= std::max(1, config_.min_tracks) ? sum_right / out.tracks_right : 0.0;
 
   // Step 4: the direction (Algorithm 1, lines 6-16).
   out.direction = ClassifyFlow(out.avg_vx_left_px, out.avg_vx_right_px, config_.threshold_px);
-  out.velocity_mps = depth == nullptr ? std::numeric_limits<double>::quiet_NaN() : Median(std::move(speeds));
-  out.yaw_rate_rps = yaw_rates.empty() ? 0.0 : Median(std::move(yaw_rates));
+  // Step 5: the yaw rate and the forward speed.
+  EstimateMotion(tracks, camera_, config_, depth, dt, &out);
   out.valid = true;
+  s.prev_pyramid = std::move(pyramid);
+  s.prev_half = std::move(half);
   s.prev = std::move(grey);
   s.prev_stamp = stamp;
   return out;
