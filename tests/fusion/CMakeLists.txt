@@ -1,5 +1,6 @@
 locstudio_add_test(fusion
   SOURCES
+    vacf_test.cpp
     vio_ekf_test.cpp
     vio_ekf_localizer_test.cpp
   DEPS locstudio::fusion locstudio::pipeline)
