@@ -41,3 +41,5 @@ locstudio_add_benchmark(camera_effects SOURCES camera_effects_bench.cpp
 target_compile_definitions(bench_camera_effects PRIVATE LOCSTUDIO_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 locstudio_add_benchmark(vo SOURCES bench_vo.cpp DEPS locstudio::vision locstudio::sim opencv_core)
 target_compile_definitions(bench_vo PRIVATE LOCSTUDIO_VO_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+locstudio_add_benchmark(vacf SOURCES vacf_bench.cpp DEPS locstudio::fusion locstudio::project)
+target_compile_definitions(bench_vacf PRIVATE LOCSTUDIO_VACF_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

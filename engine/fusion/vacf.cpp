@@ -136,8 +136,8 @@ Status CheckConsensusStep(const ConsensusGraph& graph, double epsilon) {
 
 ConsensusResult AverageConsensus(const Eigen::MatrixXd& initial, const ConsensusGraph& graph, double epsilon,
                                  int iterations) {
-  LS_CHECK(graph.size() == initial.rows()) << "consensus graph of " << graph.size() << " nodes on "
-                                           << initial.rows() << " states";
+  LS_CHECK(graph.size() == initial.rows())
+      << "consensus graph of " << graph.size() << " nodes on " << initial.rows() << " states";
   LS_CHECK(initial.rows() > 0) << "consensus of no nodes";
   ConsensusResult r;
   r.states = initial;
@@ -241,7 +241,8 @@ VacfStepResult VacfFilter::Step(const VacfStepInput& input) {
   // Algorithm 3, lines 1-7: which inputs by the people count.
   out.mode = SelectMode(input.people, config_);
   std::array<bool, kVacfInputs> available{};
-  for (int i = 0; i < kVacfInputs; ++i) available[static_cast<std::size_t>(i)] = input.poses[static_cast<std::size_t>(i)].has_value();
+  for (int i = 0; i < kVacfInputs; ++i)
+    available[static_cast<std::size_t>(i)] = input.poses[static_cast<std::size_t>(i)].has_value();
   out.used = Participants(out.mode, available);
   std::vector<Pose2> poses;
   for (int i = 0; i < kVacfInputs; ++i) {

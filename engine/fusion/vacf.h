@@ -108,10 +108,10 @@ struct VacfConfig {
   int iterations = 10;   // rounds of Eq. 5
   HeadingAveraging heading = HeadingAveraging::kCircular;
   DirectionSource direction_source = DirectionSource::kEstimate;
-  double speed_min_mps = 0.05;         // C: slower along x is stop
-  double turn_rate_min_rps = 0.3;      // C: a faster yaw rate is a turn (left/right)
+  double speed_min_mps = 0.05;           // C: slower along x is stop
+  double turn_rate_min_rps = 0.3;        // C: a faster yaw rate is a turn (left/right)
   double max_linear_velocity_mps = 1.5;  // L of Eq. 6
-  double correction_gain = 1.0;        // scale of Eq. 6's v/L term (0: off)
+  double correction_gain = 1.0;          // scale of Eq. 6's v/L term (0: off)
   FlowCorrection correction = FlowCorrection::kAdd;
 
   static const FieldTable<VacfConfig>& Fields();
@@ -186,7 +186,7 @@ struct VacfStepResult {
   Pose2 T_map_base;    // Avg_final
   ConsensusMode mode = ConsensusMode::kLidar;
   std::array<bool, kVacfInputs> used{};
-  int participants = 0;  // N
+  int participants = 0;                                      // N
   MotionDirection robot_direction = MotionDirection::kStop;  // C
   bool flow_corrected = false;
   Pose2 correction;  // the applied base-frame v/L motion (identity if none)

@@ -8,5 +8,7 @@ locstudio_add_library(pipeline
     lost_track.cpp
     vo_localizer.cpp
     vio_ekf_localizer.cpp
+    vacf_localizer.cpp
+    vacf_entry.cpp
   DEPS locstudio::core locstudio::sensors locstudio::maps locstudio::scanmatch locstudio::mcl locstudio::vision
        locstudio::fusion)

@@ -16,3 +16,10 @@ locstudio_add_test(visual_presets
   SOURCES visual_presets_test.cpp
   DEPS locstudio::project locstudio::report)
 target_compile_definitions(test_visual_presets PRIVATE LOCSTUDIO_PROJECT_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The VACF pipeline (Kang & Lee, Sec. 3): its parameters, and a short cut of
+# the dynamic corridor judged at ground-truth points against its inputs.
+locstudio_add_test(vacf_pipeline
+  SOURCES vacf_pipeline_test.cpp
+  DEPS locstudio::project)
+target_compile_definitions(test_vacf_pipeline PRIVATE LOCSTUDIO_PROJECT_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,138 @@
+// The "vacf" pipeline (Kang & Lee, "Robust robot localization with visually
+// adaptive consensus filters in dynamic corridor environments", Sec. 3):
+// its parameters reach the inner pipelines' sections, it refuses what it
+// cannot run, and on a short cut of the simulated dynamic corridor
+// (projects/dynamic-corridor, Sec. 4.1's setting) it runs end to end through
+// a session as the batch tool and the studio run it, reports its
+// diagnostics, and is judged at ground-truth points (Eq. 7) against its own
+// inputs run alone.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+
+#include "engine/core/config_io.h"
+#include "engine/pipeline/vacf_localizer.h"
+#include "engine/project/session.h"
+#include "tests/testing/registry.h"
+
+namespace locstudio {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(VacfPipelineTest, ParametersAreItsSectionAndItsInputsOnce) {
+  auto factory = testing::Registry()->MakeFactory("vacf");
+  ASSERT_TRUE(factory.ok()) << factory.status().ToString();
+  std::vector<ConfigView> views = (*factory)->Parameters();
+  std::vector<std::string> sections;
+  for (const auto& v : views) sections.push_back(v.section());
+  EXPECT_EQ(sections, (std::vector<std::string>{"vacf", "lidar_odom", "mcl", "emcl2", "vio_ekf", "vo"}));
+  // The filter's, the pipeline's and the camera nodes' keys.
+  for (const char* key : {"human_min", "human_max", "epsilon", "iterations", "graph", "heading", "direction_source",
+                          "max_linear_velocity", "correction_gain", "correction", "pl", "voe", "feedback",
+                          "pl_reseed_distance", "people.detector", "people.rate_hz", "flow.threshold_px"}) {
+    EXPECT_NE(views[0].Find(key), nullptr) << "vacf." << key;
+  }
+  // Overrides reach the sections, bad values are refused naming the key.
+  EXPECT_TRUE(ApplyOverride("vacf.voe=vio_ekf", views).ok());
+  EXPECT_TRUE(ApplyOverride("vo.on_failure=hold", views).ok());
+  EXPECT_TRUE(ApplyOverride("emcl2.num_particles=300", views).ok());
+  EXPECT_TRUE((*factory)->Validate().ok());
+  ASSERT_TRUE(ApplyOverride("vacf.epsilon=0.5", views).ok());  // in range, but Eq. 5 would not converge
+  const Status s = (*factory)->Validate();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("vacf.epsilon"), std::string::npos) << s.message();
+
+  const LocalizerEntry* entry = testing::Registry()->Find("vacf");
+  ASSERT_NE(entry, nullptr);
+  EXPECT_TRUE(entry->needs_map);
+  EXPECT_TRUE(entry->needs_camera);
+}
+
+std::unique_ptr<Session> OpenCorridorCut(double duration_s, const std::string& vacf_params) {
+  const std::string scenario =
+      (fs::path(LOCSTUDIO_PROJECT_TEST_SOURCE_DIR) / "projects" / "dynamic-corridor" / "scenario.yaml").string();
+  const std::string text =
+      "name: dynamic-corridor-cut\ninput:\n  simulate: " + scenario + "\n  set: [scenario.duration=" +
+      std::to_string(duration_s) +
+      ", camera.enabled=true]\nmap:\n  build: ground_truth\nground_truth_points:\n  every: 2\npipelines:\n"
+      "  - {name: vacf, pipeline: vacf, seed: 1, init: gt, params: {vacf: {" +
+      vacf_params +
+      "}}}\n"
+      "  - {name: lidar_odom, pipeline: lidar_odom, seed: 1, init: gt}\n"
+      "  - {name: emcl2, pipeline: emcl2, seed: 1, init: gt}\n"
+      "  - {name: vo, pipeline: vo, seed: 1, init: gt}\n";
+  auto project = Project::Parse(text, "dynamic-corridor/project.yaml", *testing::Registry());
+  EXPECT_TRUE(project.ok()) << project.status().ToString();
+  if (!project.ok()) return nullptr;
+  auto session = Session::Open(std::move(*project), testing::Registry());
+  EXPECT_TRUE(session.ok()) << session.status().ToString();
+  return session.ok() ? std::move(*session) : nullptr;
+}
+
+std::shared_ptr<const PipelineRun> RunEvaluated(Session& session, std::size_t index) {
+  auto run = session.RunPipeline(index);
+  EXPECT_TRUE(run.ok()) << run.status().ToString();
+  if (!run.ok()) return nullptr;
+  EXPECT_TRUE((*run)->evaluation.has_value()) << (*run)->evaluation_error;
+  if (!(*run)->evaluation || !(*run)->evaluation->gt_points) return nullptr;
+  return *run;
+}
+
+TEST(VacfPipelineTest, DynamicCorridorCutRunsEndToEndNoWorseThanItsWorstInput) {
+  auto session = OpenCorridorCut(20.0, "people.detector: simulated");
+  ASSERT_NE(session, nullptr);
+  const std::size_t scans = session->log().Count(SensorKind::kLaserScan);
+  const auto vacf = RunEvaluated(*session, 0);
+  ASSERT_NE(vacf, nullptr);
+
+  // One step per scan, each with the consensus's diagnostics.
+  const auto& diags = vacf->run.diagnostics;
+  EXPECT_EQ(vacf->run.trajectory.size(), scans);
+  ASSERT_EQ(diags.size(), scans);
+  std::set<int> modes, directions;
+  int counted = 0, with_inputs = 0, corrected = 0;
+  for (const StepDiagnostics& d : diags) {
+    modes.insert(d.consensus_mode);
+    directions.insert(d.flow_direction);
+    if (d.people >= 0) ++counted;
+    if (std::isfinite(d.inputs[0].x) && std::isfinite(d.inputs[1].x) && std::isfinite(d.inputs[2].x)) ++with_inputs;
+    if (d.flow_corrected) ++corrected;
+    EXPECT_TRUE(std::isfinite(d.update_time_ms));
+  }
+  EXPECT_GT(counted, static_cast<int>(scans) * 9 / 10);  // the counter's first result comes after one period
+  EXPECT_EQ(with_inputs, static_cast<int>(scans));
+  EXPECT_TRUE(directions.count(static_cast<int>(FlowDirection::kForward)))
+      << "the robot drives the corridor forward at 1 m/s";
+  EXPECT_GE(modes.size(), 2u) << "people come and go in view: more than one branch of Algorithm 3";
+  EXPECT_FALSE(vacf->run.snapshots.empty()) << "PL's particles";
+
+  double worst = 0.0;
+  std::string report;
+  char line[160];
+  for (std::size_t i = 1; i < 4; ++i) {
+    const auto input = RunEvaluated(*session, i);
+    ASSERT_NE(input, nullptr);
+    const GtPointsResult& g = *input->evaluation->gt_points;
+    worst = std::max(worst, g.rmse_xy_m);
+    std::snprintf(line, sizeof line, "%s: RMSE x %.3f y %.3f yaw %.2f deg xy %.3f m\n",
+                  input->spec.name.c_str(), g.rmse_x_m, g.rmse_y_m, g.rmse_yaw_deg, g.rmse_xy_m);
+    report += line;
+  }
+  const GtPointsResult& g = *vacf->evaluation->gt_points;
+  std::snprintf(line, sizeof line, "vacf: RMSE x %.3f y %.3f yaw %.2f deg xy %.3f m, %d corrected steps\n",
+                g.rmse_x_m, g.rmse_y_m, g.rmse_yaw_deg, g.rmse_xy_m, corrected);
+  report += line;
+  std::fputs(report.c_str(), stdout);
+  EXPECT_GE(g.matched, 9u);
+  EXPECT_LE(g.rmse_xy_m, worst) << report;
+  EXPECT_LT(g.rmse_xy_m, 0.5) << report;
+}
+
+}  // namespace
+}  // namespace locstudio
