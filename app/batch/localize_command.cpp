@@ -187,7 +187,7 @@ void RegisterLocalize(CLI::App& app, const BatchContext& context, int* exit_code
       "diagnostics (CSV) and, when the log has ground truth, metrics.json (a run its ground truth cannot "
       "evaluate, e.g. a one-scan log, still succeeds: no metrics.json, a warning on stderr).");
   cmd->add_option("log", args->log_path, "log (CARMEN, TUM RGB-D folder, locstudio dataset)")->required();
-  cmd->add_option("--pipeline", args->pipeline, "mcl, amcl, emcl2, lidar_odom, vo, vo_opencv_rgbd or vio_ekf")
+  cmd->add_option("--pipeline", args->pipeline, "mcl, amcl, emcl2, lidar_odom, vo, vo_opencv_rgbd, vio_ekf or vacf")
       ->required();
   cmd->add_option("--map", args->map_path,
                   "map_server YAML, or an .lsmap hybrid map (its localization grid; its mask and GT points "

@@ -42,8 +42,8 @@ Expected<std::vector<int>> VisiblePeopleOf(const SensorLogInfo& info) {
     char* end = nullptr;
     const long n = std::strtol(item.c_str(), &end, 10);
     if (item.empty() || end == item.c_str() || *end != '\0' || n < 0) {
-      return InvalidArgument("log params sim.camera.visible_people: entry " + std::to_string(truth.size() + 1) +
-                             " '" + item + "' is not a count of people");
+      return InvalidArgument("log params sim.camera.visible_people: entry " + std::to_string(truth.size() + 1) + " '" +
+                             item + "' is not a count of people");
     }
     truth.push_back(static_cast<int>(n));
   }
@@ -78,8 +78,9 @@ const Localizer& VacfLocalizer::input(VacfInput which) const { return *inputs_[s
 
 Status VacfLocalizer::SetLogInfo(const SensorLogInfo& info) {
   if (!info.has_camera) {
-    return InvalidArgument("vacf: the log has no camera (the consensus needs RGB-D frames for its visual "
-                           "odometry, optical flow and people count)");
+    return InvalidArgument(
+        "vacf: the log has no camera (the consensus needs RGB-D frames for its visual "
+        "odometry, optical flow and people count)");
   }
   for (auto& in : inputs_) LS_RETURN_IF_ERROR(in->SetLogInfo(info));
   LS_ASSIGN_OR_RETURN(std::vector<int> truth, VisiblePeopleOf(info));
@@ -91,8 +92,9 @@ Status VacfLocalizer::SetLogInfo(const SensorLogInfo& info) {
 
 Status VacfLocalizer::Reset(const InitialPose& initial) {
   if (initial.global) {
-    return InvalidArgument("vacf: needs a known start pose (its odometry inputs start there); a global start "
-                           "has none");
+    return InvalidArgument(
+        "vacf: needs a known start pose (its odometry inputs start there); a global start "
+        "has none");
   }
   if (flow_ == nullptr || counter_ == nullptr) {
     return InvalidArgument("vacf: no camera (SetLogInfo was not called)");

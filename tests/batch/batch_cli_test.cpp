@@ -271,8 +271,9 @@ TEST(BatchCliTest, GeneratedDefaultsCoverEveryPipelineAndLoadStrictly) {
   const Status s = LoadConfigYamlFile(LOCSTUDIO_DEFAULTS_YAML, views);  // strict: every section must be known
   EXPECT_TRUE(s.ok()) << s.ToString();
   const auto text = RunBatch("defaults");
-  for (const char* section : {"amcl:", "emcl2:", "mcl:", "lidar_odom:", "mapping:", "keyframes:", "octomap:", "slam:",
-                              "lost_track:", "alpha1:", "laser_z_hit:", "vo:", "vo_opencv_rgbd:", "vio_ekf:"}) {
+  for (const char* section :
+       {"amcl:", "emcl2:", "mcl:", "lidar_odom:", "mapping:", "keyframes:", "octomap:", "slam:", "lost_track:",
+        "alpha1:", "laser_z_hit:", "vo:", "vo_opencv_rgbd:", "vio_ekf:", "vacf:"}) {
     EXPECT_NE(text.output.find(section), std::string::npos) << section;
   }
 }

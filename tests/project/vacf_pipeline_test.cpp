@@ -58,8 +58,8 @@ std::unique_ptr<Session> OpenCorridorCut(double duration_s, const std::string& v
   const std::string scenario =
       (fs::path(LOCSTUDIO_PROJECT_TEST_SOURCE_DIR) / "projects" / "dynamic-corridor" / "scenario.yaml").string();
   const std::string text =
-      "name: dynamic-corridor-cut\ninput:\n  simulate: " + scenario + "\n  set: [scenario.duration=" +
-      std::to_string(duration_s) +
+      "name: dynamic-corridor-cut\ninput:\n  simulate: " + scenario +
+      "\n  set: [scenario.duration=" + std::to_string(duration_s) +
       ", camera.enabled=true]\nmap:\n  build: ground_truth\nground_truth_points:\n  every: 2\npipelines:\n"
       "  - {name: vacf, pipeline: vacf, seed: 1, init: gt, params: {vacf: {" +
       vacf_params +
@@ -120,13 +120,13 @@ TEST(VacfPipelineTest, DynamicCorridorCutRunsEndToEndNoWorseThanItsWorstInput) {
     ASSERT_NE(input, nullptr);
     const GtPointsResult& g = *input->evaluation->gt_points;
     worst = std::max(worst, g.rmse_xy_m);
-    std::snprintf(line, sizeof line, "%s: RMSE x %.3f y %.3f yaw %.2f deg xy %.3f m\n",
-                  input->spec.name.c_str(), g.rmse_x_m, g.rmse_y_m, g.rmse_yaw_deg, g.rmse_xy_m);
+    std::snprintf(line, sizeof line, "%s: RMSE x %.3f y %.3f yaw %.2f deg xy %.3f m\n", input->spec.name.c_str(),
+                  g.rmse_x_m, g.rmse_y_m, g.rmse_yaw_deg, g.rmse_xy_m);
     report += line;
   }
   const GtPointsResult& g = *vacf->evaluation->gt_points;
-  std::snprintf(line, sizeof line, "vacf: RMSE x %.3f y %.3f yaw %.2f deg xy %.3f m, %d corrected steps\n",
-                g.rmse_x_m, g.rmse_y_m, g.rmse_yaw_deg, g.rmse_xy_m, corrected);
+  std::snprintf(line, sizeof line, "vacf: RMSE x %.3f y %.3f yaw %.2f deg xy %.3f m, %d corrected steps\n", g.rmse_x_m,
+                g.rmse_y_m, g.rmse_yaw_deg, g.rmse_xy_m, corrected);
   report += line;
   std::fputs(report.c_str(), stdout);
   EXPECT_GE(g.matched, 9u);
