@@ -72,6 +72,9 @@ const FieldTable<VacfConfig>& VacfConfig::Fields() {
                   "L of Eq. 6, the robot's top speed: v/L is clamped to [-1, 1]")
           .Double("correction_gain", &C::correction_gain, "", 0, 10,
                   "scale of Eq. 6's v/L term (a displacement of gain * (v/L) * L * dt; 0: no correction)")
+          .Bool("correct_turns", &C::correct_turns,
+                "a left/right flow that C disagrees with corrects the heading by the flow's yaw rate * dt (off: "
+                "Eq. 6 corrects forward/back only)")
           .Enum("correction", &C::correction, {{"add", FlowCorrection::kAdd}, {"replace", FlowCorrection::kReplace}},
                 "Eq. 6 when the flow disagrees with C: the flow's motion added to the consensus (add, the paper) "
                 "or to the previous output instead of the consensus's motion (replace)");
@@ -214,7 +217,7 @@ std::optional<Pose2> FlowCorrectionMotion(MotionDirection direction, double velo
                                           double dt_s, const VacfConfig& config) {
   if (!(dt_s > 0.0) || config.correction_gain == 0.0 || direction == MotionDirection::kStop) return std::nullopt;
   if (IsTurn(direction)) {
-    if (!std::isfinite(yaw_rate_rps)) return std::nullopt;
+    if (!config.correct_turns || !std::isfinite(yaw_rate_rps)) return std::nullopt;
     return Pose2(0.0, 0.0, config.correction_gain * yaw_rate_rps * dt_s);
   }
   if (!std::isfinite(velocity_mps)) return std::nullopt;

@@ -56,14 +56,21 @@
 //     the displacement (v/L) * L * dt = v dt, scaled by `correction_gain`,
 //     along the flow's direction in the consensus pose's base frame: +x for
 //     forward, -x for back (the sign from the direction, the size |v|). For
-//     left/right, which are turns, the correction is the heading change
-//     gain * yaw_rate * dt of the flow's yaw rate (a position step would
-//     mean nothing there). For stop the flow says the robot did not move:
+//     left/right, which are turns, a position step would mean nothing: with
+//     `correct_turns` the correction is the heading change gain * yaw_rate
+//     * dt of the flow's yaw rate; without (default), none. Measured on the
+//     simulated dynamic corridor (40 s, seed 1): people crossing the view
+//     make Algorithm 1 say left/right on a straight drive, and those heading
+//     steps doubled the heading RMSE at the ground-truth points (0.44 vs
+//     0.22 deg), positions unchanged. For stop the flow says the robot did not move:
 //     v/L ~ 0, no correction (the paper's formula with v = 0). Without a
 //     usable v (NaN: no depth) or dt, no correction. `correction`:
 //      - add (default, the paper): Avg_final = average (+) correction;
 //      - replace: Avg_final = previous output (+) correction, the step's
-//        motion taken from the flow instead of the disagreeing estimates.
+//        motion taken from the flow instead of the disagreeing estimates
+//        (measured far worse on the dynamic corridor's 40 s: 0.88 m against
+//        0.05 m RMSE at the ground-truth points; the flow's v from a single
+//        frame pair is too noisy to carry the pose alone).
 //     Applied once to the average: 1/N sum (a_i + v/L) = average + v/L.
 //
 // Pose composition (+) is Pose2's: the correction is a base-frame motion.
@@ -112,6 +119,7 @@ struct VacfConfig {
   double turn_rate_min_rps = 0.3;        // C: a faster yaw rate is a turn (left/right)
   double max_linear_velocity_mps = 1.5;  // L of Eq. 6
   double correction_gain = 1.0;          // scale of Eq. 6's v/L term (0: off)
+  bool correct_turns = false;            // left/right flows correct the heading by the flow's yaw rate
   FlowCorrection correction = FlowCorrection::kAdd;
 
   static const FieldTable<VacfConfig>& Fields();
@@ -165,7 +173,8 @@ MotionDirection ClassifyMotion(const Pose2& motion_base, double dt_s, const Vacf
 
 // Eq. 6's v/L term as a base-frame motion over dt_s (step 4 above), for a
 // flow `direction` with velocity v (m/s) and yaw rate (rad/s); nullopt when
-// there is none to apply (stop, NaN v or yaw rate, dt_s <= 0, gain 0).
+// there is none to apply (stop, a turn without correct_turns, NaN v or yaw
+// rate, dt_s <= 0, gain 0).
 std::optional<Pose2> FlowCorrectionMotion(MotionDirection direction, double velocity_mps, double yaw_rate_rps,
                                           double dt_s, const VacfConfig& config);
 

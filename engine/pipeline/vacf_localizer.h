@@ -27,7 +27,10 @@
 // One step per laser scan (StepKind kLaserScan), after LOE and PL took it:
 // the consensus filter (engine/fusion/vacf.h, Algorithm 3, Eqs. 5-6) on the
 // inputs' latest poses (VOE's is the last frame's, at most one camera
-// period old), the latest people count and the latest optical-flow value.
+// period old), the latest people count and the optical flow of the last
+// two frames (computed then, once per step: the value a node running on
+// every frame would hold, at the cost of one flow per step instead of one
+// per frame).
 // Choices where the paper is silent:
 //  * Frames: every input starts at the run's initial pose in the map frame
 //    (lidar_odom and vo take the map frame as the frame of their start
@@ -126,6 +129,7 @@ class VacfLocalizer : public Localizer {
  private:
   void ProcessFrame(const SensorEvent& event, const RgbdFrame& frame);
   void ProcessScan(const SensorEvent& event, const LaserScan& scan);
+  void UpdateFlow();
   VacfStepInput StepInput(Timestamp stamp);
   void MaybeReseedPl(const Pose2& fused, Timestamp stamp);
   void FillDiagnostics(const VacfStepResult& r, Timestamp stamp, double ms);
@@ -146,6 +150,12 @@ class VacfLocalizer : public Localizer {
   std::array<std::optional<Pose2>, kVacfInputs> step_poses_;  // as the consensus took them
   std::optional<Odometry> last_odometry_;
   std::optional<Pose2> odom_at_prev_step_;
+  struct CameraFrame {
+    Timestamp stamp = 0;
+    std::shared_ptr<const Image> rgb, depth;  // depth may be null
+  };
+  std::optional<CameraFrame> prev_frame_, last_frame_;
+  std::optional<Timestamp> flow_for_;  // the last frame's stamp flow_value_ is of
   OpticalFlowValue flow_value_;
   PeopleCount people_;
   double frame_ms_ = 0.0;  // camera work since the previous step

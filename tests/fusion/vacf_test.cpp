@@ -174,6 +174,8 @@ TEST(VacfEq6Test, FlowCorrectionIsVOverLTimesLdt) {
   EXPECT_NEAR(c->x(), -0.08, 1e-12);
   c = FlowCorrectionMotion(MotionDirection::kBack, -0.8, 0.0, 0.1, config);
   EXPECT_NEAR(c->x(), -0.08, 1e-12);
+  EXPECT_FALSE(FlowCorrectionMotion(MotionDirection::kLeft, 0.3, 0.5, 0.1, config).has_value());  // default
+  config.correct_turns = true;
   c = FlowCorrectionMotion(MotionDirection::kLeft, 0.3, 0.5, 0.1, config);  // a turn: the flow's yaw rate
   EXPECT_NEAR(c->x(), 0.0, 1e-12);
   EXPECT_NEAR(c->yaw(), 0.05, 1e-12);

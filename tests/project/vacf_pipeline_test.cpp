@@ -35,7 +35,7 @@ TEST(VacfPipelineTest, ParametersAreItsSectionAndItsInputsOnce) {
   // The filter's, the pipeline's and the camera nodes' keys.
   for (const char* key : {"human_min", "human_max", "epsilon", "iterations", "graph", "heading", "direction_source",
                           "max_linear_velocity", "correction_gain", "correction", "pl", "voe", "feedback",
-                          "pl_reseed_distance", "people.detector", "people.rate_hz", "flow.threshold_px"}) {
+                          "pl_reseed_distance", "people.detector", "people.rate", "flow.threshold"}) {
     EXPECT_NE(views[0].Find(key), nullptr) << "vacf." << key;
   }
   // Overrides reach the sections, bad values are refused naming the key.
@@ -131,7 +131,7 @@ TEST(VacfPipelineTest, DynamicCorridorCutRunsEndToEndNoWorseThanItsWorstInput) {
   std::fputs(report.c_str(), stdout);
   EXPECT_GE(g.matched, 9u);
   EXPECT_LE(g.rmse_xy_m, worst) << report;
-  EXPECT_LT(g.rmse_xy_m, 0.5) << report;
+  EXPECT_LT(g.rmse_xy_m, 0.15) << report;
 }
 
 }  // namespace
