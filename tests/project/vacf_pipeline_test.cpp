@@ -18,6 +18,7 @@
 #include "engine/core/config_io.h"
 #include "engine/pipeline/vacf_localizer.h"
 #include "engine/project/session.h"
+#include "maps/occupancy_grid.h"
 #include "tests/testing/registry.h"
 
 namespace locstudio {
@@ -52,6 +53,26 @@ TEST(VacfPipelineTest, ParametersAreItsSectionAndItsInputsOnce) {
   ASSERT_NE(entry, nullptr);
   EXPECT_TRUE(entry->needs_map);
   EXPECT_TRUE(entry->needs_camera);
+}
+
+TEST(VacfPipelineTest, RefusesALogWithoutCameraAndAGlobalStart) {
+  auto factory = testing::Registry()->MakeFactory("vacf");
+  ASSERT_TRUE(factory.ok());
+  auto grid = std::make_shared<OccupancyGrid>(100, 100, 0.05, Pose2());
+  auto localizer = (*factory)->Create(grid, 1);
+  ASSERT_TRUE(localizer.ok()) << localizer.status().ToString();
+  SensorLogInfo info;
+  Status s = (*localizer)->SetLogInfo(info);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("no camera"), std::string::npos) << s.message();
+  info.has_camera = true;
+  info.extrinsics.push_back({"camera", Pose3()});
+  ASSERT_TRUE((*localizer)->SetLogInfo(info).ok());
+  s = (*localizer)->Reset(InitialPose::Global());
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("start pose"), std::string::npos) << s.message();
+  EXPECT_TRUE((*localizer)->Reset(InitialPose::At(Pose2(1, 1, 0))).ok());
+  EXPECT_EQ((*localizer)->StepKind(), SensorKind::kLaserScan);
 }
 
 std::unique_ptr<Session> OpenCorridorCut(double duration_s, const std::string& vacf_params) {
@@ -132,6 +153,31 @@ TEST(VacfPipelineTest, DynamicCorridorCutRunsEndToEndNoWorseThanItsWorstInput) {
   EXPECT_GE(g.matched, 9u);
   EXPECT_LE(g.rmse_xy_m, worst) << report;
   EXPECT_LT(g.rmse_xy_m, 0.15) << report;
+}
+
+TEST(VacfPipelineTest, HogOnItsWorkerRunsTheSameTwice) {
+  // The people counter's worker is pipelined, never raced: the same seed
+  // gives the same trajectory and counts bit for bit.
+  auto session = OpenCorridorCut(4.0, "people.detector: hog");
+  ASSERT_NE(session, nullptr);
+  auto a = session->RunPipeline(0);
+  auto b = session->RunPipeline(0);
+  ASSERT_TRUE(a.ok() && b.ok());
+  const Trajectory& ta = (*a)->run.trajectory;
+  const Trajectory& tb = (*b)->run.trajectory;
+  ASSERT_EQ(ta.size(), tb.size());
+  ASSERT_GT(ta.size(), 30u);
+  for (std::size_t i = 0; i < ta.size(); ++i) {
+    ASSERT_EQ(ta.poses()[i].stamp, tb.poses()[i].stamp);
+    ASSERT_EQ(ta.poses()[i].pose.translation(), tb.poses()[i].pose.translation()) << i;
+  }
+  int counted = 0;
+  for (std::size_t i = 0; i < (*a)->run.diagnostics.size(); ++i) {
+    EXPECT_EQ((*a)->run.diagnostics[i].people, (*b)->run.diagnostics[i].people) << i;
+    EXPECT_EQ((*a)->run.diagnostics[i].flow_direction, (*b)->run.diagnostics[i].flow_direction) << i;
+    if ((*a)->run.diagnostics[i].people >= 0) ++counted;
+  }
+  EXPECT_GT(counted, 0);
 }
 
 }  // namespace
