@@ -50,7 +50,16 @@
 //  * PL re-seeding, `vacf.pl_reseed_distance` (0: off): when PL's pose is
 //    farther than this from the fused pose, PL is reset there
 //    (InitialPose::At with pl_reseed_sigma / pl_reseed_sigma_yaw), as a
-//    robot would re-initialize its MCL from a trusted pose.
+//    robot would re-initialize its MCL from a trusted pose. With feedback
+//    odometry PL is the only absolute input, so the fused pose follows it
+//    (about one step's motion behind when PL sticks): the gap exceeds a
+//    step's motion only when PL slides off. Measured on the dynamic
+//    corridor (scenario of main at 13:15, 40 s, seed 1, EMCL2 as PL; RMSE
+//    at the ground-truth points, xy): EMCL2 alone 4.96 m (it slides along
+//    the corridor), LOE 0.60, VOE 0.85; vacf without re-seeding 4.99, with
+//    0.1 m 0.42, 0.2 m 0.45, 0.3 m 1.44, 0.5 m 1.49, 1 m 1.85. On the first
+//    20 s (no slide) 0.2 m never triggers. Default 0.2 m (two steps of
+//    1 m/s at 10 Hz).
 // Diagnostics per step: people (-1 before the first count), consensus_mode,
 // flow_direction (-1 before the first flow value), flow_velocity,
 // flow_corrected, inputs[0..2] (LOE, PL, VOE as the consensus took them:
@@ -90,7 +99,7 @@ struct VacfPipelineConfig {
   VacfPl pl = VacfPl::kEmcl2;
   VacfVoe voe = VacfVoe::kVo;
   VacfFeedback feedback = VacfFeedback::kOdometry;
-  double pl_reseed_distance_m = 0.0;  // 0: PL is never re-seeded
+  double pl_reseed_distance_m = 0.2;  // 0: PL is never re-seeded
   double pl_reseed_sigma_m = 0.1;
   double pl_reseed_sigma_yaw_rad = 0.05;
   PeopleCounterConfig people;  // vacf.people.*

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include "engine/core/config_io.h"
@@ -75,19 +76,22 @@ TEST(VacfPipelineTest, RefusesALogWithoutCameraAndAGlobalStart) {
   EXPECT_EQ((*localizer)->StepKind(), SensorKind::kLaserScan);
 }
 
-std::unique_ptr<Session> OpenCorridorCut(double duration_s, const std::string& vacf_params) {
+// A cut of the dynamic corridor with the pipelines `pipelines` (name and
+// params) and the inputs run alone: lidar_odom, emcl2, mcl, vo.
+std::unique_ptr<Session> OpenCorridorCut(double duration_s,
+                                         const std::vector<std::pair<std::string, std::string>>& vacf_runs) {
   const std::string scenario =
       (fs::path(LOCSTUDIO_PROJECT_TEST_SOURCE_DIR) / "projects" / "dynamic-corridor" / "scenario.yaml").string();
-  const std::string text =
+  std::string text =
       "name: dynamic-corridor-cut\ninput:\n  simulate: " + scenario +
       "\n  set: [scenario.duration=" + std::to_string(duration_s) +
-      ", camera.enabled=true]\nmap:\n  build: ground_truth\nground_truth_points:\n  every: 2\npipelines:\n"
-      "  - {name: vacf, pipeline: vacf, seed: 1, init: gt, params: {vacf: {" +
-      vacf_params +
-      "}}}\n"
-      "  - {name: lidar_odom, pipeline: lidar_odom, seed: 1, init: gt}\n"
-      "  - {name: emcl2, pipeline: emcl2, seed: 1, init: gt}\n"
-      "  - {name: vo, pipeline: vo, seed: 1, init: gt}\n";
+      ", camera.enabled=true]\nmap:\n  build: ground_truth\nground_truth_points:\n  every: 2\npipelines:\n";
+  for (const auto& [name, params] : vacf_runs) {
+    text += "  - {name: " + name + ", pipeline: vacf, seed: 1, init: gt, params: {vacf: {" + params + "}}}\n";
+  }
+  for (const char* input : {"lidar_odom", "emcl2", "mcl", "vo"}) {
+    text += std::string("  - {name: ") + input + ", pipeline: " + input + ", seed: 1, init: gt}\n";
+  }
   auto project = Project::Parse(text, "dynamic-corridor/project.yaml", *testing::Registry());
   EXPECT_TRUE(project.ok()) << project.status().ToString();
   if (!project.ok()) return nullptr;
@@ -105,8 +109,23 @@ std::shared_ptr<const PipelineRun> RunEvaluated(Session& session, std::size_t in
   return *run;
 }
 
-TEST(VacfPipelineTest, DynamicCorridorCutRunsEndToEndNoWorseThanItsWorstInput) {
-  auto session = OpenCorridorCut(20.0, "people.detector: simulated");
+std::string RmseLine(const std::string& name, const GtPointsResult& g) {
+  char line[160];
+  std::snprintf(line, sizeof line, "%-10s RMSE x %.3f y %.3f yaw %.2f deg xy %.3f m\n", name.c_str(), g.rmse_x_m,
+                g.rmse_y_m, g.rmse_yaw_deg, g.rmse_xy_m);
+  return line;
+}
+
+// The first 20 s of the corridor: VACF with its defaults (EMCL2 as PL)
+// and with MCL as PL, against the inputs run alone. With feedback odometry
+// PL is the one absolute input and the consensus follows it: here EMCL2
+// lags along the corridor (the worst input) and vacf is as good as it;
+// with MCL, which holds, vacf is as good as the best input. Measured
+// (main of 13:15, seed 1): lidar_odom 0.042, emcl2 0.132, mcl 0.029, vo
+// 0.090; vacf 0.130, vacf with mcl 0.027 m xy.
+TEST(VacfPipelineTest, DynamicCorridorCutFollowsItsAbsoluteInput) {
+  auto session = OpenCorridorCut(
+      20.0, {{"vacf", "people.detector: simulated"}, {"vacf_mcl", "people.detector: simulated, pl: mcl"}});
   ASSERT_NE(session, nullptr);
   const std::size_t scans = session->log().Count(SensorKind::kLaserScan);
   const auto vacf = RunEvaluated(*session, 0);
@@ -117,13 +136,12 @@ TEST(VacfPipelineTest, DynamicCorridorCutRunsEndToEndNoWorseThanItsWorstInput) {
   EXPECT_EQ(vacf->run.trajectory.size(), scans);
   ASSERT_EQ(diags.size(), scans);
   std::set<int> modes, directions;
-  int counted = 0, with_inputs = 0, corrected = 0;
+  int counted = 0, with_inputs = 0;
   for (const StepDiagnostics& d : diags) {
     modes.insert(d.consensus_mode);
     directions.insert(d.flow_direction);
     if (d.people >= 0) ++counted;
     if (std::isfinite(d.inputs[0].x) && std::isfinite(d.inputs[1].x) && std::isfinite(d.inputs[2].x)) ++with_inputs;
-    if (d.flow_corrected) ++corrected;
     EXPECT_TRUE(std::isfinite(d.update_time_ms));
   }
   EXPECT_GT(counted, static_cast<int>(scans) * 9 / 10);  // the counter's first result comes after one period
@@ -133,32 +151,32 @@ TEST(VacfPipelineTest, DynamicCorridorCutRunsEndToEndNoWorseThanItsWorstInput) {
   EXPECT_GE(modes.size(), 2u) << "people come and go in view: more than one branch of Algorithm 3";
   EXPECT_FALSE(vacf->run.snapshots.empty()) << "PL's particles";
 
-  double worst = 0.0;
+  const auto vacf_mcl = RunEvaluated(*session, 1);
+  ASSERT_NE(vacf_mcl, nullptr);
+  std::map<std::string, double> rmse;
   std::string report;
-  char line[160];
-  for (std::size_t i = 1; i < 4; ++i) {
+  for (std::size_t i = 2; i < 6; ++i) {
     const auto input = RunEvaluated(*session, i);
     ASSERT_NE(input, nullptr);
-    const GtPointsResult& g = *input->evaluation->gt_points;
-    worst = std::max(worst, g.rmse_xy_m);
-    std::snprintf(line, sizeof line, "%s: RMSE x %.3f y %.3f yaw %.2f deg xy %.3f m\n", input->spec.name.c_str(),
-                  g.rmse_x_m, g.rmse_y_m, g.rmse_yaw_deg, g.rmse_xy_m);
-    report += line;
+    rmse[input->spec.name] = input->evaluation->gt_points->rmse_xy_m;
+    report += RmseLine(input->spec.name, *input->evaluation->gt_points);
   }
   const GtPointsResult& g = *vacf->evaluation->gt_points;
-  std::snprintf(line, sizeof line, "vacf: RMSE x %.3f y %.3f yaw %.2f deg xy %.3f m, %d corrected steps\n", g.rmse_x_m,
-                g.rmse_y_m, g.rmse_yaw_deg, g.rmse_xy_m, corrected);
-  report += line;
+  const GtPointsResult& g_mcl = *vacf_mcl->evaluation->gt_points;
+  report += RmseLine("vacf", g) + RmseLine("vacf_mcl", g_mcl);
   std::fputs(report.c_str(), stdout);
   EXPECT_GE(g.matched, 9u);
+  const double worst = std::max({rmse["lidar_odom"], rmse["emcl2"], rmse["vo"]});
   EXPECT_LE(g.rmse_xy_m, worst) << report;
-  EXPECT_LT(g.rmse_xy_m, 0.15) << report;
+  EXPECT_LE(g.rmse_xy_m, 1.1 * rmse["emcl2"]) << report;
+  const double best_mcl = std::min({rmse["lidar_odom"], rmse["mcl"], rmse["vo"]});
+  EXPECT_LE(g_mcl.rmse_xy_m, 1.1 * best_mcl) << report;
 }
 
 TEST(VacfPipelineTest, HogOnItsWorkerRunsTheSameTwice) {
   // The people counter's worker is pipelined, never raced: the same seed
   // gives the same trajectory and counts bit for bit.
-  auto session = OpenCorridorCut(4.0, "people.detector: hog");
+  auto session = OpenCorridorCut(4.0, {{"vacf", "people.detector: hog"}});
   ASSERT_NE(session, nullptr);
   auto a = session->RunPipeline(0);
   auto b = session->RunPipeline(0);
