@@ -44,3 +44,5 @@ target_compile_definitions(bench_vo PRIVATE LOCSTUDIO_VO_BENCH_SOURCE_DIR="${PRO
 locstudio_add_benchmark(vision_people SOURCES vision_people_bench.cpp
                         DEPS locstudio::vision locstudio::sim opencv_core opencv_imgproc opencv_videoio)
 target_compile_definitions(bench_vision_people PRIVATE LOCSTUDIO_VISION_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+locstudio_add_benchmark(vacf SOURCES vacf_bench.cpp DEPS locstudio::fusion locstudio::project)
+target_compile_definitions(bench_vacf PRIVATE LOCSTUDIO_VACF_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
