@@ -136,7 +136,9 @@ Expected<RunResult> RunLocalizer(const SensorLog& log, Localizer& localizer, con
 std::string DiagnosticsCsv(const std::vector<StepDiagnostics>& diagnostics) {
   std::ostringstream out;
   out << "stamp_s,updated,update_time_ms,particles,ess,spread_m,spread_deg,emcl_alpha,scan_match_score,rank_ratio,"
-         "reset,degenerate,map_agreement,lost,weighed,features,matches,inliers,ransac_iterations,nis,tracking_failed\n";
+         "reset,degenerate,map_agreement,lost,weighed,features,matches,inliers,ransac_iterations,nis,tracking_failed,"
+         "people,consensus_mode,flow_direction,flow_velocity,flow_corrected,"
+         "loe_x,loe_y,loe_yaw_deg,pl_x,pl_y,pl_yaw_deg,voe_x,voe_y,voe_yaw_deg\n";
   auto num = [&](double v) {
     if (std::isfinite(v)) out << v;
     out << ",";
@@ -165,7 +167,22 @@ std::string DiagnosticsCsv(const std::vector<StepDiagnostics>& diagnostics) {
     count(d.inliers);
     count(d.ransac_iterations);
     num(d.nis);
-    out << (d.tracking_failed ? 1 : 0) << "\n";
+    out << (d.tracking_failed ? 1 : 0) << ",";
+    // The consensus filter (VACF paper, Algorithms 1-3); the inputs' yaw in degrees.
+    count(d.people);
+    count(d.consensus_mode);
+    count(d.flow_direction);
+    num(d.flow_velocity);
+    out << (d.flow_corrected ? 1 : 0);
+    for (const auto& in : d.inputs) {
+      out << ",";
+      if (std::isfinite(in.x)) out << in.x;
+      out << ",";
+      if (std::isfinite(in.y)) out << in.y;
+      out << ",";
+      if (std::isfinite(in.yaw)) out << in.yaw * 180.0 / M_PI;
+    }
+    out << "\n";
   }
   return out.str();
 }

@@ -91,9 +91,10 @@ Expected<std::vector<StepDiagnostics>> ParseDiagnosticsCsv(const std::string& te
     if (++line_no == 1 || line.empty()) continue;
     const auto f = SplitFields(line, ',');
     // 12 fields before the lost-track columns were added, 14 before
-    // `weighed`, 15 before the visual-odometry columns.
-    if (f.size() != 21 && f.size() != 15 && f.size() != 14 && f.size() != 12) {
-      return ParseError(file, line_no, "expected 21 fields, got " + std::to_string(f.size()));
+    // `weighed`, 15 before the visual-odometry columns, 21 before the
+    // consensus filter's.
+    if (f.size() != 35 && f.size() != 21 && f.size() != 15 && f.size() != 14 && f.size() != 12) {
+      return ParseError(file, line_no, "expected 35 fields, got " + std::to_string(f.size()));
     }
     auto count = [&](std::string_view s) { return s.empty() ? -1 : static_cast<int>(ParseInt(s).value_or(-1)); };
     auto num = [&](std::string_view s) {
@@ -120,13 +121,26 @@ Expected<std::vector<StepDiagnostics>> ParseDiagnosticsCsv(const std::string& te
       d.lost = f[13] == "1";
     }
     if (f.size() >= 15) d.weighed = count(f[14]);
-    if (f.size() == 21) {
+    if (f.size() >= 21) {
       d.features = count(f[15]);
       d.matches = count(f[16]);
       d.inliers = count(f[17]);
       d.ransac_iterations = count(f[18]);
       d.nis = num(f[19]);
       d.tracking_failed = f[20] == "1";
+    }
+    if (f.size() == 35) {
+      d.people = count(f[21]);
+      d.consensus_mode = count(f[22]);
+      d.flow_direction = count(f[23]);
+      d.flow_velocity = num(f[24]);
+      d.flow_corrected = f[25] == "1";
+      for (std::size_t k = 0; k < d.inputs.size(); ++k) {
+        d.inputs[k].x = num(f[26 + 3 * k]);
+        d.inputs[k].y = num(f[27 + 3 * k]);
+        const double yaw_deg = num(f[28 + 3 * k]);
+        d.inputs[k].yaw = std::isfinite(yaw_deg) ? yaw_deg * M_PI / 180.0 : yaw_deg;
+      }
     }
     out.push_back(d);
   }

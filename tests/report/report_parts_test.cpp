@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 #include <string>
 #include <vector>
@@ -142,6 +143,56 @@ TEST(RunStoreTest, DiagnosticsCsvReadsBack) {
   auto bad = ParseDiagnosticsCsv("header\n1.0,1,2\n", "d.csv");
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("d.csv:2"), std::string::npos);
+}
+
+TEST(RunStoreTest, DiagnosticsCsvCarriesTheConsensusColumns) {
+  StepDiagnostics a;
+  a.stamp = SecondsToStamp(2.0);
+  a.people = 3;
+  a.consensus_mode = 2;
+  a.flow_direction = 1;
+  a.flow_velocity = 0.42;
+  a.flow_corrected = true;
+  a.inputs[0] = {1.25, -2.5, 0.5};
+  a.inputs[2] = {1.5, -2.25, -0.25};
+  StepDiagnostics b;  // a LiDAR pipeline's step: none of them
+  b.stamp = SecondsToStamp(2.1);
+  const std::string csv = DiagnosticsCsv({a, b});
+  const std::string header = csv.substr(0, csv.find('\n'));
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 34) << header;
+  EXPECT_NE(header.find("people,consensus_mode,flow_direction,flow_velocity,flow_corrected,loe_x"), std::string::npos);
+  auto back = ParseDiagnosticsCsv(csv, "d.csv");
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  ASSERT_EQ(back->size(), 2u);
+  const StepDiagnostics& r = (*back)[0];
+  EXPECT_EQ(r.people, 3);
+  EXPECT_EQ(r.consensus_mode, 2);
+  EXPECT_EQ(r.flow_direction, 1);
+  EXPECT_DOUBLE_EQ(r.flow_velocity, 0.42);
+  EXPECT_TRUE(r.flow_corrected);
+  EXPECT_DOUBLE_EQ(r.inputs[0].x, 1.25);
+  EXPECT_DOUBLE_EQ(r.inputs[0].y, -2.5);
+  EXPECT_NEAR(r.inputs[0].yaw, 0.5, 1e-6);
+  EXPECT_TRUE(std::isnan(r.inputs[1].x));
+  EXPECT_TRUE(std::isnan(r.inputs[1].yaw));
+  EXPECT_NEAR(r.inputs[2].yaw, -0.25, 1e-6);
+  const StepDiagnostics& n = (*back)[1];
+  EXPECT_EQ(n.people, -1);
+  EXPECT_EQ(n.consensus_mode, -1);
+  EXPECT_EQ(n.flow_direction, -1);
+  EXPECT_TRUE(std::isnan(n.flow_velocity));
+  EXPECT_FALSE(n.flow_corrected);
+  EXPECT_TRUE(std::isnan(n.inputs[0].x));
+  // A file of the 21-column layout (before the consensus columns) still reads.
+  auto older = ParseDiagnosticsCsv("h\n1.5,1,2.25,500,321.5,,5.7,,,,1,0,0.25,1,2000,310,140,97,23,11.5,1\n", "old.csv");
+  ASSERT_TRUE(older.ok()) << older.status().ToString();
+  EXPECT_EQ((*older)[0].inliers, 97);
+  EXPECT_TRUE((*older)[0].tracking_failed);
+  EXPECT_EQ((*older)[0].people, -1);
+  EXPECT_TRUE(std::isnan((*older)[0].inputs[2].y));
+  auto bad = ParseDiagnosticsCsv("h\n1.5,1,2.25,500,321.5,,5.7,,,,1,0,0.25,1,2000,310,140,97,23,11.5,1,3\n", "d.csv");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("expected 35 fields, got 22"), std::string::npos) << bad.status().message();
 }
 
 // Frames at 10 Hz: tracked, two failed, tracked, three failed (the last
