@@ -9,5 +9,6 @@ locstudio_add_library(eval
     nearest_pass.cpp
     eval_report.cpp
     odometry_check.cpp
+    error_map.cpp
   DEPS locstudio::core locstudio::sensors
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -9,4 +9,5 @@ locstudio_add_test(eval
     eval_report_test.cpp
     tum_reference_test.cpp
     odometry_check_test.cpp
+    error_map_test.cpp
   DEPS locstudio::eval locstudio::io nlohmann_json::nlohmann_json)

@@ -4,6 +4,7 @@ locstudio_add_test(mapping
     grid_mapper_test.cpp
     grid_mapper_intel_test.cpp
     octomap_builder_test.cpp
+    map_change_test.cpp
   DEPS locstudio::mapping locstudio::io octomap octomath)
 
 # The OctoMap and the grid against the simulator's true world; the OctoMap
