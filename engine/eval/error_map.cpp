@@ -16,7 +16,9 @@ const FieldTable<ErrorMapConfig>& ErrorMapConfig::Fields() {
       FieldTable<ErrorMapConfig>()
           .Double("bin", &ErrorMapConfig::bin_m, "m", 0.01, 100.0, "side of a heat-map bin")
           .Choice("statistic", &ErrorMapConfig::statistic, {"mean", "max"},
-                  "per-bin figure shown: the mean or the largest position error of the bin's poses");
+                  "per-bin figure shown: the mean or the largest position error of the bin's poses")
+          .Double("ramp_max", &ErrorMapConfig::ramp_max_m, "m", 0.0, 1000.0,
+                  "error at the colour ramp's top (0: the largest bin's, at least 0.1 m)");
   return table;
 }
 
@@ -92,6 +94,7 @@ Expected<ErrorMap> ComputeErrorMap(const Trajectory& gt, const Trajectory& est, 
     out.max_value_m = std::max(out.max_value_m, b.value_m);
     out.bins.push_back(b);
   }
+  out.ramp_max_m = config.ramp_max_m > 0.0 ? config.ramp_max_m : std::max(out.max_value_m, 0.1);
   return out;
 }
 

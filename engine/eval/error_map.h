@@ -33,6 +33,10 @@ namespace locstudio {
 struct ErrorMapConfig {
   double bin_m = 0.5;              // side of a heat-map bin
   std::string statistic = "mean";  // mean | max: the per-bin figure the heat map colours
+  // The error the colour ramp's top (dark red) stands for; larger ones
+  // saturate. 0: the largest bin's value, but at least 0.1 m (so that a run
+  // a few centimetres off does not look all red).
+  double ramp_max_m = 0.0;
 
   static const FieldTable<ErrorMapConfig>& Fields();
   Status Validate() const;
@@ -53,6 +57,7 @@ struct ErrorMap {
   std::vector<ErrorMapBin> bins;  // sorted by (iy, ix)
   std::size_t pairs = 0;          // associated pose pairs binned
   double max_value_m = 0.0;       // largest value_m over the bins
+  double ramp_max_m = 0.1;        // the value the colour ramp's top stands for (config.ramp_max_m resolved)
 
   // The bin containing a map-frame point; null when the robot never was there.
   const ErrorMapBin* BinAt(const Eigen::Vector2d& p_map) const;

@@ -90,7 +90,10 @@ const FieldTable<ReportOptions>& ReportOptions::Fields() {
           .Int("map_width", &ReportOptions::map_width_px, "px", 64, 8192, "width of the map render")
           .Int("map_height", &ReportOptions::map_height_px, "px", 64, 8192, "height of the map render")
           .Int("plot_width", &ReportOptions::plot_width_px, "px", 64, 8192, "width of each plot")
-          .Int("plot_height", &ReportOptions::plot_height_px, "px", 64, 8192, "height of each plot");
+          .Int("plot_height", &ReportOptions::plot_height_px, "px", 64, 8192, "height of each plot")
+          .Bool("layers", &ReportOptions::layers, "render the error heat map and the map-change layer")
+          .Nested("error_map", &ReportOptions::error_map)
+          .Nested("map_change", &ReportOptions::map_change);
   return table;
 }
 

@@ -45,8 +45,10 @@
 
 #include "engine/core/config.h"
 #include "engine/core/status.h"
+#include "engine/eval/error_map.h"
 #include "engine/eval/evaluation.h"
 #include "engine/mapping/grid_mapper.h"
+#include "engine/mapping/map_change.h"
 #include "engine/mapping/slam/slam_config.h"
 #include "engine/pipeline/lost_track.h"
 #include "engine/pipeline/registry.h"
@@ -98,6 +100,9 @@ struct ReportOptions {
   int map_height_px = 900;
   int plot_width_px = 660;  // two plots side by side on a 1440 px wide page
   int plot_height_px = 340;
+  bool layers = true;          // error_map.png (best run) and map_change.png (the log against the map)
+  ErrorMapConfig error_map;    // report.error_map.*: the heat map's bins
+  MapChangeConfig map_change;  // report.map_change.*: what counts as a change
 
   static const FieldTable<ReportOptions>& Fields();
   Status Validate() const;

@@ -60,12 +60,27 @@ Eigen::AlignedBox2d ContentBox(const RenderScene& scene) {
   for (const auto& k : scene.keyframes) box.extend(k.translation());
   for (const auto& p : scene.people) box.extend(p.center);
   for (const auto& p : scene.particles) box.extend(p.pose.translation());
+  for (const auto& layer : scene.cell_layers) {
+    for (const auto& c : layer.cells) {
+      box.extend(layer.T_map_cells * Eigen::Vector2d((c.ix + 0.5) * layer.cell_m, (c.iy + 0.5) * layer.cell_m));
+    }
+  }
   return box;
 }
 
 }  // namespace
 
 Rgba PaletteColor(std::size_t i) { return Rgba::Hex(kTab10[i % kTab10.size()]); }
+
+Rgba HeatColor(double t, float alpha) {
+  constexpr std::array<std::uint32_t, 5> kYlOrRd = {0xffffb2, 0xfecc5c, 0xfd8d3c, 0xf03b20, 0xbd0026};
+  if (std::isnan(t)) return Rgba::Hex(0x909090, alpha);
+  const double u = std::clamp(t, 0.0, 1.0) * static_cast<double>(kYlOrRd.size() - 1);
+  const std::size_t i = std::min(static_cast<std::size_t>(u), kYlOrRd.size() - 2);
+  const auto f = static_cast<float>(u - static_cast<double>(i));
+  const Rgba a = Rgba::Hex(kYlOrRd[i]), b = Rgba::Hex(kYlOrRd[i + 1]);
+  return {a.r + f * (b.r - a.r), a.g + f * (b.g - a.g), a.b + f * (b.b - a.b), alpha};
+}
 
 View2D FitView2D(const RenderScene& scene, int width_px, int height_px, int margin_px) {
   View2D view;

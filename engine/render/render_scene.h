@@ -33,6 +33,11 @@ struct Rgba {
 // theirs from engine/plot/palette.h.
 Rgba PaletteColor(std::size_t i);
 
+// The heat ramp of the cell layers (error heat map): t in [0, 1] from pale
+// yellow (small) through orange to dark red (large), ColorBrewer's YlOrRd
+// stops interpolated linearly; t outside is clamped, NaN gives grey.
+Rgba HeatColor(double t, float alpha = 1.0f);
+
 struct RenderScene {
   enum class ViewMode { k2D, k3D };
 
@@ -59,6 +64,28 @@ struct RenderScene {
     std::optional<Eigen::Vector2d> estimate;
   };
   std::vector<GtPointLayer> gt_points;
+
+  // Square cells of a lattice coloured one by one (the error heat map, the
+  // map-change layer), drawn over the grid and under every other layer.
+  // Cell (ix, iy) spans [ix, ix + 1] x [iy, iy + 1] * cell_m in the frame
+  // T_map_cells (a map grid's origin: its cells line up with the grid's).
+  struct CellLayer {
+    std::string name;
+    Pose2 T_map_cells;
+    double cell_m = 0.5;
+    struct Cell {
+      int ix = 0, iy = 0;
+      Rgba color;
+    };
+    std::vector<Cell> cells;
+    // Legend entries: one colour is a patch, several a ramp (low to high).
+    struct LegendItem {
+      std::string text;
+      std::vector<Rgba> swatch;
+    };
+    std::vector<LegendItem> legend;
+  };
+  std::vector<CellLayer> cell_layers;
 
   struct Particle {
     Pose2 pose;

@@ -69,6 +69,18 @@ void AddKeyframes(const RenderScene& scene, double s, double z, DrawList* out) {
   }
 }
 
+void AddCellLayers(const RenderScene& scene, double z, DrawList* out) {
+  for (const auto& layer : scene.cell_layers) {
+    const double d = layer.cell_m;
+    for (const auto& c : layer.cells) {
+      const double x0 = c.ix * d, y0 = c.iy * d;
+      const Pose2& T = layer.T_map_cells;
+      out->Quad(At(T * Vector2d(x0, y0), z), At(T * Vector2d(x0 + d, y0), z), At(T * Vector2d(x0 + d, y0 + d), z),
+                At(T * Vector2d(x0, y0 + d), z), c.color);
+    }
+  }
+}
+
 // Legend entries: a swatch drawer and a text.
 struct LegendEntry {
   std::string text;
@@ -77,6 +89,20 @@ struct LegendEntry {
 
 std::vector<LegendEntry> LegendEntries(const RenderScene& scene) {
   std::vector<LegendEntry> e;
+  for (const auto& layer : scene.cell_layers) {
+    for (const auto& item : layer.legend) {
+      if (item.swatch.empty()) continue;
+      const std::vector<Rgba> colors = item.swatch;
+      // A patch, or the ramp's colours side by side over the swatch's 22 px.
+      e.push_back({item.text, [colors](double x, double y, DrawList* d) {
+                     const double w = 22.0 / static_cast<double>(colors.size());
+                     for (std::size_t i = 0; i < colors.size(); ++i) {
+                       d->Rect(x + w * static_cast<double>(i), y - 6, x + w * static_cast<double>(i + 1), y + 6,
+                               colors[i]);
+                     }
+                   }});
+    }
+  }
   for (std::size_t i = 0; i < scene.trajectories.size(); ++i) {
     const auto& t = scene.trajectories[i];
     // Layers that share a name (outlines drawn as several pieces) share one entry.
@@ -241,6 +267,7 @@ std::string FormatLength(double metres) {
 
 void BuildWorldLayers(const RenderScene& scene, double m_per_px, double z, DrawList* out) {
   const double s = m_per_px;
+  AddCellLayers(scene, z, out);
   for (const auto& p : scene.people) {
     if (!p.center.allFinite()) continue;
     out->Disc(At(p.center, z), p.radius_m, WithAlpha(scene_colors::kPerson, 0.45f), 28);

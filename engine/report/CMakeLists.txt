@@ -14,6 +14,7 @@ locstudio_add_library(report
     run_store.cpp
     manifest.cpp
     map_scene.cpp
+    analysis_layers.cpp
     octomap_render.cpp
     report_plots.cpp
     report_html.cpp

@@ -13,6 +13,7 @@
 #include "engine/eval/eval_report.h"
 #include "engine/io/image_io.h"
 #include "engine/project/parameter_sets.h"
+#include "engine/report/analysis_layers.h"
 #include "engine/report/manifest.h"
 #include "engine/report/map_scene.h"
 #include "engine/report/octomap_render.h"
@@ -302,6 +303,24 @@ Status RenderOctomap(const Session& session, Writer& writer, HtmlReport& html) {
   return Status::Ok();
 }
 
+// error_map.png and map_change.png (analysis_layers.h), unless report.layers is off.
+Status RenderLayers(const Session& session, const ReportRuns& r, Writer& writer, HtmlReport& html) {
+  const ReportOptions& options = session.project().report;
+  if (!options.layers) return Status::Ok();
+  LS_ASSIGN_OR_RETURN(auto images, RenderLayerImages(session, r.runs, options.map_width_px, options.map_height_px));
+  for (LayerImage& layer : images) {
+    const std::string file = layer.stem + ".png";
+    LS_RETURN_IF_ERROR(WritePng(writer.Path(file), layer.image));
+    writer.Note(file);
+    HtmlImage img{file, layer.caption, "layers", "", layer.image.width, layer.image.height};
+    if (html.embed_images) {
+      LS_ASSIGN_OR_RETURN(img.png, ReadFileToString(writer.Path(file)));
+    }
+    html.images.push_back(std::move(img));
+  }
+  return Status::Ok();
+}
+
 // plots/<stem>.png, each drawn by the renderer the caller handed in.
 Status DrawPlots(const Session& session, const ReportRuns& r, const plots::PlotRenderer& plot_renderer, Writer& writer,
                  HtmlReport& html) {
@@ -348,7 +367,8 @@ Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& 
                                            const plots::PlotRenderer& plot_renderer, const ReportRequest& request,
                                            const ProgressFn& progress, const CancelToken& cancel) {
   // 1. The output folder (staged); 2. the manifest (input hashes, run keys);
-  // 3. the runs, reused or executed, and their metrics; 4. the map render;
+  // 3. the runs, reused or executed, and their metrics; 4. the map renders
+  // (map, OctoMap, error heat map, map changes);
   // 5. the plots; 6. tables, manifest, comparison and index.html; 7. publish.
   const auto t_total = Clock::now();
   LS_ASSIGN_OR_RETURN(const std::unique_ptr<PublishedOutput> output, PrepareOutputFolder(request));
@@ -367,6 +387,7 @@ Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& 
   t = Clock::now();
   LS_RETURN_IF_ERROR(RenderMaps(session, runs, writer, html));
   LS_RETURN_IF_ERROR(RenderOctomap(session, writer, html));
+  LS_RETURN_IF_ERROR(RenderLayers(session, runs, writer, html));
   summary.timings.render_s = Since(t);
 
   ReportProgress(progress, 0.9, "plotting");

@@ -6,6 +6,8 @@
 //                  no script, no network)
 //   map.png, map_<pipeline>.png   renders of the map with the trajectories
 //                  and ground-truth points (engine/render, OSMesa)
+//   error_map.png  the best run's position error binned over the map
+//   map_change.png cells the scans consistently contradict (report.layers)
 //   plots/*.png    error over time, error CDF, GT-point bars, health plots
 //   metrics.json   headline metrics per pipeline + the full evaluation
 //   metrics.csv, metrics.md, metrics.tex   the tables

@@ -276,7 +276,8 @@ std::string BuildIndexHtml(const HtmlReport& r) {
   if (s.map())
     out << " (" << s.map()->width() << "×" << s.map()->height() << " cells at " << Num(s.map()->resolution()) << " m)";
   out << "</p>\n<p>" << s.gt_points().size() << " ground-truth points · generated " << HtmlEscape(r.generated)
-      << "</p></header>\n<main>\n<nav><a href=\"#summary\">Summary</a><a href=\"#map\">Map</a><a href=\"#errors\">"
+      << "</p></header>\n<main>\n<nav><a href=\"#summary\">Summary</a><a href=\"#map\">Map</a><a "
+         "href=\"#layers\">Where</a><a href=\"#errors\">"
          "Errors</a><a href=\"#tables\">MAX/MEAN/RMS/SSE</a><a href=\"#gt_points\">Ground-truth points</a><a "
          "href=\"#timing\">Timing</a><a href=\"#health\">Health</a>"
       << (r.comparison ? "<a href=\"#compare\">Comparison</a>" : "")
@@ -285,6 +286,8 @@ std::string BuildIndexHtml(const HtmlReport& r) {
   SummaryTable(out, r);
   out << "</section>\n<section id=map><h2>Map</h2>\n";
   Figures(out, r, "map");
+  out << "</section>\n<section id=layers><h2>Where the runs erred, what changed</h2>\n";
+  Figures(out, r, "layers");
   out << "</section>\n<section id=errors><h2>Errors over time</h2>\n";
   Figures(out, r, "errors");
   out << "</section>\n<section id=tables><h2>MAX / MEAN / RMS / SSE</h2>\n";

@@ -13,7 +13,7 @@ namespace locstudio {
 struct HtmlImage {
   std::string file;  // relative to the report folder
   std::string caption;
-  std::string section;  // "map", "errors", "gt_points", "health"
+  std::string section;  // "map", "layers", "errors", "gt_points", "health"
   std::string png;      // the bytes, for embedding (may be empty: referenced only)
   int width_px = 0;
   int height_px = 0;

@@ -44,6 +44,7 @@ TEST(ErrorMapTest, AKnownErrorAtAKnownPlaceLandsInItsBin) {
   EXPECT_NEAR(hot->max_m, 0.8, 1e-9);
   EXPECT_NEAR(hot->value_m, hot->mean_m, 1e-12);
   EXPECT_NEAR(map->max_value_m, hot->mean_m, 1e-9);
+  EXPECT_NEAR(map->ramp_max_m, hot->mean_m, 1e-9);  // auto: the largest bin's
   for (const ErrorMapBin& b : map->bins) {
     if (b.ix != 12) {
       EXPECT_NEAR(b.max_m, 0.0, 1e-9) << "bin " << b.ix;
@@ -57,6 +58,8 @@ TEST(ErrorMapTest, AKnownErrorAtAKnownPlaceLandsInItsBin) {
   ASSERT_TRUE(by_max.ok());
   EXPECT_NEAR(by_max->BinAt({6.2, 0.3})->value_m, 0.8, 1e-9);
   EXPECT_NEAR(by_max->max_value_m, 0.8, 1e-9);
+  config.ramp_max_m = 2.0;
+  EXPECT_NEAR(ComputeErrorMap(gt, est, Pose2(), config, AssociationConfig{})->ramp_max_m, 2.0, 1e-12);
 }
 
 TEST(ErrorMapTest, BinsFollowTheGridOriginAndTheGroundTruthPosition) {
@@ -69,6 +72,7 @@ TEST(ErrorMapTest, BinsFollowTheGridOriginAndTheGroundTruthPosition) {
   const auto map = ComputeErrorMap(gt, est, Pose2(-0.5, -10.0, 0.0), config, AssociationConfig{});
   ASSERT_TRUE(map.ok());
   ASSERT_EQ(map->bins.size(), 3u);  // x in [0, 0.5), [0.5, 1.5), [1.5, 2.0]
+  EXPECT_NEAR(map->ramp_max_m, 1.0, 1e-9);
   for (const ErrorMapBin& b : map->bins) {
     EXPECT_EQ(b.iy, 10);
     EXPECT_NEAR(b.mean_m, 1.0, 1e-9);

@@ -8,6 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <utility>
+
 #include "engine/io/image_io.h"
 #include "engine/render/offscreen_context.h"
 #include "engine/render/render_to_image.h"
@@ -97,6 +100,48 @@ TEST(RendererPixelTest, TrajectoryLineCoversItsPixelsOnly) {
   EXPECT_TRUE(IsLight(PixelAt(img, 100, 152))) << PixelAt(img, 100, 152);  // 8 px above: not the line
   EXPECT_TRUE(IsLight(PixelAt(img, 163, 160))) << PixelAt(img, 163, 160);  // past the end and the cap
   EXPECT_TRUE(IsLight(PixelAt(img, 36, 160))) << PixelAt(img, 36, 160);
+}
+
+TEST(RendererPixelTest, CellLayerFillsItsCellsUnderTheTrajectoriesAndShowsItsRamp) {
+  const OccupancyGrid grid = StandardGrid();
+  RenderScene scene = BareScene(&grid);
+  // Bins of 0.5 m from (1, 1): cell (2, 3) spans map [2, 2.5] x [2.5, 3],
+  // pixels x 40 .. 50, y 140 .. 150; cell (10, 2) spans [6, 6.5] x [2, 2.5],
+  // pixels x 120 .. 130, y 150 .. 160.
+  RenderScene::CellLayer layer;
+  layer.T_map_cells = Pose2(1.0, 1.0, 0.0);
+  layer.cell_m = 0.5;
+  layer.cells.push_back({2, 3, Rgba{0.0f, 0.0f, 1.0f, 1.0f}});
+  layer.cells.push_back({10, 2, HeatColor(1.0)});
+  scene.cell_layers.push_back(layer);
+  // A trajectory across cell (2, 3) is drawn over it.
+  scene.trajectories.push_back({"run", {{2.25, 2.0}, {2.25, 4.0}}, Rgba{1.0f, 0.0f, 0.0f, 1.0f}, 2.0f});
+  const Image img = Render(scene);
+  Save(img, "pixel_cell_layer.png");
+  for (const auto& [x, y] : {std::pair{41, 141}, {48, 148}, {42, 148}}) {
+    const Rgb p = PixelAt(img, x, y);
+    EXPECT_LT(p[0], 30) << x << "," << y << " " << p;
+    EXPECT_GT(p[2], 220) << x << "," << y << " " << p;
+  }
+  EXPECT_GT(PixelAt(img, 45, 145)[0], 220) << PixelAt(img, 45, 145);  // the trajectory on top
+  EXPECT_LT(PixelAt(img, 45, 145)[2], 40) << PixelAt(img, 45, 145);
+  EXPECT_TRUE(IsLight(PixelAt(img, 38, 145))) << PixelAt(img, 38, 145);  // left of the cell
+  EXPECT_TRUE(IsLight(PixelAt(img, 48, 152))) << PixelAt(img, 48, 152);  // below it
+  const Rgb hot = PixelAt(img, 125, 155);                                // (6.25, 2.25): the ramp's top
+  EXPECT_NEAR(hot[0], 0xbd, 3);
+  EXPECT_NEAR(hot[1], 0x00, 3);
+  EXPECT_NEAR(hot[2], 0x26, 3);
+}
+
+TEST(RendererPixelTest, HeatRampRunsFromPaleYellowToDarkRed) {
+  const Rgba lo = HeatColor(0.0), mid = HeatColor(0.5), hi = HeatColor(1.0), above = HeatColor(7.0);
+  EXPECT_NEAR(lo.r, 1.0f, 1e-6f);
+  EXPECT_NEAR(lo.b, 0xb2 / 255.0f, 1e-6f);
+  EXPECT_NEAR(mid.g, 0x8d / 255.0f, 1e-6f);  // the middle stop, fd8d3c
+  EXPECT_NEAR(hi.r, 0xbd / 255.0f, 1e-6f);
+  EXPECT_NEAR(above.r, hi.r, 1e-6f);
+  EXPECT_GT(HeatColor(0.2).g, HeatColor(0.7).g);                             // darker as the error grows
+  EXPECT_NEAR(HeatColor(std::nan("")).r, HeatColor(std::nan("")).b, 1e-6f);  // grey for no value
 }
 
 TEST(RendererPixelTest, GtMarkerSitsAtItsPixelWithErrorVectorToEstimate) {

@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <QtGui/QImage>
+
+#include <cstdlib>
 #include <filesystem>
 
 #include "engine/core/file_util.h"
@@ -39,7 +42,7 @@ TEST(ReportTest, WritesEverySectionFileAndTable) {
   EXPECT_EQ(summary->runs_reused, 0u);
   const std::string html = ReadFileToString(summary->index_html).value();
   for (const char* id :
-       {"summary", "map", "errors", "tables", "gt_points", "timing", "health", "parameters", "manifest"}) {
+       {"summary", "map", "layers", "errors", "tables", "gt_points", "timing", "health", "parameters", "manifest"}) {
     EXPECT_NE(html.find(std::string("<section id=") + id + ">"), std::string::npos) << id;
   }
   EXPECT_EQ(html.find("<section id=compare>"), std::string::npos);
@@ -71,6 +74,67 @@ TEST(ReportTest, WritesEverySectionFileAndTable) {
   EXPECT_EQ(csv.rfind("pipeline,metric,unit,", 0), 0u);
   EXPECT_NE(csv.find("\namcl,"), std::string::npos);
   EXPECT_NE(csv.find("\nodom,"), std::string::npos);
+}
+
+// Warm pixels: the heat ramp's yellows, oranges and reds (blended over the map).
+std::size_t WarmPixels(const std::string& png) {
+  const QImage image = QImage::fromData(reinterpret_cast<const uchar*>(png.data()), static_cast<int>(png.size()), "PNG")
+                           .convertToFormat(QImage::Format_RGB32);
+  std::size_t n = 0;
+  for (int y = 0; y < image.height(); ++y) {
+    for (int x = 0; x < image.width(); ++x) {
+      const QRgb p = image.pixel(x, y);
+      n += qRed(p) > 180 && qBlue(p) < 140 && qRed(p) - qBlue(p) > 90 ? 1 : 0;
+    }
+  }
+  return n;
+}
+
+TEST(ReportTest, DrawsTheErrorHeatMapAndTheMapChangesInTheirSection) {
+  testing::TempDir dir;
+  const std::string project = WriteProject(dir, "project.yaml");
+  ReportRequest request;
+  request.out_dir = dir.File("report");
+  auto summary = WriteProjectReport(project, testing::Registry(), testing::PlotRenderer(), request);
+  ASSERT_TRUE(summary.ok()) << summary.status().ToString();
+  const std::string html = ReadFileToString(summary->index_html).value();
+  const std::size_t section = html.find("<section id=layers>");
+  ASSERT_NE(section, std::string::npos);
+  const std::size_t end = html.find("</section>", section);
+  const std::string layers = html.substr(section, end - section);
+  EXPECT_NE(layers.find("href=\"error_map.png\""), std::string::npos);
+  EXPECT_NE(layers.find("href=\"map_change.png\""), std::string::npos);
+  EXPECT_NE(layers.find("Error heat map of "), std::string::npos);
+  EXPECT_NE(layers.find(" vanished ("), std::string::npos);
+  const std::string heat = ReadFileToString(request.out_dir + "/error_map.png").value();
+  const std::string change = ReadFileToString(request.out_dir + "/map_change.png").value();
+  if (const char* shots = std::getenv("LOCSTUDIO_SCREENSHOT_DIR")) {  // to look at them
+    for (const char* f : {"error_map.png", "map_change.png"}) {
+      fs::copy_file(request.out_dir + "/" + f, fs::path(shots) / (std::string("report_") + f),
+                    fs::copy_options::overwrite_existing);
+    }
+  }
+  // The 8 s corridor run covers some 16 bins of 0.5 m, each tens of pixels
+  // wide at this size: thousands of pixels on the heat ramp (the legend's
+  // ramp alone is a few hundred).
+  EXPECT_GT(WarmPixels(heat), 3000u);
+  const QImage change_image =
+      QImage::fromData(reinterpret_cast<const uchar*>(change.data()), static_cast<int>(change.size()), "PNG");
+  ASSERT_FALSE(change_image.isNull());
+  EXPECT_EQ(change_image.width(), 640);
+  EXPECT_EQ(change_image.height(), 320);
+  // The map (its dark walls) is drawn, not an empty frame.
+  const testing::ColourPixels walls = testing::FindColour(change, plots::Color{0x20, 0x20, 0x20}, 40);
+  EXPECT_GT(walls.at.size(), 500u);
+  // report.layers: false leaves both out.
+  std::string yaml = ReadFileToString(project).value();
+  yaml.replace(yaml.find("report: {"), 9, "report: {layers: false, ");
+  testing::WriteText(project, yaml);
+  request.out_dir = dir.File("report_without");
+  auto without = WriteProjectReport(project, testing::Registry(), testing::PlotRenderer(), request);
+  ASSERT_TRUE(without.ok()) << without.status().ToString();
+  EXPECT_FALSE(fs::exists(request.out_dir + "/error_map.png"));
+  EXPECT_FALSE(fs::exists(request.out_dir + "/map_change.png"));
 }
 
 TEST(ReportTest, MetricsJsonMatchesADirectRunOfTheSession) {
