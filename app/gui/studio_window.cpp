@@ -31,6 +31,7 @@
 #include "engine/pipeline/default_registry.h"
 #include "engine/project/mask.h"
 #include "engine/project/project.h"
+#include "widgets/studio/analysis_cache.h"
 #include "widgets/studio/batch_command.h"
 #include "widgets/studio/camera_panel.h"
 #include "widgets/studio/keyframe_browser.h"
@@ -54,6 +55,7 @@ StudioWindow::StudioWindow(const QString& recovery_dir, QWidget* parent)
     : QMainWindow(parent),
       registry_(std::make_shared<const LocalizerRegistry>(MakeDefaultRegistry())),
       cache_(std::make_unique<OccupancyGridCache>()),
+      analysis_(std::make_unique<AnalysisLayerCache>()),
       recovery_(std::make_unique<RecoveryStore>(recovery_dir)),
       doc_(new MapDocument(this)),
       map_(new MapView(this)),
@@ -269,7 +271,7 @@ void StudioWindow::buildDocks() {
   tabifyDockWidget(runs, log);
   runs->raise();
   timeline->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
-  timeline_->setMaximumHeight(40);
+  // The timeline sets its own height: a slim strip, taller while the consensus lane shows.
   timeline->setTitleBarWidget(new QWidget(timeline));  // a slim strip: no title bar
   applyDockProportions();
   default_layout_ = saveState();  // View > Reset layout goes back to this
@@ -431,6 +433,20 @@ void StudioWindow::showRunHealth(const std::vector<const RunRecord*>& runs) {
   camera_->setRun(visual ? health->result.get() : nullptr, name);
   static const std::vector<StepDiagnostics> kNone;
   timeline_->healthLane()->setHealth(health ? health->result->diagnostics : kNone, name);
+  // The crowd-aware lane follows the first shown run of the consensus filter.
+  const RunRecord* consensus = nullptr;
+  for (const RunRecord* r : runs) {
+    const auto has_mode = [](const StepDiagnostics& d) { return d.consensus_mode >= 0; };
+    if (consensus == nullptr && r->result &&
+        std::any_of(r->result->diagnostics.begin(), r->result->diagnostics.end(), has_mode)) {
+      consensus = r;
+    }
+  }
+  static const Trajectory kNoGroundTruth;
+  timeline_->setConsensusRun(
+      consensus ? consensus->result.get() : nullptr, ws_ ? ws_->ground_truth() : kNoGroundTruth,
+      consensus ? QStringLiteral("%1 #%2").arg(QString::fromStdString(consensus->pipeline)).arg(consensus->id)
+                : QString());
 }
 
 void StudioWindow::refreshScene() {
@@ -443,6 +459,11 @@ void StudioWindow::refreshScene() {
   in.runs = displayedRuns();
   in.cursor = timeline_->cursor();
   in.layers = layers_->layers();
+  if (ws_) {
+    in.cell_layers =
+        &analysis_->Layers(ws_.get(), &ws_->map, doc_->version(), in.runs.empty() ? nullptr : in.runs.front(),
+                           in.layers.error_map, in.layers.map_changes);
+  }
   in.highlighted_keyframe = camera_->shownStamp();
   in.selected_library_keyframe = keyframes_->selected();
   for (const KeyframeQueryHit& h : keyframes_->hits()) in.retrieved_keyframes.push_back(h.index);

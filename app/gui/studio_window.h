@@ -33,6 +33,7 @@ class LocalizerRegistry;
 
 namespace locstudio {
 
+class AnalysisLayerCache;
 class CameraPanel;
 class KeyframeBrowser;
 class EmptyStateHint;
@@ -192,6 +193,7 @@ class StudioWindow : public QMainWindow {
   std::unique_ptr<Workspace> ws_;
   QString project_path_;
   std::unique_ptr<OccupancyGridCache> cache_;
+  std::unique_ptr<AnalysisLayerCache> analysis_;  // the heat map and map-change layers
   std::unique_ptr<RecoveryStore> recovery_;
   std::unique_ptr<RecoveredEdits> pending_recovery_;
   MapDocument* doc_;

@@ -45,8 +45,8 @@ Expected<std::optional<LayerImage>> ErrorMapImage(const Session& session, const 
   const PipelineRun* best = BestRun(runs);
   if (best == nullptr || session.ground_truth().empty()) return std::optional<LayerImage>();
   const ReportOptions& report = session.project().report;
-  auto map = ErrorMapOf(session.ground_truth(), best->run.trajectory, session.map().get(),
-                        session.project().evaluation, report.error_map);
+  auto map = ErrorMapOf(session.ground_truth(), best->run.trajectory, session.map().get(), session.project().evaluation,
+                        report.error_map);
   if (!map.ok()) return std::optional<LayerImage>();  // no pose pairs: nothing to show
   MapSceneOptions o;
   o.layers.trajectories = false;
@@ -55,11 +55,10 @@ Expected<std::optional<LayerImage>> ErrorMapImage(const Session& session, const 
   RenderScene scene = BuildMapScene(session, {}, o);
   scene.cell_layers.push_back(ErrorHeatLayer(*map, best->spec.name));
   LS_ASSIGN_OR_RETURN(Image image, RenderFramed(std::move(scene), width_px, height_px));
-  const std::string caption = "Error heat map of " + best->spec.name +
-                              " (the run with the lowest ATE RMSE): the " + map->statistic +
-                              " map-frame position error against the ground truth per " + Metres(map->bin_m) +
-                              " bin the robot passed (largest " + Metres(map->max_value_m) + "; the ramp's dark red is " +
-                              Metres(map->ramp_max_m) + ").";
+  const std::string caption = "Error heat map of " + best->spec.name + " (the run with the lowest ATE RMSE): the " +
+                              map->statistic + " map-frame position error against the ground truth per " +
+                              Metres(map->bin_m) + " bin the robot passed (largest " + Metres(map->max_value_m) +
+                              "; the ramp's dark red is " + Metres(map->ramp_max_m) + ").";
   return std::optional<LayerImage>(LayerImage{"error_map", caption, std::move(image)});
 }
 

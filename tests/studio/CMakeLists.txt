@@ -31,6 +31,8 @@ locstudio_add_studio_test(parameter_panel SOURCES parameter_panel_test.cpp DEPS 
 locstudio_add_studio_test(layers_panel SOURCES layers_panel_test.cpp DEPS locstudio::studio)
 # The camera dock's feature overlay and the timeline's health lane.
 locstudio_add_studio_test(visual_health SOURCES visual_health_test.cpp DEPS locstudio::studio)
+# The timeline's consensus lane and the camera dock's people boxes and flow arrows (VACF).
+locstudio_add_studio_test(consensus_lane SOURCES consensus_lane_test.cpp DEPS locstudio::studio)
 locstudio_add_studio_test(run_manager SOURCES run_manager_test.cpp DEPS locstudio::studio)
 locstudio_add_studio_test(renderer_paths XVFB SOURCES renderer_paths_test.cpp DEPS locstudio::studio)
 locstudio_add_studio_test(window XVFB SOURCES studio_window_test.cpp DEPS locstudio::gui_app)
@@ -52,6 +54,8 @@ add_dependencies(test_studio_headless locstudio_gui)
 locstudio_add_studio_test(features XVFB SOURCES studio_features_test.cpp DEPS locstudio::gui_app)
 # The camera dock's features and the health lane of a visual run in the main window.
 locstudio_add_studio_test(visual XVFB SOURCES studio_visual_test.cpp DEPS locstudio::gui_app)
+# The error heat map and map-change layers toggled in the layers panel.
+locstudio_add_studio_test(layers XVFB SOURCES studio_layers_test.cpp DEPS locstudio::gui_app)
 # Save without a project, Ctrl+Y, the clean state after undo, the run
 # colours, and the real executable's stderr line for a project it cannot open.
 locstudio_add_studio_test(edit_actions XVFB SOURCES studio_edit_actions_test.cpp DEPS locstudio::gui_app)

@@ -23,6 +23,8 @@ locstudio_add_library(studio
     compare_dialog.cpp
     runs_view.cpp
     timeline_widget.cpp
+    consensus_lane.cpp
+    analysis_cache.cpp
     plots_panel.cpp
     camera_panel.cpp
     keyframe_browser.cpp

@@ -6,6 +6,7 @@
 #include <QImage>
 #include <QPainter>
 #include <QPixmap>
+#include <QStringList>
 
 #include "engine/pipeline/runner.h"
 #include "engine/sensors/sensor_log.h"
@@ -32,6 +33,44 @@ QColor MarkColor(FeatureMark::State s) {
   return QColor(170, 170, 170);
 }
 
+// Optical-flow tracks (Algorithm 1 of the VACF paper): a cyan arrow from
+// each corner along its motion since the previous frame.
+void DrawFlow(const FrameFeatures& f, double sx, double sy, QPainter* p) {
+  p->setPen(QPen(QColor(40, 210, 230), 1.6));
+  for (const FlowMark& m : f.flow) {
+    const QPointF a(static_cast<double>(m.u) * sx, static_cast<double>(m.v) * sy);
+    const QPointF d(static_cast<double>(m.du) * sx, static_cast<double>(m.dv) * sy);
+    const QPointF b = a + d;
+    p->drawLine(a, b);
+    const double len = std::hypot(d.x(), d.y());
+    if (len < 2.0) continue;
+    // The head: two strokes 5 px long at +-25 degrees off the shaft.
+    const QPointF u = d / len, n(-u.y(), u.x());
+    const double head = std::min(5.0, 0.5 * len);
+    p->drawLine(b, b - head * (0.906 * u + 0.423 * n));
+    p->drawLine(b, b - head * (0.906 * u - 0.423 * n));
+  }
+}
+
+// People boxes (Algorithm 2): magenta rectangles with their score.
+void DrawDetections(const FrameFeatures& f, double sx, double sy, QPainter* p) {
+  QFont font = p->font();
+  font.setPixelSize(11);
+  p->setFont(font);
+  for (const DetectionMark& d : f.detections) {
+    const QRectF box(static_cast<double>(d.x) * sx, static_cast<double>(d.y) * sy, static_cast<double>(d.w) * sx,
+                     static_cast<double>(d.h) * sy);
+    p->setPen(QPen(QColor(240, 70, 200), 2.0));
+    p->setBrush(Qt::NoBrush);
+    p->drawRect(box);
+    const QString score = QString::number(static_cast<double>(d.score), 'f', 2);
+    const QRectF label(box.left(), std::max(0.0, box.top() - 14.0), 6.0 + 7.0 * score.size(), 14.0);
+    p->fillRect(label, QColor(240, 70, 200));
+    p->setPen(Qt::white);
+    p->drawText(label, Qt::AlignCenter, score);
+  }
+}
+
 void DrawFeatures(const FrameFeatures& f, QImage* image) {
   QPainter p(image);
   p.setRenderHint(QPainter::Antialiasing);
@@ -49,16 +88,28 @@ void DrawFeatures(const FrameFeatures& f, QImage* image) {
     p.setBrush(Qt::NoBrush);
     p.drawEllipse(at, r, r);
   }
+  DrawFlow(f, sx, sy, &p);
+  DrawDetections(f, sx, sy, &p);
 }
 
 QString CaptionOf(const QString& name, const StepDiagnostics* d, const FrameFeatures* f) {
   if (d == nullptr && f == nullptr) return name + QObject::tr(": no step at this frame");
-  QString s = name + ": ";
-  if (d != nullptr && d->features >= 0) s += QObject::tr("%1 features").arg(d->features);
-  if (d != nullptr && d->matches >= 0) s += QObject::tr(", %1 matches").arg(d->matches);
-  if (d != nullptr && d->inliers >= 0) s += QObject::tr(", %1 inliers").arg(d->inliers);
-  if (d != nullptr && d->ransac_iterations >= 0) s += QObject::tr(", %1 RANSAC it.").arg(d->ransac_iterations);
-  if (d != nullptr && std::isfinite(d->nis)) s += QObject::tr(", NIS %1").arg(d->nis, 0, 'f', 1);
+  QStringList parts;
+  if (d != nullptr && d->features >= 0) parts << QObject::tr("%1 features").arg(d->features);
+  if (d != nullptr && d->matches >= 0) parts << QObject::tr("%1 matches").arg(d->matches);
+  if (d != nullptr && d->inliers >= 0) parts << QObject::tr("%1 inliers").arg(d->inliers);
+  if (d != nullptr && d->ransac_iterations >= 0) parts << QObject::tr("%1 RANSAC it.").arg(d->ransac_iterations);
+  if (d != nullptr && std::isfinite(d->nis)) parts << QObject::tr("NIS %1").arg(d->nis, 0, 'f', 1);
+  if (d != nullptr && d->people >= 0) {
+    parts << QObject::tr("%n people", nullptr, d->people);
+  } else if (f != nullptr && !f->detections.empty()) {
+    parts << QObject::tr("%n people boxes", nullptr, static_cast<int>(f->detections.size()));
+  }
+  if (d != nullptr && d->flow_direction >= 0) {
+    static const char* const kFlow[] = {"stop", "forward", "back", "left", "right"};
+    parts << QObject::tr("flow %1").arg(d->flow_direction <= 4 ? kFlow[d->flow_direction] : "?");
+  }
+  QString s = name + ": " + parts.join(", ");
   if (d != nullptr && d->tracking_failed) s += QObject::tr(" — tracking failed (motion unknown)");
   return s;
 }

@@ -4,7 +4,10 @@
 // (setRun), the frame's features are drawn over it, as that run saw them
 // (FrameFeatures kept per step): detected keypoints grey, descriptor matches
 // yellow with a line to where they were in the matched keyframe, RANSAC
-// inliers green; a caption gives the counts, or says the step failed.
+// inliers green; for the consensus filter (VACF) also the people detector's
+// boxes with their scores (magenta) and the optical-flow tracks as arrows
+// (cyan); a caption gives the counts (people, flow direction), or says the
+// step failed.
 
 #include <QLabel>
 

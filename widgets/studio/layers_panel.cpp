@@ -35,7 +35,9 @@ LayersPanel::LayersPanel(QWidget* parent)
                                                                 {"keyframes", &LayerFlags::keyframes},
                                                                 {"GT points", &LayerFlags::gt_points},
                                                                 {"people", &LayerFlags::people},
-                                                                {"OctoMap (3-D)", &LayerFlags::voxels}};
+                                                                {"OctoMap (3-D)", &LayerFlags::voxels},
+                                                                {"error heat map", &LayerFlags::error_map},
+                                                                {"map changes", &LayerFlags::map_changes}};
   int i = 0;
   for (const auto& [name, member] : kLayers) {
     auto* cb = new QCheckBox(tr(name), layers);

@@ -112,11 +112,13 @@ void ComposeScene(const SceneInputs& in, RenderScene* scene) {
   scene->scan.reset();
   scene->keyframes.clear();
   scene->people.clear();
+  scene->cell_layers.clear();
   scene->legend = true;
   scene->grid = in.layers.grid ? in.display_grid : nullptr;
   scene->grid_version = in.grid_version;
   if (in.workspace == nullptr) return;
   const Workspace& ws = *in.workspace;
+  if (in.cell_layers != nullptr) scene->cell_layers = *in.cell_layers;
 
   if (in.layers.ground_truth && !ws.ground_truth().empty()) {
     scene->trajectories.push_back({"ground truth", Positions(ws.ground_truth()), Rgba::Hex(kGroundTruthRgb), 2.0f});

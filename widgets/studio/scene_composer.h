@@ -2,7 +2,8 @@
 // Builds the RenderScene the map view shows from the workspace, the runs on
 // display and the timeline cursor (Qt-free): the grid, each run's
 // trajectory, the ground truth, GT points with the primary run's error
-// vectors, the camera keyframes, and at the cursor the robot, the nearest particle snapshot, the
+// vectors, the camera keyframes, the analysis layers (error heat map, map
+// changes), and at the cursor the robot, the nearest particle snapshot, the
 // scan and the people.
 
 #include <cstdint>
@@ -23,7 +24,9 @@ struct LayerFlags {
   bool keyframes = true;
   bool gt_points = true;
   bool people = true;
-  bool voxels = true;  // the map's OctoMap, in the 3-D view
+  bool voxels = true;        // the map's OctoMap, in the 3-D view
+  bool error_map = false;    // the primary run's error heat map (engine/eval/error_map.h)
+  bool map_changes = false;  // cells the log's scans contradict (engine/mapping/map_change.h)
 };
 
 struct SceneInputs {
@@ -36,6 +39,9 @@ struct SceneInputs {
   Timestamp highlighted_keyframe = -1;   // the keyframe the camera dock shows (outlined)
   int selected_library_keyframe = -1;    // the keyframe browser's (library index; outlined)
   std::vector<int> retrieved_keyframes;  // the browser's query results (library indices; outlined)
+  // The analysis layers to draw (AnalysisLayerCache, as the flags asked);
+  // null: none.
+  const std::vector<RenderScene::CellLayer>* cell_layers = nullptr;
 };
 
 // The colour (0xRRGGBB, engine/plot/palette.h) of each of `runs` shown

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/pipeline/localizer.h"
+#include "widgets/studio/consensus_lane.h"
 
 #include <QComboBox>
 #include <QDateTime>
@@ -19,12 +20,15 @@ namespace locstudio {
 
 namespace {
 constexpr Timestamp kStepNs = 10'000'000;  // slider resolution: 10 ms
-}
+constexpr int kSlimHeight = 40;            // slider and health lane
+constexpr int kConsensusHeight = 46;       // added while the consensus lane shows
+}  // namespace
 
 TimelineWidget::TimelineWidget(QWidget* parent)
     : QWidget(parent),
       slider_(new QSlider(Qt::Horizontal, this)),
       lane_(new HealthLane(this)),
+      consensus_(new ConsensusLane(this)),
       label_(new QLabel(this)),
       play_(new QToolButton(this)),
       speed_(new QComboBox(this)),
@@ -43,7 +47,9 @@ TimelineWidget::TimelineWidget(QWidget* parent)
   middle->setSpacing(1);
   middle->addWidget(slider_);
   middle->addWidget(lane_);
+  middle->addWidget(consensus_);
   layout->addLayout(middle, 1);
+  setMaximumHeight(kSlimHeight);
   layout->addWidget(label_);
   timer_->setInterval(33);
   connect(timer_, &QTimer::timeout, this, &TimelineWidget::advance);
@@ -63,7 +69,14 @@ void TimelineWidget::setRange(Timestamp start, Timestamp end) {
   cursor_ = std::clamp(cursor_, start_, end_);
   slider_->setValue(static_cast<int>((cursor_ - start_) / kStepNs));
   lane_->setRange(start_, end_);
+  consensus_->setRange(start_, end_);
   updateLabel();
+}
+
+void TimelineWidget::setConsensusRun(const RunResult* run, const Trajectory& ground_truth, const QString& run_name) {
+  consensus_->setRun(run, ground_truth, run_name);
+  consensus_->setCursor(cursor_);
+  setMaximumHeight(consensus_->isVisibleTo(this) ? kSlimHeight + kConsensusHeight : kSlimHeight);
 }
 
 void TimelineWidget::setCursor(Timestamp stamp) {
@@ -75,6 +88,7 @@ void TimelineWidget::setCursor(Timestamp stamp) {
     slider_->setValue(static_cast<int>((cursor_ - start_) / kStepNs));
   }
   lane_->setCursor(cursor_);
+  consensus_->setCursor(cursor_);
   updateLabel();
   emit cursorChanged(cursor_);
 }

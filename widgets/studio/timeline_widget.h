@@ -5,7 +5,8 @@
 // tracking failed (visual odometry lost: motion unknown) in red, where the
 // lost-track detector flagged it in orange, and the VO+IMU EKF's normalized
 // innovation squared as a line (scaled to the lane; the chi-square 95 %
-// bound of its dimension, when given, as a dashed line).
+// bound of its dimension, when given, as a dashed line). Under it, for a
+// run of the consensus filter, the crowd-aware lane (consensus_lane.h).
 
 #include <utility>
 #include <vector>
@@ -23,6 +24,9 @@ class QTimer;
 
 namespace locstudio {
 
+class ConsensusLane;
+class Trajectory;
+struct RunResult;
 struct StepDiagnostics;
 
 class HealthLane : public QWidget {
@@ -68,6 +72,10 @@ class TimelineWidget : public QWidget {
   void setPlaying(bool on);
   void setSpeed(double factor);
   HealthLane* healthLane() const { return lane_; }
+  ConsensusLane* consensusLane() const { return consensus_; }
+  // The run the consensus lane shows (null: none); the timeline grows by the
+  // lane's height while it shows one (a run with consensus modes).
+  void setConsensusRun(const RunResult* run, const Trajectory& ground_truth, const QString& run_name);
 
  signals:
   void cursorChanged(long long stamp);
@@ -77,6 +85,7 @@ class TimelineWidget : public QWidget {
   void updateLabel();
   QSlider* slider_;
   HealthLane* lane_;
+  ConsensusLane* consensus_;
   QLabel* label_;
   QToolButton* play_;
   QComboBox* speed_;
