@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Eigenvalues>
+
 namespace locstudio {
 
 const FieldTable<MapChangeConfig>& MapChangeConfig::Fields() {
@@ -18,6 +20,8 @@ const FieldTable<MapChangeConfig>& MapChangeConfig::Fields() {
                "observations a cell needs before it can be a change")
           .Double("match_radius", &MapChangeConfig::match_radius_m, "m", 0.0, 5.0,
                   "an endpoint this close to a mapped obstacle agrees with the map")
+          .Double("min_incidence", &MapChangeConfig::min_incidence_deg, "deg", 0.0, 90.0,
+                  "beams crossing a mapped surface at a shallower angle do not count as passing through it")
           .Int("scan_stride", &MapChangeConfig::scan_stride, "", 1, 100000, "use every n-th scan")
           .Int("beam_stride", &MapChangeConfig::beam_stride, "", 1, 100000, "use every n-th beam of a scan")
           .Int("free_max", &MapChangeConfig::free_max, "", 0, 100, "map cell values up to this are free")
@@ -41,6 +45,8 @@ Eigen::Vector2d MapChange::CellCenter(const MapChangeCell& c) const {
 }
 
 namespace {
+
+constexpr double kMinCrossing = 0.5;  // cells of a beam inside an occupied cell to count as passing through it
 
 // A square dilation of the map's occupied cells by r cells, row pass then column pass.
 std::vector<std::uint8_t> DilateOccupied(const OccupancyGrid& map, int occupied_min, int r) {
@@ -67,8 +73,9 @@ std::vector<std::uint8_t> DilateOccupied(const OccupancyGrid& map, int occupied_
   return out;
 }
 
-// Calls fn(ix, iy) for each cell the segment a -> b (grid cell units)
-// crosses, from a's cell on (Amanatides & Woo 1987), b's cell included.
+// Calls fn(ix, iy, inside) for each cell the segment a -> b (grid cell
+// units) crosses, from a's cell on (Amanatides & Woo 1987), b's cell
+// included; `inside` is the length of the segment in the cell (cells).
 template <typename Fn>
 void WalkCells(const Eigen::Vector2d& a, const Eigen::Vector2d& b, Fn&& fn) {
   const Eigen::Vector2d d = b - a;
@@ -76,7 +83,7 @@ void WalkCells(const Eigen::Vector2d& a, const Eigen::Vector2d& b, Fn&& fn) {
   int ix = static_cast<int>(std::floor(a.x())), iy = static_cast<int>(std::floor(a.y()));
   const int end_x = static_cast<int>(std::floor(b.x())), end_y = static_cast<int>(std::floor(b.y()));
   if (length < 1e-12) {
-    fn(ix, iy);
+    fn(ix, iy, 0.0);
     return;
   }
   const double dx = d.x() / length, dy = d.y() / length;
@@ -87,15 +94,16 @@ void WalkCells(const Eigen::Vector2d& a, const Eigen::Vector2d& b, Fn&& fn) {
   double t_max_x = dx > 0 ? (ix + 1 - a.x()) * t_delta_x : dx < 0 ? (a.x() - ix) * t_delta_x : kInf;
   double t_max_y = dy > 0 ? (iy + 1 - a.y()) * t_delta_y : dy < 0 ? (a.y() - iy) * t_delta_y : kInf;
   const int max_steps = std::abs(end_x - ix) + std::abs(end_y - iy) + 1;
+  double t = 0.0;  // where the segment entered the current cell
   for (int i = 0; i < max_steps; ++i) {
-    fn(ix, iy);
-    if (ix == end_x && iy == end_y) return;
+    const double exit = std::min({t_max_x, t_max_y, length});
+    fn(ix, iy, exit - t);
+    if ((ix == end_x && iy == end_y) || exit >= length) return;
+    t = exit;
     if (t_max_x < t_max_y) {
-      if (t_max_x > length) return;
       t_max_x += t_delta_x;
       ix += step_x;
     } else {
-      if (t_max_y > length) return;
       t_max_y += t_delta_y;
       iy += step_y;
     }
@@ -111,6 +119,29 @@ MapChangeDetector::MapChangeDetector(const OccupancyGrid& map, const MapChangeCo
   near_occupied_ = DilateOccupied(map, config.occupied_min, radius_cells_);
   observations_.assign(map.cells().size(), 0);
   disagreements_.assign(map.cells().size(), 0);
+}
+
+bool MapChangeDetector::Grazing(int ix, int iy, const Eigen::Vector2d& direction) const {
+  // The principal axis of the occupied cells in the 5 x 5 cells around.
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  int n = 0;
+  for (int y = std::max(0, iy - 2); y <= std::min(map_.height() - 1, iy + 2); ++y) {
+    for (int x = std::max(0, ix - 2); x <= std::min(map_.width() - 1, ix + 2); ++x) {
+      if (!Occupied(x, y)) continue;
+      const Eigen::Vector2d p(x, y);
+      mean += p;
+      scatter += p * p.transpose();
+      ++n;
+    }
+  }
+  if (n < 3) return false;
+  mean /= n;
+  const Eigen::Matrix2d cov = scatter / n - mean * mean.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  if (!(eig.eigenvalues()(1) > 2.0 * eig.eigenvalues()(0))) return false;  // a blob or a corner: no one surface
+  const double cos_angle = std::abs(eig.eigenvectors().col(1).dot(direction));
+  return cos_angle > std::cos(config_.min_incidence_deg * M_PI / 180.0);
 }
 
 void MapChangeDetector::AddBeam(const Eigen::Vector2d& laser_map, const Eigen::Vector2d& end_map, double range_m) {
@@ -136,10 +167,14 @@ void MapChangeDetector::AddBeam(const Eigen::Vector2d& laser_map, const Eigen::V
   const double pass_m = range_m - config_.match_radius_m - 0.5 * res;
   if (pass_m <= 0.0) return;
   const Eigen::Vector2d b = a + (e - a) * (pass_m / range_m);
-  WalkCells(a, b, [&](int x, int y) {
+  const Eigen::Vector2d direction = (e - a).normalized();
+  WalkCells(a, b, [&](int x, int y, double inside) {
     if (!map_.InBounds(x, y)) return;
     const std::size_t i = Index(x, y);
     if (Occupied(x, y)) {
+      // A beam that only clips the cell's corner (a wall drawn a little
+      // thicker than it is, a beam along it) is no evidence either way.
+      if (inside < kMinCrossing || Grazing(x, y, direction)) return;
       ++observations_[i];
       ++disagreements_[i];
     } else if (Free(x, y)) {

@@ -17,7 +17,11 @@
 //  3. every cell the beam crosses up to `match_radius` short of its
 //     endpoint: a mapped-occupied one is a disagreement ("vanished": the
 //     beam went through an obstacle of the map, e.g. an opened door, a
-//     removed box), a free one an agreement.
+//     removed box; a beam less than half a cell inside the cell, clipping
+//     its corner, or one running along the mapped surface there, at less
+//     than `min_incidence` to it, counts for nothing: a wall rasterized a
+//     little thicker than it is lets far grazing beams through its edge),
+//     a free one an agreement.
 // Unknown cells are never observed. A cell is a change when it has at least
 // `min_observations` observations and at least `ratio` of them disagree:
 // a person walking by is seen in a cell for a few scans and passed through
@@ -43,13 +47,14 @@
 namespace locstudio {
 
 struct MapChangeConfig {
-  double ratio = 0.6;            // share of a cell's observations that must disagree with the map
-  int min_observations = 10;     // observations a cell needs before it can be a change
-  double match_radius_m = 0.15;  // an endpoint this close to a mapped obstacle agrees with the map
-  int scan_stride = 1;           // use every n-th scan
-  int beam_stride = 1;           // use every n-th beam of a scan
-  int free_max = 25;             // map cell values <= this are free
-  int occupied_min = 65;         // map cell values >= this are occupied
+  double ratio = 0.6;               // share of a cell's observations that must disagree with the map
+  int min_observations = 10;        // observations a cell needs before it can be a change
+  double match_radius_m = 0.15;     // an endpoint this close to a mapped obstacle agrees with the map
+  double min_incidence_deg = 20.0;  // beams crossing a mapped surface at a shallower angle do not count as passing
+  int scan_stride = 1;              // use every n-th scan
+  int beam_stride = 1;              // use every n-th beam of a scan
+  int free_max = 25;                // map cell values <= this are free
+  int occupied_min = 65;            // map cell values >= this are occupied
 
   static const FieldTable<MapChangeConfig>& Fields();
   Status Validate() const;
@@ -94,6 +99,10 @@ class MapChangeDetector {
   void AddBeam(const Eigen::Vector2d& laser_map, const Eigen::Vector2d& end_map, double range_m);
   bool Free(int ix, int iy) const { return map_.At(ix, iy) >= 0 && map_.At(ix, iy) <= config_.free_max; }
   bool Occupied(int ix, int iy) const { return map_.At(ix, iy) >= config_.occupied_min; }
+  // The beam (unit direction, grid frame) runs along the mapped surface at
+  // (ix, iy): the occupied cells around it spread along a line within
+  // min_incidence of the beam.
+  bool Grazing(int ix, int iy, const Eigen::Vector2d& direction) const;
   std::size_t Index(int ix, int iy) const {
     return static_cast<std::size_t>(iy) * static_cast<std::size_t>(map_.width()) + static_cast<std::size_t>(ix);
   }

@@ -1,6 +1,6 @@
 // The map view's analysis layers in the main window (under Xvfb), on the
 // dynamic corridor cut to 12 s with one AMCL run: ticking "error heat map"
-// in the layers panel adds the run's heat map (bins along the path, its
+// in the layers panel's analysis menu adds the run's heat map (bins along the path, its
 // legend naming the run), ticking "map changes" adds the log's changes
 // against the map, and unticking removes them; the heat map is computed
 // once, not on every cursor move. With LOCSTUDIO_SCREENSHOT_DIR set, grabs
@@ -11,7 +11,7 @@
 #include <filesystem>
 
 #include <QApplication>
-#include <QCheckBox>
+#include <QAction>
 #include <QTest>
 
 #include "app/gui/studio_window.h"
@@ -29,9 +29,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-QCheckBox* LayerBox(StudioWindow& window, const QString& text) {
-  for (QCheckBox* b : window.findChild<LayersPanel*>()->findChildren<QCheckBox*>()) {
-    if (b->text() == text) return b;
+// The layers panel's "analysis" menu entry named `text`.
+QAction* LayerAction(StudioWindow& window, const QString& text) {
+  for (QAction* a : window.findChild<LayersPanel*>()->findChildren<QAction*>()) {
+    if (a->text() == text && a->isCheckable()) return a;
   }
   return nullptr;
 }
@@ -60,8 +61,8 @@ TEST(StudioLayersTest, HeatMapAndMapChangesToggleInTheLayersPanel) {
                                  180000));
   ASSERT_TRUE(window.runsModel()->runAt(0)->result != nullptr) << window.runsModel()->runAt(0)->error;
 
-  QCheckBox* heat = LayerBox(window, "error heat map");
-  QCheckBox* change = LayerBox(window, "map changes");
+  QAction* heat = LayerAction(window, "error heat map");
+  QAction* change = LayerAction(window, "map changes");
   ASSERT_NE(heat, nullptr);
   ASSERT_NE(change, nullptr);
   EXPECT_FALSE(heat->isChecked());  // off until asked for
@@ -69,7 +70,7 @@ TEST(StudioLayersTest, HeatMapAndMapChangesToggleInTheLayersPanel) {
   const RenderScene& scene = window.mapView()->scene();
   EXPECT_TRUE(scene.cell_layers.empty());
 
-  heat->click();
+  heat->trigger();
   QTest::qWait(50);
   ASSERT_EQ(scene.cell_layers.size(), 1u);
   const RenderScene::CellLayer& layer = scene.cell_layers[0];
@@ -89,7 +90,7 @@ TEST(StudioLayersTest, HeatMapAndMapChangesToggleInTheLayersPanel) {
     EXPECT_TRUE(window.grab().save(shots + "/studio_error_map.png"));
   }
 
-  change->click();
+  change->trigger();
   QTest::qWait(50);
   ASSERT_EQ(scene.cell_layers.size(), 2u);
   EXPECT_EQ(scene.cell_layers[1].name, "map changes");
@@ -100,11 +101,11 @@ TEST(StudioLayersTest, HeatMapAndMapChangesToggleInTheLayersPanel) {
     EXPECT_TRUE(window.grab().save(shots + "/studio_map_changes.png"));
   }
 
-  heat->click();
+  heat->trigger();
   QTest::qWait(50);
   ASSERT_EQ(scene.cell_layers.size(), 1u);
   EXPECT_EQ(scene.cell_layers[0].name, "map changes");
-  change->click();
+  change->trigger();
   QTest::qWait(50);
   EXPECT_TRUE(scene.cell_layers.empty());
 }

@@ -12,8 +12,8 @@ const std::vector<RenderScene::CellLayer>& AnalysisLayerCache::Layers(const Work
   const RunResult* run = primary != nullptr ? primary->result.get() : nullptr;
   const void* session = ws != nullptr ? ws->session.get() : nullptr;
   const void* log = ws != nullptr ? ws->log.get() : nullptr;
-  if (valid_ && ws == ws_ && session == session_ && log == log_ && map == map_ && map_version == map_version_ && run == run_ && error_map == error_map_ &&
-      map_changes == map_changes_) {
+  if (valid_ && ws == ws_ && session == session_ && log == log_ && map == map_ && map_version == map_version_ &&
+      run == run_ && error_map == error_map_ && map_changes == map_changes_) {
     return layers_;
   }
   ws_ = ws;
@@ -33,8 +33,8 @@ const std::vector<RenderScene::CellLayer>& AnalysisLayerCache::Layers(const Work
   if (error_map) {
     if (run == nullptr || ws->ground_truth().empty()) {
       problem_ = "error heat map: needs a run and ground truth";
-    } else if (auto heat = ErrorMapOf(ws->ground_truth(), run->trajectory, map, project.evaluation,
-                                      project.report.error_map);
+    } else if (auto heat =
+                   ErrorMapOf(ws->ground_truth(), run->trajectory, map, project.evaluation, project.report.error_map);
                heat.ok()) {
       layers_.push_back(ErrorHeatLayer(*heat, primary->pipeline + " #" + std::to_string(primary->id)));
     } else {

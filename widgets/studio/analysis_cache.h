@@ -22,8 +22,8 @@ class AnalysisLayerCache {
   // The layers asked for (heat map of `primary`, map changes of the log
   // against `map`), in that order; an empty list when neither can be made.
   const std::vector<RenderScene::CellLayer>& Layers(const Workspace* ws, const OccupancyGrid* map,
-                                                    std::uint64_t map_version, const RunRecord* primary,
-                                                    bool error_map, bool map_changes);
+                                                    std::uint64_t map_version, const RunRecord* primary, bool error_map,
+                                                    bool map_changes);
   // Why the last layer asked for could not be made (empty: it could).
   const std::string& problem() const { return problem_; }
   int computations() const { return computations_; }

@@ -18,8 +18,7 @@ namespace {
 const QColor kModeColor[3] = {QColor(70, 120, 210), QColor(150, 150, 150), QColor(60, 170, 90)};
 const QColor kFlowColor[5] = {QColor(85, 85, 85), QColor(225, 225, 225), QColor(210, 65, 65), QColor(225, 160, 30),
                               QColor(30, 175, 195)};
-const QColor kErrorColor[4] = {QColor(80, 140, 255), QColor(240, 70, 70), QColor(70, 200, 100),
-                               QColor(250, 215, 40)};
+const QColor kErrorColor[4] = {QColor(80, 140, 255), QColor(240, 70, 70), QColor(70, 200, 100), QColor(250, 215, 40)};
 const QColor kPeopleColor(227, 119, 194);
 const char* const kInputName[4] = {"LOE", "PL", "VOE", "output"};
 
@@ -220,7 +219,8 @@ void ConsensusLane::paintEvent(QPaintEvent* /*event*/) {
 }
 
 void ConsensusLane::mouseMoveEvent(QMouseEvent* event) {
-  if (!track_.empty()) QToolTip::showText(event->globalPosition().toPoint(), captionAt(TimeAt(event->position().x())), this);
+  if (!track_.empty())
+    QToolTip::showText(event->globalPosition().toPoint(), captionAt(TimeAt(event->position().x())), this);
   QWidget::mouseMoveEvent(event);
 }
 

@@ -9,6 +9,7 @@
 #include <QHBoxLayout>
 #include <QIcon>
 #include <QLabel>
+#include <QMenu>
 #include <QSpinBox>
 #include <QToolButton>
 #include <QUndoStack>
@@ -35,9 +36,7 @@ LayersPanel::LayersPanel(QWidget* parent)
                                                                 {"keyframes", &LayerFlags::keyframes},
                                                                 {"GT points", &LayerFlags::gt_points},
                                                                 {"people", &LayerFlags::people},
-                                                                {"OctoMap (3-D)", &LayerFlags::voxels},
-                                                                {"error heat map", &LayerFlags::error_map},
-                                                                {"map changes", &LayerFlags::map_changes}};
+                                                                {"OctoMap (3-D)", &LayerFlags::voxels}};
   int i = 0;
   for (const auto& [name, member] : kLayers) {
     auto* cb = new QCheckBox(tr(name), layers);
@@ -49,6 +48,31 @@ LayersPanel::LayersPanel(QWidget* parent)
     lg->addWidget(cb, i / 2, i % 2);
     ++i;
   }
+  // The analysis layers in the free slot beside the last one, as a menu of
+  // checkable entries no taller than a tick box (the panel keeps its rows).
+  auto* analysis = new QToolButton(layers);
+  analysis->setText(tr("analysis"));
+  analysis->setToolTip(
+      tr("Error heat map of the first shown run; cells the log's scans contradict "
+         "(appeared magenta, vanished teal)"));
+  analysis->setPopupMode(QToolButton::InstantPopup);
+  analysis->setAutoRaise(true);
+  analysis->setMaximumHeight(QCheckBox(tr("grid")).sizeHint().height());
+  auto* menu = new QMenu(analysis);
+  const std::pair<const char*, bool LayerFlags::*> kAnalysis[] = {{"error heat map", &LayerFlags::error_map},
+                                                                  {"map changes", &LayerFlags::map_changes}};
+  for (const auto& [name, member] : kAnalysis) {
+    QAction* a = menu->addAction(tr(name));
+    a->setCheckable(true);
+    a->setChecked(layers_.*member);
+    connect(a, &QAction::toggled, this, [this, analysis, m = member](bool on) {
+      layers_.*m = on;
+      analysis->setText(layers_.error_map || layers_.map_changes ? tr("analysis ✓") : tr("analysis"));
+      emit layersChanged();
+    });
+  }
+  analysis->setMenu(menu);
+  lg->addWidget(analysis, i / 2, i % 2, Qt::AlignLeft);
   layout->addWidget(layers);
 
   auto* tools = new QGroupBox(tr("Tools"), this);
