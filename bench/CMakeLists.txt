@@ -41,3 +41,6 @@ locstudio_add_benchmark(camera_effects SOURCES camera_effects_bench.cpp
 target_compile_definitions(bench_camera_effects PRIVATE LOCSTUDIO_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 locstudio_add_benchmark(vo SOURCES bench_vo.cpp DEPS locstudio::vision locstudio::sim opencv_core)
 target_compile_definitions(bench_vo PRIVATE LOCSTUDIO_VO_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The map-change layer's whole-log pass on a simulated dynamic corridor.
+locstudio_add_benchmark(map_change SOURCES map_change_bench.cpp DEPS locstudio::mapping locstudio::sim locstudio::io)
+target_compile_definitions(bench_map_change PRIVATE LOCSTUDIO_MAP_CHANGE_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

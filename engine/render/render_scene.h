@@ -73,6 +73,9 @@ struct RenderScene {
     std::string name;
     Pose2 T_map_cells;
     double cell_m = 0.5;
+    // Cells are drawn at least this many pixels a side (centred on the
+    // cell), so single grid cells stay visible on a map seen whole.
+    float min_px = 0.0f;
     struct Cell {
       int ix = 0, iy = 0;
       Rgba color;

@@ -69,14 +69,15 @@ void AddKeyframes(const RenderScene& scene, double s, double z, DrawList* out) {
   }
 }
 
-void AddCellLayers(const RenderScene& scene, double z, DrawList* out) {
+void AddCellLayers(const RenderScene& scene, double m_per_px, double z, DrawList* out) {
   for (const auto& layer : scene.cell_layers) {
     const double d = layer.cell_m;
+    const double h = 0.5 * std::max(d, static_cast<double>(layer.min_px) * m_per_px);  // drawn half side
+    const Pose2& T = layer.T_map_cells;
     for (const auto& c : layer.cells) {
-      const double x0 = c.ix * d, y0 = c.iy * d;
-      const Pose2& T = layer.T_map_cells;
-      out->Quad(At(T * Vector2d(x0, y0), z), At(T * Vector2d(x0 + d, y0), z), At(T * Vector2d(x0 + d, y0 + d), z),
-                At(T * Vector2d(x0, y0 + d), z), c.color);
+      const double cx = (c.ix + 0.5) * d, cy = (c.iy + 0.5) * d;
+      out->Quad(At(T * Vector2d(cx - h, cy - h), z), At(T * Vector2d(cx + h, cy - h), z),
+                At(T * Vector2d(cx + h, cy + h), z), At(T * Vector2d(cx - h, cy + h), z), c.color);
     }
   }
 }
@@ -267,7 +268,7 @@ std::string FormatLength(double metres) {
 
 void BuildWorldLayers(const RenderScene& scene, double m_per_px, double z, DrawList* out) {
   const double s = m_per_px;
-  AddCellLayers(scene, z, out);
+  AddCellLayers(scene, s, z, out);
   for (const auto& p : scene.people) {
     if (!p.center.allFinite()) continue;
     out->Disc(At(p.center, z), p.radius_m, WithAlpha(scene_colors::kPerson, 0.45f), 28);

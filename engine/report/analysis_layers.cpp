@@ -115,6 +115,7 @@ RenderScene::CellLayer MapChangeLayer(const MapChange& change) {
   layer.name = "map changes";
   layer.T_map_cells = change.origin;
   layer.cell_m = change.resolution_m;
+  layer.min_px = 4.0f;  // one changed cell of a long corridor's map stays in sight
   const Rgba appeared = Rgba::Hex(kAppearedRgb), vanished = Rgba::Hex(kVanishedRgb);
   layer.cells.reserve(change.cells.size());
   for (const MapChangeCell& c : change.cells) {

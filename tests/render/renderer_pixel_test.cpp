@@ -114,6 +114,12 @@ TEST(RendererPixelTest, CellLayerFillsItsCellsUnderTheTrajectoriesAndShowsItsRam
   layer.cells.push_back({2, 3, Rgba{0.0f, 0.0f, 1.0f, 1.0f}});
   layer.cells.push_back({10, 2, HeatColor(1.0)});
   scene.cell_layers.push_back(layer);
+  // A 1 cm cell (a fifth of a pixel) at (8.005, 3.005) drawn 6 px wide: pixels 157 .. 163, 137 .. 143.
+  RenderScene::CellLayer tiny;
+  tiny.cell_m = 0.01;
+  tiny.min_px = 6.0f;
+  tiny.cells.push_back({800, 300, Rgba{0.0f, 1.0f, 0.0f, 1.0f}});
+  scene.cell_layers.push_back(tiny);
   // A trajectory across cell (2, 3) is drawn over it.
   scene.trajectories.push_back({"run", {{2.25, 2.0}, {2.25, 4.0}}, Rgba{1.0f, 0.0f, 0.0f, 1.0f}, 2.0f});
   const Image img = Render(scene);
@@ -127,7 +133,12 @@ TEST(RendererPixelTest, CellLayerFillsItsCellsUnderTheTrajectoriesAndShowsItsRam
   EXPECT_LT(PixelAt(img, 45, 145)[2], 40) << PixelAt(img, 45, 145);
   EXPECT_TRUE(IsLight(PixelAt(img, 38, 145))) << PixelAt(img, 38, 145);  // left of the cell
   EXPECT_TRUE(IsLight(PixelAt(img, 48, 152))) << PixelAt(img, 48, 152);  // below it
-  const Rgb hot = PixelAt(img, 125, 155);                                // (6.25, 2.25): the ramp's top
+  for (const auto& [x, y] : {std::pair{158, 138}, {162, 142}, {160, 140}}) {
+    EXPECT_GT(PixelAt(img, x, y)[1], 220) << x << "," << y << " " << PixelAt(img, x, y);
+    EXPECT_LT(PixelAt(img, x, y)[0], 40) << x << "," << y << " " << PixelAt(img, x, y);
+  }
+  EXPECT_TRUE(IsLight(PixelAt(img, 165, 140))) << PixelAt(img, 165, 140);
+  const Rgb hot = PixelAt(img, 125, 155);  // (6.25, 2.25): the ramp's top
   EXPECT_NEAR(hot[0], 0xbd, 3);
   EXPECT_NEAR(hot[1], 0x00, 3);
   EXPECT_NEAR(hot[2], 0x26, 3);
