@@ -46,3 +46,6 @@ locstudio_add_benchmark(vision_people SOURCES vision_people_bench.cpp
 target_compile_definitions(bench_vision_people PRIVATE LOCSTUDIO_VISION_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 locstudio_add_benchmark(vacf SOURCES vacf_bench.cpp DEPS locstudio::fusion locstudio::project)
 target_compile_definitions(bench_vacf PRIVATE LOCSTUDIO_VACF_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The map-change layer's whole-log pass on a simulated dynamic corridor.
+locstudio_add_benchmark(map_change SOURCES map_change_bench.cpp DEPS locstudio::mapping locstudio::sim locstudio::io)
+target_compile_definitions(bench_map_change PRIVATE LOCSTUDIO_MAP_CHANGE_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
