@@ -387,16 +387,17 @@ Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& 
 
   auto t = Clock::now();
   LS_ASSIGN_OR_RETURN(const ReportRuns runs, RunOrReuse(session, manifest, request, writer, summary, progress, cancel));
-  std::optional<SeedTable> seeds;
-  if (!request.seeds.empty()) {
+  std::shared_ptr<const SeedTable> seeds = request.seed_table;
+  if (!seeds && !request.seeds.empty()) {
     ProgressFn seed_progress;
     if (progress) seed_progress = [&](double f, std::string_view stage) { progress(0.5 + 0.3 * f, stage); };
-    LS_ASSIGN_OR_RETURN(
-        seeds, RunSeedTable(session.project(), session.shared_registry(), request.seeds, seed_progress, cancel));
+    LS_ASSIGN_OR_RETURN(SeedTable table, RunSeedTable(session.project(), session.shared_registry(), request.seeds,
+                                                      seed_progress, cancel));
+    seeds = std::make_shared<const SeedTable>(std::move(table));
   }
   summary.timings.runs_s = Since(t);
   HtmlReport html = HtmlFor(session, runs, manifest, request);
-  html.seeds = seeds ? &*seeds : nullptr;
+  html.seeds = seeds.get();
 
   ReportProgress(progress, 0.82, "rendering maps");
   t = Clock::now();
@@ -436,8 +437,18 @@ Expected<ReportSummary> WriteProjectReport(const std::string& project_path,
   if (!request.param_set.empty()) {
     LS_RETURN_IF_ERROR(ApplyParameterSetFromFile(request.param_set, *registry, &project));
   }
+  // The table over seeds first: each seed's session (a simulated camera log
+  // is held in memory) is gone before the report's own opens.
+  ReportRequest with_table = request;
+  if (!request.seeds.empty() && !request.seed_table) {
+    ProgressFn seed_progress;
+    if (progress) seed_progress = [&](double f, std::string_view stage) { progress(0.6 * f, stage); };
+    LS_ASSIGN_OR_RETURN(SeedTable table, RunSeedTable(project, registry, request.seeds, seed_progress, cancel));
+    with_table.seed_table = std::make_shared<const SeedTable>(std::move(table));
+  }
+  const double lo = with_table.seed_table && !request.seed_table ? 0.6 : 0.0;
   ProgressFn open_progress;
-  if (progress) open_progress = [&](double f, std::string_view stage) { progress(0.1 * f, stage); };
+  if (progress) open_progress = [&](double f, std::string_view stage) { progress(lo + 0.1 * (1 - lo) * f, stage); };
   LS_ASSIGN_OR_RETURN(auto session, Session::Open(std::move(project), std::move(registry), {.stream_log = true},
                                                   open_progress, cancel));
   // Every run's start on the map before any runs: a report of a run that
@@ -449,9 +460,9 @@ Expected<ReportSummary> WriteProjectReport(const std::string& project_path,
   }
   const double open_s = Since(t0);
   ProgressFn rest;
-  if (progress) rest = [&](double f, std::string_view stage) { progress(0.1 + 0.9 * f, stage); };
+  if (progress) rest = [&](double f, std::string_view stage) { progress(lo + (1 - lo) * (0.1 + 0.9 * f), stage); };
   LS_ASSIGN_OR_RETURN(ReportSummary summary,
-                      WriteSessionReport(*session, project_path, plot_renderer, request, rest, cancel));
+                      WriteSessionReport(*session, project_path, plot_renderer, with_table, rest, cancel));
   summary.timings.open_s = open_s;
   summary.timings.total_s = Since(t0);
   return summary;

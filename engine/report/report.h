@@ -27,6 +27,8 @@
 
 namespace locstudio {
 
+struct SeedTable;  // engine/report/seed_table.h
+
 struct ReportRequest {
   std::string out_dir;
   // A parameter set of param_sets.yaml beside the project (the studio's
@@ -43,6 +45,10 @@ struct ReportRequest {
   // (seeds.csv, seeds.md, metrics.json "seed_table", a section of
   // index.html). Empty: none.
   std::vector<int> seeds;
+  // The table over seeds already run (WriteProjectReport runs it before it
+  // opens the report's session, so two simulated logs are never held at
+  // once); null: WriteSessionReport runs `seeds` itself.
+  std::shared_ptr<const SeedTable> seed_table;
 };
 
 struct ReportTimings {

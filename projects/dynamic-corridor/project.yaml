@@ -18,3 +18,4 @@ pipelines:
   - {name: emcl2, pipeline: emcl2, seed: 1, init: gt, params: {emcl2: {num_particles: 500}}}
   - {name: lidar_odom, pipeline: lidar_odom, seed: 1, init: gt}
   - {name: vo, pipeline: vo, seed: 1, init: gt}
+  - {name: vacf, pipeline: vacf, seed: 1, init: gt, params: {vacf: {pl: mcl}}}

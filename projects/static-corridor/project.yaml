@@ -18,3 +18,4 @@ pipelines:
   - {name: vo, pipeline: vo, seed: 1, init: gt}
   - {name: vo_opencv_rgbd, pipeline: vo_opencv_rgbd, seed: 1, init: gt}
   - {name: vio_ekf, pipeline: vio_ekf, seed: 1, init: gt}
+  - {name: vacf, pipeline: vacf, seed: 1, init: gt, params: {vacf: {pl: mcl}}}

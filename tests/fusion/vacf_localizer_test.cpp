@@ -82,7 +82,7 @@ TEST(VacfLocalizerTest, FeedbackOdometryAppliesLoesIncrementToTheFusedPose) {
     EXPECT_NEAR(r.vacf->Estimate()->T_map_base.x(), expected, 1e-12) << k;
     EXPECT_EQ(d.consensus_mode, static_cast<int>(ConsensusMode::kLidar));
     EXPECT_EQ(d.people, -1);
-    EXPECT_NEAR(d.inputs[1].x, 0.0, 1e-12);  // PL as it is
+    EXPECT_NEAR(d.inputs[1].x, 0.0, 1e-12);             // PL as it is
     EXPECT_NEAR(d.inputs[0].x, previous + 0.1, 1e-12);  // LOE re-based: previous output + its 0.1 m
     EXPECT_NEAR(d.inputs[2].x, previous, 1e-12);        // VOE (not in this branch) re-based, standing still
   }

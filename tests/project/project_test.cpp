@@ -318,9 +318,12 @@ TEST(ProjectTest, EveryPresetProjectLoads) {
     for (const char* camera : {"vo_opencv_rgbd", "vio_ekf"}) {
       EXPECT_EQ(std::find(names.begin(), names.end(), camera) != names.end(), visual) << file << ": " << camera;
     }
-    const bool vo = visual || preset == "dynamic-corridor";
+    const bool corridor = preset == "static-corridor" || preset == "dynamic-corridor";
+    const bool vo = visual || corridor;
     EXPECT_EQ(std::find(names.begin(), names.end(), "vo") != names.end(), vo) << file;
-    EXPECT_EQ(p->pipelines.size(), visual ? 7u : vo ? 5u : 4u) << file;
+    // The VACF paper's comparison: its filter beside MCL/EMCL2, LiDAR odometry and VO.
+    EXPECT_EQ(std::find(names.begin(), names.end(), "vacf") != names.end(), corridor) << file;
+    EXPECT_EQ(p->pipelines.size(), (visual ? 7u : vo ? 5u : 4u) + (corridor ? 1u : 0u)) << file;
     ++count;
   }
   EXPECT_EQ(count, 5);

@@ -19,6 +19,7 @@
 #include "engine/io/trajectory_io.h"
 #include "engine/pipeline/default_registry.h"
 #include "engine/project/mask.h"
+#include "tests/studio/corridor_project.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/batch_command.h"
 #include "widgets/studio/map_tools.h"
@@ -111,7 +112,7 @@ class OneRunPath : public ::testing::Test {
 
 TEST_F(OneRunPath, DynamicCorridorWithTheProjectsParametersThenATunedSetAndAMask) {
   const fs::path dir = tmp_.path() / "corridor";
-  fs::copy(fs::path(LOCSTUDIO_TEST_SOURCE_DIR) / "projects/dynamic-corridor", dir);
+  ASSERT_TRUE(testing::CopyCorridorProject(dir, 60));
   const std::string project = (dir / "project.yaml").string();
   auto ws = OpenWorkspace(project, Registry());
   ASSERT_TRUE(ws.ok()) << ws.status().message();

@@ -27,6 +27,7 @@
 
 #include "app/gui/studio_window.h"
 #include "engine/core/file_util.h"
+#include "tests/studio/corridor_project.h"
 #include "tests/studio/event_loop_watch.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/camera_panel.h"
@@ -53,14 +54,15 @@ class StudioFeaturesTest : public ::testing::Test {
   static void SetUpTestSuite() {
     tmp_ = new testing::TempDir;
     const fs::path dir = tmp_->path() / "corridor";
-    fs::copy(fs::path(LOCSTUDIO_TEST_SOURCE_DIR) / "projects/dynamic-corridor", dir);
+    // The LiDAR pipelines with the camera on (its keyframes are a layer).
+    ASSERT_TRUE(testing::CopyCorridorProject(dir, 30));
     auto text = ReadFileToString((dir / "project.yaml").string());
     ASSERT_TRUE(text.ok());
     std::string yaml = *text;
-    const std::string from = "set: [scenario.duration=60, camera.enabled=false]";
+    const std::string from = ", camera.enabled=false";
     const auto at = yaml.find(from);
     ASSERT_NE(at, std::string::npos);
-    yaml.replace(at, from.size(), "set: [scenario.duration=30]");
+    yaml.erase(at, from.size());
     testing::WriteText((dir / "project.yaml").string(), yaml);
     window_ = new StudioWindow(QString::fromStdString(tmp_->File("recovery")));
     window_->show();

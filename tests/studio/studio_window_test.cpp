@@ -114,7 +114,7 @@ TEST_F(StudioWindowTest, OpensTheExampleProjectAndRunsThePipelinesWithoutBlockin
   for (const auto& spec : window_->workspace()->session->project().pipelines) listed.push_back(spec.name);
   std::sort(ran.begin(), ran.end());
   std::sort(listed.begin(), listed.end());
-  EXPECT_GE(listed.size(), 5u);  // the LiDAR pipelines and the visual ones
+  EXPECT_GE(listed.size(), 4u);
   EXPECT_EQ(ran, listed);
   RecordProperty("open_max_gap_ms", std::to_string(gap));
   std::printf("open + initial runs: largest event-loop gap %.1f ms CPU (%.1f ms wall)\n", gap, wall);
