@@ -2,7 +2,8 @@
 //  - BM_FlowDirection: Algorithm 1 (engine/vision/optical_flow.h) per
 //    640 x 480 frame of the dynamic-corridor preset's camera (people walking,
 //    the robot driving ahead at 30 Hz: the 3 s of the first 15 s with the
-//    most people in view; target <= 2 ms). Counter "forward":
+//    most people in view; target <= 2 ms). Arg 0: the defaults, 1: without
+//    the forward-backward check, 2: a 15 px window. Counter "forward":
 //    the share of frames classified forward.
 //  - BM_Hog: HogPeopleDetector::Detect per frame: 640 x 480 corridor frames
 //    at upscale 0.75 (the default) and 1.0, and OpenCV's vtest.avi frames
@@ -114,7 +115,10 @@ const std::vector<Image>& VtestFrames() {
 void BM_FlowDirection(benchmark::State& state) {
   cv::setNumThreads(1);
   const Frames& f = CorridorFrames();
-  OpticalFlowDirection flow(OpticalFlowConfig{}, f.camera);
+  OpticalFlowConfig config;                                 // Arg 0: the defaults
+  if (state.range(0) == 1) config.max_back_error_px = 0.0;  // no forward-backward check
+  if (state.range(0) == 2) config.window_px = 15;           // a wider Lucas-Kanade window
+  OpticalFlowDirection flow(config, f.camera);
   std::size_t i = 0;
   std::int64_t forward = 0, classified = 0;
   for (auto _ : state) {
@@ -132,7 +136,7 @@ void BM_FlowDirection(benchmark::State& state) {
   }
   state.counters["forward"] = classified > 0 ? static_cast<double>(forward) / static_cast<double>(classified) : 0.0;
 }
-BENCHMARK(BM_FlowDirection)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FlowDirection)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
 // Arg: 0 corridor at upscale 0.75, 1 corridor at 1.0, 2 vtest at 1.5.
 void BM_Hog(benchmark::State& state) {

@@ -15,9 +15,10 @@
 //     frame's pyramid built once, used as "next" and then as "previous");
 //     tracks that fail, or whose back-tracked position misses the start by
 //     more than max_back_error_px (our choice: the paper keeps every track),
-//     are dropped. Defaults (15 px window, 2 levels above the image: motion
-//     up to about 60 px a frame) keep a 640 x 480 frame near 2 ms on one
-//     core (bench/vision_people_bench.cpp).
+//     are dropped. Defaults (11 px window, 2 levels above the image: motion
+//     up to about 40 px a frame, 15 px at 0.5 rad/s and 30 Hz) keep a
+//     640 x 480 frame near 1.5 ms on one core; a 15 px window costs 2.3 ms
+//     and the back-tracking 0.7 ms (bench/vision_people_bench.cpp).
 //  3. Vx_left, Vx_right: the mean x-flow (px per frame) of each side's
 //     tracks (Algorithm 1, lines 2-5).
 //  4. The direction by threshold T (lines 6-16), ClassifyFlow below:
@@ -64,7 +65,7 @@ struct OpticalFlowConfig {
   int max_corners = 80;        // per side
   double quality = 0.01;       // Shi-Tomasi quality relative to the best corner
   double min_distance_px = 10.0;
-  int window_px = 15;  // Lucas-Kanade window (odd)
+  int window_px = 11;  // Lucas-Kanade window (odd)
   int pyramid_levels = 2;
   double max_back_error_px = 1.0;  // forward-backward check; 0: off
   int min_tracks = 6;              // per side, else the side's mean counts as 0
