@@ -20,6 +20,7 @@
 #include "engine/pipeline/vacf_localizer.h"
 #include "engine/project/session.h"
 #include "maps/occupancy_grid.h"
+#include "tests/testing/project_session.h"
 #include "tests/testing/registry.h"
 
 namespace locstudio {
@@ -92,21 +93,13 @@ std::unique_ptr<Session> OpenCorridorCut(double duration_s,
   for (const char* input : {"lidar_odom", "emcl2", "mcl", "vo"}) {
     text += std::string("  - {name: ") + input + ", pipeline: " + input + ", seed: 1, init: gt}\n";
   }
-  auto project = Project::Parse(text, "dynamic-corridor/project.yaml", *testing::Registry());
-  EXPECT_TRUE(project.ok()) << project.status().ToString();
-  if (!project.ok()) return nullptr;
-  auto session = Session::Open(std::move(*project), testing::Registry());
-  EXPECT_TRUE(session.ok()) << session.status().ToString();
-  return session.ok() ? std::move(*session) : nullptr;
+  return testing::OpenProjectText(text, "dynamic-corridor/project.yaml");
 }
 
+// The run, when it has an evaluation at the ground-truth points.
 std::shared_ptr<const PipelineRun> RunEvaluated(Session& session, std::size_t index) {
-  auto run = session.RunPipeline(index);
-  EXPECT_TRUE(run.ok()) << run.status().ToString();
-  if (!run.ok()) return nullptr;
-  EXPECT_TRUE((*run)->evaluation.has_value()) << (*run)->evaluation_error;
-  if (!(*run)->evaluation || !(*run)->evaluation->gt_points) return nullptr;
-  return *run;
+  auto run = testing::RunEvaluated(session, index);
+  return run && run->evaluation->gt_points ? run : nullptr;
 }
 
 std::string RmseLine(const std::string& name, const GtPointsResult& g) {

@@ -16,7 +16,7 @@
 
 #include "engine/project/session.h"
 #include "engine/report/metrics.h"
-#include "tests/testing/registry.h"
+#include "tests/testing/project_session.h"
 
 namespace locstudio {
 namespace {
@@ -31,21 +31,10 @@ std::unique_ptr<Session> OpenPreset(const std::string& preset, double duration_s
                      "\n  set: [scenario.duration=" + std::to_string(duration_s) + "]\nmap:\n  build: ground_truth\n" +
                      "pipelines:\n";
   for (const auto& p : pipelines) text += "  - {name: " + p + ", pipeline: " + p + ", init: gt}\n";
-  auto project = Project::Parse(text, preset + "/project.yaml", *testing::Registry());
-  EXPECT_TRUE(project.ok()) << project.status().ToString();
-  if (!project.ok()) return nullptr;
-  auto session = Session::Open(std::move(*project), testing::Registry());
-  EXPECT_TRUE(session.ok()) << session.status().ToString();
-  return session.ok() ? std::move(*session) : nullptr;
+  return testing::OpenProjectText(text, preset + "/project.yaml");
 }
 
-std::shared_ptr<const PipelineRun> RunEvaluated(Session& session, std::size_t index) {
-  auto run = session.RunPipeline(index);
-  EXPECT_TRUE(run.ok()) << run.status().ToString();
-  if (!run.ok()) return nullptr;
-  EXPECT_TRUE((*run)->evaluation.has_value()) << (*run)->evaluation_error;
-  return (*run)->evaluation ? *run : nullptr;
-}
+using testing::RunEvaluated;
 
 TEST(VisualPresetsTest, FastTexturelessEkfHalvesTheVisualOdometryError) {
   auto session = OpenPreset("fast-textureless", 40.0, {"vo", "vio_ekf"});

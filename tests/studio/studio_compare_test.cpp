@@ -27,6 +27,7 @@
 #include "app/gui/studio_window.h"
 #include "engine/core/file_util.h"
 #include "tests/studio/event_loop_watch.h"
+#include "tests/studio/open_project.h"
 #include "tests/studio/corridor_project.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/compare_dialog.h"
@@ -55,11 +56,7 @@ class StudioCompareTest : public ::testing::Test {
     window_ = new StudioWindow(QString::fromStdString(tmp_->File("recovery")));
     window_->show();
     (void)QTest::qWaitForWindowExposed(window_);
-    bool opened = false;
-    auto c = QObject::connect(window_, &StudioWindow::projectOpened, [&](bool, const QString&) { opened = true; });
-    window_->openProject(QString::fromStdString(dir.string()));
-    ASSERT_TRUE(testing::WaitUntil([&] { return opened; }, 180000));
-    QObject::disconnect(c);
+    ASSERT_TRUE(testing::OpenProject(window_, dir.string()).finished);
     ASSERT_TRUE(window_->hasProject()) << window_->lastError().toStdString();
     Idle();
   }

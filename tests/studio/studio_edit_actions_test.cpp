@@ -32,6 +32,7 @@
 #include "app/gui/studio_window.h"
 #include "engine/core/file_util.h"
 #include "tests/studio/event_loop_watch.h"
+#include "tests/studio/open_project.h"
 #include "tests/studio/corridor_project.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/gt_points_model.h"
@@ -64,17 +65,7 @@ class StudioEditActionsTest : public ::testing::Test {
     delete tmp_;
   }
 
-  static bool Open() {
-    bool opened = false, ok = false;
-    auto c = QObject::connect(window_, &StudioWindow::projectOpened, [&](bool success, const QString&) {
-      opened = true;
-      ok = success;
-    });
-    window_->openProject(QString::fromStdString(tmp_->File("corridor")));
-    const bool done = testing::WaitUntil([&] { return opened; }, 180000);
-    QObject::disconnect(c);
-    return done && ok && testing::WaitUntil([&] { return !window_->runManager()->isBusy(); }, 180000);
-  }
+  static bool Open() { return testing::OpenProject(window_, tmp_->File("corridor")) && testing::WaitForRuns(window_); }
 
   static GroundTruthPoint SomePoint() {
     GroundTruthPoint p;

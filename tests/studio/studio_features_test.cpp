@@ -29,6 +29,7 @@
 #include "engine/core/file_util.h"
 #include "tests/studio/corridor_project.h"
 #include "tests/studio/event_loop_watch.h"
+#include "tests/studio/open_project.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/camera_panel.h"
 #include "widgets/studio/gt_points_model.h"
@@ -83,16 +84,10 @@ class StudioFeaturesTest : public ::testing::Test {
 
   // Opens (or reopens) the project and waits for the initial runs.
   static void Open() {
-    bool opened = false, ok = false;
-    auto c = QObject::connect(window_, &StudioWindow::projectOpened, [&](bool success, const QString&) {
-      opened = true;
-      ok = success;
-    });
-    window_->openProject(QString::fromStdString(Dir()));
-    ASSERT_TRUE(testing::WaitUntil([&] { return opened; }, 180000));
-    QObject::disconnect(c);
-    ASSERT_TRUE(ok) << window_->lastError().toStdString();
-    ASSERT_TRUE(testing::WaitUntil([&] { return !window_->runManager()->isBusy(); }, 180000));
+    const testing::OpenOutcome opened = testing::OpenProject(window_, Dir());
+    ASSERT_TRUE(opened.finished);
+    ASSERT_TRUE(opened.ok) << window_->lastError().toStdString();
+    ASSERT_TRUE(testing::WaitForRuns(window_));
   }
 
   // Runs the ticked pipelines now and returns the new records.
@@ -360,15 +355,9 @@ TEST_F(StudioFeaturesTest, TheMaskIsSavedWithTheProjectReloadedAndUsedByTheRuns)
   const std::string saved = *ReadFileToString(project_file);
   ASSERT_NE(saved.find("mask_sha256:"), std::string::npos) << saved;
   testing::WriteText((fs::path(Dir()) / "mask_edited.yaml").string(), "image: mask_edited.pgm\nresolution: -1\n");
-  bool opened = false, ok = true;
-  auto c = QObject::connect(window_, &StudioWindow::projectOpened, [&](bool success, const QString&) {
-    opened = true;
-    ok = success;
-  });
-  window_->openProject(QString::fromStdString(Dir()));
-  ASSERT_TRUE(testing::WaitUntil([&] { return opened; }, 180000));
-  QObject::disconnect(c);
-  EXPECT_FALSE(ok);
+  const testing::OpenOutcome opened = testing::OpenProject(window_, Dir());
+  ASSERT_TRUE(opened.finished);
+  EXPECT_FALSE(opened.ok);
   EXPECT_TRUE(window_->lastError().contains(QString::fromStdString(project_file + ":")))
       << window_->lastError().toStdString();
   EXPECT_TRUE(window_->lastError().contains("map.mask 'mask_edited.yaml'")) << window_->lastError().toStdString();

@@ -25,6 +25,7 @@
 #include "app/gui/studio_window.h"
 #include "engine/core/file_util.h"
 #include "tests/studio/event_loop_watch.h"
+#include "tests/studio/open_project.h"
 #include "tests/studio/corridor_project.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/gt_points_model.h"
@@ -53,16 +54,10 @@ class StudioGtPointsTest : public ::testing::Test {
     window_ = new StudioWindow(QString::fromStdString(tmp_->File("recovery")));
     window_->show();
     (void)QTest::qWaitForWindowExposed(window_);
-    bool opened = false, ok = false;
-    auto c = QObject::connect(window_, &StudioWindow::projectOpened, [&](bool success, const QString&) {
-      opened = true;
-      ok = success;
-    });
-    window_->openProject(QString::fromStdString(dir.string()));
-    ASSERT_TRUE(testing::WaitUntil([&] { return opened; }, 180000));
-    QObject::disconnect(c);
-    ASSERT_TRUE(ok) << window_->lastError().toStdString();
-    ASSERT_TRUE(testing::WaitUntil([&] { return !window_->runManager()->isBusy(); }, 180000));
+    const testing::OpenOutcome opened = testing::OpenProject(window_, dir.string());
+    ASSERT_TRUE(opened.finished);
+    ASSERT_TRUE(opened.ok) << window_->lastError().toStdString();
+    ASSERT_TRUE(testing::WaitForRuns(window_));
     ASSERT_GT(window_->runsModel()->rowCount(), 0);
   }
   static void TearDownTestSuite() {

@@ -29,6 +29,7 @@
 #include "maps/lsmap_file.h"
 #include "tests/studio/corridor_project.h"
 #include "tests/studio/event_loop_watch.h"
+#include "tests/studio/open_project.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/keyframe_browser.h"
 #include "widgets/studio/layers_panel.h"
@@ -109,15 +110,10 @@ TEST(StudioHybridMap, KeyframesBrowseRetrieveAndTheOctomapShowsIn3D) {
   StudioWindow window(QString::fromStdString(tmp.File("recovery")));
   window.show();
   (void)QTest::qWaitForWindowExposed(&window);
-  bool opened = false, ok = false;
-  QObject::connect(&window, &StudioWindow::projectOpened, [&](bool success, const QString&) {
-    opened = true;
-    ok = success;
-  });
-  window.openProject(QString::fromStdString(dir.string()));
-  ASSERT_TRUE(testing::WaitUntil([&] { return opened; }, 180000));
-  ASSERT_TRUE(ok) << window.lastError().toStdString();
-  testing::WaitUntil([&] { return !window.runManager()->isBusy(); }, 180000);
+  const testing::OpenOutcome opened = testing::OpenProject(&window, dir.string());
+  ASSERT_TRUE(opened.finished);
+  ASSERT_TRUE(opened.ok) << window.lastError().toStdString();
+  testing::WaitForRuns(&window);
 
   const Workspace& ws = *window.workspace();
   ASSERT_NE(ws.hybrid_map, nullptr);

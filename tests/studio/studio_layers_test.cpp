@@ -17,6 +17,7 @@
 #include "app/gui/studio_window.h"
 #include "engine/core/file_util.h"
 #include "tests/studio/event_loop_watch.h"
+#include "tests/studio/open_project.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/layers_panel.h"
 #include "widgets/studio/map_view.h"
@@ -49,16 +50,10 @@ TEST(StudioLayersTest, HeatMapAndMapChangesToggleInTheLayersPanel) {
   window.resize(1280, 800);
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
-  bool opened = false, ok = false;
-  QObject::connect(&window, &StudioWindow::projectOpened, [&](bool success, const QString&) {
-    opened = true;
-    ok = success;
-  });
-  window.openProject(QString::fromStdString(dir.string()));
-  ASSERT_TRUE(testing::WaitUntil([&] { return opened; }, 180000));
-  ASSERT_TRUE(ok) << window.lastError().toStdString();
-  ASSERT_TRUE(testing::WaitUntil([&] { return window.runsModel()->rowCount() >= 1 && !window.runManager()->isBusy(); },
-                                 180000));
+  const testing::OpenOutcome opened = testing::OpenProject(&window, dir.string());
+  ASSERT_TRUE(opened.finished);
+  ASSERT_TRUE(opened.ok) << window.lastError().toStdString();
+  ASSERT_TRUE(testing::WaitForRuns(&window, 1));
   ASSERT_TRUE(window.runsModel()->runAt(0)->result != nullptr) << window.runsModel()->runAt(0)->error;
 
   QAction* heat = LayerAction(window, "error heat map");

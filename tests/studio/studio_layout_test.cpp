@@ -33,6 +33,7 @@
 #include "app/gui/studio_window.h"
 #include "tests/studio/corridor_project.h"
 #include "tests/studio/event_loop_watch.h"
+#include "tests/studio/open_project.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/map_view.h"
 #include "widgets/studio/parameter_panel.h"
@@ -61,12 +62,8 @@ int ElidedChartTexts(PlotsPanel* plots) {
 }
 
 bool Opened(StudioWindow* w, const std::function<void()>& open) {
-  bool done = false;
-  auto c = QObject::connect(w, &StudioWindow::projectOpened, [&](bool, const QString&) { done = true; });
-  open();
-  const bool ok = testing::WaitUntil([&] { return done; }) && w->hasProject() &&
-                  testing::WaitUntil([&] { return !w->runManager()->isBusy(); }, 120000);
-  QObject::disconnect(c);
+  const bool ok =
+      testing::OpenAndWait(w, open, 60000).finished && w->hasProject() && testing::WaitForRuns(w, 0, 120000);
   QTest::qWait(100);
   return ok;
 }

@@ -24,6 +24,7 @@
 #include "tests/maps/lsmap_test_maps.h"
 #include "tests/studio/corridor_project.h"
 #include "tests/studio/event_loop_watch.h"
+#include "tests/studio/open_project.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/map_document.h"
 #include "widgets/studio/map_tools.h"
@@ -71,17 +72,10 @@ TEST(StudioLsmapSave, EditsGoBackIntoTheLsmapAndUndoThenSavePutsTheOldMapBack) {
   window.show();
   (void)QTest::qWaitForWindowExposed(&window);
   const auto open = [&] {
-    bool opened = false, ok = false;
-    auto c = QObject::connect(&window, &StudioWindow::projectOpened, [&](bool success, const QString&) {
-      opened = true;
-      ok = success;
-    });
-    window.openProject(QString::fromStdString(dir.string()));
-    const bool done = testing::WaitUntil([&] { return opened; }, 180000);
-    QObject::disconnect(c);
+    const testing::OpenOutcome opened = testing::OpenProject(&window, dir.string());
     window.runManager()->cancel();
-    testing::WaitUntil([&] { return !window.runManager()->isBusy(); }, 180000);
-    return done && ok;
+    testing::WaitForRuns(&window);
+    return static_cast<bool>(opened);
   };
   ASSERT_TRUE(open());
   ASSERT_NE(window.workspace()->session->hybrid_map(), nullptr);

@@ -19,6 +19,7 @@
 #include "app/gui/studio_window.h"
 #include "engine/core/file_util.h"
 #include "tests/studio/event_loop_watch.h"
+#include "tests/studio/open_project.h"
 #include "tests/studio/corridor_project.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/gt_points_model.h"
@@ -41,13 +42,9 @@ class StudioReportExportTest : public ::testing::Test {
     window_ = new StudioWindow(QString::fromStdString(tmp_->File("recovery")));
     window_->show();
     (void)QTest::qWaitForWindowExposed(window_);
-    bool opened = false;
-    auto c = QObject::connect(window_, &StudioWindow::projectOpened, [&](bool, const QString&) { opened = true; });
-    window_->openProject(QString::fromStdString(dir_.string()));
-    ASSERT_TRUE(testing::WaitUntil([&] { return opened; }, 180000));
-    QObject::disconnect(c);
+    ASSERT_TRUE(testing::OpenProject(window_, dir_.string()).finished);
     ASSERT_TRUE(window_->hasProject()) << window_->lastError().toStdString();
-    ASSERT_TRUE(testing::WaitUntil([] { return !window_->runManager()->isBusy(); }, 180000));
+    ASSERT_TRUE(testing::WaitForRuns(window_));
   }
   static void TearDownTestSuite() {
     delete window_;

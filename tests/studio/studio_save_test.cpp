@@ -36,6 +36,7 @@
 #include "engine/project/pipeline_run.h"
 #include "tests/studio/dialog_clicker.h"
 #include "tests/studio/event_loop_watch.h"
+#include "tests/studio/open_project.h"
 #include "tests/studio/corridor_project.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/gt_points_model.h"
@@ -86,17 +87,10 @@ class StudioSaveTest : public ::testing::Test {
   }
 
   bool Open() const {
-    bool opened = false, ok = false;
-    auto c = QObject::connect(window_, &StudioWindow::projectOpened, [&](bool success, const QString&) {
-      opened = true;
-      ok = success;
-    });
-    window_->openProject(QString::fromStdString(dir_.string()));
-    const bool done = testing::WaitUntil([&] { return opened; }, 180000);
-    QObject::disconnect(c);
+    const testing::OpenOutcome opened = testing::OpenProject(window_, dir_.string());
     window_->runManager()->cancel();  // the runs are not what these tests look at
-    testing::WaitUntil([&] { return !window_->runManager()->isBusy(); }, 180000);
-    return done && ok && window_->workspace()->project_file == (dir_ / "project.yaml").string();
+    testing::WaitForRuns(window_);
+    return opened && window_->workspace()->project_file == (dir_ / "project.yaml").string();
   }
 
   // A wall across the first corridor.

@@ -35,6 +35,7 @@
 #include "engine/io/map_server.h"
 #include "tests/studio/dialog_clicker.h"
 #include "tests/studio/event_loop_watch.h"
+#include "tests/studio/open_project.h"
 #include "tests/studio/corridor_project.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/gt_points_model.h"
@@ -61,15 +62,9 @@ class TuningSession {
     auto w = std::make_unique<StudioWindow>(QString::fromStdString(recovery));
     w->show();
     (void)QTest::qWaitForWindowExposed(w.get());
-    bool opened = false, ok = false;
-    auto c = QObject::connect(w.get(), &StudioWindow::projectOpened, [&](bool success, const QString&) {
-      opened = true;
-      ok = success;
-    });
-    w->openProject(QString::fromStdString(dir_.string()));
-    EXPECT_TRUE(testing::WaitUntil([&] { return opened; }, 180000));
-    QObject::disconnect(c);
-    EXPECT_TRUE(ok) << w->lastError().toStdString();
+    const testing::OpenOutcome opened = testing::OpenProject(w.get(), dir_.string());
+    EXPECT_TRUE(opened.finished);
+    EXPECT_TRUE(opened.ok) << w->lastError().toStdString();
     Idle(w.get());
     return w;
   }

@@ -17,6 +17,7 @@
 #include "engine/core/file_util.h"
 #include "engine/pipeline/runner.h"
 #include "tests/studio/event_loop_watch.h"
+#include "tests/studio/open_project.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/camera_panel.h"
 #include "widgets/studio/run_manager.h"
@@ -41,16 +42,10 @@ TEST(StudioVisualTest, CameraDockAndHealthLaneFollowTheVisualRun) {
   window.resize(1280, 800);
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
-  bool opened = false, ok = false;
-  QObject::connect(&window, &StudioWindow::projectOpened, [&](bool success, const QString&) {
-    opened = true;
-    ok = success;
-  });
-  window.openProject(QString::fromStdString(dir.string()));
-  ASSERT_TRUE(testing::WaitUntil([&] { return opened; }, 180000));
-  ASSERT_TRUE(ok) << window.lastError().toStdString();
-  ASSERT_TRUE(testing::WaitUntil([&] { return window.runsModel()->rowCount() >= 2 && !window.runManager()->isBusy(); },
-                                 180000));
+  const testing::OpenOutcome opened = testing::OpenProject(&window, dir.string());
+  ASSERT_TRUE(opened.finished);
+  ASSERT_TRUE(opened.ok) << window.lastError().toStdString();
+  ASSERT_TRUE(testing::WaitForRuns(&window, 2));
 
   // The dock follows a visual run; its features were kept for every frame.
   const RunRecord* vo = nullptr;

@@ -30,6 +30,7 @@
 #include "engine/core/file_util.h"
 #include "tests/studio/corridor_project.h"
 #include "tests/studio/event_loop_watch.h"
+#include "tests/studio/open_project.h"
 #include "tests/testing/test_data.h"
 #include "widgets/studio/gt_points_model.h"
 #include "widgets/studio/gt_points_panel.h"
@@ -67,18 +68,13 @@ class StudioWindowTest : public ::testing::Test {
   // Opens and waits for the initial runs; returns the largest event-loop gap.
   static double OpenAndWait(double* wall_gap = nullptr) {
     testing::EventLoopWatch watch;
-    bool opened = false, ok = false;
-    auto c = QObject::connect(window_, &StudioWindow::projectOpened, [&](bool success, const QString&) {
-      opened = true;
-      ok = success;
-    });
     watch.Start();
-    window_->openProject(ProjectPath());
-    EXPECT_TRUE(testing::WaitUntil([&] { return opened; }));
-    EXPECT_TRUE(ok) << window_->lastError().toStdString();
-    EXPECT_TRUE(testing::WaitUntil([&] { return !window_->runManager()->isBusy(); }));
+    const testing::OpenOutcome opened = testing::OpenAndWait(
+        window_, [] { window_->openProject(ProjectPath()); }, 60000);
+    EXPECT_TRUE(opened.finished);
+    EXPECT_TRUE(opened.ok) << window_->lastError().toStdString();
+    EXPECT_TRUE(testing::WaitForRuns(window_, 0, 60000));
     QTest::qWait(50);
-    QObject::disconnect(c);
     const double gap = watch.Stop();
     if (wall_gap) *wall_gap = watch.max_wall_gap_ms();
     return gap;
@@ -284,15 +280,9 @@ TEST_F(StudioWindowTest, AFailedRunIsARowAndCancelSaysWhatItCancelled) {
 
 TEST_F(StudioWindowTest, AMissingProjectGivesAClearMessageAndKeepsTheOpenOne) {
   ASSERT_TRUE(window_->hasProject());
-  bool opened = false, ok = true;
-  auto c = QObject::connect(window_, &StudioWindow::projectOpened, [&](bool success, const QString&) {
-    opened = true;
-    ok = success;
-  });
-  window_->openProject(QString::fromStdString(tmp_->File("no-such-project")));
-  ASSERT_TRUE(testing::WaitUntil([&] { return opened; }));
-  QObject::disconnect(c);
-  EXPECT_FALSE(ok);
+  const testing::OpenOutcome opened = testing::OpenProject(window_, tmp_->File("no-such-project"), 60000);
+  ASSERT_TRUE(opened.finished);
+  EXPECT_FALSE(opened.ok);
   EXPECT_TRUE(window_->lastError().contains("no-such-project")) << window_->lastError().toStdString();
   EXPECT_TRUE(window_->hasProject());
   EXPECT_EQ(window_->workspace()->name, "dynamic-corridor");
@@ -326,10 +316,11 @@ TEST_F(StudioWindowTest, AutosavedEditsAreRecoveredAfterARestart) {
   window_->autosaveNow();
   // A second window (as after a crash) offers and applies the recovery.
   StudioWindow second(QString::fromStdString(tmp_->File("recovery")));
-  bool opened = false;
-  QObject::connect(&second, &StudioWindow::projectOpened, [&](bool, const QString&) { opened = true; });
-  ASSERT_TRUE(second.offerRecovery(/*ask=*/false));
-  ASSERT_TRUE(testing::WaitUntil([&] { return opened; }));
+  bool offered = false;
+  ASSERT_TRUE(testing::OpenAndWait(
+                  &second, [&] { offered = second.offerRecovery(/*ask=*/false); }, 60000)
+                  .finished);
+  ASSERT_TRUE(offered);
   ASSERT_TRUE(second.hasProject());
   EXPECT_EQ(second.workspace()->map, edited);
   EXPECT_TRUE(second.document()->isModified()) << "recovered edits are unsaved edits";
@@ -375,17 +366,11 @@ TEST_F(StudioWindowTest, ACorruptOrMissingMapGivesAClearMessageAndKeepsTheUnsave
         box->button(QMessageBox::Discard)->click();
       }
     });
-    bool opened = false, ok = true;
-    auto c = QObject::connect(window_, &StudioWindow::projectOpened, [&](bool success, const QString&) {
-      opened = true;
-      ok = success;
-    });
-    window_->openProject(QString::fromStdString(broken.string()));
-    ASSERT_TRUE(testing::WaitUntil([&] { return opened; })) << broken;
-    QObject::disconnect(c);
+    const testing::OpenOutcome opened = testing::OpenProject(window_, broken.string(), 60000);
+    ASSERT_TRUE(opened.finished) << broken;
     EXPECT_TRUE(asked) << "the unsaved edits were asked about";
     std::printf("%s: %s\n", broken.filename().c_str(), qPrintable(window_->lastError()));
-    EXPECT_FALSE(ok) << broken;
+    EXPECT_FALSE(opened.ok) << broken;
     EXPECT_TRUE(window_->lastError().contains(QString::fromStdString(image))) << window_->lastError().toStdString();
     EXPECT_EQ(window_->workspace()->name, "dynamic-corridor");
     EXPECT_TRUE(doc->isModified()) << broken;
