@@ -56,6 +56,8 @@ locstudio_add_studio_test(features XVFB SOURCES studio_features_test.cpp DEPS lo
 locstudio_add_studio_test(visual XVFB SOURCES studio_visual_test.cpp DEPS locstudio::gui_app)
 # The error heat map and map-change layers toggled in the layers panel.
 locstudio_add_studio_test(layers XVFB SOURCES studio_layers_test.cpp DEPS locstudio::gui_app)
+# The crowd-aware lane and the camera dock's boxes and flow on a real vacf run.
+locstudio_add_studio_test(vacf XVFB SOURCES studio_vacf_test.cpp DEPS locstudio::gui_app)
 # Save without a project, Ctrl+Y, the clean state after undo, the run
 # colours, and the real executable's stderr line for a project it cannot open.
 locstudio_add_studio_test(edit_actions XVFB SOURCES studio_edit_actions_test.cpp DEPS locstudio::gui_app)

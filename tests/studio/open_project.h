@@ -45,7 +45,8 @@ inline OpenOutcome OpenAndWait(StudioWindow* window, const std::function<void()>
 
 // window->openProject(path) and the wait for its projectOpened.
 inline OpenOutcome OpenProject(StudioWindow* window, const std::string& path, int timeout_ms = kOpenTimeoutMs) {
-  return OpenAndWait(window, [&] { window->openProject(QString::fromStdString(path)); }, timeout_ms);
+  return OpenAndWait(
+      window, [&] { window->openProject(QString::fromStdString(path)); }, timeout_ms);
 }
 
 // Waits until the runs model holds at least `min_runs` runs and the run

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include <QImage>
 #include <QPainter>
@@ -22,6 +23,22 @@ const T* AtStamp(const std::vector<T>& items, Timestamp stamp) {
   const auto it =
       std::lower_bound(items.begin(), items.end(), stamp, [](const T& x, Timestamp t) { return x.stamp < t; });
   return it != items.end() && it->stamp == stamp ? &*it : nullptr;
+}
+
+// The first item stamped at or after `stamp`; null when none.
+template <typename T>
+const T* FirstAtOrAfter(const std::vector<T>& items, Timestamp stamp) {
+  const auto it =
+      std::lower_bound(items.begin(), items.end(), stamp, [](const T& x, Timestamp t) { return x.stamp < t; });
+  return it != items.end() ? &*it : nullptr;
+}
+
+// The last item stamped at or before `stamp`; null when none.
+template <typename T>
+const T* LastAtOrBefore(const std::vector<T>& items, Timestamp stamp) {
+  const auto it =
+      std::upper_bound(items.begin(), items.end(), stamp, [](Timestamp t, const T& x) { return t < x.stamp; });
+  return it != items.begin() ? &*std::prev(it) : nullptr;
 }
 
 QColor MarkColor(FeatureMark::State s) {
@@ -125,6 +142,7 @@ CameraPanel::CameraPanel(QWidget* parent) : QLabel(parent) {
 
 void CameraPanel::setLog(const SensorLog* log) {
   log_ = log;
+  cursor_ = -1;
   run_ = nullptr;
   frame_ = nullptr;
   shown_ = -1;
@@ -139,19 +157,32 @@ void CameraPanel::setRun(const RunResult* run, const QString& name) {
   if (run == run_ && name == run_name_) return;
   run_ = run;
   run_name_ = name;
-  redraw();
+  if (!showFrame(/*force=*/true)) redraw();
 }
 
 void CameraPanel::setCursor(Timestamp stamp) {
-  if (!log_ || !log_->has_camera) return;
-  // The last RGB-D frame at or before the cursor.
-  std::size_t i = log_->Seek(stamp + 1);
+  cursor_ = stamp;
+  showFrame(/*force=*/false);
+}
+
+bool CameraPanel::showFrame(bool force) {
+  if (!log_ || !log_->has_camera || cursor_ < 0) return false;
+  Timestamp at = cursor_;
+  // With a run, the last frame it kept features for: its steps may sit
+  // between frames (the consensus filter's scans).
+  if (run_ != nullptr) {
+    if (const FrameFeatures* f = LastAtOrBefore(run_->features, cursor_)) at = f->stamp;
+  }
+  // The last RGB-D frame at or before `at`.
+  std::size_t i = log_->Seek(at + 1);
   const RgbdFrame* frame = nullptr;
   while (i > 0 && frame == nullptr) frame = std::get_if<RgbdFrame>(&(*log_)[--i]);
-  if (frame == nullptr || frame->stamp == shown_) return;
+  if (frame == nullptr) return false;
+  if (frame->stamp == shown_ && !force) return true;
   shown_ = frame->stamp;
   frame_ = frame;
   redraw();
+  return true;
 }
 
 void CameraPanel::redraw() {
@@ -174,7 +205,10 @@ void CameraPanel::redraw() {
   if (run_ != nullptr) {
     shown_features_ = AtStamp(run_->features, shown_);
     if (shown_features_ != nullptr) DrawFeatures(*shown_features_, &shown);
-    caption_ = CaptionOf(run_name_, AtStamp(run_->diagnostics, shown_), shown_features_);
+    // The step that used this frame: the first at or after it.
+    const StepDiagnostics* step = FirstAtOrAfter(run_->diagnostics, shown_);
+    if (step != nullptr && shown_features_ == nullptr && step->stamp != shown_) step = nullptr;
+    caption_ = CaptionOf(run_name_, step, shown_features_);
     QPainter p(&shown);
     p.fillRect(QRect(0, shown.height() - 18, shown.width(), 18), QColor(0, 0, 0, 160));
     p.setPen(Qt::white);

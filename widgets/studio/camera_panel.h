@@ -8,6 +8,13 @@
 // boxes with their scores (magenta) and the optical-flow tracks as arrows
 // (cyan); a caption gives the counts (people, flow direction), or says the
 // step failed.
+//
+// The frame on display is the last one at or before the cursor; with a run
+// set that kept features for some frames only (the consensus filter steps
+// on the laser scans, 10 Hz, and keeps the frame before each scan), the
+// last frame the run kept features for, so the overlay is always drawn on
+// the image it was found in. The caption's step is the run's first step at
+// or after that frame (the step that used it).
 
 #include <QLabel>
 
@@ -39,8 +46,12 @@ class CameraPanel : public QLabel {
   QString caption() const { return caption_; }
 
  private:
+  // Picks the frame for cursor_ (see the header) and redraws when it
+  // changed or `force`; false when there is no frame to show.
+  bool showFrame(bool force);
   void redraw();
   const SensorLog* log_ = nullptr;
+  Timestamp cursor_ = -1;
   const RunResult* run_ = nullptr;
   const RgbdFrame* frame_ = nullptr;  // in log_, on display
   QString run_name_;
