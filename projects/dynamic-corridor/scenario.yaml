@@ -1,7 +1,8 @@
 # dynamic-corridor: two 60 m corridors joined at a corner, as in the VACF paper
 # (Kang & Lee, Sec. 4.1: "two long corridor segments with few features",
 # "long corridor sections of about 60 m"). Corridor 1 runs along +x, corridor
-# 2 along +y; the walls have door recesses every 15 m or so and nothing else.
+# 2 along +y; the walls have door recesses every 15 m or so, five doorways
+# into rooms, and nothing else.
 # The dynamic environment of the paper's Sec. 4.1 and Table 5 differs from
 # its map: "whether the door is open or closed, changes in static obstacles,
 # and dynamic objects". Here, since the map was made (the walls marked
@@ -21,14 +22,26 @@ world:
   margin: 1.0
   appearance: textured
   walls:
-    - {points: [[0, 0], [10, 0], [10, -0.12], [11, -0.12], [11, 0], [25, 0], [25, -0.12], [26, -0.12], [26, 0], [40, 0], [40, -0.12], [41, -0.12], [41, 0], [62.4, 0], [62.4, 12], [62.52, 12], [62.52, 13], [62.4, 13], [62.4, 28], [62.52, 28], [62.52, 29], [62.4, 29], [62.4, 44], [62.52, 44], [62.52, 45], [62.4, 45], [62.4, 62.4], [60, 62.4]]}
-    - {points: [[0, 2.4], [17, 2.4], [17, 2.52], [18, 2.52], [18, 2.4], [33, 2.4], [33, 2.52], [34, 2.52], [34, 2.4], [48, 2.4], [48, 2.52], [49, 2.52], [49, 2.4], [60, 2.4], [60, 20], [59.88, 20], [59.88, 21], [60, 21], [60, 36], [59.88, 36], [59.88, 37], [60, 37], [60, 52], [59.88, 52], [59.88, 53], [60, 53], [60, 62.4]]}
+    - {points: [[0, 0], [10, 0], [10, -0.12], [11, -0.12], [11, 0], [25, 0]]}
+    - {points: [[26, 0], [40, 0]]}
+    - {points: [[41, 0], [62.4, 0], [62.4, 12], [62.52, 12], [62.52, 13], [62.4, 13], [62.4, 28]]}
+    - {points: [[62.4, 29], [62.4, 44], [62.52, 44], [62.52, 45], [62.4, 45], [62.4, 62.4], [60, 62.4]]}
+    - {points: [[0, 2.4], [17, 2.4], [17, 2.52], [18, 2.52], [18, 2.4], [33, 2.4]]}
+    - {points: [[34, 2.4], [48, 2.4], [48, 2.52], [49, 2.52], [49, 2.4], [60, 2.4], [60, 20], [59.88, 20], [59.88, 21], [60, 21], [60, 36], [59.88, 36], [59.88, 37], [60, 37], [60, 52]]}
+    - {points: [[60, 53], [60, 62.4]]}
     - {points: [[0, 0], [0, 2.4]]}
-    # Since the map was made: doors closed (a wall across the recess)...
+    # Five rooms, 3 m wide and 2.5 m deep, behind 1 m doorways.
+    - {points: [[24, 0], [24, -2.5], [27, -2.5], [27, 0]]}
+    - {points: [[39, 0], [39, -2.5], [42, -2.5], [42, 0]]}
+    - {points: [[32, 2.4], [32, 4.9], [35, 4.9], [35, 2.4]]}
+    - {points: [[62.4, 27], [64.9, 27], [64.9, 30], [62.4, 30]]}
+    - {points: [[60, 51], [57.5, 51], [57.5, 54], [60, 54]]}
+    # Since the map was made: doors closed (a wall across the doorway: the
+    # map shows the room behind it, the scans do not)...
     - {points: [[25, 0], [26, 0]], change: added}
     - {points: [[33, 2.4], [34, 2.4]], change: added}
     - {points: [[62.4, 28], [62.4, 29]], change: added}
-    # ... doors opened (the map shows them shut: flat wall) ...
+    # ... doors opened (the map shows them shut: the scans go into the room) ...
     - {points: [[40, 0], [41, 0]], change: removed}
     - {points: [[60, 52], [60, 53]], change: removed}
     # ... and two carts moved: gone from where the map has them, standing elsewhere.

@@ -1,7 +1,8 @@
 # static-corridor: two 60 m corridors joined at a corner, as in the VACF paper
 # (Kang & Lee, Sec. 4.1: "two long corridor segments with few features",
 # "long corridor sections of about 60 m"). Corridor 1 runs along +x, corridor
-# 2 along +y; the walls have a few door recesses and nothing else.
+# 2 along +y; the walls have a few door recesses, five doorways into rooms
+# (two of them shut), and nothing else.
 # map.yaml/map.pgm beside this file are rasterized from these walls by
 # tests/sim/presets_test.cpp (RegenerateBundledMaps).
 scenario:
@@ -14,9 +15,20 @@ world:
   margin: 1.0
   appearance: textured
   walls:
-    - {points: [[0, 0], [10, 0], [10, -0.12], [11, -0.12], [11, 0], [25, 0], [25, -0.12], [26, -0.12], [26, 0], [40, 0], [40, -0.12], [41, -0.12], [41, 0], [62.4, 0], [62.4, 12], [62.52, 12], [62.52, 13], [62.4, 13], [62.4, 28], [62.52, 28], [62.52, 29], [62.4, 29], [62.4, 44], [62.52, 44], [62.52, 45], [62.4, 45], [62.4, 62.4], [60, 62.4]]}
-    - {points: [[0, 2.4], [17, 2.4], [17, 2.52], [18, 2.52], [18, 2.4], [33, 2.4], [33, 2.52], [34, 2.52], [34, 2.4], [48, 2.4], [48, 2.52], [49, 2.52], [49, 2.4], [60, 2.4], [60, 20], [59.88, 20], [59.88, 21], [60, 21], [60, 36], [59.88, 36], [59.88, 37], [60, 37], [60, 52], [59.88, 52], [59.88, 53], [60, 53], [60, 62.4]]}
+    - {points: [[0, 0], [10, 0], [10, -0.12], [11, -0.12], [11, 0], [25, 0]]}
+    - {points: [[26, 0], [40, 0]]}
+    - {points: [[41, 0], [62.4, 0], [62.4, 12], [62.52, 12], [62.52, 13], [62.4, 13], [62.4, 28]]}
+    - {points: [[62.4, 29], [62.4, 44], [62.52, 44], [62.52, 45], [62.4, 45], [62.4, 62.4], [60, 62.4]]}
+    - {points: [[0, 2.4], [17, 2.4], [17, 2.52], [18, 2.52], [18, 2.4], [33, 2.4]]}
+    - {points: [[34, 2.4], [48, 2.4], [48, 2.52], [49, 2.52], [49, 2.4], [60, 2.4], [60, 20], [59.88, 20], [59.88, 21], [60, 21], [60, 36], [59.88, 36], [59.88, 37], [60, 37], [60, 52]]}
+    - {points: [[60, 53], [60, 62.4]]}
     - {points: [[0, 0], [0, 2.4]]}
+    # Five rooms, 3 m wide and 2.5 m deep, behind 1 m doorways.
+    - {points: [[24, 0], [24, -2.5], [27, -2.5], [27, 0]]}
+    - {points: [[39, 0], [39, -2.5], [42, -2.5], [42, 0]]}
+    - {points: [[32, 2.4], [32, 4.9], [35, 4.9], [35, 2.4]]}
+    - {points: [[62.4, 27], [64.9, 27], [64.9, 30], [62.4, 30]]}
+    - {points: [[60, 51], [57.5, 51], [57.5, 54], [60, 54]]}
     # The dynamic corridor's doors shut and carts where its map has them
     # (projects/dynamic-corridor/scenario.yaml, the walls marked `removed`).
     - {points: [[40, 0], [41, 0]]}

@@ -23,3 +23,9 @@ locstudio_add_test(vacf_pipeline
   SOURCES vacf_pipeline_test.cpp
   DEPS locstudio::project)
 target_compile_definitions(test_vacf_pipeline PRIVATE LOCSTUDIO_PROJECT_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The map-change layer on the dynamic corridor: its doors and carts found, its people not.
+locstudio_add_test(map_change_preset
+  SOURCES map_change_preset_test.cpp
+  DEPS locstudio::project locstudio::io)
+target_compile_definitions(test_map_change_preset PRIVATE LOCSTUDIO_PROJECT_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

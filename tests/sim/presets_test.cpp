@@ -79,8 +79,14 @@ TEST(PresetsTest, DynamicCorridorHasTwoSixtyMetreCorridorsAndTenToTwentyPeople) 
     lo = lo.cwiseMin(w.a).cwiseMin(w.b);
     hi = hi.cwiseMax(w.a).cwiseMax(w.b);
   }
-  EXPECT_NEAR(hi.x() - lo.x(), 62.7, 0.5);
-  EXPECT_NEAR(hi.y() - lo.y(), 62.7, 0.5);
+  // The building: the two corridors (62.4 m outside) and the rooms behind
+  // their doors (2.5 m deep).
+  EXPECT_NEAR(hi.x() - lo.x(), 64.9, 0.5);
+  EXPECT_NEAR(hi.y() - lo.y(), 64.9, 0.5);
+  // The robot drives both corridors end to end: about 60 m along x, then along y.
+  ASSERT_EQ(sc.waypoints.size(), 3u);
+  EXPECT_GE(std::abs(sc.waypoints[1].x_m - sc.waypoints[0].x_m), 59.0);
+  EXPECT_GE(std::abs(sc.waypoints[2].y_m - sc.waypoints[1].y_m), 59.0);
   // The static corridor is the dynamic one's building as its map shows it:
   // its walls are the dynamic corridor's but the added ones, none changed.
   const Scenario still = LoadPreset("static-corridor");
