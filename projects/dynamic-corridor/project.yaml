@@ -11,7 +11,6 @@ ground_truth_points:
   every: 10
 report:
   title: "Dynamic corridor (VACF Sec. 4.1): people walking, doors and carts changed since the map"
-  map_height: 340
 pipelines:
   - {name: mcl, pipeline: mcl, seed: 1, init: gt}
   - {name: amcl, pipeline: amcl, seed: 1, init: gt}
