@@ -18,7 +18,9 @@ const FieldTable<ErrorMapConfig>& ErrorMapConfig::Fields() {
           .Choice("statistic", &ErrorMapConfig::statistic, {"mean", "max"},
                   "per-bin figure shown: the mean or the largest position error of the bin's poses")
           .Double("ramp_max", &ErrorMapConfig::ramp_max_m, "m", 0.0, 1000.0,
-                  "error at the colour ramp's top (0: the largest bin's, at least 0.1 m)");
+                  "error at the colour ramp's top (0: the largest bin's, at least 0.1 m)")
+          .Choice("runs", &ErrorMapConfig::runs, {"best", "all"},
+                  "the report's heat maps: the run with the lowest ATE RMSE, or every run");
   return table;
 }
 
@@ -27,6 +29,7 @@ Status ErrorMapConfig::Validate() const {
   if (statistic != "mean" && statistic != "max") {
     return InvalidArgument("statistic: expected mean or max, got '" + statistic + "'");
   }
+  if (runs != "best" && runs != "all") return InvalidArgument("runs: expected best or all, got '" + runs + "'");
   return Status::Ok();
 }
 

@@ -37,6 +37,9 @@ struct ErrorMapConfig {
   // saturate. 0: the largest bin's value, but at least 0.1 m (so that a run
   // a few centimetres off does not look all red).
   double ramp_max_m = 0.0;
+  // The report's runs with a heat map: best (the lowest ATE RMSE, as
+  // error_map.png) or all (also error_map_<run>.png for each other run).
+  std::string runs = "best";
 
   static const FieldTable<ErrorMapConfig>& Fields();
   Status Validate() const;

@@ -40,26 +40,45 @@ Expected<Image> RenderFramed(RenderScene scene, int width_px, int height_px) {
   return RenderToImage(scene, width_px, height_px);
 }
 
-Expected<std::optional<LayerImage>> ErrorMapImage(const Session& session, const std::vector<const PipelineRun*>& runs,
-                                                  int width_px, int height_px) {
-  const PipelineRun* best = BestRun(runs);
-  if (best == nullptr || session.ground_truth().empty()) return std::optional<LayerImage>();
+// The heat map of `run`, as `stem`.png; nullopt when it has no pose pairs
+// with the ground truth.
+Expected<std::optional<LayerImage>> ErrorMapImage(const Session& session, const PipelineRun& run, bool best,
+                                                  const std::string& stem, int width_px, int height_px) {
   const ReportOptions& report = session.project().report;
-  auto map = ErrorMapOf(session.ground_truth(), best->run.trajectory, session.map().get(), session.project().evaluation,
+  auto map = ErrorMapOf(session.ground_truth(), run.run.trajectory, session.map().get(), session.project().evaluation,
                         report.error_map);
   if (!map.ok()) return std::optional<LayerImage>();  // no pose pairs: nothing to show
   MapSceneOptions o;
   o.layers.trajectories = false;
   o.layers.keyframes = false;
-  o.title = session.project().name + ": where " + best->spec.name + " erred";
+  o.title = session.project().name + ": where " + run.spec.name + " erred";
   RenderScene scene = BuildMapScene(session, {}, o);
-  scene.cell_layers.push_back(ErrorHeatLayer(*map, best->spec.name));
+  scene.cell_layers.push_back(ErrorHeatLayer(*map, run.spec.name));
   LS_ASSIGN_OR_RETURN(Image image, RenderFramed(std::move(scene), width_px, height_px));
-  const std::string caption = "Error heat map of " + best->spec.name + " (the run with the lowest ATE RMSE): the " +
+  const std::string caption = "Error heat map of " + run.spec.name +
+                              (best ? " (the run with the lowest ATE RMSE)" : std::string()) + ": the " +
                               map->statistic + " map-frame position error against the ground truth per " +
                               Metres(map->bin_m) + " bin the robot passed (largest " + Metres(map->max_value_m) +
                               "; the ramp's dark red is " + Metres(map->ramp_max_m) + ").";
-  return std::optional<LayerImage>(LayerImage{"error_map", caption, std::move(image)});
+  return std::optional<LayerImage>(LayerImage{stem, caption, std::move(image)});
+}
+
+// error_map.png for the best run; with report.error_map.runs = all, also
+// error_map_<name>.png for every other run, in the project's order.
+Status ErrorMapImages(const Session& session, const std::vector<const PipelineRun*>& runs, int width_px, int height_px,
+                      std::vector<LayerImage>* out) {
+  const PipelineRun* best = BestRun(runs);
+  if (best == nullptr || session.ground_truth().empty()) return Status::Ok();
+  LS_ASSIGN_OR_RETURN(auto heat, ErrorMapImage(session, *best, true, "error_map", width_px, height_px));
+  if (heat) out->push_back(std::move(*heat));
+  if (session.project().report.error_map.runs != "all") return Status::Ok();
+  for (const PipelineRun* r : runs) {
+    if (r == nullptr || r == best || r->run.trajectory.empty()) continue;
+    LS_ASSIGN_OR_RETURN(auto other,
+                        ErrorMapImage(session, *r, false, "error_map_" + r->spec.name, width_px, height_px));
+    if (other) out->push_back(std::move(*other));
+  }
+  return Status::Ok();
 }
 
 Expected<std::optional<LayerImage>> MapChangeImage(const Session& session, const std::vector<const PipelineRun*>& runs,
@@ -152,8 +171,7 @@ Expected<std::optional<MapChange>> MapChangeOf(SensorStream& stream, const Occup
 Expected<std::vector<LayerImage>> RenderLayerImages(const Session& session, const std::vector<const PipelineRun*>& runs,
                                                     int width_px, int height_px) {
   std::vector<LayerImage> out;
-  LS_ASSIGN_OR_RETURN(auto heat, ErrorMapImage(session, runs, width_px, height_px));
-  if (heat) out.push_back(std::move(*heat));
+  LS_RETURN_IF_ERROR(ErrorMapImages(session, runs, width_px, height_px, &out));
   LS_ASSIGN_OR_RETURN(auto change, MapChangeImage(session, runs, width_px, height_px));
   if (change) out.push_back(std::move(*change));
   return out;

@@ -11,6 +11,7 @@ ground_truth_points:
   every: 10
 report:
   title: "Dynamic corridor (VACF Sec. 4.1): people walking, doors and carts changed since the map"
+  error_map.runs: all   # a heat map per method, to compare where each erred
 pipelines:
   - {name: mcl, pipeline: mcl, seed: 1, init: gt}
   - {name: amcl, pipeline: amcl, seed: 1, init: gt}

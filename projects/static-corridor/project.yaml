@@ -10,6 +10,7 @@ ground_truth_points:
   every: 10
 report:
   title: "Static corridor: the two 60 m corridors without people"
+  error_map.runs: all   # a heat map per method, to compare where each erred
 pipelines:
   - {name: mcl, pipeline: mcl, seed: 1, init: gt}
   - {name: amcl, pipeline: amcl, seed: 1, init: gt}

@@ -37,8 +37,8 @@ TEST(MapChangePresetTest, DynamicCorridorDoorsAndCartsAreFoundAndPeopleAreNot) {
   scenario->camera.enabled = false;
   const auto sim = Simulate(*scenario);
   ASSERT_TRUE(sim.ok()) << sim.status().ToString();
-  const auto change = DetectMapChanges(*StreamOf(sim->log), sim->world_grid, GroundTruthTrajectory(sim->log),
-                                       MapChangeConfig{});
+  const auto change =
+      DetectMapChanges(*StreamOf(sim->log), sim->world_grid, GroundTruthTrajectory(sim->log), MapChangeConfig{});
   ASSERT_TRUE(change.ok()) << change.status().ToString();
 
   // Changed walls, grouped: a box is four segments of one change.

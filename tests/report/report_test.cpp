@@ -126,8 +126,23 @@ TEST(ReportTest, DrawsTheErrorHeatMapAndTheMapChangesInTheirSection) {
   // The map (its dark walls) is drawn, not an empty frame.
   const testing::ColourPixels walls = testing::FindColour(change, plots::Color{0x20, 0x20, 0x20}, 40);
   EXPECT_GT(walls.at.size(), 500u);
-  // report.layers: false leaves both out.
+  EXPECT_FALSE(fs::exists(request.out_dir + "/error_map_odom.png")) << "one heat map by default: the best run's";
+  EXPECT_FALSE(fs::exists(request.out_dir + "/error_map_amcl.png"));
+  // report.error_map.runs: all adds the other run's, named and captioned.
   std::string yaml = ReadFileToString(project).value();
+  const std::string all = yaml.replace(yaml.find("report: {"), 9, "report: {error_map.runs: all, ");
+  testing::WriteText(project, all);
+  request.out_dir = dir.File("report_all");
+  auto every = WriteProjectReport(project, testing::Registry(), testing::PlotRenderer(), request);
+  ASSERT_TRUE(every.ok()) << every.status().ToString();
+  EXPECT_TRUE(fs::exists(request.out_dir + "/error_map.png"));
+  const bool odom = fs::exists(request.out_dir + "/error_map_odom.png");
+  const bool amcl = fs::exists(request.out_dir + "/error_map_amcl.png");
+  EXPECT_TRUE(odom != amcl) << "the run that is not the best one gets error_map_<name>.png";
+  const std::string every_html = ReadFileToString(every->index_html).value();
+  EXPECT_NE(every_html.find(odom ? "Error heat map of odom:" : "Error heat map of amcl:"), std::string::npos);
+  // report.layers: false leaves both out.
+  yaml = ReadFileToString(project).value();
   yaml.replace(yaml.find("report: {"), 9, "report: {layers: false, ");
   testing::WriteText(project, yaml);
   request.out_dir = dir.File("report_without");
