@@ -8,8 +8,11 @@
 #include <functional>
 #include <string>
 
+#include <gtest/gtest.h>
+
 #include <QObject>
 #include <QString>
+#include <QTest>
 
 #include "app/gui/studio_window.h"
 #include "tests/studio/event_loop_watch.h"
@@ -54,6 +57,20 @@ inline OpenOutcome OpenProject(StudioWindow* window, const std::string& path, in
 inline bool WaitForRuns(StudioWindow* window, int min_runs = 0, int timeout_ms = kOpenTimeoutMs) {
   return WaitUntil([&] { return window->runsModel()->rowCount() >= min_runs && !window->runManager()->isBusy(); },
                    timeout_ms);
+}
+
+// Shows `window` at the size the tests' screenshots have (1280 x 800),
+// opens the project at `path` and waits for at least `min_runs` runs and
+// an idle run manager; the failure says which step did not happen.
+inline ::testing::AssertionResult ShowAndOpen(StudioWindow* window, const std::string& path, int min_runs) {
+  window->resize(1280, 800);
+  window->show();
+  if (!QTest::qWaitForWindowExposed(window)) return ::testing::AssertionFailure() << "the window was never exposed";
+  const OpenOutcome opened = OpenProject(window, path);
+  if (!opened.finished) return ::testing::AssertionFailure() << "opening " << path << " did not finish";
+  if (!opened.ok) return ::testing::AssertionFailure() << window->lastError().toStdString();
+  if (!WaitForRuns(window, min_runs)) return ::testing::AssertionFailure() << "the runs did not finish";
+  return ::testing::AssertionSuccess();
 }
 
 }  // namespace locstudio::testing

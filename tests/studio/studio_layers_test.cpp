@@ -47,13 +47,7 @@ TEST(StudioLayersTest, HeatMapAndMapChangesToggleInTheLayersPanel) {
                      "  set: [scenario.duration=12, camera.enabled=false]\nmap:\n  file: map.yaml\npipelines:\n"
                      "  - {name: amcl, pipeline: amcl, seed: 1, init: gt}\n");
   StudioWindow window(QString::fromStdString(tmp.File("recovery")));
-  window.resize(1280, 800);
-  window.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
-  const testing::OpenOutcome opened = testing::OpenProject(&window, dir.string());
-  ASSERT_TRUE(opened.finished);
-  ASSERT_TRUE(opened.ok) << window.lastError().toStdString();
-  ASSERT_TRUE(testing::WaitForRuns(&window, 1));
+  ASSERT_TRUE(testing::ShowAndOpen(&window, dir.string(), 1));
   ASSERT_TRUE(window.runsModel()->runAt(0)->result != nullptr) << window.runsModel()->runAt(0)->error;
 
   QAction* heat = LayerAction(window, "error heat map");

@@ -40,13 +40,7 @@ TEST(StudioVacfTest, ConsensusLaneAndCameraDockFollowTheVacfRun) {
   testing::WriteText((dir / "project.yaml").string(), yaml);
 
   StudioWindow window(QString::fromStdString(tmp.File("recovery")));
-  window.resize(1280, 800);
-  window.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
-  const testing::OpenOutcome opened = testing::OpenProject(&window, dir.string());
-  ASSERT_TRUE(opened.finished);
-  ASSERT_TRUE(opened.ok) << window.lastError().toStdString();
-  ASSERT_TRUE(testing::WaitForRuns(&window, 1));
+  ASSERT_TRUE(testing::ShowAndOpen(&window, dir.string(), 1));
   const RunRecord* run = window.runsModel()->runAt(0);
   ASSERT_TRUE(run->result != nullptr) << run->error;
 

@@ -39,13 +39,7 @@ TEST(StudioVisualTest, CameraDockAndHealthLaneFollowTheVisualRun) {
                      "  - {name: vo, pipeline: vo, seed: 1, init: gt}\n"
                      "  - {name: vio_ekf, pipeline: vio_ekf, seed: 1, init: gt}\n");
   StudioWindow window(QString::fromStdString(tmp.File("recovery")));
-  window.resize(1280, 800);
-  window.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
-  const testing::OpenOutcome opened = testing::OpenProject(&window, dir.string());
-  ASSERT_TRUE(opened.finished);
-  ASSERT_TRUE(opened.ok) << window.lastError().toStdString();
-  ASSERT_TRUE(testing::WaitForRuns(&window, 2));
+  ASSERT_TRUE(testing::ShowAndOpen(&window, dir.string(), 2));
 
   // The dock follows a visual run; its features were kept for every frame.
   const RunRecord* vo = nullptr;
