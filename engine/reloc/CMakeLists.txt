@@ -1,0 +1,5 @@
+locstudio_add_library(reloc
+  SOURCES
+    pose_judgement.cpp
+    sparse_scan2map.cpp
+  DEPS locstudio::core locstudio::sensors locstudio::maps Eigen3::Eigen)

@@ -1,0 +1,5 @@
+locstudio_add_test(reloc
+  SOURCES
+    pose_judgement_test.cpp
+    sparse_scan2map_test.cpp
+  DEPS locstudio::reloc)
