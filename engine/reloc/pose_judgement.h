@@ -49,9 +49,9 @@ std::vector<double> NormalizedSimilarities(const std::vector<double>& distances)
 
 struct PoseJudgement {
   bool accepted = false;
-  double d_pose_m = 0.0;   // 0 without a current pose
-  double t_pose_m = 0.0;   // Eq. 5's threshold for this match
-  bool judged = false;     // false: no current pose, accepted unjudged
+  double d_pose_m = 0.0;     // 0 without a current pose
+  double t_pose_m = 0.0;     // Eq. 5's threshold for this match
+  bool judged = false;       // false: no current pose, accepted unjudged
   bool below_least = false;  // d_nrs <= l_nrs: refused whatever the distance
 };
 

@@ -44,10 +44,10 @@ struct SparseScan2MapConfig {
 };
 
 struct Scan2MapScore {
-  double score = 0.0;        // Eq. 4: the sum of p(m_hit) over the hits
-  std::size_t checked = 0;   // beams checked
-  std::size_t hits = 0;      // checked beams that hit an occupied cell
-  std::size_t beams = 0;     // beams in the scan
+  double score = 0.0;       // Eq. 4: the sum of p(m_hit) over the hits
+  std::size_t checked = 0;  // beams checked
+  std::size_t hits = 0;     // checked beams that hit an occupied cell
+  std::size_t beams = 0;    // beams in the scan
   double mean() const { return checked > 0 ? score / static_cast<double>(checked) : 0.0; }
 };
 

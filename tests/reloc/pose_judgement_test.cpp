@@ -13,16 +13,16 @@ namespace {
 TEST(PoseJudgementTest, ThresholdFollowsEquationFive) {
   PoseJudgementConfig c;  // l_nrs 0.7, n 20: the paper's Fig. 7-8
   // s_map / (1 - l) * (d^n - l d^(n-1)) with s_map = 1000 m:
-  EXPECT_NEAR(PoseThreshold(1.0, 1000.0, c), 1000.0, 1e-9);   // the whole map at d_nrs = 1
-  EXPECT_NEAR(PoseThreshold(0.85, 1000.0, c), 22.7997, 1e-3); // 1000/0.3 * 0.85^19 * 0.15
-  EXPECT_NEAR(PoseThreshold(0.9, 1000.0, c), 90.0568, 1e-3);  // 1000/0.3 * 0.9^19 * 0.2
+  EXPECT_NEAR(PoseThreshold(1.0, 1000.0, c), 1000.0, 1e-9);    // the whole map at d_nrs = 1
+  EXPECT_NEAR(PoseThreshold(0.85, 1000.0, c), 22.7997, 1e-3);  // 1000/0.3 * 0.85^19 * 0.15
+  EXPECT_NEAR(PoseThreshold(0.9, 1000.0, c), 90.0568, 1e-3);   // 1000/0.3 * 0.9^19 * 0.2
   EXPECT_EQ(PoseThreshold(0.7, 1000.0, c), 0.0);               // l_nrs itself
   EXPECT_EQ(PoseThreshold(0.5, 1000.0, c), 0.0);               // below: nothing
-  EXPECT_NEAR(PoseThreshold(1.5, 1000.0, c), 1000.0, 1e-9);   // clamped to 1
-  c.exponent = 1;                                                // linear
-  EXPECT_NEAR(PoseThreshold(0.85, 1000.0, c), 500.0, 1e-9);   // 1000/0.3 * 0.15
+  EXPECT_NEAR(PoseThreshold(1.5, 1000.0, c), 1000.0, 1e-9);    // clamped to 1
+  c.exponent = 1;                                              // linear
+  EXPECT_NEAR(PoseThreshold(0.85, 1000.0, c), 500.0, 1e-9);    // 1000/0.3 * 0.15
   c.least_similarity = 0.0;
-  EXPECT_NEAR(PoseThreshold(0.25, 80.0, c), 20.0, 1e-9);      // s_map * d
+  EXPECT_NEAR(PoseThreshold(0.25, 80.0, c), 20.0, 1e-9);  // s_map * d
 }
 
 TEST(PoseJudgementTest, SimilaritiesAreOneMinusTheDistanceOverTheWorst) {
