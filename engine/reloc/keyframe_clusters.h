@@ -39,10 +39,10 @@
 namespace locstudio {
 
 struct KeyframeClusterConfig {
-  int k = 3;                     // clusters per observation (the paper's value)
-  double max_move_m = 0.5;       // alpha * w_vmax of Eq. 2: the largest move between two observations
-  int max_iterations = 50;       // k-means rounds at most
-  int max_age = 30;              // observations a tracked cluster survives without a match
+  int k = 3;                // clusters per observation (the paper's value)
+  double max_move_m = 0.5;  // alpha * w_vmax of Eq. 2: the largest move between two observations
+  int max_iterations = 50;  // k-means rounds at most
+  int max_age = 30;         // observations a tracked cluster survives without a match
 
   static const FieldTable<KeyframeClusterConfig>& Fields();
   Status Validate() const;
@@ -57,14 +57,14 @@ struct KeyframeCandidate {
 };
 
 struct KeyframeCluster {
-  std::size_t centre = 0;          // index into the candidates: the cluster's best-scoring one
-  std::vector<std::size_t> members;  // indices into the candidates
+  std::size_t centre = 0;                          // index into the candidates: the cluster's best-scoring one
+  std::vector<std::size_t> members;                // indices into the candidates
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();  // the k-means centre
-  double range_m = 0.0;            // Eq. 2
-  int observations = 1;            // observations that confirmed it (tracker)
-  int age = 0;                     // observations since it was last confirmed (tracker)
-  Pose2 centre_pose;               // the centre candidate's pose
-  double centre_distance = 0.0;    // the centre candidate's GIST distance
+  double range_m = 0.0;                            // Eq. 2
+  int observations = 1;                            // observations that confirmed it (tracker)
+  int age = 0;                                     // observations since it was last confirmed (tracker)
+  Pose2 centre_pose;                               // the centre candidate's pose
+  double centre_distance = 0.0;                    // the centre candidate's GIST distance
 };
 
 // The clusters of one observation's candidates, best first (by the centre's

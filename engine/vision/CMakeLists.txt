@@ -5,6 +5,7 @@ locstudio_add_library(vision
     gist.cpp
     gist_index.cpp
     keyframe_builder.cpp
+    keyframe_pnp.cpp
     optical_flow.cpp
     people_counter.cpp
     people_detector.cpp

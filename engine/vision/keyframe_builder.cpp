@@ -19,38 +19,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Step 4: keypoints and their ORB descriptors in the grey image.
-struct Features {
-  std::vector<OrbKeypoint> keypoints;
-  std::vector<OrbDescriptor> descriptors;
-};
-
-Features DetectAndDescribe(const Image& rgb, const KeyframeBuilderConfig& config) {
-  const cv::Mat colour(rgb.height, rgb.width, CV_8UC3, const_cast<std::uint8_t*>(rgb.data.data()));
-  cv::Mat grey;
-  cv::cvtColor(colour, grey, cv::COLOR_RGB2GRAY);
-  cv::Ptr<cv::ORB> orb = cv::ORB::create(config.orb_features);
-  std::vector<cv::KeyPoint> keypoints;
-  cv::Mat descriptors;
-  if (config.orb_detector == KeypointDetector::kOrb) {
-    orb->detectAndCompute(grey, cv::noArray(), keypoints, descriptors);
-  } else {
-    cv::GFTTDetector::create(config.orb_features)->detect(grey, keypoints);
-    for (auto& k : keypoints) k.size = static_cast<float>(orb->getPatchSize());  // what rBRIEF describes
-    orb->compute(grey, keypoints, descriptors);                                  // drops keypoints too near the border
-  }
-  Features out;
-  out.keypoints.reserve(keypoints.size());
-  out.descriptors.resize(keypoints.size());
-  for (std::size_t i = 0; i < keypoints.size(); ++i) {
-    const cv::KeyPoint& k = keypoints[i];
-    out.keypoints.push_back({k.pt.x, k.pt.y, k.size, k.angle, k.response, k.octave});
-    const std::uint8_t* row = descriptors.ptr<std::uint8_t>(static_cast<int>(i));
-    std::copy(row, row + kOrbDescriptorBytes, out.descriptors[i].begin());
-  }
-  return out;
-}
-
 // Step 5: the keypoint's 3-D point in the map frame, from the depth image
 // (kU16, camera.depth_scale units per metre, registered to the colour image).
 std::uint16_t DepthAt(const Image& depth, int u, int v) {
@@ -119,7 +87,7 @@ Expected<Keyframe> MakeKeyframe(const RgbdFrame& frame, const Pose3& T_map_base,
   k.T_base_camera = T_base_camera;
   LS_ASSIGN_OR_RETURN(const GistDescriptor g, gist.Compute(*rgb));
   k.gist.assign(g.values.begin(), g.values.end());
-  Features f = DetectAndDescribe(*rgb, config);
+  OrbFeatures f = DetectOrbFeatures(*rgb, config);
   k.keypoints = std::move(f.keypoints);
   k.descriptors = std::move(f.descriptors);
   const Pose3 T_map_camera = k.T_map_camera();
@@ -133,6 +101,33 @@ Expected<Keyframe> MakeKeyframe(const RgbdFrame& frame, const Pose3& T_map_base,
 }
 
 }  // namespace
+
+// Step 4: keypoints and their ORB descriptors in the grey image.
+OrbFeatures DetectOrbFeatures(const Image& rgb, const KeyframeBuilderConfig& config) {
+  const cv::Mat colour(rgb.height, rgb.width, CV_8UC3, const_cast<std::uint8_t*>(rgb.data.data()));
+  cv::Mat grey;
+  cv::cvtColor(colour, grey, cv::COLOR_RGB2GRAY);
+  cv::Ptr<cv::ORB> orb = cv::ORB::create(config.orb_features);
+  std::vector<cv::KeyPoint> keypoints;
+  cv::Mat descriptors;
+  if (config.orb_detector == KeypointDetector::kOrb) {
+    orb->detectAndCompute(grey, cv::noArray(), keypoints, descriptors);
+  } else {
+    cv::GFTTDetector::create(config.orb_features)->detect(grey, keypoints);
+    for (auto& k : keypoints) k.size = static_cast<float>(orb->getPatchSize());  // what rBRIEF describes
+    orb->compute(grey, keypoints, descriptors);                                  // drops keypoints too near the border
+  }
+  OrbFeatures out;
+  out.keypoints.reserve(keypoints.size());
+  out.descriptors.resize(keypoints.size());
+  for (std::size_t i = 0; i < keypoints.size(); ++i) {
+    const cv::KeyPoint& k = keypoints[i];
+    out.keypoints.push_back({k.pt.x, k.pt.y, k.size, k.angle, k.response, k.octave});
+    const std::uint8_t* row = descriptors.ptr<std::uint8_t>(static_cast<int>(i));
+    std::copy(row, row + kOrbDescriptorBytes, out.descriptors[i].begin());
+  }
+  return out;
+}
 
 const FieldTable<KeyframeBuilderConfig>& KeyframeBuilderConfig::Fields() {
   using C = KeyframeBuilderConfig;

@@ -73,6 +73,15 @@ struct KeyframeBuilderConfig {
   Status Validate() const;
 };
 
+// ORB keypoints and descriptors of a colour image, as a keyframe gets them
+// (config's detector and feature count); a query frame matched against the
+// keyframes (engine/vision/keyframe_pnp.h) is described the same way.
+struct OrbFeatures {
+  std::vector<OrbKeypoint> keypoints;
+  std::vector<OrbDescriptor> descriptors;  // one per keypoint
+};
+OrbFeatures DetectOrbFeatures(const Image& rgb, const KeyframeBuilderConfig& config);
+
 // The rule above, on its own so tests and tools can ask it.
 bool IsKeyframe(const Pose3& T_map_base_last, Timestamp stamp_last, const Pose3& T_map_base, Timestamp stamp,
                 const KeyframeBuilderConfig& config);

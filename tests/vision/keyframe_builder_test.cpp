@@ -7,6 +7,7 @@
 // to end against geometry the builder never sees.
 
 #include "engine/vision/keyframe_builder.h"
+#include "engine/vision/keyframe_pnp.h"
 
 #include <gtest/gtest.h>
 
@@ -240,6 +241,68 @@ TEST_F(KeyframeBuilderTest, CancelStops) {
   auto result = BuildKeyframeLibrary(*log_, *truth_, {}, {}, &cancel);
   ASSERT_FALSE(result.ok());
   EXPECT_EQ(result.status().code(), StatusCode::kCancelled);
+}
+
+// Sec. 5.3's refinement on the library itself: each keyframe's image as the
+// query against the keyframe before it (0.5 m or 15 degrees back, much of
+// the same wall in view) recovers the query's true pose by PnP with more
+// than 12 inliers; against a keyframe of another place it keeps that
+// keyframe's pose; and above the inlier rule nothing is refined.
+TEST_F(KeyframeBuilderTest, PnpAgainstTheKeyframeBeforeRecoversTheQueryPose) {
+  ASSERT_NE(log_, nullptr);
+  auto result = BuildKeyframeLibrary(*log_, *truth_, {});
+  ASSERT_TRUE(result.ok()) << result.status().message();
+  const std::vector<Keyframe>& kfs = result->keyframes;
+  ASSERT_GT(kfs.size(), 10u);
+  std::vector<double> errors;
+  double worst_deg = 0.0;
+  for (std::size_t j = 1; j < kfs.size(); ++j) {
+    auto rgb = DecodeRgb(kfs[j]);
+    ASSERT_TRUE(rgb.ok());
+    const OrbFeatures query = DetectOrbFeatures(*rgb, KeyframeBuilderConfig{});
+    auto r = RefineAgainstKeyframe(query, kfs[j].camera, kfs[j].T_base_camera, kfs[j - 1], KeyframePnpConfig{});
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    if (!r->refined) {
+      EXPECT_EQ(r->T_map_base.translation(), kfs[j - 1].T_map_base.translation()) << "the rough pose";
+      continue;
+    }
+    EXPECT_GT(r->inliers, 12);
+    errors.push_back((r->T_map_base.translation() - kfs[j].T_map_base.translation()).head<2>().norm());
+    worst_deg = std::max(worst_deg, (r->T_map_base.Inverse() * kfs[j].T_map_base).RotationAngle() * 180.0 / kPi);
+  }
+  std::sort(errors.begin(), errors.end());
+  ASSERT_FALSE(errors.empty());
+  std::printf("PnP refined %zu of %zu queries: position error median %.3f m, max %.3f m; rotation max %.2f deg\n",
+              errors.size(), kfs.size() - 1, errors[errors.size() / 2], errors.back(), worst_deg);
+  // Measured: 27 of 39 refined (the others are turns, where little of the
+  // wall stays in view), median 0.031 m, max 0.135 m, 2.8 deg (the
+  // keyframes' points carry the simulated depth noise).
+  EXPECT_GE(errors.size(), (kfs.size() - 1) * 3 / 5);
+  EXPECT_LT(errors[errors.size() / 2], 0.05);
+  EXPECT_LT(errors.back(), 0.25);
+  EXPECT_LT(worst_deg, 5.0);
+
+  // Another place: the query from the middle of the run against the first keyframe.
+  auto far_rgb = DecodeRgb(kfs[kfs.size() / 2]);
+  ASSERT_TRUE(far_rgb.ok());
+  auto far = RefineAgainstKeyframe(DetectOrbFeatures(*far_rgb, KeyframeBuilderConfig{}), kfs[0].camera,
+                                   kfs[0].T_base_camera, kfs[0], KeyframePnpConfig{});
+  ASSERT_TRUE(far.ok());
+  std::printf("another place: %d matches, %d inliers\n", far->matches, far->inliers);
+  EXPECT_FALSE(far->refined);
+  EXPECT_EQ(far->T_map_base.translation(), kfs[0].T_map_base.translation());
+
+  // The rule: with min_inliers above the matches nothing is refined.
+  auto rgb = DecodeRgb(kfs[1]);
+  ASSERT_TRUE(rgb.ok());
+  KeyframePnpConfig strict;
+  strict.min_inliers = 10000;
+  auto none = RefineAgainstKeyframe(DetectOrbFeatures(*rgb, KeyframeBuilderConfig{}), kfs[1].camera,
+                                    kfs[1].T_base_camera, kfs[0], strict);
+  ASSERT_TRUE(none.ok());
+  EXPECT_GT(none->matches, 12);
+  EXPECT_FALSE(none->refined);
+  EXPECT_EQ(none->inliers, 0);
 }
 
 }  // namespace
