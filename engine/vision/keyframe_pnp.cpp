@@ -18,7 +18,8 @@ const FieldTable<KeyframePnpConfig>& KeyframePnpConfig::Fields() {
       FieldTable<C>()
           .Int("min_inliers", &C::min_inliers, "", 3, 10000,
                "the PnP pose is used only with more RANSAC inliers than this (Sec. 5.3: 12)")
-          .Int("max_hamming", &C::max_hamming, "bits", 0, 256, "a query descriptor's nearest farther than this: no match")
+          .Int("max_hamming", &C::max_hamming, "bits", 0, 256,
+               "a query descriptor's nearest farther than this: no match")
           .Double("ratio", &C::ratio, "", 0.0, 1.0, "nearest / second-nearest Hamming distance at most this (Lowe)")
           .Double("reprojection", &C::reprojection_px, "px", 0.1, 100.0, "RANSAC inlier threshold")
           .Int("ransac_iterations", &C::ransac_iterations, "", 1, 100000, "RANSAC iterations");
@@ -63,7 +64,8 @@ Expected<KeyframePnpResult> RefineAgainstKeyframe(const OrbFeatures& query, cons
                                                   const Pose3& T_base_camera, const Keyframe& keyframe,
                                                   const KeyframePnpConfig& config) {
   LS_RETURN_IF_ERROR(keyframe.Validate());
-  if (!(camera.fx > 0.0 && camera.fy > 0.0)) return InvalidArgument("keyframe PnP: the query camera's fx, fy must be > 0");
+  if (!(camera.fx > 0.0 && camera.fy > 0.0))
+    return InvalidArgument("keyframe PnP: the query camera's fx, fy must be > 0");
   if (query.descriptors.size() != query.keypoints.size()) {
     return InvalidArgument("keyframe PnP: the query has " + std::to_string(query.keypoints.size()) + " keypoints and " +
                            std::to_string(query.descriptors.size()) + " descriptors");
