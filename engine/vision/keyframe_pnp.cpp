@@ -10,6 +10,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 
+#include "engine/vision/cv_pose.h"
+
 namespace locstudio {
 
 const FieldTable<KeyframePnpConfig>& KeyframePnpConfig::Fields() {
@@ -45,17 +47,6 @@ int Hamming(const OrbDescriptor& a, const OrbDescriptor& b) {
     bits += static_cast<int>(std::bitset<64>(x ^ y).count());
   }
   return bits;
-}
-
-Pose3 PoseOf(const cv::Mat& rvec, const cv::Mat& tvec) {
-  cv::Mat R;
-  cv::Rodrigues(rvec, R);
-  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) m(r, c) = R.at<double>(r, c);
-    m(r, 3) = tvec.at<double>(r);
-  }
-  return Pose3::FromMatrix(m);
 }
 
 }  // namespace
@@ -109,7 +100,7 @@ Expected<KeyframePnpResult> RefineAgainstKeyframe(const OrbFeatures& query, cons
     image_in.push_back(image[static_cast<std::size_t>(i)]);
   }
   cv::solvePnPRefineLM(object_in, image_in, K, camera.distortion, rvec, tvec);
-  const Pose3 T_map_camera = PoseOf(rvec, tvec).Inverse();  // PnP maps map points into the camera
+  const Pose3 T_map_camera = PoseFromRvecTvec(rvec, tvec).Inverse();  // PnP maps map points into the camera
   r.T_map_base = T_map_camera * T_base_camera.Inverse();
   r.refined = true;
   return r;

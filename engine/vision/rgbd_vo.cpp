@@ -18,6 +18,8 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "engine/vision/cv_pose.h"
+
 namespace locstudio {
 
 namespace {
@@ -83,17 +85,6 @@ int SolverFlag(VoPnpSolver s) {
     case VoPnpSolver::kEpnp: return cv::SOLVEPNP_EPNP;
   }
   return cv::SOLVEPNP_AP3P;
-}
-
-Pose3 PoseFromRvecTvec(const cv::Mat& rvec, const cv::Mat& tvec) {
-  cv::Mat R;
-  cv::Rodrigues(rvec, R);
-  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) m(r, c) = R.at<double>(r, c);
-    m(r, 3) = tvec.at<double>(r);
-  }
-  return Pose3::FromMatrix(m);
 }
 
 cv::Point3f ToWorld(const Pose3& T, const cv::Point3f& p) {
