@@ -10,5 +10,6 @@ locstudio_add_library(pipeline
     vio_ekf_localizer.cpp
     vacf_localizer.cpp
     vacf_entry.cpp
+    reloc_localizer.cpp
   DEPS locstudio::core locstudio::sensors locstudio::maps locstudio::scanmatch locstudio::mcl locstudio::vision
-       locstudio::fusion)
+       locstudio::fusion locstudio::reloc)

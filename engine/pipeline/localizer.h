@@ -17,7 +17,9 @@
 #include "engine/core/pose.h"
 #include "engine/core/status.h"
 #include "engine/mcl/particle_set.h"
+#include "engine/reloc/reloc_attempt.h"
 #include "engine/sensors/sensor_log.h"
+#include "maps/hybrid_map.h"
 
 namespace locstudio {
 
@@ -134,6 +136,9 @@ class Localizer {
   // Reset: the runner hands it the stream's info. An error (e.g. the log has
   // no camera the localizer needs) stops the run. Default: not needed.
   virtual Status SetLogInfo(const SensorLogInfo& /*info*/) { return Status::Ok(); }
+  // The hybrid map of the run, when the map is one, before Reset: the
+  // keyframe library is what relocalization retrieves from. Default: not needed.
+  virtual Status SetHybridMap(std::shared_ptr<const HybridMap> /*map*/) { return Status::Ok(); }
   virtual Status Reset(const InitialPose& initial) = 0;
   // Consumes one event (laser scans and odometry; others may be ignored).
   virtual void Process(const SensorEvent& event) = 0;
@@ -148,6 +153,9 @@ class Localizer {
   virtual SensorKind StepKind() const { return SensorKind::kLaserScan; }
   // The features of the last step's frame; null for non-visual localizers.
   virtual const FrameFeatures* LastFeatures() const { return nullptr; }
+  // The relocalization attempts of the run so far, in order (the explainer's
+  // data); null for localizers that do not relocalize.
+  virtual const std::vector<RelocAttempt>* RelocAttempts() const { return nullptr; }
 };
 
 }  // namespace locstudio

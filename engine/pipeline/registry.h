@@ -39,7 +39,8 @@ struct LocalizerEntry {
   std::string description;
   bool needs_map = true;
   std::function<std::unique_ptr<LocalizerFactory>()> make_factory;
-  bool needs_camera = false;  // consumes the log's RGB-D frames
+  bool needs_camera = false;     // consumes the log's RGB-D frames
+  bool needs_keyframes = false;  // retrieves from the hybrid map's keyframe library
 };
 
 class LocalizerRegistry {

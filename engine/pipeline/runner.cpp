@@ -116,6 +116,7 @@ Expected<RunResult> RunLocalizer(SensorStream& stream, Localizer& localizer, con
   }
   LS_RETURN_IF_ERROR(stream.status());
   ReportProgress(progress, 1.0, "localizing");
+  if (const auto* attempts = localizer.RelocAttempts()) result.relocalizations = *attempts;
   RunTimings& t = result.timings;
   t.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   t.cpu_s = CpuSeconds() - cpu_start;

@@ -50,7 +50,8 @@ struct RunResult {
   Trajectory trajectory;                     // one pose per step (Localizer::StepKind) once an estimate exists
   std::vector<StepDiagnostics> diagnostics;  // one per step
   std::vector<ParticleSnapshot> snapshots;
-  std::vector<FrameFeatures> features;  // RunOptions::keep_features
+  std::vector<FrameFeatures> features;        // RunOptions::keep_features
+  std::vector<RelocAttempt> relocalizations;  // Localizer::RelocAttempts at the run's end
   RunTimings timings;
 };
 

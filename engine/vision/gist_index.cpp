@@ -153,6 +153,15 @@ Expected<std::vector<GistMatch>> GistIndex::TopNExact(std::span<const float> que
   return RankRows(query, std::move(rows), n);
 }
 
+Expected<float> GistIndex::Farthest(std::span<const float> query) const {
+  LS_RETURN_IF_ERROR(CheckQuery(query, 0));
+  float worst = 0.0f;
+  for (std::size_t r = 0; r < size(); ++r) {
+    worst = std::max(worst, SquaredDistance(&rows_[r * dimension_], query.data(), dimension_));
+  }
+  return std::sqrt(worst);
+}
+
 Expected<std::vector<GistMatch>> GistIndex::TopN(std::span<const float> query, int n) const {
   LS_RETURN_IF_ERROR(CheckQuery(query, n));
   if (!HasFastPath() || static_cast<std::size_t>(n) >= size()) return TopNExact(query, n);

@@ -62,6 +62,10 @@ class GistIndex {
   // The same by one exact pass and a partial sort: the reference TopN is
   // tested against.
   Expected<std::vector<GistMatch>> TopNExact(std::span<const float> query, int n) const;
+  // The largest distance from `query` to any keyframe (0 for an empty
+  // index), one exact float pass: what a min-max normalization of the
+  // query's distances needs (engine/reloc/pose_judgement.h).
+  Expected<float> Farthest(std::span<const float> query) const;
 
   // Whether TopN takes the 7-bit first pass on this CPU.
   static bool HasFastPath();

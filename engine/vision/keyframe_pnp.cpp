@@ -87,8 +87,14 @@ Expected<KeyframePnpResult> RefineAgainstKeyframe(const OrbFeatures& query, cons
   const cv::Matx33d K(camera.fx, 0.0, camera.cx, 0.0, camera.fy, camera.cy, 0.0, 0.0, 1.0);
   cv::Mat rvec, tvec;
   std::vector<int> inliers;
-  if (!cv::solvePnPRansac(object, image, K, camera.distortion, rvec, tvec, false, config.ransac_iterations,
-                          static_cast<float>(config.reprojection_px), 0.99, inliers, cv::SOLVEPNP_SQPNP)) {
+  // SQPnP asserts on a minimal sample whose points nearly coincide (a
+  // cv::Exception from inside RANSAC): no pose then, as when RANSAC fails.
+  try {
+    if (!cv::solvePnPRansac(object, image, K, camera.distortion, rvec, tvec, false, config.ransac_iterations,
+                            static_cast<float>(config.reprojection_px), 0.99, inliers, cv::SOLVEPNP_SQPNP)) {
+      return r;
+    }
+  } catch (const cv::Exception&) {
     return r;
   }
   r.inliers = static_cast<int>(inliers.size());

@@ -4,4 +4,5 @@ locstudio_add_test(pipeline
     carmen_tracking_test.cpp
     kidnap_test.cpp
     lost_track_test.cpp
-  DEPS locstudio::pipeline locstudio::io locstudio::mapping locstudio::eval locstudio::sim)
+    reloc_kidnap_test.cpp
+  DEPS locstudio::pipeline locstudio::io locstudio::mapping locstudio::eval locstudio::sim locstudio::vision)

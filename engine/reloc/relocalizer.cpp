@@ -1,0 +1,260 @@
+#include "engine/reloc/relocalizer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <span>
+
+#include "engine/vision/gist_index.h"
+
+namespace locstudio {
+
+const FieldTable<RelocScanSearchConfig>& RelocScanSearchConfig::Fields() {
+  using C = RelocScanSearchConfig;
+  static const auto table =
+      FieldTable<C>()
+          .Double("linear_window", &C::linear_window_m, "m", 0.0, 5.0,
+                  "the LiDAR refinement searches x and y within +- this around the visual pose (0: no search)")
+          .Double("linear_step", &C::linear_step_m, "m", 0.005, 1.0, "its grid step in x and y")
+          .Double("angular_window", &C::angular_window_rad, "rad", 0.0, M_PI, "and the heading within +- this")
+          .Double("angular_step", &C::angular_step_rad, "rad", 0.001, 1.0, "its grid step in heading");
+  return table;
+}
+
+Status RelocScanSearchConfig::Validate() const {
+  if (linear_window_m / linear_step_m > 50.0 || angular_window_rad / angular_step_rad > 50.0) {
+    return InvalidArgument("linear_window: a window of more than 50 steps each way is too large a search");
+  }
+  return Status::Ok();
+}
+
+const FieldTable<RelocalizerConfig>& RelocalizerConfig::Fields() {
+  using C = RelocalizerConfig;
+  static const auto table =
+      FieldTable<C>()
+          .Int("top_n", &C::top_n, "keyframes", 1, 1000, "n of Sec. 6.1: keyframes retrieved per query frame")
+          .Int("confirm_observations", &C::confirm_observations, "frames", 1, 1000,
+               "the best retrieval cluster in the range of the one before for this many query frames in a row is "
+               "a stable place (Sec. 6, first strategy)")
+          .Double("min_scan_score", &C::min_scan_score, "", 0.0, 1.0,
+                  "a relocalization needs this mean sparse Scan2Map score (Eq. 4 per checked beam) at its pose")
+          .Double("score_tolerance", &C::score_tolerance, "", 0.0, 1.0,
+                  "and, judged against a current pose, a mean score at least the current pose's less this")
+          .Int("orb_features", &C::orb_features, "keypoints", 10, 10000,
+               "ORB keypoints of the query frame for the PnP refinement (Sec. 5.3)")
+          .Nested("clusters", &C::clusters)
+          .Nested("scan2map", &C::scan2map)
+          .Nested("search", &C::search)
+          .Nested("pnp", &C::pnp)
+          .Nested("judgement", &C::judgement)
+          .Nested("gist", &C::gist);
+  return table;
+}
+
+Status RelocalizerConfig::Validate() const { return Status::Ok(); }
+
+namespace {
+
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The planar pose of a base whose camera is at T_map_camera.
+Pose2 BaseOf(const Pose3& T_map_base) { return T_map_base.ToPose2(); }
+
+}  // namespace
+
+Relocalizer::Relocalizer(std::shared_ptr<const HybridMap> map, std::shared_ptr<const OccupancyGrid> grid,
+                         const RelocalizerConfig& config, GistExtractor gist)
+    : map_(std::move(map)),
+      grid_(std::move(grid)),
+      config_(config),
+      gist_(std::move(gist)),
+      index_(std::make_unique<GistIndex>(static_cast<int>(kKeyframeGistSize))),
+      tracker_(config.clusters) {
+  const double w = grid_->width() * grid_->resolution(), h = grid_->height() * grid_->resolution();
+  map_diagonal_m_ = std::hypot(w, h);
+}
+
+Relocalizer::~Relocalizer() = default;
+
+std::size_t Relocalizer::keyframe_count() const { return map_->keyframes.size(); }
+
+Expected<std::unique_ptr<Relocalizer>> Relocalizer::Create(std::shared_ptr<const HybridMap> map,
+                                                           std::shared_ptr<const OccupancyGrid> grid,
+                                                           const RelocalizerConfig& config) {
+  LS_RETURN_IF_ERROR(ValidateConfig(config, "relocalization"));
+  if (map == nullptr || map->keyframes.empty()) {
+    return InvalidArgument("relocalization: the hybrid map has no keyframes to retrieve from");
+  }
+  if (grid == nullptr) return InvalidArgument("relocalization: no grid to score the scan against");
+  LS_ASSIGN_OR_RETURN(GistExtractor gist, GistExtractor::Create(config.gist));
+  std::unique_ptr<Relocalizer> r(new Relocalizer(std::move(map), std::move(grid), config, std::move(gist)));
+  r->index_->Reserve(r->map_->keyframes.size());
+  for (std::size_t i = 0; i < r->map_->keyframes.size(); ++i) {
+    const Keyframe& kf = r->map_->keyframes[i];
+    Status s = r->index_->Add(std::span<const float>(kf.gist), static_cast<std::int64_t>(i));
+    if (!s.ok()) return InvalidArgument("relocalization: keyframe " + std::to_string(kf.id) + ": " + s.message());
+  }
+  return r;
+}
+
+Expected<RelocObservation> Relocalizer::Observe(const Image& rgb, Timestamp stamp) {
+  RelocObservation obs;
+  obs.stamp = stamp;
+  auto t0 = std::chrono::steady_clock::now();
+  LS_ASSIGN_OR_RETURN(GistDescriptor g, gist_.Compute(rgb));
+  obs.gist_ms = MsSince(t0);
+
+  // Eq. 1 over the library; d_nrs needs the query's worst distance too.
+  t0 = std::chrono::steady_clock::now();
+  const std::span<const float> q(g.values);
+  LS_ASSIGN_OR_RETURN(std::vector<GistMatch> top, index_->TopN(q, config_.top_n));
+  LS_ASSIGN_OR_RETURN(obs.worst_distance, index_->Farthest(q));
+  obs.retrieval_ms = MsSince(t0);
+  for (const GistMatch& m : top) {
+    const auto i = static_cast<std::size_t>(m.id);
+    const Keyframe& kf = map_->keyframes[i];
+    const double d_nrs = obs.worst_distance > 0.0 ? 1.0 - static_cast<double>(m.distance) / obs.worst_distance : 0.0;
+    obs.top.push_back({i, kf.id, static_cast<double>(m.distance), std::clamp(d_nrs, 0.0, 1.0), BaseOf(kf.T_map_base)});
+  }
+
+  // Sec. 6.1: cluster this observation's candidates, merge into the tracked ones.
+  t0 = std::chrono::steady_clock::now();
+  std::vector<KeyframeCandidate> candidates;
+  for (std::size_t i = 0; i < obs.top.size(); ++i) candidates.push_back({i, obs.top[i].pose, obs.top[i].distance});
+  obs.clusters = ClusterCandidates(candidates, config_.clusters);
+  obs.new_clusters = tracker_.Update(candidates);
+  if (obs.clusters.empty()) {
+    last_best_.reset();
+    streak_ = 0;
+  } else {
+    const KeyframeCluster& best = obs.clusters.front();
+    const bool continues =
+        last_best_ &&
+        (best.centre_pose.translation() - last_best_->centre_pose.translation()).norm() <= last_best_->range_m;
+    streak_ = continues ? streak_ + 1 : 1;
+    last_best_ = best;
+    obs.stable_observations = streak_;
+    if (streak_ >= config_.confirm_observations) obs.stable_place = best.centre_pose;
+  }
+  obs.cluster_ms = MsSince(t0);
+  return obs;
+}
+
+double Relocalizer::ScanFit(const LaserScan& scan, const Pose2& pose) const {
+  return SparseScan2MapScore(scan, pose, *grid_, config_.scan2map).mean();
+}
+
+Pose2 Relocalizer::RefineByScan(const LaserScan& scan, const Pose2& rough, Scan2MapScore* best) const {
+  const RelocScanSearchConfig& s = config_.search;
+  Pose2 at = rough;
+  *best = SparseScan2MapScore(scan, rough, *grid_, config_.scan2map);
+  // Two levels: the configured grid, then half its steps within one step of the best.
+  for (int level = 0; level < 2; ++level) {
+    const double lin_step = level == 0 ? s.linear_step_m : s.linear_step_m / 2;
+    const double ang_step = level == 0 ? s.angular_step_rad : s.angular_step_rad / 2;
+    const int nl = s.linear_window_m <= 0.0 ? 0
+                   : level == 0             ? static_cast<int>(s.linear_window_m / lin_step + 1e-9)
+                                            : 2;
+    const int na = s.angular_window_rad <= 0.0 ? 0
+                   : level == 0                ? static_cast<int>(s.angular_window_rad / ang_step + 1e-9)
+                                               : 2;
+    const Pose2 centre = at;
+    for (int ia = -na; ia <= na; ++ia) {
+      for (int ix = -nl; ix <= nl; ++ix) {
+        for (int iy = -nl; iy <= nl; ++iy) {
+          if (ia == 0 && ix == 0 && iy == 0) continue;
+          const Pose2 p(centre.x() + ix * lin_step, centre.y() + iy * lin_step, centre.yaw() + ia * ang_step);
+          const Scan2MapScore sc = SparseScan2MapScore(scan, p, *grid_, config_.scan2map);
+          if (sc.mean() > best->mean()) *best = sc, at = p;
+        }
+      }
+    }
+  }
+  return at;
+}
+
+RelocCandidate Relocalizer::Candidate(const RelocObservation& observation, std::size_t cluster,
+                                      const OrbFeatures& query, const CameraInfo& camera, const Pose3& T_base_camera,
+                                      const LaserScan& scan, RelocAttempt* attempt) const {
+  RelocCandidate c;
+  c.cluster = cluster;
+  c.keyframe = observation.top[observation.clusters[cluster].centre];
+  const Keyframe& kf = map_->keyframes[c.keyframe.keyframe];
+  auto t0 = std::chrono::steady_clock::now();
+  auto pnp = RefineAgainstKeyframe(query, camera, T_base_camera, kf, config_.pnp);
+  attempt->pnp_ms += MsSince(t0);
+  if (pnp.ok()) {
+    c.pnp_matches = pnp->matches;
+    c.pnp_inliers = pnp->inliers;
+    c.pnp_refined = pnp->refined;
+  }
+  // Without a PnP pose the keyframe's is the rough pose (Sec. 5.3).
+  c.rough = c.pnp_refined ? pnp->T_map_base.ToPose2() : c.keyframe.pose;
+  t0 = std::chrono::steady_clock::now();
+  c.pose = RefineByScan(scan, c.rough, &c.scan);
+  attempt->scan_ms += MsSince(t0);
+  return c;
+}
+
+RelocAttempt Relocalizer::Attempt(const RelocObservation& observation, const Image& rgb, const CameraInfo& camera,
+                                  const Pose3& T_base_camera, const LaserScan& scan, const Pose2* current,
+                                  const std::string& trigger) {
+  const auto t_start = std::chrono::steady_clock::now();
+  RelocAttempt a;
+  a.stamp = observation.stamp;
+  a.trigger = trigger;
+  a.observation = observation;
+  if (current != nullptr) a.current = *current;
+  auto t0 = std::chrono::steady_clock::now();
+  KeyframeBuilderConfig orb;
+  orb.orb_features = config_.orb_features;
+  const OrbFeatures query = DetectOrbFeatures(rgb, orb);
+  a.orb_ms = MsSince(t0);
+  for (std::size_t i = 0; i < observation.clusters.size(); ++i) {
+    a.candidates.push_back(Candidate(observation, i, query, camera, T_base_camera, scan, &a));
+  }
+  // Sec. 6.2: re-ranked by the Scan2Map score; ties keep the retrieval order.
+  std::stable_sort(a.candidates.begin(), a.candidates.end(),
+                   [](const RelocCandidate& x, const RelocCandidate& y) { return x.scan.mean() > y.scan.mean(); });
+  const double observe_ms = observation.gist_ms + observation.retrieval_ms + observation.cluster_ms;
+  if (a.candidates.empty()) {
+    a.reason = "no keyframe retrieved";
+    a.total_ms = observe_ms + MsSince(t_start);
+    return a;
+  }
+  const RelocCandidate& best = a.candidates.front();
+  a.pose = best.pose;
+  a.judgement = JudgePoseUpdate(best.pose, current, best.keyframe.d_nrs, map_diagonal_m_, config_.judgement);
+  if (current != nullptr) a.current_scan = SparseScan2MapScore(scan, *current, *grid_, config_.scan2map);
+  char buf[200];
+  if (best.scan.mean() < config_.min_scan_score) {
+    std::snprintf(buf, sizeof buf, "refused: the scan fits the best candidate at %.2f, below min_scan_score %.2f",
+                  best.scan.mean(), config_.min_scan_score);
+  } else if (a.current_scan && best.scan.mean() < a.current_scan->mean() - config_.score_tolerance) {
+    std::snprintf(buf, sizeof buf, "refused: the scan fits the current pose better (%.2f against %.2f)",
+                  a.current_scan->mean(), best.scan.mean());
+  } else if (a.judgement.below_least) {
+    std::snprintf(buf, sizeof buf, "refused: d_nrs %.3f is not above l_nrs %.2f (Eq. 5)", best.keyframe.d_nrs,
+                  config_.judgement.least_similarity);
+  } else if (!a.judgement.accepted) {
+    std::snprintf(buf, sizeof buf, "refused: d_pose %.2f m >= T_pose %.2f m (Eq. 5, d_nrs %.3f)", a.judgement.d_pose_m,
+                  a.judgement.t_pose_m, best.keyframe.d_nrs);
+  } else {
+    a.accepted = true;
+    if (current == nullptr) {
+      std::snprintf(buf, sizeof buf, "accepted: tracker lost, nothing to judge; scan fit %.2f", best.scan.mean());
+    } else {
+      std::snprintf(buf, sizeof buf, "accepted: d_pose %.2f m < T_pose %.2f m (d_nrs %.3f); scan fit %.2f over %.2f",
+                    a.judgement.d_pose_m, a.judgement.t_pose_m, best.keyframe.d_nrs, best.scan.mean(),
+                    a.current_scan ? a.current_scan->mean() : 0.0);
+    }
+  }
+  a.reason = buf;
+  a.total_ms = observe_ms + MsSince(t_start);
+  return a;
+}
+
+}  // namespace locstudio

@@ -1,0 +1,148 @@
+#pragma once
+// Global relocalization from the hybrid map (Chen et al., "A Study of
+// Sensor-Fusion Mechanism for Mobile Robot Global Localization", Secs. 5-6,
+// Fig. 4): the camera finds the place in the keyframe library, the LiDAR
+// confirms it, and the pose-update judgement decides whether the tracker
+// starts again from there.
+//
+// Two calls, as the paper's flow has two rates:
+//
+//  Observe (every query frame): the frame's GIST (Sec. 5.1), its L2
+//  distance to every keyframe (Eq. 1, p = 2) and the top_n candidates; the
+//  candidates clustered by k-means over their poses (Sec. 6.1) and merged
+//  into the tracked clusters (Eq. 2's range; a new cluster only when a
+//  centre falls outside every tracked range). When the best cluster of
+//  confirm_observations observations in a row each fell within the range
+//  of the one before, its place is a stable hypothesis: the first strategy
+//  of Sec. 6 ("R_t predicts R_{t+1}"), which keeps one false retrieval from
+//  moving the robot.
+//
+//  Attempt (when the caller's trigger asks): for each cluster of the last
+//  observation, best first,
+//   1. the centre keyframe's pose, refined against the query by ORB matches
+//      and RANSAC PnP on the keyframe's 3-D points (Sec. 5.3, used with more
+//      than 12 inliers);
+//   2. the pose refined by the LiDAR (our choice, where the paper leaves the
+//      rough pose to "the LiDAR-based localization"): the best sparse
+//      Scan2Map score (Eq. 4) over a small grid of poses around it, so that
+//      clusters are ranked by how well the scan fits near them, not by how
+//      close the keyframe happened to be taken to the query;
+//   3. the clusters re-ranked by that score (Sec. 6.2); the best one is
+//      the relocalization when its mean score (the sum of Eq. 4 over the
+//      checked beams) reaches min_scan_score;
+//   4. the pose-update judgement (Sec. 6.3, Eq. 5) against the current
+//      pose with the chosen keyframe's d_nrs; the caller passes no current
+//      pose when its tracker is lost (then there is nothing to judge), and
+//      when there is one the candidate must also fit the scan at least as
+//      well as the current pose, less score_tolerance (a place the LiDAR
+//      cannot tell from the current one, a look-alike room, may be taken
+//      on the camera's word, one that fits worse may not).
+//
+// Every step is recorded in a RelocAttempt (the explainer's data) with its
+// time.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/core/config.h"
+#include "engine/core/pose.h"
+#include "engine/core/status.h"
+#include "engine/reloc/keyframe_clusters.h"
+#include "engine/reloc/pose_judgement.h"
+#include "engine/reloc/reloc_attempt.h"
+#include "engine/reloc/sparse_scan2map.h"
+#include "engine/sensors/sensor_types.h"
+#include "engine/vision/gist.h"
+#include "engine/vision/keyframe_builder.h"
+#include "engine/vision/keyframe_pnp.h"
+#include "maps/hybrid_map.h"
+
+namespace locstudio {
+
+class GistIndex;
+
+// The LiDAR refinement of step 2: poses x, y within +-linear_window_m by
+// linear_step_m and yaw within +-angular_window_rad by angular_step_rad,
+// then once more at half the steps within one step of the best.
+struct RelocScanSearchConfig {
+  double linear_window_m = 0.3;
+  double linear_step_m = 0.1;
+  double angular_window_rad = 0.14;  // 8 degrees
+  double angular_step_rad = 0.07;    // 4 degrees
+
+  static const FieldTable<RelocScanSearchConfig>& Fields();
+  Status Validate() const;
+};
+
+struct RelocalizerConfig {
+  int top_n = 10;                 // n of Sec. 6.1: candidates retrieved per query
+  int confirm_observations = 5;   // best clusters this many observations in a row in range: a stable place
+  double min_scan_score = 0.5;    // the chosen pose's mean Scan2Map score (Eq. 4 per checked beam) at least
+  double score_tolerance = 0.05;  // with a current pose, the candidate's mean score at least its less this
+  int orb_features = 500;         // ORB keypoints of the query (as the keyframes')
+  KeyframeClusterConfig clusters;
+  SparseScan2MapConfig scan2map;
+  RelocScanSearchConfig search;
+  KeyframePnpConfig pnp;
+  PoseJudgementConfig judgement;
+  GistConfig gist;
+
+  static const FieldTable<RelocalizerConfig>& Fields();
+  Status Validate() const;
+};
+
+class Relocalizer {
+ public:
+  // Errors: an invalid config (naming relocalization.<field>), a map without
+  // keyframes or without the localization grid.
+  static Expected<std::unique_ptr<Relocalizer>> Create(std::shared_ptr<const HybridMap> map,
+                                                       std::shared_ptr<const OccupancyGrid> grid,
+                                                       const RelocalizerConfig& config);
+  ~Relocalizer();
+
+  // Retrieval and clustering of one colour frame; errors for an image GIST
+  // cannot take (not 8-bit RGB).
+  Expected<RelocObservation> Observe(const Image& rgb, Timestamp stamp);
+  // Steps 1-4 on `observation` (the last Observe's), the same frame's colour
+  // image, the camera, and the latest scan. `current`: the tracker's pose,
+  // null when it is lost.
+  RelocAttempt Attempt(const RelocObservation& observation, const Image& rgb, const CameraInfo& camera,
+                       const Pose3& T_base_camera, const LaserScan& scan, const Pose2* current,
+                       const std::string& trigger);
+
+  // The mean sparse Scan2Map score of `scan` at `pose` (for the caller's
+  // health check, the same measure the attempt ranks by).
+  double ScanFit(const LaserScan& scan, const Pose2& pose) const;
+
+  const RelocalizerConfig& config() const { return config_; }
+  double map_diagonal_m() const { return map_diagonal_m_; }
+  std::size_t keyframe_count() const;
+  void ResetTracking() {
+    tracker_.Reset();
+    last_best_.reset();
+    streak_ = 0;
+  }
+
+ private:
+  Relocalizer(std::shared_ptr<const HybridMap> map, std::shared_ptr<const OccupancyGrid> grid,
+              const RelocalizerConfig& config, GistExtractor gist);
+  RelocCandidate Candidate(const RelocObservation& observation, std::size_t cluster, const OrbFeatures& query,
+                           const CameraInfo& camera, const Pose3& T_base_camera, const LaserScan& scan,
+                           RelocAttempt* attempt) const;
+  Pose2 RefineByScan(const LaserScan& scan, const Pose2& rough, Scan2MapScore* best) const;
+
+  std::shared_ptr<const HybridMap> map_;
+  std::shared_ptr<const OccupancyGrid> grid_;
+  RelocalizerConfig config_;
+  GistExtractor gist_;
+  std::unique_ptr<GistIndex> index_;
+  KeyframeClusterTracker tracker_;
+  std::optional<KeyframeCluster> last_best_;  // the previous observation's best cluster
+  int streak_ = 0;                            // observations in a row whose best cluster was in its range
+  double map_diagonal_m_ = 0.0;
+};
+
+}  // namespace locstudio
