@@ -10,5 +10,6 @@ locstudio_add_library(eval
     eval_report.cpp
     odometry_check.cpp
     error_map.cpp
+    kidnap_eval.cpp
   DEPS locstudio::core locstudio::sensors
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

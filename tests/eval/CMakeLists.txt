@@ -10,4 +10,5 @@ locstudio_add_test(eval
     tum_reference_test.cpp
     odometry_check_test.cpp
     error_map_test.cpp
+    kidnap_eval_test.cpp
   DEPS locstudio::eval locstudio::io nlohmann_json::nlohmann_json)
