@@ -68,11 +68,18 @@ FilterUpdate Amcl::Update(const Pose2& motion, const LaserScan& scan) {
   if (r.beams > 0) {
     NormalizeWeights(particles_);  // so the weighted sum below is the mean likelihood
     const double w_avg = laser_model_->Weigh(particles_);
+    // A second observation (fusion AMCL) reweighs the particles; the
+    // averages that drive random injection stay the laser's, so that a
+    // wrong retrieval does not scatter a filter that tracks.
+    if (extra_likelihood_) {
+      for (PoseSample& p : particles_) p.weight *= extra_likelihood_(p.pose);
+    }
     if (w_avg > 0.0) {
       w_slow_ = w_slow_ == 0.0 ? w_avg : w_slow_ + config_.recovery_alpha_slow * (w_avg - w_slow_);
       w_fast_ = w_fast_ == 0.0 ? w_avg : w_fast_ + config_.recovery_alpha_fast * (w_avg - w_fast_);
     }
   }
+  extra_likelihood_ = nullptr;
   NormalizeWeights(particles_);
   r.ess = EffectiveSampleSize(particles_);
   r.weighed = static_cast<int>(particles_.size());

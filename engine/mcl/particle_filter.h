@@ -16,6 +16,7 @@
 // random number from the one seeded rng_.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -59,6 +60,14 @@ class ParticleFilter {
   const std::vector<PoseSample>& particles() const { return particles_; }
   const PoseStatistics& estimate() const { return estimate_; }
 
+  // A second observation's likelihood p(z | x) for the next measurement
+  // update only (e.g. the camera's, "fusion AMCL" in engine/pipeline/
+  // fusion_amcl.h): each particle's weight is multiplied by it after the
+  // laser's (AMCL's recovery averages stay the laser's). Null clears it.
+  // Filters that do not fuse ignore it (only Amcl applies it).
+  using ObservationLikelihood = std::function<double(const Pose2&)>;
+  void SetObservationLikelihood(ObservationLikelihood likelihood) { extra_likelihood_ = std::move(likelihood); }
+
  protected:
   struct Settings {
     std::string name;             // the filter's section, for messages
@@ -82,6 +91,7 @@ class ParticleFilter {
   const OccupancyGrid& map() const { return *map_; }
 
   Rng rng_;
+  ObservationLikelihood extra_likelihood_;  // for the next update only
   FreeSpaceSampler free_space_;
   std::vector<PoseSample> particles_;
   PoseStatistics estimate_;

@@ -11,5 +11,6 @@ locstudio_add_library(pipeline
     vacf_localizer.cpp
     vacf_entry.cpp
     reloc_localizer.cpp
+    fusion_amcl.cpp
   DEPS locstudio::core locstudio::sensors locstudio::maps locstudio::scanmatch locstudio::mcl locstudio::vision
        locstudio::fusion locstudio::reloc)

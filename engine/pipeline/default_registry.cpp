@@ -1,5 +1,6 @@
 #include "engine/pipeline/default_registry.h"
 
+#include "engine/pipeline/fusion_amcl.h"
 #include "engine/pipeline/lidar_odom_localizer.h"
 #include "engine/pipeline/mcl_localizers.h"
 #include "engine/pipeline/reloc_localizer.h"
@@ -34,6 +35,7 @@ LocalizerRegistry MakeDefaultRegistry() {
   registry.Add(RelocEntry("emcl2_reloc",
                           "EMCL2 relocalized from the keyframe library (GIST, clusters, Scan2Map, Eq. 5)",
                           [] { return Emcl2Entry().make_factory(); }));
+  registry.Add(FusionAmclEntry([] { return AmclEntry().make_factory(); }));
   return registry;
 }
 

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -145,6 +146,10 @@ class Localizer {
   // Current estimate; nullopt before the first one exists.
   virtual std::optional<PoseEstimate> Estimate() const = 0;
   virtual StepDiagnostics Diagnostics() const = 0;
+  // A second observation's likelihood for the next measurement update of a
+  // particle filter that fuses one (ParticleFilter::SetObservationLikelihood);
+  // ignored by the others.
+  virtual void SetObservationLikelihood(std::function<double(const Pose2&)> /*likelihood*/) {}
   // Current particle set (empty for non-particle localizers).
   virtual std::vector<PoseSample> Particles() const { return {}; }
   // The kind of event that is one step of this localizer: the runner keeps

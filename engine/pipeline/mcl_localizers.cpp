@@ -123,6 +123,9 @@ class ParticleFilterLocalizer : public Localizer {
   StepDiagnostics Diagnostics() const override { return diagnostics_; }
 
   std::vector<PoseSample> Particles() const override { return filter_->particles(); }
+  void SetObservationLikelihood(std::function<double(const Pose2&)> likelihood) override {
+    filter_->SetObservationLikelihood(std::move(likelihood));
+  }
 
  private:
   void Accumulate(const Pose2& T_odom_base) {

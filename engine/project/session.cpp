@@ -21,6 +21,7 @@ struct Simulated {
   SensorLog log;
   std::vector<PersonTrack> people;
   OccupancyGrid world_grid;
+  std::vector<Kidnap> kidnaps;
 };
 
 Expected<Simulated> SimulateInput(const Project& project, const ProgressFn& progress, const CancelToken& cancel) {
@@ -39,7 +40,9 @@ Expected<Simulated> SimulateInput(const Project& project, const ProgressFn& prog
   }
   LS_ASSIGN_OR_RETURN(SimulationResult sim,
                       Simulate(scenario, scenario.world.map.empty() ? nullptr : &world_map, progress, &cancel));
-  return Simulated{std::move(sim.log), std::move(sim.people), std::move(sim.world_grid)};
+  std::vector<Kidnap> kidnaps;
+  for (const KidnapEvent& k : sim.kidnaps) kidnaps.push_back({k.stamp, k.T_world_base_before, k.T_world_base_after});
+  return Simulated{std::move(sim.log), std::move(sim.people), std::move(sim.world_grid), std::move(kidnaps)};
 }
 
 }  // namespace
@@ -93,6 +96,7 @@ Status Session::LoadInput(const SessionOptions& options, const ProgressFn& progr
     LS_ASSIGN_OR_RETURN(Simulated sim, SimulateInput(project_, ProgressSlice(progress, 0.0, 0.6), cancel));
     log_ = std::make_shared<const SensorLog>(std::move(sim.log));
     people_ = std::move(sim.people);
+    kidnaps_ = std::move(sim.kidnaps);
     world_grid_ = std::move(sim.world_grid);
     info_.simulate_s = SecondsSince(t0);
     info_.log_source = "simulated from " + project_.input.simulate;
@@ -183,6 +187,7 @@ Expected<std::unique_ptr<Session>> Session::Derive(SessionDerivation d) const {
   s->hybrid_map_ = hybrid_map_;
   s->gt_points_ = d.gt_points ? std::move(*d.gt_points) : gt_points_;
   s->people_ = people_;
+  s->kidnaps_ = kidnaps_;
   if (!d.map_source.empty()) s->info_.map_source = std::move(d.map_source);
   s->results_.resize(s->project_.pipelines.size());
   return s;

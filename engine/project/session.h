@@ -42,6 +42,7 @@
 #include "engine/core/progress.h"
 #include "engine/core/status.h"
 #include "engine/core/trajectory.h"
+#include "engine/eval/kidnap_eval.h"
 #include "engine/pipeline/registry.h"
 #include "engine/project/pipeline_run.h"
 #include "engine/project/project.h"
@@ -135,6 +136,8 @@ class Session {
   const std::vector<GroundTruthPoint>& gt_points() const { return gt_points_; }
   // Simulated people (empty for recorded logs), for the people layer.
   const std::vector<PersonTrack>& people() const { return people_; }
+  // The simulated kidnaps (empty for recorded logs), for the kidnap evaluation.
+  const std::vector<Kidnap>& kidnaps() const { return kidnaps_; }
   const LocalizerRegistry& registry() const { return *registry_; }
   std::shared_ptr<const LocalizerRegistry> shared_registry() const { return registry_; }
 
@@ -187,6 +190,7 @@ class Session {
   std::shared_ptr<const HybridMap> hybrid_map_;
   std::vector<GroundTruthPoint> gt_points_;
   std::vector<PersonTrack> people_;
+  std::vector<Kidnap> kidnaps_;
   std::vector<std::shared_ptr<const PipelineRun>> results_;
 };
 

@@ -15,6 +15,7 @@
 #include "engine/io/image_io.h"
 #include "engine/project/parameter_sets.h"
 #include "engine/report/analysis_layers.h"
+#include "engine/report/kidnap_table.h"
 #include "engine/report/manifest.h"
 #include "engine/report/map_scene.h"
 #include "engine/report/octomap_render.h"
@@ -326,7 +327,11 @@ Status RenderLayers(const Session& session, const ReportRuns& r, Writer& writer,
 Status DrawPlots(const Session& session, const ReportRuns& r, const plots::PlotRenderer& plot_renderer, Writer& writer,
                  HtmlReport& html) {
   const int pw = session.project().report.plot_width_px, ph = session.project().report.plot_height_px;
-  for (const NamedPlot& plot : BuildReportPlots(session, r.runs)) {
+  std::vector<NamedPlot> plots = BuildReportPlots(session, r.runs);
+  if (html.seeds != nullptr) {
+    if (auto kidnaps = KidnapFigure(*html.seeds)) plots.push_back({"kidnaps", "seeds", std::move(*kidnaps)});
+  }
+  for (const NamedPlot& plot : plots) {
     const std::string file = "plots/" + plot.stem + ".png";
     LS_ASSIGN_OR_RETURN(std::string png, plot_renderer.RenderPng(plot.spec, pw, ph));
     LS_RETURN_IF_ERROR(writer.Write(file, png));
@@ -352,6 +357,11 @@ Status WriteDocuments(const Session& session, const ReportRuns& r, const Manifes
     metrics_json["seed_table"] = nlohmann::ordered_json::parse(SeedTableJson(*html.seeds));
     LS_RETURN_IF_ERROR(writer.Write("seeds.csv", SeedTableCsv(*html.seeds)));
     LS_RETURN_IF_ERROR(writer.Write("seeds.md", SeedTableMarkdown(*html.seeds)));
+    if (!SummarizeKidnaps(*html.seeds).empty()) {
+      metrics_json["kidnap_table"] = nlohmann::ordered_json::parse(KidnapTableJson(*html.seeds));
+      LS_RETURN_IF_ERROR(writer.Write("kidnaps.csv", KidnapTableCsv(*html.seeds)));
+      LS_RETURN_IF_ERROR(writer.Write("kidnaps.md", KidnapTableMarkdown(*html.seeds)));
+    }
   }
   LS_RETURN_IF_ERROR(writer.Write("metrics.json", metrics_json.dump(2) + "\n"));
   std::string csv, md, tex;

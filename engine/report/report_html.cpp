@@ -2,6 +2,7 @@
 
 #include "engine/report/report_html.h"
 
+#include "engine/report/kidnap_table.h"
 #include "engine/report/metrics.h"
 #include "engine/report/report_plots.h"
 
@@ -350,6 +351,8 @@ std::string BuildIndexHtml(const HtmlReport& r) {
   if (r.seeds != nullptr) {
     out << "</section>\n<section id=seeds><h2>Over " << r.seeds->seeds.size() << " seeds</h2>\n";
     SeedTableSection(out, *r.seeds);
+    KidnapTableSection(out, *r.seeds);
+    Figures(out, r, "seeds");
   }
   out << "</section>\n<section id=timing><h2>Timing</h2>\n";
   TimingTable(out, r);

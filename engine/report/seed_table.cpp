@@ -51,6 +51,18 @@ SeedSample SampleOf(int seed, const PipelineRun& run) {
   return s;
 }
 
+// The kidnap evaluation of a run on a log with kidnaps or from a global start.
+void JudgeKidnaps(const Session& session, const PipelineRun& run, SeedSample* sample) {
+  const Trajectory& gt = session.ground_truth();
+  if (gt.empty() || run.run.trajectory.empty()) return;
+  if (!session.kidnaps().empty()) {
+    std::vector<RelocEventRecord> attempts;
+    for (const RelocAttempt& a : run.run.relocalizations) attempts.push_back({a.stamp, a.accepted, a.pose});
+    sample->kidnaps = EvaluateKidnaps(gt, run.run.trajectory, session.kidnaps(), attempts);
+  }
+  if (run.initial.global) sample->global_start = EvaluateGlobalStart(gt, run.run.trajectory, session.kidnaps());
+}
+
 void Summarize(SeedRow& row) {
   std::vector<double> x, y, yaw, xy, ate;
   for (const SeedSample& s : row.samples) {
@@ -92,6 +104,7 @@ Status RunSeed(const Project& base, const std::shared_ptr<const LocalizerRegistr
     SeedSample sample;
     if (run.ok()) {
       sample = SampleOf(seed, **run);
+      JudgeKidnaps(**session, **run, &sample);
     } else {
       sample.seed = seed;
       sample.error = run.status().message();

@@ -15,11 +15,13 @@
 // Recorded logs have one draw only: a seed table needs `input.simulate`.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/core/progress.h"
 #include "engine/core/status.h"
+#include "engine/eval/kidnap_eval.h"
 #include "engine/pipeline/registry.h"
 #include "engine/project/project.h"
 
@@ -32,6 +34,10 @@ struct SeedSample {
   double x_m = 0.0, y_m = 0.0, yaw_deg = 0.0, xy_m = 0.0;  // RMSE at the GT points, Eq. (7)
   double ate_m = 0.0;
   double real_time_factor = 0.0;
+  // On a simulated log with kidnaps (engine/eval/kidnap_eval.h), whatever
+  // the points gave; the global start when the pipeline started without a pose.
+  std::optional<KidnapEvaluation> kidnaps;
+  std::optional<KidnapOutcome> global_start;
 };
 
 struct Spread {

@@ -289,6 +289,12 @@ Status Scenario::ValidateFields() const {
   LS_RETURN_IF_ERROR(ValidatePeople(people));
   if (PeopleCount() > kMaxPeople) return InvalidArgument("people: more than 1000 people in all");
 
+  for (std::size_t i = 0; i < camera_covers.size(); ++i) {
+    const CameraCoverSpec& c = camera_covers[i];
+    if (!(c.t_s >= 0.0 && c.t_s < settings.duration_s) || !(c.duration_s > 0.0)) {
+      return InvalidArgument(Item("camera_covers", i) + ": t must lie in [0, duration) and duration be > 0 s");
+    }
+  }
   double last_t = 0.0;
   for (std::size_t i = 0; i < kidnaps.size(); ++i) {
     const KidnapSpec& k = kidnaps[i];

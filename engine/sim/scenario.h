@@ -26,6 +26,7 @@
 //     - {count: 3, motion: random_walk, spawn_box: [2, 0.3, 8, 1.7], speed: 1.0}
 //   kidnaps:
 //     - {t: 20, pose: [2, 1, 3.14], resume: 1}
+//   camera_covers: [{t: 20, duration: 2}]   # black frames, no depth
 //   lidar: {rate: 10, beams: 360, fov: 6.283185307179586}
 //   camera: {enabled: true, rate: 30, height: 1.0}
 //
@@ -128,6 +129,13 @@ struct PeopleGroup {
   double speed_sigma_mps = 0.1;  // per-person speed spread
   double radius_m = 0.25;
   double turn_sigma_rad = 0.6;  // random_walk heading diffusion, rad/sqrt(s)
+};
+
+// A stretch of time the camera's lens is covered (a hand, a jacket, the
+// robot carried face down): its frames are black with no valid depth.
+struct CameraCoverSpec {
+  double t_s = 0.0;
+  double duration_s = 0.0;
 };
 
 struct KidnapSpec {
@@ -251,6 +259,7 @@ struct Scenario {
   std::vector<Waypoint> waypoints;  // the first one is the start position
   std::vector<PeopleGroup> people;
   std::vector<KidnapSpec> kidnaps;
+  std::vector<CameraCoverSpec> camera_covers;  // `camera_covers: [{t: 31, duration: 2}]`
   LidarSettings lidar;
   OdometrySettings odometry;
   ImuSettings imu;

@@ -265,6 +265,26 @@ Status ReadPeopleGroup(const Reader& r, const YAML::Node& node, const std::strin
   return Status::Ok();
 }
 
+Status ReadCameraCover(const Reader& r, const YAML::Node& node, const std::string& name, Scenario& sc) {
+  CameraCoverSpec c;
+  bool has_t = false, has_duration = false;
+  LS_RETURN_IF_ERROR(r.ForEachKey(node, name, [&](const std::string& key, const YAML::Node& v) -> Status {
+    if (key == "t") {
+      LS_ASSIGN_OR_RETURN(c.t_s, r.Number(v, name + ".t", 0.0, 86400.0));
+      has_t = true;
+    } else if (key == "duration") {
+      LS_ASSIGN_OR_RETURN(c.duration_s, r.Number(v, name + ".duration", 0.0, 86400.0));
+      has_duration = true;
+    } else {
+      return r.Unknown(KeyNode(node, key), name, key, "t, duration");
+    }
+    return Status::Ok();
+  }));
+  if (!has_t || !has_duration) return r.Error(node, name + ": a camera cover needs t and duration");
+  sc.camera_covers.push_back(c);
+  return Status::Ok();
+}
+
 Status ReadKidnap(const Reader& r, const YAML::Node& node, const std::string& name, Scenario& sc) {
   KidnapSpec k;
   bool has_t = false, has_pose = false;
@@ -320,7 +340,34 @@ Status ReadSection(const Reader& r, const YAML::Node& node, ConfigView view,
   });
 }
 
-Expected<Scenario> Parse(std::string_view text, const std::string& file) {
+Expected<Scenario> Parse(std::string_view text, const std::string& file, int depth);
+
+// `base: other.yaml` (relative to this file): the scenario starts as that
+// one; this file's flat keys override it and each list it gives (walls,
+// regions, waypoints, people, kidnaps, camera_covers) replaces the base's.
+Expected<Scenario> BaseScenario(const Reader& r, const YAML::Node& root, const std::string& file, int depth) {
+  const YAML::Node base = root["base"];
+  if (!base) return Scenario{};
+  if (!base.IsScalar()) return r.Error(base, "base: expected the path of a scenario file");
+  if (depth >= 4) return r.Error(base, "base: scenarios nest more than 4 deep (a cycle?)");
+  std::filesystem::path path(base.Scalar());
+  if (path.is_relative()) path = std::filesystem::path(file).parent_path() / path;
+  LS_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path.string(), kMaxConfigFileBytes));
+  LS_ASSIGN_OR_RETURN(Scenario sc, Parse(text, path.string(), depth + 1));
+  if (!sc.world.map.empty() && std::filesystem::path(sc.world.map).is_relative()) {
+    sc.world.map = (path.parent_path() / sc.world.map).lexically_normal().string();
+  }
+  // The lists this file gives replace the base's.
+  if (root["kidnaps"]) sc.kidnaps.clear();
+  if (root["camera_covers"]) sc.camera_covers.clear();
+  if (root["people"]) sc.people.clear();
+  if (root["world"] && root["world"].IsMap() && root["world"]["walls"]) sc.walls.clear();
+  if (root["world"] && root["world"].IsMap() && root["world"]["regions"]) sc.regions.clear();
+  if (root["robot"] && root["robot"].IsMap() && root["robot"]["waypoints"]) sc.waypoints.clear();
+  return sc;
+}
+
+Expected<Scenario> Parse(std::string_view text, const std::string& file, int depth) {
   const Reader r(file);
   YAML::Node root;
   try {
@@ -329,7 +376,7 @@ Expected<Scenario> Parse(std::string_view text, const std::string& file) {
     return ParseError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "invalid YAML: " + e.msg);
   }
   if (!root.IsMap()) return ParseError(file, YamlLine(root), "expected a mapping of sections at the top level");
-  Scenario sc;
+  LS_ASSIGN_OR_RETURN(Scenario sc, BaseScenario(r, root, file, depth));
   std::vector<ConfigView> views = sc.Views();
   auto view = [&](const char* s) -> ConfigView& {
     for (auto& v : views) {
@@ -345,9 +392,11 @@ Expected<Scenario> Parse(std::string_view text, const std::string& file) {
     if (key == "robot") return ReadSection(r, v, view("robot"), {{"waypoints", ReadWaypoint}}, sc);
     if (key == "people") return ReadList(r, v, "people", ReadPeopleGroup, sc);
     if (key == "kidnaps") return ReadList(r, v, "kidnaps", ReadKidnap, sc);
-    return r.Error(KeyNode(root, key),
-                   "unknown section '" + key +
-                       "' (expected scenario, world, robot, people, kidnaps, lidar, odometry, imu, camera)");
+    if (key == "camera_covers") return ReadList(r, v, "camera_covers", ReadCameraCover, sc);
+    if (key == "base") return Status::Ok();  // read first (BaseScenario)
+    return r.Error(KeyNode(root, key), "unknown section '" + key +
+                                           "' (expected base, scenario, world, robot, people, kidnaps, camera_covers, "
+                                           "lidar, odometry, imu, camera)");
   }));
   Status s = sc.ValidateFields();
   if (!s.ok()) return ParseError(file, 0, s.message());
@@ -358,7 +407,7 @@ Expected<Scenario> Parse(std::string_view text, const std::string& file) {
 
 Expected<Scenario> ParseScenarioYaml(std::string_view text, const std::string& file) {
   try {
-    return Parse(text, file);
+    return Parse(text, file, 0);
   } catch (const std::exception& e) {  // yaml-cpp throws on some malformed node accesses
     return ParseError(file, 0, std::string("invalid scenario: ") + e.what());
   }

@@ -54,6 +54,35 @@ std::vector<CameraPerson> PeopleAt(const std::vector<PersonTrack>& tracks,
 
 }  // namespace
 
+namespace {
+
+// A covered lens: black colour (a little light leaks: level 4 of 255) and
+// no valid depth, the frames' sizes and types kept.
+void Blacken(RgbdFrame* frame) {
+  auto rgb = frame->Rgb();
+  auto depth = frame->Depth();
+  if (rgb.ok()) {
+    Image black = **rgb;
+    std::fill(black.data.begin(), black.data.end(), std::uint8_t{4});
+    frame->SetRgb(std::move(black));
+  }
+  if (depth.ok()) {
+    Image none = **depth;
+    std::fill(none.data.begin(), none.data.end(), std::uint8_t{0});
+    frame->SetDepth(std::move(none));
+  }
+}
+
+}  // namespace
+
+bool SensorStreams::Covered(Timestamp stamp) const {
+  const double t = StampToSeconds(stamp);
+  for (const CameraCoverSpec& c : scenario_.camera_covers) {
+    if (t >= c.t_s && t < c.t_s + c.duration_s) return true;
+  }
+  return false;
+}
+
 ComponentSeeds ForkSeeds(int seed) {
   Rng master(static_cast<std::uint64_t>(seed));
   ComponentSeeds seeds;
@@ -231,6 +260,7 @@ Expected<SensorEvent> SensorStreams::Next() {
   if (tc == t) return SensorEvent(NextImu());
   if (td == t) {
     LS_ASSIGN_OR_RETURN(RgbdFrame frame, camera_->Take());
+    if (Covered(frame.stamp)) Blacken(&frame);
     return SensorEvent(std::move(frame));
   }
   return SensorEvent(NextTruth());

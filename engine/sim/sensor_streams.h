@@ -118,6 +118,8 @@ class SensorStreams {
   Odometry NextOdometry();
   Imu NextImu();
   GroundTruthPose NextTruth();
+  // Whether the scenario's camera_covers hold the lens covered at `stamp`.
+  bool Covered(Timestamp stamp) const;
 
   const Scenario& scenario_;
   const World& world_;

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "engine/core/config_io.h"
+#include "engine/eval/kidnap_eval.h"
 #include "engine/io/format.h"
 #include "engine/pipeline/default_registry.h"
 #include "engine/pipeline/runner.h"
@@ -67,35 +69,96 @@ std::shared_ptr<const HybridMap> MappingTour(const Scenario& world, int seed) {
   return map;
 }
 
+struct Method {
+  const char* pipeline;
+  std::vector<std::string> overrides;
+};
+
+// nav2-style AMCL with random-particle injection, as tests/pipeline/kidnap_test.cpp tunes it.
+const std::vector<std::string> kAmclRecovery = {"amcl.recovery_alpha_slow=0.001",
+                                                "amcl.recovery_alpha_fast=0.1",
+                                                "amcl.laser_model_type=likelihood_field_prob",
+                                                "amcl.alpha1=0.05",
+                                                "amcl.alpha2=0.05",
+                                                "amcl.alpha3=0.05",
+                                                "amcl.alpha4=0.05"};
+
+struct Outcome {
+  KidnapEvaluation eval;
+  std::vector<RelocAttempt> attempts;
+};
+
+Outcome RunMethod(const Method& m, const SimulationResult& sim, const Trajectory& gt,
+                  const std::shared_ptr<const HybridMap>& hybrid, std::uint64_t seed) {
+  const LocalizerRegistry registry = MakeDefaultRegistry();
+  auto factory = registry.MakeFactory(m.pipeline);
+  EXPECT_TRUE(factory.ok());
+  std::vector<ConfigView> views = (*factory)->Parameters();
+  for (const auto& o : m.overrides) EXPECT_TRUE(ApplyOverride(o, views).ok()) << o;
+  auto localizer = (*factory)->Create(std::make_shared<const OccupancyGrid>(sim.world_grid), seed);
+  EXPECT_TRUE(localizer.ok()) << localizer.status().ToString();
+  EXPECT_TRUE((*localizer)->SetHybridMap(hybrid).ok());
+  auto run = RunLocalizer(sim.log, **localizer, InitialPose::At(gt[0].pose.ToPose2(), gt[0].stamp));
+  EXPECT_TRUE(run.ok()) << run.status().ToString();
+  std::vector<Kidnap> kidnaps;
+  for (const auto& k : sim.kidnaps) kidnaps.push_back({k.stamp, k.T_world_base_before, k.T_world_base_after});
+  if (std::getenv("RELOC_DEBUG") != nullptr) {
+    for (std::size_t i = 0; i < run->trajectory.size(); i += 20) {
+      const auto& p = run->trajectory[i];
+      const Pose2 e = p.pose.ToPose2(), t = gt.At(p.stamp)->ToPose2();
+      std::printf("    %6.1f est %.2f %.2f %.2f truth %.2f %.2f %.2f spread %.2f reset %d\n",
+                  StampToSeconds(p.stamp - gt[0].stamp), e.x(), e.y(), e.yaw(), t.x(), t.y(), t.yaw(),
+                  run->diagnostics[i].spread_m, run->diagnostics[i].reset ? 1 : 0);
+    }
+  }
+  std::vector<RelocEventRecord> attempts;
+  for (const RelocAttempt& a : run->relocalizations) attempts.push_back({a.stamp, a.accepted, a.pose});
+  return {EvaluateKidnaps(gt, run->trajectory, kidnaps, attempts), run->relocalizations};
+}
+
+int Seeds() {
+  const char* n = std::getenv("LOCSTUDIO_RELOC_SEEDS");
+  return n != nullptr && *n != '\0' ? std::max(1, std::atoi(n)) : 1;
+}
+
 TEST(RelocKidnapTest, OfficeKidnapsRecoveredFromTheKeyframes) {
   const Scenario world = Office();
   auto hybrid = MappingTour(world, 1);
   ASSERT_NE(hybrid, nullptr);
   std::printf("library: %zu keyframes\n", hybrid->keyframes.size());
-  const LocalizerRegistry registry = MakeDefaultRegistry();
-  Scenario s = world;
-  s.settings.seed = 1;
-  auto sim = Simulate(s);
-  ASSERT_TRUE(sim.ok()) << sim.status().ToString();
-  const Trajectory gt = GroundTruthTrajectory(sim->log);
-  auto factory = registry.MakeFactory("mcl_reloc");
-  ASSERT_TRUE(factory.ok());
-  auto localizer = (*factory)->Create(std::make_shared<const OccupancyGrid>(sim->world_grid), 1);
-  ASSERT_TRUE(localizer.ok()) << localizer.status().ToString();
-  ASSERT_TRUE((*localizer)->SetHybridMap(hybrid).ok());
-  auto run = RunLocalizer(sim->log, **localizer, InitialPose::At(gt[0].pose.ToPose2(), gt[0].stamp));
-  ASSERT_TRUE(run.ok()) << run.status().ToString();
-  const Timestamp t0 = gt[0].stamp;
-  for (const RelocAttempt& a : run->relocalizations) {
-    const Pose2 truth = gt.At(a.stamp)->ToPose2();
-    std::printf(
-        "%6.1f s %-40s %s: pose (%.2f %.2f %.2f) truth (%.2f %.2f %.2f) %s top d_nrs %.3f cands %zu %.1f ms %s\n",
-        StampToSeconds(a.stamp - t0), a.trigger.c_str(), a.accepted ? "ACC" : "ref", a.pose.x(), a.pose.y(),
-        a.pose.yaw(), truth.x(), truth.y(), truth.yaw(), a.reason.c_str(),
-        a.observation.top.empty() ? 0.0 : a.observation.top[0].d_nrs, a.candidates.size(), a.total_ms,
-        Within(a.pose, truth) ? "RIGHT" : "wrong");
+  const std::vector<Method> methods = {{"mcl_reloc", {}}, {"fusion_amcl", kAmclRecovery}, {"amcl", kAmclRecovery}};
+  std::vector<int> tp(methods.size(), 0), total(methods.size(), 0), false_relocs(methods.size(), 0),
+      while_tracking(methods.size(), 0), attempts(methods.size(), 0);
+  for (int seed = 1; seed <= Seeds(); ++seed) {
+    Scenario s = world;
+    s.settings.seed = seed;
+    auto sim = Simulate(s);
+    ASSERT_TRUE(sim.ok()) << sim.status().ToString();
+    const Trajectory gt = GroundTruthTrajectory(sim->log);
+    for (std::size_t i = 0; i < methods.size(); ++i) {
+      const Outcome o = RunMethod(methods[i], *sim, gt, hybrid, static_cast<std::uint64_t>(seed));
+      for (const KidnapOutcome& k : o.eval.kidnaps) {
+        std::printf("seed %d %-12s kidnap at %5.1f s: %s %.2f s\n", seed, methods[i].pipeline,
+                    StampToSeconds(k.kidnap.stamp - gt[0].stamp), k.true_positive ? "TP" : "--", k.recovery_s);
+      }
+      tp[i] += o.eval.true_positives();
+      total[i] += static_cast<int>(o.eval.kidnaps.size());
+      false_relocs[i] += o.eval.false_relocalizations;
+      while_tracking[i] += o.eval.triggers_while_tracking;
+      attempts[i] += o.eval.attempts;
+      for (const RelocAttempt& a : o.attempts) {
+        const Pose2 truth = gt.At(a.stamp)->ToPose2();
+        std::printf("  %6.1f s %-34s %s %s (%.1f ms)\n", StampToSeconds(a.stamp - gt[0].stamp), a.trigger.c_str(),
+                    Within(a.pose, truth) ? "right" : "WRONG", a.reason.c_str(), a.total_ms);
+      }
+    }
   }
-  for (const auto& k : sim->kidnaps) std::printf("kidnap at %.1f s\n", StampToSeconds(k.stamp - t0));
+  for (std::size_t i = 0; i < methods.size(); ++i) {
+    std::printf("%-12s recovered within 2 s: %d/%d, false relocalizations %d, attempts %d (%d while tracking)\n",
+                methods[i].pipeline, tp[i], total[i], false_relocs[i], attempts[i], while_tracking[i]);
+  }
+  EXPECT_GE(tp[0], total[0] * 9 / 10);
+  EXPECT_EQ(false_relocs[0], 0);
 }
 
 }  // namespace

@@ -11,5 +11,6 @@ locstudio_add_test(sim
     camera_sim_test.cpp
     camera_effects_test.cpp
     simulate_stream_test.cpp
+    camera_cover_test.cpp
   DEPS locstudio::sim locstudio::io)
 target_compile_definitions(test_sim PRIVATE LOCSTUDIO_SIM_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
