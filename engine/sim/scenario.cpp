@@ -98,7 +98,9 @@ const FieldTable<WorldSettings>& WorldSettings::Fields() {
           .Double("resolution", &C::resolution_m, "m", 0.005, 1.0, "cell size of the grid rasterized from the walls")
           .Double("margin", &C::margin_m, "m", 0.0, 100.0, "border around the walls in that grid")
           .Choice("appearance", &C::appearance, AppearanceChoices(),
-                  "wall appearance outside every region (for the RGB-D camera)");
+                  "wall appearance outside every region (for the RGB-D camera)")
+          .Int("texture_seed", &C::texture_seed, "", -1, 2147483647,
+               "posters of the textured walls: those of a run with this scenario seed; -1 = this run's seed");
   return table;
 }
 Status WorldSettings::Validate() const { return Status::Ok(); }

@@ -61,6 +61,12 @@ struct WorldSettings {
   double resolution_m = 0.05;           // grid rasterized from the walls
   double margin_m = 1.0;                // free border around the walls' bounding box
   std::string appearance = "textured";  // walls outside every region (for the RGB-D camera)
+  // The posters on the textured walls (the RGB-D camera's images): -1 =
+  // those of the scenario's seed (as before this field existed); >= 0 =
+  // those a run with scenario.seed = texture_seed sees, whatever this run's
+  // seed, so runs with other seeds (a mapping tour, a second pass) see the
+  // same world. The camera's seed itself: WorldTextureSeed (simulator.h).
+  int texture_seed = -1;
 
   static const FieldTable<WorldSettings>& Fields();
   Status Validate() const;

@@ -65,6 +65,14 @@ ComponentSeeds ForkSeeds(int seed) {
   return seeds;
 }
 
+CameraSeeds ForkCameraSeeds(std::uint64_t camera_seed) {
+  Rng rng(camera_seed);
+  CameraSeeds seeds;
+  seeds.noise = rng.Fork();
+  seeds.texture = rng.Fork();
+  return seeds;
+}
+
 // ---- the camera ----
 
 CameraStream::CameraStream(const Scenario& scenario, const World& world, const RobotMotion& motion,
@@ -98,10 +106,9 @@ Expected<std::unique_ptr<CameraStream>> CameraStream::Create(const Scenario& sce
     LS_RETURN_IF_ERROR(stream->own_context_->MakeCurrent());
     get_proc = OffscreenContext::GetProcFn();
   }
-  Rng rng(seed);
-  const std::uint64_t noise_seed = rng.Fork(), texture_seed = rng.Fork();
-  auto camera =
-      CameraSim::Create(scenario.camera, world, scenario.world.appearance, noise_seed, texture_seed, get_proc);
+  const std::uint64_t noise_seed = ForkCameraSeeds(seed).noise;
+  auto camera = CameraSim::Create(scenario.camera, world, scenario.world.appearance, noise_seed,
+                                  WorldTextureSeed(scenario), get_proc);
   if (!camera.ok()) return Status(camera.status().code(), "camera: " + camera.status().message());
   stream->camera_ = std::move(*camera);
   stream->truth_.reserve(stream->stamps_.size());

@@ -39,6 +39,12 @@ struct ComponentSeeds {
   std::uint64_t lidar = 0, odometry = 0, imu = 0, people = 0, camera = 0;
 };
 ComponentSeeds ForkSeeds(int seed);
+// The camera's two seeds, forked in this order from its component seed:
+// the noise, then the wall textures.
+struct CameraSeeds {
+  std::uint64_t noise = 0, texture = 0;
+};
+CameraSeeds ForkCameraSeeds(std::uint64_t camera_seed);
 
 // The RGB-D camera as a stream, on `gl` or an OSMesa context of its own.
 class CameraStream {

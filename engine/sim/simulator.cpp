@@ -129,6 +129,11 @@ Expected<OccupancyGrid> BuildMapGrid(const Scenario& scenario, const World& worl
   return mapped.grid();
 }
 
+std::uint64_t WorldTextureSeed(const Scenario& scenario) {
+  const int seed = scenario.world.texture_seed >= 0 ? scenario.world.texture_seed : scenario.settings.seed;
+  return sim_internal::ForkCameraSeeds(sim_internal::ForkSeeds(seed).camera).texture;
+}
+
 Expected<SimulationResult> SimulateToSink(const Scenario& scenario, const SensorEventSink& sink,
                                           const OccupancyGrid* map, const ProgressFn& progress,
                                           const CancelToken* cancel, const GlGetProcFn* gl) {

@@ -30,6 +30,7 @@
 // IMU, RGB-D, ground truth (the native dataset's merge order, so a written
 // log reads back the same).
 
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -102,6 +103,12 @@ Expected<SimulationResult> SimulateToSink(const Scenario& scenario, const Sensor
 Expected<SimulationResult> Simulate(const Scenario& scenario, const OccupancyGrid* map = nullptr,
                                     const ProgressFn& progress = {}, const CancelToken* cancel = nullptr,
                                     const GlGetProcFn* gl = nullptr, const CameraFrameSink& frame_sink = {});
+
+// The seed the RGB-D camera's wall textures (the posters) are drawn from:
+// that of the camera's component seed forked from scenario.seed, or from
+// world.texture_seed when that is >= 0 (scenario.h). Two runs with the
+// same value see the same posters.
+std::uint64_t WorldTextureSeed(const Scenario& scenario);
 
 // The sample stamps of a stream at `rate_hz` over [0, duration_s]:
 // round(k * 1e9 / rate) ns for k = 0, 1, ...

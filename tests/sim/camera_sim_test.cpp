@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -170,6 +171,49 @@ TEST(CameraSimulationTest, SameSeedSameImagesAndTheCameraLeavesTheOtherStreamsUn
   auto d = Simulate(other);
   ASSERT_TRUE(d.ok());
   EXPECT_NE((*a->log.All<RgbdFrame>()[3]->Depth())->data, (*d->log.All<RgbdFrame>()[3]->Depth())->data);
+}
+
+// Mean absolute difference of two 8-bit images of the same size, per value.
+double MeanAbsDifference(const Image& a, const Image& b) {
+  EXPECT_EQ(a.data.size(), b.data.size());
+  double sum = 0.0;
+  for (std::size_t i = 0; i < a.data.size() && i < b.data.size(); ++i) sum += std::abs(int(a.data[i]) - int(b.data[i]));
+  return a.data.empty() ? 0.0 : sum / static_cast<double>(a.data.size());
+}
+
+TEST(CameraSimulationTest, TextureSeedPinsThePostersWhateverTheRunsSeed) {
+  Scenario a = CameraRoom();
+  a.people.clear();  // their paths follow the seed
+  a.camera.color_sigma = 0.0;
+  a.settings.seed = 3;
+  Scenario b = a;
+  b.settings.seed = 4;
+  Scenario pinned_a = a, pinned_b = b;
+  pinned_a.world.texture_seed = 3;  // the posters of seed 3: a's own
+  pinned_b.world.texture_seed = 3;
+  EXPECT_NE(WorldTextureSeed(a), WorldTextureSeed(b));
+  EXPECT_EQ(WorldTextureSeed(pinned_a), WorldTextureSeed(a));
+  EXPECT_EQ(WorldTextureSeed(pinned_b), WorldTextureSeed(a));
+  auto ra = Simulate(a), rb = Simulate(b), rpa = Simulate(pinned_a), rpb = Simulate(pinned_b);
+  ASSERT_TRUE(ra.ok() && rb.ok() && rpa.ok() && rpb.ok());
+  const auto fa = ra->log.All<RgbdFrame>(), fb = rb->log.All<RgbdFrame>(), fpa = rpa->log.All<RgbdFrame>(),
+             fpb = rpb->log.All<RgbdFrame>();
+  ASSERT_EQ(fa.size(), 31u);
+  ASSERT_EQ(fb.size(), fa.size());
+  ASSERT_EQ(fpb.size(), fa.size());
+  double other_world = 0.0;
+  for (std::size_t i = 0; i < fa.size(); i += 5) {
+    const Image& ia = **fa[i]->Rgb();
+    // texture_seed = the run's own seed is the default: the same images.
+    EXPECT_TRUE(sim_testing::SameImage(ia, **fpa[i]->Rgb())) << i;
+    // Another seed with the same texture_seed: the same posters at the same
+    // pose (the path is the seed's too, without noise; colour noise is off).
+    EXPECT_TRUE(sim_testing::SameImage(ia, **fpb[i]->Rgb())) << i;
+    EXPECT_DOUBLE_EQ(MeanAbsDifference(ia, **fpb[i]->Rgb()), 0.0) << i;
+    other_world = std::max(other_world, MeanAbsDifference(ia, **fb[i]->Rgb()));
+  }
+  EXPECT_GT(other_world, 5.0);  // without texture_seed another seed shows other posters
+  EXPECT_EQ(rpb->log.params.at("sim.world.texture_seed"), "3");
 }
 
 TEST(CameraSimulationTest, ImagesSurviveTheNativeDatasetRoundTrip) {
