@@ -18,6 +18,7 @@
 #include "engine/core/status.h"
 #include "engine/mcl/particle_set.h"
 #include "engine/sensors/sensor_log.h"
+#include "maps/hybrid_map.h"
 
 namespace locstudio {
 
@@ -134,6 +135,11 @@ class Localizer {
   // Reset: the runner hands it the stream's info. An error (e.g. the log has
   // no camera the localizer needs) stops the run. Default: not needed.
   virtual Status SetLogInfo(const SensorLogInfo& /*info*/) { return Status::Ok(); }
+  // The hybrid map of the run, when the map is one (an .lsmap, or a map
+  // with a keyframe library from a mapping tour), before Reset: its
+  // keyframe library is what relocalization retrieves from. An error stops
+  // the run. Default: not needed.
+  virtual Status SetHybridMap(std::shared_ptr<const HybridMap> /*map*/) { return Status::Ok(); }
   virtual Status Reset(const InitialPose& initial) = 0;
   // Consumes one event (laser scans and odometry; others may be ignored).
   virtual void Process(const SensorEvent& event) = 0;

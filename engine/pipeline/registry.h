@@ -40,6 +40,9 @@ struct LocalizerEntry {
   bool needs_map = true;
   std::function<std::unique_ptr<LocalizerFactory>()> make_factory;
   bool needs_camera = false;  // consumes the log's RGB-D frames
+  // Retrieves from the hybrid map's keyframe library (Localizer::SetHybridMap):
+  // a run without a hybrid map that has keyframes is refused.
+  bool needs_keyframes = false;
 };
 
 class LocalizerRegistry {

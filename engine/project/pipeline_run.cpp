@@ -95,6 +95,11 @@ Expected<PipelineRun> RunPipelineOnLog(const LocalizerRegistry& registry, const 
   if (entry->needs_map && !inputs.map) {
     return InvalidArgument("pipeline '" + spec.pipeline + "' (" + spec.name + ") needs a map");
   }
+  if (entry->needs_keyframes && (!inputs.hybrid_map || inputs.hybrid_map->keyframes.empty())) {
+    return InvalidArgument("pipeline '" + spec.pipeline + "' (" + spec.name +
+                           ") needs a hybrid map with keyframes: map.file an .lsmap with a keyframe library, or "
+                           "map.keyframes: tour for a simulated input");
+  }
   LS_ASSIGN_OR_RETURN(auto factory, MakeConfiguredFactory(registry, spec));
   static const Trajectory kNoGt;
   const Trajectory& gt = inputs.ground_truth != nullptr ? *inputs.ground_truth : kNoGt;
@@ -105,6 +110,7 @@ Expected<PipelineRun> RunPipelineOnLog(const LocalizerRegistry& registry, const 
   LS_RETURN_IF_ERROR(CheckInitialPoseInMap(out.initial, inputs.map.get(), spec.name + ".init"));
   out.params_yaml = ConfigToYaml(factory->Parameters(), /*with_comments=*/false);
   LS_ASSIGN_OR_RETURN(auto localizer, factory->Create(inputs.map, spec.seed));
+  if (inputs.hybrid_map) LS_RETURN_IF_ERROR(localizer->SetHybridMap(inputs.hybrid_map));
   LS_ASSIGN_OR_RETURN(auto stream, inputs.log->Open());
   LS_ASSIGN_OR_RETURN(out.run, RunLocalizer(*stream, *localizer, out.initial, inputs.run_options, progress, cancel));
   stream.reset();
@@ -157,7 +163,9 @@ Expected<std::vector<std::string>> NonDefaultAssignments(const LocalizerRegistry
 std::vector<PipelineSpec> DefaultPipelines(const LocalizerRegistry& registry) {
   std::vector<PipelineSpec> specs;
   for (const std::string& name : registry.Names()) {
-    if (registry.Find(name)->needs_camera) continue;  // a log may have no camera: named in the project instead
+    const LocalizerEntry* entry = registry.Find(name);
+    // A log may have no camera, a map no keyframes: those are named in the project instead.
+    if (entry->needs_camera || entry->needs_keyframes) continue;
     PipelineSpec spec;
     spec.name = name;
     spec.pipeline = name;

@@ -20,6 +20,7 @@
 #include "engine/project/project.h"
 #include "engine/sensors/sensor_log.h"
 #include "engine/sensors/sensor_stream.h"
+#include "maps/hybrid_map.h"
 #include "maps/occupancy_grid.h"
 
 namespace locstudio {
@@ -46,7 +47,11 @@ Status ApplyParameters(const std::vector<ParamSetting>& params, std::vector<Conf
 struct RunInputs {
   const LogSource* log = nullptr;            // opened once for the run, once more for the lost-track check
   std::shared_ptr<const OccupancyGrid> map;  // may be null for pipelines that need none
-  const Trajectory* ground_truth = nullptr;  // may be null or empty: no evaluation
+  // The hybrid map the grid belongs to (its keyframe library), or null:
+  // handed to Localizer::SetHybridMap; a pipeline with needs_keyframes
+  // needs one with keyframes.
+  std::shared_ptr<const HybridMap> hybrid_map;
+  const Trajectory* ground_truth = nullptr;                  // may be null or empty: no evaluation
   const std::vector<GroundTruthPoint>* gt_points = nullptr;  // may be null or empty
   EvaluationConfig evaluation = Project::DefaultEvaluation();
   LostTrackConfig lost_track;
@@ -89,7 +94,8 @@ Expected<std::vector<std::string>> NonDefaultAssignments(const LocalizerRegistry
 // pipeline, seed 1, starting at the first ground-truth pose, or globally
 // without ground truth): what a project that names no pipelines of its own
 // runs. The camera pipelines (vo, vo_opencv_rgbd) are named explicitly, as
-// not every log has a camera.
+// not every log has a camera, and so are those that need keyframes
+// (LocalizerEntry::needs_keyframes), as not every map has them.
 std::vector<PipelineSpec> DefaultPipelines(const LocalizerRegistry& registry);
 
 }  // namespace locstudio

@@ -133,6 +133,7 @@ RunInputs Session::Inputs() const {
   RunInputs in;
   in.log = source_.get();
   in.map = run_map_;
+  in.hybrid_map = hybrid_map_;
   in.ground_truth = &ground_truth_;
   in.gt_points = &gt_points_;
   in.evaluation = project_.evaluation;
