@@ -9,6 +9,7 @@ locstudio_add_library(project
     parameter_sets.cpp
     session.cpp
     session_map.cpp
+    session_tour.cpp
   DEPS locstudio::core locstudio::sensors locstudio::maps locstudio::io locstudio::eval locstudio::sim
        locstudio::mapping locstudio::slam locstudio::pipeline
   PRIVATE_DEPS yaml-cpp)

@@ -50,7 +50,14 @@ const FieldTable<ProjectMap>& ProjectMap::Fields() {
                                 .String("build", &ProjectMap::build,
                                         "ground_truth: build the map from the log's ground truth (mapping section); "
                                         "slam: build it over the poses SLAM estimates from the log; "
-                                        "world: the simulated world's grid (input.simulate only)");
+                                        "world: the simulated world's grid (input.simulate only)")
+                                .String("keyframes", &ProjectMap::keyframes,
+                                        "tour: a keyframe library from a mapping tour of the simulated world "
+                                        "(input.simulate only; the keyframes section); empty: none")
+                                .Int("tour_seed", &ProjectMap::tour_seed, "", -1, 2147483647,
+                                     "the mapping tour's scenario seed; -1 = the run's scenario seed + 1000")
+                                .Double("tour_camera_rate", &ProjectMap::tour_camera_rate_hz, "Hz", 0.1, 100.0,
+                                        "camera rate of the mapping tour");
   return table;
 }
 
@@ -59,6 +66,9 @@ Status ProjectMap::Validate() const {
     return InvalidArgument("build: expected ground_truth, slam or world, got '" + build + "'");
   }
   if (!file.empty() && !build.empty()) return InvalidArgument("file: give one of map.file and map.build");
+  if (!keyframes.empty() && keyframes != "tour") {
+    return InvalidArgument("keyframes: expected tour or nothing, got '" + keyframes + "'");
+  }
   if (!file_sha256.empty() && file.empty()) return InvalidArgument("file_sha256: map.file_sha256 needs map.file");
   if (!mask_sha256.empty() && mask.empty()) return InvalidArgument("mask_sha256: map.mask_sha256 needs map.mask");
   return Status::Ok();
@@ -137,6 +147,16 @@ class ProjectChecker {
     if (p_.map.build == "world" && p_.input.simulate.empty()) {
       return At(at.map, InvalidArgument("map.build: world is the simulated world's grid; it needs input.simulate"));
     }
+    if (p_.map.keyframes == "tour" && p_.input.simulate.empty()) {
+      return At(at.map, InvalidArgument("map.keyframes: tour simulates a mapping tour of the scenario; it needs "
+                                        "input.simulate (for a recorded log, give map.file an .lsmap with a "
+                                        "keyframe library)"));
+    }
+    if (p_.map.keyframes == "tour" && p_.map.file.empty() && p_.map.build.empty()) {
+      return At(at.map, InvalidArgument("map.keyframes: tour puts the keyframes in the map's frame; it needs "
+                                        "map.file or map.build"));
+    }
+    if (p_.map.keyframes == "tour") LS_RETURN_IF_ERROR(At(at.keyframes, ValidateConfig(p_.keyframes, "keyframes")));
     const LocalizerRegistry& registry = registry_;
     std::set<std::string> names;
     for (const auto& p : p_.pipelines) {
@@ -309,6 +329,8 @@ std::string Project::ToYaml() const {
   EmitSection(out, "input", input, ProjectInput(), input_set);
   EmitSection(out, "map", map);
   EmitSection(out, "mapping", mapping);
+  EmitSection(out, "slam", slam);
+  EmitSection(out, "keyframes", keyframes);
   EmitSection(out, "ground_truth_points", gt_points);
   EmitSection(out, "evaluate", evaluation, DefaultEvaluation());  // relative to the project default (align none)
   EmitSection(out, "lost_track", lost_track);

@@ -14,10 +14,12 @@
 //   map:
 //     build: ground_truth               # or  file: map.yaml | map.lsmap, or  build: slam
 //     # mask: mask.yaml                 # the mask (default: mask.yaml beside the project, if any)
+//     # keyframes: tour                 # a keyframe library from a mapping tour (simulate only)
 //     # file_sha256: <hex>, mask_sha256: <hex>   # the parts' hashes, written by the studio's Save
 //                                       # (engine/project/project_save.h) and checked by Load
 //   mapping: {resolution: 0.05}         # GridMapperConfig (build: ground_truth or slam)
 //   slam: {loop.min_score: 0.6}         # SlamConfig (build: slam)
+//   keyframes: {min_distance: 0.5}      # KeyframeBuilderConfig (map.keyframes: tour)
 //   ground_truth_points:
 //     every: 10                         # sampled from the ground truth every 10 s
 //     # file: gt_points.csv             # or a ground-truth points CSV (file_sha256: its hash)
@@ -32,8 +34,8 @@
 //       params:
 //         amcl: {max_particles: 2000}
 //
-// The flat sections (input, map, mapping, ground_truth_points, evaluate,
-// lost_track, report) go through config field tables; pipelines have their own strict
+// The flat sections (input, map, mapping, slam, keyframes,
+// ground_truth_points, evaluate, lost_track, report) go through config field tables; pipelines have their own strict
 // reader, and every parameter is checked against its pipeline's field table
 // when the file is read. Unknown keys are errors naming file:line. Paths are
 // relative to the project file.
@@ -52,6 +54,7 @@
 #include "engine/mapping/slam/slam_config.h"
 #include "engine/pipeline/lost_track.h"
 #include "engine/pipeline/registry.h"
+#include "engine/vision/keyframe_builder.h"
 
 namespace locstudio {
 
@@ -75,6 +78,14 @@ struct ProjectMap {
   std::string build;        // "ground_truth": BuildGridMap over the log's ground truth with `mapping`;
                             // "slam": BuildGridMap over SLAM's poses (engine/project/slam_trajectory.h);
                             // "world": the simulator's world grid (simulated input only)
+  // "tour": a keyframe library (hybrid_map().keyframes) from a mapping tour,
+  // the project's scenario simulated once more with the camera on, without
+  // its kidnaps and people, in the same world (world.texture_seed), built
+  // with the `keyframes` section over the tour's ground truth (simulated
+  // input only; replaces an .lsmap's own keyframes). "": none.
+  std::string keyframes;
+  int tour_seed = -1;                // the tour's scenario seed; -1: the run's scenario seed + 1000
+  double tour_camera_rate_hz = 5.0;  // the tour's camera rate
 
   static const FieldTable<ProjectMap>& Fields();
   Status Validate() const;
@@ -137,6 +148,7 @@ struct ProjectLines {
   long map = 0;
   long mapping = 0;
   long slam = 0;
+  long keyframes = 0;
   long gt_points = 0;
   long evaluate = 0;
   long lost_track = 0;
@@ -154,7 +166,8 @@ struct Project {
   ProjectInput input;
   ProjectMap map;
   GridMapperConfig mapping;
-  SlamConfig slam;  // map.build: slam
+  SlamConfig slam;                  // map.build: slam
+  KeyframeBuilderConfig keyframes;  // map.keyframes: tour
   ProjectGtPoints gt_points;
   EvaluationConfig evaluation = DefaultEvaluation();
   LostTrackConfig lost_track;

@@ -192,6 +192,9 @@ class ProjectReader {
               } else if (key == "slam") {
                 project.lines.slam = YamlLine(k);
                 return Flat(v, "slam", project.slam);
+              } else if (key == "keyframes") {
+                project.lines.keyframes = YamlLine(k);
+                return Flat(v, "keyframes", project.keyframes);
               } else if (key == "ground_truth_points") {
                 project.lines.gt_points = YamlLine(k);
                 project.lines.gt_file_sha256 = KeyLine(v, "file_sha256", project.lines.gt_points);
@@ -211,8 +214,8 @@ class ProjectReader {
               } else {
                 return Error(
                     k, "unknown key '" + key +
-                           "' (known: schema_version, name, input, map, mapping, slam, ground_truth_points, evaluate, "
-                           "lost_track, report, pipelines)");
+                           "' (known: schema_version, name, input, map, mapping, slam, keyframes, ground_truth_points, "
+                           "evaluate, lost_track, report, pipelines)");
               }
               return Status::Ok();
             });

@@ -24,15 +24,7 @@ struct Simulated {
 };
 
 Expected<Simulated> SimulateInput(const Project& project, const ProgressFn& progress, const CancelToken& cancel) {
-  const std::string path = project.Resolve(project.input.simulate);
-  LS_ASSIGN_OR_RETURN(Scenario scenario, LoadScenarioFile(path));
-  std::vector<ConfigView> views = scenario.Views();
-  for (const auto& set : project.input.set) {
-    Status s = ApplyOverride(set, views);
-    if (!s.ok()) return InvalidArgument("input.set '" + set + "': " + s.message());
-  }
-  if (project.input.seed >= 0) scenario.settings.seed = project.input.seed;
-  LS_RETURN_IF_ERROR(scenario.Validate());
+  LS_ASSIGN_OR_RETURN(const Scenario scenario, LoadProjectScenario(project));
   OccupancyGrid world_map;
   if (!scenario.world.map.empty()) {
     LS_ASSIGN_OR_RETURN(world_map, ReadMapServerMap(scenario.world.map));
@@ -43,6 +35,19 @@ Expected<Simulated> SimulateInput(const Project& project, const ProgressFn& prog
 }
 
 }  // namespace
+
+Expected<Scenario> LoadProjectScenario(const Project& project) {
+  const std::string path = project.Resolve(project.input.simulate);
+  LS_ASSIGN_OR_RETURN(Scenario scenario, LoadScenarioFile(path));
+  std::vector<ConfigView> views = scenario.Views();
+  for (const auto& set : project.input.set) {
+    Status s = ApplyOverride(set, views);
+    if (!s.ok()) return InvalidArgument("input.set '" + set + "': " + s.message());
+  }
+  if (project.input.seed >= 0) scenario.settings.seed = project.input.seed;
+  LS_RETURN_IF_ERROR(scenario.Validate());
+  return scenario;
+}
 
 std::vector<GroundTruthPoint> SampleGtPoints(const Trajectory& gt, double every_s, bool heading) {
   std::vector<GroundTruthPoint> points;
@@ -78,7 +83,7 @@ Expected<std::unique_ptr<Session>> Session::Open(Project project, std::shared_pt
   s->project_ = std::move(project);
   LS_RETURN_IF_ERROR(s->LoadInput(options, progress, cancel));
   if (cancel.cancelled()) return Cancelled();
-  LS_RETURN_IF_ERROR(s->LoadMap(options, progress));
+  LS_RETURN_IF_ERROR(s->LoadMap(options, progress, cancel));
   if (cancel.cancelled()) return Cancelled();
   LS_RETURN_IF_ERROR(s->LoadGtPoints());
   s->results_.resize(s->project_.pipelines.size());

@@ -48,6 +48,7 @@
 #include "engine/sensors/sensor_log.h"
 #include "engine/sensors/sensor_stream.h"
 #include "engine/sim/people.h"
+#include "engine/sim/scenario.h"
 #include "maps/hybrid_map.h"
 #include "maps/occupancy_grid.h"
 
@@ -68,8 +69,12 @@ struct SessionOptions {
 };
 
 struct SessionInfo {
-  std::string log_source;           // the log path, or "simulated from <scenario>"
-  std::string map_source;           // the map path, "built from ground truth", "built by SLAM" or "simulated world"
+  std::string log_source;  // the log path, or "simulated from <scenario>"
+  std::string map_source;  // the map path, "built from ground truth", "built by SLAM" or "simulated world"
+  // Where hybrid_map()'s keyframes came from: the .lsmap's path, or
+  // "mapping tour (seed N, K keyframes)" (map.keyframes: tour); empty
+  // without keyframes.
+  std::string keyframe_source;
   std::string mask_source;          // the mask file applied (or found), or empty
   bool mask_from_map = false;       // the mask is the .lsmap's annotation mask
   bool gt_points_from_map = false;  // the GT points are the .lsmap's annotation points
@@ -82,6 +87,7 @@ struct SessionInfo {
   double open_s = 0.0;  // wall time of Open (loading/simulating + mapping)
   double simulate_s = 0.0;
   double mapping_s = 0.0;
+  double tour_s = 0.0;  // the mapping tour: simulating it and building its keyframe library
 };
 
 // What a run may take from the caller instead of the session.
@@ -124,7 +130,9 @@ class Session {
   // The map as loaded or built (null when the project has none).
   std::shared_ptr<const OccupancyGrid> map() const { return map_; }
   // The hybrid map when map.file is an .lsmap (map() is its localization
-  // grid); null for map_server maps and built maps.
+  // grid), or map() with the keyframe library of a mapping tour
+  // (map.keyframes: tour, which replaces an .lsmap's own keyframes); null
+  // otherwise (map_server maps and built maps without a tour).
   std::shared_ptr<const HybridMap> hybrid_map() const { return hybrid_map_; }
   // The map the runs use: map() with the mask applied (map() without one).
   std::shared_ptr<const OccupancyGrid> run_map() const { return run_map_; }
@@ -169,12 +177,15 @@ class Session {
  private:
   Session() = default;
   Status LoadInput(const SessionOptions& options, const ProgressFn& progress, const CancelToken& cancel);
-  Status LoadMap(const SessionOptions& options, const ProgressFn& progress);
+  Status LoadMap(const SessionOptions& options, const ProgressFn& progress, const CancelToken& cancel);
   Status LoadGtPoints();
   Status ReadMapFile(const ProgressFn& progress);       // session_map.cpp
   Status BuildMapFromSlam(const ProgressFn& progress);  // session_map.cpp: map.build: slam
   Status BuildMapFromGroundTruth(const ProgressFn& progress);
   Status ApplyMask(const SessionOptions& options);
+  // map.keyframes: tour (session_tour.cpp): hybrid_map_ = map_ with the
+  // keyframe library of a mapping tour.
+  Status BuildTourKeyframes(const ProgressFn& progress, const CancelToken& cancel);
 
   Project project_;
   SessionInfo info_;
@@ -189,6 +200,10 @@ class Session {
   std::vector<PersonTrack> people_;
   std::vector<std::shared_ptr<const PipelineRun>> results_;
 };
+
+// The scenario of a project with input.simulate: the file read, input.set
+// applied, input.seed when >= 0, validated. Errors name the override.
+Expected<Scenario> LoadProjectScenario(const Project& project);
 
 // Points every `every_s` seconds of `gt` from its first pose, named P1, P2, ...
 std::vector<GroundTruthPoint> SampleGtPoints(const Trajectory& gt, double every_s, bool heading);

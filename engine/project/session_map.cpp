@@ -63,7 +63,7 @@ Status Session::BuildMapFromSlam(const ProgressFn& progress) {
   return Status::Ok();
 }
 
-Status Session::LoadMap(const SessionOptions& options, const ProgressFn& progress) {
+Status Session::LoadMap(const SessionOptions& options, const ProgressFn& progress, const CancelToken& cancel) {
   const ProjectMap& m = project_.map;
   if (!m.file.empty()) {
     LS_RETURN_IF_ERROR(ReadMapFile(progress));
@@ -76,6 +76,8 @@ Status Session::LoadMap(const SessionOptions& options, const ProgressFn& progres
     LS_RETURN_IF_ERROR(BuildMapFromSlam(progress));
   }
   world_grid_ = OccupancyGrid();
+  if (hybrid_map_ && !hybrid_map_->keyframes.empty()) info_.keyframe_source = project_.map.file;
+  if (m.keyframes == "tour") LS_RETURN_IF_ERROR(BuildTourKeyframes(progress, cancel));
   run_map_ = map_;
   return ApplyMask(options);
 }

@@ -87,6 +87,12 @@ Expected<Manifest> BuildManifest(const std::string& project_path, const Session&
     m.map_cells_sha256 = GridHash(*session.run_map());
     key += "map " + m.map_cells_sha256 + "\n";
   }
+  if (p.map.keyframes == "tour") {  // the keyframe library the runs retrieve from
+    KeyframeBuilderConfig keyframes = p.keyframes;
+    key += "keyframes tour seed " + std::to_string(p.map.tour_seed) + " rate " +
+           std::to_string(p.map.tour_camera_rate_hz) + "\n" +
+           ConfigToYaml({Bind("keyframes", keyframes)}, /*with_comments=*/false);
+  }
   m.inputs_key = Sha256Hex(key);
   for (const auto& spec : p.pipelines) {
     LS_ASSIGN_OR_RETURN(std::string run_key, RunKey(session, m.inputs_key, spec));

@@ -69,6 +69,7 @@ nlohmann::ordered_json MetricsJson(const Session& session, const std::vector<con
   j["project"] = session.project().name;
   j["log"] = session.info().log_source;
   j["map"] = session.info().map_source;
+  if (!session.info().keyframe_source.empty()) j["keyframes"] = session.info().keyframe_source;
   j["gt_points"] = session.gt_points().size();
   j["pipelines"] = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < runs.size(); ++i) {

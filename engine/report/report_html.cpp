@@ -323,6 +323,7 @@ std::string BuildIndexHtml(const HtmlReport& r) {
       << s.ground_truth().size() << " ground-truth poses) · map: " << HtmlEscape(s.info().map_source);
   if (s.map())
     out << " (" << s.map()->width() << "×" << s.map()->height() << " cells at " << Num(s.map()->resolution()) << " m)";
+  if (!s.info().keyframe_source.empty()) out << " · keyframes: " << HtmlEscape(s.info().keyframe_source);
   out << "</p>\n<p>" << s.gt_points().size() << " ground-truth points · generated " << HtmlEscape(r.generated)
       << "</p></header>\n<main>\n<nav><a href=\"#summary\">Summary</a><a href=\"#map\">Map</a><a "
          "href=\"#layers\">Where</a><a href=\"#errors\">"

@@ -1,5 +1,5 @@
 locstudio_add_test(project
-  SOURCES project_test.cpp session_test.cpp parameter_sets_test.cpp project_save_test.cpp project_edit_test.cpp
+  SOURCES project_test.cpp session_test.cpp parameter_sets_test.cpp project_save_test.cpp project_edit_test.cpp session_tour_test.cpp
   DEPS locstudio::project locstudio::io)
 target_compile_definitions(test_project PRIVATE LOCSTUDIO_PROJECT_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
