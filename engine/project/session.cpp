@@ -187,6 +187,7 @@ Expected<std::unique_ptr<Session>> Session::Derive(SessionDerivation d) const {
   s->run_map_ = d.run_map ? std::move(d.run_map) : (s->map_ == map_ ? run_map_ : s->map_);
   s->mask_ = mask_;
   s->hybrid_map_ = hybrid_map_;
+  s->lsmap_ = lsmap_;
   s->gt_points_ = d.gt_points ? std::move(*d.gt_points) : gt_points_;
   s->people_ = people_;
   if (!d.map_source.empty()) s->info_.map_source = std::move(d.map_source);

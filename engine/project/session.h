@@ -134,6 +134,10 @@ class Session {
   // (map.keyframes: tour, which replaces an .lsmap's own keyframes); null
   // otherwise (map_server maps and built maps without a tour).
   std::shared_ptr<const HybridMap> hybrid_map() const { return hybrid_map_; }
+  // The .lsmap of map.file as read (its own keyframes, whatever a tour
+  // replaced them with in hybrid_map()): what a Save into the file starts
+  // from. Null when map.file is not an .lsmap.
+  std::shared_ptr<const HybridMap> lsmap() const { return lsmap_; }
   // The map the runs use: map() with the mask applied (map() without one).
   std::shared_ptr<const OccupancyGrid> run_map() const { return run_map_; }
   // The mask read beside the project (with SessionOptions::read_mask), or
@@ -196,6 +200,7 @@ class Session {
   OccupancyGrid world_grid_;  // simulated input: the simulator's world grid
   std::shared_ptr<const OccupancyGrid> map_, run_map_, mask_;
   std::shared_ptr<const HybridMap> hybrid_map_;
+  std::shared_ptr<const HybridMap> lsmap_;  // map.file's .lsmap as read
   std::vector<GroundTruthPoint> gt_points_;
   std::vector<PersonTrack> people_;
   std::vector<std::shared_ptr<const PipelineRun>> results_;

@@ -30,6 +30,7 @@ Status Session::ReadMapFile(const ProgressFn& progress) {
   if (grid == nullptr) return InvalidArgument(path + ": the map has no '" + kLocalizationGrid + "' grid");
   map_ = std::make_shared<const OccupancyGrid>(*grid);
   hybrid_map_ = std::make_shared<const HybridMap>(std::move(hybrid));
+  lsmap_ = hybrid_map_;
   return Status::Ok();
 }
 

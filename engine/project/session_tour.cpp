@@ -51,8 +51,8 @@ Status Session::BuildTourKeyframes(const ProgressFn& progress, const CancelToken
     LS_ASSIGN_OR_RETURN(world_map, ReadMapServerMap(tour.world.map));
   }
   ReportProgress(progress, 0.95, "mapping tour");
-  auto sim = Simulate(tour, tour.world.map.empty() ? nullptr : &world_map, ProgressSlice(progress, 0.95, 0.98),
-                      &cancel);
+  auto sim =
+      Simulate(tour, tour.world.map.empty() ? nullptr : &world_map, ProgressSlice(progress, 0.95, 0.98), &cancel);
   if (!sim.ok()) return Status(sim.status().code(), "map.keyframes: tour: " + sim.status().message());
   Trajectory gt;
   sim->log.ForEach<GroundTruthPose>([&](const GroundTruthPose& g) { gt.Add(g.stamp, g.T_world_base); });

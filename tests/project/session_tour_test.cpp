@@ -9,6 +9,7 @@
 
 #include "engine/project/pipeline_run.h"
 #include "engine/project/session.h"
+#include "maps/lsmap_file.h"
 #include "tests/testing/registry.h"
 #include "tests/testing/test_data.h"
 
@@ -92,23 +93,42 @@ TEST_F(SessionTourTest, TheTourGivesAKeyframeLibraryAlongThePathInTheSameWorld) 
   }
   EXPECT_GT(points, 20u * hybrid->keyframes.size());
   // Apart along the tour: the first and last keyframes metres apart.
-  EXPECT_GT((hybrid->keyframes.front().T_map_base.translation() - hybrid->keyframes.back().T_map_base.translation())
-                .norm(),
-            1.5);
+  EXPECT_GT(
+      (hybrid->keyframes.front().T_map_base.translation() - hybrid->keyframes.back().T_map_base.translation()).norm(),
+      1.5);
   // The run itself keeps its own camera rate (2 Hz over 10 s).
   EXPECT_EQ(session_->info().count(SensorKind::kRgbd), 21u);
   EXPECT_GT(session_->info().tour_s, 0.0);
+  EXPECT_EQ(session_->lsmap(), nullptr);  // no .lsmap to save into
+}
+
+TEST_F(SessionTourTest, OnAnLsmapTheTourReplacesItsKeyframesInTheRunsButNotInTheFile) {
+  ASSERT_NE(session_, nullptr);
+  HybridMap own = *session_->hybrid_map();
+  own.keyframes.resize(2);  // a library of its own, smaller than the tour's
+  ASSERT_TRUE(WriteLsmap(dir_->File("own.lsmap"), own).ok());
+  auto project = Project::Parse(ProjectText("  simulate: scenario.yaml\n", "{file: own.lsmap, keyframes: tour}"),
+                                dir_->File("project.yaml"), *testing::Registry());
+  ASSERT_TRUE(project.ok()) << project.status().ToString();
+  auto session = Session::Open(std::move(*project), testing::Registry());
+  ASSERT_TRUE(session.ok()) << session.status().ToString();
+  const Session& s = **session;
+  ASSERT_NE(s.lsmap(), nullptr);
+  EXPECT_EQ(s.lsmap()->keyframes.size(), 2u);  // what a Save into own.lsmap starts from
+  ASSERT_NE(s.hybrid_map(), nullptr);
+  EXPECT_EQ(s.hybrid_map()->keyframes.size(), session_->hybrid_map()->keyframes.size());
+  EXPECT_EQ(s.info().keyframe_source, session_->info().keyframe_source);
+  EXPECT_EQ(s.Inputs().hybrid_map, s.hybrid_map());
 }
 
 TEST(SessionTourProjectTest, ATourNeedsASimulatedInputAndAMap) {
-  auto with_log =
-      Project::Parse(ProjectText("  log: some.log\n", "{file: map.yaml, keyframes: tour}"), "p/project.yaml",
-                     *testing::Registry());
+  auto with_log = Project::Parse(ProjectText("  log: some.log\n", "{file: map.yaml, keyframes: tour}"),
+                                 "p/project.yaml", *testing::Registry());
   ASSERT_FALSE(with_log.ok());
   EXPECT_NE(with_log.status().message().find("map.keyframes"), std::string::npos) << with_log.status().message();
   EXPECT_NE(with_log.status().message().find("p/project.yaml:4"), std::string::npos) << with_log.status().message();
-  auto without_map = Project::Parse(ProjectText("  simulate: s.yaml\n", "{keyframes: tour}"), "p/project.yaml",
-                                    *testing::Registry());
+  auto without_map =
+      Project::Parse(ProjectText("  simulate: s.yaml\n", "{keyframes: tour}"), "p/project.yaml", *testing::Registry());
   ASSERT_FALSE(without_map.ok());
   EXPECT_NE(without_map.status().message().find("map.keyframes"), std::string::npos);
   auto unknown = Project::Parse(ProjectText("  simulate: s.yaml\n", "{build: world, keyframes: lsmap}"),

@@ -92,8 +92,7 @@ Project Planned(const Workspace& ws, const SavePlan& plan) {
 // the map, and the mask and GT points where they are the .lsmap's.
 bool PlanLsmapSave(const Workspace& ws, bool update_project, const std::string& map_yaml, SavePlan* plan) {
   const Project& p = *ws.project;
-  if (!update_project || !map_yaml.empty() || p.map.file.empty() || !IsLsmapPath(p.map.file) ||
-      !ws.session->hybrid_map()) {
+  if (!update_project || !map_yaml.empty() || p.map.file.empty() || !IsLsmapPath(p.map.file) || !ws.session->lsmap()) {
     return false;
   }
   std::error_code ec;
@@ -180,7 +179,7 @@ Status SaveProject(Workspace& ws, const SavePlan& plan) {
     // The whole of the .lsmap's parts as they are now (not only what this
     // Save changed: the base is the map as opened, before earlier Saves).
     parts.lsmap.path = plan.lsmap;
-    parts.lsmap.base = ws.session->hybrid_map().get();
+    parts.lsmap.base = ws.session->lsmap().get();  // its own keyframes, not a mapping tour's
     parts.lsmap.grid = &ws.map;
     if (plan.lsmap_mask) parts.lsmap.mask = &ws.mask;
     if (plan.lsmap_gt) parts.lsmap.gt_points = &ws.gt_points;
