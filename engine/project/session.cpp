@@ -25,15 +25,7 @@ struct Simulated {
 };
 
 Expected<Simulated> SimulateInput(const Project& project, const ProgressFn& progress, const CancelToken& cancel) {
-  const std::string path = project.Resolve(project.input.simulate);
-  LS_ASSIGN_OR_RETURN(Scenario scenario, LoadScenarioFile(path));
-  std::vector<ConfigView> views = scenario.Views();
-  for (const auto& set : project.input.set) {
-    Status s = ApplyOverride(set, views);
-    if (!s.ok()) return InvalidArgument("input.set '" + set + "': " + s.message());
-  }
-  if (project.input.seed >= 0) scenario.settings.seed = project.input.seed;
-  LS_RETURN_IF_ERROR(scenario.Validate());
+  LS_ASSIGN_OR_RETURN(const Scenario scenario, LoadProjectScenario(project));
   OccupancyGrid world_map;
   if (!scenario.world.map.empty()) {
     LS_ASSIGN_OR_RETURN(world_map, ReadMapServerMap(scenario.world.map));
@@ -46,6 +38,19 @@ Expected<Simulated> SimulateInput(const Project& project, const ProgressFn& prog
 }
 
 }  // namespace
+
+Expected<Scenario> LoadProjectScenario(const Project& project) {
+  const std::string path = project.Resolve(project.input.simulate);
+  LS_ASSIGN_OR_RETURN(Scenario scenario, LoadScenarioFile(path));
+  std::vector<ConfigView> views = scenario.Views();
+  for (const auto& set : project.input.set) {
+    Status s = ApplyOverride(set, views);
+    if (!s.ok()) return InvalidArgument("input.set '" + set + "': " + s.message());
+  }
+  if (project.input.seed >= 0) scenario.settings.seed = project.input.seed;
+  LS_RETURN_IF_ERROR(scenario.Validate());
+  return scenario;
+}
 
 std::vector<GroundTruthPoint> SampleGtPoints(const Trajectory& gt, double every_s, bool heading) {
   std::vector<GroundTruthPoint> points;
@@ -81,7 +86,7 @@ Expected<std::unique_ptr<Session>> Session::Open(Project project, std::shared_pt
   s->project_ = std::move(project);
   LS_RETURN_IF_ERROR(s->LoadInput(options, progress, cancel));
   if (cancel.cancelled()) return Cancelled();
-  LS_RETURN_IF_ERROR(s->LoadMap(options, progress));
+  LS_RETURN_IF_ERROR(s->LoadMap(options, progress, cancel));
   if (cancel.cancelled()) return Cancelled();
   LS_RETURN_IF_ERROR(s->LoadGtPoints());
   s->results_.resize(s->project_.pipelines.size());
@@ -137,6 +142,7 @@ RunInputs Session::Inputs() const {
   RunInputs in;
   in.log = source_.get();
   in.map = run_map_;
+  in.hybrid_map = hybrid_map_;
   in.ground_truth = &ground_truth_;
   in.gt_points = &gt_points_;
   in.evaluation = project_.evaluation;
@@ -185,6 +191,7 @@ Expected<std::unique_ptr<Session>> Session::Derive(SessionDerivation d) const {
   s->run_map_ = d.run_map ? std::move(d.run_map) : (s->map_ == map_ ? run_map_ : s->map_);
   s->mask_ = mask_;
   s->hybrid_map_ = hybrid_map_;
+  s->lsmap_ = lsmap_;
   s->gt_points_ = d.gt_points ? std::move(*d.gt_points) : gt_points_;
   s->people_ = people_;
   s->kidnaps_ = kidnaps_;
