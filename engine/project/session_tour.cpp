@@ -5,18 +5,21 @@
 // recorded: its kidnaps and people removed (a keyframe library is built
 // from a clean pass over the static world), the camera on at
 // map.tour_camera_rate, its own seed (map.tour_seed; -1: the run's seed +
-// 1000, so the tour's sensor noise is not the run's), and
+// 1000, so the tour's sensor noise is not the run's), its duration long
+// enough to drive every waypoint, and
 // world.texture_seed pinned to the run's so the camera sees the same
 // posters (WorldTextureSeed). BuildKeyframeLibrary (the `keyframes`
 // section) runs over the tour's ground truth, which is in the world frame,
 // the frame of the project's map (build: world, or a map of the world).
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 
 #include "engine/core/check.h"
 #include "engine/io/map_server.h"
 #include "engine/project/session.h"
+#include "engine/sim/robot_motion.h"
 #include "engine/sim/simulator.h"
 #include "engine/vision/keyframe_builder.h"
 
@@ -34,6 +37,9 @@ Scenario TourScenario(const Scenario& run, const ProjectMap& m) {
   const long long derived = (static_cast<long long>(run.settings.seed) + 1000) % 2147483648LL;
   tour.settings.seed = m.tour_seed >= 0 ? m.tour_seed : static_cast<int>(derived);
   tour.world.texture_seed = run.world.texture_seed >= 0 ? run.world.texture_seed : run.settings.seed;
+  // Every waypoint, however long it takes without the kidnaps' shortcuts:
+  // the library covers the whole route.
+  tour.settings.duration_s = std::max(run.settings.duration_s, RobotMotion::Plan(tour).PathEndTime() + 1.0);
   LS_CHECK(WorldTextureSeed(tour) == WorldTextureSeed(run)) << "the mapping tour sees another world";
   return tour;
 }

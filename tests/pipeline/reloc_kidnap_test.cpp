@@ -1,7 +1,8 @@
 // Relocalization from the hybrid map on the kidnapped robot (Chen et al.,
 // Secs. 5-7): the simulated office of projects/office-kidnap, its keyframe
 // library built from a mapping tour of the same world (the kidnaps left
-// out, another seed), and a run with the three kidnaps. mcl_reloc must
+// out, another seed for the noise, the same posters), and a run with the
+// three kidnaps. mcl_reloc must
 // find the true pose after each kidnap from the camera (the six rooms look
 // alike to the LiDAR; their posters differ), within 2 s of simulated time,
 // and accept no wrong pose.
@@ -46,6 +47,7 @@ Scenario Office() {
   Scenario s = *scenario;
   s.camera.enabled = true;
   s.camera.rate_hz = 5.0;
+  s.world.texture_seed = 1;  // the same posters for the tour and every run
   return s;
 }
 
@@ -123,7 +125,7 @@ int Seeds() {
 
 TEST(RelocKidnapTest, OfficeKidnapsRecoveredFromTheKeyframes) {
   const Scenario world = Office();
-  auto hybrid = MappingTour(world, 1);
+  auto hybrid = MappingTour(world, 1001);
   ASSERT_NE(hybrid, nullptr);
   std::printf("library: %zu keyframes\n", hybrid->keyframes.size());
   const std::vector<Method> methods = {{"mcl_reloc", {}}, {"fusion_amcl", kAmclRecovery}, {"amcl", kAmclRecovery}};

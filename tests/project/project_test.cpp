@@ -299,7 +299,7 @@ TEST(ProjectTest, MutatedFilesGiveAProjectOrAnErrorNamingTheFile) {
 
 TEST(ProjectTest, EveryPresetProjectLoads) {
   const fs::path projects = fs::path(LOCSTUDIO_PROJECT_TEST_SOURCE_DIR) / "projects";
-  int count = 0;
+  int count = 0, kidnap_projects = 0;
   for (const auto& entry : fs::directory_iterator(projects)) {
     const fs::path file = entry.path() / "project.yaml";
     if (!fs::exists(file)) continue;
@@ -307,13 +307,24 @@ TEST(ProjectTest, EveryPresetProjectLoads) {
     ASSERT_TRUE(p.ok()) << p.status().ToString();
     EXPECT_TRUE(fs::exists(p->Resolve(p->input.simulate))) << file;
     std::vector<std::string> names;
-    for (const auto& spec : p->pipelines) names.push_back(spec.pipeline);
+    for (const auto& spec : p->pipelines) names.push_back(spec.pipeline + (spec.init == "global" ? "@global" : ""));
+    const std::string preset = entry.path().filename().string();
+    if (preset.find("kidnap") != std::string::npos) {
+      // The relocalization paper's kidnap benchmark (Sec. 7.3, Fig. 16): ours,
+      // fusion AMCL and original AMCL (and EMCL2), and both from an unknown start.
+      EXPECT_EQ(p->map.keyframes, "tour") << file;
+      EXPECT_EQ(names, (std::vector<std::string>{"mcl_reloc", "fusion_amcl", "amcl", "emcl2", "mcl_reloc@global",
+                                                 "amcl@global"}))
+          << file;
+      ++kidnap_projects;
+      ++count;
+      continue;
+    }
     for (const char* lidar : {"mcl", "amcl", "emcl2", "lidar_odom"}) {
       EXPECT_NE(std::find(names.begin(), names.end(), lidar), names.end()) << file << ": " << lidar;
     }
     // The RGB-TOF paper's cases compare the visual pipelines with them; the
     // VACF paper's corridors compare VO with them.
-    const std::string preset = entry.path().filename().string();
     const bool visual = preset == "fast-textureless" || preset == "static-corridor";
     for (const char* camera : {"vo_opencv_rgbd", "vio_ekf"}) {
       EXPECT_EQ(std::find(names.begin(), names.end(), camera) != names.end(), visual) << file << ": " << camera;
@@ -326,7 +337,8 @@ TEST(ProjectTest, EveryPresetProjectLoads) {
     EXPECT_EQ(p->pipelines.size(), (visual ? 7u : vo ? 5u : 4u) + (corridor ? 1u : 0u)) << file;
     ++count;
   }
-  EXPECT_EQ(count, 5);
+  EXPECT_EQ(count, 13);
+  EXPECT_EQ(kidnap_projects, 8);  // the office and three corridors, each also with the camera covered
 }
 
 }  // namespace

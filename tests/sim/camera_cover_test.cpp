@@ -96,5 +96,31 @@ TEST(ScenarioBaseTest, ADerivedScenarioOverridesKeysAndReplacesLists) {
   std::filesystem::remove_all(dir);
 }
 
+// The kidnap variants of the presets load from their bases, carry their
+// kidnaps (and covers), and put the robot down in free space of the world.
+TEST(ScenarioBaseTest, TheKidnapPresetsLoad) {
+  const std::vector<std::pair<std::string, std::size_t>> variants = {{"static-corridor-kidnap", 3},
+                                                                     {"static-corridor-kidnap-covered", 3},
+                                                                     {"dynamic-corridor-kidnap", 3},
+                                                                     {"dynamic-corridor-kidnap-covered", 3},
+                                                                     {"long-featureless-corridor-kidnap", 2},
+                                                                     {"long-featureless-corridor-kidnap-covered", 2},
+                                                                     {"office-kidnap-covered", 3}};
+  for (const auto& [name, kidnaps] : variants) {
+    auto sc = LoadScenarioFile((sim_testing::PresetDir(name) / "scenario.yaml").string());
+    ASSERT_TRUE(sc.ok()) << name << ": " << sc.status().ToString();
+    EXPECT_TRUE(sc->Validate().ok()) << name << ": " << sc->Validate().ToString();
+    EXPECT_EQ(sc->kidnaps.size(), kidnaps) << name;
+    EXPECT_EQ(!sc->camera_covers.empty(), name.find("covered") != std::string::npos) << name;
+    auto world = BuildWorld(*sc);
+    ASSERT_TRUE(world.ok()) << name;
+    for (const KidnapSpec& k : sc->kidnaps) {
+      const auto cell = world->grid().WorldToCell(k.pose.translation());
+      ASSERT_TRUE(cell.has_value()) << name;
+      EXPECT_LT(world->grid().At(cell->x(), cell->y()), 50) << name << ": kidnap at t " << k.t_s << " into an obstacle";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace locstudio
