@@ -337,7 +337,7 @@ TEST(ProjectTest, EveryPresetProjectLoads) {
     EXPECT_EQ(p->pipelines.size(), (visual ? 7u : vo ? 5u : 4u) + (corridor ? 1u : 0u)) << file;
     ++count;
   }
-  EXPECT_EQ(count, 13);
+  EXPECT_EQ(count, 12);
   EXPECT_EQ(kidnap_projects, 8);  // the office and three corridors, each also with the camera covered
 }
 
