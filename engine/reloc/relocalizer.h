@@ -79,7 +79,7 @@ struct RelocScanSearchConfig {
 
 struct RelocalizerConfig {
   int top_n = 10;                 // n of Sec. 6.1: candidates retrieved per query
-  int confirm_observations = 5;   // best clusters this many observations in a row in range: a stable place
+  int confirm_observations = 3;   // best clusters this many observations in a row in range: a stable place
   double min_scan_score = 0.5;    // the chosen pose's mean Scan2Map score (Eq. 4 per checked beam) at least
   double score_tolerance = 0.05;  // with a current pose, the candidate's mean score at least its less this
   int orb_features = 500;         // ORB keypoints of the query (as the keyframes')

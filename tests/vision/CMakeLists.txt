@@ -6,6 +6,7 @@ locstudio_add_test(vision
     gist_reference_test.cpp
     gist_test.cpp
     gist_index_test.cpp
+    keyframe_pnp_test.cpp
   DEPS locstudio::vision opencv_core opencv_imgproc)
 # Retrieval on simulated loops (the camera rendered through OSMesa).
 locstudio_add_test(vision_retrieval SOURCES gist_retrieval_loop_test.cpp DEPS locstudio::vision locstudio::sim)
