@@ -41,6 +41,11 @@ const FieldTable<RelocalizerConfig>& RelocalizerConfig::Fields() {
                   "a relocalization needs this mean sparse Scan2Map score (Eq. 4 per checked beam) at its pose")
           .Double("score_tolerance", &C::score_tolerance, "", 0.0, 1.0,
                   "and, judged against a current pose, a mean score at least the current pose's less this")
+          .Double("clear_margin", &C::clear_margin, "", 0.0, 1.0,
+                  "a candidate whose mean score beats the current pose's by this is accepted without Eq. 5 (0: "
+                  "always judge)")
+          .Double("clear_min_score", &C::clear_min_score, "", 0.0, 1.0,
+                  "... when its mean score is at least this (the scan fits it as at a true pose)")
           .Int("orb_features", &C::orb_features, "keypoints", 10, 10000,
                "ORB keypoints of the query frame for the PnP refinement (Sec. 5.3)")
           .Nested("clusters", &C::clusters)
@@ -239,6 +244,11 @@ RelocAttempt Relocalizer::Attempt(const RelocObservation& observation, const Ima
   } else if (a.judgement.below_least) {
     std::snprintf(buf, sizeof buf, "refused: d_nrs %.3f is not above l_nrs %.2f (Eq. 5)", best.keyframe.d_nrs,
                   config_.judgement.least_similarity);
+  } else if (a.current_scan && config_.clear_margin > 0.0 && best.scan.mean() >= config_.clear_min_score &&
+             best.scan.mean() >= a.current_scan->mean() + config_.clear_margin) {
+    a.accepted = true;
+    std::snprintf(buf, sizeof buf, "accepted: the scan fits it clearly better than the current pose (%.2f over %.2f)",
+                  best.scan.mean(), a.current_scan->mean());
   } else if (!a.judgement.accepted) {
     std::snprintf(buf, sizeof buf, "refused: d_pose %.2f m >= T_pose %.2f m (Eq. 5, d_nrs %.3f)", a.judgement.d_pose_m,
                   a.judgement.t_pose_m, best.keyframe.d_nrs);

@@ -37,6 +37,18 @@
 //      well as the current pose, less score_tolerance (a place the LiDAR
 //      cannot tell from the current one, a look-alike room, may be taken
 //      on the camera's word, one that fits worse may not).
+//      Our addition: when the scan fits the candidate clearly better than
+//      the current pose (by clear_margin, and at clear_min_score at least,
+//      as at a true pose) and d_nrs is above l_nrs, the current pose is
+//      taken as lost and Eq. 5's distance test is not applied. A filter that converged on a
+//      look-alike room fits its scan there at 0.86-0.90 against 1.0 at the
+//      true place (office-kidnap), which is no loss by the trigger's
+//      absolute floor; Eq. 5 alone then waits for a near-identical view
+//      before it allows a 10-16 m move (d_nrs >= 0.97), 2 s and more after
+//      the kidnap. Where the LiDAR cannot tell the places apart (a
+//      corridor), the margin is not met and Eq. 5 judges as before. Without
+//      the floor, a wrong room fitting at 0.92 against 0.83 was taken
+//      (office-kidnap, seed 3).
 //
 // Every step is recorded in a RelocAttempt (the explainer's data) with its
 // time.
@@ -82,6 +94,8 @@ struct RelocalizerConfig {
   int confirm_observations = 3;   // best clusters this many observations in a row in range: a stable place
   double min_scan_score = 0.5;    // the chosen pose's mean Scan2Map score (Eq. 4 per checked beam) at least
   double score_tolerance = 0.05;  // with a current pose, the candidate's mean score at least its less this
+  double clear_margin = 0.08;     // the candidate's mean score this much above the current pose's: no Eq. 5
+  double clear_min_score = 0.95;  // ... and at least this
   int orb_features = 500;         // ORB keypoints of the query (as the keyframes')
   KeyframeClusterConfig clusters;
   SparseScan2MapConfig scan2map;

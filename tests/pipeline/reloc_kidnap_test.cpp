@@ -39,6 +39,15 @@ bool Within(const Pose2& est, const Pose2& truth) {
          std::abs(AngleDiff(est.yaw(), truth.yaw())) < kYawTol;
 }
 
+// LOCSTUDIO_RELOC_SEEDS runs more seeds (FirstSeed() on), LOCSTUDIO_RELOC_FIRST_SEED
+// starts elsewhere: seed s of `report --seeds` is the world of FirstSeed() = s.
+int EnvInt(const char* name, int fallback) {
+  const char* n = std::getenv(name);
+  return n != nullptr && *n != '\0' ? std::max(1, std::atoi(n)) : fallback;
+}
+int Seeds() { return EnvInt("LOCSTUDIO_RELOC_SEEDS", 1); }
+int FirstSeed() { return EnvInt("LOCSTUDIO_RELOC_FIRST_SEED", 1); }
+
 Scenario Office() {
   const char* source_dir = std::getenv("LOCSTUDIO_SOURCE_DIR");
   auto scenario =
@@ -47,7 +56,7 @@ Scenario Office() {
   Scenario s = *scenario;
   s.camera.enabled = true;
   s.camera.rate_hz = 5.0;
-  s.world.texture_seed = 1;  // the same posters for the tour and every run
+  s.world.texture_seed = FirstSeed();  // the same posters for the tour and every run
   return s;
 }
 
@@ -118,27 +127,23 @@ Outcome RunMethod(const Method& m, const SimulationResult& sim, const Trajectory
   return {EvaluateKidnaps(gt, run->trajectory, kidnaps, attempts), run->relocalizations};
 }
 
-int Seeds() {
-  const char* n = std::getenv("LOCSTUDIO_RELOC_SEEDS");
-  return n != nullptr && *n != '\0' ? std::max(1, std::atoi(n)) : 1;
-}
-
 TEST(RelocKidnapTest, OfficeKidnapsRecoveredFromTheKeyframes) {
   const Scenario world = Office();
-  auto hybrid = MappingTour(world, 1001);
+  auto hybrid = MappingTour(world, FirstSeed() + 1000);
   ASSERT_NE(hybrid, nullptr);
   std::printf("library: %zu keyframes\n", hybrid->keyframes.size());
-  const std::vector<Method> methods = {{"mcl_reloc", {}}, {"fusion_amcl", kAmclRecovery}, {"amcl", kAmclRecovery}};
+  std::vector<Method> methods = {{"mcl_reloc", {}}, {"fusion_amcl", kAmclRecovery}, {"amcl", kAmclRecovery}};
+  if (std::getenv("LOCSTUDIO_RELOC_OURS_ONLY") != nullptr) methods.resize(1);
   std::vector<int> tp(methods.size(), 0), total(methods.size(), 0), false_relocs(methods.size(), 0),
       while_tracking(methods.size(), 0), attempts(methods.size(), 0);
-  for (int seed = 1; seed <= Seeds(); ++seed) {
+  for (int seed = FirstSeed(); seed < FirstSeed() + Seeds(); ++seed) {
     Scenario s = world;
     s.settings.seed = seed;
     auto sim = Simulate(s);
     ASSERT_TRUE(sim.ok()) << sim.status().ToString();
     const Trajectory gt = GroundTruthTrajectory(sim->log);
     for (std::size_t i = 0; i < methods.size(); ++i) {
-      const Outcome o = RunMethod(methods[i], *sim, gt, hybrid, static_cast<std::uint64_t>(seed));
+      const Outcome o = RunMethod(methods[i], *sim, gt, hybrid, static_cast<std::uint64_t>(seed + 1));
       for (const KidnapOutcome& k : o.eval.kidnaps) {
         std::printf("seed %d %-12s kidnap at %5.1f s: %s %.2f s\n", seed, methods[i].pipeline,
                     StampToSeconds(k.kidnap.stamp - gt[0].stamp), k.true_positive ? "TP" : "--", k.recovery_s);

@@ -33,7 +33,8 @@ Case Make(int inliers, int outliers) {
   const CameraInfo cam;
   for (int i = 0; i < inliers + outliers; ++i) {
     // Points 3-6 m ahead on a spread of heights and bearings (not coplanar).
-    const Eigen::Vector3d p_map(3.0 + (i % 4), -1.5 + 0.23 * i - 3.0 * std::floor(0.23 * i / 3.0), 0.3 + 0.11 * (i % 13));
+    const Eigen::Vector3d p_map(3.0 + (i % 4), -1.5 + 0.23 * i - 3.0 * std::floor(0.23 * i / 3.0),
+                                0.3 + 0.11 * (i % 13));
     const Eigen::Vector3d p_cam = T_camera_map * p_map;
     float u = static_cast<float>(cam.fx * p_cam.x() / p_cam.z() + cam.cx);
     float v = static_cast<float>(cam.fy * p_cam.y() / p_cam.z() + cam.cy);
