@@ -49,3 +49,7 @@ target_compile_definitions(bench_vacf PRIVATE LOCSTUDIO_VACF_BENCH_SOURCE_DIR="$
 # The map-change layer's whole-log pass on a simulated dynamic corridor.
 locstudio_add_benchmark(map_change SOURCES map_change_bench.cpp DEPS locstudio::mapping locstudio::sim locstudio::io)
 target_compile_definitions(bench_map_change PRIVATE LOCSTUDIO_MAP_CHANGE_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Relocalization from the keyframe library (office world, 391 and 2 000 keyframes).
+locstudio_add_benchmark(reloc SOURCES bench_reloc.cpp
+                        DEPS locstudio::reloc locstudio::vision locstudio::sim locstudio::io locstudio::maps)
+target_compile_definitions(bench_reloc PRIVATE LOCSTUDIO_RELOC_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -116,6 +116,9 @@ class Relocalizer {
   // The mean sparse Scan2Map score of `scan` at `pose` (for the caller's
   // health check, the same measure the attempt ranks by).
   double ScanFit(const LaserScan& scan, const Pose2& pose) const;
+  // Step 2 alone: the pose of the best mean Scan2Map score on the search
+  // grid around `rough` (with its score in *best); public for the benchmark.
+  Pose2 RefineByScan(const LaserScan& scan, const Pose2& rough, Scan2MapScore* best) const;
 
   const RelocalizerConfig& config() const { return config_; }
   double map_diagonal_m() const { return map_diagonal_m_; }
@@ -132,7 +135,6 @@ class Relocalizer {
   RelocCandidate Candidate(const RelocObservation& observation, std::size_t cluster, const OrbFeatures& query,
                            const CameraInfo& camera, const Pose3& T_base_camera, const LaserScan& scan,
                            RelocAttempt* attempt) const;
-  Pose2 RefineByScan(const LaserScan& scan, const Pose2& rough, Scan2MapScore* best) const;
 
   std::shared_ptr<const HybridMap> map_;
   std::shared_ptr<const OccupancyGrid> grid_;
