@@ -9,8 +9,10 @@
 //   /391:  the mapping tour with the camera at 5 Hz and the default keyframe
 //          rule (the library of tests/pipeline/reloc_kidnap_test.cpp);
 //   /2000: the same tour with the camera at 12 Hz and a dense rule (every
-//          0.05 m, 2 degrees or 0.1 s), cut to its first 2 000 keyframes
-//          when it has more.
+//          0.05 m, 2 degrees or 0.1 s), 2 000 of its keyframes taken evenly
+//          over the whole tour when it has more.
+// The keyframes are kept without their images (relocalization reads their
+// GIST, ORB features and 3-D points only), so the cache stays small.
 // Query frames: the camera at 7 Hz on the same tour (the same seed: the
 // walls' textures follow it), each with the scan at or just before it; a
 // frame within 20 ms of a keyframe's stamp is left out. 40 of them, spread
@@ -97,8 +99,14 @@ HybridMap BuildLibrary(bool dense) {
   if (!library.ok()) Die(library.status().ToString());
   HybridMap map;
   map.grids[kLocalizationGrid] = sim->world_grid;
-  map.keyframes = std::move(library->keyframes);
-  if (dense && map.keyframes.size() > kDenseKeyframes) map.keyframes.resize(kDenseKeyframes);
+  std::vector<Keyframe>& all = library->keyframes;
+  const std::size_t n = dense ? std::min(all.size(), kDenseKeyframes) : all.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    Keyframe kf = std::move(all[i * all.size() / n]);  // spread over the whole tour
+    kf.rgb_png.clear();                                // relocalization reads GIST, ORB and points only
+    kf.depth_png.clear();
+    map.keyframes.push_back(std::move(kf));
+  }
   return map;
 }
 
@@ -114,9 +122,12 @@ const Library& LibraryOf(int keyframes) {
   const bool dense = keyframes > 391;
   const std::filesystem::path path =
       std::filesystem::temp_directory_path() / (std::string("locstudio_bench_reloc_") + (dense ? "dense" : "tour") +
-                                                "_seed" + std::to_string(kSeed) + "_v1.lsmap");
+                                                "_seed" + std::to_string(kSeed) + "_v2.lsmap");
   Library lib;
   auto read = ReadLsmap(path.string());
+  if (!read.ok() && std::filesystem::exists(path)) {
+    std::fprintf(stderr, "bench_reloc: %s\n", read.status().ToString().c_str());
+  }
   if (read.ok()) {
     lib.map = std::make_shared<const HybridMap>(std::move(*read));
   } else {

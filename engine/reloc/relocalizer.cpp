@@ -150,7 +150,8 @@ double Relocalizer::ScanFit(const LaserScan& scan, const Pose2& pose) const {
 Pose2 Relocalizer::RefineByScan(const LaserScan& scan, const Pose2& rough, Scan2MapScore* best) const {
   const RelocScanSearchConfig& s = config_.search;
   Pose2 at = rough;
-  *best = SparseScan2MapScore(scan, rough, *grid_, config_.scan2map);
+  const ScanEndpoints endpoints = ScanEndpointsOf(scan);  // the beams' trigonometry once for the whole search
+  *best = SparseScan2MapScore(endpoints, rough, *grid_, config_.scan2map);
   // Two levels: the configured grid, then half its steps within one step of the best.
   for (int level = 0; level < 2; ++level) {
     const double lin_step = level == 0 ? s.linear_step_m : s.linear_step_m / 2;
@@ -167,7 +168,7 @@ Pose2 Relocalizer::RefineByScan(const LaserScan& scan, const Pose2& rough, Scan2
         for (int iy = -nl; iy <= nl; ++iy) {
           if (ia == 0 && ix == 0 && iy == 0) continue;
           const Pose2 p(centre.x() + ix * lin_step, centre.y() + iy * lin_step, centre.yaw() + ia * ang_step);
-          const Scan2MapScore sc = SparseScan2MapScore(scan, p, *grid_, config_.scan2map);
+          const Scan2MapScore sc = SparseScan2MapScore(endpoints, p, *grid_, config_.scan2map);
           if (sc.mean() > best->mean()) *best = sc, at = p;
         }
       }

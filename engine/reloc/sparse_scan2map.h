@@ -25,6 +25,9 @@
 // whose scans see different amounts of wall.
 
 #include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "engine/core/config.h"
 #include "engine/core/pose.h"
@@ -54,6 +57,18 @@ struct Scan2MapScore {
 // The score of `scan` with the base at `T_map_base` (the laser at
 // T_map_base * scan.T_base_laser).
 Scan2MapScore SparseScan2MapScore(const LaserScan& scan, const Pose2& T_map_base, const OccupancyGrid& map,
+                                  const SparseScan2MapConfig& config);
+
+// One scan's beam endpoints in the laser frame, computed once to score the
+// same scan at many poses (the relocalization's LiDAR search): the same
+// score as above, bit for bit, without the beams' trigonometry per pose.
+struct ScanEndpoints {
+  Pose2 T_base_laser;
+  std::vector<Eigen::Vector2d> p_laser;  // one per beam; (0, 0) for a beam without a return
+  std::vector<bool> has_return;          // in (range_min, range_max) and finite
+};
+ScanEndpoints ScanEndpointsOf(const LaserScan& scan);
+Scan2MapScore SparseScan2MapScore(const ScanEndpoints& scan, const Pose2& T_map_base, const OccupancyGrid& map,
                                   const SparseScan2MapConfig& config);
 
 }  // namespace locstudio
