@@ -1,6 +1,5 @@
 #include "engine/vision/keyframe_pnp.h"
 
-#include <bitset>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -38,15 +37,58 @@ Status KeyframePnpConfig::Validate() const {
 
 namespace {
 
+// Hamming distance of two ORB descriptors.
 int Hamming(const OrbDescriptor& a, const OrbDescriptor& b) {
   int bits = 0;
   for (std::size_t i = 0; i < kOrbDescriptorBytes; i += 8) {
     std::uint64_t x = 0, y = 0;
     std::memcpy(&x, a.data() + i, 8);
     std::memcpy(&y, b.data() + i, 8);
-    bits += static_cast<int>(std::bitset<64>(x ^ y).count());
+    bits += __builtin_popcountll(x ^ y);
   }
   return bits;
+}
+
+struct Nearest {
+  int best = std::numeric_limits<int>::max(), second = std::numeric_limits<int>::max();
+  std::size_t at = 0;
+};
+
+// The nearest and second-nearest keyframe descriptors (with a 3-D point) of each query descriptor.
+void NearestOf(const OrbFeatures& query, const Keyframe& keyframe, std::vector<Nearest>* out) {
+  out->assign(query.descriptors.size(), Nearest{});
+  for (std::size_t q = 0; q < query.descriptors.size(); ++q) {
+    Nearest& n = (*out)[q];
+    for (std::size_t k = 0; k < keyframe.descriptors.size(); ++k) {
+      if (!keyframe.points_map[k]) continue;
+      const int d = Hamming(query.descriptors[q], keyframe.descriptors[k]);
+      if (d < n.best) {
+        n.second = n.best, n.best = d, n.at = k;
+      } else if (d < n.second) {
+        n.second = d;
+      }
+    }
+  }
+}
+
+// The same compiled for the CPU's popcnt instruction (flatten: Hamming
+// inlined, so its bit count is the instruction; the portable build counts
+// bits in a library call, which made the matching the larger part of a
+// refinement).
+__attribute__((target("popcnt"), flatten)) void NearestPopcnt(const OrbFeatures& query, const Keyframe& keyframe,
+                                                              std::vector<Nearest>* out) {
+  NearestOf(query, keyframe, out);
+}
+
+std::vector<Nearest> NearestDescriptors(const OrbFeatures& query, const Keyframe& keyframe) {
+  static const bool popcnt = __builtin_cpu_supports("popcnt");
+  std::vector<Nearest> out;
+  if (popcnt) {
+    NearestPopcnt(query, keyframe, &out);
+  } else {
+    NearestOf(query, keyframe, &out);
+  }
+  return out;
 }
 
 }  // namespace
@@ -65,20 +107,11 @@ Expected<KeyframePnpResult> RefineAgainstKeyframe(const OrbFeatures& query, cons
   r.T_map_base = keyframe.T_map_base;
   std::vector<cv::Point3f> object;
   std::vector<cv::Point2f> image;
-  for (std::size_t q = 0; q < query.descriptors.size(); ++q) {
-    int best = std::numeric_limits<int>::max(), second = best;
-    std::size_t at = 0;
-    for (std::size_t k = 0; k < keyframe.descriptors.size(); ++k) {
-      if (!keyframe.points_map[k]) continue;
-      const int d = Hamming(query.descriptors[q], keyframe.descriptors[k]);
-      if (d < best) {
-        second = best, best = d, at = k;
-      } else if (d < second) {
-        second = d;
-      }
-    }
-    if (best > config.max_hamming || !(best < config.ratio * second)) continue;
-    const Eigen::Vector3d& p = *keyframe.points_map[at];
+  const std::vector<Nearest> nearest = NearestDescriptors(query, keyframe);
+  for (std::size_t q = 0; q < nearest.size(); ++q) {
+    const Nearest& n = nearest[q];
+    if (n.best > config.max_hamming || !(n.best < config.ratio * n.second)) continue;
+    const Eigen::Vector3d& p = *keyframe.points_map[n.at];
     object.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
     image.emplace_back(query.keypoints[q].x_px, query.keypoints[q].y_px);
   }
