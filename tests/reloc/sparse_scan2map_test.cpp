@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -113,6 +114,44 @@ TEST(SparseScan2MapTest, BadConfigsAreRefused) {
   c = {};
   c.hit_radius_cells = -1;
   EXPECT_FALSE(c.Validate().ok());
+}
+
+// A room of occupied walls, a fanned scan from inside it with some beams
+// without a return, scored at poses around the scan's own: the endpoints
+// computed once (ScanEndpoints, the LiDAR search's) give the same score, to
+// the bit, as the scan itself.
+TEST(SparseScan2MapTest, EndpointsComputedOnceScoreAsTheScan) {
+  OccupancyGrid map(100, 100, 0.1, Pose2(-5.0, -5.0, 0.3), OccupancyGrid::kFree);
+  for (int i = 10; i < 90; ++i) {
+    map.Set(i, 10, 90), map.Set(i, 89, OccupancyGrid::kOccupied);
+    map.Set(10, i, 70), map.Set(89, i, OccupancyGrid::kOccupied);
+  }
+  LaserScan scan;
+  scan.angle_min_rad = -3.0f;
+  scan.angle_increment_rad = 0.0174f;
+  scan.range_min_m = 0.1f;
+  scan.range_max_m = 5.0f;
+  scan.T_base_laser = Pose2(0.2, -0.05, 0.01);
+  for (int k = 0; k < 345; ++k) {
+    scan.ranges_m.push_back(k % 17 == 0 ? std::numeric_limits<float>::infinity()
+                                        : 3.0f + 0.9f * static_cast<float>(std::sin(0.05 * k)));
+  }
+  const ScanEndpoints endpoints = ScanEndpointsOf(scan);
+  SparseScan2MapConfig config;  // interval 8, radius 1
+  int compared = 0;
+  for (double dx = -0.3; dx <= 0.3; dx += 0.1) {
+    for (double dyaw = -0.14; dyaw <= 0.14; dyaw += 0.07) {
+      const Pose2 pose(0.1 + dx, -0.2 + 0.5 * dx, 0.4 + dyaw);
+      const Scan2MapScore a = SparseScan2MapScore(scan, pose, map, config);
+      const Scan2MapScore b = SparseScan2MapScore(endpoints, pose, map, config);
+      EXPECT_EQ(a.score, b.score);
+      EXPECT_EQ(a.checked, b.checked);
+      EXPECT_EQ(a.hits, b.hits);
+      EXPECT_EQ(a.beams, b.beams);
+      compared += a.hits > 0 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(compared, 20);  // the poses see the walls
 }
 
 }  // namespace
