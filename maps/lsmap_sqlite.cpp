@@ -101,6 +101,7 @@ Status Statement::BindInt(int index, std::int64_t v) {
 }
 
 Status Statement::BindDouble(int index, double v) {
+  if (v == 0.0) v = 0.0;  // SQLite keeps a REAL -0.0 as 0.0: the CRC covers the value read back
   if (sqlite3_bind_double(stmt_, index, v) != SQLITE_OK) return BindError(index);
   Feed(&v, sizeof v);
   return Status::Ok();

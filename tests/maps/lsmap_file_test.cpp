@@ -20,6 +20,20 @@ TEST(LsmapFile, RoundTripKeepsEveryFieldOfEveryPart) {
   EXPECT_TRUE(testing::SameMap(map, *read));
 }
 
+// SQLite keeps a REAL -0.0 as 0.0; a planar pose's quaternion often has
+// a -0.0 component (yaw around pi, a heading of -0.0), and the row's CRC
+// must still match what is read back.
+TEST(LsmapFile, NegativeZeroInAPoseReadsBackAsZero) {
+  testing::TempDir dir;
+  HybridMap map = testing::SyntheticHybridMap(7, 3);
+  map.keyframes[1].T_map_base = Pose3(Eigen::Quaterniond(1.0, -0.0, 0.0, -0.0), Eigen::Vector3d(-0.0, 1.0, 0.0));
+  const std::string path = dir.File("map.lsmap");
+  ASSERT_TRUE(WriteLsmap(path, map).ok());
+  const Expected<HybridMap> read = ReadLsmap(path);
+  ASSERT_TRUE(read.ok()) << read.status().ToString();
+  EXPECT_TRUE(testing::SameMap(map, *read));  // -0.0 == 0.0
+}
+
 TEST(LsmapFile, TheSyntheticMapHasWhatTheRoundTripClaimsToCover) {
   const HybridMap map = testing::SyntheticHybridMap(7, 50);
   std::size_t with = 0, without = 0;
