@@ -22,5 +22,6 @@ locstudio_add_library(render
     world_mesh.cpp
     camera_renderer.cpp
     person_mesh.cpp
+    image_canvas.cpp
   DEPS locstudio::core locstudio::maps locstudio::plot
   PRIVATE_DEPS PkgConfig::OSMESA Freetype::Freetype locstudio::resources)

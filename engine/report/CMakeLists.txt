@@ -20,6 +20,9 @@ locstudio_add_library(report
     report_html.cpp
     report.cpp
     seed_table.cpp
+    reloc_explain.cpp
+    reloc_store.cpp
+    report_reloc.cpp
   DEPS locstudio::project locstudio::render locstudio::plot
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 set_source_files_properties(manifest.cpp PROPERTIES COMPILE_DEFINITIONS

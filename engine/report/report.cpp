@@ -21,6 +21,7 @@
 #include "engine/report/metrics.h"
 #include "engine/report/report_html.h"
 #include "engine/report/report_plots.h"
+#include "engine/report/report_reloc.h"
 #include "engine/report/run_store.h"
 
 namespace locstudio {
@@ -229,6 +230,7 @@ Expected<ReportRuns> RunOrReuse(Session& session, const Manifest& manifest, cons
       writer.Note("runs/" + spec.name + "/" + f);
     }
     if (run->lost_track) writer.Note("runs/" + spec.name + "/lost_track.csv");
+    if (!run->run.relocalizations.empty()) writer.Note("runs/" + spec.name + "/relocalizations.json");
   }
   summary.lost_track = LostTrackLines(session.project(), r.kept);
   r.runs.resize(n);
@@ -409,6 +411,10 @@ Expected<ReportSummary> WriteSessionReport(Session& session, const std::string& 
   ReportProgress(progress, 0.9, "plotting");
   t = Clock::now();
   LS_RETURN_IF_ERROR(DrawPlots(session, runs, plot_renderer, writer, html));
+  LS_ASSIGN_OR_RETURN(html.reloc_html, BuildRelocSection(session, runs.runs, plot_renderer, html.embed_images,
+                                                         [&](const std::string& name, const std::string& bytes) {
+                                                           return writer.Write(name, bytes);
+                                                         }));
   summary.timings.plots_s = Since(t);
 
   ReportProgress(progress, 0.97, "writing");

@@ -12,7 +12,10 @@
 //   metrics.json   headline metrics per pipeline + the full evaluation
 //   metrics.csv, metrics.md, metrics.tex   the tables
 //   manifest.json  input hashes, parameters, seeds, version, git id
-//   runs/<name>/   trajectory.tum, diagnostics.csv, params.yaml, run.json, lost_track.csv
+//   runs/<name>/   trajectory.tum, diagnostics.csv, params.yaml, run.json, lost_track.csv,
+//                  relocalizations.json (a relocalizing run)
+//   relocalizations_<run>.csv, reloc_<run>_<i>.png, plots/reloc_judgement_<run>.png
+//                  a relocalizing run's attempts and their explainer (report_reloc.h)
 //   compare.json   with a comparison report (ReportRequest::compare_dir)
 //   seeds.csv, seeds.md   the table over seeds (ReportRequest::seeds)
 

@@ -64,6 +64,16 @@ void Figure(std::ostringstream& out, const HtmlImage& img, bool embed) {
   out << "></a><figcaption>" << HtmlEscape(img.caption) << "</figcaption></figure>\n";
 }
 
+}  // namespace
+
+std::string FigureHtml(const HtmlImage& img, bool embed) {
+  std::ostringstream out;
+  Figure(out, img, embed);
+  return out.str();
+}
+
+namespace {
+
 void Figures(std::ostringstream& out, const HtmlReport& r, const std::string& section) {
   for (const auto& img : r.images) {
     if (img.section == section) Figure(out, img, r.embed_images);
@@ -328,6 +338,7 @@ std::string BuildIndexHtml(const HtmlReport& r) {
          "href=\"#layers\">Where</a><a href=\"#errors\">"
          "Errors</a><a href=\"#tables\">MAX/MEAN/RMS/SSE</a><a href=\"#gt_points\">Ground-truth points</a><a "
          "href=\"#timing\">Timing</a><a href=\"#health\">Health</a>"
+      << (r.reloc_html.empty() ? "" : "<a href=\"#reloc\">Relocalization</a>")
       << (r.comparison ? "<a href=\"#compare\">Comparison</a>" : "")
       << "<a href=\"#parameters\">Parameters</a><a href=\"#manifest\">Manifest</a></nav>\n";
   out << "<section id=summary><h2>Summary</h2>\n";
@@ -357,6 +368,7 @@ std::string BuildIndexHtml(const HtmlReport& r) {
   VisualHealthTable(out, r);
   Figures(out, r, "health");
   out << "</section>\n";
+  if (!r.reloc_html.empty()) out << "<section id=reloc><h2>Relocalization</h2>\n" << r.reloc_html << "</section>\n";
   if (r.comparison != nullptr) {
     out << "<section id=compare><h2>Comparison</h2>\n";
     ComparisonTable(out, r);

@@ -34,9 +34,13 @@ struct HtmlReport {
   bool embed_images = true;
   std::string generated;             // UTC time text
   const SeedTable* seeds = nullptr;  // the table over seeds, or null
+  std::string reloc_html;            // the relocalization section's body (report_reloc.h); empty: none
 };
 
 std::string BuildIndexHtml(const HtmlReport& report);
+
+// A <figure> of `img`, its bytes inlined when `embed` and present.
+std::string FigureHtml(const HtmlImage& img, bool embed);
 
 std::string HtmlEscape(const std::string& text);
 std::string Base64(const std::string& bytes);

@@ -11,6 +11,7 @@
 #include "engine/core/parse.h"
 #include "engine/core/published_output.h"
 #include "engine/io/trajectory_io.h"
+#include "engine/report/reloc_store.h"
 
 namespace locstudio {
 
@@ -54,6 +55,9 @@ Status SaveRun(const std::string& run_dir, const PipelineRun& run, const std::st
   LS_RETURN_IF_ERROR(WriteFileAtomic(dir + "/diagnostics.csv", DiagnosticsCsv(run.run.diagnostics)));
   if (run.lost_track) LS_RETURN_IF_ERROR(WriteFileAtomic(dir + "/lost_track.csv", LostTrackCsv(*run.lost_track)));
   LS_RETURN_IF_ERROR(WriteFileAtomic(dir + "/params.yaml", run.params_yaml));
+  if (!run.run.relocalizations.empty()) {
+    LS_RETURN_IF_ERROR(WriteFileAtomic(dir + "/relocalizations.json", RelocAttemptsJson(run.run.relocalizations)));
+  }
   const RunTimings& t = run.run.timings;
   nlohmann::ordered_json j{{"key", run_key},
                            {"name", run.spec.name},
@@ -173,6 +177,10 @@ Expected<PipelineRun> LoadRun(const std::string& dir, const PipelineSpec& spec, 
   LS_ASSIGN_OR_RETURN(const std::string csv, ReadFileToString(dir + "/diagnostics.csv"));
   LS_ASSIGN_OR_RETURN(run.run.diagnostics, ParseDiagnosticsCsv(csv, dir + "/diagnostics.csv"));
   LS_ASSIGN_OR_RETURN(run.params_yaml, ReadFileToString(dir + "/params.yaml"));
+  if (std::filesystem::exists(dir + "/relocalizations.json")) {
+    LS_ASSIGN_OR_RETURN(const std::string reloc, ReadFileToString(dir + "/relocalizations.json"));
+    LS_ASSIGN_OR_RETURN(run.run.relocalizations, ParseRelocAttemptsJson(reloc, dir + "/relocalizations.json"));
+  }
   LS_ASSIGN_OR_RETURN(run.lost_track, LostTrackOf(run, inputs));
   if (inputs.ground_truth != nullptr && !inputs.ground_truth->empty() && !run.run.trajectory.empty()) {
     const bool with_points = inputs.gt_points != nullptr && !inputs.gt_points->empty();

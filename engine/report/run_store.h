@@ -1,7 +1,8 @@
 #pragma once
 // A pipeline run on disk inside a report folder (runs/<name>/): the
 // trajectory (TUM), the per-scan diagnostics (CSV), the parameters as run,
-// run.json (key, initial pose, timings, lost track) and lost_track.csv.
+// run.json (key, initial pose, timings, lost track), lost_track.csv and,
+// for a relocalizing run, relocalizations.json (reloc_store.h).
 // `report --reuse` reads a run back instead of running it when its key (the
 // hash of everything the run depends on) is unchanged; the evaluation and
 // the lost-track detection are then recomputed.
