@@ -46,6 +46,7 @@
 #include "widgets/studio/runs_model.h"
 #include "widgets/studio/runs_view.h"
 #include "widgets/studio/scene_composer.h"
+#include "widgets/studio/reloc_explainer.h"
 #include "widgets/studio/timeline_widget.h"
 #include "widgets/studio/workspace.h"
 
@@ -183,6 +184,7 @@ void StudioWindow::wireEdits() {
     keyframes_->setCursor(t);
     refreshScene();
   });
+  connect(timeline_, &TimelineWidget::relocAttemptClicked, this, [this](int index) { showRelocAttempt(index); });
 }
 
 // Parameters and runs: re-runs on a change, progress, results, failures,
@@ -447,6 +449,7 @@ void StudioWindow::showRunHealth(const std::vector<const RunRecord*>& runs) {
       consensus ? consensus->result.get() : nullptr, ws_ ? ws_->ground_truth() : kNoGroundTruth,
       consensus ? QStringLiteral("%1 #%2").arg(QString::fromStdString(consensus->pipeline)).arg(consensus->id)
                 : QString());
+  showRelocRun(runs);
 }
 
 void StudioWindow::refreshScene() {
@@ -467,6 +470,11 @@ void StudioWindow::refreshScene() {
   in.highlighted_keyframe = camera_->shownStamp();
   in.selected_library_keyframe = keyframes_->selected();
   for (const KeyframeQueryHit& h : keyframes_->hits()) in.retrieved_keyframes.push_back(h.index);
+  // An open relocalization explainer highlights its attempt's retrieved keyframes.
+  if (reloc_explainer_ != nullptr && reloc_explainer_->isVisible()) {
+    for (const RelocMatch& m : reloc_explainer_->attempt().observation.top)
+      in.retrieved_keyframes.push_back(m.keyframe);
+  }
   ComposeScene(in, &map_->scene());
   map_->refresh();
 }

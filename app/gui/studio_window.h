@@ -45,6 +45,8 @@ class MapView;
 class ParameterPanel;
 class PlotsPanel;
 class RecoveryStore;
+class RelocExplainer;
+struct RunResult;
 class RunManager;
 class RunsModel;
 class RunsView;
@@ -132,6 +134,12 @@ class StudioWindow : public QMainWindow {
   PlotsPanel* plots() const { return plots_; }
   CameraPanel* cameraPanel() const { return camera_; }
   KeyframeBrowser* keyframeBrowser() const { return keyframes_; }
+  // The relocalization explainer (studio_window_reloc.cpp): null until an
+  // attempt was opened. showRelocAttempt opens it on attempt `index` of the
+  // run the timeline's relocalization lane shows (the first shown run with
+  // attempts) and moves the cursor there; false when there is no such attempt.
+  RelocExplainer* relocExplainer() const { return reloc_explainer_; }
+  bool showRelocAttempt(int index);
   QDockWidget* dock(const QString& name) const;
   // View > Reset layout: every dock back where buildDocks put it, at the
   // default proportions (studio_window_layout.cpp).
@@ -186,6 +194,7 @@ class StudioWindow : public QMainWindow {
   void onGtPointsChanged();
   void refreshViews();
   void showRunHealth(const std::vector<const RunRecord*>& runs);
+  void showRelocRun(const std::vector<const RunRecord*>& runs);  // studio_window_reloc.cpp
   void refreshScene();
   void stopReport();  // cancels a report being written and waits for it
 
@@ -209,6 +218,9 @@ class StudioWindow : public QMainWindow {
   PlotsPanel* plots_;
   CameraPanel* camera_;
   KeyframeBrowser* keyframes_;
+  RelocExplainer* reloc_explainer_ = nullptr;
+  std::shared_ptr<const RunResult> reloc_run_;  // the relocalization lane's run
+  QString reloc_run_name_;
   std::uint64_t run_map_version_ = 0;            // the map version the last runs used
   std::map<std::string, std::string> run_keys_;  // per pipeline: the inputs of its latest run
   QPlainTextEdit* log_;

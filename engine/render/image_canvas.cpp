@@ -15,9 +15,8 @@ namespace locstudio {
 namespace {
 
 std::uint8_t* PixelAt(Image& image, int x, int y) {
-  return image.data.data() + (static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) +
-                              static_cast<std::size_t>(x)) *
-                                 3;
+  return image.data.data() +
+         (static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x)) * 3;
 }
 
 void Blend(Image& image, int x, int y, Rgb8 color, int alpha) {

@@ -49,9 +49,9 @@ RenderScene::TrajectoryLayer PoseGlyph(const std::string& name, const Pose2& pos
   layer.name = name;
   layer.color = Rgba::Hex(hex);
   layer.width_px = 3.0f;
-  for (const Eigen::Vector2d& p : {Eigen::Vector2d(size_m, 0.0), Eigen::Vector2d(-0.5 * size_m, 0.4 * size_m),
-                                   Eigen::Vector2d(-0.2 * size_m, 0.0), Eigen::Vector2d(-0.5 * size_m, -0.4 * size_m),
-                                   Eigen::Vector2d(size_m, 0.0)}) {
+  for (const Eigen::Vector2d& p :
+       {Eigen::Vector2d(size_m, 0.0), Eigen::Vector2d(-0.5 * size_m, 0.4 * size_m), Eigen::Vector2d(-0.2 * size_m, 0.0),
+        Eigen::Vector2d(-0.5 * size_m, -0.4 * size_m), Eigen::Vector2d(size_m, 0.0)}) {
     layer.points.push_back(pose * p);
   }
   return layer;
@@ -132,8 +132,7 @@ void DrawImagesRow(Image& fig, TextPainter& text, const RelocAttempt& a, const H
     }
     FrameRect(fig, x, y, tw, th, kGreyRgb);
     text.Draw(fig, x, y + th + 18, "#" + std::to_string(i + 1) + "  keyframe " + std::to_string(m.id), 13, kInkRgb);
-    text.Draw(fig, x, y + th + 36, "d_rs " + Fix(m.distance, 3) + "  d_nrs " + Fix(m.d_nrs, 2), 13,
-              kInkRgb);
+    text.Draw(fig, x, y + th + 36, "d_rs " + Fix(m.distance, 3) + "  d_nrs " + Fix(m.d_nrs, 2), 13, kInkRgb);
   }
   if (n == 0) text.Draw(fig, 10 + qw + 20, y + 20, "no keyframe retrieved", 13, kGreyRgb);
 }
@@ -150,12 +149,11 @@ void DrawRanksPanel(Image& fig, TextPainter& text, const RelocAttempt& a, int x,
   for (std::size_t r = 0; r < a.candidates.size() && r < 8; ++r) {
     const RelocCandidate& c = a.candidates[r];
     put(std::to_string(r + 1) + "      " + std::to_string(c.keyframe.id) + "      " + std::to_string(c.pnp_inliers) +
-        "/" + std::to_string(c.pnp_matches) + (c.pnp_refined ? " PnP" : " kf") + "    " +
-        Fix(c.scan.score, 1) + " (" + Fix(c.scan.mean(), 2) + ")");
+        "/" + std::to_string(c.pnp_matches) + (c.pnp_refined ? " PnP" : " kf") + "    " + Fix(c.scan.score, 1) + " (" +
+        Fix(c.scan.mean(), 2) + ")");
   }
   if (a.candidates.empty()) put("no candidate", kGreyRgb);
-  put(a.current_scan ? "current pose: " + Fix(a.current_scan->score, 1) + " (" +
-                           Fix(a.current_scan->mean(), 2) + ")"
+  put(a.current_scan ? "current pose: " + Fix(a.current_scan->score, 1) + " (" + Fix(a.current_scan->mean(), 2) + ")"
                      : "current pose: none (the tracker was lost)");
   line += 6;
   put("Pose judgement (Eq. 5)", kInkRgb, 14);
@@ -198,11 +196,10 @@ std::string RelocAttemptsCsv(const std::vector<RelocAttempt>& attempts, Timestam
            (best ? std::to_string(best->id) : "") + "," + (best ? G6(best->distance) : "") + "," +
            (best ? G6(best->d_nrs) : "") + "," + std::to_string(a.observation.clusters.size()) + "," +
            std::to_string(a.candidates.size()) + "," + (cand ? G6(cand->scan.score) : "") + "," +
-           (cand ? G6(cand->scan.mean()) : "") + "," +
-           (a.current_scan ? G6(a.current_scan->score) : "") + "," +
+           (cand ? G6(cand->scan.mean()) : "") + "," + (a.current_scan ? G6(a.current_scan->score) : "") + "," +
            (a.current_scan ? G6(a.current_scan->mean()) : "") + "," +
-           (a.judgement.judged ? G6(a.judgement.d_pose_m) : "") + "," + G6(a.judgement.t_pose_m) +
-           "," + (a.judgement.judged ? "1" : "0") + "," + (a.judgement.below_least ? "1" : "0") + "," +
+           (a.judgement.judged ? G6(a.judgement.d_pose_m) : "") + "," + G6(a.judgement.t_pose_m) + "," +
+           (a.judgement.judged ? "1" : "0") + "," + (a.judgement.below_least ? "1" : "0") + "," +
            (a.accepted ? "1" : "0") + "," + (a.accepted ? Fix(a.pose.x(), 4) : "") + "," +
            (a.accepted ? Fix(a.pose.y(), 4) : "") + "," + (a.accepted ? Fix(a.pose.yaw(), 5) : "") + "," +
            Fix(a.total_ms, 3) + "," + CsvField(a.reason) + "\n";
@@ -245,9 +242,9 @@ Expected<Image> RenderRelocFigure(const Session& session, const RelocAttempt& a,
   LS_ASSIGN_OR_RETURN(const std::unique_ptr<TextPainter> text, TextPainter::Create());
   const int map_w = o.width_px * 3 / 5, map_h = 420, top = 40, row_h = 300;
   Image fig = FilledImage(o.width_px, top + row_h + map_h + 20, kWhite);
-  const std::string head = "t = " + FormatSeconds(a.stamp - session.info().log_start, 2) + " s · trigger: " +
-                           a.trigger + " · " + std::to_string(a.observation.clusters.size()) + " clusters, " +
-                           std::to_string(a.candidates.size()) + " candidates";
+  const std::string head = "t = " + FormatSeconds(a.stamp - session.info().log_start, 2) +
+                           " s · trigger: " + a.trigger + " · " + std::to_string(a.observation.clusters.size()) +
+                           " clusters, " + std::to_string(a.candidates.size()) + " candidates";
   text->Draw(fig, 10, 26, head, 16, kInkRgb);
   DrawImagesRow(fig, *text, a, map, query, o, top);
   const int map_y = top + row_h;

@@ -28,9 +28,14 @@ void from_json(const nlohmann::json& j, RelocMatch& m) {
 }
 
 void to_json(nlohmann::json& j, const KeyframeCluster& k) {
-  j = {{"centre", k.centre},     {"members", k.members},         {"mean", {k.mean.x(), k.mean.y()}},
-       {"range_m", k.range_m},   {"observations", k.observations}, {"age", k.age},
-       {"centre_pose", k.centre_pose}, {"centre_d_rs", k.centre_distance}};
+  j = {{"centre", k.centre},
+       {"members", k.members},
+       {"mean", {k.mean.x(), k.mean.y()}},
+       {"range_m", k.range_m},
+       {"observations", k.observations},
+       {"age", k.age},
+       {"centre_pose", k.centre_pose},
+       {"centre_d_rs", k.centre_distance}};
 }
 void from_json(const nlohmann::json& j, KeyframeCluster& k) {
   j.at("centre").get_to(k.centre), j.at("members").get_to(k.members);
@@ -40,9 +45,14 @@ void from_json(const nlohmann::json& j, KeyframeCluster& k) {
 }
 
 void to_json(nlohmann::json& j, const RelocCandidate& c) {
-  j = {{"cluster", c.cluster},         {"keyframe", c.keyframe},       {"pnp_matches", c.pnp_matches},
-       {"pnp_inliers", c.pnp_inliers}, {"pnp_refined", c.pnp_refined}, {"rough", c.rough},
-       {"pose", c.pose},               {"scan", c.scan}};
+  j = {{"cluster", c.cluster},
+       {"keyframe", c.keyframe},
+       {"pnp_matches", c.pnp_matches},
+       {"pnp_inliers", c.pnp_inliers},
+       {"pnp_refined", c.pnp_refined},
+       {"rough", c.rough},
+       {"pose", c.pose},
+       {"scan", c.scan}};
 }
 void from_json(const nlohmann::json& j, RelocCandidate& c) {
   j.at("cluster").get_to(c.cluster), j.at("keyframe").get_to(c.keyframe), j.at("pnp_matches").get_to(c.pnp_matches);

@@ -36,13 +36,13 @@ void AttemptTable(std::ostringstream& out, const std::vector<RelocAttempt>& atte
     const RelocMatch* best = a.observation.top.empty() ? nullptr : &a.observation.top.front();
     out << "<tr><td>" << i << "</td><td>" << Fixed(StampToSeconds(a.stamp - start), 2) << "</td><td class=l>"
         << HtmlEscape(a.trigger) << "</td><td>" << (best ? std::to_string(best->id) : "–") << "</td><td>"
-        << (best ? Fixed(best->distance, 3) : "–") << "</td><td>" << (best ? Fixed(best->d_nrs, 2) : "–")
-        << "</td><td>" << a.observation.clusters.size() << "</td><td>"
+        << (best ? Fixed(best->distance, 3) : "–") << "</td><td>" << (best ? Fixed(best->d_nrs, 2) : "–") << "</td><td>"
+        << a.observation.clusters.size() << "</td><td>"
         << (a.candidates.empty() ? "–" : Fixed(a.candidates.front().scan.score, 1)) << "</td><td>"
         << (a.current_scan ? Fixed(a.current_scan->score, 1) : "–") << "</td><td>"
-        << (a.judgement.judged ? Fixed(a.judgement.d_pose_m, 2) : "–") << "</td><td>"
-        << Fixed(a.judgement.t_pose_m, 2) << "</td><td class=\"l " << (a.accepted ? "better" : "") << "\">"
-        << (a.accepted ? "yes" : "no") << "</td><td class=l>" << HtmlEscape(a.reason) << "</td></tr>\n";
+        << (a.judgement.judged ? Fixed(a.judgement.d_pose_m, 2) : "–") << "</td><td>" << Fixed(a.judgement.t_pose_m, 2)
+        << "</td><td class=\"l " << (a.accepted ? "better" : "") << "\">" << (a.accepted ? "yes" : "no")
+        << "</td><td class=l>" << HtmlEscape(a.reason) << "</td></tr>\n";
   }
   out << "</table>\n";
 }
@@ -71,15 +71,15 @@ plots::PlotSpec JudgementPlot(const std::string& run, const std::vector<RelocAtt
 }
 
 // One run's table, CSV, figures and plot.
-Status RunSection(const Session& session, const PipelineRun& run, const plots::PlotRenderer& plot_renderer,
-                  bool embed, const ReportWriteFn& write, std::ostringstream& out) {
+Status RunSection(const Session& session, const PipelineRun& run, const plots::PlotRenderer& plot_renderer, bool embed,
+                  const ReportWriteFn& write, std::ostringstream& out) {
   const std::vector<RelocAttempt>& attempts = run.run.relocalizations;
   const Timestamp start = session.info().log_start;
   const std::string stem = FileStem(run.spec.name);
   std::size_t accepted = 0;
   for (const RelocAttempt& a : attempts) accepted += a.accepted;
-  out << "<h3>" << HtmlEscape(run.spec.name) << "</h3>\n<p class=note>" << attempts.size() << " attempts, "
-      << accepted << " accepted. Also in <a href=\"relocalizations_" << stem << ".csv\">relocalizations_" << stem
+  out << "<h3>" << HtmlEscape(run.spec.name) << "</h3>\n<p class=note>" << attempts.size() << " attempts, " << accepted
+      << " accepted. Also in <a href=\"relocalizations_" << stem << ".csv\">relocalizations_" << stem
       << ".csv</a>.</p>\n";
   AttemptTable(out, attempts, start);
   LS_RETURN_IF_ERROR(write("relocalizations_" + stem + ".csv", RelocAttemptsCsv(attempts, start)));
@@ -100,7 +100,10 @@ Status RunSection(const Session& session, const PipelineRun& run, const plots::P
     const HtmlImage img{file,
                         "Attempt " + std::to_string(picked[k]) + " at " + Fixed(StampToSeconds(a.stamp - start), 2) +
                             " s: " + RelocVerdict(a),
-                        "reloc", embed ? std::move(png) : "", fig.width, fig.height};
+                        "reloc",
+                        embed ? std::move(png) : "",
+                        fig.width,
+                        fig.height};
     out << FigureHtml(img, embed);
   }
   const plots::PlotSpec plot = JudgementPlot(run.spec.name, attempts);

@@ -92,7 +92,9 @@ RelocAttempt Attempt(const Session& s, double t_s, std::size_t first, bool accep
   a.judgement = {accepted, accepted ? 0.35 : 3.1, below_least ? 0.0 : 1.2, true, below_least};
   a.accepted = accepted;
   a.pose = a.candidates[0].pose;
-  a.reason = accepted ? "d_pose 0.35 m <= T_pose 1.20 m" : below_least ? "d_nrs 0.60 <= l_nrs 0.70" : "d_pose 3.10 m > T_pose 1.20 m";
+  a.reason = accepted      ? "d_pose 0.35 m <= T_pose 1.20 m"
+             : below_least ? "d_nrs 0.60 <= l_nrs 0.70"
+                           : "d_pose 3.10 m > T_pose 1.20 m";
   a.total_ms = 42.0;
   return a;
 }
@@ -144,7 +146,8 @@ TEST(RelocReportTest, SectionTableCsvFiguresAndStoredAttempts) {
   }
   ASSERT_EQ(rows.size(), 4u) << csv;
   EXPECT_EQ(rows[0].rfind("t_s,trigger,best_keyframe_id,", 0), 0u);
-  EXPECT_EQ(rows[1].rfind("1.000,\"low ESS, every 1 s\"," + std::to_string(s.hybrid_map()->keyframes[0].id) + ",0.2,", 0), 0u)
+  EXPECT_EQ(
+      rows[1].rfind("1.000,\"low ESS, every 1 s\"," + std::to_string(s.hybrid_map()->keyframes[0].id) + ",0.2,", 0), 0u)
       << rows[1];
   EXPECT_NE(rows[3].find(",0.35,1.2,1,0,1,2.5"), std::string::npos) << rows[3];  // judged, not below l_nrs, accepted
   // Three figures (all attempts: under the cap), each with the images and the map.
@@ -169,7 +172,8 @@ TEST(RelocReportTest, SectionTableCsvFiguresAndStoredAttempts) {
   ASSERT_TRUE(again.ok()) << again.status().ToString();
   EXPECT_EQ(again->runs_reused, 1u);
   EXPECT_NE(ReadFileToString(again->index_html).value().find("<section id=reloc>"), std::string::npos);
-  if (const char* keep = std::getenv("LOCSTUDIO_KEEP_RELOC_REPORT")) fs::copy(request.out_dir, keep, fs::copy_options::recursive);
+  if (const char* keep = std::getenv("LOCSTUDIO_KEEP_RELOC_REPORT"))
+    fs::copy(request.out_dir, keep, fs::copy_options::recursive);
 }
 
 TEST(RelocReportTest, ExplainsAcceptedFirstThenRefusedUpToTheCap) {

@@ -103,3 +103,8 @@ add_dependencies(test_studio_layout locstudio-batch)
 
 # A whole tuning session: open, tune, paint, place, compare, save, quit, reopen.
 locstudio_add_studio_test(tuning_session XVFB SOURCES studio_tuning_session_test.cpp DEPS locstudio::gui_app)
+
+# The relocalization lane of the timeline and the explainer it opens: on
+# the widgets, and in the main window on an amcl_reloc run over an .lsmap.
+locstudio_add_studio_test(reloc_explainer XVFB SOURCES reloc_explainer_test.cpp
+                          ${PROJECT_SOURCE_DIR}/tests/maps/lsmap_test_maps.cpp DEPS locstudio::gui_app locstudio::maps)

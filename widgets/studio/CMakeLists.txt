@@ -24,6 +24,8 @@ locstudio_add_library(studio
     runs_view.cpp
     timeline_widget.cpp
     consensus_lane.cpp
+    reloc_lane.cpp
+    reloc_explainer.cpp
     analysis_cache.cpp
     plots_panel.cpp
     camera_panel.cpp

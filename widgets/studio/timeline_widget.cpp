@@ -4,7 +4,9 @@
 #include <cmath>
 
 #include "engine/pipeline/localizer.h"
+#include "engine/pipeline/runner.h"
 #include "widgets/studio/consensus_lane.h"
+#include "widgets/studio/reloc_lane.h"
 
 #include <QComboBox>
 #include <QDateTime>
@@ -22,6 +24,7 @@ namespace {
 constexpr Timestamp kStepNs = 10'000'000;  // slider resolution: 10 ms
 constexpr int kSlimHeight = 40;            // slider and health lane
 constexpr int kConsensusHeight = 46;       // added while the consensus lane shows
+constexpr int kRelocHeight = 14;           // added while the relocalization lane shows
 }  // namespace
 
 TimelineWidget::TimelineWidget(QWidget* parent)
@@ -29,6 +32,7 @@ TimelineWidget::TimelineWidget(QWidget* parent)
       slider_(new QSlider(Qt::Horizontal, this)),
       lane_(new HealthLane(this)),
       consensus_(new ConsensusLane(this)),
+      reloc_(new RelocLane(this)),
       label_(new QLabel(this)),
       play_(new QToolButton(this)),
       speed_(new QComboBox(this)),
@@ -47,6 +51,7 @@ TimelineWidget::TimelineWidget(QWidget* parent)
   middle->setSpacing(1);
   middle->addWidget(slider_);
   middle->addWidget(lane_);
+  middle->addWidget(reloc_);
   middle->addWidget(consensus_);
   layout->addLayout(middle, 1);
   setMaximumHeight(kSlimHeight);
@@ -54,6 +59,7 @@ TimelineWidget::TimelineWidget(QWidget* parent)
   timer_->setInterval(33);
   connect(timer_, &QTimer::timeout, this, &TimelineWidget::advance);
   connect(play_, &QToolButton::toggled, this, &TimelineWidget::setPlaying);
+  connect(reloc_, &RelocLane::attemptClicked, this, &TimelineWidget::relocAttemptClicked);
   connect(slider_, &QSlider::valueChanged, this, [this](int v) {
     const Timestamp t = start_ + static_cast<Timestamp>(v) * kStepNs;
     if (std::llabs(t - cursor_) >= kStepNs) setCursor(t);
@@ -70,13 +76,26 @@ void TimelineWidget::setRange(Timestamp start, Timestamp end) {
   slider_->setValue(static_cast<int>((cursor_ - start_) / kStepNs));
   lane_->setRange(start_, end_);
   consensus_->setRange(start_, end_);
+  reloc_->setRange(start_, end_);
   updateLabel();
 }
 
 void TimelineWidget::setConsensusRun(const RunResult* run, const Trajectory& ground_truth, const QString& run_name) {
   consensus_->setRun(run, ground_truth, run_name);
   consensus_->setCursor(cursor_);
-  setMaximumHeight(consensus_->isVisibleTo(this) ? kSlimHeight + kConsensusHeight : kSlimHeight);
+  updateHeight();
+}
+
+void TimelineWidget::setRelocRun(const RunResult* run, const QString& run_name) {
+  static const std::vector<RelocAttempt> kNone;
+  reloc_->setAttempts(run != nullptr ? run->relocalizations : kNone, run_name);
+  reloc_->setCursor(cursor_);
+  updateHeight();
+}
+
+void TimelineWidget::updateHeight() {
+  setMaximumHeight(kSlimHeight + (consensus_->isVisibleTo(this) ? kConsensusHeight : 0) +
+                   (reloc_->isVisibleTo(this) ? kRelocHeight : 0));
 }
 
 void TimelineWidget::setCursor(Timestamp stamp) {
@@ -89,6 +108,7 @@ void TimelineWidget::setCursor(Timestamp stamp) {
   }
   lane_->setCursor(cursor_);
   consensus_->setCursor(cursor_);
+  reloc_->setCursor(cursor_);
   updateLabel();
   emit cursorChanged(cursor_);
 }

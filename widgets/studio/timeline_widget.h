@@ -6,7 +6,9 @@
 // lost-track detector flagged it in orange, and the VO+IMU EKF's normalized
 // innovation squared as a line (scaled to the lane; the chi-square 95 %
 // bound of its dimension, when given, as a dashed line). Under it, for a
-// run of the consensus filter, the crowd-aware lane (consensus_lane.h).
+// run of the consensus filter, the crowd-aware lane (consensus_lane.h), and
+// for a relocalizing run the relocalization lane (reloc_lane.h): a marker per
+// attempt, accepted green, refused grey; clicking one asks for its explainer.
 
 #include <utility>
 #include <vector>
@@ -25,6 +27,7 @@ class QTimer;
 namespace locstudio {
 
 class ConsensusLane;
+class RelocLane;
 class Trajectory;
 struct RunResult;
 struct StepDiagnostics;
@@ -76,9 +79,14 @@ class TimelineWidget : public QWidget {
   // The run the consensus lane shows (null: none); the timeline grows by the
   // lane's height while it shows one (a run with consensus modes).
   void setConsensusRun(const RunResult* run, const Trajectory& ground_truth, const QString& run_name);
+  RelocLane* relocLane() const { return reloc_; }
+  // The run the relocalization lane shows (null or no attempts: hidden).
+  void setRelocRun(const RunResult* run, const QString& run_name);
 
  signals:
   void cursorChanged(long long stamp);
+  // A relocalization marker was clicked: attempt `index` of the lane's run.
+  void relocAttemptClicked(int index);
 
  private:
   void advance();
@@ -86,6 +94,7 @@ class TimelineWidget : public QWidget {
   QSlider* slider_;
   HealthLane* lane_;
   ConsensusLane* consensus_;
+  RelocLane* reloc_;
   QLabel* label_;
   QToolButton* play_;
   QComboBox* speed_;
@@ -94,6 +103,7 @@ class TimelineWidget : public QWidget {
   Timestamp end_ = 0;
   Timestamp cursor_ = 0;
   qint64 last_tick_ms_ = 0;
+  void updateHeight();
 };
 
 }  // namespace locstudio
