@@ -21,9 +21,25 @@ struct Simulated {
   SensorLog log;
   std::vector<PersonTrack> people;
   OccupancyGrid world_grid;
+  std::vector<Kidnap> kidnaps;
 };
 
 Expected<Simulated> SimulateInput(const Project& project, const ProgressFn& progress, const CancelToken& cancel) {
+  LS_ASSIGN_OR_RETURN(const Scenario scenario, LoadProjectScenario(project));
+  OccupancyGrid world_map;
+  if (!scenario.world.map.empty()) {
+    LS_ASSIGN_OR_RETURN(world_map, ReadMapServerMap(scenario.world.map));
+  }
+  LS_ASSIGN_OR_RETURN(SimulationResult sim,
+                      Simulate(scenario, scenario.world.map.empty() ? nullptr : &world_map, progress, &cancel));
+  std::vector<Kidnap> kidnaps;
+  for (const KidnapEvent& k : sim.kidnaps) kidnaps.push_back({k.stamp, k.T_world_base_before, k.T_world_base_after});
+  return Simulated{std::move(sim.log), std::move(sim.people), std::move(sim.world_grid), std::move(kidnaps)};
+}
+
+}  // namespace
+
+Expected<Scenario> LoadProjectScenario(const Project& project) {
   const std::string path = project.Resolve(project.input.simulate);
   LS_ASSIGN_OR_RETURN(Scenario scenario, LoadScenarioFile(path));
   std::vector<ConfigView> views = scenario.Views();
@@ -33,16 +49,8 @@ Expected<Simulated> SimulateInput(const Project& project, const ProgressFn& prog
   }
   if (project.input.seed >= 0) scenario.settings.seed = project.input.seed;
   LS_RETURN_IF_ERROR(scenario.Validate());
-  OccupancyGrid world_map;
-  if (!scenario.world.map.empty()) {
-    LS_ASSIGN_OR_RETURN(world_map, ReadMapServerMap(scenario.world.map));
-  }
-  LS_ASSIGN_OR_RETURN(SimulationResult sim,
-                      Simulate(scenario, scenario.world.map.empty() ? nullptr : &world_map, progress, &cancel));
-  return Simulated{std::move(sim.log), std::move(sim.people), std::move(sim.world_grid)};
+  return scenario;
 }
-
-}  // namespace
 
 std::vector<GroundTruthPoint> SampleGtPoints(const Trajectory& gt, double every_s, bool heading) {
   std::vector<GroundTruthPoint> points;
@@ -78,7 +86,7 @@ Expected<std::unique_ptr<Session>> Session::Open(Project project, std::shared_pt
   s->project_ = std::move(project);
   LS_RETURN_IF_ERROR(s->LoadInput(options, progress, cancel));
   if (cancel.cancelled()) return Cancelled();
-  LS_RETURN_IF_ERROR(s->LoadMap(options, progress));
+  LS_RETURN_IF_ERROR(s->LoadMap(options, progress, cancel));
   if (cancel.cancelled()) return Cancelled();
   LS_RETURN_IF_ERROR(s->LoadGtPoints());
   s->results_.resize(s->project_.pipelines.size());
@@ -93,6 +101,7 @@ Status Session::LoadInput(const SessionOptions& options, const ProgressFn& progr
     LS_ASSIGN_OR_RETURN(Simulated sim, SimulateInput(project_, ProgressSlice(progress, 0.0, 0.6), cancel));
     log_ = std::make_shared<const SensorLog>(std::move(sim.log));
     people_ = std::move(sim.people);
+    kidnaps_ = std::move(sim.kidnaps);
     world_grid_ = std::move(sim.world_grid);
     info_.simulate_s = SecondsSince(t0);
     info_.log_source = "simulated from " + project_.input.simulate;
@@ -133,6 +142,7 @@ RunInputs Session::Inputs() const {
   RunInputs in;
   in.log = source_.get();
   in.map = run_map_;
+  in.hybrid_map = hybrid_map_;
   in.ground_truth = &ground_truth_;
   in.gt_points = &gt_points_;
   in.evaluation = project_.evaluation;
@@ -181,8 +191,10 @@ Expected<std::unique_ptr<Session>> Session::Derive(SessionDerivation d) const {
   s->run_map_ = d.run_map ? std::move(d.run_map) : (s->map_ == map_ ? run_map_ : s->map_);
   s->mask_ = mask_;
   s->hybrid_map_ = hybrid_map_;
+  s->lsmap_ = lsmap_;
   s->gt_points_ = d.gt_points ? std::move(*d.gt_points) : gt_points_;
   s->people_ = people_;
+  s->kidnaps_ = kidnaps_;
   if (!d.map_source.empty()) s->info_.map_source = std::move(d.map_source);
   s->results_.resize(s->project_.pipelines.size());
   return s;

@@ -30,6 +30,7 @@ Status Session::ReadMapFile(const ProgressFn& progress) {
   if (grid == nullptr) return InvalidArgument(path + ": the map has no '" + kLocalizationGrid + "' grid");
   map_ = std::make_shared<const OccupancyGrid>(*grid);
   hybrid_map_ = std::make_shared<const HybridMap>(std::move(hybrid));
+  lsmap_ = hybrid_map_;
   return Status::Ok();
 }
 
@@ -63,7 +64,7 @@ Status Session::BuildMapFromSlam(const ProgressFn& progress) {
   return Status::Ok();
 }
 
-Status Session::LoadMap(const SessionOptions& options, const ProgressFn& progress) {
+Status Session::LoadMap(const SessionOptions& options, const ProgressFn& progress, const CancelToken& cancel) {
   const ProjectMap& m = project_.map;
   if (!m.file.empty()) {
     LS_RETURN_IF_ERROR(ReadMapFile(progress));
@@ -76,6 +77,8 @@ Status Session::LoadMap(const SessionOptions& options, const ProgressFn& progres
     LS_RETURN_IF_ERROR(BuildMapFromSlam(progress));
   }
   world_grid_ = OccupancyGrid();
+  if (hybrid_map_ && !hybrid_map_->keyframes.empty()) info_.keyframe_source = project_.map.file;
+  if (m.keyframes == "tour") LS_RETURN_IF_ERROR(BuildTourKeyframes(progress, cancel));
   run_map_ = map_;
   return ApplyMask(options);
 }

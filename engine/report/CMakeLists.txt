@@ -23,6 +23,7 @@ locstudio_add_library(report
     reloc_explain.cpp
     reloc_store.cpp
     report_reloc.cpp
+    kidnap_table.cpp
   DEPS locstudio::project locstudio::render locstudio::plot
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 set_source_files_properties(manifest.cpp PROPERTIES COMPILE_DEFINITIONS

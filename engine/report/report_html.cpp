@@ -2,6 +2,7 @@
 
 #include "engine/report/report_html.h"
 
+#include "engine/report/kidnap_table.h"
 #include "engine/report/metrics.h"
 #include "engine/report/report_plots.h"
 
@@ -333,6 +334,7 @@ std::string BuildIndexHtml(const HtmlReport& r) {
       << s.ground_truth().size() << " ground-truth poses) · map: " << HtmlEscape(s.info().map_source);
   if (s.map())
     out << " (" << s.map()->width() << "×" << s.map()->height() << " cells at " << Num(s.map()->resolution()) << " m)";
+  if (!s.info().keyframe_source.empty()) out << " · keyframes: " << HtmlEscape(s.info().keyframe_source);
   out << "</p>\n<p>" << s.gt_points().size() << " ground-truth points · generated " << HtmlEscape(r.generated)
       << "</p></header>\n<main>\n<nav><a href=\"#summary\">Summary</a><a href=\"#map\">Map</a><a "
          "href=\"#layers\">Where</a><a href=\"#errors\">"
@@ -361,6 +363,8 @@ std::string BuildIndexHtml(const HtmlReport& r) {
   if (r.seeds != nullptr) {
     out << "</section>\n<section id=seeds><h2>Over " << r.seeds->seeds.size() << " seeds</h2>\n";
     SeedTableSection(out, *r.seeds);
+    KidnapTableSection(out, *r.seeds);
+    Figures(out, r, "seeds");
   }
   out << "</section>\n<section id=timing><h2>Timing</h2>\n";
   TimingTable(out, r);

@@ -98,7 +98,9 @@ const FieldTable<WorldSettings>& WorldSettings::Fields() {
           .Double("resolution", &C::resolution_m, "m", 0.005, 1.0, "cell size of the grid rasterized from the walls")
           .Double("margin", &C::margin_m, "m", 0.0, 100.0, "border around the walls in that grid")
           .Choice("appearance", &C::appearance, AppearanceChoices(),
-                  "wall appearance outside every region (for the RGB-D camera)");
+                  "wall appearance outside every region (for the RGB-D camera)")
+          .Int("texture_seed", &C::texture_seed, "", -1, 2147483647,
+               "posters of the textured walls: those of a run with this scenario seed; -1 = this run's seed");
   return table;
 }
 Status WorldSettings::Validate() const { return Status::Ok(); }
@@ -289,6 +291,12 @@ Status Scenario::ValidateFields() const {
   LS_RETURN_IF_ERROR(ValidatePeople(people));
   if (PeopleCount() > kMaxPeople) return InvalidArgument("people: more than 1000 people in all");
 
+  for (std::size_t i = 0; i < camera_covers.size(); ++i) {
+    const CameraCoverSpec& c = camera_covers[i];
+    if (!(c.t_s >= 0.0 && c.t_s < settings.duration_s) || !(c.duration_s > 0.0)) {
+      return InvalidArgument(Item("camera_covers", i) + ": t must lie in [0, duration) and duration be > 0 s");
+    }
+  }
   double last_t = 0.0;
   for (std::size_t i = 0; i < kidnaps.size(); ++i) {
     const KidnapSpec& k = kidnaps[i];
