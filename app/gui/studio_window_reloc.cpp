@@ -22,8 +22,9 @@ void StudioWindow::showRelocRun(const std::vector<const RunRecord*>& runs) {
     if (reloc == nullptr && r->result && !r->result->relocalizations.empty()) reloc = r;
   }
   reloc_run_ = reloc != nullptr ? reloc->result : nullptr;
-  reloc_run_name_ =
-      reloc != nullptr ? QStringLiteral("%1 #%2").arg(QString::fromStdString(reloc->pipeline)).arg(reloc->id) : QString();
+  reloc_run_name_ = reloc != nullptr
+                        ? QStringLiteral("%1 #%2").arg(QString::fromStdString(reloc->pipeline)).arg(reloc->id)
+                        : QString();
   timeline_->setRelocRun(reloc_run_.get(), reloc_run_name_);
 }
 

@@ -181,7 +181,9 @@ void DrawRanksPanel(Image& fig, TextPainter& text, const RelocAttempt& a, int x,
 }  // namespace
 
 std::string RelocVerdict(const RelocAttempt& a) {
-  return std::string(a.accepted ? "accepted" : "refused") + (a.reason.empty() ? "" : ": " + a.reason);
+  const std::string verdict = a.accepted ? "accepted" : "refused";
+  if (a.reason.rfind(verdict, 0) == 0) return a.reason;  // the relocalizer's reasons say it first
+  return verdict + (a.reason.empty() ? "" : ": " + a.reason);
 }
 
 std::string RelocAttemptsCsv(const std::vector<RelocAttempt>& attempts, Timestamp log_start) {

@@ -35,7 +35,8 @@ std::vector<std::size_t> ExplainedAttempts(const std::vector<RelocAttempt>& atte
 Expected<std::vector<std::optional<Image>>> CameraImagesAt(const LogSource& log, const std::vector<Timestamp>& stamps,
                                                            double tolerance_s = 0.25);
 
-// "accepted", "refused" or "refused (below l_nrs)" and the attempt's reason.
+// "accepted: <reason>" or "refused: <reason>" (the reason as it is when it
+// already starts with its verdict, as the relocalizer's do).
 std::string RelocVerdict(const RelocAttempt& attempt);
 
 struct RelocFigureOptions {

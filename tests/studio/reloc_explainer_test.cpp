@@ -39,8 +39,8 @@ RelocAttempt Synthetic(const HybridMap& map, Timestamp stamp, bool accepted) {
   a.stamp = stamp;
   a.trigger = "lost";
   for (std::size_t k = 0; k < 3; ++k) {
-    a.observation.top.push_back({k, map.keyframes[k].id, 0.2 + 0.1 * static_cast<double>(k), 0.9,
-                                 map.keyframes[k].T_map_base.ToPose2()});
+    a.observation.top.push_back(
+        {k, map.keyframes[k].id, 0.2 + 0.1 * static_cast<double>(k), 0.9, map.keyframes[k].T_map_base.ToPose2()});
   }
   RelocCandidate c;
   c.keyframe = a.observation.top[0];
@@ -108,11 +108,16 @@ TEST(RelocExplainerTest, LaneMarkersClickAndExplainerContent) {
   explainer.setAttempt(run.relocalizations[1], 1, "amcl_reloc #1", 0, nullptr, std::nullopt);
   EXPECT_FALSE(explainer.showsQueryImage());
   EXPECT_EQ(explainer.thumbnailCount(), 0);
-  EXPECT_TRUE(explainer.verdictText().startsWith("accepted"));
+  EXPECT_TRUE(explainer.verdictText().startsWith("accepted: d_pose 0.40"));
+  RelocAttempt worded = run.relocalizations[0];
+  worded.reason = "refused: the scan fits the current pose better (0.50 against 0.30)";
+  explainer.setAttempt(worded, 0, "amcl_reloc #1", 0, &map, std::nullopt);
+  EXPECT_EQ(explainer.verdictText().toStdString(), worded.reason);  // said once
 }
 
 std::string ProjectText(const std::string& map, const std::string& pipelines) {
-  const std::string scenario = (fs::path(LOCSTUDIO_TEST_SOURCE_DIR) / "projects/static-corridor/scenario.yaml").string();
+  const std::string scenario =
+      (fs::path(LOCSTUDIO_TEST_SOURCE_DIR) / "projects/static-corridor/scenario.yaml").string();
   return "name: reloc\ninput:\n  simulate: " + scenario +
          "\n  set: [scenario.duration=4, lidar.beams=120, camera.rate=4, camera.width=160, camera.height=120, "
          "camera.fx=131, camera.fy=131]\nmap: {" +

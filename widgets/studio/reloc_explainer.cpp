@@ -8,6 +8,7 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
+#include "engine/report/reloc_explain.h"
 #include "maps/hybrid_map.h"
 
 namespace locstudio {
@@ -143,17 +144,15 @@ QString RelocExplainer::judgementText() const {
   QString current = a.current_scan ? tr("current pose's Scan2Map %1 (mean %2)")
                                          .arg(Num(a.current_scan->score, 1), Num(a.current_scan->mean(), 2))
                                    : tr("no current pose (the tracker was lost)");
-  QString eq5 = a.judgement.judged
-                    ? tr("Eq. 5: d_pose %1 m against T_pose %2 m").arg(Num(a.judgement.d_pose_m, 2), Num(a.judgement.t_pose_m, 2))
-                    : tr("Eq. 5: not judged (no current pose), T_pose %1 m").arg(Num(a.judgement.t_pose_m, 2));
+  QString eq5 =
+      a.judgement.judged
+          ? tr("Eq. 5: d_pose %1 m against T_pose %2 m").arg(Num(a.judgement.d_pose_m, 2), Num(a.judgement.t_pose_m, 2))
+          : tr("Eq. 5: not judged (no current pose), T_pose %1 m").arg(Num(a.judgement.t_pose_m, 2));
   if (a.judgement.below_least) eq5 += tr("; d_nrs at or below l_nrs: refused whatever the distance");
   return current + " · " + eq5;
 }
 
-QString RelocExplainer::verdictText() const {
-  return (attempt_.accepted ? tr("accepted") : tr("refused")) +
-         (attempt_.reason.empty() ? QString() : ": " + QString::fromStdString(attempt_.reason));
-}
+QString RelocExplainer::verdictText() const { return QString::fromStdString(RelocVerdict(attempt_)); }
 
 bool RelocExplainer::showsQueryImage() const { return !query_->pixmap().isNull(); }
 
