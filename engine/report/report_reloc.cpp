@@ -42,7 +42,7 @@ void AttemptTable(std::ostringstream& out, const std::vector<RelocAttempt>& atte
         << (a.current_scan ? Fixed(a.current_scan->score, 1) : "–") << "</td><td>"
         << (a.judgement.judged ? Fixed(a.judgement.d_pose_m, 2) : "–") << "</td><td>" << Fixed(a.judgement.t_pose_m, 2)
         << "</td><td class=\"l " << (a.accepted ? "better" : "") << "\">" << (a.accepted ? "yes" : "no")
-        << "</td><td class=l>" << HtmlEscape(a.reason) << "</td></tr>\n";
+        << "</td><td class=l style=\"white-space:normal;min-width:320px\">" << HtmlEscape(a.reason) << "</td></tr>\n";
   }
   out << "</table>\n";
 }
@@ -81,7 +81,11 @@ Status RunSection(const Session& session, const PipelineRun& run, const plots::P
   out << "<h3>" << HtmlEscape(run.spec.name) << "</h3>\n<p class=note>" << attempts.size() << " attempts, " << accepted
       << " accepted. Also in <a href=\"relocalizations_" << stem << ".csv\">relocalizations_" << stem
       << ".csv</a>.</p>\n";
+  // A long table folds away (the CSV has it too); the figures follow it.
+  const bool fold = attempts.size() > kRelocTableOpenRows;
+  if (fold) out << "<details><summary>the table of all " << attempts.size() << " attempts</summary>\n";
   AttemptTable(out, attempts, start);
+  if (fold) out << "</details>\n";
   LS_RETURN_IF_ERROR(write("relocalizations_" + stem + ".csv", RelocAttemptsCsv(attempts, start)));
   const std::vector<std::size_t> picked = ExplainedAttempts(attempts, kRelocFigureCap);
   std::vector<Timestamp> stamps;

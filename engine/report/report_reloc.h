@@ -18,6 +18,8 @@
 namespace locstudio {
 
 inline constexpr std::size_t kRelocFigureCap = 6;
+// A run's table of attempts is folded (<details>) when longer than this.
+inline constexpr std::size_t kRelocTableOpenRows = 30;
 
 // Writes a file of the report (name relative to its folder).
 using ReportWriteFn = std::function<Status(const std::string& name, const std::string& bytes)>;
