@@ -14,6 +14,7 @@
 #include <set>
 
 #include "engine/core/file_util.h"
+#include "engine/render/image_canvas.h"
 #include "engine/report/reloc_explain.h"
 #include "engine/report/reloc_store.h"
 #include "engine/report/report.h"
@@ -182,6 +183,39 @@ TEST(RelocReportTest, ExplainsAcceptedFirstThenRefusedUpToTheCap) {
   EXPECT_EQ(ExplainedAttempts(a, 6), (std::vector<std::size_t>{0, 1, 2, 3, 7, 8}));
   EXPECT_EQ(ExplainedAttempts(a, 1), (std::vector<std::size_t>{7}));
   EXPECT_TRUE(ExplainedAttempts({}, 6).empty());
+}
+
+// The figure's canvas: an image scaled into a box keeps its aspect and is
+// centred; text leaves ink right of x and around its baseline only.
+TEST(RelocReportTest, CanvasFitsImagesAndDrawsText) {
+  Image fig = FilledImage(100, 100, {255, 255, 255});
+  Image src = FilledImage(40, 20, {200, 0, 0});
+  DrawImageFitted(fig, src, 0, 0, 100, 100);
+  const auto red = [&](int x, int y) { return fig.data[static_cast<std::size_t>(y * 100 + x) * 3 + 1] == 0; };
+  EXPECT_TRUE(red(50, 25));
+  EXPECT_TRUE(red(0, 74));
+  EXPECT_TRUE(red(99, 50));
+  EXPECT_FALSE(red(50, 24));
+  EXPECT_FALSE(red(50, 75));
+  auto text = TextPainter::Create();
+  ASSERT_TRUE(text.ok()) << text.status().ToString();
+  Image canvas = FilledImage(200, 40, {255, 255, 255});
+  const int advance = (*text)->Draw(canvas, 10, 30, "d_rs 0.229", 16, {0, 0, 0});
+  EXPECT_EQ(advance, (*text)->Width("d_rs 0.229", 16));
+  EXPECT_GT(advance, 50);
+  int ink = 0, min_x = 200, max_x = 0, min_y = 40, max_y = 0;
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 0; x < 200; ++x) {
+      if (canvas.data[static_cast<std::size_t>(y * 200 + x) * 3] > 128) continue;
+      ++ink, min_x = std::min(min_x, x), max_x = std::max(max_x, x), min_y = std::min(min_y, y),
+             max_y = std::max(max_y, y);
+    }
+  }
+  EXPECT_GT(ink, 60);
+  EXPECT_GE(min_x, 10);
+  EXPECT_LE(max_x, 10 + advance);
+  EXPECT_GE(min_y, 30 - 16);
+  EXPECT_LE(max_y, 30 + 6);  // the descender of '_'
 }
 
 }  // namespace
