@@ -30,6 +30,7 @@
 #include "engine/sim/scenario.h"
 #include "engine/sim/simulator.h"
 #include "engine/vision/keyframe_builder.h"
+#include "tests/pipeline/tour_library.h"
 
 namespace locstudio {
 namespace {
@@ -49,22 +50,7 @@ Scenario Office(double camera_hz) {
   return s;
 }
 
-std::shared_ptr<const HybridMap> MappingTour() {
-  Scenario tour = Office(5.0);
-  tour.settings.duration_s = RobotMotion::Plan(tour).PathEndTime() + 1.0;
-  auto sim = Simulate(tour);
-  EXPECT_TRUE(sim.ok()) << sim.status().ToString();
-  if (!sim.ok()) return nullptr;
-  const Trajectory gt = GroundTruthTrajectory(sim->log);
-  auto log = std::make_shared<const SensorLog>(std::move(sim->log));
-  auto library = BuildKeyframeLibrary(*InMemoryLogSource(log), gt, KeyframeBuilderConfig{});
-  EXPECT_TRUE(library.ok()) << library.status().ToString();
-  if (!library.ok()) return nullptr;
-  auto map = std::make_shared<HybridMap>();
-  map->grids[kLocalizationGrid] = sim->world_grid;
-  map->keyframes = std::move(library->keyframes);
-  return map;
-}
+std::shared_ptr<const HybridMap> MappingTour() { return testing::TourLibrary(Office(5.0)); }
 
 bool NearKeyframe(const HybridMap& map, Timestamp t) {
   return std::any_of(map.keyframes.begin(), map.keyframes.end(),

@@ -27,6 +27,7 @@
 #include "engine/sim/scenario.h"
 #include "engine/sim/simulator.h"
 #include "engine/vision/keyframe_builder.h"
+#include "tests/pipeline/tour_library.h"
 
 namespace locstudio {
 namespace {
@@ -65,19 +66,7 @@ std::shared_ptr<const HybridMap> MappingTour(const Scenario& world, int seed) {
   Scenario tour = world;
   tour.kidnaps.clear();
   tour.settings.seed = seed;
-  tour.settings.duration_s = RobotMotion::Plan(tour).PathEndTime() + 1.0;  // every waypoint, however long
-  auto sim = Simulate(tour);
-  EXPECT_TRUE(sim.ok()) << sim.status().ToString();
-  if (!sim.ok()) return nullptr;
-  const Trajectory gt = GroundTruthTrajectory(sim->log);
-  auto log = std::make_shared<const SensorLog>(std::move(sim->log));
-  auto library = BuildKeyframeLibrary(*InMemoryLogSource(log), gt, KeyframeBuilderConfig{});
-  EXPECT_TRUE(library.ok()) << library.status().ToString();
-  if (!library.ok()) return nullptr;
-  auto map = std::make_shared<HybridMap>();
-  map->grids[kLocalizationGrid] = sim->world_grid;
-  map->keyframes = std::move(library->keyframes);
-  return map;
+  return testing::TourLibrary(tour);
 }
 
 struct Method {

@@ -66,12 +66,15 @@ TEST_F(SessionTourTest, TheTourGivesAKeyframeLibraryAlongThePathInTheSameWorld) 
   EXPECT_TRUE(hybrid->Validate().ok());
   ASSERT_NE(hybrid->Grid(kLocalizationGrid), nullptr);
   EXPECT_EQ(hybrid->Grid(kLocalizationGrid)->cells(), session_->map()->cells());
-  // 10 s at 5 Hz, a keyframe at least every 1 s (and 0.5 m, 15 deg).
+  // A keyframe at least every 1 s (and 0.5 m, 15 deg) of a tour that drives
+  // every waypoint: longer than the run's 10 s when the path takes longer,
+  // within 20 s here (at 5 Hz, 101 frames at most).
   ASSERT_GT(hybrid->keyframes.size(), 3u);
-  EXPECT_LE(hybrid->keyframes.size(), 51u);
+  EXPECT_LE(hybrid->keyframes.size(), 101u);
   EXPECT_EQ(session_->info().keyframe_source,
             "mapping tour (seed 1007, " + std::to_string(hybrid->keyframes.size()) + " keyframes)");
   std::size_t points = 0;
+  int within_run = 0;
   for (const Keyframe& k : hybrid->keyframes) {
     EXPECT_EQ(k.gist.size(), kKeyframeGistSize);
     double energy = 0.0;
@@ -79,10 +82,11 @@ TEST_F(SessionTourTest, TheTourGivesAKeyframeLibraryAlongThePathInTheSameWorld) 
     EXPECT_GT(energy, 0.0) << k.id;
     points += k.PointCount();
     // The tour drives the run's path (no noise in the plan): its ground
-    // truth is the run's at the keyframe's stamp.
-    const auto truth = session_->ground_truth().At(k.stamp);
-    ASSERT_TRUE(truth.has_value()) << k.id;
-    EXPECT_LT((truth->translation() - k.T_map_base.translation()).norm(), 1e-6) << k.id;
+    // truth is the run's at the keyframe's stamp, while the run lasts.
+    if (const auto truth = session_->ground_truth().At(k.stamp)) {
+      EXPECT_LT((truth->translation() - k.T_map_base.translation()).norm(), 1e-6) << k.id;
+      ++within_run;
+    }
     const Eigen::Vector3d p = k.T_map_base.translation();
     EXPECT_TRUE(p.x() > 0.5 && p.x() < 5.5 && p.y() > 0.5 && p.y() < 3.5) << p.transpose();
     for (const auto& q : k.points_map) {
@@ -92,6 +96,7 @@ TEST_F(SessionTourTest, TheTourGivesAKeyframeLibraryAlongThePathInTheSameWorld) 
     }
   }
   EXPECT_GT(points, 20u * hybrid->keyframes.size());
+  EXPECT_GT(within_run, 3);
   // Apart along the tour: the first and last keyframes metres apart.
   EXPECT_GT(
       (hybrid->keyframes.front().T_map_base.translation() - hybrid->keyframes.back().T_map_base.translation()).norm(),
