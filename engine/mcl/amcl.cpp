@@ -1,6 +1,7 @@
 #include "engine/mcl/amcl.h"
 
 #include <algorithm>
+#include <optional>
 
 namespace locstudio {
 
@@ -115,7 +116,9 @@ bool Amcl::Resample() {
     std::swap(pool_[i], pool_[j]);
     Pose2 pose = pool_[i].pose;
     if (w_diff > 0.0 && !free_space_.empty() && rng_.Uniform() < w_diff) {  // Table 8.3, lines 13-14
-      pose = free_space_.Sample(rng_);
+      std::optional<Pose2> proposed;
+      if (injection_proposal_) proposed = injection_proposal_(rng_);
+      pose = proposed ? *proposed : free_space_.Sample(rng_);
       injected = true;
     }
     scratch_.push_back({pose, 1.0});

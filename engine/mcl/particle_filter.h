@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,12 @@ class ParticleFilter {
   // Filters that do not fuse ignore it (only Amcl applies it).
   using ObservationLikelihood = std::function<double(const Pose2&)>;
   void SetObservationLikelihood(ObservationLikelihood likelihood) { extra_likelihood_ = std::move(likelihood); }
+  // A proposal for random-particle injection (fusion AMCL's camera places):
+  // each injected particle is drawn from it, a uniform free-space pose when
+  // it returns nullopt. Kept until replaced; null: uniform only. Filters
+  // that do not inject ignore it (only Amcl uses it).
+  using InjectionProposal = std::function<std::optional<Pose2>(Rng&)>;
+  void SetInjectionProposal(InjectionProposal proposal) { injection_proposal_ = std::move(proposal); }
 
  protected:
   struct Settings {
@@ -92,6 +99,7 @@ class ParticleFilter {
 
   Rng rng_;
   ObservationLikelihood extra_likelihood_;  // for the next update only
+  InjectionProposal injection_proposal_;    // until replaced
   FreeSpaceSampler free_space_;
   std::vector<PoseSample> particles_;
   PoseStatistics estimate_;

@@ -20,7 +20,13 @@ const FieldTable<FusionAmclConfig>& FusionAmclConfig::Fields() {
           .Double("exponent", &C::exponent, "", 0.0, 100.0,
                   "weighting of the keyframes by (d_nrs / best d_nrs)^exponent")
           .Double("floor", &C::floor, "", 0.0, 1.0, "visual likelihood far from every retrieved keyframe")
-          .Double("query_interval", &C::query_interval_s, "s", 0.0, 100.0, "camera frames queried at most this often");
+          .Double("query_interval", &C::query_interval_s, "s", 0.0, 100.0, "camera frames queried at most this often")
+          .Double("inject_share", &C::inject_share, "", 0.0, 1.0,
+                  "share of AMCL's injected particles drawn around the retrieved keyframes (the rest uniform)")
+          .Double("inject_sigma", &C::inject_sigma_m, "m", 0.0, 100.0,
+                  "position spread of the particles injected around a keyframe")
+          .Double("inject_sigma_yaw", &C::inject_sigma_yaw_rad, "rad", 0.0, 10.0,
+                  "heading spread of the particles injected around a keyframe");
   return table;
 }
 
@@ -76,6 +82,7 @@ class FusionAmclLocalizer : public Localizer {
     std::vector<Place> places;
     const double best = std::max(obs->top.front().d_nrs, 1e-9);
     for (const RelocMatch& m : obs->top) places.push_back({m.pose, std::pow(m.d_nrs / best, config_.exponent)});
+    SetProposal(places);
     const double two_s2 = 2.0 * config_.sigma_m * config_.sigma_m;
     const double two_y2 = 2.0 * config_.sigma_yaw_rad * config_.sigma_yaw_rad;
     const double floor = config_.floor;
@@ -90,6 +97,36 @@ class FusionAmclLocalizer : public Localizer {
     });
   }
 
+  // AMCL's injected particles: a share around the places (by weight), on
+  // free cells; the rest (nullopt) uniform.
+  template <typename Places>
+  void SetProposal(const Places& places) {
+    if (config_.inject_share <= 0.0 || places.empty()) return;
+    std::vector<Pose2> poses;
+    std::vector<double> cumulative;
+    double total = 0.0;
+    for (const auto& p : places) {
+      poses.push_back(p.pose);
+      cumulative.push_back(total += p.weight);
+    }
+    amcl_->SetInjectionProposal(
+        [this, poses = std::move(poses), cumulative = std::move(cumulative), total](Rng& rng) -> std::optional<Pose2> {
+          if (rng.Uniform() >= config_.inject_share || total <= 0.0) return std::nullopt;
+          const auto it = std::lower_bound(cumulative.begin(), cumulative.end(), rng.Uniform(0.0, total));
+          const Pose2& k =
+              poses[std::min<std::size_t>(static_cast<std::size_t>(it - cumulative.begin()), poses.size() - 1)];
+          for (int attempt = 0; attempt < 5; ++attempt) {
+            const Eigen::Vector2d p(rng.Gaussian(k.x(), config_.inject_sigma_m),
+                                    rng.Gaussian(k.y(), config_.inject_sigma_m));
+            const auto cell = map_->WorldToCell(p);
+            if (!cell || map_->At(cell->x(), cell->y()) < 0 || map_->At(cell->x(), cell->y()) > kFreeMax) continue;
+            return Pose2(p.x(), p.y(), NormalizeAngle(rng.Gaussian(k.yaw(), config_.inject_sigma_yaw_rad)));
+          }
+          return std::nullopt;
+        });
+  }
+
+  static constexpr int kFreeMax = 25;  // FreeSpaceSampler's free threshold (map_server's 0.25)
   FusionAmclConfig config_;
   std::unique_ptr<Localizer> amcl_;
   std::shared_ptr<const OccupancyGrid> map_;

@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "engine/core/pose.h"
+#include "engine/core/rng.h"
 #include "engine/core/status.h"
 #include "engine/mcl/particle_set.h"
 #include "engine/reloc/reloc_attempt.h"
@@ -152,6 +153,9 @@ class Localizer {
   // particle filter that fuses one (ParticleFilter::SetObservationLikelihood);
   // ignored by the others.
   virtual void SetObservationLikelihood(std::function<double(const Pose2&)> /*likelihood*/) {}
+  // Where a particle filter that injects random particles draws them
+  // (ParticleFilter::SetInjectionProposal); ignored by the others.
+  virtual void SetInjectionProposal(std::function<std::optional<Pose2>(Rng&)> /*proposal*/) {}
   // Current particle set (empty for non-particle localizers).
   virtual std::vector<PoseSample> Particles() const { return {}; }
   // The kind of event that is one step of this localizer: the runner keeps

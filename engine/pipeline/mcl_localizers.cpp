@@ -126,6 +126,9 @@ class ParticleFilterLocalizer : public Localizer {
   void SetObservationLikelihood(std::function<double(const Pose2&)> likelihood) override {
     filter_->SetObservationLikelihood(std::move(likelihood));
   }
+  void SetInjectionProposal(std::function<std::optional<Pose2>(Rng&)> proposal) override {
+    filter_->SetInjectionProposal(std::move(proposal));
+  }
 
  private:
   void Accumulate(const Pose2& T_odom_base) {

@@ -117,10 +117,11 @@ struct InjectionRun {
   std::vector<double> w_diff;     // max(0, 1 - w_fast / w_slow) after each update
 };
 
-InjectionRun RunKidnap(const AmclConfig& c) {
+InjectionRun RunKidnap(const AmclConfig& c, ParticleFilter::InjectionProposal proposal = nullptr) {
   InjectionRun out;
   auto amcl = MakeAmcl(c, 3);
   if (amcl == nullptr) return out;
+  amcl->SetInjectionProposal(std::move(proposal));
   const auto grid = MakeRoomGrid();
   SimOptions o;
   const Pose2 home(2.5, 1.5, 0.0), away(9.0, 5.5, 2.0);
@@ -182,6 +183,38 @@ TEST(AmclTest, RecoveryInjectsRandomParticlesWhenTheShortTermLikelihoodDrops) {
   for (std::size_t i = 0; i < InjectionRun::kScans; ++i) EXPECT_EQ(without.near_home[i], 1.0) << i;
   EXPECT_GT(with.near_away.back(), 0.01);
   EXPECT_EQ(without.near_away.back(), 0.0);
+}
+
+// fusion AMCL's camera proposal (ParticleFilter::SetInjectionProposal):
+// injected particles are drawn from it where it gives a pose, uniformly
+// where it gives none. A proposal that always says "at `away`" puts every
+// injected particle there, so the share near `away` at the first foreign
+// scan is w_diff itself, and the cloud is there within a few scans; one
+// that never answers is AMCL's uniform injection.
+TEST(AmclTest, InjectionDrawsFromTheProposalWhereItAnswers) {
+  AmclConfig c;
+  c.update_min_d = c.update_min_a = 0.0;
+  c.min_particles = c.max_particles = 2000;
+  c.recovery_alpha_slow = 0.001;
+  c.recovery_alpha_fast = 0.1;
+  const Pose2 away(9.0, 5.5, 2.0);
+  int asked = 0;
+  const InjectionRun proposed = RunKidnap(c, [&](Rng&) -> std::optional<Pose2> {
+    ++asked;
+    return away;
+  });
+  ASSERT_EQ(proposed.updates.size(), InjectionRun::kScans);
+  const std::size_t k = InjectionRun::kKidnap;
+  EXPECT_GT(asked, 0);
+  const double w = proposed.w_diff[k];
+  EXPECT_NEAR(proposed.near_away[k], w, 4.0 * std::sqrt(w * (1.0 - w) / 2000.0) + 1e-3);
+  EXPECT_GT(proposed.near_away.back(), 0.9);
+  const InjectionRun silent = RunKidnap(c, [](Rng&) -> std::optional<Pose2> { return std::nullopt; });
+  const InjectionRun uniform = RunKidnap(c);
+  for (std::size_t i = 0; i < InjectionRun::kScans; ++i) {
+    EXPECT_EQ(silent.near_away[i], uniform.near_away[i]) << i;  // the same draws: nullopt costs no random number
+  }
+  EXPECT_LT(uniform.near_away[k], 0.5 * proposed.near_away[k]);
 }
 
 TEST(AmclTest, ResamplesOnlyEveryResampleIntervalUpdates) {
