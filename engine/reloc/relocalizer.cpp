@@ -46,6 +46,9 @@ const FieldTable<RelocalizerConfig>& RelocalizerConfig::Fields() {
                   "always judge)")
           .Double("clear_min_score", &C::clear_min_score, "", 0.0, 1.0,
                   "... when its mean score is at least this (the scan fits it as at a true pose)")
+          .Double("tie_margin", &C::tie_margin, "", 0.0, 1.0,
+                  "candidates whose mean score is within this of the best are ranked by their visual similarity "
+                  "d_nrs (0: by the score alone)")
           .Int("orb_features", &C::orb_features, "keypoints", 10, 10000,
                "ORB keypoints of the query frame for the PnP refinement (Sec. 5.3)")
           .Nested("clusters", &C::clusters)
@@ -225,6 +228,16 @@ RelocAttempt Relocalizer::Attempt(const RelocObservation& observation, const Ima
   // Sec. 6.2: re-ranked by the Scan2Map score; ties keep the retrieval order.
   std::stable_sort(a.candidates.begin(), a.candidates.end(),
                    [](const RelocCandidate& x, const RelocCandidate& y) { return x.scan.mean() > y.scan.mean(); });
+  // The tie rule (header): among the candidates the scan fits as well as the
+  // best, within tie_margin, the most similar view first.
+  if (!a.candidates.empty() && config_.tie_margin > 0.0) {
+    const double floor = a.candidates.front().scan.mean() - config_.tie_margin;
+    const auto tied = std::find_if(a.candidates.begin(), a.candidates.end(),
+                                   [&](const RelocCandidate& c) { return c.scan.mean() < floor; });
+    std::stable_sort(a.candidates.begin(), tied, [](const RelocCandidate& x, const RelocCandidate& y) {
+      return x.keyframe.d_nrs > y.keyframe.d_nrs;
+    });
+  }
   const double observe_ms = observation.gist_ms + observation.retrieval_ms + observation.cluster_ms;
   if (a.candidates.empty()) {
     a.reason = "no keyframe retrieved";

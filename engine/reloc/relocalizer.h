@@ -29,7 +29,13 @@
 //      close the keyframe happened to be taken to the query;
 //   3. the clusters re-ranked by that score (Sec. 6.2); the best one is
 //      the relocalization when its mean score (the sum of Eq. 4 over the
-//      checked beams) reaches min_scan_score;
+//      checked beams) reaches min_scan_score. Our tie rule: candidates
+//      whose mean score is within tie_margin of the best are ranked among
+//      themselves by their keyframe's d_nrs (the camera decides where the
+//      LiDAR cannot): two look-alike rooms of the office fit a scan at 1.00
+//      both, and by Scan2Map alone a lost tracker was put 16 m away in 1 of
+//      40 attempts (tests/pipeline/reloc_accuracy_test.cpp, a drive with
+//      its own sensor noise over the tour's office);
 //   4. the pose-update judgement (Sec. 6.3, Eq. 5) against the current
 //      pose with the chosen keyframe's d_nrs; the caller passes no current
 //      pose when its tracker is lost (then there is nothing to judge), and
@@ -96,6 +102,7 @@ struct RelocalizerConfig {
   double score_tolerance = 0.05;  // with a current pose, the candidate's mean score at least its less this
   double clear_margin = 0.08;     // the candidate's mean score this much above the current pose's: no Eq. 5
   double clear_min_score = 0.95;  // ... and at least this
+  double tie_margin = 0.02;       // candidates this close to the best mean score: ranked by d_nrs
   int orb_features = 500;         // ORB keypoints of the query (as the keyframes')
   KeyframeClusterConfig clusters;
   SparseScan2MapConfig scan2map;

@@ -3,13 +3,11 @@
 // Localization", Sec. 7.3, Fig. 17: an A-RMSE of 0.113 m against the
 // tracker). The office of projects/office-kidnap: its keyframe library
 // from the whole mapping tour (camera at 5 Hz, the default keyframe rule),
-// then a drive over the first 80 s of the same tour with the camera at
-// 7 Hz, so that no query frame is a keyframe's (a frame within 20 ms of a
-// keyframe's stamp is skipped). Every ~2 s the relocalizer observes the
-// frame and attempts a relocalization as if the tracker were lost
-// (current = nullptr) with the latest scan; the accepted poses are
-// compared with (a) the ground truth and (b) the MCL tracker's pose at the
-// frame's stamp (mcl over the same log from the true start).
+// then a drive over the first 80 s of the same route with its own sensor
+// noise (another seed, the same posters) and the camera at 7 Hz, so that no query frame is a keyframe's (a frame within
+// 20 ms of a keyframe's stamp is skipped). Every ~2 s the relocalizer observes the frame and attempts a relocalization
+// as if the tracker were lost (current = nullptr) with the latest scan; the accepted poses are compared with (a) the
+// ground truth and (b) the MCL tracker's pose at the frame's stamp (mcl over the same log from the true start).
 
 #include <gtest/gtest.h>
 
@@ -35,22 +33,26 @@
 namespace locstudio {
 namespace {
 
-constexpr int kSeed = 1;  // the tour's and the drive's: the walls' textures follow the seed
+// The tour and the drive see the same posters (world.texture_seed) with
+// their own sensor noise (their seeds), as a mapping run and a later run
+// of the same office would.
+constexpr int kTextureSeed = 1, kTourSeed = 1001, kDriveSeed = 1;
 
-Scenario Office(double camera_hz) {
+Scenario Office(double camera_hz, int seed) {
   const char* source_dir = std::getenv("LOCSTUDIO_SOURCE_DIR");
   auto scenario =
       LoadScenarioFile(std::string(source_dir != nullptr ? source_dir : ".") + "/projects/office-kidnap/scenario.yaml");
   EXPECT_TRUE(scenario.ok()) << scenario.status().ToString();
   Scenario s = *scenario;
   s.kidnaps.clear();
-  s.settings.seed = kSeed;
+  s.settings.seed = seed;
+  s.world.texture_seed = kTextureSeed;
   s.camera.enabled = true;
   s.camera.rate_hz = camera_hz;
   return s;
 }
 
-std::shared_ptr<const HybridMap> MappingTour() { return testing::TourLibrary(Office(5.0)); }
+std::shared_ptr<const HybridMap> MappingTour() { return testing::TourLibrary(Office(5.0, kTourSeed)); }
 
 bool NearKeyframe(const HybridMap& map, Timestamp t) {
   return std::any_of(map.keyframes.begin(), map.keyframes.end(),
@@ -72,7 +74,7 @@ struct Errors {
 TEST(RelocAccuracyTest, RelocalizedPosesMatchTruthAndTrackerOnTheOfficeTour) {
   auto hybrid = MappingTour();
   ASSERT_NE(hybrid, nullptr);
-  Scenario drive = Office(7.0);
+  Scenario drive = Office(7.0, kDriveSeed);
   drive.settings.duration_s = 80.0;
   auto sim = Simulate(drive);
   ASSERT_TRUE(sim.ok()) << sim.status().ToString();
@@ -124,9 +126,11 @@ TEST(RelocAccuracyTest, RelocalizedPosesMatchTruthAndTrackerOnTheOfficeTour) {
       "A-RMSE vs truth %.3f m (yaw %.2f deg, max %.3f m); vs the MCL tracker %.3f m (yaw %.2f deg) over %d\n",
       hybrid->keyframes.size(), attempts, vs_truth.n, 100.0 * share, vs_truth.Rmse(), vs_truth.RmseYawDeg(),
       vs_truth.max_m, vs_tracker.Rmse(), vs_tracker.RmseYawDeg(), vs_tracker.n);
-  // Measured: 40 attempts, 39 accepted (98 %); 0.030 m against the truth
-  // (max 0.072 m), 0.031 m against the tracker. The paper's 0.113 m, our
-  // aim 0.10 m; the bounds sit above what we measured.
+  // Measured: 40 attempts, 39 accepted (98 %); 0.023 m against the truth
+  // (max 0.054 m), 0.025 m against the tracker (before the tie rule of
+  // relocalizer.h, one attempt took a look-alike room 16 m away: 2.56 m).
+  // The paper's 0.113 m, our aim 0.10 m; the bounds sit above what we
+  // measured.
   EXPECT_GE(attempts, 35);
   EXPECT_GE(share, 0.9);
   EXPECT_LE(vs_truth.Rmse(), 0.06);
