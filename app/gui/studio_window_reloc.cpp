@@ -1,8 +1,10 @@
 // The relocalization explainer of the studio: the timeline's lane follows
-// the first shown run with relocalization attempts; a click on a marker
-// opens the explainer dialog on that attempt (query image from the log,
-// keyframes from the hybrid map), moves the cursor to its stamp and
-// highlights the attempt's retrieved keyframes on the map view.
+// the first shown run with relocalization attempts (a selected run comes
+// first: select a run to see its attempts); a click on a marker opens the
+// explainer dialog on that attempt (query image from the log, keyframes
+// from the hybrid map, a crop of the edited map with the ground truth at
+// the stamp), moves the cursor to its stamp and highlights the attempt's
+// retrieved keyframes on the map view.
 
 #include "app/gui/studio_window.h"
 
@@ -43,7 +45,14 @@ bool StudioWindow::showRelocAttempt(int index) {
     connect(reloc_explainer_, &QDialog::finished, this, [this] { refreshScene(); });
   }
   const HybridMap* map = ws_->session ? ws_->session->hybrid_map().get() : nullptr;
-  reloc_explainer_->setAttempt(attempt, index, reloc_run_name_, ws_->StartStamp(), map, query);
+  std::optional<Pose2> truth;
+  if (ws_->session) {
+    const Trajectory& gt = ws_->ground_truth();
+    if (!gt.empty() && attempt.stamp >= gt[0].stamp && attempt.stamp <= gt[gt.size() - 1].stamp) {
+      if (const std::optional<Pose3> p = gt.At(attempt.stamp)) truth = p->ToPose2();
+    }
+  }
+  reloc_explainer_->setAttempt(attempt, index, reloc_run_name_, ws_->StartStamp(), map, query, &ws_->map, truth);
   reloc_explainer_->show();
   reloc_explainer_->raise();
   timeline_->setCursor(attempt.stamp);

@@ -159,10 +159,11 @@ void DrawRanksPanel(Image& fig, TextPainter& text, const RelocAttempt& a, int x,
   put("Pose judgement (Eq. 5)", kInkRgb, 14);
   if (a.judgement.judged) {
     put("d_pose " + Fix(a.judgement.d_pose_m, 2) + " m  vs  T_pose " + Fix(a.judgement.t_pose_m, 2) + " m");
+  } else if (a.judgement.below_least) {
+    put("refused before the distance test: d_nrs at or below l_nrs (T_pose 0)");
   } else {
-    put("not judged: no current pose");
+    put("not judged: no current pose (T_pose " + Fix(a.judgement.t_pose_m, 2) + " m)");
   }
-  if (a.judgement.below_least) put("d_nrs at or below l_nrs: refused whatever the distance");
   line += 6;
   put(RelocVerdict(a), a.accepted ? kAcceptedRgb : kRefusedRgb, 14);
   line += 10;

@@ -25,6 +25,7 @@
 #include "tests/testing/test_data.h"
 #include "widgets/studio/reloc_explainer.h"
 #include "widgets/studio/reloc_lane.h"
+#include "widgets/studio/reloc_map_crop.h"
 #include "widgets/studio/run_job.h"
 #include "widgets/studio/timeline_widget.h"
 
@@ -113,6 +114,44 @@ TEST(RelocExplainerTest, LaneMarkersClickAndExplainerContent) {
   worded.reason = "refused: the scan fits the current pose better (0.50 against 0.30)";
   explainer.setAttempt(worded, 0, "amcl_reloc #1", 0, &map, std::nullopt);
   EXPECT_EQ(explainer.verdictText().toStdString(), worded.reason);  // said once
+  EXPECT_FALSE(explainer.showsMapCrop());                           // no grid given
+  // Refused for d_nrs <= l_nrs: Eq. 5 never compared distances, and says so.
+  RelocAttempt dissimilar = run.relocalizations[0];
+  dissimilar.judgement = {false, 0.0, 0.0, false, true};
+  OccupancyGrid grid(200, 200, 0.05, Pose2(-5.0, -5.0, 0.0), 0);
+  explainer.setAttempt(dissimilar, 0, "amcl_reloc #1", 0, &map, std::nullopt, &grid, Pose2(1.0, 1.0, 0.0));
+  EXPECT_TRUE(explainer.judgementText().contains("refused before the distance test"))
+      << explainer.judgementText().toStdString();
+  EXPECT_FALSE(explainer.judgementText().contains("no current pose"));
+  EXPECT_TRUE(explainer.showsMapCrop());
+}
+
+// The dialog's map crop: centred on the poses it shows, the rank-1 cluster
+// centre a green disc there, free cells white, the truth's glyph black.
+TEST(RelocExplainerTest, MapCropDrawsTheClustersOnTheGrid) {
+  OccupancyGrid grid(200, 200, 0.05, Pose2(-5.0, -5.0, 0.0), 0);  // 10 m x 10 m, all free
+  RelocAttempt a;
+  RelocCandidate c;
+  c.keyframe.pose = Pose2(2.0, 3.0, 0.0);
+  c.pose = Pose2(2.0, 3.0, 0.0);
+  a.candidates = {c};
+  const QSize size(400, 300);
+  const QImage crop = RelocMapCrop(grid, a, std::nullopt, size);
+  ASSERT_FALSE(crop.isNull());
+  ASSERT_EQ(crop.size(), size);
+  // 3 m margin each side: 6 m over 300 px at most -> 0.02 m per px; (2, 3) at the centre.
+  const QColor disc = crop.pixelColor(200 - 8, 150);
+  EXPECT_GT(disc.green(), 120);
+  EXPECT_LT(disc.red(), 80);
+  const QColor free_cell = crop.pixelColor(200 + 60, 150 + 60);  // (3.2, 1.8) m: free
+  EXPECT_EQ(free_cell, QColor(255, 255, 255));
+  // The truth at (2, 1.6) heading up: the box spans y -1.4..6 m (7.4 m over
+  // 300 px, 0.0247 m/px, centre y 2.3), the truth at pixel (200, 178.4) and
+  // its heading line black through (200, 170).
+  const QImage with_truth = RelocMapCrop(grid, a, Pose2(2.0, 1.6, M_PI / 2), size);
+  EXPECT_LT(with_truth.pixelColor(200, 170).lightness(), 60);
+  EXPECT_EQ(crop.pixelColor(200, 170), QColor(255, 255, 255));  // without it: free
+  EXPECT_TRUE(RelocMapCrop(OccupancyGrid(), a, std::nullopt, size).isNull());
 }
 
 std::string ProjectText(const std::string& map, const std::string& pipelines) {
@@ -169,6 +208,7 @@ TEST(RelocExplainerTest, MainWindowOpensTheExplainerFromTheTimeline) {
   EXPECT_TRUE(explainer->verdictText().contains(QString::fromStdString(explainer->attempt().reason)));
   EXPECT_TRUE(explainer->verdictText().startsWith(m.accepted ? "accepted" : "refused"));
   EXPECT_TRUE(explainer->showsQueryImage());
+  EXPECT_TRUE(explainer->showsMapCrop());
   EXPECT_GT(explainer->thumbnailCount(), 0);
   EXPECT_EQ(explainer->candidates()->rowCount(), static_cast<int>(explainer->attempt().candidates.size()));
   EXPECT_EQ(window.timeline()->cursor(), m.stamp);  // the cursor moved to the attempt

@@ -26,6 +26,7 @@ locstudio_add_library(studio
     consensus_lane.cpp
     reloc_lane.cpp
     reloc_explainer.cpp
+    reloc_map_crop.cpp
     analysis_cache.cpp
     plots_panel.cpp
     camera_panel.cpp

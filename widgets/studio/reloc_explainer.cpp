@@ -10,6 +10,7 @@
 
 #include "engine/report/reloc_explain.h"
 #include "maps/hybrid_map.h"
+#include "widgets/studio/reloc_map_crop.h"
 
 namespace locstudio {
 
@@ -24,12 +25,15 @@ QPixmap PixmapOf(const Image& im, int w, int h) {
 
 QString Num(double v, int decimals) { return QString::number(v, 'f', decimals); }
 
+const QSize kMapCropSize(420, 300);
+
 }  // namespace
 
 RelocExplainer::RelocExplainer(QWidget* parent)
     : QDialog(parent),
       title_(new QLabel(this)),
       query_(new QLabel(this)),
+      map_crop_(new QLabel(this)),
       thumbs_(new QHBoxLayout()),
       candidates_(new QTableWidget(this)),
       judgement_(new QLabel(this)),
@@ -57,18 +61,28 @@ RelocExplainer::RelocExplainer(QWidget* parent)
   candidates_->horizontalHeader()->setStretchLastSection(true);
   candidates_->verticalHeader()->hide();
   candidates_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  layout->addWidget(new QLabel(tr("Candidates ranked by their Scan2Map score (Eq. 4), best first:"), this));
-  layout->addWidget(candidates_, 1);
+  layout->addWidget(new QLabel(tr("Candidates ranked by their Scan2Map score (Eq. 4), best first; on the map: "
+                                  "cluster centres (green, by rank) with a line to their LiDAR-refined pose, the best "
+                                  "candidate (blue), the current pose (orange), the ground truth (black):"),
+                               this));
+  auto* ranks = new QHBoxLayout();
+  ranks->addWidget(candidates_, 1);
+  map_crop_->setFixedSize(kMapCropSize);
+  map_crop_->setAlignment(Qt::AlignCenter);
+  map_crop_->setStyleSheet("background:#e0e4e8;color:#707070");
+  ranks->addWidget(map_crop_);
+  layout->addLayout(ranks, 1);
   judgement_->setWordWrap(true);
   verdict_->setWordWrap(true);
   verdict_->setFont(bold);
   layout->addWidget(judgement_);
   layout->addWidget(verdict_);
-  resize(1180, 640);
+  resize(1180, 760);
 }
 
 void RelocExplainer::setAttempt(const RelocAttempt& attempt, int index, const QString& run_name, Timestamp log_start,
-                                const HybridMap* map, const std::optional<Image>& query) {
+                                const HybridMap* map, const std::optional<Image>& query, const OccupancyGrid* grid,
+                                const std::optional<Pose2>& truth) {
   attempt_ = attempt;
   index_ = index;
   title_->setText(tr("%1, attempt %2 at %3 s · trigger: %4 · %5 clusters, %6 candidates")
@@ -83,6 +97,9 @@ void RelocExplainer::setAttempt(const RelocAttempt& attempt, int index, const QS
   if (q.isNull()) query_->setText(tr("no camera frame at this stamp"));
   fillThumbnails(map);
   fillCandidates();
+  const QImage crop = grid != nullptr ? RelocMapCrop(*grid, attempt, truth, kMapCropSize) : QImage();
+  map_crop_->setPixmap(crop.isNull() ? QPixmap() : QPixmap::fromImage(crop));
+  if (crop.isNull()) map_crop_->setText(tr("no map grid"));
   judgement_->setText(judgementText());
   verdict_->setText(verdictText());
   verdict_->setStyleSheet(attempt.accepted ? "color:#1a7f37" : "color:#707070");
@@ -144,17 +161,22 @@ QString RelocExplainer::judgementText() const {
   QString current = a.current_scan ? tr("current pose's Scan2Map %1 (mean %2)")
                                          .arg(Num(a.current_scan->score, 1), Num(a.current_scan->mean(), 2))
                                    : tr("no current pose (the tracker was lost)");
-  QString eq5 =
-      a.judgement.judged
-          ? tr("Eq. 5: d_pose %1 m against T_pose %2 m").arg(Num(a.judgement.d_pose_m, 2), Num(a.judgement.t_pose_m, 2))
-          : tr("Eq. 5: not judged (no current pose), T_pose %1 m").arg(Num(a.judgement.t_pose_m, 2));
-  if (a.judgement.below_least) eq5 += tr("; d_nrs at or below l_nrs: refused whatever the distance");
+  QString eq5;
+  if (a.judgement.judged) {
+    eq5 = tr("Eq. 5: d_pose %1 m against T_pose %2 m").arg(Num(a.judgement.d_pose_m, 2), Num(a.judgement.t_pose_m, 2));
+  } else if (a.judgement.below_least) {
+    eq5 = tr("Eq. 5: refused before the distance test, d_nrs at or below l_nrs (T_pose 0)");
+  } else {
+    eq5 = tr("Eq. 5: not judged (no current pose), T_pose %1 m").arg(Num(a.judgement.t_pose_m, 2));
+  }
   return current + " · " + eq5;
 }
 
 QString RelocExplainer::verdictText() const { return QString::fromStdString(RelocVerdict(attempt_)); }
 
 bool RelocExplainer::showsQueryImage() const { return !query_->pixmap().isNull(); }
+
+bool RelocExplainer::showsMapCrop() const { return !map_crop_->pixmap().isNull(); }
 
 int RelocExplainer::thumbnailCount() const { return thumbnails_with_image_; }
 

@@ -4,8 +4,9 @@
 // Localization", Secs. 5-6), the studio's twin of the report's explainer
 // figure (engine/report/reloc_explain.h): the query image, the top-k
 // retrieved keyframes with their d_rs (Eq. 1), the candidates ranked by
-// their Scan2Map score (Eq. 4) against the current pose's, Eq. 5's d_pose
-// against T_pose, and the verdict with its reason. A non-modal dialog the
+// their Scan2Map score (Eq. 4) against the current pose's beside a crop of
+// the map with the clusters (widgets/studio/reloc_map_crop.h), Eq. 5's
+// d_pose against T_pose, and the verdict with its reason. A non-modal dialog the
 // timeline's relocalization lane opens.
 
 #include <optional>
@@ -13,6 +14,7 @@
 #include <QDialog>
 #include <QString>
 
+#include "engine/core/pose.h"
 #include "engine/core/time.h"
 #include "engine/reloc/reloc_attempt.h"
 #include "engine/sensors/image.h"
@@ -24,6 +26,7 @@ class QHBoxLayout;
 namespace locstudio {
 
 struct HybridMap;
+class OccupancyGrid;
 
 class RelocExplainer : public QDialog {
   Q_OBJECT
@@ -32,15 +35,19 @@ class RelocExplainer : public QDialog {
   explicit RelocExplainer(QWidget* parent = nullptr);
   static constexpr int kTopK = 5;
   // Shows attempt `index` of `run_name`; `map` gives the keyframe images
-  // (null: none), `query` the camera frame at the attempt (nullopt: none).
+  // (null: none), `query` the camera frame at the attempt (nullopt: none),
+  // `grid` the map crop (null: none) with `truth` the ground truth at the
+  // attempt (nullopt: none).
   void setAttempt(const RelocAttempt& attempt, int index, const QString& run_name, Timestamp log_start,
-                  const HybridMap* map, const std::optional<Image>& query);
+                  const HybridMap* map, const std::optional<Image>& query, const OccupancyGrid* grid = nullptr,
+                  const std::optional<Pose2>& truth = std::nullopt);
   int index() const { return index_; }
   const RelocAttempt& attempt() const { return attempt_; }
   QString verdictText() const;
   QString judgementText() const;
   bool showsQueryImage() const;
   int thumbnailCount() const;  // keyframe thumbnails with an image
+  bool showsMapCrop() const;
   QTableWidget* candidates() const { return candidates_; }
 
  private:
@@ -50,6 +57,7 @@ class RelocExplainer : public QDialog {
   int index_ = -1;
   QLabel* title_;
   QLabel* query_;
+  QLabel* map_crop_;
   QHBoxLayout* thumbs_;
   QTableWidget* candidates_;
   QLabel* judgement_;
