@@ -20,6 +20,8 @@ PACKAGES=(
   fonts-dejavu-core
   # GUI tests under a virtual X server, report checks in a headless browser
   qt6-qpa-plugins xvfb xauth chromium
+  # the sharded study example (scripts/study-parallel.sh, run by the tests)
+  parallel
 )
 
 missing=()

@@ -15,7 +15,8 @@ locstudio_add_executable(locstudio-batch
     output.cpp
     report_command.cpp
     render_command.cpp
-  DEPS locstudio::io locstudio::eval locstudio::sim locstudio::mapping locstudio::slam locstudio::vision locstudio::pipeline locstudio::project locstudio::report locstudio::plots Qt6::Widgets CLI11::CLI11 nlohmann_json::nlohmann_json)
+    study_command.cpp
+  DEPS locstudio::io locstudio::eval locstudio::sim locstudio::mapping locstudio::slam locstudio::vision locstudio::pipeline locstudio::project locstudio::report locstudio::study locstudio::plots Qt6::Widgets CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(locstudio-batch PRIVATE LOCSTUDIO_VERSION="${PROJECT_VERSION}")
 # CLI11 inlines std::string code that GCC 12 flags as a possible null
 # dereference (a false positive inside libstdc++).

@@ -33,5 +33,6 @@ void RegisterLocalize(CLI::App& app, const BatchContext& context, int* exit_code
 void RegisterSimulate(CLI::App& app, int* exit_code);
 void RegisterReport(CLI::App& app, const BatchContext& context, int* exit_code);
 void RegisterRender(CLI::App& app, const BatchContext& context, int* exit_code);
+void RegisterStudy(CLI::App& app, const BatchContext& context, int* exit_code);
 
 }  // namespace locstudio::batch

@@ -81,6 +81,7 @@ int Run(int argc, char** argv) {
   RegisterSimulate(app, &exit_code);
   RegisterReport(app, context, &exit_code);
   RegisterRender(app, context, &exit_code);
+  RegisterStudy(app, context, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -5,6 +5,7 @@ add_library(locstudio_gui_app STATIC
   studio_window_project.cpp
   studio_window_report.cpp
   studio_window_reloc.cpp
+  studio_window_study.cpp
   studio_window_layout.cpp
   studio_window_help.cpp
   empty_state_hint.cpp

@@ -319,6 +319,11 @@ void StudioWindow::buildMenus() {
   });
   nav2->setObjectName("export_nav2");
   QAction* report = file->addAction(tr("Export &report…"), this, [this] { (void)exportReport(); });
+  file->addAction(tr("Open s&tudy…"), this, [this] {
+    const QString dir =
+        QFileDialog::getExistingDirectory(this, tr("Open a study folder (locstudio-batch study --out)"));
+    if (!dir.isEmpty()) (void)openStudy(dir);
+  });
   report->setObjectName("export_report");
   for (QAction* a : {save, save_as, save_set, nav2, report}) {
     a->setEnabled(false);

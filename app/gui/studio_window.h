@@ -46,6 +46,8 @@ class ParameterPanel;
 class PlotsPanel;
 class RecoveryStore;
 class RelocExplainer;
+class StudyView;
+struct PointSummary;
 struct RunResult;
 class RunManager;
 class RunsModel;
@@ -140,6 +142,15 @@ class StudioWindow : public QMainWindow {
   // attempts) and moves the cursor there; false when there is no such attempt.
   RelocExplainer* relocExplainer() const { return reloc_explainer_; }
   bool showRelocAttempt(int index);
+  // A study folder (locstudio-batch study) in the study view
+  // (studio_window_study.cpp); the error, or empty when it opened. A point
+  // chosen there is applied: applyStudyPoint.
+  QString openStudy(const QString& dir);
+  StudyView* studyView() const { return study_view_; }
+  // Loads a study point's values into the parameter panel (its pipeline
+  // selected alone) and re-runs that pipeline; false when the open project
+  // has no such pipeline or a value does not apply.
+  bool applyStudyPoint(const PointSummary& point);
   QDockWidget* dock(const QString& name) const;
   // View > Reset layout: every dock back where buildDocks put it, at the
   // default proportions (studio_window_layout.cpp).
@@ -219,6 +230,7 @@ class StudioWindow : public QMainWindow {
   CameraPanel* camera_;
   KeyframeBrowser* keyframes_;
   RelocExplainer* reloc_explainer_ = nullptr;
+  StudyView* study_view_ = nullptr;
   std::shared_ptr<const RunResult> reloc_run_;  // the relocalization lane's run
   QString reloc_run_name_;
   std::uint64_t run_map_version_ = 0;            // the map version the last runs used

@@ -108,3 +108,7 @@ locstudio_add_studio_test(tuning_session XVFB SOURCES studio_tuning_session_test
 # the widgets, and in the main window on an amcl_reloc run over an .lsmap.
 locstudio_add_studio_test(reloc_explainer XVFB SOURCES reloc_explainer_test.cpp
                           ${PROJECT_SOURCE_DIR}/tests/maps/lsmap_test_maps.cpp DEPS locstudio::gui_app locstudio::maps)
+
+# The study view: a study folder's Pareto plot; a chosen point loaded into
+# the parameter panel and run live.
+locstudio_add_studio_test(study_view XVFB SOURCES study_view_test.cpp DEPS locstudio::gui_app)

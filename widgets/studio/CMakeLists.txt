@@ -27,6 +27,7 @@ locstudio_add_library(studio
     reloc_lane.cpp
     reloc_explainer.cpp
     reloc_map_crop.cpp
+    study_view.cpp
     analysis_cache.cpp
     plots_panel.cpp
     camera_panel.cpp
@@ -34,7 +35,7 @@ locstudio_add_library(studio
     layers_panel.cpp
   DEPS
     locstudio::project locstudio::pipeline locstudio::eval locstudio::io locstudio::sim locstudio::render locstudio::report locstudio::plots
-    locstudio::vision
+    locstudio::vision locstudio::study
     Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts
   PRIVATE_DEPS yaml-cpp)
 set_target_properties(locstudio_studio PROPERTIES AUTOMOC ON)
