@@ -13,6 +13,7 @@
 #include "engine/core/sha256.h"
 #include "engine/study/study_analysis.h"
 #include "engine/study/study_report.h"
+#include "tests/study/study_fixture.h"
 #include "tests/testing/qt_plots.h"
 #include "tests/testing/registry.h"
 #include "tests/testing/test_data.h"
@@ -21,19 +22,6 @@ namespace locstudio {
 namespace {
 
 namespace fs = std::filesystem;
-
-StudyRow Row(int point, int seed, std::vector<std::pair<std::string, std::string>> params, double ate, double cpu) {
-  StudyRow r;
-  r.point = point;
-  r.project = "project.yaml";
-  r.pipeline = "amcl";
-  r.seed = seed;
-  r.params = std::move(params);
-  r.metrics = {{"ate", ate}, {"cpu_per_update", cpu}};
-  r.ok = true;
-  r.run_key = "k" + std::to_string(point) + "_" + std::to_string(seed);
-  return r;
-}
 
 Study TwoObjectives() {
   Study s;
@@ -52,23 +40,12 @@ Study TwoObjectives() {
   return s;
 }
 
-using P = std::vector<std::pair<std::string, std::string>>;
-
-// Four grid points, two seeds each: A (ate 1, cpu 5), B (2, 2), C (3, 3:
-// beaten by B in both), D (0.5, 10).
-std::vector<StudyRow> FourPoints() {
-  const P a{{"amcl.laser_z_hit", "0.6"}, {"amcl.max_particles", "200"}};
-  const P b{{"amcl.laser_z_hit", "0.6"}, {"amcl.max_particles", "400"}};
-  const P c{{"amcl.laser_z_hit", "0.9"}, {"amcl.max_particles", "200"}};
-  const P d{{"amcl.laser_z_hit", "0.9"}, {"amcl.max_particles", "400"}};
-  return {Row(0, 1, a, 0.5, 5), Row(0, 2, a, 1.5, 5), Row(1, 1, b, 2, 1),   Row(1, 2, b, 2, 3),
-          Row(2, 1, c, 3, 3),   Row(2, 2, c, 3, 3),   Row(3, 1, d, 0.5, 9), Row(3, 2, d, 0.5, 11)};
-}
+std::vector<StudyRow> FourPoints() { return testing::FourSyntheticPoints(); }
 
 TEST(StudyAnalysisTest, MeansFrontAndBestPoints) {
   const Study s = TwoObjectives();
   std::vector<StudyRow> rows = FourPoints();
-  StudyRow failed = Row(3, 3, rows[6].params, 100.0, 100.0);
+  StudyRow failed = testing::SyntheticStudyRow(3, 3, "0.9", "400", 100.0, 100.0);
   failed.ok = false;
   rows.push_back(failed);  // counts as a run, in no mean
   const std::vector<PointSummary> points = SummarizePoints(s, rows);
@@ -110,7 +87,11 @@ TEST(StudyAnalysisTest, SensitivityPerValueAndPerQuantileBin) {
   lhs.parameters[0].values.clear();
   lhs.parameters[0].has_range = true, lhs.parameters[0].low = 1, lhs.parameters[0].high = 8;
   std::vector<StudyRow> sampled;
-  for (int i = 1; i <= 8; ++i) sampled.push_back(Row(i, 1, {{"amcl.laser_z_hit", std::to_string(i)}}, i, 1.0));
+  for (int i = 1; i <= 8; ++i) {
+    StudyRow r = testing::SyntheticStudyRow(i, 1, std::to_string(i), "200", i, 1.0);
+    r.params.resize(1);
+    sampled.push_back(r);
+  }
   const SensitivityCurve b = Sensitivity(lhs, sampled, 0, "ate", 4);
   EXPECT_TRUE(b.binned);
   ASSERT_EQ(b.x.size(), 4u);
@@ -133,16 +114,7 @@ TEST(StudyAnalysisTest, GridHeatMapsHoldEachCellsMean) {
   EXPECT_TRUE(GridHeatMaps(random, FourPoints(), "ate").empty());
 }
 
-std::string ProjectYaml() {
-  const std::string scenario =
-      (fs::path(LOCSTUDIO_STUDY_TEST_SOURCE_DIR) / "projects/static-corridor/scenario.yaml").string();
-  return "schema_version: 1\nname: small\ninput:\n  simulate: " + scenario +
-         "\n  set: [scenario.duration=4, lidar.beams=90, camera.enabled=false]\n"
-         "map: {build: ground_truth}\n"
-         "pipelines:\n"
-         "  - {name: amcl, pipeline: amcl, seed: 3, params: {amcl: {max_particles: 200, min_particles: 100}}}\n"
-         "  - {name: odom, pipeline: lidar_odom}\n";
-}
+std::string ProjectYaml() { return testing::StudyProjectYaml(LOCSTUDIO_STUDY_TEST_SOURCE_DIR); }
 
 TEST(StudyAnalysisTest, BestSetsKeepTheProjectsSettingsAndLoadAsParameterSets) {
   testing::TempDir dir;
@@ -170,20 +142,8 @@ TEST(StudyAnalysisTest, BestSetsKeepTheProjectsSettingsAndLoadAsParameterSets) {
 
 TEST(StudyReportTest, WritesThePageThePlotsTheFrontAndTheSets) {
   testing::TempDir dir;
-  testing::WriteText(dir.File("project.yaml"), ProjectYaml());
-  const std::string text =
-      "schema_version: 1\nname: t\nproject: project.yaml\npipelines: [amcl]\n"
-      "parameters:\n  amcl.laser_z_hit: {values: [0.6, 0.9]}\n  amcl.max_particles: {values: [200, 400]}\n"
-      "seeds: [1, 2]\nmetrics: [ate, cpu_per_update]\nobjectives: [{metric: ate}, {metric: cpu_per_update}]\n";
-  testing::WriteText(dir.File("study.yaml"), text);
-  fs::create_directories(dir.File("run"));
-  testing::WriteText(dir.File("run/study.yaml"), text);
-  testing::WriteText(dir.File("run/manifest.json"),
-                     "{\"study_file\": \"" + dir.File("study.yaml") + "\", \"study_sha256\": \"" + Sha256Hex(text) +
-                         "\", \"program_version\": \"x\", \"git_id\": \"y\", \"shard\": \"1/1\"}\n");
-  std::string jsonl;
-  for (const StudyRow& r : FourPoints()) jsonl += StudyRowJson(r) + "\n";
-  testing::WriteText(dir.File("run/rows.jsonl"), jsonl);
+  testing::WriteSyntheticStudyFolder(dir, LOCSTUDIO_STUDY_TEST_SOURCE_DIR);
+  const std::string text = testing::kSyntheticStudyYaml;
   auto summary = WriteStudyReport(dir.File("run"), dir.File("report"), *testing::Registry(), testing::PlotRenderer());
   ASSERT_TRUE(summary.ok()) << summary.status().ToString();
   EXPECT_EQ(summary->rows, 8u);

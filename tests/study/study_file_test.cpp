@@ -13,23 +13,14 @@
 #include "engine/core/parse.h"
 #include "engine/study/study_file.h"
 #include "engine/study/study_points.h"
+#include "tests/study/study_fixture.h"
 #include "tests/testing/registry.h"
 #include "tests/testing/test_data.h"
 
 namespace locstudio {
 namespace {
 
-std::string ProjectYaml() {
-  const std::string scenario =
-      (std::filesystem::path(LOCSTUDIO_STUDY_TEST_SOURCE_DIR) / "projects/static-corridor/scenario.yaml").string();
-  return "schema_version: 1\nname: small\ninput:\n  simulate: " + scenario +
-         "\n  set: [scenario.duration=4, lidar.beams=90, camera.enabled=false]\n"
-         "map: {build: ground_truth}\n"
-         "ground_truth_points: {every: 2}\n"
-         "pipelines:\n"
-         "  - {name: amcl, pipeline: amcl, seed: 3, params: {amcl: {max_particles: 200, min_particles: 100}}}\n"
-         "  - {name: mcl, pipeline: mcl}\n";
-}
+std::string ProjectYaml() { return testing::StudyProjectYaml(LOCSTUDIO_STUDY_TEST_SOURCE_DIR); }
 
 struct Fixture {
   testing::TempDir dir;

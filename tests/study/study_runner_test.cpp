@@ -12,6 +12,7 @@
 #include "engine/core/file_util.h"
 #include "engine/study/study_merge.h"
 #include "engine/study/study_runner.h"
+#include "tests/study/study_fixture.h"
 #include "tests/testing/registry.h"
 #include "tests/testing/test_data.h"
 
@@ -20,17 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string ProjectYaml() {
-  const std::string scenario =
-      (fs::path(LOCSTUDIO_STUDY_TEST_SOURCE_DIR) / "projects/static-corridor/scenario.yaml").string();
-  return "schema_version: 1\nname: small\ninput:\n  simulate: " + scenario +
-         "\n  set: [scenario.duration=4, lidar.beams=90, camera.enabled=false]\n"
-         "map: {build: ground_truth}\n"
-         "ground_truth_points: {every: 2}\n"
-         "pipelines:\n"
-         "  - {name: amcl, pipeline: amcl, seed: 3, params: {amcl: {max_particles: 200, min_particles: 100}}}\n"
-         "  - {name: odom, pipeline: lidar_odom}\n";
-}
+std::string ProjectYaml() { return testing::StudyProjectYaml(LOCSTUDIO_STUDY_TEST_SOURCE_DIR); }
 
 constexpr char kStudy[] =
     "schema_version: 1\nname: small-study\nproject: project.yaml\npipelines: [amcl]\n"
