@@ -128,7 +128,7 @@ class StudyReader {
     if (study.pipelines.empty()) return Error(root, "pipelines: missing (the project pipelines the study runs)");
     if (study.seeds.empty()) study.seeds = {1};
     if (study.metrics.empty()) study.metrics = {"ate", "cpu_per_update"};
-    LS_RETURN_IF_ERROR(CheckPipelines(root));
+    LS_RETURN_IF_ERROR(CheckPipelines());
     if (!parameters_node_.IsDefined() || parameters_node_.IsNull()) {
       return Error(root, "parameters: missing (the parameters the study varies)");
     }
@@ -244,7 +244,7 @@ class StudyReader {
 
   // Every project loads and has every pipeline; their factories give the
   // parameters' field tables (the first project's pipelines).
-  Status CheckPipelines(const YAML::Node& root) {
+  Status CheckPipelines() {
     for (const std::string& path : study_->projects) {
       auto project = Project::Load(path, registry_);
       if (!project.ok()) {
@@ -262,7 +262,6 @@ class StudyReader {
         if (specs_.size() < study_->pipelines.size()) specs_.push_back(*it);
       }
     }
-    (void)root;
     return Status::Ok();
   }
 

@@ -159,9 +159,8 @@ struct Group {
 // and dropped when the group's last run ends.
 class SessionPool {
  public:
-  SessionPool(const std::vector<Project>& projects, std::shared_ptr<const LocalizerRegistry> registry,
-              const CancelToken& cancel)
-      : projects_(projects), registry_(std::move(registry)), cancel_(cancel) {}
+  SessionPool(std::shared_ptr<const LocalizerRegistry> registry, const CancelToken& cancel)
+      : registry_(std::move(registry)), cancel_(cancel) {}
 
   struct Opened {
     std::shared_ptr<const Session> session;
@@ -217,7 +216,6 @@ class SessionPool {
     std::promise<Opened> promise;
     std::size_t remaining = 0;
   };
-  const std::vector<Project>& projects_;
   std::shared_ptr<const LocalizerRegistry> registry_;
   CancelToken cancel_;
   std::mutex mu_;
@@ -435,7 +433,7 @@ Expected<StudySummary> RunStudy(const Study& study, std::shared_ptr<const Locali
 
   RowWriter writer((fs::path(o.out_dir) / "rows.jsonl").string());
   if (!writer.ok()) return IoError(o.out_dir + "/rows.jsonl: cannot open for appending");
-  SessionPool pool(projects, registry, cancel);
+  SessionPool pool(registry, cancel);
   std::atomic<std::size_t> next{0}, finished{0}, failed{0};
   std::atomic<double> open_s{0.0}, run_s{0.0};
   std::mutex status_mu;
