@@ -321,6 +321,28 @@ Expected<std::vector<StudyRow>> ReadStudyRows(const std::string& dir) {
 
 namespace {
 
+// The output folder made, with the study file's copy; a folder of another
+// study (or of this one edited) is not resumed into.
+Status PrepareFolder(const Study& study, const std::string& dir) {
+  if (dir.empty()) return InvalidArgument("study: no output folder");
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return IoError(dir + ": cannot create the folder: " + ec.message());
+  const std::string copy = (fs::path(dir) / "study.yaml").string();
+  if (fs::exists(copy)) {
+    LS_ASSIGN_OR_RETURN(std::string old, ReadFileToString(copy));
+    if (Sha256Hex(old) != study.sha256) {
+      return InvalidArgument(dir +
+                             " holds the results of another study file (study.yaml differs); give another "
+                             "--out or remove it");
+    }
+  } else if (!study.file.empty()) {
+    LS_ASSIGN_OR_RETURN(std::string text, ReadFileToString(study.file));
+    LS_RETURN_IF_ERROR(WriteFileAtomic(copy, text));
+  }
+  return Status::Ok();
+}
+
 // A row cut short by a kill (rows.jsonl not ending in a newline) is
 // dropped before rows are appended after it.
 Status DropCutRow(const std::string& dir) {
@@ -398,24 +420,8 @@ Expected<StudySummary> RunStudy(const Study& study, std::shared_ptr<const Locali
                                 const StudyRunOptions& o, const ProgressFn& progress, const CancelToken& cancel) {
   const auto t0 = Clock::now();
   const std::string started = Now();
-  if (o.out_dir.empty()) return InvalidArgument("study: no output folder");
   if (o.jobs < 1) return InvalidArgument("--jobs: expected 1 or more");
-  std::error_code ec;
-  fs::create_directories(o.out_dir, ec);
-  if (ec) return IoError(o.out_dir + ": cannot create the folder: " + ec.message());
-  // A folder of another study (or of this one edited) is not resumed into.
-  const std::string copy = (fs::path(o.out_dir) / "study.yaml").string();
-  if (fs::exists(copy)) {
-    LS_ASSIGN_OR_RETURN(std::string old, ReadFileToString(copy));
-    if (Sha256Hex(old) != study.sha256) {
-      return InvalidArgument(o.out_dir +
-                             " holds the results of another study file (study.yaml differs); give "
-                             "another --out or remove it");
-    }
-  } else if (!study.file.empty()) {
-    LS_ASSIGN_OR_RETURN(std::string text, ReadFileToString(study.file));
-    LS_RETURN_IF_ERROR(WriteFileAtomic(copy, text));
-  }
+  LS_RETURN_IF_ERROR(PrepareFolder(study, o.out_dir));
   LS_ASSIGN_OR_RETURN(std::vector<StudyPoint> points, MakeStudyPoints(study));
   std::vector<Project> projects;
   for (const std::string& path : study.projects) {
@@ -465,10 +471,9 @@ Expected<StudySummary> RunStudy(const Study& study, std::shared_ptr<const Locali
                      "run " + std::to_string(n) + "/" + std::to_string(work.size()));
     }
   };
+  const int workers = std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(work.size(), 1)));
   std::vector<std::thread> threads;
-  for (int j = 1; j < std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(work.size(), 1))); ++j) {
-    threads.emplace_back(worker);
-  }
+  for (int j = 1; j < workers; ++j) threads.emplace_back(worker);
   worker();
   for (std::thread& t : threads) t.join();
   LS_RETURN_IF_ERROR(write_status);
@@ -478,7 +483,6 @@ Expected<StudySummary> RunStudy(const Study& study, std::shared_ptr<const Locali
   summary.open_s = open_s.load();
   summary.run_s = run_s.load();
   summary.wall_s = ElapsedSince(t0);
-  const int workers = std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(work.size(), 1)));
   summary.overhead_s = std::max(0.0, summary.wall_s * workers - summary.open_s - summary.run_s);
   std::vector<StudyRow> rows = previous;
   for (StudyRow& r : writer.rows()) rows.push_back(std::move(r));
