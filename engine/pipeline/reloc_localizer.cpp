@@ -147,7 +147,7 @@ class RelocLocalizer : public Localizer {
     if (!rgb.ok()) return;
     last_query_ = now;
     auto obs = relocalizer_->Observe(**rgb, now);
-    if (!obs.ok() || !last_scan_ || now < hold_until_) return;
+    if (!obs.ok() || obs->blind || !last_scan_ || now < hold_until_) return;
     if (!Due(last_attempt_, now, config_.trigger.attempt_interval_s)) return;
     const auto est = tracker_->Estimate();
     bool lost = true;

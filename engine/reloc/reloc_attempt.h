@@ -37,6 +37,11 @@ struct RelocObservation {
   // the one before: a stable place hypothesis, else nullopt.
   std::optional<Pose2> stable_place;
   int stable_observations = 0;  // that run of observations so far
+  // The query's grey-level standard deviation (0-255); below
+  // RelocalizerConfig::min_image_std the frame is blind (a covered lens, a
+  // dark room): nothing is retrieved and the stable-place run restarts.
+  double image_std = 0.0;
+  bool blind = false;
   double gist_ms = 0.0, retrieval_ms = 0.0, cluster_ms = 0.0;
 };
 

@@ -49,6 +49,9 @@ const FieldTable<RelocalizerConfig>& RelocalizerConfig::Fields() {
           .Double("tie_margin", &C::tie_margin, "", 0.0, 1.0,
                   "candidates whose mean score is within this of the best are ranked by their visual similarity "
                   "d_nrs (0: by the score alone)")
+          .Double("min_image_std", &C::min_image_std, "", 0.0, 255.0,
+                  "a query frame whose grey levels (0-255) vary less than this (std) is blind: nothing is "
+                  "retrieved (0: every frame is queried)")
           .Int("orb_features", &C::orb_features, "keypoints", 10, 10000,
                "ORB keypoints of the query frame for the PnP refinement (Sec. 5.3)")
           .Nested("clusters", &C::clusters)
@@ -63,6 +66,26 @@ const FieldTable<RelocalizerConfig>& RelocalizerConfig::Fields() {
 Status RelocalizerConfig::Validate() const { return Status::Ok(); }
 
 namespace {
+
+// The standard deviation of the grey levels (the mean of the channels),
+// over every 4th pixel of every 4th row; 0 for an empty or non-8-bit image.
+double GreyStd(const Image& im) {
+  if (im.empty() || im.type != PixelType::kU8 || im.channels < 1) return 0.0;
+  double sum = 0.0, sum_sq = 0.0;
+  std::size_t n = 0;
+  const auto c = static_cast<std::size_t>(im.channels);
+  for (int y = 0; y < im.height; y += 4) {
+    for (int x = 0; x < im.width; x += 4) {
+      const std::size_t at = (static_cast<std::size_t>(y) * static_cast<std::size_t>(im.width) + x) * c;
+      double v = 0.0;
+      for (std::size_t k = 0; k < c; ++k) v += im.data[at + k];
+      v /= static_cast<double>(c);
+      sum += v, sum_sq += v * v, ++n;
+    }
+  }
+  const double mean = sum / static_cast<double>(n);
+  return std::sqrt(std::max(0.0, sum_sq / static_cast<double>(n) - mean * mean));
+}
 
 double MsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -112,6 +135,14 @@ Expected<RelocObservation> Relocalizer::Observe(const Image& rgb, Timestamp stam
   RelocObservation obs;
   obs.stamp = stamp;
   auto t0 = std::chrono::steady_clock::now();
+  obs.image_std = GreyStd(rgb);
+  if (obs.image_std < config_.min_image_std) {  // blind (the header): no place, the run of stable places restarts
+    obs.blind = true;
+    last_best_.reset();
+    streak_ = 0;
+    obs.gist_ms = MsSince(t0);
+    return obs;
+  }
   LS_ASSIGN_OR_RETURN(GistDescriptor g, gist_.Compute(rgb));
   obs.gist_ms = MsSince(t0);
 

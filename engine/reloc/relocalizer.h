@@ -56,6 +56,12 @@
 //      the floor, a wrong room fitting at 0.92 against 0.83 was taken
 //      (office-kidnap, seed 3).
 //
+// A blind query frame (grey-level std below min_image_std: a covered
+// lens, a dark room) retrieves nothing: its GIST matches whatever keyframe
+// is darkest, and with the camera covered while the robot was carried
+// (office-kidnap-covered, 20 seeds) 18 of 80 accepted relocalizations were
+// wrong before this rule. Our choice; the paper does not cover the camera.
+//
 // Every step is recorded in a RelocAttempt (the explainer's data) with its
 // time.
 
@@ -103,6 +109,7 @@ struct RelocalizerConfig {
   double clear_margin = 0.08;     // the candidate's mean score this much above the current pose's: no Eq. 5
   double clear_min_score = 0.95;  // ... and at least this
   double tie_margin = 0.02;       // candidates this close to the best mean score: ranked by d_nrs
+  double min_image_std = 5.0;     // query frames with a smaller grey-level std are blind (not retrieved)
   int orb_features = 500;         // ORB keypoints of the query (as the keyframes')
   KeyframeClusterConfig clusters;
   SparseScan2MapConfig scan2map;

@@ -98,6 +98,7 @@ TEST(RelocAccuracyTest, RelocalizedPosesMatchTruthAndTrackerOnTheOfficeTour) {
   std::optional<Timestamp> last;
   Errors vs_truth, vs_tracker;
   int attempts = 0;
+  std::optional<Image> last_rgb;
   for (const SensorEvent& event : sim->log) {
     if (const auto* s = std::get_if<LaserScan>(&event)) scan = *s;
     const auto* frame = std::get_if<RgbdFrame>(&event);
@@ -106,6 +107,7 @@ TEST(RelocAccuracyTest, RelocalizedPosesMatchTruthAndTrackerOnTheOfficeTour) {
     last = frame->stamp;
     auto rgb = frame->Rgb();
     ASSERT_TRUE(rgb.ok());
+    last_rgb = **rgb;
     auto obs = (*reloc)->Observe(**rgb, frame->stamp);
     ASSERT_TRUE(obs.ok()) << obs.status().ToString();
     const RelocAttempt a = (*reloc)->Attempt(*obs, **rgb, camera, *T_base_camera, *scan, nullptr, "accuracy");
@@ -131,6 +133,21 @@ TEST(RelocAccuracyTest, RelocalizedPosesMatchTruthAndTrackerOnTheOfficeTour) {
   // relocalizer.h, one attempt took a look-alike room 16 m away: 2.56 m).
   // The paper's 0.113 m, our aim 0.10 m; the bounds sit above what we
   // measured.
+  // A covered lens (the simulator's: level 4 everywhere) is blind: nothing
+  // retrieved, and the run of stable places starts again after it.
+  ASSERT_TRUE(last_rgb.has_value());
+  Image covered = *last_rgb;
+  std::fill(covered.data.begin(), covered.data.end(), std::uint8_t{4});
+  auto blind = (*reloc)->Observe(covered, gt[gt.size() - 1].stamp);
+  ASSERT_TRUE(blind.ok());
+  EXPECT_TRUE(blind->blind);
+  EXPECT_TRUE(blind->top.empty());
+  EXPECT_EQ(blind->stable_observations, 0);
+  auto seeing = (*reloc)->Observe(*last_rgb, gt[gt.size() - 1].stamp);
+  ASSERT_TRUE(seeing.ok());
+  EXPECT_FALSE(seeing->blind);
+  EXPECT_GT(seeing->image_std, 20.0) << "a textured office frame";
+  EXPECT_EQ(seeing->stable_observations, 1);
   EXPECT_GE(attempts, 35);
   EXPECT_GE(share, 0.9);
   EXPECT_LE(vs_truth.Rmse(), 0.06);
