@@ -248,15 +248,6 @@ Status Sections(const Study& study, const std::vector<StudyRow>& rows, const std
   return Status::Ok();
 }
 
-std::string Now() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  std::strftime(buf, sizeof(buf), "%Y-%m-%d %H:%M UTC", &tm);
-  return buf;
-}
-
 }  // namespace
 
 Expected<StudyReportSummary> WriteStudyReport(const std::string& study_dir, const std::string& out_dir,
@@ -291,7 +282,7 @@ Expected<StudyReportSummary> WriteStudyReport(const std::string& study_dir, cons
   for (int s : study.seeds) page.html << " " << s;
   page.html << "; projects:";
   for (const std::string& p : study.projects) page.html << " " << HtmlEscape(p);
-  page.html << ". Generated " << Now() << ".</p>";
+  page.html << ". Generated " << StudyTimeNow() << ".</p>";
   LS_RETURN_IF_ERROR(Sections(study, rows, points, front, renderer, staging, page));
   page.html << "<h2>Best parameter sets</h2><p>In <a href=\"param_sets.yaml\">param_sets.yaml</a>, for "
             << HtmlEscape(study.projects.front())

@@ -138,15 +138,6 @@ void MetricsOf(const Session& session, const PipelineRun& run, StudyRow& row) {
   }
 }
 
-std::string Now() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 // One (project, seed) group of runs sharing a session; a recorded project
 // has one group whatever the seeds.
 struct Group {
@@ -274,7 +265,7 @@ Status WriteManifest(const Study& study, const StudyRunOptions& o, const StudySu
   j["ran"] = s.ran;
   j["failed"] = s.failed;
   j["started"] = started;
-  j["finished"] = finished ? Now() : "";
+  j["finished"] = finished ? StudyTimeNow() : "";
   j["wall_s"] = s.wall_s;
   j["open_s"] = s.open_s;
   j["run_s"] = s.run_s;
@@ -283,6 +274,15 @@ Status WriteManifest(const Study& study, const StudyRunOptions& o, const StudySu
 }
 
 }  // namespace
+
+std::string StudyTimeNow() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
 
 Expected<std::string> StudyRunKey(const Project& project, const PipelineSpec& spec, int seed,
                                   const LocalizerRegistry& registry) {
@@ -419,7 +419,7 @@ StudyRow RunOne(const Study& study, const Work& w, const std::vector<StudyPoint>
 Expected<StudySummary> RunStudy(const Study& study, std::shared_ptr<const LocalizerRegistry> registry,
                                 const StudyRunOptions& o, const ProgressFn& progress, const CancelToken& cancel) {
   const auto t0 = Clock::now();
-  const std::string started = Now();
+  const std::string started = StudyTimeNow();
   if (o.jobs < 1) return InvalidArgument("--jobs: expected 1 or more");
   LS_RETURN_IF_ERROR(PrepareFolder(study, o.out_dir));
   LS_ASSIGN_OR_RETURN(std::vector<StudyPoint> points, MakeStudyPoints(study));

@@ -67,6 +67,10 @@ Expected<StudySummary> RunStudy(const Study& study, std::shared_ptr<const Locali
                                 const StudyRunOptions& options, const ProgressFn& progress = {},
                                 const CancelToken& cancel = {});
 
+// UTC now as ISO 8601 ("2026-12-24T22:06:41Z"): the manifest's and the
+// study report's time stamps.
+std::string StudyTimeNow();
+
 // The rows of DIR/rows.jsonl (none when there is no file yet).
 Expected<std::vector<StudyRow>> ReadStudyRows(const std::string& dir);
 
