@@ -183,3 +183,36 @@ Status WriteFileAtomic(const std::string& path, std::string_view content) {
 }
 
 }  // namespace locstudio
+
+namespace locstudio {
+
+std::string ExpandEnvPath(const std::string& path, std::string* unset) {
+  std::string out;
+  std::size_t i = 0;
+  while (i < path.size()) {
+    const std::size_t open = path.find("${", i);
+    const std::size_t close = open == std::string::npos ? std::string::npos : path.find('}', open + 2);
+    if (close == std::string::npos) {
+      out += path.substr(i);
+      break;
+    }
+    out += path.substr(i, open - i);
+    const std::string inner = path.substr(open + 2, close - open - 2);
+    const std::size_t dash = inner.find(":-");
+    const std::string name = inner.substr(0, dash);
+    const char* value = name.empty() ? nullptr : std::getenv(name.c_str());
+    if (value != nullptr && *value != '\0') {
+      const std::filesystem::path v(value);
+      out += v.is_relative() ? std::filesystem::absolute(v).lexically_normal().string() : v.string();
+    } else if (dash != std::string::npos) {
+      out += inner.substr(dash + 2);
+    } else {
+      if (unset != nullptr && unset->empty()) *unset = name;
+      out += path.substr(open, close - open + 1);
+    }
+    i = close + 1;
+  }
+  return out;
+}
+
+}  // namespace locstudio

@@ -31,4 +31,15 @@ Status CheckInputFile(const std::string& path);
 Expected<std::string> ReadFileToString(const std::string& path, std::size_t max_bytes = kMaxWholeFileBytes);
 Status WriteFileAtomic(const std::string& path, std::string_view content);
 
+// A path as written in a project or study file with `${NAME}` and
+// `${NAME:-default}` replaced: NAME's value from the environment, or the
+// default when NAME is unset or empty (a data folder that differs between
+// machines: `${LOCSTUDIO_DATA_DIR:-../data}/carmen/intel-corrected.log.gz`).
+// A relative value taken from the environment is made absolute against the
+// working directory (where it was set); a default is left as written, so it
+// stays relative to the file that holds it. A name that is unset and has no
+// default is left as written and, when `unset` is given, named there (the
+// first one). Text without "${" comes back unchanged.
+std::string ExpandEnvPath(const std::string& path, std::string* unset = nullptr);
+
 }  // namespace locstudio

@@ -35,6 +35,14 @@ Status ProjectInput::Validate() const {
   if (!log.empty() && (seed >= 0 || !set.empty())) {
     return InvalidArgument("seed: input.seed and input.set apply to input.simulate only");
   }
+  for (const auto& [key, path] : {std::pair{"log", &log}, std::pair{"simulate", &simulate}}) {
+    std::string unset;
+    ExpandEnvPath(*path, &unset);
+    if (!unset.empty()) {
+      return InvalidArgument(std::string(key) + ": ${" + unset +
+                             "} is not set in the environment (set it, or write ${" + unset + ":-DEFAULT})");
+    }
+  }
   return Status::Ok();
 }
 
@@ -214,7 +222,8 @@ Status Project::Validate(const LocalizerRegistry& registry, const std::string& f
   return ProjectChecker(*this, registry, file).Run();
 }
 
-std::string Project::Resolve(const std::string& path) const {
+std::string Project::Resolve(const std::string& written) const {
+  const std::string path = ExpandEnvPath(written);
   if (path.empty() || base_dir.empty() || fs::path(path).is_absolute()) return path;
   return (fs::path(base_dir) / path).lexically_normal().string();
 }
@@ -304,8 +313,10 @@ void EmitPipeline(YAML::Emitter& out, const PipelineSpec& p) {
   out << YAML::EndMap;
 }
 
+// A path with ${NAME} in it is kept as written: it names a place per
+// machine, not one beside the project.
 std::string Rebase(const std::string& path, const std::string& from_dir, const std::string& to_dir) {
-  if (path.empty() || fs::path(path).is_absolute()) return path;
+  if (path.empty() || fs::path(path).is_absolute() || path.find("${") != std::string::npos) return path;
   const fs::path abs = fs::absolute(fs::path(from_dir.empty() ? "." : from_dir) / path).lexically_normal();
   return abs.lexically_relative(fs::absolute(to_dir.empty() ? "." : to_dir).lexically_normal()).string();
 }

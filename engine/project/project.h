@@ -9,6 +9,7 @@
 //   name: dynamic-corridor
 //   input:
 //     simulate: scenario.yaml          # or  log: ../data/intel.log.gz
+//                                       # (${NAME:-default} expands: engine/core/file_util.h)
 //     seed: 11                          # simulate only; -1 = the scenario's seed
 //     set: [scenario.duration=60]       # simulate only; scenario overrides
 //   map:
@@ -207,7 +208,8 @@ struct Project {
   // The mask YAML the project uses, resolved: map.mask, else mask.yaml
   // (kMaskFile) beside the project file.
   std::string MaskPath() const;
-  // `path` resolved against base_dir (absolute paths unchanged; empty stays empty).
+  // `path` resolved against base_dir (absolute paths unchanged; empty stays
+  // empty), after ${NAME} and ${NAME:-default} are expanded (ExpandEnvPath).
   std::string Resolve(const std::string& path) const;
   // Index of the pipeline named `name`, or -1.
   int FindPipeline(const std::string& name) const;

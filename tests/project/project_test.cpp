@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 
 #include "engine/core/file_util.h"
@@ -84,6 +85,46 @@ TEST(ProjectTest, ReadsEverySectionAndResolvesPathsAgainstTheFile) {
   EXPECT_EQ(p->pipelines[1].name, "lidar_odom");  // the pipeline names an unnamed entry
   EXPECT_EQ(p->FindPipeline("lidar_odom"), 1);
   EXPECT_EQ(p->FindPipeline("nope"), -1);
+}
+
+// A data folder that differs per machine: ${NAME} and ${NAME:-default}
+// expand when the path is used, and the project file keeps them as written.
+TEST(ProjectTest, PathsExpandEnvironmentVariablesWithDefaults) {
+  ::unsetenv("LOCSTUDIO_TEST_DATA");
+  EXPECT_EQ(ExpandEnvPath("plain/path.log"), "plain/path.log");
+  EXPECT_EQ(ExpandEnvPath("${LOCSTUDIO_TEST_DATA:-../data}/intel.log"), "../data/intel.log");
+  std::string unset;
+  EXPECT_EQ(ExpandEnvPath("${LOCSTUDIO_TEST_DATA}/intel.log", &unset), "${LOCSTUDIO_TEST_DATA}/intel.log");
+  EXPECT_EQ(unset, "LOCSTUDIO_TEST_DATA");
+  EXPECT_EQ(ExpandEnvPath("${unclosed/x"), "${unclosed/x");
+
+  const std::string text =
+      "schema_version: 1\nname: env\ninput:\n  log: ${LOCSTUDIO_TEST_DATA:-../data}/intel.log\n"
+      "map: {build: ground_truth}\npipelines:\n  - {pipeline: amcl}\n";
+  auto p = ParseAt(text);
+  ASSERT_TRUE(p.ok()) << p.status().ToString();
+  EXPECT_EQ(p->Resolve(p->input.log), "/data/intel.log");  // the default, relative to /p
+  ::setenv("LOCSTUDIO_TEST_DATA", "/mnt/logs", 1);
+  EXPECT_EQ(p->Resolve(p->input.log), "/mnt/logs/intel.log");
+  ::setenv("LOCSTUDIO_TEST_DATA", "rel/logs", 1);  // relative to where it was set, not to the project
+  EXPECT_EQ(p->Resolve(p->input.log), (fs::current_path() / "rel/logs/intel.log").string());
+
+  testing::TempDir dir;
+  fs::create_directories(dir.File("moved"));
+  ASSERT_TRUE(p->Save(dir.File("moved/project.yaml")).ok());
+  auto again = Project::Load(dir.File("moved/project.yaml"), *testing::Registry());
+  ASSERT_TRUE(again.ok()) << again.status().ToString();
+  EXPECT_EQ(again->input.log,
+            "${LOCSTUDIO_TEST_DATA:-../data}/intel.log");  // not rebased: it names a place per machine
+  ::unsetenv("LOCSTUDIO_TEST_DATA");
+
+  auto missing = ParseAt(
+      "schema_version: 1\nname: env\ninput:\n  log: ${LOCSTUDIO_TEST_DATA}/intel.log\n"
+      "map: {build: ground_truth}\npipelines:\n  - {pipeline: amcl}\n");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.status().message().find("/p/project.yaml:4"), std::string::npos) << missing.status().message();
+  EXPECT_NE(missing.status().message().find("${LOCSTUDIO_TEST_DATA} is not set"), std::string::npos)
+      << missing.status().message();
 }
 
 void ExpectError(const std::string& text, const std::string& where, const std::string& what) {

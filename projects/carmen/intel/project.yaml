@@ -1,0 +1,21 @@
+# intel: the Intel Research Lab (Seattle) CARMEN log, 910 scans over 45 min
+# of a cluttered lab with many look-alike offices; its "-corrected" poses
+# are the ground truth and the map is built from them.
+# The log is read from the data folder, $LOCSTUDIO_DATA_DIR (default: the
+# shared/data folder beside the repository):
+#   LOCSTUDIO_DATA_DIR=/path/to/data locstudio-batch report projects/carmen/intel/project.yaml --out out/intel
+schema_version: 1
+name: intel
+input:
+  log: ${LOCSTUDIO_DATA_DIR:-../../../../shared/data}/carmen/intel-corrected.log.gz
+map:
+  build: ground_truth
+ground_truth_points:
+  every: 60
+report:
+  title: "Intel Research Lab (CARMEN, corrected poses)"
+pipelines:   # mcl and amcl: the defaults suit the CARMEN logs; emcl2: projects/carmen/params.yaml
+  - {name: amcl, pipeline: amcl, seed: 1, init: gt}
+  - {name: mcl, pipeline: mcl, seed: 1, init: gt}
+  - {name: emcl2, pipeline: emcl2, seed: 1, init: gt,
+     params: {emcl2: {odom_fw_dev_per_fw: 0.05, odom_fw_dev_per_rot: 0.02, odom_rot_dev_per_fw: 0.02, odom_rot_dev_per_rot: 0.05}}}
