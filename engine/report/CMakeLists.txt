@@ -1,13 +1,14 @@
 # engine/report: the HTML report of a project run. Plots are PlotSpecs drawn
 # by the PlotRenderer the caller hands in (engine/plot; no Qt here); map
 # renders through engine/render (OSMesa).
-find_package(Git QUIET)
-set(LOCSTUDIO_GIT_ID "")
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty
-                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                  OUTPUT_VARIABLE LOCSTUDIO_GIT_ID OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-endif()
+# The build's git id (manifest.cpp's GitBuildId), refreshed at every build:
+# run keys (--reuse, study resume) include it, so a build at another commit
+# never takes an older build's runs for its own.
+add_custom_target(locstudio_git_id
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/git_id.h
+          -P ${PROJECT_SOURCE_DIR}/cmake/LocstudioGitId.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/git_id.h
+  COMMENT "git id")
 locstudio_add_library(report
   SOURCES
     metrics.cpp
@@ -26,5 +27,6 @@ locstudio_add_library(report
     kidnap_table.cpp
   DEPS locstudio::project locstudio::render locstudio::plot
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
-set_source_files_properties(manifest.cpp PROPERTIES COMPILE_DEFINITIONS
-  "LOCSTUDIO_VERSION=\"${PROJECT_VERSION}\";LOCSTUDIO_GIT_ID=\"${LOCSTUDIO_GIT_ID}\"")
+add_dependencies(locstudio_report locstudio_git_id)
+target_include_directories(locstudio_report PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+set_source_files_properties(manifest.cpp PROPERTIES COMPILE_DEFINITIONS "LOCSTUDIO_VERSION=\"${PROJECT_VERSION}\"")

@@ -9,6 +9,7 @@
 #include "engine/io/map_server.h"
 #include "engine/core/sha256.h"
 #include "engine/sim/scenario.h"
+#include "git_id.h"  // LOCSTUDIO_GIT_ID, written at build time (cmake/LocstudioGitId.cmake)
 
 #ifndef LOCSTUDIO_VERSION
 #define LOCSTUDIO_VERSION "unknown"
