@@ -53,3 +53,6 @@ target_compile_definitions(bench_map_change PRIVATE LOCSTUDIO_MAP_CHANGE_BENCH_S
 locstudio_add_benchmark(reloc SOURCES bench_reloc.cpp
                         DEPS locstudio::reloc locstudio::vision locstudio::sim locstudio::io locstudio::maps)
 target_compile_definitions(bench_reloc PRIVATE LOCSTUDIO_RELOC_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# A parameter study's own cost against the same runs made directly.
+locstudio_add_benchmark(study SOURCES study_bench.cpp DEPS locstudio::study locstudio::project)
+target_compile_definitions(bench_study PRIVATE LOCSTUDIO_STUDY_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

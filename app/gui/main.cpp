@@ -27,6 +27,7 @@
 #include "app/gui/studio_window.h"
 #include "engine/report/manifest.h"
 #include "widgets/studio/run_manager.h"
+#include "widgets/studio/study_view.h"
 
 namespace {
 
@@ -53,7 +54,13 @@ void ScreenshotWhenDone(locstudio::StudioWindow& window, const QString& file) {
                      QObject::connect(poll, &QTimer::timeout, &window, [&window, file, poll] {
                        if (window.runManager()->isBusy()) return;
                        poll->stop();
-                       const bool saved = window.grab().save(file, "PNG");
+                       bool saved = window.grab().save(file, "PNG");
+                       if (QWidget* study = window.studyView(); saved && study != nullptr && study->isVisible()) {
+                         QString other = file.endsWith(".png") ? file.chopped(4) : file;
+                         other += "_study.png";
+                         saved = study->grab().save(other, "PNG");
+                         if (!saved) std::fprintf(stderr, "locstudio: cannot write %s\n", qPrintable(other));
+                       }
                        if (!saved) std::fprintf(stderr, "locstudio: cannot write %s\n", qPrintable(file));
                        QCoreApplication::exit(saved ? 0 : 1);
                      });
@@ -101,11 +108,26 @@ int main(int argc, char** argv) {
   const QCommandLineOption screenshot("screenshot", "Open PROJECT, wait for its runs, save the window as FILE, exit.",
                                       "FILE");
   parser.addOption(screenshot);
+  const QCommandLineOption study("study",
+                                 "Open the study folder DIR (locstudio-batch study) once PROJECT is open; with "
+                                 "--screenshot its view is saved as FILE_study.png too.",
+                                 "DIR");
+  parser.addOption(study);
   parser.process(app);
   const QStringList args = parser.positionalArguments();
   const QString project = args.isEmpty() ? locstudio::StudioWindow::defaultProjectPath() : args.first();
 
   locstudio::StudioWindow window;
+  if (parser.isSet(study)) {
+    const QString dir = parser.value(study);
+    QObject::connect(&window, &locstudio::StudioWindow::projectOpened, &window,
+                     [&window, dir](bool ok, const QString&) {
+                       if (!ok) return;
+                       const QString error = window.openStudy(dir);
+                       if (!error.isEmpty())
+                         std::fprintf(stderr, "locstudio: study %s: %s\n", qPrintable(dir), qPrintable(error));
+                     });
+  }
   if (parser.isSet(screenshot)) {
     window.resize(1280, 800);
     ScreenshotWhenDone(window, parser.value(screenshot));

@@ -8,6 +8,7 @@ locstudio_add_library(study
     study_points.cpp
     study_rows.cpp
     study_runner.cpp
+    study_run_key.cpp
     study_merge.cpp
     study_analysis.cpp
     study_report.cpp

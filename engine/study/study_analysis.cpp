@@ -101,6 +101,24 @@ std::vector<std::size_t> ParetoFront(const std::vector<PointSummary>& points,
   return front;
 }
 
+namespace {
+
+double Quantile(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return kNaN;
+  const double at = q * static_cast<double>(sorted.size() - 1);
+  const auto i = static_cast<std::size_t>(at);
+  const double f = at - static_cast<double>(i);
+  return i + 1 < sorted.size() ? sorted[i] + f * (sorted[i + 1] - sorted[i]) : sorted[i];
+}
+
+void AddEntry(std::vector<double> values, SensitivityCurve& c) {
+  c.y.push_back(SpreadOf(values));
+  std::sort(values.begin(), values.end());
+  c.quartiles.push_back({Quantile(values, 0.25), Quantile(values, 0.5), Quantile(values, 0.75)});
+}
+
+}  // namespace
+
 SensitivityCurve Sensitivity(const Study& study, const std::vector<StudyRow>& rows, std::size_t parameter,
                              const std::string& metric, int bins) {
   SensitivityCurve c;
@@ -126,7 +144,7 @@ SensitivityCurve Sensitivity(const Study& study, const std::vector<StudyRow>& ro
       c.labels.push_back(v);
       const auto d = ParseDouble(v);
       c.x.push_back(d ? *d : kNaN);
-      c.y.push_back(SpreadOf(Values(by_value[v], metric)));
+      AddEntry(Values(by_value[v], metric), c);
     }
     return c;
   }
@@ -153,7 +171,7 @@ SensitivityCurve Sensitivity(const Study& study, const std::vector<StudyRow>& ro
     std::snprintf(label, sizeof(label), "%.4g-%.4g", sorted[lo].first, sorted[hi - 1].first);
     c.labels.push_back(label);
     c.x.push_back(sum / static_cast<double>(hi - lo));
-    c.y.push_back(SpreadOf(Values(members, metric)));
+    AddEntry(Values(members, metric), c);
   }
   return c;
 }
@@ -250,6 +268,23 @@ std::vector<ParameterSet> BestParameterSets(const Study& study, const Project& p
     sets.push_back(std::move(set));
   }
   return sets;
+}
+
+double FrontAxisEnd(const std::vector<PointSummary>& points, const std::vector<std::size_t>& front,
+                    const std::string& metric) {
+  std::vector<double> all;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double front_max = -kInf;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double v = points[i].Mean(metric);
+    if (!std::isfinite(v)) continue;
+    all.push_back(v);
+    if (std::find(front.begin(), front.end(), i) != front.end()) front_max = std::max(front_max, v);
+  }
+  if (all.empty() || !std::isfinite(front_max)) return kInf;
+  std::sort(all.begin(), all.end());
+  const double cap = std::max(front_max > 0.0 ? 3.0 * front_max : front_max + 1.0, all[all.size() / 2]);
+  return all.back() <= 2.0 * cap ? kInf : cap;
 }
 
 }  // namespace locstudio

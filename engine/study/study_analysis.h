@@ -17,6 +17,7 @@
 // Failed runs and runs without a metric count in no mean; a point whose
 // runs all lack an objective's metric is off the front.
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,10 @@ struct SensitivityCurve {
   std::vector<std::string> labels;  // per entry: the value, or the bin's "low-high"
   std::vector<double> x;            // the value, or the bin's mean value (NaN for a text value)
   std::vector<Spread> y;            // the metric over the entry's runs
+  // ... and its quartiles (25 %, median, 75 %, linear between order
+  // statistics): the plot's line and band, robust to the few lost tracks
+  // that drive a mean and its std far from the typical run.
+  std::vector<std::array<double, 3>> quartiles;
 };
 SensitivityCurve Sensitivity(const Study& study, const std::vector<StudyRow>& rows, std::size_t parameter,
                              const std::string& metric, int bins = 8);
@@ -64,6 +69,14 @@ struct HeatMap {
 // first `max_pairs`), of `metric`. Empty unless the sampling is a grid.
 std::vector<HeatMap> GridHeatMaps(const Study& study, const std::vector<StudyRow>& rows, const std::string& metric,
                                   std::size_t max_pairs = 6);
+
+// Where a Pareto plot's axis of `metric` ends: the front's worst value
+// with room around it (x3; +1 when it is not positive) or the points'
+// median, whichever is larger; infinity when every point fits below twice
+// that. A lost track metres off would otherwise squash a front of
+// centimetres onto the axis; the plot draws the points beyond at its edge.
+double FrontAxisEnd(const std::vector<PointSummary>& points, const std::vector<std::size_t>& front,
+                    const std::string& metric);
 
 struct BestPoint {
   std::string why;          // "best ate", "balanced (ate, cpu_per_update)"

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <limits>
 #include <filesystem>
 #include <sstream>
 
@@ -86,16 +87,28 @@ plots::PlotSpec ParetoPlot(const std::vector<PointSummary>& points, const std::v
   spec.title = "Pareto front: " + GoalText(a) + " against " + GoalText(b);
   spec.x_label = InfoOf(b.metric).label, spec.x_unit = InfoOf(b.metric).unit;
   spec.y_label = InfoOf(a.metric).label, spec.y_unit = InfoOf(a.metric).unit;
+  const double cap_x = FrontAxisEnd(points, front, b.metric), cap_y = FrontAxisEnd(points, front, a.metric);
   plots::Series all{"points (mean over runs)", {}, {}, plots::Color::Hex(0x9a9a9a)};
+  plots::Series beyond{"", {}, {}, plots::Color::Hex(0xff9f40)};
   plots::Series best{"Pareto front (all objectives)", {}, {}, plots::Color::Hex(0xd62728)};
+  double worst = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < points.size(); ++i) {
     const double x = points[i].Mean(b.metric), y = points[i].Mean(a.metric);
     if (!std::isfinite(x) || !std::isfinite(y)) continue;
     const bool on_front = std::find(front.begin(), front.end(), i) != front.end();
-    (on_front ? best : all).x.push_back(x);
-    (on_front ? best : all).y.push_back(y);
+    const bool out = x > cap_x || y > cap_y;
+    plots::Series& to = on_front ? best : out ? beyond : all;
+    if (out) worst = std::max(worst, y > cap_y ? y : x);
+    to.x.push_back(std::min(x, cap_x));
+    to.y.push_back(std::min(y, cap_y));
   }
   spec.series = {all, best};
+  if (!beyond.x.empty()) {
+    char name[160];
+    std::snprintf(name, sizeof name, "%zu beyond the axis (up to %.3g), at its edge", beyond.x.size(), worst);
+    beyond.name = name;
+    spec.series.insert(spec.series.begin() + 1, beyond);
+  }
   return spec;
 }
 
@@ -115,17 +128,17 @@ plots::PlotSpec SensitivityPlot(const SensitivityCurve& c) {
     return spec;
   }
   spec.kind = plots::PlotKind::kLine;
-  plots::Series mean{"mean over seeds and other parameters", {}, {}, {}};
-  plots::Band band{"± 1 std", {}, {}, {}, {}};
+  plots::Series median{"median of the runs", {}, {}, {}};
+  plots::Band band{"middle half of the runs (seeds, projects, other parameters)", {}, {}, {}, {}};
   for (std::size_t i = 0; i < c.x.size(); ++i) {
     if (c.y[i].n == 0) continue;
-    mean.x.push_back(c.x[i]);
-    mean.y.push_back(c.y[i].mean);
+    median.x.push_back(c.x[i]);
+    median.y.push_back(c.quartiles[i][1]);
     band.x.push_back(c.x[i]);
-    band.y_low.push_back(c.y[i].mean - c.y[i].std);
-    band.y_high.push_back(c.y[i].mean + c.y[i].std);
+    band.y_low.push_back(c.quartiles[i][0]);
+    band.y_high.push_back(c.quartiles[i][2]);
   }
-  spec.series = {mean};
+  spec.series = {median};
   spec.bands = {band};
   return spec;
 }
@@ -228,8 +241,10 @@ Status Sections(const Study& study, const std::vector<StudyRow>& rows, const std
               << (study.objectives.empty() ? "nothing" : HtmlEscape(GoalText(study.objectives[0]))) << ".</p>";
   }
   FrontTable(study, points, front, page);
-  page.html << "<h2>Sensitivity to one parameter</h2><p>Each metric against one parameter, averaged over the "
-               "seeds, projects and the other parameters (the main effect); the band is one standard deviation.</p>";
+  page.html << "<h2>Sensitivity to one parameter</h2><p>Each metric against one parameter (its values, or "
+               "quantile bins of a sampled range), over the seeds, projects and the other parameters (the main "
+               "effect): the line is the median of the runs, the band their middle half (25 % to 75 %), so a "
+               "few lost tracks do not hide the typical run.</p>";
   int n = 0;
   for (std::size_t p = 0; p < study.parameters.size(); ++p) {
     for (const std::string& m : study.metrics) {

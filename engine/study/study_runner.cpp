@@ -1,7 +1,5 @@
 #include "engine/study/study_runner.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -18,14 +16,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/core/config_io.h"
 #include "engine/core/file_util.h"
 #include "engine/core/sha256.h"
 #include "engine/eval/kidnap_eval.h"
-#include "engine/io/map_server.h"
 #include "engine/project/pipeline_run.h"
 #include "engine/project/session.h"
 #include "engine/report/manifest.h"
+#include "engine/study/study_run_key.h"
 
 namespace locstudio {
 
@@ -36,72 +33,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double ElapsedSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-Expected<std::string> FileSha(const std::string& path, const std::string& role) {
-  auto text = ReadFileToString(path);
-  if (!text.ok()) return Status(text.status().code(), role + ": " + text.status().message());
-  return Sha256Hex(*text);
-}
-
-// The scenario file and the ones it is based on (`base:`, relative to the
-// file that names it), each hashed.
-Status AddScenarioChain(const std::string& scenario, std::string& key) {
-  std::string path = scenario;
-  std::set<std::string> seen;
-  while (!path.empty() && seen.insert(path).second) {
-    LS_ASSIGN_OR_RETURN(std::string sha, FileSha(path, "scenario"));
-    key += "scenario " + sha + "\n";
-    std::string base;
-    try {
-      const YAML::Node root = YAML::LoadFile(path);
-      if (root.IsMap() && root["base"] && root["base"].IsScalar()) base = root["base"].Scalar();
-    } catch (const YAML::Exception&) {
-      // Session::Open reports a malformed scenario with its line; the key needs only the bytes.
-    }
-    if (base.empty()) break;
-    const fs::path b(base);
-    path = b.is_absolute() ? b.string() : (fs::path(path).parent_path() / b).lexically_normal().string();
-  }
-  return Status::Ok();
-}
-
-// The project's input files by their hashes (the file comment of StudyRunKey).
-Expected<std::string> ProjectFilesKey(const Project& p) {
-  std::string key;
-  if (!p.source_file.empty()) {
-    LS_ASSIGN_OR_RETURN(std::string sha, FileSha(p.source_file, "project"));
-    key += "project " + sha + "\n";
-  }
-  if (!p.input.simulate.empty()) {
-    LS_RETURN_IF_ERROR(AddScenarioChain(p.Resolve(p.input.simulate), key));
-    key += "seed " + std::to_string(p.input.seed) + "\n";
-    for (const std::string& s : p.input.set) key += "set " + s + "\n";
-  } else {
-    LS_ASSIGN_OR_RETURN(std::string sha, FileSha(p.Resolve(p.input.log), "log"));
-    key += "log " + sha + "\n";
-  }
-  if (!p.map.file.empty()) {
-    const std::string yaml = p.Resolve(p.map.file);
-    LS_ASSIGN_OR_RETURN(std::string sha, FileSha(yaml, "map"));
-    key += "map " + sha + "\n";
-    MapServerMetadata meta;
-    if (ReadMapServerMap(yaml, &meta).ok() && !meta.image.empty()) {
-      const fs::path image =
-          fs::path(meta.image).is_absolute() ? fs::path(meta.image) : fs::path(yaml).parent_path() / meta.image;
-      LS_ASSIGN_OR_RETURN(std::string image_sha, FileSha(image.string(), "map image"));
-      key += "map image " + image_sha + "\n";
-    }
-  }
-  if (const std::string mask = p.MaskPath(); !mask.empty() && fs::exists(mask)) {
-    LS_ASSIGN_OR_RETURN(std::string sha, FileSha(mask, "mask"));
-    key += "mask " + sha + "\n";
-  }
-  if (!p.gt_points.file.empty()) {
-    LS_ASSIGN_OR_RETURN(std::string sha, FileSha(p.Resolve(p.gt_points.file), "gt points"));
-    key += "gt points " + sha + "\n";
-  }
-  return key;
-}
 
 double Median(std::vector<double> v) {
   if (v.empty()) return std::nan("");
@@ -284,17 +215,6 @@ std::string StudyTimeNow() {
   return buf;
 }
 
-Expected<std::string> StudyRunKey(const Project& project, const PipelineSpec& spec, int seed,
-                                  const LocalizerRegistry& registry) {
-  LS_ASSIGN_OR_RETURN(std::string files, ProjectFilesKey(project));
-  LS_ASSIGN_OR_RETURN(auto factory, MakeConfiguredFactory(registry, spec));
-  const std::string text = "locstudio study run v1\n" + ProgramVersion() + "\n" + GitBuildId() + "\n" + files +
-                           "study seed " + std::to_string(seed) + "\n" + spec.pipeline + "\nseed " +
-                           std::to_string(spec.seed) + "\ninit " + spec.init + "\n" +
-                           ConfigToYaml(factory->Parameters(), false);
-  return Sha256Hex(text);
-}
-
 Expected<PreparedRun> PrepareStudyRun(const Project& project, const std::string& pipeline, const StudyPoint& point,
                                       int seed, const std::vector<std::string>& study_set) {
   const int index = project.FindPipeline(pipeline);
@@ -362,6 +282,7 @@ Expected<std::vector<Work>> PlanWork(const Study& study, const std::vector<Proje
                                      std::vector<Group>& groups, StudySummary& summary) {
   std::vector<Work> work;
   std::map<std::pair<int, int>, std::size_t> group_of;
+  std::map<std::pair<int, int>, std::string> files_of;  // a log's hash once, not once per run
   for (const StudyRun& run : StudyRuns(study, points)) {
     if (!InShard(run.point, o.shard_index, o.shard_count)) continue;
     ++summary.runs;
@@ -369,13 +290,18 @@ Expected<std::vector<Work>> PlanWork(const Study& study, const std::vector<Proje
     LS_ASSIGN_OR_RETURN(
         PreparedRun prepared,
         PrepareStudyRun(project, run.pipeline, points[static_cast<std::size_t>(run.point)], run.seed, study.input_set));
-    LS_ASSIGN_OR_RETURN(std::string key, StudyRunKey(prepared.project, prepared.spec, run.seed, registry));
+    const bool simulated = !project.input.simulate.empty();
+    const std::pair<int, int> gk(run.project, simulated ? run.seed : -1);
+    auto files = files_of.find(gk);
+    if (files == files_of.end()) {
+      LS_ASSIGN_OR_RETURN(std::string hashed, StudyProjectFilesKey(prepared.project));
+      files = files_of.emplace(gk, std::move(hashed)).first;
+    }
+    LS_ASSIGN_OR_RETURN(std::string key, StudyRunKeyOfFiles(files->second, prepared.spec, run.seed, registry));
     if (done.count(key) != 0) {
       ++summary.skipped;
       continue;
     }
-    const bool simulated = !project.input.simulate.empty();
-    const std::pair<int, int> gk(run.project, simulated ? run.seed : -1);
     auto [it, inserted] = group_of.emplace(gk, groups.size());
     if (inserted) groups.push_back({run.project, run.seed, {}});
     groups[it->second].runs.push_back(work.size());

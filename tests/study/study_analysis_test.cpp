@@ -81,6 +81,14 @@ TEST(StudyAnalysisTest, SensitivityPerValueAndPerQuantileBin) {
   EXPECT_DOUBLE_EQ(c.y[0].mean, (0.5 + 1.5 + 2 + 2) / 4.0);
   EXPECT_DOUBLE_EQ(c.y[1].mean, (3 + 3 + 0.5 + 0.5) / 4.0);
   EXPECT_EQ(c.y[1].n, 4);
+  // Quartiles of {0.5, 0.5, 3, 3} (z_hit 0.9): linear between order statistics.
+  EXPECT_DOUBLE_EQ(c.quartiles[1][0], 0.5);
+  EXPECT_DOUBLE_EQ(c.quartiles[1][1], 1.75);
+  EXPECT_DOUBLE_EQ(c.quartiles[1][2], 3.0);
+  // {0.5, 1.5, 2, 2} (z_hit 0.6): 25 % at 0.75 of the way from 0.5 to 1.5.
+  EXPECT_DOUBLE_EQ(c.quartiles[0][0], 1.25);
+  EXPECT_DOUBLE_EQ(c.quartiles[0][1], 1.75);
+  EXPECT_DOUBLE_EQ(c.quartiles[0][2], 2.0);
   // A sampled range: eight runs at 1..8, ate = the value: four bins of two.
   Study lhs = s;
   lhs.method = SamplingMethod::kLhs;
@@ -98,6 +106,21 @@ TEST(StudyAnalysisTest, SensitivityPerValueAndPerQuantileBin) {
   EXPECT_DOUBLE_EQ(b.x[0], 1.5);
   EXPECT_DOUBLE_EQ(b.y[3].mean, 7.5);
   EXPECT_EQ(b.labels[1], "3-4");
+}
+
+// The Pareto plot's axis: the front's worst x3, unless that hides nothing.
+TEST(StudyAnalysisTest, FrontAxisEndsNearTheFrontWhenFewPointsAreFarOff) {
+  const Study s = TwoObjectives();
+  std::vector<StudyRow> rows = FourPoints();  // ate means A 1, B 2, C 3, D 0.5; front D, A, B
+  std::vector<PointSummary> points = SummarizePoints(s, rows);
+  const std::vector<std::size_t> front = ParetoFront(points, s.objectives);
+  EXPECT_TRUE(std::isinf(FrontAxisEnd(points, front, "ate")));  // C at 3 < 2 x (3 x 2)
+  // C lost: 100 m. The axis ends at 3 x the front's worst (B, 2 m).
+  for (StudyRow& r : rows) {
+    if (r.point == 2) r.metrics["ate"] = 100.0;
+  }
+  points = SummarizePoints(s, rows);
+  EXPECT_DOUBLE_EQ(FrontAxisEnd(points, ParetoFront(points, s.objectives), "ate"), 6.0);
 }
 
 TEST(StudyAnalysisTest, GridHeatMapsHoldEachCellsMean) {

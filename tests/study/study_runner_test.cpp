@@ -6,10 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
 #include "engine/core/file_util.h"
+#include "engine/study/study_analysis.h"
 #include "engine/study/study_merge.h"
 #include "engine/study/study_runner.h"
 #include "tests/study/study_fixture.h"
@@ -147,6 +149,48 @@ TEST(StudyRunnerTest, AnotherStudysFolderIsRefusedAndShardsOfTwoStudiesAreNotMer
   auto merged = MergeStudyShards(*edited, {f.dir.File("a"), f.dir.File("b")}, f.dir.File("m"));
   ASSERT_FALSE(merged.ok());
   EXPECT_NE(merged.status().message().find("another study file"), std::string::npos) << merged.status().message();
+}
+
+}  // namespace
+}  // namespace locstudio
+
+namespace locstudio {
+namespace {
+
+// The bundled studies load as written, and the holdout study shows what
+// the big one is for: its best set (point 86 of amcl-intel-corridor's
+// report) carries over to a log the study never saw. On ACES over 10
+// filter seeds: defaults 0.094 m, the study's set 0.079 m (ATE RMSE).
+TEST(StudyRunnerTest, BundledStudiesLoadAndTheBestSetBeatsTheDefaultsOnAces) {
+  LS_REQUIRE_DATA("carmen/intel-corrected.log.gz");
+  LS_REQUIRE_DATA("carmen/aces-corrected.log.gz");
+  ::setenv("LOCSTUDIO_DATA_DIR", testing::DataDir().string().c_str(), 1);  // where the projects read their logs
+  const fs::path studies = fs::path(LOCSTUDIO_STUDY_TEST_SOURCE_DIR) / "projects/studies";
+  auto big = LoadStudy((studies / "amcl-intel-corridor.yaml").string(), *testing::Registry());
+  ASSERT_TRUE(big.ok()) << big.status().ToString();
+  auto points = MakeStudyPoints(*big);
+  ASSERT_TRUE(points.ok()) << points.status().ToString();
+  EXPECT_EQ(points->size(), 200u);
+  EXPECT_EQ(StudyRuns(*big, *points).size(), 1200u);  // x 2 projects x 3 seeds
+
+  auto holdout = LoadStudy((studies / "amcl-aces-holdout.yaml").string(), *testing::Registry());
+  ASSERT_TRUE(holdout.ok()) << holdout.status().ToString();
+  testing::TempDir dir;
+  StudyRunOptions o;
+  o.out_dir = dir.File("out");
+  o.jobs = 2;
+  auto summary = RunStudy(*holdout, testing::Registry(), o);
+  ASSERT_TRUE(summary.ok()) << summary.status().ToString();
+  EXPECT_EQ(summary->ran, 20u);
+  EXPECT_EQ(summary->failed, 0u);
+  auto rows = ReadStudyRows(o.out_dir);
+  ASSERT_TRUE(rows.ok()) << rows.status().ToString();
+  const std::vector<PointSummary> means = SummarizePoints(*holdout, *rows);
+  ASSERT_EQ(means.size(), 2u);
+  const double defaults = means[0].Mean("ate"), tuned = means[1].Mean("ate");
+  EXPECT_LT(defaults, 0.11);
+  EXPECT_LT(tuned, 0.9 * defaults) << "defaults " << defaults << " m, the study's set " << tuned << " m";
+  EXPECT_EQ(means[1].Mean("lost_s"), 0.0);
 }
 
 }  // namespace

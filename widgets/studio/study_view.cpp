@@ -101,17 +101,34 @@ void StudyView::buildChart() {
   best->setName(tr("Pareto front"));
   best->setColor(QColor(0xd6, 0x27, 0x28));
   best->setMarkerSize(12);
+  auto* beyond = new QScatterSeries(chart);  // far past the front (lost tracks): at the axis' edge
+  beyond->setColor(QColor(0xff, 0x9f, 0x40));
+  beyond->setMarkerSize(9);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const double cap_x = x_metric.empty() ? kInf : FrontAxisEnd(points_, front_, x_metric);
+  const double cap_y = FrontAxisEnd(points_, front_, y_metric);
+  double worst = -kInf;
   plotted_.clear(), coords_.clear();
   for (std::size_t i = 0; i < points_.size(); ++i) {
-    const double x = x_metric.empty() ? static_cast<double>(points_[i].point) : points_[i].Mean(x_metric);
-    const double y = points_[i].Mean(y_metric);
+    double x = x_metric.empty() ? static_cast<double>(points_[i].point) : points_[i].Mean(x_metric);
+    double y = points_[i].Mean(y_metric);
     if (!std::isfinite(x) || !std::isfinite(y)) continue;
     const bool on_front = std::find(front_.begin(), front_.end(), i) != front_.end();
-    (on_front ? best : all)->append(x, y);
+    const bool out = x > cap_x || y > cap_y;
+    if (out) worst = std::max(worst, y > cap_y ? y : x);
+    x = std::min(x, cap_x), y = std::min(y, cap_y);
+    (on_front ? best : out ? beyond : all)->append(x, y);
     plotted_.push_back(static_cast<int>(i));
     coords_.emplace_back(x, y);
   }
+  beyond->setName(tr("%1 beyond the axis (up to %2), at its edge").arg(beyond->count()).arg(worst, 0, 'g', 3));
   chart->addSeries(all);
+  if (beyond->count() > 0) {
+    chart->addSeries(beyond);
+  } else {
+    delete beyond;
+    beyond = nullptr;
+  }
   chart->addSeries(best);
   chart->createDefaultAxes();
   const auto axes_x = chart->axes(Qt::Horizontal), axes_y = chart->axes(Qt::Vertical);
@@ -126,7 +143,7 @@ void StudyView::buildChart() {
       lo = std::min(lo, v), hi = std::max(hi, v);
     }
     const double m = hi > lo ? 0.08 * (hi - lo) : std::max(1e-3, 0.1 * std::abs(hi));
-    axis->setRange(lo - m, hi + m);
+    axis->setRange(lo >= 0.0 ? std::max(0.0, lo - m) : lo - m, hi + m);  // errors and costs are never negative
   };
   pad(axes_x, true);
   pad(axes_y, false);
@@ -135,7 +152,8 @@ void StudyView::buildChart() {
   chart->setTitle(
       tr("%1 against %2")
           .arg(QString::fromStdString(y_metric), QString::fromStdString(x_metric.empty() ? "point" : x_metric)));
-  for (QScatterSeries* s : {all, best}) {
+  for (QScatterSeries* s : {all, beyond, best}) {
+    if (s == nullptr) continue;
     connect(s, &QScatterSeries::clicked, this, [this](const QPointF& p) { choosePoint(pointAt(p)); });
   }
   QChart* old = chart_->chart();
