@@ -25,7 +25,8 @@ namespace fs = std::filesystem;
 
 const std::vector<std::string>& StudyMetricNames() {
   static const std::vector<std::string> names = {
-      "ate", "rmse_xy", "rmse_yaw", "cpu_per_update", "real_time_factor", "lost_s", "kidnap_recovered", "kidnap_time"};
+      "ate",    "rmse_xy",          "rmse_yaw",    "cpu_per_update", "real_time_factor",
+      "lost_s", "kidnap_recovered", "kidnap_time", "reloc_false"};
   return names;
 }
 

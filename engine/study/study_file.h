@@ -40,7 +40,8 @@
 // RMSE), rmse_xy (m) and rmse_yaw (deg) at the ground-truth points,
 // cpu_per_update (ms of CPU per filter update), real_time_factor, lost_s
 // (time the track was lost), kidnap_recovered (share of kidnaps recovered
-// within the deadline) and kidnap_time (median s from kidnap to recovery).
+// within the deadline), kidnap_time (median s from kidnap to recovery) and
+// reloc_false (the share of accepted relocalizations that were wrong).
 // Every row holds them all; `metrics` says which the study report plots and
 // `objectives` which it optimizes (the Pareto front over two or more).
 

@@ -49,6 +49,7 @@ MetricInfo InfoOf(const std::string& metric) {
       {"lost_s", "time lost", "s"},
       {"kidnap_recovered", "kidnaps recovered within 2 s", "share"},
       {"kidnap_time", "kidnap recovery time (median)", "s"},
+      {"reloc_false", "false relocalizations (of those accepted)", "share"},
   };
   for (const MetricInfo& i : infos) {
     if (metric == i.name) return i;

@@ -66,6 +66,9 @@ void MetricsOf(const Session& session, const PipelineRun& run, StudyRow& row) {
     row.metrics["kidnap_recovered"] =
         static_cast<double>(k.true_positives()) / static_cast<double>(std::max<std::size_t>(k.kidnaps.size(), 1));
     if (!times.empty()) row.metrics["kidnap_time"] = Median(times);
+    if (k.accepted > 0) {
+      row.metrics["reloc_false"] = static_cast<double>(k.false_relocalizations) / static_cast<double>(k.accepted);
+    }
   }
 }
 
