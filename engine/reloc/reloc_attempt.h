@@ -65,6 +65,9 @@ struct RelocAttempt {
   std::optional<Pose2> current;            // the pose judged against (none: the tracker was lost)
   std::optional<Scan2MapScore> current_scan;
   PoseJudgement judgement;  // of candidates[0]
+  // candidates[0]'s keyframe d_rs over the best d_rs outside its cluster
+  // (0: every retrieved keyframe is in its cluster): how distinct the view is.
+  double view_ratio = 0.0;
   bool accepted = false;
   Pose2 pose;                                                        // the accepted pose (candidates[0].pose)
   std::string reason;                                                // why accepted or refused, in words

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <span>
 
 #include "engine/vision/gist_index.h"
@@ -52,6 +53,12 @@ const FieldTable<RelocalizerConfig>& RelocalizerConfig::Fields() {
           .Double("min_image_std", &C::min_image_std, "", 0.0, 255.0,
                   "a query frame whose grey levels (0-255) vary less than this (std) is blind: nothing is "
                   "retrieved (0: every frame is queried)")
+          .Double("ambiguous_jump_m", &C::ambiguous_jump_m, "m", 0.0, 1000.0,
+                  "a move longer than this from a current pose the scan fits as well (at min_scan_score) is "
+                  "refused unless the view is distinct (distinct_ratio)")
+          .Double("distinct_ratio", &C::distinct_ratio, "", 0.0, 10.0,
+                  "a view is distinct when its keyframe's d_rs is at most this times the best d_rs outside its "
+                  "cluster (a ratio test; 10: every view passes)")
           .Int("orb_features", &C::orb_features, "keypoints", 10, 10000,
                "ORB keypoints of the query frame for the PnP refinement (Sec. 5.3)")
           .Nested("clusters", &C::clusters)
@@ -95,6 +102,58 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
 Pose2 BaseOf(const Pose3& T_map_base) { return T_map_base.ToPose2(); }
 
 }  // namespace
+
+double RelocViewRatio(const RelocObservation& obs, const RelocCandidate& c) {
+  const std::vector<std::size_t>& members = obs.clusters[c.cluster].members;
+  double other = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < obs.top.size(); ++i) {
+    if (std::find(members.begin(), members.end(), i) == members.end()) other = std::min(other, obs.top[i].distance);
+  }
+  return std::isfinite(other) && other > 0.0 ? c.keyframe.distance / other : 0.0;
+}
+
+RelocVerdict DecideRelocalization(const RelocalizerConfig& config, double best_fit, double d_nrs,
+                                  std::optional<double> current_fit, const PoseJudgement& judgement,
+                                  double view_ratio) {
+  const bool clearly_better = current_fit && config.clear_margin > 0.0 && best_fit >= config.clear_min_score &&
+                              best_fit >= *current_fit + config.clear_margin;
+  const bool ambiguous_jump = current_fit && !clearly_better && *current_fit >= config.min_scan_score &&
+                              judgement.d_pose_m > config.ambiguous_jump_m && view_ratio > config.distinct_ratio;
+  RelocVerdict v;
+  char buf[240];
+  if (best_fit < config.min_scan_score) {
+    std::snprintf(buf, sizeof buf, "refused: the scan fits the best candidate at %.2f, below min_scan_score %.2f",
+                  best_fit, config.min_scan_score);
+  } else if (current_fit && best_fit < *current_fit - config.score_tolerance) {
+    std::snprintf(buf, sizeof buf, "refused: the scan fits the current pose better (%.2f against %.2f)", *current_fit,
+                  best_fit);
+  } else if (judgement.below_least) {
+    std::snprintf(buf, sizeof buf, "refused: d_nrs %.3f is not above l_nrs %.2f (Eq. 5)", d_nrs,
+                  config.judgement.least_similarity);
+  } else if (clearly_better) {
+    v.accepted = true;
+    std::snprintf(buf, sizeof buf, "accepted: the scan fits it clearly better than the current pose (%.2f over %.2f)",
+                  best_fit, *current_fit);
+  } else if (ambiguous_jump) {
+    std::snprintf(buf, sizeof buf,
+                  "refused: a %.2f m move the scan cannot judge (%.2f there, %.2f here) and the view is not distinct "
+                  "(d_rs ratio %.2f > %.2f)",
+                  judgement.d_pose_m, best_fit, *current_fit, view_ratio, config.distinct_ratio);
+  } else if (!judgement.accepted) {
+    std::snprintf(buf, sizeof buf, "refused: d_pose %.2f m >= T_pose %.2f m (Eq. 5, d_nrs %.3f)", judgement.d_pose_m,
+                  judgement.t_pose_m, d_nrs);
+  } else {
+    v.accepted = true;
+    if (!current_fit) {
+      std::snprintf(buf, sizeof buf, "accepted: tracker lost, nothing to judge; scan fit %.2f", best_fit);
+    } else {
+      std::snprintf(buf, sizeof buf, "accepted: d_pose %.2f m < T_pose %.2f m (d_nrs %.3f); scan fit %.2f over %.2f",
+                    judgement.d_pose_m, judgement.t_pose_m, d_nrs, best_fit, *current_fit);
+    }
+  }
+  v.reason = buf;
+  return v;
+}
 
 Relocalizer::Relocalizer(std::shared_ptr<const HybridMap> map, std::shared_ptr<const OccupancyGrid> grid,
                          const RelocalizerConfig& config, GistExtractor gist)
@@ -279,35 +338,13 @@ RelocAttempt Relocalizer::Attempt(const RelocObservation& observation, const Ima
   a.pose = best.pose;
   a.judgement = JudgePoseUpdate(best.pose, current, best.keyframe.d_nrs, map_diagonal_m_, config_.judgement);
   if (current != nullptr) a.current_scan = SparseScan2MapScore(scan, *current, *grid_, config_.scan2map);
-  char buf[200];
-  if (best.scan.mean() < config_.min_scan_score) {
-    std::snprintf(buf, sizeof buf, "refused: the scan fits the best candidate at %.2f, below min_scan_score %.2f",
-                  best.scan.mean(), config_.min_scan_score);
-  } else if (a.current_scan && best.scan.mean() < a.current_scan->mean() - config_.score_tolerance) {
-    std::snprintf(buf, sizeof buf, "refused: the scan fits the current pose better (%.2f against %.2f)",
-                  a.current_scan->mean(), best.scan.mean());
-  } else if (a.judgement.below_least) {
-    std::snprintf(buf, sizeof buf, "refused: d_nrs %.3f is not above l_nrs %.2f (Eq. 5)", best.keyframe.d_nrs,
-                  config_.judgement.least_similarity);
-  } else if (a.current_scan && config_.clear_margin > 0.0 && best.scan.mean() >= config_.clear_min_score &&
-             best.scan.mean() >= a.current_scan->mean() + config_.clear_margin) {
-    a.accepted = true;
-    std::snprintf(buf, sizeof buf, "accepted: the scan fits it clearly better than the current pose (%.2f over %.2f)",
-                  best.scan.mean(), a.current_scan->mean());
-  } else if (!a.judgement.accepted) {
-    std::snprintf(buf, sizeof buf, "refused: d_pose %.2f m >= T_pose %.2f m (Eq. 5, d_nrs %.3f)", a.judgement.d_pose_m,
-                  a.judgement.t_pose_m, best.keyframe.d_nrs);
-  } else {
-    a.accepted = true;
-    if (current == nullptr) {
-      std::snprintf(buf, sizeof buf, "accepted: tracker lost, nothing to judge; scan fit %.2f", best.scan.mean());
-    } else {
-      std::snprintf(buf, sizeof buf, "accepted: d_pose %.2f m < T_pose %.2f m (d_nrs %.3f); scan fit %.2f over %.2f",
-                    a.judgement.d_pose_m, a.judgement.t_pose_m, best.keyframe.d_nrs, best.scan.mean(),
-                    a.current_scan ? a.current_scan->mean() : 0.0);
-    }
-  }
-  a.reason = buf;
+  a.view_ratio = RelocViewRatio(observation, best);
+  const std::optional<double> current_fit =
+      a.current_scan ? std::optional<double>(a.current_scan->mean()) : std::nullopt;
+  const RelocVerdict verdict =
+      DecideRelocalization(config_, best.scan.mean(), best.keyframe.d_nrs, current_fit, a.judgement, a.view_ratio);
+  a.accepted = verdict.accepted;
+  a.reason = verdict.reason;
   a.total_ms = observe_ms + MsSince(t_start);
   return a;
 }

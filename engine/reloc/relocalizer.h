@@ -56,6 +56,21 @@
 //      the floor, a wrong room fitting at 0.92 against 0.83 was taken
 //      (office-kidnap, seed 3).
 //
+// The ambiguous-jump rule (our addition): a candidate more than
+// ambiguous_jump_m from a current pose that the scan fits at
+// min_scan_score or better, and that the scan does not fit clearly better
+// (the clear_margin path above), is a move the LiDAR cannot judge; Eq. 5
+// would take it on d_nrs alone, and along a featureless corridor every
+// keyframe of a blank wall has d_nrs 0.95 while the map's diagonal makes
+// T_pose 25-36 m (long-featureless-corridor-kidnap: 378 of 538 accepted
+// attempts wrong, jumps of 20-29 m with the scan at 1.00 at both ends). It
+// is refused unless the view singles the place out: the chosen keyframe's
+// d_rs at most distinct_ratio of the best d_rs among the retrieved
+// keyframes outside its cluster (a ratio test after Lowe's, on whole-image
+// GIST; 0 when all retrieved keyframes are in its cluster). True kidnap
+// recoveries along the textured static corridor have ratios 0.08-0.6; the
+// featureless corridor's wrong jumps 0.63-0.99.
+//
 // A blind query frame (grey-level std below min_image_std: a covered
 // lens, a dark room) retrieves nothing: its GIST matches whatever keyframe
 // is darkest, and with the camera covered while the robot was carried
@@ -110,6 +125,8 @@ struct RelocalizerConfig {
   double clear_min_score = 0.95;  // ... and at least this
   double tie_margin = 0.02;       // candidates this close to the best mean score: ranked by d_nrs
   double min_image_std = 5.0;     // query frames with a smaller grey-level std are blind (not retrieved)
+  double ambiguous_jump_m = 1.0;  // the ambiguous-jump rule (header) applies to moves longer than this
+  double distinct_ratio = 0.6;    // ... and passes a view whose d_rs ratio to the next place is at most this
   int orb_features = 500;         // ORB keypoints of the query (as the keyframes')
   KeyframeClusterConfig clusters;
   SparseScan2MapConfig scan2map;
@@ -121,6 +138,24 @@ struct RelocalizerConfig {
   static const FieldTable<RelocalizerConfig>& Fields();
   Status Validate() const;
 };
+
+// The chosen candidate's keyframe d_rs over the best d_rs among the
+// observation's retrieved keyframes outside its cluster; 0 when every one
+// is in its cluster (the ambiguous-jump rule's ratio test).
+double RelocViewRatio(const RelocObservation& observation, const RelocCandidate& candidate);
+
+// Step 4's verdict on the best candidate from its numbers alone: its mean
+// Scan2Map score, its keyframe's d_nrs, the current pose's mean score
+// (nullopt: the tracker is lost), Eq. 5's judgement and the view ratio.
+// In order: min_scan_score; score_tolerance against the current pose;
+// l_nrs; the clear-margin acceptance; the ambiguous-jump rule; Eq. 5's
+// distance test. The reason says which decided, with the numbers.
+struct RelocVerdict {
+  bool accepted = false;
+  std::string reason;
+};
+RelocVerdict DecideRelocalization(const RelocalizerConfig& config, double best_fit, double d_nrs,
+                                  std::optional<double> current_fit, const PoseJudgement& judgement, double view_ratio);
 
 class Relocalizer {
  public:

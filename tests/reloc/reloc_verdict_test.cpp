@@ -1,0 +1,97 @@
+// Step 4's verdict (engine/reloc/relocalizer.h DecideRelocalization) on
+// hand-made numbers, one rule at a time, and the view ratio of the
+// ambiguous-jump rule on a hand-made observation.
+
+#include <gtest/gtest.h>
+
+#include <optional>
+#include <string>
+
+#include "engine/reloc/relocalizer.h"
+
+namespace locstudio {
+namespace {
+
+PoseJudgement Judged(double d_pose, double t_pose) {
+  PoseJudgement j;
+  j.judged = true;
+  j.d_pose_m = d_pose;
+  j.t_pose_m = t_pose;
+  j.accepted = d_pose < t_pose;
+  return j;
+}
+
+bool Says(const RelocVerdict& v, const std::string& words) { return v.reason.find(words) != std::string::npos; }
+
+TEST(RelocVerdictTest, EachRuleInItsOrder) {
+  const RelocalizerConfig c;  // min_scan_score 0.5, tolerance 0.05, clear 0.08 at 0.95, jump 1 m, ratio 0.6
+  // Lost tracker: nothing to judge (JudgePoseUpdate accepts unjudged).
+  PoseJudgement unjudged;
+  unjudged.accepted = true;
+  RelocVerdict v = DecideRelocalization(c, 0.9, 0.8, std::nullopt, unjudged, 0.9);
+  EXPECT_TRUE(v.accepted);
+  EXPECT_TRUE(Says(v, "tracker lost")) << v.reason;
+  EXPECT_FALSE(DecideRelocalization(c, 0.45, 0.8, std::nullopt, unjudged, 0.1).accepted);  // min_scan_score
+  // The current pose fits better than the candidate less the tolerance.
+  v = DecideRelocalization(c, 0.80, 0.9, 0.90, Judged(0.5, 10), 0.1);
+  EXPECT_FALSE(v.accepted);
+  EXPECT_TRUE(Says(v, "fits the current pose better")) << v.reason;
+  // Clearly better (0.99 >= 0.90 + 0.08): accepted however far and however ambiguous.
+  v = DecideRelocalization(c, 0.99, 0.9, 0.90, Judged(30, 5), 0.99);
+  EXPECT_TRUE(v.accepted);
+  EXPECT_TRUE(Says(v, "clearly better")) << v.reason;
+  // The ambiguous jump: both fit at 1.00, 20 m apart, ratio 0.9 > 0.6; Eq. 5 alone would accept (T_pose 30 m).
+  v = DecideRelocalization(c, 1.0, 0.95, 1.0, Judged(20, 30), 0.9);
+  EXPECT_FALSE(v.accepted);
+  EXPECT_TRUE(Says(v, "not distinct (d_rs ratio 0.90 > 0.60)")) << v.reason;
+  // A distinct view (ratio 0.3) goes on to Eq. 5: accepted below T_pose, refused above.
+  EXPECT_TRUE(DecideRelocalization(c, 1.0, 0.95, 1.0, Judged(20, 30), 0.3).accepted);
+  v = DecideRelocalization(c, 1.0, 0.95, 1.0, Judged(20, 10), 0.3);
+  EXPECT_FALSE(v.accepted);
+  EXPECT_TRUE(Says(v, "d_pose 20.00 m >= T_pose 10.00 m")) << v.reason;
+  // A short move (0.8 m <= 1 m) is the LiDAR's own refinement: not a jump.
+  EXPECT_TRUE(DecideRelocalization(c, 1.0, 0.95, 1.0, Judged(0.8, 30), 0.9).accepted);
+  // The rule needs the current pose to fit at min_scan_score; below it the tracker is as good as lost and
+  // Eq. 5 judges.
+  RelocalizerConfig low = c;
+  low.min_scan_score = 0.3;
+  EXPECT_FALSE(DecideRelocalization(low, 0.42, 0.95, 0.40, Judged(20, 30), 0.9).accepted);  // 0.40 >= 0.3: rule
+  low.min_scan_score = 0.41;
+  EXPECT_TRUE(DecideRelocalization(low, 0.42, 0.95, 0.40, Judged(20, 30), 0.9).accepted);  // 0.40 < 0.41: Eq. 5
+  // distinct_ratio 10 turns the rule off.
+  RelocalizerConfig off = c;
+  off.distinct_ratio = 10;
+  EXPECT_TRUE(DecideRelocalization(off, 1.0, 0.95, 1.0, Judged(20, 30), 0.9).accepted);
+  // d_nrs at or below l_nrs is refused before any distance test.
+  PoseJudgement below = Judged(0.1, 0);
+  below.below_least = true;
+  v = DecideRelocalization(c, 1.0, 0.6, 1.0, below, 0.1);
+  EXPECT_FALSE(v.accepted);
+  EXPECT_TRUE(Says(v, "not above l_nrs")) << v.reason;
+}
+
+TEST(RelocVerdictTest, ViewRatioIsTheKeyframesDistanceOverTheNextPlaces) {
+  RelocObservation obs;
+  for (double d : {2.0, 2.2, 4.0, 5.0}) obs.top.push_back({obs.top.size(), 0, d, 0.0, Pose2()});
+  KeyframeCluster near, far;
+  near.members = {0, 1};
+  near.centre = 0;
+  far.members = {2, 3};
+  far.centre = 2;
+  obs.clusters = {near, far};
+  RelocCandidate c;
+  c.cluster = 0;
+  c.keyframe = obs.top[0];
+  EXPECT_DOUBLE_EQ(RelocViewRatio(obs, c), 2.0 / 4.0);  // the next place's best is keyframe 2
+  c.cluster = 1;
+  c.keyframe = obs.top[2];
+  EXPECT_DOUBLE_EQ(RelocViewRatio(obs, c), 4.0 / 2.0);  // the scan chose the place the camera likes less
+  obs.clusters = {KeyframeCluster{}};
+  obs.clusters[0].members = {0, 1, 2, 3};
+  c.cluster = 0;
+  c.keyframe = obs.top[0];
+  EXPECT_DOUBLE_EQ(RelocViewRatio(obs, c), 0.0);  // every retrieved view agrees on one place
+}
+
+}  // namespace
+}  // namespace locstudio
