@@ -59,6 +59,12 @@ const FieldTable<RelocalizerConfig>& RelocalizerConfig::Fields() {
           .Double("distinct_ratio", &C::distinct_ratio, "", 0.0, 10.0,
                   "a view is distinct when its keyframe's d_rs is at most this times the best d_rs outside its "
                   "cluster (a ratio test; 10: every view passes)")
+          .Int("persist_attempts", &C::persist_attempts, "attempts", 0, 1000,
+               "a place refused by Eq. 5's distance test this many attempts in a row, the scan fitting it better "
+               "than the current pose each time, is accepted (0: never)")
+          .Double("persist_margin", &C::persist_margin, "", 0.0, 1.0, "... better by at least this mean Scan2Map score")
+          .Double("persist_radius_m", &C::persist_radius_m, "m", 0.0, 100.0,
+                  "... each attempt's candidate this close to the one before")
           .Int("orb_features", &C::orb_features, "keypoints", 10, 10000,
                "ORB keypoints of the query frame for the PnP refinement (Sec. 5.3)")
           .Nested("clusters", &C::clusters)
@@ -298,6 +304,37 @@ RelocCandidate Relocalizer::Candidate(const RelocObservation& observation, std::
   return c;
 }
 
+void Relocalizer::ApplyPersistence(const RelocCandidate& best, std::optional<double> current_fit, RelocAttempt& a) {
+  const PoseJudgement& j = a.judgement;
+  const bool distinct = a.view_ratio <= config_.distinct_ratio || j.d_pose_m <= config_.ambiguous_jump_m;
+  const bool counts = config_.persist_attempts > 0 && !a.accepted && current_fit && j.judged && !j.accepted &&
+                      !j.below_least && distinct && best.scan.mean() >= config_.min_scan_score &&
+                      best.scan.mean() >= *current_fit + config_.persist_margin;
+  if (!persistence_.Step(counts, best.pose, a.stamp, config_)) return;
+  a.accepted = true;
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "accepted: the same place %d attempts in a row, the scan fitting it better each time (%.2f over %.2f; "
+                "Eq. 5 alone: d_pose %.2f m >= T_pose %.2f m)",
+                config_.persist_attempts, best.scan.mean(), *current_fit, j.d_pose_m, j.t_pose_m);
+  a.reason = buf;
+}
+
+bool RelocPersistence::Step(bool counts, const Pose2& pose, Timestamp stamp, const RelocalizerConfig& config) {
+  if (!counts || config.persist_attempts <= 0) {
+    Reset();
+    return false;
+  }
+  const bool continues = last_ && stamp - stamp_ <= SecondsToStamp(1.0) &&
+                         (pose.translation() - last_->translation()).norm() <= config.persist_radius_m;
+  count_ = continues ? count_ + 1 : 1;
+  last_ = pose;
+  stamp_ = stamp;
+  if (count_ < config.persist_attempts) return false;
+  Reset();
+  return true;
+}
+
 RelocAttempt Relocalizer::Attempt(const RelocObservation& observation, const Image& rgb, const CameraInfo& camera,
                                   const Pose3& T_base_camera, const LaserScan& scan, const Pose2* current,
                                   const std::string& trigger) {
@@ -345,6 +382,7 @@ RelocAttempt Relocalizer::Attempt(const RelocObservation& observation, const Ima
       DecideRelocalization(config_, best.scan.mean(), best.keyframe.d_nrs, current_fit, a.judgement, a.view_ratio);
   a.accepted = verdict.accepted;
   a.reason = verdict.reason;
+  ApplyPersistence(best, current_fit, a);
   a.total_ms = observe_ms + MsSince(t_start);
   return a;
 }

@@ -71,6 +71,16 @@
 // recoveries along the textured static corridor have ratios 0.08-0.6; the
 // featureless corridor's wrong jumps 0.63-0.99.
 //
+// The persistence rule (our addition, the first strategy of Sec. 6, "R_t
+// predicts R_{t+1}", applied to the judgement): a candidate refused by
+// Eq. 5's distance test counts when the scan fits it better than the
+// current pose by persist_margin; persist_attempts counted attempts in a
+// row, each candidate within persist_radius_m of the one before, accept
+// it. After the static corridor's 71 m kidnap the scan fits the true place
+// at 0.95-0.98 against 0.86-0.93 at the filter's, short of clear_margin,
+// and Eq. 5 refused 25 attempts over 5 s before one came through. Where the
+// scan fits both alike (a featureless corridor) nothing counts.
+//
 // A blind query frame (grey-level std below min_image_std: a covered
 // lens, a dark room) retrieves nothing: its GIST matches whatever keyframe
 // is darkest, and with the camera covered while the robot was carried
@@ -127,6 +137,9 @@ struct RelocalizerConfig {
   double min_image_std = 5.0;     // query frames with a smaller grey-level std are blind (not retrieved)
   double ambiguous_jump_m = 1.0;  // the ambiguous-jump rule (header) applies to moves longer than this
   double distinct_ratio = 0.6;    // ... and passes a view whose d_rs ratio to the next place is at most this
+  int persist_attempts = 5;       // the persistence rule (header): attempts in a row (0: off)
+  double persist_margin = 0.02;   // ... each with the candidate's mean score this much above the current pose's
+  double persist_radius_m = 0.5;  // ... and its pose this close to the one of the attempt before
   int orb_features = 500;         // ORB keypoints of the query (as the keyframes')
   KeyframeClusterConfig clusters;
   SparseScan2MapConfig scan2map;
@@ -156,6 +169,23 @@ struct RelocVerdict {
 };
 RelocVerdict DecideRelocalization(const RelocalizerConfig& config, double best_fit, double d_nrs,
                                   std::optional<double> current_fit, const PoseJudgement& judgement, double view_ratio);
+
+// The persistence rule's count (header): Step(counts, pose, stamp) after
+// each attempt; true when this attempt completes persist_attempts counted
+// attempts in a row (each within persist_radius_m of the one before and
+// at most 1 s after it), which also restarts the count. An attempt that
+// does not count restarts it too.
+class RelocPersistence {
+ public:
+  bool Step(bool counts, const Pose2& pose, Timestamp stamp, const RelocalizerConfig& config);
+  int count() const { return count_; }
+  void Reset() { last_.reset(), count_ = 0; }
+
+ private:
+  std::optional<Pose2> last_;
+  Timestamp stamp_ = 0;
+  int count_ = 0;
+};
 
 class Relocalizer {
  public:
@@ -190,6 +220,7 @@ class Relocalizer {
     tracker_.Reset();
     last_best_.reset();
     streak_ = 0;
+    persistence_.Reset();
   }
 
  private:
@@ -198,6 +229,8 @@ class Relocalizer {
   RelocCandidate Candidate(const RelocObservation& observation, std::size_t cluster, const OrbFeatures& query,
                            const CameraInfo& camera, const Pose3& T_base_camera, const LaserScan& scan,
                            RelocAttempt* attempt) const;
+  // The persistence rule (header) on an attempt the verdict has decided.
+  void ApplyPersistence(const RelocCandidate& best, std::optional<double> current_fit, RelocAttempt& a);
 
   std::shared_ptr<const HybridMap> map_;
   std::shared_ptr<const OccupancyGrid> grid_;
@@ -207,6 +240,7 @@ class Relocalizer {
   KeyframeClusterTracker tracker_;
   std::optional<KeyframeCluster> last_best_;  // the previous observation's best cluster
   int streak_ = 0;                            // observations in a row whose best cluster was in its range
+  RelocPersistence persistence_;              // the persistence rule's count
   double map_diagonal_m_ = 0.0;
 };
 

@@ -70,6 +70,34 @@ TEST(RelocVerdictTest, EachRuleInItsOrder) {
   EXPECT_TRUE(Says(v, "not above l_nrs")) << v.reason;
 }
 
+// Five counted attempts in a row at 5 Hz, each candidate near the one
+// before, accept; a gap, a far candidate or one that does not count starts
+// over; 0 attempts turns the rule off.
+TEST(RelocVerdictTest, PersistenceCountsAttemptsInARowAtOnePlace) {
+  RelocalizerConfig c;  // persist_attempts 5, radius 0.5 m
+  RelocPersistence p;
+  const auto at = [](double t) { return SecondsToStamp(t); };
+  for (int i = 0; i < 4; ++i) EXPECT_FALSE(p.Step(true, Pose2(20 + 0.2 * i, 1.2, 0), at(70.4 + 0.2 * i), c)) << i;
+  EXPECT_EQ(p.count(), 4);
+  EXPECT_TRUE(p.Step(true, Pose2(20.8, 1.2, 0), at(71.2), c));  // the fifth
+  EXPECT_EQ(p.count(), 0);                                      // and the count starts again
+  // A candidate 0.6 m from the one before starts a new run.
+  for (int i = 0; i < 3; ++i) p.Step(true, Pose2(20 + 0.2 * i, 1.2, 0), at(80 + 0.2 * i), c);
+  p.Step(true, Pose2(21.0, 1.2, 0), at(80.6), c);
+  EXPECT_EQ(p.count(), 1);
+  // More than 1 s since the last counted attempt: a new run too.
+  p.Step(true, Pose2(21.1, 1.2, 0), at(81.7), c);
+  EXPECT_EQ(p.count(), 1);
+  // An attempt that does not count (the scan fits the current pose as well).
+  p.Step(true, Pose2(21.2, 1.2, 0), at(81.9), c);
+  EXPECT_EQ(p.count(), 2);
+  EXPECT_FALSE(p.Step(false, Pose2(21.3, 1.2, 0), at(82.1), c));
+  EXPECT_EQ(p.count(), 0);
+  RelocalizerConfig off = c;
+  off.persist_attempts = 0;
+  for (int i = 0; i < 10; ++i) EXPECT_FALSE(p.Step(true, Pose2(20, 1.2, 0), at(90 + 0.2 * i), off));
+}
+
 TEST(RelocVerdictTest, ViewRatioIsTheKeyframesDistanceOverTheNextPlaces) {
   RelocObservation obs;
   for (double d : {2.0, 2.2, 4.0, 5.0}) obs.top.push_back({obs.top.size(), 0, d, 0.0, Pose2()});
