@@ -120,13 +120,15 @@ int main(int argc, char** argv) {
   locstudio::StudioWindow window;
   if (parser.isSet(study)) {
     const QString dir = parser.value(study);
-    QObject::connect(&window, &locstudio::StudioWindow::projectOpened, &window,
-                     [&window, dir](bool ok, const QString&) {
-                       if (!ok) return;
-                       const QString error = window.openStudy(dir);
-                       if (!error.isEmpty())
-                         std::fprintf(stderr, "locstudio: study %s: %s\n", qPrintable(dir), qPrintable(error));
-                     });
+    // Once, with the project named on the command line; projects opened later keep the study as it is.
+    QObject::connect(
+        &window, &locstudio::StudioWindow::projectOpened, &window,
+        [&window, dir](bool ok, const QString&) {
+          if (!ok) return;
+          const QString error = window.openStudy(dir);
+          if (!error.isEmpty()) std::fprintf(stderr, "locstudio: study %s: %s\n", qPrintable(dir), qPrintable(error));
+        },
+        Qt::SingleShotConnection);
   }
   if (parser.isSet(screenshot)) {
     window.resize(1280, 800);
