@@ -165,7 +165,24 @@ void DrawRanksPanel(Image& fig, TextPainter& text, const RelocAttempt& a, int x,
     put("not judged: no current pose (T_pose " + Fix(a.judgement.t_pose_m, 2) + " m)");
   }
   line += 6;
-  put(RelocVerdict(a), a.accepted ? kAcceptedRgb : kRefusedRgb, 14);
+  // The verdict, wrapped at words to the figure's right edge.
+  const int room = fig.width - x - 10;
+  std::string row;
+  const std::string verdict = RelocVerdict(a);
+  for (std::size_t at = 0; at <= verdict.size();) {
+    std::size_t end = verdict.find(' ', at);
+    if (end == std::string::npos) end = verdict.size();
+    const std::string word = verdict.substr(at, end - at);
+    const std::string longer = row.empty() ? word : row + " " + word;
+    if (!row.empty() && text.Width(longer, 14) > room) {
+      put(row, a.accepted ? kAcceptedRgb : kRefusedRgb, 14);
+      row = word;
+    } else {
+      row = longer;
+    }
+    at = end + 1;
+  }
+  if (!row.empty()) put(row, a.accepted ? kAcceptedRgb : kRefusedRgb, 14);
   line += 10;
   const auto key = [&](Rgb8 c, const std::string& s) {
     FillRect(fig, x, line - 10, 22, 4, c);
@@ -191,7 +208,7 @@ std::string RelocAttemptsCsv(const std::vector<RelocAttempt>& attempts, Timestam
   std::string csv =
       "t_s,trigger,best_keyframe_id,best_d_rs,best_d_nrs,clusters,candidates,best_scan2map,best_scan2map_mean,"
       "current_scan2map,current_scan2map_mean,d_pose_m,t_pose_m,judged,below_least,accepted,x_m,y_m,yaw_rad,"
-      "total_ms,reason\n";
+      "view_ratio,pnp_inliers,pnp_refined,total_ms,reason\n";
   for (const RelocAttempt& a : attempts) {
     const RelocMatch* best = a.observation.top.empty() ? nullptr : &a.observation.top.front();
     const RelocCandidate* cand = a.candidates.empty() ? nullptr : &a.candidates.front();
@@ -205,7 +222,8 @@ std::string RelocAttemptsCsv(const std::vector<RelocAttempt>& attempts, Timestam
            (a.judgement.judged ? "1" : "0") + "," + (a.judgement.below_least ? "1" : "0") + "," +
            (a.accepted ? "1" : "0") + "," + (a.accepted ? Fix(a.pose.x(), 4) : "") + "," +
            (a.accepted ? Fix(a.pose.y(), 4) : "") + "," + (a.accepted ? Fix(a.pose.yaw(), 5) : "") + "," +
-           Fix(a.total_ms, 3) + "," + CsvField(a.reason) + "\n";
+           G6(a.view_ratio) + "," + (cand ? std::to_string(cand->pnp_inliers) : "") + "," +
+           (cand ? (cand->pnp_refined ? "1" : "0") : "") + "," + Fix(a.total_ms, 3) + "," + CsvField(a.reason) + "\n";
   }
   return csv;
 }
