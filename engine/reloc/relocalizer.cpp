@@ -65,6 +65,9 @@ const FieldTable<RelocalizerConfig>& RelocalizerConfig::Fields() {
           .Double("persist_margin", &C::persist_margin, "", 0.0, 1.0, "... better by at least this mean Scan2Map score")
           .Double("persist_radius_m", &C::persist_radius_m, "m", 0.0, 100.0,
                   "... each attempt's candidate this close to the one before")
+          .Int("recognize_inliers", &C::recognize_inliers, "inliers", 0, 10000,
+               "a candidate whose PnP refinement has this many RANSAC inliers is a recognized view, accepted when "
+               "the scan fits it at least as well as the current pose (0: off)")
           .Int("orb_features", &C::orb_features, "keypoints", 10, 10000,
                "ORB keypoints of the query frame for the PnP refinement (Sec. 5.3)")
           .Nested("clusters", &C::clusters)
@@ -118,13 +121,22 @@ double RelocViewRatio(const RelocObservation& obs, const RelocCandidate& c) {
   return std::isfinite(other) && other > 0.0 ? c.keyframe.distance / other : 0.0;
 }
 
-RelocVerdict DecideRelocalization(const RelocalizerConfig& config, double best_fit, double d_nrs,
-                                  std::optional<double> current_fit, const PoseJudgement& judgement,
-                                  double view_ratio) {
+bool RelocRecognized(const RelocalizerConfig& config, int pnp_inliers) {
+  return config.recognize_inliers > 0 && pnp_inliers >= config.recognize_inliers;
+}
+
+RelocVerdict DecideRelocalization(const RelocalizerConfig& config, const RelocEvidence& e) {
+  const std::optional<double>& current_fit = e.current_fit;
+  const double best_fit = e.best_fit;
+  const PoseJudgement& judgement = e.judgement;
+  const bool distinct = e.view_ratio <= config.distinct_ratio;
   const bool clearly_better = current_fit && config.clear_margin > 0.0 && best_fit >= config.clear_min_score &&
                               best_fit >= *current_fit + config.clear_margin;
   const bool ambiguous_jump = current_fit && !clearly_better && *current_fit >= config.min_scan_score &&
-                              judgement.d_pose_m > config.ambiguous_jump_m && view_ratio > config.distinct_ratio;
+                              judgement.d_pose_m > config.ambiguous_jump_m && !distinct;
+  const bool same_place = current_fit && judgement.judged && judgement.d_pose_m <= e.place_range_m &&
+                          *current_fit >= best_fit - config.tie_margin;
+  const bool rival_place = e.rival_fit && *e.rival_fit >= best_fit - config.tie_margin && !distinct;
   RelocVerdict v;
   char buf[240];
   if (best_fit < config.min_scan_score) {
@@ -133,9 +145,30 @@ RelocVerdict DecideRelocalization(const RelocalizerConfig& config, double best_f
   } else if (current_fit && best_fit < *current_fit - config.score_tolerance) {
     std::snprintf(buf, sizeof buf, "refused: the scan fits the current pose better (%.2f against %.2f)", *current_fit,
                   best_fit);
+  } else if (RelocRecognized(config, e.pnp_inliers) && (!current_fit || best_fit >= *current_fit)) {
+    v.accepted = true;
+    if (current_fit) {
+      std::snprintf(buf, sizeof buf,
+                    "accepted: the view is recognized (%d PnP inliers) and the scan fits it as well or better (%.2f "
+                    "over %.2f)",
+                    e.pnp_inliers, best_fit, *current_fit);
+    } else {
+      std::snprintf(buf, sizeof buf, "accepted: the view is recognized (%d PnP inliers); scan fit %.2f", e.pnp_inliers,
+                    best_fit);
+    }
   } else if (judgement.below_least) {
-    std::snprintf(buf, sizeof buf, "refused: d_nrs %.3f is not above l_nrs %.2f (Eq. 5)", d_nrs,
+    std::snprintf(buf, sizeof buf, "refused: d_nrs %.3f is not above l_nrs %.2f (Eq. 5)", e.d_nrs,
                   config.judgement.least_similarity);
+  } else if (same_place) {
+    std::snprintf(buf, sizeof buf,
+                  "refused: the current pose is within the place's range (%.2f m <= %.2f m, Eq. 2) and the scan fits "
+                  "it as well (%.2f against %.2f): nothing to correct",
+                  judgement.d_pose_m, e.place_range_m, *current_fit, best_fit);
+  } else if (rival_place) {
+    std::snprintf(buf, sizeof buf,
+                  "refused: the scan fits another place more than %.2f m away as well (%.2f there, %.2f here) and the "
+                  "view is not distinct (d_rs ratio %.2f > %.2f)",
+                  config.ambiguous_jump_m, *e.rival_fit, best_fit, e.view_ratio, config.distinct_ratio);
   } else if (clearly_better) {
     v.accepted = true;
     std::snprintf(buf, sizeof buf, "accepted: the scan fits it clearly better than the current pose (%.2f over %.2f)",
@@ -144,17 +177,17 @@ RelocVerdict DecideRelocalization(const RelocalizerConfig& config, double best_f
     std::snprintf(buf, sizeof buf,
                   "refused: a %.2f m move the scan cannot judge (%.2f there, %.2f here) and the view is not distinct "
                   "(d_rs ratio %.2f > %.2f)",
-                  judgement.d_pose_m, best_fit, *current_fit, view_ratio, config.distinct_ratio);
+                  judgement.d_pose_m, best_fit, *current_fit, e.view_ratio, config.distinct_ratio);
   } else if (!judgement.accepted) {
     std::snprintf(buf, sizeof buf, "refused: d_pose %.2f m >= T_pose %.2f m (Eq. 5, d_nrs %.3f)", judgement.d_pose_m,
-                  judgement.t_pose_m, d_nrs);
+                  judgement.t_pose_m, e.d_nrs);
   } else {
     v.accepted = true;
     if (!current_fit) {
       std::snprintf(buf, sizeof buf, "accepted: tracker lost, nothing to judge; scan fit %.2f", best_fit);
     } else {
       std::snprintf(buf, sizeof buf, "accepted: d_pose %.2f m < T_pose %.2f m (d_nrs %.3f); scan fit %.2f over %.2f",
-                    judgement.d_pose_m, judgement.t_pose_m, d_nrs, best_fit, *current_fit);
+                    judgement.d_pose_m, judgement.t_pose_m, e.d_nrs, best_fit, *current_fit);
     }
   }
   v.reason = buf;
@@ -365,6 +398,15 @@ RelocAttempt Relocalizer::Attempt(const RelocObservation& observation, const Ima
       return x.keyframe.d_nrs > y.keyframe.d_nrs;
     });
   }
+  // The recognized-view rule (header): a recognized candidate the scan fits
+  // within score_tolerance of the best goes first.
+  if (!a.candidates.empty() && config_.recognize_inliers > 0) {
+    double top = 0.0;
+    for (const RelocCandidate& c : a.candidates) top = std::max(top, c.scan.mean());
+    std::stable_partition(a.candidates.begin(), a.candidates.end(), [&](const RelocCandidate& c) {
+      return RelocRecognized(config_, c.pnp_inliers) && c.scan.mean() >= top - config_.score_tolerance;
+    });
+  }
   const double observe_ms = observation.gist_ms + observation.retrieval_ms + observation.cluster_ms;
   if (a.candidates.empty()) {
     a.reason = "no keyframe retrieved";
@@ -378,8 +420,15 @@ RelocAttempt Relocalizer::Attempt(const RelocObservation& observation, const Ima
   a.view_ratio = RelocViewRatio(observation, best);
   const std::optional<double> current_fit =
       a.current_scan ? std::optional<double>(a.current_scan->mean()) : std::nullopt;
-  const RelocVerdict verdict =
-      DecideRelocalization(config_, best.scan.mean(), best.keyframe.d_nrs, current_fit, a.judgement, a.view_ratio);
+  RelocEvidence evidence{
+      best.scan.mean(), best.keyframe.d_nrs, current_fit,  a.judgement,
+      a.view_ratio,     best.pnp_inliers,    std::nullopt, observation.clusters[best.cluster].range_m};
+  for (std::size_t i = 1; i < a.candidates.size(); ++i) {
+    const RelocCandidate& c = a.candidates[i];
+    if ((c.pose.translation() - best.pose.translation()).norm() <= config_.ambiguous_jump_m) continue;
+    evidence.rival_fit = std::max(evidence.rival_fit.value_or(0.0), c.scan.mean());
+  }
+  const RelocVerdict verdict = DecideRelocalization(config_, evidence);
   a.accepted = verdict.accepted;
   a.reason = verdict.reason;
   ApplyPersistence(best, current_fit, a);

@@ -81,6 +81,41 @@
 // and Eq. 5 refused 25 attempts over 5 s before one came through. Where the
 // scan fits both alike (a featureless corridor) nothing counts.
 //
+// The recognized-view rule (our addition, after Sec. 5.3 and Fig. 14,
+// where "more than 12 inlier correspondences are detected and the frame is
+// recognized as the referenced frame"): a candidate whose PnP refinement
+// against its keyframe's 3-D points has recognize_inliers RANSAC inliers or
+// more is the keyframe's place, seen again. It is accepted when the scan
+// fits it at min_scan_score and at least as well as the current pose,
+// before l_nrs and Eq. 5 are consulted: people in the view raise the whole
+// image's GIST distance (d_nrs 0.3-0.7 at the true place along the dynamic
+// corridor, where l_nrs is 0.7), while the local features on the walls
+// around them still match. In step 3 a recognized candidate the scan fits
+// within score_tolerance of the best is ranked first. The threshold is
+// 40, not the paper's 12: over seeds 1-3 of the office, static and dynamic
+// corridor kidnap projects, candidates more than 2 m from the true pose
+// had at most 22 inliers (9 of 1 216 more than 12), the true place's
+// candidates 30 or more in 502 of 527.
+//
+// The rival-place rule (our addition): a candidate is refused when another
+// candidate more than ambiguous_jump_m away fits the scan within
+// tie_margin of it and the view is not distinct (distinct_ratio): the scan
+// cannot choose between the places and the camera does not either. It
+// comes before the clear-margin acceptance, whose "the current pose fits
+// badly" says the tracker is lost but not where it is: along the long
+// featureless corridor the three candidates 20 and 41 m apart all fit at
+// 1.00 against 0.88 at a lost filter's pose, and the clear margin took a
+// place 20 m off on seeds 1 and 2 (view ratio 0.95, 0.99).
+//
+// The same-place rule (our addition): a candidate whose view is not
+// recognized, with the current pose within its cluster's range (Eq. 2) and
+// the scan fitting the current pose as well (within tie_margin), is
+// refused: the camera places the robot where the tracker has it, to its
+// own resolution, and the LiDAR sees no difference, so a move would only
+// trade the tracker's pose for a keyframe's. Near the featureless
+// corridor's end, moves of 1.15-1.27 m from a pose 0.1-0.3 m off to one
+// 0.8-1.3 m off were taken this way (seeds 1 and 3).
+//
 // A blind query frame (grey-level std below min_image_std: a covered
 // lens, a dark room) retrieves nothing: its GIST matches whatever keyframe
 // is darkest, and with the camera covered while the robot was carried
@@ -140,6 +175,7 @@ struct RelocalizerConfig {
   int persist_attempts = 5;       // the persistence rule (header): attempts in a row (0: off)
   double persist_margin = 0.02;   // ... each with the candidate's mean score this much above the current pose's
   double persist_radius_m = 0.5;  // ... and its pose this close to the one of the attempt before
+  int recognize_inliers = 40;     // the recognized-view rule (header): PnP inliers at least (0: off)
   int orb_features = 500;         // ORB keypoints of the query (as the keyframes')
   KeyframeClusterConfig clusters;
   SparseScan2MapConfig scan2map;
@@ -157,18 +193,34 @@ struct RelocalizerConfig {
 // is in its cluster (the ambiguous-jump rule's ratio test).
 double RelocViewRatio(const RelocObservation& observation, const RelocCandidate& candidate);
 
-// Step 4's verdict on the best candidate from its numbers alone: its mean
-// Scan2Map score, its keyframe's d_nrs, the current pose's mean score
-// (nullopt: the tracker is lost), Eq. 5's judgement and the view ratio.
-// In order: min_scan_score; score_tolerance against the current pose;
-// l_nrs; the clear-margin acceptance; the ambiguous-jump rule; Eq. 5's
-// distance test. The reason says which decided, with the numbers.
+// What step 4 judges the best candidate on.
+struct RelocEvidence {
+  double best_fit = 0.0;              // its mean Scan2Map score
+  double d_nrs = 0.0;                 // its keyframe's normalized similarity
+  std::optional<double> current_fit;  // the current pose's mean score; nullopt: the tracker is lost
+  PoseJudgement judgement;            // Eq. 5's, against the current pose
+  double view_ratio = 0.0;            // RelocViewRatio
+  int pnp_inliers = 0;                // its PnP refinement's RANSAC inliers
+  // The best mean score among the other candidates more than
+  // ambiguous_jump_m from it (nullopt: none).
+  std::optional<double> rival_fit;
+  double place_range_m = 0.0;  // its cluster's range (Eq. 2)
+};
+
+// Step 4's verdict on the best candidate from its numbers alone. In order:
+// min_scan_score; score_tolerance against the current pose; the
+// recognized-view acceptance; l_nrs; the same-place rule; the rival-place
+// rule; the clear-margin acceptance; the ambiguous-jump rule; Eq. 5's distance test.
+// The reason says which decided, with the numbers.
 struct RelocVerdict {
   bool accepted = false;
   std::string reason;
 };
-RelocVerdict DecideRelocalization(const RelocalizerConfig& config, double best_fit, double d_nrs,
-                                  std::optional<double> current_fit, const PoseJudgement& judgement, double view_ratio);
+RelocVerdict DecideRelocalization(const RelocalizerConfig& config, const RelocEvidence& evidence);
+
+// The recognized-view rule's test (header): the candidate's PnP inliers
+// reach recognize_inliers (and the rule is on).
+bool RelocRecognized(const RelocalizerConfig& config, int pnp_inliers);
 
 // The persistence rule's count (header): Step(counts, pose, stamp) after
 // each attempt; true when this attempt completes persist_attempts counted
