@@ -223,6 +223,23 @@ bool Right(const Pose2& est, const Pose2& truth) {
          std::abs(AngleDiff(est.yaw(), truth.yaw())) < 10.0 * M_PI / 180.0;
 }
 
+// A wrong accepted pose, with every candidate, on stderr: what the
+// relocalizer saw when it went wrong.
+void ReportWrong(int keyframes, std::size_t query, const RelocAttempt& a, const Pose2& truth) {
+  const auto off = [&](const Pose2& p) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.2f m and %.1f deg off", (p.translation() - truth.translation()).norm(),
+                  std::abs(AngleDiff(p.yaw(), truth.yaw())) * 180.0 / M_PI);
+    return std::string(buf);
+  };
+  std::fprintf(stderr, "bench_reloc: %d keyframes, query %zu: accepted %s: %s\n", keyframes, query, off(a.pose).c_str(),
+               a.reason.c_str());
+  for (const RelocCandidate& c : a.candidates) {
+    std::fprintf(stderr, "  candidate keyframe %zu: d_nrs %.2f, %d PnP inliers, scan fit %.3f, %s\n",
+                 c.keyframe.keyframe, c.keyframe.d_nrs, c.pnp_inliers, c.scan.mean(), off(c.pose).c_str());
+  }
+}
+
 void BM_RelocAttempt(benchmark::State& state) {
   const Library& lib = LibraryOf(static_cast<int>(state.range(0)));
   const Queries& q = QueryFrames();
@@ -244,7 +261,13 @@ void BM_RelocAttempt(benchmark::State& state) {
     sum["scan_ms"] += a.scan_ms;
     sum["detect_to_pose_ms"] += a.total_ms;
     sum["clusters"] += static_cast<double>(a.candidates.size());
-    if (a.accepted) ++accepted, right += Right(a.pose, f.truth) ? 1 : 0;
+    if (!a.accepted) continue;
+    ++accepted;
+    if (Right(a.pose, f.truth)) {
+      ++right;
+    } else if (i <= q.frames.size()) {  // each wrong pose once, not at every pass over the frames
+      ReportWrong(static_cast<int>(state.range(0)), k, a, f.truth);
+    }
   }
   const double n = static_cast<double>(std::max<std::size_t>(i, 1));
   for (const auto& [name, total] : sum) state.counters[name] = total / n;
@@ -345,7 +368,7 @@ void BM_ScanRefine(benchmark::State& state) {
     const std::size_t k = i++ % q.frames.size();
     Scan2MapScore score;
     benchmark::DoNotOptimize(
-        reloc->RefineByScan(q.frames[k].scan, lib.map->keyframes[p.best[k]].T_map_base.ToPose2(), &score));
+        reloc->RefineByScan(q.frames[k].scan, lib.map->keyframes[p.best[k]].T_map_base.ToPose2(), 0, &score));
   }
 }
 BENCHMARK(BM_ScanRefine)->Arg(391)->Arg(2000)->Unit(benchmark::kMillisecond);

@@ -284,13 +284,13 @@ double Relocalizer::ScanFit(const LaserScan& scan, const Pose2& pose) const {
   return SparseScan2MapScore(scan, pose, *grid_, config_.scan2map).mean();
 }
 
-Pose2 Relocalizer::RefineByScan(const LaserScan& scan, const Pose2& rough, Scan2MapScore* best) const {
+Pose2 Relocalizer::RefineByScan(const LaserScan& scan, const Pose2& rough, int first_level, Scan2MapScore* best) const {
   const RelocScanSearchConfig& s = config_.search;
   Pose2 at = rough;
   const ScanEndpoints endpoints = ScanEndpointsOf(scan);  // the beams' trigonometry once for the whole search
   *best = SparseScan2MapScore(endpoints, rough, *grid_, config_.scan2map);
   // Two levels: the configured grid, then half its steps within one step of the best.
-  for (int level = 0; level < 2; ++level) {
+  for (int level = first_level; level < 2; ++level) {
     const double lin_step = level == 0 ? s.linear_step_m : s.linear_step_m / 2;
     const double ang_step = level == 0 ? s.angular_step_rad : s.angular_step_rad / 2;
     const int nl = s.linear_window_m <= 0.0 ? 0
@@ -332,7 +332,9 @@ RelocCandidate Relocalizer::Candidate(const RelocObservation& observation, std::
   // Without a PnP pose the keyframe's is the rough pose (Sec. 5.3).
   c.rough = c.pnp_refined ? pnp->T_map_base.ToPose2() : c.keyframe.pose;
   t0 = std::chrono::steady_clock::now();
-  c.pose = RefineByScan(scan, c.rough, &c.scan);
+  // A recognized view's PnP pose is searched at the fine level only (header, step 2).
+  const bool recognized = c.pnp_refined && RelocRecognized(config_, c.pnp_inliers);
+  c.pose = RefineByScan(scan, c.rough, recognized ? 1 : 0, &c.scan);
   attempt->scan_ms += MsSince(t0);
   return c;
 }

@@ -128,8 +128,8 @@ TEST(RelocAccuracyTest, RelocalizedPosesMatchTruthAndTrackerOnTheOfficeTour) {
       "A-RMSE vs truth %.3f m (yaw %.2f deg, max %.3f m); vs the MCL tracker %.3f m (yaw %.2f deg) over %d\n",
       hybrid->keyframes.size(), attempts, vs_truth.n, 100.0 * share, vs_truth.Rmse(), vs_truth.RmseYawDeg(),
       vs_truth.max_m, vs_tracker.Rmse(), vs_tracker.RmseYawDeg(), vs_tracker.n);
-  // Measured: 40 attempts, 39 accepted (98 %); 0.023 m against the truth
-  // (max 0.054 m), 0.025 m against the tracker (before the tie rule of
+  // Measured: 40 attempts, 40 accepted; 0.023 m against the truth
+  // (max 0.054 m), 0.024 m against the tracker (before the tie rule of
   // relocalizer.h, one attempt took a look-alike room 16 m away: 2.56 m).
   // The paper's 0.113 m, our aim 0.10 m; the bounds sit above what we
   // measured.
