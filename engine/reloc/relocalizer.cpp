@@ -332,9 +332,13 @@ RelocCandidate Relocalizer::Candidate(const RelocObservation& observation, std::
   // Without a PnP pose the keyframe's is the rough pose (Sec. 5.3).
   c.rough = c.pnp_refined ? pnp->T_map_base.ToPose2() : c.keyframe.pose;
   t0 = std::chrono::steady_clock::now();
-  // A recognized view's PnP pose is searched at the fine level only (header, step 2).
-  const bool recognized = c.pnp_refined && RelocRecognized(config_, c.pnp_inliers);
-  c.pose = RefineByScan(scan, c.rough, recognized ? 1 : 0, &c.scan);
+  c.pose = RefineByScan(scan, c.rough, 0, &c.scan);
+  // A recognized view's pose is its PnP pose searched at the fine level only;
+  // the place's evidence stays the full search's fit (header, step 2).
+  if (c.pnp_refined && RelocRecognized(config_, c.pnp_inliers)) {
+    Scan2MapScore near;
+    c.pose = RefineByScan(scan, c.rough, 1, &near);
+  }
   attempt->scan_ms += MsSince(t0);
   return c;
 }

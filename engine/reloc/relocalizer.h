@@ -27,22 +27,24 @@
 //      Scan2Map score (Eq. 4) over a small grid of poses around it, so that
 //      clusters are ranked by how well the scan fits near them, not by how
 //      close the keyframe happened to be taken to the query. A recognized
-//      view (the recognized-view rule below) is searched at the fine level
-//      only (half the steps, within one configured step of its PnP pose):
-//      its PnP pose is better than the coarse grid's. Over the kidnap
-//      projects' PnP poses with 40 inliers or more (537, seeds 1-3 of the
-//      office, static and dynamic corridor kidnaps), the PnP pose was off
-//      by 0.010 m (median) and the fully refined one was worse by more than
-//      0.1 m in 29: along a corridor with people in the scan the grid slid
-//      it 0.3 m along the walls, and two accepted poses in the dynamic
-//      corridor (seeds 8, 10) went from 0.01 m off to 0.30-0.35 m off. It
-//      is still searched, not only scored: the Eq. 4 score falls off
-//      within a few centimetres (a cell's hit radius at the end of an 8 m
-//      beam is a third of a degree), so a pose scored where it lies is not
-//      comparable with one maximized over a grid; in bench_reloc the true,
-//      recognized candidate (76-138 inliers, 0.02 m off) fitted at 0.66-0.86
-//      unsearched against 0.98 for a 180-degree-turned look-alike that was
-//      searched, and the lost tracker was put 6-11 m away;
+//      view (the recognized-view rule below) keeps that score as its
+//      place's evidence, but its pose is its PnP pose searched at the fine
+//      level only (half the steps, within one configured step): the PnP pose
+//      is better than the coarse grid's. Over the kidnap projects' PnP poses
+//      with 40 inliers or more (537, seeds 1-3 of the office, static and
+//      dynamic corridor kidnaps), the PnP pose was off by 0.010 m (median)
+//      and the fully searched one worse by more than 0.1 m in 29: along a
+//      corridor with people in the scan the grid slid it 0.3 m along the
+//      walls, and two accepted poses in the dynamic corridor (seeds 8, 10)
+//      went from 0.01 m off to 0.30-0.35 m off. The score is not the fine
+//      level's: Eq. 4 falls off within centimetres (a cell's hit radius at
+//      the end of an 8 m beam is a third of a degree), so a pose searched
+//      near its start is not comparable with one searched over the grid.
+//      Ranked by the fine level's score, a true recognized candidate (215
+//      inliers, its PnP pose 0.22 m off) fitted at 0.87 against 0.98 for a
+//      180-degree-turned look-alike room, and the clear margin took the
+//      look-alike, 11 m off (office-kidnap, seed 13); in bench_reloc true
+//      candidates 0.02 m off fitted at 0.66-0.86 unsearched;
 //   3. the clusters re-ranked by that score (Sec. 6.2); the best one is
 //      the relocalization when its mean score (the sum of Eq. 4 over the
 //      checked beams) reaches min_scan_score. Our tie rule: candidates
