@@ -280,9 +280,9 @@ class Relocalizer {
   // health check, the same measure the attempt ranks by).
   double ScanFit(const LaserScan& scan, const Pose2& pose) const;
   // Step 2 alone: the pose of the best mean Scan2Map score on the search
-  // grid around `rough` (with its score in *best); public for the benchmark.
-  // The search of step 2 from first_level (0: the configured grid, 1: the
-  // half steps within one step) around rough.
+  // grid around `rough` (with its score in *best), from first_level (0: the
+  // configured grid, then its half steps; 1: the half steps alone); public
+  // for the benchmark.
   Pose2 RefineByScan(const LaserScan& scan, const Pose2& rough, int first_level, Scan2MapScore* best) const;
 
   const RelocalizerConfig& config() const { return config_; }
