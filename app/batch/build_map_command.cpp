@@ -141,8 +141,9 @@ Expected<std::vector<Keyframe>> BuildKeyframes(const BuildMapArgs& a, const LogS
   bar.Finish();
   if (!result.ok()) return result.status();
   const std::chrono::duration<double> took = std::chrono::steady_clock::now() - start;
-  std::printf("keyframes: %zu of %zu camera frames (%zu without a pose), %zu 3-D points, in %.1f s\n",
-              result->keyframes.size(), result->frames, result->frames_without_pose, result->points, took.count());
+  std::printf("keyframes: %zu of %zu camera frames (%zu without a pose, %zu blind), %zu 3-D points, in %.1f s\n",
+              result->keyframes.size(), result->frames, result->frames_without_pose, result->frames_blind,
+              result->points, took.count());
   return std::move(result->keyframes);
 }
 

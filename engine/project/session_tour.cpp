@@ -2,8 +2,10 @@
 //
 // The tour is the project's scenario (input.set and input.seed applied, as
 // the run's input is made) simulated once more as a mapping run would be
-// recorded: its kidnaps and people removed (a keyframe library is built
-// from a clean pass over the static world), the camera on at
+// recorded: its kidnaps, people and camera covers removed (a keyframe
+// library is built from a clean pass over the static world, seeing all
+// the way: with the run's covers, the stretch the tour drove while the
+// run's lens is covered had black keyframes only), the camera on at
 // map.tour_camera_rate, its own seed (map.tour_seed; -1: the run's seed +
 // 1000, so the tour's sensor noise is not the run's), its duration long
 // enough to drive every waypoint, and
@@ -32,6 +34,7 @@ Scenario TourScenario(const Scenario& run, const ProjectMap& m) {
   Scenario tour = run;
   tour.kidnaps.clear();
   tour.people.clear();
+  tour.camera_covers.clear();
   tour.camera.enabled = true;
   tour.camera.rate_hz = m.tour_camera_rate_hz;
   const long long derived = (static_cast<long long>(run.settings.seed) + 1000) % 2147483648LL;

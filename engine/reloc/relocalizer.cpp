@@ -83,26 +83,6 @@ Status RelocalizerConfig::Validate() const { return Status::Ok(); }
 
 namespace {
 
-// The standard deviation of the grey levels (the mean of the channels),
-// over every 4th pixel of every 4th row; 0 for an empty or non-8-bit image.
-double GreyStd(const Image& im) {
-  if (im.empty() || im.type != PixelType::kU8 || im.channels < 1) return 0.0;
-  double sum = 0.0, sum_sq = 0.0;
-  std::size_t n = 0;
-  const auto c = static_cast<std::size_t>(im.channels);
-  for (int y = 0; y < im.height; y += 4) {
-    for (int x = 0; x < im.width; x += 4) {
-      const std::size_t at = (static_cast<std::size_t>(y) * static_cast<std::size_t>(im.width) + x) * c;
-      double v = 0.0;
-      for (std::size_t k = 0; k < c; ++k) v += im.data[at + k];
-      v /= static_cast<double>(c);
-      sum += v, sum_sq += v * v, ++n;
-    }
-  }
-  const double mean = sum / static_cast<double>(n);
-  return std::sqrt(std::max(0.0, sum_sq / static_cast<double>(n) - mean * mean));
-}
-
 double MsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -233,7 +213,7 @@ Expected<RelocObservation> Relocalizer::Observe(const Image& rgb, Timestamp stam
   RelocObservation obs;
   obs.stamp = stamp;
   auto t0 = std::chrono::steady_clock::now();
-  obs.image_std = GreyStd(rgb);
+  obs.image_std = GreyLevelStd(rgb);
   if (obs.image_std < config_.min_image_std) {  // blind (the header): no place, the run of stable places restarts
     obs.blind = true;
     last_best_.reset();

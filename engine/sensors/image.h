@@ -19,4 +19,11 @@ struct Image {
   std::size_t BytesPerPixel() const;
 };
 
+// The standard deviation of an 8-bit image's grey levels (the mean of its
+// channels), over every 4th pixel of every 4th row; 0 for an empty or
+// non-8-bit image. A covered lens or a dark room gives a few grey levels
+// at most: the keyframe builder and the relocalizer take such a frame as
+// blind.
+double GreyLevelStd(const Image& im);
+
 }  // namespace locstudio

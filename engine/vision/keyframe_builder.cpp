@@ -140,6 +140,8 @@ const FieldTable<KeyframeBuilderConfig>& KeyframeBuilderConfig::Fields() {
           .Double("min_interval", &C::min_interval_s, "s", 0.0, 1.0e6,
                   "or once this long passed since the last one (the paper's Δt)")
           .Int("orb_features", &C::orb_features, "", 1, 100000, "keypoints per keyframe, at most")
+          .Double("min_image_std", &C::min_image_std, "", 0.0, 255.0,
+                  "frames whose grey levels vary less than this (std) are blind: a covered lens, never a keyframe")
           .Enum("orb_detector", &C::orb_detector, {{"orb", KeypointDetector::kOrb}, {"gftt", KeypointDetector::kGftt}},
                 "keypoint detector: orb (oriented FAST) or gftt (Shi-Tomasi corners); both described by ORB")
           .Double("max_depth", &C::max_depth_m, "m", 0.01, 1000.0, "deeper readings give a keypoint no 3-D point")
@@ -188,6 +190,12 @@ Expected<KeyframeLibraryResult> BuildKeyframeLibrary(const LogSource& log, const
       continue;
     }
     if (last && !IsKeyframe(last->first, last->second, *T, frame->stamp, config)) continue;
+    // Blind frames are no keyframes (the header); the next seeing frame is due.
+    LS_ASSIGN_OR_RETURN(auto rgb, frame->Rgb());
+    if (GreyLevelStd(*rgb) < config.min_image_std) {
+      ++result.frames_blind;
+      continue;
+    }
     LS_ASSIGN_OR_RETURN(Keyframe k, MakeKeyframe(*frame, *T, T_base_camera, info.camera, gist, config));
     k.id = static_cast<std::int64_t>(result.keyframes.size());
     result.points += k.PointCount();

@@ -32,6 +32,15 @@
 // least min_rotation_deg (the view changes most when the robot turns in
 // place, which Δx alone misses), OR at least min_interval_s passed. The
 // first frame with a pose is always a keyframe.
+//
+// A blind frame (grey-level std below min_image_std: a covered lens, a
+// dark room; GreyLevelStd) is never a keyframe (our rule, the paper's
+// library is recorded with the camera seeing): its GIST would match every
+// blind query and its place would have no features, while the next frame
+// that sees, still due by the rule above, takes its place. A mapping run
+// with the lens covered for 2 s along a corridor otherwise left 2 m of it
+// with black keyframes only, and a robot set down there was not found by
+// the camera until it had driven out of them.
 
 #include <cstddef>
 #include <string>
@@ -59,6 +68,7 @@ struct KeyframeBuilderConfig {
   double min_rotation_deg = 15.0;  // or turned this much
   double min_interval_s = 1.0;     // Δt: or this long passed
   int orb_features = 500;          // keypoints per keyframe, at most
+  double min_image_std = 5.0;      // frames with a smaller grey-level std are blind: no keyframe
   KeypointDetector orb_detector = KeypointDetector::kOrb;
   double max_depth_m = 8.0;  // deeper readings give a keypoint no 3-D point
   // Nor does a keypoint on a depth step: every reading within depth_edge_px
@@ -90,7 +100,8 @@ struct KeyframeLibraryResult {
   std::vector<Keyframe> keyframes;  // ids 0, 1, 2, ... in log order
   std::size_t frames = 0;           // camera frames in the log
   std::size_t frames_without_pose = 0;
-  std::size_t points = 0;  // keypoints with a 3-D point, over all keyframes
+  std::size_t frames_blind = 0;  // due frames skipped as blind (grey-level std below min_image_std)
+  std::size_t points = 0;        // keypoints with a 3-D point, over all keyframes
 };
 
 // Errors: invalid config (naming the field), a log without a camera or

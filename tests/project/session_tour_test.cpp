@@ -126,6 +126,28 @@ TEST_F(SessionTourTest, OnAnLsmapTheTourReplacesItsKeyframesInTheRunsButNotInThe
   EXPECT_EQ(s.Inputs().hybrid_map, s.hybrid_map());
 }
 
+// The run's lens covered from 2 s to 6 s: the tour is recorded seeing, so
+// the stretch it drives then has keyframes with features like the rest.
+TEST(SessionTourCoveredTest, TheTourSeesWhereTheRunsLensIsCovered) {
+  testing::TempDir dir;
+  testing::WriteText(dir.File("scenario.yaml"), std::string(kRoomScenario) + "camera_covers: [{t: 2, duration: 4}]\n");
+  auto project = Project::Parse(ProjectText("  simulate: scenario.yaml\n", "{build: world, keyframes: tour}"),
+                                dir.File("project.yaml"), *testing::Registry());
+  ASSERT_TRUE(project.ok()) << project.status().ToString();
+  auto session = Session::Open(std::move(*project), testing::Registry());
+  ASSERT_TRUE(session.ok()) << session.status().ToString();
+  const auto hybrid = (*session)->hybrid_map();
+  ASSERT_NE(hybrid, nullptr);
+  int under_cover = 0;
+  for (const Keyframe& k : hybrid->keyframes) {
+    const double t = StampToSeconds(k.stamp);
+    EXPECT_GT(k.keypoints.size(), 10u) << "keyframe at " << t << " s";
+    if (t >= 2.0 && t < 6.0) ++under_cover;
+  }
+  // 0.8 m/s for 4 s: a keyframe every 0.5 m or 1 s, so 4 at least.
+  EXPECT_GE(under_cover, 4);
+}
+
 TEST(SessionTourProjectTest, ATourNeedsASimulatedInputAndAMap) {
   auto with_log = Project::Parse(ProjectText("  log: some.log\n", "{file: map.yaml, keyframes: tour}"),
                                  "p/project.yaml", *testing::Registry());

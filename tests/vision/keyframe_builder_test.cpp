@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -142,6 +143,60 @@ TEST_F(KeyframeBuilderTest, EachKeyframeHasGistFeaturesAndImages) {
     EXPECT_EQ(rgb->channels, 3);
     EXPECT_EQ(depth->type, PixelType::kU16);
   }
+}
+
+TEST(GreyLevelStd, FlatImagesHaveNoneAHalfBlackHalfWhiteOneHalfTheRange) {
+  Image flat{8, 8, 3, PixelType::kU8, std::vector<std::uint8_t>(8 * 8 * 3, 200)};
+  EXPECT_EQ(GreyLevelStd(flat), 0.0);
+  Image halves = flat;  // columns 0-3 black, 4-7 white; sampled at x = 0 and 4
+  for (int y = 0; y < 8; ++y) {
+    for (int x = 0; x < 8; ++x) {
+      for (int c = 0; c < 3; ++c) halves.data[(y * 8 + x) * 3 + c] = x < 4 ? 0 : 255;
+    }
+  }
+  EXPECT_DOUBLE_EQ(GreyLevelStd(halves), 127.5);
+  EXPECT_EQ(GreyLevelStd(Image{}), 0.0);
+  Image depth{8, 8, 1, PixelType::kU16, std::vector<std::uint8_t>(8 * 8 * 2, 7)};
+  EXPECT_EQ(GreyLevelStd(depth), 0.0);  // not an 8-bit image
+}
+
+// The lens covered for 3 s of the run: the frames due then are blind and
+// no keyframes; the first frame that sees again is one (3 s since the
+// last), and every keyframe has features.
+TEST(KeyframeBuilderCovered, BlindFramesAreNoKeyframesTheNextSeeingFrameIs) {
+  auto scenario = LoadScenarioFile(PresetPath("fast-textureless"));
+  ASSERT_TRUE(scenario.ok()) << scenario.status().message();
+  scenario->settings.duration_s = 12.0;
+  scenario->world.appearance = "textured";
+  for (WallSegment& w : scenario->walls) w.appearance.clear();
+  scenario->camera.enabled = true;
+  scenario->camera.rate_hz = 3.0;
+  scenario->camera_covers = {{5.0, 3.0}};
+  auto sim = Simulate(*scenario);
+  ASSERT_TRUE(sim.ok()) << sim.status().message();
+  auto log = InMemoryLogSource(std::shared_ptr<const SensorLog>(&sim->log, [](const SensorLog*) {}));
+  Trajectory truth;
+  sim->log.ForEach<GroundTruthPose>([&](const GroundTruthPose& p) { truth.Add(p.stamp, p.T_world_base); });
+  auto result = BuildKeyframeLibrary(*log, truth, {});
+  ASSERT_TRUE(result.ok()) << result.status().message();
+  // 3 Hz over the 3 s cover: 9 black frames, every one due (1.2 m/s moves
+  // the base 0.4 m a frame; since the last keyframe, 0.5 m or 1 s passes
+  // by the second frame at most, and nothing resets it while blind).
+  EXPECT_GE(result->frames_blind, 8u);
+  EXPECT_LE(result->frames_blind, 9u);
+  std::optional<Timestamp> first_after;
+  for (const Keyframe& k : result->keyframes) {
+    const double t = StampToSeconds(k.stamp);
+    EXPECT_FALSE(t >= 5.0 && t < 8.0) << "a keyframe under the cover at " << t << " s";
+    EXPECT_GT(k.keypoints.size(), 10u) << t;
+    if (t >= 8.0 && !first_after) first_after = k.stamp;
+  }
+  std::optional<Timestamp> first_seeing;
+  sim->log.ForEach<RgbdFrame>([&](const RgbdFrame& f) {
+    if (!first_seeing && StampToSeconds(f.stamp) >= 8.0) first_seeing = f.stamp;
+  });
+  ASSERT_TRUE(first_after && first_seeing);
+  EXPECT_EQ(*first_after, *first_seeing);
 }
 
 // Share of the library's 3-D points within 0.1 m (plus one cell of the
