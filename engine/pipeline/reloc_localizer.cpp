@@ -27,6 +27,10 @@ const FieldTable<RelocTriggerConfig>& RelocTriggerConfig::Fields() {
           .Double("reinit_sigma", &C::reinit_sigma_m, "m", 1e-4, 100.0, "position sigma of the re-initialized cloud")
           .Double("reinit_sigma_yaw", &C::reinit_sigma_yaw_rad, "rad", 1e-4, 10.0,
                   "heading sigma of the re-initialized cloud")
+          .Double("reinit_recognized_sigma", &C::reinit_recognized_sigma_m, "m", 1e-4, 100.0,
+                  "position sigma of the cloud around a recognized view's pose (PnP with recognize_inliers)")
+          .Double("reinit_recognized_sigma_yaw", &C::reinit_recognized_sigma_yaw_rad, "rad", 1e-4, 10.0,
+                  "heading sigma of the cloud around a recognized view's pose")
           .String("camera_sensor", &C::camera_sensor, "extrinsics entry of the camera in the log");
   return table;
 }
@@ -157,16 +161,22 @@ class RelocLocalizer : public Localizer {
     const Pose2 current = est ? est->T_map_base : Pose2();
     RelocAttempt a =
         relocalizer_->Attempt(*obs, **rgb, camera_, T_base_camera_, *last_scan_, lost ? nullptr : &current, why);
-    if (a.accepted) Reinitialize(a.pose, now);
+    if (a.accepted) Reinitialize(a.pose, Recognized(a), now);
     attempts_.push_back(std::move(a));
   }
 
-  void Reinitialize(const Pose2& pose, Timestamp now) {
+  // Whether the accepted pose is a recognized view's PnP pose (the header).
+  bool Recognized(const RelocAttempt& a) const {
+    return !a.candidates.empty() && a.candidates.front().pnp_refined &&
+           RelocRecognized(config_.relocalizer, a.candidates.front().pnp_inliers);
+  }
+
+  void Reinitialize(const Pose2& pose, bool recognized, Timestamp now) {
     const RelocTriggerConfig& t = config_.trigger;
     InitialPose init = InitialPose::At(pose);
-    init.covariance = Eigen::Vector3d(t.reinit_sigma_m * t.reinit_sigma_m, t.reinit_sigma_m * t.reinit_sigma_m,
-                                      t.reinit_sigma_yaw_rad * t.reinit_sigma_yaw_rad)
-                          .asDiagonal();
+    const double s = recognized ? t.reinit_recognized_sigma_m : t.reinit_sigma_m;
+    const double s_yaw = recognized ? t.reinit_recognized_sigma_yaw_rad : t.reinit_sigma_yaw_rad;
+    init.covariance = Eigen::Vector3d(s * s, s * s, s_yaw * s_yaw).asDiagonal();
     if (!tracker_->Reset(init).ok()) return;
     // The filter counts odometry from the next reading; hand it the last one.
     if (last_odom_) tracker_->Process(SensorEvent(*last_odom_));

@@ -20,6 +20,7 @@
 #include "engine/core/config_io.h"
 #include "engine/eval/kidnap_eval.h"
 #include "engine/io/format.h"
+#include "engine/mcl/particle_set.h"
 #include "engine/pipeline/default_registry.h"
 #include "engine/pipeline/runner.h"
 #include "engine/sensors/sensor_stream.h"
@@ -155,6 +156,68 @@ TEST(RelocKidnapTest, OfficeKidnapsRecoveredFromTheKeyframes) {
   }
   EXPECT_GE(tp[0], total[0] * 9 / 10);
   EXPECT_EQ(false_relocs[0], 0);
+}
+
+// The cloud an accepted pose re-initializes follows the evidence
+// (engine/pipeline/reloc_localizer.h): the office's first kidnap (at 30 s)
+// is recovered from a recognized view, and right after the acceptance the
+// particles spread 0.05 m about its pose; with reloc.reinit_recognized_sigma
+// set to the retrieved views' 0.15 m, three times that.
+TEST(RelocKidnapTest, TheCloudAroundARecognizedViewIsTheTightOne) {
+  const Scenario world = Office();
+  auto hybrid = MappingTour(world, FirstSeed() + 1000);
+  ASSERT_NE(hybrid, nullptr);
+  Scenario s = world;
+  s.settings.seed = FirstSeed();
+  s.settings.duration_s = 34.0;
+  s.kidnaps.resize(1);
+  auto sim = Simulate(s);
+  ASSERT_TRUE(sim.ok()) << sim.status().ToString();
+  const Trajectory gt = GroundTruthTrajectory(sim->log);
+  const auto log = InMemoryLogSource(std::shared_ptr<const SensorLog>(&sim->log, [](const SensorLog*) {}));
+  const LocalizerRegistry registry = MakeDefaultRegistry();
+  // The spread of the cloud right after the first accepted recognized view.
+  const auto spread_after_recognized = [&](const std::vector<std::string>& overrides) -> double {
+    auto factory = registry.MakeFactory("mcl_reloc");
+    EXPECT_TRUE(factory.ok());
+    std::vector<ConfigView> views = (*factory)->Parameters();
+    for (const auto& o : overrides) EXPECT_TRUE(ApplyOverride(o, views).ok()) << o;
+    auto localizer = (*factory)->Create(std::make_shared<const OccupancyGrid>(sim->world_grid), 2);
+    EXPECT_TRUE(localizer.ok());
+    Localizer& l = **localizer;
+    auto stream = log->Open();
+    EXPECT_TRUE(stream.ok());
+    EXPECT_TRUE(l.SetHybridMap(hybrid).ok());
+    EXPECT_TRUE(l.SetLogInfo((*stream)->info()).ok());
+    EXPECT_TRUE(l.Reset(InitialPose::At(gt[0].pose.ToPose2())).ok());
+    const std::vector<RelocAttempt>* attempts = l.RelocAttempts();
+    if (attempts == nullptr) {
+      ADD_FAILURE() << "mcl_reloc keeps no attempts";
+      return 0.0;
+    }
+    std::size_t seen = 0;
+    while (const SensorEvent* e = (*stream)->Next()) {
+      l.Process(*e);
+      for (; seen < attempts->size(); ++seen) {
+        const RelocAttempt& a = (*attempts)[seen];
+        if (!a.accepted || a.candidates.empty() || a.candidates.front().pnp_inliers < 40) continue;
+        const PoseStatistics cloud = ComputeStatistics(l.Particles());
+        EXPECT_LT((cloud.mean.translation() - a.pose.translation()).norm(), 0.05);
+        EXPECT_LT((a.pose.translation() - gt.At(a.stamp)->ToPose2().translation()).norm(), 0.3);
+        return cloud.spread_m;
+      }
+    }
+    ADD_FAILURE() << "no recognized view accepted by 34 s";
+    return 0.0;
+  };
+  const double tight = spread_after_recognized({});
+  const double wide = spread_after_recognized({"reloc.reinit_recognized_sigma=0.15"});
+  std::printf("cloud after a recognized view: %.3f m (0.05 m sigma), %.3f m (0.15 m)\n", tight, wide);
+  // The largest of two axes' sample deviations, over the filter's particles.
+  EXPECT_GT(tight, 0.04);
+  EXPECT_LT(tight, 0.065);
+  EXPECT_GT(wide, 0.12);
+  EXPECT_LT(wide, 0.19);
 }
 
 }  // namespace
