@@ -47,18 +47,25 @@ double DistanceToWalls(const Eigen::Vector2d& p, const std::vector<WallSegment>&
   return best;
 }
 
+// The fast-textureless preset's loop with textured walls and the camera
+// at 3 Hz: its plain walls give ORB a handful of corners a frame (none on
+// many); textured walls give it a few hundred, all on the walls.
+Expected<Scenario> TexturedLoop(double duration_s) {
+  auto scenario = LoadScenarioFile(PresetPath("fast-textureless"));
+  if (!scenario.ok()) return scenario.status();
+  scenario->settings.duration_s = duration_s;
+  scenario->world.appearance = "textured";
+  for (WallSegment& w : scenario->walls) w.appearance.clear();
+  scenario->camera.enabled = true;
+  scenario->camera.rate_hz = 3.0;
+  return scenario;
+}
+
 class KeyframeBuilderTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    auto scenario = LoadScenarioFile(PresetPath("fast-textureless"));
+    auto scenario = TexturedLoop(20.0);
     ASSERT_TRUE(scenario.ok()) << scenario.status().message();
-    scenario->settings.duration_s = 20.0;
-    // The preset's plain walls give ORB a handful of corners a frame (none
-    // on many); textured walls give it a few hundred, all on the walls.
-    scenario->world.appearance = "textured";
-    for (WallSegment& w : scenario->walls) w.appearance.clear();
-    scenario->camera.enabled = true;
-    scenario->camera.rate_hz = 3.0;
     auto sim = Simulate(*scenario);
     ASSERT_TRUE(sim.ok()) << sim.status().message();
     sim_ = std::make_shared<SimulationResult>(std::move(*sim));
@@ -164,13 +171,8 @@ TEST(GreyLevelStd, FlatImagesHaveNoneAHalfBlackHalfWhiteOneHalfTheRange) {
 // no keyframes; the first frame that sees again is one (3 s since the
 // last), and every keyframe has features.
 TEST(KeyframeBuilderCovered, BlindFramesAreNoKeyframesTheNextSeeingFrameIs) {
-  auto scenario = LoadScenarioFile(PresetPath("fast-textureless"));
+  auto scenario = TexturedLoop(12.0);
   ASSERT_TRUE(scenario.ok()) << scenario.status().message();
-  scenario->settings.duration_s = 12.0;
-  scenario->world.appearance = "textured";
-  for (WallSegment& w : scenario->walls) w.appearance.clear();
-  scenario->camera.enabled = true;
-  scenario->camera.rate_hz = 3.0;
   scenario->camera_covers = {{5.0, 3.0}};
   auto sim = Simulate(*scenario);
   ASSERT_TRUE(sim.ok()) << sim.status().message();
