@@ -68,6 +68,12 @@ struct RelocAttempt {
   // candidates[0]'s keyframe d_rs over the best d_rs outside its cluster
   // (0: every retrieved keyframe is in its cluster): how distinct the view is.
   double view_ratio = 0.0;
+  // candidates[0]'s pose slid along the scan's walls (the pinned-pose rule):
+  // the beams it explains beyond the slid pose, the fewer of the two ways,
+  // and the direction slid, in the map frame; nullopt when not tested (the
+  // rule off, a recognized view, no walls).
+  std::optional<int> slide_lost_beams;
+  double slide_direction_rad = 0.0;
   bool accepted = false;
   Pose2 pose;                                                        // the accepted pose (candidates[0].pose)
   std::string reason;                                                // why accepted or refused, in words

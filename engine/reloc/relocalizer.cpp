@@ -68,6 +68,11 @@ const FieldTable<RelocalizerConfig>& RelocalizerConfig::Fields() {
           .Int("recognize_inliers", &C::recognize_inliers, "inliers", 0, 10000,
                "a candidate whose PnP refinement has this many RANSAC inliers is a recognized view, accepted when "
                "the scan fits it at least as well as the current pose (0: off)")
+          .Double("pin_shift", &C::pin_shift_m, "m", 0.0, 10.0,
+                  "a candidate whose view is not recognized is refused when its pose slid this far along the walls "
+                  "explains fewer than pin_min_beams beams less: the LiDAR cannot place it (0: off)")
+          .Int("pin_min_beams", &C::pin_min_beams, "beams", 1, 100000,
+               "... the beams (with a return) the pose must explain beyond the slid pose, either way")
           .Int("orb_features", &C::orb_features, "keypoints", 10, 10000,
                "ORB keypoints of the query frame for the PnP refinement (Sec. 5.3)")
           .Nested("clusters", &C::clusters)
@@ -105,6 +110,36 @@ bool RelocRecognized(const RelocalizerConfig& config, int pnp_inliers) {
   return config.recognize_inliers > 0 && pnp_inliers >= config.recognize_inliers;
 }
 
+bool RelocUnpinned(const RelocalizerConfig& config, const RelocEvidence& e) {
+  return config.pin_shift_m > 0.0 && e.slide_lost_beams && !RelocRecognized(config, e.pnp_inliers) &&
+         *e.slide_lost_beams < config.pin_min_beams;
+}
+
+namespace {
+
+std::optional<double> WallDirection(const ScanEndpoints& endpoints) {
+  constexpr double kMaxGapM = 0.5;  // neighbouring returns farther apart are not one wall
+  double sxx = 0.0, sxy = 0.0, syy = 0.0;
+  int segments = 0;
+  for (std::size_t k = 1; k < endpoints.p_laser.size(); ++k) {
+    if (!endpoints.has_return[k] || !endpoints.has_return[k - 1]) continue;
+    const Eigen::Vector2d d = endpoints.p_laser[k] - endpoints.p_laser[k - 1];
+    const double n = d.norm();
+    if (n <= 0.0 || n > kMaxGapM) continue;
+    sxx += d.x() * d.x(), sxy += d.x() * d.y(), syy += d.y() * d.y();
+    ++segments;
+  }
+  if (segments == 0) return std::nullopt;
+  // The structure tensor's principal axis, turned from the laser into the base frame.
+  double a = 0.5 * std::atan2(2.0 * sxy, sxx - syy) + endpoints.T_base_laser.yaw();
+  a = std::fmod(a, M_PI);
+  return a < 0.0 ? a + M_PI : a;
+}
+
+}  // namespace
+
+std::optional<double> ScanWallDirection(const LaserScan& scan) { return WallDirection(ScanEndpointsOf(scan)); }
+
 RelocVerdict DecideRelocalization(const RelocalizerConfig& config, const RelocEvidence& e) {
   const std::optional<double>& current_fit = e.current_fit;
   const double best_fit = e.best_fit;
@@ -136,6 +171,11 @@ RelocVerdict DecideRelocalization(const RelocalizerConfig& config, const RelocEv
       std::snprintf(buf, sizeof buf, "accepted: the view is recognized (%d PnP inliers); scan fit %.2f", e.pnp_inliers,
                     best_fit);
     }
+  } else if (RelocUnpinned(config, e)) {
+    std::snprintf(buf, sizeof buf,
+                  "refused: the pose slid %.2f m along the walls explains %d beams less (pin_min_beams %d) and the "
+                  "view is not recognized (%d PnP inliers): the LiDAR cannot place it along them",
+                  config.pin_shift_m, *e.slide_lost_beams, config.pin_min_beams, e.pnp_inliers);
   } else if (judgement.below_least) {
     std::snprintf(buf, sizeof buf, "refused: d_nrs %.3f is not above l_nrs %.2f (Eq. 5)", e.d_nrs,
                   config.judgement.least_similarity);
@@ -294,6 +334,26 @@ Pose2 Relocalizer::RefineByScan(const LaserScan& scan, const Pose2& rough, int f
   return at;
 }
 
+std::optional<int> Relocalizer::SlideLostBeams(const LaserScan& scan, const Pose2& pose, double* direction_rad) const {
+  const ScanEndpoints endpoints = ScanEndpointsOf(scan);
+  const std::optional<double> walls = WallDirection(endpoints);
+  if (!walls) return std::nullopt;
+  const double a = pose.yaw() + *walls;
+  *direction_rad = a;
+  SparseScan2MapConfig dense = config_.scan2map;  // every beam checked (header, the pinned-pose rule)
+  dense.beam_interval = 1;
+  const auto hits = [&](const Pose2& p) {
+    return static_cast<int>(SparseScan2MapScore(endpoints, p, *grid_, dense).hits);
+  };
+  const int here = hits(pose);
+  int lost = std::numeric_limits<int>::max();
+  for (const double side : {-1.0, 1.0}) {
+    const double s = side * config_.pin_shift_m;
+    lost = std::min(lost, here - hits(Pose2(pose.x() + s * std::cos(a), pose.y() + s * std::sin(a), pose.yaw())));
+  }
+  return lost;
+}
+
 RelocCandidate Relocalizer::Candidate(const RelocObservation& observation, std::size_t cluster,
                                       const OrbFeatures& query, const CameraInfo& camera, const Pose3& T_base_camera,
                                       const LaserScan& scan, RelocAttempt* attempt) const {
@@ -323,10 +383,11 @@ RelocCandidate Relocalizer::Candidate(const RelocObservation& observation, std::
   return c;
 }
 
-void Relocalizer::ApplyPersistence(const RelocCandidate& best, std::optional<double> current_fit, RelocAttempt& a) {
+void Relocalizer::ApplyPersistence(const RelocCandidate& best, std::optional<double> current_fit, bool pinned,
+                                   RelocAttempt& a) {
   const PoseJudgement& j = a.judgement;
   const bool distinct = a.view_ratio <= config_.distinct_ratio || j.d_pose_m <= config_.ambiguous_jump_m;
-  const bool counts = config_.persist_attempts > 0 && !a.accepted && current_fit && j.judged && !j.accepted &&
+  const bool counts = config_.persist_attempts > 0 && pinned && !a.accepted && current_fit && j.judged && !j.accepted &&
                       !j.below_least && distinct && best.scan.mean() >= config_.min_scan_score &&
                       best.scan.mean() >= *current_fit + config_.persist_margin;
   if (!persistence_.Step(counts, best.pose, a.stamp, config_)) return;
@@ -406,9 +467,15 @@ RelocAttempt Relocalizer::Attempt(const RelocObservation& observation, const Ima
   a.view_ratio = RelocViewRatio(observation, best);
   const std::optional<double> current_fit =
       a.current_scan ? std::optional<double>(a.current_scan->mean()) : std::nullopt;
+  if (config_.pin_shift_m > 0.0 && !RelocRecognized(config_, best.pnp_inliers)) {
+    const auto t_slide = std::chrono::steady_clock::now();
+    a.slide_lost_beams = SlideLostBeams(scan, best.pose, &a.slide_direction_rad);
+    a.scan_ms += MsSince(t_slide);
+  }
   RelocEvidence evidence{
-      best.scan.mean(), best.keyframe.d_nrs, current_fit,  a.judgement,
-      a.view_ratio,     best.pnp_inliers,    std::nullopt, observation.clusters[best.cluster].range_m};
+      best.scan.mean(),  best.keyframe.d_nrs, current_fit,  a.judgement,
+      a.view_ratio,      best.pnp_inliers,    std::nullopt, observation.clusters[best.cluster].range_m,
+      a.slide_lost_beams};
   for (std::size_t i = 1; i < a.candidates.size(); ++i) {
     const RelocCandidate& c = a.candidates[i];
     if ((c.pose.translation() - best.pose.translation()).norm() <= config_.ambiguous_jump_m) continue;
@@ -417,7 +484,7 @@ RelocAttempt Relocalizer::Attempt(const RelocObservation& observation, const Ima
   const RelocVerdict verdict = DecideRelocalization(config_, evidence);
   a.accepted = verdict.accepted;
   a.reason = verdict.reason;
-  ApplyPersistence(best, current_fit, a);
+  ApplyPersistence(best, current_fit, !RelocUnpinned(config_, evidence), a);
   a.total_ms = observe_ms + MsSince(t_start);
   return a;
 }

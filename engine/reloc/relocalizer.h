@@ -134,6 +134,25 @@
 // corridor's end, moves of 1.15-1.27 m from a pose 0.1-0.3 m off to one
 // 0.8-1.3 m off were taken this way (seeds 1 and 3).
 //
+// The pinned-pose rule (our addition): a candidate whose view is not
+// recognized is refused when its pose slid pin_shift_m along the scan's
+// walls, either way, explains fewer than pin_min_beams beams less than the
+// pose itself: the LiDAR cannot place the robot along them, so the pose
+// there is the keyframe's, which can be a keyframe's spacing off (0.64 m in
+// the corridors), however right the place. The walls' direction is the
+// principal axis of the structure tensor of the segments between
+// neighbouring beam endpoints. The beams are counted densely (every beam
+// with a return, Eq. 4's hit test): Eq. 4's own schedule checks open space
+// at s_LiDAR only, so a corridor's end wall 18 m away (12 beams of 541)
+// that the slid pose misses costs its mean 0.004, within any tie.
+// Along the long featureless corridor every candidate fits at 1.00 and the
+// LiDAR pinned none before the corridor's end came within its range: 11 of
+// 80 accepted poses there were 0.3-0.6 m off (20 seeds, with and without
+// covers), each on the camera's word alone; a recognized view's PnP pose
+// is pinned by the camera (0.01 m off at 40 inliers and more) and the rule
+// leaves it. It comes before l_nrs and refuses also for a lost tracker,
+// whose filter then goes on from where it is until the scan pins a place.
+//
 // A blind query frame (grey-level std below min_image_std: a covered
 // lens, a dark room) retrieves nothing: its GIST matches whatever keyframe
 // is darkest, and with the camera covered while the robot was carried
@@ -194,6 +213,8 @@ struct RelocalizerConfig {
   double persist_margin = 0.02;   // ... each with the candidate's mean score this much above the current pose's
   double persist_radius_m = 0.5;  // ... and its pose this close to the one of the attempt before
   int recognize_inliers = 40;     // the recognized-view rule (header): PnP inliers at least (0: off)
+  double pin_shift_m = 0.3;       // the pinned-pose rule (header): the slide along the walls (0: off)
+  int pin_min_beams = 5;          // ... pins the pose when it explains this many beams fewer either way
   int orb_features = 500;         // ORB keypoints of the query (as the keyframes')
   KeyframeClusterConfig clusters;
   SparseScan2MapConfig scan2map;
@@ -223,11 +244,15 @@ struct RelocEvidence {
   // ambiguous_jump_m from it (nullopt: none).
   std::optional<double> rival_fit;
   double place_range_m = 0.0;  // its cluster's range (Eq. 2)
+  // The beams its pose explains beyond its pose slid pin_shift_m along the
+  // scan's walls, the fewer of the two ways (the pinned-pose rule; nullopt:
+  // not tested).
+  std::optional<int> slide_lost_beams;
 };
 
 // Step 4's verdict on the best candidate from its numbers alone. In order:
 // min_scan_score; score_tolerance against the current pose; the
-// recognized-view acceptance; l_nrs; the same-place rule; the rival-place
+// recognized-view acceptance; the pinned-pose rule; l_nrs; the same-place rule; the rival-place
 // rule; the clear-margin acceptance; the ambiguous-jump rule; Eq. 5's distance test.
 // The reason says which decided, with the numbers.
 struct RelocVerdict {
@@ -239,6 +264,18 @@ RelocVerdict DecideRelocalization(const RelocalizerConfig& config, const RelocEv
 // The recognized-view rule's test (header): the candidate's PnP inliers
 // reach recognize_inliers (and the rule is on).
 bool RelocRecognized(const RelocalizerConfig& config, int pnp_inliers);
+
+// The pinned-pose rule's test (header): the view is not recognized and the
+// slid pose explains fewer than pin_min_beams beams less (and the rule is
+// on).
+bool RelocUnpinned(const RelocalizerConfig& config, const RelocEvidence& evidence);
+
+// The direction of the walls a scan sees, in the base frame (radians in
+// [0, pi)): the principal axis of the structure tensor of the segments
+// between neighbouring returns at most 0.5 m apart (each weighted by its
+// length, which evens out a rasterized wall's steps); nullopt when no two
+// neighbouring beams return.
+std::optional<double> ScanWallDirection(const LaserScan& scan);
 
 // The persistence rule's count (header): Step(counts, pose, stamp) after
 // each attempt; true when this attempt completes persist_attempts counted
@@ -284,6 +321,12 @@ class Relocalizer {
   // configured grid, then its half steps; 1: the half steps alone); public
   // for the benchmark.
   Pose2 RefineByScan(const LaserScan& scan, const Pose2& rough, int first_level, Scan2MapScore* best) const;
+  // The pinned-pose rule's slide: the beams (with a return, all counted)
+  // that hit at `pose` beyond those that hit at `pose` moved pin_shift_m
+  // along the scan's walls (ScanWallDirection turned into the map by the
+  // pose), the fewer of the two ways, with that direction in the map frame
+  // in *direction_rad; nullopt when the scan shows no walls.
+  std::optional<int> SlideLostBeams(const LaserScan& scan, const Pose2& pose, double* direction_rad) const;
 
   const RelocalizerConfig& config() const { return config_; }
   double map_diagonal_m() const { return map_diagonal_m_; }
@@ -301,8 +344,9 @@ class Relocalizer {
   RelocCandidate Candidate(const RelocObservation& observation, std::size_t cluster, const OrbFeatures& query,
                            const CameraInfo& camera, const Pose3& T_base_camera, const LaserScan& scan,
                            RelocAttempt* attempt) const;
-  // The persistence rule (header) on an attempt the verdict has decided.
-  void ApplyPersistence(const RelocCandidate& best, std::optional<double> current_fit, RelocAttempt& a);
+  // The persistence rule (header) on an attempt the verdict has decided; an
+  // unpinned pose (the pinned-pose rule) never counts.
+  void ApplyPersistence(const RelocCandidate& best, std::optional<double> current_fit, bool pinned, RelocAttempt& a);
 
   std::shared_ptr<const HybridMap> map_;
   std::shared_ptr<const OccupancyGrid> grid_;

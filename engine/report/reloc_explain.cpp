@@ -155,6 +155,10 @@ void DrawRanksPanel(Image& fig, TextPainter& text, const RelocAttempt& a, int x,
   if (a.candidates.empty()) put("no candidate", kGreyRgb);
   put(a.current_scan ? "current pose: " + Fix(a.current_scan->score, 1) + " (" + Fix(a.current_scan->mean(), 2) + ")"
                      : "current pose: none (the tracker was lost)");
+  if (a.slide_lost_beams) {
+    put("slid along the walls (" + Fix(a.slide_direction_rad * 180.0 / M_PI, 0) +
+        " deg): " + std::to_string(*a.slide_lost_beams) + " beams fewer hit");
+  }
   line += 6;
   put("Pose judgement (Eq. 5)", kInkRgb, 14);
   if (a.judgement.judged) {
@@ -208,7 +212,7 @@ std::string RelocAttemptsCsv(const std::vector<RelocAttempt>& attempts, Timestam
   std::string csv =
       "t_s,trigger,best_keyframe_id,best_d_rs,best_d_nrs,clusters,candidates,best_scan2map,best_scan2map_mean,"
       "current_scan2map,current_scan2map_mean,d_pose_m,t_pose_m,judged,below_least,accepted,x_m,y_m,yaw_rad,"
-      "view_ratio,pnp_inliers,pnp_refined,total_ms,reason\n";
+      "view_ratio,pnp_inliers,pnp_refined,slide_lost_beams,total_ms,reason\n";
   for (const RelocAttempt& a : attempts) {
     const RelocMatch* best = a.observation.top.empty() ? nullptr : &a.observation.top.front();
     const RelocCandidate* cand = a.candidates.empty() ? nullptr : &a.candidates.front();
@@ -223,7 +227,9 @@ std::string RelocAttemptsCsv(const std::vector<RelocAttempt>& attempts, Timestam
            (a.accepted ? "1" : "0") + "," + (a.accepted ? Fix(a.pose.x(), 4) : "") + "," +
            (a.accepted ? Fix(a.pose.y(), 4) : "") + "," + (a.accepted ? Fix(a.pose.yaw(), 5) : "") + "," +
            G6(a.view_ratio) + "," + (cand ? std::to_string(cand->pnp_inliers) : "") + "," +
-           (cand ? (cand->pnp_refined ? "1" : "0") : "") + "," + Fix(a.total_ms, 3) + "," + CsvField(a.reason) + "\n";
+           (cand ? (cand->pnp_refined ? "1" : "0") : "") + "," +
+           (a.slide_lost_beams ? std::to_string(*a.slide_lost_beams) : "") + "," + Fix(a.total_ms, 3) + "," +
+           CsvField(a.reason) + "\n";
   }
   return csv;
 }

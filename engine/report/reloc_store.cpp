@@ -99,6 +99,9 @@ nlohmann::json AttemptJson(const RelocAttempt& a) {
             {"t_pose_m", g.t_pose_m},
             {"judged", g.judged},
             {"below_least", g.below_least}}},
+          {"slide", a.slide_lost_beams
+                        ? nlohmann::json{{"lost_beams", *a.slide_lost_beams}, {"direction", a.slide_direction_rad}}
+                        : nlohmann::json(nullptr)},
           {"accepted", a.accepted},
           {"pose", a.pose},
           {"reason", a.reason},
@@ -116,6 +119,11 @@ RelocAttempt ParseAttempt(const nlohmann::json& j) {
   g.at("accepted").get_to(a.judgement.accepted), g.at("d_pose_m").get_to(a.judgement.d_pose_m);
   g.at("t_pose_m").get_to(a.judgement.t_pose_m), g.at("judged").get_to(a.judgement.judged);
   g.at("below_least").get_to(a.judgement.below_least);
+  // Stored before the pinned-pose rule: no "slide".
+  if (const auto slide = j.find("slide"); slide != j.end() && !slide->is_null()) {
+    a.slide_lost_beams = slide->at("lost_beams").get<int>();
+    slide->at("direction").get_to(a.slide_direction_rad);
+  }
   j.at("accepted").get_to(a.accepted), j.at("pose").get_to(a.pose), j.at("reason").get_to(a.reason);
   const auto& ms = j.at("ms");
   ms.at("orb").get_to(a.orb_ms), ms.at("pnp").get_to(a.pnp_ms), ms.at("scan").get_to(a.scan_ms);

@@ -26,9 +26,10 @@ bool Says(const RelocVerdict& v, const std::string& words) { return v.reason.fin
 
 RelocVerdict Decide(const RelocalizerConfig& c, double best_fit, double d_nrs, std::optional<double> current_fit,
                     const PoseJudgement& judgement, double view_ratio, int pnp_inliers = 0,
-                    std::optional<double> rival_fit = std::nullopt, double place_range_m = 0.0) {
-  return DecideRelocalization(
-      c, {best_fit, d_nrs, current_fit, judgement, view_ratio, pnp_inliers, rival_fit, place_range_m});
+                    std::optional<double> rival_fit = std::nullopt, double place_range_m = 0.0,
+                    std::optional<int> slide_lost_beams = std::nullopt) {
+  return DecideRelocalization(c, {best_fit, d_nrs, current_fit, judgement, view_ratio, pnp_inliers, rival_fit,
+                                  place_range_m, slide_lost_beams});
 }
 
 TEST(RelocVerdictTest, EachRuleInItsOrder) {
@@ -146,6 +147,43 @@ TEST(RelocVerdictTest, SamePlaceWithinTheClusterRangeIsNotMoved) {
   EXPECT_TRUE(Decide(c, 1.0, 0.96, 1.0, near, 0.596, 0, std::nullopt, 1.0).accepted);     // outside the range
   EXPECT_TRUE(Decide(c, 1.0, 0.96, 0.97, near, 0.596, 0, std::nullopt, 2.0).accepted);    // fits worse by 0.03
   EXPECT_TRUE(Decide(c, 1.0, 0.96, 0.985, near, 0.596, 60, std::nullopt, 2.0).accepted);  // recognized
+}
+
+// The pinned-pose rule: the pose slid along the walls explains fewer than
+// pin_min_beams (5) beams less and the view is not recognized: refused,
+// whatever would have accepted it after (Eq. 5, the clear margin, a lost
+// tracker); a slide that loses enough beams, a recognized view, or the rule
+// off let them decide.
+TEST(RelocVerdictTest, UnpinnedPoseIsRefusedUnlessTheViewIsRecognized) {
+  const RelocalizerConfig c;  // pin_shift 0.3 m, pin_min_beams 5
+  // The featureless corridor (seed 4): a distinct view, Eq. 5 accepts the 29 m jump; the slide loses no beam.
+  const PoseJudgement jump = Judged(29.19, 30.55);
+  RelocVerdict v = Decide(c, 1.0, 0.957, 1.0, jump, 0.51, 0, std::nullopt, 2.0, 0);
+  EXPECT_FALSE(v.accepted);
+  EXPECT_TRUE(Says(v, "slid 0.30 m along the walls explains 0 beams less (pin_min_beams 5)")) << v.reason;
+  EXPECT_TRUE(Says(v, "not recognized (0 PnP inliers)")) << v.reason;
+  EXPECT_TRUE(Decide(c, 1.0, 0.957, 1.0, jump, 0.51).accepted);  // not tested: Eq. 5 decides
+  // 4 beams: still unpinned; 5 pin it and Eq. 5 accepts; a slid pose that explains more is no pin either.
+  EXPECT_FALSE(Decide(c, 1.0, 0.957, 1.0, jump, 0.51, 0, std::nullopt, 2.0, 4).accepted);
+  EXPECT_TRUE(Decide(c, 1.0, 0.957, 1.0, jump, 0.51, 0, std::nullopt, 2.0, 5).accepted);
+  EXPECT_FALSE(Decide(c, 1.0, 0.957, 1.0, jump, 0.51, 0, std::nullopt, 2.0, -3).accepted);
+  // The clear margin (1.00 over 0.88) and a lost tracker are refused too.
+  EXPECT_FALSE(Decide(c, 1.0, 0.95, 0.88, Judged(7.3, 30), 0.57, 0, std::nullopt, 2.0, 0).accepted);
+  EXPECT_TRUE(Decide(c, 1.0, 0.95, 0.88, Judged(7.3, 30), 0.57, 0, std::nullopt, 2.0, 12).accepted);
+  PoseJudgement unjudged;
+  unjudged.accepted = true;
+  EXPECT_FALSE(Decide(c, 1.0, 0.95, std::nullopt, unjudged, 0.4, 0, std::nullopt, 2.0, 0).accepted);
+  // A recognized view's PnP pose is pinned by the camera.
+  v = Decide(c, 1.0, 0.95, 1.0, jump, 0.51, 45, std::nullopt, 2.0, 0);
+  EXPECT_TRUE(v.accepted);
+  EXPECT_TRUE(Says(v, "recognized (45 PnP inliers)")) << v.reason;
+  // Off.
+  RelocalizerConfig off = c;
+  off.pin_shift_m = 0.0;
+  EXPECT_TRUE(Decide(off, 1.0, 0.957, 1.0, jump, 0.51, 0, std::nullopt, 2.0, 0).accepted);
+  // The floors come first.
+  v = Decide(c, 0.45, 0.957, std::nullopt, unjudged, 0.4, 0, std::nullopt, 2.0, 0);
+  EXPECT_TRUE(Says(v, "below min_scan_score")) << v.reason;
 }
 
 // Five counted attempts in a row at 5 Hz, each candidate near the one

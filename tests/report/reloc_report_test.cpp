@@ -130,6 +130,8 @@ TEST(RelocReportTest, SectionTableCsvFiguresAndStoredAttempts) {
   auto run = std::make_shared<PipelineRun>(**ran);
   run->run.relocalizations = {Attempt(s, 1.0, 0, false, true), Attempt(s, 2.0, 2, false, false),
                               Attempt(s, 3.0, 3, true, false)};
+  run->run.relocalizations[1].slide_lost_beams = 3;  // the pinned-pose rule's slide, kept with the attempt
+  run->run.relocalizations[1].slide_direction_rad = 1.5;
   s.SetResult(0, run);
 
   ReportRequest request;
@@ -166,6 +168,11 @@ TEST(RelocReportTest, SectionTableCsvFiguresAndStoredAttempts) {
   EXPECT_EQ(RelocAttemptsCsv(*back, s.info().log_start), csv);
   EXPECT_EQ((*back)[2].candidates[1].pnp_inliers, 8);
   EXPECT_FALSE((*back)[0].observation.stable_place.has_value());
+  EXPECT_FALSE((*back)[0].slide_lost_beams.has_value());
+  ASSERT_TRUE((*back)[1].slide_lost_beams.has_value());
+  EXPECT_EQ(*(*back)[1].slide_lost_beams, 3);
+  EXPECT_DOUBLE_EQ((*back)[1].slide_direction_rad, 1.5);
+  EXPECT_NE(rows[2].find(",3,"), std::string::npos) << rows[2];
 
   // A reusing report of the project finds the stored run and still explains it.
   request.reuse = true;
