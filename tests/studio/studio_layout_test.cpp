@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <utility>
 
 #include <QAction>
 #include <QApplication>
@@ -89,9 +90,21 @@ class StudioLayoutTest : public ::testing::Test {
     if (window_->hasProject()) return;
     ASSERT_TRUE(Opened(window_, [] { window_->openProject(ProjectPath()); })) << window_->lastError().toStdString();
   }
+  // Resizes and waits until the window has the size and the docks have
+  // settled (the bottom share is set back from a zero-time timer after the
+  // resize event, which a loaded machine delivers late).
   static void ResizeTo(int w, int h) {
     window_->resize(w, h);
+    (void)QTest::qWaitFor([&] { return window_->width() == w && window_->height() == h; }, 5000);
     QTest::qWait(300);
+    const auto docks = [] { return std::make_pair(Dock("Plots")->size(), Dock("Runs")->size()); };
+    auto last = docks();
+    for (int i = 0; i < 40; ++i) {
+      QTest::qWait(100);
+      const auto now = docks();
+      if (now == last) break;
+      last = now;
+    }
   }
   static QDockWidget* Dock(const char* name) { return window_->dock(name); }
   static int RunsHeight() { return Dock("Runs")->height(); }
