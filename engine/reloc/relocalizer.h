@@ -145,13 +145,16 @@
 // with a return, Eq. 4's hit test): Eq. 4's own schedule checks open space
 // at s_LiDAR only, so a corridor's end wall 18 m away (12 beams of 541)
 // that the slid pose misses costs its mean 0.004, within any tie.
-// Along the long featureless corridor every candidate fits at 1.00 and the
-// LiDAR pinned none before the corridor's end came within its range: 11 of
-// 80 accepted poses there were 0.3-0.6 m off (20 seeds, with and without
-// covers), each on the camera's word alone; a recognized view's PnP pose
-// is pinned by the camera (0.01 m off at 40 inliers and more) and the rule
-// leaves it. It comes before l_nrs and refuses also for a lost tracker,
-// whose filter then goes on from where it is until the scan pins a place.
+// Along the long featureless corridor every candidate fits at 1.00: 11 of
+// 80 accepted poses there were 0.3-0.6 m off without the rule (20 seeds,
+// with and without covers), each on the camera's word alone, and none of
+// 80 with it, the robot then placed once the corridor's end came within
+// the LiDAR's range (first kidnap recovered 13.5-16.1 s after it instead of
+// 8.5-13.3 s). A recognized view's PnP pose is pinned by the camera (0.01 m
+// off at 40 inliers and more) and the rule leaves it; the textured kidnap
+// projects did not change. It comes before l_nrs and refuses also for a
+// lost tracker, whose filter then goes on from where it is until the scan
+// pins a place; a refused unpinned pose never counts for persistence.
 //
 // A blind query frame (grey-level std below min_image_std: a covered
 // lens, a dark room) retrieves nothing: its GIST matches whatever keyframe
