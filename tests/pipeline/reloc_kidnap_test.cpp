@@ -5,7 +5,8 @@
 // three kidnaps. mcl_reloc must
 // find the true pose after each kidnap from the camera (the six rooms look
 // alike to the LiDAR; their posters differ), within 2 s of simulated time,
-// and accept no wrong pose.
+// and accept no wrong pose. Then the long featureless corridor, where only
+// a pose the LiDAR pins may be accepted (the pinned-pose rule).
 
 #include <gtest/gtest.h>
 
@@ -15,6 +16,7 @@
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/core/config_io.h"
@@ -218,6 +220,61 @@ TEST(RelocKidnapTest, TheCloudAroundARecognizedViewIsTheTightOne) {
   EXPECT_LT(tight, 0.065);
   EXPECT_GT(wide, 0.12);
   EXPECT_LT(wide, 0.19);
+}
+
+// The pinned-pose rule (engine/reloc/relocalizer.h) on the first kidnap of
+// projects/long-featureless-corridor-kidnap: at 25 s the robot is set down
+// at x = 50 m, 30 m from the corridor's far end (x = 80 m), heading for it;
+// the LiDAR (20 m) sees that end from x = 60 m on. The camera retrieves the
+// right stretch of corridor before that, but nothing places the robot
+// within it: with the rule, every accepted pose is right and none comes
+// before the end is in the LiDAR's range; without it, poses are accepted
+// on the keyframe's word alone before then.
+TEST(RelocKidnapTest, AlongAFeaturelessCorridorOnlyAPoseTheLiDARPinsIsAccepted) {
+  const char* source_dir = std::getenv("LOCSTUDIO_SOURCE_DIR");
+  auto scenario = LoadScenarioFile(std::string(source_dir != nullptr ? source_dir : ".") +
+                                   "/projects/long-featureless-corridor-kidnap/scenario.yaml");
+  ASSERT_TRUE(scenario.ok()) << scenario.status().ToString();
+  Scenario world = *scenario;
+  world.camera.rate_hz = 5.0;
+  ASSERT_GE(world.kidnaps.size(), 1u);
+  world.kidnaps.resize(1);
+  auto hybrid = MappingTour(world, FirstSeed() + 1000);
+  ASSERT_NE(hybrid, nullptr);
+  Scenario s = world;
+  s.settings.seed = FirstSeed();
+  s.settings.duration_s = 48.0;
+  auto sim = Simulate(s);
+  ASSERT_TRUE(sim.ok()) << sim.status().ToString();
+  const Trajectory gt = GroundTruthTrajectory(sim->log);
+  constexpr double kEndInRangeX = 80.0 - 20.0 - 1.0;  // the far end less the LiDAR's range, less a metre
+  const auto seed = static_cast<std::uint64_t>(FirstSeed() + 1);
+  const Outcome on = RunMethod({"mcl_reloc", {}}, *sim, gt, hybrid, seed);
+  const Outcome off = RunMethod({"mcl_reloc", {"reloc.pin_shift=0"}}, *sim, gt, hybrid, seed);
+  // The accepted attempts' truth and whether they were right.
+  const auto accepted = [&](const Outcome& o, const char* label) {
+    std::vector<std::pair<Pose2, bool>> out;
+    for (const RelocAttempt& a : o.attempts) {
+      if (!a.accepted) continue;
+      const Pose2 truth = gt.At(a.stamp)->ToPose2();
+      out.push_back({truth, Within(a.pose, truth)});
+      std::printf("%s %6.1f s truth x %.2f, accepted %.2f m off: %s\n", label, StampToSeconds(a.stamp - gt[0].stamp),
+                  truth.x(), (a.pose.translation() - truth.translation()).norm(), a.reason.c_str());
+    }
+    return out;
+  };
+  const auto with_rule = accepted(on, "rule on ");
+  const auto without = accepted(off, "rule off");
+  ASSERT_FALSE(with_rule.empty());
+  for (const auto& [truth, right] : with_rule) {
+    EXPECT_TRUE(right) << "an accepted pose off the truth at x = " << truth.x();
+    EXPECT_GE(truth.x(), kEndInRangeX) << "accepted before the LiDAR could see the corridor's end";
+  }
+  EXPECT_EQ(on.eval.false_relocalizations, 0);
+  ASSERT_EQ(on.eval.kidnaps.size(), 1u);
+  EXPECT_TRUE(on.eval.kidnaps[0].recovered) << "recovered once the end is in range, well before 48 s";
+  // Without the rule the camera's word moved the robot before the LiDAR could pin it.
+  EXPECT_TRUE(std::any_of(without.begin(), without.end(), [&](const auto& a) { return a.first.x() < kEndInRangeX; }));
 }
 
 }  // namespace
