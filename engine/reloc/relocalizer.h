@@ -143,8 +143,10 @@
 // principal axis of the structure tensor of the segments between
 // neighbouring beam endpoints. The beams are counted densely (every beam
 // with a return, Eq. 4's hit test): Eq. 4's own schedule checks open space
-// at s_LiDAR only, so a corridor's end wall 18 m away (12 beams of 541)
-// that the slid pose misses costs its mean 0.004, within any tie.
+// at s_LiDAR only, so the beams a slid pose loses on a corridor's far end
+// barely move its mean: in the featureless corridor, with the end in the
+// LiDAR's range, the pose placed on it scored 541 by Eq. 4 and the poses
+// off it 525, both at a mean of 1.00; the slid pose lost 13 beams.
 // Along the long featureless corridor every candidate fits at 1.00: 11 of
 // 80 accepted poses there were 0.3-0.6 m off without the rule (20 seeds,
 // with and without covers), each on the camera's word alone, and none of
