@@ -148,7 +148,7 @@
 // LiDAR's range, the pose placed on it scored 541 by Eq. 4 and the poses
 // off it 525, both at a mean of 1.00; the slid pose lost 13 beams.
 // Along the long featureless corridor every candidate fits at 1.00: 11 of
-// 80 accepted poses there were 0.3-0.6 m off without the rule (20 seeds,
+// 80 accepted poses there were outside the 0.3 m tolerance without the rule (20 seeds,
 // with and without covers), each on the camera's word alone, and none of
 // 80 with it, the robot then placed once the corridor's end came within
 // the LiDAR's range (first kidnap recovered 13.5-16.1 s after it instead of
